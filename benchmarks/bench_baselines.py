@@ -15,7 +15,7 @@ import platform
 import statistics
 import time
 
-from jerklib.baselines_external import ruckig_baseline, toppra_baseline
+from jerklib.baselines.external import ruckig_baseline, toppra_baseline
 from jerklib.case import load_case
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from jerklib.baselines import reference_optimum
+from jerklib.baselines.spline_family import reference_optimum
 from jerklib.case import load_case
 from jerklib.planning import plan, settings_with
 

@@ -6,8 +6,8 @@ Run: ``.venv/bin/python benchmarks/paper_checks.py`` (output pasted into docs/fi
 import numpy as np
 
 from jerklib import paper
-from jerklib.baselines import min_time, pareto_front, reference_optimum
-from jerklib.baselines_external import ruckig_baseline, toppra_baseline
+from jerklib.baselines.external import ruckig_baseline, toppra_baseline
+from jerklib.baselines.spline_family import min_time, pareto_front, reference_optimum
 from jerklib.case import load_case
 from jerklib.evaluation import evaluate
 from jerklib.kinematics import tool_pose

@@ -3,7 +3,7 @@
 ``plan`` runs the chosen optimizer (``jerklib.minimize``) on ``TimeJerkObjective`` within the
 interval bounds, then guarantees the returned trajectory satisfies every limit under the exact
 check: if the best point found exceeds a limit (a penalty trade-off, or an unconverged run),
-it is stretched uniformly in time (``jerklib.baselines.make_feasible``), which is reported as
+it is stretched uniformly in time (``make_feasible``), which is reported as
 ``repair_scale``. If even that leaves the bounds, the limits cannot be met within
 ``interval_bounds``: the result is marked infeasible and names the binding limit.
 """
@@ -15,16 +15,48 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from jerklib.baselines import make_feasible
 from jerklib.case import Case, Objective, OptimizerSettings
-from jerklib.errors import JerklibError
-from jerklib.evaluation import Evaluation, evaluate
+from jerklib.errors import InfeasibleError, JerklibError
+from jerklib.evaluation import Evaluation, evaluate, feasibility
 from jerklib.objective import TimeJerkObjective
 from jerklib.optimizers import OptimizeResult, get, minimize
 
-__all__ = ["PlanResult", "plan", "settings_with"]
+__all__ = ["PlanResult", "make_feasible", "plan", "settings_with"]
 
 KIND_UNITS = {"velocity": "deg/s", "acceleration": "deg/s^2", "jerk": "deg/s^3"}
+
+
+def make_feasible(case: Case, intervals, max_rounds: int = 60):
+    """Stretch ``intervals`` uniformly until every limit holds under the exact check.
+
+    With zero boundary velocity and acceleration, scaling time by s divides the k-th
+    derivative by s**k exactly, so one round with s = max(u_v, u_a**(1/2), u_j**(1/3)) suffices
+    (u = max/limit). With other boundary values the scaled spline is rebuilt, and rounds repeat.
+
+    Returns
+    -------
+    intervals : ndarray, shape (n,)
+    scale : float
+        Total stretch factor (1.0 if already feasible).
+    """
+    h = np.asarray(intervals, dtype=float).copy()
+    interp = case.interpolator()
+    scale = 1.0
+    for _ in range(max_rounds):
+        ok, util = feasibility(interp.metrics(h), case)
+        if ok:
+            return h, scale
+        s = max(util["velocity"].max(), util["acceleration"].max() ** 0.5,
+                util["jerk"].max() ** (1 / 3), 1.0)
+        s *= 1 + 1e-12
+        h *= s
+        scale *= s
+    kind = max(util, key=lambda k: util[k].max())
+    raise InfeasibleError(
+        f"stretching the timing does not bring the {kind} of joint "
+        f"{int(np.argmax(util[kind])) + 1} within its limit (boundary conditions too large?)"
+    )
+
 
 
 @dataclass(frozen=True, eq=False)

@@ -496,7 +496,8 @@ class Interpolator:
         """Like ``metrics`` but with maxima per segment: arrays of shape (B, n, N).
 
         Each segment's maxima include its end points. Smoother in the intervals than the overall
-        maxima (fewer arg-max switches), which suits gradient methods (``jerklib.baselines``).
+        maxima (fewer arg-max switches), which suits gradient methods
+        (``jerklib.baselines.spline_family``).
         """
         return self._evaluate(self.check_intervals(intervals), per_segment=True)
 

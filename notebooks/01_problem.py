@@ -12,7 +12,7 @@ def _():
     import numpy as np
     import plotly.graph_objects as go
 
-    from jerklib.baselines import reference_optimum
+    from jerklib.baselines.spline_family import reference_optimum
     from jerklib.case import load_case
     from jerklib.evaluation import evaluate
     from jerklib.objective import TimeJerkObjective

@@ -10,7 +10,7 @@ def _():
     import numpy as np
     import plotly.graph_objects as go
 
-    from jerklib import benchmarks
+    from jerklib.experiments import functions
     from jerklib.optimizers import ALGORITHMS
     from jerklib.optimizers.iwoa import inertia, threshold
     from jerklib.optimizers.iwoa_pso import crossover
@@ -18,7 +18,7 @@ def _():
 
     return (
         ALGORITHMS,
-        benchmarks,
+        functions,
         crossover,
         go,
         inertia,
@@ -227,8 +227,8 @@ def _(ALGORITHMS, mo):
 
 
 @app.cell(hide_code=True)
-def _(benchmarks, func_ui, np):
-    bench_fn = benchmarks.get(func_ui.value)
+def _(functions, func_ui, np):
+    bench_fn = functions.get(func_ui.value)
     _gx = np.linspace(bench_fn.lower[0], bench_fn.upper[0], 120)
     _gy = np.linspace(bench_fn.lower[1], bench_fn.upper[1], 120)
     _GX, _GY = np.meshgrid(_gx, _gy)

@@ -14,9 +14,9 @@ def _():
     import plotly.graph_objects as go
     from plotly.subplots import make_subplots
 
-    from jerklib import benchmarks, experiment
+    from jerklib.experiments import functions, runner
 
-    return benchmarks, dataclasses, experiment, go, json, make_subplots, mo, np
+    return functions, dataclasses, runner, go, json, make_subplots, mo, np
 
 
 @app.cell(hide_code=True)
@@ -26,14 +26,14 @@ def _(mo):
 
     Population 30, 500 iterations, 20 independent runs per (algorithm, function) pair, as in the
     paper. The numbers shown are the cached results of `jerklib bench --out data/bench`
-    (`data/bench/bench.json`); the paper's printed Tables 4–6 are in `data/paper_tables.csv`,
+    (`data/bench/bench.json`); the paper's printed Tables 4–6 are in `jerklib/paper/paper_tables.csv`,
     with the impossible cells flagged (⚠). The button at the bottom recomputes a small subset live.
     """)
     return
 
 
 @app.cell(hide_code=True)
-def _(benchmarks, mo):
+def _(functions, mo):
     def _range(f):
         lo, hi = set(f.lower.tolist()), set(f.upper.tolist())
         if len(lo) == 1 and len(hi) == 1:
@@ -41,10 +41,10 @@ def _(benchmarks, mo):
         return " × ".join(f"[{a:g}, {b:g}]" for a, b in zip(f.lower, f.upper, strict=True))
 
     mo.vstack([
-        mo.md("## Table 2: the test functions (`jerklib.benchmarks`, reference-code definitions)"),
+        mo.md("## Table 2: the test functions (`jerklib.experiments.functions`, reference-code definitions)"),
         mo.ui.table(
             [{"function": f.name, "name": f.title, "kind": f.kind, "dim": f.dim,
-              "range": _range(f), "min": f"{f.optimum:.6g}"} for f in benchmarks.all_functions()],
+              "range": _range(f), "min": f"{f.optimum:.6g}"} for f in functions.all_functions()],
             selection=None, pagination=False, show_download=False, show_search=False,
         ),
         mo.md("Where these differ from the printed Table 2 (F5, F6, F8, F13, F14, F17, F19, ...), "
@@ -54,17 +54,17 @@ def _(benchmarks, mo):
 
 
 @app.cell(hide_code=True)
-def _(dataclasses, experiment, json, mo):
+def _(dataclasses, runner, json, mo):
     bench_path = mo.notebook_dir().parent / "data" / "bench" / "bench.json"
     bench_doc = json.loads(bench_path.read_text())
-    paper_tables = experiment.load_paper_tables()
-    _fields = {f.name for f in dataclasses.fields(experiment.PairResult)} - {"paper"}
-    cached_results = [experiment.PairResult(**{k: r[k] for k in _fields})
+    paper_tables = runner.load_paper_tables()
+    _fields = {f.name for f in dataclasses.fields(runner.PairResult)} - {"paper"}
+    cached_results = [runner.PairResult(**{k: r[k] for k in _fields})
                       for r in bench_doc["records"]]
-    experiment.attach_paper(cached_results, paper_tables)
+    runner.attach_paper(cached_results, paper_tables)
     _cfg = {k: tuple(v) if isinstance(v, list) else v for k, v in bench_doc["config"].items()}
-    cached_config = experiment.BenchConfig(**_cfg)
-    cached_markdown = experiment.to_markdown(
+    cached_config = runner.BenchConfig(**_cfg)
+    cached_markdown = runner.to_markdown(
         cached_config, cached_results, bench_doc["statistics"], paper_tables,
         bench_doc["meta"].get("command", ""),
     )
@@ -74,7 +74,7 @@ def _(dataclasses, experiment, json, mo):
 @app.cell(hide_code=True)
 def _(bench_doc, cached_markdown, mo):
     def sections(markdown):
-        """Split ``experiment.to_markdown`` output at its ### headings."""
+        """Split ``runner.to_markdown`` output at its ### headings."""
         head, *parts = markdown.split("\n### ")
         return head, {p.split("\n", 1)[0]: "### " + p for p in parts}
 
@@ -108,25 +108,25 @@ def _(bench_doc, mo):
 
 
 @app.cell(hide_code=True)
-def _(benchmarks, mo):
-    curves_ui = mo.ui.multiselect(benchmarks.NAMES, value=["F1", "F5", "F10", "F21"],
+def _(functions, mo):
+    curves_ui = mo.ui.multiselect(functions.NAMES, value=["F1", "F5", "F10", "F21"],
                                   label="Figure 3: functions", max_selections=6)
     curves_ui
     return (curves_ui,)
 
 
 @app.cell(hide_code=True)
-def _(benchmarks, go, make_subplots, np):
+def _(functions, go, make_subplots, np):
     COLORS = {"iwoa-pso": "#d62728", "iwoa": "#ff7f0e", "woa": "#bcbd22", "pso": "#1f77b4",
               "gwo": "#2ca02c", "mpa": "#9467bd", "hho": "#8c564b"}
 
-    def convergence_grid(records, iters, functions, title):
+    def convergence_grid(records, iters, names, title):
         """Mean best-so-far minus the known optimum, log scale, one panel per function."""
         cols = 2
-        rows = max(1, -(-len(functions) // cols))
-        fig = make_subplots(rows=rows, cols=cols, subplot_titles=functions)
-        for k, name in enumerate(functions):
-            opt = benchmarks.get(name).optimum
+        rows = max(1, -(-len(names) // cols))
+        fig = make_subplots(rows=rows, cols=cols, subplot_titles=names)
+        for k, name in enumerate(names):
+            opt = functions.get(name).optimum
             for r in records:
                 if r.function != name:
                     continue
@@ -157,7 +157,7 @@ def _(mo):
     mo.md(r"""
     ## Recompute a subset live
 
-    Runs `jerklib.experiment.run_experiment` in this process on the chosen subset, with the same
+    Runs `jerklib.experiments.runner.run_experiment` in this process on the chosen subset, with the same
     per-run seeds as the full experiment (`SeedSequence([seed, a, k, r])`), so with 20 runs and
     500 iterations the cells match the cached ones exactly. Nothing runs until you press the
     button.
@@ -166,10 +166,10 @@ def _(mo):
 
 
 @app.cell(hide_code=True)
-def _(benchmarks, experiment, mo):
-    live_algos = mo.ui.multiselect(list(experiment.ALGORITHM_ORDER), value=["iwoa-pso", "pso"],
+def _(functions, runner, mo):
+    live_algos = mo.ui.multiselect(list(runner.ALGORITHM_ORDER), value=["iwoa-pso", "pso"],
                                    label="algorithms")
-    live_funcs = mo.ui.multiselect(benchmarks.NAMES, value=["F1", "F9"], label="functions")
+    live_funcs = mo.ui.multiselect(functions.NAMES, value=["F1", "F9"], label="functions")
     live_runs = mo.ui.slider(2, 20, step=1, value=5, label="runs", show_value=True)
     live_iters = mo.ui.dropdown(["50", "100", "200", "500"], value="500", label="iterations")
     live_button = mo.ui.run_button(label="Run the subset")
@@ -181,7 +181,7 @@ def _(benchmarks, experiment, mo):
 @app.cell(hide_code=True)
 def _(
     convergence_grid,
-    experiment,
+    runner,
     live_algos,
     live_button,
     live_funcs,
@@ -192,21 +192,21 @@ def _(
     sections,
 ):
     mo.stop(not live_button.value, mo.md("*Press **Run the subset** to compute.*"))
-    live_config = experiment.BenchConfig(
+    live_config = runner.BenchConfig(
         algorithms=tuple(live_algos.value), functions=tuple(live_funcs.value),
         runs=int(live_runs.value), iters=int(live_iters.value),
     )
     with mo.status.spinner(title="Running the subset ..."):
-        live_results = experiment.run_experiment(live_config, jobs=1)
-    experiment.attach_paper(live_results, paper_tables)
-    live_stats = experiment.statistics(live_results, paper_tables)
-    live_markdown = experiment.to_markdown(live_config, live_results, live_stats, paper_tables)
+        live_results = runner.run_experiment(live_config, jobs=1)
+    runner.attach_paper(live_results, paper_tables)
+    live_stats = runner.statistics(live_results, paper_tables)
+    live_markdown = runner.to_markdown(live_config, live_results, live_stats, paper_tables)
     _head, _parts = sections(live_markdown)
     _wall = sum(r.wall_s for r in live_results)
     mo.vstack([
         mo.md(f"Computed in {_wall:.1f} s.\n\n{_head}"),
         mo.ui.tabs({t.split(":")[0].split(",")[0]: mo.md(x) for t, x in _parts.items()}),
-        convergence_grid(live_results, experiment.curve_iterations(live_config.iters),
+        convergence_grid(live_results, runner.curve_iterations(live_config.iters),
                          list(live_config.functions), "Live: mean best-so-far − known minimum"),
     ])
     return live_config, live_markdown, live_results

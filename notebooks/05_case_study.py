@@ -9,10 +9,11 @@ def _():
     import marimo as mo
     import numpy as np
 
-    from jerklib import paper, plots
+    from jerklib import paper
     from jerklib.case import load_case
     from jerklib.evaluation import evaluate
-    from jerklib.outputs import baselines_for, recording_for
+    from jerklib.outputs import plots
+    from jerklib.outputs.assemble import baselines_for, recording_for
     from jerklib.planning import plan, settings_with
 
     return (

@@ -12,23 +12,25 @@ def _():
     import marimo as mo
     import numpy as np
 
-    from jerklib import benchmarks, experiment, paper, plots
-    from jerklib.baselines import pareto_front, reference_optimum
+    from jerklib import paper
+    from jerklib.baselines.spline_family import pareto_front, reference_optimum
     from jerklib.case import load_case
-    from jerklib.compare import compare
     from jerklib.evaluation import evaluate
+    from jerklib.experiments import functions, runner
+    from jerklib.experiments.compare import compare
     from jerklib.kinematics import tool_pose
     from jerklib.objective import TimeJerkObjective
-    from jerklib.outputs import baselines_for
+    from jerklib.outputs import plots
+    from jerklib.outputs.assemble import baselines_for
     from jerklib.planning import plan
 
     return (
         TimeJerkObjective,
         baselines_for,
-        benchmarks,
+        functions,
         compare,
         evaluate,
-        experiment,
+        runner,
         json,
         load_case,
         mo,
@@ -135,7 +137,7 @@ def _(mo):
     mo.md(r"""
     ## 2. The seven optimizers on the trajectory problem
 
-    `jerklib.compare.compare`: every algorithm at the case's settings (30 × 100, Section IV.B
+    `jerklib.experiments.compare.compare`: every algorithm at the case's settings (30 × 100, Section IV.B
     parameters where they apply), over several seeds, against the exact optimum of Eq. (1). The
     5-variable problem is easy for a gradient method with exact maxima (about 0.2 s); the question
     is how close each metaheuristic gets with 3,030 evaluations.
@@ -254,34 +256,34 @@ def _(case, mo, np, paper, tool_pose):
 
 
 @app.cell(hide_code=True)
-def _(benchmarks, mo, re):
-    _doc = benchmarks.__doc__
+def _(functions, mo, re):
+    _doc = functions.__doc__
     _section = _doc.split("Corrections to the paper's Table 2")[1].split("F7 and its noise")[0]
     _section = re.sub(r"^-+\n", "", _section.strip())
     mo.md("**(g) Table 2 has typos and extraction damage.** jerklib follows Mirjalili's reference "
-          "code, whose numbers Tables 4–6 follow (from the `jerklib.benchmarks` docstring):\n\n"
+          "code, whose numbers Tables 4–6 follow (from the `jerklib.experiments.functions` docstring):\n\n"
           + _section.replace("``", "`"))
     return
 
 
 @app.cell(hide_code=True)
-def _(experiment, json, mo):
-    _tables = experiment.load_paper_tables()
+def _(runner, json, mo):
+    _tables = runner.load_paper_tables()
     _flagged = [(k, v) for k, v in _tables.items() if v["flag"]]
     _kinds = {}
     for (_fn, _stat, _alg), _v in _flagged:
-        _kinds.setdefault(_v["flag"], []).append(f"{_fn} {_stat} {experiment.LABELS[_alg]}")
+        _kinds.setdefault(_v["flag"], []).append(f"{_fn} {_stat} {runner.LABELS[_alg]}")
     _by_alg = {}
     for (_fn, _stat, _alg), _v in _flagged:
         if _v["flag"] not in ("extraction", "suspect"):
-            _by_alg[experiment.LABELS[_alg]] = _by_alg.get(experiment.LABELS[_alg], 0) + 1
+            _by_alg[runner.LABELS[_alg]] = _by_alg.get(runner.LABELS[_alg], 0) + 1
     _lines = "\n".join(f"* **{k}** ({len(v)}): {', '.join(v)}" for k, v in _kinds.items())
     _bench = json.loads((mo.notebook_dir().parent / "data" / "bench" / "bench.json").read_text())
     _fr = _bench["statistics"]["friedman"]
     _ours = sorted(_fr["mean_ranks"], key=_fr["mean_ranks"].get)
     _theirs = sorted(_fr["paper_mean_ranks"], key=_fr["paper_mean_ranks"].get)
     mo.md(f"""
-    **(h) Some cells of Tables 4–6 are impossible** (`data/paper_tables.csv`, {len(_flagged)}
+    **(h) Some cells of Tables 4–6 are impossible** (`jerklib/paper/paper_tables.csv`, {len(_flagged)}
     flagged cells; `extraction` and `suspect` are damage or doubt, the others cannot be):
 
     {_lines}
@@ -293,8 +295,8 @@ def _(experiment, json, mo):
     come from the experiment as described; such cells occur in every column, IWOA-PSO's included.
     The printed tables are therefore no reliable target, and the comparison built on them is not
     supported: by the paper's printed means the Friedman order is
-    {" < ".join(experiment.LABELS[a] for a in _theirs)}; our rerun of all seven under one
-    protocol (notebook 04) gives {" < ".join(experiment.LABELS[a] for a in _ours)}. Together with
+    {" < ".join(runner.LABELS[a] for a in _theirs)}; our rerun of all seven under one
+    protocol (notebook 04) gives {" < ".join(runner.LABELS[a] for a in _ours)}. Together with
     (a)–(d), the trajectory results do not show that IWOA-PSO found a better timing than a
     deterministic solver would: the exact optimum of its own objective is lower than Table 10's.
     """)

@@ -16,10 +16,10 @@ import tempfile
 import time
 from pathlib import Path
 
-from jerklib import plots
 from jerklib.case import load_case
 from jerklib.evaluation import evaluate
-from jerklib.outputs import recording_for
+from jerklib.outputs import plots
+from jerklib.outputs.assemble import recording_for
 from jerklib.planning import plan, settings_with
 
 ROOT = Path(__file__).resolve().parents[1]

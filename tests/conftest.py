@@ -35,6 +35,6 @@ def case():
 @pytest.fixture(scope="session")
 def reference(case):
     """The exact optimum of Eq. (1) on the paper's case (multi-start SLSQP)."""
-    from jerklib.baselines import reference_optimum
+    from jerklib.baselines.spline_family import reference_optimum
 
     return reference_optimum(case)

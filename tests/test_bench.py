@@ -11,8 +11,8 @@ import math
 import numpy as np
 import pytest
 
-from jerklib import benchmarks, experiment
 from jerklib.cli import main
+from jerklib.experiments import functions, runner
 
 SMALL = ["--algorithms", "iwoa-pso,pso", "--functions", "F1,F7,F21", "--runs", "3",
          "--iters", "20", "--pop", "10", "--seed", "3"]
@@ -58,7 +58,7 @@ def test_small_bench_records(small):
         assert curve[-1] == pytest.approx(r["mean"], rel=1e-12)
         assert r["nfev"] == 10 * 21
         assert r["wall_s"] >= 0
-        f = benchmarks.get(r["function"])
+        f = functions.get(r["function"])
         assert r["best"] >= f.optimum - 1e-9
         # the paper's cells side by side
         assert "paper_mean" in r and "paper_std" in r and "paper_flag" in r
@@ -68,7 +68,7 @@ def test_small_bench_records(small):
     assert "std_exceeds_bound" in ip_f21["paper_flag"]
     # csv mirrors json
     assert len(rows) == 6
-    assert list(rows[0]) == list(experiment.CSV_FIELDS)
+    assert list(rows[0]) == list(runner.CSV_FIELDS)
     for row, r in zip(rows, recs, strict=True):
         assert (row["algorithm"], row["function"]) == (r["algorithm"], r["function"])
         assert float(row["mean"]) == r["mean"] and float(row["std"]) == r["std"]
@@ -127,8 +127,8 @@ def test_run_seed_contract():
     """Run r of a pair equals a lone run seeded with SeedSequence([seed, a, k, r])."""
     from jerklib.optimizers import minimize
 
-    res = experiment.run_pair("pso", "F16", runs=3, iters=15, pop=8, seed=11)
-    f = benchmarks.get("F16")
+    res = runner.run_pair("pso", "F16", runs=3, iters=15, pop=8, seed=11)
+    f = functions.get("F16")
     for r in range(3):
         lone = minimize(f, f.lower, f.upper, algorithm="pso", pop=8, iters=15,
                         seed=np.random.SeedSequence([11, 3, 16, r]))
@@ -136,9 +136,9 @@ def test_run_seed_contract():
 
 
 def test_friedman_with_three_algorithms():
-    results = [experiment.run_pair(a, f, runs=3, iters=10, pop=8, seed=0)
+    results = [runner.run_pair(a, f, runs=3, iters=10, pop=8, seed=0)
                for a in ("iwoa-pso", "iwoa", "pso") for f in ("F1", "F9", "F16", "F18")]
-    st = experiment.statistics(results, experiment.load_paper_tables())
+    st = runner.statistics(results, runner.load_paper_tables())
     fr = st["friedman"]
     assert fr["statistic"] >= 0 and 0 <= fr["p_value"] <= 1
     assert sum(fr["mean_ranks"].values()) == pytest.approx(6.0)
@@ -166,7 +166,7 @@ def test_bad_input_exit_2_and_no_files(tmp_path, capsys, args, message):
 
 def test_failure_mid_run_leaves_no_files(tmp_path, monkeypatch, capsys):
     calls = []
-    real = experiment.run_pair
+    real = runner.run_pair
 
     def flaky(*a, **k):
         calls.append(a)
@@ -174,7 +174,7 @@ def test_failure_mid_run_leaves_no_files(tmp_path, monkeypatch, capsys):
             raise ValueError("simulated failure")
         return real(*a, **k)
 
-    monkeypatch.setattr(experiment, "run_pair", flaky)
+    monkeypatch.setattr(runner, "run_pair", flaky)
     out = tmp_path / "out"
     code = main(["bench", *SMALL, "--jobs", "1", "--out", str(out)])
     assert code == 2 and "simulated failure" in capsys.readouterr().err
@@ -183,7 +183,7 @@ def test_failure_mid_run_leaves_no_files(tmp_path, monkeypatch, capsys):
 
 def test_progress_final_line_when_not_a_tty():
     buf = io.StringIO()
-    p = experiment.Progress(3, stream=buf)
+    p = runner.Progress(3, stream=buf)
     for _ in range(3):
         p.step("x")
     p.close()
@@ -191,19 +191,19 @@ def test_progress_final_line_when_not_a_tty():
 
 
 # ---------------------------------------------------------------------------------------------
-# data/paper_tables.csv
+# jerklib/paper/paper_tables.csv
 
 
 @pytest.fixture(scope="module")
 def paper():
-    return experiment.load_paper_tables()
+    return runner.load_paper_tables()
 
 
 def test_paper_tables_complete(paper):
     assert len(paper) == 23 * 2 * 7
-    for f in benchmarks.NAMES:
+    for f in functions.NAMES:
         for stat in ("mean", "std"):
-            for a in experiment.ALGORITHM_ORDER:
+            for a in runner.ALGORITHM_ORDER:
                 assert (f, stat, a) in paper
     # spot checks against the printed tables
     assert paper[("F1", "mean", "woa")]["value"] == 1.41e-30
@@ -215,7 +215,7 @@ def test_paper_tables_complete(paper):
 
 def test_paper_flags(paper):
     for (f, stat, a), c in paper.items():
-        opt = benchmarks.get(f).optimum
+        opt = functions.get(f).optimum
         if stat == "mean" and opt == 0 and c["value"] < 0:
             assert "negative_mean" in c["flag"], (f, a)
         if stat == "std" and c["value"] < 0:
@@ -235,9 +235,9 @@ def test_paper_flags(paper):
 
 def test_paper_unflagged_cells_are_possible(paper):
     """An unflagged std never exceeds sqrt(20) (mean - minimum), allowing print rounding."""
-    for f in benchmarks.NAMES:
-        opt = benchmarks.get(f).optimum
-        for a in experiment.ALGORITHM_ORDER:
+    for f in functions.NAMES:
+        opt = functions.get(f).optimum
+        for a in runner.ALGORITHM_ORDER:
             m, s = paper[(f, "mean", a)], paper[(f, "std", a)]
             if s["flag"] or m["flag"]:
                 continue

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from jerklib import benchmarks
-from jerklib.benchmarks import NAMES, get
+from jerklib.experiments import functions
+from jerklib.experiments.functions import NAMES, get
 
 # ---------------------------------------------------------------------------------------------
 # Independent scalar definitions: loops and the math module, written from the formulas of
@@ -314,7 +314,7 @@ def test_f7_noise_is_reproducible_and_bounded():
 
 
 def test_module_docstring_lists_corrections():
-    doc = benchmarks.__doc__
+    doc = functions.__doc__
     for token in ("F5", "[-30, 30]", "F6", "-418.9829", "F13", "65.536", "Kowalik", "F17",
                   "Hartmann-3", ".1415", "Shekel"):
         assert token in doc

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from jerklib.baselines_external import (
+from jerklib.baselines.external import (
     BaselineError,
     _ExactPath,
     default_grid,

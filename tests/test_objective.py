@@ -4,10 +4,11 @@ import numpy as np
 import pytest
 from conftest import TABLE8
 
-from jerklib.baselines import make_feasible, min_time, reference_optimum
+from jerklib.baselines.spline_family import min_time, reference_optimum
 from jerklib.case import Objective
 from jerklib.evaluation import feasibility
 from jerklib.objective import TimeJerkObjective
+from jerklib.planning import make_feasible
 from jerklib.spline import metrics
 
 
@@ -92,7 +93,7 @@ def test_make_feasible_scales_exactly(case):
 
 
 def test_pareto_front_spans_from_minimum_time_upward():
-    from jerklib.baselines import pareto_front
+    from jerklib.baselines.spline_family import pareto_front
     from jerklib.case import parse_case
 
     slow = parse_case({

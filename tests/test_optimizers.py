@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import jerklib
-from jerklib import benchmarks
 from jerklib.errors import JerklibError
+from jerklib.experiments import functions
 from jerklib.optimizers import ALGORITHMS, iwoa, minimize, minimize_runs
 from jerklib.optimizers.iwoa_pso import crossover
 from jerklib.optimizers.woa import whale_step
@@ -291,7 +291,7 @@ def test_w_ref_reading():
     # w multiplying the reference whale (w X* - A D, ...) reproduces the paper's IWOA column
     # (F1 4.01e-282, F9 0); Eq. (20) as printed (w on the step) does not. That reading is an
     # origin bias: the same runs on a sphere shifted to x_i = 30 end far from 0.
-    f1, f9 = benchmarks.get("F1"), benchmarks.get("F9")
+    f1, f9 = functions.get("F1"), functions.get("F9")
     seeds = (0, 1, 2)
     wx1 = [r.fun for r in minimize_runs(f1, f1.lower, f1.upper, "iwoa", seeds=seeds, w_ref=1)]
     wx9 = [r.fun for r in minimize_runs(f9, f9.lower, f9.upper, "iwoa", seeds=seeds, w_ref=1)]

@@ -12,7 +12,7 @@ from conftest import PAPER_CASE
 
 from jerklib.case import load_case
 from jerklib.evaluation import evaluate
-from jerklib.outputs import baselines_for, recording_for
+from jerklib.outputs.assemble import baselines_for, recording_for
 from jerklib.planning import plan, settings_with
 
 KINDS = ("position", "velocity", "acceleration", "jerk")

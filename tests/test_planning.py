@@ -6,7 +6,7 @@ from conftest import PAPER_CASE
 
 from jerklib.case import parse_case
 from jerklib.cli import main
-from jerklib.compare import compare
+from jerklib.experiments.compare import compare
 from jerklib.planning import plan, settings_with
 
 

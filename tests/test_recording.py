@@ -1,4 +1,4 @@
-"""Tests of jerklib.recording: the .rrd verifies with the rerun CLI and reads back as logged."""
+"""Tests of jerklib.outputs.recording: the .rrd verifies with the rerun CLI and reads back as logged."""
 
 from __future__ import annotations
 
@@ -14,10 +14,10 @@ import pytest
 
 rr = pytest.importorskip("rerun")
 
-from jerklib import recording  # noqa: E402
 from jerklib.errors import JerklibError  # noqa: E402
 from jerklib.kinematics import Robot, fk  # noqa: E402
-from jerklib.recording import KINDS, Motion, record  # noqa: E402
+from jerklib.outputs import recording  # noqa: E402
+from jerklib.outputs.recording import KINDS, Motion, record  # noqa: E402
 
 M, N = 50, 3
 ROBOT = Robot(a=[100.0, 80.0, 40.0], alpha=[90.0, 0.0, 0.0], d=[120.0, 0.0, 0.0], name="toy")

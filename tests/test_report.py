@@ -1,4 +1,4 @@
-"""The plotly figures (jerklib.plots) and the self-contained HTML report (jerklib.report)."""
+"""The plotly figures (jerklib.outputs.plots) and the self-contained HTML report (jerklib.outputs.report)."""
 
 import re
 import subprocess
@@ -12,9 +12,8 @@ from conftest import PAPER_CASE
 from jerklib import paper
 from jerklib.case import load_case, parse_case
 from jerklib.evaluation import evaluate
-from jerklib.outputs import baselines_for
-from jerklib.planning import plan, settings_with
-from jerklib.plots import (
+from jerklib.outputs.assemble import baselines_for
+from jerklib.outputs.plots import (
     MAX_POINTS,
     convergence_figure,
     decimate,
@@ -23,7 +22,8 @@ from jerklib.plots import (
     tool_path_figure,
     utilization_figure,
 )
-from jerklib.report import SECTIONS, build_report
+from jerklib.outputs.report import SECTIONS, build_report
+from jerklib.planning import plan, settings_with
 
 EXTERNAL = re.compile(r"<(?:script|link|img|iframe|source)\b[^>]*\b(?:src|href)\s*=\s*[\"']?"
                       r"(?:https?:)?//", re.I)
@@ -212,6 +212,6 @@ def test_other_figures(paper_run):
 
 
 def test_numerical_core_does_not_import_plotly():
-    code = ("import sys, jerklib, jerklib.planning, jerklib.evaluation, jerklib.baselines; "
+    code = ("import sys, jerklib, jerklib.planning, jerklib.evaluation, jerklib.baselines.spline_family; "
             "assert 'plotly' not in sys.modules, 'plotly imported'")
     subprocess.run([sys.executable, "-c", code], check=True)

@@ -6,7 +6,7 @@ summarised as in Tables 4-6: mean and standard deviation of the final best value
 worst, median, every final value, the mean best-so-far curve and the wall time. Statistics: the
 Wilcoxon rank-sum test (``scipy.stats.ranksums``) of IWOA-PSO against each peer per function, and
 the Friedman test over the functions (``scipy.stats.friedmanchisquare``) with mean ranks
-(``scipy.stats.rankdata``). The paper's printed Tables 4-6 (``data/paper_tables.csv``) are put
+(``scipy.stats.rankdata``). The paper's printed Tables 4-6 (``jerklib/paper/paper_tables.csv``) are put
 beside our numbers.
 
 Choices where the paper is silent
@@ -46,7 +46,7 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from jerklib import benchmarks
+from jerklib.experiments import functions as registry
 
 ALGORITHM_ORDER = ("iwoa-pso", "iwoa", "woa", "pso", "gwo", "mpa", "hho")
 """The paper's seven algorithms, in the column order of Tables 4-6 (also the seed index)."""
@@ -55,11 +55,11 @@ LABELS = {"iwoa-pso": "IWOA-PSO", "iwoa": "IWOA", "woa": "WOA", "pso": "PSO", "g
           "mpa": "MPA", "hho": "HHO"}
 REFERENCE = "iwoa-pso"
 ALPHA = 0.05
-PAPER_TABLES = Path(__file__).resolve().parent.parent / "data" / "paper_tables.csv"
+PAPER_TABLES = Path(__file__).resolve().parent.parent / "paper" / "paper_tables.csv"
 TABLES = (
-    ("Table 4", "unimodal functions", benchmarks.NAMES[0:7]),
-    ("Table 5", "multimodal functions", benchmarks.NAMES[7:13]),
-    ("Table 6", "fixed-dimension multimodal functions", benchmarks.NAMES[13:23]),
+    ("Table 4", "unimodal functions", registry.NAMES[0:7]),
+    ("Table 5", "multimodal functions", registry.NAMES[7:13]),
+    ("Table 6", "fixed-dimension multimodal functions", registry.NAMES[13:23]),
 )
 CURVE_POINTS = 60
 
@@ -81,7 +81,7 @@ class BenchConfig:
     """
 
     algorithms: tuple[str, ...] = ALGORITHM_ORDER
-    functions: tuple[str, ...] = benchmarks.NAMES
+    functions: tuple[str, ...] = registry.NAMES
     runs: int = 20
     iters: int = 500
     pop: int = 30
@@ -133,7 +133,7 @@ def algorithm_index(name: str) -> int:
 
 def function_index(name: str) -> int:
     """Seed index of a benchmark function: its number (F7 -> 7)."""
-    return benchmarks.NAMES.index(name) + 1
+    return registry.NAMES.index(name) + 1
 
 
 def run_seeds(seed: int, algorithm: str, function: str, runs: int) -> list[np.random.SeedSequence]:
@@ -162,10 +162,10 @@ def validate(config: BenchConfig) -> None:
         raise ValueError(
             f"unknown algorithm(s) {', '.join(bad)}; valid: {', '.join(ALGORITHMS)}"
         )
-    bad = [f for f in config.functions if f not in benchmarks.NAMES]
+    bad = [f for f in config.functions if f not in registry.NAMES]
     if bad:
         raise ValueError(
-            f"unknown function(s) {', '.join(bad)}; valid: {', '.join(benchmarks.NAMES)}"
+            f"unknown function(s) {', '.join(bad)}; valid: {', '.join(registry.NAMES)}"
         )
     for name in ("algorithms", "functions"):
         values = getattr(config, name)
@@ -200,7 +200,7 @@ def run_pair(algorithm: str, function: str, runs: int = 20, iters: int = 500, po
 
     a, k = algorithm_index(algorithm), function_index(function)
     noise = np.random.default_rng(np.random.SeedSequence([seed, a, k], spawn_key=(7,)))
-    f = benchmarks.get(function, rng=noise)
+    f = registry.get(function, rng=noise)
     t0 = time.perf_counter()
     results = minimize_runs(f, f.lower, f.upper, algorithm=algorithm, pop=pop, iters=iters,
                             seeds=run_seeds(seed, algorithm, function, runs))
@@ -226,7 +226,7 @@ def _tasks(config: BenchConfig) -> list[tuple]:
     tasks = [(a, f, config.runs, config.iters, config.pop, config.seed)
              for a in config.algorithms for f in config.functions]
     # expensive pairs (30 variables) first, for load balancing; results are re-ordered later
-    return sorted(tasks, key=lambda t: -benchmarks.get(t[1]).dim)
+    return sorted(tasks, key=lambda t: -registry.get(t[1]).dim)
 
 
 class Progress:
@@ -304,7 +304,7 @@ def run_experiment(config: BenchConfig, jobs: int | None = None,
 
 
 def load_paper_tables(path: str | os.PathLike = PAPER_TABLES) -> dict[tuple[str, str, str], dict]:
-    """Read ``data/paper_tables.csv``.
+    """Read ``jerklib/paper/paper_tables.csv``.
 
     Returns
     -------
@@ -485,7 +485,7 @@ def _fmt(x: float | None, function: str) -> str:
         return str(x)
     if x == 0:
         return "0"
-    if function in benchmarks.NAMES[13:]:
+    if function in registry.NAMES[13:]:
         return f"{x:.7g}"
     return f"{x:.3e}"
 
@@ -499,7 +499,7 @@ def to_markdown(config: BenchConfig, results: Sequence[PairResult], stats_: dict
     lines = [
         f"Runs: {config.runs} per pair, {config.iters} iterations, population {config.pop}, "
         f"seed {config.seed}. Std with ddof = 1. Each function has two rows per statistic: "
-        "**ours** and the paper's printed value (⚠ = flagged in `data/paper_tables.csv`, "
+        "**ours** and the paper's printed value (⚠ = flagged in `jerklib/paper/paper_tables.csv`, "
         "see the notes below each table).",
         "",
     ]
@@ -514,7 +514,7 @@ def to_markdown(config: BenchConfig, results: Sequence[PairResult], stats_: dict
         lines += [f"### {title}: {what}", "", head, sep]
         notes = []
         for f in names:
-            opt = benchmarks.get(f).optimum
+            opt = registry.get(f).optimum
             for stat in ("mean", "std"):
                 ours = [_fmt(getattr(by[(a, f)], stat), f) for a in algorithms]
                 label = f"{f} (min {opt:.6g})" if stat == "mean" else ""
@@ -574,7 +574,7 @@ def to_markdown(config: BenchConfig, results: Sequence[PairResult], stats_: dict
         lines.append("| paper (printed means) | " + " | ".join(
             f"{pr[a]:.2f}" if a in pr else "—" for a in algorithms) + " |")
         lines += ["", "The paper's ranks use its printed means as read (flagged cells included, "
-                  "extraction damage repaired as in `data/paper_tables.csv`)."]
+                  "extraction damage repaired as in `jerklib/paper/paper_tables.csv`)."]
     lines.append("")
     return "\n".join(lines)
 
@@ -607,14 +607,14 @@ def bench(config: BenchConfig, out: str | os.PathLike, jobs: int | None = None,
     """Run the experiment and write ``bench.json``, ``bench.csv`` and ``tables.md`` to `out`.
 
     Nothing is written before every result is computed and rendered; each file is written
-    atomically (``jerklib.io``).
+    atomically (``jerklib.outputs.files``).
 
     Returns
     -------
     dict
         The ``bench.json`` document.
     """
-    from jerklib.io import write_json_atomic, write_text_atomic
+    from jerklib.outputs.files import write_json_atomic, write_text_atomic
 
     write_text = write_text or write_text_atomic
     write_json = write_json or write_json_atomic

@@ -1,6 +1,6 @@
 """Command-line interface: ``jerklib evaluate | plan | bench | compare``.
 
-Each subcommand lives in ``jerklib.commands.<name>`` and provides ``add_arguments(parser)`` and
+Each subcommand lives in ``jerklib.cli.<name>`` and provides ``add_arguments(parser)`` and
 ``run(args) -> int``. Input errors (``ValueError``) become one line on stderr and exit status 2;
 ``InfeasibleError`` exits with status 3. No traceback reaches the user.
 """
@@ -32,9 +32,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for name, help_text in COMMANDS.items():
         try:
-            module = importlib.import_module(f"jerklib.commands.{name}")
+            module = importlib.import_module(f"jerklib.cli.{name}")
         except ModuleNotFoundError as exc:
-            if exc.name != f"jerklib.commands.{name}":
+            if exc.name != f"jerklib.cli.{name}":
                 raise
             continue  # command not installed in this build
         p = sub.add_parser(name, help=help_text, description=help_text)

@@ -2,8 +2,8 @@
 the Pareto front, convergence and limit utilization.
 
 Pure functions of arrays and dicts returning ``plotly.graph_objects.Figure``; used by the HTML
-report (``jerklib.report``) and the notebooks. Units: degrees, seconds, millimetres. plotly is
-imported here only, never by the numerical core.
+report (``jerklib.outputs.report``) and the notebooks. Units: degrees, seconds, millimetres.
+plotly is imported here only, never by the numerical core.
 
 Every trace is thinned to at most ``MAX_POINTS`` points with a min/max bucket decimation
 (``decimate``), which keeps the peaks of spiky curves (TOPP-RA's finite-difference jerk) that a

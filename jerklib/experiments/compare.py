@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from jerklib.baselines import reference_optimum
+from jerklib.baselines.spline_family import reference_optimum
 from jerklib.case import Case
 from jerklib.evaluation import feasibility
 from jerklib.objective import TimeJerkObjective

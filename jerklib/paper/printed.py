@@ -6,6 +6,10 @@ results. Section and table numbers refer to the paper (../shared/paper.md).
 
 import numpy as np
 
+__all__ = ["EQ4_ROWS_PRINTED", "EQ5_MATRIX_PRINTED", "EQ22_PRINTED", "MAX_JERK_AFTER_PRINTED",
+           "MAX_JERK_BEFORE_PRINTED", "MAX_SPEED_30S", "TABLE8", "TABLE10_AFTER", "TABLE10_BEFORE",
+           "TABLE10_TOTAL_PRINTED", "is_paper_case"]
+
 # Table 10: interval times before and after IWOA-PSO (s). The "after" column sums to 19.78 s,
 # not the printed total of 19.85 s (paper-notes, Section IV.B).
 TABLE10_BEFORE = np.array([6.0, 6.0, 6.0, 6.0, 6.0])

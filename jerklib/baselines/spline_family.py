@@ -20,43 +20,11 @@ import numpy as np
 from scipy.optimize import minimize
 
 from jerklib.case import Case, Objective
-from jerklib.errors import InfeasibleError
-from jerklib.evaluation import evaluate, feasibility
+from jerklib.evaluation import evaluate
 from jerklib.objective import TimeJerkObjective
+from jerklib.planning import make_feasible
 
-__all__ = ["make_feasible", "min_time", "pareto_front", "reference_optimum", "summary"]
-
-
-def make_feasible(case: Case, intervals, max_rounds: int = 60):
-    """Stretch ``intervals`` uniformly until every limit holds under the exact check.
-
-    With zero boundary velocity and acceleration, scaling time by s divides the k-th
-    derivative by s**k exactly, so one round with s = max(u_v, u_a**(1/2), u_j**(1/3)) suffices
-    (u = max/limit). With other boundary values the scaled spline is rebuilt, and rounds repeat.
-
-    Returns
-    -------
-    intervals : ndarray, shape (n,)
-    scale : float
-        Total stretch factor (1.0 if already feasible).
-    """
-    h = np.asarray(intervals, dtype=float).copy()
-    interp = case.interpolator()
-    scale = 1.0
-    for _ in range(max_rounds):
-        ok, util = feasibility(interp.metrics(h), case)
-        if ok:
-            return h, scale
-        s = max(util["velocity"].max(), util["acceleration"].max() ** 0.5,
-                util["jerk"].max() ** (1 / 3), 1.0)
-        s *= 1 + 1e-12
-        h *= s
-        scale *= s
-    kind = max(util, key=lambda k: util[k].max())
-    raise InfeasibleError(
-        f"stretching the timing does not bring the {kind} of joint "
-        f"{int(np.argmax(util[kind])) + 1} within its limit (boundary conditions too large?)"
-    )
+__all__ = ["min_time", "pareto_front", "reference_optimum", "summary"]
 
 
 class _Batched:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from jerklib import paper
-from jerklib.baselines import min_time, pareto_front, reference_optimum, summary
+from jerklib.baselines.spline_family import min_time, pareto_front, reference_optimum, summary
 from jerklib.case import Case
 from jerklib.evaluation import Evaluation
 from jerklib.objective import TimeJerkObjective
@@ -28,7 +28,7 @@ def baselines_for(case: Case, result: PlanResult) -> dict:
         total_time, max_jerk, mean_jerk_squared, feasible, wall_time_s, plus the Pareto front);
         ``motions``: sampled motions of the external baselines (TOPP-RA) for recording/plots.
     """
-    from jerklib.baselines_external import ruckig_baseline, toppra_baseline
+    from jerklib.baselines.external import ruckig_baseline, toppra_baseline
 
     out: dict = {}
     ref = reference_optimum(case, result.weights)
@@ -83,7 +83,7 @@ def recording_for(path, case: Case, result: PlanResult, before: Evaluation | Non
                   baselines: dict | None, rate: float = 100.0):
     """Write the Rerun recording: the unoptimized, optimized and TOPP-RA motions, the arm, the
     limits and the convergence curve."""
-    from jerklib.recording import record
+    from jerklib.outputs.recording import record
 
     motions = {"optimized": _motion(result.evaluation.trajectory, rate)}
     if before is not None:
@@ -99,7 +99,7 @@ def recording_for(path, case: Case, result: PlanResult, before: Evaluation | Non
 
 def report_for(case: Case, result: PlanResult, before: Evaluation | None,
                baselines: dict | None) -> str:
-    """The self-contained HTML report (see ``jerklib.report``)."""
-    from jerklib.report import build_report
+    """The self-contained HTML report (see ``jerklib.outputs.report``)."""
+    from jerklib.outputs.report import build_report
 
     return build_report(case, result, before, baselines)

@@ -9,7 +9,7 @@ import math
 from jerklib.case import load_case
 from jerklib.errors import JerklibError
 from jerklib.evaluation import evaluate, trajectory_csv
-from jerklib.io import write_outputs
+from jerklib.outputs.files import write_outputs
 
 
 def parse_intervals(text: str, n: int) -> list[float]:

@@ -8,8 +8,8 @@ import io
 import json
 
 from jerklib.case import load_case
-from jerklib.compare import compare
-from jerklib.io import write_outputs
+from jerklib.experiments.compare import compare
+from jerklib.outputs.files import write_outputs
 
 COLUMNS = ["algorithm", "mean", "std", "best", "worst", "median", "gap_mean_percent",
            "gap_best_percent", "within_0_5_percent", "feasible_fraction", "wall_time_s"]

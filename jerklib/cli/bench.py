@@ -2,7 +2,7 @@
 
 Writes ``DIR/bench.json`` (every record, convergence curves, statistics), ``DIR/bench.csv`` (one
 row per algorithm and function) and ``DIR/tables.md`` (our Tables 4-6 beside the paper's). The
-experiment logic is in ``jerklib.experiment``.
+experiment logic is in ``jerklib.experiments.runner``.
 """
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ from __future__ import annotations
 import argparse
 import shlex
 
-from jerklib import benchmarks
-from jerklib.experiment import ALGORITHM_ORDER, BenchConfig, Progress, bench
+from jerklib.experiments import functions
+from jerklib.experiments.runner import ALGORITHM_ORDER, BenchConfig, Progress, bench
 
 
 def _names(text: str) -> tuple[str, ...]:
@@ -23,7 +23,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--algorithms", type=_names, default=ALGORITHM_ORDER,
                         help="comma-separated algorithm names (default: all seven: "
                              + ",".join(ALGORITHM_ORDER) + ")")
-    parser.add_argument("--functions", type=_names, default=benchmarks.NAMES,
+    parser.add_argument("--functions", type=_names, default=functions.NAMES,
                         help="comma-separated function names (default: F1..F23)")
     parser.add_argument("--runs", type=int, default=20, help="independent runs per pair (20)")
     parser.add_argument("--iters", type=int, default=500, help="iterations per run (500)")
@@ -58,7 +58,7 @@ def _argv(args: argparse.Namespace) -> list[str]:
     out = []
     if tuple(args.algorithms) != ALGORITHM_ORDER:
         out += ["--algorithms", ",".join(args.algorithms)]
-    if tuple(args.functions) != benchmarks.NAMES:
+    if tuple(args.functions) != functions.NAMES:
         out += ["--functions", ",".join(args.functions)]
     for name, default in (("runs", 20), ("iters", 500), ("pop", 30), ("seed", 0)):
         if getattr(args, name) != default:

@@ -272,7 +272,7 @@ def _motions(result: PlanResult, before, baselines):
 
     Returns ``({label: (t (M,), derivatives (4, M, N))}, hidden labels, {label: colour})``.
     """
-    from jerklib.plots import motion_samples
+    from jerklib.outputs.plots import motion_samples
 
     out, hidden, colors = {}, [], {}
     if before is not None:
@@ -292,7 +292,7 @@ def _motions(result: PlanResult, before, baselines):
 
 
 def _curves(case: Case, result: PlanResult, before, baselines, fig) -> str:
-    from jerklib.plots import joint_derivative_figure
+    from jerklib.outputs.plots import joint_derivative_figure
 
     motions, hidden, colors = _motions(result, before, baselines)
     limits = {"velocity": case.limits.velocity, "acceleration": case.limits.acceleration,
@@ -323,7 +323,7 @@ def _curves(case: Case, result: PlanResult, before, baselines, fig) -> str:
                      + "; ".join(notes) + ".</p>")
     for i, (kind, idx) in enumerate((("angle", 0), ("velocity", 1), ("acceleration", 2),
                                      ("jerk", 3))):
-        from jerklib.plots import KIND_LABELS, KIND_UNITS
+        from jerklib.outputs.plots import KIND_LABELS, KIND_UNITS
 
         data = {name: (t, d[idx]) for name, (t, d) in motions.items()}
         title = (f"{KIND_LABELS[kind]} ({KIND_UNITS[kind]}), paper Figures {paper_figs[kind]}")
@@ -479,7 +479,7 @@ def _baselines(case: Case, result: PlanResult, before, baselines) -> str:
 
 
 def _pareto(case: Case, result: PlanResult, before, baselines, fig) -> str:
-    from jerklib.plots import pareto_figure
+    from jerklib.outputs.plots import pareto_figure
 
     if baselines is None:
         return "<p>Not computed (<code>--no-baselines</code>).</p>"
@@ -520,7 +520,7 @@ def _pareto(case: Case, result: PlanResult, before, baselines, fig) -> str:
 
 
 def _convergence(result: PlanResult, baselines, fig) -> str:
-    from jerklib.plots import convergence_figure
+    from jerklib.outputs.plots import convergence_figure
 
     h = np.asarray(result.optimizer.history, dtype=float)
     ref = baselines["summary"]["reference_optimum"]["objective"] if baselines is not None else None
@@ -533,7 +533,7 @@ def _convergence(result: PlanResult, baselines, fig) -> str:
 
 def _toolpath(case: Case, result: PlanResult, before, baselines, fig) -> str:
     from jerklib.kinematics import tool_pose
-    from jerklib.plots import tool_path_figure
+    from jerklib.outputs.plots import tool_path_figure
 
     if case.robot is None:
         return "<p>The case has no robot, so there is no tool path.</p>"

@@ -16,10 +16,10 @@ import tempfile
 from pathlib import Path
 
 from jerklib.case import load_case
-from jerklib.commands.evaluate import positive_rate
+from jerklib.cli.evaluate import positive_rate
 from jerklib.errors import InfeasibleError, JerklibError
 from jerklib.evaluation import evaluate, trajectory_csv
-from jerklib.io import write_outputs
+from jerklib.outputs.files import write_outputs
 from jerklib.planning import plan, settings_with
 
 
@@ -88,7 +88,7 @@ def run(args) -> int:
         write_outputs(args.out, files)
         raise InfeasibleError(f"{result.infeasibility_message()}; wrote {args.out}/result.json")
 
-    from jerklib.outputs import baselines_for, recording_for, report_for
+    from jerklib.outputs.assemble import baselines_for, recording_for, report_for
 
     baselines = None if args.no_baselines else baselines_for(case, result)
     with tempfile.TemporaryDirectory() as tmp:

@@ -1,0 +1,1 @@
+"""Baselines: the spline family's own optimum, minimum time and Pareto front; TOPP-RA; Ruckig."""

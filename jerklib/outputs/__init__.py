@@ -1,0 +1,1 @@
+"""What jerklib shows: plotly figures, Rerun recordings, the HTML report, output files."""
