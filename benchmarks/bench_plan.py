@@ -32,7 +32,7 @@ def main():
     for seed in range(20):
         r = plan(settings_with(case, seed=seed))
         times.append(r.wall_time_s)
-        gaps.append(100 * (r.objective_value - ref["objective"]) / ref["objective"])
+        gaps.append(100 * (r.objective_value - ref.objective) / ref.objective)
         feasible.append(r.feasible)
     jerklib = os.path.join(os.path.dirname(sys.executable), "jerklib")
     walls = []

@@ -25,16 +25,24 @@ from __future__ import annotations
 import difflib
 import math
 import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
-from jerklib.errors import CaseError, JerklibError
+from jerklib.errors import CaseError, InputError
 from jerklib.kinematics import Robot
+from jerklib.limits import KINDS, Limits, as_vector
 from jerklib.spline import Interpolator
 
-__all__ = ["Case", "Limits", "Objective", "OptimizerSettings", "load_case", "parse_case"]
+__all__ = ["EXAMPLES", "Case", "Limits", "Objective", "OptimizerSettings", "example_case",
+           "load_case", "parse_case"]
+
+EXAMPLES_DIR = Path(__file__).with_name("examples")
+EXAMPLES = {"paper": "the paper's case study: Tables 7-9 and the Section IV.B settings"}
+"""Case files shipped with the package (``example_case(name)``); ``data/paper_case.toml`` in
+the repository is the same file as ``paper``, the one to copy and edit."""
 
 # Section IV.B settings, and the documented choices where the paper is silent.
 DEFAULT_K_T = 0.7
@@ -48,18 +56,6 @@ DEFAULT_ITERATIONS = 100
 # has such a parameter. ``crossover`` in a case file is the optimizer's ``P_c``.
 SECTION_IVB_PARAMS = {"P_c": 0.4, "k": 0.4}
 PARAM_ALIASES = {"crossover": "P_c"}
-
-
-@dataclass(frozen=True, eq=False)
-class Limits:
-    """Per-joint symmetric limits, arrays of shape (N,): |q'| <= velocity etc."""
-
-    velocity: np.ndarray
-    acceleration: np.ndarray
-    jerk: np.ndarray
-
-    def as_dict(self) -> dict[str, list[float]]:
-        return {k: getattr(self, k).tolist() for k in ("velocity", "acceleration", "jerk")}
 
 
 @dataclass(frozen=True)
@@ -76,25 +72,28 @@ class Objective:
         for name in ("k_t", "k_j"):
             value = getattr(self, name)
             if not (math.isfinite(value) and 0 <= value <= 1):
-                raise JerklibError(f"objective.{name} must be in [0, 1], got {value}")
+                raise InputError(f"objective.{name} must be in [0, 1], got {value}")
         if abs(self.k_t + self.k_j - 1) > 1e-9:
-            raise JerklibError(
+            raise InputError(
                 f"objective.k_t + objective.k_j must equal 1, got {self.k_t} + {self.k_j}"
             )
         if not (math.isfinite(self.elastic) and self.elastic > 0):
-            raise JerklibError(f"objective.elastic must be positive, got {self.elastic}")
+            raise InputError(f"objective.elastic must be positive, got {self.elastic}")
         if len(self.penalty) != 3 or not all(math.isfinite(p) and p >= 0 for p in self.penalty):
-            raise JerklibError(
+            raise InputError(
                 f"objective.penalty must be 3 non-negative numbers [a1, a2, a3], got {self.penalty}"
             )
         lo, hi = self.interval_bounds
         if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-            raise JerklibError(
+            raise InputError(
                 f"objective.interval_bounds must be [lo, hi] with 0 < lo < hi (s), got {[lo, hi]}"
             )
 
     def with_k_t(self, k_t: float) -> Objective:
         """The same objective with K_T = ``k_t`` and K_J = 1 - ``k_t``."""
+        if isinstance(k_t, bool) or not isinstance(k_t, (int, float, np.floating)) \
+                or not (math.isfinite(k_t) and 0 <= k_t <= 1):
+            raise InputError(f"objective.k_t must be in [0, 1], got {k_t!r}")
         return replace(self, k_t=float(k_t), k_j=1 - float(k_t))
 
 
@@ -124,31 +123,72 @@ class OptimizerSettings:
 
     def __post_init__(self):
         if not isinstance(self.population, int) or self.population < 2:
-            raise JerklibError(
+            raise InputError(
                 f"optimizer.population must be an integer >= 2, got {self.population!r}"
             )
         if not isinstance(self.iterations, int) or self.iterations < 1:
-            raise JerklibError(
+            raise InputError(
                 f"optimizer.iterations must be a positive integer, got {self.iterations!r}"
             )
         if not isinstance(self.seed, int) or self.seed < 0:
-            raise JerklibError(f"optimizer.seed must be a non-negative integer, got {self.seed!r}")
+            raise InputError(f"optimizer.seed must be a non-negative integer, got {self.seed!r}")
+
+
+BOUNDARY_KEYS = ("start_velocity", "start_acceleration", "end_velocity", "end_acceleration")
+
+
+def _finite_matrix(value, name: str) -> np.ndarray:
+    """A read-only (rows >= 2, cols >= 1) float matrix with finite entries."""
+    items = np.asarray(value, dtype=object)
+    if any(isinstance(v, (bool, np.bool_, str, bytes)) for v in items.ravel()):
+        raise InputError(f"{name} must contain only numbers")
+    try:
+        arr = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be a rectangular array of numbers") from None
+    if arr.ndim != 2:
+        raise InputError(f"{name} must be a list of rows (one per via point), got shape "
+                         f"{arr.shape}")
+    if arr.shape[0] < 2:
+        raise InputError(f"{name} needs at least 2 via points, got {arr.shape[0]}")
+    if arr.shape[1] < 1:
+        raise InputError(f"{name} rows are empty")
+    bad = np.argwhere(~np.isfinite(arr))
+    if bad.size:
+        idx = tuple(int(i) for i in bad[0])
+        raise InputError(f"{name}[{idx[0]}, {idx[1]}] is not finite ({arr[idx]})")
+    arr.setflags(write=False)
+    return arr
 
 
 @dataclass(frozen=True, eq=False)
 class Case:
-    """A validated planning problem.
+    """A validated planning problem; validated on construction, from TOML or from Python.
 
     Attributes
     ----------
+    name : str
     via_points : ndarray, shape (n + 1, N)
-        Degrees.
+        Degrees; n + 1 >= 2 rows, N >= 1 joints, finite.
     boundary : dict of ndarray, shape (N,)
-        start_velocity, start_acceleration, end_velocity, end_acceleration.
+        start_velocity, start_acceleration, end_velocity, end_acceleration (deg/s, deg/s²);
+        missing entries are zero. Each within the matching limit.
     limits : Limits
+        (or a mapping with keys velocity, acceleration, jerk), N entries each.
     robot : Robot or None
+        With N joints.
     reference_intervals : ndarray, shape (n,), or None
-        The unoptimized timing (the paper: 6 s each).
+        The unoptimized timing, s, positive (the paper: 6 s each).
+    objective : Objective
+    optimizer : OptimizerSettings
+    source : str
+        Where the case came from (a file path), for messages.
+
+    Raises
+    ------
+    InputError
+        One line naming the field as in a case file (``[limits] jerk has 5 entries; expected
+        6 (one per joint)``); ``parse_case`` and ``load_case`` prefix it with the file name.
     """
 
     name: str
@@ -160,6 +200,68 @@ class Case:
     objective: Objective = field(default_factory=Objective)
     optimizer: OptimizerSettings = field(default_factory=OptimizerSettings)
     source: str = ""
+
+    def __post_init__(self):
+        if not isinstance(self.name, str):
+            raise InputError(f"name must be a string, got {self.name!r}")
+        P = _finite_matrix(self.via_points, "[path] via_points")
+        n1, N = P.shape
+        limits = self.limits
+        if isinstance(limits, Mapping):
+            unknown = set(limits) - set(KINDS)
+            if unknown:
+                raise InputError(f"unknown key [limits] {sorted(unknown)[0]}; valid keys: "
+                                 + ", ".join(KINDS))
+            missing = [k for k in KINDS if k not in limits]
+            if missing:
+                raise InputError(f"missing [limits] {missing[0]}")
+            limits = Limits(**limits)
+        if not isinstance(limits, Limits):
+            raise InputError(f"limits must be a jerklib Limits, got {type(limits).__name__}")
+        if limits.n_joints != N:
+            raise InputError(f"[limits] velocity has {limits.n_joints} entries; expected {N} "
+                             "(one per joint)")
+        if not isinstance(self.boundary, Mapping):
+            raise InputError(f"boundary must be a mapping, got {type(self.boundary).__name__}")
+        unknown = set(self.boundary) - set(BOUNDARY_KEYS)
+        if unknown:
+            raise InputError(f"unknown boundary key {sorted(unknown)[0]!r}; valid: "
+                             + ", ".join(BOUNDARY_KEYS))
+        boundary = {key: as_vector(self.boundary.get(key, np.zeros(N)), f"[path] {key}", N)
+                    for key in BOUNDARY_KEYS}
+        for key in BOUNDARY_KEYS:
+            kind = key.split("_")[1]
+            over = np.flatnonzero(np.abs(boundary[key]) > limits.of(kind))
+            if over.size:
+                j = int(over[0])
+                raise InputError(
+                    f"[path] {key}[{j}] = {boundary[key][j]:g} exceeds [limits] {kind}[{j}] = "
+                    f"{limits.of(kind)[j]:g}; no timing can meet it"
+                )
+        if self.robot is not None:
+            if not isinstance(self.robot, Robot):
+                raise InputError(f"robot must be a jerklib Robot, got {type(self.robot).__name__}")
+            if self.robot.n_joints != N:
+                raise InputError(f"[robot] has {self.robot.n_joints} joints; expected {N} "
+                                 "(one per joint, as in [path] via_points)")
+        ref = self.reference_intervals
+        if ref is not None:
+            ref = np.atleast_1d(np.asarray(ref, dtype=object))
+            if ref.ndim != 1 or ref.size != n1 - 1:
+                raise InputError(
+                    f"[path] reference_intervals has {ref.size} entries; expected {n1 - 1} "
+                    f"(one per interval between the {n1} via points)"
+                )
+            ref = as_vector(ref.tolist(), "[path] reference_intervals", n1 - 1, positive=True)
+        if not isinstance(self.objective, Objective):
+            raise InputError(f"objective must be an Objective, got {type(self.objective).__name__}")
+        if not isinstance(self.optimizer, OptimizerSettings):
+            raise InputError(
+                f"optimizer must be OptimizerSettings, got {type(self.optimizer).__name__}"
+            )
+        for key, value in (("via_points", P), ("limits", limits), ("boundary", boundary),
+                           ("reference_intervals", ref), ("source", str(self.source))):
+            object.__setattr__(self, key, value)
 
     @property
     def n_joints(self) -> int:
@@ -273,7 +375,7 @@ def _robot(rob: dict, N: int | None, name: str, where: str) -> Robot:
             )
     try:
         return Robot(name=str(rob.get("name", name)), **cols)
-    except JerklibError as exc:
+    except InputError as exc:
         raise CaseError(f"{where}: {exc}") from None
 
 
@@ -333,59 +435,24 @@ def parse_case(data: dict, where: str = "case") -> Case:
             f"{where}: [path] via_points must be a list of rows (one per via point), "
             f"got shape {P.shape}"
         )
-    if P.shape[0] < 2:
-        raise CaseError(f"{where}: [path] via_points needs at least 2 via points, got {P.shape[0]}")
-    if P.shape[1] < 1:
-        raise CaseError(f"{where}: [path] via_points rows are empty")
-    n1, N = P.shape
-    boundary = {}
-    for key in ("start_velocity", "start_acceleration", "end_velocity", "end_acceleration"):
-        if key in path:
-            arr = _numbers(path[key], f"[path] {key}", where)
-            if arr.shape != (N,):
-                raise CaseError(
-                    f"{where}: [path] {key} has {arr.size} entries; expected {N} (one per joint)"
-                )
-            boundary[key] = arr
-        else:
-            boundary[key] = np.zeros(N)
+    N = P.shape[1]
+    boundary = {key: _numbers(path[key], f"[path] {key}", where)
+                for key in BOUNDARY_KEYS if key in path}
     ref = None
     if "reference_intervals" in path:
         ref = _numbers(path["reference_intervals"], "[path] reference_intervals", where)
-        if ref.shape != (n1 - 1,):
-            raise CaseError(
-                f"{where}: [path] reference_intervals has {ref.size} entries; expected {n1 - 1} "
-                f"(one per interval between the {n1} via points)"
-            )
-        if not np.all(ref > 0):
-            raise CaseError(f"{where}: [path] reference_intervals must all be positive (s)")
 
     lim = _table(data, "limits", where, required=True)
     _check_keys(lim, "limits", where)
     limits = {}
-    for key in ("velocity", "acceleration", "jerk"):
+    for key in KINDS:
         if key not in lim:
             raise CaseError(f"{where}: missing [limits] {key}")
-        arr = _numbers(lim[key], f"[limits] {key}", where)
-        if arr.shape != (N,):
-            raise CaseError(
-                f"{where}: [limits] {key} has {arr.size} entries; expected {N} (one per joint)"
-            )
-        if not np.all(arr > 0):
-            j = int(np.flatnonzero(arr <= 0)[0])
-            raise CaseError(f"{where}: [limits] {key}[{j}] must be positive, got {arr[j]:g}")
-        limits[key] = arr
-
-    for key, kind in (("start_velocity", "velocity"), ("end_velocity", "velocity"),
-                      ("start_acceleration", "acceleration"),
-                      ("end_acceleration", "acceleration")):
-        over = np.flatnonzero(np.abs(boundary[key]) > limits[kind])
-        if over.size:
-            j = int(over[0])
-            raise CaseError(
-                f"{where}: [path] {key}[{j}] = {boundary[key][j]:g} exceeds [limits] "
-                f"{kind}[{j}] = {limits[kind][j]:g}; no timing can meet it"
-            )
+        limits[key] = _numbers(lim[key], f"[limits] {key}", where)
+    try:
+        limits = Limits(**limits)
+    except InputError as exc:
+        raise CaseError(f"{where}: {exc}") from None
 
     robot = None
     rob = _table(data, "robot", where, required=False)
@@ -418,7 +485,7 @@ def parse_case(data: dict, where: str = "case") -> Case:
             penalty=tuple(float(p) for p in penalty),
             interval_bounds=tuple(float(b) for b in bounds),
         )
-    except JerklibError as exc:
+    except InputError as exc:
         raise CaseError(f"{where}: {exc}") from None
 
     opt = _table(data, "optimizer", where, required=False) or {}
@@ -454,20 +521,15 @@ def parse_case(data: dict, where: str = "case") -> Case:
             seed=_scalar(opt, "seed", "optimizer", where, 0, int),
             params=params,
         )
-    except JerklibError as exc:
+    except InputError as exc:
         raise CaseError(f"{where}: {exc}") from None
 
-    return Case(
-        name=name,
-        via_points=P,
-        boundary=boundary,
-        limits=Limits(**limits),
-        robot=robot,
-        reference_intervals=ref,
-        objective=objective,
-        optimizer=optimizer,
-        source=where,
-    )
+    try:
+        return Case(name=name, via_points=P, boundary=boundary, limits=limits, robot=robot,
+                    reference_intervals=ref, objective=objective, optimizer=optimizer,
+                    source=where)
+    except InputError as exc:
+        raise CaseError(f"{where}: {exc}") from None
 
 
 def load_case(path: str | Path) -> Case:
@@ -486,3 +548,10 @@ def load_case(path: str | Path) -> Case:
     except UnicodeDecodeError:
         raise CaseError(f"{where}: not a UTF-8 text file") from None
     return parse_case(data, where)
+
+
+def example_case(name: str = "paper") -> Case:
+    """A case shipped with the package, by name (see ``EXAMPLES``); works without a checkout."""
+    if name not in EXAMPLES:
+        raise CaseError(f"example must be one of {', '.join(EXAMPLES)}, got {name!r}")
+    return load_case(EXAMPLES_DIR / f"{name}.toml")

@@ -9,11 +9,11 @@ import numpy as np
 
 from jerklib.case import Case
 from jerklib.kinematics import tool_pose
+from jerklib.limits import KINDS
 from jerklib.spline import Metrics, Trajectory
 
 __all__ = ["Evaluation", "evaluate", "feasibility", "trajectory_csv"]
 
-KINDS = ("velocity", "acceleration", "jerk")
 FEASIBILITY_RTOL = 1e-12  # rounding allowance of the exact check (relative to the limit)
 
 
@@ -88,7 +88,8 @@ def trajectory_csv(case: Case, traj: Trajectory, rate: float) -> str:
     Columns: t, q1..qN, dq1..dqN, ddq1..ddqN, dddq1..dddqN, then x, y, z (tool position, mm)
     when the case has a robot.
     """
-    t, d = traj.sample(rate)
+    motion = traj.sample(rate)
+    t, d = motion.t, motion.derivatives
     N = traj.n_joints
     names = ["t"] + [f"{p}q{j + 1}" for p in ("", "d", "dd", "ddd") for j in range(N)]
     columns = [t[:, None], *d]

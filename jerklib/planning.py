@@ -16,14 +16,14 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from jerklib.case import Case, Objective, OptimizerSettings
-from jerklib.errors import InfeasibleError, JerklibError
+from jerklib.errors import InfeasibleError, InputError
 from jerklib.evaluation import Evaluation, evaluate, feasibility
+from jerklib.limits import UNITS
 from jerklib.objective import TimeJerkObjective
 from jerklib.optimizers import OptimizeResult, get, minimize
 
 __all__ = ["PlanResult", "make_feasible", "plan", "settings_with"]
 
-KIND_UNITS = {"velocity": "deg/s", "acceleration": "deg/s^2", "jerk": "deg/s^3"}
 
 
 def make_feasible(case: Case, intervals, max_rounds: int = 60):
@@ -89,7 +89,7 @@ class PlanResult:
         return (
             f"the limits cannot be met within interval_bounds [{lo:g}, {hi:g}] s: the best "
             f"found (T = {m.total_time:.4g} s) exceeds the {kind} limit of joint {j + 1} by "
-            f"{u - 1:.1%} ({value:.4g} > {limit:g} {KIND_UNITS[kind]}); widen "
+            f"{u - 1:.1%} ({value:.4g} > {limit:g} {UNITS[kind]}); widen "
             f"[objective] interval_bounds or relax the limits"
         )
 
@@ -129,14 +129,25 @@ def settings_with(case: Case, *, algorithm=None, seed=None, population=None, ite
     changes = {k: v for k, v in dict(algorithm=algorithm, seed=seed, population=population,
                                       iterations=iterations).items() if v is not None}
     if params:
-        changes["params"] = {**opt.params, **{k: float(v) for k, v in params.items()}}
+        from jerklib.optimizers import ALGORITHMS
+
+        known = {"crossover"}.union(*(cls.defaults for cls in ALGORITHMS.values()))
+        for key, value in params.items():
+            if key not in known:
+                raise InputError(f"optimizer parameter {key!r} is unknown; valid: "
+                                 f"{', '.join(sorted(known))}")
+            if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                    or not np.isfinite(value):
+                raise InputError(f"optimizer parameter {key} must be a finite number, "
+                                 f"got {value!r}")
+        aliases = {"crossover": "P_c"}
+        changes["params"] = {**opt.params,
+                             **{aliases.get(k, k): float(v) for k, v in params.items()}}
     if "algorithm" in changes:
         get(changes["algorithm"])  # unknown name: clear error listing the valid ones
     if changes:
         opt = replace(opt, **changes)
     if k_t is not None:
-        if not (np.isfinite(k_t) and 0 <= k_t <= 1):
-            raise JerklibError(f"--kt must be in [0, 1], got {k_t}")
         obj = obj.with_k_t(k_t)
     if elastic is not None:
         obj = replace(obj, elastic=float(elastic))
@@ -154,7 +165,7 @@ def plan(case: Case) -> PlanResult:
                    **params)
     wall = time.perf_counter() - t0
     if not np.isfinite(res.fun):
-        raise JerklibError("the objective was not finite anywhere the optimizer looked")
+        raise InputError("the objective was not finite anywhere the optimizer looked")
     h, scale = make_feasible(case, res.x)
     within = bool(np.all(h <= obj.upper * (1 + 1e-12)))
     if not within:

@@ -25,7 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import PPoly
 
-from jerklib.errors import JerklibError
+from jerklib.errors import InputError
+from jerklib.motion import Motion
 
 __all__ = ["Interpolator", "Metrics", "Trajectory", "interpolate", "metrics"]
 
@@ -157,32 +158,31 @@ class Trajectory:
         """
         t = np.atleast_1d(np.asarray(t, dtype=float))
         if t.ndim != 1 or not np.all(np.isfinite(t)):
-            raise JerklibError("t must be a finite 1-D array of times")
+            raise InputError("t must be a finite 1-D array of times")
         eps = 1e-9 * max(self.duration, 1.0)
         if t.size and (t.min() < self.breaks[0] - eps or t.max() > self.breaks[-1] + eps):
-            raise JerklibError(f"t must lie in [0, {self.duration:g}] s")
+            raise InputError(f"t must lie in [0, {self.duration:g}] s")
         if not 0 <= derivative <= 5:
-            raise JerklibError("derivative must be between 0 and 5")
+            raise InputError("derivative must be between 0 and 5")
         return self.ppoly(np.clip(t, self.breaks[0], self.breaks[-1]), nu=derivative)
 
-    def sample(self, rate: float) -> tuple[np.ndarray, np.ndarray]:
+    def sample(self, rate: float) -> Motion:
         """Sample at ``rate`` Hz, both ends included.
 
         Returns
         -------
-        t : ndarray, shape (M,)
-        derivatives : ndarray, shape (4, M, N)
-            Position, velocity, acceleration and jerk.
+        Motion
+            ``t`` shape (M,); ``q``, ``dq``, ``ddq``, ``dddq`` shape (M, N).
         """
         if not np.isfinite(rate) or rate <= 0:
-            raise JerklibError(f"rate must be a positive number of Hz, got {rate!r}")
+            raise InputError(f"rate must be a positive number of Hz, got {rate!r}")
         count = int(np.floor(self.duration * rate + 1e-9))
         t = np.arange(count + 1) / rate
         if self.duration - t[-1] > 1e-9:
             t = np.append(t, self.duration)
         t[-1] = min(t[-1], self.duration)
         pp = self.ppoly
-        return t, np.stack([pp(t, nu=k) for k in range(4)])
+        return Motion(t, *(pp(t, nu=k) for k in range(4)))
 
     def metrics(self) -> Metrics:
         """Exact maxima and jerk integral of this trajectory (arrays of shape (N,))."""
@@ -221,13 +221,13 @@ class Interpolator:
         if P.ndim == 1:
             P = P[:, None]
         if P.ndim != 2:
-            raise JerklibError(f"via_points must be 2-D (n+1, N), got shape {P.shape}")
+            raise InputError(f"via_points must be 2-D (n+1, N), got shape {P.shape}")
         if P.shape[0] < 2:
-            raise JerklibError(f"via_points needs at least 2 rows, got {P.shape[0]}")
+            raise InputError(f"via_points needs at least 2 rows, got {P.shape[0]}")
         if P.shape[1] < 1:
-            raise JerklibError("via_points needs at least 1 joint column")
+            raise InputError("via_points needs at least 1 joint column")
         if not np.all(np.isfinite(P)):
-            raise JerklibError("via_points contains non-finite values")
+            raise InputError("via_points contains non-finite values")
         N = P.shape[1]
         bc = {}
         for name, value in [
@@ -240,9 +240,9 @@ class Interpolator:
             if arr.ndim == 0:
                 arr = np.full(N, float(arr))
             if arr.shape != (N,):
-                raise JerklibError(f"{name} has shape {arr.shape}; expected ({N},) for {N} joints")
+                raise InputError(f"{name} has shape {arr.shape}; expected ({N},) for {N} joints")
             if not np.all(np.isfinite(arr)):
-                raise JerklibError(f"{name} contains non-finite values")
+                raise InputError(f"{name} contains non-finite values")
             bc[name] = arr
         self.via_points = P
         self.start_velocity = bc["start_velocity"]
@@ -272,14 +272,14 @@ class Interpolator:
         h = np.asarray(intervals, dtype=float)
         n = self.n_intervals
         if h.ndim not in (1, 2) or h.shape[-1] != n:
-            raise JerklibError(
+            raise InputError(
                 f"via_points has {n + 1} rows but intervals has shape {h.shape}; "
                 f"expected ({n},) or (B, {n})"
             )
         if not np.isfinite(h).all():
-            raise JerklibError("intervals contains non-finite values")
+            raise InputError("intervals contains non-finite values")
         if not (h > 0).all():
-            raise JerklibError("intervals must all be positive (seconds)")
+            raise InputError("intervals must all be positive (seconds)")
         return h if h.ndim == 2 else h[None]
 
     def coefficients(self, intervals) -> np.ndarray:
@@ -486,7 +486,7 @@ class Interpolator:
         """The trajectory for one interval vector of shape (n,)."""
         h = np.asarray(intervals, dtype=float)
         if h.ndim != 1:
-            raise JerklibError(f"intervals must have shape ({self.n_intervals},), got {h.shape}")
+            raise InputError(f"intervals must have shape ({self.n_intervals},), got {h.shape}")
         h2 = self.check_intervals(h)
         c = self._coefficients(h2)[:, 0]  # (6, n, N)
         breaks = np.concatenate([[0.0], np.cumsum(h2[0])])

@@ -67,7 +67,8 @@ def _(case, evaluate, intervals_ui, make_interp_spline, np):
     h = np.array(intervals_ui.value, dtype=float)
     ev = evaluate(case, h)
     breaks = ev.trajectory.breaks
-    t_samples, derivs = ev.trajectory.sample(20.0)
+    _motion = ev.trajectory.sample(20.0)
+    t_samples, derivs = _motion.t, _motion.derivatives
     # scipy's clamped quintic interpolant with zero end velocity/acceleration: the same spline
     _zero = np.zeros(case.n_joints)
     scipy_spline = make_interp_spline(

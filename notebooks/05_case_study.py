@@ -120,12 +120,12 @@ def _(
                "jerk": "Figure 12: joint jerks after optimization (°/s³)"}
     joint_figures = {
         kind: plots.joint_derivative_figure(
-            {name: (t, d[plots.KIND_INDEX[kind]]) for name, (t, d) in _samples.items()},
+            {name: (m.t, m.of(plots.KIND_INDEX[kind])) for name, m in _samples.items()},
             kind, _limits[kind], title=_titles[kind])
         for kind in _titles
     }
     path_figure = plots.tool_path_figure(
-        case.robot, {name: d[0] for name, (t, d) in _samples.items()}, case.via_points,
+        case.robot, {name: m.q for name, m in _samples.items()}, case.via_points,
         title="Figure 4: tool path in Cartesian space (FK of the joint trajectories, mm)")
     convergence = plots.convergence_figure(
         {"IWOA-PSO best so far": result.optimizer.history}, title="Convergence of this run")

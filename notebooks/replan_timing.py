@@ -35,9 +35,9 @@ def compute_cell(case, before, k_t, k=0.4, population=30, iterations=100, seed=0
     limits = {"angle": None, "velocity": case.limits.velocity,
               "acceleration": case.limits.acceleration, "jerk": case.limits.jerk}
     figures = [plots.joint_derivative_figure(
-        {name: (t, d[plots.KIND_INDEX[kind]]) for name, (t, d) in samples.items()},
+        {name: (m.t, m.of(plots.KIND_INDEX[kind])) for name, m in samples.items()},
         kind, limits[kind]) for kind in limits]
-    figures.append(plots.tool_path_figure(case.robot, {n: d[0] for n, (t, d) in samples.items()},
+    figures.append(plots.tool_path_figure(case.robot, {n: m.q for n, m in samples.items()},
                                           case.via_points))
     figures.append(plots.convergence_figure({"IWOA-PSO": result.optimizer.history}))
     return run_case, result, figures

@@ -66,7 +66,7 @@ def mutate(path, value):
         (("path", "via_points"), [[0] * 6, [0] * 5], r"rectangular"),
         (("path", "via_points"), [[0] * 6, [0, 0, 0, 0, 0, "x"]], r"only numbers"),
         (("path", "via_points"), [[0] * 6, [0, 0, 0, 0, 0, float("nan")]], r"via_points\[1, 5\] is not finite"),
-        (("path", "via_points"), [[0] * 5] * 6, r"\[limits\] velocity has 6 entries; expected 5"),
+        (("path", "via_points"), [[0] * 5] * 6, r"\[robot\] a has 6 entries; expected 5"),
         (("path", "reference_intervals"), [6, 6], r"reference_intervals has 2 entries; expected 5"),
         (("path", "start_velocity"), [0, 0], r"start_velocity has 2 entries; expected 6"),
         (("robot", "alpha"), [90, 0, 90], r"\[robot\] alpha has 3 entries; expected 6"),

@@ -6,14 +6,13 @@ import numpy as np
 import pytest
 
 from jerklib.baselines.external import (
-    BaselineError,
     _ExactPath,
     default_grid,
     ruckig_baseline,
     toppra_baseline,
 )
 from jerklib.case import parse_case
-from jerklib.errors import JerklibError
+from jerklib.errors import BaselineError, JerklibError
 from jerklib.spline import interpolate
 
 pytest.importorskip("toppra")
@@ -45,45 +44,43 @@ def test_toppra_duration_matches_paper_notes(topp):
     # paper-notes IV.B: ~9.9 s. Measured 9.880 s (1039 grid points); the figure depends on the
     # grid (9.87 s with toppra's own 2407-point grid, 10.22 s with 101 uniform points), hence
     # +-0.3 s around the quoted value; it must also be well below the 30 s spline.
-    assert abs(topp.duration - 9.9) < 0.3
-    assert topp.summary["spline_duration"] == 30.0
-    assert topp.summary["grid_size"] == 1039
+    assert abs(topp.total_time - 9.9) < 0.3
+    assert topp.to_dict()["spline_duration"] == 30.0
+    assert topp.to_dict()["grid_size"] == 1039
 
 
 def test_toppra_respects_velocity_and_acceleration(topp, case):
-    s = topp.summary
+    s = topp.to_dict()
     assert s["velocity_within_limits"] and s["acceleration_within_limits"]
-    assert np.all(np.abs(topp.dq) <= case.limits.velocity * (1 + 1e-3))
-    assert np.all(np.abs(topp.ddq) <= case.limits.acceleration * (1 + 1e-3))
+    assert np.all(np.abs(topp.motion.dq) <= case.limits.velocity * (1 + 1e-3))
+    assert np.all(np.abs(topp.motion.ddq) <= case.limits.acceleration * (1 + 1e-3))
     # Time-optimal: some acceleration limit is saturated.
     assert s["max_acceleration_utilization"] > 0.999
 
 
 def test_toppra_jerk_far_above_limits(topp, case):
-    s = topp.summary
+    s = topp.to_dict()
     assert not s["jerk_within_limits"] and not s["feasible"]
-    assert np.all(np.array(s["max_jerk_fd"]) > 100 * case.limits.jerk)
+    assert np.all(np.array(s["max_jerk"]) > 100 * case.limits.jerk)
     assert np.all(np.array(s["max_acceleration_jump"]) > 1.0)  # deg/s^2 jumps: unbounded jerk
-    assert np.max(np.abs(topp.dddq)) > 100 * case.limits.jerk.max()
+    assert np.max(np.abs(topp.motion.dddq)) > 100 * case.limits.jerk.max()
 
 
 def test_toppra_fd_jerk_grows_like_inverse_step(case):
-    coarse = toppra_baseline(case, rate=100, jerk_step=1e-2).summary
-    fine = toppra_baseline(case, rate=100, jerk_step=1e-3).summary
-    ratio = np.array(fine["max_jerk_fd"]) / np.array(coarse["max_jerk_fd"])
+    coarse = toppra_baseline(case, rate=100, jerk_step=1e-2).to_dict()
+    fine = toppra_baseline(case, rate=100, jerk_step=1e-3).to_dict()
+    ratio = np.array(fine["max_jerk"]) / np.array(coarse["max_jerk"])
     assert np.all(ratio > 3)  # a jump contributes jump / step
-    assert fine["jerk_squared_integral_over_T_sampled"] > 3 * coarse[
-        "jerk_squared_integral_over_T_sampled"
-    ]
+    assert fine["mean_jerk_squared"] > 3 * coarse["mean_jerk_squared"]
 
 
 def test_toppra_stays_on_the_geometric_path(topp, case):
-    q0, qT = topp.q[0], topp.q[-1]
+    q0, qT = topp.motion.q[0], topp.motion.q[-1]
     np.testing.assert_allclose(q0, case.via_points[0], atol=1e-9)
     np.testing.assert_allclose(qT, case.via_points[-1], atol=1e-9)
-    np.testing.assert_allclose(topp.dq[[0, -1]], 0, atol=1e-6)
+    np.testing.assert_allclose(topp.motion.dq[[0, -1]], 0, atol=1e-6)
     for p in case.via_points[1:-1]:  # passes each via point, to within one 1 ms sample
-        assert np.min(np.max(np.abs(topp.q - p), axis=1)) < 0.15
+        assert np.min(np.max(np.abs(topp.motion.q - p), axis=1)) < 0.15
 
 
 def test_toppra_samples_agree_with_toppra_output(case):
@@ -104,9 +101,9 @@ def test_toppra_samples_agree_with_toppra_output(case):
     )
     out = algo.compute_trajectory(0, 0)
     res = toppra_baseline(case, rate=50)
-    assert res.duration == pytest.approx(out.duration, rel=1e-12)
-    for k, ours in enumerate((res.q, res.dq, res.ddq)):
-        np.testing.assert_allclose(out(res.t, k), ours, rtol=1e-9, atol=1e-9)
+    assert res.total_time == pytest.approx(out.duration, rel=1e-12)
+    for k, ours in enumerate((res.motion.q, res.motion.dq, res.motion.ddq)):
+        np.testing.assert_allclose(out(res.motion.t, k), ours, rtol=1e-9, atol=1e-9)
 
 
 @pytest.mark.parametrize("h", [0.5, 5.0])
@@ -114,10 +111,10 @@ def test_toppra_one_joint_is_the_trapezoid(h):
     # A monotone 1-joint path retimed under v, a limits is the trapezoidal profile:
     # T = d / v + v / a = 10 / 5 + 5 / 3 = 3.667 s, whatever the spline timing h.
     res = toppra_baseline(one_joint(h))
-    assert res.duration == pytest.approx(10 / 5 + 5 / 3, rel=3e-3)
-    assert res.summary["max_velocity_utilization"] == pytest.approx(1.0, abs=1e-3)
-    assert res.summary["acceleration_within_limits"]
-    assert not res.summary["feasible"]  # jerk 2 deg/s^3 is far exceeded
+    assert res.total_time == pytest.approx(10 / 5 + 5 / 3, rel=3e-3)
+    assert res.to_dict()["max_velocity_utilization"] == pytest.approx(1.0, abs=1e-3)
+    assert res.to_dict()["acceleration_within_limits"]
+    assert not res.to_dict()["feasible"]  # jerk 2 deg/s^3 is far exceeded
 
 
 def test_toppra_failure_is_explicit(case, monkeypatch):
@@ -145,8 +142,8 @@ def test_toppra_rejects_bad_input(case, kwargs):
 
 
 def test_summaries_are_json_ready(topp, ruck):
-    json.dumps(topp.summary)
-    json.dumps(ruck.summary)
+    json.dumps(topp.to_dict())
+    json.dumps(ruck.to_dict())
 
 
 # --- Ruckig ----------------------------------------------------------------------------------
@@ -154,20 +151,20 @@ def test_summaries_are_json_ready(topp, ruck):
 
 def test_ruckig_total_matches_paper_notes(ruck):
     # paper-notes IV.B: 15.84 s in total (measured 15.836 s).
-    assert ruck.duration == pytest.approx(15.84, abs=0.05)
-    assert sum(ruck.summary["segment_durations"]) == pytest.approx(ruck.duration, rel=1e-12)
-    assert len(ruck.summary["segment_durations"]) == 5
+    assert ruck.total_time == pytest.approx(15.84, abs=0.05)
+    assert sum(ruck.to_dict()["segment_durations"]) == pytest.approx(ruck.total_time, rel=1e-12)
+    assert len(ruck.to_dict()["segment_durations"]) == 5
 
 
 def test_ruckig_respects_all_limits(ruck, case):
-    s = ruck.summary
+    s = ruck.to_dict()
     assert s["feasible"]
     tol = 1 + 1e-9
-    assert np.all(np.abs(ruck.dq) <= case.limits.velocity * tol)
-    assert np.all(np.abs(ruck.ddq) <= case.limits.acceleration * tol)
-    assert np.all(np.abs(ruck.dddq) <= case.limits.jerk * tol)
+    assert np.all(np.abs(ruck.motion.dq) <= case.limits.velocity * tol)
+    assert np.all(np.abs(ruck.motion.ddq) <= case.limits.acceleration * tol)
+    assert np.all(np.abs(ruck.motion.dddq) <= case.limits.jerk * tol)
     assert np.all(np.array(s["max_jerk"]) <= case.limits.jerk * tol)
-    sampled_v = np.max(np.abs(ruck.dq), axis=0)  # exact maxima bound the 1 ms sample
+    sampled_v = np.max(np.abs(ruck.motion.dq), axis=0)  # exact maxima bound the 1 ms sample
     assert np.all(np.array(s["max_velocity"]) >= sampled_v - 1e-9)
     np.testing.assert_allclose(s["max_velocity"], sampled_v, rtol=1e-4)
     # Time-optimal under jerk limits: the limiting joints use their full jerk.
@@ -175,12 +172,12 @@ def test_ruckig_respects_all_limits(ruck, case):
 
 
 def test_ruckig_stops_at_every_via_point(ruck, case):
-    starts = np.array(ruck.summary["segment_starts"])
-    idx = np.searchsorted(ruck.t, starts)
-    np.testing.assert_allclose(ruck.t[idx], starts, atol=1e-12)
-    np.testing.assert_allclose(ruck.q[idx], case.via_points, atol=1e-8)
-    np.testing.assert_allclose(ruck.dq[idx], 0, atol=1e-8)
-    np.testing.assert_allclose(ruck.ddq[idx], 0, atol=1e-8)
+    starts = np.array(ruck.to_dict()["segment_starts"])
+    idx = np.searchsorted(ruck.motion.t, starts)
+    np.testing.assert_allclose(ruck.motion.t[idx], starts, atol=1e-12)
+    np.testing.assert_allclose(ruck.motion.q[idx], case.via_points, atol=1e-8)
+    np.testing.assert_allclose(ruck.motion.dq[idx], 0, atol=1e-8)
+    np.testing.assert_allclose(ruck.motion.ddq[idx], 0, atol=1e-8)
 
 
 def test_ruckig_samples_agree_with_at_time_and_differences(ruck, case):
@@ -195,16 +192,16 @@ def test_ruckig_samples_agree_with_at_time_and_differences(ruck, case):
     inp.max_jerk = case.limits.jerk.tolist()
     traj = ruckig.Trajectory(N)
     ruckig.Ruckig(N).calculate(inp, traj)
-    rows = np.flatnonzero(ruck.t < ruck.summary["segment_durations"][0])[::97]
+    rows = np.flatnonzero(ruck.motion.t < ruck.to_dict()["segment_durations"][0])[::97]
     for k in rows:
-        p, v, a = traj.at_time(ruck.t[k])
-        np.testing.assert_allclose(ruck.q[k], p, atol=1e-9)
-        np.testing.assert_allclose(ruck.dq[k], v, atol=1e-9)
-        np.testing.assert_allclose(ruck.ddq[k], a, atol=1e-9)
+        p, v, a = traj.at_time(ruck.motion.t[k])
+        np.testing.assert_allclose(ruck.motion.q[k], p, atol=1e-9)
+        np.testing.assert_allclose(ruck.motion.dq[k], v, atol=1e-9)
+        np.testing.assert_allclose(ruck.motion.ddq[k], a, atol=1e-9)
     # Exact jerk integral vs the sampled piecewise-constant jerk (1 ms rectangles).
-    sampled = np.sum(ruck.dddq[:-1] ** 2 * np.diff(ruck.t)[:, None]) / ruck.duration
-    assert sampled == pytest.approx(ruck.summary["jerk_squared_integral_over_T"], rel=1e-2)
-    fd = np.diff(ruck.ddq, axis=0) / np.diff(ruck.t)[:, None]
+    sampled = np.sum(ruck.motion.dddq[:-1] ** 2 * np.diff(ruck.motion.t)[:, None]) / ruck.total_time
+    assert sampled == pytest.approx(ruck.to_dict()["mean_jerk_squared"], rel=1e-2)
+    fd = np.diff(ruck.motion.ddq, axis=0) / np.diff(ruck.motion.t)[:, None]
     assert np.max(np.abs(fd)) <= case.limits.jerk.max() * (1 + 1e-6)
 
 
@@ -213,14 +210,14 @@ def test_ruckig_one_joint_closed_form():
     # of t_j = (d / (2 j))**(1/3), T = 4 t_j; integral of jerk^2 = j^2 T.
     res = ruckig_baseline(one_joint())
     tj = (10 / (2 * 2)) ** (1 / 3)
-    assert res.duration == pytest.approx(4 * tj, rel=1e-9)
-    assert res.summary["max_velocity"][0] == pytest.approx(2 * tj**2, rel=1e-6)
-    assert res.summary["max_acceleration"][0] == pytest.approx(2 * tj, rel=1e-6)
-    assert res.summary["jerk_squared_integral_over_T"] == pytest.approx(4.0, rel=1e-9)
-    assert res.summary["feasible"]
-    np.testing.assert_allclose(res.q[[0, -1], 0], [0, 10], atol=1e-9)
+    assert res.total_time == pytest.approx(4 * tj, rel=1e-9)
+    assert res.to_dict()["max_velocity"][0] == pytest.approx(2 * tj**2, rel=1e-6)
+    assert res.to_dict()["max_acceleration"][0] == pytest.approx(2 * tj, rel=1e-6)
+    assert res.to_dict()["mean_jerk_squared"] == pytest.approx(4.0, rel=1e-9)
+    assert res.to_dict()["feasible"]
+    np.testing.assert_allclose(res.motion.q[[0, -1], 0], [0, 10], atol=1e-9)
 
 
 def test_ruckig_is_slower_than_toppra_but_jerk_feasible(topp, ruck):
-    assert topp.duration < ruck.duration < 30.0
-    assert ruck.summary["feasible"] and not topp.summary["feasible"]
+    assert topp.total_time < ruck.total_time < 30.0
+    assert ruck.to_dict()["feasible"] and not topp.to_dict()["feasible"]

@@ -16,7 +16,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from jerklib.errors import JerklibError
+from jerklib.errors import InputError, JerklibError
 from jerklib.kinematics import (
     PAPER_ROBOT,
     Robot,
@@ -191,7 +191,7 @@ def test_integer_input_equals_float():
 def test_bad_q_raises_clear_value_error(q, match):
     with pytest.raises(JerklibError, match=match):
         fk(PAPER_ROBOT, q)
-    assert issubclass(JerklibError, ValueError)
+    assert issubclass(InputError, ValueError) and issubclass(InputError, JerklibError)
 
 
 @pytest.mark.parametrize(

@@ -38,18 +38,18 @@ def test_k_t_plus_k_j_must_be_one():
 
 def test_reference_optimum_matches_paper_notes(reference):
     # paper-notes: T ~ 19.89 s, intervals ~ 4.63, 4.94, 1.67, 2.62, 6.03, f ~ 97.47
-    assert reference["total_time"] == pytest.approx(19.89, abs=0.01)
-    np.testing.assert_allclose(reference["intervals"], [4.63, 4.94, 1.67, 2.62, 6.03], atol=0.01)
-    assert reference["objective"] == pytest.approx(97.47, abs=0.01)
-    assert reference["feasible"]
+    assert reference.total_time == pytest.approx(19.89, abs=0.01)
+    np.testing.assert_allclose(reference.intervals, [4.63, 4.94, 1.67, 2.62, 6.03], atol=0.01)
+    assert reference.objective == pytest.approx(97.47, abs=0.01)
+    assert reference.feasible
 
 
 def test_min_time_matches_paper_notes(case):
     mt = min_time(case)
-    assert mt["total_time"] == pytest.approx(13.52, abs=0.01)
-    assert mt["feasible"]
+    assert mt.total_time == pytest.approx(13.52, abs=0.01)
+    assert mt.feasible
     # Jerk of joints 4 and 6 at their limits (paper-notes).
-    util = np.array(mt["max_jerk"]) / case.limits.jerk
+    util = np.array(mt.max_jerk) / case.limits.jerk
     assert util[3] == pytest.approx(1, abs=1e-6) and util[5] == pytest.approx(1, abs=1e-6)
 
 
@@ -57,11 +57,11 @@ def test_min_time_matches_paper_notes(case):
 def test_no_infeasible_candidate_beats_the_constrained_optimum(case, k_t):
     weights = case.objective.with_k_t(k_t)
     obj = TimeJerkObjective(case, weights)
-    best = reference_optimum(case, weights)["objective"]
+    best = reference_optimum(case, weights).objective
     rng = np.random.default_rng(0)
     X = rng.uniform(obj.lower, obj.upper, (20000, 5))
     # and candidates just outside the feasible set, near the minimum-time timing
-    h_mt = np.array(min_time(case)["intervals"])
+    h_mt = np.array(min_time(case).intervals)
     X = np.vstack([X, h_mt * rng.uniform(0.9, 0.9999, (2000, 1)),
                    h_mt * rng.uniform(0.95, 1.0, (2000, 5))])
     ok, _ = feasibility(obj.interpolator.metrics(X), case)
@@ -74,8 +74,8 @@ def test_penalty_weights_matter(case):
     # constrained optimum; with the default penalty it does not.
     weights = case.objective.with_k_t(0.999)
     free = TimeJerkObjective(case, dataclasses.replace(weights, penalty=(0, 0, 0)))
-    best = reference_optimum(case, weights)["objective"]
-    h = np.array(min_time(case)["intervals"]) * 0.97
+    best = reference_optimum(case, weights).objective
+    h = np.array(min_time(case).intervals) * 0.97
     ok, _ = feasibility(free.interpolator.metrics(h[None]), case)
     assert not ok[0]
     assert free(h[None])[0] < best
@@ -102,7 +102,7 @@ def test_pareto_front_spans_from_minimum_time_upward():
         "objective": {"interval_bounds": [0.5, 60]},
     })
     front = pareto_front(slow, points=6)
-    T, J = np.array(front["total_time"]), np.array(front["mean_jerk_squared"])
-    assert T[0] == pytest.approx(min_time(slow)["total_time"], rel=1e-6)
+    T, J = np.array(front.total_time), np.array(front.mean_jerk_squared)
+    assert T[0] == pytest.approx(min_time(slow).total_time, rel=1e-6)
     assert T[-1] == pytest.approx(2 * T[0], rel=1e-6)  # the minimum time is above 30 s here
     assert np.all(np.diff(T) > 0) and np.all(np.diff(J) < 0)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import jerklib
-from jerklib.errors import JerklibError
+from jerklib.errors import InputError, JerklibError
 from jerklib.experiments import functions
 from jerklib.optimizers import ALGORITHMS, iwoa, minimize, minimize_runs
 from jerklib.optimizers.iwoa_pso import crossover
@@ -187,7 +187,7 @@ def test_bad_arguments(kwargs, match):
     args.update(kwargs)
     with pytest.raises(JerklibError, match=match):
         minimize(**args)
-    assert issubclass(JerklibError, ValueError)
+    assert issubclass(InputError, ValueError) and issubclass(InputError, JerklibError)
 
 
 def test_tell_errors():

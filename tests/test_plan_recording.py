@@ -37,8 +37,8 @@ def test_plan_recording_entities_and_counts(recorded):
         if not c.is_static:
             rows[c.entity_path] += c.num_rows
     samples = {
-        "unoptimized": before.trajectory.sample(50)[0].size,
-        "optimized": result.evaluation.trajectory.sample(50)[0].size,
+        "unoptimized": before.trajectory.sample(50).t.size,
+        "optimized": result.evaluation.trajectory.sample(50).t.size,
     }
     assert samples["unoptimized"] == 30 * 50 + 1
     for name, count in samples.items():

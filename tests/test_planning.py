@@ -15,7 +15,7 @@ def test_iwoa_pso_quality_over_20_seeds(case, reference):
     gaps, feasible = [], []
     for seed in range(20):
         r = plan(settings_with(case, seed=seed))
-        gaps.append((r.objective_value - reference["objective"]) / reference["objective"])
+        gaps.append((r.objective_value - reference.objective) / reference.objective)
         feasible.append(r.feasible and r.evaluation.feasible)
     assert all(feasible)
     assert sum(g <= 0.005 for g in gaps) >= 18
@@ -100,7 +100,7 @@ def test_compare_small(case, reference, tmp_path):
     res = compare(case, runs=3, algorithms=["iwoa-pso", "pso"], reference=reference)
     assert [r["algorithm"] for r in res["algorithms"]] == ["iwoa-pso", "pso"]
     for r in res["algorithms"]:
-        assert len(r["final"]) == 3 and r["best"] >= reference["objective"] - 1e-6
+        assert len(r["final"]) == 3 and r["best"] >= reference.objective - 1e-6
         assert 0 <= r["feasible_fraction"] <= 1
     out = tmp_path / "cmp"
     assert main(["compare", str(PAPER_CASE), "--runs", "2", "--algorithms", "gwo,hho",

@@ -179,8 +179,8 @@ def test_decimate_keeps_peaks_and_ends():
 def test_joint_derivative_figure(paper_run):
     case, result, before, baselines = paper_run
     tp = baselines["motions"]["toppra"]
-    t, d = result.evaluation.trajectory.sample(1000.0)
-    motions = {"ours": (t, d[3]), "toppra": (tp.t, tp.dddq)}
+    m = result.evaluation.trajectory.sample(1000.0)
+    motions = {"ours": (m.t, m.dddq), "toppra": (tp.motion.t, tp.motion.dddq)}
     fig = joint_derivative_figure(motions, "jerk", limits=case.limits.jerk, hidden={"toppra"})
     lines = [tr for tr in fig.data if tr.x is not None and tr.x[0] is not None]
     assert len(lines) == 2 * 6
@@ -197,7 +197,7 @@ def test_joint_derivative_figure(paper_run):
 def test_other_figures(paper_run):
     case, result, before, baselines = paper_run
     s = baselines["summary"]
-    fig = tool_path_figure(case.robot, {"ours": result.evaluation.trajectory.sample(50)[1][0]},
+    fig = tool_path_figure(case.robot, {"ours": result.evaluation.trajectory.sample(50).q},
                            via_points=case.via_points)
     assert [tr.name for tr in fig.data] == ["ours", "arm at start", "arm at end", "via points"]
     np.testing.assert_allclose(fig.data[3].x[-1], 327.5, atol=0.1)  # Eq. (22), mm

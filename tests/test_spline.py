@@ -4,7 +4,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.interpolate import make_interp_spline
 
-from jerklib.errors import JerklibError
+from jerklib.errors import InputError, JerklibError
 from jerklib.spline import Interpolator, interpolate, metrics
 
 
@@ -159,10 +159,12 @@ def test_two_via_points_one_joint_integer_input():
 
 def test_sample_includes_both_ends():
     traj = interpolate([[0, 0], [1, 2], [3, 1]], [1.005, 0.5])
-    t, d = traj.sample(100)
+    m = traj.sample(100)
+    t, d = m.t, m.derivatives
     assert t[0] == 0 and t[-1] == pytest.approx(1.505)
     assert d.shape == (4, t.size, 2)
     assert np.all(np.diff(t) > 0)
+    np.testing.assert_array_equal(m.dddq, traj(t, 3))
 
 
 @pytest.mark.parametrize(
@@ -181,7 +183,7 @@ def test_sample_includes_both_ends():
 def test_bad_input_raises_clear_value_error(P, h, match):
     with pytest.raises(JerklibError, match=match):
         metrics(P, h)
-    assert issubclass(JerklibError, ValueError)
+    assert issubclass(InputError, ValueError) and issubclass(InputError, JerklibError)
 
 
 def test_bad_boundary_shape():

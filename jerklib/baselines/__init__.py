@@ -1,1 +1,115 @@
-"""Baselines: the spline family's own optimum, minimum time and Pareto front; TOPP-RA; Ruckig."""
+"""Baselines that a plan is compared with, and ``run_baselines``, which computes all of them.
+
+- ``spline_family``: the exact optimum of Eq. (1), the minimum time and the Pareto front inside
+  the quintic B-spline family (SLSQP on the exact maxima).
+- ``external``: TOPP-RA (velocity and acceleration limits along the spline's path) and Ruckig
+  (jerk-limited, stopping at every via point).
+- ``summary``: the one result type they all return.
+
+A baseline that fails does not stop the others or the plan: ``run_baselines`` records a
+``BaselineFailure`` with the reason in its place.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, replace
+
+from jerklib.baselines.summary import BaselineFailure, BaselineSummary, ParetoFront
+from jerklib.case import Case
+from jerklib.planning import PlanResult
+
+__all__ = ["BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront", "run_baselines"]
+
+ORDER = ("reference_optimum", "min_time", "toppra", "ruckig", "paper_table10")
+"""Keys of ``Baselines.entries`` (and of ``baselines.json``), in this order when present."""
+
+
+@dataclass(frozen=True, eq=False)
+class Baselines:
+    """Every baseline of one plan.
+
+    Attributes
+    ----------
+    entries : mapping of str to BaselineSummary or BaselineFailure
+        Keys from ``ORDER``; ``reference_optimum`` carries ``details["gap_percent"]``, the
+        plan's objective above the exact optimum in percent.
+    pareto : ParetoFront, BaselineFailure or None
+    """
+
+    entries: Mapping[str, BaselineSummary | BaselineFailure]
+    pareto: ParetoFront | BaselineFailure | None = None
+
+    def get(self, key: str) -> BaselineSummary | None:
+        """The summary under ``key``, or None when it is absent or failed."""
+        entry = self.entries.get(key)
+        return entry if isinstance(entry, BaselineSummary) else None
+
+    @property
+    def front(self) -> ParetoFront | None:
+        return self.pareto if isinstance(self.pareto, ParetoFront) else None
+
+    @property
+    def failures(self) -> dict[str, str]:
+        """``{key: reason}`` of the baselines that failed."""
+        out = {k: v.error for k, v in self.entries.items() if isinstance(v, BaselineFailure)}
+        if isinstance(self.pareto, BaselineFailure):
+            out["pareto_front"] = self.pareto.error
+        return out
+
+    def to_dict(self) -> dict:
+        """The ``baselines.json`` document."""
+        out = {k: v.to_dict() for k, v in self.entries.items()}
+        if self.pareto is not None:
+            out["pareto_front"] = self.pareto.to_dict()
+        return out
+
+
+def _attempt(method: str, compute: Callable):
+    try:
+        return compute()
+    except Exception as exc:  # a failed baseline is reported, never fatal
+        return BaselineFailure(method=method, error=f"{type(exc).__name__}: {exc}".strip())
+
+
+def run_baselines(case: Case, result: PlanResult) -> Baselines:
+    """Compute every baseline for ``result`` (a plan of ``case``), each isolated from the others.
+
+    TOPP-RA needs the case's ``reference_intervals`` (its path); the paper's Table 10 is
+    evaluated only on the paper's own case.
+    """
+    from jerklib import paper
+    from jerklib.baselines.external import ruckig_baseline, toppra_baseline
+    from jerklib.baselines.spline_family import (
+        METHODS,
+        min_time,
+        pareto_front,
+        reference_optimum,
+        spline_summary,
+    )
+    from jerklib.objective import TimeJerkObjective
+
+    weights = result.weights
+    entries: dict = {}
+
+    def reference():
+        ref = reference_optimum(case, weights)
+        gap = 100 * (result.objective_value - ref.objective) / abs(ref.objective)
+        return replace(ref, details={**ref.details, "gap_percent": gap})
+
+    entries["reference_optimum"] = _attempt(METHODS["reference_optimum"], reference)
+    entries["min_time"] = _attempt(METHODS["min_time"], lambda: min_time(case, weights))
+    if case.reference_intervals is not None:
+        entries["toppra"] = _attempt("TOPP-RA", lambda: toppra_baseline(case))
+    entries["ruckig"] = _attempt("Ruckig", lambda: ruckig_baseline(case))
+    if paper.is_paper_case(case):
+        def table10():
+            h = paper.TABLE10_AFTER
+            f = float(TimeJerkObjective(case, weights)(h[None])[0])
+            return spline_summary(case, h, 0.0, METHODS["paper_table10"], objective=f,
+                                  printed_total_time=paper.TABLE10_TOTAL_PRINTED)
+        entries["paper_table10"] = _attempt(METHODS["paper_table10"], table10)
+    t_min = entries["min_time"].total_time if isinstance(entries["min_time"],
+                                                         BaselineSummary) else None
+    front = _attempt("Pareto front", lambda: pareto_front(case, objective=weights, t_min=t_min))
+    return Baselines(entries=entries, pareto=front)

@@ -49,14 +49,15 @@ Choices made here (the paper gives neither baseline; paper-notes Section IV.B qu
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 
 import numpy as np
 
-from jerklib.errors import JerklibError
+from jerklib.baselines.summary import BaselineSummary
+from jerklib.errors import BaselineError, InputError
+from jerklib.motion import Motion
 from jerklib.spline import Trajectory, interpolate
 
-__all__ = ["BaselineError", "BaselineResult", "ruckig_baseline", "toppra_baseline"]
+__all__ = ["ruckig_baseline", "toppra_baseline"]
 
 DEFAULT_RATE = 1000.0  # Hz, output sampling
 DEFAULT_GRID_POINTS = 1001  # uniform TOPP-RA grid points (plus end refinement)
@@ -64,39 +65,9 @@ END_REFINEMENT = (20, 1e-3, 1 / 30)  # points per end; nearest, farthest distanc
 DEFAULT_JERK_STEP = 1.5e-3  # s, finite-difference step for TOPP-RA's jerk (paper-notes IV.B)
 
 
-class BaselineError(RuntimeError):
-    """An external solver (toppra, ruckig) failed; the message says which and why."""
-
-
-@dataclass(frozen=True, eq=False)
-class BaselineResult:
-    """A baseline's figures and its sampled motion.
-
-    Attributes
-    ----------
-    summary : dict
-        JSON-ready figures (floats, ints, bools, strings and lists of them); see the functions.
-    t : ndarray, shape (M,)
-        Sample times, s, from 0 to the duration.
-    q, dq, ddq, dddq : ndarray, shape (M, N)
-        Joint positions (°), velocities (°/s), accelerations (°/s²) and jerks (°/s³).
-    """
-
-    summary: dict
-    t: np.ndarray
-    q: np.ndarray
-    dq: np.ndarray
-    ddq: np.ndarray
-    dddq: np.ndarray
-
-    @property
-    def duration(self) -> float:
-        return float(self.summary["duration"])
-
-
 def _sample_times(duration: float, rate: float, extra=()) -> np.ndarray:
     if not (np.isfinite(rate) and rate > 0):
-        raise JerklibError(f"rate must be a positive number of Hz, got {rate!r}")
+        raise InputError(f"rate must be a positive number of Hz, got {rate!r}")
     count = int(np.floor(duration * rate + 1e-9))
     t = np.concatenate([np.arange(count + 1) / rate, [duration], np.asarray(extra, float)])
     return np.unique(np.clip(t, 0.0, duration))
@@ -155,7 +126,7 @@ def default_grid(path_end: float, points: int = DEFAULT_GRID_POINTS) -> np.ndarr
         Strictly increasing path positions (s); see the module docstring for why.
     """
     if int(points) != points or points < 2:
-        raise JerklibError(f"grid_points must be an integer >= 2, got {points!r}")
+        raise InputError(f"grid_points must be an integer >= 2, got {points!r}")
     grid = np.linspace(0.0, path_end, int(points))
     count, near, far = END_REFINEMENT
     ends = np.geomspace(near * path_end, far * path_end, count)
@@ -208,7 +179,7 @@ def toppra_baseline(
     rate: float = DEFAULT_RATE,
     jerk_step: float = DEFAULT_JERK_STEP,
     tolerance: float = 1e-2,
-) -> BaselineResult:
+) -> BaselineSummary:
     """Time-optimal retiming of the case's spline path by TOPP-RA (no jerk constraint).
 
     Parameters
@@ -232,8 +203,9 @@ def toppra_baseline(
 
     Returns
     -------
-    BaselineResult
-        ``summary`` keys: ``duration`` (s), ``grid_size``, ``max_velocity`` /
+    BaselineSummary
+        ``total_time`` (s), ``max_jerk`` (the finite-difference jerk), ``mean_jerk_squared``
+        (from it; grows like 1/step), ``motion``; ``details``: ``grid_size``, ``max_velocity`` /
         ``max_acceleration`` (per joint, °/s, °/s²), ``max_*_utilization`` and
         ``*_within_limits`` (velocity, acceleration; jerk uses the finite-difference jerk),
         ``feasible`` (all three), ``max_jerk_smooth`` (per joint, exact inside grid cells),
@@ -255,7 +227,7 @@ def toppra_baseline(
 
     if intervals is None:
         if case.reference_intervals is None:
-            raise JerklibError("case has no reference_intervals; pass intervals")
+            raise InputError("case has no reference_intervals; pass intervals")
         intervals = case.reference_intervals
     trajectory = interpolate(case.via_points, intervals, **case.boundary)
     path = _ExactPath(trajectory)
@@ -265,13 +237,13 @@ def toppra_baseline(
     else:
         grid = np.asarray(grid_points, dtype=float)
         if grid.ndim != 1 or grid.size < 2 or not np.all(np.diff(grid) > 0):
-            raise JerklibError("grid_points must be an int or an increasing 1-D array")
+            raise InputError("grid_points must be an int or an increasing 1-D array")
         if abs(grid[0]) > 1e-12 or abs(grid[-1] - end) > 1e-9 * max(end, 1):
-            raise JerklibError(f"grid_points must run from 0 to the spline duration {end:g} s")
+            raise InputError(f"grid_points must run from 0 to the spline duration {end:g} s")
         grid = grid.copy()
         grid[0], grid[-1] = 0.0, end
     if not (np.isfinite(jerk_step) and jerk_step > 0):
-        raise JerklibError(f"jerk_step must be a positive number of seconds, got {jerk_step!r}")
+        raise InputError(f"jerk_step must be a positive number of seconds, got {jerk_step!r}")
 
     start = time.perf_counter()
     constraints = [
@@ -313,43 +285,44 @@ def toppra_baseline(
     jerk_fd_util = float(np.max(np.abs(jerk_fd) / case.limits.jerk))
     checks["max_jerk_utilization"] = jerk_fd_util
     checks["jerk_within_limits"] = bool(jerk_fd_util <= 1 + tolerance)
-    summary = {
-        "method": "TOPP-RA (toppra 0.6.10, seidel, ParametrizeConstAccel)",
+    details = {
         "path": "exact quintic spline at intervals " + str([float(h) for h in intervals]),
         "spline_duration": end,
-        "duration": duration,
         "grid_size": int(len(grid)),
-        "max_velocity": np.max(np.abs(dq), axis=0).tolist(),
-        "max_acceleration": np.max(np.abs(ddq), axis=0).tolist(),
         **checks,
-        "feasible": bool(
-            checks["velocity_within_limits"]
-            and checks["acceleration_within_limits"]
-            and checks["jerk_within_limits"]
-        ),
         "tolerance": tolerance,
         "jerk_note": "acceleration jumps at grid points: true jerk unbounded; "
-        "max_jerk_fd and the sampled integral grow like 1/jerk_fd_step",
+        "max_jerk and mean_jerk_squared grow like 1/jerk_fd_step",
+        "max_jerk_source": "max_jerk_fd",
         "max_jerk_smooth": np.max(np.abs(jerk_smooth), axis=0).tolist(),
         "max_acceleration_jump": np.max(np.abs(jumps), axis=0).tolist()
         if jumps.size
         else [0.0] * case.n_joints,
         "jerk_fd_step": step,
-        "max_jerk_fd": np.max(np.abs(jerk_fd), axis=0).tolist(),
-        "jerk_squared_integral_over_T_sampled": float(np.sum(jerk_fd**2) * step / duration),
         "jerk_squared_integral_over_T_smooth": float(
             np.sum(np.trapezoid(jerk_smooth**2, t, axis=0)) / duration
         ),
         "sample_rate": rate,
-        "wall_time": wall,
     }
-    return BaselineResult(summary=summary, t=t, q=q, dq=dq, ddq=ddq, dddq=dddq)
+    return BaselineSummary(
+        method="TOPP-RA (toppra 0.6.10, seidel, ParametrizeConstAccel)",
+        total_time=duration,
+        max_velocity=np.max(np.abs(dq), axis=0),
+        max_acceleration=np.max(np.abs(ddq), axis=0),
+        max_jerk=np.max(np.abs(jerk_fd), axis=0),
+        mean_jerk_squared=float(np.sum(jerk_fd**2) * step / duration),
+        feasible=bool(checks["velocity_within_limits"] and checks["acceleration_within_limits"]
+                      and checks["jerk_within_limits"]),
+        wall_time_s=wall,
+        details=details,
+        motion=Motion(t, q, dq, ddq, dddq),
+    )
 
 
 # --- Ruckig --------------------------------------------------------------------------------
 
 
-def ruckig_baseline(case, rate: float = DEFAULT_RATE, tolerance: float = 1e-6) -> BaselineResult:
+def ruckig_baseline(case, rate: float = DEFAULT_RATE, tolerance: float = 1e-6) -> BaselineSummary:
     """Jerk-limited time-optimal stop-and-go motion through the via points (Ruckig).
 
     Each segment P_i -> P_{i+1} starts and ends at rest (zero velocity and acceleration) and is
@@ -369,8 +342,9 @@ def ruckig_baseline(case, rate: float = DEFAULT_RATE, tolerance: float = 1e-6) -
 
     Returns
     -------
-    BaselineResult
-        ``summary`` keys: ``duration`` (s), ``segment_durations`` (n, s), ``segment_starts``,
+    BaselineSummary
+        ``total_time`` (s), exact maxima and ``mean_jerk_squared``, ``motion``; ``details``:
+        ``segment_durations`` (n, s), ``segment_starts``,
         ``max_velocity`` / ``max_acceleration`` / ``max_jerk`` (per joint, exact from the
         phase profiles), ``max_*_utilization`` and ``*_within_limits`` on the sample,
         ``feasible``, ``jerk_squared_integral_over_T`` (sum over joints of ∫jerk² / T,
@@ -455,25 +429,26 @@ def ruckig_baseline(case, rate: float = DEFAULT_RATE, tolerance: float = 1e-6) -
         dddq[:, j] = jj
 
     checks = _limit_check(case.limits, dq, ddq, dddq, tolerance)
-    summary = {
-        "method": "Ruckig 0.19.4 community, stop at every via point, time synchronization",
-        "duration": total,
+    details = {
         "segment_durations": durations.tolist(),
         "segment_starts": starts.tolist(),
-        "max_velocity": max_vel.tolist(),
-        "max_acceleration": max_acc.tolist(),
-        "max_jerk": max_jerk.tolist(),
         **checks,
-        "feasible": bool(
-            checks["velocity_within_limits"]
-            and checks["acceleration_within_limits"]
-            and checks["jerk_within_limits"]
-        ),
         "tolerance": tolerance,
+        "max_jerk_source": "max_jerk",
         "jerk_squared_integral": jerk_sq.tolist(),
-        "jerk_squared_integral_over_T": float(np.sum(jerk_sq) / total),
         "jerk_squared_integral_note": "exact: sum over phases of duration * jerk**2",
         "sample_rate": rate,
-        "wall_time": wall,
     }
-    return BaselineResult(summary=summary, t=t, q=q, dq=dq, ddq=ddq, dddq=dddq)
+    return BaselineSummary(
+        method="Ruckig 0.19.4 community, stop at every via point, time synchronization",
+        total_time=total,
+        max_velocity=max_vel,
+        max_acceleration=max_acc,
+        max_jerk=max_jerk,
+        mean_jerk_squared=float(np.sum(jerk_sq) / total),
+        feasible=bool(checks["velocity_within_limits"] and checks["acceleration_within_limits"]
+                      and checks["jerk_within_limits"]),
+        wall_time_s=wall,
+        details=details,
+        motion=Motion(t, q, dq, ddq, dddq),
+    )

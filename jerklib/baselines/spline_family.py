@@ -8,7 +8,7 @@ Gradients are central differences, all evaluated in one batched call. Every solu
 exactly feasible afterwards by ``make_feasible`` (uniform time scaling), so the figures reported
 come from trajectories that satisfy every limit under the exact check.
 
-TOPP-RA and Ruckig, which leave the spline family, are in ``jerklib.external``.
+TOPP-RA and Ruckig, which leave the spline family, are in ``jerklib.baselines.external``.
 """
 
 from __future__ import annotations
@@ -19,12 +19,20 @@ import warnings
 import numpy as np
 from scipy.optimize import minimize
 
+from jerklib.baselines.summary import BaselineSummary, ParetoFront
 from jerklib.case import Case, Objective
 from jerklib.evaluation import evaluate
 from jerklib.objective import TimeJerkObjective
 from jerklib.planning import make_feasible
 
-__all__ = ["min_time", "pareto_front", "reference_optimum", "summary"]
+__all__ = ["METHODS", "min_time", "pareto_front", "reference_optimum", "spline_summary"]
+
+METHODS = {
+    "reference_optimum": "exact optimum of Eq. (1): multi-start SLSQP, exact maxima as "
+                         "constraints",
+    "min_time": "minimum total time in the quintic B-spline family: SLSQP, every limit held",
+    "paper_table10": "the paper's printed Table 10 intervals, evaluated exactly",
+}
 
 
 class _Batched:
@@ -91,27 +99,25 @@ def _starts(case: Case, lo: float, hi: float, count: int, rng: np.random.Generat
     return starts[:count]
 
 
-def summary(case: Case, intervals, wall_time_s: float, **extra) -> dict:
+def spline_summary(case: Case, intervals, wall_time_s: float, method: str,
+                   objective: float | None = None, **details) -> BaselineSummary:
     """The figures every baseline reports, from the exact evaluation of ``intervals``."""
     ev = evaluate(case, intervals)
     m = ev.metrics
-    return {
-        "total_time": float(m.total_time),
-        "intervals": ev.intervals.tolist(),
-        "max_jerk": m.max_jerk.tolist(),
-        "mean_jerk_squared": ev.mean_jerk_squared,
-        "feasible": ev.feasible,
-        "wall_time_s": wall_time_s,
-        **extra,
-    }
+    return BaselineSummary(
+        method=method, total_time=float(m.total_time), max_velocity=m.max_velocity,
+        max_acceleration=m.max_acceleration, max_jerk=m.max_jerk,
+        mean_jerk_squared=ev.mean_jerk_squared, feasible=ev.feasible, wall_time_s=wall_time_s,
+        intervals=ev.intervals, objective=objective, details=details,
+    )
 
 
 def reference_optimum(case: Case, objective: Objective | None = None, starts: int = 6,
                       seed: int = 0) -> dict:
     """The exact constrained optimum of Eq. (1): multi-start SLSQP, then ``make_feasible``.
 
-    Returns a ``summary`` dict plus ``objective`` (Eq. (1) value, penalty 0), ``starts`` and
-    ``converged`` (how many starts SLSQP reported successful).
+    Returns a ``BaselineSummary`` with ``objective`` (Eq. (1) value, penalty 0) and
+    ``details`` ``starts`` and ``converged`` (how many starts SLSQP reported successful).
     """
     t0 = time.perf_counter()
     obj = TimeJerkObjective(case, objective)
@@ -126,8 +132,8 @@ def reference_optimum(case: Case, objective: Objective | None = None, starts: in
         if best is None or f < best[1]:
             best = (h, f)
     h, f = best
-    return summary(case, h, time.perf_counter() - t0, objective=f, starts=starts,
-                   converged=converged)
+    return spline_summary(case, h, time.perf_counter() - t0, METHODS["reference_optimum"],
+                          objective=f, starts=starts, converged=converged)
 
 
 def min_time(case: Case, objective: Objective | None = None, starts: int = 4,
@@ -144,7 +150,7 @@ def min_time(case: Case, objective: Objective | None = None, starts: int = 4,
         h, _ = make_feasible(case, np.clip(res.x, lo, hi))
         if best is None or h.sum() < best.sum():
             best = h
-    return summary(case, best, time.perf_counter() - t0)
+    return spline_summary(case, best, time.perf_counter() - t0, METHODS["min_time"])
 
 
 def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
@@ -158,15 +164,14 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
 
     Returns
     -------
-    dict with ``total_time`` (points,), ``mean_jerk_squared`` (points,), ``intervals``
-    (points, n) as lists, and ``wall_time_s``.
+    ParetoFront
     """
     t0 = time.perf_counter()
     obj = TimeJerkObjective(case, objective)
     lo, hi = obj.weights.interval_bounds
     n = case.n_intervals
     if t_min is None:  # callers that have min_time(case, objective) pass its total_time
-        t_min = min_time(case, objective)["total_time"]
+        t_min = min_time(case, objective).total_time
     if t_max is None:
         t_max = float(case.reference_intervals.sum()) if case.reference_intervals is not None \
             else 30.0
@@ -195,5 +200,5 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
         out_T.append(float(best[0].sum()))
         out_J.append(best[1])
         out_h.append(best[0].tolist())
-    return {"total_time": out_T, "mean_jerk_squared": out_J, "intervals": out_h,
-            "wall_time_s": time.perf_counter() - t0}
+    return ParetoFront(total_time=np.array(out_T), mean_jerk_squared=np.array(out_J),
+                       intervals=np.array(out_h), wall_time_s=time.perf_counter() - t0)

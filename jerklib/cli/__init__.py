@@ -1,8 +1,8 @@
-"""Command-line interface: ``jerklib evaluate | plan | bench | compare``.
+"""Command-line interface: ``jerklib evaluate | plan | compare | bench``.
 
 Each subcommand lives in ``jerklib.cli.<name>`` and provides ``add_arguments(parser)`` and
-``run(args) -> int``. Input errors (``ValueError``) become one line on stderr and exit status 2;
-``InfeasibleError`` exits with status 3. No traceback reaches the user.
+``run(args) -> int``. Every failure ends as one line on stderr and the exit status of
+``EXIT_STATUS``; no traceback reaches the user.
 """
 
 from __future__ import annotations
@@ -11,7 +11,8 @@ import argparse
 import importlib
 import sys
 
-from jerklib.errors import InfeasibleError
+import jerklib
+from jerklib.errors import InfeasibleError, InputError, JerklibError
 from jerklib.memory import keep_freed_memory
 
 COMMANDS = {
@@ -21,25 +22,29 @@ COMMANDS = {
     "compare": "Compare the seven optimizers on a case's trajectory problem over many seeds.",
 }
 
+EXIT_STATUS = {
+    "done": 0,
+    "bad input": 2,  # InputError, argparse usage errors, unreadable case files
+    "infeasible": 3,  # InfeasibleError: result.json is written, marked infeasible
+    "interrupted": 130,  # SIGINT
+}
+"""The exit statuses of every subcommand (the README's table)."""
+
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, exit status 2
-        self.exit(2, f"{self.prog}: error: {message}\n")
+        self.exit(EXIT_STATUS["bad input"], f"{self.prog}: error: {message}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="jerklib", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"jerklib {jerklib.__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for name, help_text in COMMANDS.items():
-        try:
-            module = importlib.import_module(f"jerklib.cli.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name != f"jerklib.cli.{name}":
-                raise
-            continue  # command not installed in this build
+        module = importlib.import_module(f"jerklib.cli.{name}")
         p = sub.add_parser(name, help=help_text, description=help_text)
         module.add_arguments(p)
-        p.set_defaults(_run=module.run)
+        p.set_defaults(_run=module.run, _parser=p)
     return parser
 
 
@@ -48,19 +53,24 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
-    except SystemExit as exc:  # argparse: usage errors (2) and --help (0)
+    except SystemExit as exc:  # argparse: usage errors (2) and --help / --version (0)
         return int(exc.code or 0)
+    prefix = f"jerklib {args.command}"
     try:
         return int(args._run(args) or 0)
+    except argparse.ArgumentTypeError as exc:
+        print(f"{prefix}: error: {exc}", file=sys.stderr)
+        return EXIT_STATUS["bad input"]
     except InfeasibleError as exc:
-        print(f"jerklib {args.command}: infeasible: {exc}", file=sys.stderr)
-        return 3
-    except (ValueError, FileNotFoundError, IsADirectoryError, PermissionError) as exc:
-        print(f"jerklib {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+        print(f"{prefix}: infeasible: {exc}", file=sys.stderr)
+        return EXIT_STATUS["infeasible"]
+    except (InputError, JerklibError, ValueError, FileNotFoundError, IsADirectoryError,
+            NotADirectoryError, PermissionError) as exc:
+        print(f"{prefix}: error: {exc}", file=sys.stderr)
+        return EXIT_STATUS["bad input"]
     except KeyboardInterrupt:
-        print(f"jerklib {args.command}: interrupted", file=sys.stderr)
-        return 130
+        print(f"{prefix}: interrupted", file=sys.stderr)
+        return EXIT_STATUS["interrupted"]
 
 
 if __name__ == "__main__":

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 
-from jerklib.case import load_case
-from jerklib.errors import JerklibError
+from jerklib.cli import args as types
+from jerklib.errors import InputError
 from jerklib.evaluation import evaluate, trajectory_csv
 from jerklib.outputs.files import write_outputs
 
@@ -17,43 +16,33 @@ def parse_intervals(text: str, n: int) -> list[float]:
     try:
         values = [float(x) for x in text.split(",")]
     except ValueError:
-        raise JerklibError(
+        raise InputError(
             f"--intervals must be comma-separated numbers of seconds, got {text!r}"
         ) from None
     if len(values) != n:
-        raise JerklibError(f"--intervals has {len(values)} entries; the case has {n} intervals")
+        raise InputError(f"--intervals has {len(values)} entries; the case has {n} intervals")
     for i, v in enumerate(values):
         if not math.isfinite(v) or v <= 0:
-            raise JerklibError(f"--intervals entry {i + 1} must be a positive number, got {v}")
+            raise InputError(f"--intervals entry {i + 1} must be a positive number, got {v}")
     return values
 
 
-def positive_rate(text: str) -> float:
-    try:
-        rate = float(text)
-    except ValueError:
-        rate = math.nan
-    if not math.isfinite(rate) or rate <= 0:
-        raise argparse.ArgumentTypeError(f"must be a positive number of Hz, got {text!r}")
-    return rate
-
-
 def add_arguments(p) -> None:
-    p.add_argument("case", help="case file (.toml)")
+    types.add_case_argument(p)
     p.add_argument(
         "--intervals",
         help="comma-separated interval times in s (default: the case's reference_intervals)",
     )
-    p.add_argument("--rate", type=positive_rate, default=100.0,
+    p.add_argument("--rate", type=types.rate, default=100.0,
                    help="sampling rate of trajectory.csv in Hz (default 100)")
     p.add_argument("--out", required=True, help="output folder")
 
 
 def run(args) -> int:
-    case = load_case(args.case)
+    case = types.case_from_args(args)
     if args.intervals is None:
         if case.reference_intervals is None:
-            raise JerklibError(
+            raise InputError(
                 "--intervals is required: the case has no [path] reference_intervals"
             )
         intervals = case.reference_intervals.tolist()

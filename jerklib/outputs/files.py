@@ -7,6 +7,8 @@ import os
 import tempfile
 from pathlib import Path
 
+from jerklib.errors import InputError
+
 
 def write_text_atomic(path: str | os.PathLike, text: str) -> None:
     """Write ``text`` to ``path`` via a temporary file in the same folder and a rename."""
@@ -37,7 +39,7 @@ def write_outputs(out_dir: str | os.PathLike, files: dict) -> list[Path]:
     """
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
-        raise ValueError(f"--out {out} exists and is not a directory")
+        raise InputError(f"output folder {out} exists and is not a directory")
     out.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(dir=out, prefix=".staging-"))
     try:

@@ -19,6 +19,7 @@ import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
 from jerklib.kinematics import Robot, joint_positions, tool_pose
+from jerklib.motion import Motion
 
 __all__ = [
     "KIND_INDEX",
@@ -83,16 +84,9 @@ def decimate(t, y, max_points: int = MAX_POINTS) -> tuple[np.ndarray, np.ndarray
     return t[idx], y[idx]
 
 
-def motion_samples(trajectory, points: int = MAX_POINTS) -> tuple[np.ndarray, np.ndarray]:
-    """Sample a ``jerklib.spline.Trajectory`` uniformly with about ``points`` samples.
-
-    Returns
-    -------
-    t : ndarray, shape (M,)
-        s, M <= ``points`` + 1.
-    derivatives : ndarray, shape (4, M, N)
-        Angle (deg), velocity (deg/s), acceleration (deg/s²), jerk (deg/s³).
-    """
+def motion_samples(trajectory, points: int = MAX_POINTS) -> Motion:
+    """Sample a ``jerklib.spline.Trajectory`` uniformly with about ``points`` samples
+    (M <= ``points`` + 1)."""
     rate = (points - 1) / trajectory.duration
     return trajectory.sample(rate)
 

@@ -30,15 +30,15 @@ import os
 import re
 import tempfile
 from collections.abc import Mapping
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from jerklib.errors import JerklibError
+from jerklib.errors import InputError
 from jerklib.kinematics import Robot, fk
+from jerklib.motion import Motion, finite_array
 
-__all__ = ["KINDS", "Motion", "record"]
+__all__ = ["KINDS", "Motion", "record", "record_plan"]
 
 # Motion field -> entity name, and the derivative symbol used in series names.
 KINDS = {"q": "position", "dq": "velocity", "ddq": "acceleration", "dddq": "jerk"}
@@ -53,83 +53,9 @@ _PALETTE = [
 _LIMIT_COLOR = (150, 150, 150)
 
 
-def _float_array(name: str, value, ndim: int) -> np.ndarray:
-    try:
-        arr = np.array(value, dtype=float)  # a copy
-    except (TypeError, ValueError) as exc:
-        raise JerklibError(f"{name} must be an array of numbers ({exc})") from None
-    if arr.ndim != ndim:
-        raise JerklibError(f"{name} must be {ndim}-D, got shape {arr.shape}")
-    bad = np.argwhere(~np.isfinite(arr))
-    if bad.size:
-        raise JerklibError(f"{name} has a non-finite value at index {tuple(map(int, bad[0]))}")
-    arr.setflags(write=False)
-    return arr
-
-
-@dataclass(frozen=True, eq=False)
-class Motion:
-    """A sampled joint trajectory: angles and their first three time derivatives.
-
-    Parameters
-    ----------
-    t : array_like, shape (M,)
-        Sample times, seconds, strictly increasing.
-    q, dq, ddq, dddq : array_like, shape (M, N)
-        Joint angles (deg), velocities (deg/s), accelerations (deg/s^2), jerks (deg/s^3).
-
-    Raises
-    ------
-    JerklibError
-        On inconsistent shapes, non-finite values or times that do not increase.
-    """
-
-    t: np.ndarray
-    q: np.ndarray
-    dq: np.ndarray
-    ddq: np.ndarray
-    dddq: np.ndarray
-
-    def __post_init__(self) -> None:
-        t = _float_array("motion.t", self.t, 1)
-        if t.size == 0:
-            raise JerklibError("motion.t is empty; a motion needs at least 1 sample")
-        if np.any(np.diff(t) <= 0):
-            k = int(np.flatnonzero(np.diff(t) <= 0)[0])
-            raise JerklibError(f"motion.t must increase strictly: t[{k + 1}] <= t[{k}]")
-        object.__setattr__(self, "t", t)
-        n = None
-        for key in KINDS:
-            arr = _float_array(f"motion.{key}", getattr(self, key), 2)
-            if arr.shape[0] != t.size:
-                raise JerklibError(
-                    f"motion.{key} has {arr.shape[0]} rows but motion.t has {t.size}"
-                )
-            if n is None:
-                n = arr.shape[1]
-                if n == 0:
-                    raise JerklibError("motion.q has 0 columns; a motion needs at least 1 joint")
-            elif arr.shape[1] != n:
-                raise JerklibError(f"motion.{key} has {arr.shape[1]} columns but motion.q has {n}")
-            object.__setattr__(self, key, arr)
-
-    @property
-    def n_joints(self) -> int:
-        """Number of joints N."""
-        return self.q.shape[1]
-
-    @classmethod
-    def from_mapping(cls, data: Mapping) -> Motion:
-        """Build from a mapping with keys ``t``, ``q``, ``dq``, ``ddq``, ``dddq``."""
-        missing = [k for k in ("t", *KINDS) if k not in data]
-        if missing:
-            raise JerklibError(f"motion is missing the key(s) {', '.join(missing)}")
-        return cls(**{k: data[k] for k in ("t", *KINDS)})
-
-
 def _check_name(name: str, what: str) -> str:
     if not isinstance(name, str) or not _NAME_RE.match(name):
-        raise JerklibError(
+        raise InputError(
             f"{what} name {name!r} must be non-empty letters, digits, '_', '-' or '.' "
             "(it becomes an entity path)"
         )
@@ -140,21 +66,21 @@ def _check_limits(limits, n: int) -> dict[str, np.ndarray]:
     if limits is None:
         return {}
     if not isinstance(limits, Mapping):
-        raise JerklibError(
+        raise InputError(
             "limits must be a mapping of 'velocity', 'acceleration', 'jerk' to arrays"
         )
     unknown = sorted(set(limits) - set(_LIMIT_KEYS))
     if unknown:
-        raise JerklibError(f"limits has unknown key(s) {unknown}; expected {list(_LIMIT_KEYS)}")
+        raise InputError(f"limits has unknown key(s) {unknown}; expected {list(_LIMIT_KEYS)}")
     out = {}
     for key, value in limits.items():
-        arr = _float_array(f"limits.{key}", value, 1)
+        arr = finite_array(f"limits.{key}", value, 1)
         if arr.size != n:
-            raise JerklibError(
+            raise InputError(
                 f"limits.{key} has {arr.size} entries but the motions have {n} joints"
             )
         if np.any(arr <= 0):
-            raise JerklibError(f"limits.{key} must be positive")
+            raise InputError(f"limits.{key} must be positive")
         out[key] = arr
     return out
 
@@ -169,9 +95,9 @@ def _check_convergence(convergence) -> dict[str, np.ndarray]:
     out = {}
     for label, curve in items:
         _check_name(label, "convergence")
-        arr = _float_array(f"convergence[{label!r}]", curve, 1)
+        arr = finite_array(f"convergence[{label!r}]", curve, 1)
         if arr.size == 0:
-            raise JerklibError(f"convergence[{label!r}] is empty")
+            raise InputError(f"convergence[{label!r}] is empty")
         out[label] = arr
     return out
 
@@ -317,14 +243,14 @@ def record(
 
     Raises
     ------
-    JerklibError
+    InputError
         On inconsistent input (checked before anything is written).
     """
     import rerun as rr
     import rerun.blueprint as rrb
 
     if not isinstance(motions, Mapping) or not motions:
-        raise JerklibError("motions must be a non-empty mapping of name to Motion")
+        raise InputError("motions must be a non-empty mapping of name to Motion")
     checked: dict[str, Motion] = {}
     for name, motion in motions.items():
         _check_name(name, "motion")
@@ -333,27 +259,27 @@ def record(
         elif isinstance(motion, Mapping):
             try:
                 checked[name] = Motion.from_mapping(motion)
-            except JerklibError as exc:
-                raise JerklibError(f"motions[{name!r}]: {exc}") from None
+            except InputError as exc:
+                raise InputError(f"motions[{name!r}]: {exc}") from None
         else:
-            raise JerklibError(
+            raise InputError(
                 f"motions[{name!r}] must be a Motion or a mapping, got {type(motion).__name__}"
             )
     sizes = {name: m.n_joints for name, m in checked.items()}
     n = next(iter(sizes.values()))
     if len(set(sizes.values())) > 1:
-        raise JerklibError(f"motions have different numbers of joints: {sizes}")
+        raise InputError(f"motions have different numbers of joints: {sizes}")
     if robot is not None:
         if not isinstance(robot, Robot):
-            raise JerklibError(
+            raise InputError(
                 f"robot must be a jerklib.kinematics.Robot, got {type(robot).__name__}"
             )
         if robot.n_joints != n:
-            raise JerklibError(f"robot has {robot.n_joints} joints but the motions have {n}")
+            raise InputError(f"robot has {robot.n_joints} joints but the motions have {n}")
     lims = _check_limits(limits, n)
     curves = _check_convergence(convergence)
     if int(max_arm_frames) < 1:
-        raise JerklibError(f"max_arm_frames must be at least 1, got {max_arm_frames}")
+        raise InputError(f"max_arm_frames must be at least 1, got {max_arm_frames}")
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -387,3 +313,29 @@ def record(
     finally:
         rr.set_strict_mode(strict)
     return path
+
+
+def record_plan(path, case, result, before=None, baselines=None, rate: float = 100.0) -> Path:
+    """The recording of ``jerklib plan``: the unoptimized, optimized and TOPP-RA motions, the
+    arm, the limits and the convergence curve.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    case : jerklib.case.Case
+    result : jerklib.planning.PlanResult
+    before : jerklib.evaluation.Evaluation, optional
+        The case's unoptimized timing.
+    baselines : jerklib.baselines.Baselines, optional
+    rate : float
+        Sampling rate of the spline motions, Hz.
+    """
+    motions = {}
+    if before is not None:
+        motions["unoptimized"] = before.trajectory.sample(rate)
+    motions["optimized"] = result.evaluation.trajectory.sample(rate)
+    toppra = baselines.get("toppra") if baselines is not None else None
+    if toppra is not None and toppra.motion is not None:
+        motions["toppra"] = toppra.motion.resampled(rate)
+    return record(path, motions, robot=case.robot, limits=case.limits.as_dict(),
+                  convergence=result.optimizer.history, recording_id="jerklib-plan")

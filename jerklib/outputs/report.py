@@ -276,9 +276,11 @@ def _motions(result: PlanResult, before, baselines):
 
     out, hidden, colors = {}, [], {}
     if before is not None:
-        out[_label_before(before)] = motion_samples(before.trajectory)
+        m = motion_samples(before.trajectory)
+        out[_label_before(before)] = (m.t, m.derivatives)
         colors[_label_before(before)] = ROLE_COLORS["before"]
-    out[_label_ours(result)] = motion_samples(result.evaluation.trajectory)
+    m = motion_samples(result.evaluation.trajectory)
+    out[_label_ours(result)] = (m.t, m.derivatives)
     colors[_label_ours(result)] = ROLE_COLORS["ours"]
     if baselines is not None:
         for key, label in (("toppra", "TOPP-RA"), ("ruckig", "Ruckig (stops at via points)")):

@@ -1,11 +1,11 @@
 """The paper: its printed numbers (``printed``) and every check of them (``checks``)."""
 
+from pathlib import Path as _Path
+
 from jerklib.paper.printed import *  # noqa: F403
 from jerklib.paper.printed import __all__  # noqa: F401
 
-from pathlib import Path as _Path
-
-CASE_FILE = _Path(__file__).with_name("paper_case.toml")
+CASE_FILE = _Path(__file__).parent.parent / "examples" / "paper.toml"
 """The paper's case (Tables 7-9, Section IV.B), shipped with the package; the repository's
 ``data/paper_case.toml`` is the same file, the one users copy and edit."""
 TABLES_FILE = _Path(__file__).with_name("paper_tables.csv")

@@ -1,0 +1,77 @@
+"""Argument types shared by the subcommands: each parses one flag or says, in one line, why not.
+
+argparse reports a type error as ``jerklib CMD: error: argument --flag: <message>`` and exit
+status 2, so the messages here need not repeat the flag.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from jerklib.case import EXAMPLES, Case, example_case, load_case
+
+__all__ = ["add_case_argument", "case_from_args", "positive_float", "positive_int", "rate",
+           "seed", "unit_float"]
+
+
+def _number(text: str, ok, what: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and ok(value)):
+        raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
+    return value
+
+
+def unit_float(text: str) -> float:
+    """A number in [0, 1]."""
+    return _number(text, lambda v: 0 <= v <= 1, "a number in [0, 1]")
+
+
+def positive_float(text: str) -> float:
+    """A positive finite number."""
+    return _number(text, lambda v: v > 0, "a positive number")
+
+
+def rate(text: str) -> float:
+    """A sampling rate, Hz."""
+    return _number(text, lambda v: v > 0, "a positive number of Hz")
+
+
+def positive_int(text: str) -> int:
+    """An integer >= 1 (decimal digits only)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+    return value
+
+
+def seed(text: str) -> int:
+    """A non-negative integer seed."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}")
+    return value
+
+
+def add_case_argument(p: argparse.ArgumentParser) -> None:
+    """``CASE.toml`` or ``--example NAME`` (a case shipped with the package)."""
+    p.add_argument("case", nargs="?", help="case file (.toml)")
+    p.add_argument("--example", choices=sorted(EXAMPLES),
+                   help="use a case shipped with jerklib instead of a file: "
+                        + "; ".join(f"{k}: {v}" for k, v in EXAMPLES.items()))
+
+
+def case_from_args(args: argparse.Namespace) -> Case:
+    """The case named by ``args.case`` or ``args.example`` (exactly one)."""
+    if (args.case is None) == (args.example is None):
+        raise argparse.ArgumentTypeError("give a case file or --example NAME (one of them)")
+    return example_case(args.example) if args.example else load_case(args.case)
