@@ -43,7 +43,7 @@ import numpy as np
 from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
-from jerklib.errors import JerklibError
+from jerklib.errors import InputError
 
 __all__ = [
     "PAPER_ROBOT",
@@ -59,7 +59,7 @@ __all__ = [
 ]
 
 
-class UnreachablePoseError(JerklibError):
+class UnreachablePoseError(InputError):
     """IK did not reach the pose within tolerance (outside the workspace, or not from this seed).
 
     Attributes
@@ -84,13 +84,13 @@ def _as_param_tuple(name: str, value) -> tuple[float, ...]:
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise JerklibError(f"robot.{name} must be a sequence of numbers ({exc})") from None
+        raise InputError(f"robot.{name} must be a sequence of numbers ({exc})") from None
     if arr.ndim != 1:
-        raise JerklibError(f"robot.{name} must be 1-D (one entry per joint), got shape {arr.shape}")
+        raise InputError(f"robot.{name} must be 1-D (one entry per joint), got shape {arr.shape}")
     bad = np.flatnonzero(~np.isfinite(arr))
     if bad.size:
         i = int(bad[0])
-        raise JerklibError(f"robot.{name}[{i}] is not finite ({arr[i]})")
+        raise InputError(f"robot.{name}[{i}] is not finite ({arr[i]})")
     return tuple(float(x) for x in arr)
 
 
@@ -113,7 +113,7 @@ class Robot:
 
     Raises
     ------
-    JerklibError
+    InputError
         If the columns have different lengths, are empty or contain non-finite values.
     """
 
@@ -126,7 +126,7 @@ class Robot:
     def __post_init__(self) -> None:
         a = _as_param_tuple("a", self.a)
         if not a:
-            raise JerklibError("robot.a is empty; a robot needs at least 1 joint")
+            raise InputError("robot.a is empty; a robot needs at least 1 joint")
         cols = {"a": a}
         for name in ("alpha", "d", "offset"):
             value = getattr(self, name)
@@ -134,7 +134,7 @@ class Robot:
                 value = (0.0,) * len(a)
             col = _as_param_tuple(name, value)
             if len(col) != len(a):
-                raise JerklibError(f"robot.{name} has {len(col)} entries but robot.a has {len(a)}")
+                raise InputError(f"robot.{name} has {len(col)} entries but robot.a has {len(a)}")
             cols[name] = col
         for name, col in cols.items():
             object.__setattr__(self, name, col)
@@ -162,22 +162,22 @@ PAPER_ROBOT = Robot(
 def _check_q(robot: Robot, q) -> tuple[np.ndarray, bool]:
     """Return ``q`` as float (M, N) and whether the input was 1-D."""
     if not isinstance(robot, Robot):
-        raise JerklibError(f"robot must be a jerklib.kinematics.Robot, got {type(robot).__name__}")
+        raise InputError(f"robot must be a jerklib.kinematics.Robot, got {type(robot).__name__}")
     try:
         arr = np.asarray(q, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise JerklibError(f"q must be an array of joint angles in degrees ({exc})") from None
+        raise InputError(f"q must be an array of joint angles in degrees ({exc})") from None
     n = robot.n_joints
     if arr.ndim not in (1, 2):
-        raise JerklibError(f"q must have shape (M, {n}) or ({n},), got shape {arr.shape}")
+        raise InputError(f"q must have shape (M, {n}) or ({n},), got shape {arr.shape}")
     if arr.shape[-1] != n:
-        raise JerklibError(
+        raise InputError(
             f"q has {arr.shape[-1]} joint values per configuration but the robot has {n} joints"
         )
     bad = np.argwhere(~np.isfinite(arr))
     if bad.size:
         where = tuple(int(i) for i in bad[0])
-        raise JerklibError(f"q contains a non-finite value at index {where}")
+        raise InputError(f"q contains a non-finite value at index {where}")
     single = arr.ndim == 1
     return arr.reshape(-1, n), single
 
@@ -230,7 +230,7 @@ def fk(robot: Robot, q) -> np.ndarray:
 
     Raises
     ------
-    JerklibError
+    InputError
         If ``q`` has the wrong shape or non-finite values.
     """
     q2, single = _check_q(robot, q)
@@ -276,17 +276,17 @@ def _check_pose(pose, name: str = "pose") -> np.ndarray:
     try:
         arr = np.asarray(pose, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise JerklibError(f"{name} must be a 4x4 homogeneous transform ({exc})") from None
+        raise InputError(f"{name} must be a 4x4 homogeneous transform ({exc})") from None
     if arr.shape != (4, 4):
-        raise JerklibError(f"{name} must have shape (4, 4), got shape {arr.shape}")
+        raise InputError(f"{name} must have shape (4, 4), got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        raise JerklibError(f"{name} contains non-finite values")
+        raise InputError(f"{name} contains non-finite values")
     if not np.allclose(arr[3], [0.0, 0.0, 0.0, 1.0], atol=1e-9):
-        raise JerklibError(f"{name} last row must be [0, 0, 0, 1], got {arr[3].tolist()}")
+        raise InputError(f"{name} last row must be [0, 0, 0, 1], got {arr[3].tolist()}")
     r = arr[:3, :3]
     dev = float(np.max(np.abs(r.T @ r - np.eye(3))))
     if dev > 1e-6 or np.linalg.det(r) <= 0:
-        raise JerklibError(f"{name} rotation is not a proper rotation (|R^T R - I| = {dev:.2e})")
+        raise InputError(f"{name} rotation is not a proper rotation (|R^T R - I| = {dev:.2e})")
     return arr
 
 
@@ -347,13 +347,13 @@ def ik_solve(
     UnreachablePoseError
         If the tolerances are not met (the pose is outside the workspace or not reachable from
         this seed); the exception carries the residual and the best configuration.
-    JerklibError
+    InputError
         On malformed ``pose`` or ``seed``.
     """
     target = _check_pose(pose)
     q0, single = _check_q(robot, seed)
     if not single:
-        raise JerklibError(f"seed must have shape ({robot.n_joints},), got {np.shape(seed)}")
+        raise InputError(f"seed must have shape ({robot.n_joints},), got {np.shape(seed)}")
     offset = np.radians(robot.offset)
     p_t, r_t = target[:3, 3], target[:3, :3]
     scale = max(robot.reach, 1.0)  # mm per rad for the orientation residual
@@ -463,7 +463,7 @@ def ik_path(robot: Robot, poses, seed, **kwargs) -> np.ndarray:
     """
     arr = np.asarray(poses, dtype=float)
     if arr.ndim != 3 or arr.shape[1:] != (4, 4):
-        raise JerklibError(f"poses must have shape (M, 4, 4), got shape {arr.shape}")
+        raise InputError(f"poses must have shape (M, 4, 4), got shape {arr.shape}")
     out = np.empty((arr.shape[0], robot.n_joints))
     current = seed
     for k, pose in enumerate(arr):
@@ -473,7 +473,7 @@ def ik_path(robot: Robot, poses, seed, **kwargs) -> np.ndarray:
             raise UnreachablePoseError(
                 f"poses[{k}]: {exc}", exc.position_error, exc.orientation_error, exc.q
             ) from None
-        except JerklibError as exc:
-            raise JerklibError(f"poses[{k}]: {exc}") from None
+        except InputError as exc:
+            raise InputError(f"poses[{k}]: {exc}") from None
         out[k] = current
     return out

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 
-from jerklib.errors import JerklibError
+from jerklib.errors import InputError
 from jerklib.optimizers.base import OptimizeResult, SeedLike, Strategy, run
 from jerklib.optimizers.gwo import GWO
 from jerklib.optimizers.hho import HHO
@@ -33,11 +33,11 @@ __all__ = ["ALGORITHMS", "OptimizeResult", "Strategy", "get", "minimize", "minim
 
 
 def get(algorithm: str) -> type[Strategy]:
-    """The strategy class registered as `algorithm` (raises `JerklibError` listing the names)."""
+    """The strategy class registered as `algorithm` (raises `InputError` listing the names)."""
     try:
         return ALGORITHMS[algorithm]
     except (KeyError, TypeError):
-        raise JerklibError(
+        raise InputError(
             f"unknown algorithm {algorithm!r}; valid: {', '.join(ALGORITHMS)}"
         ) from None
 
@@ -71,7 +71,7 @@ def minimize(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop: int 
     """
     cls = get(algorithm)
     if not callable(fun):
-        raise JerklibError(f"fun must be callable, got {type(fun).__name__}")
+        raise InputError(f"fun must be callable, got {type(fun).__name__}")
     strategy = cls(lower, upper, pop=pop, iters=iters, seed=seed, **params)
     return run(strategy, fun).result()
 
@@ -101,11 +101,11 @@ def minimize_runs(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop:
     """
     cls = get(algorithm)
     if not callable(fun):
-        raise JerklibError(f"fun must be callable, got {type(fun).__name__}")
+        raise InputError(f"fun must be callable, got {type(fun).__name__}")
     if isinstance(seeds, int | str | bytes) or not isinstance(seeds, Sequence | range):
         seeds = list(seeds) if hasattr(seeds, "__iter__") and not isinstance(
             seeds, str | bytes) else None
         if seeds is None:
-            raise JerklibError("seeds must be a sequence of seeds, one per run")
+            raise InputError("seeds must be a sequence of seeds, one per run")
     strategy = cls(lower, upper, pop=pop, iters=iters, seeds=seeds, **params)
     return run(strategy, fun).results()

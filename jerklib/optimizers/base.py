@@ -34,7 +34,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from jerklib.errors import JerklibError
+from jerklib.errors import InputError
 
 SeedLike = int | np.random.SeedSequence | np.random.Generator | None
 
@@ -75,18 +75,18 @@ def _as_bounds(lower, upper) -> tuple[np.ndarray, np.ndarray]:
     lo = np.atleast_1d(np.asarray(lower, dtype=float))
     hi = np.atleast_1d(np.asarray(upper, dtype=float))
     if lo.ndim != 1 or hi.ndim != 1 or lo.shape != hi.shape:
-        raise JerklibError(
+        raise InputError(
             f"lower has shape {np.shape(lower)} and upper has shape {np.shape(upper)}; "
             "expected two 1-D arrays of the same length"
         )
     if lo.size == 0:
-        raise JerklibError("lower and upper are empty; expected at least one variable")
+        raise InputError("lower and upper are empty; expected at least one variable")
     if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
-        raise JerklibError("lower and upper must be finite")
+        raise InputError("lower and upper must be finite")
     bad = np.flatnonzero(lo >= hi)
     if bad.size:
         i = int(bad[0])
-        raise JerklibError(
+        raise InputError(
             f"lower[{i}] = {lo[i]:g} is not below upper[{i}] = {hi[i]:g}; expected lower < upper"
         )
     return lo, hi
@@ -94,9 +94,9 @@ def _as_bounds(lower, upper) -> tuple[np.ndarray, np.ndarray]:
 
 def _check_int(name: str, value, minimum: int, why: str = "") -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
-        raise JerklibError(f"{name} must be an integer, got {value!r}")
+        raise InputError(f"{name} must be an integer, got {value!r}")
     if value < minimum:
-        raise JerklibError(f"{name} = {value} is too small; expected {name} >= {minimum}{why}")
+        raise InputError(f"{name} = {value} is too small; expected {name} >= {minimum}{why}")
     return int(value)
 
 
@@ -140,7 +140,7 @@ class Strategy:
         unknown = sorted(set(params) - set(self.defaults))
         if unknown:
             valid = ", ".join(self.defaults) or "(none)"
-            raise JerklibError(
+            raise InputError(
                 f"unknown parameter(s) {', '.join(unknown)} for {self.name}; valid: {valid}"
             )
         self.params = dict(self.defaults)
@@ -148,7 +148,7 @@ class Strategy:
             try:
                 self.params[k] = float(v)
             except (TypeError, ValueError):
-                raise JerklibError(f"parameter {k} must be a number, got {v!r}") from None
+                raise InputError(f"parameter {k} must be a number, got {v!r}") from None
         for k, v in self.params.items():
             setattr(self, k, v)
         self._check_params()
@@ -156,7 +156,7 @@ class Strategy:
         if self.batched:
             seeds = list(seeds)
             if not seeds:
-                raise JerklibError("seeds is empty; expected at least one seed")
+                raise InputError("seeds is empty; expected at least one seed")
             self.seeds = seeds
         else:
             self.seeds = [seed]
@@ -228,7 +228,7 @@ class Strategy:
                 X = self.lower + u * (self.upper - self.lower)
             else:
                 if self.done:
-                    raise JerklibError(
+                    raise InputError(
                         f"{self.name} has finished its iters = {self.iters} iterations"
                     )
                 X = self._clip(self._propose(self.nit))
@@ -244,11 +244,11 @@ class Strategy:
             Objective values; NaN and +-inf are treated as +inf (worst, never the best).
         """
         if self._asked is None:
-            raise JerklibError("tell() called before ask()")
+            raise InputError("tell() called before ask()")
         F = np.asarray(fitness, dtype=float)
         want = (self.runs, self.pop) if self.batched else (self.pop,)
         if F.shape != want:
-            raise JerklibError(
+            raise InputError(
                 f"fitness has shape {F.shape}; expected {want} (one value per asked point)"
             )
         F = F.reshape(self.runs, self.pop)
@@ -317,7 +317,7 @@ class Strategy:
     def result(self) -> OptimizeResult:
         """The `OptimizeResult` of a single run."""
         if self.batched:
-            raise JerklibError("result() is for a single run; use results() for a batch")
+            raise InputError("result() is for a single run; use results() for a batch")
         return self.results()[0]
 
 
@@ -345,13 +345,13 @@ def levy(rng_normal: np.ndarray, beta: float = 1.5) -> np.ndarray:
 
 def _check_fun(fun) -> None:
     if not callable(fun):
-        raise JerklibError(f"fun must be callable, got {type(fun).__name__}")
+        raise InputError(f"fun must be callable, got {type(fun).__name__}")
 
 
 def _evaluate(fun: Callable, X: np.ndarray) -> np.ndarray:
     F = np.asarray(fun(X), dtype=float)
     if F.shape != (X.shape[0],):
-        raise JerklibError(
+        raise InputError(
             f"fun returned shape {F.shape} for a population of shape {X.shape}; "
             f"expected ({X.shape[0]},)"
         )

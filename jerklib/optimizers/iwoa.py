@@ -44,7 +44,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from jerklib.errors import JerklibError
+from jerklib.errors import InputError
 from jerklib.optimizers.woa import WOA
 
 
@@ -98,7 +98,7 @@ class IWOA(WOA):
 
     def _check_params(self):
         if self.k <= 0:
-            raise JerklibError(f"k = {self.k:g} must be > 0")
+            raise InputError(f"k = {self.k:g} must be > 0")
         check_w_ref(self.w_ref)
 
     def _propose(self, t):
@@ -109,7 +109,7 @@ class IWOA(WOA):
 def check_w_ref(w_ref: float) -> None:
     """Raise unless `w_ref` is 0 (Eq. (20) as printed) or 1 (w multiplies X_ref)."""
     if w_ref not in (0.0, 1.0):
-        raise JerklibError(
+        raise InputError(
             f"w_ref = {w_ref:g} must be 0 (Eq. (20) as printed: w scales the step) or 1 "
             "(w multiplies the reference whale's position)"
         )

@@ -62,7 +62,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from jerklib.errors import JerklibError
+from jerklib.errors import InputError
 from jerklib.optimizers import iwoa, pso
 from jerklib.optimizers.base import Strategy
 from jerklib.optimizers.woa import whale_step
@@ -111,18 +111,18 @@ class IWOAPSO(Strategy):
 
     def _check_pop(self):
         if self.pop % 2:
-            raise JerklibError(
+            raise InputError(
                 f"pop = {self.pop} is odd; iwoa-pso needs an even pop >= 4 "
                 "(two equal subpopulations)"
             )
 
     def _check_params(self):
         if not 0 <= self.P_c <= 1:
-            raise JerklibError(f"P_c = {self.P_c:g} must lie in [0, 1]")
+            raise InputError(f"P_c = {self.P_c:g} must lie in [0, 1]")
         if self.k <= 0:
-            raise JerklibError(f"k = {self.k:g} must be > 0")
+            raise InputError(f"k = {self.k:g} must be > 0")
         if self.v_clamp < 0:
-            raise JerklibError(f"v_clamp = {self.v_clamp:g} must be >= 0")
+            raise InputError(f"v_clamp = {self.v_clamp:g} must be >= 0")
         iwoa.check_w_ref(self.w_ref)
 
     def _setup(self, X, F):

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from jerklib.errors import JerklibError
+from jerklib.errors import InputError
 from jerklib.optimizers.base import Strategy, levy
 
 
@@ -39,7 +39,7 @@ class MPA(Strategy):
 
     def _check_params(self):
         if not 0 <= self.FADs <= 1:
-            raise JerklibError(f"FADs = {self.FADs:g} must lie in [0, 1]")
+            raise InputError(f"FADs = {self.FADs:g} must lie in [0, 1]")
 
     def _propose(self, t):
         T = self.iters / 2

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from jerklib.errors import JerklibError
+from jerklib.errors import InputError
 from jerklib.optimizers.base import Strategy
 
 
@@ -69,7 +69,7 @@ class PSO(Strategy):
 
     def _check_params(self):
         if self.v_clamp < 0:
-            raise JerklibError(f"v_clamp = {self.v_clamp:g} must be >= 0")
+            raise InputError(f"v_clamp = {self.v_clamp:g} must be >= 0")
 
     def _setup(self, X, F):
         self._V = np.zeros_like(X)
