@@ -5,7 +5,8 @@ import pytest
 from conftest import PAPER_CASE, TABLE8
 
 from jerklib.case import load_case, parse_case
-from jerklib.errors import CaseError
+from jerklib.errors import CaseError, InputError
+from jerklib.limits import Limits
 
 
 def paper_dict():
@@ -129,3 +130,77 @@ def test_via_points_and_tool_poses_are_exclusive():
     data["path"]["tool_poses"] = [[0, 0, 0, 0, 0, 0]] * 6
     with pytest.raises(CaseError, match="both via_points and tool_poses"):
         parse_case(data)
+
+
+# --- a Case built in Python validates itself, with the same one-line messages -------------------
+
+def _python_case(**change):
+    from jerklib.case import Case
+
+    fields = dict(name="two joints", via_points=[[0, 0], [10, 5], [20, 0]], boundary={},
+                  limits={"velocity": [10, 10], "acceleration": [20, 20], "jerk": [50, 50]})
+    return Case(**(fields | change))
+
+
+def test_python_case_valid_and_read_only():
+    case = _python_case()
+    assert case.n_joints == 2 and case.n_intervals == 2
+    assert isinstance(case.limits, Limits)
+    np.testing.assert_array_equal(case.boundary["end_acceleration"], [0, 0])
+    with pytest.raises(ValueError):
+        case.via_points[0, 0] = 1.0
+
+
+@pytest.mark.parametrize("change, message", [
+    # the example: limit arrays of 1, 3 and 2 entries, one negative
+    (dict(limits={"velocity": [1], "acceleration": [1, 2, 3], "jerk": [-1, 2]}),
+     r"^\[limits\] acceleration has 3 entries; expected 1 \(one per joint\)$"),
+    (dict(limits={"velocity": [1, 1], "acceleration": [1, 1], "jerk": [-1, 2]}),
+     r"^\[limits\] jerk\[0\] must be positive, got -1$"),
+    (dict(limits={"velocity": [1], "acceleration": [1], "jerk": [1]}),
+     r"^\[limits\] velocity has 1 entries; expected 2 \(one per joint\)$"),
+    (dict(limits={"velocity": [1, np.nan], "acceleration": [1, 1], "jerk": [1, 1]}),
+     r"^\[limits\] velocity\[1\] is not finite"),
+    (dict(limits={"velocity": [1, 1], "acceleration": [1, 1]}), r"^missing \[limits\] jerk$"),
+    (dict(limits={"velocity": [True, 1], "acceleration": [1, 1], "jerk": [1, 1]}),
+     r"only numbers"),
+    (dict(via_points=[[0, 0]]), r"at least 2 via points"),
+    (dict(via_points=[[0, 0], [1, np.inf], [2, 2]]), r"via_points\[1, 1\] is not finite"),
+    (dict(via_points=[[0, 0], [1], [2, 2]]), r"rectangular"),
+    (dict(via_points=[[0, "a"], [1, 1]]), r"only numbers"),
+    (dict(boundary={"start_velocity": [0, 11]}),
+     r"^\[path\] start_velocity\[1\] = 11 exceeds \[limits\] velocity\[1\] = 10"),
+    (dict(boundary={"start_velocity": [0]}), r"start_velocity has 1 entries; expected 2"),
+    (dict(boundary={"start_jerk": [0, 0]}), r"unknown boundary key 'start_jerk'"),
+    (dict(reference_intervals=[1, -1]), r"reference_intervals\[1\] must be positive"),
+    (dict(reference_intervals=[1, 2, 3]), r"reference_intervals has 3 entries; expected 2"),
+    (dict(name=3), r"name must be a string"),
+    (dict(objective="fast"), r"objective must be an Objective"),
+])
+def test_python_case_one_clear_line(change, message):
+    with pytest.raises(InputError, match=message) as info:
+        _python_case(**change)
+    assert "\n" not in str(info.value)
+
+
+def test_python_case_robot_must_match():
+    from jerklib.kinematics import Robot
+
+    robot = Robot(a=[0, 0, 0], alpha=[0, 0, 0], d=[0, 0, 0])
+    with pytest.raises(InputError, match=r"\[robot\] has 3 joints; expected 2"):
+        _python_case(robot=robot)
+
+
+def test_toml_and_python_give_the_same_message(tmp_path):
+    data = paper_dict()
+    data["limits"]["jerk"] = [60, 60, -55, 70, 75, 60]
+    with pytest.raises(CaseError) as from_toml:
+        parse_case(data, "f.toml")
+    case = parse_case(paper_dict(), "f.toml")
+    from jerklib.case import Case
+
+    with pytest.raises(InputError) as from_python:
+        Case(name="", via_points=case.via_points, boundary={},
+             limits={"velocity": case.limits.velocity, "acceleration": case.limits.acceleration,
+                     "jerk": [60, 60, -55, 70, 75, 60]})
+    assert str(from_toml.value) == f"f.toml: {from_python.value}"

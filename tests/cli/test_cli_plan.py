@@ -71,3 +71,56 @@ def test_plan_no_baselines(tmp_path):
     for name in ("result.json", "trajectory.csv", "recording.rrd", "report.html"):
         assert (out / name).is_file(), name
     assert "--no-baselines" in (out / "report.html").read_text()
+
+
+def test_failing_baseline_still_leaves_a_complete_plan(tmp_path, monkeypatch, capsys):
+    import jerklib.baselines.external as external
+    from jerklib.errors import BaselineError
+
+    def broken(case, **kwargs):
+        raise BaselineError("toppra could not parametrize the path (test)")
+
+    monkeypatch.setattr(external, "toppra_baseline", broken)
+    out = tmp_path / "out"
+    assert main(["plan", str(PAPER_CASE), "--iters", "20", "--out", str(out)]) == 0
+    for name in FILES:
+        assert (out / name).is_file() and (out / name).stat().st_size > 0, name
+    b = json.loads((out / "baselines.json").read_text())
+    assert b["toppra"] == {"method": "TOPP-RA",
+                           "error": "BaselineError: toppra could not parametrize the path (test)"}
+    assert b["ruckig"]["feasible"] and b["reference_optimum"]["gap_percent"] >= -1e-6
+    assert "could not parametrize" in (out / "report.html").read_text()
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "baseline toppra failed" in err[0]
+
+
+def test_example_paper_equals_the_data_file(tmp_path):
+    from jerklib.paper import CASE_FILE
+
+    assert CASE_FILE.read_bytes() == PAPER_CASE.read_bytes()  # one file, two places
+    out = tmp_path / "ex"
+    assert main(["plan", "--example", "paper", "--iters", "10", "--no-baselines", "--out",
+                 str(out)]) == 0
+    assert json.loads((out / "result.json").read_text())["feasible"]
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["plan", "--out", "x"], "give a case file or --example NAME"),
+    (["plan", "c.toml", "--example", "paper", "--out", "x"], "give a case file or --example"),
+    (["plan", "--example", "nope", "--out", "x"], "invalid choice"),
+    (["plan", "--example", "paper", "--pop", "0", "--out", "x"], "must be a positive integer"),
+    (["plan", "--example", "paper", "--seed", "-3", "--out", "x"], "non-negative integer"),
+    (["plan", "--example", "paper", "--kt", "nan", "--out", "x"], "a number in [0, 1]"),
+])
+def test_bad_flags_one_line(tmp_path, capsys, argv, message):
+    assert main([*argv[:-1], str(tmp_path / argv[-1])]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and message in err[0]
+    assert not (tmp_path / "x").exists()
+
+
+def test_version(capsys):
+    import jerklib
+
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"jerklib {jerklib.__version__}"
