@@ -35,6 +35,7 @@ from jerklib.errors import CaseError, InputError
 from jerklib.kinematics import Robot
 from jerklib.limits import KINDS, Limits, as_vector
 from jerklib.spline import Interpolator
+from jerklib.validation import finite_array
 
 __all__ = ["EXAMPLES", "Case", "Limits", "Objective", "OptimizerSettings", "example_case",
            "load_case", "parse_case"]
@@ -139,13 +140,7 @@ BOUNDARY_KEYS = ("start_velocity", "start_acceleration", "end_velocity", "end_ac
 
 def _finite_matrix(value, name: str) -> np.ndarray:
     """A read-only (rows >= 2, cols >= 1) float matrix with finite entries."""
-    items = np.asarray(value, dtype=object)
-    if any(isinstance(v, (bool, np.bool_, str, bytes)) for v in items.ravel()):
-        raise InputError(f"{name} must contain only numbers")
-    try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be a rectangular array of numbers") from None
+    arr = finite_array(value, name)
     if arr.ndim != 2:
         raise InputError(f"{name} must be a list of rows (one per via point), got shape "
                          f"{arr.shape}")
@@ -153,11 +148,6 @@ def _finite_matrix(value, name: str) -> np.ndarray:
         raise InputError(f"{name} needs at least 2 via points, got {arr.shape[0]}")
     if arr.shape[1] < 1:
         raise InputError(f"{name} rows are empty")
-    bad = np.argwhere(~np.isfinite(arr))
-    if bad.size:
-        idx = tuple(int(i) for i in bad[0])
-        raise InputError(f"{name}[{idx[0]}, {idx[1]}] is not finite ({arr[idx]})")
-    arr.setflags(write=False)
     return arr
 
 

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from jerklib.errors import InputError
+from jerklib.validation import finite_array
 
 __all__ = ["KINDS", "LABELS", "ORDER", "UNITS", "Limits", "as_vector"]
 
@@ -24,31 +25,8 @@ LABELS = {"position": "angle", "velocity": "velocity", "acceleration": "accelera
 
 
 def as_vector(value, name: str, n: int | None = None, positive: bool = False) -> np.ndarray:
-    """A read-only float vector of shape (n,), finite (and > 0 if ``positive``).
-
-    Raises ``InputError`` naming ``name``, the index and the problem. Booleans and strings are
-    rejected rather than converted.
-    """
-    items = np.atleast_1d(np.asarray(value, dtype=object))
-    if any(isinstance(v, (bool, np.bool_, str, bytes)) for v in items.ravel()):
-        raise InputError(f"{name} must contain only numbers, got {value!r}")
-    try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be a list of numbers, got {value!r}") from None
-    if arr.ndim != 1:
-        raise InputError(f"{name} must be a flat list of numbers, got shape {arr.shape}")
-    if n is not None and arr.shape != (n,):
-        raise InputError(f"{name} has {arr.size} entries; expected {n} (one per joint)")
-    bad = np.flatnonzero(~np.isfinite(arr))
-    if bad.size:
-        j = int(bad[0])
-        raise InputError(f"{name}[{j}] is not finite ({arr[j]})")
-    if positive and np.any(arr <= 0):
-        j = int(np.flatnonzero(arr <= 0)[0])
-        raise InputError(f"{name}[{j}] must be positive, got {arr[j]:g}")
-    arr.setflags(write=False)
-    return arr
+    """A read-only float vector of shape (n,), finite (and > 0 if ``positive``)."""
+    return finite_array(value, name, ndim=1, size=n, positive=positive)
 
 
 @dataclass(frozen=True, eq=False)

@@ -13,26 +13,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from jerklib.errors import InputError
+from jerklib.validation import finite_array
 
-__all__ = ["DERIVATIVES", "Motion", "finite_array"]
+__all__ = ["DERIVATIVES", "Motion"]
 
 DERIVATIVES = ("q", "dq", "ddq", "dddq")
 """Field names by derivative order: angle (deg), velocity (deg/s), acceleration (deg/s²),
 jerk (deg/s³)."""
-
-
-def finite_array(name: str, value, ndim: int) -> np.ndarray:
-    try:
-        arr = np.array(value, dtype=float)  # a copy
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"{name} must be an array of numbers ({exc})") from None
-    if arr.ndim != ndim:
-        raise InputError(f"{name} must be {ndim}-D, got shape {arr.shape}")
-    bad = np.argwhere(~np.isfinite(arr))
-    if bad.size:
-        raise InputError(f"{name} has a non-finite value at index {tuple(map(int, bad[0]))}")
-    arr.setflags(write=False)
-    return arr
 
 
 @dataclass(frozen=True, eq=False)
@@ -59,7 +46,7 @@ class Motion:
     dddq: np.ndarray
 
     def __post_init__(self) -> None:
-        t = finite_array("motion.t", self.t, 1)
+        t = finite_array(self.t, "motion.t", ndim=1)
         if t.size == 0:
             raise InputError("motion.t is empty; a motion needs at least 1 sample")
         if np.any(np.diff(t) <= 0):
@@ -68,7 +55,7 @@ class Motion:
         object.__setattr__(self, "t", t)
         n = None
         for key in DERIVATIVES:
-            arr = finite_array(f"motion.{key}", getattr(self, key), 2)
+            arr = finite_array(getattr(self, key), f"motion.{key}", ndim=2)
             if arr.shape[0] != t.size:
                 raise InputError(
                     f"motion.{key} has {arr.shape[0]} rows but motion.t has {t.size}"

@@ -36,7 +36,8 @@ import numpy as np
 
 from jerklib.errors import InputError
 from jerklib.kinematics import Robot, fk
-from jerklib.motion import Motion, finite_array
+from jerklib.motion import Motion
+from jerklib.validation import finite_array
 
 __all__ = ["KINDS", "Motion", "record", "record_plan"]
 
@@ -74,7 +75,7 @@ def _check_limits(limits, n: int) -> dict[str, np.ndarray]:
         raise InputError(f"limits has unknown key(s) {unknown}; expected {list(_LIMIT_KEYS)}")
     out = {}
     for key, value in limits.items():
-        arr = finite_array(f"limits.{key}", value, 1)
+        arr = finite_array(value, f"limits.{key}", ndim=1)
         if arr.size != n:
             raise InputError(
                 f"limits.{key} has {arr.size} entries but the motions have {n} joints"
@@ -95,7 +96,7 @@ def _check_convergence(convergence) -> dict[str, np.ndarray]:
     out = {}
     for label, curve in items:
         _check_name(label, "convergence")
-        arr = finite_array(f"convergence[{label!r}]", curve, 1)
+        arr = finite_array(curve, f"convergence[{label!r}]", ndim=1)
         if arr.size == 0:
             raise InputError(f"convergence[{label!r}] is empty")
         out[label] = arr
