@@ -6,17 +6,23 @@ app = marimo.App(width="medium", app_title="04 · Experiment 1: 23 benchmark fun
 
 @app.cell(hide_code=True)
 def _():
-    import dataclasses
-    import json
-
     import marimo as mo
-    import numpy as np
-    import plotly.graph_objects as go
-    from plotly.subplots import make_subplots
 
-    from jerklib.experiments import functions, runner
+    from jerklib.experiments import functions, runner, tables
+    from jerklib.experiments.config import ALGORITHM_ORDER, BenchConfig
+    from jerklib.experiments.results import ExperimentResult
+    from jerklib.outputs.plots import experiment_convergence_figure
 
-    return functions, dataclasses, runner, go, json, make_subplots, mo, np
+    return (
+        ALGORITHM_ORDER,
+        BenchConfig,
+        ExperimentResult,
+        experiment_convergence_figure,
+        functions,
+        mo,
+        runner,
+        tables,
+    )
 
 
 @app.cell(hide_code=True)
@@ -54,32 +60,22 @@ def _(functions, mo):
 
 
 @app.cell(hide_code=True)
-def _(dataclasses, runner, json, mo):
-    bench_path = mo.notebook_dir().parent / "data" / "bench" / "bench.json"
-    bench_doc = json.loads(bench_path.read_text())
-    paper_tables = runner.load_paper_tables()
-    _fields = {f.name for f in dataclasses.fields(runner.PairResult)} - {"paper"}
-    cached_results = [runner.PairResult(**{k: r[k] for k in _fields})
-                      for r in bench_doc["records"]]
-    runner.attach_paper(cached_results, paper_tables)
-    _cfg = {k: tuple(v) if isinstance(v, list) else v for k, v in bench_doc["config"].items()}
-    cached_config = runner.BenchConfig(**_cfg)
-    cached_markdown = runner.to_markdown(
-        cached_config, cached_results, bench_doc["statistics"], paper_tables,
-        bench_doc["meta"].get("command", ""),
-    )
-    return bench_doc, cached_markdown, cached_results, paper_tables
+def _(ExperimentResult, mo, tables):
+    cached = ExperimentResult.read(mo.notebook_dir().parent / "data" / "bench" / "bench.json")
+    paper_tables = tables.load_paper_tables()
+    cached_markdown = cached.to_markdown(paper_tables)
+    return cached, cached_markdown, paper_tables
 
 
 @app.cell(hide_code=True)
-def _(bench_doc, cached_markdown, mo):
+def _(cached, cached_markdown, mo):
     def sections(markdown):
-        """Split ``runner.to_markdown`` output at its ### headings."""
+        """Split ``ExperimentResult.to_markdown`` output at its ### headings."""
         head, *parts = markdown.split("\n### ")
         return head, {p.split("\n", 1)[0]: "### " + p for p in parts}
 
     _head, _parts = sections(cached_markdown)
-    _meta = bench_doc["meta"]
+    _meta = cached.meta
     mo.vstack([
         mo.md(f"## Tables 4–6, Wilcoxon and Friedman: ours beside the paper's\n\n{_head}\n\n"
               f"Cached run: commit `{_meta.get('git_commit')}`, {_meta.get('wall_s')} s on "
@@ -90,10 +86,10 @@ def _(bench_doc, cached_markdown, mo):
 
 
 @app.cell(hide_code=True)
-def _(bench_doc, mo):
-    _fr = bench_doc["statistics"]["friedman"]
+def _(cached, mo):
+    _fr = cached.statistics["friedman"]
     _best = min(_fr["mean_ranks"], key=_fr["mean_ranks"].get)
-    _w = bench_doc["statistics"]["wins"]
+    _w = cached.statistics["wins"]
     mo.md(f"""
     **What the cached run says.** Friedman χ² = {_fr['statistic']:.2f} (p = {_fr['p_value']:.1e}):
     the algorithms differ. By our mean ranks the best is **{_best}**
@@ -116,37 +112,9 @@ def _(functions, mo):
 
 
 @app.cell(hide_code=True)
-def _(functions, go, make_subplots, np):
-    COLORS = {"iwoa-pso": "#d62728", "iwoa": "#ff7f0e", "woa": "#bcbd22", "pso": "#1f77b4",
-              "gwo": "#2ca02c", "mpa": "#9467bd", "hho": "#8c564b"}
-
-    def convergence_grid(records, iters, names, title):
-        """Mean best-so-far minus the known optimum, log scale, one panel per function."""
-        cols = 2
-        rows = max(1, -(-len(names) // cols))
-        fig = make_subplots(rows=rows, cols=cols, subplot_titles=names)
-        for k, name in enumerate(names):
-            opt = functions.get(name).optimum
-            for r in records:
-                if r.function != name:
-                    continue
-                gap = np.maximum(np.asarray(r.curve, dtype=float) - opt, 1e-300)
-                fig.add_trace(go.Scatter(x=iters, y=gap, mode="lines", name=r.algorithm,
-                                         legendgroup=r.algorithm, showlegend=k == 0,
-                                         line=dict(color=COLORS.get(r.algorithm))),
-                              row=k // cols + 1, col=k % cols + 1)
-        fig.update_yaxes(type="log", exponentformat="power")
-        fig.update_xaxes(type="log", title_text="iteration")
-        fig.update_layout(title=title, height=300 * rows + 80, margin=dict(t=70, b=40))
-        return fig
-
-    return (convergence_grid,)
-
-
-@app.cell(hide_code=True)
-def _(bench_doc, cached_results, convergence_grid, curves_ui):
-    convergence_grid(
-        cached_results, bench_doc["curve_iters"], curves_ui.value or ["F1"],
+def _(cached, curves_ui, experiment_convergence_figure):
+    experiment_convergence_figure(
+        cached, curves_ui.value or ["F1"],
         "Figure 3: mean best-so-far − known minimum (20 runs, cached)",
     )
     return
@@ -166,8 +134,8 @@ def _(mo):
 
 
 @app.cell(hide_code=True)
-def _(functions, runner, mo):
-    live_algos = mo.ui.multiselect(list(runner.ALGORITHM_ORDER), value=["iwoa-pso", "pso"],
+def _(ALGORITHM_ORDER, functions, mo):
+    live_algos = mo.ui.multiselect(list(ALGORITHM_ORDER), value=["iwoa-pso", "pso"],
                                    label="algorithms")
     live_funcs = mo.ui.multiselect(functions.NAMES, value=["F1", "F9"], label="functions")
     live_runs = mo.ui.slider(2, 20, step=1, value=5, label="runs", show_value=True)
@@ -180,7 +148,8 @@ def _(functions, runner, mo):
 
 @app.cell(hide_code=True)
 def _(
-    convergence_grid,
+    BenchConfig,
+    experiment_convergence_figure,
     runner,
     live_algos,
     live_button,
@@ -192,24 +161,22 @@ def _(
     sections,
 ):
     mo.stop(not live_button.value, mo.md("*Press **Run the subset** to compute.*"))
-    live_config = runner.BenchConfig(
+    live_config = BenchConfig(
         algorithms=tuple(live_algos.value), functions=tuple(live_funcs.value),
         runs=int(live_runs.value), iters=int(live_iters.value),
     )
     with mo.status.spinner(title="Running the subset ..."):
-        live_results = runner.run_experiment(live_config, jobs=1)
-    runner.attach_paper(live_results, paper_tables)
-    live_stats = runner.statistics(live_results, paper_tables)
-    live_markdown = runner.to_markdown(live_config, live_results, live_stats, paper_tables)
+        live = runner.run_experiment(live_config, jobs=1, paper=paper_tables)
+    live_results = live.records
+    live_markdown = live.to_markdown(paper_tables)
     _head, _parts = sections(live_markdown)
     _wall = sum(r.wall_s for r in live_results)
     mo.vstack([
         mo.md(f"Computed in {_wall:.1f} s.\n\n{_head}"),
         mo.ui.tabs({t.split(":")[0].split(",")[0]: mo.md(x) for t, x in _parts.items()}),
-        convergence_grid(live_results, runner.curve_iterations(live_config.iters),
-                         list(live_config.functions), "Live: mean best-so-far − known minimum"),
+        experiment_convergence_figure(live, title="Live: mean best-so-far − known minimum"),
     ])
-    return live_config, live_markdown, live_results
+    return live, live_config, live_markdown, live_results
 
 
 if __name__ == "__main__":

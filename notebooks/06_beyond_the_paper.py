@@ -16,7 +16,7 @@ def _():
     from jerklib.baselines.spline_family import pareto_front, reference_optimum
     from jerklib.case import load_case
     from jerklib.evaluation import evaluate
-    from jerklib.experiments import functions, runner
+    from jerklib.experiments import functions, tables
     from jerklib.experiments.compare import compare
     from jerklib.kinematics import tool_pose
     from jerklib.objective import TimeJerkObjective
@@ -30,7 +30,7 @@ def _():
         functions,
         compare,
         evaluate,
-        runner,
+        tables,
         json,
         load_case,
         mo,
@@ -267,16 +267,16 @@ def _(functions, mo, re):
 
 
 @app.cell(hide_code=True)
-def _(runner, json, mo):
-    _tables = runner.load_paper_tables()
+def _(tables, json, mo):
+    _tables = tables.load_paper_tables()
     _flagged = [(k, v) for k, v in _tables.items() if v["flag"]]
     _kinds = {}
     for (_fn, _stat, _alg), _v in _flagged:
-        _kinds.setdefault(_v["flag"], []).append(f"{_fn} {_stat} {runner.LABELS[_alg]}")
+        _kinds.setdefault(_v["flag"], []).append(f"{_fn} {_stat} {tables.LABELS[_alg]}")
     _by_alg = {}
     for (_fn, _stat, _alg), _v in _flagged:
         if _v["flag"] not in ("extraction", "suspect"):
-            _by_alg[runner.LABELS[_alg]] = _by_alg.get(runner.LABELS[_alg], 0) + 1
+            _by_alg[tables.LABELS[_alg]] = _by_alg.get(tables.LABELS[_alg], 0) + 1
     _lines = "\n".join(f"* **{k}** ({len(v)}): {', '.join(v)}" for k, v in _kinds.items())
     _bench = json.loads((mo.notebook_dir().parent / "data" / "bench" / "bench.json").read_text())
     _fr = _bench["statistics"]["friedman"]
@@ -295,8 +295,8 @@ def _(runner, json, mo):
     come from the experiment as described; such cells occur in every column, IWOA-PSO's included.
     The printed tables are therefore no reliable target, and the comparison built on them is not
     supported: by the paper's printed means the Friedman order is
-    {" < ".join(runner.LABELS[a] for a in _theirs)}; our rerun of all seven under one
-    protocol (notebook 04) gives {" < ".join(runner.LABELS[a] for a in _ours)}. Together with
+    {" < ".join(tables.LABELS[a] for a in _theirs)}; our rerun of all seven under one
+    protocol (notebook 04) gives {" < ".join(tables.LABELS[a] for a in _ours)}. Together with
     (a)–(d), the trajectory results do not show that IWOA-PSO found a better timing than a
     deterministic solver would: the exact optimum of its own objective is lower than Table 10's.
     """)

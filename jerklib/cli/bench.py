@@ -2,16 +2,25 @@
 
 Writes ``DIR/bench.json`` (every record, convergence curves, statistics), ``DIR/bench.csv`` (one
 row per algorithm and function) and ``DIR/tables.md`` (our Tables 4-6 beside the paper's). The
-experiment logic is in ``jerklib.experiments.runner``.
+experiment logic is in ``jerklib.experiments.runner``; this module adds the command line, the
+progress bar and the checkout's commit to the record's ``meta``.
 """
 
 from __future__ import annotations
 
 import argparse
 import shlex
+import subprocess
+from pathlib import Path
 
+from jerklib.cli.progress import Progress
+from jerklib.errors import InputError
 from jerklib.experiments import functions
-from jerklib.experiments.runner import ALGORITHM_ORDER, BenchConfig, Progress, bench
+from jerklib.experiments.config import ALGORITHM_ORDER, BenchConfig
+from jerklib.experiments.runner import bench
+
+RESULT_PATHS = ("jerklib/optimizers", "jerklib/experiments")
+"""The code the results depend on: local changes there mark the commit ``-dirty``."""
 
 
 def _names(text: str) -> tuple[str, ...]:
@@ -39,16 +48,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the experiment; input errors raise ``ValueError`` (exit status 2)."""
+    """Run the experiment; input errors raise ``InputError`` (exit status 2)."""
     functions = tuple(f.upper() for f in args.functions)
     config = BenchConfig(algorithms=tuple(a.lower() for a in args.algorithms),
                          functions=functions, runs=args.runs, iters=args.iters, pop=args.pop,
                          seed=args.seed)
     if args.jobs is not None and args.jobs < 1:
-        raise ValueError(f"--jobs {args.jobs}; expected --jobs >= 1")
+        raise InputError(f"--jobs {args.jobs}; expected --jobs >= 1")
     command = "jerklib bench " + " ".join(shlex.quote(a) for a in _argv(args))
     progress = Progress(len(config.algorithms) * len(config.functions))
-    bench(config, args.out, jobs=args.jobs, progress=progress, command=command)
+    bench(config, args.out, jobs=args.jobs, progress=progress,
+          meta={"command": command, "git_commit": git_commit()})
     progress.close()
     return 0
 
@@ -66,3 +76,22 @@ def _argv(args: argparse.Namespace) -> list[str]:
     if args.jobs is not None:
         out += ["--jobs", str(args.jobs)]
     return out + ["--out", str(args.out)]
+
+
+def git_commit() -> str | None:
+    """The commit of the checkout jerklib runs from (``-dirty``: local changes to the code the
+    results depend on); ``None`` when it does not run from a git checkout (an installed wheel)
+    or git is missing."""
+    root = Path(__file__).resolve().parents[2]
+    try:
+        def git(*argv: str) -> str:
+            return subprocess.run(["git", *argv], cwd=root, capture_output=True, text=True,
+                                  timeout=5, check=True).stdout.strip()
+
+        if Path(git("rev-parse", "--show-toplevel")).resolve() != root:
+            return None  # e.g. site-packages inside some other repository
+        head = git("rev-parse", "HEAD")
+        dirty = git("status", "--porcelain", "--", *RESULT_PATHS)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return head + ("-dirty" if dirty else "")

@@ -26,18 +26,18 @@ def run(args) -> int:
     case = load_case(args.case)
     algorithms = args.algorithms.split(",") if args.algorithms else None
     result = compare(case, runs=args.runs, algorithms=algorithms)
+    records = [r.to_dict() for r in result.records]
     buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=COLUMNS, extrasaction="ignore", lineterminator="\n")
     writer.writeheader()
-    for rec in result["algorithms"]:
-        writer.writerow(rec)
-    write_outputs(args.out, {"compare.json": json.dumps(result, indent=2) + "\n",
+    writer.writerows(records)
+    write_outputs(args.out, {"compare.json": json.dumps(result.to_dict(), indent=2) + "\n",
                              "compare.csv": buf.getvalue()})
-    ref = result["reference_optimum"]["objective"]
-    print(f"exact optimum {ref:.6g}; {result['runs']} seeds per optimizer")
-    for rec in result["algorithms"]:
-        print(f"  {rec['algorithm']:9s} mean {rec['mean']:.6g}  gap {rec['gap_mean_percent']:7.3f}%"
-              f"  within 0.5%: {rec['within_0_5_percent']}/{result['runs']}  feasible "
-              f"{rec['feasible_fraction']:.0%}  {rec['wall_time_s']:.2f} s")
+    ref = result.reference_optimum.objective
+    print(f"exact optimum {ref:.6g}; {result.runs} seeds per optimizer")
+    for rec in result.records:
+        print(f"  {rec.algorithm:9s} mean {rec.mean:.6g}  gap {rec.gap_mean_percent:7.3f}%"
+              f"  within 0.5%: {rec.within_0_5_percent}/{result.runs}  feasible "
+              f"{rec.feasible_fraction:.0%}  {rec.wall_time_s:.2f} s")
     print(f"wrote {args.out}/compare.json and compare.csv")
     return 0

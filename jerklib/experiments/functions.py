@@ -61,6 +61,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from jerklib.errors import InputError
+
 __all__ = ["NAMES", "KINDS", "BenchmarkFunction", "get", "all_functions"]
 
 KINDS = ("unimodal", "multimodal", "fixed-dimension")
@@ -113,11 +115,11 @@ class BenchmarkFunction:
         if single:
             X = X[None, :]
         if X.ndim != 2:
-            raise ValueError(
+            raise InputError(
                 f"{self.name}: X must have shape (m, {self.dim}) or ({self.dim},); got {X.shape}"
             )
         if X.shape[1] != self.dim:
-            raise ValueError(
+            raise InputError(
                 f"{self.name} takes {self.dim} variables per row but X has {X.shape[1]} "
                 f"columns (shape {X.shape}); expected shape (m, {self.dim})"
             )
@@ -455,14 +457,14 @@ def get(name: str, rng: np.random.Generator | None = None) -> BenchmarkFunction:
 
     Raises
     ------
-    ValueError
+    InputError
         For an unknown name (the message lists the valid ones).
     """
     key = str(name).strip().upper()
     try:
         spec = _SPECS[key]
     except KeyError:
-        raise ValueError(
+        raise InputError(
             f"unknown benchmark function {name!r}; valid: {', '.join(NAMES)}"
         ) from None
     if spec.noisy:

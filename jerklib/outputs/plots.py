@@ -357,3 +357,47 @@ def utilization_figure(utilization_by_name: dict, title: str | None = None) -> g
     fig.update_layout(title=title or "Limit utilization", template=TEMPLATE, height=380,
                       barmode="group", margin=dict(l=60, r=20, t=70, b=40))
     return fig
+
+
+def experiment_convergence_figure(result, functions=None, title: str | None = None) -> go.Figure:
+    """Experiment 1's convergence curves (the paper's Figure 3): mean best-so-far minus the
+    function's known minimum, log-log, one panel per function, one line per algorithm.
+
+    Parameters
+    ----------
+    result : jerklib.experiments.results.ExperimentResult
+        Its ``records`` (``curve`` of shape (len(curve_iters),)) and ``curve_iters``.
+    functions : sequence of str, optional
+        The panels, e.g. ``["F1", "F10"]`` (default: every function of ``result``).
+    title : str, optional
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        Gaps below 1e-300 are drawn at 1e-300 (log axis).
+    """
+    from jerklib.experiments import functions as registry
+
+    colors = {"iwoa-pso": "#d62728", "iwoa": "#ff7f0e", "woa": "#bcbd22", "pso": "#1f77b4",
+              "gwo": "#2ca02c", "mpa": "#9467bd", "hho": "#8c564b"}
+    names = list(dict.fromkeys(r.function for r in result.records)) if functions is None \
+        else list(functions)
+    iters = result.curve_iters
+    cols = 2
+    rows = max(1, -(-len(names) // cols))
+    fig = make_subplots(rows=rows, cols=cols, subplot_titles=names)
+    for k, name in enumerate(names):
+        opt = registry.get(name).optimum
+        for r in result.records:
+            if r.function != name:
+                continue
+            gap = np.maximum(np.asarray(r.curve, dtype=float) - opt, 1e-300)
+            fig.add_trace(go.Scatter(x=iters, y=gap, mode="lines", name=r.algorithm,
+                                     legendgroup=r.algorithm, showlegend=k == 0,
+                                     line=dict(color=colors.get(r.algorithm))),
+                          row=k // cols + 1, col=k % cols + 1)
+    fig.update_yaxes(type="log", exponentformat="power")
+    fig.update_xaxes(type="log", title_text="iteration")
+    fig.update_layout(title=title or "Mean best-so-far − known minimum",
+                      height=300 * rows + 80, margin=dict(t=70, b=40))
+    return fig

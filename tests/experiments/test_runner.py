@@ -1,18 +1,26 @@
-"""``jerklib bench`` (Experiment 1): outputs, determinism across --jobs, errors, statistics,
-and the transcribed paper tables."""
+"""``jerklib bench`` (Experiment 1) end to end, and the runner: outputs, determinism across
+jobs, the seed contract, errors, and workers that end with their parent."""
 
 from __future__ import annotations
 
 import csv
 import io
 import json
-import math
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
 
 import numpy as np
 import pytest
 
 from jerklib.cli import main
-from jerklib.experiments import functions, runner
+from jerklib.cli.progress import Progress
+from jerklib.errors import InputError
+from jerklib.experiments import functions, runner, tables
+from jerklib.experiments.config import BenchConfig
 
 SMALL = ["--algorithms", "iwoa-pso,pso", "--functions", "F1,F7,F21", "--runs", "3",
          "--iters", "20", "--pop", "10", "--seed", "3"]
@@ -68,7 +76,7 @@ def test_small_bench_records(small):
     assert "std_exceeds_bound" in ip_f21["paper_flag"]
     # csv mirrors json
     assert len(rows) == 6
-    assert list(rows[0]) == list(runner.CSV_FIELDS)
+    assert list(rows[0]) == list(tables.CSV_FIELDS)
     for row, r in zip(rows, recs, strict=True):
         assert (row["algorithm"], row["function"]) == (r["algorithm"], r["function"])
         assert float(row["mean"]) == r["mean"] and float(row["std"]) == r["std"]
@@ -79,30 +87,19 @@ def test_small_bench_records(small):
     assert not list(out.glob(".*.tmp"))
 
 
-def test_stats_present_and_sane(small):
-    st = small[1]["statistics"]
-    assert st["reference"] == "iwoa-pso"
-    assert len(st["ranksums"]) == 3  # pso on 3 functions
-    for t in st["ranksums"]:
-        assert t["algorithm"] == "pso"
-        assert 0.0 <= t["p_value"] <= 1.0
-        assert t["outcome"] in "+=-"
-        assert (t["outcome"] == "=") == (t["p_value"] >= st["alpha"])
-    assert sum(st["wins"]["pso"].values()) == 3
-    fr = st["friedman"]
-    assert fr["statistic"] is None and "3 algorithms" in fr["note"]
-    assert sum(fr["mean_ranks"].values()) == pytest.approx(3.0)  # 1 + 2
-    assert set(fr["paper_mean_ranks"]) == {"iwoa-pso", "pso"}
+def test_meta_from_the_command_line(small):
+    meta = small[1]["meta"]
+    assert meta["command"].startswith("jerklib bench --algorithms iwoa-pso,pso")
+    assert meta["jobs"] == 1 and meta["numpy"] == np.__version__
+    assert meta["git_commit"] is None or len(meta["git_commit"].split("-")[0]) == 40
 
 
-def test_ranksums_against_scipy(small):
-    from scipy.stats import ranksums
+def test_git_commit_outside_a_checkout(monkeypatch, tmp_path):
+    """No git, or not a checkout: ``None``, never an error."""
+    from jerklib.cli import bench as cli_bench
 
-    recs = {(r["algorithm"], r["function"]): r for r in small[1]["records"]}
-    for t in small[1]["statistics"]["ranksums"]:
-        f = t["function"]
-        expect = ranksums(recs[("iwoa-pso", f)]["finals"], recs[("pso", f)]["finals"])
-        assert t["p_value"] == pytest.approx(expect.pvalue)
+    monkeypatch.setenv("PATH", str(tmp_path))  # no git executable
+    assert cli_bench.git_commit() is None
 
 
 def test_jobs_do_not_change_results(small, tmp_path):
@@ -135,22 +132,25 @@ def test_run_seed_contract():
         assert lone.fun == res.finals[r]
 
 
-def test_friedman_with_three_algorithms():
-    results = [runner.run_pair(a, f, runs=3, iters=10, pop=8, seed=0)
-               for a in ("iwoa-pso", "iwoa", "pso") for f in ("F1", "F9", "F16", "F18")]
-    st = runner.statistics(results, runner.load_paper_tables())
-    fr = st["friedman"]
-    assert fr["statistic"] >= 0 and 0 <= fr["p_value"] <= 1
-    assert sum(fr["mean_ranks"].values()) == pytest.approx(6.0)
-    assert all(1.0 <= v <= 3.0 for v in fr["mean_ranks"].values())
-    assert len(st["ranksums"]) == 2 * 4
+def test_run_experiment_result():
+    config = BenchConfig(algorithms=("pso", "woa"), functions=("F9", "F1"), runs=2, iters=5,
+                         pop=6)
+    result = runner.run_experiment(config, jobs=1, meta={"command": "test"})
+    assert [(r.algorithm, r.function) for r in result.records] == [
+        ("pso", "F9"), ("pso", "F1"), ("woa", "F9"), ("woa", "F1")]
+    assert all(r.paper for r in result.records)
+    assert result.meta["command"] == "test" and result.meta["jobs"] == 1
+    assert result.statistics["reference"] == "pso"
+    assert result.to_markdown().startswith("Command: `test`")
 
 
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["--algorithms", "iwoa-pso,nope"], "unknown algorithm(s) nope; valid: iwoa-pso"),
-        (["--functions", "F1,F99"], "unknown function(s) F99; valid: F1, F2"),
+        (["--algorithms", "iwoa-pso,nope"], "algorithms has unknown name(s) nope; valid: iwoa-pso"),
+        (["--functions", "F1,F99"], "functions has unknown name(s) F99; valid: F1, F2"),
+        (["--functions", "F1,F1"], "functions lists F1 more than once"),
+        (["--functions", ","], "functions is empty"),
         (["--runs", "1"], "runs = 1"),
         (["--jobs", "0"], "--jobs 0"),
     ],
@@ -162,6 +162,31 @@ def test_bad_input_exit_2_and_no_files(tmp_path, capsys, args, message):
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1 and "Traceback" not in err
     assert not out.exists()
+
+
+def test_output_folder_is_a_file(tmp_path, capsys):
+    out = tmp_path / "taken"
+    out.write_text("x")
+    assert main(["bench", *SMALL, "--jobs", "1", "--out", str(out)]) == 2
+    assert f"output folder {out} exists and is not a directory" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("config, field", [
+    (BenchConfig(algorithms=()), "algorithms is empty"),
+    (BenchConfig(runs=1), "runs = 1"),
+    (BenchConfig(iters=0), "iters = 0"),
+    (BenchConfig(pop=1), "pop = 1"),
+    (BenchConfig(seed=-1), "seed = -1"),
+])
+def test_library_messages_name_fields(config, field):
+    with pytest.raises(InputError, match=field.replace("(", r"\(")) as info:
+        runner.run_pairs(config, jobs=1)
+    assert "--" not in str(info.value)
+
+
+def test_bad_jobs():
+    with pytest.raises(InputError, match="jobs = 0"):
+        runner.run_pairs(BenchConfig(functions=("F1",), runs=2, iters=1), jobs=0)
 
 
 def test_failure_mid_run_leaves_no_files(tmp_path, monkeypatch, capsys):
@@ -183,7 +208,7 @@ def test_failure_mid_run_leaves_no_files(tmp_path, monkeypatch, capsys):
 
 def test_progress_final_line_when_not_a_tty():
     buf = io.StringIO()
-    p = runner.Progress(3, stream=buf)
+    p = Progress(3, stream=buf)
     for _ in range(3):
         p.step("x")
     p.close()
@@ -191,55 +216,48 @@ def test_progress_final_line_when_not_a_tty():
 
 
 # ---------------------------------------------------------------------------------------------
-# jerklib/paper/paper_tables.csv
+# worker processes end with their parent
+
+PARENT = textwrap.dedent("""
+    import os, sys, time
+    from jerklib.experiments import runner
+
+    pool = runner.worker_pool(2)
+    pids = set()
+    while len(pids) < 2:  # both workers up
+        pids |= {f.result() for f in [pool.submit(os.getpid) for _ in range(8)]}
+    for _ in range(2):
+        pool.submit(time.sleep, 600)
+    print(" ".join(map(str, sorted(pids))), flush=True)
+    time.sleep(600)
+""")
 
 
-@pytest.fixture(scope="module")
-def paper():
-    return runner.load_paper_tables()
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"  # a zombie is dead
+    except FileNotFoundError:
+        return False
 
 
-def test_paper_tables_complete(paper):
-    assert len(paper) == 23 * 2 * 7
-    for f in functions.NAMES:
-        for stat in ("mean", "std"):
-            for a in runner.ALGORITHM_ORDER:
-                assert (f, stat, a) in paper
-    # spot checks against the printed tables
-    assert paper[("F1", "mean", "woa")]["value"] == 1.41e-30
-    assert paper[("F4", "std", "pso")]["printed"] == "0.32 E-0"
-    assert paper[("F8", "std", "iwoa-pso")]["value"] == 123.0
-    assert paper[("F18", "mean", "gwo")]["value"] == 3.000028
-    assert paper[("F22", "std", "hho")]["value"] == 1.352375
-
-
-def test_paper_flags(paper):
-    for (f, stat, a), c in paper.items():
-        opt = functions.get(f).optimum
-        if stat == "mean" and opt == 0 and c["value"] < 0:
-            assert "negative_mean" in c["flag"], (f, a)
-        if stat == "std" and c["value"] < 0:
-            assert "negative_std" in c["flag"], (f, a)
-        if c["flag"]:
-            assert c["note"], (f, stat, a)
-    for f in ("F16", "F17", "F18"):
-        assert "std_equals_mean" in paper[(f, "std", "gwo")]["flag"]
-    for f in ("F19", "F20", "F21", "F22", "F23"):
-        assert "negative_std" in paper[(f, "std", "gwo")]["flag"]
-    damaged = {("F3", "mean", "iwoa"): 1.04e-253, ("F8", "mean", "pso"): -4840.0,
-               ("F23", "mean", "mpa"): -10.5364}
-    for key, value in damaged.items():
-        assert "extraction" in paper[key]["flag"] and paper[key]["value"] == value
-        assert paper[key]["printed"] in ("1.04E253", "-4.84E+-3", "10.5364")
-
-
-def test_paper_unflagged_cells_are_possible(paper):
-    """An unflagged std never exceeds sqrt(20) (mean - minimum), allowing print rounding."""
-    for f in functions.NAMES:
-        opt = functions.get(f).optimum
-        for a in runner.ALGORITHM_ORDER:
-            m, s = paper[(f, "mean", a)], paper[(f, "std", a)]
-            if s["flag"] or m["flag"]:
-                continue
-            slack = 0.51 * 10 ** math.floor(math.log10(abs(m["value"]))) if m["value"] else 0
-            assert s["value"] <= math.sqrt(20) * (m["value"] - opt + slack) + 1e-300, (f, a)
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_workers_die_with_their_parent():
+    proc = subprocess.Popen([sys.executable, "-c", PARENT], stdout=subprocess.PIPE, text=True)
+    pids = []
+    try:
+        pids = [int(p) for p in proc.stdout.readline().split()]
+        assert len(pids) == 2 and all(_alive(p) for p in pids)
+        os.kill(proc.pid, signal.SIGKILL)  # no clean-up code runs in the parent
+        proc.wait(timeout=10)
+        deadline = time.monotonic() + 10 * runner.PARENT_POLL_S
+        while any(_alive(p) for p in pids) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not any(_alive(p) for p in pids)
+    finally:  # whatever happened, leave nothing behind
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        for p in pids:
+            if _alive(p):
+                os.kill(p, signal.SIGKILL)

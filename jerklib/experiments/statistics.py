@@ -1,0 +1,109 @@
+"""The statistics of Experiment 1: Wilcoxon rank-sum tests, the Friedman test and mean ranks.
+
+- Wilcoxon rank-sum test (``scipy.stats.ranksums``) of the reference (IWOA-PSO) against each
+  peer per function, on the final values of the runs. Outcome ``"+"`` when the reference is
+  significantly better (p < `ALPHA` and its rank sum is the smaller), ``"-"`` when
+  significantly worse, ``"="`` otherwise.
+- Friedman test over the functions (``scipy.stats.friedmanchisquare``) on the mean final values,
+  with mean ranks (``scipy.stats.rankdata``, ties averaged) after rounding to 10 significant
+  digits, so that differences at round-off level (e.g. all algorithms at -1.0316284535 on F16)
+  count as ties.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+from scipy import stats
+
+if TYPE_CHECKING:
+    from jerklib.experiments.results import PairResult
+
+__all__ = ["ALPHA", "REFERENCE", "experiment_statistics", "mean_ranks"]
+
+REFERENCE = "iwoa-pso"
+ALPHA = 0.05
+
+
+def _round_sig(x: float, digits: int = 10) -> float:
+    if x == 0 or not math.isfinite(x):
+        return x
+    return round(x, digits - 1 - int(math.floor(math.log10(abs(x)))))
+
+
+def mean_ranks(table: dict[str, dict[str, float]], algorithms: Sequence[str],
+               functions: Sequence[str]) -> dict[str, float]:
+    """Mean Friedman rank of each algorithm over `functions` (rank 1 = smallest mean).
+
+    Parameters
+    ----------
+    table : dict
+        ``table[algorithm][function]`` = mean final value.
+    algorithms, functions : sequence of str
+
+    Returns
+    -------
+    dict
+        ``algorithm -> mean rank``, in the order of `algorithms`.
+    """
+    M = np.array([[_round_sig(table[a][f]) for a in algorithms] for f in functions])
+    R = stats.rankdata(M, axis=1)  # (functions, algorithms)
+    return {a: float(r) for a, r in zip(algorithms, R.mean(axis=0), strict=True)}
+
+
+def experiment_statistics(records: Sequence[PairResult], paper: dict | None = None) -> dict:
+    """Wilcoxon rank-sum tests against the reference and the Friedman test.
+
+    Parameters
+    ----------
+    records : sequence of PairResult
+        Every (algorithm, function) pair of an algorithms x functions grid.
+    paper : dict, optional
+        The paper's tables (``jerklib.experiments.tables.load_paper_tables``); adds the mean ranks
+        of the paper's printed means (``friedman.paper_mean_ranks``).
+
+    Returns
+    -------
+    dict
+        ``{"alpha", "reference", "ranksums": [...], "wins": {...}, "friedman": {...}}``.
+    """
+    algorithms = list(dict.fromkeys(r.algorithm for r in records))
+    functions = list(dict.fromkeys(r.function for r in records))
+    by = {(r.algorithm, r.function): r for r in records}
+    ref = REFERENCE if REFERENCE in algorithms else algorithms[0]
+    rs, wins = [], {}
+    for a in algorithms:
+        if a == ref:
+            continue
+        count = {"+": 0, "=": 0, "-": 0}
+        for f in functions:
+            x, y = np.array(by[(ref, f)].finals), np.array(by[(a, f)].finals)
+            res = stats.ranksums(x, y)
+            p = float(res.pvalue)
+            z = float(res.statistic)
+            if not math.isfinite(p):  # identical constant samples
+                p, z = 1.0, 0.0
+            outcome = "=" if p >= ALPHA else ("+" if z < 0 else "-")
+            count[outcome] += 1
+            rs.append({"function": f, "algorithm": a, "statistic": z, "p_value": p,
+                       "outcome": outcome})
+        wins[a] = count
+    means = {a: {f: by[(a, f)].mean for f in functions} for a in algorithms}
+    fried: dict = {"functions": functions, "mean_ranks": mean_ranks(means, algorithms, functions)}
+    if len(algorithms) >= 3 and len(functions) >= 2:
+        M = np.array([[_round_sig(means[a][f]) for f in functions] for a in algorithms])
+        res = stats.friedmanchisquare(*M)
+        fried["statistic"] = float(res.statistic) if math.isfinite(res.statistic) else None
+        fried["p_value"] = float(res.pvalue) if math.isfinite(res.pvalue) else None
+    else:
+        fried["statistic"] = fried["p_value"] = None
+        fried["note"] = "the Friedman test needs at least 3 algorithms and 2 functions"
+    if paper:
+        have = [a for a in algorithms if all((f, "mean", a) in paper for f in functions)]
+        if have:
+            pm = {a: {f: paper[(f, "mean", a)]["value"] for f in functions} for a in have}
+            fried["paper_mean_ranks"] = mean_ranks(pm, have, functions)
+    return {"alpha": ALPHA, "reference": ref, "ranksums": rs, "wins": wins, "friedman": fried}

@@ -1,0 +1,177 @@
+"""The paper's printed Tables 4-6 and the renderings of Experiment 1: ``bench.csv`` and
+``tables.md`` (our Tables 4-6 beside the paper's, Wilcoxon and Friedman summaries).
+
+The printed tables are package data (``jerklib.paper.TABLES_FILE``, i.e.
+``jerklib/paper/paper_tables.csv``), so `load_paper_tables` works from an installed wheel.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+from jerklib.experiments import functions as registry
+from jerklib.experiments.statistics import ALPHA
+from jerklib.paper import TABLES_FILE
+
+if TYPE_CHECKING:
+    from jerklib.experiments.config import BenchConfig
+    from jerklib.experiments.results import PairResult
+
+__all__ = ["CSV_FIELDS", "LABELS", "TABLES", "load_paper_tables", "to_csv", "to_markdown"]
+
+LABELS = {"iwoa-pso": "IWOA-PSO", "iwoa": "IWOA", "woa": "WOA", "pso": "PSO", "gwo": "GWO",
+          "mpa": "MPA", "hho": "HHO"}
+"""The algorithms' names as printed in the paper."""
+TABLES = (
+    ("Table 4", "unimodal functions", registry.NAMES[0:7]),
+    ("Table 5", "multimodal functions", registry.NAMES[7:13]),
+    ("Table 6", "fixed-dimension multimodal functions", registry.NAMES[13:23]),
+)
+CSV_FIELDS = ("algorithm", "function", "mean", "std", "best", "worst", "median", "paper_mean",
+              "paper_std", "paper_flag", "ranksum_p", "ranksum_outcome", "nfev", "wall_s",
+              "finals")
+
+
+def load_paper_tables(path: str | os.PathLike = TABLES_FILE) -> dict[tuple[str, str, str], dict]:
+    """Read the paper's Tables 4-6 (default ``jerklib.paper.TABLES_FILE``).
+
+    Returns
+    -------
+    dict
+        ``(function, statistic, algorithm) -> {"value": float, "printed": str, "flag": str,
+        "note": str}`` with statistic ``"mean"`` or ``"std"``.
+    """
+    table = {}
+    with open(path, newline="", encoding="utf-8") as fh:
+        for row in csv.DictReader(fh):
+            table[(row["function"], row["statistic"], row["algorithm"])] = {
+                "value": float(row["value"]), "printed": row["printed"],
+                "flag": row["flag"], "note": row["note"],
+            }
+    return table
+
+
+def to_csv(records: Sequence[PairResult], stats_: dict) -> str:
+    """The ``bench.csv`` text: one row per pair; ``finals`` is space-separated."""
+    p = {(d["algorithm"], d["function"]): d for d in stats_["ranksums"]}
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=CSV_FIELDS, lineterminator="\n")
+    w.writeheader()
+    for r in records:
+        t = p.get((r.algorithm, r.function), {})
+        w.writerow({
+            "algorithm": r.algorithm, "function": r.function, "mean": repr(r.mean),
+            "std": repr(r.std), "best": repr(r.best), "worst": repr(r.worst),
+            "median": repr(r.median),
+            "paper_mean": repr(r.paper["paper_mean"]) if r.paper else "",
+            "paper_std": repr(r.paper["paper_std"]) if r.paper else "",
+            "paper_flag": r.paper.get("paper_flag", ""),
+            "ranksum_p": repr(t["p_value"]) if t else "",
+            "ranksum_outcome": t.get("outcome", ""), "nfev": r.nfev,
+            "wall_s": f"{r.wall_s:.3f}", "finals": " ".join(repr(v) for v in r.finals),
+        })
+    return buf.getvalue()
+
+
+def _fmt(x: float | None, function: str) -> str:
+    if x is None or not math.isfinite(x):
+        return str(x)
+    if x == 0:
+        return "0"
+    if function in registry.NAMES[13:]:
+        return f"{x:.7g}"
+    return f"{x:.3e}"
+
+
+def to_markdown(config: BenchConfig, records: Sequence[PairResult], stats_: dict,
+                paper: dict, command: str = "") -> str:
+    """``tables.md``: our Tables 4-6 beside the paper's, Wilcoxon and Friedman summaries."""
+    algorithms = list(dict.fromkeys(r.algorithm for r in records))
+    functions = list(dict.fromkeys(r.function for r in records))
+    by = {(r.algorithm, r.function): r for r in records}
+    lines = [
+        f"Runs: {config.runs} per pair, {config.iters} iterations, population {config.pop}, "
+        f"seed {config.seed}. Std with ddof = 1. Each function has two rows per statistic: "
+        "**ours** and the paper's printed value (⚠ = flagged in `jerklib/paper/paper_tables.csv`, "
+        "see the notes below each table).",
+        "",
+    ]
+    if command:
+        lines[0:0] = [f"Command: `{command}`", ""]
+    head = "| Function | Stat | Source | " + " | ".join(LABELS.get(a, a) for a in algorithms) + " |"
+    sep = "|" + "---|" * (3 + len(algorithms))
+    for title, what, names in TABLES:
+        names = [f for f in names if f in functions]
+        if not names:
+            continue
+        lines += [f"### {title}: {what}", "", head, sep]
+        notes = []
+        for f in names:
+            opt = registry.get(f).optimum
+            for stat in ("mean", "std"):
+                ours = [_fmt(getattr(by[(a, f)], stat), f) for a in algorithms]
+                label = f"{f} (min {opt:.6g})" if stat == "mean" else ""
+                lines.append(f"| {label} | {stat.capitalize()} | ours | " + " | ".join(ours) + " |")
+                cells = []
+                for a in algorithms:
+                    c = paper.get((f, stat, a))
+                    if c is None:
+                        cells.append("—")
+                        continue
+                    mark = ""
+                    if c["flag"]:
+                        notes.append(f"- {f} {stat} {LABELS.get(a, a)} `{c['printed']}`: "
+                                     f"{c['flag']} — {c['note']}")
+                        mark = f" ⚠{len(notes)}"
+                    cells.append(f"{c['printed']}{mark}")
+                lines.append("| | | paper | " + " | ".join(cells) + " |")
+        lines.append("")
+        if notes:
+            lines += ["Flagged paper cells:", ""]
+            lines += [f"{i}. {n[2:]}" for i, n in enumerate(notes, 1)]
+            lines.append("")
+    # Wilcoxon
+    ref = stats_["reference"]
+    peers = [a for a in algorithms if a != ref]
+    if peers:
+        lines += [
+            f"### Wilcoxon rank-sum test, {LABELS.get(ref, ref)} against each peer",
+            "",
+            f"p-values of `scipy.stats.ranksums` on the {config.runs} final values; "
+            f"+ / − : {LABELS.get(ref, ref)} significantly better / worse (p < {ALPHA}), "
+            "= : no significant difference.",
+            "",
+            "| Function | " + " | ".join(LABELS.get(a, a) for a in peers) + " |",
+            "|" + "---|" * (1 + len(peers)),
+        ]
+        p = {(d["function"], d["algorithm"]): d for d in stats_["ranksums"]}
+        for f in functions:
+            lines.append(f"| {f} | " + " | ".join(
+                f"{p[(f, a)]['p_value']:.2e} {p[(f, a)]['outcome']}" for a in peers) + " |")
+        w = stats_["wins"]
+        lines.append("| +/=/− | " + " | ".join(
+            f"{w[a]['+']}/{w[a]['=']}/{w[a]['-']}" for a in peers) + " |")
+        lines.append("")
+    fr = stats_["friedman"]
+    lines += ["### Friedman mean ranks over the functions (1 = best)", ""]
+    if fr.get("statistic") is not None:
+        lines += [f"Friedman chi-square = {fr['statistic']:.3f}, p = {fr['p_value']:.2e} "
+                  f"({len(functions)} functions, {len(algorithms)} algorithms).", ""]
+    elif fr.get("note"):
+        lines += [f"Friedman test: not computed ({fr['note']}).", ""]
+    lines += ["| Source | " + " | ".join(LABELS.get(a, a) for a in algorithms) + " |",
+              "|" + "---|" * (1 + len(algorithms)),
+              "| ours | " + " | ".join(f"{fr['mean_ranks'][a]:.2f}" for a in algorithms) + " |"]
+    if "paper_mean_ranks" in fr:
+        pr = fr["paper_mean_ranks"]
+        lines.append("| paper (printed means) | " + " | ".join(
+            f"{pr[a]:.2f}" if a in pr else "—" for a in algorithms) + " |")
+        lines += ["", "The paper's ranks use its printed means as read (flagged cells included, "
+                  "extraction damage repaired as in `jerklib/paper/paper_tables.csv`)."]
+    lines.append("")
+    return "\n".join(lines)
