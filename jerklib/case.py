@@ -6,7 +6,7 @@ millimetres throughout::
     name = "..."
     [robot]        # optional; standard DH: a, alpha, d, offset (mm, deg)
     [path]         # via_points (n+1 rows x N joints, deg); optional start_velocity,
-                   # start_acceleration, end_velocity, end_acceleration (N each, deg/s, deg/s^2)
+                   # start_acceleration, end_velocity, end_acceleration (N each, deg/s, deg/s²)
                    # and reference_intervals (n, s): the unoptimized timing to compare against.
                    # Or, with a [robot], tool_poses (n+1 rows of x, y, z in mm and extrinsic
                    # x-y-z Euler angles in deg) and ik_seed (N, deg): the via points are then
@@ -278,7 +278,7 @@ _SCHEMA = {
         "tool_poses",
         "ik_seed",
     },
-    "limits": {"velocity", "acceleration", "jerk"},
+    "limits": set(KINDS),
     "objective": {"k_t", "k_j", "elastic", "penalty", "interval_bounds"},
 }
 _OPTIMIZER_KEYS = {"algorithm", "population", "iterations", "seed"}

@@ -19,11 +19,7 @@ FEASIBILITY_RTOL = 1e-12  # rounding allowance of the exact check (relative to t
 
 def feasibility(m: Metrics, case: Case) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """Exact limits check of a batch: ``(feasible (B,), utilization {kind: (B, N)})``."""
-    util = {
-        "velocity": m.max_velocity / case.limits.velocity,
-        "acceleration": m.max_acceleration / case.limits.acceleration,
-        "jerk": m.max_jerk / case.limits.jerk,
-    }
+    util = {kind: getattr(m, f"max_{kind}") / case.limits.of(kind) for kind in KINDS}
     worst = np.maximum(np.maximum(util["velocity"], util["acceleration"]), util["jerk"])
     return worst.max(axis=-1) <= 1 + FEASIBILITY_RTOL, util
 

@@ -31,7 +31,7 @@ class Motion:
     t : array_like, shape (M,)
         Sample times, seconds, strictly increasing.
     q, dq, ddq, dddq : array_like, shape (M, N)
-        Joint angles (deg), velocities (deg/s), accelerations (deg/s^2), jerks (deg/s^3).
+        Joint angles (deg), velocities (deg/s), accelerations (deg/s²), jerks (deg/s³).
 
     Raises
     ------

@@ -62,9 +62,7 @@ class TimeJerkObjective:
         lo, hi = self.weights.interval_bounds
         self.lower = np.full(case.n_intervals, lo)
         self.upper = np.full(case.n_intervals, hi)
-        self._limits = np.stack(
-            [case.limits.velocity, case.limits.acceleration, case.limits.jerk]
-        )  # (3, N)
+        self._limits = case.limits.stacked()  # (3, N)
         self._penalty = np.asarray(self.weights.penalty, dtype=float)
 
     def terms(self, intervals) -> ObjectiveTerms:

@@ -82,9 +82,8 @@ class PlanResult:
     def infeasibility_message(self) -> str:
         kind, j, u = self.evaluation.binding()
         m = self.evaluation.metrics
-        value = {"velocity": m.max_velocity, "acceleration": m.max_acceleration,
-                 "jerk": m.max_jerk}[kind][j]
-        limit = getattr(self.case.limits, kind)[j]
+        value = getattr(m, f"max_{kind}")[j]
+        limit = self.case.limits.of(kind)[j]
         lo, hi = self.weights.interval_bounds
         return (
             f"the limits cannot be met within interval_bounds [{lo:g}, {hi:g}] s: the best "
@@ -165,7 +164,8 @@ def plan(case: Case) -> PlanResult:
                    **params)
     wall = time.perf_counter() - t0
     if not np.isfinite(res.fun):
-        raise InputError("the objective was not finite anywhere the optimizer looked")
+        raise InputError("the objective was not finite anywhere the optimizer looked (check the "
+                         "case's limits and interval_bounds)")
     h, scale = make_feasible(case, res.x)
     within = bool(np.all(h <= obj.upper * (1 + 1e-12)))
     if not within:

@@ -41,9 +41,7 @@ class _Batched:
     def __init__(self, obj: TimeJerkObjective, cost):
         self.obj = obj
         self.cost = cost  # (terms, H) -> (B,)
-        self.limits = np.concatenate(
-            [obj.case.limits.velocity, obj.case.limits.acceleration, obj.case.limits.jerk]
-        )
+        self.limits = obj.case.limits.stacked().ravel()
         self._x = None
 
     def _eval(self, x):

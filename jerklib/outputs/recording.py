@@ -36,6 +36,7 @@ import numpy as np
 
 from jerklib.errors import InputError
 from jerklib.kinematics import Robot, fk
+from jerklib.limits import KINDS as KINDS_LIMITED
 from jerklib.motion import Motion
 from jerklib.validation import finite_array
 
@@ -44,7 +45,7 @@ __all__ = ["KINDS", "Motion", "record", "record_plan"]
 # Motion field -> entity name, and the derivative symbol used in series names.
 KINDS = {"q": "position", "dq": "velocity", "ddq": "acceleration", "dddq": "jerk"}
 _PRIME = {"q": "", "dq": "'", "ddq": "''", "dddq": "'''"}
-_LIMIT_KEYS = ("velocity", "acceleration", "jerk")
+_LIMIT_KEYS = KINDS_LIMITED
 _NAME_RE = re.compile(r"^[A-Za-z0-9_.\-]+$")
 # Joint colours (Tableau 10), limits grey.
 _PALETTE = [
