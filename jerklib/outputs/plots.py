@@ -238,15 +238,16 @@ def tool_path_figure(robot: Robot, q_by_name: dict, via_points=None,
     return fig
 
 
-def pareto_figure(pareto: dict, points: dict | None = None, title: str | None = None,
+def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
                   log_y: bool = True) -> go.Figure:
     """Total time against mean squared jerk: the front and individual timings marked.
 
     Parameters
     ----------
-    pareto : dict
-        ``total_time`` and ``mean_jerk_squared``, sequences of equal length (s,
-        deg²/s⁶ = Σ_j ∫ q_j'''² dt / T), as returned by ``jerklib.baselines.pareto_front``.
+    pareto : jerklib.baselines.ParetoFront
+        Its ``total_time`` and ``mean_jerk_squared``, arrays of equal length (s,
+        deg²/s⁶ = Σ_j ∫ q_j'''² dt / T), as returned by
+        ``jerklib.baselines.spline_family.pareto_front``.
     points : dict of str to (float, float), optional
         Named (T, Σ∫q'''²/T) points to mark (our plan, the paper's Table 10, baselines).
     title : str, optional
@@ -257,8 +258,8 @@ def pareto_figure(pareto: dict, points: dict | None = None, title: str | None = 
     -------
     plotly.graph_objects.Figure
     """
-    T = np.asarray(pareto["total_time"], dtype=float)
-    J = np.asarray(pareto["mean_jerk_squared"], dtype=float)
+    T = np.asarray(pareto.total_time, dtype=float)
+    J = np.asarray(pareto.mean_jerk_squared, dtype=float)
     if T.shape != J.shape or T.ndim != 1:
         raise ValueError(f"pareto total_time and mean_jerk_squared differ: {T.shape}, {J.shape}")
     fig = go.Figure(go.Scatter(
