@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from jerklib.errors import InputError
 from jerklib.experiments import functions
 from jerklib.experiments.functions import NAMES, get
 
@@ -284,14 +285,14 @@ def test_shapes(name):
 @pytest.mark.parametrize("name", NAMES)
 def test_wrong_column_count(name):
     f = get(name)
-    with pytest.raises(ValueError, match=rf"{name} takes {f.dim} variables.*has {f.dim + 1}"):
+    with pytest.raises(InputError, match=rf"{name} takes {f.dim} variables.*has {f.dim + 1}"):
         f(np.zeros((4, f.dim + 1)))
-    with pytest.raises(ValueError, match="must have shape"):
+    with pytest.raises(InputError, match="must have shape"):
         f(np.zeros((2, 2, f.dim)))
 
 
 def test_unknown_name():
-    with pytest.raises(ValueError, match="unknown benchmark function 'F24'.*F1, F2"):
+    with pytest.raises(InputError, match="unknown benchmark function 'F24'.*F1, F2"):
         get("F24")
     assert get("f3") is get("F3")
 
