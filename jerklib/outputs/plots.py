@@ -402,3 +402,242 @@ def experiment_convergence_figure(result, functions=None, title: str | None = No
     fig.update_layout(title=title or "Mean best-so-far − known minimum",
                       height=300 * rows + 80, margin=dict(t=70, b=40))
     return fig
+
+
+PLAN_FIGURE_TITLES = {
+    "angle": "Figure 9: joint angles after optimization (°)",
+    "velocity": "Figure 10: joint velocities after optimization (°/s)",
+    "acceleration": "Figure 11: joint accelerations after optimization (°/s²)",
+    "jerk": "Figure 12: joint jerks after optimization (°/s³)",
+}
+
+
+def plan_figures(case, result, before=None) -> dict[str, go.Figure]:
+    """Every figure of one plan: what notebook 05 shows after each slider move.
+
+    Parameters
+    ----------
+    case : jerklib.case.Case
+    result : jerklib.planning.PlanResult
+    before : jerklib.evaluation.Evaluation, optional
+        The unoptimized timing, overlaid on every joint figure and the tool path.
+
+    Returns
+    -------
+    dict of str to plotly.graph_objects.Figure
+        ``angle``, ``velocity``, ``acceleration``, ``jerk`` (the paper's Figures 9-12 with the
+        Table 9 limits), ``path`` (Figure 4, when the case has a robot) and ``convergence``.
+    """
+    samples = {}
+    if before is not None:
+        samples[f"unoptimized ({before.metrics.total_time:g} s)"] = motion_samples(
+            before.trajectory)
+    label = result.settings.algorithm.upper()
+    samples[label] = motion_samples(result.evaluation.trajectory)
+    limits = case.limits.as_dict()
+    figures = {
+        kind: joint_derivative_figure(
+            {name: (m.t, m.of(KIND_INDEX[kind])) for name, m in samples.items()}, kind,
+            limits.get(kind), title=title)
+        for kind, title in PLAN_FIGURE_TITLES.items()
+    }
+    if case.robot is not None:
+        figures["path"] = tool_path_figure(
+            case.robot, {name: m.q for name, m in samples.items()}, case.via_points,
+            title="Figure 4: tool path in Cartesian space (FK of the joint trajectories, mm)")
+    figures["convergence"] = convergence_figure({f"{label} best so far": result.optimizer.history},
+                                                title="Convergence of this run")
+    return figures
+
+
+def basis_figure(knots, degree: int = 5, breaks=None, title: str | None = None) -> go.Figure:
+    """The B-spline basis functions of a knot vector (Eq. (3)) and their sum.
+
+    Parameters
+    ----------
+    knots : array_like, shape (K,)
+        The full knot vector (end knots repeated ``degree + 1`` times), s.
+    degree : int
+    breaks : array_like, optional
+        Distinct knots to mark with vertical lines (the via-point times).
+    title : str, optional
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        One line per basis function N_{i,degree} (scipy's Cox-de Boor,
+        ``BSpline.design_matrix``) on 400 points, and their sum (1 on the whole span).
+    """
+    from scipy.interpolate import BSpline
+
+    t = np.asarray(knots, dtype=float)
+    x = np.linspace(t[degree], t[-degree - 1], 400)
+    basis = BSpline.design_matrix(x, t, degree, extrapolate=False).toarray()
+    fig = go.Figure()
+    for i in range(basis.shape[1]):
+        fig.add_trace(go.Scatter(x=x, y=basis[:, i], mode="lines", name=f"N{i},{degree}",
+                                 line=dict(color=COLORS[i % len(COLORS)])))
+    fig.add_trace(go.Scatter(x=x, y=basis.sum(axis=1), mode="lines", name="Σ N (= 1)",
+                             line=dict(color="black", dash="dot")))
+    shapes = [dict(type="line", xref="x", x0=float(b), x1=float(b), yref="paper", y0=0, y1=1,
+                   line=dict(color="#bbbbbb", width=1)) for b in np.atleast_1d(
+                       breaks if breaks is not None else [])]
+    fig.update_layout(title=title or f"The degree-{degree} B-spline basis", shapes=shapes,
+                      template=TEMPLATE, xaxis_title="t (s)", height=360,
+                      margin=dict(l=60, r=20, t=50, b=40))
+    return fig
+
+
+def elastic_sweep_figure(elastic, total_time, printed: float | None = None,
+                         title: str | None = None) -> go.Figure:
+    """The exact optimum's total time against the elastic coefficient ∂ (log x axis).
+
+    Parameters
+    ----------
+    elastic, total_time : array_like, shape (E,)
+        As in ``jerklib.paper.checks.elastic_sweep(...).values``.
+    printed : float, optional
+        The paper's total time, drawn as a dotted line.
+    title : str, optional
+    """
+    fig = go.Figure(go.Scatter(x=np.asarray(elastic, dtype=float),
+                               y=np.asarray(total_time, dtype=float), mode="lines+markers",
+                               name="exact optimum T"))
+    if printed is not None:
+        fig.add_hline(y=printed, line_dash="dot", annotation_text=f"paper: {printed:g} s")
+    fig.update_layout(xaxis_type="log", xaxis_title="∂ (elastic coefficient)",
+                      yaxis_title="T (s)", template=TEMPLATE,
+                      title=title or "Optimal total time against ∂", height=340,
+                      margin=dict(l=60, r=20, t=50, b=40))
+    return fig
+
+
+def inertia_figure(t_max: int, k: float, others=(0.1, 0.2, 0.4, 0.6, 1.0, 2.0),
+                   band=(0.4, 0.9), title: str | None = None) -> go.Figure:
+    """Eq. (19)'s inertia weight w(t) = exp(-(t/t_max)^k) (the paper's Figure 1), PSO's Eq. (8).
+
+    Parameters
+    ----------
+    t_max : int
+    k : float
+        Drawn thick; ``others`` thin and dotted.
+    others : sequence of float
+    band : (float, float), optional
+        Shaded: the range the paper says w stays in.
+    title : str, optional
+    """
+    from jerklib.optimizers.iwoa import inertia
+    from jerklib.optimizers.pso import inertia as pso_inertia
+
+    t = np.linspace(0, t_max, t_max + 1)
+    fig = go.Figure()
+    for kk in others:
+        fig.add_trace(go.Scatter(x=t, y=inertia(t, t_max, kk), mode="lines", name=f"k = {kk:g}",
+                                 line=dict(width=1, dash="dot")))
+    fig.add_trace(go.Scatter(x=t, y=inertia(t, t_max, k), mode="lines", name=f"k = {k:g}",
+                             line=dict(width=4, color="black")))
+    fig.add_trace(go.Scatter(x=t, y=pso_inertia(t, t_max, 0.9, 0.4), mode="lines",
+                             name="PSO w, Eq. (8)", line=dict(color="grey")))
+    if band is not None:
+        fig.add_hrect(y0=band[0], y1=band[1], fillcolor="green", opacity=0.07, line_width=0)
+    fig.update_layout(title=title or f"Figure 1: w(t) = exp(-(t/t_max)^k), t_max = {t_max}",
+                      xaxis_title="iteration t", yaxis_title="w", template=TEMPLATE, height=380,
+                      margin=dict(l=60, r=20, t=50, b=40))
+    return fig
+
+
+def threshold_figure(t_max: int, title: str | None = None) -> go.Figure:
+    """Eq. (18)'s adaptive threshold p'(t) = 1 - log10(1 + 9 t/t_max) against a straight line."""
+    from jerklib.optimizers.iwoa import threshold
+
+    t = np.linspace(0, t_max, t_max + 1)
+    fig = go.Figure(go.Scatter(x=t, y=threshold(t, t_max), mode="lines", name="p′ (Eq. 18)"))
+    fig.add_trace(go.Scatter(x=[0, t_max], y=[1, 0], mode="lines", name="linear",
+                             line=dict(dash="dot", color="grey")))
+    fig.update_layout(title=title or "Eq. (18): p′(t)", xaxis_title="iteration t",
+                      template=TEMPLATE, height=380, margin=dict(l=60, r=20, t=50, b=40))
+    return fig
+
+
+def crossover_figure(x, y, u: float, r: float, p_c: float, title: str | None = None) -> go.Figure:
+    """Eq. (21)'s arithmetic crossover of two 2-D parents (``iwoa_pso.crossover``).
+
+    Parameters
+    ----------
+    x, y : array_like, shape (2,)
+        The parents.
+    u : float
+        The uniform draw: the pair crosses over when ``u < p_c``.
+    r : float
+        Eq. (21)'s weight.
+    p_c : float
+    title : str, optional
+    """
+    from jerklib.optimizers.iwoa_pso import crossover
+
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    cx, cy = crossover(x[None, None], y[None, None], np.array([[u]]), np.array([[r]]), p_c)
+    cx, cy = cx[0, 0], cy[0, 0]
+    crossed = u < p_c
+    fig = go.Figure()
+    fig.add_trace(go.Scatter(x=[x[0], y[0]], y=[x[1], y[1]], mode="lines+markers+text",
+                             text=["parent x", "parent y"], textposition="top center",
+                             marker=dict(size=12), name="parents"))
+    fig.add_trace(go.Scatter(x=[cx[0], cy[0]], y=[cx[1], cy[1]], mode="markers+text",
+                             text=["child x′", "child y′"], textposition="bottom center",
+                             marker=dict(size=12, symbol="x", color="red"), name="children"))
+    lo = np.minimum(x, y) - 1
+    hi = np.maximum(x, y) + 1
+    fig.update_layout(
+        title=title or f"Eq. (21): u = {u:.2f} {'<' if crossed else '≥'} P_c = {p_c:.2f} → "
+                       f"{'crossed over' if crossed else 'parents pass unchanged'}",
+        template=TEMPLATE, height=340, xaxis=dict(range=[lo[0], hi[0]]),
+        yaxis=dict(range=[lo[1], hi[1]], scaleanchor="x"), margin=dict(l=60, r=20, t=50, b=40),
+    )
+    return fig
+
+
+def population_figure(function, population, best_x=None, title: str | None = None,
+                      grid: int = 120) -> go.Figure:
+    """A population on the contour map of a 2-D benchmark function, log10(f − f* + 1e-3).
+
+    Parameters
+    ----------
+    function : jerklib.experiments.functions.BenchmarkFunction
+        Two-dimensional; its bounds, optimum and minimiser are used.
+    population : array_like, shape (pop, 2)
+    best_x : array_like, shape (2,), optional
+        The best point so far, marked.
+    title : str, optional
+    grid : int
+        Contour grid points per axis.
+    """
+    if function.dim != 2:
+        raise ValueError(f"{function.name} has dimension {function.dim}; expected 2")
+    gx = np.linspace(function.lower[0], function.upper[0], grid)
+    gy = np.linspace(function.lower[1], function.upper[1], grid)
+    GX, GY = np.meshgrid(gx, gy)
+    Z = np.asarray(function(np.column_stack([GX.ravel(), GY.ravel()]))).reshape(GX.shape)
+    fig = go.Figure(go.Contour(x=gx, y=gy, z=np.log10(Z - function.optimum + 1e-3),
+                               colorscale="Viridis", contours=dict(coloring="heatmap"),
+                               colorbar=dict(title="log₁₀(f − f*)"), name="f"))
+    P = np.asarray(population, dtype=float)
+    fig.add_trace(go.Scatter(x=P[:, 0], y=P[:, 1], mode="markers", name="population",
+                             marker=dict(color="white", size=8, line=dict(color="black",
+                                                                          width=1))))
+    if best_x is not None:
+        fig.add_trace(go.Scatter(x=[best_x[0]], y=[best_x[1]], mode="markers",
+                                 name="best so far",
+                                 marker=dict(color="red", size=14, symbol="star")))
+    m = np.asarray(function.minimizer, dtype=float).reshape(-1, 2)
+    fig.add_trace(go.Scatter(x=m[:, 0], y=m[:, 1], mode="markers", name="known minimiser",
+                             marker=dict(color="orange", size=12, symbol="x")))
+    fig.update_layout(title=title or f"{function.name} ({function.title})", template=TEMPLATE,
+                      height=520, margin=dict(l=60, r=20, t=50, b=40),
+                      legend=dict(orientation="h", y=-0.12))
+    return fig
+
+
+__all__ += ["PLAN_FIGURE_TITLES", "basis_figure", "crossover_figure", "elastic_sweep_figure",
+            "inertia_figure", "plan_figures", "population_figure", "threshold_figure"]
