@@ -10,14 +10,16 @@ def _():
     import numpy as np
 
     from jerklib import paper
+    from jerklib.baselines import run_baselines
     from jerklib.case import load_case
     from jerklib.evaluation import evaluate
     from jerklib.outputs import plots
-    from jerklib.outputs.assemble import baselines_for, recording_for
+    from jerklib.outputs.recording import record_plan
+    from jerklib.paper import checks
     from jerklib.planning import plan, settings_with
 
     return (
-        baselines_for,
+        checks,
         evaluate,
         load_case,
         mo,
@@ -25,7 +27,8 @@ def _():
         paper,
         plan,
         plots,
-        recording_for,
+        record_plan,
+        run_baselines,
         settings_with,
     )
 
@@ -92,58 +95,39 @@ def _(mo):
     return iters_ui, k_t_ui, k_ui, pop_ui, seed_ui
 
 
-@app.cell(hide_code=True)
-def _(
-    before,
-    case,
-    iters_ui,
-    k_t_ui,
-    k_ui,
-    plan,
-    plots,
-    pop_ui,
-    seed_ui,
-    settings_with,
-):
-    # the compute cell timed in docs/performance.md ("Notebook 05: re-plan on slider move")
+@app.cell
+def _(before, case, iters_ui, k_t_ui, k_ui, plan, plots, pop_ui, seed_ui, settings_with):
+    # the compute cell timed by benchmarks/bench_replan.py (docs/performance.md)
     run_case = settings_with(case, k_t=k_t_ui.value, population=int(pop_ui.value),
                              iterations=int(iters_ui.value), seed=int(seed_ui.value),
                              params={"k": k_ui.value})
     result = plan(run_case)
-    _samples = {"unoptimized (30 s)": plots.motion_samples(before.trajectory),
-                "IWOA-PSO": plots.motion_samples(result.evaluation.trajectory)}
-    _limits = {"angle": None, "velocity": case.limits.velocity,
-               "acceleration": case.limits.acceleration, "jerk": case.limits.jerk}
-    _titles = {"angle": "Figure 9: joint angles after optimization (°)",
-               "velocity": "Figure 10: joint velocities after optimization (°/s)",
-               "acceleration": "Figure 11: joint accelerations after optimization (°/s²)",
-               "jerk": "Figure 12: joint jerks after optimization (°/s³)"}
-    joint_figures = {
-        kind: plots.joint_derivative_figure(
-            {name: (m.t, m.of(plots.KIND_INDEX[kind])) for name, m in _samples.items()},
-            kind, _limits[kind], title=_titles[kind])
-        for kind in _titles
-    }
-    path_figure = plots.tool_path_figure(
-        case.robot, {name: m.q for name, m in _samples.items()}, case.via_points,
-        title="Figure 4: tool path in Cartesian space (FK of the joint trajectories, mm)")
-    convergence = plots.convergence_figure(
-        {"IWOA-PSO best so far": result.optimizer.history}, title="Convergence of this run")
-    return convergence, joint_figures, path_figure, result, run_case
+    figures = plots.plan_figures(case, result, before)
+    return figures, result, run_case
+
+
+@app.cell
+def _(case, checks):
+    total_check = checks.table10_total()
+    jerk_after_check = checks.max_jerk_after(case)
+    position_check = checks.eq22_position(case)
+    return jerk_after_check, position_check, total_check
 
 
 @app.cell(hide_code=True)
-def _(mo, np, paper, result):
+def _(jerk_after_check, mo, np, paper, result, total_check):
     _h = result.evaluation.intervals
     _rows = [{"interval": f"t{i + 1}", "before (s)": float(paper.TABLE10_BEFORE[i]),
               "paper after (s)": float(paper.TABLE10_AFTER[i]), "ours after (s)": round(float(_h[i]), 3)}
-             for i in range(5)]
+             for i in range(_h.size)]
     _rows.append({"interval": "total", "before (s)": float(paper.TABLE10_BEFORE.sum()),
-                  "paper after (s)": f"{paper.TABLE10_TOTAL_PRINTED} printed ({paper.TABLE10_AFTER.sum():.2f} summed)",
+                  "paper after (s)": f"{total_check.values['printed_total']} printed "
+                                     f"({total_check.values['sum']:.2f} summed)",
                   "ours after (s)": round(float(_h.sum()), 3)})
     _m = result.evaluation.metrics
     _w = result.weights
     _status = ("all limits met" if result.feasible else result.infeasibility_message())
+    _after = jerk_after_check.values
     mo.vstack([
         mo.md(f"""
     ### Table 10: ours beside the paper's
@@ -156,51 +140,54 @@ def _(mo, np, paper, result):
         mo.ui.table(_rows, selection=None, pagination=False, show_download=False, show_search=False),
         mo.md(f"""
     Maximum |jerk| after optimization, ours: `{np.round(_m.max_jerk, 3).tolist()}` °/s³.
-    The paper prints `{paper.MAX_JERK_AFTER_PRINTED.tolist()}` — which are the maxima of the
-    *unoptimized* 30 s trajectory (notebook 06) — and "before" `{paper.MAX_JERK_BEFORE_PRINTED.tolist()}`.
+    The paper prints `{_after['printed']}`, which are the maxima of the *unoptimized* 30 s
+    trajectory, `{np.round(_after['unoptimized_30s'], 3).tolist()}` (`jerklib.paper.checks`,
+    notebook 06), and "before" `{paper.MAX_JERK_BEFORE_PRINTED.tolist()}`.
     """),
     ])
     return
 
 
 @app.cell(hide_code=True)
-def _(mo, path_figure):
+def _(figures, mo, position_check):
+    _p = position_check.values
     mo.vstack([
-        path_figure,
+        figures["path"],
         mo.md("The tool path depends on the timing: the joint splines bend differently between "
-              "the same via points. Note Eq. (22)'s tool position at P5 has z = 13.9 mm where FK "
-              "of Table 7 gives about 210.9 mm (notebook 06)."),
+              f"the same via points. Note Eq. (22)'s tool position at P5 has z = "
+              f"{_p['printed_mm'][2]:.1f} mm where FK of Table 7 gives {_p['fk_mm'][2]:.1f} mm "
+              "(notebook 06)."),
     ])
     return
 
 
 @app.cell(hide_code=True)
-def _(joint_figures):
-    joint_figures["angle"]
+def _(figures):
+    figures["angle"]
     return
 
 
 @app.cell(hide_code=True)
-def _(joint_figures):
-    joint_figures["velocity"]
+def _(figures):
+    figures["velocity"]
     return
 
 
 @app.cell(hide_code=True)
-def _(joint_figures):
-    joint_figures["acceleration"]
+def _(figures):
+    figures["acceleration"]
     return
 
 
 @app.cell(hide_code=True)
-def _(joint_figures):
-    joint_figures["jerk"]
+def _(figures):
+    figures["jerk"]
     return
 
 
 @app.cell(hide_code=True)
-def _(convergence):
-    convergence
+def _(figures):
+    figures["convergence"]
     return
 
 
@@ -209,7 +196,7 @@ def _(mo):
     mo.md(r"""
     ## Baselines side by side
 
-    `jerklib.outputs.baselines_for`: the exact optimum of Eq. (1) (SLSQP), the minimum time within
+    `jerklib.baselines.run_baselines`: the exact optimum of Eq. (1) (SLSQP), the minimum time within
     the spline family, TOPP-RA (velocity and acceleration limits only: its jerk is unbounded),
     Ruckig (stopping at every via point), the paper's Table 10 timing, and the Pareto front.
     About 2 s, so it runs only on demand, for the current plan.
@@ -224,11 +211,11 @@ def _(mo):
     return (baselines_button,)
 
 
-@app.cell(hide_code=True)
-def _(baselines_button, baselines_for, mo, result, run_case):
+@app.cell
+def _(baselines_button, mo, result, run_baselines, run_case):
     if baselines_button.value:
         with mo.status.spinner(title="TOPP-RA, Ruckig, SLSQP ..."):
-            baselines = baselines_for(run_case, result)
+            baselines = run_baselines(run_case, result)
     else:
         baselines = None
     return (baselines,)
@@ -236,31 +223,32 @@ def _(baselines_button, baselines_for, mo, result, run_case):
 
 @app.cell(hide_code=True)
 def _(baselines, mo, np, result):
+    _LABELS = {"reference_optimum": "exact optimum of Eq. (1) (SLSQP)",
+               "min_time": "minimum time, all limits (spline family)",
+               "toppra": "TOPP-RA (v, a limits only)",
+               "ruckig": "Ruckig (stops at each via point)",
+               "paper_table10": "paper's Table 10 timing"}
+
+    def _row(label, b):
+        return {"timing": label, "T (s)": round(float(b.total_time), 3),
+                "max |jerk| (°/s³)": np.round(b.max_jerk, 2).tolist(),
+                "Σ∫q‴²dt/T": round(float(b.mean_jerk_squared), 2), "feasible": bool(b.feasible)}
+
     def _table():
-        s = baselines["summary"]
-        labels = {"reference_optimum": "exact optimum of Eq. (1) (SLSQP)",
-                  "min_time": "minimum time, all limits (spline family)",
-                  "toppra": "TOPP-RA (v, a limits only)",
-                  "ruckig": "Ruckig (stops at each via point)",
-                  "paper_table10": "paper's Table 10 timing"}
-        rows = [{"timing": "IWOA-PSO (this plan)",
-                 "T (s)": round(float(result.evaluation.metrics.total_time), 3),
-                 "max |jerk| (°/s³)": np.round(result.evaluation.metrics.max_jerk, 2).tolist(),
-                 "Σ∫q'''²dt/T": round(float(result.evaluation.metrics.jerk_squared_integral.sum()
-                                            / result.evaluation.metrics.total_time), 2),
-                 "feasible": result.feasible}]
-        for key, label in labels.items():
-            if key in s:
-                b = s[key]
-                rows.append({"timing": label, "T (s)": round(float(b["total_time"]), 3),
-                             "max |jerk| (°/s³)": np.round(b["max_jerk"], 2).tolist(),
-                             "Σ∫q'''²dt/T": round(float(b["mean_jerk_squared"]), 2),
-                             "feasible": b["feasible"]})
-        gap = s["reference_optimum"]["gap_percent"]
+        ev = result.evaluation
+        rows = [{"timing": "IWOA-PSO (this plan)", "T (s)": round(float(ev.metrics.total_time), 3),
+                 "max |jerk| (°/s³)": np.round(ev.metrics.max_jerk, 2).tolist(),
+                 "Σ∫q‴²dt/T": round(ev.mean_jerk_squared, 2), "feasible": result.feasible}]
+        rows += [_row(label, baselines.get(key)) for key, label in _LABELS.items()
+                 if baselines.get(key) is not None]
+        ref = baselines.get("reference_optimum")
+        text = (f"IWOA-PSO is {ref.details['gap_percent']:.3f}% above the exact optimum of "
+                "Eq. (1)." if ref is not None else "")
+        text += "".join(f"\n\n*{key} failed: {why}*" for key, why in baselines.failures.items())
         return mo.vstack([
             mo.ui.table(rows, selection=None, pagination=False, show_download=False,
                         show_search=False),
-            mo.md(f"IWOA-PSO is {gap:.3f}% above the exact optimum of Eq. (1)."),
+            mo.md(text),
         ])
 
     _table() if baselines is not None else mo.md(
@@ -269,10 +257,10 @@ def _(baselines, mo, np, result):
 
 
 @app.cell(hide_code=True)
-def _(baselines, before, mo, recording_for, result, run_case):
+def _(baselines, before, mo, record_plan, result, run_case):
     _root = mo.notebook_dir().parent
     rrd_path = _root / "out" / "notebooks" / "05_case_study.rrd"
-    recording_for(rrd_path, run_case, result, before, baselines)
+    record_plan(rrd_path, run_case, result, before, baselines)
     _shown = rrd_path.relative_to(_root)
     mo.md(f"""
     ## Rerun recording
