@@ -8,24 +8,24 @@ from pathlib import Path
 
 import pytest
 import rerun as rr
-from conftest import PAPER_CASE
 
-from jerklib.case import load_case
+from jerklib.baselines import Baselines
+from jerklib.baselines.external import toppra_baseline
 from jerklib.evaluation import evaluate
-from jerklib.outputs.assemble import baselines_for, recording_for
+from jerklib.outputs.recording import record_plan
 from jerklib.planning import plan, settings_with
 
 KINDS = ("position", "velocity", "acceleration", "jerk")
 
 
 @pytest.fixture(scope="module")
-def recorded(tmp_path_factory):
-    case = settings_with(load_case(PAPER_CASE), iterations=20)
+def recorded(tmp_path_factory, case):
+    case = settings_with(case, iterations=20)
     result = plan(case)
     before = evaluate(case, case.reference_intervals)
-    baselines = baselines_for(case, result)
+    baselines = Baselines(entries={"toppra": toppra_baseline(case)})  # the one recorded
     path = tmp_path_factory.mktemp("rec") / "recording.rrd"
-    recording_for(path, case, result, before, baselines, rate=50)
+    assert record_plan(path, case, result, before, baselines, rate=50) == path
     return path, case, result, before, baselines
 
 
@@ -55,7 +55,7 @@ def test_plan_recording_entities_and_counts(recorded):
         + [f"/toppra/joints/q1/{k}_limit" for k in ("velocity", "acceleration", "jerk")]
     )
     # TOPP-RA's 1 kHz motion is thinned to about the recording rate
-    duration = baselines["summary"]["toppra"]["total_time"]
+    duration = baselines.get("toppra").total_time
     assert abs(rows["/toppra/joints/q1/velocity"] - duration * 50) < 5
     assert rows["/convergence/best"] == 20
 

@@ -16,8 +16,9 @@ rr = pytest.importorskip("rerun")
 
 from jerklib.errors import JerklibError  # noqa: E402
 from jerklib.kinematics import Robot, fk  # noqa: E402
+from jerklib.motion import Motion  # noqa: E402
 from jerklib.outputs import recording  # noqa: E402
-from jerklib.outputs.recording import KINDS, Motion, record  # noqa: E402
+from jerklib.outputs.recording import KINDS, record  # noqa: E402
 
 M, N = 50, 3
 ROBOT = Robot(a=[100.0, 80.0, 40.0], alpha=[90.0, 0.0, 0.0], d=[120.0, 0.0, 0.0], name="toy")
@@ -194,7 +195,7 @@ def test_error_while_logging_leaves_no_file(tmp_path, monkeypatch):
         (dict(limits={"velocity": [1.0, 2.0]}), "limits.velocity has 2 entries"),
         (dict(limits={"speed": [1.0] * 3}), "unknown key"),
         (dict(limits={"jerk": [1.0, -1.0, 1.0]}), "must be positive"),
-        (dict(convergence=[1.0, np.nan]), "non-finite"),
+        (dict(convergence=[1.0, np.nan]), r"convergence\['best'\]\[1\] is not finite \(nan\)"),
         (dict(convergence=np.ones((2, 2))), "must be 1-D"),
         (dict(max_arm_frames=0), "max_arm_frames"),
     ],
@@ -223,7 +224,7 @@ def test_mixed_joint_counts_rejected(tmp_path):
         (dict(q=np.zeros(3)), "motion.q must be 2-D"),
         (
             dict(dddq=np.full((3, 2), np.inf)),
-            r"motion.dddq has a non-finite value at index \(0, 0\)",
+            r"motion.dddq\[0, 0\] is not finite \(inf\)",
         ),
     ],
 )

@@ -1,0 +1,93 @@
+"""The plotly figures (jerklib.outputs.plots): decimation, joint curves, tool path, Pareto front,
+convergence and utilization."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from jerklib.baselines import ParetoFront
+from jerklib.baselines.external import toppra_baseline
+from jerklib.evaluation import evaluate
+from jerklib.motion import Motion
+from jerklib.outputs.plots import (
+    MAX_POINTS,
+    convergence_figure,
+    decimate,
+    joint_derivative_figure,
+    motion_samples,
+    pareto_figure,
+    tool_path_figure,
+    utilization_figure,
+)
+from jerklib.paper import TABLE10_AFTER
+
+
+@pytest.fixture(scope="module")
+def timings(case):
+    return evaluate(case, case.reference_intervals), evaluate(case, TABLE10_AFTER)
+
+
+def test_decimate_keeps_peaks_and_ends():
+    t = np.linspace(0, 10, 10_001)
+    y = np.sin(t)
+    y[4321] = 50.0
+    tt, yy = decimate(t, y, 600)
+    assert tt.size <= 600 and tt[0] == 0 and tt[-1] == 10
+    assert yy.max() == 50.0 and np.all(np.diff(tt) > 0)
+    t2, y2 = decimate(t[:10], y[:10])
+    assert t2.size == 10
+    with pytest.raises(ValueError):
+        decimate(t, y[:-1])
+
+
+def test_motion_samples(timings):
+    before, _ = timings
+    m = motion_samples(before.trajectory)
+    assert isinstance(m, Motion) and m.t.size <= MAX_POINTS + 1
+    assert m.t[0] == 0 and np.isclose(m.t[-1], 30.0) and m.derivatives.shape == (4, m.t.size, 6)
+
+
+def test_joint_derivative_figure(case, timings):
+    _, table10 = timings
+    tp = toppra_baseline(case).motion
+    m = table10.trajectory.sample(1000.0)
+    motions = {"ours": (m.t, m.dddq), "toppra": (tp.t, tp.dddq)}
+    fig = joint_derivative_figure(motions, "jerk", limits=case.limits.jerk, hidden={"toppra"})
+    lines = [tr for tr in fig.data if tr.x is not None and tr.x[0] is not None]
+    assert len(lines) == 2 * 6
+    assert all(len(tr.x) <= MAX_POINTS for tr in lines)
+    assert {tr.visible for tr in lines if tr.name == "toppra"} == {"legendonly"}
+    assert sum(1 for s in fig.layout.shapes) == 2 * 6  # +-limit per joint
+    assert "deg/s³" in fig.layout.yaxis.title.text and fig.layout.xaxis4.title.text == "t (s)"
+    with pytest.raises(ValueError, match="kind"):
+        joint_derivative_figure(motions, "snap")
+    with pytest.raises(ValueError, match="limits"):
+        joint_derivative_figure(motions, "jerk", limits=[1, 2])
+
+
+def test_other_figures(case, timings):
+    before, table10 = timings
+    fig = tool_path_figure(case.robot, {"ours": table10.trajectory.sample(50).q},
+                           via_points=case.via_points)
+    assert [tr.name for tr in fig.data] == ["ours", "arm at start", "arm at end", "via points"]
+    np.testing.assert_allclose(fig.data[3].x[-1], 327.5, atol=0.1)  # Eq. (22), mm
+    front = ParetoFront(total_time=np.array([14.0, 20.0, 30.0]),
+                        mean_jerk_squared=np.array([900.0, 160.0, 29.0]),
+                        intervals=np.ones((3, 5)), wall_time_s=0.1)
+    fig = pareto_figure(front, {"paper": (table10.metrics.total_time,
+                                          table10.mean_jerk_squared)})
+    assert fig.layout.yaxis.type == "log" and len(fig.data) == 2
+    np.testing.assert_array_equal(fig.data[0].x, front.total_time)
+    fig = convergence_figure({"a": [120.0, 100.0, 98.0]}, reference=97.0)
+    assert fig.layout.yaxis.type == "log"
+    assert convergence_figure({"a": [-1.0, -2.0]}).layout.yaxis.type == "linear"
+    fig = utilization_figure({"before": before.utilization, "after": table10.utilization})
+    assert len(fig.data) == 6
+
+
+def test_numerical_core_does_not_import_plotly():
+    code = ("import sys, jerklib, jerklib.planning, jerklib.evaluation, "
+            "jerklib.baselines.spline_family; assert 'plotly' not in sys.modules, 'plotly imported'")
+    subprocess.run([sys.executable, "-c", code], check=True)
