@@ -7,41 +7,34 @@ app = marimo.App(width="medium", app_title="06 · Beyond the paper: Pareto front
 @app.cell(hide_code=True)
 def _():
     import json
-    import re
 
     import marimo as mo
     import numpy as np
 
-    from jerklib import paper
+    from jerklib.baselines import run_baselines
     from jerklib.baselines.spline_family import pareto_front, reference_optimum
     from jerklib.case import load_case
     from jerklib.evaluation import evaluate
-    from jerklib.experiments import functions, tables
+    from jerklib.experiments import tables
     from jerklib.experiments.compare import compare
-    from jerklib.kinematics import tool_pose
-    from jerklib.objective import TimeJerkObjective
     from jerklib.outputs import plots
-    from jerklib.outputs.assemble import baselines_for
+    from jerklib.paper import checks
     from jerklib.planning import plan
 
     return (
-        TimeJerkObjective,
-        baselines_for,
-        functions,
+        checks,
         compare,
         evaluate,
-        tables,
         json,
         load_case,
         mo,
         np,
-        paper,
         pareto_front,
         plan,
         plots,
-        re,
         reference_optimum,
-        tool_pose,
+        run_baselines,
+        tables,
     )
 
 
@@ -52,19 +45,18 @@ def _(mo):
 
     1. the time–jerk **Pareto front** the weighted sum of Eq. (1) picks one point of;
     2. the seven optimizers on the **trajectory problem itself**, against its exact optimum;
-    3. the paper's **inconsistencies**, each shown by computation.
+    3. the paper's **inconsistencies**, each shown by computation (`jerklib.paper.checks`).
     """)
     return
 
 
-@app.cell(hide_code=True)
-def _(evaluate, load_case, mo, paper, plan, reference_optimum):
+@app.cell
+def _(evaluate, load_case, mo, plan, reference_optimum):
     case = load_case(mo.notebook_dir().parent / "data" / "paper_case.toml")
     optimum = reference_optimum(case)
     ours = plan(case)
     before = evaluate(case, case.reference_intervals)
-    table10 = evaluate(case, paper.TABLE10_AFTER)
-    return before, case, optimum, ours, table10
+    return before, case, optimum, ours
 
 
 @app.cell(hide_code=True)
@@ -72,58 +64,78 @@ def _(mo):
     mo.md(r"""
     ## 1. The Pareto front: total time against mean squared jerk
 
-    `jerklib.baselines.pareto_front` minimises $\sum_j\int\dddot q_j^2\,dt/T$ at fixed $T$ with every
-    Table 9 limit held (ε-constraint sweep, SLSQP), from the minimum feasible time to 30 s. Every
-    timing of this spline family lies on or above the curve. The exact optimum of Eq. (1) and our
-    IWOA-PSO plan sit on it; the paper's Table 10 timing sits above it.
+    `jerklib.baselines.spline_family.pareto_front` minimises $\sum_j\int\dddot q_j^2\,dt/T$ at
+    fixed $T$ with every Table 9 limit held (ε-constraint sweep, SLSQP), from the minimum feasible
+    time to 30 s. Every timing of this spline family lies on or above the curve. The exact optimum
+    of Eq. (1) and our IWOA-PSO plan sit on it; the paper's Table 10 timing sits above it.
     """)
     return
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(case, pareto_front):
     front = pareto_front(case)
     return (front,)
 
 
+@app.cell
+def _(case, checks, front, optimum, ours):
+    # every check of the paper's numbers shown below, computed once by the library
+    paper_checks = {c.key: c for c in [
+        checks.table10_total(),
+        checks.table10_optimality(case, reference=optimum, front=front),
+        checks.iwoa_pso_result(case, result=ours, reference=optimum),
+        checks.max_speed_30s(case),
+        checks.max_jerk_after(case),
+        checks.max_jerk_before(case),
+        checks.eq22_position(case),
+        checks.eq22_rotation(case),
+        checks.eq4_rows(case),
+        checks.eq5_matrix(case),
+        checks.eq19_inertia(),
+        checks.elastic_sweep(case, known={case.objective.elastic: optimum}),
+        checks.table2_corrections(),
+        checks.tables_flagged(),
+    ]}
+    return (paper_checks,)
+
+
 @app.cell(hide_code=True)
 def _(mo):
-    ext_button = mo.ui.run_button(label="Add TOPP-RA and Ruckig (≈ 2 s)")
+    ext_button = mo.ui.run_button(label="Add TOPP-RA and Ruckig (≈ 3 s)")
     ext_button
     return (ext_button,)
 
 
-@app.cell(hide_code=True)
-def _(baselines_for, case, ext_button, mo, ours):
+@app.cell
+def _(case, ext_button, mo, ours, run_baselines):
     if ext_button.value:
         with mo.status.spinner(title="TOPP-RA, Ruckig ..."):
-            external = baselines_for(case, ours)["summary"]
+            external = run_baselines(case, ours)
     else:
         external = None
     return (external,)
 
 
 @app.cell(hide_code=True)
-def _(before, external, front, mo, optimum, ours, plots, table10):
-    def _mj(ev):
-        m = ev.metrics
-        return float(m.total_time), float(m.jerk_squared_integral.sum() / m.total_time)
-
+def _(before, external, front, mo, optimum, ours, paper_checks, plots):
+    _t10 = paper_checks["table10_optimality"].values
     _points = {
-        "exact optimum of Eq. (1)": (optimum["total_time"], optimum["mean_jerk_squared"]),
-        "IWOA-PSO (ours, 30 × 100)": _mj(ours.evaluation),
-        "paper's Table 10": _mj(table10),
-        "unoptimized 30 s": _mj(before),
+        "exact optimum of Eq. (1)": (optimum.total_time, optimum.mean_jerk_squared),
+        "IWOA-PSO (ours, 30 × 100)": (ours.evaluation.metrics.total_time,
+                                      ours.evaluation.mean_jerk_squared),
+        "paper's Table 10": (_t10["total_time"], _t10["mean_jerk_squared"]),
+        "unoptimized 30 s": (before.metrics.total_time, before.mean_jerk_squared),
     }
     if external is not None:
         for _key, _label in (("toppra", "TOPP-RA (v, a only)"), ("ruckig", "Ruckig (stops)")):
-            if _key in external:
-                _points[_label] = (external[_key]["total_time"],
-                                   external[_key]["mean_jerk_squared"])
+            _b = external.get(_key)
+            if _b is not None:
+                _points[_label] = (_b.total_time, _b.mean_jerk_squared)
     mo.vstack([
         plots.pareto_figure(front, _points, title="Time against jerk (all Table 9 limits held on the front)"),
-        mo.md(f"Front computed in {front['wall_time_s']:.1f} s: minimum feasible time "
-              f"{front['total_time'][0]:.2f} s. "
+        mo.md(f"Front computed in {front.wall_time_s:.1f} s: minimum feasible time "
+              f"{front.total_time[0]:.2f} s. "
               + ("TOPP-RA's jerk is a finite-difference estimate of a piecewise-constant "
                  "acceleration, so it is huge: it is the time lower bound for the path, not a "
                  "smooth motion." if external is not None else
@@ -153,80 +165,86 @@ def _(mo):
     return compare_button, runs_ui
 
 
-@app.cell(hide_code=True)
-def _(case, compare, compare_button, mo, np, optimum, runs_ui):
+@app.cell
+def _(case, compare, compare_button, mo, optimum, runs_ui):
     mo.stop(not compare_button.value, mo.md("*Press the button to run the comparison.*"))
     with mo.status.spinner(title="Seven optimizers ..."):
         comparison = compare(case, runs=int(runs_ui.value), reference=optimum)
-    _rows = [{"algorithm": r["algorithm"], "mean f": round(r["mean"], 4),
-              "best f": round(r["best"], 4), "worst f": round(r["worst"], 4),
-              "mean gap (%)": round(r["gap_mean_percent"], 3),
-              "best gap (%)": round(r["gap_best_percent"], 3),
-              "runs within 0.5%": r["within_0_5_percent"],
-              "feasible as found": f"{r['feasible_fraction']:.0%}",
-              "mean T (s)": round(float(np.mean(r["total_time"])), 3),
-              "wall (s)": round(r["wall_time_s"], 2)} for r in comparison["algorithms"]]
-    mo.vstack([
-        mo.md(f"Exact optimum f* = {comparison['reference_optimum']['objective']:.4f} "
-              f"(T = {comparison['reference_optimum']['total_time']:.3f} s); "
-              f"{comparison['runs']} seeds, {comparison['population']} × {comparison['iterations']}."),
-        mo.ui.table(_rows, selection=None, pagination=False, show_download=False, show_search=False),
-    ])
     return (comparison,)
 
 
 @app.cell(hide_code=True)
-def _(mo):
-    mo.md(r"""
+def _(comparison, mo, np):
+    _rows = [{"algorithm": r.algorithm, "mean f": round(r.mean, 4),
+              "best f": round(r.best, 4), "worst f": round(r.worst, 4),
+              "mean gap (%)": round(r.gap_mean_percent, 3),
+              "best gap (%)": round(r.gap_best_percent, 3),
+              "runs within 0.5%": r.within_0_5_percent,
+              "feasible as found": f"{r.feasible_fraction:.0%}",
+              "mean T (s)": round(float(np.mean(r.total_time)), 3),
+              "wall (s)": round(r.wall_time_s, 2)} for r in comparison.records]
+    _ref = comparison.reference_optimum
+    mo.vstack([
+        mo.md(f"Exact optimum f* = {_ref.objective:.4f} (T = {_ref.total_time:.3f} s); "
+              f"{comparison.runs} seeds, {comparison.population} × {comparison.iterations}."),
+        mo.ui.table(_rows, selection=None, pagination=False, show_download=False, show_search=False),
+    ])
+    return
+
+
+@app.cell(hide_code=True)
+def _(checks, mo, paper_checks):
+    mo.md(f"""
     ## 3. The paper's inconsistencies, computed
+
+    Each row is one check of `jerklib.paper.checks` (the same records the HTML report and
+    `docs/findings.md` show); the details follow.
+
+    {checks.to_markdown(paper_checks.values())}
     """)
     return
 
 
 @app.cell(hide_code=True)
-def _(TimeJerkObjective, case, mo, paper, pareto_front, table10):
-    _T = float(paper.TABLE10_AFTER.sum())
-    _same_T = pareto_front(case, points=2, t_max=_T)
-    _best_J = _same_T["mean_jerk_squared"][-1]
-    _m = table10.metrics
-    _J = float(_m.jerk_squared_integral.sum() / _m.total_time)
-    _f = TimeJerkObjective(case)
+def _(mo, paper_checks):
+    _total = paper_checks["table10_total"].values
+    _opt = paper_checks["table10_optimality"].values
     mo.md(f"""
     **(a) Table 10 does not add up.** Its optimized intervals
-    `{paper.TABLE10_AFTER.tolist()}` sum to **{_T:.2f} s**; the table prints
-    {paper.TABLE10_TOTAL_PRINTED} s (and the text's "10.15 s shorter" uses 19.85).
+    `{_total['intervals']}` sum to **{_total['sum']:.2f} s**; the table prints
+    {_total['printed_total']} s (and the text's "10.15 s shorter" uses 19.85).
 
     **(b) Table 10's intervals are not optimal for Eq. (1).** Evaluated exactly they give
-    Σ∫q'''²dt/T = **{_J:.1f}** °²/s⁶ (Eq. (1) = {float(_f(paper.TABLE10_AFTER[None])[0]):.3f} with
-    ∂ = 0.3). At the same total time {_same_T['total_time'][-1]:.2f} s the best allocation
-    reaches **{_best_J:.1f}** ({100 * (1 - _best_J / _J):.0f}% less jerk), with every limit held:
-    the paper's IWOA-PSO result is not the optimum of its own objective, whatever ∂ is (the time
-    term is the same at equal T).
+    Σ∫q'''²dt/T = **{_opt['mean_jerk_squared']:.1f}** °²/s⁶ (Eq. (1) = {_opt['objective']:.3f}
+    with ∂ = {_opt['elastic']:g}). At the same total time {_opt['total_time']:.2f} s the best
+    allocation reaches **{_opt['best_mean_jerk_squared_same_T']:.1f}**
+    ({_opt['percent_less_jerk']:.0f}% less jerk), with every limit held: the paper's IWOA-PSO
+    result is not the optimum of its own objective, whatever ∂ is (the time term is the same at
+    equal T). The exact optimum is f = {_opt['optimum_objective']:.3f} at
+    T = {_opt['optimum_total_time']:.3f} s.
     """)
     return
 
 
 @app.cell(hide_code=True)
-def _(before, mo, np, paper, table10):
-    _mj30 = before.metrics.max_jerk
-    _mj10 = table10.metrics.max_jerk
+def _(mo, paper_checks):
+    _after = paper_checks["max_jerk_after"]
+    _before = paper_checks["max_jerk_before"]
+    _a, _b = _after.values, _before.values
     _rows = [{"joint": j + 1,
-              "paper 'after'": float(paper.MAX_JERK_AFTER_PRINTED[j]),
-              "ours, unoptimized 30 s": round(float(_mj30[j]), 3),
-              "paper 'before'": float(paper.MAX_JERK_BEFORE_PRINTED[j]),
-              "ours, Table 10 timing": round(float(_mj10[j]), 3)} for j in range(6)]
-    _d_after = np.abs(paper.MAX_JERK_AFTER_PRINTED - _mj30)
+              "paper 'after'": _a["printed"][j],
+              "ours, unoptimized 30 s": round(_a["unoptimized_30s"][j], 3),
+              "paper 'before'": _b["printed"][j],
+              "ours, Table 10 timing": round(_a["table10"][j], 3)}
+             for j in range(len(_a["printed"]))]
     mo.vstack([
         mo.md(f"""
     **(c) The "after optimization" maximum jerks are those of the unoptimized trajectory.**
-    The paper's "after" figures agree with the maxima of the *30 s, unoptimized* spline to
-    {_d_after[:5].max():.4f} °/s³ on joints 1–5 (joint 6: {paper.MAX_JERK_AFTER_PRINTED[5]} against
-    {_mj30[5]:.3f}). The Table 10 timing, 34% shorter, must have larger jerks — it does.
+    {_after.note} The Table 10 timing, 34% shorter, must have larger jerks — it does.
 
     **(d) The "before optimization" figures match neither** the 30 s trajectory nor the
-    Table 10 timing (largest mismatch
-    {np.abs(paper.MAX_JERK_BEFORE_PRINTED - _mj30).max():.1f} and
-    {np.abs(paper.MAX_JERK_BEFORE_PRINTED - _mj10).max():.1f} °/s³).
+    Table 10 timing (largest mismatch {_b['max_abs_difference_unoptimized']:.1f} and
+    {_b['max_abs_difference_table10']:.1f} °/s³).
     """),
         mo.ui.table(_rows, selection=None, pagination=False, show_download=False, show_search=False),
     ])
@@ -234,35 +252,28 @@ def _(before, mo, np, paper, table10):
 
 
 @app.cell(hide_code=True)
-def _(case, mo, np, paper, tool_pose):
-    eq22 = paper.EQ22_PRINTED  # as printed, metres
-    _T = tool_pose(case.robot, case.via_points[-1])
-    _R, _Rp = _T[:3, :3], eq22[:3, :3]
-    _fixed = _Rp.copy()
-    _fixed[1, 1] = 0.2360
-    _orth = lambda R: float(np.abs(R @ R.T - np.eye(3)).max())  # noqa: E731
-    _dp = _T[:3, 3] - 1000 * eq22[:3, 3]
+def _(mo, np, paper_checks):
+    _pos = paper_checks["eq22_position"]
+    _rot = paper_checks["eq22_rotation"]
+    _p = _pos.values
     mo.md(f"""
-    **(e) Eq. (22)'s tool position is 197 mm off forward kinematics in z.** FK of Table 7 at P5
-    (Table 8) gives p = `{np.round(_T[:3, 3], 1).tolist()}` mm; Eq. (22) prints
-    `{(1000 * eq22[:3, 3]).round(1).tolist()}` mm. x and y agree to {np.abs(_dp[:2]).max():.1f} mm;
-    z differs by **{_dp[2]:.1f} mm**, an offset (base or tool frame?) the paper does not give.
+    **(e) Eq. (22)'s tool position is {_p['z_offset_mm']:.0f} mm off forward kinematics in z.**
+    FK of Table 7 at P5 (Table 8) gives p = `{np.round(_p['fk_mm'], 1).tolist()}` mm; Eq. (22)
+    prints `{np.round(_p['printed_mm'], 1).tolist()}` mm. {_pos.note}
 
-    **(f) Eq. (22) entry (2,2) is a typo.** FK gives {_R[1, 1]:.4f}; the paper prints 0.2306.
-    With 0.2306 the printed rotation is not orthonormal (max |RRᵀ − I| = {_orth(_Rp):.4f}); with
-    0.2360 it is ({_orth(_fixed):.4f}), and it then agrees with FK to {np.abs(_fixed - _R).max():.4f}.
+    **(f) Eq. (22) entry (2,2) is a typo.** FK gives {_rot.values['entry_fk']:.4f}; the paper
+    prints {_rot.values['entry_printed']}. {_rot.note}
     """)
     return
 
 
 @app.cell(hide_code=True)
-def _(functions, mo, re):
-    _doc = functions.__doc__
-    _section = _doc.split("Corrections to the paper's Table 2")[1].split("F7 and its noise")[0]
-    _section = re.sub(r"^-+\n", "", _section.strip())
+def _(mo, paper_checks):
+    _c = paper_checks["table2_corrections"]
     mo.md("**(g) Table 2 has typos and extraction damage.** jerklib follows Mirjalili's reference "
-          "code, whose numbers Tables 4–6 follow (from the `jerklib.experiments.functions` docstring):\n\n"
-          + _section.replace("``", "`"))
+          "code, whose numbers Tables 4–6 follow (`jerklib.paper.TABLE2_CORRECTIONS`):\n\n"
+          + "\n".join(f"- **{x['function']}**: {x['correction']}"
+                      for x in _c.values["corrections"]))
     return
 
 
