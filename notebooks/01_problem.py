@@ -9,23 +9,25 @@ def _():
     from dataclasses import replace
 
     import marimo as mo
-    import numpy as np
-    import plotly.graph_objects as go
 
+    from jerklib import paper
     from jerklib.baselines.spline_family import reference_optimum
     from jerklib.case import load_case
     from jerklib.evaluation import evaluate
     from jerklib.objective import TimeJerkObjective
+    from jerklib.outputs import plots
+    from jerklib.paper import checks
     from jerklib.planning import plan, settings_with
 
     return (
         TimeJerkObjective,
+        checks,
         evaluate,
-        go,
         load_case,
         mo,
-        np,
+        paper,
         plan,
+        plots,
         reference_optimum,
         replace,
         settings_with,
@@ -138,7 +140,7 @@ def _(mo):
     return elastic, k_t, penalty
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(
     TimeJerkObjective,
     case,
@@ -157,7 +159,7 @@ def _(
     )
     weighted = replace(case, objective=weights)
     optimum = reference_optimum(weighted, weights)
-    optimum_eval = evaluate(case, optimum["intervals"])
+    optimum_eval = evaluate(case, optimum.intervals)
     objective = TimeJerkObjective(weighted)
     optimum_terms = objective.terms(optimum_eval.intervals[None])
     run = plan(settings_with(weighted))
@@ -194,13 +196,13 @@ def _(mo, optimum, optimum_terms, raw_eval, raw_terms, raw_x, run, weights):
     mo.vstack([
         mo.md(
             f"**K_T = {weights.k_t:.2f}, K_J = 1 − K_T = {weights.k_j:.2f}**, ∂ = {weights.elastic:g}, "
-            f"a = {weights.penalty[0]:g}. Exact optimum: T = **{optimum['total_time']:.3f} s**, "
+            f"a = {weights.penalty[0]:g}. Exact optimum: T = **{optimum.total_time:.3f} s**, "
             f"jerk term = **{float(optimum_terms.jerk[0]):.3f}** "
-            f"(mean squared jerk Σ∫q'''²dt/T = {optimum['mean_jerk_squared']:.2f} °²/s⁶)."
+            f"(mean squared jerk Σ∫q'''²dt/T = {optimum.mean_jerk_squared:.2f} °²/s⁶)."
         ),
         mo.ui.table(
             [
-                _row("exact optimum (SLSQP)", optimum["intervals"], optimum_terms, optimum["feasible"]),
+                _row("exact optimum (SLSQP)", optimum.intervals, optimum_terms, optimum.feasible),
                 _row("IWOA-PSO raw best (penalised)", raw_x, raw_terms, raw_eval.feasible),
             ],
             selection=None, pagination=False, show_download=False, show_search=False,
@@ -215,24 +217,10 @@ def _(mo, optimum, optimum_terms, raw_eval, raw_terms, raw_x, run, weights):
 
 
 @app.cell(hide_code=True)
-def _(go, np, optimum_eval, raw_eval):
-    _fig = go.Figure()
-    _joints = [f"J{j + 1}" for j in range(6)]
-    for _name, _ev, _color, _open in (("exact optimum", optimum_eval, "#1f77b4", ""),
-                                      ("IWOA-PSO raw best", raw_eval, "#ff7f0e", "-open")):
-        _u = _ev.utilization
-        for _kind, _sym in (("velocity", "circle"), ("acceleration", "square"), ("jerk", "diamond")):
-            _fig.add_trace(go.Scatter(
-                x=_joints, y=np.asarray(_u[_kind]), mode="markers",
-                marker=dict(symbol=_sym + _open, size=13 if _open else 9, color=_color),
-                name=f"{_name}: {_kind}", legendgroup=_name,
-            ))
-    _fig.add_hline(y=1.0, line_dash="dash", line_color="red", annotation_text="limit")
-    _fig.update_layout(
-        title="Utilisation of the limits: exact maximum / limit per joint",
-        yaxis_title="max / limit", height=380, margin=dict(t=50, b=40),
-    )
-    _fig
+def _(optimum_eval, plots, raw_eval):
+    plots.utilization_figure(
+        {"exact optimum": optimum_eval.utilization, "IWOA-PSO raw best": raw_eval.utilization},
+        title="Utilisation of the limits: exact maximum / limit per joint")
     return
 
 
@@ -247,27 +235,20 @@ def _(mo):
     return
 
 
-@app.cell(hide_code=True)
-def _(case, reference_optimum, replace):
-    sweep_elastic = [0.03, 0.1, 0.2, 0.3, 0.5, 1.0, 3.0]
-    sweep = [
-        reference_optimum(case, replace(case.objective, elastic=_e)) for _e in sweep_elastic
-    ]
-    return sweep, sweep_elastic
+@app.cell
+def _(case, checks):
+    sweep = checks.elastic_sweep(case, elastic=[0.03, 0.1, 0.2, 0.3, 0.5, 1.0, 3.0])
+    return (sweep,)
 
 
 @app.cell(hide_code=True)
-def _(go, sweep, sweep_elastic):
-    _fig = go.Figure(go.Scatter(
-        x=sweep_elastic, y=[s["total_time"] for s in sweep], mode="lines+markers",
-        name="exact optimum T",
-    ))
-    _fig.add_hline(y=19.85, line_dash="dot", annotation_text="paper: 19.85 s")
-    _fig.update_layout(
-        xaxis_type="log", xaxis_title="∂ (elastic coefficient)", yaxis_title="T (s)",
-        title="Optimal total time against ∂ (K_T = 0.7)", height=340, margin=dict(t=50, b=40),
-    )
-    _fig
+def _(mo, paper, plots, sweep):
+    mo.vstack([
+        plots.elastic_sweep_figure(sweep.values["elastic"], sweep.values["total_time"],
+                                   printed=paper.TABLE10_TOTAL_PRINTED,
+                                   title=f"Optimal total time against ∂ (K_T = {sweep.values['k_t']:g})"),
+        mo.md(sweep.note),
+    ])
     return
 
 
