@@ -529,6 +529,23 @@ BASELINE_LABELS = {
 """Baseline key -> (row label, how it is computed when the summary gives no method)."""
 
 
+def _method(method: str, label: Text) -> str:
+    """A baseline's method without a leading repeat of its row label ("label: how" -> "how")."""
+    name = "".join(_plain(label)).lower() + ": "
+    return method[len(name):] if method.lower().startswith(name) else method
+
+
+def _plain(x: Text):
+    """The plain strings of a Text."""
+    if isinstance(x, str):
+        yield x
+    elif isinstance(x, Styled):
+        yield x.text
+    elif isinstance(x, tuple):
+        for part in x:
+            yield from _plain(part)
+
+
 def _baselines(case: Case, result: PlanResult, before, baselines) -> tuple[Block, ...]:
     if baselines is None:
         return (Paragraph("Baselines were skipped (--no-baselines): no reference optimum, "
@@ -562,8 +579,8 @@ def _baselines(case: Case, result: PlanResult, before, baselines) -> tuple[Block
     for key, (label, how) in BASELINE_LABELS.items():
         e = baselines.entries.get(key)
         if isinstance(e, BaselineSummary):
-            add(label, e.method or how, e.total_time, e.max_jerk, e.mean_jerk_squared,
-                e.feasible, e.wall_time_s)
+            add(label, _method(e.method, label) or how, e.total_time, e.max_jerk,
+                e.mean_jerk_squared, e.feasible, e.wall_time_s)
     for key, e in failed:
         label = BASELINE_LABELS[key][0] if key in BASELINE_LABELS else "Pareto front"
         rows.append((label, _failed(e)))
