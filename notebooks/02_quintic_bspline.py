@@ -8,14 +8,15 @@ app = marimo.App(width="medium", app_title="02 · The quintic B-spline (Section 
 def _():
     import marimo as mo
     import numpy as np
-    import plotly.graph_objects as go
-    from scipy.interpolate import BSpline, make_interp_spline
+    from scipy.interpolate import make_interp_spline
 
     from jerklib import paper, uniform
     from jerklib.case import load_case
     from jerklib.evaluation import evaluate
+    from jerklib.outputs import plots
+    from jerklib.paper import checks
 
-    return BSpline, evaluate, go, load_case, make_interp_spline, mo, np, paper, uniform
+    return checks, evaluate, load_case, make_interp_spline, mo, np, paper, plots, uniform
 
 
 @app.cell(hide_code=True)
@@ -62,7 +63,7 @@ def _(load_case, mo):
     return (case,)
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(case, evaluate, intervals_ui, make_interp_spline, np):
     h = np.array(intervals_ui.value, dtype=float)
     ev = evaluate(case, h)
@@ -79,18 +80,9 @@ def _(case, evaluate, intervals_ui, make_interp_spline, np):
 
 
 @app.cell(hide_code=True)
-def _(BSpline, breaks, go, mo, np, scipy_gap, scipy_spline):
-    _x = np.linspace(breaks[0], breaks[-1], 400)
-    _basis = BSpline.design_matrix(_x, scipy_spline.t, 5, extrapolate=False).toarray()
-    _fig = go.Figure()
-    for _i in range(_basis.shape[1]):
-        _fig.add_trace(go.Scatter(x=_x, y=_basis[:, _i], mode="lines", name=f"N{_i},5"))
-    _fig.add_trace(go.Scatter(x=_x, y=_basis.sum(axis=1), mode="lines", name="Σ N (= 1)",
-                              line=dict(color="black", dash="dot")))
-    for _b in breaks:
-        _fig.add_vline(x=float(_b), line_color="#bbb", line_width=1)
-    _fig.update_layout(title="Eq. (3): the 10 quintic basis functions on the via-time knots",
-                       xaxis_title="t (s)", height=360, margin=dict(t=50, b=40))
+def _(breaks, mo, np, plots, scipy_gap, scipy_spline):
+    _fig = plots.basis_figure(scipy_spline.t, 5, breaks,
+                              title="Eq. (3): the 10 quintic basis functions on the via-time knots")
     mo.vstack([
         _fig,
         mo.md(
@@ -138,69 +130,36 @@ def _(mo):
     return
 
 
-@app.cell(hide_code=True)
-def _(case, evaluate, np, paper, uniform):
-    # Eq. (5)'s matrix as printed and as derived from scipy's uniform quintic basis element;
-    # Eq. (4)'s rows likewise (jerklib.uniform); both solved and evaluated on the 6 s case
-    M_printed, M_scipy = paper.EQ5_MATRIX_PRINTED, uniform.eq5_matrix()
-    rows_printed = {k: v.astype(int).tolist() for k, v in paper.EQ4_ROWS_PRINTED.items()}
-    rows_derived = {k: np.round(v / abs(v[0])).astype(int).tolist()
-                    for k, v in uniform.eq4_rows().items()}
-    h_uniform = 6.0
-    u_grid = np.linspace(0.0, 1.0, 25)
-    V4 = uniform.control_points(case.via_points, h_uniform)
-    V4_printed = uniform.control_points(case.via_points, h_uniform, paper.EQ4_ROWS_PRINTED)
-    t5, q5_scipy = uniform.evaluate_segments(V4, h_uniform, u_grid)
-    _, q5_printed = uniform.evaluate_segments(V4, h_uniform, u_grid, M_printed)
-    _, q5_printed_rows = uniform.evaluate_segments(V4_printed, h_uniform, u_grid)
-    uniform_eval = evaluate(case, np.full(case.n_intervals, h_uniform))
-    q_jerklib = uniform_eval.trajectory(t5)
-    return (
-        M_printed,
-        M_scipy,
-        V4,
-        q5_printed,
-        q5_printed_rows,
-        q5_scipy,
-        q_jerklib,
-        rows_derived,
-        rows_printed,
-        uniform_eval,
-    )
+@app.cell
+def _(case, checks, uniform):
+    # Eq. (4) and Eq. (5) as printed against the uniform quintic basis element (jerklib.uniform),
+    # each solved and evaluated on the 6 s case (jerklib.paper.checks)
+    eq4 = checks.eq4_rows(case)
+    eq5 = checks.eq5_matrix(case)
+    V4 = uniform.control_points(case.via_points, 6.0)
+    return V4, eq4, eq5
 
 
 @app.cell(hide_code=True)
-def _(
-    M_printed,
-    M_scipy,
-    V4,
-    mo,
-    np,
-    q5_printed,
-    q5_printed_rows,
-    q5_scipy,
-    q_jerklib,
-    rows_derived,
-    rows_printed,
-):
-    _diff = np.argwhere(np.abs(np.round(M_scipy) - M_printed) > 0)
-    _cells = ", ".join(f"({r + 1},{c + 1}): printed {M_printed[r, c]:g}, uniform basis {M_scipy[r, c]:g}"
-                       for r, c in _diff)
+def _(V4, eq4, eq5, mo, np):
+    _cells = ", ".join(
+        f"({r},{c}): printed {eq5.values['printed'][r - 1][c - 1]:g}, uniform basis "
+        f"{eq5.values['derived'][r - 1][c - 1]:g}" for r, c in eq5.values["differing_cells_1based"])
     mo.md(f"""
-    * $M$ from scipy's basis element (rounded): `{np.round(M_scipy).astype(int).tolist()}`
-      (largest rounding residue {np.max(np.abs(M_scipy - np.round(M_scipy))):.1e}).
+    * $M$ from scipy's basis element (rounded): `{np.asarray(eq5.values['derived']).astype(int).tolist()}`
+      (largest rounding residue {eq5.values['rounding_residue']:.1e}).
       Entries that differ from the printed $M$: {_cells or "none"}.
     * Rows of Eq. (4) from the same basis (value, velocity, acceleration at a knot):
-      `{rows_derived}`; printed: `{rows_printed}`. The printed velocity row
+      `{eq4.values['derived']}`; printed: `{eq4.values['printed']}`. The printed velocity row
       $[1, 10, 0, -10, 1]$ is not antisymmetric — a lost sign: a derivative row of a symmetric
       basis must read $\\pm[-1, -10, 0, 10, 1]$. Solved with the printed row, the end velocity is not
-      zero and the spline is off by up to {np.max(np.abs(q5_printed_rows - q_jerklib)):.1f}°.
+      zero and the spline is off by up to {eq4.values['gap_printed_rows_deg']:.1f}°.
     * Eq. (4) solved for the 10 control points of the paper's case (6 s intervals); first row
       $V_0$ = `{np.round(V4[0], 3).tolist()}`.
     * **Eq. (4) and Eq. (5) with 1/120 and the corrected signs reproduce jerklib's spline**: largest difference
-      over all joints and segments **{np.max(np.abs(q5_scipy - q_jerklib)):.1e}°**.
+      over all joints and segments **{eq5.values['gap_derived_matrix_deg']:.1e}°**.
     * With the printed $M$ (sign lost in row 2) the curve is off by up to
-      {np.max(np.abs(q5_printed - q_jerklib)):.1f}°; with $1/120!$ instead of $1/120$ every angle
+      {eq5.values['gap_printed_matrix_deg']:.1f}°; with $1/120!$ instead of $1/120$ every angle
       would be about $10^{{-197}}$ of its value.
     """)
     return
@@ -218,29 +177,16 @@ def _(mo):
     return
 
 
-@app.cell(hide_code=True)
-def _(breaks, case, derivs, go, np, t_samples):
-    _names = ["Figure 5: joint angles (°)", "Figure 6: joint velocities (°/s)",
-              "Figure 7: joint accelerations (°/s²)", "Figure 8: joint jerks (°/s³)"]
-    _limits = [None, case.limits.velocity, case.limits.acceleration, case.limits.jerk]
-    _colors = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"]
-    figures = []
-    for _k in range(4):
-        _fig = go.Figure()
-        for _j in range(case.n_joints):
-            _fig.add_trace(go.Scatter(x=t_samples, y=derivs[_k][:, _j], mode="lines",
-                                      name=f"joint {_j + 1}", line=dict(color=_colors[_j])))
-            if _k == 0:
-                _fig.add_trace(go.Scatter(x=breaks, y=case.via_points[:, _j], mode="markers",
-                                          marker=dict(color=_colors[_j], size=7),
-                                          showlegend=False))
-            elif np.max(np.abs(derivs[_k][:, _j])) > 0.5 * _limits[_k][_j]:
-                for _s in (1, -1):
-                    _fig.add_hline(y=_s * float(_limits[_k][_j]), line_dash="dash",
-                                   line_color=_colors[_j], line_width=1)
-        _fig.update_layout(title=_names[_k], xaxis_title="t (s)", height=330,
-                           margin=dict(t=45, b=40))
-        figures.append(_fig)
+@app.cell
+def _(case, derivs, h, plots, t_samples):
+    _titles = {"angle": "Figure 5: joint angles (°)", "velocity": "Figure 6: joint velocities (°/s)",
+               "acceleration": "Figure 7: joint accelerations (°/s²)",
+               "jerk": "Figure 8: joint jerks (°/s³)"}
+    _limits = case.limits.as_dict()
+    _name = f"T = {h.sum():g} s"
+    figures = [plots.joint_derivative_figure({_name: (t_samples, derivs[plots.KIND_INDEX[k]])}, k,
+                                             _limits.get(k), title=title)
+               for k, title in _titles.items()]
     return (figures,)
 
 
@@ -256,15 +202,22 @@ def _(figures, mo):
     return
 
 
+@app.cell
+def _(case, checks, evaluate):
+    speed_check = checks.max_speed_30s(case)
+    uniform_eval = evaluate(case, [6.0] * case.n_intervals)
+    return speed_check, uniform_eval
+
+
 @app.cell(hide_code=True)
-def _(ev, h, mo, np, paper, uniform_eval):
+def _(ev, h, mo, np, speed_check, uniform_eval):
     _m30, _m = uniform_eval.metrics, ev.metrics
     _rows = []
     for _j in range(6):
         _rows.append({
             "joint": _j + 1,
             "max |q'| 30 s (ours)": round(float(_m30.max_velocity[_j]), 3),
-            "max |q'| 30 s (paper)": float(paper.MAX_SPEED_30S[_j]),
+            "max |q'| 30 s (paper)": speed_check.values["printed"][_j],
             "max |q'''| 30 s (ours)": round(float(_m30.max_jerk[_j]), 3),
             "∫q'''² dt 30 s (ours)": round(float(_m30.jerk_squared_integral[_j]), 3),
             "max |q'| slider timing": round(float(_m.max_velocity[_j]), 3),
@@ -274,8 +227,8 @@ def _(ev, h, mo, np, paper, uniform_eval):
         mo.md(f"""
     ### Maxima: ours beside the paper's printed values
 
-    The paper prints the maximum joint speeds of the 30 s trajectory (Section IV.B); ours agree to
-    the printed digits except joint 6 (21.351 against 21.34). The slider timing is
+    The paper prints the maximum joint speeds of the 30 s trajectory (Section IV.B).
+    {speed_check.note} The slider timing is
     `{np.round(h, 2).tolist()}` (T = {h.sum():.2f} s).
     """),
         mo.ui.table(_rows, selection=None, pagination=False, show_download=False, show_search=False),
