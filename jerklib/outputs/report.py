@@ -9,9 +9,11 @@ Jinja2 template ``templates/report.html.j2`` (autoescaped; the CSS is
 The page opens offline: plotly.js is inlined once in the head, every figure is a ``div`` with
 its data, and there are no external scripts, stylesheets or fonts. Every number comes from the
 arguments (computed by jerklib) or from ``jerklib.paper``, where it is marked "printed" (italic
-on the page). Sections follow the paper's Section IV.B: the interval times (Table 10), the joint
-curves (Figures 5-12), the limits, the baselines, the Pareto front, the convergence and the
-tool path (Figure 4).
+on the page); what the report says about the paper's own numbers (Table 10's total, the
+printed maxima, Table 10 against the optimum) comes from ``jerklib.paper.checks``. Sections
+follow the paper's Section IV.B: the interval times (Table 10), the joint curves (Figures
+5-12), the limits, the baselines, the Pareto front, the convergence and the tool path
+(Figure 4).
 
 Choices: figures are the only pre-rendered HTML in the model (plotly's ``to_html`` divs, whose
 JSON escapes ``<``); every other string, including the case's name and source path, algorithm
