@@ -7,26 +7,13 @@ app = marimo.App(width="medium", app_title="03 · PSO, WOA, IWOA, IWOA-PSO (Sect
 @app.cell(hide_code=True)
 def _():
     import marimo as mo
-    import numpy as np
-    import plotly.graph_objects as go
 
     from jerklib.experiments import functions
     from jerklib.optimizers import ALGORITHMS
-    from jerklib.optimizers.iwoa import inertia, threshold
-    from jerklib.optimizers.iwoa_pso import crossover
-    from jerklib.optimizers.pso import inertia as pso_inertia
+    from jerklib.outputs import plots
+    from jerklib.paper import checks
 
-    return (
-        ALGORITHMS,
-        functions,
-        crossover,
-        go,
-        inertia,
-        mo,
-        np,
-        pso_inertia,
-        threshold,
-    )
+    return ALGORITHMS, checks, functions, mo, plots
 
 
 @app.cell(hide_code=True)
@@ -72,35 +59,18 @@ def _(mo):
     return (k_ui,)
 
 
-@app.cell(hide_code=True)
-def _(go, inertia, k_ui, mo, np, pso_inertia, threshold):
-    _t = np.linspace(0, 500, 501)
-    _w = go.Figure()
-    for _k in (0.1, 0.2, 0.4, 0.6, 1.0, 2.0):
-        _w.add_trace(go.Scatter(x=_t, y=inertia(_t, 500, _k), mode="lines", name=f"k = {_k:g}",
-                                line=dict(width=1, dash="dot")))
-    _w.add_trace(go.Scatter(x=_t, y=inertia(_t, 500, k_ui.value), mode="lines",
-                            name=f"k = {k_ui.value:g} (slider)", line=dict(width=4, color="black")))
-    _w.add_trace(go.Scatter(x=_t, y=pso_inertia(_t, 500, 0.9, 0.4), mode="lines",
-                            name="PSO w, Eq. (8)", line=dict(color="grey")))
-    _w.add_hrect(y0=0.4, y1=0.9, fillcolor="green", opacity=0.07, line_width=0)
-    _w.update_layout(title="Figure 1: inertia weight w(t) = exp(-(t/t_max)^k), t_max = 500",
-                     xaxis_title="iteration t", yaxis_title="w", height=380,
-                     margin=dict(t=50, b=40))
-    _p = go.Figure(go.Scatter(x=_t, y=threshold(_t, 500), mode="lines", name="p′ (Eq. 18)"))
-    _p.add_trace(go.Scatter(x=[0, 500], y=[1, 0], mode="lines", name="linear",
-                            line=dict(dash="dot", color="grey")))
-    _p.update_layout(title="Eq. (18): p′(t)", xaxis_title="iteration t", height=380,
-                     margin=dict(t=50, b=40))
-    _w_end = float(inertia(500, 500, k_ui.value))
+@app.cell
+def _(checks, k_ui, mo, plots):
+    _eq19 = checks.eq19_inertia(k=k_ui.value, t_max=500)
+    _lo, _hi = _eq19.values["band_t_over_t_max"]
     mo.vstack([
-        mo.hstack([_w, _p], widths=[3, 2]),
+        mo.hstack([plots.inertia_figure(500, k_ui.value), plots.threshold_figure(500)],
+                  widths=[3, 2]),
         mo.md(
-            f"With k = {k_ui.value:g}, w runs from 1 to e⁻¹ = {_w_end:.3f} (every k ends at e⁻¹; "
-            f"k only bends the curve). The paper says k = 0.4 keeps w in [0.4, 0.9] — w(0) = 1 "
-            f"for every k and w(t_max) = 0.368 for every k, so w lies in [0.4, 0.9] only between "
-            f"t/t_max = {(-np.log(0.9)) ** (1 / k_ui.value):.2g} and "
-            f"{(-np.log(0.4)) ** (1 / k_ui.value):.2g} (green band)."
+            f"With k = {k_ui.value:g}, w runs from 1 to e⁻¹ = {_eq19.values['w_end']:.3f} (every k "
+            f"ends at e⁻¹; k only bends the curve). The paper says k = 0.4 keeps w in [0.4, 0.9] — "
+            f"w(0) = 1 for every k and w(t_max) = 0.368 for every k, so w lies in [0.4, 0.9] only "
+            f"between t/t_max = {_lo:.2g} and {_hi:.2g} (green band)."
         ),
     ])
     return
@@ -175,27 +145,9 @@ def _(mo):
     return pc_ui, r_ui, u_ui
 
 
-@app.cell(hide_code=True)
-def _(crossover, go, np, pc_ui, r_ui, u_ui):
-    _x = np.array([[[-2.0, 1.0]]])
-    _y = np.array([[[3.0, -1.5]]])
-    _cx, _cy = crossover(_x, _y, np.array([[u_ui.value]]), np.array([[r_ui.value]]), pc_ui.value)
-    _fig = go.Figure()
-    _fig.add_trace(go.Scatter(x=[_x[0, 0, 0], _y[0, 0, 0]], y=[_x[0, 0, 1], _y[0, 0, 1]],
-                              mode="lines+markers+text", text=["parent x", "parent y"],
-                              textposition="top center", marker=dict(size=12), name="parents"))
-    _fig.add_trace(go.Scatter(x=[_cx[0, 0, 0], _cy[0, 0, 0]], y=[_cx[0, 0, 1], _cy[0, 0, 1]],
-                              mode="markers+text", text=["child x′", "child y′"],
-                              textposition="bottom center",
-                              marker=dict(size=12, symbol="x", color="red"), name="children"))
-    _crossed = u_ui.value < pc_ui.value
-    _fig.update_layout(
-        title=f"Eq. (21): u = {u_ui.value:.2f} {'<' if _crossed else '≥'} P_c = {pc_ui.value:.2f}"
-              f" → {'crossed over' if _crossed else 'parents pass unchanged'}",
-        height=340, xaxis=dict(range=[-3, 4]), yaxis=dict(range=[-2.5, 2], scaleanchor="x"),
-        margin=dict(t=50, b=40),
-    )
-    _fig
+@app.cell
+def _(pc_ui, plots, r_ui, u_ui):
+    plots.crossover_figure([-2.0, 1.0], [3.0, -1.5], u_ui.value, r_ui.value, pc_ui.value)
     return
 
 
@@ -226,18 +178,13 @@ def _(ALGORITHMS, mo):
     return algo_ui, func_ui, iter_ui, seed_ui
 
 
-@app.cell(hide_code=True)
-def _(functions, func_ui, np):
+@app.cell
+def _(functions, func_ui):
     bench_fn = functions.get(func_ui.value)
-    _gx = np.linspace(bench_fn.lower[0], bench_fn.upper[0], 120)
-    _gy = np.linspace(bench_fn.lower[1], bench_fn.upper[1], 120)
-    _GX, _GY = np.meshgrid(_gx, _gy)
-    _Z = bench_fn(np.column_stack([_GX.ravel(), _GY.ravel()])).reshape(_GX.shape)
-    grid = (_gx, _gy, _Z)
-    return bench_fn, grid
+    return (bench_fn,)
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(ALGORITHMS, algo_ui, bench_fn, iter_ui, seed_ui):
     strategy = ALGORITHMS[algo_ui.value](bench_fn.lower, bench_fn.upper, pop=20, iters=40,
                                          seed=int(seed_ui.value))
@@ -248,26 +195,11 @@ def _(ALGORITHMS, algo_ui, bench_fn, iter_ui, seed_ui):
 
 
 @app.cell(hide_code=True)
-def _(algo_ui, bench_fn, go, grid, np, strategy):
-    _gx, _gy, _Z = grid
-    _fig = go.Figure(go.Contour(
-        x=_gx, y=_gy, z=np.log10(_Z - bench_fn.optimum + 1e-3), colorscale="Viridis",
-        contours=dict(coloring="heatmap"), colorbar=dict(title="log₁₀(f − f*)"), name="f",
-    ))
-    _P = strategy.population
-    _fig.add_trace(go.Scatter(x=_P[:, 0], y=_P[:, 1], mode="markers", name="population",
-                              marker=dict(color="white", size=8, line=dict(color="black", width=1))))
-    _fig.add_trace(go.Scatter(x=[strategy.best_x[0]], y=[strategy.best_x[1]], mode="markers",
-                              name="best so far", marker=dict(color="red", size=14, symbol="star")))
-    _fig.add_trace(go.Scatter(x=[bench_fn.minimizer[0]], y=[bench_fn.minimizer[1]],
-                              mode="markers", name="known minimiser",
-                              marker=dict(color="orange", size=12, symbol="x")))
-    _fig.update_layout(
+def _(algo_ui, bench_fn, plots, strategy):
+    plots.population_figure(
+        bench_fn, strategy.population, strategy.best_x,
         title=f"{algo_ui.value} on {bench_fn.name} ({bench_fn.title}), iteration {strategy.nit}: "
-              f"best f = {strategy.best_f:.6g} (optimum {bench_fn.optimum:.6g})",
-        height=520, margin=dict(t=50, b=40), legend=dict(orientation="h", y=-0.12),
-    )
-    _fig
+              f"best f = {strategy.best_f:.6g} (optimum {bench_fn.optimum:.6g})")
     return
 
 
