@@ -7,6 +7,7 @@ The fresh venv gets the dependencies from this test run's environment through a 
 
 import json
 import os
+import shutil
 import site
 import subprocess
 import sys
@@ -21,9 +22,13 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("wheel")
+    src = tmp / "src"  # a copy, so that the build leaves nothing in the checkout
+    shutil.copytree(ROOT, src, ignore=shutil.ignore_patterns(
+        ".git", ".venv", "build", "out", "reports", "__pycache__", "*.egg-info", ".pytest_cache",
+        "__marimo__"))
     dist = tmp / "dist"
     subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
-                    "-q", "-w", str(dist), str(ROOT)], check=True, capture_output=True,
+                    "-q", "-w", str(dist), str(src)], check=True, capture_output=True,
                    cwd=tmp, env={**os.environ, "PIP_NO_INDEX": "1"})
     wheel, = dist.glob("jerklib-*.whl")
     env_dir = tmp / "venv"
