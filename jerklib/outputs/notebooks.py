@@ -1,8 +1,12 @@
-"""Export every notebook in this folder to static HTML (default: ``reports/``).
+"""Export the notebooks of a jerklib checkout to static HTML (default: ``reports/``).
 
-    python notebooks/export.py                 # reports/NN_name.html, viewable offline
-    python notebooks/export.py --cdn           # plain `marimo export html` output (needs network)
-    python notebooks/export.py --out DIR 01 05 # a subset, by number or file name
+    python -m jerklib.outputs.notebooks                  # reports/NN_name.html, viewable offline
+    python -m jerklib.outputs.notebooks --cdn            # marimo's CDN links (needs network)
+    python -m jerklib.outputs.notebooks --out DIR 01 05  # a subset, by number or file name
+
+The notebooks (``notebooks/NN_*.py``) live in the repository, not in the package: the folder is
+found next to the package's checkout (``jerklib/../notebooks``) or given with ``--notebooks``;
+from an installed wheel without a checkout the command stops with one line saying so.
 
 Each notebook is run top to bottom by ``marimo export html`` (which fails on a cell error), so
 the pages show the outputs at the default slider values; buttons that start expensive runs are
@@ -12,8 +16,8 @@ Offline viewing
 ---------------
 marimo 0.26's static HTML loads its frontend (React app, plotly.js, fonts) from a CDN
 (``cdn.jsdelivr.net/npm/@marimo-team/frontend@VERSION/dist``); without network the page stays
-blank. The same files ship inside the marimo wheel (``marimo/_static``), so by default this
-script copies them once to ``OUT/_marimo/`` and points the pages there. Browsers refuse ES
+blank. The same files ship inside the marimo wheel (``marimo/_static``), so by default the
+export copies them once to ``OUT/_marimo/`` and points the pages there. Browsers refuse ES
 modules from ``file://`` pages, so open the reports through any local web server::
 
     python -m http.server -d reports 8000     # then http://localhost:8000/01_problem.html
@@ -33,21 +37,42 @@ import sys
 import time
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
-ROOT = HERE.parent
+from jerklib.errors import JerklibError
+
+__all__ = ["ASSET_DIR", "NOTEBOOKS_DIR", "NotebooksNotFound", "copy_assets", "export_one",
+           "localize", "main", "notebooks"]
+
+NOTEBOOKS_DIR = Path(__file__).resolve().parents[2] / "notebooks"
+"""Where a checkout keeps its notebooks: ``jerklib/../notebooks``."""
 ASSET_DIR = "_marimo"
 
 
-def notebooks(selection: list[str] | None = None) -> list[Path]:
-    """The notebooks ``NN_*.py`` of this folder, optionally filtered by number or name."""
-    found = sorted(p for p in HERE.glob("[0-9][0-9]_*.py"))
+class NotebooksNotFound(JerklibError):
+    """No notebooks folder (or no notebook matching a selection): the one-line reason."""
+
+
+def notebooks(selection: list[str] | None = None, folder: Path = NOTEBOOKS_DIR) -> list[Path]:
+    """The notebooks ``NN_*.py`` of ``folder``, optionally filtered by number or name.
+
+    Raises
+    ------
+    NotebooksNotFound
+        If ``folder`` holds no notebook, or a selection matches none.
+    """
+    folder = Path(folder)
+    found = sorted(folder.glob("[0-9][0-9]_*.py")) if folder.is_dir() else []
+    if not found:
+        raise NotebooksNotFound(
+            f"no notebooks (NN_*.py) in {folder}: the notebooks ship with the jerklib "
+            "repository, not the package; run from a checkout or pass --notebooks DIR")
     if not selection:
         return found
     out = []
     for s in selection:
         hits = [p for p in found if p.name == s or p.stem == s or p.name.startswith(f"{s}_")]
         if not hits:
-            raise SystemExit(f"export: no notebook matches {s!r}; have {[p.name for p in found]}")
+            raise NotebooksNotFound(
+                f"no notebook matches {s!r}; have {', '.join(p.name for p in found)}")
         out += hits
     return out
 
@@ -84,13 +109,14 @@ def localize(html_path: Path, prefix: str | None = None) -> int:
 
 
 def export_one(nb: Path, out: Path, offline: bool = True) -> tuple[Path, float]:
-    """Run ``marimo export html`` on one notebook; raises ``RuntimeError`` on failure."""
+    """Run ``marimo export html`` on one notebook (from its repository's folder); raises
+    ``RuntimeError`` on failure."""
     target = out / f"{nb.stem}.html"
     t0 = time.perf_counter()
     proc = subprocess.run(
         [sys.executable, "-m", "marimo", "export", "html", str(nb), "-o", str(target), "-f",
          "--no-sandbox"],
-        cwd=ROOT, capture_output=True, text=True,
+        cwd=nb.resolve().parent.parent, capture_output=True, text=True,
         env={**os.environ, "MARIMO_SERVER_SKIP_UPDATE_CHECK": "1"},
     )
     wall = time.perf_counter() - t0
@@ -105,17 +131,28 @@ def export_one(nb: Path, out: Path, offline: bool = True) -> tuple[Path, float]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("names", nargs="*", help="notebooks to export (number or file name); all by default")
-    ap.add_argument("--out", type=Path, default=ROOT / "reports", help="output folder (default reports/)")
-    ap.add_argument("--cdn", action="store_true", help="keep marimo's CDN links (needs network to view)")
+    ap = argparse.ArgumentParser(prog="python -m jerklib.outputs.notebooks",
+                                 description=__doc__.splitlines()[0])
+    ap.add_argument("names", nargs="*",
+                    help="notebooks to export (number or file name); all by default")
+    ap.add_argument("--out", type=Path, default=None,
+                    help="output folder (default: reports/ next to the notebooks folder)")
+    ap.add_argument("--notebooks", type=Path, default=NOTEBOOKS_DIR,
+                    help=f"the notebooks folder (default {NOTEBOOKS_DIR})")
+    ap.add_argument("--cdn", action="store_true",
+                    help="keep marimo's CDN links (needs network to view)")
     args = ap.parse_args(argv)
-    out = args.out.resolve()
+    try:
+        selected = notebooks(args.names, args.notebooks)
+    except NotebooksNotFound as exc:
+        print(f"{ap.prog}: {exc}", file=sys.stderr)
+        return 2
+    out = (args.out or Path(args.notebooks).resolve().parent / "reports").resolve()
     out.mkdir(parents=True, exist_ok=True)
     if not args.cdn:
         copy_assets(out)
     failed = 0
-    for nb in notebooks(args.names):
+    for nb in selected:
         try:
             target, wall = export_one(nb, out, offline=not args.cdn)
         except RuntimeError as exc:
