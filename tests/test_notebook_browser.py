@@ -1,7 +1,7 @@
 """The exported notebook reports render in a real browser (headless Chromium, offline).
 
-What is checked, per notebook (``notebooks/NN_*.py``, exported with ``notebooks/export.py``,
-i.e. with marimo's frontend copied next to the pages):
+What is checked, per notebook (``notebooks/NN_*.py``, exported with
+``python -m jerklib.outputs.notebooks``, i.e. with marimo's frontend copied next to the pages):
 
 - the page is opened from disk (``file://``) in Debian's ``chromium`` with networking off
   (``--disable-background-networking`` etc.) and ``--allow-file-access-from-files``, which the
@@ -151,9 +151,10 @@ class DevTools:
 
 @pytest.fixture(scope="module")
 def reports(tmp_path_factory) -> Path:
-    """All notebooks exported once with ``notebooks/export.py`` (offline assets)."""
+    """All notebooks exported once with ``python -m jerklib.outputs.notebooks`` (offline
+    assets)."""
     out = tmp_path_factory.mktemp("reports")
-    proc = subprocess.run([sys.executable, str(ROOT / "notebooks" / "export.py"), "--out",
+    proc = subprocess.run([sys.executable, "-m", "jerklib.outputs.notebooks", "--out",
                            str(out)], cwd=ROOT, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     return out

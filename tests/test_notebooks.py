@@ -2,7 +2,10 @@
 
 ``python notebooks/NAME.py`` runs the app top to bottom (run buttons stay un-pressed, so the
 expensive cells stop); ``marimo export html`` runs it again in a kernel and fails on a cell
-error. Exports go to ``tests/artifacts/html/`` (gitignored) for inspection.
+error. Exports go to ``tests/artifacts/html/`` (gitignored) for inspection. Also: the notebooks
+are thin (no figure built in a cell), notebook 05's compute cell and
+``benchmarks/bench_replan.py`` call the same function, and ``python -m
+jerklib.outputs.notebooks`` (the HTML export of them all) finds them or says in one line why not.
 """
 
 from __future__ import annotations
@@ -86,9 +89,13 @@ def test_04_nothing_runs_on_load():
 
 
 def test_05_baselines_button():
+    from jerklib.baselines import Baselines
+
     _, defs = _app("05_case_study").run(defs={"baselines_button": _Pressed(True)})
-    summary = defs["baselines"]["summary"]
-    assert {"reference_optimum", "min_time", "toppra", "ruckig", "paper_table10"} <= set(summary)
+    baselines = defs["baselines"]
+    assert isinstance(baselines, Baselines) and not baselines.failures
+    assert {"reference_optimum", "min_time", "toppra", "ruckig", "paper_table10"} <= set(
+        baselines.entries)
     assert defs["result"].feasible
     assert defs["rrd_path"].exists()
 
@@ -105,6 +112,77 @@ def test_06_compare_and_external_buttons():
     _, defs = _app("06_beyond_the_paper").run(defs={
         "ext_button": _Pressed(True), "runs_ui": _Pressed(2), "compare_button": _Pressed(True),
     })
-    names = [r["algorithm"] for r in defs["comparison"]["algorithms"]]
+    names = [r.algorithm for r in defs["comparison"].records]
     assert len(names) == 7 and "iwoa-pso" in names
-    assert "toppra" in defs["external"]
+    assert defs["external"].get("toppra") is not None
+
+
+def test_06_reads_the_paper_checks():
+    from jerklib.paper import checks
+
+    _, defs = _app("06_beyond_the_paper").run()
+    shown = defs["paper_checks"]
+    assert set(shown) <= set(checks.CHECKS) and len(shown) >= 10
+    assert all(isinstance(c, checks.PaperCheck) for c in shown.values())
+    source = (ROOT / "notebooks" / "06_beyond_the_paper.py").read_text(encoding="utf-8")
+    assert "__doc__" not in source and "import re" not in source  # no docstring parsing
+
+
+THIN = [p for p in NOTEBOOKS if not p.name.startswith("04_")]  # 04 has another owner
+
+
+@pytest.mark.parametrize("notebook", THIN, ids=[p.stem for p in THIN])
+def test_notebooks_build_no_figure_in_a_cell(notebook: Path):
+    """Figures come from jerklib.outputs.plots, never from plotly calls in a cell."""
+    source = notebook.read_text(encoding="utf-8")
+    for needle in ("import plotly", "go.Figure", "add_trace", "from plotly"):
+        assert needle not in source, f"{notebook.name} builds a figure itself ({needle})"
+
+
+def test_05_compute_cell_is_what_bench_replan_times():
+    """benchmarks/bench_replan.py and notebook 05 make the same library calls."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("bench_replan",
+                                                  ROOT / "benchmarks" / "bench_replan.py")
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    from jerklib.outputs import plots
+
+    assert bench.plan_figures is plots.plan_figures
+    _, defs = _app("05_case_study").run()
+    _, _, figures = bench.compute_cell(defs["case"], defs["before"], 0.7)
+    assert list(figures) == list(defs["figures"])
+    nb = (ROOT / "notebooks" / "05_case_study.py").read_text(encoding="utf-8")
+    assert "plots.plan_figures(case, result, before)" in nb
+
+
+def test_export_finds_the_notebooks():
+    from jerklib.outputs import notebooks
+
+    assert notebooks.NOTEBOOKS_DIR == ROOT / "notebooks"
+    assert notebooks.notebooks() == NOTEBOOKS
+    assert [p.name for p in notebooks.notebooks(["01", "05_case_study"])] == [
+        "01_problem.py", "05_case_study.py"]
+    with pytest.raises(notebooks.NotebooksNotFound, match="no notebook matches '99'"):
+        notebooks.notebooks(["99"])
+
+
+def test_export_without_notebooks_fails_in_one_line(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "jerklib.outputs.notebooks", "--notebooks",
+                           str(tmp_path), "--out", str(tmp_path / "out")],
+                          capture_output=True, text=True, env=ENV, timeout=120)
+    assert proc.returncode == 2
+    assert proc.stdout == "" and len(proc.stderr.strip().splitlines()) == 1
+    assert "no notebooks" in proc.stderr and "checkout" in proc.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_export_one_notebook(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "jerklib.outputs.notebooks", "--out",
+                           str(tmp_path), "01"], capture_output=True, text=True, env=ENV,
+                          timeout=600)
+    _check(proc, "python -m jerklib.outputs.notebooks 01")
+    page = tmp_path / "01_problem.html"
+    assert page.exists() and (tmp_path / "_marimo").is_dir()
+    assert "cdn.jsdelivr.net/npm/@marimo-team" not in page.read_text(encoding="utf-8")
