@@ -1,0 +1,104 @@
+"""Resource caps: the largest inputs jerklib accepts, and the memory check before big allocations.
+
+Every large allocation is estimated first and refused, with one line naming the parameter,
+when it would exceed a cap; nothing is allocated before the check. The caps are module
+constants, read at call time, so a program that needs more may raise them first
+(``jerklib.resources.MEMORY_CAP = 16 * GiB``).
+
+Caps
+----
+MEMORY_CAP = 4 GiB
+    The most memory one estimated allocation may need: an optimizer's state and history
+    (runs x population x variables, runs x iterations), a batch of exact metrics, samples of a
+    trajectory. ``check_memory(nbytes, what)`` raises ``InputError`` "X needs about N GiB; the
+    cap is M GiB (jerklib.resources.MEMORY_CAP)".
+MAX_POPULATION = 1,000,000
+    Agents per run (``pop``, ``[optimizer] population``, ``bench --pop``).
+MAX_RUNS = 100,000
+    Runs advanced together (``seeds``, ``compare --runs``, ``bench --runs``).
+MAX_ITERATIONS = 10,000,000
+    Iterations per run (``iters``, ``[optimizer] iterations``, ``bench --iters``).
+MAX_VIA_POINTS = 10,001
+    Rows of ``via_points`` (n + 1, so at most 10,000 intervals).
+
+Ranges of the numbers themselves (``ANGLE_MAX``, ``LIMIT_RANGE``, ``INTERVAL_RANGE``) keep every
+intermediate of the exact spline evaluation finite: with |angle| <= 1e6 deg and intervals in
+[1e-6, 1e6] s, the largest intermediate (the jerk integral, ~ 3600 dP^2 / h^5) stays below
+1e47, far from float overflow (1.8e308). ``jerklib.spline`` checks intervals and via points
+against them, ``jerklib.case`` also boundary values and limits.
+"""
+
+from __future__ import annotations
+
+from jerklib.errors import InputError
+
+__all__ = ["ANGLE_MAX", "GiB", "INTERVAL_RANGE", "LIMIT_RANGE", "MAX_ITERATIONS",
+           "MAX_POPULATION", "MAX_RUNS", "MAX_VIA_POINTS", "MEMORY_CAP", "check_count",
+           "check_memory", "optimizer_bytes"]
+
+GiB = 1 << 30
+
+MEMORY_CAP = 4 * GiB
+MAX_POPULATION = 1_000_000
+MAX_RUNS = 100_000
+MAX_ITERATIONS = 10_000_000
+MAX_VIA_POINTS = 10_001
+
+ANGLE_MAX = 1e6
+"""deg: the largest |value| of a via point; boundary velocities and accelerations are bounded
+by the limits."""
+LIMIT_RANGE = (1e-9, 1e9)
+"""deg/s, deg/s², deg/s³: every velocity, acceleration and jerk limit lies in this range."""
+INTERVAL_RANGE = (1e-6, 1e6)
+"""s: every interval time (and both ``interval_bounds``) lies in this range."""
+
+# Bytes per entry of an optimizer's (runs, pop, dim) state: positions, fitness, velocities,
+# personal bests, the asked points and the update's temporaries, about 16 float64 arrays.
+_STATE_BYTES = 16 * 8
+# Bytes per iteration of the best-so-far history: one (runs,) array per iteration (8 bytes a
+# run, ~120 bytes of array overhead), copied twice into the results.
+_HISTORY_BYTES_PER_RUN = 3 * 8
+_HISTORY_OVERHEAD = 120
+
+
+def check_memory(nbytes: float, what: str) -> None:
+    """Raise ``InputError`` if ``nbytes`` exceeds ``MEMORY_CAP``.
+
+    Parameters
+    ----------
+    nbytes : float
+        Estimated size of the allocation, bytes.
+    what : str
+        What would be allocated, naming the parameter that sets its size
+        (``"population = 100000000 x 7 variables"``).
+
+    Raises
+    ------
+    InputError
+        ``{what} needs about {N} GiB; the cap is {M} GiB (jerklib.resources.MEMORY_CAP)``.
+    """
+    if nbytes > MEMORY_CAP:
+        raise InputError(f"{what} needs about {nbytes / GiB:.3g} GiB; the cap is "
+                         f"{MEMORY_CAP / GiB:g} GiB (jerklib.resources.MEMORY_CAP)")
+
+
+def check_count(name: str, value: int, cap: str) -> int:
+    """Raise ``InputError`` if the integer ``value`` of ``name`` exceeds the cap named ``cap``.
+
+    ``cap`` is the name of one of this module's constants (``"MAX_RUNS"``); the message names
+    both: ``runs = 100000000 exceeds the cap of 100000 (jerklib.resources.MAX_RUNS)``.
+    """
+    limit = globals()[cap]
+    if value > limit:
+        raise InputError(f"{name} = {value} exceeds the cap of {limit} (jerklib.resources.{cap})")
+    return value
+
+
+def optimizer_bytes(runs: int, pop: int, dim: int, iters: int) -> int:
+    """Estimated memory of ``runs`` optimizer runs advanced together, bytes.
+
+    The (runs, pop, dim) state and its temporaries, plus the best-so-far history of
+    ``iters`` iterations. The objective's own memory is not included (the caller knows it).
+    """
+    return (runs * pop * dim * _STATE_BYTES
+            + iters * (runs * _HISTORY_BYTES_PER_RUN + _HISTORY_OVERHEAD))
