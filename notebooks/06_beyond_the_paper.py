@@ -167,14 +167,17 @@ def _(mo):
 
 @app.cell
 def _(case, compare, compare_button, mo, optimum, runs_ui):
-    mo.stop(not compare_button.value, mo.md("*Press the button to run the comparison.*"))
-    with mo.status.spinner(title="Seven optimizers ..."):
-        comparison = compare(case, runs=int(runs_ui.value), reference=optimum)
+    if compare_button.value:
+        with mo.status.spinner(title="Seven optimizers ..."):
+            comparison = compare(case, runs=int(runs_ui.value), reference=optimum)
+    else:
+        comparison = None
     return (comparison,)
 
 
 @app.cell(hide_code=True)
 def _(comparison, mo, np):
+    mo.stop(comparison is None, mo.md("*Press the button to run the comparison.*"))
     _rows = [{"algorithm": r.algorithm, "mean f": round(r.mean, 4),
               "best f": round(r.best, 4), "worst f": round(r.worst, 4),
               "mean gap (%)": round(r.gap_mean_percent, 3),
