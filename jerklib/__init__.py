@@ -18,18 +18,31 @@ never imports them.
 
 __version__ = "0.1.0"
 
-from jerklib.case import Case, example_case, load_case  # noqa: E402
-from jerklib.errors import InfeasibleError, InputError, JerklibError  # noqa: E402
-from jerklib.evaluation import Evaluation, evaluate  # noqa: E402
-from jerklib.kinematics import Robot  # noqa: E402
-from jerklib.limits import Limits  # noqa: E402
-from jerklib.motion import Motion  # noqa: E402
-from jerklib.optimizers import minimize  # noqa: E402
-from jerklib.planning import PlanResult, plan, settings_with  # noqa: E402
-from jerklib.spline import Interpolator, Trajectory  # noqa: E402
+_EXPORTS = {
+    "Case": "jerklib.case", "example_case": "jerklib.case", "load_case": "jerklib.case",
+    "InfeasibleError": "jerklib.errors", "InputError": "jerklib.errors",
+    "JerklibError": "jerklib.errors",
+    "Evaluation": "jerklib.evaluation", "evaluate": "jerklib.evaluation",
+    "Robot": "jerklib.kinematics", "Limits": "jerklib.limits", "Motion": "jerklib.motion",
+    "minimize": "jerklib.optimizers",
+    "PlanResult": "jerklib.planning", "plan": "jerklib.planning",
+    "settings_with": "jerklib.planning",
+    "Interpolator": "jerklib.spline", "Trajectory": "jerklib.spline",
+}
+__all__ = sorted(_EXPORTS)
 
-__all__ = [
-    "Case", "Evaluation", "InfeasibleError", "InputError", "Interpolator", "JerklibError",
-    "Limits", "Motion", "PlanResult", "Robot", "Trajectory", "evaluate", "example_case",
-    "load_case", "minimize", "plan", "settings_with",
-]
+
+def __getattr__(name: str):
+    # Lazy: ``import jerklib`` stays cheap (the command line starts fast and handles Ctrl-C
+    # from its first moment); each name loads its module on first use.
+    if name in _EXPORTS:
+        import importlib
+
+        value = getattr(importlib.import_module(_EXPORTS[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'jerklib' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_EXPORTS))

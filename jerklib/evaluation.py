@@ -8,11 +8,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from jerklib.case import Case
+from jerklib.errors import InputError
 from jerklib.kinematics import tool_pose
 from jerklib.limits import KINDS
 from jerklib.spline import Metrics, Trajectory
 
-__all__ = ["Evaluation", "evaluate", "feasibility", "trajectory_csv"]
+__all__ = ["MAX_SAMPLES", "Evaluation", "evaluate", "feasibility", "sample_count",
+           "trajectory_csv", "write_trajectory_csv"]
 
 FEASIBILITY_RTOL = 1e-12  # rounding allowance of the exact check (relative to the limit)
 
@@ -78,21 +80,64 @@ def evaluate(case: Case, intervals) -> Evaluation:
     return Evaluation(case=case, intervals=h, trajectory=traj, metrics=traj.metrics())
 
 
-def trajectory_csv(case: Case, traj: Trajectory, rate: float) -> str:
-    """CSV text of the trajectory sampled at ``rate`` Hz, both ends included.
+MAX_SAMPLES = 10_000_000
+"""Most rows ``write_trajectory_csv`` writes (about 2.5 GB of CSV for 6 joints): a rate × T
+above it is refused rather than filling the disk."""
+CSV_CHUNK = 20_000  # rows per chunk: memory stays O(CSV_CHUNK × N) whatever the size
 
-    Columns: t, q1..qN, dq1..dqN, ddq1..ddqN, dddq1..dddqN, then x, y, z (tool position, mm)
-    when the case has a robot.
+
+def sample_count(duration: float, rate: float, what: str = "rate") -> int:
+    """Number of samples at ``rate`` Hz over ``duration`` s, both ends included; refused above
+    ``MAX_SAMPLES`` with a message naming ``what``."""
+    if not (np.isfinite(rate) and rate > 0):
+        raise InputError(f"{what} must be a positive number of Hz, got {rate!r}")
+    rows = np.floor(duration * rate + 1e-9) + 2
+    if not np.isfinite(rows) or rows > MAX_SAMPLES:
+        raise InputError(
+            f"{what} {rate:g} Hz over T = {duration:.4g} s gives {rows:.3g} samples; the cap is "
+            f"{MAX_SAMPLES:.0e} (jerklib.evaluation.MAX_SAMPLES): lower the {what}"
+        )
+    return int(rows)
+
+
+def _chunk_times(duration: float, rate: float):
+    """The sample times of ``Trajectory.sample(rate)``, in chunks of at most CSV_CHUNK."""
+    count = int(np.floor(duration * rate + 1e-9))
+    for start in range(0, count + 1, CSV_CHUNK):
+        t = np.arange(start, min(start + CSV_CHUNK, count + 1)) / rate
+        if start + CSV_CHUNK > count:  # the last chunk: end exactly at the duration
+            if duration - t[-1] > 1e-9:
+                t = np.append(t, duration)
+            t[-1] = min(t[-1], duration)
+        yield t
+
+
+def write_trajectory_csv(fh, case: Case, traj: Trajectory, rate: float) -> int:
+    """Write the trajectory sampled at ``rate`` Hz, both ends included, as CSV to ``fh``.
+
+    Columns: t, q1..qN, dq1..dqN, ddq1..ddqN, dddq1..dddqN (deg, deg/s, deg/s², deg/s³), then
+    x, y, z (tool position, mm) when the case has a robot. Written in chunks, so memory does
+    not grow with the length; at most ``MAX_SAMPLES`` rows. Returns the number of rows.
     """
-    motion = traj.sample(rate)
-    t, d = motion.t, motion.derivatives
+    sample_count(traj.duration, rate)
     N = traj.n_joints
     names = ["t"] + [f"{p}q{j + 1}" for p in ("", "d", "dd", "ddd") for j in range(N)]
-    columns = [t[:, None], *d]
     if case.robot is not None:
         names += ["x", "y", "z"]
-        columns.append(tool_pose(case.robot, d[0])[:, :3, 3])
+    fh.write(",".join(names) + "\n")
+    pp, rows = traj.ppoly, 0
+    for t in _chunk_times(traj.duration, rate):
+        d = [pp(t, nu=k) for k in range(4)]
+        columns = [t[:, None], *d]
+        if case.robot is not None:
+            columns.append(tool_pose(case.robot, d[0])[:, :3, 3])
+        np.savetxt(fh, np.hstack(columns), delimiter=",", fmt="%.10g")
+        rows += t.size
+    return rows
+
+
+def trajectory_csv(case: Case, traj: Trajectory, rate: float) -> str:
+    """``write_trajectory_csv`` into a string."""
     buf = io.StringIO()
-    np.savetxt(buf, np.hstack(columns), delimiter=",", header=",".join(names), comments="",
-               fmt="%.10g")
+    write_trajectory_csv(buf, case, traj, rate)
     return buf.getvalue()

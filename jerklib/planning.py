@@ -26,7 +26,12 @@ __all__ = ["PlanResult", "make_feasible", "plan", "settings_with"]
 
 
 
-def make_feasible(case: Case, intervals, max_rounds: int = 60):
+MAX_STRETCH_INTERVAL = 1e6
+"""s: ``make_feasible`` stops stretching when an interval would exceed this."""
+
+
+def make_feasible(case: Case, intervals, max_rounds: int = 60,
+                  max_interval: float = MAX_STRETCH_INTERVAL):
     """Stretch ``intervals`` uniformly until every limit holds under the exact check.
 
     With zero boundary velocity and acceleration, scaling time by s divides the k-th
@@ -38,6 +43,12 @@ def make_feasible(case: Case, intervals, max_rounds: int = 60):
     intervals : ndarray, shape (n,)
     scale : float
         Total stretch factor (1.0 if already feasible).
+
+    Raises
+    ------
+    InfeasibleError
+        When ``max_rounds`` rounds, or intervals up to ``max_interval`` s, do not suffice
+        (boundary velocities or accelerations that no slower timing can meet).
     """
     h = np.asarray(intervals, dtype=float).copy()
     interp = case.interpolator()
@@ -49,14 +60,16 @@ def make_feasible(case: Case, intervals, max_rounds: int = 60):
         s = max(util["velocity"].max(), util["acceleration"].max() ** 0.5,
                 util["jerk"].max() ** (1 / 3), 1.0)
         s *= 1 + 1e-12
+        if not np.isfinite(s) or h.max() * s > max_interval:
+            break
         h *= s
         scale *= s
     kind = max(util, key=lambda k: util[k].max())
     raise InfeasibleError(
         f"stretching the timing does not bring the {kind} of joint "
-        f"{int(np.argmax(util[kind])) + 1} within its limit (boundary conditions too large?)"
+        f"{int(np.argmax(util[kind])) + 1} within its limit (boundary velocity or acceleration "
+        "too large for the limits?)"
     )
-
 
 
 @dataclass(frozen=True, eq=False)
@@ -88,7 +101,7 @@ class PlanResult:
         return (
             f"the limits cannot be met within interval_bounds [{lo:g}, {hi:g}] s: the best "
             f"found (T = {m.total_time:.4g} s) exceeds the {kind} limit of joint {j + 1} by "
-            f"{u - 1:.1%} ({value:.4g} > {limit:g} {UNITS[kind]}); widen "
+            f"{_percent(u - 1)} ({value:.4g} > {limit:g} {UNITS[kind]}); widen "
             f"[objective] interval_bounds or relax the limits"
         )
 
@@ -115,6 +128,11 @@ class PlanResult:
             "convergence": self.optimizer.history.tolist(),
         })
         return out
+
+
+def _percent(x: float) -> str:
+    """A ratio as a percentage of readable length (e-notation from 1e4 %)."""
+    return f"{100 * x:.1f}%" if abs(x) < 100 else f"{100 * x:.3g}%"
 
 
 def settings_with(case: Case, *, algorithm=None, seed=None, population=None, iterations=None,
@@ -166,8 +184,11 @@ def plan(case: Case) -> PlanResult:
     if not np.isfinite(res.fun):
         raise InputError("the objective was not finite anywhere the optimizer looked (check the "
                          "case's limits and interval_bounds)")
-    h, scale = make_feasible(case, res.x)
-    within = bool(np.all(h <= obj.upper * (1 + 1e-12)))
+    try:
+        h, scale = make_feasible(case, res.x)
+        within = bool(np.all(h <= obj.upper * (1 + 1e-12)))
+    except InfeasibleError:  # stretching cannot help (boundary states): report, don't raise
+        within = False
     if not within:
         h, scale = res.x.copy(), 1.0
     t = obj.terms(h[None])

@@ -9,6 +9,9 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
+import shlex
+import signal
 import sys
 
 import jerklib
@@ -26,7 +29,9 @@ EXIT_STATUS = {
     "done": 0,
     "bad input": 2,  # InputError, argparse usage errors, unreadable case files
     "infeasible": 3,  # InfeasibleError: result.json is written, marked infeasible
-    "interrupted": 130,  # SIGINT
+    "environment": 4,  # the machine failed us: disk full, no permission, out of memory
+    "interrupted": 130,  # SIGINT (Ctrl-C)
+    "terminated": 143,  # SIGTERM
 }
 """The exit statuses of every subcommand (the README's table)."""
 
@@ -48,7 +53,40 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that every cleanup runs."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
 def main(argv: list[str] | None = None) -> int:
+    previous = signal.signal(signal.SIGTERM, _terminate)
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:  # before or after the command's own handling
+        print("jerklib: interrupted", file=sys.stderr)
+        return EXIT_STATUS["interrupted"]
+    except Terminated:
+        print("jerklib: terminated", file=sys.stderr)
+        return EXIT_STATUS["terminated"]
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+        _quiet_stdout_if_closed()
+
+
+def _quiet_stdout_if_closed() -> None:
+    """After a closed pipe on stdout, point it at /dev/null so the interpreter's own flush at
+    exit does not print a BrokenPipeError."""
+    try:
+        sys.stdout.flush()
+    except (BrokenPipeError, ValueError):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+
+
+def _main(argv: list[str] | None) -> int:
     keep_freed_memory()  # see jerklib.memory: several times faster large batches on glibc
     parser = build_parser()
     try:
@@ -56,6 +94,7 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:  # argparse: usage errors (2) and --help / --version (0)
         return int(exc.code or 0)
     prefix = f"jerklib {args.command}"
+    args.command_line = shlex.join(["jerklib", *(sys.argv[1:] if argv is None else argv)])
     try:
         return int(args._run(args) or 0)
     except argparse.ArgumentTypeError as exc:
@@ -64,13 +103,24 @@ def main(argv: list[str] | None = None) -> int:
     except InfeasibleError as exc:
         print(f"{prefix}: infeasible: {exc}", file=sys.stderr)
         return EXIT_STATUS["infeasible"]
-    except (InputError, JerklibError, ValueError, FileNotFoundError, IsADirectoryError,
-            NotADirectoryError, PermissionError) as exc:
+    except (InputError, JerklibError, ValueError) as exc:
         print(f"{prefix}: error: {exc}", file=sys.stderr)
         return EXIT_STATUS["bad input"]
     except KeyboardInterrupt:
         print(f"{prefix}: interrupted", file=sys.stderr)
         return EXIT_STATUS["interrupted"]
+    except Terminated:
+        print(f"{prefix}: terminated", file=sys.stderr)
+        return EXIT_STATUS["terminated"]
+    except BrokenPipeError:  # stdout closed by the reader: the files are written already
+        return EXIT_STATUS["done"]
+    except MemoryError:
+        print(f"{prefix}: error: out of memory", file=sys.stderr)
+        return EXIT_STATUS["environment"]
+    except OSError as exc:
+        where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
+        print(f"{prefix}: error: {exc.strerror or exc}{where}", file=sys.stderr)
+        return EXIT_STATUS["environment"]
 
 
 if __name__ == "__main__":

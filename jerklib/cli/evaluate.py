@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import json
 import math
 
 from jerklib.cli import args as types
 from jerklib.errors import InputError
-from jerklib.evaluation import evaluate, trajectory_csv
-from jerklib.outputs.files import write_outputs
+from jerklib.evaluation import evaluate, write_trajectory_csv
+from jerklib.outputs.files import OutputSet
 
 
 def parse_intervals(text: str, n: int) -> list[float]:
@@ -50,14 +49,20 @@ def run(args) -> int:
         intervals = parse_intervals(args.intervals, case.n_intervals)
     ev = evaluate(case, intervals)
     result = ev.to_dict()
-    write_outputs(args.out, {
-        "result.json": json.dumps(result, indent=2) + "\n",
-        "trajectory.csv": trajectory_csv(case, ev.trajectory, args.rate),
-    })
+    with OutputSet(args.out, command=args.command_line) as outputs:
+        outputs.write_json("result.json", {**result, "run_id": outputs.run_id})
+        with open(outputs.path("trajectory.csv"), "w", encoding="utf-8", newline="") as fh:
+            write_trajectory_csv(fh, case, ev.trajectory, args.rate)
+        outputs.commit()
     status = "feasible" if ev.feasible else "INFEASIBLE"
     kind, j, u = ev.binding()
     print(
-        f"T = {result['total_time']:.4g} s, {status}; highest utilization {u:.1%} "
+        f"T = {result['total_time']:.4g} s, {status}; highest utilization {_percent(u)} "
         f"({kind}, joint {j + 1}); wrote {args.out}/result.json and trajectory.csv"
     )
     return 0
+
+
+def _percent(u: float) -> str:
+    """A utilization as a percentage of readable length (1e6 % and beyond in e-notation)."""
+    return f"{100 * u:.1f}%" if u < 1e4 else f"{100 * u:.3g}%"

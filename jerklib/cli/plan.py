@@ -9,16 +9,14 @@ within the interval bounds. A baseline that fails is recorded in baselines.json 
 
 from __future__ import annotations
 
-import json
 import os
 import sys
-import tempfile
 from pathlib import Path
 
 from jerklib.cli import args as types
 from jerklib.errors import InfeasibleError
-from jerklib.evaluation import evaluate, trajectory_csv
-from jerklib.outputs.files import write_outputs
+from jerklib.evaluation import evaluate, sample_count, write_trajectory_csv
+from jerklib.outputs.files import OutputSet
 from jerklib.planning import plan, settings_with
 
 
@@ -56,30 +54,32 @@ def run(args) -> int:
     case = types.case_from_args(args)
     case = settings_with(case, algorithm=args.algorithm, seed=args.seed, population=args.pop,
                          iterations=args.iters, k_t=args.kt, elastic=args.elastic)
-    result = plan(case)
-    before = evaluate(case, case.reference_intervals) if case.reference_intervals is not None \
-        else None
-    files = {
-        "result.json": json.dumps(result.to_dict(), indent=2) + "\n",
-        "trajectory.csv": trajectory_csv(case, result.evaluation.trajectory, args.rate),
-    }
-    if not result.feasible:
-        write_outputs(args.out, files)
-        raise InfeasibleError(f"{result.infeasibility_message()}; wrote {args.out}/result.json")
+    with OutputSet(args.out, command=args.command_line) as outputs:
+        result = plan(case)
+        sample_count(result.evaluation.metrics.total_time, args.rate)
+        before = evaluate(case, case.reference_intervals) \
+            if case.reference_intervals is not None else None
+        outputs.write_json("result.json", {**result.to_dict(), "run_id": outputs.run_id})
+        with open(outputs.path("trajectory.csv"), "w", encoding="utf-8", newline="") as fh:
+            write_trajectory_csv(fh, case, result.evaluation.trajectory, args.rate)
+        if not result.feasible:
+            outputs.commit()
+            raise InfeasibleError(
+                f"{result.infeasibility_message()}; wrote {args.out}/result.json"
+            )
 
-    from jerklib.baselines import run_baselines
-    from jerklib.outputs.recording import record_plan
-    from jerklib.outputs.report import build_report
+        from jerklib.baselines import run_baselines
+        from jerklib.outputs.recording import record_plan
+        from jerklib.outputs.report import build_report
 
-    baselines = None if args.no_baselines else run_baselines(case, result)
-    with tempfile.TemporaryDirectory() as tmp:
-        rrd = Path(tmp) / "recording.rrd"
-        record_plan(rrd, case, result, before, baselines, rate=args.rate)
-        files["recording.rrd"] = rrd
+        baselines = None if args.no_baselines else run_baselines(case, result)
+        record_plan(outputs.path("recording.rrd"), case, result, before, baselines,
+                    rate=args.rate)
         if baselines is not None:
-            files["baselines.json"] = json.dumps(baselines.to_dict(), indent=2) + "\n"
-        files["report.html"] = build_report(case, result, before, baselines)
-        write_outputs(args.out, files)
+            outputs.write_json("baselines.json", baselines.to_dict())
+        outputs.write_text("report.html", build_report(case, result, before, baselines))
+        files = outputs.files
+        outputs.commit()
     r = result.to_dict()
     msg = (f"{case.optimizer.algorithm}: T = {r['total_time']:.4g} s, objective "
            f"{r['objective']:.6g} in {r['wall_time_s']:.3f} s")
@@ -90,7 +90,7 @@ def run(args) -> int:
     for key, reason in (baselines.failures if baselines is not None else {}).items():
         print(f"jerklib plan: warning: baseline {key} failed ({reason}); recorded in "
               "baselines.json", file=sys.stderr)
-    print(f"wrote {', '.join(sorted(files))} to {args.out}/")
+    print(f"wrote {', '.join(files)} to {args.out}/")
     print(f"open: {_rerun_command()} {args.out}/recording.rrd   and   {args.out}/report.html in "
           "a browser")
     return 0
