@@ -20,6 +20,8 @@ MAX_ITERATIONS = 10,000,000
     Iterations per run (``iters``, ``[optimizer] iterations``, ``bench --iters``).
 MAX_VIA_POINTS = 10,001
     Rows of ``via_points`` (n + 1, so at most 10,000 intervals).
+MAX_SEED = 2**63 - 1
+    Integer seeds lie in [0, MAX_SEED], the range of a TOML integer.
 
 Ranges of the numbers themselves (``ANGLE_MAX``, ``LIMIT_RANGE``, ``INTERVAL_RANGE``) keep every
 intermediate of the exact spline evaluation finite: with |angle| <= 1e6 deg and intervals in
@@ -33,7 +35,7 @@ from __future__ import annotations
 from jerklib.errors import InputError
 
 __all__ = ["ANGLE_MAX", "GiB", "INTERVAL_RANGE", "LIMIT_RANGE", "MAX_ITERATIONS",
-           "MAX_POPULATION", "MAX_RUNS", "MAX_VIA_POINTS", "MEMORY_CAP", "check_count",
+           "MAX_POPULATION", "MAX_RUNS", "MAX_SEED", "MAX_VIA_POINTS", "MEMORY_CAP", "check_count",
            "check_memory", "optimizer_bytes"]
 
 GiB = 1 << 30
@@ -43,6 +45,8 @@ MAX_POPULATION = 1_000_000
 MAX_RUNS = 100_000
 MAX_ITERATIONS = 10_000_000
 MAX_VIA_POINTS = 10_001
+MAX_SEED = 2**63 - 1
+"""Seeds are integers in [0, MAX_SEED], the range of a TOML integer (and of int64)."""
 
 ANGLE_MAX = 1e6
 """deg: the largest |value| of a via point; boundary velocities and accelerations are bounded

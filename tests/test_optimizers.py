@@ -301,3 +301,67 @@ def test_w_ref_reading():
     shifted = [r.fun for r in minimize_runs(lambda X: sphere(X - 30), LO30, HI30, "iwoa",
                                             seeds=seeds, w_ref=1)]
     assert min(shifted) > 1e-3
+
+
+# --- hardening (issue 14): every parameter, seed and size checked where it enters -----------
+
+@pytest.mark.parametrize("algorithm,param", [
+    (a, p) for a in NAMES for p in ALGORITHMS[a].defaults])
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf, 10**400])
+def test_non_finite_parameters_are_rejected(algorithm, param, value):
+    with pytest.raises(InputError, match=rf"^{param} = .* is not a finite number$"):
+        ALGORITHMS[algorithm]([0, 0], [1, 1], pop=4, iters=2, **{param: value})
+
+
+@pytest.mark.parametrize("algorithm,param,value", [
+    ("pso", "w_max", 2.0), ("pso", "w_min", -0.1), ("pso", "c1", 5), ("pso", "c2", -1),
+    ("pso", "v_clamp", -0.5), ("pso", "v_clamp", 3), ("iwoa", "k", 0), ("iwoa", "k", 1e9),
+    ("woa", "b", -1), ("iwoa-pso", "P_c", 1.5), ("iwoa-pso", "k", -0.4), ("mpa", "FADs", 2),
+    ("mpa", "P", -1),
+])
+def test_parameters_out_of_range_are_rejected(algorithm, param, value):
+    with pytest.raises(InputError, match=rf"^{param} = .* is outside [\[(].*\] for {algorithm}$"):
+        ALGORITHMS[algorithm]([0, 0], [1, 1], pop=4, iters=2, **{param: value})
+
+
+@pytest.mark.parametrize("value", [True, "0.5", None, [0.5]])
+def test_parameters_must_be_numbers(value):
+    with pytest.raises(InputError, match="^w_max must be a number"):
+        ALGORITHMS["pso"]([0, 0], [1, 1], pop=4, iters=2, w_max=value)
+
+
+def test_defaults_lie_in_their_ranges():
+    for cls in ALGORITHMS.values():
+        assert set(cls.ranges) <= set(cls.defaults)
+        for k, v in cls.defaults.items():
+            assert cls.check_param(k, v) == v
+
+
+@pytest.mark.parametrize("seed", [-1, 1.5, True, np.float64(3), "3", 2**63, 10**400, [1, 2]])
+def test_bad_seeds_are_one_line_input_errors(seed):
+    with pytest.raises(InputError, match=r"^seed must be an integer in \[0, 2\*\*63 - 1\]"):
+        minimize(sphere, [0, 0], [1, 1], "woa", pop=4, iters=2, seed=seed)
+    with pytest.raises(InputError, match=r"^seeds\[1\] must be an integer"):
+        minimize_runs(sphere, [0, 0], [1, 1], "woa", pop=4, iters=2, seeds=[0, seed])
+
+
+def test_good_seed_kinds_are_accepted():
+    for seed in (0, 2**63 - 1, np.int64(5), np.uint64(7), None, np.random.SeedSequence(1),
+                 np.random.default_rng(2)):
+        minimize(sphere, [0, 0], [1, 1], "woa", pop=4, iters=2, seed=seed)
+
+
+@pytest.mark.parametrize("kwargs,match", [
+    (dict(pop=10**8), r"^pop = 100000000 exceeds the cap of 1000000 \(jerklib.resources"),
+    (dict(iters=10**12), r"^iters = 1000000000000 exceeds the cap"),
+    (dict(pop=10**6, lower=-np.ones(60), upper=np.ones(60), iters=5),
+     r"^1 run\(s\) of pop = 1000000 x 60 variables over iters = 5 needs about 7.15 GiB; the "
+     r"cap is 4 GiB \(jerklib.resources.MEMORY_CAP\)$"),
+    (dict(iters=9_000_000, seeds=range(100)), r"needs about .* GiB; the cap is"),
+    (dict(seeds=range(10**8)), r"^runs \(len\(seeds\)\) = 100000000 exceeds the cap"),
+])
+def test_sizes_are_capped_before_allocating(kwargs, match):
+    args = dict(lower=LO30, upper=HI30, pop=30, iters=10)
+    args.update(kwargs)
+    with pytest.raises(InputError, match=match):
+        ALGORITHMS["woa"](**args)

@@ -34,6 +34,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from jerklib import resources
 from jerklib.errors import InputError
 
 SeedLike = int | np.random.SeedSequence | np.random.Generator | None
@@ -92,12 +93,37 @@ def _as_bounds(lower, upper) -> tuple[np.ndarray, np.ndarray]:
     return lo, hi
 
 
-def _check_int(name: str, value, minimum: int, why: str = "") -> int:
+def _show(value) -> str:
+    """``repr(value)``, shortened to one readable line for a message."""
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _check_int(name: str, value, minimum: int, why: str = "", cap: str | None = None) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
-        raise InputError(f"{name} must be an integer, got {value!r}")
+        raise InputError(f"{name} must be an integer, got {_show(value)}")
     if value < minimum:
         raise InputError(f"{name} = {value} is too small; expected {name} >= {minimum}{why}")
+    if cap is not None:
+        resources.check_count(name, int(value), cap)
     return int(value)
+
+
+def check_seed(seed, name: str = "seed") -> SeedLike:
+    """``seed`` if it is a valid seed of one run, else ``InputError`` naming ``name``.
+
+    Valid: an integer in [0, ``jerklib.resources.MAX_SEED``] (not a bool), a
+    ``numpy.random.SeedSequence``, a ``numpy.random.Generator``, or None (fresh entropy).
+    """
+    if seed is None or isinstance(seed, np.random.SeedSequence | np.random.Generator):
+        return seed
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) \
+            or not 0 <= seed <= resources.MAX_SEED:
+        raise InputError(
+            f"{name} must be an integer in [0, 2**63 - 1], a numpy SeedSequence or Generator, "
+            f"or None; got {_show(seed)}"
+        )
+    return int(seed)
 
 
 class Strategy:
@@ -117,7 +143,16 @@ class Strategy:
         Seeds of ``R = len(seeds)`` independent runs advanced together; then `ask` returns
         shape ``(R, pop, dim)``, `tell` takes ``(R, pop)``, `best_x` is ``(R, dim)``.
     **params
-        Algorithm parameters; the valid names and defaults are in the subclass's `defaults`.
+        Algorithm parameters; the valid names and defaults are in the subclass's `defaults`,
+        their ranges in `ranges` (every value a finite real number within its range).
+
+    Raises
+    ------
+    InputError
+        One line naming the argument: bounds, ``pop`` and ``iters`` (integers, at most
+        ``jerklib.resources.MAX_POPULATION`` and ``MAX_ITERATIONS``), parameters, seeds
+        (`check_seed`; at most ``MAX_RUNS`` of them), and the estimated memory of the runs
+        (``jerklib.resources.check_memory``), all checked before anything is allocated.
 
     Subclasses set `name`, `defaults`, optionally `min_pop`, and implement `_setup` (state from
     the evaluated initial population), `_propose` (the update rule) and `_accept` (state after an
@@ -126,16 +161,40 @@ class Strategy:
 
     name: ClassVar[str] = ""
     defaults: ClassVar[dict[str, float]] = {}
+    ranges: ClassVar[dict[str, tuple[float, float, bool]]] = {}
+    """Valid values of each parameter: ``(lo, hi, lo_included)``, hi always included."""
     min_pop: ClassVar[int] = 2
     pop_rule: ClassVar[str] = ""
+
+    @classmethod
+    def check_param(cls, name: str, value, label: str | None = None) -> float:
+        """``value`` as a float if it is a valid value of parameter ``name``, else
+        ``InputError`` naming ``label`` (default ``name``): a finite real number (not a bool)
+        within ``ranges[name]``."""
+        label = label or name
+        if isinstance(value, bool) or not isinstance(value, int | float | np.integer
+                                                     | np.floating):
+            raise InputError(f"{label} must be a number, got {_show(value)}")
+        try:
+            v = float(value)
+        except OverflowError:
+            v = math.inf
+        if not math.isfinite(v):
+            raise InputError(f"{label} = {_show(value)} is not a finite number")
+        if name in cls.ranges:
+            lo, hi, closed = cls.ranges[name]
+            if not ((lo <= v if closed else lo < v) and v <= hi):
+                raise InputError(f"{label} = {v:g} is outside {'[' if closed else '('}{lo:g}, "
+                                 f"{hi:g}] for {cls.name}")
+        return v
 
     def __init__(self, lower, upper, pop: int = 30, iters: int = 500, seed: SeedLike = 0, *,
                  seeds: Sequence[SeedLike] | None = None, **params):
         self.lower, self.upper = _as_bounds(lower, upper)
         self.dim = self.lower.size
         self.pop = _check_int("pop", pop, max(2, self.min_pop),
-                              f" for {self.name}{self.pop_rule}")
-        self.iters = _check_int("iters", iters, 1)
+                              f" for {self.name}{self.pop_rule}", cap="MAX_POPULATION")
+        self.iters = _check_int("iters", iters, 1, cap="MAX_ITERATIONS")
         self._check_pop()
         unknown = sorted(set(params) - set(self.defaults))
         if unknown:
@@ -145,21 +204,26 @@ class Strategy:
             )
         self.params = dict(self.defaults)
         for k, v in params.items():
-            try:
-                self.params[k] = float(v)
-            except (TypeError, ValueError):
-                raise InputError(f"parameter {k} must be a number, got {v!r}") from None
+            self.params[k] = self.check_param(k, v)
         for k, v in self.params.items():
             setattr(self, k, v)
         self._check_params()
         self.batched = seeds is not None
         if self.batched:
-            seeds = list(seeds)
+            if isinstance(seeds, str | bytes) or not hasattr(seeds, "__len__"):
+                raise InputError(f"seeds must be a sequence of seeds, one per run; got "
+                                 f"{type(seeds).__name__}")
+            resources.check_count("runs (len(seeds))", len(seeds), "MAX_RUNS")
+            seeds = [check_seed(s, f"seeds[{i}]") for i, s in enumerate(seeds)]
             if not seeds:
                 raise InputError("seeds is empty; expected at least one seed")
             self.seeds = seeds
         else:
-            self.seeds = [seed]
+            self.seeds = [check_seed(seed)]
+        resources.check_memory(
+            resources.optimizer_bytes(len(self.seeds), self.pop, self.dim, self.iters),
+            f"{len(self.seeds)} run(s) of pop = {self.pop} x {self.dim} variables over "
+            f"iters = {self.iters}")
         self._rngs = [np.random.default_rng(s) for s in self.seeds]
         self.runs = len(self._rngs)
         self.nit = 0

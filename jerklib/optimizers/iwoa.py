@@ -96,9 +96,9 @@ class IWOA(WOA):
         "w_ref": 0.0,  # 0: w scales the steps (Eq. 20 as printed); 1: w X_ref (see docstring)
     }
 
+    ranges = {"k": (0, 100, False), "b": (0, 10, True)}  # w_ref: 0 or 1, check_w_ref
+
     def _check_params(self):
-        if self.k <= 0:
-            raise InputError(f"k = {self.k:g} must be > 0")
         check_w_ref(self.w_ref)
 
     def _propose(self, t):

@@ -116,13 +116,9 @@ class IWOAPSO(Strategy):
                 "(two equal subpopulations)"
             )
 
+    ranges = {**iwoa.IWOA.ranges, **pso.PSO.ranges, "P_c": (0, 1, True)}
+
     def _check_params(self):
-        if not 0 <= self.P_c <= 1:
-            raise InputError(f"P_c = {self.P_c:g} must lie in [0, 1]")
-        if self.k <= 0:
-            raise InputError(f"k = {self.k:g} must be > 0")
-        if self.v_clamp < 0:
-            raise InputError(f"v_clamp = {self.v_clamp:g} must be >= 0")
         iwoa.check_w_ref(self.w_ref)
 
     def _setup(self, X, F):

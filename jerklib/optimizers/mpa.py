@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from jerklib.errors import InputError
 from jerklib.optimizers.base import Strategy, levy
 
 
@@ -37,9 +36,7 @@ class MPA(Strategy):
         "P": 0.5,  # step-size constant
     }
 
-    def _check_params(self):
-        if not 0 <= self.FADs <= 1:
-            raise InputError(f"FADs = {self.FADs:g} must lie in [0, 1]")
+    ranges = {"FADs": (0, 1, True), "P": (0, 10, True)}
 
     def _propose(self, t):
         T = self.iters / 2

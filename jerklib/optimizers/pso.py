@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from jerklib.errors import InputError
 from jerklib.optimizers.base import Strategy
 
 
@@ -67,9 +66,8 @@ class PSO(Strategy):
         "v_clamp": 0.03,  # |v| <= v_clamp * (upper - lower); 0 = no clamp
     }
 
-    def _check_params(self):
-        if self.v_clamp < 0:
-            raise InputError(f"v_clamp = {self.v_clamp:g} must be >= 0")
+    ranges = {"w_max": (0, 1.5, True), "w_min": (0, 1.5, True), "c1": (0, 4, True),
+              "c2": (0, 4, True), "v_clamp": (0, 1, True)}
 
     def _setup(self, X, F):
         self._V = np.zeros_like(X)

@@ -74,6 +74,7 @@ class WOA(Strategy):
 
     name = "woa"
     defaults = {"b": 1.0}  # Eq. (14) logarithmic-spiral constant
+    ranges = {"b": (0, 10, True)}
 
     def _draws(self, m):
         return self._random(m, 4), self._integers(m, m, self.dim)
