@@ -18,6 +18,13 @@ millimetres throughout::
 Loading validates everything and raises ``CaseError`` (a ``ValueError``) whose one-line message
 names the file, the key and the problem. Unknown keys are errors, with a suggestion for
 misspellings.
+
+Ranges (``jerklib.resources``), which keep every figure of the exact evaluation finite:
+via points |angle| <= 1e6 deg and at most 10,001 of them; limits in [1e-9, 1e9] (deg/s,
+deg/s², deg/s³), boundary values within the limits; reference intervals and both
+``interval_bounds`` in [1e-6, 1e6] s; ``elastic`` in (0, 1e12], penalties in [0, 1e12];
+population, iterations and seed as in ``OptimizerSettings``, and the optimizer's estimated
+memory within ``jerklib.resources.MEMORY_CAP``.
 """
 
 from __future__ import annotations
@@ -31,9 +38,10 @@ from pathlib import Path
 
 import numpy as np
 
+from jerklib import resources
 from jerklib.errors import CaseError, InputError
 from jerklib.kinematics import Robot
-from jerklib.limits import KINDS, Limits, as_vector
+from jerklib.limits import KINDS, UNITS, Limits, as_vector
 from jerklib.spline import Interpolator
 from jerklib.validation import finite_array
 
@@ -57,6 +65,38 @@ DEFAULT_ITERATIONS = 100
 # has such a parameter. ``crossover`` in a case file is the optimizer's ``P_c``.
 SECTION_IVB_PARAMS = {"P_c": 0.4, "k": 0.4}
 PARAM_ALIASES = {"crossover": "P_c"}
+WEIGHT_MAX = 1e12  # the largest elastic coefficient and penalty weight accepted
+
+
+def _is_number(value) -> bool:
+    return not isinstance(value, bool | np.bool_) and isinstance(value, int | float | np.integer
+                                                                 | np.floating)
+
+
+def _in_range(arr: np.ndarray, name: str, lo: float, hi: float, unit: str, constant: str) -> None:
+    """Raise ``InputError`` naming the first entry of ``arr`` outside [lo, hi]."""
+    bad = np.argwhere((arr < lo) | (arr > hi))
+    if bad.size:
+        idx = tuple(int(i) for i in bad[0])
+        label = f"{name}{list(idx)}".replace("[]", "")
+        raise InputError(f"{label} = {arr[idx]:g} is outside [{lo:g}, {hi:g}] {unit} "
+                         f"(jerklib.resources.{constant})")
+
+
+def check_params(params: Mapping, label: str = "optimizer parameter") -> dict:
+    """Algorithm parameters (names as stored: ``P_c``, not ``crossover``), each a finite
+    number within the range of every algorithm that has it; raises ``InputError`` naming it."""
+    from jerklib.optimizers import ALGORITHMS
+
+    out = {}
+    for key, value in params.items():
+        owners = [cls for cls in ALGORITHMS.values() if key in cls.defaults]
+        if not owners:
+            known = sorted(set(PARAM_ALIASES).union(*(c.defaults for c in ALGORITHMS.values())))
+            raise InputError(f"{label} {key!r} is unknown; valid: {', '.join(known)}")
+        for cls in owners:
+            out[key] = cls.check_param(key, value, f"{label} {key}")
+    return out
 
 
 @dataclass(frozen=True)
@@ -72,22 +112,36 @@ class Objective:
     def __post_init__(self):
         for name in ("k_t", "k_j"):
             value = getattr(self, name)
-            if not (math.isfinite(value) and 0 <= value <= 1):
-                raise InputError(f"objective.{name} must be in [0, 1], got {value}")
+            if not (_is_number(value) and math.isfinite(value) and 0 <= value <= 1):
+                raise InputError(f"objective.{name} must be in [0, 1], got {value!r}")
         if abs(self.k_t + self.k_j - 1) > 1e-9:
             raise InputError(
                 f"objective.k_t + objective.k_j must equal 1, got {self.k_t} + {self.k_j}"
             )
-        if not (math.isfinite(self.elastic) and self.elastic > 0):
-            raise InputError(f"objective.elastic must be positive, got {self.elastic}")
-        if len(self.penalty) != 3 or not all(math.isfinite(p) and p >= 0 for p in self.penalty):
+        if not (_is_number(self.elastic) and math.isfinite(self.elastic)
+                and 0 < self.elastic <= WEIGHT_MAX):
+            raise InputError(f"objective.elastic must be positive and at most {WEIGHT_MAX:g}, "
+                             f"got {self.elastic!r}")
+        penalty = tuple(self.penalty) if isinstance(self.penalty, tuple | list) else ()
+        if len(penalty) != 3 or not all(_is_number(p) and math.isfinite(p)
+                                        and 0 <= p <= WEIGHT_MAX for p in penalty):
             raise InputError(
-                f"objective.penalty must be 3 non-negative numbers [a1, a2, a3], got {self.penalty}"
+                f"objective.penalty must be 3 numbers [a1, a2, a3] in [0, {WEIGHT_MAX:g}], got "
+                f"{self.penalty!r}"
             )
-        lo, hi = self.interval_bounds
-        if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+        bounds = tuple(self.interval_bounds) if isinstance(self.interval_bounds, tuple | list) \
+            else ()
+        if len(bounds) != 2 or not all(_is_number(b) and math.isfinite(b) for b in bounds) \
+                or not 0 < bounds[0] < bounds[1]:
             raise InputError(
-                f"objective.interval_bounds must be [lo, hi] with 0 < lo < hi (s), got {[lo, hi]}"
+                f"objective.interval_bounds must be [lo, hi] with 0 < lo < hi (s), got "
+                f"{self.interval_bounds!r}"
+            )
+        lo, hi = resources.INTERVAL_RANGE
+        if bounds[0] < lo or bounds[1] > hi:
+            raise InputError(
+                f"objective.interval_bounds {list(bounds)} must lie within [{lo:g}, {hi:g}] s "
+                "(jerklib.resources.INTERVAL_RANGE)"
             )
 
     def with_k_t(self, k_t: float) -> Objective:
@@ -123,16 +177,22 @@ class OptimizerSettings:
         return {k: v for k, v in merged.items() if k in defaults}
 
     def __post_init__(self):
-        if not isinstance(self.population, int) or self.population < 2:
-            raise InputError(
-                f"optimizer.population must be an integer >= 2, got {self.population!r}"
-            )
-        if not isinstance(self.iterations, int) or self.iterations < 1:
-            raise InputError(
-                f"optimizer.iterations must be a positive integer, got {self.iterations!r}"
-            )
-        if not isinstance(self.seed, int) or self.seed < 0:
-            raise InputError(f"optimizer.seed must be a non-negative integer, got {self.seed!r}")
+        from jerklib.optimizers import get
+
+        if not isinstance(self.algorithm, str):
+            raise InputError(f"optimizer.algorithm must be a string, got {self.algorithm!r}")
+        get(self.algorithm)  # exact registry name, else the list of valid ones
+        for name, low, cap in (("population", 2, "MAX_POPULATION"),
+                               ("iterations", 1, "MAX_ITERATIONS"),
+                               ("seed", 0, "MAX_SEED")):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < low:
+                what = "a non-negative integer" if low == 0 else f"an integer >= {low}"
+                raise InputError(f"optimizer.{name} must be {what}, got {value!r}")
+            resources.check_count(f"optimizer.{name}", value, cap)
+        if not isinstance(self.params, Mapping):
+            raise InputError(f"optimizer.params must be a mapping, got {self.params!r}")
+        object.__setattr__(self, "params", check_params(self.params, "optimizer parameter"))
 
 
 BOUNDARY_KEYS = ("start_velocity", "start_acceleration", "end_velocity", "end_acceleration")
@@ -196,6 +256,9 @@ class Case:
             raise InputError(f"name must be a string, got {self.name!r}")
         P = _finite_matrix(self.via_points, "[path] via_points")
         n1, N = P.shape
+        resources.check_count("[path] via_points rows", n1, "MAX_VIA_POINTS")
+        _in_range(P, "[path] via_points", -resources.ANGLE_MAX, resources.ANGLE_MAX, "deg",
+                  "ANGLE_MAX")
         limits = self.limits
         if isinstance(limits, Mapping):
             unknown = set(limits) - set(KINDS)
@@ -211,6 +274,9 @@ class Case:
         if limits.n_joints != N:
             raise InputError(f"[limits] velocity has {limits.n_joints} entries; expected {N} "
                              "(one per joint)")
+        for kind in KINDS:
+            _in_range(limits.of(kind), f"[limits] {kind}", *resources.LIMIT_RANGE, UNITS[kind],
+                      "LIMIT_RANGE")
         if not isinstance(self.boundary, Mapping):
             raise InputError(f"boundary must be a mapping, got {type(self.boundary).__name__}")
         unknown = set(self.boundary) - set(BOUNDARY_KEYS)
@@ -243,12 +309,19 @@ class Case:
                     f"(one per interval between the {n1} via points)"
                 )
             ref = as_vector(ref.tolist(), "[path] reference_intervals", n1 - 1, positive=True)
+            _in_range(ref, "[path] reference_intervals", *resources.INTERVAL_RANGE, "s",
+                      "INTERVAL_RANGE")
         if not isinstance(self.objective, Objective):
             raise InputError(f"objective must be an Objective, got {type(self.objective).__name__}")
         if not isinstance(self.optimizer, OptimizerSettings):
             raise InputError(
                 f"optimizer must be OptimizerSettings, got {type(self.optimizer).__name__}"
             )
+        opt = self.optimizer
+        resources.check_memory(
+            resources.optimizer_bytes(1, opt.population, n1 - 1, opt.iterations),
+            f"[optimizer] population = {opt.population} x {n1 - 1} intervals over iterations = "
+            f"{opt.iterations}")
         for key, value in (("via_points", P), ("limits", limits), ("boundary", boundary),
                            ("reference_intervals", ref), ("source", str(self.source))):
             object.__setattr__(self, key, value)
@@ -312,6 +385,8 @@ def _numbers(value, key: str, where: str, shape: tuple | None = None) -> np.ndar
         arr = np.asarray(value, dtype=float)
     except ValueError:
         raise CaseError(f"{where}: {key} must be a rectangular array of numbers") from None
+    except OverflowError:  # an integer beyond float range
+        raise CaseError(f"{where}: {key} contains a number too large to be finite") from None
     if shape is not None and arr.shape != shape:
         raise CaseError(f"{where}: {key} has shape {arr.shape}; expected {shape}")
     bad_idx = np.argwhere(~np.isfinite(arr))
@@ -334,9 +409,13 @@ def _scalar(table: dict, key: str, section: str, where: str, default, kind=float
         if not isinstance(value, str):
             raise CaseError(f"{where}: {label} must be a string, got {value!r}")
         return value
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise CaseError(f"{where}: {label} must be a finite number, got {value!r}")
-    return float(value)
+    try:
+        number = float(value) if not isinstance(value, bool) else math.nan
+    except (TypeError, ValueError, OverflowError):  # not a number, or an int beyond float
+        number = math.nan
+    if not isinstance(value, (int, float)) or not math.isfinite(number):
+        raise CaseError(f"{where}: {label} must be a finite number, got {value!r}"[:200])
+    return number
 
 
 def _table(data: dict, key: str, where: str, required: bool) -> dict | None:
@@ -498,6 +577,14 @@ def parse_case(data: dict, where: str = "case") -> Case:
                 f"{', '.join(sorted(_OPTIMIZER_KEYS))} and algorithm parameters "
                 f"{', '.join(sorted(known))}"
             )
+    for key, value in opt.items():  # finite and in range for every algorithm that has it
+        name = PARAM_ALIASES.get(key, key)
+        for cls in ALGORITHMS.values():
+            if key not in _OPTIMIZER_KEYS and name in cls.defaults:
+                try:
+                    cls.check_param(name, value, f"[optimizer] {key}")
+                except InputError as exc:
+                    raise CaseError(f"{where}: {exc}") from None
     if isinstance(opt.get("algorithm"), str) and opt["algorithm"] not in ALGORITHMS:
         raise CaseError(
             f"{where}: [optimizer] algorithm {opt['algorithm']!r} is unknown; valid: "
@@ -537,6 +624,8 @@ def load_case(path: str | Path) -> Case:
         raise CaseError(f"{where}: not valid TOML: {exc}") from None
     except UnicodeDecodeError:
         raise CaseError(f"{where}: not a UTF-8 text file") from None
+    except RecursionError:
+        raise CaseError(f"{where}: not valid TOML: nested too deeply") from None
     return parse_case(data, where)
 
 

@@ -94,7 +94,9 @@ def check_count(name: str, value: int, cap: str) -> int:
     """
     limit = globals()[cap]
     if value > limit:
-        raise InputError(f"{name} = {value} exceeds the cap of {limit} (jerklib.resources.{cap})")
+        shown = str(value) if int(value).bit_length() <= 128 else \
+            f"an integer of {int(value).bit_length()} bits"
+        raise InputError(f"{name} = {shown} exceeds the cap of {limit} (jerklib.resources.{cap})")
     return value
 
 

@@ -2,10 +2,16 @@
 request fails where it enters, with one ``InputError`` line naming the field, before anything
 large is allocated."""
 
+import math
+import tomllib
+
 import pytest
+from conftest import PAPER_CASE, TABLE8
 
 from jerklib import resources
-from jerklib.errors import InputError
+from jerklib.case import OptimizerSettings, parse_case
+from jerklib.errors import CaseError, InputError
+from jerklib.planning import settings_with
 
 # --- jerklib.resources -----------------------------------------------------------------------
 
@@ -34,3 +40,109 @@ def test_optimizer_bytes_grows_with_every_factor():
     for args in [(2, 30, 5, 100), (1, 60, 5, 100), (1, 30, 10, 100), (1, 30, 5, 200)]:
         assert resources.optimizer_bytes(*args) > base
     assert resources.optimizer_bytes(1, 10**8, 5, 100) > resources.MEMORY_CAP
+
+
+# --- case files: every number finite and in its documented range ---------------------------
+
+def paper_dict():
+    with PAPER_CASE.open("rb") as fh:
+        return tomllib.load(fh)
+
+
+def _with(path, value):
+    data = paper_dict()
+    *tables, key = path
+    node = data
+    for t in tables:
+        node = node.setdefault(t, {})
+    node[key] = value
+    return data
+
+
+@pytest.mark.parametrize("path,value,message", [
+    (("optimizer", "w_max"), math.nan, r"\[optimizer\] w_max = nan is not a finite number$"),
+    (("optimizer", "k"), math.nan, r"\[optimizer\] k = nan is not a finite number$"),
+    (("optimizer", "k"), math.inf, r"\[optimizer\] k = inf is not a finite number$"),
+    (("optimizer", "crossover"), 2.0, r"\[optimizer\] crossover = 2 is outside \[0, 1\]"),
+    (("optimizer", "v_clamp"), -1.0, r"\[optimizer\] v_clamp = -1 is outside \[0, 1\]"),
+    (("optimizer", "c1"), 10**400, r"\[optimizer\] c1 = 1000.* is not a finite number$"),
+    (("optimizer", "population"), 10**8,
+     r"optimizer.population = 100000000 exceeds the cap of 1000000 \(jerklib.resources"),
+    (("optimizer", "population"), 10**400, r"optimizer.population = an integer of 1329 bits exceeds"),
+    (("optimizer", "iterations"), 10**9, r"optimizer.iterations = 1000000000 exceeds the cap"),
+    (("optimizer", "algorithm"), "WOA", r"\[optimizer\] algorithm 'WOA' is unknown; valid: iwoa-pso, iwoa,"),
+    (("path", "via_points"), (TABLE8 * [[1e200] + [1] * 5]).tolist(),
+     r"\[path\] via_points\[0, 0\] = 1.2034e\+202 is outside \[-1e\+06, 1e\+06\] deg "
+     r"\(jerklib.resources.ANGLE_MAX\)$"),
+    (("path", "via_points"), [[10**400] * 6] + TABLE8[1:].tolist(),
+     r"\[path\] via_points contains a number too large to be finite$"),
+    (("limits", "jerk"), [60, 60, 1e-12, 70, 75, 60],
+     r"\[limits\] jerk\[2\] = 1e-12 is outside \[1e-09, 1e\+09\] deg/s³ "
+     r"\(jerklib.resources.LIMIT_RANGE\)$"),
+    (("limits", "velocity"), [1e10] * 6, r"\[limits\] velocity\[0\] = 1e\+10 is outside"),
+    (("path", "reference_intervals"), [6, 6, 1e-9, 6, 6],
+     r"\[path\] reference_intervals\[2\] = 1e-09 is outside \[1e-06, 1e\+06\] s"),
+    (("objective", "interval_bounds"), [1e-80, 1.0],
+     r"objective.interval_bounds \[1e-80, 1.0\] must lie within \[1e-06, 1e\+06\] s "
+     r"\(jerklib.resources.INTERVAL_RANGE\)$"),
+    (("objective", "interval_bounds"), [1.0, 1e7], r"objective.interval_bounds \[1.0, 10000000.0\] must lie within \[1e-06, 1e\+06\] s"),
+    (("objective", "elastic"), 1e300, r"objective.elastic must be positive and at most 1e\+12"),
+    (("objective", "penalty"), [1e300, 1, 1], r"objective.penalty must be 3 numbers"),
+    (("objective", "k_t"), 10**400, r"\[objective\] k_t must be a finite number"),
+])
+def test_case_numbers_out_of_range_are_one_line_case_errors(path, value, message):
+    with pytest.raises(CaseError, match=r"^case: " + message) as info:
+        parse_case(_with(path, value), "case")
+    assert "\n" not in str(info.value) and len(str(info.value)) < 300
+
+
+def test_case_optimizer_memory_is_estimated_at_load():
+    data = {"path": {"via_points": [[float(i)] for i in range(41)]},
+            "limits": {"velocity": [1], "acceleration": [1], "jerk": [1]},
+            "optimizer": {"population": 1_000_000, "iterations": 10}}
+    with pytest.raises(CaseError, match=r"^case: \[optimizer\] population = 1000000 x 40 "
+                                        r"intervals over iterations = 10 needs about 4.77 GiB"):
+        parse_case(data, "case")
+
+
+def test_case_range_ends_are_accepted():
+    data = paper_dict()
+    data["objective"]["interval_bounds"] = [1e-6, 1e6]
+    data["limits"]["jerk"] = [1e-9] * 5 + [1e9]
+    data["path"]["via_points"][0][0] = -1e6
+    parse_case(data, "case")
+
+
+@pytest.mark.parametrize("field,value,message", [
+    ("seed", True, "optimizer.seed must be a non-negative integer, got True"),
+    ("seed", -1, "optimizer.seed must be a non-negative integer"),
+    ("seed", 2**64, r"optimizer.seed = 18446744073709551616 exceeds the cap of "
+                    r"9223372036854775807 \(jerklib.resources.MAX_SEED\)"),
+    ("seed", 1.5, "optimizer.seed must be a non-negative integer"),
+    ("iterations", True, "optimizer.iterations must be an integer >= 1, got True"),
+    ("population", 4.0, "optimizer.population must be an integer >= 2"),
+    ("algorithm", "WOA", "unknown algorithm 'WOA'; valid: iwoa-pso"),
+    ("params", {"w_max": math.nan}, "optimizer parameter w_max = nan is not a finite number"),
+    ("params", {"zzz": 1}, "optimizer parameter 'zzz' is unknown"),
+])
+def test_optimizer_settings_reject_bad_values(field, value, message):
+    with pytest.raises(InputError, match="^" + message):
+        OptimizerSettings(**{field: value})
+
+
+@pytest.mark.parametrize("params,message", [
+    ({"zzz": 1}, "optimizer parameter 'zzz' is unknown"),
+    ({"w_max": math.nan}, "optimizer parameter w_max must be a finite number"),
+    ({"w_max": 5.0}, r"optimizer parameter w_max = 5 is outside \[0, 1.5\] for "),
+    ({"crossover": -1}, r"optimizer parameter P_c = -1 is outside \[0, 1\]"),
+])
+def test_settings_with_checks_params(case, params, message):
+    with pytest.raises(InputError, match="^" + message):
+        settings_with(case, params=params)
+
+
+def test_settings_with_rejects_bad_seed_and_algorithm(case):
+    with pytest.raises(InputError, match="optimizer.seed"):
+        settings_with(case, seed=-3)
+    with pytest.raises(InputError, match="unknown algorithm 'WOA'"):
+        settings_with(case, algorithm="WOA")
