@@ -137,11 +137,11 @@ class Objective:
                 f"objective.interval_bounds must be [lo, hi] with 0 < lo < hi (s), got "
                 f"{self.interval_bounds!r}"
             )
-        lo, hi = resources.INTERVAL_RANGE
+        lo, hi = resources.INTERVAL_BOUNDS_RANGE
         if bounds[0] < lo or bounds[1] > hi:
             raise InputError(
                 f"objective.interval_bounds {list(bounds)} must lie within [{lo:g}, {hi:g}] s "
-                "(jerklib.resources.INTERVAL_RANGE)"
+                "(jerklib.resources.INTERVAL_BOUNDS_RANGE)"
             )
 
     def with_k_t(self, k_t: float) -> Objective:
@@ -309,8 +309,8 @@ class Case:
                     f"(one per interval between the {n1} via points)"
                 )
             ref = as_vector(ref.tolist(), "[path] reference_intervals", n1 - 1, positive=True)
-            _in_range(ref, "[path] reference_intervals", *resources.INTERVAL_RANGE, "s",
-                      "INTERVAL_RANGE")
+            _in_range(ref, "[path] reference_intervals", *resources.INTERVAL_BOUNDS_RANGE,
+                      "s", "INTERVAL_BOUNDS_RANGE")
         if not isinstance(self.objective, Objective):
             raise InputError(f"objective must be an Objective, got {type(self.objective).__name__}")
         if not isinstance(self.optimizer, OptimizerSettings):

@@ -23,20 +23,36 @@ MAX_VIA_POINTS = 10,001
 MAX_SEED = 2**63 - 1
     Integer seeds lie in [0, MAX_SEED], the range of a TOML integer.
 
-Ranges of the numbers themselves (``ANGLE_MAX``, ``LIMIT_RANGE``, ``INTERVAL_RANGE``) keep every
-intermediate of the exact spline evaluation finite: with |angle| <= 1e6 deg and intervals in
-[1e-6, 1e6] s, the largest intermediate (the jerk integral, ~ 3600 dP^2 / h^5) stays below
-1e47, far from float overflow (1.8e308). ``jerklib.spline`` checks intervals and via points
-against them, ``jerklib.case`` also boundary values and limits.
+Ranges
+------
+ANGLE_MAX = 1e6
+    deg: the largest |value| of a via point (``jerklib.spline`` and ``jerklib.case``).
+LIMIT_RANGE = [1e-9, 1e9]
+    deg/s, deg/s², deg/s³: every limit (``jerklib.case``; boundary values lie within them).
+INTERVAL_RANGE = [1e-6, 1e20] s and INTERVAL_RATIO_MAX = 1e13
+    Every interval the spline evaluates, and the largest ratio of the longest to the shortest
+    interval of one timing (``jerklib.spline``).
+INTERVAL_BOUNDS_RANGE = [1e-6, 1e6] s
+    Both ``[objective] interval_bounds`` and every ``[path] reference_intervals`` entry
+    (``jerklib.case``); its ratio of 1e12 keeps every timing an optimizer proposes (with room
+    for finite-difference steps) within ``INTERVAL_RATIO_MAX``, and stretching a timing keeps
+    the ratio.
+
+Why these: with |angle| <= 1e6 deg and intervals of at least 1e-6 s, the largest intermediate
+of the exact evaluation (the jerk integral, ~ 3600 dP^2 / h^5) stays below 1e47, far from
+float overflow (1.8e308); intervals up to 1e20 s keep h^5 and the smallest matrix entries
+(~ h^-4) in range; a ratio beyond ~1e15 makes the interior spline system singular in
+floating point. The upper end is that large because a timing stretched until it meets limits
+as small as 1e-9 (a factor of up to ~1e15) must still be evaluated.
 """
 
 from __future__ import annotations
 
 from jerklib.errors import InputError
 
-__all__ = ["ANGLE_MAX", "GiB", "INTERVAL_RANGE", "LIMIT_RANGE", "MAX_ITERATIONS",
-           "MAX_POPULATION", "MAX_RUNS", "MAX_SEED", "MAX_VIA_POINTS", "MEMORY_CAP", "check_count",
-           "check_memory", "optimizer_bytes"]
+__all__ = ["ANGLE_MAX", "GiB", "INTERVAL_BOUNDS_RANGE", "INTERVAL_RANGE", "INTERVAL_RATIO_MAX",
+           "LIMIT_RANGE", "MAX_ITERATIONS", "MAX_POPULATION", "MAX_RUNS", "MAX_SEED",
+           "MAX_VIA_POINTS", "MEMORY_CAP", "check_count", "check_memory", "optimizer_bytes"]
 
 GiB = 1 << 30
 
@@ -46,15 +62,13 @@ MAX_RUNS = 100_000
 MAX_ITERATIONS = 10_000_000
 MAX_VIA_POINTS = 10_001
 MAX_SEED = 2**63 - 1
-"""Seeds are integers in [0, MAX_SEED], the range of a TOML integer (and of int64)."""
 
-ANGLE_MAX = 1e6
-"""deg: the largest |value| of a via point; boundary velocities and accelerations are bounded
-by the limits."""
-LIMIT_RANGE = (1e-9, 1e9)
-"""deg/s, deg/s², deg/s³: every velocity, acceleration and jerk limit lies in this range."""
-INTERVAL_RANGE = (1e-6, 1e6)
-"""s: every interval time (and both ``interval_bounds``) lies in this range."""
+ANGLE_MAX = 1e6  # deg
+LIMIT_RANGE = (1e-9, 1e9)  # deg/s, deg/s², deg/s³
+INTERVAL_RANGE = (1e-6, 1e20)  # s
+INTERVAL_RATIO_MAX = 1e13  # longest / shortest interval of one timing
+
+INTERVAL_BOUNDS_RANGE = (1e-6, 1e6)  # s
 
 # Bytes per entry of an optimizer's (runs, pop, dim) state: positions, fitness, velocities,
 # personal bests, the asked points and the update's temporaries, about 16 float64 arrays.

@@ -16,6 +16,16 @@ ends or the real roots of the acceleration cubic (closed form, Newton-polished).
 jerk squared per segment is a closed-form polynomial integral.
 
 Units are those of the inputs: degrees and seconds in jerklib's case files.
+
+Valid input (``jerklib.resources``), within which every result is finite and no floating-point
+warning is raised: via points with |value| <= 1e6 and at most 10,001 rows, boundary values
+with |value| <= 1e9, intervals in [1e-6, 1e20] s (``INTERVAL_RANGE``; up to 1e20 so that a
+timing stretched to meet limits of 1e-9 stays valid) whose longest is at most 1e13 times the
+shortest (``INTERVAL_RATIO_MAX``). Numbers only: booleans, strings and
+complex values are rejected, not converted. Outside these, ``InputError`` names the argument
+and the first offending entry. Large batches are evaluated in chunks whose memory is bounded;
+a request whose estimated memory exceeds ``jerklib.resources.MEMORY_CAP`` is refused before
+anything is allocated.
 """
 
 from __future__ import annotations
@@ -25,13 +35,57 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import PPoly
 
+from jerklib import resources
 from jerklib.errors import InputError
 from jerklib.motion import Motion
 
 __all__ = ["Interpolator", "Metrics", "Trajectory", "interpolate", "metrics"]
 
 _CHUNK = 512  # candidates per block in Interpolator.metrics
-_DENSE_BELOW = 128  # batches up to this size solve the interior system densely (LAPACK)
+_CHUNK_BYTES = 256 << 20  # and at most this much working memory per block
+_DENSE_BELOW = 128  # batches up to this size solve the interior system densely (LAPACK) ...
+_DENSE_MAX_INTERVALS = 10  # ... when there are at most this many intervals (else O(n) blocks)
+_DENSE_MAP_BYTES = 8 << 20  # ... and the dense system map (``_dense_system_map``) is this small
+BOUNDARY_MAX = 1e9  # |start/end velocity and acceleration|: the largest limit accepted
+_NOT_REAL = (bool, np.bool_, str, bytes, complex, np.complexfloating, type(None))
+
+
+def _show(value) -> str:
+    """``repr(value)`` shortened to a readable part of a one-line message."""
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _real_array(value, name: str) -> np.ndarray:
+    """``value`` as a float array; booleans, strings, complex numbers and None are rejected.
+
+    A float or integer ndarray passes without a scan (the hot path); Python sequences are
+    scanned element by element, since numpy would silently turn ``True`` into 1.0.
+    """
+    if isinstance(value, np.ndarray) and value.dtype.kind not in "fiuO":
+        raise InputError(f"{name} must contain only real numbers, got an array of {value.dtype}")
+    if not isinstance(value, np.ndarray) or value.dtype.kind == "O":
+        try:
+            flat = np.asarray(value, dtype=object).ravel()
+        except (TypeError, ValueError):
+            flat = ()
+        if any(isinstance(v, _NOT_REAL) for v in flat):
+            raise InputError(f"{name} must contain only real numbers, got {_show(value)}")
+    try:
+        return np.asarray(value, dtype=float)
+    except OverflowError:
+        raise InputError(f"{name} contains a number too large to be finite") from None
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be a rectangular array of numbers, got "
+                         f"{_show(value)}") from None
+
+
+def _first(mask: np.ndarray) -> tuple[int, ...]:
+    return tuple(int(i) for i in np.argwhere(mask)[0])
+
+
+def _label(name: str, idx: tuple[int, ...]) -> str:
+    return f"{name}[{', '.join(map(str, idx))}]" if idx else name
 
 # Entries of the jerk (first 6) and snap (last 6) rows of the interior system, in the order
 # (v, a) of nodes i-1, i, i+1, as combinations of [1/hL, 1/hR, 1/hL^2, 1/hR^2, 1/hL^3, 1/hR^3].
@@ -156,14 +210,17 @@ class Trajectory:
         -------
         ndarray, shape (M, N)
         """
-        t = np.atleast_1d(np.asarray(t, dtype=float))
+        t = np.atleast_1d(_real_array(t, "t"))
         if t.ndim != 1 or not np.all(np.isfinite(t)):
             raise InputError("t must be a finite 1-D array of times")
         eps = 1e-9 * max(self.duration, 1.0)
         if t.size and (t.min() < self.breaks[0] - eps or t.max() > self.breaks[-1] + eps):
             raise InputError(f"t must lie in [0, {self.duration:g}] s")
-        if not 0 <= derivative <= 5:
-            raise InputError("derivative must be between 0 and 5")
+        if isinstance(derivative, bool | np.bool_) or not isinstance(derivative, int | np.integer) \
+                or not 0 <= derivative <= 5:
+            raise InputError(f"derivative must be an integer from 0 to 5, got {_show(derivative)}")
+        resources.check_memory(4.0 * t.size * self.n_joints * 8,
+                               f"t of {t.size} times x {self.n_joints} joints")
         return self.ppoly(np.clip(t, self.breaks[0], self.breaks[-1]), nu=derivative)
 
     def sample(self, rate: float) -> Motion:
@@ -174,8 +231,16 @@ class Trajectory:
         Motion
             ``t`` shape (M,); ``q``, ``dq``, ``ddq``, ``dddq`` shape (M, N).
         """
-        if not np.isfinite(rate) or rate <= 0:
-            raise InputError(f"rate must be a positive number of Hz, got {rate!r}")
+        if isinstance(rate, bool | np.bool_) or not isinstance(rate, int | float | np.integer
+                                                                 | np.floating) \
+                or not np.isfinite(rate) or rate <= 0:
+            raise InputError(f"rate must be a positive number of Hz, got {_show(rate)}")
+        samples = self.duration * float(rate) + 2
+        # t and four (M, N) derivatives, PPoly's temporaries and Motion's validated copies
+        resources.check_memory(
+            samples * (2 + 9 * self.n_joints) * 8,
+            f"sampling T = {self.duration:.6g} s at rate = {rate:g} Hz ({samples:.3g} samples "
+            f"x {self.n_joints} joints)")
         count = int(np.floor(self.duration * rate + 1e-9))
         t = np.arange(count + 1) / rate
         if self.duration - t[-1] > 1e-9:
@@ -204,9 +269,15 @@ class Interpolator:
     Parameters
     ----------
     via_points : array_like, shape (n + 1, N)
-        Joint positions at the via points (n + 1 >= 2 rows, N >= 1 joints).
+        Joint positions at the via points (2 <= n + 1 <= ``resources.MAX_VIA_POINTS`` rows,
+        N >= 1 joints), |value| <= ``resources.ANGLE_MAX`` (1e6).
     start_velocity, start_acceleration, end_velocity, end_acceleration : array_like, shape (N,)
-        Boundary conditions; default 0.
+        Boundary conditions, |value| <= ``BOUNDARY_MAX`` (1e9); default 0.
+
+    Raises
+    ------
+    InputError
+        One line naming the argument (and the first bad entry).
     """
 
     def __init__(
@@ -217,7 +288,7 @@ class Interpolator:
         end_velocity=None,
         end_acceleration=None,
     ):
-        P = np.asarray(via_points, dtype=float)
+        P = _real_array(via_points, "via_points").copy()
         if P.ndim == 1:
             P = P[:, None]
         if P.ndim != 2:
@@ -226,8 +297,16 @@ class Interpolator:
             raise InputError(f"via_points needs at least 2 rows, got {P.shape[0]}")
         if P.shape[1] < 1:
             raise InputError("via_points needs at least 1 joint column")
+        resources.check_count("via_points rows", P.shape[0], "MAX_VIA_POINTS")
         if not np.all(np.isfinite(P)):
-            raise InputError("via_points contains non-finite values")
+            idx = _first(~np.isfinite(P))
+            raise InputError(f"via_points contains non-finite values ({_label('via_points', idx)}"
+                             f" = {P[idx]})")
+        if np.any(np.abs(P) > resources.ANGLE_MAX):
+            idx = _first(np.abs(P) > resources.ANGLE_MAX)
+            raise InputError(f"{_label('via_points', idx)} = {P[idx]:g} is outside "
+                             f"[-{resources.ANGLE_MAX:g}, {resources.ANGLE_MAX:g}] "
+                             "(jerklib.resources.ANGLE_MAX)")
         N = P.shape[1]
         bc = {}
         for name, value in [
@@ -236,13 +315,17 @@ class Interpolator:
             ("end_velocity", end_velocity),
             ("end_acceleration", end_acceleration),
         ]:
-            arr = np.zeros(N) if value is None else np.asarray(value, dtype=float)
+            arr = np.zeros(N) if value is None else _real_array(value, name).copy()
             if arr.ndim == 0:
                 arr = np.full(N, float(arr))
             if arr.shape != (N,):
                 raise InputError(f"{name} has shape {arr.shape}; expected ({N},) for {N} joints")
             if not np.all(np.isfinite(arr)):
                 raise InputError(f"{name} contains non-finite values")
+            if np.any(np.abs(arr) > BOUNDARY_MAX):
+                j = _first(np.abs(arr) > BOUNDARY_MAX)
+                raise InputError(f"{_label(name, j)} = {arr[j]:g} is outside "
+                                 f"[-{BOUNDARY_MAX:g}, {BOUNDARY_MAX:g}]")
             bc[name] = arr
         self.via_points = P
         self.start_velocity = bc["start_velocity"]
@@ -257,7 +340,15 @@ class Interpolator:
         # (v, a) x (start, end) boundary values, shape (2, 2, N, 1)
         self._ends = np.array([[self.start_velocity, self.end_velocity],
                                [self.start_acceleration, self.end_acceleration]])[..., None]
-        self._dense_map = self._dense_system_map() if len(P) > 2 else None
+        n, m = len(P) - 1, len(P) - 2
+        dense = 2 <= n <= _DENSE_MAX_INTERVALS and \
+            4 * n * (4 * m * m + 2 * m * N) * 8 <= _DENSE_MAP_BYTES
+        self._dense_map = self._dense_system_map() if dense else None
+        # working memory of one candidate in _evaluate (float64 arrays of n x N and n entries)
+        self._candidate_bytes = 8 * (96 * n * N + 40 * n)
+        self._chunk = max(1, min(_CHUNK, _CHUNK_BYTES // self._candidate_bytes))
+        resources.check_memory(self._candidate_bytes,
+                               f"via_points of shape {P.shape} (one interval vector)")
 
     @property
     def n_intervals(self) -> int:
@@ -268,19 +359,52 @@ class Interpolator:
         return self.via_points.shape[1]
 
     def check_intervals(self, intervals) -> np.ndarray:
-        """Validate intervals of shape (n,) or (B, n); return them as float (B, n)."""
-        h = np.asarray(intervals, dtype=float)
+        """Validate intervals of shape (n,) or (B, n); return them as float (B, n).
+
+        Every entry a real number (not a bool or string) in ``resources.INTERVAL_RANGE``
+        ([1e-6, 1e20] s), each row's longest at most ``resources.INTERVAL_RATIO_MAX`` (1e13)
+        times its shortest, B >= 1, and the batch's estimated memory within
+        ``resources.MEMORY_CAP`` (checked first); else ``InputError`` naming ``intervals`` and
+        the first bad entry.
+        """
+        return self._intervals(intervals)
+
+    def _intervals(self, intervals, per_segment: bool = False) -> np.ndarray:
+        """``check_intervals``, with the memory estimate of ``metrics`` (or, with
+        ``per_segment``, of ``segment_maxima`` and ``coefficients``)."""
+        h = _real_array(intervals, "intervals")
         n = self.n_intervals
         if h.ndim not in (1, 2) or h.shape[-1] != n:
             raise InputError(
                 f"via_points has {n + 1} rows but intervals has shape {h.shape}; "
                 f"expected ({n},) or (B, {n})"
             )
-        if not np.isfinite(h).all():
-            raise InputError("intervals contains non-finite values")
-        if not (h > 0).all():
-            raise InputError("intervals must all be positive (seconds)")
-        return h if h.ndim == 2 else h[None]
+        if h.size == 0:
+            raise InputError(f"intervals has shape {h.shape}, an empty batch; expected (B, {n}) "
+                             "with B >= 1")
+        self._check_batch_memory(h.shape if h.ndim == 2 else (1, n), per_segment)
+        lo, hi = resources.INTERVAL_RANGE
+        if not (h >= lo).all() or not (h <= hi).all():  # NaN fails both
+            bad = ~((h >= lo) & (h <= hi))
+            idx = _first(bad)
+            where = f"{_label('intervals', idx)} = {h[idx]:g}"
+            if not np.isfinite(h[idx]):
+                raise InputError(f"intervals contains non-finite values ({where})")
+            if h[idx] <= 0:
+                raise InputError(f"intervals must all be positive (seconds); {where}")
+            raise InputError(f"{where} is outside [{lo:g}, {hi:g}] s "
+                             "(jerklib.resources.INTERVAL_RANGE)")
+        h = h if h.ndim == 2 else h[None]
+        if n > 1:
+            ratio = h.max(axis=1) / h.min(axis=1)
+            if (ratio > resources.INTERVAL_RATIO_MAX).any():
+                b = int(np.argmax(ratio > resources.INTERVAL_RATIO_MAX))
+                row = "intervals" if np.ndim(intervals) == 1 else f"intervals[{b}]"
+                raise InputError(
+                    f"{row} spans {h[b].min():g} to {h[b].max():g} s, a ratio of "
+                    f"{ratio[b]:.3g}; at most {resources.INTERVAL_RATIO_MAX:g} "
+                    "(jerklib.resources.INTERVAL_RATIO_MAX)")
+        return h
 
     def coefficients(self, intervals) -> np.ndarray:
         """Power-basis coefficients of every segment.
@@ -294,8 +418,7 @@ class Interpolator:
         ndarray, shape (6, B, n, N)
             ``c[k, b, i, j]`` multiplies ``(t - t_i)**k`` for candidate b, segment i, joint j.
         """
-        h = self.check_intervals(intervals)
-        return self._coefficients(h)
+        return self._coefficients(self._intervals(intervals, per_segment=True))
 
     def _coefficients(self, h: np.ndarray) -> np.ndarray:
         cu = self._unit_coefficients(h)
@@ -363,7 +486,7 @@ class Interpolator:
         va = np.empty((2, n + 1, self.n_joints, B))
         va[:, ::n] = self._ends  # nodes 0 and n
         if n > 1:
-            if B <= _DENSE_BELOW:
+            if B <= _DENSE_BELOW and self._dense_map is not None:
                 va[:, 1:n] = self._solve_dense_powers(pw)
             else:
                 va[0, 1:n], va[1, 1:n] = self._solve_blocks(h.T)
@@ -484,12 +607,16 @@ class Interpolator:
 
     def trajectory(self, intervals) -> Trajectory:
         """The trajectory for one interval vector of shape (n,)."""
-        h = np.asarray(intervals, dtype=float)
+        h = _real_array(intervals, "intervals")
         if h.ndim != 1:
             raise InputError(f"intervals must have shape ({self.n_intervals},), got {h.shape}")
         h2 = self.check_intervals(h)
         c = self._coefficients(h2)[:, 0]  # (6, n, N)
         breaks = np.concatenate([[0.0], np.cumsum(h2[0])])
+        if not np.all(np.diff(breaks) > 0):
+            i = int(np.argmin(np.diff(breaks) > 0))
+            raise InputError(f"intervals[{i}] = {h2[0, i]:g} s is too short to be told apart "
+                             f"from the time {breaks[i]:g} s it starts at")
         return Trajectory(breaks=breaks, coefficients=np.moveaxis(c, 0, 1).copy())
 
     def segment_maxima(self, intervals) -> Metrics:
@@ -499,7 +626,7 @@ class Interpolator:
         maxima (fewer arg-max switches), which suits gradient methods
         (``jerklib.baselines.spline_family``).
         """
-        return self._evaluate(self.check_intervals(intervals), per_segment=True)
+        return self._evaluate(self._intervals(intervals, per_segment=True), per_segment=True)
 
     def metrics(self, intervals) -> Metrics:
         """Exact maxima and jerk integrals for a batch of interval vectors.
@@ -513,15 +640,28 @@ class Interpolator:
         Metrics
             Arrays of shape (B, N) (or (N,) for 1-D input) and total_time (B,) (or scalar).
         """
+        h = self._intervals(intervals)
         single = np.ndim(intervals) == 1
-        h = self.check_intervals(intervals)
-        if len(h) <= _CHUNK:
+        chunk = self._chunk
+        if len(h) <= chunk:
             out = self._evaluate(h)
         else:  # cache-sized chunks: fewer page faults on fresh temporaries
-            parts = [self._evaluate(h[i : i + _CHUNK]) for i in range(0, len(h), _CHUNK)]
+            parts = [self._evaluate(h[i : i + chunk]) for i in range(0, len(h), chunk)]
             out = Metrics(*(np.concatenate([getattr(p, f) for p in parts])
                             for f in Metrics.__dataclass_fields__))
         return out[0] if single else out
+
+    def _check_batch_memory(self, shape: tuple[int, int], per_segment: bool = False) -> None:
+        """Refuse a batch of ``shape`` (B, n) whose results and working memory would exceed
+        the memory cap."""
+        B, n = shape
+        N = self.n_joints
+        checks = B * (3 * n + 32)  # the validation's boolean masks and per-row ratios
+        if per_segment:  # one block: (B, n, N) results and the whole batch's temporaries
+            nbytes = B * (3 * n * N * 8 + self._candidate_bytes)
+        else:  # (B, N) results, twice while the chunks are joined, and one chunk's temporaries
+            nbytes = 2 * B * (4 * N + 1) * 8 + min(B, self._chunk) * self._candidate_bytes
+        resources.check_memory(nbytes + checks, f"intervals of shape {shape} with {N} joints")
 
     def _evaluate(self, h: np.ndarray, per_segment: bool = False) -> Metrics:
         """Metrics of validated intervals h, shape (B, n)."""

@@ -84,7 +84,7 @@ def _with(path, value):
      r"\[path\] reference_intervals\[2\] = 1e-09 is outside \[1e-06, 1e\+06\] s"),
     (("objective", "interval_bounds"), [1e-80, 1.0],
      r"objective.interval_bounds \[1e-80, 1.0\] must lie within \[1e-06, 1e\+06\] s "
-     r"\(jerklib.resources.INTERVAL_RANGE\)$"),
+     r"\(jerklib.resources.INTERVAL_BOUNDS_RANGE\)$"),
     (("objective", "interval_bounds"), [1.0, 1e7], r"objective.interval_bounds \[1.0, 10000000.0\] must lie within \[1e-06, 1e\+06\] s"),
     (("objective", "elastic"), 1e300, r"objective.elastic must be positive and at most 1e\+12"),
     (("objective", "penalty"), [1e300, 1, 1], r"objective.penalty must be 3 numbers"),

@@ -246,3 +246,167 @@ def test_cubic_root_candidates_cover_every_real_root_in_unit_interval():
         real = roots[(np.abs(roots.imag) < 1e-7) & (roots.real >= 0) & (roots.real <= 1)].real
         for x in real:
             assert np.min(np.abs(out[:, j] - x)) < 1e-5, (j, x, out[:, j])
+
+
+# --- hardening (issue 14): the documented valid range, and one-line errors outside it ----------
+
+def _all_finite(m):
+    return all(np.all(np.isfinite(getattr(m, f))) for f in m.__dataclass_fields__)
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    n_via=st.integers(2, 14),
+    n_joints=st.integers(1, 4),
+    seed=st.integers(0, 2**32 - 1),
+    log_scale=st.floats(-6, 19),
+    log_spread=st.floats(0, 13),
+    log_angle=st.floats(-3, 6),
+    log_boundary=st.one_of(st.none(), st.floats(-9, 9)),
+    batch=st.sampled_from([1, 3, 200]),
+)
+def test_valid_extremes_give_finite_metrics_without_warnings(
+        n_via, n_joints, seed, log_scale, log_spread, log_angle, log_boundary, batch):
+    """Anywhere in the documented range (via points up to 1e6, boundary values up to 1e9,
+    intervals in [1e-6, 1e20] s with a spread up to 1e13): finite figures, no RuntimeWarning."""
+    import warnings
+
+    rng = np.random.default_rng(seed)
+    P = rng.uniform(-1, 1, (n_via, n_joints)) * 10**log_angle
+    if rng.random() < 0.3:
+        P[:] = P[0]  # no motion at all
+    bc = {}
+    if log_boundary is not None:
+        bc = {k: rng.uniform(-1, 1, n_joints) * 10**log_boundary
+              for k in ("start_velocity", "start_acceleration", "end_velocity",
+                        "end_acceleration")}
+    lo = max(1e-6, 10**log_scale)
+    hi = min(1e20, lo * 10**log_spread)
+    H = np.exp(rng.uniform(np.log(lo), np.log(hi), (batch, n_via - 1)))
+    H[:, 0], H[:, -1] = lo, hi  # both ends of the spread present
+    if n_via == 2:
+        H[:, 0] = lo
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        interp = Interpolator(P, **bc)
+        assert _all_finite(interp.metrics(H))
+        assert _all_finite(interp.segment_maxima(H[:2]))
+        assert _all_finite(interp.trajectory(H[0]).metrics())
+
+
+def test_intervals_of_1e_minus_80_are_rejected_not_nan():
+    with pytest.raises(InputError, match=r"^intervals\[1\] = 1e-80 is outside \[1e-06, 1e\+20\] "
+                                         r"s \(jerklib.resources.INTERVAL_RANGE\)$"):
+        metrics([[0, 0], [1, 2], [3, 1]], [1.0, 1e-80])
+    with pytest.raises(InputError, match=r"^intervals\[0, 0\] = 1e\+300 is outside"):
+        metrics([[0, 0], [1, 2]], [[1e300]])
+    with pytest.raises(InputError, match=r"^intervals spans 1e-06 to 1e\+10 s, a ratio of 1e\+16;"
+                                         r" at most 1e\+13 \(jerklib.resources.INTERVAL_RATIO_MAX"):
+        metrics([[0], [1], [2]], [1e-6, 1e10])
+    with pytest.raises(InputError, match=r"^intervals\[1\] spans"):
+        metrics([[0], [1], [2]], [[1, 1], [1e-6, 1e10]])
+
+
+@pytest.mark.parametrize("h, match", [
+    ([True], "intervals must contain only real numbers, got \\[True\\]"),
+    ([1.0, False], "intervals must contain only real numbers"),
+    (["1"], "intervals must contain only real numbers, got \\['1'\\]"),
+    (np.array(["1"]), "intervals must contain only real numbers, got an array of <U1"),
+    (np.array([True]), "intervals must contain only real numbers, got an array of bool"),
+    ([1 + 0j], "intervals must contain only real numbers"),
+    ([None], "intervals must contain only real numbers"),
+    ([[1], [1, 2]], "intervals must be a rectangular array"),
+    ([10**400], "intervals contains a number too large to be finite"),
+    (np.empty((0, 1)), r"intervals has shape \(0, 1\), an empty batch; expected \(B, 1\)"),
+])
+def test_intervals_must_be_real_numbers(h, match):
+    with pytest.raises(InputError, match="^" + match):
+        metrics([[0, 0], [1, 1]], h)
+
+
+@pytest.mark.parametrize("h", [[True], ["1"], [None], np.array([True]), [10**400]])
+def test_trajectory_intervals_must_be_real_numbers(h):
+    with pytest.raises(InputError, match="^intervals (must contain only real|contains a number)"):
+        interpolate([[0, 0], [1, 1]], h)
+
+
+@pytest.mark.parametrize("P, match", [
+    ([[0, True], [1, 1]], "via_points must contain only real numbers"),
+    ([["0", 1], [1, 1]], "via_points must contain only real numbers"),
+    ([[0, 1e200], [1, 1]], r"via_points\[0, 1\] = 1e\+200 is outside \[-1e\+06, 1e\+06\] "
+                           r"\(jerklib.resources.ANGLE_MAX\)"),
+    ([[0, -np.inf], [1, 1]], r"via_points contains non-finite values \(via_points\[0, 1\] = -inf"),
+    (np.zeros((10_002, 1)), r"via_points rows = 10002 exceeds the cap of 10001"),
+])
+def test_via_points_checked(P, match):
+    with pytest.raises(InputError, match="^" + match):
+        Interpolator(P)
+
+
+def test_boundary_values_checked():
+    with pytest.raises(InputError, match=r"^start_velocity\[1\] = 1e\+10 is outside \[-1e\+09"):
+        Interpolator([[0, 0], [1, 1]], start_velocity=[0, 1e10])
+    with pytest.raises(InputError, match="^end_acceleration must contain only real numbers"):
+        Interpolator([[0, 0], [1, 1]], end_acceleration=[0, True])
+
+
+def test_via_points_array_of_the_caller_stays_writable():
+    P = np.array([[0.0], [1.0]])
+    Interpolator(P)
+    P[0, 0] = 2.0
+
+
+@pytest.mark.parametrize("derivative", [2.5, 2.0, True, "2", -1, 6, None])
+def test_derivative_must_be_an_integer_0_to_5(derivative):
+    traj = interpolate([[0], [1], [3]], [1, 2])
+    with pytest.raises(InputError, match="^derivative must be an integer from 0 to 5, got "):
+        traj([0.5], derivative)
+
+
+def test_derivative_numpy_integer_accepted():
+    traj = interpolate([[0], [1], [3]], [1, 2])
+    np.testing.assert_array_equal(traj([0.5], np.int64(2)), traj([0.5], 2))
+
+
+def test_times_must_be_real_numbers():
+    traj = interpolate([[0], [1]], [1])
+    with pytest.raises(InputError, match="^t must contain only real numbers"):
+        traj([True])
+
+
+def test_many_via_points_use_the_linear_path_and_agree_with_scipy():
+    """1000 via points needed 119 GiB in the dense interior map; the block elimination is O(n)."""
+    rng = np.random.default_rng(3)
+    P = rng.uniform(-100, 100, (1001, 3))
+    h = rng.uniform(0.5, 2, 1000)
+    interp = Interpolator(P)
+    assert interp._dense_map is None
+    traj = interp.trajectory(h)
+    z = np.zeros(3)
+    ref = make_interp_spline(traj.breaks, P, k=5, bc_type=([(1, z), (2, z)], [(1, z), (2, z)]))
+    t = np.linspace(0, h.sum(), 20001)
+    for k in range(4):
+        np.testing.assert_allclose(traj(t, k), ref(t, k), rtol=0,
+                                   atol=1e-9 * np.abs(ref(t, k)).max())
+    np.testing.assert_allclose(interp.metrics(h).max_jerk, traj.metrics().max_jerk, rtol=1e-9)
+
+
+def test_small_cases_keep_the_dense_path():
+    interp = Interpolator(np.zeros((6, 6)))  # the paper's shape: bit-identical results
+    assert interp._dense_map is not None
+
+
+def test_huge_batches_and_sampling_are_refused_before_allocating():
+    interp = Interpolator([[0, 0], [1, 1], [2, 0]])
+    huge = np.broadcast_to(np.ones(2), (10**9, 2))  # no memory behind it
+    with pytest.raises(InputError, match=r"^intervals of shape \(1000000000, 2\) with 2 joints "
+                                         r"needs about .* GiB; the cap is 4 GiB"):
+        interp.metrics(huge)
+    with pytest.raises(InputError, match=r"^intervals of shape"):
+        interp.segment_maxima(huge)
+    traj = interp.trajectory([1e6, 1e6])
+    with pytest.raises(InputError, match=r"^sampling T = 2e\+06 s at rate = 1e\+06 Hz \(2e\+12 "
+                                         r"samples x 2 joints\) needs about"):
+        traj.sample(1e6)
+    with pytest.raises(InputError, match=r"^rate must be a positive number of Hz, got True"):
+        traj.sample(True)

@@ -19,6 +19,7 @@ import warnings
 import numpy as np
 from scipy.optimize import minimize
 
+from jerklib import resources
 from jerklib.baselines.summary import BaselineSummary, ParetoFront
 from jerklib.case import Case, Objective
 from jerklib.evaluation import evaluate
@@ -50,7 +51,7 @@ class _Batched:
         n = x.size
         eps = 1e-6 * np.maximum(np.abs(x), 1e-3)
         H = np.vstack([x, x + np.diag(eps), x - np.diag(eps)])
-        H = np.maximum(H, 1e-9)
+        H = np.clip(H, *resources.INTERVAL_RANGE)  # steps off a bound stay evaluable
         terms = self.obj.terms(H)
         f = self.cost(terms, H)
         m = self.obj.interpolator.segment_maxima(H)  # (2n+1, n, N) each
