@@ -15,7 +15,12 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 
-from jerklib.baselines.summary import BaselineFailure, BaselineSummary, ParetoFront
+from jerklib.baselines.summary import (
+    BaselineFailure,
+    BaselineSummary,
+    ParetoFront,
+    relative_gap,
+)
 from jerklib.case import Case
 from jerklib.planning import PlanResult
 
@@ -33,7 +38,8 @@ class Baselines:
     ----------
     entries : mapping of str to BaselineSummary or BaselineFailure
         Keys from ``ORDER``; ``reference_optimum`` carries ``details["gap_percent"]``, the
-        plan's objective above the exact optimum in percent.
+        plan's objective above the exact optimum in percent, or None with the reason in
+        ``details["gap_note"]`` when the optimum's objective is 0 (``relative_gap``).
     pareto : ParetoFront, BaselineFailure or None
     """
 
@@ -94,8 +100,9 @@ def run_baselines(case: Case, result: PlanResult) -> Baselines:
 
     def reference():
         ref = reference_optimum(case, weights)
-        gap = 100 * (result.objective_value - ref.objective) / abs(ref.objective)
-        return replace(ref, details={**ref.details, "gap_percent": gap})
+        gap, note = relative_gap(result.objective_value, ref.objective)
+        extra = {"gap_percent": gap} if note is None else {"gap_percent": None, "gap_note": note}
+        return replace(ref, details={**ref.details, **extra})
 
     entries["reference_optimum"] = _attempt(METHODS["reference_optimum"], reference)
     entries["min_time"] = _attempt(METHODS["min_time"], lambda: min_time(case, weights))

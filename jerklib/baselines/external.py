@@ -52,7 +52,7 @@ import time
 
 import numpy as np
 
-from jerklib.baselines.summary import BaselineSummary
+from jerklib.baselines.summary import BaselineSummary, mean_over
 from jerklib.errors import BaselineError, InputError
 from jerklib.motion import Motion
 from jerklib.spline import Trajectory, interpolate
@@ -299,9 +299,8 @@ def toppra_baseline(
         if jumps.size
         else [0.0] * case.n_joints,
         "jerk_fd_step": step,
-        "jerk_squared_integral_over_T_smooth": float(
-            np.sum(np.trapezoid(jerk_smooth**2, t, axis=0)) / duration
-        ),
+        "jerk_squared_integral_over_T_smooth": mean_over(
+            float(np.sum(np.trapezoid(jerk_smooth**2, t, axis=0))), duration),
         "sample_rate": rate,
     }
     return BaselineSummary(
@@ -310,7 +309,7 @@ def toppra_baseline(
         max_velocity=np.max(np.abs(dq), axis=0),
         max_acceleration=np.max(np.abs(ddq), axis=0),
         max_jerk=np.max(np.abs(jerk_fd), axis=0),
-        mean_jerk_squared=float(np.sum(jerk_fd**2) * step / duration),
+        mean_jerk_squared=mean_over(float(np.sum(jerk_fd**2) * step), duration),
         feasible=bool(checks["velocity_within_limits"] and checks["acceleration_within_limits"]
                       and checks["jerk_within_limits"]),
         wall_time_s=wall,
@@ -445,7 +444,7 @@ def ruckig_baseline(case, rate: float = DEFAULT_RATE, tolerance: float = 1e-6) -
         max_velocity=max_vel,
         max_acceleration=max_acc,
         max_jerk=max_jerk,
-        mean_jerk_squared=float(np.sum(jerk_sq) / total),
+        mean_jerk_squared=mean_over(float(np.sum(jerk_sq)), total),
         feasible=bool(checks["velocity_within_limits"] and checks["acceleration_within_limits"]
                       and checks["jerk_within_limits"]),
         wall_time_s=wall,

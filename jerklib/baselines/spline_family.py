@@ -6,7 +6,10 @@ problem has only n variables, so a gradient method with the exact maxima as ineq
 constraints (``1 - max/limit >= 0`` per joint and kind) finds its optimum in about a second.
 Gradients are central differences, all evaluated in one batched call. Every solution is made
 exactly feasible afterwards by ``make_feasible`` (uniform time scaling), so the figures reported
-come from trajectories that satisfy every limit under the exact check.
+come from trajectories that satisfy every limit under the exact check, and every reported
+timing lies within ``interval_bounds``: when no start ends there feasible, the limits cannot be
+met within the bounds (as far as SLSQP can tell) and ``InfeasibleError`` names the binding limit
+in the words of ``jerklib.planning.PlanResult.infeasibility_message``, as ``jerklib plan`` does.
 
 TOPP-RA and Ruckig, which leave the spline family, are in ``jerklib.baselines.external``.
 """
@@ -15,6 +18,7 @@ from __future__ import annotations
 
 import time
 import warnings
+from types import SimpleNamespace
 
 import numpy as np
 from scipy.optimize import minimize
@@ -22,9 +26,10 @@ from scipy.optimize import minimize
 from jerklib import resources
 from jerklib.baselines.summary import BaselineSummary, ParetoFront
 from jerklib.case import Case, Objective
+from jerklib.errors import InfeasibleError
 from jerklib.evaluation import evaluate
 from jerklib.objective import TimeJerkObjective
-from jerklib.planning import make_feasible
+from jerklib.planning import PlanResult, make_feasible
 
 __all__ = ["METHODS", "min_time", "pareto_front", "reference_optimum", "spline_summary"]
 
@@ -98,6 +103,23 @@ def _starts(case: Case, lo: float, hi: float, count: int, rng: np.random.Generat
     return starts[:count]
 
 
+def _within(h: np.ndarray, hi: float) -> bool:
+    """``h`` is within the upper interval bound (the tolerance of ``jerklib.planning.plan``)."""
+    return bool(np.all(h <= hi * (1 + 1e-12)))
+
+
+def _infeasible(case: Case, objective: Objective, candidates) -> InfeasibleError:
+    """The error for limits that no timing found within the interval bounds meets.
+
+    Names the binding limit of the candidate (shape (n,), within the bounds) closest to
+    feasible, worded as ``PlanResult.infeasibility_message``.
+    """
+    ev = min((evaluate(case, h) for h in candidates), key=lambda e: e.binding()[2])
+    # PlanResult's own wording, applied to this evaluation (it reads only these three fields)
+    view = SimpleNamespace(evaluation=ev, case=case, weights=objective)
+    return InfeasibleError(PlanResult.infeasibility_message(view))
+
+
 def spline_summary(case: Case, intervals, wall_time_s: float, method: str,
                    objective: float | None = None, **details) -> BaselineSummary:
     """The figures every baseline reports, from the exact evaluation of ``intervals``."""
@@ -116,20 +138,32 @@ def reference_optimum(case: Case, objective: Objective | None = None, starts: in
     """The exact constrained optimum of Eq. (1): multi-start SLSQP, then ``make_feasible``.
 
     Returns a ``BaselineSummary`` with ``objective`` (Eq. (1) value, penalty 0) and
-    ``details`` ``starts`` and ``converged`` (how many starts SLSQP reported successful).
+    ``details`` ``starts`` and ``converged`` (how many starts SLSQP reported successful). Its
+    intervals lie within ``interval_bounds``.
+
+    Raises
+    ------
+    InfeasibleError
+        No start ends feasible within ``interval_bounds``; the message names the binding limit.
     """
     t0 = time.perf_counter()
     obj = TimeJerkObjective(case, objective)
     lo, hi = obj.weights.interval_bounds
     problem = _Batched(obj, lambda terms, H: terms.time + terms.jerk)
-    best, converged = None, 0
+    best, converged, tried = None, 0, [np.full(case.n_intervals, hi)]
     for x0 in _starts(case, lo, hi, starts, np.random.default_rng(seed)):
         res = _slsqp(problem, x0, [(lo, hi)] * case.n_intervals)
         converged += bool(res.success)
-        h, _ = make_feasible(case, np.clip(res.x, lo, hi))
+        x = np.clip(res.x, lo, hi)
+        h, _ = make_feasible(case, x)
+        if not _within(h, hi):
+            tried.append(x)
+            continue
         f = float(obj(h)[0])
         if best is None or f < best[1]:
             best = (h, f)
+    if best is None:
+        raise _infeasible(case, obj.weights, tried)
     h, f = best
     return spline_summary(case, h, time.perf_counter() - t0, METHODS["reference_optimum"],
                           objective=f, starts=starts, converged=converged)
@@ -137,18 +171,26 @@ def reference_optimum(case: Case, objective: Objective | None = None, starts: in
 
 def min_time(case: Case, objective: Objective | None = None, starts: int = 4,
              seed: int = 0) -> dict:
-    """The shortest total time with every limit (v, a, j) held, within this spline family."""
+    """The shortest total time with every limit (v, a, j) held, within this spline family and
+    ``interval_bounds`` (``InfeasibleError`` as in ``reference_optimum`` when no start ends
+    feasible there)."""
     t0 = time.perf_counter()
     obj = TimeJerkObjective(case, objective)
     lo, hi = obj.weights.interval_bounds
     problem = _Batched(obj, lambda terms, H: H.sum(axis=1))
-    best = None
+    best, tried = None, [np.full(case.n_intervals, hi)]
     for x0 in _starts(case, lo, hi, starts, np.random.default_rng(seed)):
         x0, _ = make_feasible(case, x0)
         res = _slsqp(problem, np.clip(x0, lo, hi), [(lo, hi)] * case.n_intervals)
-        h, _ = make_feasible(case, np.clip(res.x, lo, hi))
+        x = np.clip(res.x, lo, hi)
+        h, _ = make_feasible(case, x)
+        if not _within(h, hi):
+            tried.append(x)
+            continue
         if best is None or h.sum() < best.sum():
             best = h
+    if best is None:
+        raise _infeasible(case, obj.weights, tried)
     return spline_summary(case, best, time.perf_counter() - t0, METHODS["min_time"])
 
 
@@ -159,11 +201,17 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
     For each total time T_k from the minimum time to ``t_max`` (default: the reference timing's
     total, else 30 s, and at least twice the minimum time; never beyond the interval bounds
     allow) it minimizes sum_j integral q_j'''^2 dt / T subject to sum(t_i) = T_k and
-    every limit. The paper names multi-objective optimization as its future work.
+    every limit. The paper names multi-objective optimization as its future work. Points whose
+    timing would leave ``interval_bounds`` are left out.
 
     Returns
     -------
     ParetoFront
+
+    Raises
+    ------
+    InfeasibleError
+        No point of the sweep is feasible within ``interval_bounds``.
     """
     t0 = time.perf_counter()
     obj = TimeJerkObjective(case, objective)
@@ -180,7 +228,7 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
         obj, lambda terms, H: terms.metrics.jerk_squared_integral.sum(axis=1) / H.sum(axis=1)
     )
     T_grid = np.linspace(t_min, t_max, points)
-    out_T, out_J, out_h = [], [], []
+    out_T, out_J, out_h, tried = [], [], [], [np.full(n, hi)]
     prev = None
     for Tk in T_grid:
         eq = {"type": "eq", "fun": lambda x, Tk=Tk: np.array([x.sum() - Tk]),
@@ -191,13 +239,21 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
         best = None
         for x0 in candidates:
             res = _slsqp(problem, np.clip(x0, lo, hi), [(lo, hi)] * n, [eq])
-            h, _ = make_feasible(case, np.clip(res.x, lo, hi))
+            x = np.clip(res.x, lo, hi)
+            h, _ = make_feasible(case, x)
+            if not _within(h, hi):
+                tried.append(x)
+                continue
             J = float(problem.cost(obj.terms(h[None]), h[None])[0])
             if best is None or J < best[1]:
                 best = (h, J)
+        if best is None:
+            continue
         prev = best[0]
         out_T.append(float(best[0].sum()))
         out_J.append(best[1])
         out_h.append(best[0].tolist())
+    if not out_T:
+        raise _infeasible(case, obj.weights, tried)
     return ParetoFront(total_time=np.array(out_T), mean_jerk_squared=np.array(out_J),
                        intervals=np.array(out_h), wall_time_s=time.perf_counter() - t0)

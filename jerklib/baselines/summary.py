@@ -5,6 +5,11 @@ own exact optimum, minimum time and the paper's Table 10 intervals
 (``jerklib.baselines.spline_family``), TOPP-RA and Ruckig (``jerklib.baselines.external``).
 Units: seconds, degrees (maxima per joint in deg/s, deg/s², deg/s³; ``mean_jerk_squared`` is
 Σⱼ∫qⱼ'''²dt / T in deg²/s⁶).
+
+Every figure is finite: a summary or front with a NaN or infinity anywhere (details included)
+raises ``BaselineError`` on construction, which ``run_baselines`` records as that baseline's
+failure. A quantity with no finite value is ``None`` with a reason beside it (``gap_percent``
+and ``gap_note``; see ``relative_gap``).
 """
 
 from __future__ import annotations
@@ -14,13 +19,60 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from jerklib.errors import BaselineError
 from jerklib.motion import Motion
 
-__all__ = ["BaselineFailure", "BaselineSummary", "ParetoFront"]
+__all__ = ["GAP_UNDEFINED", "BaselineFailure", "BaselineSummary", "ParetoFront", "mean_over",
+           "relative_gap"]
+
+GAP_UNDEFINED = ("the exact optimum's objective is 0, so a gap relative to it is undefined "
+                 "(the values differ by {diff:.6g})")
+
+
+def relative_gap(value: float, optimum: float) -> tuple[float | None, str | None]:
+    """``(100 (value - optimum) / |optimum|, None)`` in percent, or ``(None, reason)``.
+
+    When ``optimum`` is 0 the relative gap is 0 if ``value`` equals it (the plan is optimal)
+    and undefined otherwise: ``(None, GAP_UNDEFINED...)``. Never NaN.
+    """
+    value, optimum = float(value), float(optimum)
+    if optimum != 0:
+        return 100 * (value - optimum) / abs(optimum), None
+    if value == optimum:
+        return 0.0, None
+    return None, GAP_UNDEFINED.format(diff=value - optimum)
+
+
+def mean_over(total: float, duration: float) -> float:
+    """``total / duration``, a time average; 0 for a motion of zero duration with zero total
+    (a case with no motion), ``BaselineError`` for a zero duration otherwise."""
+    if duration > 0:
+        return float(total / duration)
+    if total == 0:
+        return 0.0
+    raise BaselineError(f"a motion of duration {duration:g} s has a jerk integral of {total:g}")
 
 
 def _floats(x) -> list[float]:
     return [float(v) for v in np.asarray(x, dtype=float).ravel()]
+
+
+def _check_finite(what: str, value) -> None:
+    """Raise ``BaselineError`` if a number anywhere in ``value`` (nested lists, tuples, dicts
+    and arrays) is NaN or infinite."""
+    if value is None or isinstance(value, str | bool | np.bool_):
+        return
+    if isinstance(value, Mapping):
+        for k, v in value.items():
+            _check_finite(f"{what}.{k}", v)
+        return
+    if isinstance(value, list | tuple):
+        for i, v in enumerate(value):
+            _check_finite(f"{what}[{i}]", v)
+        return
+    arr = np.asarray(value)
+    if arr.dtype.kind in "fc" and not np.all(np.isfinite(arr)):
+        raise BaselineError(f"{what} is not finite ({_floats(arr)[:3]})")
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,6 +119,13 @@ class BaselineSummary:
     motion: Motion | None = field(default=None, repr=False)
 
     error = None  # a summary always has its figures; see BaselineFailure
+
+    def __post_init__(self):
+        label = self.method.split(":")[0].split(",")[0]
+        for name in ("total_time", "max_velocity", "max_acceleration", "max_jerk",
+                     "mean_jerk_squared", "intervals", "objective"):
+            _check_finite(f"{label}: {name}", getattr(self, name))
+        _check_finite(f"{label}: details", dict(self.details))
 
     def to_dict(self) -> dict:
         """JSON-ready: the common fields, then ``details``."""
@@ -118,6 +177,10 @@ class ParetoFront:
     mean_jerk_squared: np.ndarray
     intervals: np.ndarray
     wall_time_s: float
+
+    def __post_init__(self):
+        for name in ("total_time", "mean_jerk_squared", "intervals"):
+            _check_finite(f"Pareto front: {name}", getattr(self, name))
 
     def at(self, T: float) -> float:
         """Linear interpolation of the front at total time ``T`` (NaN outside its range)."""

@@ -11,8 +11,8 @@ import math
 
 from jerklib.case import EXAMPLES, Case, example_case, load_case
 
-__all__ = ["add_case_argument", "case_from_args", "positive_float", "positive_int", "rate",
-           "seed", "unit_float"]
+__all__ = ["add_case_argument", "case_from_args", "names", "positive_float", "positive_int",
+           "rate", "seed", "unit_float"]
 
 
 def _number(text: str, ok, what: str) -> float:
@@ -60,6 +60,14 @@ def seed(text: str) -> int:
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}")
     return value
+
+
+def names(text: str) -> tuple[str, ...]:
+    """A comma-separated list of names (``--algorithms``, ``--functions``), the one rule of
+    every subcommand: names are exact and case-sensitive (``woa``, ``F1``), spaces around them
+    and empty entries are dropped, and the library rejects an empty list, unknown names (with
+    the valid ones) and repeats (``jerklib.experiments.config.check_names``)."""
+    return tuple(x.strip() for x in text.split(",") if x.strip())
 
 
 def add_case_argument(p: argparse.ArgumentParser) -> None:

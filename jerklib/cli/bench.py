@@ -13,6 +13,7 @@ import shlex
 import subprocess
 from pathlib import Path
 
+from jerklib.cli.args import names
 from jerklib.cli.progress import Progress
 from jerklib.errors import InputError
 from jerklib.experiments import functions
@@ -23,16 +24,12 @@ RESULT_PATHS = ("jerklib/optimizers", "jerklib/experiments")
 """The code the results depend on: local changes there mark the commit ``-dirty``."""
 
 
-def _names(text: str) -> tuple[str, ...]:
-    return tuple(x.strip() for x in text.split(",") if x.strip())
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``jerklib bench``."""
-    parser.add_argument("--algorithms", type=_names, default=ALGORITHM_ORDER,
+    parser.add_argument("--algorithms", type=names, default=ALGORITHM_ORDER,
                         help="comma-separated algorithm names (default: all seven: "
                              + ",".join(ALGORITHM_ORDER) + ")")
-    parser.add_argument("--functions", type=_names, default=functions.NAMES,
+    parser.add_argument("--functions", type=names, default=functions.NAMES,
                         help="comma-separated function names (default: F1..F23)")
     parser.add_argument("--runs", type=int, default=20, help="independent runs per pair (20)")
     parser.add_argument("--iters", type=int, default=500, help="iterations per run (500)")
@@ -49,10 +46,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the experiment; input errors raise ``InputError`` (exit status 2)."""
-    functions = tuple(f.upper() for f in args.functions)
-    config = BenchConfig(algorithms=tuple(a.lower() for a in args.algorithms),
-                         functions=functions, runs=args.runs, iters=args.iters, pop=args.pop,
-                         seed=args.seed)
+    config = BenchConfig(algorithms=tuple(args.algorithms), functions=tuple(args.functions),
+                         runs=args.runs, iters=args.iters, pop=args.pop, seed=args.seed)
     if args.jobs is not None and args.jobs < 1:
         raise InputError(f"--jobs {args.jobs}; expected --jobs >= 1")
     command = "jerklib bench " + " ".join(shlex.quote(a) for a in _argv(args))

@@ -5,6 +5,14 @@ Each algorithm runs ``runs`` seeds (0..runs-1 offset by the case's seed) at the 
 population and iteration count, vectorized across runs (``jerklib.optimizers.minimize_runs``).
 A run is *feasible* when its best point satisfies every limit as found, before the time-scaling
 repair that ``jerklib plan`` applies.
+
+Gaps are relative to the exact optimum (``jerklib.baselines.summary.relative_gap``): when its
+objective is 0 they are ``None`` unless every run reaches it exactly, with the reason in
+``gap_note``, never NaN. ``runs`` is at most ``jerklib.resources.MAX_RUNS``, and the memory of
+runs x population x intervals is estimated (``jerklib.resources.check_memory``) before the
+exact optimum or any run is computed. A case whose limits cannot be met within
+``interval_bounds`` raises ``InfeasibleError`` from the exact optimum, as ``plan`` reports it
+(``jerklib compare`` exits 3).
 """
 
 from __future__ import annotations
@@ -16,8 +24,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from jerklib import resources
 from jerklib.baselines.spline_family import reference_optimum
-from jerklib.baselines.summary import BaselineSummary
+from jerklib.baselines.summary import BaselineSummary, relative_gap
 from jerklib.case import Case
 from jerklib.errors import InputError
 from jerklib.evaluation import feasibility
@@ -37,10 +46,11 @@ class CompareRecord:
     algorithm : str
     mean, std, best, worst, median : float
         Of the final objective values (``std`` with ``ddof = 1``, 0 for one run).
-    gap_mean_percent, gap_best_percent : float
-        Mean and smallest gap to the exact optimum, percent of it.
+    gap_mean_percent, gap_best_percent : float or None
+        Mean and smallest gap to the exact optimum, percent of it; None when the optimum's
+        objective is 0 and a run is above it (see ``gap_note``).
     within_0_5_percent : int
-        Runs within 0.5 % of the exact optimum.
+        Runs within 0.5 % of the exact optimum (at most 0.5 % of |optimum| above it).
     feasible_fraction : float
         Fraction of the runs whose best point meets every limit as found.
     wall_time_s : float
@@ -49,6 +59,8 @@ class CompareRecord:
         Objective value of each run.
     total_time : tuple of float, length runs
         Total time T of each run's best point, seconds.
+    gap_note : str or None
+        Why the gaps are None (written to ``compare.json`` only when set).
     """
 
     algorithm: str
@@ -57,18 +69,21 @@ class CompareRecord:
     best: float
     worst: float
     median: float
-    gap_mean_percent: float
-    gap_best_percent: float
+    gap_mean_percent: float | None
+    gap_best_percent: float | None
     within_0_5_percent: int
     feasible_fraction: float
     wall_time_s: float
     final: tuple[float, ...]
     total_time: tuple[float, ...]
+    gap_note: str | None = None
 
     def to_dict(self) -> dict:
         """The record of ``compare.json`` (lists for the per-run tuples)."""
         d = dataclasses.asdict(self)
         d["final"], d["total_time"] = list(self.final), list(self.total_time)
+        if self.gap_note is None:
+            del d["gap_note"]
         return d
 
 
@@ -118,24 +133,41 @@ def compare(case: Case, runs: int = 20, algorithms: Sequence[str] | None = None,
     ----------
     case : Case
     runs : int
-        Seeds per algorithm, >= 1.
+        Seeds per algorithm, 1 to ``jerklib.resources.MAX_RUNS``.
     algorithms : sequence of str, optional
-        Distinct names from ``jerklib.optimizers.ALGORITHMS`` (default: all of them).
+        Distinct exact names from ``jerklib.optimizers.ALGORITHMS`` (default: all of them).
     reference : BaselineSummary, optional
         The exact optimum, if already computed (``jerklib.baselines.reference_optimum``).
 
     Returns
     -------
     CompareResult
+
+    Raises
+    ------
+    InputError
+        Bad ``runs`` or ``algorithms``, or more memory than ``jerklib.resources.MEMORY_CAP``.
+    InfeasibleError
+        The limits cannot be met within ``interval_bounds`` (from the exact optimum).
     """
     if isinstance(runs, bool) or not isinstance(runs, int | np.integer) or runs < 1:
         raise InputError(f"runs must be a positive integer, got {runs!r}")
+    resources.check_count("runs", int(runs), "MAX_RUNS")
+    if isinstance(algorithms, str):
+        raise InputError(f"algorithms must be a sequence of names, got the string "
+                         f"{algorithms!r}")
     names = list(ALGORITHMS) if algorithms is None else list(algorithms)
     check_names("algorithms", names, list(ALGORITHMS))
+    opt = case.optimizer
+    n, N, rows = case.n_intervals, case.n_joints, runs * opt.population
+    resources.check_memory(  # the runs' state, and one iteration's candidates and metrics
+        resources.optimizer_bytes(runs, opt.population, n, opt.iterations)
+        + rows * (n + 4 * N + 1) * 8 * 2,
+        f"runs = {runs} x population = {opt.population} x {n} intervals over iterations = "
+        f"{opt.iterations}")
     ref = reference_optimum(case) if reference is None else reference
     f_ref = ref.objective
     obj = TimeJerkObjective(case)
-    opt = case.optimizer
     seeds = [opt.seed + r for r in range(runs)]
     records = []
     for name in names:
@@ -146,7 +178,9 @@ def compare(case: Case, runs: int = 20, algorithms: Sequence[str] | None = None,
         X = np.array([r.x for r in results])
         F = np.array([r.fun for r in results])
         ok, _ = feasibility(obj.interpolator.metrics(X), case)
-        gaps = 100 * (F - f_ref) / abs(f_ref)
+        gaps = [relative_gap(f, f_ref) for f in F]
+        notes = [note for _, note in gaps if note is not None]
+        pct = None if notes else np.array([g for g, _ in gaps])
         records.append(CompareRecord(
             algorithm=name,
             mean=float(F.mean()),
@@ -154,13 +188,14 @@ def compare(case: Case, runs: int = 20, algorithms: Sequence[str] | None = None,
             best=float(F.min()),
             worst=float(F.max()),
             median=float(np.median(F)),
-            gap_mean_percent=float(gaps.mean()),
-            gap_best_percent=float(gaps.min()),
-            within_0_5_percent=int((gaps <= 0.5).sum()),
+            gap_mean_percent=None if pct is None else float(pct.mean()),
+            gap_best_percent=None if pct is None else float(pct.min()),
+            within_0_5_percent=int((F <= f_ref).sum() if pct is None else (pct <= 0.5).sum()),
             feasible_fraction=float(ok.mean()),
             wall_time_s=wall,
             final=tuple(F.tolist()),
             total_time=tuple(X.sum(axis=1).tolist()),
+            gap_note=notes[0] if notes else None,
         ))
     return CompareResult(case=case.name, reference_optimum=ref, runs=runs,
                          population=opt.population, iterations=opt.iterations,

@@ -19,12 +19,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from jerklib import resources
 from jerklib.errors import InputError
 from jerklib.experiments import functions as registry
 
 __all__ = [
     "ALGORITHM_ORDER", "CURVE_POINTS", "SEEDING", "BenchConfig", "algorithm_index",
-    "check_names", "curve_iterations", "function_index", "noise_seed", "run_seeds", "validate",
+    "check_names", "curve_iterations", "function_index", "noise_seed", "pair_bytes", "run_seeds",
+    "validate",
 ]
 
 ALGORITHM_ORDER = ("iwoa-pso", "iwoa", "woa", "pso", "gwo", "mpa", "hho")
@@ -71,7 +73,9 @@ class BenchConfig:
 
 def check_names(field: str, values: Sequence[str], valid: Sequence[str]) -> None:
     """Raise `InputError` (one line, naming `field`) unless `values` is a non-empty list of
-    distinct names from `valid`."""
+    distinct names from `valid`, each spelled exactly (case-sensitive: ``woa``, ``F1``)."""
+    if isinstance(values, str):
+        raise InputError(f"{field} must be a sequence of names, got the string {values!r}")
     values = list(values)
     if not values:
         raise InputError(f"{field} is empty; valid: {', '.join(valid)}")
@@ -86,18 +90,33 @@ def check_names(field: str, values: Sequence[str], valid: Sequence[str]) -> None
 
 
 def validate(config: BenchConfig) -> None:
-    """Raise `InputError` (one line, naming the field) for a bad configuration."""
+    """Raise `InputError` (one line, naming the field) for a bad configuration: names, sizes
+    within the caps of ``jerklib.resources`` and the memory of one pair (`pair_bytes`)."""
     from jerklib.optimizers import ALGORITHMS
 
     check_names("algorithms", config.algorithms, list(ALGORITHMS))
     check_names("functions", config.functions, registry.NAMES)
-    for name, low, why in (("runs", 2, " (for a standard deviation)"), ("iters", 1, ""),
-                           ("pop", 2, "")):
+    for name, low, why, cap in (("runs", 2, " (for a standard deviation)", "MAX_RUNS"),
+                                ("iters", 1, "", "MAX_ITERATIONS"),
+                                ("pop", 2, "", "MAX_POPULATION"), ("seed", 0, "", "MAX_SEED")):
         value = getattr(config, name)
         if not isinstance(value, int | np.integer) or isinstance(value, bool) or value < low:
-            raise InputError(f"{name} = {value!r}; expected an integer {name} >= {low}{why}")
-    if not isinstance(config.seed, int | np.integer) or config.seed < 0:
-        raise InputError(f"seed = {config.seed!r}; expected a non-negative integer")
+            expected = "a non-negative integer" if low == 0 else \
+                f"an integer {name} >= {low}{why}"
+            raise InputError(f"{name} = {value!r}; expected {expected}")
+        resources.check_count(name, int(value), cap)
+    dim = max(registry.get(f).dim for f in config.functions)
+    resources.check_memory(pair_bytes(config), f"runs = {config.runs} x pop = {config.pop} x "
+                                               f"{dim} variables over iters = {config.iters}")
+
+
+def pair_bytes(config: BenchConfig) -> int:
+    """Estimated memory of one (algorithm, function) pair of `config`, bytes: the runs' state
+    and history (``jerklib.resources.optimizer_bytes``) plus the stacked (runs, iters) history
+    and its copy sent back from a worker."""
+    dim = max(registry.get(f).dim for f in config.functions)
+    return (resources.optimizer_bytes(config.runs, config.pop, dim, config.iters)
+            + 2 * 8 * config.runs * config.iters)
 
 
 def algorithm_index(name: str) -> int:

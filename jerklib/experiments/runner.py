@@ -39,6 +39,7 @@ from typing import Protocol
 import numpy as np
 import scipy
 
+from jerklib import resources
 from jerklib.errors import InputError
 from jerklib.experiments import functions as registry
 from jerklib.experiments import tables
@@ -46,6 +47,7 @@ from jerklib.experiments.config import (
     BenchConfig,
     curve_iterations,
     noise_seed,
+    pair_bytes,
     run_seeds,
     validate,
 )
@@ -162,9 +164,13 @@ def run_pairs(config: BenchConfig, jobs: int | None = None,
     """
     validate(config)
     jobs = (os.cpu_count() or 1) if jobs is None else jobs
-    if not isinstance(jobs, int) or jobs < 1:
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise InputError(f"jobs = {jobs!r}; expected an integer jobs >= 1")
     tasks = _tasks(config)
+    workers = 1 if jobs == 1 else min(jobs, len(tasks))
+    resources.check_memory(workers * pair_bytes(config),
+                           f"jobs = {workers} pairs at once, each of runs = {config.runs} x "
+                           f"pop = {config.pop} over iters = {config.iters}")
     out: dict[tuple[str, str], PairResult] = {}
     if jobs == 1 or len(tasks) == 1:
         for t in tasks:

@@ -261,3 +261,35 @@ def test_workers_die_with_their_parent():
         for p in pids:
             if _alive(p):
                 os.kill(p, signal.SIGKILL)
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--pop", "100000000"], r"pop = 100000000 exceeds the cap of 1000000 (jerklib.resources"),
+    (["--runs", "1000000000"], r"runs = 1000000000 exceeds the cap of 100000"),
+    (["--iters", "1000000000000"], r"iters = 1000000000000 exceeds the cap of 10000000"),
+    (["--runs", "100000", "--pop", "10000", "--functions", "F1"],
+     "runs = 100000 x pop = 10000 x 30 variables over iters = 5 needs about"),
+    (["--runs", "2", "--iters", "9000000", "--pop", "1000000", "--functions", "F16"],
+     "needs about"),
+    (["--seed", "99999999999999999999"], "seed = 99999999999999999999 exceeds the cap"),
+    (["--functions", "f1"], "functions has unknown name(s) f1; valid: F1"),
+    (["--algorithms", "WOA"], "algorithms has unknown name(s) WOA"),
+])
+def test_bench_extremes_refused_in_one_line(tmp_path, capsys, args, message):
+    out = tmp_path / "out"
+    t0 = time.perf_counter()
+    assert main(["bench", "--iters", "5", *args, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1 and "Traceback" not in err
+    assert not out.exists() and time.perf_counter() - t0 < 10
+
+
+def test_parallel_pairs_memory_is_estimated(monkeypatch):
+    from jerklib import resources
+
+    config = BenchConfig(functions=("F1", "F2"), runs=2, iters=5, pop=4)
+    one = runner.pair_bytes(config)
+    monkeypatch.setattr(resources, "MEMORY_CAP", int(1.5 * one))
+    runner.validate(config)  # one pair fits
+    with pytest.raises(InputError, match=r"^jobs = 2 pairs at once"):
+        runner.run_pairs(config, jobs=2)
