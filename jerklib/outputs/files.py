@@ -19,6 +19,7 @@ from __future__ import annotations
 import ctypes
 import datetime
 import json
+import math
 import os
 import re
 import shutil
@@ -40,9 +41,29 @@ KNOWN_OUTPUTS = frozenset({
 _STAGE_RE = re.compile(r"^\.(?P<name>.+)\.staging-(?P<pid>\d+)-")
 
 
-def dump_json(data) -> str:
-    """Indented strict JSON text (``ValueError`` on NaN or infinity)."""
-    return json.dumps(data, indent=2, allow_nan=False) + "\n"
+def _first_non_finite(data, path: str = ""):
+    if isinstance(data, float):
+        return None if math.isfinite(data) else (path or "value", data)
+    items = data.items() if isinstance(data, dict) else enumerate(data) \
+        if isinstance(data, (list, tuple)) else ()
+    for key, value in items:
+        found = _first_non_finite(value, f"{path}.{key}" if isinstance(key, str) and path
+                                  else f"{path}[{key}]" if not isinstance(key, str) else key)
+        if found:
+            return found
+    return None
+
+
+def dump_json(data, name: str = "JSON") -> str:
+    """Indented strict JSON text; a NaN or infinity anywhere is an error naming where."""
+    try:
+        return json.dumps(data, indent=2, allow_nan=False) + "\n"
+    except ValueError:
+        found = _first_non_finite(data)
+        if found is None:
+            raise
+        raise ValueError(f"{name}: {found[0]} is not finite ({found[1]}); no file written "
+                         "(please report this input)") from None
 
 
 def _pid_alive(pid: int) -> bool:
@@ -152,7 +173,7 @@ class OutputSet:
         return path
 
     def write_json(self, name: str, data) -> Path:
-        return self.write_text(name, dump_json(data))
+        return self.write_text(name, dump_json(data, name))
 
     @property
     def files(self) -> list[str]:
