@@ -141,8 +141,10 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
             raise ValueError(f"limits has shape {limits.shape}; expected ({N},)")
     rows, cols = _grid(N)
     unit = KIND_UNITS[kind]
+    height = 280 * rows + 150
     fig = make_subplots(rows=rows, cols=cols, subplot_titles=[f"joint {j + 1}" for j in range(N)],
-                        horizontal_spacing=0.07, vertical_spacing=0.14)
+                        horizontal_spacing=0.07,
+                        vertical_spacing=min(0.14, 70 / height))  # ~70 px between rows
     traces, shapes = [], []
     for k, (name, (t, values)) in enumerate(motions.items()):
         t = np.asarray(t, dtype=float)
@@ -174,7 +176,7 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
     fig.update_layout(
         shapes=shapes,
         title=dict(text=title or f"{KIND_LABELS[kind]} ({unit})", x=0.01, xanchor="left"),
-        template=TEMPLATE, height=280 * rows + 150, margin=dict(l=60, r=20, t=70, b=90),
+        template=TEMPLATE, height=height, margin=dict(l=60, r=20, t=70, b=90),
         legend=dict(orientation="h", yref="container", y=0.0, yanchor="bottom", x=0.0,
                     xanchor="left"),
     )

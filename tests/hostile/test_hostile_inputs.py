@@ -83,6 +83,25 @@ CASE_FILES = [
             files=("result.json",)),
 ]
 
+
+
+def _joints(N: int) -> str:
+    """A valid case with N joints and no robot (random smooth via points, seed N)."""
+    import numpy as np
+
+    P = np.cumsum(np.random.default_rng(N).normal(0, 10, (6, N)), axis=0).round(3)
+    return to_toml({"name": f"{N} joints",
+                    "path": {"via_points": P.tolist(), "reference_intervals": [6.0] * 5},
+                    "limits": {k: [100.0] * N for k in ("velocity", "acceleration", "jerk")}})
+
+
+CASE_FILES += [  # any number of joints: plots, report and recording
+    Hostile("joints-1", ("plan", "{case}", "--iters", "5", "--pop", "4", "--out", "{out}"),
+            case=_joints(1), expect=0, files=("report.html", "baselines.json")),
+    Hostile("joints-25", PLAN, case=_joints(25), expect=0, files=("report.html",)),
+    Hostile("joints-50", PLAN, case=_joints(50), expect=0, files=("report.html",)),
+]
+
 FLAGS = [
     Hostile("rate-1e9", PLAN + ("--rate", "1e9"), case=OK, message="samples"),
     Hostile("rate-1e6", PLAN + ("--rate", "1e6"), case=OK, message="samples"),
