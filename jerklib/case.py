@@ -578,11 +578,11 @@ def parse_case(data: dict, where: str = "case") -> Case:
                 f"{', '.join(sorted(known))}"
             )
     for key, value in opt.items():  # finite and in range for every algorithm that has it
-        name = PARAM_ALIASES.get(key, key)
+        param = PARAM_ALIASES.get(key, key)
         for cls in ALGORITHMS.values():
-            if key not in _OPTIMIZER_KEYS and name in cls.defaults:
+            if key not in _OPTIMIZER_KEYS and param in cls.defaults:
                 try:
-                    cls.check_param(name, value, f"[optimizer] {key}")
+                    cls.check_param(param, value, f"[optimizer] {key}")
                 except InputError as exc:
                     raise CaseError(f"{where}: {exc}") from None
     if isinstance(opt.get("algorithm"), str) and opt["algorithm"] not in ALGORITHMS:

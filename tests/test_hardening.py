@@ -146,3 +146,9 @@ def test_settings_with_rejects_bad_seed_and_algorithm(case):
         settings_with(case, seed=-3)
     with pytest.raises(InputError, match="unknown algorithm 'WOA'"):
         settings_with(case, algorithm="WOA")
+
+
+def test_case_name_survives_the_optimizer_table():
+    data = paper_dict()
+    data["optimizer"]["w_max"] = 0.9
+    assert parse_case(data, "case").name == data["name"]
