@@ -108,6 +108,16 @@ def _within(h: np.ndarray, hi: float) -> bool:
     return bool(np.all(h <= hi * (1 + 1e-12)))
 
 
+def _feasible_within(case: Case, x: np.ndarray, hi: float) -> np.ndarray | None:
+    """``make_feasible(case, x)`` if that stays within the upper bound ``hi``, else None (also
+    when stretching cannot meet the limits at all)."""
+    try:
+        h, _ = make_feasible(case, x)
+    except InfeasibleError:
+        return None
+    return h if _within(h, hi) else None
+
+
 def _infeasible(case: Case, objective: Objective, candidates) -> InfeasibleError:
     """The error for limits that no timing found within the interval bounds meets.
 
@@ -155,8 +165,8 @@ def reference_optimum(case: Case, objective: Objective | None = None, starts: in
         res = _slsqp(problem, x0, [(lo, hi)] * case.n_intervals)
         converged += bool(res.success)
         x = np.clip(res.x, lo, hi)
-        h, _ = make_feasible(case, x)
-        if not _within(h, hi):
+        h = _feasible_within(case, x, hi)
+        if h is None:
             tried.append(x)
             continue
         f = float(obj(h)[0])
@@ -180,11 +190,14 @@ def min_time(case: Case, objective: Objective | None = None, starts: int = 4,
     problem = _Batched(obj, lambda terms, H: H.sum(axis=1))
     best, tried = None, [np.full(case.n_intervals, hi)]
     for x0 in _starts(case, lo, hi, starts, np.random.default_rng(seed)):
-        x0, _ = make_feasible(case, x0)
+        try:
+            x0, _ = make_feasible(case, x0)
+        except InfeasibleError:
+            pass  # SLSQP starts from the unstretched point
         res = _slsqp(problem, np.clip(x0, lo, hi), [(lo, hi)] * case.n_intervals)
         x = np.clip(res.x, lo, hi)
-        h, _ = make_feasible(case, x)
-        if not _within(h, hi):
+        h = _feasible_within(case, x, hi)
+        if h is None:
             tried.append(x)
             continue
         if best is None or h.sum() < best.sum():
@@ -240,8 +253,8 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
         for x0 in candidates:
             res = _slsqp(problem, np.clip(x0, lo, hi), [(lo, hi)] * n, [eq])
             x = np.clip(res.x, lo, hi)
-            h, _ = make_feasible(case, x)
-            if not _within(h, hi):
+            h = _feasible_within(case, x, hi)
+            if h is None:
                 tried.append(x)
                 continue
             J = float(problem.cost(obj.terms(h[None]), h[None])[0])

@@ -39,11 +39,14 @@ def still_case(k_t=0.7):
     return parse_case(d)
 
 
-@pytest.fixture(scope="module")
-def infeasible_case():
-    """Jerk limits of 0.01 deg/s³: even every interval at its bound of 10 s is far too fast."""
+@pytest.fixture(scope="module", params=[("jerk", 0.01), ("velocity", 1e-9)],
+                ids=lambda p: f"{p[0]}={p[1]:g}")
+def infeasible_case(request):
+    """Limits that even every interval at its bound of 10 s is far too fast for (with a
+    velocity limit of 1e-9, stretching alone cannot meet them below 1e6 s either)."""
+    kind, value = request.param
     d = paper_dict()
-    d["limits"]["jerk"] = [0.01] * 6
+    d["limits"][kind] = [value] * 6
     d["optimizer"]["iterations"] = 15
     return parse_case(d)
 
