@@ -256,19 +256,9 @@ def tool_pose(robot: Robot, q) -> np.ndarray:
 
 
 def joint_positions(robot: Robot, q) -> np.ndarray:
-    """Origins of the base and link frames, to draw the arm as a line strip.
-
-    Parameters
-    ----------
-    robot : Robot
-    q : array_like, shape (M, N) or (N,)
-        Joint angles, degrees.
-
-    Returns
-    -------
-    points : ndarray, shape (M, N+1, 3), or (N+1, 3) for 1-D ``q``
-        Positions in mm, base first and tool last.
-    """
+    """Origins of the base and link frames, to draw the arm as a line strip: for ``q`` of
+    shape (M, N) (or (N,)), degrees, positions of shape (M, N+1, 3) (or (N+1, 3)) in mm, base
+    first and tool last."""
     return fk(robot, q)[..., :3, 3]
 
 

@@ -533,19 +533,19 @@ BASELINE_LABELS = {
 
 def _method(method: str, label: Text) -> str:
     """A baseline's method without a leading repeat of its row label ("label: how" -> "how")."""
-    name = "".join(_plain(label)).lower() + ": "
+    name = "".join(plain_strings(label)).lower() + ": "
     return method[len(name):] if method.lower().startswith(name) else method
 
 
-def _plain(x: Text):
-    """The plain strings of a Text."""
+def plain_strings(x: Text):
+    """The plain strings of a Text (str, Styled, tuples of them)."""
     if isinstance(x, str):
         yield x
     elif isinstance(x, Styled):
         yield x.text
     elif isinstance(x, tuple):
         for part in x:
-            yield from _plain(part)
+            yield from plain_strings(part)
 
 
 def _baselines(case: Case, result: PlanResult, before, baselines) -> tuple[Block, ...]:

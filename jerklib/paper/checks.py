@@ -212,45 +212,42 @@ def _jerks(case: Case):
             _evaluate(case, P.TABLE10_AFTER).metrics.max_jerk)
 
 
-def max_jerk_after(case: Case) -> PaperCheck:
-    """The printed "maximum jerk after optimization" against both timings."""
+def _max_jerk_check(case: Case, which: str) -> PaperCheck:
+    """The printed maximum |jerk| ``which`` ("after" or "before") optimization against the
+    unoptimized 30 s timing and Table 10's."""
     _require_paper_case(case)
     j30, j10 = _jerks(case)
-    after = P.MAX_JERK_AFTER_PRINTED
-    d30, d10 = after - j30, after - j10
+    printed = P.MAX_JERK_AFTER_PRINTED if which == "after" else P.MAX_JERK_BEFORE_PRINTED
+    d30, d10 = printed - j30, printed - j10
+    values = {"printed": printed, "unoptimized_30s": j30, "table10": j10,
+              "difference_unoptimized": d30, "difference_table10": d10,
+              "max_abs_difference_table10": float(np.abs(d10).max())}
+    if which == "after":
+        values["max_abs_difference_unoptimized_joints_1_5"] = float(np.abs(d30[:5]).max())
+        note = ("The figures printed as 'after' are those of the unoptimized 30 s trajectory "
+                f"(joints 1-5 to {np.abs(d30[:5]).max():.4f}; joint 6 {printed[5]} against "
+                f"{j30[5]:.3f}), not of Table 10's shorter timing, whose jerks are larger.")
+    else:
+        values["max_abs_difference_unoptimized"] = float(np.abs(d30).max())
+        note = ("The 'before' figures match neither the 30 s trajectory (largest mismatch "
+                f"{np.abs(d30).max():.1f} deg/s^3) nor the Table 10 timing "
+                f"({np.abs(d10).max():.1f}).")
     return PaperCheck(
-        key="max_jerk_after", title="Maximum |jerk| 'after optimization' (deg/s^3)",
-        printed=_fmt(after), computed=f"unoptimized 30 s timing: {_fmt(j30)}; Table 10 timing: "
-                                      f"{_fmt(j10)}",
-        verdict="inconsistent",
-        values={"printed": after, "unoptimized_30s": j30, "table10": j10,
-                "difference_unoptimized": d30, "difference_table10": d10,
-                "max_abs_difference_unoptimized_joints_1_5": float(np.abs(d30[:5]).max()),
-                "max_abs_difference_table10": float(np.abs(d10).max())},
-        note="The figures printed as 'after' are those of the unoptimized 30 s trajectory "
-             f"(joints 1-5 to {np.abs(d30[:5]).max():.4f}; joint 6 {after[5]} against "
-             f"{j30[5]:.3f}), not of Table 10's shorter timing, whose jerks are larger.",
+        key=f"max_jerk_{which}", title=f"Maximum |jerk| '{which} optimization' (deg/s^3)",
+        printed=_fmt(printed), computed=f"unoptimized 30 s timing: {_fmt(j30)}; Table 10 "
+                                        f"timing: {_fmt(j10)}",
+        verdict="inconsistent", values=values, note=note,
     )
+
+
+def max_jerk_after(case: Case) -> PaperCheck:
+    """The printed "maximum jerk after optimization" against both timings."""
+    return _max_jerk_check(case, "after")
 
 
 def max_jerk_before(case: Case) -> PaperCheck:
     """The printed "maximum jerk before optimization" against both timings."""
-    _require_paper_case(case)
-    j30, j10 = _jerks(case)
-    before = P.MAX_JERK_BEFORE_PRINTED
-    d30, d10 = before - j30, before - j10
-    return PaperCheck(
-        key="max_jerk_before", title="Maximum |jerk| 'before optimization' (deg/s^3)",
-        printed=_fmt(before), computed=f"unoptimized 30 s timing: {_fmt(j30)}; Table 10 timing: "
-                                       f"{_fmt(j10)}",
-        verdict="inconsistent",
-        values={"printed": before, "unoptimized_30s": j30, "table10": j10,
-                "difference_unoptimized": d30, "difference_table10": d10,
-                "max_abs_difference_unoptimized": float(np.abs(d30).max()),
-                "max_abs_difference_table10": float(np.abs(d10).max())},
-        note="The 'before' figures match neither the 30 s trajectory (largest mismatch "
-             f"{np.abs(d30).max():.1f} deg/s^3) nor the Table 10 timing ({np.abs(d10).max():.1f}).",
-    )
+    return _max_jerk_check(case, "before")
 
 
 def _reference(case: Case, weights, reference):

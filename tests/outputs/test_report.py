@@ -23,6 +23,7 @@ from jerklib.outputs.report import (
     Styled,
     Table,
     build_report,
+    plain_strings,
     render,
     report_model,
 )
@@ -83,17 +84,6 @@ def _figures(text):
     return len(re.findall(r'<div id="fig\d+"', text))
 
 
-def _strings(x):
-    """Every plain string in a model's text value (str, Styled, tuples of them)."""
-    if isinstance(x, str):
-        yield x
-    elif isinstance(x, Styled):
-        yield x.text
-    elif isinstance(x, tuple):
-        for part in x:
-            yield from _strings(part)
-
-
 def _model_strings(model: ReportModel):
     yield model.title
     yield model.source
@@ -103,13 +93,13 @@ def _model_strings(model: ReportModel):
             if isinstance(b, Paragraph | Heading):
                 yield b.text
             elif isinstance(b, KeyValues):
-                yield from _strings(b.rows)
+                yield from plain_strings(b.rows)
             elif isinstance(b, Table):
-                yield from _strings(b.header)
-                yield from _strings(b.rows)
-                yield from _strings(b.groups)
+                yield from plain_strings(b.header)
+                yield from plain_strings(b.rows)
+                yield from plain_strings(b.groups)
             elif isinstance(b, Items):
-                yield from _strings(b.items)
+                yield from plain_strings(b.items)
             else:
                 assert isinstance(b, Figure), b
 
