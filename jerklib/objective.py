@@ -66,8 +66,13 @@ class TimeJerkObjective:
         self._penalty = np.asarray(self.weights.penalty, dtype=float)
 
     def terms(self, intervals) -> ObjectiveTerms:
-        """Evaluate each term of Eq. (1) for ``intervals`` of shape (B, n)."""
-        X = np.atleast_2d(np.asarray(intervals, dtype=float))
+        """Evaluate each term of Eq. (1) for ``intervals`` of shape (B, n) (or (n,)).
+
+        The intervals are checked as ``Interpolator.check_intervals`` checks them (real
+        numbers in ``jerklib.resources.INTERVAL_RANGE``; ``InputError`` naming ``intervals``),
+        so every term is finite.
+        """
+        X = self.interpolator.check_intervals(intervals)
         m = self.interpolator.metrics(X)
         w = self.weights
         N = self.case.n_joints

@@ -106,3 +106,36 @@ def test_pareto_front_spans_from_minimum_time_upward():
     assert T[0] == pytest.approx(min_time(slow).total_time, rel=1e-6)
     assert T[-1] == pytest.approx(2 * T[0], rel=1e-6)  # the minimum time is above 30 s here
     assert np.all(np.diff(T) > 0) and np.all(np.diff(J) < 0)
+
+
+# --- hardening (issue 14) ----------------------------------------------------------------------
+
+@pytest.mark.parametrize("bad, match", [
+    ([[True] * 5], "intervals must contain only real numbers"),
+    ([["6"] * 5], "intervals must contain only real numbers"),
+    ([[1e-80] + [6.0] * 4], r"intervals\[0, 0\] = 1e-80 is outside"),
+    (np.empty((0, 5)), "empty batch"),
+])
+def test_objective_rejects_bad_intervals(case, bad, match):
+    from jerklib.errors import InputError
+
+    with pytest.raises(InputError, match=match):
+        TimeJerkObjective(case)(bad)
+
+
+@pytest.mark.parametrize("k_t", [0.0, 0.7, 1.0])
+def test_objective_is_finite_at_the_ends_of_the_bounds(case, k_t):
+    """Every term finite anywhere inside the widest interval bounds allowed."""
+    import warnings
+
+    weights = dataclasses.replace(case.objective, k_t=k_t, k_j=1 - k_t,
+                                  interval_bounds=(1e-6, 1e6))
+    obj = TimeJerkObjective(case, weights)
+    rng = np.random.default_rng(0)
+    H = np.vstack([np.full(5, 1e-6), np.full(5, 1e6), [1e-6, 1e6, 1e-6, 1e6, 1e-6],
+                   10 ** rng.uniform(-6, 6, (50, 5))])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        t = obj.terms(H)
+    for term in (t.time, t.jerk, t.penalty, t.total):
+        assert np.all(np.isfinite(term))
