@@ -446,7 +446,8 @@ def get(name: str, rng: np.random.Generator | None = None) -> BenchmarkFunction:
     Parameters
     ----------
     name : str
-        ``"F1"`` .. ``"F23"`` (case-insensitive).
+        ``"F1"`` .. ``"F23"``, exactly (the one rule for names in jerklib: algorithms are
+        ``"woa"``, never ``"WOA"``; functions ``"F1"``, never ``"f1"``).
     rng : numpy.random.Generator, optional
         Noise generator for F7 (default ``numpy.random.default_rng(0)``, a fresh one per call
         of ``get``). Ignored by the noiseless functions.
@@ -460,10 +461,9 @@ def get(name: str, rng: np.random.Generator | None = None) -> BenchmarkFunction:
     InputError
         For an unknown name (the message lists the valid ones).
     """
-    key = str(name).strip().upper()
     try:
-        spec = _SPECS[key]
-    except KeyError:
+        spec = _SPECS[name]
+    except (KeyError, TypeError):
         raise InputError(
             f"unknown benchmark function {name!r}; valid: {', '.join(NAMES)}"
         ) from None

@@ -294,7 +294,9 @@ def test_wrong_column_count(name):
 def test_unknown_name():
     with pytest.raises(InputError, match="unknown benchmark function 'F24'.*F1, F2"):
         get("F24")
-    assert get("f3") is get("F3")
+    for name in ("f3", " F3", 3, None):  # exact names only, as for the algorithms
+        with pytest.raises(InputError, match="unknown benchmark function"):
+            get(name)
 
 
 def test_f7_noise_is_reproducible_and_bounded():
