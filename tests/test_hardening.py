@@ -7,6 +7,8 @@ import tomllib
 
 import pytest
 from conftest import PAPER_CASE, TABLE8
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from jerklib import resources
 from jerklib.case import OptimizerSettings, parse_case
@@ -152,3 +154,58 @@ def test_case_name_survives_the_optimizer_table():
     data = paper_dict()
     data["optimizer"]["w_max"] = 0.9
     assert parse_case(data, "case").name == data["name"]
+
+
+# --- hypothesis: hostile numbers anywhere in a case file ------------------------------------
+
+HOSTILE_NUMBERS = [math.nan, math.inf, -math.inf, 1e300, -1e300, 1e-300, 0, -1, 10**400, True,
+                   "1", None, 1e6, 1e-9, 2**63]
+
+
+def _numeric_leaves(node, path=()):
+    """Paths of every number in a parsed case (lists and tables), for replacement."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _numeric_leaves(v, (*path, k))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _numeric_leaves(v, (*path, i))
+    elif isinstance(node, int | float) and not isinstance(node, bool):
+        yield path
+
+
+LEAVES = list(_numeric_leaves(paper_dict()))
+
+
+@settings(max_examples=300, deadline=None)
+@given(picks=st.lists(st.tuples(st.sampled_from(LEAVES), st.sampled_from(HOSTILE_NUMBERS)),
+                      min_size=1, max_size=3))
+def test_hostile_numbers_in_a_case_are_one_line_errors_or_finite(picks):
+    """Replacing any numbers of the paper's case by hostile values either fails with one
+    CaseError line naming a table, or gives a case whose exact figures are finite."""
+    import warnings
+
+    import numpy as np
+
+    data = paper_dict()
+    for path, value in picks:
+        node = data
+        for key in path[:-1]:
+            node = node[key]
+        node[path[-1]] = value
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            case = parse_case(data, "case")
+        except CaseError as exc:
+            text = str(exc)
+            assert "\n" not in text and len(text) < 400 and text.startswith("case: ")
+            assert "[" in text or "optimizer." in text or "objective." in text, text
+            return
+        interp = case.interpolator()
+        lo, hi = case.objective.interval_bounds
+        H = np.array([case.reference_intervals, np.full(case.n_intervals, lo),
+                      np.full(case.n_intervals, hi)])
+        m = interp.metrics(H)
+        for f in m.__dataclass_fields__:
+            assert np.all(np.isfinite(getattr(m, f)))
