@@ -14,7 +14,7 @@ MEMORY_CAP = 4 GiB
     cap is M GiB (jerklib.resources.MEMORY_CAP)".
 MAX_POPULATION = 1,000,000
     Agents per run (``pop``, ``[optimizer] population``, ``bench --pop``).
-MAX_RUNS = 100,000
+MAX_RUNS = 10,000
     Runs advanced together (``seeds``, ``compare --runs``, ``bench --runs``).
 MAX_ITERATIONS = 10,000,000
     Iterations per run (``iters``, ``[optimizer] iterations``, ``bench --iters``).
@@ -58,7 +58,7 @@ GiB = 1 << 30
 
 MEMORY_CAP = 4 * GiB
 MAX_POPULATION = 1_000_000
-MAX_RUNS = 100_000
+MAX_RUNS = 10_000
 MAX_ITERATIONS = 10_000_000
 MAX_VIA_POINTS = 10_001
 MAX_SEED = 2**63 - 1
@@ -104,7 +104,7 @@ def check_count(name: str, value: int, cap: str) -> int:
     """Raise ``InputError`` if the integer ``value`` of ``name`` exceeds the cap named ``cap``.
 
     ``cap`` is the name of one of this module's constants (``"MAX_RUNS"``); the message names
-    both: ``runs = 100000000 exceeds the cap of 100000 (jerklib.resources.MAX_RUNS)``.
+    both: ``runs = 100000000 exceeds the cap of 10000 (jerklib.resources.MAX_RUNS)``.
     """
     limit = globals()[cap]
     if value > limit:

@@ -32,7 +32,7 @@ def test_check_memory_reads_the_cap_at_call_time(monkeypatch):
 
 def test_check_count_names_the_constant():
     assert resources.check_count("runs", resources.MAX_RUNS, "MAX_RUNS") == resources.MAX_RUNS
-    with pytest.raises(InputError, match=r"^runs = 100000000 exceeds the cap of 100000 "
+    with pytest.raises(InputError, match=r"^runs = 100000000 exceeds the cap of 10000 "
                                          r"\(jerklib.resources.MAX_RUNS\)$"):
         resources.check_count("runs", 100_000_000, "MAX_RUNS")
 

@@ -80,7 +80,8 @@ def test_zero_reference_objective_gives_no_gap_and_a_reason(case, reference):
 
 
 @pytest.mark.parametrize("runs, message", [
-    (100_000_000, r"^runs = 100000000 exceeds the cap of 100000 \(jerklib.resources.MAX_RUNS\)$"),
+    (100_000_000, r"^runs = 100000000 exceeds the cap of 10000 \(jerklib.resources.MAX_RUNS\)$"),
+    (10_001, r"^runs = 10001 exceeds the cap of 10000"),
 ])
 def test_runs_capped_before_anything_is_computed(case, monkeypatch, runs, message):
     import jerklib.experiments.compare as module
@@ -95,10 +96,10 @@ def test_runs_times_population_memory_is_estimated(case, monkeypatch):
     from jerklib.planning import settings_with
 
     monkeypatch.setattr(module, "reference_optimum", lambda *a: pytest.fail("computed"))
-    big = settings_with(case, population=10_000)
-    with pytest.raises(InputError, match=r"^runs = 100000 x population = 10000 x 5 intervals "
+    big = settings_with(case, population=100_000)
+    with pytest.raises(InputError, match=r"^runs = 10000 x population = 100000 x 5 intervals "
                                          r"over iterations = 100 needs about .* GiB; the cap is"):
-        compare(big, runs=100_000)
+        compare(big, runs=10_000)
 
 
 def test_algorithms_as_a_string_is_rejected(case, reference):

@@ -265,10 +265,10 @@ def test_workers_die_with_their_parent():
 
 @pytest.mark.parametrize("args, message", [
     (["--pop", "100000000"], r"pop = 100000000 exceeds the cap of 1000000 (jerklib.resources"),
-    (["--runs", "1000000000"], r"runs = 1000000000 exceeds the cap of 100000"),
+    (["--runs", "1000000000"], r"runs = 1000000000 exceeds the cap of 10000 "),
     (["--iters", "1000000000000"], r"iters = 1000000000000 exceeds the cap of 10000000"),
-    (["--runs", "100000", "--pop", "10000", "--functions", "F1"],
-     "runs = 100000 x pop = 10000 x 30 variables over iters = 5 needs about"),
+    (["--runs", "10000", "--pop", "10000", "--functions", "F1"],
+     "runs = 10000 x pop = 10000 x 30 variables over iters = 5 needs about"),
     (["--runs", "2", "--iters", "9000000", "--pop", "1000000", "--functions", "F16"],
      "needs about"),
     (["--seed", "99999999999999999999"], "seed = 99999999999999999999 exceeds the cap"),
