@@ -37,15 +37,23 @@ def finite_array(value, name: str, ndim: int | None = None, size: int | None = N
         shape ...``, ``{name} has k entries; expected n``, ``{name}[i, j] is not finite``,
         ``{name}[i] must be positive``.
     """
-    flat = np.asarray(value, dtype=object).ravel() if not isinstance(value, np.ndarray) \
-        else value.ravel()
-    if value is None or any(isinstance(v, (bool, np.bool_, str, bytes, type(None)))
-                            for v in flat):
-        raise InputError(f"{name} must contain only numbers, got {value!r}"[:200])
-    try:
-        arr = np.array(value, dtype=float)  # a copy
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be a rectangular array of numbers") from None
+    if isinstance(value, np.ndarray) and value.dtype.kind in "iuf":
+        arr = value.astype(float)  # a numeric array: no per-element scan (a copy)
+    else:
+        try:
+            flat = np.asarray(value, dtype=object).ravel()
+        except ValueError:  # ragged nesting
+            raise InputError(f"{name} must be a rectangular array of numbers") from None
+        if value is None or any(isinstance(v, (bool, np.bool_, str, bytes, type(None)))
+                                or (isinstance(v, np.ndarray) and v.dtype.kind == "b")
+                                for v in flat):
+            raise InputError(f"{name} must contain only numbers, got {value!r}"[:200])
+        try:
+            arr = np.array(value, dtype=float)  # a copy
+        except OverflowError:
+            raise InputError(f"{name} has a number too large for a float") from None
+        except (TypeError, ValueError):
+            raise InputError(f"{name} must be a rectangular array of numbers") from None
     if ndim is not None and arr.ndim != ndim:
         raise InputError(f"{name} must be {ndim}-D, got shape {arr.shape}")
     if size is not None and arr.shape != (size,):

@@ -84,7 +84,7 @@ def run(args) -> int:
     msg = (f"{case.optimizer.algorithm}: T = {r['total_time']:.4g} s, objective "
            f"{r['objective']:.6g} in {r['wall_time_s']:.3f} s")
     ref = baselines.get("reference_optimum") if baselines is not None else None
-    if ref is not None:
+    if ref is not None and ref.details.get("gap_percent") is not None:
         msg += f"; gap to the exact optimum {ref.details['gap_percent']:.3g}%"
     print(msg, file=sys.stdout)
     for key, reason in (baselines.failures if baselines is not None else {}).items():

@@ -12,7 +12,7 @@ import dataclasses
 import json
 import math
 import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -169,22 +169,20 @@ class ExperimentResult:
         command = self.meta.get("command", "") if command is None else command
         return tables.to_markdown(self.config, self.records, self.statistics, paper, command)
 
-    def write(self, out: str | os.PathLike, paper: dict | None = None,
-              write_text: Callable | None = None, write_json: Callable | None = None) -> None:
-        """Write ``bench.json``, ``bench.csv`` and ``tables.md`` into the folder `out`.
+    def write(self, out: str | os.PathLike, paper: dict | None = None) -> list[Path]:
+        """Write ``bench.json``, ``bench.csv`` and ``tables.md`` as the folder `out`'s one set.
 
-        Everything is rendered before the first file is written; each file is written
-        atomically (``jerklib.outputs.files``).
+        Everything is rendered before the first file is written; the three files replace the
+        folder's earlier content as a unit (``jerklib.outputs.files.OutputSet``).
         """
-        from jerklib.outputs.files import write_json_atomic, write_text_atomic
+        from jerklib.outputs.files import OutputSet
 
-        out = check_output_folder(out)
-        write_text = write_text or write_text_atomic
-        write_json = write_json or write_json_atomic
         doc, csv_text, md = self.to_json(), self.to_csv(), self.to_markdown(paper)
-        write_json(out / "bench.json", doc)
-        write_text(out / "bench.csv", csv_text)
-        write_text(out / "tables.md", md)
+        with OutputSet(out, command=str(self.meta.get("command", ""))) as outputs:
+            outputs.write_json("bench.json", doc)
+            outputs.write_text("bench.csv", csv_text)
+            outputs.write_text("tables.md", md)
+            return outputs.commit()
 
     @classmethod
     def from_json(cls, doc: Mapping) -> ExperimentResult:
@@ -205,14 +203,6 @@ class ExperimentResult:
             except json.JSONDecodeError as exc:
                 raise InputError(f"{path} is not JSON: {exc}") from None
         return cls.from_json(doc)
-
-
-def check_output_folder(out: str | os.PathLike) -> Path:
-    """`out` as a Path; `InputError` when it exists and is not a directory."""
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise InputError(f"output folder {out} exists and is not a directory")
-    return out
 
 
 def _number(x) -> float:

@@ -51,12 +51,7 @@ from jerklib.experiments.config import (
     run_seeds,
     validate,
 )
-from jerklib.experiments.results import (
-    ExperimentResult,
-    PairResult,
-    attach_paper,
-    check_output_folder,
-)
+from jerklib.experiments.results import ExperimentResult, PairResult, attach_paper
 from jerklib.experiments.statistics import experiment_statistics
 
 __all__ = ["Progress", "bench", "run_experiment", "run_pair", "run_pairs", "worker_pool"]
@@ -225,20 +220,22 @@ def run_experiment(config: BenchConfig, jobs: int | None = None,
 
 
 def bench(config: BenchConfig, out: str | os.PathLike, jobs: int | None = None,
-          progress: Progress | None = None, meta: Mapping | None = None,
-          write_text=None, write_json=None) -> ExperimentResult:
+          progress: Progress | None = None, meta: Mapping | None = None) -> ExperimentResult:
     """Run the experiment and write ``bench.json``, ``bench.csv`` and ``tables.md`` to `out`.
 
     The configuration and `out` are checked first; nothing is written before every result is
-    computed and rendered; each file is written atomically (``ExperimentResult.write``).
+    computed and rendered; the files replace the folder's content as one set
+    (``ExperimentResult.write``).
 
     Returns
     -------
     ExperimentResult
     """
+    from jerklib.outputs.files import check_output_folder
+
     validate(config)
     check_output_folder(out)
     paper = tables.load_paper_tables()
     result = run_experiment(config, jobs=jobs, progress=progress, paper=paper, meta=meta)
-    result.write(out, paper, write_text=write_text, write_json=write_json)
+    result.write(out, paper)
     return result

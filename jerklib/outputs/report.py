@@ -347,7 +347,10 @@ def _summary(case: Case, result: PlanResult, before, baselines) -> tuple[Block, 
          else f"stretched uniformly in time by ×{_f(r.repair_scale, 5)} to meet the limits"),
     ]
     ref = _entries(baselines).get("reference_optimum")
-    if isinstance(ref, BaselineSummary):
+    if isinstance(ref, BaselineSummary) and ref.details.get("gap_percent") is None:
+        rows.append(("gap to the exact optimum",
+                     f"n/a ({ref.details.get('gap_note', 'no finite gap')})"))
+    elif isinstance(ref, BaselineSummary):
         rows.append(("gap to the exact optimum",
                      (_b(f"{_g(ref.details['gap_percent'], 3)} %"),
                       f" (SLSQP reference optimum f = {_f(ref.objective, 4)}, "

@@ -22,7 +22,7 @@ STATUS = {signal.SIGINT: 130, signal.SIGTERM: 143}
 def _spawn(argv, tmp_path, mark):
     env = {**os.environ, "TMPDIR": str(tmp_path / "tmp"), "JERKLIB_TEST_MARK": mark}
     (tmp_path / "tmp").mkdir(exist_ok=True)
-    return subprocess.Popen([sys.executable, "-m", "jerklib.cli", *argv], cwd=tmp_path, env=env,
+    return subprocess.Popen([sys.executable, "-m", "jerklib", *argv], cwd=tmp_path, env=env,
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 
@@ -113,7 +113,7 @@ def test_disk_full_keeps_the_previous_set(tmp_path, monkeypatch, capsys):
 
 
 def test_closed_stdout_pipe(tmp_path):
-    proc = subprocess.run(f"{sys.executable} -m jerklib.cli plan --example paper --iters 5 "
+    proc = subprocess.run(f"{sys.executable} -m jerklib plan --example paper --iters 5 "
                           f"--no-baselines --out out | head -c 0", shell=True, cwd=tmp_path,
                           capture_output=True, text=True, timeout=120)
     assert "Traceback" not in proc.stderr and "BrokenPipe" not in proc.stderr, proc.stderr
