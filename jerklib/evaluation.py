@@ -7,13 +7,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from jerklib import resources
 from jerklib.case import Case
 from jerklib.errors import InputError
 from jerklib.kinematics import tool_pose
 from jerklib.limits import KINDS
 from jerklib.spline import Metrics, Trajectory
 
-__all__ = ["MAX_SAMPLES", "Evaluation", "evaluate", "feasibility", "sample_count",
+__all__ = ["Evaluation", "evaluate", "feasibility", "sample_count",
            "trajectory_csv", "write_trajectory_csv"]
 
 FEASIBILITY_RTOL = 1e-12  # rounding allowance of the exact check (relative to the limit)
@@ -80,22 +81,19 @@ def evaluate(case: Case, intervals) -> Evaluation:
     return Evaluation(case=case, intervals=h, trajectory=traj, metrics=traj.metrics())
 
 
-MAX_SAMPLES = 10_000_000
-"""Most rows ``write_trajectory_csv`` writes (about 2.5 GB of CSV for 6 joints): a rate × T
-above it is refused rather than filling the disk."""
 CSV_CHUNK = 20_000  # rows per chunk: memory stays O(CSV_CHUNK × N) whatever the size
 
 
 def sample_count(duration: float, rate: float, what: str = "rate") -> int:
     """Number of samples at ``rate`` Hz over ``duration`` s, both ends included; refused above
-    ``MAX_SAMPLES`` with a message naming ``what``."""
+    ``jerklib.resources.MAX_SAMPLES`` with a message naming ``what``."""
     if not (np.isfinite(rate) and rate > 0):
         raise InputError(f"{what} must be a positive number of Hz, got {rate!r}")
     rows = np.floor(duration * rate + 1e-9) + 2
-    if not np.isfinite(rows) or rows > MAX_SAMPLES:
+    if not np.isfinite(rows) or rows > resources.MAX_SAMPLES:
         raise InputError(
             f"{what} {rate:g} Hz over T = {duration:.4g} s gives {rows:.3g} samples; the cap is "
-            f"{MAX_SAMPLES:.0e} (jerklib.evaluation.MAX_SAMPLES): lower the {what}"
+            f"{resources.MAX_SAMPLES:.0e} (jerklib.resources.MAX_SAMPLES): lower the {what}"
         )
     return int(rows)
 
@@ -117,7 +115,8 @@ def write_trajectory_csv(fh, case: Case, traj: Trajectory, rate: float) -> int:
 
     Columns: t, q1..qN, dq1..dqN, ddq1..ddqN, dddq1..dddqN (deg, deg/s, deg/s², deg/s³), then
     x, y, z (tool position, mm) when the case has a robot. Written in chunks, so memory does
-    not grow with the length; at most ``MAX_SAMPLES`` rows. Returns the number of rows.
+    not grow with the length; at most ``jerklib.resources.MAX_SAMPLES`` rows. Returns the
+    number of rows.
     """
     sample_count(traj.duration, rate)
     N = traj.n_joints

@@ -20,6 +20,9 @@ MAX_ITERATIONS = 10,000,000
     Iterations per run (``iters``, ``[optimizer] iterations``, ``bench --iters``).
 MAX_VIA_POINTS = 10,001
     Rows of ``via_points`` (n + 1, so at most 10,000 intervals).
+MAX_SAMPLES = 10,000,000
+    Rows of ``trajectory.csv`` (``--rate`` x T); the file is written in chunks, so this bounds
+    the disk, not the memory (about 2.5 GB of CSV for 6 joints).
 MAX_SEED = 2**63 - 1
     Integer seeds lie in [0, MAX_SEED], the range of a TOML integer.
 
@@ -51,8 +54,9 @@ from __future__ import annotations
 from jerklib.errors import InputError
 
 __all__ = ["ANGLE_MAX", "GiB", "INTERVAL_BOUNDS_RANGE", "INTERVAL_RANGE", "INTERVAL_RATIO_MAX",
-           "LIMIT_RANGE", "MAX_ITERATIONS", "MAX_POPULATION", "MAX_RUNS", "MAX_SEED",
-           "MAX_VIA_POINTS", "MEMORY_CAP", "check_count", "check_memory", "optimizer_bytes"]
+           "LIMIT_RANGE", "MAX_ITERATIONS", "MAX_POPULATION", "MAX_RUNS", "MAX_SAMPLES",
+           "MAX_SEED", "MAX_VIA_POINTS", "MEMORY_CAP", "check_count", "check_memory",
+           "optimizer_bytes"]
 
 GiB = 1 << 30
 
@@ -61,6 +65,7 @@ MAX_POPULATION = 1_000_000
 MAX_RUNS = 10_000
 MAX_ITERATIONS = 10_000_000
 MAX_VIA_POINTS = 10_001
+MAX_SAMPLES = 10_000_000
 MAX_SEED = 2**63 - 1
 
 ANGLE_MAX = 1e6  # deg
