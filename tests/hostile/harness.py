@@ -7,7 +7,7 @@ value ``DELETE`` removes the key). ``run`` executes the command in this process 
 contract of the README:
 
 - the documented exit status (``expect``, or any of a set), and ``message`` on stderr;
-- at most three lines on stderr, no traceback;
+- at most three lines on stderr, no traceback, no line longer than 400 characters;
 - every JSON file written is strict JSON;
 - the output folder is consistent: absent, or exactly the files its ``.jerklib-run.json``
   lists; a failed run (status 2) writes nothing; no staging folder is left beside it.
@@ -138,7 +138,10 @@ def run(h: Hostile, folder: Path, capsys) -> tuple[int, str]:
     before = snapshot(out)
     capsys.readouterr()
     status = main(argv)
-    err = capsys.readouterr().err
+    captured = capsys.readouterr()
+    err = captured.err
+    long = [line for line in captured.out.splitlines() + err.splitlines() if len(line) > 400]
+    assert not long, f"a line of {len(long[0])} characters: {long[0][:120]}..."
     expect = h.expect if isinstance(h.expect, frozenset) else frozenset({h.expect})
     assert status in expect, f"exit {status}, expected {sorted(expect)}; stderr: {err}"
     assert "Traceback" not in err, err
@@ -146,7 +149,7 @@ def run(h: Hostile, folder: Path, capsys) -> tuple[int, str]:
     assert len(lines) <= 3, f"{len(lines)} stderr lines: {err}"
     assert h.message in err, f"{h.message!r} not in stderr: {err}"
     check_folder(out, status, before)
-    if status == 0:
+    if status in (0, 3):
         for name in h.files:
             assert (out / name).is_file(), name
     return status, err
