@@ -51,17 +51,8 @@ from jerklib.optimizers.woa import WOA
 def threshold(t, t_max):
     """Adaptive probability threshold of Eq. (18): ``1 - log10(1 + 9 t / t_max)``.
 
-    Parameters
-    ----------
-    t : float or ndarray
-        Iteration(s), 0 <= t <= t_max.
-    t_max : float
-        Number of iterations.
-
-    Returns
-    -------
-    float or ndarray
-        p'(t), from 1 at t = 0 to 0 at t = t_max.
+    ``t`` (float or ndarray) is the iteration, 0 <= t <= t_max; the result, of the same shape,
+    falls from 1 at t = 0 to 0 at t = t_max (not linearly).
     """
     return 1 - np.log10(1 + 9 * np.asarray(t, dtype=float) / t_max)
 
