@@ -11,32 +11,10 @@ Surjanovic & Bingham's Virtual Library of Simulation Experiments), polished to f
 precision with a local optimizer where the literature gives fewer digits.
 
 Corrections to the paper's Table 2
-----------------------------------
-Table 2 of the paper has typos and extraction damage; the reference code is used instead:
-
-- F2 is ``sum |x_i| + prod |x_i|`` (the absolute values are lost in the table).
-- F4 is ``max_i |x_i|`` (absolute value lost).
-- F5 (Rosenbrock) is ``sum 100 (x_{i+1} - x_i^2)^2 + (x_i - 1)^2`` (Table 2 prints ``-``) on
-  [-30, 30] (Table 2: [-10, 10]).
-- F6 is ``sum |x_i + 0.5|^2`` on [-100, 100] with no floor (the textbook step function floors;
-  Table 2 prints [-30, 30]). Its minimiser is ``x_i = -0.5``.
-- F8's optimum is ``-418.9829 D`` = -12569.49 for D = 30 (Table 2: "-418.93E+5").
-- F10 (Ackley): the square root covers the mean of squares, ``sqrt(sum x_i^2 / d)``.
-- F12, F13 are the two generalised penalized functions on [-50, 50] (Table 2 prints [0, pi] for
-  F13); F12 uses ``y_i = 1 + (x_i + 1)/4`` and ``u(x_i, 10, 100, 4)``, F13 ``u(x_i, 5, 100, 4)``
-  and ``sin^2(3 pi x_{i+1})`` inside the sum.
-- F14 (Shekel's foxholes) is on [-65.536, 65.536] (Table 2: [-65, 65]), minimum 0.998004.
-- F15 (Kowalik) is ``sum_i [a_i - x1 (b_i^2 + b_i x2) / (b_i^2 + b_i x3 + x4)]^2``, min 3.0749e-4.
-- F16 is the six-hump camel back function, min -1.0316285.
-- F17 (Branin) is ``(x2 - 5.1 x1^2/(4 pi^2) + 5 x1/pi - 6)^2 + 10 (1 - 1/(8 pi)) cos x1 + 10``
-  on x1 in [-5, 10], x2 in [0, 15] (Table 2: [-5, 5], and the cosine term is garbled), min 5/(4 pi).
-- F18 (Goldstein-Price) on [-2, 2], min 3.
-- F19 (Hartmann-3) is on [0, 1]^3 (Table 2: [1, 3]), min -3.86278.
-- F20 (Hartmann-6) on [0, 1]^6. The reference code's P matrix has ``.1415`` in row 3 where
-  Dixon & Szegő have 0.1451 (swapped digits); the reference code is followed, which moves the
-  minimum from the usually quoted -3.32237 to -3.3219952 (both print as the paper's -3.32).
-- F21-F23 are Shekel 5/7/10 on [0, 10]^4 (Table 2 labels F23 as a second "F22" and drops a
-  sign), minima -10.1532, -10.4029, -10.5364.
+-----------------------------------
+Table 2 of the paper has typos and extraction damage; the reference code is used instead. The
+corrections, function by function (F2, F4, F5, F6, F8, F10, F12-F23), are data:
+``jerklib.paper.TABLE2_CORRECTIONS`` (shown in notebook 06 and ``docs/findings.md``).
 
 F7 and its noise
 ----------------

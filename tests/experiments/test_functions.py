@@ -316,8 +316,11 @@ def test_f7_noise_is_reproducible_and_bounded():
     assert np.all((v >= 0) & (v < 1))
 
 
-def test_module_docstring_lists_corrections():
-    doc = functions.__doc__
+def test_table2_corrections_are_data():
+    from jerklib.paper import TABLE2_CORRECTIONS
+
+    assert "jerklib.paper.TABLE2_CORRECTIONS" in functions.__doc__
+    text = " ".join(f"{name} {note}" for name, note in TABLE2_CORRECTIONS)
     for token in ("F5", "[-30, 30]", "F6", "-418.9829", "F13", "65.536", "Kowalik", "F17",
                   "Hartmann-3", ".1415", "Shekel"):
-        assert token in doc
+        assert token in text, token
