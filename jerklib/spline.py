@@ -39,7 +39,8 @@ from jerklib import resources
 from jerklib.errors import InputError
 from jerklib.motion import Motion
 
-__all__ = ["Interpolator", "Metrics", "Trajectory", "interpolate", "metrics"]
+__all__ = ["Interpolator", "Metrics", "MetricsGradient", "Trajectory", "interpolate",
+           "metrics"]
 
 _CHUNK = 512  # candidates per block in Interpolator.metrics
 _CHUNK_BYTES = 256 << 20  # and at most this much working memory per block
@@ -162,6 +163,33 @@ class Metrics:
 
     def __getitem__(self, index) -> Metrics:
         return Metrics(*(getattr(self, f)[index] for f in self.__dataclass_fields__))
+
+
+@dataclass(frozen=True)
+class MetricsGradient:
+    """Exact derivatives of per-segment ``Metrics`` with respect to the intervals.
+
+    Each array has the shape of the figure it differentiates and one more axis, last, for the
+    interval h_l differentiated by (``Interpolator.segment_maxima_gradients``).
+
+    Attributes
+    ----------
+    max_velocity, max_acceleration, max_jerk : ndarray, shape (B, n, N, n)
+        ``[b, i, j, l]``: d/dh_l of the maximum over segment i of |q_j'|, |q_j''|, |q_j'''|.
+    jerk_squared_integral : ndarray, shape (B, N, n)
+        ``[b, j, l]``: d/dh_l of the integral of q_j'''(t)**2 over [0, T].
+    total_time : ndarray, shape (B, n)
+        dT/dh_l: ones.
+    """
+
+    max_velocity: np.ndarray
+    max_acceleration: np.ndarray
+    max_jerk: np.ndarray
+    jerk_squared_integral: np.ndarray
+    total_time: np.ndarray
+
+    def __getitem__(self, index) -> MetricsGradient:
+        return MetricsGradient(*(getattr(self, f)[index] for f in self.__dataclass_fields__))
 
 
 @dataclass(frozen=True, eq=False)
@@ -628,6 +656,164 @@ class Interpolator:
         """
         return self._evaluate(self._intervals(intervals, per_segment=True), per_segment=True)
 
+    def segment_maxima_gradients(self, intervals) -> tuple[Metrics, MetricsGradient]:
+        """``segment_maxima`` and its exact derivatives with respect to the intervals.
+
+        The interior velocities and accelerations x solve K(h) x = r(h); their derivatives are
+        dx/dh_l = -K^{-1} (dK/dh_l x - dr/dh_l) (implicit differentiation, one block solve with
+        n right-hand sides per joint), and the segment coefficients follow from the Hermite
+        formulas (``coefficient_gradients``).
+
+        A segment's maximum of |q^(g)| is attained at an interior root of q^(g+1) or at an end
+        of the segment. Its derivative is that of |q^(g)| at the maximizing point held fixed in
+        the normalized time u = (t - t_i) / h_i: at an interior extremum this is the partial
+        derivative at the fixed extremum time (the envelope theorem: q^(g+1) = 0 there), at the
+        segment's end it is the end value's total derivative (the end moves with h_i). Where
+        the maximum is attained at two points at once (a tie, e.g. equal peaks or an interior
+        peak meeting an end) it is not differentiable; the derivative returned is that of one
+        attaining point (a one-sided derivative), and 0 where the maximum is 0.
+
+        Parameters
+        ----------
+        intervals : array_like, shape (B, n) or (n,)
+
+        Returns
+        -------
+        Metrics
+            ``segment_maxima(intervals)``: maxima (B, n, N), jerk integrals (B, N), T (B,).
+        MetricsGradient
+            The derivatives: (B, n, N, n), (B, N, n) and (B, n) (without B for 1-D input).
+        """
+        h = self._intervals(intervals, per_segment=True)
+        self._check_gradient_memory(h.shape)
+        values = self._evaluate(h, per_segment=True)
+        c, dc = self._coefficient_gradients(h)  # (B, n, 6, N), (B, n, 6, N, n)
+        B, n = h.shape
+        maxima = []
+        cu = c * h[:, :, None, None] ** np.arange(6)[:, None]  # unit-variable coefficients
+        for g, u in enumerate(_extremum_candidates(cu), start=1):  # u: (C, B, n, N)
+            poly = _unit_derivative(cu, g)  # (6 - g, B, n, N): d^g/du^g q(t_i + h_i u)
+            vals = np.abs(_horner(poly, u))
+            ustar = np.take_along_axis(u, vals.argmax(axis=0)[None], axis=0)[0]  # (B, n, N)
+            s = ustar * h[:, :, None]  # time from the segment's start
+            k = np.arange(g, 6)
+            fac = _falling(k, g)  # d^g/ds^g s^k = fac s^(k - g)
+            spow = s[..., None] ** (k - g)  # (B, n, N, 6 - g)
+            value = np.einsum("bikj,bijk->bij", c[:, :, g:], fac * spow)
+            d = np.einsum("bikjl,bijk->bijl", dc[:, :, g:], fac * spow)
+            if g < 5:  # + u* q^(g+1)(s*) on the segment's own interval: the point moves with it
+                k1 = np.arange(g + 1, 6)
+                nxt = np.einsum("bikj,bijk->bij", c[:, :, g + 1:],
+                                _falling(k1, g + 1) * s[..., None] ** (k1 - g - 1))
+                diag = np.einsum("biji->bij", d)  # view of d[b, i, j, i]
+                diag += ustar * nxt
+            d *= np.sign(value)[..., None]
+            maxima.append(d)
+        J = c[:, :, 3:] * np.array([6.0, 24.0, 60.0])[:, None]  # jerk = J0 + J1 s + J2 s^2
+        dJ = dc[:, :, 3:] * np.array([6.0, 24.0, 60.0])[:, None, None]
+        p = np.arange(3)
+        gram = h[:, :, None, None] ** (p[:, None] + p + 1) / (p[:, None] + p + 1)  # (B, n, 3, 3)
+        dint = 2 * np.einsum("bipj,bipq,biqjl->bjl", J, gram, dJ)
+        end_jerk = (J * h[:, :, None, None] ** p[:, None]).sum(axis=2)  # (B, n, N)
+        dint += (end_jerk * end_jerk).transpose(0, 2, 1)  # Leibniz: the upper limit h_l
+        grad = MetricsGradient(max_velocity=maxima[0], max_acceleration=maxima[1],
+                               max_jerk=maxima[2], jerk_squared_integral=dint,
+                               total_time=np.ones((B, n)))
+        return (values[0], grad[0]) if np.ndim(intervals) == 1 else (values, grad)
+
+    def coefficient_gradients(self, intervals) -> tuple[np.ndarray, np.ndarray]:
+        """Power-basis coefficients and their exact derivatives with respect to the intervals.
+
+        Parameters
+        ----------
+        intervals : array_like, shape (B, n) or (n,)
+
+        Returns
+        -------
+        c : ndarray, shape (6, B, n, N)
+            As ``coefficients``: ``c[k, b, i, j]`` multiplies ``(t - t_i)**k``.
+        dc : ndarray, shape (6, B, n, N, n)
+            ``dc[k, b, i, j, l] = d c[k, b, i, j] / d intervals[b, l]``.
+        (Without the B axis for 1-D input.)
+        """
+        h = self._intervals(intervals, per_segment=True)
+        self._check_gradient_memory(h.shape)
+        c, dc = self._coefficient_gradients(h)
+        c, dc = np.moveaxis(c, 2, 0), np.moveaxis(dc, 2, 0)
+        return (c[:, 0], dc[:, 0]) if np.ndim(intervals) == 1 else (c, dc)
+
+    def _check_gradient_memory(self, shape: tuple[int, int]) -> None:
+        B, n = shape
+        # dc, the Hermite inputs' derivatives, three maxima gradients and their temporaries
+        nbytes = 8 * B * (40 * n * n * self.n_joints + 64 * n * self.n_joints)
+        resources.check_memory(nbytes, f"gradients for intervals of shape {shape} with "
+                                       f"{self.n_joints} joints")
+
+    def _coefficient_gradients(self, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Coefficients c (B, n, 6, N) in s = t - t_i and dc/dh (B, n, 6, N, n), h (B, n).
+
+        c_k = sum_z H[k - 1, z] Z_z h_i^(p_z - k) (k >= 1), with ``_HERMITE`` H, the Hermite
+        inputs Z = (dP, v_i, a_i, v_{i+1}, a_{i+1}) and p = (0, 1, 2, 1, 2); c_0 = P_i.
+        """
+        B, n = h.shape
+        N = self.n_joints
+        va = self._node_values(h, _inverse_powers(h))  # (2, n + 1, N, B)
+        dva = self._node_value_gradients(h, va)  # (2, n + 1, N, n, B)
+        va, dva = va.transpose(3, 0, 1, 2), dva.transpose(4, 0, 1, 2, 3)
+        Z = np.empty((B, 5, n, N))
+        Z[:, 0] = self._dP
+        Z[:, 1:3], Z[:, 3:] = va[:, :, :-1], va[:, :, 1:]
+        dZ = np.zeros((B, 5, n, N, n))
+        dZ[:, 1:3], dZ[:, 3:] = dva[:, :, :-1], dva[:, :, 1:]
+        E = np.array([0, 1, 2, 1, 2]) - np.arange(1, 6)[:, None]  # (k, z) powers of h_i
+        hE = h[:, None, None, :] ** E[:, :, None]  # (B, 5, 5, n)
+        W = _HERMITE[:, :, None] * hE
+        dW = (_HERMITE * E)[:, :, None] * hE / h[:, None, None, :]  # d W / d h_i
+        c = np.empty((B, n, 6, N))
+        c[:, :, 0] = self.via_points[:-1]
+        c[:, :, 1:] = np.einsum("bkzi,bzij->bikj", W, Z)
+        dc = np.zeros((B, n, 6, N, n))
+        dc[:, :, 1:] = np.einsum("bkzi,bzijl->bikjl", W, dZ)
+        own = np.einsum("bikji->bikj", dc)  # view of dc[b, i, k, j, i]
+        own[:, :, 1:] += np.einsum("bkzi,bzij->bikj", dW, Z)
+        return c, dc
+
+    def _node_value_gradients(self, h: np.ndarray, va: np.ndarray) -> np.ndarray:
+        """d(v, a)/dh at the via points, shape (2, n + 1, N, n, B) (zero at both ends).
+
+        Implicit differentiation of F(x, h) = K(h) x - r(h) = 0: K dx/dh_l = -dF/dh_l, where
+        h_l enters only the rows of its two end nodes (as hL of node l + 1, hR of node l).
+        """
+        B, n = h.shape
+        N, m = self.n_joints, n - 1
+        out = np.zeros((2, n + 1, N, n, B))
+        if m == 0:
+            return out
+        hT = h.T
+        iL, iR = (1 / hT[:-1])[:, None], (1 / hT[1:])[:, None]  # (m, 1, B)
+        vL, aL = va[0, :-2], va[1, :-2]  # (m, N, B)
+        vi, ai = va[0, 1:-1], va[1, 1:-1]
+        vR, aR = va[0, 2:], va[1, 2:]
+        dL, dR = self._dP[:-1, :, None], self._dP[1:, :, None]
+        iL2, iR2 = iL * iL, iR * iR
+        iL3, iR3 = iL2 * iL, iR2 * iR
+        iL4, iR4 = iL2 * iL2, iR2 * iR2
+        G = np.zeros((m, 2, N, n, B))  # dF/dh_l for the jerk (0) and snap (1) rows
+        idx = np.arange(m)
+        G[idx, 0, :, idx] = (48 * iL3 * vL + 3 * iL2 * aL + 72 * iL3 * vi - 9 * iL2 * ai
+                             - 180 * dL * iL4)
+        G[idx, 1, :, idx] = (504 * iL4 * vL + 48 * iL3 * aL + 576 * iL4 * vi - 72 * iL3 * ai
+                             - 1440 * dL * iL4 * iL)
+        G[idx, 0, :, idx + 1] = (-72 * iR3 * vi - 9 * iR2 * ai - 48 * iR3 * vR + 3 * iR2 * aR
+                                 + 180 * dR * iR4)
+        G[idx, 1, :, idx + 1] = (576 * iR4 * vi + 72 * iR3 * ai + 504 * iR4 * vR - 48 * iR3 * aR
+                                 - 1440 * dR * iR4 * iR)
+        G = -G.reshape(m, 2, N * n, B)
+        v, a = _block_tridiagonal_solve(hT, G[:, 0], G[:, 1])
+        out[0, 1:n] = v.reshape(m, N, n, B)
+        out[1, 1:n] = a.reshape(m, N, n, B)
+        return out
+
     def metrics(self, intervals) -> Metrics:
         """Exact maxima and jerk integrals for a batch of interval vectors.
 
@@ -830,3 +1016,91 @@ def _metrics(rows: np.ndarray, va: np.ndarray, h: np.ndarray, pw: np.ndarray,
         jerk_squared_integral=integral.T,
         total_time=h.sum(axis=1),
     )
+
+
+# --- exact gradients -----------------------------------------------------------------------
+
+
+def _falling(k: np.ndarray, g: int) -> np.ndarray:
+    """k (k - 1) ... (k - g + 1): the factor of d^g/ds^g s^k."""
+    out = np.ones(len(k))
+    for r in range(g):
+        out *= k - r
+    return out
+
+
+def _unit_derivative(cu: np.ndarray, g: int) -> np.ndarray:
+    """Ascending coefficients of d^g/du^g of sum_k cu[:, :, k] u^k, shape (6 - g, B, n, N)."""
+    k = np.arange(g, 6)
+    return np.moveaxis(cu[:, :, g:] * _falling(k, g)[:, None], 2, 0)
+
+
+def _extremum_candidates(cu: np.ndarray) -> list[np.ndarray]:
+    """Candidate points u in [0, 1] of the maxima of |velocity|, |acceleration|, |jerk|.
+
+    Both ends of the segment and the real roots of the next derivative (cubic, quadratic,
+    linear), Newton-polished three times; each array has shape (C, B, n, N). The coefficients
+    are scaled to at most 1 first, so that no discriminant underflows for tiny motions.
+    """
+    scale = np.abs(cu[:, :, 1:]).max(axis=2, keepdims=True)
+    cu = cu / np.where(scale > 0, scale, 1.0)
+    acc, jerk, snap = (_unit_derivative(cu, g) for g in (2, 3, 4))
+    out = []
+    with np.errstate(all="ignore"):
+        roots = np.empty((3,) + cu.shape[:2] + cu.shape[3:])
+        _cubic_roots_unit(acc, roots)
+        quad = _quadratic_roots(jerk[2], jerk[1], jerk[0], np.empty((2,) + roots.shape[1:]))
+        vertex = -snap[0] / snap[1]
+        for u, f, df in ((roots, acc, jerk), (quad, jerk, snap)):
+            for _ in range(3):
+                step = u - _horner(f, u) / _horner(df, u)
+                np.copyto(u, step, where=np.isfinite(step))
+        for u in (roots, quad, vertex[None]):
+            ends = np.zeros((2,) + u.shape[1:])
+            ends[1] = 1.0
+            u = np.concatenate([u, ends])
+            out.append(np.fmin(np.fmax(u, 0.0), 1.0))  # NaN (no root) becomes 0
+    return out
+
+
+def _block_tridiagonal_solve(hT: np.ndarray, rj: np.ndarray, rs: np.ndarray):
+    """Solve the interior system K(h) x = (rj, rs) for any right-hand sides.
+
+    ``Interpolator._solve_blocks``' elimination with right-hand sides given: hT (n, B), rj and
+    rs (m, K, B) for the jerk and snap rows; returns v and a, each (m, K, B).
+    """
+    m = hT.shape[0] - 1
+    iL, iR = 1 / hT[:-1], 1 / hT[1:]
+    iL2, iR2 = iL * iL, iR * iR
+    iL3, iR3 = iL2 * iL, iR2 * iR
+    Lb = (-24 * iL2, -3 * iL, -168 * iL3, -24 * iL2)
+    Db = (36 * (iR2 - iL2), 9 * (iL + iR), -192 * (iL3 + iR3), 36 * (iL2 - iR2))
+    Ub = (24 * iR2, -3 * iR, -168 * iR3, 24 * iR2)
+    inv, r = [], []
+    for i in range(m):
+        d = [x[i] for x in Db]
+        bj, bs = rj[i], rs[i]
+        if i:
+            p, q, s_, t = inv[-1]
+            w11 = Lb[0][i] * p + Lb[1][i] * s_  # W = L_i D'^{-1}_{i-1}
+            w12 = Lb[0][i] * q + Lb[1][i] * t
+            w21 = Lb[2][i] * p + Lb[3][i] * s_
+            w22 = Lb[2][i] * q + Lb[3][i] * t
+            u11, u12, u21, u22 = (x[i - 1] for x in Ub)
+            d = [d[0] - (w11 * u11 + w12 * u21), d[1] - (w11 * u12 + w12 * u22),
+                 d[2] - (w21 * u11 + w22 * u21), d[3] - (w21 * u12 + w22 * u22)]
+            pj, ps = r[-1]
+            bj, bs = bj - (w11 * pj + w12 * ps), bs - (w21 * pj + w22 * ps)
+        r.append((bj, bs))
+        det = d[0] * d[3] - d[1] * d[2]
+        inv.append((d[3] / det, -d[1] / det, -d[2] / det, d[0] / det))
+    v, a = np.empty_like(rj), np.empty_like(rj)
+    for i in range(m - 1, -1, -1):
+        bj, bs = r[i]
+        if i < m - 1:
+            bj = bj - (Ub[0][i] * v[i + 1] + Ub[1][i] * a[i + 1])
+            bs = bs - (Ub[2][i] * v[i + 1] + Ub[3][i] * a[i + 1])
+        p, q, s_, t = inv[i]
+        v[i] = p * bj + q * bs
+        a[i] = s_ * bj + t * bs
+    return v, a
