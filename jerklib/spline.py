@@ -1040,15 +1040,19 @@ def _extremum_candidates(cu: np.ndarray) -> list[np.ndarray]:
 
     Both ends of the segment and the real roots of the next derivative (cubic, quadratic,
     linear), Newton-polished three times; each array has shape (C, B, n, N). The coefficients
-    are scaled to at most 1 first, so that no discriminant underflows for tiny motions.
+    are scaled to at most 1 first, so that no discriminant underflows for tiny motions. The
+    cubic's candidates also include the roots of its quadratic part, polished on the cubic:
+    where the cubic term is small but above ``_cubic_roots_unit``'s threshold for a quadratic,
+    the closed form loses its accuracy (extra candidates are harmless, see there).
     """
     scale = np.abs(cu[:, :, 1:]).max(axis=2, keepdims=True)
     cu = cu / np.where(scale > 0, scale, 1.0)
     acc, jerk, snap = (_unit_derivative(cu, g) for g in (2, 3, 4))
     out = []
     with np.errstate(all="ignore"):
-        roots = np.empty((3,) + cu.shape[:2] + cu.shape[3:])
-        _cubic_roots_unit(acc, roots)
+        roots = np.empty((5,) + cu.shape[:2] + cu.shape[3:])
+        _cubic_roots_unit(acc, roots[:3])
+        _quadratic_roots(acc[2], acc[1], acc[0], roots[3:])
         quad = _quadratic_roots(jerk[2], jerk[1], jerk[0], np.empty((2,) + roots.shape[1:]))
         vertex = -snap[0] / snap[1]
         for u, f, df in ((roots, acc, jerk), (quad, jerk, snap)):

@@ -203,3 +203,16 @@ def test_batch_shapes_and_agreement():
         for f in FIGURES:
             np.testing.assert_allclose(getattr(g1, f), getattr(g, f)[b], rtol=1e-9, atol=1e-9
                                        * np.abs(getattr(g, f)[b]).max())
+
+
+def test_acceleration_cubic_nearly_quadratic():
+    """A tiny move with end accelerations: the acceleration cubic's leading term is 1e-8 of
+    the others, where the closed-form cubic roots lose their accuracy; the gradient is still
+    that of the true maximum of |q'| (about 0.0962 at u = 0.21 and 0.79)."""
+    ip = Interpolator(np.array([[0.0], [1.0885994041039644e-10]]), start_acceleration=[1.0],
+                      end_acceleration=[1.0])
+    h = np.array([1.0])
+    assert reference_figures(ip, h[None])["max_velocity"][0, 0, 0] == pytest.approx(0.0962250,
+                                                                                    rel=1e-6)
+    worst = compare(ip, h)
+    assert max(worst.values()) < RTOL, worst
