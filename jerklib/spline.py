@@ -695,6 +695,7 @@ class Interpolator:
             poly = _unit_derivative(cu, g)  # (6 - g, B, n, N): d^g/du^g q(t_i + h_i u)
             vals = np.abs(_horner(poly, u))
             ustar = np.take_along_axis(u, vals.argmax(axis=0)[None], axis=0)[0]  # (B, n, N)
+            ustar = _polish_interior(cu, g, ustar)
             s = ustar * h[:, :, None]  # time from the segment's start
             k = np.arange(g, 6)
             fac = _falling(k, g)  # d^g/ds^g s^k = fac s^(k - g)
@@ -1065,6 +1066,22 @@ def _extremum_candidates(cu: np.ndarray) -> list[np.ndarray]:
             u = np.concatenate([u, ends])
             out.append(np.fmin(np.fmax(u, 0.0), 1.0))  # NaN (no root) becomes 0
     return out
+
+
+def _polish_interior(cu: np.ndarray, g: int, u: np.ndarray) -> np.ndarray:
+    """Interior maximizing points u (B, n, N) of |d^g/du^g q| Newton-polished twice more as
+    roots of the next derivative (the derivative of the maximum is only as accurate as u);
+    end points stay."""
+    scale = np.abs(cu[:, :, 1:]).max(axis=2, keepdims=True)
+    cu = cu / np.where(scale > 0, scale, 1.0)
+    f, df = _unit_derivative(cu, g + 1), _unit_derivative(cu, g + 2)
+    interior = (u > 0) & (u < 1)
+    with np.errstate(all="ignore"):
+        for _ in range(2):
+            step = u - (_horner(f, u) if len(f) > 1 else f[0]) \
+                / (_horner(df, u) if len(df) > 1 else df[0])
+            u = np.where(interior & np.isfinite(step) & (step > 0) & (step < 1), step, u)
+    return u
 
 
 def _block_tridiagonal_solve(hT: np.ndarray, rj: np.ndarray, rs: np.ndarray):
