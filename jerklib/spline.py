@@ -1030,6 +1030,16 @@ def _falling(k: np.ndarray, g: int) -> np.ndarray:
     return out
 
 
+def _normalized(cu: np.ndarray) -> np.ndarray:
+    """cu (B, n, 6, N) with cu[:, :, 1:] scaled to a largest magnitude of 1 per polynomial and
+    cu[:, :, 0] (unused by the derivatives) zero: the same roots of every derivative, with no
+    discriminant underflowing for tiny motions."""
+    scale = np.abs(cu[:, :, 1:]).max(axis=2, keepdims=True)
+    out = np.zeros_like(cu)
+    np.divide(cu[:, :, 1:], scale, out=out[:, :, 1:], where=scale > 0)
+    return out
+
+
 def _unit_derivative(cu: np.ndarray, g: int) -> np.ndarray:
     """Ascending coefficients of d^g/du^g of sum_k cu[:, :, k] u^k, shape (6 - g, B, n, N)."""
     k = np.arange(g, 6)
@@ -1046,8 +1056,7 @@ def _extremum_candidates(cu: np.ndarray) -> list[np.ndarray]:
     where the cubic term is small but above ``_cubic_roots_unit``'s threshold for a quadratic,
     the closed form loses its accuracy (extra candidates are harmless, see there).
     """
-    scale = np.abs(cu[:, :, 1:]).max(axis=2, keepdims=True)
-    cu = cu / np.where(scale > 0, scale, 1.0)
+    cu = _normalized(cu)
     acc, jerk, snap = (_unit_derivative(cu, g) for g in (2, 3, 4))
     out = []
     with np.errstate(all="ignore"):
@@ -1072,8 +1081,7 @@ def _polish_interior(cu: np.ndarray, g: int, u: np.ndarray) -> np.ndarray:
     """Interior maximizing points u (B, n, N) of |d^g/du^g q| Newton-polished twice more as
     roots of the next derivative (the derivative of the maximum is only as accurate as u);
     end points stay."""
-    scale = np.abs(cu[:, :, 1:]).max(axis=2, keepdims=True)
-    cu = cu / np.where(scale > 0, scale, 1.0)
+    cu = _normalized(cu)
     f, df = _unit_derivative(cu, g + 1), _unit_derivative(cu, g + 2)
     interior = (u > 0) & (u < 1)
     with np.errstate(all="ignore"):
