@@ -12,8 +12,8 @@ the interior velocities and accelerations as unknowns fixed by jerk and snap con
 interior via points (a quintic spline with simple knots is C4). That is one 2(n-1) linear system
 per candidate, shared by all joints. Exact extrema: |jerk| is quadratic per segment (ends and
 vertex); |acceleration| peaks at the ends or the roots of the jerk quadratic; |velocity| at the
-ends or the real roots of the acceleration cubic (closed form, Newton-polished). The integral of
-jerk squared per segment is a closed-form polynomial integral.
+ends or the real roots of the acceleration cubic (closed form; where the cubic is nearly
+quadratic, Newton steps from the quadratic part's roots). The integral of jerk squared per segment is a closed-form polynomial integral.
 
 Units are those of the inputs: degrees and seconds in jerklib's case files.
 
@@ -961,7 +961,32 @@ def _cubic_roots_unit(coeffs, out):
         quad = _quadratic_roots(c2, c1, c0, np.empty((2,) + c3.shape))
         np.copyto(out[:2], quad, where=degenerate)
         np.copyto(out[2], quad[0], where=degenerate)
+    near = np.abs(c3) <= NEAR_QUADRATIC * np.abs(coeffs[:3]).sum(axis=0)
+    if near.any():
+        _polish_near_quadratic(coeffs, out, near)
     return b3
+
+
+NEAR_QUADRATIC = 1e-3
+"""Below this relative size of the cubic term the closed form loses digits to cancellation:
+there the roots start from the quadratic part's and are polished by Newton steps on the
+cubic (``_polish_near_quadratic``)."""
+
+
+def _polish_near_quadratic(coeffs, out, near, steps: int = 4):
+    """Roots of nearly quadratic cubics (``near``, a mask over ``...``): the quadratic part's
+    roots as starts, then Newton steps on the full cubic; written into ``out[:, near]``."""
+    c0, c1, c2, c3 = (c[near] for c in coeffs)
+    x = _quadratic_roots(c2, c1, c0, np.empty((2,) + c3.shape))
+    x = np.stack([x[0], x[1], x[1]])
+    vertex = -c1 / (2 * c2)  # where the quadratic part has no real root
+    x = np.where(np.isfinite(x), x, vertex)
+    for _ in range(steps):
+        p = ((c3 * x + c2) * x + c1) * x + c0
+        dp = (3 * c3 * x + 2 * c2) * x + c1
+        step = p / dp
+        x = np.where(np.isfinite(step), x - step, x)
+    out[:, near] = x
 
 
 def _metrics(rows: np.ndarray, va: np.ndarray, h: np.ndarray, pw: np.ndarray,

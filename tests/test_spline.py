@@ -410,3 +410,14 @@ def test_huge_batches_and_sampling_are_refused_before_allocating():
         traj.sample(1e6)
     with pytest.raises(InputError, match=r"^rate must be a positive number of Hz, got True"):
         traj.sample(True)
+
+
+@pytest.mark.parametrize("move", [1.0886e-10, 1e-9, 1e-6, 1e-3])
+def test_nearly_quadratic_acceleration_cubic_keeps_the_velocity_maximum(move):
+    # start and end accelerations of 1 with a tiny move: the acceleration cubic's leading term
+    # is ~1e-8 of the others, where the closed-form roots lost every digit (max |v| came out 0)
+    interp = Interpolator([[0.0], [move]], start_acceleration=[1.0], end_acceleration=[1.0])
+    exact = interp.metrics(np.array([[1.0]])).max_velocity[0, 0]
+    t = np.linspace(0.0, 1.0, 200_001)
+    dense = np.abs(interp.trajectory([1.0])(t, 1)).max()
+    assert exact >= dense - 1e-12 and exact <= dense + 1e-9
