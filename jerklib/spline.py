@@ -13,7 +13,8 @@ interior via points (a quintic spline with simple knots is C4). That is one 2(n-
 per candidate, shared by all joints. Exact extrema: |jerk| is quadratic per segment (ends and
 vertex); |acceleration| peaks at the ends or the roots of the jerk quadratic; |velocity| at the
 ends or the real roots of the acceleration cubic (closed form; where the cubic is nearly
-quadratic, Newton steps from the quadratic part's roots). The integral of jerk squared per segment is a closed-form polynomial integral.
+quadratic, Newton steps from the quadratic part's roots). The integral of jerk squared per
+segment is a closed-form polynomial integral.
 
 Units are those of the inputs: degrees and seconds in jerklib's case files.
 
