@@ -5,7 +5,9 @@ millimetres throughout::
 
     name = "..."
     [robot]        # optional; standard DH: a, alpha, d, offset (mm, deg)
-    [path]         # via_points (n+1 rows x N joints, deg); optional start_velocity,
+    [path]         # via_points (n+1 rows x N joints, deg), or via_points_file: a CSV file
+                   # of the same rows (relative to the case file; see read_via_points_csv);
+                   # optional start_velocity,
                    # start_acceleration, end_velocity, end_acceleration (N each, deg/s, deg/s²)
                    # and reference_intervals (n, s): the unoptimized timing to compare against.
                    # Or, with a [robot], tool_poses (n+1 rows of x, y, z in mm and extrinsic
@@ -46,7 +48,7 @@ from jerklib.spline import Interpolator
 from jerklib.validation import finite_array
 
 __all__ = ["EXAMPLES", "Case", "Limits", "Objective", "OptimizerSettings", "example_case",
-           "load_case", "parse_case"]
+           "load_case", "parse_case", "read_via_points_csv"]
 
 EXAMPLES_DIR = Path(__file__).with_name("examples")
 EXAMPLES = {"paper": "the paper's case study: Tables 7-9 and the Section IV.B settings"}
@@ -350,6 +352,7 @@ _SCHEMA = {
         "reference_intervals",
         "tool_poses",
         "ik_seed",
+        "via_points_file",
     },
     "limits": set(KINDS),
     "objective": {"k_t", "k_j", "elastic", "penalty", "interval_bounds"},
@@ -482,8 +485,94 @@ def _via_points_from_poses(data: dict, path: dict, where: str) -> np.ndarray:
         raise CaseError(f"{where}: [path] tool_poses: {exc}") from None
 
 
-def parse_case(data: dict, where: str = "case") -> Case:
-    """Validate a case given as a dict (the parsed TOML); see the module docstring."""
+def _csv_number(text: str, label: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise CaseError(f"{label}: {text[:40]!r} is not a number") from None
+    if not math.isfinite(value):
+        raise CaseError(f"{label}: {text[:40]!r} is not finite")
+    return value
+
+
+def read_via_points_csv(path: str | Path) -> np.ndarray:
+    """Via points from a CSV file: one row per via point, one column per joint, degrees.
+
+    Fields are separated by commas (spaces around them are ignored); blank lines are skipped.
+    The first non-blank line may be a header of column names, recognised by not one of its
+    fields being a number. Rows are counted as lines of the file (1-based, the header
+    included), so a message names the line an editor shows.
+
+    Returns
+    -------
+    ndarray, shape (rows, columns)
+        Finite floats; shape and ranges are checked by ``Case``.
+
+    Raises
+    ------
+    CaseError
+        One line naming the file and, for content, the row and column: a missing file, a
+        folder, a file that is not UTF-8 text, no data rows, a field that is not a finite
+        number, rows of unequal length, more than ``jerklib.resources.MAX_VIA_POINTS`` rows.
+    """
+    path = Path(path)
+    if not path.exists():
+        raise CaseError(f"{path}: no such via points file")
+    if path.is_dir():
+        raise CaseError(f"{path}: is a directory, expected a .csv file of via points")
+    try:
+        with path.open(encoding="utf-8-sig", newline="") as fh:
+            rows = _csv_rows(fh, path)
+    except UnicodeDecodeError:
+        raise CaseError(f"{path}: not a UTF-8 text file (expected CSV of via points)") from None
+    except OSError as exc:
+        raise CaseError(f"{path}: cannot be read ({exc.strerror or exc})") from None
+    if not rows:
+        raise CaseError(f"{path}: no via points (expected one row per via point, one column "
+                        "per joint, degrees)")
+    return np.array(rows, dtype=float)
+
+
+def _csv_rows(lines, path: Path) -> list[list[float]]:
+    """The numeric rows of ``read_via_points_csv``, read line by line (at most the cap)."""
+    cap = resources.MAX_VIA_POINTS
+    rows, width, first = [], None, True
+    for number, line in enumerate(lines, start=1):
+        if not line.strip():
+            continue
+        fields = [f.strip() for f in line.split(",")]
+        if first:
+            first = False
+            if not any(_is_float(f) for f in fields):
+                continue  # a header of column names
+        if width is None:
+            width = (len(fields), number)
+        elif len(fields) != width[0]:
+            count = f"{len(fields)} value" + "s" * (len(fields) != 1)
+            raise CaseError(f"{path}: row {number} has {count}; expected {width[0]} (as in "
+                            f"row {width[1]})")
+        if len(rows) == cap:
+            raise CaseError(f"{path}: more than {cap} via points "
+                            "(jerklib.resources.MAX_VIA_POINTS)")
+        rows.append([_csv_number(f, f"{path}: row {number}, column {col}")
+                     for col, f in enumerate(fields, start=1)])
+    return rows
+
+
+def _is_float(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def parse_case(data: dict, where: str = "case", folder: str | Path | None = None) -> Case:
+    """Validate a case given as a dict (the parsed TOML); see the module docstring.
+
+    ``folder`` is where a relative ``[path] via_points_file`` is looked for: ``load_case``
+    passes the case file's folder; by default the current folder.
+    """
     _check_keys(data, "", where)
     name = data.get("name", "")
     if not isinstance(name, str):
@@ -491,14 +580,22 @@ def parse_case(data: dict, where: str = "case") -> Case:
 
     path = _table(data, "path", where, required=True)
     _check_keys(path, "path", where)
-    if "via_points" in path and "tool_poses" in path:
-        raise CaseError(f"{where}: [path] has both via_points and tool_poses; give one")
+    given = [k for k in ("via_points", "via_points_file", "tool_poses") if k in path]
+    if len(given) > 1:
+        raise CaseError(f"{where}: [path] has both {given[0]} and {given[1]}; give one")
     if "tool_poses" in path:
         P = _via_points_from_poses(data, path, where)
     elif "via_points" in path:
         P = _numbers(path["via_points"], "[path] via_points", where)
+    elif "via_points_file" in path:
+        file = path["via_points_file"]
+        if not isinstance(file, str) or not file.strip():
+            raise CaseError(f"{where}: [path] via_points_file must be a file name, got "
+                            f"{file!r}"[:200])
+        P = read_via_points_csv(Path(folder or ".") / file)
     else:
-        raise CaseError(f"{where}: missing [path] via_points (or tool_poses with a [robot])")
+        raise CaseError(f"{where}: missing [path] via_points (or via_points_file, or "
+                        "tool_poses with a [robot])")
     if P.ndim != 2:
         raise CaseError(
             f"{where}: [path] via_points must be a list of rows (one per via point), "
@@ -626,7 +723,7 @@ def load_case(path: str | Path) -> Case:
         raise CaseError(f"{where}: not a UTF-8 text file") from None
     except RecursionError:
         raise CaseError(f"{where}: not valid TOML: nested too deeply") from None
-    return parse_case(data, where)
+    return parse_case(data, where, folder=path.parent)
 
 
 def example_case(name: str = "paper") -> Case:

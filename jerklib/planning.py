@@ -74,23 +74,37 @@ def make_feasible(case: Case, intervals, max_rounds: int = 60,
 
 @dataclass(frozen=True, eq=False)
 class PlanResult:
-    """Outcome of ``plan``: the optimised timing, evaluated exactly."""
+    """Outcome of ``plan``: the optimised timing, evaluated exactly.
+
+    Also the outcome of ``jerklib.baselines.spline_family.plan_duration`` (the minimum-jerk
+    timing of a requested total time): then ``optimizer`` is None (no metaheuristic ran) and
+    ``requested_duration`` is that time, s.
+    """
 
     case: Case
     weights: Objective
     settings: OptimizerSettings
     params: dict
-    optimizer: OptimizeResult
+    optimizer: OptimizeResult | None
     evaluation: Evaluation
     objective_value: float
     terms: dict
     repair_scale: float
     within_bounds: bool
     wall_time_s: float
+    requested_duration: float | None = None
+
+    DURATION_ALGORITHM = "min-jerk-at-duration"
 
     @property
     def feasible(self) -> bool:
         return self.within_bounds and self.evaluation.feasible
+
+    @property
+    def algorithm(self) -> str:
+        """The optimizer's name, or ``DURATION_ALGORITHM`` when no optimizer ran."""
+        return self.settings.algorithm if self.optimizer is not None \
+            else self.DURATION_ALGORITHM
 
     def infeasibility_message(self) -> str:
         kind, j, u = self.evaluation.binding()
@@ -98,6 +112,14 @@ class PlanResult:
         value = getattr(m, f"max_{kind}")[j]
         limit = self.case.limits.of(kind)[j]
         lo, hi = self.weights.interval_bounds
+        T = getattr(self, "requested_duration", None)  # also read from a plain view
+        if T is not None:
+            return (
+                f"no timing of total time {T:.6g} s meets the limits (it is below the minimum "
+                f"time): the closest found exceeds the {kind} limit of joint {j + 1} by "
+                f"{_percent(u - 1)} ({value:.4g} > {limit:g} {UNITS[kind]}); ask for a longer "
+                "duration or relax the limits"
+            )
         return (
             f"the limits cannot be met within interval_bounds [{lo:g}, {hi:g}] s: the best "
             f"found (T = {m.total_time:.4g} s) exceeds the {kind} limit of joint {j + 1} by "
@@ -115,6 +137,13 @@ class PlanResult:
             "weights": {"k_t": w.k_t, "k_j": w.k_j, "elastic": w.elastic,
                         "penalty": list(w.penalty)},
             "interval_bounds": list(w.interval_bounds),
+        })
+        if self.optimizer is None:  # plan_duration: the timing comes from SLSQP, not a search
+            out.update({"algorithm": self.algorithm,
+                        "requested_duration": self.requested_duration,
+                        "wall_time_s": self.wall_time_s, "repair_scale": self.repair_scale})
+            return out
+        out.update({
             "algorithm": self.settings.algorithm,
             "algorithm_params": self.params,
             "seed": self.settings.seed,
@@ -171,15 +200,19 @@ def settings_with(case: Case, *, algorithm=None, seed=None, population=None, ite
     return replace(case, optimizer=opt, objective=obj)
 
 
-def plan(case: Case) -> PlanResult:
-    """Optimise ``case``'s interval times with its ``[optimizer]`` settings."""
+def plan(case: Case, callback=None) -> PlanResult:
+    """Optimise ``case``'s interval times with its ``[optimizer]`` settings.
+
+    ``callback(iteration, best)`` is passed to ``jerklib.optimizers.minimize`` (progress
+    display; the result is the same with or without it).
+    """
     settings = case.optimizer
     params = settings.algorithm_params()
     obj = TimeJerkObjective(case)
     t0 = time.perf_counter()
     res = minimize(obj, obj.lower, obj.upper, algorithm=settings.algorithm,
                    pop=settings.population, iters=settings.iterations, seed=settings.seed,
-                   **params)
+                   callback=callback, **params)
     wall = time.perf_counter() - t0
     if not np.isfinite(res.fun):
         raise InputError("the objective was not finite anywhere the optimizer looked (check the "

@@ -26,18 +26,21 @@ from scipy.optimize import minimize
 from jerklib import resources
 from jerklib.baselines.summary import BaselineSummary, ParetoFront
 from jerklib.case import Case, Objective
-from jerklib.errors import InfeasibleError
+from jerklib.errors import InfeasibleError, InputError
 from jerklib.evaluation import evaluate
 from jerklib.objective import TimeJerkObjective
 from jerklib.planning import PlanResult, make_feasible
 
-__all__ = ["METHODS", "min_time", "pareto_front", "reference_optimum", "spline_summary"]
+__all__ = ["METHODS", "check_duration", "min_jerk_at", "min_time", "pareto_front",
+           "plan_duration", "reference_optimum", "spline_summary"]
 
 METHODS = {
     "reference_optimum": "exact optimum of Eq. (1): multi-start SLSQP, exact maxima as "
                          "constraints",
     "min_time": "minimum total time in the quintic B-spline family: SLSQP, every limit held",
     "paper_table10": "the paper's printed Table 10 intervals, evaluated exactly",
+    "min_jerk_at": "minimum mean squared jerk at the requested total time: SLSQP, every limit "
+                   "held",
 }
 
 
@@ -207,6 +210,145 @@ def min_time(case: Case, objective: Objective | None = None, starts: int = 4,
     return spline_summary(case, best, time.perf_counter() - t0, METHODS["min_time"])
 
 
+def _jerk_problem(obj: TimeJerkObjective) -> _Batched:
+    """Mean squared jerk, sum_j integral q_j'''^2 dt / T, with the limits as constraints."""
+    return _Batched(
+        obj, lambda terms, H: terms.metrics.jerk_squared_integral.sum(axis=1) / H.sum(axis=1)
+    )
+
+
+def _min_jerk_point(problem: _Batched, T: float, candidates, tried: list):
+    """The minimum-jerk timing with total time ``T``: SLSQP from each of ``candidates``
+    (shape (n,) each) subject to sum(t_i) = T and every limit, each result made exactly
+    feasible by ``make_feasible`` (which may stretch it beyond ``T``).
+
+    The one solve of ``pareto_front`` (per grid point) and ``plan_duration``.
+
+    Returns
+    -------
+    (h, J, x) or None
+        The best feasible timing within the bounds, its mean squared jerk, and SLSQP's point
+        before stretching; None when no start ends feasible within the bounds. Points that do
+        not are appended to ``tried``.
+    """
+    obj = problem.obj
+    lo, hi = obj.weights.interval_bounds
+    n = obj.case.n_intervals
+    eq = {"type": "eq", "fun": lambda x: np.array([x.sum() - T]),
+          "jac": lambda x: np.ones((1, n))}
+    best = None
+    for x0 in candidates:
+        res = _slsqp(problem, np.clip(x0, lo, hi), [(lo, hi)] * n, [eq])
+        x = np.clip(res.x, lo, hi)
+        h = _feasible_within(obj.case, x, hi)
+        if h is None:
+            tried.append(x)
+            continue
+        J = float(problem.cost(obj.terms(h[None]), h[None])[0])
+        if best is None or J < best[1]:
+            best = (h, J, x)
+    return best
+
+
+DURATION_RTOL = 1e-9
+"""``plan_duration`` returns a timing whose total is the requested T within this relative
+tolerance (in practice to a few ulps); a solution that must be stretched further to meet
+the limits means T is below the minimum time."""
+
+
+def check_duration(case: Case, T, objective: Objective | None = None) -> float:
+    """``T`` as a float, or ``InputError`` in one line: not a finite positive number, or
+    outside ``interval_bounds`` x n (no timing within the bounds has that total)."""
+    if isinstance(T, bool | np.bool_) or not isinstance(T, int | float | np.integer
+                                                        | np.floating) \
+            or not np.isfinite(T) or T <= 0:
+        raise InputError(f"duration must be a positive finite number of seconds, got {T!r}")
+    lo, hi = (objective or case.objective).interval_bounds
+    n = case.n_intervals
+    if not lo * n <= T <= hi * n:
+        raise InputError(
+            f"duration {float(T):g} s is outside interval_bounds [{lo:g}, {hi:g}] s x {n} "
+            f"intervals = [{lo * n:g}, {hi * n:g}] s; widen [objective] interval_bounds"
+        )
+    return float(T)
+
+
+def plan_duration(case: Case, T: float, objective: Objective | None = None,
+                  x0=None) -> PlanResult:
+    """The minimum-jerk timing with total time ``T``: the Pareto front's point at ``T``.
+
+    Minimizes sum_j integral q_j'''^2 dt / T subject to sum(t_i) = T, every limit and
+    ``interval_bounds``, by SLSQP from uniform intervals (and first from ``x0`` scaled to
+    ``T``, when given). The timing returned sums to ``T`` (within ``DURATION_RTOL``) and meets
+    every limit under the exact check; when ``T`` is below the minimum time, the result is
+    marked infeasible (``feasible`` False) and holds the timing of total ``T`` closest to
+    feasible, whose binding limit ``infeasibility_message`` names.
+
+    Returns
+    -------
+    PlanResult
+        ``optimizer`` None, ``requested_duration`` ``T``; ``objective_value`` and ``terms``
+        are Eq. (1) at the timing, under ``objective`` (default: the case's).
+
+    Raises
+    ------
+    InputError
+        ``T`` not a finite positive number, or outside ``interval_bounds`` x n.
+    """
+    t0 = time.perf_counter()
+    obj = TimeJerkObjective(case, objective)
+    T = check_duration(case, T, obj.weights)
+    lo, hi = obj.weights.interval_bounds
+    n = case.n_intervals
+    candidates = [np.full(n, T / n)]
+    if x0 is not None:
+        x0 = np.asarray(x0, dtype=float)
+        if x0.shape != (n,) or not np.all(np.isfinite(x0)) or not np.all(x0 > 0):
+            raise InputError(f"x0 must be {n} positive finite intervals, got shape {x0.shape}")
+        candidates.insert(0, x0 * T / x0.sum())
+    tried: list = []
+    best = _min_jerk_point(_jerk_problem(obj), T, candidates, tried)
+    h, scale = None, 1.0
+    if best is not None:
+        hb = best[0]
+        if abs(hb.sum() - T) <= DURATION_RTOL * T:
+            h2 = hb * (T / hb.sum())  # undo a stretch of a few ulps, if the limits still hold
+            h = h2 if _within(h2, hi) and evaluate(case, h2).feasible else hb
+            scale = float(h.sum() / T)
+        else:
+            tried.append(best[2])
+    if h is None:  # below the minimum time: the timing of total T closest to feasible
+        scaled = [x * (T / x.sum()) for x in [*tried, np.full(n, T / n)]]
+        ok = [x for x in scaled if _within(x, hi) and x.min() >= lo * (1 - 1e-12)]
+        h = min((evaluate(case, x) for x in ok), key=lambda e: e.binding()[2]).intervals
+    wall = time.perf_counter() - t0
+    t = obj.terms(h[None])
+    terms = {"time": float(t.time[0]), "jerk": float(t.jerk[0]), "penalty": float(t.penalty[0])}
+    return PlanResult(
+        case=case, weights=obj.weights, settings=case.optimizer, params={}, optimizer=None,
+        evaluation=evaluate(case, h), objective_value=float(t.total[0]), terms=terms,
+        repair_scale=scale, within_bounds=True, wall_time_s=wall, requested_duration=T,
+    )
+
+
+def min_jerk_at(case: Case, T: float, objective: Objective | None = None,
+                x0=None) -> BaselineSummary:
+    """The Pareto front's point at total time ``T`` as a summary (see ``plan_duration``).
+
+    Raises
+    ------
+    InputError
+        As ``plan_duration``.
+    InfeasibleError
+        ``T`` is below the minimum time; the message names the binding limit.
+    """
+    r = plan_duration(case, T, objective, x0)
+    if not r.feasible:
+        raise InfeasibleError(r.infeasibility_message())
+    return spline_summary(case, r.evaluation.intervals, r.wall_time_s, METHODS["min_jerk_at"],
+                          objective=r.objective_value, requested_duration=r.requested_duration)
+
+
 def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
                  objective: Objective | None = None, t_min: float | None = None) -> dict:
     """Time against mean squared jerk: an epsilon-constraint sweep on T with SLSQP.
@@ -237,29 +379,15 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
             else 30.0
         t_max = max(t_max, 2 * t_min)
     t_max = max(min(t_max, hi * n), t_min)
-    problem = _Batched(
-        obj, lambda terms, H: terms.metrics.jerk_squared_integral.sum(axis=1) / H.sum(axis=1)
-    )
+    problem = _jerk_problem(obj)
     T_grid = np.linspace(t_min, t_max, points)
     out_T, out_J, out_h, tried = [], [], [], [np.full(n, hi)]
     prev = None
     for Tk in T_grid:
-        eq = {"type": "eq", "fun": lambda x, Tk=Tk: np.array([x.sum() - Tk]),
-              "jac": lambda x: np.ones((1, n))}
         candidates = [np.full(n, Tk / n)]
         if prev is not None:
             candidates.insert(0, prev * Tk / prev.sum())
-        best = None
-        for x0 in candidates:
-            res = _slsqp(problem, np.clip(x0, lo, hi), [(lo, hi)] * n, [eq])
-            x = np.clip(res.x, lo, hi)
-            h = _feasible_within(case, x, hi)
-            if h is None:
-                tried.append(x)
-                continue
-            J = float(problem.cost(obj.terms(h[None]), h[None])[0])
-            if best is None or J < best[1]:
-                best = (h, J)
+        best = _min_jerk_point(problem, Tk, candidates, tried)
         if best is None:
             continue
         prev = best[0]

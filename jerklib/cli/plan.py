@@ -1,9 +1,15 @@
 """``jerklib plan CASE.toml | --example paper [--algorithm iwoa-pso] [--seed 0] [--pop 30]
-[--iters 100] [--kt 0.7] [--elastic 0.3] [--rate 100] [--no-baselines] --out DIR``.
+[--iters 100] [--kt 0.7] [--elastic 0.3] [--rate 100] [--no-baselines] [--duration T]
+--out DIR``.
 
 Writes result.json, trajectory.csv, baselines.json, recording.rrd and report.html into DIR.
 Exit status 3 (with result.json still written, marked infeasible) when the limits cannot be met
-within the interval bounds. A baseline that fails is recorded in baselines.json with its error
+within the interval bounds. With ``--duration T`` no metaheuristic runs: the timing is the
+minimum-jerk one of total time T (``jerklib.baselines.spline_family.plan_duration``, the
+Pareto front's point at T), result.json says ``"algorithm": "min-jerk-at-duration"`` and
+``requested_duration``; exit 3 naming the binding limit when T is below the minimum time.
+On a terminal, a run longer than two seconds shows one status line on stderr (nothing
+otherwise). A baseline that fails is recorded in baselines.json with its error
 (and named on stderr); the plan's own files are written all the same.
 """
 
@@ -14,7 +20,8 @@ import sys
 from pathlib import Path
 
 from jerklib.cli import args as types
-from jerklib.errors import InfeasibleError
+from jerklib.cli.progress import Status
+from jerklib.errors import InfeasibleError, InputError
 from jerklib.evaluation import evaluate, sample_count, write_trajectory_csv
 from jerklib.outputs.files import OutputSet
 from jerklib.planning import plan, settings_with
@@ -47,15 +54,32 @@ def add_arguments(p) -> None:
     p.add_argument("--no-baselines", action="store_true",
                    help="skip the baselines (reference optimum, minimum time, TOPP-RA, Ruckig, "
                         "Pareto front)")
+    p.add_argument("--duration", type=types.positive_float, metavar="T",
+                   help="total time T, s: return the minimum-jerk timing of that duration "
+                        "(SLSQP, every limit held) instead of running the optimizer")
     p.add_argument("--out", required=True, help="output folder")
 
 
 def run(args) -> int:
     case = types.case_from_args(args)
+    if args.duration is not None:
+        given = [f for f, v in (("--algorithm", args.algorithm), ("--seed", args.seed),
+                                ("--pop", args.pop), ("--iters", args.iters)) if v is not None]
+        if given:
+            raise InputError(f"--duration runs no optimizer, so {given[0]} has no effect; "
+                             "drop one of them")
     case = settings_with(case, algorithm=args.algorithm, seed=args.seed, population=args.pop,
                          iterations=args.iters, k_t=args.kt, elastic=args.elastic)
-    with OutputSet(args.out, command=args.command_line) as outputs:
-        result = plan(case)
+    with OutputSet(args.out, command=args.command_line) as outputs, \
+            Status("jerklib plan") as status:
+        if args.duration is not None:
+            from jerklib.baselines.spline_family import plan_duration
+
+            status.update(f"minimum-jerk timing of T = {args.duration:g} s")
+            result = plan_duration(case, args.duration)
+        else:
+            opt = case.optimizer
+            result = plan(case, callback=status.optimizer_callback(opt.algorithm, opt.iterations))
         sample_count(result.evaluation.metrics.total_time, args.rate)
         before = evaluate(case, case.reference_intervals) \
             if case.reference_intervals is not None else None
@@ -72,7 +96,10 @@ def run(args) -> int:
         from jerklib.outputs.recording import record_plan
         from jerklib.outputs.report import build_report
 
+        status.update("baselines (reference optimum, minimum time, TOPP-RA, Ruckig, Pareto "
+                      "front)")
         baselines = None if args.no_baselines else run_baselines(case, result)
+        status.update("recording and report")
         record_plan(outputs.path("recording.rrd"), case, result, before, baselines,
                     rate=args.rate)
         if baselines is not None:
@@ -81,7 +108,7 @@ def run(args) -> int:
         files = outputs.files
         outputs.commit()
     r = result.to_dict()
-    msg = (f"{case.optimizer.algorithm}: T = {r['total_time']:.4g} s, objective "
+    msg = (f"{result.algorithm}: T = {r['total_time']:.4g} s, objective "
            f"{r['objective']:.6g} in {r['wall_time_s']:.3f} s")
     ref = baselines.get("reference_optimum") if baselines is not None else None
     if ref is not None and ref.details.get("gap_percent") is not None:

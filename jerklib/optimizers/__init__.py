@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 
 from jerklib.errors import InputError
-from jerklib.optimizers.base import OptimizeResult, SeedLike, Strategy, run
+from jerklib.optimizers.base import OptimizeResult, SeedLike, Strategy, _evaluate, run
 from jerklib.optimizers.gwo import GWO
 from jerklib.optimizers.hho import HHO
 from jerklib.optimizers.iwoa import IWOA
@@ -43,7 +43,8 @@ def get(algorithm: str) -> type[Strategy]:
 
 
 def minimize(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop: int = 30,
-             iters: int = 500, seed: SeedLike = 0, **params) -> OptimizeResult:
+             iters: int = 500, seed: SeedLike = 0, callback: Callable | None = None,
+             **params) -> OptimizeResult:
     """Minimize `fun` over the box [lower, upper] with one run of a metaheuristic.
 
     Parameters
@@ -61,6 +62,10 @@ def minimize(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop: int 
         Number of iterations.
     seed : int, SeedSequence, Generator or None
         Seed of the run's ``numpy.random.Generator``.
+    callback : callable, optional
+        ``callback(iteration, best)`` after the initial population (iteration 0) and after
+        each iteration (1 .. iters), with the best-so-far value (float); for progress display.
+        It sees the run and cannot change it: the result is bit-identical without it.
     **params
         Algorithm parameters (see ``ALGORITHMS[algorithm].defaults``).
 
@@ -72,8 +77,15 @@ def minimize(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop: int 
     cls = get(algorithm)
     if not callable(fun):
         raise InputError(f"fun must be callable, got {type(fun).__name__}")
+    if callback is not None and not callable(callback):
+        raise InputError(f"callback must be callable, got {type(callback).__name__}")
     strategy = cls(lower, upper, pop=pop, iters=iters, seed=seed, **params)
-    return run(strategy, fun).result()
+    if callback is None:
+        return run(strategy, fun).result()
+    while not strategy.done:  # the loop of ``run``, with the callback after each tell
+        strategy.tell(_evaluate(fun, strategy.ask()))
+        callback(strategy.nit, strategy.best_f)
+    return strategy.result()
 
 
 def minimize_runs(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop: int = 30,

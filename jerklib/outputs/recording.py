@@ -340,4 +340,5 @@ def record_plan(path, case, result, before=None, baselines=None, rate: float = 1
     if toppra is not None and toppra.motion is not None:
         motions["toppra"] = toppra.motion.resampled(rate)
     return record(path, motions, robot=case.robot, limits=case.limits.as_dict(),
-                  convergence=result.optimizer.history, recording_id="jerklib-plan")
+                  convergence=None if result.optimizer is None else result.optimizer.history,
+                  recording_id="jerklib-plan")

@@ -240,7 +240,7 @@ class _Figures:
 
 def _label_ours(result: PlanResult) -> str:
     T = result.evaluation.metrics.total_time
-    return f"optimized ({result.settings.algorithm}, T = {_f(T, 2)} s)"
+    return f"optimized ({result.algorithm}, T = {_f(T, 2)} s)"
 
 
 def _label_before(before: Evaluation) -> str:
@@ -327,10 +327,13 @@ def _summary(case: Case, result: PlanResult, before, baselines) -> tuple[Block, 
     kind, j, u = r.evaluation.binding()
     rows = [
         ("case", case.name or "(unnamed)"),
-        ("algorithm", f"{r.settings.algorithm} (parameters: {params})"),
-        ("seed", str(r.settings.seed)),
-        ("population × iterations", f"{r.settings.population} × {r.settings.iterations} "
-                                    f"({int(r.optimizer.nfev)} objective evaluations)"),
+        ("algorithm", f"{r.algorithm} (parameters: {params})"),
+        *([("seed", str(r.settings.seed)),
+           ("population × iterations", f"{r.settings.population} × {r.settings.iterations} "
+                                       f"({int(r.optimizer.nfev)} objective evaluations)")]
+          if r.optimizer is not None else
+          [("requested duration", f"{_f(r.requested_duration, 6)} s (no metaheuristic ran: "
+                                  "SLSQP's minimum-jerk timing of that total)")]),
         ("optimizer wall time", f"{_f(r.wall_time_s, 3)} s"),
         ("weights", ("K", _sub("T"), f" = {w.k_t:g}, K", _sub("J"),
                      f" = {w.k_j:g}, elastic ∂ = {w.elastic:g}, penalty a", _sub("1..3"),
@@ -380,7 +383,7 @@ def _timing(case: Case, result: PlanResult, before, baselines, pp) -> tuple[Bloc
         cols.append(("unoptimized (case reference)", before.intervals,
                      float(obj(before.intervals[None])[0]), before.mean_jerk_squared,
                      before.feasible))
-    cols.append((f"ours: {result.settings.algorithm}", result.evaluation.intervals,
+    cols.append((f"ours: {result.algorithm}", result.evaluation.intervals,
                  result.objective_value, result.evaluation.mean_jerk_squared, result.feasible))
     ref = baselines.get("reference_optimum") if baselines is not None else None
     p10 = baselines.get("paper_table10") if baselines is not None else None
@@ -571,7 +574,7 @@ def _baselines(case: Case, result: PlanResult, before, baselines) -> tuple[Block
         items.append((label, how))
 
     m = result.evaluation.metrics
-    add(f"ours: {result.settings.algorithm}", "Eq. (1) with penalties, then the exact check",
+    add(f"ours: {result.algorithm}", "Eq. (1) with penalties, then the exact check",
         m.total_time, m.max_jerk, result.evaluation.mean_jerk_squared, result.feasible,
         result.wall_time_s)
     if before is not None:
@@ -639,7 +642,7 @@ def _pareto(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
     front = baselines.front
     if front is None:
         return (Paragraph("Not computed."),)
-    pts = {f"ours ({result.settings.algorithm})": (float(result.evaluation.metrics.total_time),
+    pts = {f"ours ({result.algorithm})": (float(result.evaluation.metrics.total_time),
                                                    result.evaluation.mean_jerk_squared)}
     for key, label in PARETO_LABELS.items():
         s = baselines.get(key)
@@ -672,15 +675,18 @@ def _pareto(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
 def _convergence(result: PlanResult, baselines, fig) -> tuple[Block, ...]:
     from jerklib.outputs.plots import convergence_figure
 
+    if result.optimizer is None:
+        return (Paragraph("No metaheuristic ran: the timing is the minimum-jerk one of the "
+                          "requested duration (SLSQP), so there is no convergence curve."),)
     h = np.asarray(result.optimizer.history, dtype=float)
     ref = baselines.get("reference_optimum") if baselines is not None else None
     f_ref = ref.objective if ref is not None else None
-    text = (f"Best penalised objective of the {result.settings.algorithm} population per "
+    text = (f"Best penalised objective of the {result.algorithm} population per "
             f"iteration ({h.size} iterations of {result.settings.population}; final "
             f"{_f(h[-1], 4)})." + (f" The dotted line is the exact optimum f = {_f(f_ref, 4)}."
                                     if f_ref is not None else ""))
     return (Paragraph(text),
-            fig(convergence_figure({result.settings.algorithm: h}, reference=f_ref)))
+            fig(convergence_figure({result.algorithm: h}, reference=f_ref)))
 
 
 def _toolpath(case: Case, result: PlanResult, before, baselines, fig) -> tuple[Block, ...]:

@@ -10,6 +10,17 @@ FAST = ("--iters", "3", "--pop", "4", "--no-baselines")
 PLAN = ("plan", "{case}", *FAST, "--out", "{out}")
 EVAL = ("evaluate", "{case}", "--out", "{out}")
 OK = {}  # the paper's case unchanged
+DURATION = ("plan", "{case}", "--no-baselines", "--out", "{out}", "--duration")
+
+
+def _via_file(name: str, content: bytes) -> dict:
+    """Changes to the paper's case reading its via points from a file written once."""
+    import tempfile
+    from pathlib import Path
+
+    path = Path(tempfile.mkdtemp(prefix="hostile-via-")) / name
+    path.write_bytes(content)
+    return {"path.via_points": DELETE, "path.via_points_file": str(path)}
 
 CASE_FILES = [
     Hostile("toml-syntax", EVAL, case="[path\nvia_points = 1", message="not valid TOML"),
@@ -66,6 +77,26 @@ CASE_FILES = [
     Hostile("reference-intervals-negative", EVAL,
             case={"path.reference_intervals": [6.0, 6, 6, 6, -6]}, message="must be positive"),
     Hostile("unknown-key", EVAL, case={"limits.jerks": [1.0] * 6}, message="did you mean"),
+    Hostile("via-file-missing", EVAL, case={"path.via_points": DELETE,
+                                            "path.via_points_file": "nope.csv"},
+            message="no such via points file"),
+    Hostile("via-file-directory", EVAL, case={"path.via_points": DELETE,
+                                              "path.via_points_file": "."},
+            message="is a directory"),
+    Hostile("via-file-and-inline", EVAL, case={"path.via_points_file": "p.csv"},
+            message="give one"),
+    Hostile("via-file-binary", EVAL, case=_via_file("b.csv", b"\x00\xff\xfe\x81"),
+            message="not a UTF-8"),
+    Hostile("via-file-garbage", EVAL, case=_via_file("g.csv", b"q1,q2\nabc,def\n"),
+            message="row 2, column 1: 'abc' is not a number"),
+    Hostile("via-file-nan", EVAL, case=_via_file("n.csv", b"1,2,3,4,5,6\n1,2,nan,4,5,6\n"),
+            message="row 2, column 3: 'nan' is not finite"),
+    Hostile("via-file-ragged", EVAL, case=_via_file("r.csv", b"1,2,3,4,5,6\n1,2\n"),
+            message="row 2 has 2 values"),
+    Hostile("via-file-empty", EVAL, case=_via_file("e.csv", b""), message="no via points"),
+    Hostile("via-file-1e300", PLAN, case={**_via_file("h.csv", b"1e300,0,0,0,0,0\n0,0,0,0,0,0\n"),
+                                          "path.reference_intervals": DELETE},
+            message="via_points"),
     # contracts
     Hostile("infeasible-within-bounds", PLAN, case={"objective.interval_bounds": [0.1, 1.0]},
             expect=3, message="infeasible", files=("result.json",)),
@@ -170,6 +201,17 @@ FLAGS = [
     Hostile("bench-pop-huge", ("bench", "--pop", "100000000", "--functions", "F1",
                                "--algorithms", "woa", "--out", "{out}"), message="pop"),
     Hostile("bench-jobs-zero", ("bench", "--jobs", "0", "--out", "{out}"), message="jobs"),
+    Hostile("duration-nan", DURATION + ("nan",), case=OK, message="--duration"),
+    Hostile("duration-negative", DURATION + ("-1",), case=OK, message="--duration"),
+    Hostile("duration-zero", DURATION + ("0",), case=OK, message="--duration"),
+    Hostile("duration-1e300", DURATION + ("1e300",), case=OK, message="interval_bounds"),
+    Hostile("duration-text", DURATION + ("soon",), case=OK, message="--duration"),
+    Hostile("duration-with-iters", PLAN + ("--duration", "25"), case=OK,
+            message="runs no optimizer"),
+    Hostile("duration-below-min-time", DURATION + ("10",), case=OK, expect=3,
+            message="below the minimum time", files=("result.json", "trajectory.csv")),
+    Hostile("duration-25", DURATION + ("25",), case=OK, expect=0,
+            files=("result.json", "report.html", "recording.rrd")),
     Hostile("unknown-command", ("explode",), message="invalid choice"),
 ]
 
