@@ -13,8 +13,10 @@ millimetres throughout::
                    # Or, with a [robot], tool_poses (n+1 rows of x, y, z in mm and extrinsic
                    # x-y-z Euler angles in deg) and ik_seed (N, deg): the via points are then
                    # found by inverse kinematics along the path (the paper's Section IV.B step)
-    [limits]       # velocity, acceleration, jerk: N positive numbers each (deg/s, /s^2, /s^3)
-    [objective]    # k_t, k_j, elastic, penalty = [a1, a2, a3], interval_bounds = [lo, hi] (s)
+    [limits]       # velocity, acceleration, jerk: N positive numbers each (deg/s, /s^2, /s^3);
+                   # optional position = N pairs [min, max] (deg), holding every via point
+    [objective]    # k_t, k_j, elastic, penalty = [a1, a2, a3], interval_bounds = [lo, hi] (s),
+                   # position_penalty = a4 (used only with [limits] position)
     [optimizer]    # algorithm, population, iterations, seed, plus algorithm parameters
 
 Loading validates everything and raises ``CaseError`` (a ``ValueError``) whose one-line message
@@ -43,7 +45,7 @@ import numpy as np
 from jerklib import resources
 from jerklib.errors import CaseError, InputError
 from jerklib.kinematics import Robot
-from jerklib.limits import KINDS, UNITS, Limits, as_vector
+from jerklib.limits import KINDS, POSITION, UNITS, Limits, as_vector
 from jerklib.spline import Interpolator
 from jerklib.validation import finite_array
 
@@ -59,6 +61,7 @@ the repository is the same file as ``paper``, the one to copy and edit."""
 DEFAULT_K_T = 0.7
 DEFAULT_ELASTIC = 0.3  # not given in the paper; paper-notes: closest round value to T = 19.85 s
 DEFAULT_PENALTY = (1000.0, 1000.0, 1000.0)  # a1, a2, a3; see jerklib.objective
+DEFAULT_POSITION_PENALTY = 1000.0  # a4, per degree beyond [limits] position
 DEFAULT_INTERVAL_BOUNDS = (0.1, 10.0)  # s; not given in the paper
 DEFAULT_ALGORITHM = "iwoa-pso"
 DEFAULT_POPULATION = 30
@@ -103,13 +106,15 @@ def check_params(params: Mapping, label: str = "optimizer parameter") -> dict:
 
 @dataclass(frozen=True)
 class Objective:
-    """Weights of Eq. (1). ``k_t + k_j == 1``; ``penalty`` = (a1, a2, a3)."""
+    """Weights of Eq. (1). ``k_t + k_j == 1``; ``penalty`` = (a1, a2, a3);
+    ``position_penalty`` = a4 (per degree beyond ``[limits] position``, when given)."""
 
     k_t: float = DEFAULT_K_T
     k_j: float = 1 - DEFAULT_K_T
     elastic: float = DEFAULT_ELASTIC
     penalty: tuple[float, float, float] = DEFAULT_PENALTY
     interval_bounds: tuple[float, float] = DEFAULT_INTERVAL_BOUNDS
+    position_penalty: float = DEFAULT_POSITION_PENALTY
 
     def __post_init__(self):
         for name in ("k_t", "k_j"):
@@ -131,6 +136,10 @@ class Objective:
                 f"objective.penalty must be 3 numbers [a1, a2, a3] in [0, {WEIGHT_MAX:g}], got "
                 f"{self.penalty!r}"
             )
+        a4 = self.position_penalty
+        if not (_is_number(a4) and math.isfinite(a4) and 0 <= a4 <= WEIGHT_MAX):
+            raise InputError(f"objective.position_penalty must be a number in [0, "
+                             f"{WEIGHT_MAX:g}], got {a4!r}"[:200])
         bounds = tuple(self.interval_bounds) if isinstance(self.interval_bounds, tuple | list) \
             else ()
         if len(bounds) != 2 or not all(_is_number(b) and math.isfinite(b) for b in bounds) \
@@ -263,10 +272,10 @@ class Case:
                   "ANGLE_MAX")
         limits = self.limits
         if isinstance(limits, Mapping):
-            unknown = set(limits) - set(KINDS)
+            unknown = set(limits) - {*KINDS, POSITION}
             if unknown:
                 raise InputError(f"unknown key [limits] {sorted(unknown)[0]}; valid keys: "
-                                 + ", ".join(KINDS))
+                                 + ", ".join((*KINDS, POSITION)))
             missing = [k for k in KINDS if k not in limits]
             if missing:
                 raise InputError(f"missing [limits] {missing[0]}")
@@ -279,6 +288,14 @@ class Case:
         for kind in KINDS:
             _in_range(limits.of(kind), f"[limits] {kind}", *resources.LIMIT_RANGE, UNITS[kind],
                       "LIMIT_RANGE")
+        if limits.position is not None:
+            lo, hi = limits.position.T
+            out = np.argwhere((P < lo) | (P > hi))
+            if out.size:
+                i, j = (int(k) for k in out[0])
+                raise InputError(
+                    f"[path] via_points[{i}, {j}] = {P[i, j]:g} is outside [limits] "
+                    f"position[{j}] = [{lo[j]:g}, {hi[j]:g}] deg; no timing can meet it")
         if not isinstance(self.boundary, Mapping):
             raise InputError(f"boundary must be a mapping, got {type(self.boundary).__name__}")
         unknown = set(self.boundary) - set(BOUNDARY_KEYS)
@@ -354,8 +371,8 @@ _SCHEMA = {
         "ik_seed",
         "via_points_file",
     },
-    "limits": set(KINDS),
-    "objective": {"k_t", "k_j", "elastic", "penalty", "interval_bounds"},
+    "limits": {*KINDS, POSITION},
+    "objective": {"k_t", "k_j", "elastic", "penalty", "interval_bounds", "position_penalty"},
 }
 _OPTIMIZER_KEYS = {"algorithm", "population", "iterations", "seed"}
 
@@ -406,11 +423,11 @@ def _scalar(table: dict, key: str, section: str, where: str, default, kind=float
     label = f"[{section}] {key}"
     if kind is int:
         if isinstance(value, bool) or not isinstance(value, int):
-            raise CaseError(f"{where}: {label} must be an integer, got {value!r}")
+            raise CaseError(f"{where}: {label} must be an integer, got {value!r}"[:200])
         return value
     if kind is str:
         if not isinstance(value, str):
-            raise CaseError(f"{where}: {label} must be a string, got {value!r}")
+            raise CaseError(f"{where}: {label} must be a string, got {value!r}"[:200])
         return value
     try:
         number = float(value) if not isinstance(value, bool) else math.nan
@@ -615,6 +632,8 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
         if key not in lim:
             raise CaseError(f"{where}: missing [limits] {key}")
         limits[key] = _numbers(lim[key], f"[limits] {key}", where)
+    if POSITION in lim:
+        limits[POSITION] = _numbers(lim[POSITION], f"[limits] {POSITION}", where)
     try:
         limits = Limits(**limits)
     except InputError as exc:
@@ -650,6 +669,8 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
             elastic=_scalar(obj, "elastic", "objective", where, DEFAULT_ELASTIC),
             penalty=tuple(float(p) for p in penalty),
             interval_bounds=tuple(float(b) for b in bounds),
+            position_penalty=_scalar(obj, "position_penalty", "objective", where,
+                                     DEFAULT_POSITION_PENALTY),
         )
     except InputError as exc:
         raise CaseError(f"{where}: {exc}") from None
@@ -660,7 +681,7 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
         if key in _OPTIMIZER_KEYS:
             continue
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise CaseError(f"{where}: [optimizer] {key} must be a number, got {value!r}")
+            raise CaseError(f"{where}: [optimizer] {key} must be a number, got {value!r}"[:200])
         params[PARAM_ALIASES.get(key, key)] = value
     from jerklib.optimizers import ALGORITHMS
 

@@ -1,4 +1,15 @@
-"""Evaluating a timing exactly: maxima, jerk integrals, limits check, samples for output."""
+"""Evaluating a timing exactly: maxima, jerk integrals, limits check, samples for output.
+
+Utilization is the ratio that is 1.0 at a limit and above 1.0 beyond it. For the symmetric
+derivative limits it is max |q^(k)| / limit. For a position range [lo, hi] it is the same ratio
+measured from the centre c = (lo + hi) / 2 in units of the half-width r = (hi - lo) / 2:
+max(q_max - c, c - q_min) / r, which is max |q| / L for a symmetric range [-L, L], 1.0 when q
+touches either end, and above 1.0 when it leaves the range (``position_utilization``).
+
+The position swing of a joint is how far its trajectory goes beyond the range of its via
+points: max(0, q_max - max via point, min via point - q_min), degrees
+(``Evaluation.position_swing``); it is reported with or without position limits.
+"""
 
 from __future__ import annotations
 
@@ -11,34 +22,83 @@ from jerklib import resources
 from jerklib.case import Case
 from jerklib.errors import InputError
 from jerklib.kinematics import tool_pose
-from jerklib.limits import KINDS
+from jerklib.limits import KINDS, POSITION
+from jerklib.positions import trajectory_position_extrema
 from jerklib.spline import Metrics, Trajectory
 
-__all__ = ["Evaluation", "evaluate", "feasibility", "sample_count",
+__all__ = ["Evaluation", "evaluate", "feasibility", "position_utilization", "sample_count",
            "trajectory_csv", "write_trajectory_csv"]
 
 FEASIBILITY_RTOL = 1e-12  # rounding allowance of the exact check (relative to the limit)
 
 
-def feasibility(m: Metrics, case: Case) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """Exact limits check of a batch: ``(feasible (B,), utilization {kind: (B, N)})``."""
+def position_utilization(q_min, q_max, ranges) -> np.ndarray:
+    """max(q_max - c, c - q_min) / r per joint, c and r the centre and half-width of each range.
+
+    Parameters
+    ----------
+    q_min, q_max : array_like, shape (..., N)
+        Exact position extrema, deg.
+    ranges : array_like, shape (N, 2)
+        ``[lo, hi]`` per joint (``Limits.position``).
+
+    Returns
+    -------
+    ndarray, shape (..., N)
+        1.0 when q touches lo or hi, above 1.0 beyond; max |q| / L for a range [-L, L].
+    """
+    lo, hi = np.asarray(ranges, dtype=float).T
+    c, r = (lo + hi) / 2, (hi - lo) / 2
+    return np.maximum(np.asarray(q_max) - c, c - np.asarray(q_min)) / r
+
+
+def feasibility(m: Metrics, case: Case, positions=None) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Exact limits check of a batch: ``(feasible (B,), utilization {kind: (B, N)})``.
+
+    ``positions`` = ``(q_min, q_max)``, each shape (B, N) (``jerklib.positions``), is required
+    when the case has ``[limits] position``; ``utilization`` then has a ``position`` entry.
+    """
     util = {kind: getattr(m, f"max_{kind}") / case.limits.of(kind) for kind in KINDS}
     worst = np.maximum(np.maximum(util["velocity"], util["acceleration"]), util["jerk"])
+    if case.limits.position is not None:
+        if positions is None:
+            raise InputError("the case has [limits] position: pass positions = (q_min, q_max) "
+                             "from jerklib.positions.position_extrema")
+        util[POSITION] = position_utilization(*positions, case.limits.position)
+        worst = np.maximum(worst, util[POSITION])
     return worst.max(axis=-1) <= 1 + FEASIBILITY_RTOL, util
 
 
 @dataclass(frozen=True, eq=False)
 class Evaluation:
-    """One timing of a case, evaluated exactly."""
+    """One timing of a case, evaluated exactly.
+
+    ``min_position`` and ``max_position`` (shape (N,), deg) are the exact extrema of each
+    joint's q over the trajectory (``jerklib.positions``).
+    """
 
     case: Case
     intervals: np.ndarray
     trajectory: Trajectory
     metrics: Metrics
+    min_position: np.ndarray
+    max_position: np.ndarray
 
     @property
     def feasible(self) -> bool:
-        return bool(feasibility(self.metrics, self.case)[0])
+        return bool(feasibility(self.metrics, self.case, self._positions)[0])
+
+    @property
+    def _positions(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.min_position, self.max_position
+
+    @property
+    def position_swing(self) -> np.ndarray:
+        """How far each joint goes beyond the range of its via points, deg, shape (N,):
+        max(0, max_position - max via point, min via point - min_position)."""
+        P = self.case.via_points
+        return np.maximum(np.maximum(self.max_position - P.max(axis=0),
+                                     P.min(axis=0) - self.min_position), 0.0)
 
     @property
     def mean_jerk_squared(self) -> float:
@@ -48,12 +108,15 @@ class Evaluation:
 
     @property
     def utilization(self) -> dict[str, np.ndarray]:
-        return feasibility(self.metrics, self.case)[1]
+        """Per kind, shape (N,): max / limit; ``position`` too with position limits (see the
+        module docstring)."""
+        return feasibility(self.metrics, self.case, self._positions)[1]
 
     def binding(self) -> tuple[str, int, float]:
-        """The most-utilized limit: (kind, joint index from 0, max/limit)."""
+        """The most-utilized limit: (kind, joint index from 0, utilization); kind may be
+        ``position`` when the case has position limits."""
         util = self.utilization
-        kind = max(KINDS, key=lambda k: util[k].max())
+        kind = max(util, key=lambda k: util[k].max())
         j = int(np.argmax(util[kind]))
         return kind, j, float(util[kind][j])
 
@@ -66,6 +129,9 @@ class Evaluation:
             "max_acceleration": m.max_acceleration.tolist(),
             "max_jerk": m.max_jerk.tolist(),
             "jerk_squared_integral": m.jerk_squared_integral.tolist(),
+            "min_position": self.min_position.tolist(),
+            "max_position": self.max_position.tolist(),
+            "position_swing": self.position_swing.tolist(),
             "mean_jerk_squared": self.mean_jerk_squared,
             "limits": self.case.limits.as_dict(),
             "feasible": self.feasible,
@@ -78,7 +144,9 @@ def evaluate(case: Case, intervals) -> Evaluation:
     interp = case.interpolator()
     h = np.asarray(intervals, dtype=float)
     traj = interp.trajectory(h)
-    return Evaluation(case=case, intervals=h, trajectory=traj, metrics=traj.metrics())
+    q_min, q_max = trajectory_position_extrema(traj, case.via_points)
+    return Evaluation(case=case, intervals=h, trajectory=traj, metrics=traj.metrics(),
+                      min_position=q_min, max_position=q_max)
 
 
 CSV_CHUNK = 20_000  # rows per chunk: memory stays O(CSV_CHUNK × N) whatever the size

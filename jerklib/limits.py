@@ -1,7 +1,8 @@
 """Joint limits: the kinds, their units, and one validated per-joint limit set.
 
-Units are degrees and seconds; every limit is symmetric (|q'| <= velocity and so on). The
-spelling of the units here is the one used in every message, table and figure.
+Units are degrees and seconds; every derivative limit is symmetric (|q'| <= velocity and so
+on); the optional position limits are a range [min, max] per joint. The spelling of the units
+here is the one used in every message, table and figure.
 """
 
 from __future__ import annotations
@@ -10,15 +11,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from jerklib import resources
 from jerklib.errors import InputError
 from jerklib.validation import finite_array
 
-__all__ = ["KINDS", "LABELS", "ORDER", "UNITS", "Limits", "as_vector"]
+__all__ = ["KINDS", "LABELS", "ORDER", "POSITION", "UNITS", "Limits", "as_vector"]
 
 KINDS = ("velocity", "acceleration", "jerk")
 """The limited quantities, in derivative order."""
 ORDER = {"velocity": 1, "acceleration": 2, "jerk": 3}
 """Time derivative of q each kind limits."""
+POSITION = "position"
+"""The optional range limit on q itself (``Limits.position``, shape (N, 2))."""
 UNITS = {"position": "deg", "velocity": "deg/s", "acceleration": "deg/s²", "jerk": "deg/s³"}
 LABELS = {"position": "angle", "velocity": "velocity", "acceleration": "acceleration",
           "jerk": "jerk"}
@@ -31,22 +35,28 @@ def as_vector(value, name: str, n: int | None = None, positive: bool = False) ->
 
 @dataclass(frozen=True, eq=False)
 class Limits:
-    """Per-joint symmetric limits: |q'| <= velocity, |q''| <= acceleration, |q'''| <= jerk.
+    """Per-joint symmetric limits: |q'| <= velocity, |q''| <= acceleration, |q'''| <= jerk,
+    and optionally min <= q <= max.
 
     Parameters
     ----------
     velocity, acceleration, jerk : array_like, shape (N,)
         Positive finite numbers, deg/s, deg/s², deg/s³. Stored as read-only float arrays.
+    position : array_like, shape (N, 2), optional
+        ``[min, max]`` per joint, deg: finite, min < max, within ±``resources.ANGLE_MAX``.
+        None (the default): no position limits.
 
     Raises
     ------
     InputError
-        ``[limits] <kind>`` named, for non-finite, non-positive or mismatched entries.
+        ``[limits] <kind>`` named, for non-finite, non-positive or mismatched entries;
+        ``[limits] position[j]`` for a range that is empty or out of bounds.
     """
 
     velocity: np.ndarray
     acceleration: np.ndarray
     jerk: np.ndarray
+    position: np.ndarray | None = None
 
     def __post_init__(self):
         n = None
@@ -54,6 +64,8 @@ class Limits:
             arr = as_vector(getattr(self, kind), f"[limits] {kind}", n, positive=True)
             n = arr.size
             object.__setattr__(self, kind, arr)
+        if self.position is not None:
+            object.__setattr__(self, "position", _position_ranges(self.position, n))
 
     @property
     def n_joints(self) -> int:
@@ -69,5 +81,30 @@ class Limits:
         """Shape (3, N): velocity, acceleration and jerk rows."""
         return np.stack([self.velocity, self.acceleration, self.jerk])
 
-    def as_dict(self) -> dict[str, list[float]]:
-        return {k: getattr(self, k).tolist() for k in KINDS}
+    def as_dict(self) -> dict[str, list]:
+        """velocity, acceleration, jerk (N numbers each), and position (N pairs) when given."""
+        out = {k: getattr(self, k).tolist() for k in KINDS}
+        if self.position is not None:
+            out[POSITION] = self.position.tolist()
+        return out
+
+
+def _position_ranges(value, n: int) -> np.ndarray:
+    """``[limits] position`` as a read-only (n, 2) array of ranges min < max within ANGLE_MAX."""
+    name = f"[limits] {POSITION}"
+    arr = finite_array(value, name)
+    if arr.shape != (n, 2):
+        raise InputError(f"{name} has shape {arr.shape}; expected ({n}, 2), one [min, max] "
+                         "pair per joint (deg)")
+    amax = resources.ANGLE_MAX
+    out = np.argwhere(np.abs(arr) > amax)
+    if out.size:
+        j, k = (int(i) for i in out[0])
+        raise InputError(f"{name}[{j}, {k}] = {arr[j, k]:g} is outside [{-amax:g}, {amax:g}] "
+                         "deg (jerklib.resources.ANGLE_MAX)")
+    empty = np.flatnonzero(arr[:, 0] >= arr[:, 1])
+    if empty.size:
+        j = int(empty[0])
+        raise InputError(f"{name}[{j}] = [{arr[j, 0]:g}, {arr[j, 1]:g}] must have min < max "
+                         "(deg)")
+    return arr

@@ -1,18 +1,22 @@
 """The time-jerk objective, Eq. (1) of the paper, over a batch of interval vectors.
 
     f = K_T * N * sum_i t_i  +  elastic * K_J * sum_j (integral_0^T q_j'''(t)^2 dt) / T
-        + a1 * sum_j V_c,j + a2 * sum_j A_c,j + a3 * sum_j J_c,j
+        + a1 * sum_j V_c,j + a2 * sum_j A_c,j + a3 * sum_j J_c,j  [+ a4 * sum_j Q_c,j]
 
 with N the number of joints, T = sum_i t_i, and V_c, A_c, J_c the amounts by which the exact
 maxima of |q'|, |q''|, |q'''| exceed the limits (0 when within). Units are the case's: degrees
-and seconds, so the jerk term is in deg^2/s^6 and the time term in s.
+and seconds, so the jerk term is in deg^2/s^6 and the time term in s. The last term is ours,
+only for a case with ``[limits] position``: Q_c,j = max(0, q_max,j - hi_j) + max(0, lo_j -
+q_min,j), the degrees by which the exact extrema of q (``jerklib.positions``) leave the range;
+without position limits the objective is evaluated exactly as before.
 
 Choices where the paper is silent (see ../shared/paper-notes.md, Section II.A):
 
 - ``elastic`` (the paper's ∂, "elastic coefficient") is not given. With K_T = 0.7, K_J = 0.3,
   elastic = 0.3 gives the exact constrained optimum T ≈ 19.89 s, the closest round value to the
   paper's 19.85 s; it is the default (``jerklib.case.DEFAULT_ELASTIC``).
-- Penalty weights default to a1 = a2 = a3 = 1000 per unit of excess (deg/s, deg/s², deg/s³).
+- Penalty weights default to a1 = a2 = a3 = 1000 per unit of excess (deg/s, deg/s², deg/s³),
+  and a4 = 1000 per degree (``[objective] position_penalty``).
   That is an exact penalty on the paper's case: larger than the Lagrange multipliers of the
   active limits, so no infeasible interval vector scores below the constrained optimum
   (``tests/test_objective.py`` checks it).
@@ -26,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from jerklib.case import Case, Objective
+from jerklib.positions import position_extrema
 from jerklib.spline import Metrics
 
 __all__ = ["ObjectiveTerms", "TimeJerkObjective"]
@@ -82,6 +87,11 @@ class TimeJerkObjective:
         maxima = np.stack([m.max_velocity, m.max_acceleration, m.max_jerk])  # (3, B, N)
         excess = np.maximum(maxima - self._limits[:, None, :], 0.0).sum(axis=2)  # (3, B)
         penalty = self._penalty @ excess
+        ranges = self.case.limits.position
+        if ranges is not None:
+            q_min, q_max = position_extrema(self.interpolator, X)
+            beyond = np.maximum(q_max - ranges[:, 1], 0.0) + np.maximum(ranges[:, 0] - q_min, 0.0)
+            penalty = penalty + w.position_penalty * beyond.sum(axis=1)
         return ObjectiveTerms(time=time, jerk=jerk, penalty=penalty, metrics=m)
 
     def __call__(self, intervals) -> np.ndarray:

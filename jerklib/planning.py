@@ -6,6 +6,11 @@ check: if the best point found exceeds a limit (a penalty trade-off, or an uncon
 it is stretched uniformly in time (``make_feasible``), which is reported as
 ``repair_scale``. If even that leaves the bounds, the limits cannot be met within
 ``interval_bounds``: the result is marked infeasible and names the binding limit.
+
+A uniform stretch does not move the position extrema (with zero boundary velocity and
+acceleration the stretched spline is the same curve, slower), so a timing that leaves
+``[limits] position`` is not repaired by stretching: the result is infeasible and names the
+position limit.
 """
 
 from __future__ import annotations
@@ -17,8 +22,8 @@ import numpy as np
 
 from jerklib.case import Case, Objective, OptimizerSettings
 from jerklib.errors import InfeasibleError, InputError
-from jerklib.evaluation import Evaluation, evaluate, feasibility
-from jerklib.limits import UNITS
+from jerklib.evaluation import FEASIBILITY_RTOL, Evaluation, evaluate, feasibility
+from jerklib.limits import POSITION, UNITS
 from jerklib.objective import TimeJerkObjective
 from jerklib.optimizers import OptimizeResult, get, minimize
 
@@ -48,15 +53,24 @@ def make_feasible(case: Case, intervals, max_rounds: int = 60,
     ------
     InfeasibleError
         When ``max_rounds`` rounds, or intervals up to ``max_interval`` s, do not suffice
-        (boundary velocities or accelerations that no slower timing can meet).
+        (boundary velocities or accelerations that no slower timing can meet), or at once
+        when a joint leaves ``[limits] position`` (stretching does not move its extrema).
     """
+    from jerklib.positions import position_extrema
+
     h = np.asarray(intervals, dtype=float).copy()
     interp = case.interpolator()
     scale = 1.0
     for _ in range(max_rounds):
-        ok, util = feasibility(interp.metrics(h), case)
+        positions = position_extrema(interp, h) if case.limits.position is not None else None
+        ok, util = feasibility(interp.metrics(h), case, positions)
         if ok:
             return h, scale
+        if POSITION in util and util[POSITION].max() > 1 + FEASIBILITY_RTOL:
+            j = int(np.argmax(util[POSITION]))
+            raise InfeasibleError(
+                f"stretching the timing does not bring the position of joint {j + 1} within "
+                "[limits] position (a uniform stretch does not move the position extrema)")
         s = max(util["velocity"].max(), util["acceleration"].max() ** 0.5,
                 util["jerk"].max() ** (1 / 3), 1.0)
         s *= 1 + 1e-12
@@ -108,6 +122,11 @@ class PlanResult:
 
     def infeasibility_message(self) -> str:
         kind, j, u = self.evaluation.binding()
+        util = self.evaluation.utilization
+        if POSITION in util and util[POSITION].max() > 1 + FEASIBILITY_RTOL:
+            kind, j = POSITION, int(np.argmax(util[POSITION]))  # stretching cannot repair it
+        if kind == POSITION:
+            return _position_message(self.evaluation, self.case, self.weights, j)
         m = self.evaluation.metrics
         value = getattr(m, f"max_{kind}")[j]
         limit = self.case.limits.of(kind)[j]
@@ -135,7 +154,7 @@ class PlanResult:
             "objective": self.objective_value,
             "objective_terms": self.terms,
             "weights": {"k_t": w.k_t, "k_j": w.k_j, "elastic": w.elastic,
-                        "penalty": list(w.penalty)},
+                        "penalty": list(w.penalty), "position_penalty": w.position_penalty},
             "interval_bounds": list(w.interval_bounds),
         })
         if self.optimizer is None:  # plan_duration: the timing comes from SLSQP, not a search
@@ -157,6 +176,21 @@ class PlanResult:
             "convergence": self.optimizer.history.tolist(),
         })
         return out
+
+
+def _position_message(ev: Evaluation, case: Case, weights: Objective, j: int) -> str:
+    """``PlanResult.infeasibility_message`` for the position limit of joint ``j``."""
+    lo, hi = case.limits.position[j]
+    q = ev.max_position[j] if ev.max_position[j] - hi >= lo - ev.min_position[j] \
+        else ev.min_position[j]
+    b_lo, b_hi = weights.interval_bounds
+    return (
+        f"the position limit of joint {j + 1} cannot be met within interval_bounds "
+        f"[{b_lo:g}, {b_hi:g}] s: the best found (T = {ev.metrics.total_time:.4g} s) reaches "
+        f"q = {q:.4g} {UNITS[POSITION]}, outside [limits] position [{lo:g}, {hi:g}], and a "
+        "uniform stretch does not move it; widen [limits] position or add via points that "
+        "hold the joint back"
+    )
 
 
 def _percent(x: float) -> str:

@@ -6,7 +6,8 @@ One call of ``record`` writes one ``.rrd`` file (Rerun SDK 0.41) with, for every
   (``kind`` = position, velocity, acceleration, jerk; degrees and seconds) as ``Scalars`` on the
   ``time`` timeline (a duration timeline, seconds), sent column-wise with ``send_columns``;
 - ``/{name}/joints/q{j}/{kind}_limit``: the limit as two constant series (+limit, -limit) when
-  ``limits`` gives it (drawn from the first to the last sample);
+  ``limits`` gives it (drawn from the first to the last sample); for ``position``, the range's
+  max and min;
 - ``/{name}/arm/links`` (``LineStrips3D``, base to tool through every joint origin),
   ``/{name}/arm/frames/f{i}`` (``Transform3D`` + ``TransformAxes3D``, i = 0 base .. N tool) and
   ``/{name}/arm/trail`` (the tool's path so far, a growing ``LineStrips3D``) when a robot is
@@ -45,7 +46,7 @@ __all__ = ["KINDS", "Motion", "record", "record_plan"]
 # Motion field -> entity name, and the derivative symbol used in series names.
 KINDS = {"q": "position", "dq": "velocity", "ddq": "acceleration", "dddq": "jerk"}
 _PRIME = {"q": "", "dq": "'", "ddq": "''", "dddq": "'''"}
-_LIMIT_KEYS = KINDS_LIMITED
+_LIMIT_KEYS = (*KINDS_LIMITED, "position")
 _NAME_RE = re.compile(r"^[A-Za-z0-9_.\-]+$")
 # Joint colours (Tableau 10), limits grey.
 _PALETTE = [
@@ -76,6 +77,13 @@ def _check_limits(limits, n: int) -> dict[str, np.ndarray]:
         raise InputError(f"limits has unknown key(s) {unknown}; expected {list(_LIMIT_KEYS)}")
     out = {}
     for key, value in limits.items():
+        if key == "position":  # [min, max] per joint
+            arr = finite_array(value, "limits.position", ndim=2)
+            if arr.shape != (n, 2) or np.any(arr[:, 0] >= arr[:, 1]):
+                raise InputError(f"limits.position must be {n} pairs [min, max] with min < max, "
+                                 f"got shape {arr.shape}")
+            out[key] = arr
+            continue
         arr = finite_array(value, f"limits.{key}", ndim=1)
         if arr.size != n:
             raise InputError(
@@ -123,11 +131,16 @@ def _log_joints(rr, rec, name: str, motion: Motion, limits: dict[str, np.ndarray
             )
             if kind in limits:
                 lim = limits[kind][j]
-                values = np.tile([lim, -lim], (len(ends.times), 1))
+                if np.ndim(lim):  # a position range [min, max]
+                    values = np.tile(lim[::-1], (len(ends.times), 1))
+                    names = [f"max {kind} limit q{j + 1}", f"min {kind} limit q{j + 1}"]
+                else:
+                    values = np.tile([lim, -lim], (len(ends.times), 1))
+                    names = [f"+{kind} limit q{j + 1}", f"-{kind} limit q{j + 1}"]
                 rec.log(
                     f"{path}_limit",
                     rr.SeriesLines(
-                        names=[f"+{kind} limit q{j + 1}", f"-{kind} limit q{j + 1}"],
+                        names=names,
                         colors=[_LIMIT_COLOR] * 2,
                         widths=1.0,
                     ),
@@ -227,7 +240,8 @@ def record(
         If given (with N joints), the arm is drawn from FK of ``q`` under ``/{name}/arm``.
     limits : mapping, optional
         ``{'velocity': (N,), 'acceleration': (N,), 'jerk': (N,)}`` (any subset), positive,
-        deg/s^k; drawn as constant +-limit lines next to the matching series.
+        deg/s^k; drawn as constant +-limit lines next to the matching series; and
+        ``'position': (N, 2)``, ``[min, max]`` per joint (deg), drawn as two lines.
     convergence : array_like, shape (iterations,), or mapping of str to such arrays, optional
         Best-so-far objective per iteration, logged at ``/convergence/best`` (or
         ``/convergence/{label}`` per mapping entry) on the ``iteration`` timeline.

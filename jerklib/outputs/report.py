@@ -502,6 +502,10 @@ def _limits(case: Case, result: PlanResult, before) -> tuple[Block, ...]:
     header = ["joint"]
     for _ in KINDS:
         header += ["limit"] + [f"max {name} (% of limit)" for name, _ in evs]
+    ranges = case.limits.position
+    if ranges is not None:  # utilization as in jerklib.evaluation.position_utilization
+        groups += ((f"position ({UNITS['position']})", 1 + len(evs)),)
+        header += ["range"] + [f"min to max {name} (% utilization)" for name, _ in evs]
     rows, marks = [], []
     for j in range(N):
         row, mark = [f"joint {j + 1}"], [""]
@@ -512,6 +516,14 @@ def _limits(case: Case, result: PlanResult, before) -> tuple[Block, ...]:
                 u = float(ev.utilization[k][j])
                 row.append(f"{_f(getattr(ev.metrics, f'max_{k}')[j], 3)} ({_f(100 * u, 1)} %)")
                 mark.append("over" if u > 1 + 1e-9 else ("at" if u >= 0.995 else ""))
+        if ranges is not None:
+            row.append(f"[{ranges[j, 0]:g}, {ranges[j, 1]:g}]")
+            mark.append("")
+            for _, ev in evs:
+                u = float(ev.utilization["position"][j])
+                row.append(f"{_f(ev.min_position[j], 3)} to {_f(ev.max_position[j], 3)} "
+                           f"({_f(100 * u, 1)} %)")
+                mark.append("over" if u > 1 + 1e-9 else ("at" if u >= 0.995 else ""))
         rows.append(tuple(row))
         marks.append(tuple(mark))
     which = ("before (the case's unoptimized timing) and after optimization"
@@ -520,7 +532,10 @@ def _limits(case: Case, result: PlanResult, before) -> tuple[Block, ...]:
         Paragraph(f"Exact maxima of |q'|, |q''| and |q'''| per joint {which}, over the whole "
                   "trajectory (from the roots of the derivative polynomials, not from samples), "
                   "with their ratio to the limit. Cells above 100 % are red, cells from 99.5 % "
-                  "to 100 % (a limit that binds) yellow."),
+                  "to 100 % (a limit that binds) yellow."
+                  + (" Positions: the exact extrema of q (roots of q'); 100 % is q at either "
+                     "end of the range, measured from its centre in half-widths."
+                     if ranges is not None else "")),
         Table(tuple(header), tuple(rows), tuple(marks), groups),
     )
 

@@ -1,0 +1,114 @@
+"""Exact joint position extrema of spline trajectories, batched over candidates.
+
+On each segment q is a quintic, so its extrema lie at the segment ends or at the real roots in
+(0, h) of q', a quartic. The roots are the eigenvalues of the quartic's companion matrix
+(``numpy.linalg.eigvals``, batched), polished by two Newton steps on q'.
+
+Choices:
+
+- The candidates are the segment ends and the real part of every eigenvalue, clipped into the
+  segment: q evaluated at any point of the segment is a value q takes, so a spurious candidate
+  (the real part of a complex root) never overstates an extremum, and no tolerance on the
+  imaginary part can drop a real root. An error delta in a simple root changes the extremum by
+  O(delta^2) only, since q' vanishes there.
+- The quartic is solved in the unit variable u = (t - t_i) / h_i, scaled to its largest
+  coefficient; a leading coefficient below 1e-12 of that (a segment of lower degree) is raised to
+  1e-12, which adds a root far outside [0, 1] and moves the others by O(1e-12) before the Newton
+  steps on the true quartic. A constant segment has only its ends as candidates.
+- The segment ends are the via points themselves (exact), not the polynomial evaluated there.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from jerklib.spline import Interpolator, Trajectory
+
+__all__ = ["position_extrema", "trajectory_position_extrema"]
+
+_LEADING_MIN = 1e-12  # relative size of the quartic's leading coefficient, see the docstring
+_NEWTON_STEPS = 2
+_CHUNK_SEGMENTS = 1 << 16  # quartics solved per eigvals call: memory O(chunk), not O(B n N)
+
+
+def position_extrema(interp: Interpolator, intervals) -> tuple[np.ndarray, np.ndarray]:
+    """Exact minimum and maximum of each joint's position over the whole trajectory.
+
+    Parameters
+    ----------
+    interp : Interpolator
+    intervals : array_like, shape (B, n) or (n,)
+        Validated as by ``Interpolator.coefficients``.
+
+    Returns
+    -------
+    q_min, q_max : ndarray, shape (B, N) (or (N,) for 1-D ``intervals``)
+        Degrees (the via points' unit).
+    """
+    single = np.ndim(intervals) == 1
+    h = interp.check_intervals(intervals)  # (B, n)
+    B, n = h.shape
+    N = interp.n_joints
+    step = max(1, _CHUNK_SEGMENTS // (n * N))
+    lo, hi = np.empty((B, N)), np.empty((B, N))
+    for s in range(0, B, step):
+        c = interp.coefficients(h[s:s + step])  # (6, b, n, N)
+        lo[s:s + step], hi[s:s + step] = _extrema(c, h[s:s + step], interp.via_points)
+    return (lo[0], hi[0]) if single else (lo, hi)
+
+
+def trajectory_position_extrema(traj: Trajectory, via_points) -> tuple[np.ndarray, np.ndarray]:
+    """``position_extrema`` of one ``Trajectory`` through ``via_points`` (shape (n + 1, N)):
+    ``q_min, q_max`` of shape (N,)."""
+    c = traj.coefficients.transpose(1, 0, 2)[:, None]  # (6, 1, n, N)
+    lo, hi = _extrema(c, traj.intervals[None], np.asarray(via_points, dtype=float))
+    return lo[0], hi[0]
+
+
+def _extrema(c: np.ndarray, h: np.ndarray, via_points: np.ndarray):
+    """Extrema from power-basis coefficients ``c`` (6, B, n, N) in t - t_i, intervals ``h``
+    (B, n): ``(q_min, q_max)``, each (B, N)."""
+    cu = c * h[None, :, :, None] ** np.arange(6).reshape(6, 1, 1, 1)  # unit variable u
+    d = cu[1:] * np.arange(1, 6).reshape(5, 1, 1, 1)  # q' * h: d0 + d1 u + ... + d4 u^4
+    u = _quartic_roots_real_part(d)  # (4, B, n, N)
+    np.clip(u, 0.0, 1.0, out=u)
+    with np.errstate(all="ignore"):
+        for _ in range(_NEWTON_STEPS):
+            f = _horner(d, u)
+            df = _horner(d[1:] * np.arange(1, 5).reshape(4, 1, 1, 1), u)
+            nxt = u - f / df
+            u = np.where(np.isfinite(nxt), np.clip(nxt, 0.0, 1.0), u)
+    q = _horner(cu, u)  # (4, B, n, N)
+    ends = np.stack([via_points[:-1], via_points[1:]])[:, None]  # (2, 1, n, N)
+    lo = np.minimum(q.min(axis=0), ends.min(axis=0)).min(axis=1)
+    hi = np.maximum(q.max(axis=0), ends.max(axis=0)).max(axis=1)
+    return lo, hi
+
+
+def _quartic_roots_real_part(d: np.ndarray) -> np.ndarray:
+    """Real parts of the four roots of ``d0 + d1 u + ... + d4 u^4`` (d of shape (5, ...)).
+
+    Shape (4, ...); a constant (all-zero) polynomial gives roots at 0.
+    """
+    shape = d.shape[1:]
+    flat = d.reshape(5, -1)
+    scale = np.abs(flat).max(axis=0)
+    zero = scale == 0
+    a = flat / np.where(zero, 1.0, scale)
+    lead = a[4]
+    small = np.abs(lead) < _LEADING_MIN
+    a = a.copy()
+    a[4] = np.where(small, np.where(lead < 0, -_LEADING_MIN, _LEADING_MIN), lead)
+    a[:, zero] = np.array([0.0, 0, 0, 0, 1])[:, None]  # u^4: roots at 0
+    M = np.zeros((a.shape[1], 4, 4))
+    M[:, 0, :] = -(a[3::-1] / a[4]).T  # first row: -a3/a4, -a2/a4, -a1/a4, -a0/a4
+    M[:, 1, 0] = M[:, 2, 1] = M[:, 3, 2] = 1.0
+    return np.linalg.eigvals(M).real.T.reshape((4, *shape))
+
+
+def _horner(coeffs: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """sum_k coeffs[k] * x**k (ascending coefficients, shape (K, ...)), broadcasting x."""
+    out = np.zeros_like(x) + coeffs[-1]
+    for ck in coeffs[-2::-1]:
+        out = out * x + ck
+    return out
