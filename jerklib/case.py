@@ -464,6 +464,8 @@ def _robot(rob: dict, N: int | None, name: str, where: str) -> Robot:
             )
     try:
         return Robot(name=str(rob.get("name", name)), **cols)
+    except CaseError:
+        raise  # already names the file
     except InputError as exc:
         raise CaseError(f"{where}: {exc}") from None
 
@@ -636,6 +638,8 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
         limits[POSITION] = _numbers(lim[POSITION], f"[limits] {POSITION}", where)
     try:
         limits = Limits(**limits)
+    except CaseError:
+        raise  # already names the file
     except InputError as exc:
         raise CaseError(f"{where}: {exc}") from None
 
@@ -672,6 +676,8 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
             position_penalty=_scalar(obj, "position_penalty", "objective", where,
                                      DEFAULT_POSITION_PENALTY),
         )
+    except CaseError:
+        raise  # already names the file
     except InputError as exc:
         raise CaseError(f"{where}: {exc}") from None
 
@@ -716,6 +722,8 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
             seed=_scalar(opt, "seed", "optimizer", where, 0, int),
             params=params,
         )
+    except CaseError:
+        raise  # already names the file
     except InputError as exc:
         raise CaseError(f"{where}: {exc}") from None
 
@@ -723,6 +731,8 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
         return Case(name=name, via_points=P, boundary=boundary, limits=limits, robot=robot,
                     reference_intervals=ref, objective=objective, optimizer=optimizer,
                     source=where)
+    except CaseError:
+        raise  # already names the file
     except InputError as exc:
         raise CaseError(f"{where}: {exc}") from None
 
