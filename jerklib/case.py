@@ -49,7 +49,7 @@ from jerklib.limits import KINDS, POSITION, UNITS, Limits, as_vector
 from jerklib.spline import Interpolator
 from jerklib.validation import finite_array
 
-__all__ = ["EXAMPLES", "Case", "Limits", "Objective", "OptimizerSettings", "example_case",
+__all__ = ["EXAMPLES", "Case", "Limits", "ObjectiveSettings", "OptimizerSettings", "example_case",
            "load_case", "parse_case", "read_via_points_csv"]
 
 EXAMPLES_DIR = Path(__file__).with_name("examples")
@@ -105,8 +105,10 @@ def check_params(params: Mapping, label: str = "optimizer parameter") -> dict:
 
 
 @dataclass(frozen=True)
-class Objective:
-    """Weights of Eq. (1). ``k_t + k_j == 1``; ``penalty`` = (a1, a2, a3);
+class ObjectiveSettings:
+    """The ``[objective]`` table: the weights of Eq. (1) (the callable is
+    ``jerklib.objective.TimeJerkObjective``, its value ``PlanResult.objective_value``).
+    ``k_t + k_j == 1``; ``penalty`` = (a1, a2, a3);
     ``position_penalty`` = a4 (per degree beyond ``[limits] position``, when given)."""
 
     k_t: float = DEFAULT_K_T
@@ -155,7 +157,7 @@ class Objective:
                 "(jerklib.resources.INTERVAL_BOUNDS_RANGE)"
             )
 
-    def with_k_t(self, k_t: float) -> Objective:
+    def with_k_t(self, k_t: float) -> ObjectiveSettings:
         """The same objective with K_T = ``k_t`` and K_J = 1 - ``k_t``."""
         if isinstance(k_t, bool) or not isinstance(k_t, (int, float, np.floating)) \
                 or not (math.isfinite(k_t) and 0 <= k_t <= 1):
@@ -240,7 +242,7 @@ class Case:
         With N joints.
     reference_intervals : ndarray, shape (n,), or None
         The unoptimized timing, s, positive (the paper: 6 s each).
-    objective : Objective
+    objective : ObjectiveSettings
     optimizer : OptimizerSettings
     source : str
         Where the case came from (a file path), for messages.
@@ -258,7 +260,7 @@ class Case:
     limits: Limits
     robot: Robot | None = None
     reference_intervals: np.ndarray | None = None
-    objective: Objective = field(default_factory=Objective)
+    objective: ObjectiveSettings = field(default_factory=ObjectiveSettings)
     optimizer: OptimizerSettings = field(default_factory=OptimizerSettings)
     source: str = ""
 
@@ -330,8 +332,10 @@ class Case:
             ref = as_vector(ref.tolist(), "[path] reference_intervals", n1 - 1, positive=True)
             _in_range(ref, "[path] reference_intervals", *resources.INTERVAL_BOUNDS_RANGE,
                       "s", "INTERVAL_BOUNDS_RANGE")
-        if not isinstance(self.objective, Objective):
-            raise InputError(f"objective must be an Objective, got {type(self.objective).__name__}")
+        if not isinstance(self.objective, ObjectiveSettings):
+            raise InputError(
+                f"objective must be ObjectiveSettings, got {type(self.objective).__name__}"
+            )
         if not isinstance(self.optimizer, OptimizerSettings):
             raise InputError(
                 f"optimizer must be OptimizerSettings, got {type(self.optimizer).__name__}"
@@ -667,7 +671,7 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
             _numbers(obj["interval_bounds"], "[objective] interval_bounds", where, shape=(2,))
         )
     try:
-        objective = Objective(
+        objective = ObjectiveSettings(
             k_t=k_t,
             k_j=k_j,
             elastic=_scalar(obj, "elastic", "objective", where, DEFAULT_ELASTIC),

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from jerklib.case import Case, Objective
+from jerklib.case import Case, ObjectiveSettings
 from jerklib.positions import position_extrema
 from jerklib.spline import Metrics
 
@@ -56,11 +56,11 @@ class TimeJerkObjective:
     Parameters
     ----------
     case : Case
-    objective : Objective, optional
+    objective : ObjectiveSettings, optional
         Weights; default ``case.objective``.
     """
 
-    def __init__(self, case: Case, objective: Objective | None = None):
+    def __init__(self, case: Case, objective: ObjectiveSettings | None = None):
         self.case = case
         self.weights = objective or case.objective
         self.interpolator = case.interpolator()

@@ -20,7 +20,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from jerklib.case import Case, Objective, OptimizerSettings
+from jerklib.case import Case, ObjectiveSettings, OptimizerSettings
 from jerklib.errors import InfeasibleError, InputError
 from jerklib.evaluation import FEASIBILITY_RTOL, Evaluation, evaluate, feasibility
 from jerklib.limits import POSITION, UNITS
@@ -96,7 +96,7 @@ class PlanResult:
     """
 
     case: Case
-    weights: Objective
+    weights: ObjectiveSettings
     settings: OptimizerSettings
     params: dict
     optimizer: OptimizeResult | None
@@ -178,7 +178,7 @@ class PlanResult:
         return out
 
 
-def _position_message(ev: Evaluation, case: Case, weights: Objective, j: int) -> str:
+def _position_message(ev: Evaluation, case: Case, weights: ObjectiveSettings, j: int) -> str:
     """``PlanResult.infeasibility_message`` for the position limit of joint ``j``."""
     lo, hi = case.limits.position[j]
     q = ev.max_position[j] if ev.max_position[j] - hi >= lo - ev.min_position[j] \

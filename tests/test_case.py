@@ -175,7 +175,7 @@ def test_python_case_valid_and_read_only():
     (dict(reference_intervals=[1, -1]), r"reference_intervals\[1\] must be positive"),
     (dict(reference_intervals=[1, 2, 3]), r"reference_intervals has 3 entries; expected 2"),
     (dict(name=3), r"name must be a string"),
-    (dict(objective="fast"), r"objective must be an Objective"),
+    (dict(objective="fast"), r"objective must be ObjectiveSettings"),
 ])
 def test_python_case_one_clear_line(change, message):
     with pytest.raises(InputError, match=message) as info:

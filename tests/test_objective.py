@@ -5,7 +5,7 @@ import pytest
 from conftest import TABLE8
 
 from jerklib.baselines.spline_family import min_time, reference_optimum
-from jerklib.case import Objective
+from jerklib.case import ObjectiveSettings
 from jerklib.evaluation import feasibility
 from jerklib.objective import TimeJerkObjective
 from jerklib.planning import make_feasible
@@ -32,8 +32,8 @@ def test_terms_follow_eq1(case):
 
 def test_k_t_plus_k_j_must_be_one():
     with pytest.raises(ValueError, match="must equal 1"):
-        Objective(k_t=0.7, k_j=0.4)
-    assert Objective().with_k_t(0.2).k_j == pytest.approx(0.8)
+        ObjectiveSettings(k_t=0.7, k_j=0.4)
+    assert ObjectiveSettings().with_k_t(0.2).k_j == pytest.approx(0.8)
 
 
 def test_reference_optimum_matches_paper_notes(reference):

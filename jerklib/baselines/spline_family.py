@@ -25,7 +25,7 @@ from scipy.optimize import minimize
 
 from jerklib import resources
 from jerklib.baselines.summary import BaselineSummary, ParetoFront
-from jerklib.case import Case, Objective
+from jerklib.case import Case, ObjectiveSettings
 from jerklib.errors import InfeasibleError, InputError
 from jerklib.evaluation import evaluate
 from jerklib.objective import TimeJerkObjective
@@ -121,7 +121,7 @@ def _feasible_within(case: Case, x: np.ndarray, hi: float) -> np.ndarray | None:
     return h if _within(h, hi) else None
 
 
-def _infeasible(case: Case, objective: Objective, candidates) -> InfeasibleError:
+def _infeasible(case: Case, objective: ObjectiveSettings, candidates) -> InfeasibleError:
     """The error for limits that no timing found within the interval bounds meets.
 
     Names the binding limit of the candidate (shape (n,), within the bounds) closest to
@@ -146,7 +146,7 @@ def spline_summary(case: Case, intervals, wall_time_s: float, method: str,
     )
 
 
-def reference_optimum(case: Case, objective: Objective | None = None, starts: int = 6,
+def reference_optimum(case: Case, objective: ObjectiveSettings | None = None, starts: int = 6,
                       seed: int = 0) -> dict:
     """The exact constrained optimum of Eq. (1): multi-start SLSQP, then ``make_feasible``.
 
@@ -182,7 +182,7 @@ def reference_optimum(case: Case, objective: Objective | None = None, starts: in
                           objective=f, starts=starts, converged=converged)
 
 
-def min_time(case: Case, objective: Objective | None = None, starts: int = 4,
+def min_time(case: Case, objective: ObjectiveSettings | None = None, starts: int = 4,
              seed: int = 0) -> dict:
     """The shortest total time with every limit (v, a, j) held, within this spline family and
     ``interval_bounds`` (``InfeasibleError`` as in ``reference_optimum`` when no start ends
@@ -256,7 +256,7 @@ tolerance (in practice to a few ulps); a solution that must be stretched further
 the limits means T is below the minimum time."""
 
 
-def check_duration(case: Case, T, objective: Objective | None = None) -> float:
+def check_duration(case: Case, T, objective: ObjectiveSettings | None = None) -> float:
     """``T`` as a float, or ``InputError`` in one line: not a finite positive number, or
     outside ``interval_bounds`` x n (no timing within the bounds has that total)."""
     if isinstance(T, bool | np.bool_) or not isinstance(T, int | float | np.integer
@@ -273,7 +273,7 @@ def check_duration(case: Case, T, objective: Objective | None = None) -> float:
     return float(T)
 
 
-def plan_duration(case: Case, T: float, objective: Objective | None = None,
+def plan_duration(case: Case, T: float, objective: ObjectiveSettings | None = None,
                   x0=None) -> PlanResult:
     """The minimum-jerk timing with total time ``T``: the Pareto front's point at ``T``.
 
@@ -331,7 +331,7 @@ def plan_duration(case: Case, T: float, objective: Objective | None = None,
     )
 
 
-def min_jerk_at(case: Case, T: float, objective: Objective | None = None,
+def min_jerk_at(case: Case, T: float, objective: ObjectiveSettings | None = None,
                 x0=None) -> BaselineSummary:
     """The Pareto front's point at total time ``T`` as a summary (see ``plan_duration``).
 
@@ -350,7 +350,7 @@ def min_jerk_at(case: Case, T: float, objective: Objective | None = None,
 
 
 def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
-                 objective: Objective | None = None, t_min: float | None = None) -> dict:
+                 objective: ObjectiveSettings | None = None, t_min: float | None = None) -> dict:
     """Time against mean squared jerk: an epsilon-constraint sweep on T with SLSQP.
 
     For each total time T_k from the minimum time to ``t_max`` (default: the reference timing's

@@ -282,7 +282,7 @@ def table10_optimality(case: Case, reference=None, front=None, weights=None) -> 
         ``reference_optimum(case, weights)``.
     front : ParetoFront, optional
         Used when it has a point at Table 10's total time.
-    weights : jerklib.case.Objective, optional
+    weights : jerklib.case.ObjectiveSettings, optional
         Default ``case.objective`` (∂ = 0.3 in the paper's case file).
     """
     from jerklib.objective import TimeJerkObjective
