@@ -33,6 +33,7 @@ from jerklib.evaluation import feasibility
 from jerklib.experiments.config import check_names
 from jerklib.objective import TimeJerkObjective
 from jerklib.optimizers import ALGORITHMS, minimize_runs
+from jerklib.positions import position_extrema
 
 __all__ = ["CompareRecord", "CompareResult", "compare"]
 
@@ -177,7 +178,9 @@ def compare(case: Case, runs: int = 20, algorithms: Sequence[str] | None = None,
         wall = time.perf_counter() - t0
         X = np.array([r.x for r in results])
         F = np.array([r.fun for r in results])
-        ok, _ = feasibility(obj.interpolator.metrics(X), case)
+        positions = position_extrema(obj.interpolator, X) \
+            if case.limits.position is not None else None
+        ok, _ = feasibility(obj.interpolator.metrics(X), case, positions)
         gaps = [relative_gap(f, f_ref) for f in F]
         notes = [note for _, note in gaps if note is not None]
         pct = None if notes else np.array([g for g, _ in gaps])

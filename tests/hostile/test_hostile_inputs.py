@@ -226,6 +226,10 @@ FLAGS = [
     Hostile("duration-25", DURATION + ("25",), case=OK, expect=0,
             files=("result.json", "report.html", "recording.rrd")),
     Hostile("unknown-command", ("explode",), message="invalid choice"),
+    Hostile("compare-position-limits", ("compare", "{case}", "--runs", "2", "--algorithms",
+                                        "pso", "--out", "{out}"),
+            case={"limits.position": [[-180.0, 180.0]] * 6}, expect=0,
+            files=("compare.json",)),
 ]
 
 
