@@ -2,9 +2,11 @@
 
 The entry point imports the command line inside ``main`` so that Ctrl-C or SIGTERM while it
 loads ends as one line and exit status 130 / 143, never a traceback; once the command has
-returned, both signals are ignored for the rest of the interpreter's teardown.
+returned, both signals are ignored and the process ends with the command's exit status at once
+(``os._exit`` after flushing), without the interpreter's teardown.
 """
 
+import os
 import signal
 import sys
 
@@ -14,18 +16,28 @@ def main() -> int:
         raise SystemExit(143)
 
     signal.signal(signal.SIGTERM, terminated)
+    status = 1
     try:
         from jerklib.cli import main as cli_main
 
-        return cli_main()
+        status = cli_main()
     except KeyboardInterrupt:
         print("jerklib: interrupted", file=sys.stderr)
-        return 130
+        status = 130
+    except SystemExit as exc:
+        status = exc.code if isinstance(exc.code, int) else 1
     finally:
-        # The command is over (its files committed or not): a signal during the interpreter's
-        # teardown (native libraries flushing, threads joining) must not kill it with no word.
+        # The command is over, its files committed or not: a signal now must not change the
+        # outcome, and the interpreter's teardown (native libraries, threads) is skipped, so
+        # the exit status is the command's.
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):
+                pass
+    os._exit(status)
 
 
 if __name__ == "__main__":

@@ -57,12 +57,29 @@ class Terminated(BaseException):
     """SIGTERM, raised in the main thread so that every cleanup runs."""
 
 
+class _Signalled(BaseException):
+    """An exception that a signal caused (see ``main``)."""
+
+
+_SIGNALS: list[int] = []  # signals received during this command, newest last
+
+
 def _terminate(signum, frame):
+    _SIGNALS.append(signum)
     raise Terminated()
 
 
+def _interrupt(signum, frame):
+    _SIGNALS.append(signum)
+    raise KeyboardInterrupt()
+
+
 def main(argv: list[str] | None = None) -> int:
+    _SIGNALS.clear()
     previous = signal.signal(signal.SIGTERM, _terminate)
+    previous_int = signal.getsignal(signal.SIGINT)
+    if previous_int is signal.default_int_handler:  # not when SIGINT is ignored (nohup, &)
+        signal.signal(signal.SIGINT, _interrupt)
     try:
         return _main(argv)
     except KeyboardInterrupt:  # before or after the command's own handling
@@ -71,8 +88,19 @@ def main(argv: list[str] | None = None) -> int:
     except Terminated:
         print("jerklib: terminated", file=sys.stderr)
         return EXIT_STATUS["terminated"]
+    except BaseException:
+        # A signal raised inside a C extension's import or callback can come out as another
+        # exception (an ImportError "initialization failed"): it is still that signal.
+        if not _SIGNALS:
+            raise
+        if _SIGNALS[-1] == signal.SIGTERM:
+            print("jerklib: terminated", file=sys.stderr)
+            return EXIT_STATUS["terminated"]
+        print("jerklib: interrupted", file=sys.stderr)
+        return EXIT_STATUS["interrupted"]
     finally:
         signal.signal(signal.SIGTERM, previous)
+        signal.signal(signal.SIGINT, previous_int)
         _quiet_stdout_if_closed()
 
 
@@ -96,7 +124,12 @@ def _main(argv: list[str] | None) -> int:
     prefix = f"jerklib {args.command}"
     args.command_line = shlex.join(["jerklib", *(sys.argv[1:] if argv is None else argv)])
     try:
-        return int(args._run(args) or 0)
+        try:
+            return int(args._run(args) or 0)
+        except Exception:
+            if _SIGNALS:  # a signal that surfaced as another exception: main() reports it
+                raise _Signalled() from None
+            raise
     except argparse.ArgumentTypeError as exc:
         print(f"{prefix}: error: {exc}", file=sys.stderr)
         return EXIT_STATUS["bad input"]
