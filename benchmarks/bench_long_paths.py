@@ -1,0 +1,52 @@
+"""Long paths (issue 10): exact metrics per candidate and IWOA-PSO wall time against the number
+of via points (N = 6 joints, the paper's limits, random smooth paths, seed 0).
+
+Run: ``.venv/bin/python benchmarks/bench_long_paths.py`` (single-threaded BLAS).
+"""
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+import jerklib  # noqa: E402
+from jerklib.memory import keep_freed_memory  # noqa: E402
+
+
+def random_case(via: int, paper: jerklib.Case) -> jerklib.Case:
+    rng = np.random.default_rng(0)
+    steps = rng.normal(0, 8, (via - 1, 6))
+    P = paper.via_points[0] + np.vstack([np.zeros(6), np.cumsum(steps, axis=0)])
+    return jerklib.Case(name=f"{via} via points", via_points=P, boundary={},
+                        limits=paper.limits)
+
+
+def main():
+    keep_freed_memory()
+    paper = jerklib.example_case("paper")
+    print("| via points | metrics, batch 30 (ms) | per candidate per interval (µs) | "
+          "IWOA-PSO 30 × 100 (s) | T (s) | feasible |")
+    print("|---|---|---|---|---|---|")
+    for via in (6, 21, 51, 101, 501):
+        case = random_case(via, paper)
+        interp = case.interpolator()
+        H = np.random.default_rng(1).uniform(0.5, 2.0, (30, via - 1))
+        interp.metrics(H)
+        ts = []
+        for _ in range(7):
+            t0 = time.perf_counter()
+            interp.metrics(H)
+            ts.append(time.perf_counter() - t0)
+        t = float(np.median(ts))
+        t0 = time.perf_counter()
+        result = jerklib.plan(case)
+        wall = time.perf_counter() - t0
+        print(f"| {via} | {1e3 * t:.2f} | {1e6 * t / 30 / (via - 1):.2f} | {wall:.2f} | "
+              f"{result.evaluation.metrics.total_time:.2f} | {result.feasible} |")
+
+
+if __name__ == "__main__":
+    main()
