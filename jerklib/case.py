@@ -518,6 +518,16 @@ def _csv_number(text: str, label: str) -> float:
     return value
 
 
+def _existing_file(path, what: str, expected: str) -> Path:
+    """``path`` as a Path; ``CaseError`` when it is missing or a folder."""
+    path = Path(path)
+    if not path.exists():
+        raise CaseError(f"{path}: no such {what}")
+    if path.is_dir():
+        raise CaseError(f"{path}: is a directory, expected {expected}")
+    return path
+
+
 def read_via_points_csv(path: str | Path) -> np.ndarray:
     """Via points from a CSV file: one row per via point, one column per joint, degrees.
 
@@ -538,11 +548,7 @@ def read_via_points_csv(path: str | Path) -> np.ndarray:
         folder, a file that is not UTF-8 text, no data rows, a field that is not a finite
         number, rows of unequal length, more than ``jerklib.resources.MAX_VIA_POINTS`` rows.
     """
-    path = Path(path)
-    if not path.exists():
-        raise CaseError(f"{path}: no such via points file")
-    if path.is_dir():
-        raise CaseError(f"{path}: is a directory, expected a .csv file of via points")
+    path = _existing_file(path, "via points file", "a .csv file of via points")
     try:
         with path.open(encoding="utf-8-sig", newline="") as fh:
             rows = _csv_rows(fh, path)
@@ -743,12 +749,8 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
 
 def load_case(path: str | Path) -> Case:
     """Read and validate a case file; raises ``CaseError`` with a one-line message."""
-    path = Path(path)
+    path = _existing_file(path, "case file", "a .toml case file")
     where = str(path)
-    if not path.exists():
-        raise CaseError(f"{where}: no such case file")
-    if path.is_dir():
-        raise CaseError(f"{where}: is a directory, expected a .toml case file")
     try:
         with path.open("rb") as fh:
             data = tomllib.load(fh)
