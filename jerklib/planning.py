@@ -27,7 +27,7 @@ from jerklib.limits import POSITION, UNITS
 from jerklib.objective import TimeJerkObjective
 from jerklib.optimizers import OptimizeResult, get, minimize
 
-__all__ = ["PlanResult", "make_feasible", "plan", "settings_with"]
+__all__ = ["PlanResult", "make_feasible", "percent", "plan", "settings_with"]
 
 
 
@@ -136,13 +136,13 @@ class PlanResult:
             return (
                 f"no timing of total time {T:.6g} s meets the limits (it is below the minimum "
                 f"time): the closest found exceeds the {kind} limit of joint {j + 1} by "
-                f"{_percent(u - 1)} ({value:.4g} > {limit:g} {UNITS[kind]}); ask for a longer "
+                f"{percent(u - 1)} ({value:.4g} > {limit:g} {UNITS[kind]}); ask for a longer "
                 "duration or relax the limits"
             )
         return (
             f"the limits cannot be met within interval_bounds [{lo:g}, {hi:g}] s: the best "
             f"found (T = {m.total_time:.4g} s) exceeds the {kind} limit of joint {j + 1} by "
-            f"{_percent(u - 1)} ({value:.4g} > {limit:g} {UNITS[kind]}); widen "
+            f"{percent(u - 1)} ({value:.4g} > {limit:g} {UNITS[kind]}); widen "
             f"[objective] interval_bounds or relax the limits"
         )
 
@@ -193,7 +193,7 @@ def _position_message(ev: Evaluation, case: Case, weights: ObjectiveSettings, j:
     )
 
 
-def _percent(x: float) -> str:
+def percent(x: float) -> str:
     """A ratio as a percentage of readable length (e-notation from 1e4 %)."""
     return f"{100 * x:.1f}%" if abs(x) < 100 else f"{100 * x:.3g}%"
 

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from jerklib.spline import Interpolator, Trajectory
+from jerklib.spline import Interpolator, Trajectory, _horner
 
 __all__ = ["position_extrema", "trajectory_position_extrema"]
 
@@ -104,11 +104,3 @@ def _quartic_roots_real_part(d: np.ndarray) -> np.ndarray:
     M[:, 0, :] = -(a[3::-1] / a[4]).T  # first row: -a3/a4, -a2/a4, -a1/a4, -a0/a4
     M[:, 1, 0] = M[:, 2, 1] = M[:, 3, 2] = 1.0
     return np.linalg.eigvals(M).real.T.reshape((4, *shape))
-
-
-def _horner(coeffs: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """sum_k coeffs[k] * x**k (ascending coefficients, shape (K, ...)), broadcasting x."""
-    out = np.zeros_like(x) + coeffs[-1]
-    for ck in coeffs[-2::-1]:
-        out = out * x + ck
-    return out

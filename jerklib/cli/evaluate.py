@@ -8,6 +8,7 @@ from jerklib.cli import args as types
 from jerklib.errors import InputError
 from jerklib.evaluation import evaluate, write_trajectory_csv
 from jerklib.outputs.files import OutputSet
+from jerklib.planning import percent
 
 
 def parse_intervals(text: str, n: int) -> list[float]:
@@ -57,12 +58,7 @@ def run(args) -> int:
     status = "feasible" if ev.feasible else "INFEASIBLE"
     kind, j, u = ev.binding()
     print(
-        f"T = {result['total_time']:.4g} s, {status}; highest utilization {_percent(u)} "
+        f"T = {result['total_time']:.4g} s, {status}; highest utilization {percent(u)} "
         f"({kind}, joint {j + 1}); wrote {args.out}/result.json and trajectory.csv"
     )
     return 0
-
-
-def _percent(u: float) -> str:
-    """A utilization as a percentage of readable length (1e6 % and beyond in e-notation)."""
-    return f"{100 * u:.1f}%" if u < 1e4 else f"{100 * u:.3g}%"
