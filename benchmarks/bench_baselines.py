@@ -28,7 +28,7 @@ def bench(fn, case, repeats):
         start = time.perf_counter()
         result = fn(case)
         whole.append(time.perf_counter() - start)
-        solver.append(result.summary["wall_time"])
+        solver.append(result.wall_time_s)
     return result, statistics.median(solver), statistics.median(whole)
 
 
@@ -42,13 +42,11 @@ def main():
     print("| baseline | duration (s) | solver (ms) | whole call (ms) | notes |")
     print("|---|---:|---:|---:|---|")
     res, solver, whole = bench(toppra_baseline, case, args.repeats)
-    s = res.summary
-    print(f"| TOPP-RA | {s['duration']:.3f} | {solver * 1e3:.1f} | {whole * 1e3:.1f} | "
-          f"{s['grid_size']} grid points |")
+    print(f"| TOPP-RA | {res.total_time:.3f} | {solver * 1e3:.1f} | {whole * 1e3:.1f} | "
+          f"{res.details['grid_size']} grid points |")
     res, solver, whole = bench(ruckig_baseline, case, args.repeats)
-    s = res.summary
-    print(f"| Ruckig | {s['duration']:.3f} | {solver * 1e3:.2f} | {whole * 1e3:.1f} | "
-          f"{len(s['segment_durations'])} stop-to-stop segments |")
+    print(f"| Ruckig | {res.total_time:.3f} | {solver * 1e3:.2f} | {whole * 1e3:.1f} | "
+          f"{len(res.details['segment_durations'])} stop-to-stop segments |")
 
 
 if __name__ == "__main__":

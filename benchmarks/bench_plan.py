@@ -44,8 +44,8 @@ def main():
             walls.append(time.perf_counter() - t0)
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, python "
           f"{platform.python_version()}, numpy {np.__version__}")
-    print(f"exact optimum (SLSQP, {ref['starts']} starts): f = {ref['objective']:.6f}, "
-          f"T = {ref['total_time']:.4f} s, {ref['wall_time_s']:.3f} s")
+    print(f"exact optimum (SLSQP, {ref.details['starts']} starts): f = {ref.objective:.6f}, "
+          f"T = {ref.total_time:.4f} s, {ref.wall_time_s:.3f} s")
     print(f"IWOA-PSO 30 x 100 optimizer time: median {np.median(times):.4f} s "
           f"(min {min(times):.4f}, max {max(times):.4f}) over 20 seeds")
     print(f"gap to the exact optimum: median {np.median(gaps):.2e} %, max {max(gaps):.2e} %, "
