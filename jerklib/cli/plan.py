@@ -16,6 +16,7 @@ otherwise). A baseline that fails is recorded in baselines.json with its error
 from __future__ import annotations
 
 import os
+import shlex
 import sys
 from pathlib import Path
 
@@ -33,9 +34,10 @@ def _rerun_command() -> str:
     if not exe.exists():
         return "rerun"
     try:
-        return os.path.relpath(exe)
+        rel = os.path.relpath(exe)
     except ValueError:  # another drive (Windows)
-        return str(exe)
+        return shlex.quote(str(exe))
+    return shlex.quote(rel if os.sep in rel else os.path.join(os.curdir, rel))  # typed as is
 
 
 def add_arguments(p) -> None:
@@ -118,6 +120,6 @@ def run(args) -> int:
         print(f"jerklib plan: warning: baseline {key} failed ({reason}); recorded in "
               "baselines.json", file=sys.stderr)
     print(f"wrote {', '.join(files)} to {args.out}/")
-    print(f"open: {_rerun_command()} {args.out}/recording.rrd   and   {args.out}/report.html in "
-          "a browser")
+    print(f"open: {_rerun_command()} {shlex.quote(f'{args.out}/recording.rrd')}   and   "
+          f"{args.out}/report.html in a browser")
     return 0
