@@ -70,6 +70,21 @@ DEFAULT_ITERATIONS = 100
 # has such a parameter. ``crossover`` in a case file is the optimizer's ``P_c``.
 SECTION_IVB_PARAMS = {"P_c": 0.4, "k": 0.4}
 PARAM_ALIASES = {"crossover": "P_c"}
+GRADIENT_ALGORITHMS = ("slsqp",)
+"""Algorithms that are not metaheuristics: ``slsqp`` is multi-start SLSQP with exact gradients
+on the constrained problem (``jerklib.planning.plan_slsqp``); population, iterations and
+algorithm parameters do not apply to it."""
+
+
+def check_algorithm(name) -> str:
+    """``name`` if it is a metaheuristic of ``jerklib.optimizers`` or in
+    ``GRADIENT_ALGORITHMS``; else ``InputError`` listing the valid names."""
+    from jerklib.optimizers import ALGORITHMS
+
+    if isinstance(name, str) and (name in ALGORITHMS or name in GRADIENT_ALGORITHMS):
+        return name
+    raise InputError(f"unknown algorithm {name!r}; valid: "
+                     f"{', '.join([*ALGORITHMS, *GRADIENT_ALGORITHMS])}")
 WEIGHT_MAX = 1e12  # the largest elastic coefficient and penalty weight accepted
 
 
@@ -185,16 +200,16 @@ class OptimizerSettings:
         """Parameters for ``algorithm`` (default: ours): Section IV.B defaults, then the user's."""
         from jerklib.optimizers import get
 
+        if (algorithm or self.algorithm) in GRADIENT_ALGORITHMS:
+            return {}
         defaults = get(algorithm or self.algorithm).defaults
         merged = {**SECTION_IVB_PARAMS, **self.params}
         return {k: v for k, v in merged.items() if k in defaults}
 
     def __post_init__(self):
-        from jerklib.optimizers import get
-
         if not isinstance(self.algorithm, str):
             raise InputError(f"optimizer.algorithm must be a string, got {self.algorithm!r}")
-        get(self.algorithm)  # exact registry name, else the list of valid ones
+        check_algorithm(self.algorithm)  # exact registry name, else the list of valid ones
         for name, low, cap in (("population", 2, "MAX_POPULATION"),
                                ("iterations", 1, "MAX_ITERATIONS"),
                                ("seed", 0, "MAX_SEED")):
@@ -719,10 +734,11 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
                     cls.check_param(param, value, f"[optimizer] {key}")
                 except InputError as exc:
                     raise CaseError(f"{where}: {exc}") from None
-    if isinstance(opt.get("algorithm"), str) and opt["algorithm"] not in ALGORITHMS:
+    if isinstance(opt.get("algorithm"), str) and opt["algorithm"] not in ALGORITHMS \
+            and opt["algorithm"] not in GRADIENT_ALGORITHMS:
         raise CaseError(
             f"{where}: [optimizer] algorithm {opt['algorithm']!r} is unknown; valid: "
-            f"{', '.join(ALGORITHMS)}"
+            f"{', '.join([*ALGORITHMS, *GRADIENT_ALGORITHMS])}"
         )
     try:
         optimizer = OptimizerSettings(

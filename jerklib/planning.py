@@ -1,7 +1,11 @@
-"""Planning: optimise the interval times of a case for Eq. (1) with a metaheuristic.
+"""Planning: optimise the interval times of a case for Eq. (1).
 
-``plan`` runs the chosen optimizer (``jerklib.minimize``) on ``TimeJerkObjective`` within the
-interval bounds, then guarantees the returned trajectory satisfies every limit under the exact
+``plan`` runs the chosen metaheuristic (``jerklib.minimize``) on ``TimeJerkObjective`` within
+the interval bounds, or, for ``algorithm = "slsqp"``, multi-start SLSQP with exact gradients on
+the constrained problem (``plan_slsqp``: Eq. (1)'s time and jerk terms, the limits as
+constraints, ``jerklib.constrained``). ``plan(case, polish=True)`` then polishes the
+metaheuristic's best point by the same local solver and reports both (``PlanResult.polish``).
+It guarantees the returned trajectory satisfies every limit under the exact
 check: if the best point found exceeds a limit (a penalty trade-off, or an unconverged run),
 it is stretched uniformly in time (``make_feasible``), which is reported as
 ``repair_scale``. If even that leaves the bounds, the limits cannot be met within
@@ -20,14 +24,22 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from jerklib.case import Case, ObjectiveSettings, OptimizerSettings
+from jerklib.case import (
+    GRADIENT_ALGORITHMS,
+    Case,
+    ObjectiveSettings,
+    OptimizerSettings,
+    check_algorithm,
+)
 from jerklib.errors import InfeasibleError, InputError
 from jerklib.evaluation import FEASIBILITY_RTOL, Evaluation, evaluate, feasibility
 from jerklib.limits import POSITION, UNITS
 from jerklib.objective import TimeJerkObjective
-from jerklib.optimizers import OptimizeResult, get, minimize
+from jerklib.optimizers import OptimizeResult, minimize
 
-__all__ = ["PlanResult", "make_feasible", "percent", "plan", "settings_with"]
+__all__ = ["PlanResult", "make_feasible", "percent", "plan", "plan_slsqp", "settings_with"]
+
+SLSQP = "slsqp"
 
 
 
@@ -92,7 +104,16 @@ class PlanResult:
 
     Also the outcome of ``jerklib.baselines.spline_family.plan_duration`` (the minimum-jerk
     timing of a requested total time): then ``optimizer`` is None (no metaheuristic ran) and
-    ``requested_duration`` is that time, s.
+    ``requested_duration`` is that time, s. For ``plan_slsqp`` ``optimizer`` is an
+    ``OptimizeResult`` with ``algorithm`` "slsqp": ``x`` and ``fun`` are the best start's
+    point and Eq. (1) value, ``history`` the best Eq. (1) value (penalty included) after each
+    SLSQP iteration over all starts in turn, ``nfev`` the evaluations (each with the exact
+    gradient), ``nit`` the iterations, ``params`` ``{"starts", "converged"}``.
+
+    ``polish`` (``plan(case, polish=True)``): ``{"before": ..., "after": ..., "iterations",
+    "improved"}``, where before and after hold ``objective`` (Eq. (1), penalty included),
+    ``total_time`` and ``intervals`` of the metaheuristic's (repaired) result and of SLSQP
+    from it; the result is the after point when it is better, else the before point.
     """
 
     case: Case
@@ -107,6 +128,7 @@ class PlanResult:
     within_bounds: bool
     wall_time_s: float
     requested_duration: float | None = None
+    polish: dict | None = None
 
     DURATION_ALGORITHM = "min-jerk-at-duration"
 
@@ -175,6 +197,8 @@ class PlanResult:
             "repair_scale": self.repair_scale,
             "convergence": self.optimizer.history.tolist(),
         })
+        if self.polish is not None:
+            out["polish"] = self.polish
         return out
 
 
@@ -224,7 +248,7 @@ def settings_with(case: Case, *, algorithm=None, seed=None, population=None, ite
         changes["params"] = {**opt.params,
                              **{aliases.get(k, k): float(v) for k, v in params.items()}}
     if "algorithm" in changes:
-        get(changes["algorithm"])  # unknown name: clear error listing the valid ones
+        check_algorithm(changes["algorithm"])  # unknown name: error listing the valid ones
     if changes:
         opt = replace(opt, **changes)
     if k_t is not None:
@@ -234,34 +258,119 @@ def settings_with(case: Case, *, algorithm=None, seed=None, population=None, ite
     return replace(case, optimizer=opt, objective=obj)
 
 
-def plan(case: Case, callback=None) -> PlanResult:
+def _result(case: Case, weights: ObjectiveSettings, res: OptimizeResult, params: dict,
+            wall: float, polish: dict | None = None, h=None) -> PlanResult:
+    """The ``PlanResult`` of the optimizer's best point ``res.x`` (or of ``h``), repaired by
+    ``make_feasible`` where that stays within the bounds."""
+    obj = TimeJerkObjective(case, weights)
+    x = res.x if h is None else h
+    try:
+        h, scale = make_feasible(case, x)
+        within = bool(np.all(h <= obj.upper * (1 + 1e-12)))
+    except InfeasibleError:  # stretching cannot help (boundary states): report, don't raise
+        within = False
+    if not within:
+        h, scale = np.array(x, dtype=float), 1.0
+    t = obj.terms(h[None])
+    terms = {"time": float(t.time[0]), "jerk": float(t.jerk[0]), "penalty": float(t.penalty[0])}
+    return PlanResult(
+        case=case, weights=obj.weights, settings=case.optimizer, params=params, optimizer=res,
+        evaluation=evaluate(case, h), objective_value=float(t.total[0]), terms=terms,
+        repair_scale=scale, within_bounds=within, wall_time_s=wall, polish=polish,
+    )
+
+
+def plan_slsqp(case: Case, objective: ObjectiveSettings | None = None,
+               starts: int | None = None, seed: int | None = None) -> PlanResult:
+    """The constrained optimum of Eq. (1) by multi-start SLSQP with exact gradients.
+
+    Minimizes Eq. (1)'s time and jerk terms subject to every limit (per segment, joint and
+    kind, and ``[limits] position``) and ``interval_bounds`` (``jerklib.constrained``), from
+    ``starts`` points (default ``jerklib.constrained.default_starts(n)``: the case's
+    reference timing when it has one, uniform intervals, then uniform random draws seeded by
+    ``seed``, default the case's ``[optimizer] seed``). The best feasible end point wins; it is
+    made exactly feasible by ``make_feasible`` (a stretch of about 1e-9 at most). When no
+    start ends feasible, the result is marked infeasible and names the binding limit of the
+    end point closest to feasible, as ``plan`` does.
+
+    Returns
+    -------
+    PlanResult
+        ``optimizer.algorithm`` "slsqp"; see ``PlanResult``.
+    """
+    from jerklib import constrained
+
+    weights = objective or case.objective
+    count = starts or constrained.default_starts(case.n_intervals)
+    seed = case.optimizer.seed if seed is None else seed
+    t0 = time.perf_counter()
+    problem = constrained.ConstrainedProblem(case, weights, cost="eq1")
+    eq1 = TimeJerkObjective(case, weights)
+    history: list[float] = []
+    results = []
+    for x0 in constrained.starts(case, weights, count, np.random.default_rng(seed)):
+        r = constrained.solve(problem, x0)
+        results.append(r)
+        best = history[-1] if history else np.inf
+        for f in (eq1(r.iterates) if len(r.iterates) else ()):
+            best = min(best, float(f))
+            history.append(best)
+    feasible = [r for r in results if r.feasible]
+    best = min(feasible, key=lambda r: r.fun) if feasible \
+        else min(results, key=lambda r: r.max_utilization)
+    res = OptimizeResult(x=best.x.copy(), fun=float(eq1(best.x[None])[0]),
+                         history=np.asarray(history), nfev=problem.nfev, algorithm=SLSQP,
+                         seed=seed, nit=sum(r.nit for r in results),
+                         params={"starts": count,
+                                 "converged": sum(r.success for r in results)})
+    return _result(case, weights, res, {}, time.perf_counter() - t0)
+
+
+def plan(case: Case, callback=None, polish: bool = False) -> PlanResult:
     """Optimise ``case``'s interval times with its ``[optimizer]`` settings.
 
     ``callback(iteration, best)`` is passed to ``jerklib.optimizers.minimize`` (progress
-    display; the result is the same with or without it).
+    display; the result is the same with or without it). ``algorithm = "slsqp"`` runs
+    ``plan_slsqp`` instead (no callback). ``polish`` runs SLSQP with exact gradients from the
+    metaheuristic's result and keeps the better of the two (``PlanResult.polish``).
     """
     settings = case.optimizer
+    if settings.algorithm in GRADIENT_ALGORITHMS:
+        if polish:
+            raise InputError("polish refines a metaheuristic's result; algorithm 'slsqp' is "
+                             "already the local solver")
+        return plan_slsqp(case)
     params = settings.algorithm_params()
     obj = TimeJerkObjective(case)
     t0 = time.perf_counter()
     res = minimize(obj, obj.lower, obj.upper, algorithm=settings.algorithm,
                    pop=settings.population, iters=settings.iterations, seed=settings.seed,
                    callback=callback, **params)
-    wall = time.perf_counter() - t0
     if not np.isfinite(res.fun):
         raise InputError("the objective was not finite anywhere the optimizer looked (check the "
                          "case's limits and interval_bounds)")
-    try:
-        h, scale = make_feasible(case, res.x)
-        within = bool(np.all(h <= obj.upper * (1 + 1e-12)))
-    except InfeasibleError:  # stretching cannot help (boundary states): report, don't raise
-        within = False
-    if not within:
-        h, scale = res.x.copy(), 1.0
-    t = obj.terms(h[None])
-    terms = {"time": float(t.time[0]), "jerk": float(t.jerk[0]), "penalty": float(t.penalty[0])}
-    return PlanResult(
-        case=case, weights=obj.weights, settings=settings, params=params, optimizer=res,
-        evaluation=evaluate(case, h), objective_value=float(t.total[0]), terms=terms,
-        repair_scale=scale, within_bounds=within, wall_time_s=wall,
-    )
+    result = _result(case, obj.weights, res, params, time.perf_counter() - t0)
+    if not polish:
+        return result
+    return _polished(case, result, t0)
+
+
+def _polished(case: Case, before: PlanResult, t0: float) -> PlanResult:
+    """``before`` polished by SLSQP with exact gradients (``plan(polish=True)``)."""
+    from jerklib import constrained
+
+    problem = constrained.ConstrainedProblem(case, before.weights, cost="eq1")
+    r = constrained.solve(problem, before.evaluation.intervals)
+    after = _result(case, before.weights, before.optimizer, before.params, 0.0, h=r.x)
+    improved = after.feasible and (not before.feasible
+                                   or after.objective_value < before.objective_value)
+
+    def point(p: PlanResult) -> dict:
+        return {"objective": p.objective_value, "total_time": float(p.evaluation.metrics
+                                                                    .total_time),
+                "intervals": p.evaluation.intervals.tolist(), "feasible": p.feasible}
+
+    info = {"before": point(before), "after": point(after), "iterations": int(r.nit),
+            "improved": bool(improved)}
+    chosen = after if improved else before
+    return replace(chosen, wall_time_s=time.perf_counter() - t0, polish=info)

@@ -24,7 +24,8 @@ import numpy as np
 
 from jerklib.spline import Interpolator, Trajectory, _horner
 
-__all__ = ["position_extrema", "trajectory_position_extrema"]
+__all__ = ["position_extrema", "segment_position_extrema_gradients",
+           "trajectory_position_extrema"]
 
 _LEADING_MIN = 1e-12  # relative size of the quartic's leading coefficient, see the docstring
 _NEWTON_STEPS = 2
@@ -65,10 +66,9 @@ def trajectory_position_extrema(traj: Trajectory, via_points) -> tuple[np.ndarra
     return lo[0], hi[0]
 
 
-def _extrema(c: np.ndarray, h: np.ndarray, via_points: np.ndarray):
-    """Extrema from power-basis coefficients ``c`` (6, B, n, N) in t - t_i, intervals ``h``
-    (B, n): ``(q_min, q_max)``, each (B, N)."""
-    cu = c * h[None, :, :, None] ** np.arange(6).reshape(6, 1, 1, 1)  # unit variable u
+def _candidates(cu: np.ndarray) -> np.ndarray:
+    """Interior candidates u in [0, 1] of each segment's position extrema, shape (4, B, n, N),
+    from unit-variable coefficients ``cu`` (6, B, n, N)."""
     d = cu[1:] * np.arange(1, 6).reshape(5, 1, 1, 1)  # q' * h: d0 + d1 u + ... + d4 u^4
     u = _quartic_roots_real_part(d)  # (4, B, n, N)
     np.clip(u, 0.0, 1.0, out=u)
@@ -78,11 +78,63 @@ def _extrema(c: np.ndarray, h: np.ndarray, via_points: np.ndarray):
             df = _horner(d[1:] * np.arange(1, 5).reshape(4, 1, 1, 1), u)
             nxt = u - f / df
             u = np.where(np.isfinite(nxt), np.clip(nxt, 0.0, 1.0), u)
-    q = _horner(cu, u)  # (4, B, n, N)
+    return u
+
+
+def _extrema(c: np.ndarray, h: np.ndarray, via_points: np.ndarray):
+    """Extrema from power-basis coefficients ``c`` (6, B, n, N) in t - t_i, intervals ``h``
+    (B, n): ``(q_min, q_max)``, each (B, N)."""
+    cu = c * h[None, :, :, None] ** np.arange(6).reshape(6, 1, 1, 1)  # unit variable u
+    q = _horner(cu, _candidates(cu))  # (4, B, n, N)
     ends = np.stack([via_points[:-1], via_points[1:]])[:, None]  # (2, 1, n, N)
     lo = np.minimum(q.min(axis=0), ends.min(axis=0)).min(axis=1)
     hi = np.maximum(q.max(axis=0), ends.max(axis=0)).max(axis=1)
     return lo, hi
+
+
+def segment_position_extrema_gradients(interp: Interpolator, intervals):
+    """Each segment's exact position extrema and their derivatives with respect to the
+    intervals, for one timing.
+
+    The extremum of q over segment i is at a segment end (a via point: fixed, derivative 0) or
+    at an interior root s* of q'; there its derivative is the partial derivative of q at the
+    fixed point (the envelope theorem), from ``Interpolator.coefficient_gradients``. Where the
+    extremum is attained at two points at once, the derivative is that of one of them.
+
+    Parameters
+    ----------
+    interp : Interpolator
+    intervals : array_like, shape (n,)
+
+    Returns
+    -------
+    q_min, q_max : ndarray, shape (n, N)
+        Per segment, degrees.
+    d_min, d_max : ndarray, shape (n, N, n)
+        ``[i, j, l]``: d/dh_l of segment i's minimum (maximum) of q_j, deg/s.
+    """
+    h = interp.check_intervals(intervals)  # (1, n)
+    c, dc = interp.coefficient_gradients(h[0])  # (6, n, N), (6, n, N, n)
+    hi_ = h[0][:, None]
+    cu = c * hi_ ** np.arange(6).reshape(6, 1, 1)
+    u = _candidates(cu[:, None])[:, 0]  # (4, n, N)
+    P = interp.via_points
+    u = np.concatenate([u, np.zeros((1, *u.shape[1:])), np.ones((1, *u.shape[1:]))])
+    q = _horner(cu, u)  # (6, n, N)
+    q[4], q[5] = P[:-1], P[1:]  # the ends are the via points, exactly
+    s = u * hi_  # (6, n, N) time from the segment's start
+    k = np.arange(6)
+    spow = s[..., None] ** k  # (6, n, N, 6)
+    dq = np.einsum("kijl,cijk->cijl", dc, spow)  # (6, n, N, n) at the fixed time s
+    slope = np.einsum("kij,cijk->cij", c[1:] * k[1:, None, None], spow[..., :-1])
+    diag = np.einsum("ciji->cij", dq)  # view: the point moves with its own interval
+    diag += u * slope
+    dq[4:] = 0.0
+    out = []
+    for pick in (q.argmin(axis=0), q.argmax(axis=0)):
+        out.append(np.take_along_axis(q, pick[None], axis=0)[0])
+        out.append(np.take_along_axis(dq, pick[None, ..., None], axis=0)[0])
+    return out[0], out[2], out[1], out[3]
 
 
 def _quartic_roots_real_part(d: np.ndarray) -> np.ndarray:

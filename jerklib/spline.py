@@ -35,6 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.interpolate import PPoly
+from scipy.linalg import solve_banded
 
 from jerklib import resources
 from jerklib.errors import InputError
@@ -592,6 +593,9 @@ class Interpolator:
         m = n - 1
         N = self.n_joints
         iL, iR = 1 / hT[:-1], 1 / hT[1:]  # (m, B)
+        if B == 1:  # one candidate (the gradient planners): LAPACK's banded solver
+            rj, rs = self._rhs(iL, iR)
+            return _banded_solve(hT[:, 0], rj[..., 0], rs[..., 0])
         iL2, iR2 = iL * iL, iR * iR
         iL3, iR3 = iL2 * iL, iR2 * iR
         # Rows: jerk (j) and snap (s); columns: v and a of nodes i-1 (L), i (D), i+1 (U).
@@ -1125,6 +1129,8 @@ def _block_tridiagonal_solve(hT: np.ndarray, rj: np.ndarray, rs: np.ndarray):
     rs (m, K, B) for the jerk and snap rows; returns v and a, each (m, K, B).
     """
     m = hT.shape[0] - 1
+    if hT.shape[1] == 1:
+        return _banded_solve(hT[:, 0], rj[..., 0], rs[..., 0])
     iL, iR = 1 / hT[:-1], 1 / hT[1:]
     iL2, iR2 = iL * iL, iR * iR
     iL3, iR3 = iL2 * iL, iR2 * iR
@@ -1159,3 +1165,28 @@ def _block_tridiagonal_solve(hT: np.ndarray, rj: np.ndarray, rs: np.ndarray):
         v[i] = p * bj + q * bs
         a[i] = s_ * bj + t * bs
     return v, a
+
+
+def _banded_solve(h: np.ndarray, rj: np.ndarray, rs: np.ndarray):
+    """The interior system K(h) x = (rj, rs) of one timing by LAPACK's banded LU (gbsv).
+
+    Unknowns ordered (v_1, a_1, v_2, a_2, ...): the 2x2 blocks of ``_solve_blocks`` make a band
+    of 3 sub- and 3 super-diagonals. h (n,), rj and rs (m, K); returns v and a, each
+    (m, K, 1) (the batch axis of ``_solve_blocks``).
+    """
+    m = h.size - 1
+    iL, iR = 1 / h[:-1], 1 / h[1:]
+    iL2, iR2 = iL * iL, iR * iR
+    iL3, iR3 = iL2 * iL, iR2 * iR
+    ab = np.zeros((7, 2 * m))  # ab[3 + row - col, col] = K[row, col]
+    j, s_ = 2 * np.arange(m), 2 * np.arange(m) + 1  # the jerk and snap rows of node i
+    ab[3, j], ab[2, j + 1] = 36 * (iR2 - iL2), 9 * (iL + iR)
+    ab[4, j], ab[3, s_] = -192 * (iL3 + iR3), 36 * (iL2 - iR2)
+    ab[5, j[1:] - 2], ab[4, j[1:] - 1] = -24 * iL2[1:], -3 * iL[1:]
+    ab[6, j[1:] - 2], ab[5, j[1:] - 1] = -168 * iL3[1:], -24 * iL2[1:]
+    ab[1, j[:-1] + 2], ab[0, j[:-1] + 3] = 24 * iR2[:-1], -3 * iR[:-1]
+    ab[2, j[:-1] + 2], ab[1, j[:-1] + 3] = -168 * iR3[:-1], 24 * iR2[:-1]
+    b = np.empty((2 * m,) + rj.shape[1:])
+    b[0::2], b[1::2] = rj, rs
+    x = solve_banded((3, 3), ab, b, overwrite_ab=True, overwrite_b=True, check_finite=False)
+    return x[0::2, ..., None], x[1::2, ..., None]

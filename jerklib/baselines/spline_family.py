@@ -1,15 +1,16 @@
 """Deterministic baselines inside the spline family: the exact optimum of Eq. (1), the minimum
-time, and the time-jerk Pareto front (scipy.optimize SLSQP on the exact maxima).
+time, and the time-jerk Pareto front (SLSQP with exact gradients, ``jerklib.constrained``).
 
 The objective of Eq. (1) is smooth in the intervals away from switches of the arg-max, and the
-problem has only n variables, so a gradient method with the exact maxima as inequality
-constraints (``1 - max/limit >= 0`` per joint and kind) finds its optimum in about a second.
-Gradients are central differences, all evaluated in one batched call. Every solution is made
-exactly feasible afterwards by ``make_feasible`` (uniform time scaling), so the figures reported
-come from trajectories that satisfy every limit under the exact check, and every reported
-timing lies within ``interval_bounds``: when no start ends there feasible, the limits cannot be
-met within the bounds (as far as SLSQP can tell) and ``InfeasibleError`` names the binding limit
-in the words of ``jerklib.planning.PlanResult.infeasibility_message``, as ``jerklib plan`` does.
+problem has only n variables, so a gradient method with the exact per-segment maxima (and
+position extrema) as inequality constraints finds its optimum quickly. Gradients and
+constraint Jacobians are exact (implicit differentiation through the spline's system). Every
+solution is made exactly feasible afterwards by ``make_feasible`` (uniform time scaling), so the
+figures reported come from trajectories that satisfy every limit under the exact check, and
+every reported timing lies within ``interval_bounds``: when no start ends there feasible, the
+limits cannot be met within the bounds (as far as SLSQP can tell) and ``InfeasibleError`` names
+the binding limit in the words of ``jerklib.planning.PlanResult.infeasibility_message``, as
+``jerklib plan`` does.
 
 TOPP-RA and Ruckig, which leave the spline family, are in ``jerklib.baselines.external``.
 """
@@ -17,93 +18,31 @@ TOPP-RA and Ruckig, which leave the spline family, are in ``jerklib.baselines.ex
 from __future__ import annotations
 
 import time
-import warnings
 from types import SimpleNamespace
 
 import numpy as np
-from scipy.optimize import minimize
 
-from jerklib import resources
+from jerklib import constrained
 from jerklib.baselines.summary import BaselineSummary, ParetoFront
 from jerklib.case import Case, ObjectiveSettings
+from jerklib.constrained import ConstrainedProblem, solve
 from jerklib.errors import InfeasibleError, InputError
 from jerklib.evaluation import evaluate
 from jerklib.objective import TimeJerkObjective
-from jerklib.planning import PlanResult, make_feasible
+from jerklib.planning import PlanResult, make_feasible, plan_slsqp
 
 __all__ = ["METHODS", "check_duration", "min_jerk_at", "min_time", "pareto_front",
            "plan_duration", "reference_optimum", "spline_summary"]
 
 METHODS = {
-    "reference_optimum": "exact optimum of Eq. (1): multi-start SLSQP, exact maxima as "
-                         "constraints",
-    "min_time": "minimum total time in the quintic B-spline family: SLSQP, every limit held",
+    "reference_optimum": "exact optimum of Eq. (1): multi-start SLSQP, exact gradients, exact "
+                         "maxima as constraints",
+    "min_time": "minimum total time in the quintic B-spline family: SLSQP, exact gradients, "
+                "every limit held",
     "paper_table10": "the paper's printed Table 10 intervals, evaluated exactly",
-    "min_jerk_at": "minimum mean squared jerk at the requested total time: SLSQP, every limit "
-                   "held",
+    "min_jerk_at": "minimum mean squared jerk at the requested total time: SLSQP, exact "
+                   "gradients, every limit held",
 }
-
-
-class _Batched:
-    """Cost and constraints with central-difference gradients from one batched evaluation."""
-
-    def __init__(self, obj: TimeJerkObjective, cost):
-        self.obj = obj
-        self.cost = cost  # (terms, H) -> (B,)
-        self.limits = obj.case.limits.stacked().ravel()
-        self._x = None
-
-    def _eval(self, x):
-        if self._x is not None and np.array_equal(x, self._x):
-            return
-        n = x.size
-        eps = 1e-6 * np.maximum(np.abs(x), 1e-3)
-        H = np.vstack([x, x + np.diag(eps), x - np.diag(eps)])
-        H = np.clip(H, *resources.INTERVAL_RANGE)  # steps off a bound stay evaluable
-        terms = self.obj.terms(H)
-        f = self.cost(terms, H)
-        m = self.obj.interpolator.segment_maxima(H)  # (2n+1, n, N) each
-        g = 1 - (np.concatenate([m.max_velocity, m.max_acceleration, m.max_jerk], axis=2)
-                 / self.limits).reshape(len(H), -1)
-        d = (H[1 : n + 1] - H[n + 1 :]).diagonal()
-        self._x = x.copy()
-        self.f, self.df = f[0], (f[1 : n + 1] - f[n + 1 :]) / d
-        self.g, self.dg = g[0], ((g[1 : n + 1] - g[n + 1 :]) / d[:, None]).T
-
-    def fun(self, x):
-        self._eval(x)
-        return self.f
-
-    def jac(self, x):
-        self._eval(x)
-        return self.df
-
-    def con(self, x):
-        self._eval(x)
-        return self.g
-
-    def con_jac(self, x):
-        self._eval(x)
-        return self.dg
-
-
-def _slsqp(problem: _Batched, x0, bounds, extra_constraints=(), maxiter=300):
-    cons = [{"type": "ineq", "fun": problem.con, "jac": problem.con_jac}, *extra_constraints]
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return minimize(problem.fun, x0, jac=problem.jac, method="SLSQP", bounds=bounds,
-                        constraints=cons, options={"maxiter": maxiter, "ftol": 1e-12})
-
-
-def _starts(case: Case, lo: float, hi: float, count: int, rng: np.random.Generator):
-    n = case.n_intervals
-    starts = []
-    if case.reference_intervals is not None:
-        starts.append(np.clip(case.reference_intervals, lo, hi))
-    starts.append(np.full(n, 0.5 * (lo + hi)))
-    while len(starts) < count:
-        starts.append(rng.uniform(lo + 0.1 * (hi - lo), hi, n))
-    return starts[:count]
 
 
 def _within(h: np.ndarray, hi: float) -> bool:
@@ -146,78 +85,63 @@ def spline_summary(case: Case, intervals, wall_time_s: float, method: str,
     )
 
 
-def reference_optimum(case: Case, objective: ObjectiveSettings | None = None, starts: int = 6,
-                      seed: int = 0) -> dict:
-    """The exact constrained optimum of Eq. (1): multi-start SLSQP, then ``make_feasible``.
+def reference_optimum(case: Case, objective: ObjectiveSettings | None = None,
+                      starts: int | None = None, seed: int = 0) -> BaselineSummary:
+    """The exact constrained optimum of Eq. (1): multi-start SLSQP with exact gradients
+    (``jerklib.planning.plan_slsqp``), then ``make_feasible``.
 
-    Returns a ``BaselineSummary`` with ``objective`` (Eq. (1) value, penalty 0) and
-    ``details`` ``starts`` and ``converged`` (how many starts SLSQP reported successful). Its
-    intervals lie within ``interval_bounds``.
+    ``starts`` defaults to ``jerklib.constrained.default_starts(n)``. Returns a
+    ``BaselineSummary`` with ``objective`` (Eq. (1) value, penalty 0) and ``details``
+    ``starts``, ``converged`` (how many starts SLSQP reported successful) and ``iterations``.
+    Its intervals lie within ``interval_bounds``.
 
     Raises
     ------
     InfeasibleError
         No start ends feasible within ``interval_bounds``; the message names the binding limit.
     """
-    t0 = time.perf_counter()
-    obj = TimeJerkObjective(case, objective)
-    lo, hi = obj.weights.interval_bounds
-    problem = _Batched(obj, lambda terms, H: terms.time + terms.jerk)
-    best, converged, tried = None, 0, [np.full(case.n_intervals, hi)]
-    for x0 in _starts(case, lo, hi, starts, np.random.default_rng(seed)):
-        res = _slsqp(problem, x0, [(lo, hi)] * case.n_intervals)
-        converged += bool(res.success)
-        x = np.clip(res.x, lo, hi)
-        h = _feasible_within(case, x, hi)
-        if h is None:
-            tried.append(x)
-            continue
-        f = float(obj(h)[0])
-        if best is None or f < best[1]:
-            best = (h, f)
-    if best is None:
-        raise _infeasible(case, obj.weights, tried)
-    h, f = best
-    return spline_summary(case, h, time.perf_counter() - t0, METHODS["reference_optimum"],
-                          objective=f, starts=starts, converged=converged)
+    r = plan_slsqp(case, objective, starts=starts, seed=seed)
+    if not r.feasible:
+        raise InfeasibleError(r.infeasibility_message())
+    info = r.optimizer.params
+    return spline_summary(case, r.evaluation.intervals, r.wall_time_s,
+                          METHODS["reference_optimum"], objective=r.objective_value,
+                          starts=info["starts"], converged=info["converged"],
+                          iterations=int(r.optimizer.nit))
 
 
-def min_time(case: Case, objective: ObjectiveSettings | None = None, starts: int = 4,
-             seed: int = 0) -> dict:
-    """The shortest total time with every limit (v, a, j) held, within this spline family and
+def min_time(case: Case, objective: ObjectiveSettings | None = None,
+             starts: int | None = None, seed: int = 0) -> BaselineSummary:
+    """The shortest total time with every limit held, within this spline family and
     ``interval_bounds`` (``InfeasibleError`` as in ``reference_optimum`` when no start ends
-    feasible there)."""
+    feasible there). Each start is stretched to feasibility first (``make_feasible``)."""
     t0 = time.perf_counter()
-    obj = TimeJerkObjective(case, objective)
-    lo, hi = obj.weights.interval_bounds
-    problem = _Batched(obj, lambda terms, H: H.sum(axis=1))
-    best, tried = None, [np.full(case.n_intervals, hi)]
-    for x0 in _starts(case, lo, hi, starts, np.random.default_rng(seed)):
+    weights = objective or case.objective
+    lo, hi = weights.interval_bounds
+    problem = ConstrainedProblem(case, weights, cost="time")
+    count = starts or constrained.default_starts(case.n_intervals)
+    best, tried, iterations = None, [np.full(case.n_intervals, hi)], 0
+    for x0 in constrained.starts(case, weights, count, np.random.default_rng(seed)):
         try:
             x0, _ = make_feasible(case, x0)
         except InfeasibleError:
             pass  # SLSQP starts from the unstretched point
-        res = _slsqp(problem, np.clip(x0, lo, hi), [(lo, hi)] * case.n_intervals)
-        x = np.clip(res.x, lo, hi)
-        h = _feasible_within(case, x, hi)
+        res = solve(problem, np.clip(x0, lo, hi))
+        iterations += res.nit
+        h = _feasible_within(case, res.x, hi)
         if h is None:
-            tried.append(x)
+            tried.append(res.x)
             continue
         if best is None or h.sum() < best.sum():
             best = h
     if best is None:
-        raise _infeasible(case, obj.weights, tried)
-    return spline_summary(case, best, time.perf_counter() - t0, METHODS["min_time"])
+        raise _infeasible(case, weights, tried)
+    return spline_summary(case, best, time.perf_counter() - t0, METHODS["min_time"],
+                          starts=count, iterations=iterations)
 
 
-def _jerk_problem(obj: TimeJerkObjective) -> _Batched:
-    """Mean squared jerk, sum_j integral q_j'''^2 dt / T, with the limits as constraints."""
-    return _Batched(
-        obj, lambda terms, H: terms.metrics.jerk_squared_integral.sum(axis=1) / H.sum(axis=1)
-    )
-
-
-def _min_jerk_point(problem: _Batched, T: float, candidates, tried: list):
+def _min_jerk_point(case: Case, weights: ObjectiveSettings, T: float, candidates,
+                    tried: list):
     """The minimum-jerk timing with total time ``T``: SLSQP from each of ``candidates``
     (shape (n,) each) subject to sum(t_i) = T and every limit, each result made exactly
     feasible by ``make_feasible`` (which may stretch it beyond ``T``).
@@ -231,22 +155,18 @@ def _min_jerk_point(problem: _Batched, T: float, candidates, tried: list):
         before stretching; None when no start ends feasible within the bounds. Points that do
         not are appended to ``tried``.
     """
-    obj = problem.obj
-    lo, hi = obj.weights.interval_bounds
-    n = obj.case.n_intervals
-    eq = {"type": "eq", "fun": lambda x: np.array([x.sum() - T]),
-          "jac": lambda x: np.ones((1, n))}
+    lo, hi = weights.interval_bounds
+    problem = ConstrainedProblem(case, weights, cost="jerk", total_time=T)
     best = None
     for x0 in candidates:
-        res = _slsqp(problem, np.clip(x0, lo, hi), [(lo, hi)] * n, [eq])
-        x = np.clip(res.x, lo, hi)
-        h = _feasible_within(obj.case, x, hi)
+        res = solve(problem, np.clip(x0, lo, hi))
+        h = _feasible_within(case, res.x, hi)
         if h is None:
-            tried.append(x)
+            tried.append(res.x)
             continue
-        J = float(problem.cost(obj.terms(h[None]), h[None])[0])
+        J = float(problem.value(h))
         if best is None or J < best[1]:
-            best = (h, J, x)
+            best = (h, J, res.x)
     return best
 
 
@@ -307,7 +227,7 @@ def plan_duration(case: Case, T: float, objective: ObjectiveSettings | None = No
             raise InputError(f"x0 must be {n} positive finite intervals, got shape {x0.shape}")
         candidates.insert(0, x0 * T / x0.sum())
     tried: list = []
-    best = _min_jerk_point(_jerk_problem(obj), T, candidates, tried)
+    best = _min_jerk_point(case, obj.weights, T, candidates, tried)
     h, scale = None, 1.0
     if best is not None:
         hb = best[0]
@@ -379,7 +299,6 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
             else 30.0
         t_max = max(t_max, 2 * t_min)
     t_max = max(min(t_max, hi * n), t_min)
-    problem = _jerk_problem(obj)
     T_grid = np.linspace(t_min, t_max, points)
     out_T, out_J, out_h, tried = [], [], [], [np.full(n, hi)]
     prev = None
@@ -387,7 +306,7 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
         candidates = [np.full(n, Tk / n)]
         if prev is not None:
             candidates.insert(0, prev * Tk / prev.sum())
-        best = _min_jerk_point(problem, Tk, candidates, tried)
+        best = _min_jerk_point(case, obj.weights, Tk, candidates, tried)
         if best is None:
             continue
         prev = best[0]

@@ -1,0 +1,275 @@
+"""The constrained problem in the spline family, solved by SLSQP with exact gradients.
+
+Eq. (1) without its penalty term, with the limits as constraints instead:
+
+    minimize   cost(h)   subject to   max_i |q_j^(g)| <= limit_j^(g) on every segment i,
+                                      lo_j <= q_j <= hi_j on every segment (``[limits] position``),
+                                      interval_bounds,  [sum(h) = T]
+
+with ``cost`` one of ``COSTS``: Eq. (1)'s time and jerk terms, the total time T, or the mean
+squared jerk sum_j integral q_j'''^2 dt / T. Gradients and constraint Jacobians are exact
+(``Interpolator.segment_maxima_gradients``, ``jerklib.positions``); scipy's SLSQP solves it.
+Constraints are per segment, joint and kind, written as ``1 - utilization >= 0``, so every row is
+scaled alike.
+
+Choices where nothing is given:
+
+- A long path has 3 n N such rows (9,000 at 501 via points), most far from their limits, and
+  SLSQP's dense subproblem grows with their number. Above ``ALL_ROWS`` rows, SLSQP sees only a
+  working set: the rows at ``SCREEN`` utilization or more at the start; after it converges,
+  the rows at that utilization there are added and it restarts from its point, until no row
+  left out is violated (at most ``WORKING_SET_ROUNDS`` rounds). The working set never changes
+  the answer's feasibility: every result is checked on all rows (``feasible``).
+- The cost is divided by its value at the start, so that SLSQP's ``ftol`` is relative.
+- Each segment's maximum is not differentiable where its arg-max switches; there the
+  gradient is one-sided (see ``segment_maxima_gradients``). SLSQP copes in practice; multiple
+  starts guard against a start that stalls at such a kink.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import minimize as scipy_minimize
+
+from jerklib import resources
+from jerklib.case import Case, ObjectiveSettings
+from jerklib.errors import InputError
+from jerklib.positions import segment_position_extrema_gradients
+
+__all__ = ["COSTS", "ConstrainedProblem", "LocalResult", "default_starts", "multistart", "solve",
+           "starts"]
+
+COSTS = ("eq1", "time", "jerk")
+"""``eq1``: K_T N T + elastic K_J sum_j integral q_j'''^2 dt / T (Eq. (1) without penalty);
+``time``: T; ``jerk``: sum_j integral q_j'''^2 dt / T (deg^2/s^6)."""
+
+ALL_ROWS = 600
+"""Problems with at most this many constraint rows give SLSQP all of them."""
+SCREEN = 0.5
+"""Utilization from which a row joins the working set of a larger problem."""
+WORKING_SET_ROUNDS = 8
+MAXITER = 300
+FTOL = 1e-12
+VIOLATION_TOL = 1e-9
+"""A row whose utilization exceeds 1 by more than this counts as violated."""
+MARGIN = 1e-9
+"""SLSQP keeps every utilization at most 1 - MARGIN, so that its last point, which meets its
+constraints only to its own tolerance, is within the limits under the exact check (a position
+limit cannot be repaired by stretching the timing afterwards)."""
+
+
+@dataclass(frozen=True, eq=False)
+class LocalResult:
+    """One local solve.
+
+    Attributes
+    ----------
+    x : ndarray, shape (n,)
+        SLSQP's last point, within the interval bounds.
+    fun : float
+        The cost at ``x`` (unscaled).
+    max_utilization : float
+        The largest utilization of any row at ``x`` (1.0 at a limit).
+    success : bool
+        SLSQP's own report.
+    nit, nfev : int
+        SLSQP iterations and evaluations of the cost (each with its gradient and all rows).
+    iterates : ndarray, shape (nit, n)
+        SLSQP's iterates, in order (all working-set rounds).
+    message : str
+    """
+
+    x: np.ndarray
+    fun: float
+    max_utilization: float
+    success: bool
+    nit: int
+    nfev: int
+    iterates: np.ndarray
+    message: str
+
+    @property
+    def feasible(self) -> bool:
+        return self.max_utilization <= 1 + VIOLATION_TOL
+
+
+class ConstrainedProblem:
+    """Cost, gradient, constraint rows and Jacobian of one case at one timing.
+
+    Parameters
+    ----------
+    case : Case
+    objective : ObjectiveSettings, optional
+        Weights and interval bounds; default ``case.objective``.
+    cost : {"eq1", "time", "jerk"}
+        See ``COSTS``.
+    total_time : float, optional
+        Adds the equality constraint sum(h) = total_time, s.
+
+    The rows, in order: velocity, acceleration, jerk (each n x N, segment-major), then, with
+    position limits, the upper and the lower end of the range (each n x N).
+    """
+
+    def __init__(self, case: Case, objective: ObjectiveSettings | None = None,
+                 cost: str = "eq1", total_time: float | None = None):
+        if cost not in COSTS:
+            raise InputError(f"cost must be one of {', '.join(COSTS)}, got {cost!r}")
+        self.case = case
+        self.weights = objective or case.objective
+        self.cost = cost
+        self.total_time = total_time
+        self.interpolator = case.interpolator()
+        self.bounds = self.weights.interval_bounds
+        self._limits = case.limits.stacked()  # (3, N)
+        ranges = case.limits.position
+        if ranges is not None:
+            self._centre = ranges.mean(axis=1)
+            self._half = (ranges[:, 1] - ranges[:, 0]) / 2
+        n, N = case.n_intervals, case.n_joints
+        self.n_rows = (3 + 2 * (ranges is not None)) * n * N
+        resources.check_memory(8 * 2 * self.n_rows * n, f"the constraint Jacobian of {n} "
+                                                        f"intervals and {N} joints")
+        self._x = None
+        self.nfev = 0
+
+    def _evaluate(self, x: np.ndarray) -> None:
+        if self._x is not None and np.array_equal(x, self._x):
+            return
+        h = np.clip(np.asarray(x, dtype=float), *resources.INTERVAL_RANGE)
+        m, g = self.interpolator.segment_maxima_gradients(h)
+        N = self.case.n_joints
+        T = float(m.total_time)
+        S = float(m.jerk_squared_integral.sum())
+        dS = g.jerk_squared_integral.sum(axis=0)  # (n,)
+        w = self.weights
+        if self.cost == "time":
+            f, df = T, np.ones_like(h)
+        elif self.cost == "jerk":
+            f, df = S / T, dS / T - S / T**2
+        else:
+            a = w.elastic * w.k_j
+            f = w.k_t * N * T + a * S / T
+            df = w.k_t * N + a * (dS / T - S / T**2)
+        util, dutil = [], []
+        for kind, maxima, grad in zip(range(3), (m.max_velocity, m.max_acceleration,
+                                                 m.max_jerk),
+                                      (g.max_velocity, g.max_acceleration, g.max_jerk),
+                                      strict=True):
+            util.append((maxima / self._limits[kind]).ravel())
+            dutil.append((grad / self._limits[kind][:, None]).reshape(-1, h.size))
+        if self.case.limits.position is not None:
+            q_min, q_max, d_min, d_max = segment_position_extrema_gradients(
+                self.interpolator, h)
+            util += [((q_max - self._centre) / self._half).ravel(),
+                     ((self._centre - q_min) / self._half).ravel()]
+            dutil += [(d_max / self._half[:, None]).reshape(-1, h.size),
+                      (-d_min / self._half[:, None]).reshape(-1, h.size)]
+        self._x = np.array(x, dtype=float)
+        self.f, self.df = f, df
+        self.util, self.dutil = np.concatenate(util), np.vstack(dutil)
+        self.nfev += 1
+
+    def value(self, x) -> float:
+        """The cost at ``x`` (shape (n,))."""
+        self._evaluate(x)
+        return self.f
+
+    def gradient(self, x) -> np.ndarray:
+        """d cost / dh, shape (n,)."""
+        self._evaluate(x)
+        return self.df
+
+    def utilization(self, x) -> np.ndarray:
+        """Every row's utilization (max / limit; 1.0 at a limit), shape (n_rows,)."""
+        self._evaluate(x)
+        return self.util
+
+    def utilization_jacobian(self, x) -> np.ndarray:
+        """d utilization / dh, shape (n_rows, n)."""
+        self._evaluate(x)
+        return self.dutil
+
+
+def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER) -> LocalResult:
+    """SLSQP on ``problem`` from ``x0`` (shape (n,), clipped into the interval bounds).
+
+    See the module docstring for the working set of larger problems.
+    """
+    lo, hi = problem.bounds
+    n = problem.case.n_intervals
+    x = np.clip(np.asarray(x0, dtype=float), lo, hi)
+    scale = 1.0 / max(abs(problem.value(x)), 1e-300)
+    rows = np.ones(problem.n_rows, dtype=bool) if problem.n_rows <= ALL_ROWS \
+        else problem.utilization(x) >= SCREEN
+    iterates: list[np.ndarray] = []
+    nit, success, message = 0, False, ""
+    eq = []
+    if problem.total_time is not None:
+        T = problem.total_time
+        eq = [{"type": "eq", "fun": lambda x: np.array([(x.sum() - T) / T]),
+               "jac": lambda x: np.full((1, n), 1 / T)}]
+    for _ in range(WORKING_SET_ROUNDS):
+        index = np.flatnonzero(rows)
+        cons = list(eq)
+        if index.size:
+            cons.append({"type": "ineq",
+                         "fun": lambda x, i=index: 1 - MARGIN - problem.utilization(x)[i],
+                         "jac": lambda x, i=index: -problem.utilization_jacobian(x)[i]})
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            res = scipy_minimize(
+                lambda x: scale * problem.value(x), x, jac=lambda x: scale * problem.gradient(x),
+                method="SLSQP", bounds=[(lo, hi)] * n, constraints=cons,
+                callback=lambda xk: iterates.append(np.clip(xk, lo, hi)),
+                options={"maxiter": maxiter, "ftol": FTOL},
+            )
+        x = np.clip(res.x, lo, hi)
+        nit += int(res.nit)
+        success, message = bool(res.success), str(res.message)
+        util = problem.utilization(x)
+        left_out = ~rows & (util > 1 + VIOLATION_TOL)
+        if not left_out.any():
+            break
+        rows |= util >= SCREEN
+    util = problem.utilization(x)
+    return LocalResult(x=x, fun=float(problem.value(x)), max_utilization=float(util.max()),
+                       success=success, nit=nit, nfev=problem.nfev,
+                       iterates=np.reshape(iterates, (-1, n)), message=message)
+
+
+def default_starts(n_intervals: int) -> int:
+    """Starts of a multi-start solve by default: 4 up to 50 intervals, 2 beyond (a long path's
+    solve is slow, and its starts agree to within 1e-4; ``docs/performance.md``)."""
+    return 4 if n_intervals <= 50 else 2
+
+
+def starts(case: Case, objective: ObjectiveSettings | None, count: int,
+           rng: np.random.Generator, total_time: float | None = None) -> list[np.ndarray]:
+    """``count`` start timings, each shape (n,), within the interval bounds.
+
+    The case's reference timing (when given), uniform intervals in the middle of the bounds,
+    then uniform random draws from ``rng``; scaled to ``total_time`` when given.
+    """
+    lo, hi = (objective or case.objective).interval_bounds
+    n = case.n_intervals
+    out = []
+    if case.reference_intervals is not None:
+        out.append(np.clip(case.reference_intervals, lo, hi))
+    out.append(np.full(n, 0.5 * (lo + hi)))
+    while len(out) < count:
+        out.append(rng.uniform(lo + 0.1 * (hi - lo), hi, n))
+    out = out[:count]
+    if total_time is not None:
+        out = [np.clip(x * total_time / x.sum(), lo, hi) for x in out]
+    return out
+
+
+def multistart(problem: ConstrainedProblem, x0s) -> tuple[LocalResult | None, list]:
+    """``solve`` from each of ``x0s``: the feasible result of least cost (None when none is
+    feasible) and every result, in order."""
+    results = [solve(problem, x0) for x0 in x0s]
+    feasible = [r for r in results if r.feasible]
+    return (min(feasible, key=lambda r: r.fun) if feasible else None), results
