@@ -37,14 +37,32 @@ def sphere_runs():
     # it with the PSO half (alone ~1e-2) costs ~4 orders; seeds 0..9 end at 8e-15 at worst.
     # Eq. (20) as printed, no bug: see the iwoa_pso docstring, and test_w_ref_reading.
     ("iwoa-pso", 1e-13),
-    ("mpa", 1e-6),  # 250 MPA.m iterations at this budget
+    ("mpa", 1e-18),  # 500 MPA.m iterations (1000 population evaluations)
     ("pso", 1e-1),  # Table 3's w_min = 0.4; see test_pso_reference_settings
 ])
 def test_sphere_convergence(sphere_runs, algorithm, tol):
+    steps = 500 * ALGORITHMS[algorithm].steps_per_iteration  # MPA.m and HHO.m: two per iteration
     for r in sphere_runs[algorithm]:
         assert r.fun < tol, (algorithm, r.seed, r.fun)
         assert r.fun == r.history[-1] and np.all(np.diff(r.history) <= 0)
-        assert len(r.history) == 500 and r.nfev == 30 * 501 and r.nit == 500
+        assert len(r.history) == 500 and r.nfev == 30 * (steps + 1) and r.nit == 500
+
+
+@pytest.mark.parametrize("algorithm", NAMES)
+def test_evaluation_budget(algorithm):
+    # budget="evaluations": pop * (iters + 1) evaluations for every algorithm
+    r = minimize(sphere, LO30[:4], HI30[:4], algorithm, pop=8, iters=30, seed=0,
+                 budget="evaluations")
+    assert r.nfev == 8 * 31 and len(r.history) == 30 and r.budget == "evaluations"
+
+
+def test_mpa_budgets():
+    # 2 x 250 steps of budget="evaluations" are MPA.m's 250 iterations, i.e. budget="iterations"
+    # with iters = 250: the same draws, the same run
+    a = minimize(sphere, LO30, HI30, "mpa", iters=250, seed=3)
+    b = minimize(sphere, LO30, HI30, "mpa", iters=500, seed=3, budget="evaluations")
+    assert a.nfev == b.nfev == 30 * 501 and a.fun == b.fun
+    assert np.array_equal(a.history, b.history[1::2])
 
 
 def test_pso_reference_settings():
@@ -84,15 +102,16 @@ def test_minimize_equals_manual_loop(algorithm):
 
     res = minimize(camel_plus, lo, hi, algorithm, pop=10, iters=15, seed=7)
     s = ALGORITHMS[algorithm](lo, hi, pop=10, iters=15, seed=7)
+    per = s.steps_per_iteration  # evaluations of the population per iteration
     hist = []
-    for _ in range(16):
+    for _ in range(1 + 15 * per):
         X = s.ask()
         assert X.shape == (10, 3)
         s.tell(camel_plus(X))
         hist.append(s.best_f)
-    assert s.done
+    assert s.done and s.steps == 15 * per
     assert np.array_equal(res.x, s.best_x) and res.fun == s.best_f
-    assert np.array_equal(res.history, hist[1:])
+    assert np.array_equal(res.history, hist[per::per])
 
 
 @pytest.mark.parametrize("algorithm", NAMES)
@@ -106,7 +125,7 @@ def test_minimize_runs_equals_separate_runs(algorithm):
         return sphere(X - 1) + np.cos(X[:, 0])
 
     batch = minimize_runs(f, lo, hi, algorithm, pop=12, iters=40, seeds=seeds)
-    assert calls[0] == (36, 6) and len(calls) == 41
+    assert calls[0] == (36, 6) and len(calls) == 1 + 40 * ALGORITHMS[algorithm].steps_per_iteration
     for seed, rb in zip(seeds, batch, strict=True):
         r1 = minimize(f, lo, hi, algorithm, pop=12, iters=40, seed=seed)
         assert np.array_equal(r1.x, rb.x) and r1.fun == rb.fun
@@ -181,6 +200,8 @@ def test_public_api_and_strategy_view():
     (dict(fun=3), "callable"),
     (dict(fun=lambda X: np.zeros((len(X), 1))), r"shape \(4, 1\)"),
     (dict(fun=lambda X: np.zeros(3)), "expected"),
+    (dict(budget="time"), "budget = 'time'; valid: iterations, evaluations"),
+    (dict(budget=None), "budget = None; valid"),
 ])
 def test_bad_arguments(kwargs, match):
     args = dict(fun=sphere, lower=[0, 0], upper=[1, 1], algorithm="woa", pop=4, iters=2)
@@ -315,7 +336,7 @@ def test_non_finite_parameters_are_rejected(algorithm, param, value):
 
 @pytest.mark.parametrize("algorithm,param,value", [
     ("pso", "w_max", 2.0), ("pso", "w_min", -0.1), ("pso", "c1", 5), ("pso", "c2", -1),
-    ("pso", "v_clamp", -0.5), ("pso", "v_clamp", 3), ("iwoa", "k", 0), ("iwoa", "k", 1e9),
+    ("pso", "v_clamp", -0.5), ("pso", "v_clamp", 3), ("pso", "v_max", -6), ("iwoa", "k", 0), ("iwoa", "k", 1e9),
     ("woa", "b", -1), ("iwoa-pso", "P_c", 1.5), ("iwoa-pso", "k", -0.4), ("mpa", "FADs", 2),
     ("mpa", "P", -1),
 ])

@@ -67,7 +67,10 @@ def minimize(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop: int 
         each iteration (1 .. iters), with the best-so-far value (float); for progress display.
         It sees the run and cannot change it: the result is bit-identical without it.
     **params
-        Algorithm parameters (see ``ALGORITHMS[algorithm].defaults``).
+        Algorithm parameters (see ``ALGORITHMS[algorithm].defaults``), and ``budget``
+        ("iterations", the default: `iters` iterations of the reference code; or
+        "evaluations": ``pop * (iters + 1)`` evaluations; only MPA, which evaluates twice per
+        iteration, differs).
 
     Returns
     -------
@@ -82,9 +85,12 @@ def minimize(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop: int 
     strategy = cls(lower, upper, pop=pop, iters=iters, seed=seed, **params)
     if callback is None:
         return run(strategy, fun).result()
-    while not strategy.done:  # the loop of ``run``, with the callback after each tell
+    last = None
+    while not strategy.done:  # the loop of ``run``, with the callback after each iteration
         strategy.tell(_evaluate(fun, strategy.ask()))
-        callback(strategy.nit, strategy.best_f)
+        if strategy.nit != last:
+            last = strategy.nit
+            callback(strategy.nit, strategy.best_f)
     return strategy.result()
 
 

@@ -12,10 +12,15 @@ The loop is::
     X = strategy.ask()      # (pop, dim) points inside [lower, upper]
     strategy.tell(fun(X))   # (pop,) objective values; NaN and +-inf count as +inf (worst)
 
-The first ``ask`` returns the uniform random initial population; each later ``ask`` applies the
-algorithm's update rule once (one iteration). A run is ``iters`` iterations after the initial
-population, i.e. ``pop * (iters + 1)`` evaluations. Every proposed point is clipped to the box
-(as in the reference codes); the update rules never loop over agents in Python.
+The first ``ask`` returns the uniform random initial population; each later ``ask`` applies one
+step of the algorithm's update rule. Most algorithms evaluate their population once per
+iteration (`steps_per_iteration` = 1): a run is ``iters`` iterations after the initial
+population, i.e. ``pop * (iters + 1)`` evaluations. MPA evaluates twice per iteration, as
+``MPA.m`` does (`steps_per_iteration` = 2): with the default ``budget="iterations"`` its
+``iters`` iterations take ``2 iters`` steps, ``pop * (2 iters + 1)`` evaluations; with
+``budget="evaluations"`` the run is cut to ``iters`` steps (``iters / 2`` iterations), the
+evaluation budget of the others. Every proposed point is clipped to the box (as in the
+reference codes); the update rules never loop over agents in Python.
 
 Conventions shared by the subclasses: the update of iteration ``t`` (``t = 0 .. iters-1``) uses
 its schedules at ``t`` with ``t_max = iters`` (Mirjalili's codes evaluate the schedules at
@@ -51,9 +56,11 @@ class OptimizeResult:
     fun : float
         Objective value at `x` (``inf`` if every evaluation was non-finite).
     history : ndarray, shape (iters,)
-        Best-so-far value after each iteration (the initial population is not an entry).
+        Best-so-far value after each iteration (the initial population is not an entry); with
+        ``budget="evaluations"`` after each step.
     nfev : int
-        Number of objective evaluations, ``pop * (nit + 1)``.
+        Number of objective evaluations, ``pop * (steps + 1)`` (``steps = iters`` except for
+        MPA under ``budget="iterations"``, ``2 iters``).
     algorithm : str
         Registry name of the algorithm.
     seed : int, SeedSequence, Generator or None
@@ -70,6 +77,11 @@ class OptimizeResult:
     seed: Any = None
     nit: int = 0
     params: dict = field(default_factory=dict)
+    budget: str = "iterations"
+
+
+BUDGETS = ("iterations", "evaluations")
+"""What ``iters`` counts: the reference code's iterations, or evaluation steps of the population."""
 
 
 def _as_bounds(lower, upper) -> tuple[np.ndarray, np.ndarray]:
@@ -142,6 +154,10 @@ class Strategy:
     seeds : sequence of seeds, optional
         Seeds of ``R = len(seeds)`` independent runs advanced together; then `ask` returns
         shape ``(R, pop, dim)``, `tell` takes ``(R, pop)``, `best_x` is ``(R, dim)``.
+    budget : {"iterations", "evaluations"}
+        What `iters` counts. "iterations" (default): iterations of the reference code, however
+        many evaluations each takes. "evaluations": ``pop * (iters + 1)`` evaluations for every
+        algorithm (only MPA, two evaluations per iteration, differs: ``iters / 2`` iterations).
     **params
         Algorithm parameters; the valid names and defaults are in the subclass's `defaults`,
         their ranges in `ranges` (every value a finite real number within its range).
@@ -165,6 +181,8 @@ class Strategy:
     """Valid values of each parameter: ``(lo, hi, lo_included)``, hi always included."""
     min_pop: ClassVar[int] = 2
     pop_rule: ClassVar[str] = ""
+    steps_per_iteration: ClassVar[int] = 1
+    """Evaluations of the population per iteration of the reference code (MPA.m: 2)."""
 
     @classmethod
     def check_param(cls, name: str, value, label: str | None = None) -> float:
@@ -189,12 +207,20 @@ class Strategy:
         return v
 
     def __init__(self, lower, upper, pop: int = 30, iters: int = 500, seed: SeedLike = 0, *,
-                 seeds: Sequence[SeedLike] | None = None, **params):
+                 seeds: Sequence[SeedLike] | None = None, budget: str = "iterations",
+                 **params):
         self.lower, self.upper = _as_bounds(lower, upper)
         self.dim = self.lower.size
         self.pop = _check_int("pop", pop, max(2, self.min_pop),
                               f" for {self.name}{self.pop_rule}", cap="MAX_POPULATION")
         self.iters = _check_int("iters", iters, 1, cap="MAX_ITERATIONS")
+        if not isinstance(budget, str) or budget not in BUDGETS:
+            raise InputError(f"budget = {_show(budget)}; valid: {', '.join(BUDGETS)}")
+        self.budget = budget
+        per = self.steps_per_iteration if budget == "iterations" else 1
+        self._per_entry = per  # steps per history entry
+        self.steps = self.iters * per
+        """Number of evaluated steps after the initial population."""
         self._check_pop()
         unknown = sorted(set(params) - set(self.defaults))
         if unknown:
@@ -221,12 +247,13 @@ class Strategy:
         else:
             self.seeds = [check_seed(seed)]
         resources.check_memory(
-            resources.optimizer_bytes(len(self.seeds), self.pop, self.dim, self.iters),
+            resources.optimizer_bytes(len(self.seeds), self.pop, self.dim, self.steps),
             f"{len(self.seeds)} run(s) of pop = {self.pop} x {self.dim} variables over "
             f"iters = {self.iters}")
         self._rngs = [np.random.default_rng(s) for s in self.seeds]
         self.runs = len(self._rngs)
         self.nit = 0
+        self._step = 0
         self._X: np.ndarray | None = None  # (R, pop, dim) current population
         self._F: np.ndarray | None = None  # (R, pop) its objective values
         self._asked: np.ndarray | None = None
@@ -245,7 +272,8 @@ class Strategy:
         """Initialise the algorithm state from the evaluated initial population (R, pop, dim)."""
 
     def _propose(self, t: int) -> np.ndarray:
-        """Return the candidates of iteration `t`, shape (R, pop, dim) (clipped afterwards)."""
+        """Return the candidates of step `t` (= iteration `t` when `steps_per_iteration` is 1),
+        shape (R, pop, dim) (clipped afterwards)."""
         raise NotImplementedError
 
     def _accept(self, X: np.ndarray, F: np.ndarray) -> None:
@@ -274,8 +302,8 @@ class Strategy:
     # -- ask / tell --------------------------------------------------------------------------
     @property
     def done(self) -> bool:
-        """True once `iters` iterations have been told."""
-        return self.nit >= self.iters
+        """True once all `steps` have been told."""
+        return self._step >= self.steps
 
     def ask(self) -> np.ndarray:
         """Points to evaluate next.
@@ -295,7 +323,7 @@ class Strategy:
                     raise InputError(
                         f"{self.name} has finished its iters = {self.iters} iterations"
                     )
-                X = self._clip(self._propose(self.nit))
+                X = self._clip(self._propose(self._step))
             self._asked = X
         return self._asked[0] if not self.batched else self._asked
 
@@ -330,8 +358,10 @@ class Strategy:
         self._best_f = np.where(better, f, self._best_f)
         self._best_x = np.where(better[:, None], X[rows, i], self._best_x)
         self._accept(X, F)
-        self.nit += 1
-        self._history.append(self._best_f.copy())
+        self._step += 1
+        if self._step % self._per_entry == 0:
+            self.nit += 1
+            self._history.append(self._best_f.copy())
 
     def _clip(self, X: np.ndarray) -> np.ndarray:
         X = np.clip(X, self.lower, self.upper)
@@ -370,11 +400,12 @@ class Strategy:
         """One `OptimizeResult` per run."""
         hist = (np.array(self._history).T if self._history
                 else np.empty((self.runs, 0)))
-        nfev = self.pop * (self.nit + 1) if self._X is not None else 0
+        nfev = self.pop * (self._step + 1) if self._X is not None else 0
         return [
             OptimizeResult(x=self._best_x[r].copy(), fun=float(self._best_f[r]),
                            history=hist[r].copy(), nfev=nfev, algorithm=self.name,
-                           seed=self.seeds[r], nit=self.nit, params=dict(self.params))
+                           seed=self.seeds[r], nit=self.nit, params=dict(self.params),
+                           budget=self.budget)
             for r in range(self.runs)
         ]
 

@@ -1,15 +1,26 @@
 """Grey wolf optimizer (Mirjalili, Mirjalili & Lewis 2014), after the authors' MATLAB code.
 
 Source: S. Mirjalili, S. M. Mirjalili, A. Lewis, "Grey Wolf Optimizer", Adv. Eng. Softw. 69
-(2014) 46-61, and its reference code ``GWO.m``. Choices:
+(2014) 46-61, and its reference code ``GWO.m`` (github.com/alimirjalili/GWO). Followed as
+written:
 
-- As in ``GWO.m``: a = 2 - 2t/t_max; r1, r2 drawn per wolf, per dimension and per leader
-  (six uniform numbers per component); new position (X1 + X2 + X3) / 3.
-- Leaders: alpha, beta, delta are the three best distinct evaluations so far (from the previous
-  leaders and the current pack). ``GWO.m`` updates them wolf by wolf without demoting the old
-  alpha to beta when a new alpha appears; the ranking used here is the paper's description
-  ("the first three best solutions obtained so far") and vectorizes.
-- Positions leaving the box are clipped to it, as ``GWO.m`` does before evaluating.
+- Leaders as ``GWO.m`` updates them, wolf by wolf in index order after each evaluation, with
+  strict inequalities and no demotion: ``f < alpha`` makes the wolf alpha (beta and delta stay
+  as they were); else ``alpha < f < beta`` makes it beta; else ``alpha < f``, ``beta < f < delta``
+  makes it delta. Leaders start at the origin with score inf and keep their scores across
+  iterations, so beta and delta are often worse than the second and third best wolves seen.
+  The scan is vectorized exactly (`update_leaders`: running minima over the wolves).
+- a = 2 - 2t/t_max at t = 0 .. iters-1; r1, r2 drawn per wolf, per dimension and per leader,
+  in ``GWO.m``'s order (r1, r2 for alpha, beta, delta of component (i, j), rows in turn);
+  A = 2 a r1 - a, C = 2 r2, X_k = L_k - A_k |C_k L_k - X|, new position (X1 + X2 + X3) / 3.
+- Positions leaving the box are clipped to it before they are evaluated.
+
+Departures: ``GWO.m``'s last position update is never evaluated; here it is (one more population
+evaluation, as for every algorithm's last move). Before, jerklib took the three best distinct
+evaluations as alpha, beta, delta (the old alpha demoted to beta), the paper's wording; that
+converged faster (F1 6e-31 against ``GWO.m``'s 9e-28) and lost F21 (-9.77 against -10.15).
+With identical draws a run equals a loop-per-wolf transcription of ``GWO.m`` bit for bit
+(``tests/test_optimizer_oracles.py``).
 """
 
 from __future__ import annotations
@@ -17,6 +28,56 @@ from __future__ import annotations
 import numpy as np
 
 from jerklib.optimizers.base import Strategy
+
+
+def _last(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Whether each row of `mask` (R, m) has a True, and the index of its last True."""
+    m = mask.shape[1]
+    return mask.any(axis=1), m - 1 - np.argmax(mask[:, ::-1], axis=1)
+
+
+def _running_min(start: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """``min(start, values[:, :i])`` for i = 0 .. m-1: the value before each wolf, (R, m)."""
+    both = np.concatenate([start[:, None], values], axis=1)
+    return np.minimum.accumulate(both, axis=1)[:, :-1]
+
+
+def update_leaders(LF: np.ndarray, LX: np.ndarray, F: np.ndarray, X: np.ndarray):
+    """``GWO.m``'s wolf-by-wolf leader update, vectorized.
+
+    Parameters
+    ----------
+    LF : ndarray, shape (R, 3)
+        Scores of alpha, beta, delta before the pack is scanned.
+    LX : ndarray, shape (R, 3, dim)
+        Their positions.
+    F : ndarray, shape (R, m)
+        The pack's fitness (no NaN), scanned in index order.
+    X : ndarray, shape (R, m, dim)
+        The pack's positions.
+
+    Returns
+    -------
+    LF, LX : ndarray, shapes (R, 3) and (R, 3, dim)
+        The leaders after the scan. Wolf i becomes alpha when it is below the alpha before it,
+        beta when it is between the alpha and the beta before it, delta when it is above both
+        and below the delta before it; each score only falls, so the last wolf that took a role
+        holds it.
+    """
+    inf = np.inf
+    alpha = _running_min(LF[:, 0], F)
+    above_a = F > alpha
+    beta = _running_min(LF[:, 1], np.where(above_a, F, inf))
+    above_ab = above_a & (F > beta)
+    delta = _running_min(LF[:, 2], np.where(above_ab, F, inf))
+    roles = (F < alpha, above_a & (F < beta), above_ab & (F < delta))
+    LF, LX = LF.copy(), LX.copy()
+    rows = np.arange(F.shape[0])
+    for k, took in enumerate(roles):
+        hit, i = _last(took)
+        LF[:, k] = np.where(hit, F[rows, i], LF[:, k])
+        LX[:, k] = np.where(hit[:, None], X[rows, i], LX[:, k])
+    return LF, LX
 
 
 class GWO(Strategy):
@@ -27,35 +88,19 @@ class GWO(Strategy):
     defaults = {}
 
     def _setup(self, X, F):
-        self._LX = np.empty((self.runs, 0, self.dim))
-        self._LF = np.empty((self.runs, 0))
-        self._leaders(X, F)
-
-    def _leaders(self, X, F):
-        # three best of (old leaders + pack); old leaders first so ties keep them
-        AX = np.concatenate([self._LX, X], axis=1)
-        AF = np.concatenate([self._LF, F], axis=1)
-        i = np.argsort(AF, axis=1, kind="stable")[:, :3]
-        self._LX = np.take_along_axis(AX, i[..., None], axis=1)
-        self._LF = np.take_along_axis(AF, i, axis=1)
+        self._LF = np.full((self.runs, 3), np.inf)  # GWO.m: scores inf, positions zeros
+        self._LX = np.zeros((self.runs, 3, self.dim))
+        self._LF, self._LX = update_leaders(self._LF, self._LX, F, X)
 
     def _propose(self, t):
-        a = 2 - 2 * t / self.iters
-        r = self._random(2, 3, self.pop, self.dim)  # r1, r2 per leader
-        acc = np.zeros_like(self._X)
-        for k in range(3):  # alpha, beta, delta (keeps temporaries at (R, pop, dim))
-            L = self._LX[:, k, None, :]
-            D = r[:, 1, k] * 2  # C
-            D *= L
-            D -= self._X
-            np.abs(D, out=D)  # |C L - X|
-            A = r[:, 0, k] * (2 * a)
-            A -= a
-            A *= D
-            acc += L
-            acc -= A  # X_k = L - A |C L - X|
-        return acc / 3
+        a = 2 - t * (2 / self.iters)  # GWO.m: a = 2 - l*((2)/Max_iter)
+        r = self._random(self.pop, self.dim, 3, 2)  # (r1, r2) per component and leader
+        A = 2 * a * r[..., 0] - a
+        C = 2 * r[..., 1]
+        L = np.moveaxis(self._LX, 1, -1)[:, None]  # (R, 1, dim, 3)
+        Xk = L - A * np.abs(C * L - self._X[..., None])
+        return (Xk[..., 0] + Xk[..., 1] + Xk[..., 2]) / 3
 
     def _accept(self, X, F):
         self._X, self._F = X, F
-        self._leaders(X, F)
+        self._LF, self._LX = update_leaders(self._LF, self._LX, F, X)

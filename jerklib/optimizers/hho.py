@@ -9,10 +9,14 @@ reference code ``HHO.m``. Choices:
   (scalar r3, r4 per hawk); soft / hard besiege; jump strength J = 2 (1 - rand); the Levy flight
   ``Levy(dim)`` of ``HHO.m`` without the paper's 0.01 factor (Mantegna, beta = 1.5).
 - Progressive rapid dives (r < 0.5, |E| < 1): ``HHO.m`` evaluates Y, keeps it if better, else
-  evaluates Z = Y + S * LF and keeps it if better, i.e. up to two extra evaluations per hawk.
-  Here a diving hawk proposes Y in this iteration's single evaluation; if Y is not better, the
-  hawk proposes its Z (computed at the same time as Y) in the next iteration instead of a new
-  move. Same formulas and greedy choices, one evaluation per hawk per iteration.
+  evaluates Z = Y + S * LF and keeps it if better, within the same iteration. Here an iteration
+  is two ask/tell steps (`steps_per_iteration` = 2): the first evaluates every hawk's move (a
+  diving hawk's Y), the second the Z of the hawks whose Y was not better (the other hawks
+  re-submit their position, an evaluation that changes nothing; ``nfev`` counts it, so it is
+  ``pop * (2 iters + 1)``, above ``HHO.m``'s pop plus two to four per diving hawk).
+  ``budget="evaluations"`` keeps one step per iteration instead: a hawk whose Y failed proposes
+  its Z in the next iteration in place of a new move (jerklib's only behaviour before; its
+  distribution differs from ``HHO.m``'s on F1 and F21, rank-sum p < 0.001).
 - Y and Z are clipped to the box before they are evaluated (``HHO.m`` evaluates them unclipped).
 - The rabbit is the best position so far; X_rand and mean X are from the positions at the start
   of the iteration (``HHO.m`` updates hawks in sequence).
@@ -29,6 +33,7 @@ class HHO(Strategy):
     """Harris hawks optimization; see the module docstring for the choices."""
 
     name = "hho"
+    steps_per_iteration = 2  # the moves, then the Z of the hawks whose dive Y failed
     defaults = {}
 
     def _setup(self, X, F):
@@ -37,6 +42,19 @@ class HHO(Strategy):
         self._greedy = np.zeros(F.shape, dtype=bool)
 
     def _propose(self, t):
+        if self.budget == "evaluations":
+            return self._move(t, self.iters, deferred=True)
+        if t % 2 == 0:
+            return self._move(t // 2, self.iters, deferred=False)
+        # second step of the iteration: the hawks whose Y failed try Z, the others stay put
+        due = self._pending[..., None]
+        self._greedy = self._pending.copy()
+        self._dove = np.zeros_like(self._pending)
+        self._next_Z = self._Z
+        return np.where(due, self._Z, self._X)
+
+    def _move(self, t, T, deferred):
+        """The moves of iteration `t` of `T`; with `deferred`, hawks with a pending Z take it."""
         m, d = self.pop, self.dim
         u = self._random(m, 9)
         S = self._random(m, d)
@@ -44,7 +62,7 @@ class HHO(Strategy):
         idx = self._integers(m, m)
         X = self._X
         rab = self._best_x[:, None, :]
-        E = (2 * (1 - t / self.iters) * (2 * u[..., 0] - 1))[..., None]
+        E = (2 * (1 - t / T) * (2 * u[..., 0] - 1))[..., None]
         q, r = u[..., 1:2], u[..., 2:3]
         J = 2 * (1 - u[..., 3:4])
         r1, r2, r3, r4 = (u[..., k:k + 1] for k in range(4, 8))
@@ -63,11 +81,11 @@ class HHO(Strategy):
         dive = (aE < 1) & (r < 0.5)
         new = np.where(aE >= 1, explore,
                        np.where(r >= 0.5, np.where(aE < 0.5, hard, soft), Y))
-        due = self._pending[..., None]
+        due = (self._pending if deferred else np.zeros_like(self._pending))[..., None]
         cand = np.where(due, self._Z, new)
-        self._greedy = self._pending | dive[..., 0]
+        self._greedy = due[..., 0] | dive[..., 0]
         self._next_Z = np.where(dive & ~due, Z, self._Z)
-        self._dove = dive[..., 0] & ~self._pending
+        self._dove = dive[..., 0] & ~due[..., 0]
         return cand
 
     def _accept(self, X, F):

@@ -116,7 +116,8 @@ class IWOAPSO(Strategy):
                 "(two equal subpopulations)"
             )
 
-    ranges = {**iwoa.IWOA.ranges, **pso.PSO.ranges, "P_c": (0, 1, True)}
+    ranges = {**iwoa.IWOA.ranges, **{k: v for k, v in pso.PSO.ranges.items() if k != "v_max"},
+              "P_c": (0, 1, True)}
 
     def _check_params(self):
         iwoa.check_w_ref(self.w_ref)

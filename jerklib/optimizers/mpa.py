@@ -2,22 +2,32 @@
 
 Source: A. Faramarzi, M. Heidarinejad, S. Mirjalili, A. H. Gandomi, "Marine Predators
 Algorithm: A nature-inspired metaheuristic", Expert Syst. Appl. 152 (2020) 113377, and its
-reference code ``MPA.m``; FADs = 0.2, P = 0.5 (Table 3). Choices:
+reference code ``MPA.m`` with ``levy.m`` (github.com/afshinfaramarzi/Marine-Predators-Algorithm);
+FADs = 0.2, P = 0.5 (Table 3). Followed as written:
 
-- ``MPA.m`` evaluates the population twice per iteration (after the predator move and after the
-  FADs/eddy step). Here each of those half-steps is one iteration with one evaluation, in the
-  same order, so ``iters`` iterations cost the same ``pop * (iters + 1)`` evaluations as the other
-  algorithms and are ``iters / 2`` iterations of ``MPA.m``: the schedules (phases, CF) use
-  ``Iter = t // 2`` and ``Max_iter = iters / 2``.
-- Phases as coded in ``MPA.m``: phase 1 while Iter < Max_iter/3, phase 2 while
-  Max_iter/3 < Iter < 2 Max_iter/3 (the upper half of the prey Brownian, the lower half Levy),
-  else phase 3; CF = (1 - Iter/Max_iter) ** (2 Iter/Max_iter); R, RB, RL per prey and
-  dimension; RL = 0.05 * Levy(1.5) (Mantegna). Elite = best position so far.
+- Iterations as ``MPA.m`` counts them: each iteration evaluates the population twice, after the
+  predator move and after the FADs / eddy step (`steps_per_iteration` = 2). Here each of those
+  is one ask/tell step, in the same order, so ``iters = 500`` is 500 ``MPA.m`` iterations and
+  ``pop * (2 * 500 + 1)`` evaluations. ``budget="evaluations"`` cuts the run to ``iters`` steps
+  (``iters / 2`` ``MPA.m`` iterations, the schedules with ``Max_iter = iters / 2``), the budget
+  of the other algorithms; that was jerklib's only behaviour before.
+- Phases as coded: phase 1 while Iter < Max_iter/3, phase 2 while Max_iter/3 < Iter <
+  2 Max_iter/3 (prey i > pop/2, 1-based, Brownian; the others Levy), else phase 3;
+  CF = (1 - Iter/Max_iter) ** (2 Iter/Max_iter); RL = 0.05 levy(pop, dim, 1.5) (Mantegna),
+  RB = randn(pop, dim), R = rand() per prey and dimension (drawn in that order: u and v of
+  the Levy steps, RB, then R in row order, the order of ``MPA.m``'s calls).
 - Marine memory after every evaluation: a prey keeps its previous position when that one was
-  strictly better (``MPA.m``'s ``fit_old < fitness``).
-- FADs step as in ``MPA.m``: with probability FADs a random jump ``CF (lb + rand (ub - lb)) U``
-  with U = (rand < FADs) per component, else ``(FADs (1 - r) + r) (X[perm1] - X[perm2])``.
-- Positions leaving the box are clipped to it, as ``MPA.m`` does before evaluating.
+  strictly better (``fit_old < fitness``), except after the predator move of iteration 0, where
+  ``MPA.m`` resets ``fit_old`` (its ``if Iter==0`` block) and the move is always kept.
+- FADs step: with probability FADs a jump ``CF (lb + rand (ub - lb)) U`` with
+  U = (rand < FADs) per component, else ``(FADs (1 - r) + r) (X[perm1] - X[perm2])``.
+- Elite = best position evaluated so far (``Top_predator_pos``); positions leaving the box
+  are clipped to it before they are evaluated.
+
+Departures: ``MPA.m``'s last FADs step is computed but never evaluated; here it is evaluated
+(one more population evaluation, as for every algorithm's last move). With identical draws a
+run equals a loop-per-prey transcription of ``MPA.m`` bit for bit
+(``tests/test_optimizer_oracles.py``).
 """
 
 from __future__ import annotations
@@ -31,6 +41,7 @@ class MPA(Strategy):
     """Marine predators algorithm; see the module docstring for the choices."""
 
     name = "mpa"
+    steps_per_iteration = 2  # MPA.m evaluates after the predator move and after the FADs step
     defaults = {
         "FADs": 0.2,  # fish aggregating devices effect probability
         "P": 0.5,  # step-size constant
@@ -39,7 +50,7 @@ class MPA(Strategy):
     ranges = {"FADs": (0, 1, True), "P": (0, 10, True)}
 
     def _propose(self, t):
-        T = self.iters / 2
+        T = self.steps / 2  # Max_iter: iters, or iters / 2 under budget="evaluations"
         it = t // 2
         CF = (1 - it / T) ** (2 * it / T)
         X = self._X
@@ -58,10 +69,10 @@ class MPA(Strategy):
         return out
 
     def _predator_move(self, X, it, T, CF):
+        nrm = self._normal(3, self.pop, self.dim)  # Levy u, Levy v, RB
+        RL = 0.05 * levy(nrm[:, :2])
+        RB = nrm[:, 2]
         Rn = self._random(self.pop, self.dim)
-        nrm = self._normal(3, self.pop, self.dim)
-        RB = nrm[:, 0]
-        RL = 0.05 * levy(nrm[:, 1:])
         E = self._best_x[:, None, :]
         P = self.P
         if it < T / 3:  # phase 1: Brownian, prey faster
@@ -74,6 +85,9 @@ class MPA(Strategy):
         return E + P * CF * (RL * (RL * E - X))  # phase 3: Levy, predator faster
 
     def _accept(self, X, F):
+        if self._step == 0:  # MPA.m's Iter == 0 block: no memory after the first move
+            self._X, self._F = X, F
+            return
         keep = self._F < F  # marine memory
         self._X = np.where(keep[..., None], self._X, X)
         self._F = np.where(keep, self._F, F)

@@ -1,19 +1,29 @@
-"""Particle swarm optimization, the paper's Eqs. (6)-(8) (Kennedy & Eberhart 1995; Shi & Eberhart).
+"""Particle swarm optimization, Eqs. (6)-(8), as Mirjalili's ``PSO.m`` and EvoloPy code it.
 
 Source: Section III.A of the paper, Eqs. (6)-(8), Table 3 (w_max = 0.9, w_min = 0.4,
-c1 = c2 = 2). Choices where the paper is silent or wrong:
+c1 = c2 = 2); the loop of Mirjalili's ``PSO.m`` (shipped with his GWO and WOA comparisons) and
+of EvoloPy's ``EvoloPy/optimizers/PSO.py`` (github.com/7ossam81/EvoloPy), which have the same
+update. Followed as written:
 
-- Eq. (6) misprints the cognitive term as c1 r1 (p_ij - x_ij^{t+1}); used: c1 r1 (p_ij - x_ij^t).
-- r1, r2 are drawn per particle and per dimension (Mirjalili's PSO code, EvoloPy).
-- Velocities start at zero (Mirjalili's code). Inertia Eq. (8) at iteration t = 0 .. iters-1
-  with t_max = iters.
-- Velocity clamp: each component is clipped to +-v_clamp * (upper - lower), v_clamp = 0.03 by
-  default. The paper has none; Mirjalili's ``PSO.m`` (whose F1 result, 1.36e-4, the paper's
-  Table 4 reprints from the GWO paper) clamps at an absolute Vmax = 6, i.e. 0.03 of F1's range,
-  with w_min = 0.2. ``v_clamp = 0`` turns the clamp off (then PSO diverges to the box walls on
-  the sphere, ~10 after 500 iterations).
-- Positions leaving the box are clipped to it (as in the reference codes); the velocity is kept.
-- p_i is the best position particle i has evaluated, p_g the best position of the swarm so far.
+- Velocity clamp: each component to +-Vmax with the absolute ``Vmax = 6`` of both reference
+  codes (``v_max = 6``), whatever the box. On the 200-wide boxes (F1-F4, F6) that is 0.03 of
+  the range; on F9's [-5.12, 5.12] or F21's [0, 10] it clamps nothing a particle can use.
+  ``v_clamp > 0`` replaces it by the relative clamp +-v_clamp (ub - lb) (jerklib's default
+  before, 0.03, and still the hybrid's: see `jerklib.optimizers.iwoa_pso`); ``v_max = 0`` and
+  ``v_clamp = 0`` turn clamping off.
+- r1, r2 drawn per particle and per dimension, in the order of the reference loops (r1 then r2
+  for component (i, j), rows in turn); velocities start at zero; v = w v + c1 r1 (p - x)
+  + c2 r2 (g - x) (Eq. (6) misprints the cognitive term as c1 r1 (p_ij - x_ij^{t+1})).
+- Inertia Eq. (8) at t = 0 .. iters-1 with t_max = iters (EvoloPy; ``PSO.m`` uses t = 1 .. iters).
+- Positions leaving the box are clipped to it before they are evaluated and the clipped
+  position is kept (EvoloPy; ``PSO.m`` clips only one particle per iteration, a bug not
+  copied); the velocity is kept.
+- p_i is the best position particle i has evaluated, p_g the best position of the swarm so far
+  (strict improvements, the first particle wins a tie).
+
+Departures: w_min = 0.4 is Table 3's; both reference codes use 0.2 (``w_min=0.2`` selects it).
+With identical draws a run equals a loop-per-particle transcription of ``PSO.py`` bit for bit
+(``tests/test_optimizer_oracles.py``).
 """
 
 from __future__ import annotations
@@ -54,6 +64,16 @@ def velocity_step(X, V, P, G, w, c1, c2, r1, r2, vmax):
     return X + V, V
 
 
+def velocity_limit(lower, upper, v_max: float, v_clamp: float):
+    """The velocity clamp: ``v_clamp (upper - lower)`` if ``v_clamp > 0``, else ``v_max`` if
+    ``v_max > 0`` (shape (dim,) either way), else None (no clamp)."""
+    if v_clamp > 0:
+        return v_clamp * (upper - lower)
+    if v_max > 0:
+        return np.full(np.shape(lower), float(v_max))
+    return None
+
+
 class PSO(Strategy):
     """Particle swarm optimization (Eqs. 6-8); see the module docstring for the choices."""
 
@@ -63,22 +83,23 @@ class PSO(Strategy):
         "w_min": 0.4,  # Eq. (8) final inertia weight
         "c1": 2.0,  # Eq. (6) cognitive acceleration constant
         "c2": 2.0,  # Eq. (6) social acceleration constant
-        "v_clamp": 0.03,  # |v| <= v_clamp * (upper - lower); 0 = no clamp
+        "v_max": 6.0,  # |v| <= v_max, PSO.m's and EvoloPy's absolute Vmax; 0 = none
+        "v_clamp": 0.0,  # > 0: |v| <= v_clamp * (upper - lower) instead of v_max
     }
 
     ranges = {"w_max": (0, 1.5, True), "w_min": (0, 1.5, True), "c1": (0, 4, True),
-              "c2": (0, 4, True), "v_clamp": (0, 1, True)}
+              "c2": (0, 4, True), "v_max": (0, 1e12, True), "v_clamp": (0, 1, True)}
 
     def _setup(self, X, F):
         self._V = np.zeros_like(X)
         self._P, self._PF = X.copy(), F.copy()
-        self._vmax = self.v_clamp * (self.upper - self.lower) if self.v_clamp > 0 else None
+        self._vmax = velocity_limit(self.lower, self.upper, self.v_max, self.v_clamp)
 
     def _propose(self, t):
-        r = self._random(2, self.pop, self.dim)
-        w = inertia(t, self.iters, self.w_max, self.w_min)
+        r = self._random(self.pop, self.dim, 2)  # r1, r2 per component, in loop order
+        w = self.w_max - t * ((self.w_max - self.w_min) / self.iters)  # Eq. (8), as PSO.py
         Xn, self._V = velocity_step(self._X, self._V, self._P, self._best_x, w, self.c1,
-                                    self.c2, r[:, 0], r[:, 1], self._vmax)
+                                    self.c2, r[..., 0], r[..., 1], self._vmax)
         return Xn
 
     def _accept(self, X, F):
