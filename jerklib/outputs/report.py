@@ -329,11 +329,25 @@ def _summary(case: Case, result: PlanResult, before, baselines) -> tuple[Block, 
         ("case", case.name or "(unnamed)"),
         ("algorithm", f"{r.algorithm} (parameters: {params})"),
         *([("seed", str(r.settings.seed)),
+           ("starts × iterations", f"{r.optimizer.params['starts']} starts, "
+                                   f"{int(r.optimizer.nit)} SLSQP iterations in all "
+                                   f"({int(r.optimizer.nfev)} evaluations with exact "
+                                   "gradients)")]
+          if r.optimizer is not None and r.optimizer.algorithm == "slsqp" else
+          [("seed", str(r.settings.seed)),
            ("population × iterations", f"{r.settings.population} × {r.settings.iterations} "
                                        f"({int(r.optimizer.nfev)} objective evaluations)")]
           if r.optimizer is not None else
           [("requested duration", f"{_f(r.requested_duration, 6)} s (no metaheuristic ran: "
                                   "SLSQP's minimum-jerk timing of that total)")]),
+        *([("polish", f"SLSQP with exact gradients from the {r.algorithm} result: objective "
+                      f"{_f(r.polish['before']['objective'], 6)} → "
+                      f"{_f(r.polish['after']['objective'], 6)}, T "
+                      f"{_f(r.polish['before']['total_time'], 4)} → "
+                      f"{_f(r.polish['after']['total_time'], 4)} s ("
+                      + ("the polished point is kept" if r.polish["improved"]
+                         else f"not better: the {r.algorithm} result is kept") + ")")]
+          if r.polish is not None else []),
         ("optimizer wall time", f"{_f(r.wall_time_s, 3)} s"),
         ("weights", ("K", _sub("T"), f" = {w.k_t:g}, K", _sub("J"),
                      f" = {w.k_j:g}, elastic ∂ = {w.elastic:g}, penalty a", _sub("1..3"),
@@ -696,8 +710,11 @@ def _convergence(result: PlanResult, baselines, fig) -> tuple[Block, ...]:
     h = np.asarray(result.optimizer.history, dtype=float)
     ref = baselines.get("reference_optimum") if baselines is not None else None
     f_ref = ref.objective if ref is not None else None
-    text = (f"Best penalised objective of the {result.algorithm} population per "
-            f"iteration ({h.size} iterations of {result.settings.population}; final "
+    per = f"SLSQP iterate ({h.size} iterations over all starts" \
+        if result.optimizer.algorithm == "slsqp" else \
+        f"iteration ({h.size} iterations of {result.settings.population}"
+    text = (f"Best penalised objective of the {result.algorithm} search per "
+            f"{per}; final "
             f"{_f(h[-1], 4)})." + (f" The dotted line is the exact optimum f = {_f(f_ref, 4)}."
                                     if f_ref is not None else ""))
     return (Paragraph(text),
