@@ -184,12 +184,17 @@ class PlanResult:
                         "requested_duration": self.requested_duration,
                         "wall_time_s": self.wall_time_s, "repair_scale": self.repair_scale})
             return out
+        search = {"population": self.settings.population,
+                  "iterations": self.settings.iterations}
+        if self.optimizer.algorithm == SLSQP:  # no population; iterations are SLSQP's own
+            search = {"starts": self.optimizer.params["starts"],
+                      "converged": self.optimizer.params["converged"],
+                      "iterations": int(self.optimizer.nit)}
         out.update({
             "algorithm": self.settings.algorithm,
             "algorithm_params": self.params,
             "seed": self.settings.seed,
-            "population": self.settings.population,
-            "iterations": self.settings.iterations,
+            **search,
             "evaluations": int(self.optimizer.nfev),
             "wall_time_s": self.wall_time_s,
             "optimizer_best": {"intervals": self.optimizer.x.tolist(),
@@ -259,7 +264,8 @@ def settings_with(case: Case, *, algorithm=None, seed=None, population=None, ite
 
 
 def _result(case: Case, weights: ObjectiveSettings, res: OptimizeResult, params: dict,
-            wall: float, polish: dict | None = None, h=None) -> PlanResult:
+            wall: float, polish: dict | None = None, h=None,
+            settings: OptimizerSettings | None = None) -> PlanResult:
     """The ``PlanResult`` of the optimizer's best point ``res.x`` (or of ``h``), repaired by
     ``make_feasible`` where that stays within the bounds."""
     obj = TimeJerkObjective(case, weights)
@@ -274,9 +280,9 @@ def _result(case: Case, weights: ObjectiveSettings, res: OptimizeResult, params:
     t = obj.terms(h[None])
     terms = {"time": float(t.time[0]), "jerk": float(t.jerk[0]), "penalty": float(t.penalty[0])}
     return PlanResult(
-        case=case, weights=obj.weights, settings=case.optimizer, params=params, optimizer=res,
-        evaluation=evaluate(case, h), objective_value=float(t.total[0]), terms=terms,
-        repair_scale=scale, within_bounds=within, wall_time_s=wall, polish=polish,
+        case=case, weights=obj.weights, settings=settings or case.optimizer, params=params,
+        optimizer=res, evaluation=evaluate(case, h), objective_value=float(t.total[0]),
+        terms=terms, repair_scale=scale, within_bounds=within, wall_time_s=wall, polish=polish,
     )
 
 
@@ -323,7 +329,8 @@ def plan_slsqp(case: Case, objective: ObjectiveSettings | None = None,
                          seed=seed, nit=sum(r.nit for r in results),
                          params={"starts": count,
                                  "converged": sum(r.success for r in results)})
-    return _result(case, weights, res, {}, time.perf_counter() - t0)
+    settings = replace(case.optimizer, algorithm=SLSQP, seed=seed)
+    return _result(case, weights, res, {}, time.perf_counter() - t0, settings=settings)
 
 
 def plan(case: Case, callback=None, polish: bool = False) -> PlanResult:

@@ -1,6 +1,11 @@
-"""``jerklib plan CASE.toml | --example paper [--algorithm iwoa-pso] [--seed 0] [--pop 30]
-[--iters 100] [--kt 0.7] [--elastic 0.3] [--rate 100] [--no-baselines] [--duration T]
---out DIR``.
+"""``jerklib plan CASE.toml | --example paper [--algorithm iwoa-pso|slsqp] [--polish] [--seed 0]
+[--pop 30] [--iters 100] [--kt 0.7] [--elastic 0.3] [--rate 100] [--no-baselines]
+[--duration T] --out DIR``.
+
+``--algorithm slsqp`` solves the constrained problem (Eq. (1)'s time and jerk terms, every limit
+as a constraint) by multi-start SLSQP with exact gradients (``jerklib.planning.plan_slsqp``);
+``--polish`` refines a metaheuristic's result by the same solver, and result.json's ``polish``
+gives the points before and after.
 
 Writes result.json, trajectory.csv, baselines.json, recording.rrd and report.html into DIR.
 Exit status 3 (with result.json still written, marked infeasible) when the limits cannot be met
@@ -20,6 +25,7 @@ import shlex
 import sys
 from pathlib import Path
 
+from jerklib.case import GRADIENT_ALGORITHMS
 from jerklib.cli import args as types
 from jerklib.cli.progress import Status
 from jerklib.errors import InfeasibleError, InputError
@@ -42,7 +48,12 @@ def _rerun_command() -> str:
 
 def add_arguments(p) -> None:
     types.add_case_argument(p)
-    p.add_argument("--algorithm", help="optimizer (default: the case's, iwoa-pso)")
+    p.add_argument("--algorithm",
+                   help="optimizer (default: the case's, iwoa-pso): a metaheuristic, or slsqp "
+                        "(multi-start SLSQP with exact gradients, the limits as constraints)")
+    p.add_argument("--polish", action="store_true",
+                   help="polish the metaheuristic's result by SLSQP with exact gradients and "
+                        "keep the better one (result.json reports both)")
     p.add_argument("--seed", type=types.seed, help="random seed (default: the case's, 0)")
     p.add_argument("--pop", type=types.positive_int,
                    help="population size (default: the case's, 30)")
@@ -66,12 +77,20 @@ def run(args) -> int:
     case = types.case_from_args(args)
     if args.duration is not None:
         given = [f for f, v in (("--algorithm", args.algorithm), ("--seed", args.seed),
-                                ("--pop", args.pop), ("--iters", args.iters)) if v is not None]
+                                ("--pop", args.pop), ("--iters", args.iters),
+                                ("--polish", args.polish or None)) if v is not None]
         if given:
             raise InputError(f"--duration runs no optimizer, so {given[0]} has no effect; "
                              "drop one of them")
     case = settings_with(case, algorithm=args.algorithm, seed=args.seed, population=args.pop,
                          iterations=args.iters, k_t=args.kt, elastic=args.elastic)
+    if case.optimizer.algorithm in GRADIENT_ALGORITHMS:
+        given = [f for f, v in (("--pop", args.pop), ("--iters", args.iters),
+                                ("--polish", args.polish or None)) if v is not None]
+        if given:
+            raise InputError(f"--algorithm {case.optimizer.algorithm} is a local solver with "
+                             f"no population or iterations to set, so {given[0]} has no "
+                             "effect; drop it")
     with OutputSet(args.out, command=args.command_line) as outputs, \
             Status("jerklib plan") as status:
         if args.duration is not None:
@@ -81,7 +100,10 @@ def run(args) -> int:
             result = plan_duration(case, args.duration)
         else:
             opt = case.optimizer
-            result = plan(case, callback=status.optimizer_callback(opt.algorithm, opt.iterations))
+            if opt.algorithm in GRADIENT_ALGORITHMS:
+                status.update(f"{opt.algorithm}: multi-start, exact gradients")
+            result = plan(case, callback=status.optimizer_callback(opt.algorithm, opt.iterations),
+                          polish=args.polish)
         sample_count(result.evaluation.metrics.total_time, args.rate)
         before = evaluate(case, case.reference_intervals) \
             if case.reference_intervals is not None else None
@@ -112,6 +134,10 @@ def run(args) -> int:
     r = result.to_dict()
     msg = (f"{result.algorithm}: T = {r['total_time']:.4g} s, objective "
            f"{r['objective']:.6g} in {r['wall_time_s']:.3f} s")
+    if result.polish is not None:
+        b = result.polish["before"]
+        msg += (f" (polished by SLSQP from T = {b['total_time']:.4g} s, objective "
+                f"{b['objective']:.6g})")
     ref = baselines.get("reference_optimum") if baselines is not None else None
     if ref is not None and ref.details.get("gap_percent") is not None:
         msg += f"; gap to the exact optimum {ref.details['gap_percent']:.3g}%"
