@@ -179,10 +179,19 @@ def test_export_without_notebooks_fails_in_one_line(tmp_path):
 
 
 def test_export_one_notebook(tmp_path):
+    from jerklib.outputs import notebooks
+
     proc = subprocess.run([sys.executable, "-m", "jerklib.outputs.notebooks", "--out",
                            str(tmp_path), "01"], capture_output=True, text=True, env=ENV,
                           timeout=600)
     _check(proc, "python -m jerklib.outputs.notebooks 01")
     page = tmp_path / "01_problem.html"
-    assert page.exists() and (tmp_path / "_marimo").is_dir()
-    assert "cdn.jsdelivr.net/npm/@marimo-team" not in page.read_text(encoding="utf-8")
+    assert page.exists() and not (tmp_path / "_marimo").exists()
+    text = page.read_text(encoding="utf-8")
+    assert "cdn.jsdelivr.net/npm/@marimo-team" in text  # marimo's own, CDN-linked page
+    assert text.count(f'id="{notebooks.FALLBACK_ID}"') == 1 and "--offline" in text
+    offline = notebooks.offline_copy(page, tmp_path / "offline")
+    text = offline.read_text(encoding="utf-8")
+    assert (tmp_path / "offline" / "_marimo" / ".marimo-version").exists()
+    assert "cdn.jsdelivr.net/npm/@marimo-team" not in text
+    assert text.count(f'id="{notebooks.FALLBACK_ID}"') == 1 and "http.server" in text

@@ -1,7 +1,7 @@
 """Export the notebooks of a jerklib checkout to static HTML (default: ``reports/``).
 
-    python -m jerklib.outputs.notebooks                  # reports/NN_name.html, viewable offline
-    python -m jerklib.outputs.notebooks --cdn            # marimo's CDN links (needs network)
+    python -m jerklib.outputs.notebooks                  # reports/NN_name.html (marimo's CDN)
+    python -m jerklib.outputs.notebooks --offline        # + reports/_marimo/, to serve locally
     python -m jerklib.outputs.notebooks --out DIR 01 05  # a subset, by number or file name
 
 The notebooks (``notebooks/NN_*.py``) live in the repository, not in the package: the folder is
@@ -12,25 +12,30 @@ Each notebook is run top to bottom by ``marimo export html`` (which fails on a c
 the pages show the outputs at the default slider values; buttons that start expensive runs are
 shown un-pressed.
 
-Offline viewing
----------------
-marimo 0.26's static HTML loads its frontend (React app, plotly.js, fonts) from a CDN
-(``cdn.jsdelivr.net/npm/@marimo-team/frontend@VERSION/dist``); without network the page stays
-blank. The same files ship inside the marimo wheel (``marimo/_static``), so by default the
-export copies them once to ``OUT/_marimo/`` and points the pages there. Browsers refuse ES
-modules from ``file://`` pages, so open the reports through any local web server::
+Opening the pages
+-----------------
+By default the pages are marimo's own: they load marimo's frontend (React app, plotly.js,
+fonts) from ``cdn.jsdelivr.net``, so they open by double-click (``file://``) in any browser
+that is online. ``--offline`` copies the same files from the installed marimo wheel
+(``marimo/_static``) once to ``OUT/_marimo/`` and points the pages there; browsers load ES
+modules only over HTTP, so that bundle is viewed through a local web server::
 
     python -m http.server -d reports 8000     # then http://localhost:8000/01_problem.html
 
-(or start Chromium with ``--allow-file-access-from-files``). ``--cdn`` keeps marimo's CDN links,
-which work straight from disk when the browser is online. Either way marimo's plotly renderer
-asks the CDN for MathJax; offline that one request fails and plots render without it.
+A page whose frontend cannot load (offline with CDN links, or the offline bundle opened from
+disk) shows a readable message instead of a blank page: the notebook's title, why, and the
+command that makes it viewable. The message sits inside marimo's ``#root`` element, which the
+frontend replaces when it mounts; a small inline script (``FALLBACK_SCRIPT``, no module, so it
+runs from ``file://``) fills in the command for the page's own file name. Either way marimo's
+plotly renderer asks the CDN for MathJax; offline that one request fails and plots render
+without it.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -39,12 +44,14 @@ from pathlib import Path
 
 from jerklib.errors import JerklibError
 
-__all__ = ["ASSET_DIR", "NOTEBOOKS_DIR", "NotebooksNotFound", "copy_assets", "export_one",
-           "localize", "main", "notebooks"]
+__all__ = ["ASSET_DIR", "FALLBACK_ID", "NOTEBOOKS_DIR", "NotebooksNotFound", "add_fallback",
+           "copy_assets", "export_one", "localize", "main", "notebooks", "offline_copy"]
 
 NOTEBOOKS_DIR = Path(__file__).resolve().parents[2] / "notebooks"
 """Where a checkout keeps its notebooks: ``jerklib/../notebooks``."""
 ASSET_DIR = "_marimo"
+FALLBACK_ID = "jerklib-fallback"
+"""The id of the message a page shows until (unless) marimo's frontend replaces it."""
 
 
 class NotebooksNotFound(JerklibError):
@@ -107,9 +114,112 @@ def localize(html_path: Path, prefix: str | None = None) -> int:
     html_path.write_text(text.replace(prefix, f"./{ASSET_DIR}"), encoding="utf-8")
     return count
 
+_FALLBACK = """<div id="{id}" style="font: 16px/1.55 system-ui, -apple-system, 'Segoe UI', \
+Roboto, sans-serif; color: #222; max-width: 46em; margin: 3em auto; padding: 0 1.2em">
+<h1 style="font-size: 1.45em; margin-bottom: 0.3em">{title}</h1>
+<p data-state="loading" style="color: #555">Loading marimo's page viewer &hellip;</p>
+<div data-state="failed" hidden>
+<p><b>This page could not load its viewer.</b> It is a jerklib notebook exported by marimo;
+its text, figures and tables are drawn by marimo's frontend (JavaScript), which {where}.</p>
+{how}
+<p style="color: #555; font-size: 0.9em">Or open the notebook itself from the repository's
+folder: <code>.venv/bin/marimo run notebooks/<span data-fill="stem">{stem}</span>.py</code>
+</p>
+</div>
+</div>"""
+_HOW_CDN = """<p>The browser could not reach <code>cdn.jsdelivr.net</code> (offline, or blocked).
+To view it without network, export the offline bundle and serve it locally:</p>
+<pre style="background: #f3f3f3; padding: 0.7em 1em; white-space: pre-wrap">\
+.venv/bin/python -m jerklib.outputs.notebooks --offline
+.venv/bin/python -m http.server -d reports 8000</pre>
+<p>then open <code>http://localhost:8000/<span data-fill="file">{file}</span></code>.</p>"""
+_HOW_OFFLINE = """<p>Browsers load that code only over HTTP, not from a file opened by \
+double-click. Serve this page's folder with any local web server:</p>
+<pre style="background: #f3f3f3; padding: 0.7em 1em; white-space: pre-wrap">\
+.venv/bin/python -m http.server -d <span data-fill="dir">reports</span> 8000</pre>
+<p>then open <code>http://localhost:8000/<span data-fill="file">{file}</span></code>
+(or export the pages without <code>--offline</code>, which load the viewer from the CDN and
+open by double-click when the browser is online).</p>"""
+FALLBACK_SCRIPT = """<script data-jerklib="fallback">
+(function () {
+  var box = document.getElementById("%s");
+  if (!box) return;
+  var file = decodeURIComponent(location.pathname.split("/").pop() || "");
+  var dir = decodeURIComponent(location.pathname.split("/").slice(0, -1).join("/"));
+  var fill = function (key, value) {
+    if (!value) return;
+    box.querySelectorAll('[data-fill="' + key + '"]').forEach(function (e) {
+      e.textContent = value; });
+  };
+  fill("file", file); fill("stem", file.replace(/\\.html$/, ""));
+  if (location.protocol === "file:") fill("dir", dir);
+  var failed = function () {
+    if (!document.getElementById("%s")) return;  // marimo mounted: nothing to do
+    box.querySelector('[data-state="loading"]').hidden = true;
+    box.querySelector('[data-state="failed"]').hidden = false;
+  };
+  window.addEventListener("error", function (e) {  // a script or stylesheet did not load
+    var t = e.target;
+    if (t && (t.tagName === "SCRIPT" || t.tagName === "LINK")) failed();
+  }, true);
+  setTimeout(failed, 8000);
+})();
+</script>"""
 
-def export_one(nb: Path, out: Path, offline: bool = True) -> tuple[Path, float]:
-    """Run ``marimo export html`` on one notebook (from its repository's folder); raises
+_OPEN, _CLOSE = "<!-- jerklib: fallback -->", "<!-- /jerklib: fallback -->"
+
+
+def add_fallback(html_path: Path, offline: bool) -> None:
+    """Put the readable "could not load" message into an exported page's ``#root``.
+
+    Parameters
+    ----------
+    html_path : Path
+        A page written by ``marimo export html``.
+    offline : bool
+        Whether the page loads marimo's frontend from ``./_marimo`` (the message says to serve
+        the folder) rather than from the CDN (the message says how to view it offline).
+
+    Raises
+    ------
+    RuntimeError
+        If the page has no ``<div id="root"></div>`` (another marimo version's template).
+    """
+    import html as _html
+
+    text = html_path.read_text(encoding="utf-8")
+    root = '<div id="root"></div>'
+    text = re.sub(rf'<div id="root">{_OPEN}.*?{_CLOSE}', lambda _: root, text, count=1,
+                  flags=re.S)  # an earlier message, replaced
+    if root not in text:
+        raise RuntimeError(f"{html_path.name}: no {root} to put the fallback message in")
+    m = re.search(r"<title>(.*?)</title>", text, re.S)
+    title = _html.unescape(m.group(1)).strip() if m else html_path.stem
+    how = (_HOW_OFFLINE if offline else _HOW_CDN).format(file=_html.escape(html_path.name))
+    where = ("this page loads from the folder beside it" if offline else
+             "this page loads from the internet")
+    box = _FALLBACK.format(id=FALLBACK_ID, title=_html.escape(title), where=where, how=how,
+                           stem=_html.escape(html_path.stem))
+    script = FALLBACK_SCRIPT % (FALLBACK_ID, FALLBACK_ID)
+    text = text.replace(root, f'<div id="root">{_OPEN}{box}</div>\n{script}{_CLOSE}', 1)
+    html_path.write_text(text, encoding="utf-8")
+
+
+def offline_copy(page: Path, out: Path) -> Path:
+    """The offline-bundle version of a CDN-linked exported page, written to ``out`` (with
+    marimo's frontend copied to ``out/_marimo``): what ``--offline`` exports."""
+    copy_assets(out)
+    target = out / page.name
+    if page.resolve() != target.resolve():
+        shutil.copyfile(page, target)
+    localize(target)
+    add_fallback(target, offline=True)
+    return target
+
+
+def export_one(nb: Path, out: Path, offline: bool = False) -> tuple[Path, float]:
+    """Run ``marimo export html`` on one notebook (from its repository's folder) and add the
+    fallback message; with ``offline`` the page points at ``./_marimo``. Raises
     ``RuntimeError`` on failure."""
     target = out / f"{nb.stem}.html"
     t0 = time.perf_counter()
@@ -127,6 +237,7 @@ def export_one(nb: Path, out: Path, offline: bool = True) -> tuple[Path, float]:
         )
     if offline:
         localize(target)
+    add_fallback(target, offline)
     return target, wall
 
 
@@ -139,8 +250,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="output folder (default: reports/ next to the notebooks folder)")
     ap.add_argument("--notebooks", type=Path, default=NOTEBOOKS_DIR,
                     help=f"the notebooks folder (default {NOTEBOOKS_DIR})")
-    ap.add_argument("--cdn", action="store_true",
-                    help="keep marimo's CDN links (needs network to view)")
+    ap.add_argument("--offline", action="store_true",
+                    help=f"copy marimo's frontend to OUT/{ASSET_DIR} and point the pages there "
+                         "(view them through a local web server)")
     args = ap.parse_args(argv)
     try:
         selected = notebooks(args.names, args.notebooks)
@@ -149,21 +261,26 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     out = (args.out or Path(args.notebooks).resolve().parent / "reports").resolve()
     out.mkdir(parents=True, exist_ok=True)
-    if not args.cdn:
+    if args.offline:
         copy_assets(out)
     failed = 0
     for nb in selected:
         try:
-            target, wall = export_one(nb, out, offline=not args.cdn)
+            target, wall = export_one(nb, out, offline=args.offline)
         except RuntimeError as exc:
             failed += 1
             print(f"FAILED {nb.name}\n{exc}", file=sys.stderr)
             continue
         print(f"{target.relative_to(out.parent) if out.parent in target.parents else target}"
               f"  ({wall:.1f} s)")
-    if not args.cdn and not failed:
-        print(f"view offline: python -m http.server -d {out} 8000")
-    return 1 if failed else 0
+    if failed:
+        return 1
+    if args.offline:
+        print(f"view: python -m http.server -d {out} 8000   then http://localhost:8000/")
+    else:
+        print("view: open a page in a browser (it loads marimo's frontend from "
+              "cdn.jsdelivr.net); offline: --offline and a local web server")
+    return 0
 
 
 if __name__ == "__main__":

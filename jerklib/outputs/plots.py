@@ -20,6 +20,7 @@ from plotly.subplots import make_subplots
 
 from jerklib.kinematics import Robot, joint_positions, tool_pose
 from jerklib.motion import Motion
+from jerklib.outputs.style import LIMIT, METHODS
 
 __all__ = [
     "KIND_INDEX",
@@ -42,8 +43,22 @@ KIND_LABELS = {"angle": "Joint angle", "velocity": "Joint velocity",
                "acceleration": "Joint acceleration", "jerk": "Joint jerk"}
 COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2",
           "#7f7f7f", "#bcbd22", "#17becf")
-LIMIT_COLOR = "rgba(120, 120, 120, 0.9)"
+LIMIT_COLOR = LIMIT.color
 TEMPLATE = "plotly_white"
+SHOW_LIMIT_FROM = 0.6
+"""A joint panel's y range reaches out to the ±limit lines when the curves use at least this
+fraction of the limit; below it the panel is scaled to the curves and its title gives the
+limit and the peak's share of it."""
+
+
+def _title(text: str, size: int = 15) -> dict:
+    """A left-aligned title, clear of plotly's mode bar (drawn vertical, at the right edge)."""
+    return dict(text=text, x=0.01, xanchor="left", y=0.985, yanchor="top", yref="container",
+                font=dict(size=size))
+
+
+MODEBAR = dict(orientation="v")
+"""Every figure's mode bar: vertical at the right edge, so it never covers the title."""
 
 
 def decimate(t, y, max_points: int = MAX_POINTS) -> tuple[np.ndarray, np.ndarray]:
@@ -102,7 +117,8 @@ def _grid(n: int) -> tuple[int, int]:
 
 
 def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | None = None,
-                            hidden=(), colors: dict | None = None) -> go.Figure:
+                            hidden=(), colors: dict | None = None,
+                            via: dict | None = None) -> go.Figure:
     """One subplot per joint of the angle, velocity, acceleration or jerk of several motions.
 
     The equivalent of the paper's Figures 5-8 (30 s, unoptimized) and 9-12 (optimized) with
@@ -115,12 +131,18 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
         between motions, N may not. Each curve is thinned with ``decimate``.
     kind : {"angle", "velocity", "acceleration", "jerk"}
     limits : array_like, shape (N,), optional
-        Symmetric limit: dashed lines at ±limit on every subplot.
+        Symmetric limit: dashed lines at ±limit. Each panel is scaled to its (visible) curves
+        and reaches out to the lines when the curves use ``SHOW_LIMIT_FROM`` of the limit or
+        more; otherwise the panel's title gives the limit and the peak's percentage of it.
     title : str, optional
     hidden : collection of str
-        Motion names drawn as ``legendonly`` (off until clicked in the legend).
+        Motion names drawn as ``legendonly`` (off until clicked in the legend); they do not
+        set the panels' ranges.
     colors : dict of str to str, optional
         CSS colour per motion name; the others cycle through a fixed palette.
+    via : dict of str to (t, values), optional
+        Per motion name, the via points: times shape (K,) and values shape (K, N), drawn as
+        markers on that motion's curves (for the angle, the via points themselves).
 
     Returns
     -------
@@ -141,10 +163,8 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
             raise ValueError(f"limits has shape {limits.shape}; expected ({N},)")
     rows, cols = _grid(N)
     unit = KIND_UNITS[kind]
-    height = 280 * rows + 150
-    fig = make_subplots(rows=rows, cols=cols, subplot_titles=[f"joint {j + 1}" for j in range(N)],
-                        horizontal_spacing=0.07,
-                        vertical_spacing=min(0.14, 70 / height))  # ~70 px between rows
+    height = 260 * rows + 150
+    lo, hi = np.full(N, np.inf), np.full(N, -np.inf)
     traces, shapes = [], []
     for k, (name, (t, values)) in enumerate(motions.items()):
         t = np.asarray(t, dtype=float)
@@ -152,31 +172,68 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
         if t.shape != (values.shape[0],):
             raise ValueError(f"motion {name!r}: t has shape {t.shape} but values {values.shape}")
         color = (colors or {}).get(name, COLORS[k % len(COLORS)])
+        if name not in hidden:
+            lo, hi = np.minimum(lo, values.min(axis=0)), np.maximum(hi, values.max(axis=0))
         for j in range(N):
             tt, yy = (a.astype(np.float32) for a in decimate(t, values[:, j]))
             traces.append(go.Scatter(
                 x=tt, y=yy, mode="lines", name=name, legendgroup=name, showlegend=j == 0,
-                line=dict(color=color, width=1.6), xaxis=_axis("x", j), yaxis=_axis("y", j),
+                line=dict(color=color, width=1.8), xaxis=_axis("x", j), yaxis=_axis("y", j),
                 visible="legendonly" if name in hidden else True,
                 hovertemplate=f"{name}<br>t = %{{x:.3f}} s<br>%{{y:.4g}} {unit}<extra></extra>",
             ))
+        if via and name in via:
+            vt, vq = (np.asarray(a, dtype=float) for a in via[name])
+            for j in range(N):
+                traces.append(go.Scatter(
+                    x=vt, y=vq[:, j], mode="markers", name=f"{name}: via points",
+                    legendgroup=name, showlegend=False, xaxis=_axis("x", j), yaxis=_axis("y", j),
+                    visible="legendonly" if name in hidden else True,
+                    marker=dict(color=color, size=7, symbol="circle",
+                                line=dict(width=1.2, color="white")),
+                    hovertemplate=(f"{name}: via point<br>t = %{{x:.3f}} s<br>%{{y:.4g}} {unit}"
+                                   "<extra></extra>"),
+                ))
+    subtitles = []
+    show_limit = np.zeros(N, dtype=bool)
+    for j in range(N):
+        text = f"joint {j + 1}"
+        if limits is not None and np.isfinite(hi[j]):
+            peak = max(abs(lo[j]), abs(hi[j])) / limits[j]
+            show_limit[j] = peak >= SHOW_LIMIT_FROM
+            text += f" · peak {100 * peak:.0f} % of ±{limits[j]:g}"
+        subtitles.append(text)
+    fig = make_subplots(rows=rows, cols=cols, subplot_titles=subtitles, horizontal_spacing=0.07,
+                        vertical_spacing=min(0.14, 70 / height))  # ~70 px between rows
     for j in range(N):
         r, c = j // cols + 1, j % cols + 1
+        y_range = None
+        if np.isfinite(hi[j]):
+            a, b = lo[j], hi[j]
+            if show_limit[j]:
+                a, b = min(a, -limits[j]), max(b, limits[j])
+            pad = 0.08 * (b - a) if b > a else max(1.0, abs(a)) * 0.1
+            y_range = [float(a - pad), float(b + pad)]
         if limits is not None:  # shapes built directly: add_hline is slow on many subplots
             shapes += [dict(type="line", xref=f"{_axis('x', j)} domain", x0=0, x1=1,
                             yref=_axis("y", j), y0=s * limits[j], y1=s * limits[j],
-                            line=dict(color=LIMIT_COLOR, dash="dash", width=1))
+                            line=dict(color=LIMIT_COLOR, dash="dash", width=1.2))
                        for s in (1, -1)]
-        fig.update_yaxes(title_text=f"{kind} ({unit})", row=r, col=c, title_standoff=2)
+        fig.update_yaxes(title_text=f"{kind} ({unit})", row=r, col=c, title_standoff=2,
+                         range=y_range)
         fig.update_xaxes(title_text="t (s)" if j + cols >= N else None, row=r, col=c)
     if limits is not None:  # one legend entry for the limit lines
-        traces.append(go.Scatter(x=[None], y=[None], mode="lines", name="± limit",
-                                 line=dict(color=LIMIT_COLOR, dash="dash", width=1)))
+        traces.append(go.Scatter(x=[None], y=[None], mode="lines", name="± limit (Table 9)",
+                                 line=dict(color=LIMIT_COLOR, dash="dash", width=1.2)))
+    if via:
+        traces.append(go.Scatter(x=[None], y=[None], mode="markers", name="via points",
+                                 marker=dict(color="#555555", size=7,
+                                             line=dict(width=1.2, color="white"))))
     fig.add_traces(traces)
+    fig.update_annotations(font_size=12)
     fig.update_layout(
-        shapes=shapes,
-        title=dict(text=title or f"{KIND_LABELS[kind]} ({unit})", x=0.01, xanchor="left"),
-        template=TEMPLATE, height=height, margin=dict(l=60, r=20, t=70, b=90),
+        shapes=shapes, title=_title(title or f"{KIND_LABELS[kind]} ({unit})"),
+        template=TEMPLATE, height=height, margin=dict(l=60, r=40, t=80, b=90), modebar=MODEBAR,
         legend=dict(orientation="h", yref="container", y=0.0, yanchor="bottom", x=0.0,
                     xanchor="left"),
     )
@@ -201,8 +258,8 @@ def tool_path_figure(robot: Robot, q_by_name: dict, via_points=None,
     Returns
     -------
     plotly.graph_objects.Figure
-        Positions in mm; the arm (base, link origins, tool) is drawn at the first motion's start
-        and end configuration.
+        Positions in mm; the arm (base and link origins) is drawn thin at the first motion's
+        start and end configuration. The legend sits below the scene, which fills the width.
     """
     if not q_by_name:
         raise ValueError("q_by_name is empty")
@@ -214,34 +271,38 @@ def tool_path_figure(robot: Robot, q_by_name: dict, via_points=None,
         step = max(1, math.ceil(q.shape[0] / MAX_POINTS))
         idx = np.unique(np.r_[np.arange(0, q.shape[0], step), q.shape[0] - 1])
         p = tool_pose(robot, q[idx])[:, :3, 3]
+        color = (colors or {}).get(name, COLORS[k % len(COLORS)])
         fig.add_trace(go.Scatter3d(x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="lines", name=name,
-                                   line=dict(color=(colors or {}).get(name, COLORS[k % len(
-                                       COLORS)]), width=5)))
+                                   line=dict(color=color, width=6)))
     first = np.asarray(next(iter(q_by_name.values())), dtype=float)
-    for label, q, color in (("arm at start", first[0], "#444444"),
-                            ("arm at end", first[-1], "#aaaaaa")):
+    for label, q, color in (("arm at start", first[0], "#555555"),
+                            ("arm at end", first[-1], "#b0b0b0")):
         p = joint_positions(robot, q)
         fig.add_trace(go.Scatter3d(x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="lines+markers",
-                                   name=label, line=dict(color=color, width=8),
-                                   marker=dict(size=3, color=color)))
+                                   name=label, line=dict(color=color, width=4),
+                                   marker=dict(size=2.5, color=color)))
     if via_points is not None:
         vp = np.asarray(via_points, dtype=float)
         p = tool_pose(robot, vp)[:, :3, 3]
         fig.add_trace(go.Scatter3d(x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="markers+text",
                                    name="via points", text=[f"P{i}" for i in range(len(p))],
-                                   textposition="top center",
+                                   textposition="middle right", textfont=dict(size=13),
                                    marker=dict(size=5, color="black", symbol="diamond")))
     fig.update_layout(
-        title=title or "Tool path in Cartesian space (mm)", template=TEMPLATE, height=620,
+        title=_title(title or "Tool path in Cartesian space (mm)"), template=TEMPLATE,
+        height=680, modebar=MODEBAR,
         scene=dict(xaxis_title="x (mm)", yaxis_title="y (mm)", zaxis_title="z (mm)",
-                   aspectmode="data"),
-        margin=dict(l=0, r=0, t=60, b=0),
+                   aspectmode="data", domain=dict(x=[0, 1], y=[0.09, 0.94]),
+                   camera=dict(eye=dict(x=1.75, y=1.75, z=0.95))),
+        legend=dict(orientation="h", yref="container", y=0.01, yanchor="bottom", x=0.01,
+                    xanchor="left"),
+        margin=dict(l=10, r=40, t=50, b=10),
     )
     return fig
 
 
 def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
-                  log_y: bool = True) -> go.Figure:
+                  log_y: bool = True, labels: dict | None = None) -> go.Figure:
     """Total time against mean squared jerk: the front and individual timings marked.
 
     Parameters
@@ -251,48 +312,64 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
         deg²/s⁶ = Σ_j ∫ q_j'''² dt / T), as returned by
         ``jerklib.baselines.spline_family.pareto_front``.
     points : dict of str to (float, float), optional
-        Named (T, Σ∫q'''²/T) points to mark (our plan, the paper's Table 10, baselines).
+        (T, Σ∫q'''²/T) points to mark, keyed by method (``jerklib.outputs.style.METHODS``:
+        ``optimized``, ``reference_optimum``, ``min_time``, ``paper_table10``, ``toppra``,
+        ``ruckig``, ``unoptimized``), which fixes each one's marker and colour; any other key
+        is its own label, with a marker from a fixed cycle.
     title : str, optional
     log_y : bool
         Logarithmic y axis (used only if every y value is positive).
+    labels : dict of str to str, optional
+        Legend names by key (default: the method's ``Style.label``).
 
     Returns
     -------
     plotly.graph_objects.Figure
+        The exact optimum, when given, is a large open ring drawn first, so a plan on top of
+        it (a filled star) stays visible.
     """
     T = np.asarray(pareto.total_time, dtype=float)
     J = np.asarray(pareto.mean_jerk_squared, dtype=float)
     if T.shape != J.shape or T.ndim != 1:
         raise ValueError(f"pareto total_time and mean_jerk_squared differ: {T.shape}, {J.shape}")
+    front = METHODS["front"]
     fig = go.Figure(go.Scatter(
-        x=T, y=J, mode="lines+markers", name="Pareto front (SLSQP, all limits held)",
-        line=dict(color="#555555"), marker=dict(size=5, color="#555555"),
+        x=T, y=J, mode="lines+markers", name=front.label,
+        line=dict(color=front.color), marker=dict(size=front.size, color=front.color),
         hovertemplate="T = %{x:.3f} s<br>Σ∫q'''²/T = %{y:.4g}<extra>front</extra>",
     ))
-    symbols = ("star", "diamond", "square", "x", "triangle-up", "cross", "circle-open",
-               "triangle-down", "pentagon", "hexagon")
+    symbols = ("hexagon", "triangle-up", "cross", "pentagon", "triangle-down", "star-square")
     ys = list(J)
-    for k, (name, (t, j)) in enumerate((points or {}).items()):
+    items = sorted((points or {}).items(), key=lambda kv: kv[0] != "reference_optimum")
+    for k, (key, (t, j)) in enumerate(items):
         ys.append(j)
+        if key in METHODS:
+            st = METHODS[key]
+            name, marker = (labels or {}).get(key, st.label), st.marker()
+        else:
+            name = (labels or {}).get(key, key)
+            marker = dict(size=12, symbol=symbols[k % len(symbols)],
+                          color=COLORS[k % len(COLORS)], line=dict(width=1, color="#222222"))
         fig.add_trace(go.Scatter(
-            x=[t], y=[j], mode="markers", name=name,
-            marker=dict(size=13, symbol=symbols[k % len(symbols)],
-                        color=COLORS[k % len(COLORS)], line=dict(width=1, color="black")),
+            x=[t], y=[j], mode="markers", name=name, marker=marker,
             hovertemplate=f"{name}<br>T = %{{x:.3f}} s<br>Σ∫q'''²/T = %{{y:.4g}}<extra></extra>",
         ))
     positive = bool(np.all(np.asarray(ys, dtype=float) > 0))
     fig.update_layout(
-        title=title or "Time against jerk: the Pareto front", template=TEMPLATE, height=520,
+        title=_title(title or "Time against jerk: the Pareto front"), template=TEMPLATE,
+        height=560, modebar=MODEBAR,
         xaxis_title="total time T (s)",
         yaxis_title="Σⱼ ∫ qⱼ'''² dt / T (deg²/s⁶)",
         yaxis_type="log" if log_y and positive else "linear",
-        margin=dict(l=70, r=20, t=60, b=50),
+        legend=dict(orientation="h", yref="container", y=0.0, yanchor="bottom", x=0.0,
+                    xanchor="left"),
+        margin=dict(l=70, r=40, t=50, b=140),
     )
     return fig
 
 
 def convergence_figure(histories: dict, reference: float | None = None,
-                       title: str | None = None) -> go.Figure:
+                       title: str | None = None, colors: dict | None = None) -> go.Figure:
     """Best objective value against iteration.
 
     Parameters
@@ -302,6 +379,8 @@ def convergence_figure(histories: dict, reference: float | None = None,
     reference : float, optional
         A horizontal line at this value (the exact optimum).
     title : str, optional
+    colors : dict of str to str, optional
+        CSS colour per run (default: the first run in our plan's colour, then a cycle).
 
     Returns
     -------
@@ -313,20 +392,25 @@ def convergence_figure(histories: dict, reference: float | None = None,
     for k, (name, h) in enumerate(histories.items()):
         h = np.asarray(h, dtype=float).ravel()
         values.append(h[np.isfinite(h)])
+        color = (colors or {}).get(name, METHODS["optimized"].color if k == 0 else
+                                   COLORS[k % len(COLORS)])
         fig.add_trace(go.Scatter(x=np.arange(1, h.size + 1), y=h, mode="lines", name=name,
-                                 line=dict(color=COLORS[k % len(COLORS)], width=2)))
+                                 line=dict(color=color, width=2)))
     if reference is not None:  # a trace, not add_hline: shapes take log10 units on log axes
         values.append(np.array([reference]))
         n = max((np.size(h) for h in histories.values()), default=1)
         fig.add_trace(go.Scatter(x=[1, n], y=[reference, reference], mode="lines",
                                  name=f"exact optimum {reference:.6g}",
-                                 line=dict(color="black", dash="dot", width=1)))
+                                 line=dict(color=METHODS["reference_optimum"].color, dash="dot",
+                                           width=1.2)))
     allv = np.concatenate(values) if values else np.array([])
     fig.update_layout(
-        title=title or "Convergence", template=TEMPLATE, height=420,
+        title=_title(title or "Convergence"), template=TEMPLATE, height=420, modebar=MODEBAR,
         xaxis_title="iteration", yaxis_title="best objective f (Eq. 1)",
         yaxis_type="log" if allv.size and np.all(allv > 0) else "linear",
-        margin=dict(l=70, r=20, t=60, b=50),
+        legend=dict(orientation="h", yref="container", y=0.0, yanchor="bottom", x=0.0,
+                    xanchor="left"),
+        margin=dict(l=70, r=40, t=50, b=90),
     )
     return fig
 
@@ -414,6 +498,17 @@ PLAN_FIGURE_TITLES = {
 }
 
 
+def plan_labels(result, before=None) -> dict[str, str]:
+    """Legend names of a plan's motions, by method key: ``{"unoptimized": ..., "optimized":
+    ...}`` (with their total times), as the figures, the report and the notebooks name them."""
+    out = {}
+    if before is not None:
+        out["unoptimized"] = f"unoptimized (T = {before.metrics.total_time:.2f} s)"
+    T = result.evaluation.metrics.total_time
+    out["optimized"] = f"ours: {result.settings.algorithm.upper()} (T = {T:.2f} s)"
+    return out
+
+
 def plan_figures(case, result, before=None) -> dict[str, go.Figure]:
     """Every figure of one plan: what notebook 05 shows after each slider move.
 
@@ -428,27 +523,35 @@ def plan_figures(case, result, before=None) -> dict[str, go.Figure]:
     -------
     dict of str to plotly.graph_objects.Figure
         ``angle``, ``velocity``, ``acceleration``, ``jerk`` (the paper's Figures 9-12 with the
-        Table 9 limits), ``path`` (Figure 4, when the case has a robot) and ``convergence``.
+        Table 9 limits; the via points marked on the angles), ``path`` (Figure 4, when the
+        case has a robot) and ``convergence``. Colours are the methods' (``jerklib.outputs.style``).
     """
-    samples = {}
+    names = plan_labels(result, before)
+    evaluations = {"optimized": result.evaluation}
     if before is not None:
-        samples[f"unoptimized ({before.metrics.total_time:g} s)"] = motion_samples(
-            before.trajectory)
-    label = result.settings.algorithm.upper()
-    samples[label] = motion_samples(result.evaluation.trajectory)
+        evaluations = {"unoptimized": before, **evaluations}
+    samples = {names[k]: motion_samples(ev.trajectory) for k, ev in evaluations.items()}
+    colors = {names[k]: METHODS[k].color for k in evaluations}
+    knots = {names[k]: np.r_[0.0, np.cumsum(ev.intervals)] for k, ev in evaluations.items()}
     limits = case.limits.as_dict()
-    figures = {
-        kind: joint_derivative_figure(
-            {name: (m.t, m.of(KIND_INDEX[kind])) for name, m in samples.items()}, kind,
-            limits.get(kind), title=title)
-        for kind, title in PLAN_FIGURE_TITLES.items()
-    }
+    figures = {}
+    for kind, title in PLAN_FIGURE_TITLES.items():
+        order = KIND_INDEX[kind]
+        via = {names[k]: (knots[names[k]], ev.trajectory(knots[names[k]]))
+               for k, ev in evaluations.items()} if kind == "angle" else None
+        figures[kind] = joint_derivative_figure(
+            {name: (m.t, m.of(order)) for name, m in samples.items()}, kind,
+            limits.get(kind), title=title, colors=colors, via=via)
     if case.robot is not None:
         figures["path"] = tool_path_figure(
             case.robot, {name: m.q for name, m in samples.items()}, case.via_points,
-            title="Figure 4: tool path in Cartesian space (FK of the joint trajectories, mm)")
-    figures["convergence"] = convergence_figure({f"{label} best so far": result.optimizer.history},
-                                                title="Convergence of this run")
+            title="Figure 4: tool path in Cartesian space (FK of the joint trajectories, mm)",
+            colors=colors)
+    figures["convergence"] = convergence_figure(
+        {f"{names['optimized']}: best so far": result.optimizer.history},
+        title="Convergence of this run") if result.optimizer is not None else None
+    if figures["convergence"] is None:
+        del figures["convergence"]
     return figures
 
 
@@ -641,5 +744,6 @@ def population_figure(function, population, best_x=None, title: str | None = Non
     return fig
 
 
-__all__ += ["PLAN_FIGURE_TITLES", "basis_figure", "crossover_figure", "elastic_sweep_figure",
-            "inertia_figure", "plan_figures", "population_figure", "threshold_figure"]
+__all__ += ["MODEBAR", "PLAN_FIGURE_TITLES", "basis_figure", "crossover_figure",
+            "elastic_sweep_figure", "inertia_figure", "plan_figures", "plan_labels",
+            "population_figure", "threshold_figure"]

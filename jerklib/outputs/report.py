@@ -11,9 +11,11 @@ its data, and there are no external scripts, stylesheets or fonts. Every number 
 arguments (computed by jerklib) or from ``jerklib.paper``, where it is marked "printed" (italic
 on the page); what the report says about the paper's own numbers (Table 10's total, the
 printed maxima, Table 10 against the optimum) comes from ``jerklib.paper.checks``. Sections
-follow the paper's Section IV.B: the interval times (Table 10), the joint curves (Figures
-5-12), the limits, the baselines, the Pareto front, the convergence and the tool path
-(Figure 4).
+follow the paper's Section IV.B: the case's inputs (Tables 7-9), the interval times (Table
+10), the joint curves (Figures 5-12), the limits, the baselines, the Pareto front, the
+convergence and the tool path (Figure 4). Every method is drawn in one colour and marker,
+``jerklib.outputs.style.METHODS``, as in the notebooks and the recording. Tables are laid out
+to fit a 1024 px wide window.
 
 Choices: figures are the only pre-rendered HTML in the model (plotly's ``to_html`` divs, whose
 JSON escapes ``<``); every other string, including the case's name and source path, algorithm
@@ -38,6 +40,7 @@ from jerklib.evaluation import Evaluation
 from jerklib.limits import KINDS, UNITS
 from jerklib.motion import Motion
 from jerklib.objective import TimeJerkObjective
+from jerklib.outputs.style import METHODS
 from jerklib.paper.checks import PaperCheck
 from jerklib.planning import PlanResult
 
@@ -46,6 +49,7 @@ __all__ = ["SECTIONS", "Figure", "Heading", "Items", "KeyValues", "Paragraph", "
 
 SECTIONS = {
     "summary": "Summary",
+    "inputs": "The case (Tables 7-9)",
     "timing": "Interval times (Table 10)",
     "curves": "Joint curves (Figures 5-12)",
     "limits": "Limit utilization",
@@ -208,6 +212,12 @@ def _g(x, digits: int = 4) -> str:
     return f"{x:.{digits}g}"
 
 
+def _short(x) -> str:
+    """Four significant digits, with a short exponent for large numbers ("1.674e4")."""
+    text = _g(x, 4)
+    return text.replace("e+0", "e").replace("e+", "e")
+
+
 def _b(text: str) -> Styled:
     return Styled(text, "strong")
 
@@ -255,7 +265,8 @@ def _entries(baselines: Baselines | None) -> dict:
     return dict(baselines.entries) if baselines is not None else {}
 
 
-ROLE_COLORS = {"before": "#1f77b4", "ours": "#d62728", "toppra": "#2ca02c", "ruckig": "#9467bd"}
+ROLE_COLORS = {"before": METHODS["unoptimized"].color, "ours": METHODS["optimized"].color,
+               "toppra": METHODS["toppra"].color, "ruckig": METHODS["ruckig"].color}
 EXTERNAL_LABELS = {"toppra": "TOPP-RA", "ruckig": "Ruckig (stops at via points)"}
 
 
@@ -292,6 +303,7 @@ class _Paper:
     speed: PaperCheck  # max_speed_30s
     jerk_after: PaperCheck  # max_jerk_after
     jerk_before: PaperCheck  # max_jerk_before
+    eq22: PaperCheck | None  # eq22_position; with the case's robot only
     optimality: PaperCheck | None  # table10_optimality; with the baselines only
 
 
@@ -313,7 +325,9 @@ def _paper(case: Case, result: PlanResult, baselines: Baselines | None) -> _Pape
                                                weights=result.weights)
     return _Paper(total=checks.table10_total(), speed=checks.max_speed_30s(case),
                   jerk_after=checks.max_jerk_after(case),
-                  jerk_before=checks.max_jerk_before(case), optimality=optimality)
+                  jerk_before=checks.max_jerk_before(case),
+                  eq22=checks.eq22_position(case) if case.robot is not None else None,
+                  optimality=optimality)
 
 
 # ------------------------------------------------------------------------------ sections
@@ -389,6 +403,38 @@ def _summary(case: Case, result: PlanResult, before, baselines) -> tuple[Block, 
     )
 
 
+def _inputs(case: Case, pp) -> tuple[Block, ...]:
+    """The case as read: the robot (Table 7), the via points (Table 8), the limits (Table 9)."""
+    N = case.n_joints
+    blocks: list[Block] = [Paragraph(
+        "What the plan was computed from, as read from the case file"
+        + (" (the paper's Tables 7-9)." if pp is not None else ".")
+        + " Angles in degrees, lengths in millimetres.")]
+    if case.robot is not None:
+        r = case.robot
+        offset = r.offset if r.offset is not None else (0.0,) * N
+        blocks += [Heading("Robot: standard DH parameters (Table 7)"),
+                   Table(("joint", "a (mm)", "α (°)", "d (mm)", "θ offset (°)"),
+                         tuple((f"joint\u00a0{j + 1}", f"{r.a[j]:g}", f"{r.alpha[j]:g}",
+                                f"{r.d[j]:g}", f"{offset[j]:g}") for j in range(N)))]
+    vp = np.asarray(case.via_points, dtype=float)
+    blocks += [Heading("Via points (Table 8), joint angles (°)"),
+               Table(("via point", *(f"joint\u00a0{j + 1}" for j in range(N))),
+                     tuple((f"P{i}", *(f"{v:g}" for v in vp[i])) for i in range(vp.shape[0])))]
+    lim = case.limits
+    header = ["joint", *(f"{k} ({UNITS[k]})" for k in KINDS)]
+    if lim.position is not None:
+        header.append(f"position range ({UNITS['position']})")
+    rows = []
+    for j in range(N):
+        row = [f"joint\u00a0{j + 1}", *(f"±{lim.of(k)[j]:g}" for k in KINDS)]
+        if lim.position is not None:
+            row.append(f"[{lim.position[j, 0]:g}, {lim.position[j, 1]:g}]")
+        rows.append(tuple(row))
+    blocks += [Heading("Limits (Table 9)"), Table(tuple(header), tuple(rows))]
+    return tuple(blocks)
+
+
 def _timing(case: Case, result: PlanResult, before, baselines, pp) -> tuple[Block, ...]:
     n = case.n_intervals
     obj = TimeJerkObjective(case, result.weights)
@@ -457,7 +503,10 @@ def _curves(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
                "unoptimized reference timing)")
     blocks: list[Block] = [Paragraph(
         "The paper shows the unoptimized 30 s trajectory in Figures 5-8 and the optimized one "
-        f"in Figures 9-12; {overlay}, one subplot per joint, and the limits as dashed lines. "
+        f"in Figures 9-12; {overlay}, one subplot per joint, the via points marked on the "
+        "angles. Each subplot is scaled to its curves; its title gives the joint's limit and "
+        "the peak's share of it, and the dashed limit lines come into view where the peak "
+        "reaches 60 % of the limit. "
         "The jerk is continuous (a quintic B-spline is C⁴), and the velocity and acceleration "
         "take the case's boundary values at both ends (zero in the paper).")]
     notes = []
@@ -472,13 +521,19 @@ def _curves(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
         blocks.append(Paragraph(
             f"The {names} motion{'s are' if len(hidden) > 1 else ' is'} in the legend but "
             "hidden: click the name to show it. " + "; ".join(notes) + ".", note=True))
+    via = {}
+    for name, ev in ((_label_ours(result), result.evaluation),
+                     *(((_label_before(before), before),) if before is not None else ())):
+        knots = np.r_[0.0, np.cumsum(ev.intervals)]
+        via[name] = (knots, ev.trajectory(knots))
     for i, kind in enumerate(("angle", "velocity", "acceleration", "jerk")):
         data = {name: (m.t, m.of(KIND_INDEX[kind])) for name, m in motions.items()}
         title = f"{KIND_LABELS[kind]} ({KIND_UNITS[kind]}), paper Figures {paper_figs[kind]}"
         limits = case.limits.of(kind) if kind in KINDS else None
         blocks.append(Heading(f"{i + 1}. {KIND_LABELS[kind]}"))
         blocks.append(fig(joint_derivative_figure(data, kind, limits=limits, title=title,
-                                                  hidden=hidden, colors=colors)))
+                                                  hidden=hidden, colors=colors,
+                                                  via=via if kind == "angle" else None)))
     if pp is not None:
         blocks += _paper_maxima(result, pp)
     return tuple(blocks)
@@ -497,7 +552,7 @@ def _paper_maxima(result: PlanResult, pp: _Paper) -> list[Block]:
               _printed('max jerk "after optimization", printed'),
               "max |q'''| at the printed Table 10 intervals, jerklib")
     rows = tuple(
-        (f"joint {j + 1}", _f(speed["computed"][j], 3), _f(speed["printed"][j], 2),
+        (f"joint\u00a0{j + 1}", _f(speed["computed"][j], 3), _f(speed["printed"][j], 2),
          _f(j30[j], 3), _f(ours[j], 3), _f(before["printed"][j], 3), _f(after["printed"][j], 3),
          _f(after["table10"][j], 3))
         for j in range(j30.size))
@@ -522,7 +577,7 @@ def _limits(case: Case, result: PlanResult, before) -> tuple[Block, ...]:
         header += ["range"] + [f"min to max {name} (% utilization)" for name, _ in evs]
     rows, marks = [], []
     for j in range(N):
-        row, mark = [f"joint {j + 1}"], [""]
+        row, mark = [f"joint\u00a0{j + 1}"], [""]
         for k in KINDS:
             row.append(f"{case.limits.of(k)[j]:g}")
             mark.append("")
@@ -589,14 +644,15 @@ def _baselines(case: Case, result: PlanResult, before, baselines) -> tuple[Block
                           "minimum time, TOPP-RA, Ruckig or Pareto front."),)
     N = case.n_joints
     jl = case.limits.jerk
-    header = ("timing", "T (s)", *(f"max|q'''| J{j + 1}" for j in range(N)),
+    header = ("timing", "T (s)", *(f"J{j + 1}" for j in range(N)),
               "Σ∫q'''²dt / T (deg²/s⁶)", "feasible", "wall time (s)")
+    groups = (("", 2), ("max |q'''| per joint (deg/s³)", N), ("", 3))
     rows, marks, items = [], [], []
 
     def add(label, how, total_time, max_jerk, mean_jerk_squared, feasible, wall_time_s):
         mj = np.asarray(max_jerk, dtype=float)
-        rows.append((label, _f(total_time, 3), *(_g(x, 4) for x in mj),
-                     _g(mean_jerk_squared, 4), bool(feasible),
+        rows.append((label, _f(total_time, 3), *(_short(x) for x in mj),
+                     _short(mean_jerk_squared), bool(feasible),
                      _g(wall_time_s, 3) if wall_time_s else "—"))
         marks.append(("", "", *("over" if x > lim * (1 + 1e-9) else ""
                                 for x, lim in zip(mj, jl, strict=True)), "", "", ""))
@@ -624,7 +680,7 @@ def _baselines(case: Case, result: PlanResult, before, baselines) -> tuple[Block
         marks.append(("", "bad"))
         items.append((label, f"{e.method}; {_failed(e)}"))
     blocks: list[Block] = [
-        Table(header, tuple(rows), tuple(marks)),
+        Table(header, tuple(rows), tuple(marks), groups),
         Paragraph("Maxima of |q'''| per joint in deg/s³; cells above the joint's jerk limit are "
                   "red. The figures are exact (polynomial roots for the splines, the "
                   "jerk-limited phases for Ruckig) except TOPP-RA's, which come from its "
@@ -671,14 +727,16 @@ def _pareto(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
     front = baselines.front
     if front is None:
         return (Paragraph("Not computed."),)
-    pts = {f"ours ({result.algorithm})": (float(result.evaluation.metrics.total_time),
-                                                   result.evaluation.mean_jerk_squared)}
-    for key, label in PARETO_LABELS.items():
+    pts = {"optimized": (float(result.evaluation.metrics.total_time),
+                         result.evaluation.mean_jerk_squared)}
+    labels = {"optimized": f"ours ({result.algorithm})", **PARETO_LABELS}
+    for key in PARETO_LABELS:
         s = baselines.get(key)
         if s is not None:
-            pts[label] = (s.total_time, s.mean_jerk_squared)
+            pts[key] = (s.total_time, s.mean_jerk_squared)
     if before is not None:
         pts["unoptimized"] = (float(before.metrics.total_time), before.mean_jerk_squared)
+        labels["unoptimized"] = _label_before(before)
     text = (f"Each point of the front minimizes the mean squared jerk Σⱼ∫qⱼ'''²dt/T at a fixed "
             f"total time with every limit held ({len(front.total_time)} points, from the "
             f"minimum time {_f(np.min(front.total_time), 2)} s to "
@@ -698,7 +756,9 @@ def _pareto(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
                  f"limit held is {_f(v['best_mean_jerk_squared_same_T'], 1)} "
                  f"({v['best_source']}) against {_f(v['mean_jerk_squared'], 1)} for the printed "
                  f"intervals, {_f(v['percent_less_jerk'], 0)} % less. {pp.optimality.note}")
-    return (Paragraph(text), fig(pareto_figure(front, pts)))
+    text += (" Our plan (a star) and the exact optimum (a ring) nearly coincide when the "
+             "optimizer converged; the ring is drawn around the star so both stay visible.")
+    return (Paragraph(text), fig(pareto_figure(front, pts, labels=labels)))
 
 
 def _convergence(result: PlanResult, baselines, fig) -> tuple[Block, ...]:
@@ -721,7 +781,8 @@ def _convergence(result: PlanResult, baselines, fig) -> tuple[Block, ...]:
             fig(convergence_figure({result.algorithm: h}, reference=f_ref)))
 
 
-def _toolpath(case: Case, result: PlanResult, before, baselines, fig) -> tuple[Block, ...]:
+def _toolpath(case: Case, result: PlanResult, before, baselines, pp,
+              fig) -> tuple[Block, ...]:
     from jerklib.kinematics import tool_pose
     from jerklib.outputs.plots import tool_path_figure
 
@@ -738,10 +799,18 @@ def _toolpath(case: Case, result: PlanResult, before, baselines, fig) -> tuple[B
         extra.append("Ruckig takes its own curves between its stops at the via points.")
     text = ("The tool position from forward kinematics (standard DH) along each motion, "
             "with the via points and the arm at the start and end configurations. "
-            + " ".join(extra) + " Final tool position: x, y, z = "
-            f"{', '.join(_f(v, 1) for v in end)} mm.")
-    return (Paragraph(text), fig(tool_path_figure(case.robot, q, via_points=case.via_points,
-                                                  colors=colors)))
+            + " ".join(extra) + " Final tool position (FK of Table 7 at the last via point): "
+            f"x, y, z = {', '.join(_f(v, 1) for v in end)} mm.")
+    blocks: list[Block] = []
+    if pp is not None and pp.eq22 is not None:
+        p = pp.eq22.values
+        printed = ", ".join(_f(v, 1) for v in p["printed_mm"])
+        text += (f" Eq. (22) prints the tool position at P5 as x, y, z = {printed} mm: "
+                 f"{pp.eq22.note}")
+    blocks.append(Paragraph(text))
+    blocks.append(fig(tool_path_figure(case.robot, q, via_points=case.via_points,
+                                       colors=colors)))
+    return tuple(blocks)
 
 
 def report_model(case: Case, result: PlanResult, before: Evaluation | None,
@@ -768,6 +837,7 @@ def report_model(case: Case, result: PlanResult, before: Evaluation | None,
     pp = _paper(case, result, baselines)
     body = {
         "summary": _summary(case, result, before, baselines),
+        "inputs": _inputs(case, pp),
         "timing": _timing(case, result, before, baselines, pp),
         "curves": _curves(case, result, before, baselines, pp, fig),
         "limits": _limits(case, result, before),
@@ -776,7 +846,7 @@ def report_model(case: Case, result: PlanResult, before: Evaluation | None,
         "convergence": _convergence(result, baselines, fig),
     }
     if case.robot is not None:
-        body["toolpath"] = _toolpath(case, result, before, baselines, fig)
+        body["toolpath"] = _toolpath(case, result, before, baselines, pp, fig)
     return ReportModel(
         title=f"jerklib plan: {case.name or 'case'}",
         source=str(case.source or ""),

@@ -1,0 +1,80 @@
+"""One colour, marker and name per method, shared by every figure, the report, the notebooks and
+the Rerun recording.
+
+``METHODS`` maps a method's key to its ``Style``. The keys are those of the baselines
+(``jerklib.baselines``: ``reference_optimum``, ``min_time``, ``toppra``, ``ruckig``,
+``paper_table10``) plus ``unoptimized`` (the case's reference timing), ``optimized`` (our plan)
+and ``front`` (the Pareto front). ``style(key)`` looks one up. Colours are CSS hex strings
+(``Style.rgb`` gives the 0-255 triple Rerun takes); symbols are plotly marker names.
+
+Where two methods can land on the same point (our plan and the exact optimum of Eq. (1) differ
+by well under 1 % in T), one is a large open ring and the other a filled star drawn inside it,
+so both stay visible. No plotting library is imported here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = ["LIMIT", "METHODS", "Style", "style"]
+
+
+@dataclass(frozen=True)
+class Style:
+    """How one method is drawn.
+
+    Attributes
+    ----------
+    label : str
+        Its default legend name.
+    color : str
+        CSS colour, ``#rrggbb``.
+    symbol : str
+        plotly marker symbol (the Pareto plot).
+    size : int
+        Marker size, px.
+    """
+
+    label: str
+    color: str
+    symbol: str
+    size: int = 12
+
+    @property
+    def rgb(self) -> tuple[int, int, int]:
+        """The colour as (r, g, b), 0-255."""
+        h = self.color.lstrip("#")
+        return int(h[0:2], 16), int(h[2:4], 16), int(h[4:6], 16)
+
+    def marker(self) -> dict:
+        """plotly ``marker`` settings: filled symbols get a thin dark edge, open ones a thick
+        line of their colour."""
+        if self.symbol.endswith("-open"):
+            return dict(symbol=self.symbol, size=self.size, color=self.color,
+                        line=dict(width=2.5, color=self.color))
+        return dict(symbol=self.symbol, size=self.size, color=self.color,
+                    line=dict(width=1, color="#222222"))
+
+
+METHODS: dict[str, Style] = {
+    "unoptimized": Style("unoptimized (case reference)", "#1f77b4", "circle"),
+    "optimized": Style("ours (IWOA-PSO)", "#d62728", "star", 15),
+    "reference_optimum": Style("exact optimum of Eq. (1) (SLSQP)", "#111111", "circle-open", 24),
+    "min_time": Style("minimum time, all limits", "#ff7f0e", "triangle-left", 13),
+    "paper_table10": Style("paper's Table 10 timing", "#8c564b", "square"),
+    "toppra": Style("TOPP-RA (v, a limits only)", "#2ca02c", "diamond", 13),
+    "ruckig": Style("Ruckig (stops at via points)", "#9467bd", "x", 13),
+    "front": Style("Pareto front (all limits held)", "#7f7f7f", "circle", 5),
+}
+"""Method key -> style; see the module docstring."""
+
+LIMIT = Style("limit", "#7f7f7f", "line-ew")
+"""Limit lines: grey, dashed in plotly."""
+
+
+def style(key: str) -> Style:
+    """The style of method ``key``; KeyError naming the known keys otherwise."""
+    try:
+        return METHODS[key]
+    except KeyError:
+        raise KeyError(f"no style for {key!r}; known: {', '.join(METHODS)}") from None
