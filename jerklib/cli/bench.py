@@ -1,27 +1,91 @@
-"""``jerklib bench``: Experiment 1 (23 benchmark functions x 7 algorithms, Tables 4-6).
+"""``jerklib bench``: Experiment 1 (23 benchmark functions x 7 algorithms, Tables 4-6) and the
+larger suites after it (F1-F13 in more dimensions, parameter sweeps), locally or on Dask.
 
 Writes ``DIR/bench.json`` (every record, convergence curves, statistics), ``DIR/bench.csv`` (one
-row per algorithm and function) and ``DIR/tables.md`` (our Tables 4-6 beside the paper's). The
-experiment logic is in ``jerklib.experiments.runner``; this module adds the command line, the
-progress bar and the checkout's commit to the record's ``meta``.
+row per algorithm and function) and ``DIR/tables.md`` (our Tables 4-6 beside the paper's). Each
+finished task is kept in a task folder (default ``.DIR.bench-tasks`` beside ``DIR``; ``--tasks``)
+so that a rerun with the same arguments does not redo it. ``--scheduler ADDRESS`` runs the
+tasks on a ``dask.distributed`` cluster (``pip install 'jerklib[cluster]'``); records do not
+depend on where they ran. The experiment logic is in ``jerklib.experiments.runner``; this
+module adds the command line, the progress bar and the checkout's commit to the record's
+``meta``.
 """
 
 from __future__ import annotations
 
 import argparse
+import logging
+import math
 import shlex
 import subprocess
+import tomllib
 from pathlib import Path
 
-from jerklib.cli.args import names
+from jerklib.cli.args import names, positive_float, positive_int
 from jerklib.cli.progress import Progress
 from jerklib.errors import InputError
 from jerklib.experiments import functions
-from jerklib.experiments.config import ALGORITHM_ORDER, BenchConfig
-from jerklib.experiments.runner import bench
+from jerklib.experiments.config import ALGORITHM_ORDER, MAX_TASKS, BenchConfig, validate
+from jerklib.experiments.runner import TaskStore, bench, tasks
+from jerklib.optimizers.base import BUDGETS
 
 RESULT_PATHS = ("jerklib/optimizers", "jerklib/experiments")
 """The code the results depend on: local changes there mark the commit ``-dirty``."""
+SCHEDULER_TIMEOUT_S = 10.0
+
+
+def sweep_item(text: str) -> tuple[str, tuple]:
+    """``NAME=V1,V2,...`` (``--sweep``): a parameter (or ``pop``) and its values; the values are
+    checked against the algorithms later (`jerklib.experiments.config.validate`)."""
+    name, sep, rest = text.partition("=")
+    name = name.strip()
+    values = [v.strip() for v in rest.split(",") if v.strip()]
+    if not sep or not name or not values:
+        raise argparse.ArgumentTypeError(f"expected NAME=V1,V2,..., got {text!r}")
+    if len(values) > MAX_TASKS:
+        raise argparse.ArgumentTypeError(f"{len(values):,} values; the cap is {MAX_TASKS:,}")
+    return name, tuple(_value(name, v) for v in values)
+
+
+def _value(name: str, text: str):
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{name}: {text!r} is not a number") from None
+
+
+def read_sweep_file(path: str) -> tuple:
+    """The ``[sweep]`` table of a TOML file: ``name = [values]`` per swept parameter."""
+    try:
+        with open(path, "rb") as fh:
+            doc = tomllib.load(fh)
+    except FileNotFoundError:
+        raise InputError(f"--sweep-file {path}: no such file") from None
+    except IsADirectoryError:
+        raise InputError(f"--sweep-file {path}: is a folder, expected a TOML file") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise InputError(f"--sweep-file {path}: not valid TOML ({str(exc)[:120]})") from None
+    except RecursionError:
+        raise InputError(f"--sweep-file {path}: nested too deeply") from None
+    table = doc.get("sweep")
+    extra = sorted(set(doc) - {"sweep"})
+    if not isinstance(table, dict) or extra:
+        what = f"unknown key(s) {', '.join(extra)}" if extra else "no [sweep] table"
+        raise InputError(f"--sweep-file {path}: {what}; expected [sweep] with NAME = [values]")
+    out = []
+    for name, values in table.items():
+        if not isinstance(values, list) or not values:
+            raise InputError(f"--sweep-file {path}: sweep.{name} must be a non-empty list of "
+                             f"numbers, got {str(values)[:40]}")
+        if len(values) > MAX_TASKS:
+            raise InputError(f"--sweep-file {path}: sweep.{name} has {len(values):,} values; "
+                             f"the cap is {MAX_TASKS:,}")
+        out.append((name, tuple(values)))
+    return tuple(out)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -37,39 +101,130 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0,
                         help="root seed; run r of algorithm a on Fk uses "
                              "SeedSequence([seed, a, k, r]) (0)")
+    parser.add_argument("--dim", type=positive_int, default=None,
+                        help="dimension of the scalable functions F1-F13 (default 30); "
+                             "F14-F23 keep theirs")
+    parser.add_argument("--budget", choices=BUDGETS, default="iterations",
+                        help="iterations: each algorithm's reference-code iterations (MPA and "
+                             "HHO evaluate twice per iteration); evaluations: pop * (iters + 1) "
+                             "evaluations for all (default iterations)")
+    parser.add_argument("--sweep", type=sweep_item, action="append", default=[],
+                        metavar="NAME=V1,V2,...",
+                        help="sweep an algorithm parameter (k, P_c, ...) or pop over values; "
+                             "repeat for a grid")
+    parser.add_argument("--sweep-file", metavar="FILE.toml",
+                        help="a [sweep] table of NAME = [values] (with or instead of --sweep)")
+    parser.add_argument("--block", type=positive_int, default=None,
+                        help="runs per task (default: all runs of a pair in one task); results "
+                             "do not depend on it")
     parser.add_argument("--jobs", type=int, default=None,
                         help="worker processes (default: os.cpu_count()); results do not "
                              "depend on it")
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="run the tasks on this dask.distributed scheduler "
+                             "(tcp://host:port) instead of local processes")
+    parser.add_argument("--scheduler-timeout", type=positive_float, default=SCHEDULER_TIMEOUT_S,
+                        metavar="SECONDS", help="give up connecting after this long (10)")
+    parser.add_argument("--tasks", metavar="DIR",
+                        help="folder of finished tasks, reused by a rerun (default: "
+                             ".OUT.bench-tasks beside --out)")
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="output folder for bench.json, bench.csv, tables.md")
 
 
+def config_from_args(args: argparse.Namespace) -> BenchConfig:
+    """The `BenchConfig` of the command line (validated)."""
+    sweep = tuple(args.sweep)
+    if args.sweep_file is not None:
+        sweep += read_sweep_file(args.sweep_file)
+    config = BenchConfig(algorithms=tuple(args.algorithms), functions=tuple(args.functions),
+                         runs=args.runs, iters=args.iters, pop=args.pop, seed=args.seed,
+                         dim=args.dim, budget=args.budget, sweep=sweep, block=args.block)
+    validate(config)
+    return config
+
+
+def connect(address: str, timeout: float):
+    """A ``distributed.Client`` of the scheduler at `address`, or one-line `InputError`."""
+    if not isinstance(address, str) or not address.strip():
+        raise InputError("--scheduler needs an address such as tcp://127.0.0.1:8786")
+    try:
+        from distributed import Client
+    except ImportError:
+        raise InputError("--scheduler needs dask.distributed: pip install 'jerklib[cluster]'") \
+            from None
+    quiet = [logging.getLogger(n) for n in ("distributed", "tornado", "asyncio")]
+    levels = [lg.level for lg in quiet]
+    for lg in quiet:
+        lg.setLevel(logging.CRITICAL)
+    try:
+        return Client(address, timeout=timeout, set_as_default=False)
+    except Exception as exc:  # noqa: BLE001 - any failure to connect is the address's fault
+        text = " ".join(str(exc).split())[:160] or type(exc).__name__
+        raise InputError(f"--scheduler {address[:80]!r}: cannot connect within {timeout:g} s "
+                         f"({text})") from None
+    finally:
+        for lg, level in zip(quiet, levels, strict=True):
+            lg.setLevel(level)
+
+
+def task_folder(args: argparse.Namespace) -> Path:
+    """``--tasks``, or ``.NAME.bench-tasks`` beside the output folder ``NAME``."""
+    if args.tasks:
+        return Path(args.tasks)
+    out = Path(args.out).resolve()
+    return out.parent / f".{out.name}.bench-tasks"
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the experiment; input errors raise ``InputError`` (exit status 2)."""
-    config = BenchConfig(algorithms=tuple(args.algorithms), functions=tuple(args.functions),
-                         runs=args.runs, iters=args.iters, pop=args.pop, seed=args.seed)
+    from jerklib.outputs.files import check_output_folder
+
     if args.jobs is not None and args.jobs < 1:
         raise InputError(f"--jobs {args.jobs}; expected --jobs >= 1")
+    if args.jobs is not None and args.scheduler is not None:
+        raise InputError("--jobs and --scheduler exclude each other (the cluster has workers)")
+    if not math.isfinite(args.scheduler_timeout) or args.scheduler_timeout > 3600:
+        raise InputError(f"--scheduler-timeout {args.scheduler_timeout:g}; expected at most "
+                         "3600 s")
+    config = config_from_args(args)
+    check_output_folder(args.out)
+    folder = task_folder(args)
+    if folder.exists() and not folder.is_dir():
+        raise InputError(f"--tasks {folder}: is a file, expected a folder")
     command = "jerklib bench " + " ".join(shlex.quote(a) for a in _argv(args))
-    progress = Progress(len(config.algorithms) * len(config.functions))
-    bench(config, args.out, jobs=args.jobs, progress=progress,
-          meta={"command": command, "git_commit": git_commit()})
-    progress.close()
+    client = connect(args.scheduler, args.scheduler_timeout) if args.scheduler else None
+    try:
+        progress = Progress(len(tasks(config)), label="bench tasks")
+        bench(config, args.out, jobs=args.jobs, progress=progress, client=client,
+              store=TaskStore(folder), meta={"command": command, "git_commit": git_commit()})
+        progress.close()
+    finally:
+        if client is not None:
+            client.close()
     return 0
 
 
 def _argv(args: argparse.Namespace) -> list[str]:
-    """A canonical command line for the record (the options that affect the results)."""
+    """A canonical command line for the record (the options that affect the results, and
+    where they ran)."""
     out = []
     if tuple(args.algorithms) != ALGORITHM_ORDER:
         out += ["--algorithms", ",".join(args.algorithms)]
     if tuple(args.functions) != functions.NAMES:
         out += ["--functions", ",".join(args.functions)]
-    for name, default in (("runs", 20), ("iters", 500), ("pop", 30), ("seed", 0)):
+    for name, default in (("runs", 20), ("iters", 500), ("pop", 30), ("seed", 0),
+                          ("dim", None), ("budget", "iterations"), ("block", None)):
         if getattr(args, name) != default:
             out += [f"--{name}", str(getattr(args, name))]
+    for name, values in args.sweep:
+        out += ["--sweep", f"{name}=" + ",".join(str(v) for v in values)]
+    if args.sweep_file is not None:
+        out += ["--sweep-file", str(args.sweep_file)]
     if args.jobs is not None:
         out += ["--jobs", str(args.jobs)]
+    if args.scheduler is not None:
+        out += ["--scheduler", args.scheduler]
     return out + ["--out", str(args.out)]
 
 

@@ -5,8 +5,10 @@ The seeding contract (see ``jerklib.experiments.runner`` for the reasons):
 - run ``r`` of algorithm ``a`` on function ``Fk`` is seeded with
   ``numpy.random.SeedSequence([seed, a, k, r])``, where ``a`` is the algorithm's index in
   `ALGORITHM_ORDER` (iwoa-pso = 0 ... hho = 6) and ``k`` the function number (1..23);
-- F7's noise: one generator per (algorithm, function) pair,
-  ``SeedSequence([seed, a, k], spawn_key=(7,))``.
+- F7's noise: one generator per run, ``SeedSequence([seed, a, k, r], spawn_key=(7,))``, so
+  that a run's values do not depend on which other runs share its task;
+- the seeds depend neither on the dimension nor on a sweep's parameter values: every variant of
+  a sweep sees the same initial populations (common random numbers).
 
 This module is below `results` and `runner` (both need the configuration), so that reading a
 ``bench.json`` does not import the code that runs the experiment.
@@ -14,6 +16,8 @@ This module is below `results` and `runner` (both need the configuration), so th
 
 from __future__ import annotations
 
+import itertools
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -24,18 +28,23 @@ from jerklib.errors import InputError
 from jerklib.experiments import functions as registry
 
 __all__ = [
-    "ALGORITHM_ORDER", "CURVE_POINTS", "SEEDING", "BenchConfig", "algorithm_index",
-    "check_names", "curve_iterations", "function_index", "noise_seed", "pair_bytes", "run_seeds",
-    "validate",
+    "ALGORITHM_ORDER", "CURVE_POINTS", "MAX_DIM", "MAX_TASKS", "SEEDING", "BenchConfig",
+    "algorithm_index", "check_names", "curve_iterations", "function_index", "noise_seeds",
+    "pair_bytes", "run_seeds", "validate", "variants",
 ]
 
 ALGORITHM_ORDER = ("iwoa-pso", "iwoa", "woa", "pso", "gwo", "mpa", "hho")
 """The paper's seven algorithms, in the column order of Tables 4-6 (also the seed index)."""
 CURVE_POINTS = 60
 SEEDING = ("run r of algorithm a on function Fk: SeedSequence([seed, a, k, r]), a = index in "
-           + ", ".join(ALGORITHM_ORDER) + " (0-based), k = 1..23; F7 noise: "
-           "SeedSequence([seed, a, k], spawn_key=(7,))")
+           + ", ".join(ALGORITHM_ORDER) + " (0-based), k = 1..23; F7 noise of run r: "
+           "SeedSequence([seed, a, k, r], spawn_key=(7,)); the same for every dimension and "
+           "sweep variant")
 """The seeding contract as written into ``bench.json``."""
+MAX_DIM = 1_000_000
+"""Largest ``dim`` accepted (memory is checked as well)."""
+MAX_TASKS = 1_000_000
+"""Largest number of (variant, algorithm, function, run-block) tasks in one experiment."""
 
 
 @dataclass(frozen=True)
@@ -52,6 +61,17 @@ class BenchConfig:
         Independent runs per pair, iterations per run, population size.
     seed : int
         Root seed (see the module docstring for the derivation).
+    dim : int or None
+        Dimension of the scalable functions F1-F13 (None: their own, 30); F14-F23 keep theirs.
+    budget : str
+        ``"iterations"`` (each algorithm's reference-code iterations; MPA evaluates twice per
+        iteration) or ``"evaluations"`` (``pop * (iters + 1)`` evaluations for all).
+    sweep : tuple of (str, tuple of float)
+        Parameter values to sweep, ``(("k", (0.2, 0.4)), ("pop", (30, 60)))``: every
+        combination is a variant (`variants`); a parameter applies to the algorithms that have
+        it, ``pop`` to all.
+    block : int or None
+        Runs per task (None: all `runs` in one task). Records do not depend on it.
     """
 
     algorithms: tuple[str, ...] = ALGORITHM_ORDER
@@ -60,13 +80,25 @@ class BenchConfig:
     iters: int = 500
     pop: int = 30
     seed: int = 0
+    dim: int | None = None
+    budget: str = "iterations"
+    sweep: tuple = ()
+    block: int | None = None
+
+    @property
+    def run_block(self) -> int:
+        """Runs per task."""
+        return self.runs if self.block is None else min(self.block, self.runs)
 
     @classmethod
     def from_dict(cls, d: Mapping) -> BenchConfig:
         """The configuration of a ``bench.json`` document's ``"config"`` entry."""
         try:
             return cls(algorithms=tuple(d["algorithms"]), functions=tuple(d["functions"]),
-                       runs=d["runs"], iters=d["iters"], pop=d["pop"], seed=d["seed"])
+                       runs=d["runs"], iters=d["iters"], pop=d["pop"], seed=d["seed"],
+                       dim=d.get("dim"), budget=d.get("budget", "iterations"),
+                       sweep=tuple((k, tuple(v)) for k, v in d.get("sweep", ())),
+                       block=d.get("block"))
         except KeyError as exc:
             raise InputError(f"config has no {exc.args[0]!r} entry") from None
 
@@ -105,18 +137,88 @@ def validate(config: BenchConfig) -> None:
                 f"an integer {name} >= {low}{why}"
             raise InputError(f"{name} = {value!r}; expected {expected}")
         resources.check_count(name, int(value), cap)
-    dim = max(registry.get(f).dim for f in config.functions)
-    resources.check_memory(pair_bytes(config), f"runs = {config.runs} x pop = {config.pop} x "
+    if config.dim is not None:
+        d = config.dim
+        if isinstance(d, bool) or not isinstance(d, int | np.integer) or d < 2:
+            raise InputError(f"dim = {d!r}; expected an integer dim >= 2 (or none: 30)")
+        if d > MAX_DIM:
+            raise InputError(f"dim = {d} exceeds the cap of {MAX_DIM:,} "
+                             "(jerklib.experiments.config.MAX_DIM)")
+    from jerklib.optimizers.base import BUDGETS
+
+    if not isinstance(config.budget, str) or config.budget not in BUDGETS:
+        raise InputError(f"budget = {config.budget!r}; valid: {', '.join(BUDGETS)}")
+    if config.block is not None:
+        b = config.block
+        if isinstance(b, bool) or not isinstance(b, int | np.integer) or b < 1:
+            raise InputError(f"block = {b!r}; expected an integer block >= 1 (runs per task)")
+    _check_sweep(config)
+    tasks = sum(len(variants(config, a)) for a in config.algorithms) * len(config.functions) \
+        * math.ceil(config.runs / config.run_block)
+    if tasks > MAX_TASKS:
+        raise InputError(f"{tasks:,} tasks exceed the cap of {MAX_TASKS:,} "
+                         "(jerklib.experiments.config.MAX_TASKS)")
+    dim = max(function_dim(config, f) for f in config.functions)
+    pop = max([config.pop, *dict(config.sweep).get("pop", ())])
+    resources.check_memory(pair_bytes(config), f"runs = {config.run_block} x pop = {pop} x "
                                                f"{dim} variables over iters = {config.iters}")
 
 
+def _check_sweep(config: BenchConfig) -> None:
+    from jerklib.optimizers import ALGORITHMS
+
+    if not isinstance(config.sweep, tuple):
+        raise InputError(f"sweep must be a tuple of (name, values) pairs, got {config.sweep!r}")
+    names = [n for n, _ in config.sweep]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise InputError(f"sweep lists {', '.join(twice)} more than once")
+    for name, values in config.sweep:
+        label = f"sweep {name}"
+        if not isinstance(values, tuple) or not values:
+            raise InputError(f"{label} has no values; expected a list of numbers")
+        if len(values) > MAX_TASKS:
+            raise InputError(f"{label} has {len(values):,} values; the cap is {MAX_TASKS:,}")
+        if name == "pop":
+            for v in values:
+                if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < 2:
+                    raise InputError(f"{label} value {v!r}; expected integers pop >= 2")
+                resources.check_count(label, int(v), "MAX_POPULATION")
+            continue
+        owners = [a for a in config.algorithms if name in ALGORITHMS[a].defaults]
+        if not owners:
+            valid = sorted({p for a in config.algorithms for p in ALGORITHMS[a].defaults})
+            raise InputError(f"{label}: no selected algorithm has a parameter {name!r}; valid: "
+                             f"pop, {', '.join(valid)}")
+        for a in owners:
+            for v in values:
+                ALGORITHMS[a].check_param(name, v, label)
+
+
+def variants(config: BenchConfig, algorithm: str) -> list[dict]:
+    """The sweep's settings for `algorithm`: every combination of the values of the swept
+    names that apply to it (its parameters and ``pop``), in order; ``[{}]`` without a sweep."""
+    from jerklib.optimizers import ALGORITHMS
+
+    own = [(n, v) for n, v in config.sweep if n == "pop" or n in ALGORITHMS[algorithm].defaults]
+    combos = itertools.product(*[[(n, x) for x in v] for n, v in own])
+    return list({tuple(c): dict(c) for c in combos}.values())
+
+
+def function_dim(config: BenchConfig, function: str) -> int:
+    """The number of variables `function` has in `config` (``dim`` for F1-F13)."""
+    return registry.get(function, dim=config.dim).dim
+
+
 def pair_bytes(config: BenchConfig) -> int:
-    """Estimated memory of one (algorithm, function) pair of `config`, bytes: the runs' state
-    and history (``jerklib.resources.optimizer_bytes``) plus the stacked (runs, iters) history
-    and its copy sent back from a worker."""
-    dim = max(registry.get(f).dim for f in config.functions)
-    return (resources.optimizer_bytes(config.runs, config.pop, dim, config.iters)
-            + 2 * 8 * config.runs * config.iters)
+    """Estimated memory of one task of `config`, bytes: the runs' state and history
+    (``jerklib.resources.optimizer_bytes``) plus the stacked (runs, iters) history and its copy
+    sent back from a worker."""
+    dim = max(function_dim(config, f) for f in config.functions)
+    pop = max([config.pop, *dict(config.sweep).get("pop", ())])
+    runs = config.run_block
+    return (resources.optimizer_bytes(runs, pop, dim, 2 * config.iters)
+            + 2 * 8 * runs * config.iters)
 
 
 def algorithm_index(name: str) -> int:
@@ -134,17 +236,20 @@ def function_index(name: str) -> int:
     return registry.NAMES.index(name) + 1
 
 
-def run_seeds(seed: int, algorithm: str, function: str, runs: int) -> list[np.random.SeedSequence]:
-    """The per-run seeds ``SeedSequence([seed, a, k, r])``, r = 0 .. runs-1."""
+def run_seeds(seed: int, algorithm: str, function: str,
+              runs: int | Sequence[int]) -> list[np.random.SeedSequence]:
+    """The per-run seeds ``SeedSequence([seed, a, k, r])`` for r in `runs` (an int: 0 .. runs-1)."""
     a, k = algorithm_index(algorithm), function_index(function)
-    return [np.random.SeedSequence([seed, a, k, r]) for r in range(runs)]
+    rs = range(runs) if isinstance(runs, int) else runs
+    return [np.random.SeedSequence([seed, a, k, r]) for r in rs]
 
 
-def noise_seed(seed: int, algorithm: str, function: str) -> np.random.SeedSequence:
-    """The seed of F7's noise generator of a pair, ``SeedSequence([seed, a, k], spawn_key=(7,))``
-    (shared by the runs advanced together)."""
+def noise_seeds(seed: int, algorithm: str, function: str,
+                runs: Sequence[int]) -> list[np.random.SeedSequence]:
+    """The seeds of F7's noise generators of the given runs,
+    ``SeedSequence([seed, a, k, r], spawn_key=(7,))``."""
     a, k = algorithm_index(algorithm), function_index(function)
-    return np.random.SeedSequence([seed, a, k], spawn_key=(7,))
+    return [np.random.SeedSequence([seed, a, k, r], spawn_key=(7,)) for r in runs]
 
 
 def curve_iterations(iters: int, points: int = CURVE_POINTS) -> list[int]:

@@ -41,7 +41,7 @@ import numpy as np
 
 from jerklib.errors import InputError
 
-__all__ = ["NAMES", "KINDS", "BenchmarkFunction", "get", "all_functions"]
+__all__ = ["NAMES", "KINDS", "SCALABLE", "BenchmarkFunction", "get", "all_functions"]
 
 KINDS = ("unimodal", "multimodal", "fixed-dimension")
 
@@ -416,9 +416,20 @@ _SPECS: dict[str, BenchmarkFunction] = {
 
 NAMES: tuple[str, ...] = tuple(f"F{i}" for i in range(1, 24))
 assert tuple(_SPECS) == NAMES
+SCALABLE: tuple[str, ...] = NAMES[:13]
+"""F1-F13: defined for any dimension (30 in the paper); F14-F23 have a fixed one."""
 
 
-def get(name: str, rng: np.random.Generator | None = None) -> BenchmarkFunction:
+def _with_dim(spec: BenchmarkFunction, dim: int) -> BenchmarkFunction:
+    """`spec` (one of `SCALABLE`) in `dim` variables: the same box per variable and minimiser
+    per variable; F8's optimum scales with the dimension (-418.98... per variable)."""
+    optimum = spec.optimum / spec.dim * dim if spec.name == "F8" else spec.optimum
+    return _spec(spec.name, spec.title, spec.kind, spec._f, dim, spec.lower[0], spec.upper[0],
+                 optimum, spec.minimizer[0], spec.source, spec.noisy)
+
+
+def get(name: str, rng: np.random.Generator | None = None,
+        dim: int | None = None) -> BenchmarkFunction:
     """Look up a benchmark function by name.
 
     Parameters
@@ -429,6 +440,9 @@ def get(name: str, rng: np.random.Generator | None = None) -> BenchmarkFunction:
     rng : numpy.random.Generator, optional
         Noise generator for F7 (default ``numpy.random.default_rng(0)``, a fresh one per call
         of ``get``). Ignored by the noiseless functions.
+    dim : int, optional
+        Number of variables of a scalable function (F1-F13, `SCALABLE`); default its own (30).
+        Ignored by F14-F23, whose dimension is fixed.
 
     Returns
     -------
@@ -445,6 +459,8 @@ def get(name: str, rng: np.random.Generator | None = None) -> BenchmarkFunction:
         raise InputError(
             f"unknown benchmark function {name!r}; valid: {', '.join(NAMES)}"
         ) from None
+    if dim is not None and name in SCALABLE and dim != spec.dim:
+        spec = _with_dim(spec, dim)
     if spec.noisy:
         return dataclasses.replace(spec, rng=rng if rng is not None else np.random.default_rng(0))
     return spec

@@ -47,6 +47,10 @@ class PairResult:
     paper : dict
         The paper's cells for the pair (keys `PAPER_KEYS`), empty when it has none; set by
         `attach_paper`.
+    variant : dict
+        The sweep's settings of this record (parameters, ``pop``); empty without a sweep.
+    dim : int
+        Number of variables of the function (0: not recorded, the registry's).
     """
 
     algorithm: str
@@ -61,11 +65,20 @@ class PairResult:
     nfev: int
     wall_s: float
     paper: dict = field(default_factory=dict)
+    variant: dict = field(default_factory=dict)
+    dim: int = 0
+
+    @property
+    def label(self) -> str:
+        """The algorithm's name, with the sweep's settings when there are any
+        (``"iwoa-pso k=0.2 pop=60"``): the column name in the tables."""
+        return " ".join([self.algorithm, *(f"{k}={v:g}" for k, v in self.variant.items())])
 
     def to_json(self) -> dict:
         """The record of ``bench.json``: the fields with the paper's columns flattened in."""
         d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "paper"}
         d["finals"], d["curve"] = list(self.finals), list(self.curve)
+        d["variant"] = dict(self.variant)
         d.update(self.paper)
         return _clean(d)
 
@@ -80,6 +93,7 @@ class PairResult:
                 curve=tuple(_number(v) for v in record["curve"]),
                 nfev=int(record["nfev"]), wall_s=_number(record["wall_s"]),
                 paper={k: record[k] for k in PAPER_KEYS if k in record},
+                variant=dict(record.get("variant", {})), dim=int(record.get("dim", 0)),
             )
         except KeyError as exc:
             raise InputError(f"a record has no {exc.args[0]!r} entry") from None
@@ -99,6 +113,10 @@ def attach_paper(records: Sequence[PairResult], paper: dict) -> tuple[PairResult
 
 
 def _paper_cells(r: PairResult, paper: dict) -> dict:
+    from jerklib.experiments import functions
+
+    if r.variant or (r.dim and r.dim != functions.get(r.function).dim):
+        return {}  # the paper ran its own settings only
     m = paper.get((r.function, "mean", r.algorithm))
     s = paper.get((r.function, "std", r.algorithm))
     if m is None or s is None:

@@ -1,40 +1,47 @@
-"""Experiment 1 of the paper (Section IV.A): seven optimizers on the 23 benchmark functions.
+"""Experiment 1 of the paper (Section IV.A) and the larger suites after it, as tasks.
 
-For each (algorithm, function) pair the runs are advanced together by
-``jerklib.optimizers.minimize_runs`` (one objective call per iteration for all runs) and
-summarised as in Tables 4-6 (`PairResult`): mean and standard deviation of the final best
-values, plus best, worst, median, every final value, the mean best-so-far curve and the wall
-time. `run_experiment` runs every pair of a `BenchConfig` in a process pool, puts the paper's
-printed Tables 4-6 beside our numbers and adds the statistics
+The unit of work is a task (`Task`): one block of runs of one algorithm (with one setting of a
+sweep) on one function. ``jerklib.optimizers.minimize_runs`` advances a block's runs together
+(one objective call per iteration for all of them). `run_pairs` runs every task of a
+`BenchConfig` in a local process pool, in this process (``jobs = 1``) or on a
+``dask.distributed`` cluster (``client``), keeps each finished task on disk (`TaskStore`) so that
+a rerun does not redo it, and joins the blocks of each (variant, algorithm, function) into a
+`PairResult`: mean and standard deviation of the final best values as in Tables 4-6, plus best,
+worst, median, every final value, the mean best-so-far curve, the evaluations per run and the
+wall time. `run_experiment` adds the paper's printed Tables 4-6 and the statistics
 (``jerklib.experiments.statistics``); `bench` also writes the files.
 
 Choices where the paper is silent
 ---------------------------------
-- Seeds: run ``r`` of algorithm ``a`` on function ``Fk`` is seeded with
-  ``numpy.random.SeedSequence([seed, a, k, r])``, where ``a`` is the algorithm's index in
-  ``ALGORITHM_ORDER`` (iwoa-pso = 0 ... hho = 6) and ``k`` the function number (1..23). The seeds
-  do not depend on which algorithms or functions are selected, on the order of execution or on
-  ``jobs``, so a subset reproduces the corresponding cells of the full experiment and
-  ``jobs = 1`` and ``jobs = N`` give identical numbers (``jerklib.experiments.config``).
-- F7's noise: one generator per (algorithm, function) pair,
-  ``SeedSequence([seed, a, k], spawn_key=(7,))``, shared by the runs advanced together (rows are
-  drawn in run order). F7's values therefore depend on ``runs``, and run ``r`` of a batch is not
-  the same as a lone run with the same seed on F7 (it is on every other function).
+- Seeds (``jerklib.experiments.config``): run ``r`` of algorithm ``a`` on ``Fk`` is seeded with
+  ``numpy.random.SeedSequence([seed, a, k, r])`` and F7's noise of that run with
+  ``SeedSequence([seed, a, k, r], spawn_key=(7,))``. Nothing else enters, so a run's numbers do
+  not depend on the selection of algorithms or functions, on the order of execution, on
+  ``jobs``, on the block size, on the executor or on the number of workers: records are
+  identical (their ``wall_s`` aside).
 - Std is the sample standard deviation (``ddof = 1``, MATLAB's ``std``), the paper's
   environment.
 - Statistics: see ``jerklib.experiments.statistics``.
-- Worker processes end when the process that started them ends (killed included): each polls
-  its parent's pid (`worker_pool`), so no orphan keeps computing.
+- Worker processes of the local pool end when the process that started them ends (killed
+  included): each polls its parent's pid (`worker_pool`), so no orphan keeps computing.
+- Task files (`TaskStore`): one ``.npz`` per finished task, named by a hash of the task and of
+  the source of the code its numbers depend on (``jerklib/optimizers``, the benchmark
+  functions, the seeding), written atomically; a changed algorithm therefore never reuses an
+  old result.
 """
 
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 import threading
 import time
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from typing import Protocol
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Protocol
 
 import numpy as np
 import scipy
@@ -46,29 +53,151 @@ from jerklib.experiments import tables
 from jerklib.experiments.config import (
     BenchConfig,
     curve_iterations,
-    noise_seed,
+    noise_seeds,
     pair_bytes,
     run_seeds,
     validate,
+    variants,
 )
 from jerklib.experiments.results import ExperimentResult, PairResult, attach_paper
 from jerklib.experiments.statistics import experiment_statistics
 
-__all__ = ["Progress", "bench", "run_experiment", "run_pair", "run_pairs", "worker_pool"]
+__all__ = ["BlockResult", "Progress", "Task", "TaskStore", "bench", "run_block",
+           "run_experiment", "run_pair", "run_pairs", "tasks", "worker_pool"]
 
 PARENT_POLL_S = 1.0
 """How often a worker checks that its parent is alive, seconds."""
 
 
 class Progress(Protocol):
-    """What `run_experiment` reports to: ``step(what)`` after each finished pair."""
+    """What `run_experiment` reports to: ``step(what)`` after each finished task."""
 
     def step(self, what: str = "") -> None: ...
 
 
+@dataclass(frozen=True)
+class Task:
+    """Runs ``first .. last - 1`` of one algorithm, with one sweep setting, on one function.
+
+    Attributes
+    ----------
+    algorithm, function : str
+    variant : tuple of (str, float or int)
+        The sweep's settings for this algorithm (parameters, and ``pop`` if swept).
+    first, last : int
+        The block of runs.
+    iters, pop, seed : int
+        As in `BenchConfig` (``pop`` already taken from the variant when swept).
+    dim : int or None
+        Variables of a scalable function (None: its own).
+    budget : str
+        ``"iterations"`` or ``"evaluations"``.
+    """
+
+    algorithm: str
+    function: str
+    variant: tuple
+    first: int
+    last: int
+    iters: int
+    pop: int
+    seed: int
+    dim: int | None
+    budget: str
+
+    @property
+    def params(self) -> dict:
+        """The algorithm parameters of the variant (``pop`` excluded)."""
+        return {k: v for k, v in self.variant if k != "pop"}
+
+    @property
+    def pair(self) -> tuple:
+        """What the block belongs to: ``(variant, algorithm, function)``."""
+        return (self.variant, self.algorithm, self.function)
+
+    def describe(self) -> str:
+        extra = "".join(f" {k}={v:g}" for k, v in self.variant)
+        return f"{self.algorithm}{extra} {self.function} runs {self.first}-{self.last - 1}"
+
+
+@dataclass(frozen=True)
+class BlockResult:
+    """The outcome of a `Task`.
+
+    Attributes
+    ----------
+    finals : ndarray, shape (B,)
+        Final best value of each run of the block.
+    curves : ndarray, shape (B, K)
+        Best-so-far values at ``curve_iterations(iters)`` (K of them) per run.
+    nfev : int
+        Evaluations per run.
+    wall_s : float
+        Wall time of the block, seconds.
+    """
+
+    finals: np.ndarray
+    curves: np.ndarray
+    nfev: int
+    wall_s: float
+
+
+def _objective(task: Task):
+    """The benchmark function of a task; F7 draws each run's noise from its own generator."""
+    f = registry.get(task.function, dim=task.dim)
+    if not f.noisy:
+        return f
+    gens = [np.random.default_rng(s) for s in
+            noise_seeds(task.seed, task.algorithm, task.function, range(task.first, task.last))]
+    pop = task.pop
+
+    def noisy(X):  # rows of run r are r * pop .. (r + 1) * pop - 1 (minimize_runs)
+        return f.noiseless(X) + np.concatenate([g.random(pop) for g in gens])
+
+    noisy.lower, noisy.upper = f.lower, f.upper
+    return noisy
+
+
+def run_block(task: Task) -> BlockResult:
+    """Run one task (the work a worker does).
+
+    Returns
+    -------
+    BlockResult
+    """
+    from jerklib.optimizers import minimize_runs
+
+    f = _objective(task)
+    t0 = time.perf_counter()
+    results = minimize_runs(f, f.lower, f.upper, algorithm=task.algorithm, pop=task.pop,
+                            iters=task.iters, budget=task.budget,
+                            seeds=run_seeds(task.seed, task.algorithm, task.function,
+                                            range(task.first, task.last)),
+                            **task.params)
+    wall = time.perf_counter() - t0
+    finals = np.array([r.fun for r in results], dtype=float)
+    history = np.stack([np.asarray(r.history, dtype=float) for r in results])  # (B, iters)
+    keep = np.array(curve_iterations(history.shape[1])) - 1
+    return BlockResult(finals=finals, curves=history[:, keep], nfev=int(results[0].nfev),
+                       wall_s=wall)
+
+
+def _join(task: Task, blocks: list[BlockResult], dim: int) -> PairResult:
+    finals = np.concatenate([b.finals for b in blocks])
+    curves = np.concatenate([b.curves for b in blocks])
+    return PairResult(
+        algorithm=task.algorithm, function=task.function,
+        mean=float(np.mean(finals)), std=float(np.std(finals, ddof=1)),
+        best=float(np.min(finals)), worst=float(np.max(finals)),
+        median=float(np.median(finals)), finals=tuple(finals.tolist()),
+        curve=tuple(curves.mean(axis=0).tolist()), nfev=blocks[0].nfev,
+        wall_s=float(sum(b.wall_s for b in blocks)), variant=dict(task.variant), dim=dim,
+    )
+
+
 def run_pair(algorithm: str, function: str, runs: int = 20, iters: int = 500, pop: int = 30,
-             seed: int = 0) -> PairResult:
-    """Run one algorithm on one function `runs` times (vectorised over the runs).
+             seed: int = 0, dim: int | None = None, budget: str = "iterations") -> PairResult:
+    """Run one algorithm on one function `runs` times (one task, vectorised over the runs).
 
     Parameters
     ----------
@@ -76,7 +205,7 @@ def run_pair(algorithm: str, function: str, runs: int = 20, iters: int = 500, po
         Registry name.
     function : str
         ``"F1"`` .. ``"F23"``.
-    runs, iters, pop, seed : int
+    runs, iters, pop, seed, dim, budget
         See `BenchConfig`.
 
     Returns
@@ -84,36 +213,70 @@ def run_pair(algorithm: str, function: str, runs: int = 20, iters: int = 500, po
     PairResult
         Without the paper's cells (`attach_paper`).
     """
-    from jerklib.optimizers import minimize_runs
-
-    noise = np.random.default_rng(noise_seed(seed, algorithm, function))
-    f = registry.get(function, rng=noise)
-    t0 = time.perf_counter()
-    results = minimize_runs(f, f.lower, f.upper, algorithm=algorithm, pop=pop, iters=iters,
-                            seeds=run_seeds(seed, algorithm, function, runs))
-    wall = time.perf_counter() - t0
-    finals = np.array([r.fun for r in results], dtype=float)
-    history = np.stack([np.asarray(r.history, dtype=float) for r in results])  # (runs, iters)
-    keep = np.array(curve_iterations(history.shape[1])) - 1
-    return PairResult(
-        algorithm=algorithm, function=function,
-        mean=float(np.mean(finals)), std=float(np.std(finals, ddof=1)),
-        best=float(np.min(finals)), worst=float(np.max(finals)),
-        median=float(np.median(finals)), finals=tuple(finals.tolist()),
-        curve=tuple(history[:, keep].mean(axis=0).tolist()), nfev=int(results[0].nfev),
-        wall_s=wall,
-    )
+    task = Task(algorithm, function, (), 0, runs, iters, pop, seed, dim, budget)
+    return _join(task, [run_block(task)], registry.get(function, dim=dim).dim)
 
 
-def _run_task(task: tuple) -> PairResult:
-    return run_pair(*task)
+def tasks(config: BenchConfig) -> list[Task]:
+    """Every task of `config`, in the order variants x algorithms x functions x blocks."""
+    out = []
+    B = config.run_block
+    for a in config.algorithms:
+        for v in variants(config, a):
+            for f in config.functions:
+                for first in range(0, config.runs, B):
+                    out.append(Task(a, f, tuple(v.items()), first, min(first + B, config.runs),
+                                    config.iters, int(v.get("pop", config.pop)), config.seed,
+                                    config.dim, config.budget))
+    return out
 
 
-def _tasks(config: BenchConfig) -> list[tuple]:
-    tasks = [(a, f, config.runs, config.iters, config.pop, config.seed)
-             for a in config.algorithms for f in config.functions]
-    # expensive pairs (30 variables) first, for load balancing; results are re-ordered later
-    return sorted(tasks, key=lambda t: -registry.get(t[1]).dim)
+def code_version() -> str:
+    """A hash of the source the numbers depend on (optimizers, functions, seeding, tasks)."""
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for path in sorted([*(root / "optimizers").glob("*.py"), root / "experiments" / "functions.py",
+                        root / "experiments" / "config.py", Path(__file__)]):
+        h.update(path.name.encode() + b"\0" + path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+class TaskStore:
+    """Finished tasks on disk, one ``.npz`` per task: what makes a bench resumable.
+
+    Parameters
+    ----------
+    folder : path
+        Created when the first task is stored.
+    """
+
+    def __init__(self, folder: str | os.PathLike):
+        self.folder = Path(folder)
+        self.version = code_version()
+
+    def path(self, task: Task) -> Path:
+        text = json.dumps([self.version, *[getattr(task, k) for k in Task.__dataclass_fields__]],
+                          default=str)
+        return self.folder / (hashlib.sha256(text.encode()).hexdigest()[:32] + ".npz")
+
+    def get(self, task: Task) -> BlockResult | None:
+        """The stored result of `task`, or None (absent, or unreadable: then it is redone)."""
+        p = self.path(task)
+        try:
+            with np.load(p) as z:
+                return BlockResult(finals=z["finals"], curves=z["curves"],
+                                   nfev=int(z["nfev"]), wall_s=float(z["wall_s"]))
+        except (OSError, KeyError, ValueError):
+            return None
+
+    def put(self, task: Task, result: BlockResult) -> None:
+        """Store `result` atomically (a temporary file renamed into place)."""
+        self.folder.mkdir(parents=True, exist_ok=True)
+        p = self.path(task)
+        tmp = p.with_name(f".{p.stem}.{os.getpid()}.{threading.get_ident()}.tmp.npz")
+        np.savez(tmp, finals=result.finals, curves=result.curves, nfev=result.nfev,
+                 wall_s=result.wall_s)
+        os.replace(tmp, p)
 
 
 def _exit_with_parent(interval: float = PARENT_POLL_S) -> None:
@@ -139,58 +302,109 @@ def worker_pool(max_workers: int) -> ProcessPoolExecutor:
     return ProcessPoolExecutor(max_workers=max_workers, initializer=_exit_with_parent)
 
 
-def run_pairs(config: BenchConfig, jobs: int | None = None,
-              progress: Progress | None = None) -> tuple[PairResult, ...]:
-    """Run every (algorithm, function) pair of `config`.
+def _local(todo: list[Task], jobs: int) -> Iterator[tuple[Task, BlockResult]]:
+    if jobs == 1 or len(todo) == 1:
+        for t in todo:
+            yield t, run_block(t)
+        return
+    pool = worker_pool(min(jobs, len(todo)))
+    try:
+        futures = {pool.submit(run_block, t): t for t in todo}
+        for fut in as_completed(futures):
+            yield futures[fut], fut.result()
+    except BaseException:
+        pool.shutdown(wait=True, cancel_futures=True)  # do not finish the queued tasks
+        raise
+    pool.shutdown(wait=True)
+
+
+def _dask(todo: list[Task], client: Any) -> Iterator[tuple[Task, BlockResult]]:
+    from distributed import as_completed as dask_completed
+
+    futures = [client.submit(run_block, t, pure=False) for t in todo]
+    owner = {f.key: t for f, t in zip(futures, todo, strict=True)}
+    try:
+        for fut in dask_completed(futures):
+            yield owner[fut.key], fut.result()
+    except BaseException:
+        client.cancel(futures)
+        raise
+
+
+def run_pairs(config: BenchConfig, jobs: int | None = None, progress: Progress | None = None,
+              client: Any = None, store: TaskStore | None = None,
+              counts: dict | None = None) -> tuple[PairResult, ...]:
+    """Run every task of `config` and join the blocks into one record per pair.
 
     Parameters
     ----------
     config : BenchConfig
     jobs : int, optional
-        Worker processes (default ``os.cpu_count()``); 1 runs in this process. The results do
-        not depend on it.
+        Local worker processes (default ``os.cpu_count()``); 1 runs in this process. Ignored
+        with `client`. The results do not depend on it.
     progress : Progress, optional
-        Told about each finished pair.
+        Told about each finished task (stored ones first).
+    client : distributed.Client, optional
+        Run the tasks on this ``dask.distributed`` cluster instead (its workers need jerklib).
+    store : TaskStore, optional
+        Tasks found there are not run again; each finished task is stored at once.
+    counts : dict, optional
+        Filled with ``tasks``, ``stored`` (found in `store`) and ``run``.
 
     Returns
     -------
     tuple of PairResult
-        In the order algorithms x functions of `config`, without the paper's cells.
+        In the order algorithms x variants x functions, without the paper's cells.
     """
     validate(config)
     jobs = (os.cpu_count() or 1) if jobs is None else jobs
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise InputError(f"jobs = {jobs!r}; expected an integer jobs >= 1")
-    tasks = _tasks(config)
-    workers = 1 if jobs == 1 else min(jobs, len(tasks))
+    todo = tasks(config)
+    workers = 1 if jobs == 1 or client is not None else min(jobs, len(todo))
     resources.check_memory(workers * pair_bytes(config),
-                           f"jobs = {workers} pairs at once, each of runs = {config.runs} x "
-                           f"pop = {config.pop} over iters = {config.iters}")
-    out: dict[tuple[str, str], PairResult] = {}
-    if jobs == 1 or len(tasks) == 1:
-        for t in tasks:
-            out[(t[0], t[1])] = _run_task(t)
-            if progress:
-                progress.step(f"{t[0]} {t[1]}")
-    else:
-        pool = worker_pool(min(jobs, len(tasks)))
-        try:
-            futures = {pool.submit(_run_task, t): t for t in tasks}
-            for fut in as_completed(futures):
-                t = futures[fut]
-                out[(t[0], t[1])] = fut.result()
+                           f"jobs = {workers} pairs at once, each of runs = {config.run_block} "
+                           f"x pop = {config.pop} over iters = {config.iters}")
+    done: dict[Task, BlockResult] = {}
+    if store is not None:
+        for t in todo:
+            r = store.get(t)
+            if r is not None:
+                done[t] = r
                 if progress:
-                    progress.step(f"{t[0]} {t[1]}")
-        except BaseException:
-            pool.shutdown(wait=True, cancel_futures=True)  # do not finish the queued pairs
-            raise
-        pool.shutdown(wait=True)
-    return tuple(out[(a, f)] for a in config.algorithms for f in config.functions)
+                    progress.step("stored")
+    left = [t for t in todo if t not in done]
+    if counts is not None:
+        counts.update(tasks=len(todo), stored=len(done), run=len(left))
+    # expensive tasks (many variables) first, for load balancing
+    left.sort(key=lambda t: -registry.get(t.function, dim=t.dim).dim)
+    stream = _dask(left, client) if client is not None else _local(left, jobs)
+    for t, r in stream:
+        done[t] = r
+        if store is not None:
+            store.put(t, r)
+        if progress:
+            progress.step(t.describe())
+    blocks: dict[tuple, list[Task]] = {}
+    for t in todo:
+        blocks.setdefault(t.pair, []).append(t)
+    return tuple(_join(ts[0], [done[t] for t in ts],
+                       registry.get(ts[0].function, dim=config.dim).dim)
+                 for ts in blocks.values())
+
+
+def _describe_client(client: Any) -> str:
+    try:
+        n = len(client.scheduler_info().get("workers", {}))
+    except Exception:  # noqa: BLE001 - only for the record
+        n = "?"
+    return f"dask.distributed scheduler {client.scheduler.address} ({n} workers)"
 
 
 def run_experiment(config: BenchConfig, jobs: int | None = None,
                    progress: Progress | None = None, paper: dict | None = None,
-                   meta: Mapping | None = None) -> ExperimentResult:
+                   meta: Mapping | None = None, client: Any = None,
+                   store: TaskStore | None = None) -> ExperimentResult:
     """Run every pair of `config`, beside the paper's cells, with the statistics.
 
     Parameters
@@ -203,6 +417,8 @@ def run_experiment(config: BenchConfig, jobs: int | None = None,
         The paper's tables (default ``tables.load_paper_tables()``).
     meta : mapping, optional
         Added to the result's ``meta`` (e.g. the command line, the code's commit).
+    client, store
+        See `run_pairs`.
 
     Returns
     -------
@@ -210,17 +426,24 @@ def run_experiment(config: BenchConfig, jobs: int | None = None,
     """
     paper = tables.load_paper_tables() if paper is None else paper
     t0 = time.perf_counter()
-    records = attach_paper(run_pairs(config, jobs=jobs, progress=progress), paper)
+    counts: dict = {}
+    records = attach_paper(run_pairs(config, jobs=jobs, progress=progress, client=client,
+                                     store=store, counts=counts), paper)
     wall = time.perf_counter() - t0
-    info = {"wall_s": round(wall, 3), "jobs": jobs or os.cpu_count(),
+    executor = _describe_client(client) if client is not None else \
+        f"local process pool ({jobs or os.cpu_count()} jobs)"
+    info = {"wall_s": round(wall, 3), "executor": executor, "jobs": jobs or os.cpu_count(),
+            "tasks": counts.get("tasks"), "tasks_stored": counts.get("stored"),
             "cpu_count": os.cpu_count(), "numpy": np.__version__, "scipy": scipy.__version__}
     return ExperimentResult(config=config, records=records,
-                            statistics=experiment_statistics(records, paper),
+                            statistics=experiment_statistics(
+                                records, paper if config.dim in (None, 30) else None),
                             meta={**info, **(meta or {})})
 
 
 def bench(config: BenchConfig, out: str | os.PathLike, jobs: int | None = None,
-          progress: Progress | None = None, meta: Mapping | None = None) -> ExperimentResult:
+          progress: Progress | None = None, meta: Mapping | None = None, client: Any = None,
+          store: TaskStore | None = None) -> ExperimentResult:
     """Run the experiment and write ``bench.json``, ``bench.csv`` and ``tables.md`` to `out`.
 
     The configuration and `out` are checked first; nothing is written before every result is
@@ -236,6 +459,7 @@ def bench(config: BenchConfig, out: str | os.PathLike, jobs: int | None = None,
     validate(config)
     check_output_folder(out)
     paper = tables.load_paper_tables()
-    result = run_experiment(config, jobs=jobs, progress=progress, paper=paper, meta=meta)
+    result = run_experiment(config, jobs=jobs, progress=progress, paper=paper, meta=meta,
+                            client=client, store=store)
     result.write(out, paper)
     return result

@@ -70,9 +70,9 @@ def experiment_statistics(records: Sequence[PairResult], paper: dict | None = No
     dict
         ``{"alpha", "reference", "ranksums": [...], "wins": {...}, "friedman": {...}}``.
     """
-    algorithms = list(dict.fromkeys(r.algorithm for r in records))
+    algorithms = list(dict.fromkeys(r.label for r in records))
     functions = list(dict.fromkeys(r.function for r in records))
-    by = {(r.algorithm, r.function): r for r in records}
+    by = {(r.label, r.function): r for r in records}
     ref = REFERENCE if REFERENCE in algorithms else algorithms[0]
     rs, wins = [], {}
     for a in algorithms:

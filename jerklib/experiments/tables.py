@@ -32,9 +32,9 @@ TABLES = (
     ("Table 5", "multimodal functions", registry.NAMES[7:13]),
     ("Table 6", "fixed-dimension multimodal functions", registry.NAMES[13:23]),
 )
-CSV_FIELDS = ("algorithm", "function", "mean", "std", "best", "worst", "median", "paper_mean",
-              "paper_std", "paper_flag", "ranksum_p", "ranksum_outcome", "nfev", "wall_s",
-              "finals")
+CSV_FIELDS = ("algorithm", "variant", "function", "dim", "mean", "std", "best", "worst",
+              "median", "paper_mean", "paper_std", "paper_flag", "ranksum_p", "ranksum_outcome",
+              "nfev", "wall_s", "finals")
 
 
 def load_paper_tables(path: str | os.PathLike = TABLES_FILE) -> dict[tuple[str, str, str], dict]:
@@ -63,9 +63,12 @@ def to_csv(records: Sequence[PairResult], stats_: dict) -> str:
     w = csv.DictWriter(buf, fieldnames=CSV_FIELDS, lineterminator="\n")
     w.writeheader()
     for r in records:
-        t = p.get((r.algorithm, r.function), {})
+        t = p.get((r.label, r.function), {})
         w.writerow({
-            "algorithm": r.algorithm, "function": r.function, "mean": repr(r.mean),
+            "algorithm": r.algorithm,
+            "variant": " ".join(f"{k}={v:g}" for k, v in r.variant.items()),
+            "function": r.function, "dim": r.dim or registry.get(r.function).dim,
+            "mean": repr(r.mean),
             "std": repr(r.std), "best": repr(r.best), "worst": repr(r.worst),
             "median": repr(r.median),
             "paper_mean": repr(r.paper["paper_mean"]) if r.paper else "",
@@ -91,12 +94,20 @@ def _fmt(x: float | None, function: str) -> str:
 def to_markdown(config: BenchConfig, records: Sequence[PairResult], stats_: dict,
                 paper: dict, command: str = "") -> str:
     """``tables.md``: our Tables 4-6 beside the paper's, Wilcoxon and Friedman summaries."""
-    algorithms = list(dict.fromkeys(r.algorithm for r in records))
+    algorithms = list(dict.fromkeys(r.label for r in records))
     functions = list(dict.fromkeys(r.function for r in records))
-    by = {(r.algorithm, r.function): r for r in records}
+    by = {(r.label, r.function): r for r in records}
+    nfev = {r.label: r.nfev for r in records}
+    dims = "" if config.dim is None else f", F1-F13 in {config.dim} dimensions"
     lines = [
         f"Runs: {config.runs} per pair, {config.iters} iterations, population {config.pop}, "
-        f"seed {config.seed}. Std with ddof = 1. Each function has two rows per statistic: "
+        f"seed {config.seed}{dims}. Budget: `{config.budget}` ("
+        + ("each algorithm's reference-code iterations; MPA.m and HHO.m evaluate their "
+           "population twice per iteration" if config.budget == "iterations" else
+           "the same number of evaluations for every algorithm")
+        + "). Evaluations per run: " + ", ".join(
+            f"{LABELS.get(a, a)} {n:,}" for a, n in nfev.items())
+        + ". Std with ddof = 1. Each function has two rows per statistic: "
         "**ours** and the paper's printed value (⚠ = flagged in `jerklib/paper/paper_tables.csv`, "
         "see the notes below each table).",
         "",
@@ -119,7 +130,7 @@ def to_markdown(config: BenchConfig, records: Sequence[PairResult], stats_: dict
                 lines.append(f"| {label} | {stat.capitalize()} | ours | " + " | ".join(ours) + " |")
                 cells = []
                 for a in algorithms:
-                    c = paper.get((f, stat, a))
+                    c = paper.get((f, stat, a)) if by[(a, f)].paper else None
                     if c is None:
                         cells.append("—")
                         continue

@@ -51,7 +51,8 @@ def test_small_bench_records(small):
     assert [(r["algorithm"], r["function"]) for r in recs] == [
         (a, f) for a in ("iwoa-pso", "pso") for f in ("F1", "F7", "F21")]
     assert doc["config"] == {"algorithms": ["iwoa-pso", "pso"], "functions": ["F1", "F7", "F21"],
-                             "runs": 3, "iters": 20, "pop": 10, "seed": 3}
+                             "runs": 3, "iters": 20, "pop": 10, "seed": 3, "dim": None,
+                             "budget": "iterations", "sweep": [], "block": None}
     for r in recs:
         finals = np.array(r["finals"])
         assert finals.shape == (3,)
@@ -191,7 +192,7 @@ def test_bad_jobs():
 
 def test_failure_mid_run_leaves_no_files(tmp_path, monkeypatch, capsys):
     calls = []
-    real = runner.run_pair
+    real = runner.run_block
 
     def flaky(*a, **k):
         calls.append(a)
@@ -199,7 +200,7 @@ def test_failure_mid_run_leaves_no_files(tmp_path, monkeypatch, capsys):
             raise ValueError("simulated failure")
         return real(*a, **k)
 
-    monkeypatch.setattr(runner, "run_pair", flaky)
+    monkeypatch.setattr(runner, "run_block", flaky)
     out = tmp_path / "out"
     code = main(["bench", *SMALL, "--jobs", "1", "--out", str(out)])
     assert code == 2 and "simulated failure" in capsys.readouterr().err
