@@ -99,7 +99,15 @@ def run_baselines(case: Case, result: PlanResult) -> Baselines:
     entries: dict = {}
 
     def reference():
-        ref = reference_optimum(case, weights)
+        if result.algorithm == "slsqp" and result.settings.seed == 0 and result.feasible:
+            # the plan is reference_optimum(case, weights) itself: same solver and starts
+            ref = spline_summary(case, result.evaluation.intervals, result.wall_time_s,
+                                 METHODS["reference_optimum"], objective=result.objective_value,
+                                 starts=result.optimizer.params["starts"],
+                                 converged=result.optimizer.params["converged"],
+                                 iterations=int(result.optimizer.nit), same_as_plan=True)
+        else:
+            ref = reference_optimum(case, weights)
         gap, note = relative_gap(result.objective_value, ref.objective)
         extra = {"gap_percent": gap} if note is None else {"gap_percent": None, "gap_note": note}
         return replace(ref, details={**ref.details, **extra})
@@ -116,7 +124,9 @@ def run_baselines(case: Case, result: PlanResult) -> Baselines:
             return spline_summary(case, h, 0.0, METHODS["paper_table10"], objective=f,
                                   printed_total_time=paper.TABLE10_TOTAL_PRINTED)
         entries["paper_table10"] = _attempt(METHODS["paper_table10"], table10)
-    t_min = entries["min_time"].total_time if isinstance(entries["min_time"],
-                                                         BaselineSummary) else None
-    front = _attempt("Pareto front", lambda: pareto_front(case, objective=weights, t_min=t_min))
+    fastest = entries["min_time"]
+    t_min, start = (fastest.total_time, fastest.intervals) \
+        if isinstance(fastest, BaselineSummary) else (None, None)
+    front = _attempt("Pareto front", lambda: pareto_front(case, objective=weights, t_min=t_min,
+                                                          start=start))
     return Baselines(entries=entries, pareto=front)

@@ -270,14 +270,20 @@ def min_jerk_at(case: Case, T: float, objective: ObjectiveSettings | None = None
 
 
 def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
-                 objective: ObjectiveSettings | None = None, t_min: float | None = None) -> dict:
+                 objective: ObjectiveSettings | None = None, t_min: float | None = None,
+                 start=None) -> ParetoFront:
     """Time against mean squared jerk: an epsilon-constraint sweep on T with SLSQP.
 
     For each total time T_k from the minimum time to ``t_max`` (default: the reference timing's
     total, else 30 s, and at least twice the minimum time; never beyond the interval bounds
     allow) it minimizes sum_j integral q_j'''^2 dt / T subject to sum(t_i) = T_k and
-    every limit. The paper names multi-objective optimization as its future work. Points whose
-    timing would leave ``interval_bounds`` are left out.
+    every limit, starting from the previous point's timing scaled to T_k (from uniform
+    intervals where that start ends infeasible). The first point is ``start``, the minimum-time
+    timing (shape (n,)), itself: at T = t_min it is the feasible timing (were there several
+    minimum-time timings, the one found is taken, not the least jerky of them). ``t_min`` and
+    ``start`` default to ``min_time(case, objective)``.
+    The paper names multi-objective optimization as its future work. Points whose timing
+    would leave ``interval_bounds`` are left out.
 
     Returns
     -------
@@ -292,8 +298,9 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
     obj = TimeJerkObjective(case, objective)
     lo, hi = obj.weights.interval_bounds
     n = case.n_intervals
-    if t_min is None:  # callers that have min_time(case, objective) pass its total_time
-        t_min = min_time(case, objective).total_time
+    if t_min is None:  # callers that have min_time(case, objective) pass it
+        fastest = min_time(case, objective)
+        t_min, start = fastest.total_time, fastest.intervals
     if t_max is None:
         t_max = float(case.reference_intervals.sum()) if case.reference_intervals is not None \
             else 30.0
@@ -301,12 +308,20 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
     t_max = max(min(t_max, hi * n), t_min)
     T_grid = np.linspace(t_min, t_max, points)
     out_T, out_J, out_h, tried = [], [], [], [np.full(n, hi)]
-    prev = None
-    for Tk in T_grid:
-        candidates = [np.full(n, Tk / n)]
-        if prev is not None:
-            candidates.insert(0, prev * Tk / prev.sum())
-        best = _min_jerk_point(case, obj.weights, Tk, candidates, tried)
+    prev = None if start is None else np.asarray(start, dtype=float)
+    for k, Tk in enumerate(T_grid):
+        best = None
+        if k == 0 and prev is not None and abs(prev.sum() - Tk) <= DURATION_RTOL * Tk:
+            # at the minimum time the minimum-time timing is the feasible point (SLSQP, started
+            # there, spends its iterations on a vertex where every limit is active)
+            h = _feasible_within(case, prev, hi)
+            if h is not None:
+                best = (h, float(ConstrainedProblem(case, obj.weights, cost="jerk").value(h)),
+                        h)
+        if best is None and prev is not None:  # continue from the previous point
+            best = _min_jerk_point(case, obj.weights, Tk, [prev * Tk / prev.sum()], tried)
+        if best is None:
+            best = _min_jerk_point(case, obj.weights, Tk, [np.full(n, Tk / n)], tried)
         if best is None:
             continue
         prev = best[0]
