@@ -158,7 +158,7 @@ def connect(address: str, timeout: float):
     for lg in quiet:
         lg.setLevel(logging.CRITICAL)
     try:
-        return Client(address, timeout=timeout, set_as_default=False)
+        return Client(address, timeout=timeout)
     except Exception as exc:  # noqa: BLE001 - any failure to connect is the address's fault
         text = " ".join(str(exc).split())[:160] or type(exc).__name__
         raise InputError(f"--scheduler {address[:80]!r}: cannot connect within {timeout:g} s "
@@ -193,9 +193,10 @@ def run(args: argparse.Namespace) -> int:
     if folder.exists() and not folder.is_dir():
         raise InputError(f"--tasks {folder}: is a file, expected a folder")
     command = "jerklib bench " + " ".join(shlex.quote(a) for a in _argv(args))
-    client = connect(args.scheduler, args.scheduler_timeout) if args.scheduler else None
+    client = connect(args.scheduler, args.scheduler_timeout) \
+        if args.scheduler is not None else None
     try:
-        progress = Progress(len(tasks(config)), label="bench tasks")
+        progress = Progress(len(tasks(config)), label="bench")
         bench(config, args.out, jobs=args.jobs, progress=progress, client=client,
               store=TaskStore(folder), meta={"command": command, "git_commit": git_commit()})
         progress.close()

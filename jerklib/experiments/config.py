@@ -142,7 +142,8 @@ def validate(config: BenchConfig) -> None:
         if isinstance(d, bool) or not isinstance(d, int | np.integer) or d < 2:
             raise InputError(f"dim = {d!r}; expected an integer dim >= 2 (or none: 30)")
         if d > MAX_DIM:
-            raise InputError(f"dim = {d} exceeds the cap of {MAX_DIM:,} "
+            shown = str(d) if d < 10**30 else f"an integer of {int(d).bit_length()} bits"
+            raise InputError(f"dim = {shown} exceeds the cap of {MAX_DIM:,} "
                              "(jerklib.experiments.config.MAX_DIM)")
     from jerklib.optimizers.base import BUDGETS
 
@@ -153,8 +154,12 @@ def validate(config: BenchConfig) -> None:
         if isinstance(b, bool) or not isinstance(b, int | np.integer) or b < 1:
             raise InputError(f"block = {b!r}; expected an integer block >= 1 (runs per task)")
     _check_sweep(config)
-    tasks = sum(len(variants(config, a)) for a in config.algorithms) * len(config.functions) \
-        * math.ceil(config.runs / config.run_block)
+    from jerklib.optimizers import ALGORITHMS
+
+    combos = sum(math.prod(len(v) for n, v in config.sweep
+                           if n == "pop" or n in ALGORITHMS[a].defaults)
+                 for a in config.algorithms)  # an upper bound of the variants, not enumerated
+    tasks = combos * len(config.functions) * math.ceil(config.runs / config.run_block)
     if tasks > MAX_TASKS:
         raise InputError(f"{tasks:,} tasks exceed the cap of {MAX_TASKS:,} "
                          "(jerklib.experiments.config.MAX_TASKS)")

@@ -177,7 +177,8 @@ def _f6(X):  # shifted sphere, the reference code's "step" without floor
 
 def _f7(X):  # quartic, noiseless part
     X2 = X * X
-    return (X2 * X2) @ np.arange(1.0, X.shape[1] + 1.0)
+    # einsum, not @: a BLAS matrix-vector product may round a row differently by batch size
+    return np.einsum("ij,j->i", X2 * X2, np.arange(1.0, X.shape[1] + 1.0))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -321,7 +322,7 @@ _HART6_P = np.array(
 def _hartmann(A, P):
     def f(X):
         D = X[:, None, :] - P[None]  # (m, 4, d)
-        return -np.exp(-(A * D * D).sum(axis=2)) @ _HART_C
+        return -np.einsum("ik,k->i", np.exp(-(A * D * D).sum(axis=2)), _HART_C)
 
     return f
 
