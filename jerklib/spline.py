@@ -769,8 +769,9 @@ class Interpolator:
         Z = np.empty((B, 5, n, N))
         Z[:, 0] = self._dP
         Z[:, 1:3], Z[:, 3:] = va[:, :, :-1], va[:, :, 1:]
-        dZ = np.zeros((B, 5, n, N, n))
-        dZ[:, 1:3], dZ[:, 3:] = dva[:, :, :-1], dva[:, :, 1:]
+        dZ = np.empty((B, n, 4, N, n))  # d(v_i, a_i, v_i+1, a_i+1)/dh; dP does not move
+        dZ[:, :, :2] = dva[:, :, :-1].transpose(0, 2, 1, 3, 4)
+        dZ[:, :, 2:] = dva[:, :, 1:].transpose(0, 2, 1, 3, 4)
         E = np.array([0, 1, 2, 1, 2]) - np.arange(1, 6)[:, None]  # (k, z) powers of h_i
         hE = h[:, None, None, :] ** E[:, :, None]  # (B, 5, 5, n)
         W = _HERMITE[:, :, None] * hE
@@ -778,8 +779,11 @@ class Interpolator:
         c = np.empty((B, n, 6, N))
         c[:, :, 0] = self.via_points[:-1]
         c[:, :, 1:] = np.einsum("bkzi,bzij->bikj", W, Z)
-        dc = np.zeros((B, n, 6, N, n))
-        dc[:, :, 1:] = np.einsum("bkzi,bzijl->bikjl", W, dZ)
+        dc = np.empty((B, n, 6, N, n))
+        dc[:, :, 0] = 0.0
+        # one (5, 4) @ (4, N n) product per segment (batched matmul, BLAS)
+        Wt = np.ascontiguousarray(W[:, :, 1:].transpose(0, 3, 1, 2))  # (B, n, 5, 4)
+        dc[:, :, 1:] = np.matmul(Wt, dZ.reshape(B, n, 4, N * n)).reshape(B, n, 5, N, n)
         own = np.einsum("bikji->bikj", dc)  # view of dc[b, i, k, j, i]
         own[:, :, 1:] += np.einsum("bkzi,bzij->bikj", dW, Z)
         return c, dc
@@ -804,16 +808,32 @@ class Interpolator:
         iL2, iR2 = iL * iL, iR * iR
         iL3, iR3 = iL2 * iL, iR2 * iR
         iL4, iR4 = iL2 * iL2, iR2 * iR2
-        G = np.zeros((m, 2, N, n, B))  # dF/dh_l for the jerk (0) and snap (1) rows
+        # dF/dh for the jerk (0) and snap (1) rows of node i: by its left interval h_i (GL)
+        # and its right one h_i+1 (GR), each (m, 2, N, B)
+        GL = np.stack([48 * iL3 * vL + 3 * iL2 * aL + 72 * iL3 * vi - 9 * iL2 * ai
+                       - 180 * dL * iL4,
+                       504 * iL4 * vL + 48 * iL3 * aL + 576 * iL4 * vi - 72 * iL3 * ai
+                       - 1440 * dL * iL4 * iL], axis=1)
+        GR = np.stack([-72 * iR3 * vi - 9 * iR2 * ai - 48 * iR3 * vR + 3 * iR2 * aR
+                       + 180 * dR * iR4,
+                       576 * iR4 * vi + 72 * iR3 * ai + 504 * iR4 * vR - 48 * iR3 * aR
+                       - 1440 * dR * iR4 * iR], axis=1)
+        if B == 1:  # K^-1 once (2m right-hand sides, shared by the joints), then products
+            eye = np.eye(2 * m)
+            v, a = _banded_solve(h[0], eye[0::2], eye[1::2])
+            K_inv = np.empty((2 * m, 2 * m))
+            K_inv[0::2], K_inv[1::2] = v[..., 0], a[..., 0]
+            K3 = K_inv.reshape(2 * m, m, 2)  # columns grouped by node
+            dx = np.zeros((2 * m, N, n))
+            dx[:, :, :m] -= np.einsum("rip,ipj->rji", K3, GL[..., 0], optimize=True)
+            dx[:, :, 1:] -= np.einsum("rip,ipj->rji", K3, GR[..., 0], optimize=True)
+            out[0, 1:n] = dx[0::2, ..., None]
+            out[1, 1:n] = dx[1::2, ..., None]
+            return out
+        G = np.zeros((m, 2, N, n, B))
         idx = np.arange(m)
-        G[idx, 0, :, idx] = (48 * iL3 * vL + 3 * iL2 * aL + 72 * iL3 * vi - 9 * iL2 * ai
-                             - 180 * dL * iL4)
-        G[idx, 1, :, idx] = (504 * iL4 * vL + 48 * iL3 * aL + 576 * iL4 * vi - 72 * iL3 * ai
-                             - 1440 * dL * iL4 * iL)
-        G[idx, 0, :, idx + 1] = (-72 * iR3 * vi - 9 * iR2 * ai - 48 * iR3 * vR + 3 * iR2 * aR
-                                 + 180 * dR * iR4)
-        G[idx, 1, :, idx + 1] = (576 * iR4 * vi + 72 * iR3 * ai + 504 * iR4 * vR - 48 * iR3 * aR
-                                 - 1440 * dR * iR4 * iR)
+        G[idx, :, :, idx] = GL
+        G[idx, :, :, idx + 1] = GR
         G = -G.reshape(m, 2, N * n, B)
         v, a = _block_tridiagonal_solve(hT, G[:, 0], G[:, 1])
         out[0, 1:n] = v.reshape(m, N, n, B)
