@@ -187,19 +187,22 @@ def test_one_candidate_uses_the_banded_solve_and_agrees_with_the_batch():
         np.testing.assert_allclose(getattr(one, f), getattr(two, f), rtol=1e-10)
 
 
-def test_gradient_cost_per_via_point_is_linear_in_the_metrics():
+def test_metrics_cost_per_via_point_is_linear():
     """Exact metrics of a batch of 30 at 500 via points cost at most 3x per via point what they
-    cost at 50 (the block solve is O(n)); best of several repeats against the noise."""
-    per = {}
+    cost at 50 (the block solve is O(n)). CPU time of this process, the two sizes measured in
+    turn, best of 9: robust to other processes on the machine."""
+    batches = {}
     for via in (50, 500):
-        case = random_case(via, seed=0)
-        interp = case.interpolator()
+        interp = random_case(via, seed=0).interpolator()
         H = np.random.default_rng(1).uniform(0.5, 2.0, (30, via - 1))
         interp.metrics(H)
-        best = np.inf
-        for _ in range(7):
-            t0 = time.perf_counter()
-            interp.metrics(H)
-            best = min(best, time.perf_counter() - t0)
-        per[via] = best / via
+        batches[via] = (interp, H)
+    best = {50: np.inf, 500: np.inf}
+    for _ in range(9):
+        for via, (interp, H) in batches.items():
+            t0 = time.process_time()
+            for _ in range(3 if via == 50 else 1):
+                interp.metrics(H)
+            best[via] = min(best[via], (time.process_time() - t0) / (3 if via == 50 else 1))
+    per = {via: t / via for via, t in best.items()}
     assert per[500] <= 3 * per[50], per

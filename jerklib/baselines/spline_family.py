@@ -114,7 +114,8 @@ def min_time(case: Case, objective: ObjectiveSettings | None = None,
              starts: int | None = None, seed: int = 0) -> BaselineSummary:
     """The shortest total time with every limit held, within this spline family and
     ``interval_bounds`` (``InfeasibleError`` as in ``reference_optimum`` when no start ends
-    feasible there). Each start is stretched to feasibility first (``make_feasible``)."""
+    feasible there). Each start is first brought near the limits segment by segment
+    (``jerklib.constrained.stretched_per_segment``)."""
     t0 = time.perf_counter()
     weights = objective or case.objective
     lo, hi = weights.interval_bounds
@@ -122,11 +123,7 @@ def min_time(case: Case, objective: ObjectiveSettings | None = None,
     count = starts or constrained.default_starts(case.n_intervals)
     best, tried, iterations = None, [np.full(case.n_intervals, hi)], 0
     for x0 in constrained.starts(case, weights, count, np.random.default_rng(seed)):
-        try:
-            x0, _ = make_feasible(case, x0)
-        except InfeasibleError:
-            pass  # SLSQP starts from the unstretched point
-        res = solve(problem, np.clip(x0, lo, hi))
+        res = solve(problem, constrained.stretched_per_segment(case, x0))
         iterations += res.nit
         h = _feasible_within(case, res.x, hi)
         if h is None:
