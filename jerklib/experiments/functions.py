@@ -303,6 +303,7 @@ def _f18(X):  # Goldstein-Price
 
 _HART_C = np.array([1.0, 1.2, 3.0, 3.2])
 _HART3_A = np.array([[3.0, 10.0, 30.0], [0.1, 10.0, 35.0], [3.0, 10.0, 30.0], [0.1, 10.0, 35.0]])
+# p41 = 0.03815 as in the reference code (Get_Functions_details.m); Dixon & Szegő print 0.0381.
 _HART3_P = np.array(
     [[0.3689, 0.117, 0.2673], [0.4699, 0.4387, 0.747], [0.1091, 0.8732, 0.5547],
      [0.03815, 0.5743, 0.8828]]

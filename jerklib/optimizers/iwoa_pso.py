@@ -2,7 +2,8 @@
 
 Source: Section III.D of the paper and Table 3 (k = 0.4, c1 = c2 = 2, P_c = 0.3; the PSO part
 uses Eq. (8) with w_max = 0.9, w_min = 0.4). The IWOA moves are those of
-`jerklib.optimizers.iwoa`, the PSO moves those of `jerklib.optimizers.pso` (same velocity clamp).
+`jerklib.optimizers.iwoa`, the PSO moves those of `jerklib.optimizers.pso` (with a relative
+velocity clamp, see below).
 Choices where the paper is ambiguous:
 
 - Split: slots 0 .. pop/2-1 form S1 (IWOA), slots pop/2 .. pop-1 form S2 (PSO), fixed for the
@@ -25,9 +26,12 @@ Choices where the paper is ambiguous:
   best position of the whole population so far. PSO personal bests belong to slots (a child in
   an S2 slot updates that slot's personal best when it is better); velocities stay with slots.
 - Note: Table 3 gives P_c = 0.3 (benchmarks); Section IV.B uses 0.4 for the trajectory case.
-- PSO velocity clamp ``v_clamp = 0.03`` (of the range): not in the paper (Table 3 lists none);
-  kept from `jerklib.optimizers.pso`, whose docstring derives it from Mirjalili's ``PSO.m``
-  (Vmax = 6 on [-100, 100]). Unclamped (``v_clamp = 0``) the PSO half diverges to the walls
+- PSO half's velocity clamp: relative, ``v_clamp = 0.03`` of the range (|v| <= 0.03 (ub - lb)),
+  not the absolute Vmax = 6 of ``PSO.m`` that `jerklib.optimizers.pso` now uses. The paper
+  gives no clamp (Table 3 lists none) and no code; on the 200-wide boxes of F1-F4 and F6 the
+  two are the same, and a relative clamp means the same thing on every box, including the
+  trajectory problem, whose variables are interval times in seconds (an absolute 6 s step
+  would be arbitrary there). Unclamped (``v_clamp = 0``) the PSO half diverges to the walls
   on its own (PSO alone: F1 12, F9 179) and the hybrid is worse on F1 (mean 1e-13) and F10
   (6e-8), better on F9 (10); 0.1 and 0.2 sit in between. No setting is uniformly better.
 
