@@ -13,8 +13,7 @@ def _():
     from jerklib.baselines import run_baselines
     from jerklib.case import load_case
     from jerklib.evaluation import evaluate
-    from jerklib.outputs import plots
-    from jerklib.outputs.recording import record_plan
+    from jerklib.outputs import plots, recording
     from jerklib.paper import checks
     from jerklib.planning import plan, settings_with
 
@@ -27,7 +26,7 @@ def _():
         paper,
         plan,
         plots,
-        record_plan,
+        recording,
         run_baselines,
         settings_with,
     )
@@ -257,24 +256,31 @@ def _(baselines, mo, np, result):
 
 
 @app.cell(hide_code=True)
-def _(baselines, before, mo, record_plan, result, run_case):
-    _root = mo.notebook_dir().parent
-    rrd_path = _root / "out" / "notebooks" / "05_case_study.rrd"
-    record_plan(rrd_path, run_case, result, before, baselines)
-    _shown = rrd_path.relative_to(_root)
-    mo.md(f"""
-    ## Rerun recording
+def _(mo):
+    mo.md(r"""
+    ## The Rerun recording of this plan
 
-    Each plan writes the unoptimized and optimized motions (and TOPP-RA's, once the baselines are
-    computed), the arm from FK, the limits and the convergence curve to
-
-    `{_shown}` (in the repository's folder)
-
-    Open it with the Rerun viewer from there: **`rerun {_shown}`**. This notebook shows the command rather
-    than an embedded viewer: the `rerun-notebook` widget is not installed here and its viewer
-    loads its web assets at run time, which a static, offline export cannot do.
+    The unoptimized and optimized motions (and TOPP-RA's, once the baselines are computed) on the
+    same axes: one tab per joint with its angle, velocity, acceleration and jerk and its Table 9
+    limits, the arm from forward kinematics and the tool's path beside them, and the convergence.
+    It is logged into memory for the viewer below and rebuilt with every plan; nothing is written
+    to disk. The same recording as a file, from the repository's folder:
+    `.venv/bin/jerklib plan data/paper_case.toml --out out/paper`, then
+    `.venv/bin/rerun out/paper/recording.rrd`.
     """)
     return
+
+
+@app.cell
+def _(baselines, before, case, mo, recording, result):
+    # the viewer needs a browser connected to the notebook (marimo edit or marimo run)
+    live = mo.app_meta().request is not None
+    (recording.plan_viewer(case, result, before, baselines) if live else mo.md(
+        "*This static page cannot run the Rerun viewer. Run the notebook to see it here: "
+        "`.venv/bin/marimo run notebooks/05_case_study.py` from the repository's folder, or "
+        "open the recording written by `jerklib plan` with `.venv/bin/rerun "
+        "out/paper/recording.rrd` (commands above).*"))
+    return (live,)
 
 
 if __name__ == "__main__":

@@ -88,16 +88,23 @@ def test_04_nothing_runs_on_load():
     assert "live_results" not in defs
 
 
+def _out_files() -> dict:
+    out = ROOT / "out" / "notebooks"  # where 05 used to write its recording
+    return {p: p.stat().st_mtime_ns for p in out.rglob("*")} if out.exists() else {}
+
+
 def test_05_baselines_button():
     from jerklib.baselines import Baselines
 
+    files_before = _out_files()
     _, defs = _app("05_case_study").run(defs={"baselines_button": _Pressed(True)})
     baselines = defs["baselines"]
     assert isinstance(baselines, Baselines) and not baselines.failures
     assert {"reference_optimum", "min_time", "toppra", "ruckig", "paper_table10"} <= set(
         baselines.entries)
     assert defs["result"].feasible
-    assert defs["rrd_path"].exists()
+    assert defs["live"] is False  # no browser: the page says how to open the recording
+    assert _out_files() == files_before, "notebook 05 writes no recording file"
 
 
 def test_05_defaults_are_the_papers_settings():

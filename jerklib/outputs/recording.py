@@ -1,22 +1,34 @@
 """Rerun logging of sampled joint motions, the arm in 3D and optimizer convergence.
 
-One call of ``record`` writes one ``.rrd`` file (Rerun SDK 0.41) with, for every motion ``name``:
+``record(path, ...)`` writes one ``.rrd`` file (Rerun SDK 0.41); ``viewer(...)`` logs the same
+content into memory and returns Rerun's notebook viewer (``rerun-notebook``), which a marimo or
+Jupyter cell shows inline. ``record_plan`` and ``plan_viewer`` do that for a plan (the
+unoptimized, optimized and TOPP-RA motions). The content, for every motion ``name``:
 
 - ``/{name}/joints/q{j}/{kind}``: joint j's angle, velocity, acceleration and jerk
   (``kind`` = position, velocity, acceleration, jerk; degrees and seconds) as ``Scalars`` on the
-  ``time`` timeline (a duration timeline, seconds), sent column-wise with ``send_columns``;
-- ``/{name}/joints/q{j}/{kind}_limit``: the limit as two constant series (+limit, -limit) when
-  ``limits`` gives it (drawn from the first to the last sample); for ``position``, the range's
-  max and min;
+  ``time`` timeline (a duration timeline, seconds), sent column-wise with ``send_columns``; the
+  series is named after the motion and drawn in its colour (``jerklib.outputs.style``: the
+  unoptimized motion blue, ours red, TOPP-RA green, as in the plotly figures);
 - ``/{name}/arm/links`` (``LineStrips3D``, base to tool through every joint origin),
   ``/{name}/arm/frames/f{i}`` (``Transform3D`` + ``TransformAxes3D``, i = 0 base .. N tool) and
-  ``/{name}/arm/trail`` (the tool's path so far, a growing ``LineStrips3D``) when a robot is
-  given; positions in mm, z up. The arm is drawn at most ``max_arm_frames`` times, evenly spread
-  over the samples: the trail of frame k holds k points, so its size grows quadratically.
+  ``/{name}/arm/trail`` (the tool's path so far, a growing ``LineStrips3D``, the motion's
+  colour) when a robot is given; positions in mm, z up. The arm is drawn at most
+  ``max_arm_frames`` times, evenly spread over the samples: the trail of frame k holds k
+  points, so its size grows quadratically.
 
-and ``/convergence/{label}``: best-so-far objective per iteration on the ``iteration`` sequence
-timeline. A default blueprint (one plot per derivative, a 3D view per motion, the convergence
-plot) is stored with the recording.
+and, once for all motions, ``/limits/q{j}/{kind}``: the limit as two constant series named
+"+limit 100 °/s" and "−limit" (dark and light grey), from 0 to the longest motion's end (for
+``position``, the range's max and min), and ``/convergence/{label}``: best-so-far objective per
+iteration on the ``iteration`` sequence timeline.
+
+The blueprint stored with the recording puts the motions on the same axes: one tab per joint,
+each a 2 × 2 grid of the angle, velocity, acceleration and jerk with every motion overlaid and
+that joint's limits. Each panel is scaled to its curves (out to the limit lines once the curves
+use 60 % of the limit) and its title gives the limit and the peak's share of it. The plots
+have no legends over them: one line of text above the tabs says which colour is which
+(``/key``). Beside the tabs one 3-D view holds every motion's arm and tool path; a last tab
+holds the convergence (on the ``iteration`` timeline).
 
 The file is written to a temporary sibling and renamed once the stream is flushed and
 disconnected (which writes the RRD footer), so a failed call leaves no partial file.
@@ -39,21 +51,25 @@ from jerklib.errors import InputError
 from jerklib.kinematics import Robot, fk
 from jerklib.limits import KINDS as KINDS_LIMITED
 from jerklib.motion import Motion
+from jerklib.outputs.style import METHODS
 from jerklib.validation import finite_array
 
-__all__ = ["KINDS", "Motion", "record", "record_plan"]
+__all__ = ["KINDS", "Motion", "plan_motions", "plan_viewer", "record", "record_plan",
+           "viewer"]
 
-# Motion field -> entity name, and the derivative symbol used in series names.
+# Motion field -> entity name.
 KINDS = {"q": "position", "dq": "velocity", "ddq": "acceleration", "dddq": "jerk"}
-_PRIME = {"q": "", "dq": "'", "ddq": "''", "dddq": "'''"}
+_UNITS = {"position": "°", "velocity": "°/s", "acceleration": "°/s²", "jerk": "°/s³"}
+# A plan's motion names -> method keys of jerklib.outputs.style (their colours).
+PLAN_METHODS = {"unoptimized": "unoptimized", "optimized": "optimized", "toppra": "toppra"}
 _LIMIT_KEYS = (*KINDS_LIMITED, "position")
 _NAME_RE = re.compile(r"^[A-Za-z0-9_.\-]+$")
-# Joint colours (Tableau 10), limits grey.
+# Colours of motions that are not a plan's (Tableau 10); limits grey.
 _PALETTE = [
     (31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189),
     (140, 86, 75), (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207),
 ]  # fmt: skip
-_LIMIT_COLOR = (150, 150, 150)
+_LIMIT_COLORS = ((90, 90, 90), (170, 170, 170))  # +limit (or max), -limit (or min)
 
 
 def _check_name(name: str, what: str) -> str:
@@ -118,50 +134,59 @@ def _time_column(rr, t: np.ndarray):
     return rr.TimeColumn("time", duration=ns)
 
 
-def _log_joints(rr, rec, name: str, motion: Motion, limits: dict[str, np.ndarray]) -> None:
+def _colors(names, colors: Mapping | None) -> dict[str, tuple[int, int, int]]:
+    """Each motion's colour: given, else its method's (``PLAN_METHODS``), else a palette."""
+    out = {}
+    for k, name in enumerate(names):
+        if colors and name in colors:
+            out[name] = tuple(int(c) for c in colors[name])
+        elif name in PLAN_METHODS:
+            out[name] = METHODS[PLAN_METHODS[name]].rgb
+        else:
+            out[name] = _PALETTE[k % len(_PALETTE)]
+    return out
+
+
+def _log_joints(rr, rec, name: str, motion: Motion, color) -> None:
     time = _time_column(rr, motion.t)
-    ends = _time_column(rr, motion.t[[0, -1]] if motion.t.size > 1 else motion.t)
     for j in range(motion.n_joints):
-        color = _PALETTE[j % len(_PALETTE)]
         for key, kind in KINDS.items():
             path = f"/{name}/joints/q{j + 1}/{kind}"
-            rec.log(path, rr.SeriesLines(names=f"q{j + 1}{_PRIME[key]}", colors=color), static=True)
+            rec.log(path, rr.SeriesLines(names=name, colors=color, widths=1.5), static=True)
             rec.send_columns(
                 path, indexes=[time], columns=rr.Scalars.columns(scalars=getattr(motion, key)[:, j])
             )
-            if kind in limits:
-                lim = limits[kind][j]
-                if np.ndim(lim):  # a position range [min, max]
-                    values = np.tile(lim[::-1], (len(ends.times), 1))
-                    names = [f"max {kind} limit q{j + 1}", f"min {kind} limit q{j + 1}"]
-                else:
-                    values = np.tile([lim, -lim], (len(ends.times), 1))
-                    names = [f"+{kind} limit q{j + 1}", f"-{kind} limit q{j + 1}"]
-                rec.log(
-                    f"{path}_limit",
-                    rr.SeriesLines(
-                        names=names,
-                        colors=[_LIMIT_COLOR] * 2,
-                        widths=1.0,
-                    ),
-                    static=True,
-                )
-                rec.send_columns(
-                    f"{path}_limit", indexes=[ends], columns=rr.Scalars.columns(scalars=values)
-                )
 
 
-def _log_arm(rr, rec, name: str, motion: Motion, robot: Robot, max_frames: int) -> None:
+def _log_limits(rr, rec, limits: dict[str, np.ndarray], n: int, t_end: float) -> None:
+    """The limits once, at ``/limits/q{j}/{kind}``, from 0 to ``t_end``."""
+    ends = _time_column(rr, np.array([0.0, t_end]) if t_end > 0 else np.array([0.0]))
+    for kind, lim in limits.items():
+        unit = _UNITS[kind]
+        for j in range(n):
+            path = f"/limits/q{j + 1}/{kind}"
+            if kind == "position":  # a range [min, max]
+                lo, hi = lim[j]
+                values = np.tile([hi, lo], (len(ends.times), 1))
+                names = [f"max {hi:g} {unit}", f"min {lo:g} {unit}"]
+            else:
+                values = np.tile([lim[j], -lim[j]], (len(ends.times), 1))
+                names = [f"+limit {lim[j]:g} {unit}", "\u2212limit"]
+            rec.log(path, rr.SeriesLines(names=names, colors=list(_LIMIT_COLORS), widths=1.0),
+                    static=True)
+            rec.send_columns(path, indexes=[ends], columns=rr.Scalars.columns(scalars=values))
+
+
+def _log_arm(rr, rec, name: str, motion: Motion, robot: Robot, max_frames: int,
+             color) -> None:
     m = motion.t.size
     idx = np.unique(np.linspace(0, m - 1, min(m, max_frames)).round().astype(int))
     frames = fk(robot, motion.q[idx])  # (K, N+1, 4, 4), mm
     time = _time_column(rr, motion.t[idx])
     base = f"/{name}/arm"
-    rec.log(base, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     points = frames[:, :, :3, 3]
-    rec.log(
-        f"{base}/links", rr.LineStrips3D.from_fields(radii=4.0, colors=(80, 80, 80)), static=True
-    )
+    dark = tuple(int(0.55 * c + 0.45 * 60) for c in color)  # the links: the colour, darker
+    rec.log(f"{base}/links", rr.LineStrips3D.from_fields(radii=4.0, colors=dark), static=True)
     rec.send_columns(
         f"{base}/links", indexes=[time], columns=rr.LineStrips3D.columns(strips=list(points))
     )
@@ -177,9 +202,7 @@ def _log_arm(rr, rec, name: str, motion: Motion, robot: Robot, max_frames: int) 
             ),
         )
     tool = points[:, -1]
-    rec.log(
-        f"{base}/trail", rr.LineStrips3D.from_fields(radii=1.5, colors=(214, 39, 40)), static=True
-    )
+    rec.log(f"{base}/trail", rr.LineStrips3D.from_fields(radii=2.0, colors=color), static=True)
     rec.send_columns(
         f"{base}/trail",
         indexes=[time],
@@ -187,84 +210,93 @@ def _log_arm(rr, rec, name: str, motion: Motion, robot: Robot, max_frames: int) 
     )
 
 
-def _blueprint(
-    rrb, names: list[str], n: int, with_limits: set[str], with_arm: bool, curves: list[str]
-):
+SHOW_LIMIT_FROM = 0.6
+"""A panel's y range reaches out to the limit lines when the curves use this fraction of the
+limit or more; below it the panel is scaled to the curves (its title gives the limit)."""
+_COLOR_WORDS = {"unoptimized": "blue", "optimized": "red", "toppra": "green"}
+
+
+def _key(names: list[str], colors: dict, with_limits: bool) -> str:
+    """The one legend of the recording (a text view above the plots)."""
+    words = {name: _COLOR_WORDS.get(name) if name in PLAN_METHODS and name not in colors
+             else None for name in names}
+    parts = [f"**{words[name] or 'colour ' + str(k + 1)}** {name}"
+             for k, name in enumerate(names)]
+    if with_limits:
+        parts.append("**grey** limit (dark +, light −)")
+    return " · ".join(parts)
+
+
+def _panel(motions: dict, j: int, kind: str, key: str, limits: dict) -> tuple[str, list | None]:
+    """A joint panel's title and y range: scaled to its curves, out to the limits when the
+    curves reach ``SHOW_LIMIT_FROM`` of them."""
+    values = np.concatenate([getattr(m, key)[:, j] for m in motions.values()])
+    lo, hi = float(values.min()), float(values.max())
+    title = f"q{j + 1} {kind} ({_UNITS[kind]})"
+    lim = limits.get(kind)
+    if lim is not None and kind != "position":
+        peak = max(abs(lo), abs(hi)) / lim[j]
+        title = f"q{j + 1} {kind} · ±{lim[j]:g} {_UNITS[kind]} · peak {100 * peak:.0f} %"
+        if peak >= SHOW_LIMIT_FROM:
+            lo, hi = min(lo, -lim[j]), max(hi, lim[j])
+    elif lim is not None:
+        title += f" · range [{lim[j, 0]:g}, {lim[j, 1]:g}]"
+    pad = 0.08 * (hi - lo) if hi > lo else max(1.0, abs(lo)) * 0.1
+    return title, [lo - pad, hi + pad]
+
+
+def _eye(rrb, robot: Robot, motions: dict):
+    """A 3-D camera that frames the base and every tool path, from the front right, above."""
+    from jerklib.kinematics import tool_pose
+
+    pts = [np.zeros((1, 3))]
+    for m in motions.values():
+        idx = np.unique(np.linspace(0, m.t.size - 1, min(m.t.size, 100)).astype(int))
+        pts.append(tool_pose(robot, m.q[idx])[:, :3, 3])
+    pts = np.concatenate(pts)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    centre, size = (lo + hi) / 2, float(np.linalg.norm(hi - lo))
+    direction = np.array([1.0, -1.2, 0.8]) / np.linalg.norm([1.0, -1.2, 0.8])
+    return rrb.EyeControls3D(position=centre + 1.05 * max(size, 1.0) * direction,
+                             look_target=centre, eye_up=(0.0, 0.0, 1.0))
+
+
+def _blueprint(rrb, motions: dict, limits: dict, robot: Robot | None, curves: list[str],
+               colors: dict | None = None):
+    """One tab per joint (its four quantities, every motion overlaid, its limits), a one-line
+    key above them instead of legends over the plots, and one 3-D view of every arm beside."""
+    names = list(motions)
+    n = next(iter(motions.values())).n_joints
+    hidden = rrb.PlotLegend(visible=False)
     tabs = []
-    for name in names:
+    for j in range(1, n + 1):
         plots = []
-        for kind in KINDS.values():
-            contents = [f"+ /{name}/joints/q{j + 1}/{kind}" for j in range(n)]
-            if kind in with_limits:
-                contents += [f"+ /{name}/joints/q{j + 1}/{kind}_limit" for j in range(n)]
-            plots.append(
-                rrb.TimeSeriesView(
-                    origin=f"/{name}/joints", contents=contents, name=f"{name}: {kind}"
-                )
-            )
-        grid = rrb.Grid(*plots, grid_columns=2)
-        if with_arm:
-            tabs.append(
-                rrb.Horizontal(
-                    grid, rrb.Spatial3DView(origin=f"/{name}/arm", name=f"{name}: arm"), name=name
-                )
-            )
-        else:
-            tabs.append(rrb.Vertical(grid, name=name))
+        for key, kind in KINDS.items():
+            contents = [f"+ /{name}/joints/q{j}/{kind}" for name in names]
+            if kind in limits:
+                contents.append(f"+ /limits/q{j}/{kind}")
+            title, y_range = _panel(motions, j - 1, kind, key, limits)
+            plots.append(rrb.TimeSeriesView(origin="/", contents=contents, name=title,
+                                            plot_legend=hidden,
+                                            axis_y=rrb.ScalarAxis(range=y_range)))
+        tabs.append(rrb.Grid(*plots, grid_columns=2, name=f"joint {j}"))
     if curves:
-        tabs.append(rrb.TimeSeriesView(origin="/convergence", name="convergence"))
-    return rrb.Blueprint(rrb.Tabs(*tabs), rrb.TimePanel(timeline="time"), collapse_panels=False)
+        tabs.append(rrb.TimeSeriesView(origin="/convergence",
+                                       name="convergence (pick the iteration timeline)",
+                                       plot_legend=rrb.PlotLegend(corner=rrb.Corner2D.RightTop)))
+    main = rrb.Vertical(rrb.TextDocumentView(origin="/key", name="key"),
+                        rrb.Tabs(*tabs, active_tab=0), row_shares=[1, 9])
+    if robot is not None:
+        arm = rrb.Spatial3DView(origin="/", contents=[f"+ /{name}/arm/**" for name in names],
+                                name="arm and tool path (mm), every motion",
+                                eye_controls=_eye(rrb, robot, motions))
+        main = rrb.Horizontal(main, arm, column_shares=[3, 2])
+    return rrb.Blueprint(main, rrb.TimePanel(timeline="time", state="collapsed"),
+                         collapse_panels=True)
 
 
-def record(
-    path: str | os.PathLike,
-    motions: Mapping[str, Motion | Mapping],
-    robot: Robot | None = None,
-    limits: Mapping[str, np.ndarray] | None = None,
-    convergence=None,
-    application_id: str = "jerklib",
-    *,
-    max_arm_frames: int = 500,
-    recording_id: str | None = None,
-) -> Path:
-    """Write motions (and optionally the arm and the convergence) to one Rerun ``.rrd`` file.
-
-    Parameters
-    ----------
-    path : str or os.PathLike
-        Output file; its folder is created if needed. Replaced atomically.
-    motions : mapping of str to Motion (or to a mapping with keys t, q, dq, ddq, dddq)
-        Each motion becomes the entity tree ``/{name}/...``; names are letters, digits,
-        ``_``, ``-``, ``.``. All motions have the same number of joints N.
-    robot : Robot, optional
-        If given (with N joints), the arm is drawn from FK of ``q`` under ``/{name}/arm``.
-    limits : mapping, optional
-        ``{'velocity': (N,), 'acceleration': (N,), 'jerk': (N,)}`` (any subset), positive,
-        deg/s^k; drawn as constant +-limit lines next to the matching series; and
-        ``'position': (N, 2)``, ``[min, max]`` per joint (deg), drawn as two lines.
-    convergence : array_like, shape (iterations,), or mapping of str to such arrays, optional
-        Best-so-far objective per iteration, logged at ``/convergence/best`` (or
-        ``/convergence/{label}`` per mapping entry) on the ``iteration`` timeline.
-    application_id : str
-        Rerun application id.
-    max_arm_frames : int
-        At most this many arm poses (evenly spread over the samples) are drawn per motion.
-    recording_id : str, optional
-        Rerun recording id (random by default); fix it for reproducible files.
-
-    Returns
-    -------
-    Path
-        The written file.
-
-    Raises
-    ------
-    InputError
-        On inconsistent input (checked before anything is written).
-    """
-    import rerun as rr
-    import rerun.blueprint as rrb
-
+def _check(motions, robot, limits, convergence, max_arm_frames):
+    """Validate ``record``'s arguments; returns (motions, n, limits, curves)."""
     if not isinstance(motions, Mapping) or not motions:
         raise InputError("motions must be a non-empty mapping of name to Motion")
     checked: dict[str, Motion] = {}
@@ -296,7 +328,86 @@ def record(
     curves = _check_convergence(convergence)
     if int(max_arm_frames) < 1:
         raise InputError(f"max_arm_frames must be at least 1, got {max_arm_frames}")
+    return checked, n, lims, curves
 
+
+def _log(rr, rec, motions, n, robot, lims, curves, colors, max_arm_frames) -> None:
+    """Everything of the recording into ``rec`` (file or memory)."""
+    rgb = _colors(list(motions), colors)
+    rec.log("/key", rr.TextDocument(_key(list(motions), dict(colors or {}), bool(lims)),
+                                    media_type=rr.MediaType.MARKDOWN), static=True)
+    if robot is not None:
+        rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    for name, motion in motions.items():
+        _log_joints(rr, rec, name, motion, rgb[name])
+        if robot is not None:
+            _log_arm(rr, rec, name, motion, robot, int(max_arm_frames), rgb[name])
+    if lims:
+        _log_limits(rr, rec, lims, n, max(float(m.t[-1]) for m in motions.values()))
+    for label, curve in curves.items():
+        rec.log(f"/convergence/{label}",
+                rr.SeriesLines(names=label, colors=METHODS["optimized"].rgb), static=True)
+        rec.send_columns(
+            f"/convergence/{label}",
+            indexes=[rr.TimeColumn("iteration", sequence=np.arange(curve.size))],
+            columns=rr.Scalars.columns(scalars=curve),
+        )
+
+
+def record(
+    path: str | os.PathLike,
+    motions: Mapping[str, Motion | Mapping],
+    robot: Robot | None = None,
+    limits: Mapping[str, np.ndarray] | None = None,
+    convergence=None,
+    application_id: str = "jerklib",
+    *,
+    max_arm_frames: int = 500,
+    recording_id: str | None = None,
+    colors: Mapping[str, tuple[int, int, int]] | None = None,
+) -> Path:
+    """Write motions (and optionally the arm and the convergence) to one Rerun ``.rrd`` file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Output file; its folder is created if needed. Replaced atomically.
+    motions : mapping of str to Motion (or to a mapping with keys t, q, dq, ddq, dddq)
+        Each motion becomes the entity tree ``/{name}/...``; names are letters, digits,
+        ``_``, ``-``, ``.``. All motions have the same number of joints N.
+    robot : Robot, optional
+        If given (with N joints), the arm is drawn from FK of ``q`` under ``/{name}/arm``.
+    limits : mapping, optional
+        ``{'velocity': (N,), 'acceleration': (N,), 'jerk': (N,)}`` (any subset), positive,
+        deg/s^k; drawn once per joint as constant +-limit lines (``/limits/q{j}/{kind}``); and
+        ``'position': (N, 2)``, ``[min, max]`` per joint (deg), drawn as two lines.
+    convergence : array_like, shape (iterations,), or mapping of str to such arrays, optional
+        Best-so-far objective per iteration, logged at ``/convergence/best`` (or
+        ``/convergence/{label}`` per mapping entry) on the ``iteration`` timeline.
+    application_id : str
+        Rerun application id.
+    max_arm_frames : int
+        At most this many arm poses (evenly spread over the samples) are drawn per motion.
+    recording_id : str, optional
+        Rerun recording id (random by default); fix it for reproducible files.
+    colors : mapping of str to (int, int, int), optional
+        RGB per motion name; by default a plan's motions (``unoptimized``, ``optimized``,
+        ``toppra``) take their method's colour, others a fixed palette.
+
+    Returns
+    -------
+    Path
+        The written file.
+
+    Raises
+    ------
+    InputError
+        On inconsistent input (checked before anything is written).
+    """
+    import rerun as rr
+    import rerun.blueprint as rrb
+
+    checked, n, lims, curves = _check(motions, robot, limits, convergence, max_arm_frames)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
@@ -306,19 +417,9 @@ def record(
     rr.set_strict_mode(True)  # raise instead of warning, so errors abort the write
     rec = rr.RecordingStream(application_id, recording_id=recording_id)
     try:
-        blueprint = _blueprint(rrb, list(checked), n, set(lims), robot is not None, list(curves))
+        blueprint = _blueprint(rrb, checked, lims, robot, list(curves), colors)
         rec.save(tmp, default_blueprint=blueprint)
-        for name, motion in checked.items():
-            _log_joints(rr, rec, name, motion, lims)
-            if robot is not None:
-                _log_arm(rr, rec, name, motion, robot, int(max_arm_frames))
-        for label, curve in curves.items():
-            rec.log(f"/convergence/{label}", rr.SeriesLines(names=label), static=True)
-            rec.send_columns(
-                f"/convergence/{label}",
-                indexes=[rr.TimeColumn("iteration", sequence=np.arange(curve.size))],
-                columns=rr.Scalars.columns(scalars=curve),
-            )
+        _log(rr, rec, checked, n, robot, lims, curves, colors, max_arm_frames)
         rec.flush()
         rec.disconnect()  # closes the file and writes the footer
         os.replace(tmp, path)
@@ -329,6 +430,80 @@ def record(
     finally:
         rr.set_strict_mode(strict)
     return path
+
+
+VIEWER_ASSETS = "serve-local"
+"""How ``viewer`` has ``rerun-notebook`` load the viewer's web assets when the environment
+does not say (``RERUN_NOTEBOOK_ASSET``): from a small server on this machine, started with the
+first viewer, so it works offline (rerun-notebook's own default is app.rerun.io)."""
+
+
+def viewer(
+    motions: Mapping[str, Motion | Mapping],
+    robot: Robot | None = None,
+    limits: Mapping[str, np.ndarray] | None = None,
+    convergence=None,
+    application_id: str = "jerklib",
+    *,
+    max_arm_frames: int = 200,
+    recording_id: str | None = None,
+    colors: Mapping[str, tuple[int, int, int]] | None = None,
+    height: int = 640,
+):
+    """The content of ``record`` in Rerun's notebook viewer, logged into memory (no file).
+
+    Parameters are those of ``record`` (without ``path``; keep ``recording_id`` random: two
+    viewers of one process showing recordings of the same id mix their data), and
+
+    height : int
+        The viewer's height in px; its width follows the cell's.
+
+    Returns
+    -------
+    rerun.notebook.Viewer
+        A marimo cell that ends with it shows the viewer (rerun-notebook's anywidget); the
+        logged data reaches it when the cell finishes. The assets are served from this machine
+        (``VIEWER_ASSETS``) unless ``RERUN_NOTEBOOK_ASSET`` says otherwise.
+
+    Raises
+    ------
+    InputError
+        On inconsistent input; a ``JerklibError`` naming the package when rerun-notebook is
+        not installed.
+    """
+    from jerklib.errors import JerklibError
+
+    checked, n, lims, curves = _check(motions, robot, limits, convergence, max_arm_frames)
+    os.environ.setdefault("RERUN_NOTEBOOK_ASSET", VIEWER_ASSETS)  # read on rerun_notebook import
+    try:
+        import rerun as rr
+        import rerun.blueprint as rrb
+        import rerun.notebook  # noqa: F401 - rr.notebook.Viewer
+        import rerun_notebook  # noqa: F401 - the widget itself
+    except ImportError as exc:
+        raise JerklibError(f"the inline viewer needs rerun-notebook ({exc}); "
+                           "pip install 'rerun-notebook==0.41.*'") from None
+    rec = rr.RecordingStream(application_id, recording_id=recording_id)
+    memory = rec.memory_recording()
+    rec.send_blueprint(_blueprint(rrb, checked, lims, robot, list(curves), colors))
+    _log(rr, rec, checked, n, robot, lims, curves, colors, max_arm_frames)
+    shown = rr.notebook.Viewer(width="auto", height=height, use_global_recording=False)
+    # one message with the whole recording: the widget queues it until its frontend is ready
+    shown._viewer.send_rrd(memory.drain_as_bytes())
+    return shown
+
+
+def plan_motions(case, result, before=None, baselines=None, rate: float = 100.0) -> dict:
+    """The motions a plan's recording shows: ``unoptimized`` (with ``before``), ``optimized``
+    and ``toppra`` (with the baselines' TOPP-RA), sampled at ``rate`` Hz."""
+    motions = {}
+    if before is not None:
+        motions["unoptimized"] = before.trajectory.sample(rate)
+    motions["optimized"] = result.evaluation.trajectory.sample(rate)
+    toppra = baselines.get("toppra") if baselines is not None else None
+    if toppra is not None and toppra.motion is not None:
+        motions["toppra"] = toppra.motion.resampled(rate)
+    return motions
 
 
 def record_plan(path, case, result, before=None, baselines=None, rate: float = 100.0) -> Path:
@@ -346,13 +521,20 @@ def record_plan(path, case, result, before=None, baselines=None, rate: float = 1
     rate : float
         Sampling rate of the spline motions, Hz.
     """
-    motions = {}
-    if before is not None:
-        motions["unoptimized"] = before.trajectory.sample(rate)
-    motions["optimized"] = result.evaluation.trajectory.sample(rate)
-    toppra = baselines.get("toppra") if baselines is not None else None
-    if toppra is not None and toppra.motion is not None:
-        motions["toppra"] = toppra.motion.resampled(rate)
-    return record(path, motions, robot=case.robot, limits=case.limits.as_dict(),
+    return record(path, plan_motions(case, result, before, baselines, rate), robot=case.robot,
+                  limits=case.limits.as_dict(),
                   convergence=None if result.optimizer is None else result.optimizer.history,
                   recording_id="jerklib-plan")
+
+
+def plan_viewer(case, result, before=None, baselines=None, rate: float = 50.0,
+                height: int = 640):
+    """``record_plan``'s content in the inline viewer (memory only): what notebook 05 shows.
+
+    Parameters are those of ``record_plan`` (without ``path``) and ``viewer``'s ``height``;
+    returns a ``rerun.notebook.Viewer``.
+    """
+    return viewer(plan_motions(case, result, before, baselines, rate), robot=case.robot,
+                  limits=case.limits.as_dict(),
+                  convergence=None if result.optimizer is None else result.optimizer.history,
+                  height=height)

@@ -110,12 +110,13 @@ def test_entity_paths_and_sample_counts(rrd):
         for j in range(1, N + 1):
             for kind in KINDS.values():
                 expected[f"/{name}/joints/q{j}/{kind}"] = M
-            for kind in LIMITS:
-                expected[f"/{name}/joints/q{j}/{kind}_limit"] = 2
         expected[f"/{name}/arm/links"] = 20
         expected[f"/{name}/arm/trail"] = 20
         for i in range(N + 1):
             expected[f"/{name}/arm/frames/f{i}"] = 20
+    for j in range(1, N + 1):  # once for all motions
+        for kind in LIMITS:
+            expected[f"/limits/q{j}/{kind}"] = 2
     expected["/convergence/best"] = CONVERGENCE.size
     assert dict(rows) == expected
 
@@ -127,8 +128,30 @@ def test_scalar_values_and_time_round_trip(rrd):
         times, values = _column(chunks, f"/optimized/joints/q2/{kind}", "Scalars:scalars")
         np.testing.assert_array_equal(np.concatenate(values), getattr(motion, key)[:, 1])
         np.testing.assert_allclose(np.array(times) * 1e-9, motion.t, atol=1e-9, rtol=0)
-    _, lim = _column(chunks, "/paper/joints/q3/jerk_limit", "Scalars:scalars")
+    times, lim = _column(chunks, "/limits/q3/jerk", "Scalars:scalars")
     np.testing.assert_array_equal(lim, [[7.0, -7.0], [7.0, -7.0]])
+    assert times == [0, round(2.0 * 1e9)]  # from 0 to the longest motion's end
+
+
+def test_series_named_after_the_motion_in_its_colour(rrd):
+    """Each joint's panel overlays the motions: a series per motion, named and coloured after
+    it, and one pair of limit lines labelled once."""
+    static = {c.entity_path: c.to_record_batch() for c in rr.chunk.RrdReader(rrd).stream()
+              if c.is_static}
+
+    def field(path, name):
+        rb = static[path]
+        col = [n for n in rb.schema.names if n.endswith(name)]
+        return rb.column(col[0]).to_pylist()[0]
+
+    assert field("/optimized/joints/q1/velocity", ":names") == ["optimized"]
+    assert field("/paper/joints/q2/jerk", ":names") == ["paper"]
+    assert field("/limits/q1/velocity", ":names") == ["+limit 50 °/s", "\u2212limit"]
+    colours = {field(f"/{m}/joints/q1/position", ":colors")[0] for m in MOTIONS}
+    assert len(colours) == 2  # one colour per motion
+    red = recording.METHODS["optimized"].rgb
+    assert field("/optimized/joints/q1/position", ":colors")[0] == (
+        red[0] << 24 | red[1] << 16 | red[2] << 8 | 255)
 
 
 def test_arm_matches_fk_and_trail_grows(rrd):

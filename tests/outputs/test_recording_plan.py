@@ -45,15 +45,14 @@ def test_plan_recording_entities_and_counts(recorded):
         for j in range(1, case.n_joints + 1):
             for kind in KINDS:
                 assert rows[f"/{name}/joints/q{j}/{kind}"] == count, (name, j, kind)
-            for kind in ("velocity", "acceleration", "jerk"):
-                assert rows[f"/{name}/joints/q{j}/{kind}_limit"] == 2
+    for j in range(1, case.n_joints + 1):
+        for kind in ("velocity", "acceleration", "jerk"):
+            assert rows[f"/limits/q{j}/{kind}"] == 2  # once, not per motion
+    for name in samples:
         assert rows[f"/{name}/arm/links"] > 100
         assert rows[f"/{name}/arm/trail"] == rows[f"/{name}/arm/links"]
     toppra = [p for p in rows if p.startswith("/toppra/joints/q1/")]
-    assert sorted(toppra) == sorted(
-        [f"/toppra/joints/q1/{k}" for k in KINDS]
-        + [f"/toppra/joints/q1/{k}_limit" for k in ("velocity", "acceleration", "jerk")]
-    )
+    assert sorted(toppra) == sorted(f"/toppra/joints/q1/{k}" for k in KINDS)
     # TOPP-RA's 1 kHz motion is thinned to about the recording rate
     duration = baselines.get("toppra").total_time
     assert abs(rows["/toppra/joints/q1/velocity"] - duration * 50) < 5
