@@ -98,8 +98,8 @@ def gwo(fun, lower, upper, pop, iters, seeds):
     return alpha_s, np.array(history).T
 
 
-def pso(fun, lower, upper, pop, iters, seeds, w_max=0.9, w_min=0.4, c1=2.0, c2=2.0, v_max=6.0):
-    """EvoloPy's ``PSO.py`` (Mirjalili's ``PSO.m`` loop); w_min = 0.4 as in the paper's Table 3."""
+def pso(fun, lower, upper, pop, iters, seeds, w_max=0.9, w_min=0.2, c1=2.0, c2=2.0, v_max=6.0):
+    """EvoloPy's ``PSO.py`` (Mirjalili's ``PSO.m`` loop), with its parameters."""
     lo, hi, rngs, X = _start(lower, upper, pop, seeds)
     R, dim = X.shape[0], X.shape[2]
     vel = np.zeros((R, pop, dim))

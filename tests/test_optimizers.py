@@ -38,7 +38,7 @@ def sphere_runs():
     # Eq. (20) as printed, no bug: see the iwoa_pso docstring, and test_w_ref_reading.
     ("iwoa-pso", 1e-13),
     ("mpa", 1e-18),  # 500 MPA.m iterations (1000 population evaluations)
-    ("pso", 1e-1),  # Table 3's w_min = 0.4; see test_pso_reference_settings
+    ("pso", 1e-1),  # PSO.m's Vmax = 6 and w_min = 0.2; see test_pso_reference_settings
 ])
 def test_sphere_convergence(sphere_runs, algorithm, tol):
     steps = 500 * ALGORITHMS[algorithm].steps_per_iteration  # MPA.m and HHO.m: two per iteration
@@ -66,10 +66,12 @@ def test_mpa_budgets():
 
 
 def test_pso_reference_settings():
-    # Mirjalili's PSO.m settings (w_min = 0.2, Vmax = 6 on [-100, 100]): the GWO paper's
-    # F1 mean 1.36e-4, which the paper's Table 4 reprints
-    rs = minimize_runs(sphere, LO30, HI30, "pso", seeds=range(5), w_min=0.2)
-    assert np.median([r.fun for r in rs]) < 1e-2
+    # Mirjalili's PSO.m settings, the defaults (w_min = 0.2, Vmax = 6, 0.03 of [-100, 100]):
+    # the GWO paper's F1 mean 1.36e-4, which the paper's Table 4 reprints; Table 3's
+    # w_min = 0.4 stops two orders higher
+    ref = [r.fun for r in minimize_runs(sphere, LO30, HI30, "pso", seeds=range(5))]
+    table3 = [r.fun for r in minimize_runs(sphere, LO30, HI30, "pso", seeds=range(5), w_min=0.4)]
+    assert np.median(ref) < 1e-3 < np.median(table3)
 
 
 @pytest.mark.parametrize("algorithm", NAMES)

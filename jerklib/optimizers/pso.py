@@ -1,9 +1,8 @@
 """Particle swarm optimization, Eqs. (6)-(8), as Mirjalili's ``PSO.m`` and EvoloPy code it.
 
-Source: Section III.A of the paper, Eqs. (6)-(8), Table 3 (w_max = 0.9, w_min = 0.4,
-c1 = c2 = 2); the loop of Mirjalili's ``PSO.m`` (shipped with his GWO and WOA comparisons) and
+Source: Section III.A of the paper, Eqs. (6)-(8); the parameters and the loop of Mirjalili's ``PSO.m`` (shipped with his GWO and WOA comparisons) and
 of EvoloPy's ``EvoloPy/optimizers/PSO.py`` (github.com/7ossam81/EvoloPy), which have the same
-update. Followed as written:
+update (Vmax = 6, wMax = 0.9, wMin = 0.2, c1 = c2 = 2). Followed as written:
 
 - Velocity clamp: each component to +-Vmax with the absolute ``Vmax = 6`` of both reference
   codes (``v_max = 6``), whatever the box. On the 200-wide boxes (F1-F4, F6) that is 0.03 of
@@ -21,7 +20,10 @@ update. Followed as written:
 - p_i is the best position particle i has evaluated, p_g the best position of the swarm so far
   (strict improvements, the first particle wins a tie).
 
-Departures: w_min = 0.4 is Table 3's; both reference codes use 0.2 (``w_min=0.2`` selects it).
+Departures: none in the update. The paper's Table 3 gives w_min = 0.4 (``w_min=0.4`` selects
+it); the reference codes' 0.2 is the default because it is what reproduces the paper's own PSO
+column (F1 1.3e-4 against 1.36e-4, F8 -4810 against -4840, F10 0.276 against 0.276; with 0.4:
+1.4e-2, -5860, 0.50), which the paper reprints from the GWO paper's PSO.m runs.
 With identical draws a run equals a loop-per-particle transcription of ``PSO.py`` bit for bit
 (``tests/test_optimizer_oracles.py``).
 """
@@ -80,7 +82,7 @@ class PSO(Strategy):
     name = "pso"
     defaults = {
         "w_max": 0.9,  # Eq. (8) initial inertia weight
-        "w_min": 0.4,  # Eq. (8) final inertia weight
+        "w_min": 0.2,  # Eq. (8) final inertia weight (PSO.m, PSO.py; Table 3 says 0.4)
         "c1": 2.0,  # Eq. (6) cognitive acceleration constant
         "c2": 2.0,  # Eq. (6) social acceleration constant
         "v_max": 6.0,  # |v| <= v_max, PSO.m's and EvoloPy's absolute Vmax; 0 = none
