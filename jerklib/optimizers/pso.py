@@ -1,8 +1,9 @@
 """Particle swarm optimization, Eqs. (6)-(8), as Mirjalili's ``PSO.m`` and EvoloPy code it.
 
-Source: Section III.A of the paper, Eqs. (6)-(8); the parameters and the loop of Mirjalili's ``PSO.m`` (shipped with his GWO and WOA comparisons) and
-of EvoloPy's ``EvoloPy/optimizers/PSO.py`` (github.com/7ossam81/EvoloPy), which have the same
-update (Vmax = 6, wMax = 0.9, wMin = 0.2, c1 = c2 = 2). Followed as written:
+Source: Section III.A of the paper, Eqs. (6)-(8); the parameters and the loop of Mirjalili's
+``PSO.m`` (shipped with his GWO and WOA comparisons) and of EvoloPy's
+``EvoloPy/optimizers/PSO.py`` (github.com/7ossam81/EvoloPy), which have the same update
+(Vmax = 6, wMax = 0.9, wMin = 0.2, c1 = c2 = 2). Followed as written:
 
 - Velocity clamp: each component to +-Vmax with the absolute ``Vmax = 6`` of both reference
   codes (``v_max = 6``), whatever the box. On the 200-wide boxes (F1-F4, F6) that is 0.03 of
