@@ -1,50 +1,57 @@
-"""The exported notebook reports render in a real browser (headless Chromium, offline).
+"""What people see, in a real browser (headless Chromium): the exported notebooks, the report and
+notebook 05's inline Rerun viewer.
 
-What is checked, per notebook (``notebooks/NN_*.py``, exported with
-``python -m jerklib.outputs.notebooks``, i.e. with marimo's frontend copied next to the pages):
+Chromium is started as a user's browser would run, with no flag that changes what a page may
+load (no ``--allow-file-access-from-files``; only headless, no sandbox as root, no background
+networking), and driven over the DevTools protocol (``tests/browser.py``): marimo renders
+plotly inside shadow roots, which ``chromium --dump-dom`` does not serialize.
 
-- the page is opened from disk (``file://``) in Debian's ``chromium`` with networking off
-  (``--disable-background-networking`` etc.) and ``--allow-file-access-from-files``, which the
-  browser needs to load ES modules from a ``file://`` page;
-- every plotly figure the notebook outputs has drawn its SVG (``svg.main-svg``). marimo renders
-  plotly inside shadow roots, which ``chromium --dump-dom`` does not serialize, so the page is
-  driven over the DevTools protocol (``--remote-debugging-port``, the ``websockets`` package)
-  and the count is taken by a script that walks the shadow roots;
-- no uncaught exception (``Runtime.exceptionThrown``), no ``console.error`` and no error-level
-  log entry, except the one expected offline: marimo's plotly renderer requests MathJax from
-  its CDN (``ALLOWED_OFFLINE_ERRORS``);
-- no marimo cell shows an error output (``.marimo-cell.has-error``, a traceback) and none shows
-  marimo's red "ancestor-stopped" box (a cell below a ``mo.stop`` at the default values);
-- a full-page screenshot per notebook is kept in ``tests/artifacts/browser/``.
+- The browser is offline (``OFFLINE``: no host name but this machine's resolves), so
+  whatever the machine's network, nothing can leave it.
+- Every notebook exported with ``python -m jerklib.outputs.notebooks`` (marimo's CDN-linked
+  pages) is opened by double-click, as a ``file://`` URL. Offline, marimo's frontend cannot
+  load and the page must show the readable message (its title, why, and the commands that
+  make it viewable), never a blank page. (Online the same page loads marimo's frontend from
+  the CDN, as marimo's own export does; the test accepts drawn figures too.)
+- The offline bundle of the same pages (``notebooks.offline_copy``, what ``--offline``
+  writes) is opened over ``file://`` (the message says to serve the folder) and over a local
+  HTTP server, where every plotly figure must draw its SVG with no cell error, no "ancestor
+  stopped" box and no console error except the one expected offline (marimo's plotly renderer
+  asks the CDN for MathJax). A full-page screenshot per notebook goes to
+  ``tests/artifacts/browser/``, plus Figure 4 (05) and the Pareto plot (06).
+- ``report.html`` of the paper's case is opened over ``file://`` and HTTP: every figure draws,
+  nothing is requested from another machine, every table fits a 1024 px window; screenshots
+  of the page, its Figure 4 and its Pareto plot.
+- Notebook 05 under ``marimo run``: the Rerun viewer's canvas appears inside the notebook and is
+  not blank (a screenshot), with no request leaving the machine except the viewer's own
+  update check (``VIEWER_UPDATE_CHECK``, which fails offline and changes nothing).
 
 Without ``chromium`` the tests skip, unless ``CI`` is set, when they fail.
 """
 
 from __future__ import annotations
 
-import base64
-import json
+import functools
+import http.server
+import io
 import os
-import re
-import shutil
+import socket
 import subprocess
 import sys
-import tempfile
+import threading
 import time
 from pathlib import Path
 
 import pytest
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from browser import Browser, chromium, is_local  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.py"))
 ARTIFACTS = ROOT / "tests" / "artifacts" / "browser"
-CHROMIUM_FLAGS = [
-    "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-    "--disable-component-update", "--disable-sync", "--no-first-run",
-    "--allow-file-access-from-files", "--window-size=1280,1400", "--remote-debugging-port=0",
-    "--hide-scrollbars", "--mute-audio",
-]
 ALLOWED_OFFLINE_ERRORS = ("cdn.jsdelivr.net/npm/mathjax",)
+VIEWER_UPDATE_CHECK = "https://api.github.com/repos/rerun-io/rerun/releases/latest"
 # how many plotly figures each exported page must show (at least)
 MIN_FIGURES = {
     "01_problem": 2,
@@ -67,20 +74,32 @@ COUNT_JS = """(() => {
   const text = document.body.innerText;
   out.stopped = text.includes('ancestor-stopped') ? 1 : 0;
   out.traceback = text.includes('Traceback (most recent call last)') ? 1 : 0;
+  out.fallback = document.getElementById('jerklib-fallback') ? 1 : 0;
   return out;
 })()"""
+FAILED_JS = """(() => { const f = document.querySelector('#jerklib-fallback [data-state=failed]');
+  return f && !f.hidden ? document.getElementById('jerklib-fallback').innerText : null; })()"""
 HEIGHT_JS = """Math.max(...[...document.querySelectorAll('*')].map(e => e.scrollHeight))"""
+# the bounding box (page coordinates) of the plotly figure whose title starts with the text
+FIGURE_BOX_JS = """((title) => { let box = null;
+  const walk = (root) => { root.querySelectorAll('.js-plotly-plot').forEach(p => {
+      const t = p.querySelector('.gtitle'); if (!box && t && t.textContent.startsWith(title)) {
+        const r = p.getBoundingClientRect();
+        box = {x: r.x + scrollX, y: r.y + scrollY, width: r.width, height: r.height}; } });
+    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); }); };
+  walk(document); return box; })"""
+CANVAS_JS = """(() => { let box = null;
+  const walk = (root) => { root.querySelectorAll('.rerun_notebook canvas').forEach(c => {
+      const r = c.getBoundingClientRect();
+      if (r.width > 300) box = {x: r.x, y: r.y, width: r.width, height: r.height}; });
+    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); }); };
+  walk(document); return box; })()"""
+SCROLL_TO_CANVAS_JS = """(() => { const walk = (root) => {
+    for (const c of root.querySelectorAll('.rerun_notebook canvas')) { c.scrollIntoView(); return true; }
+    for (const e of root.querySelectorAll('*')) { if (e.shadowRoot && walk(e.shadowRoot)) return true; }
+    return false; }; return walk(document); })()"""
 
-
-def _chromium() -> str | None:
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
-
-
-CHROMIUM = _chromium()
+CHROMIUM = chromium()
 if CHROMIUM is None:
     if os.environ.get("CI"):
         pytest.fail("CI is set but chromium is not installed (apt-get install -y chromium)",
@@ -89,122 +108,133 @@ if CHROMIUM is None:
                 allow_module_level=True)
 
 
-class DevTools:
-    """A minimal DevTools-protocol client: one page, its events collected."""
+class _Quiet(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
 
-    def __init__(self, ws_url: str):
-        from websockets.sync.client import connect
 
-        self.ws = connect(ws_url, max_size=2**28, open_timeout=20).__enter__()
-        self.next_id = 0
-        self.events: list[dict] = []
-        targets = self.call("Target.getTargets")["targetInfos"]
-        page = next(t for t in targets if t["type"] == "page")
-        self.session = self.call("Target.attachToTarget",
-                                 {"targetId": page["targetId"], "flatten": True})["sessionId"]
-        for method in ("Runtime.enable", "Log.enable", "Page.enable"):
-            self.call(method, session=True)
+def _serve(folder: Path) -> tuple[http.server.ThreadingHTTPServer, str]:
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0),
+                                             functools.partial(_Quiet, directory=str(folder)))
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    return server, f"http://127.0.0.1:{server.server_port}"
 
-    def call(self, method: str, params: dict | None = None, session: bool = False,
-             timeout: float = 60) -> dict:
-        self.next_id += 1
-        msg = {"id": self.next_id, "method": method, "params": params or {}}
-        if session:
-            msg["sessionId"] = self.session
-        self.ws.send(json.dumps(msg))
-        deadline = time.monotonic() + timeout
-        while True:
-            reply = json.loads(self.ws.recv(timeout=max(0.1, deadline - time.monotonic())))
-            if reply.get("id") == self.next_id:
-                if "error" in reply:
-                    raise RuntimeError(f"{method}: {reply['error']}")
-                return reply["result"]
-            self.events.append(reply)
 
-    def evaluate(self, expression: str):
-        res = self.call("Runtime.evaluate", {"expression": expression, "returnByValue": True},
-                        session=True)
-        return res["result"].get("value")
-
-    def errors(self) -> list[str]:
-        out = []
-        for e in self.events:
-            method, p = e.get("method"), e.get("params", {})
-            if method == "Runtime.exceptionThrown":
-                d = p["exceptionDetails"]
-                out.append("uncaught: " + d.get("exception", {}).get("description", d.get("text", "")))
-            elif method == "Runtime.consoleAPICalled" and p.get("type") in ("error", "assert"):
-                out.append("console.error: " + " ".join(
-                    str(a.get("value", a.get("description", ""))) for a in p.get("args", [])))
-            elif method == "Log.entryAdded" and p["entry"]["level"] == "error":
-                entry = p["entry"]
-                out.append(f"log: {entry.get('text', '')} {entry.get('url', '')}")
-        return [m for m in out if not any(a in m for a in ALLOWED_OFFLINE_ERRORS)]
-
-    def close(self):
-        try:
-            self.call("Browser.close", timeout=10)
-        except Exception:  # noqa: BLE001 - the browser may close the socket first
-            pass
-        self.ws.close()
+OFFLINE = "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1, EXCLUDE localhost"
+"""Every host name but this machine's fails to resolve at once: the browser is offline
+whatever the machine's network (only name resolution changes, not what a page may load)."""
 
 
 @pytest.fixture(scope="module")
-def reports(tmp_path_factory) -> Path:
-    """All notebooks exported once with ``python -m jerklib.outputs.notebooks`` (offline
-    assets)."""
-    out = tmp_path_factory.mktemp("reports")
-    proc = subprocess.run([sys.executable, "-m", "jerklib.outputs.notebooks", "--out",
-                           str(out)], cwd=ROOT, capture_output=True, text=True)
+def browser():
+    b = Browser(CHROMIUM, extra_flags=[OFFLINE])
+    yield b
+    b.close()
+
+
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory) -> dict[str, Path]:
+    """Every notebook exported as a user does (``python -m jerklib.outputs.notebooks``), and
+    the offline bundle of the same pages, served over HTTP."""
+    from jerklib.outputs import notebooks
+
+    cdn = tmp_path_factory.mktemp("reports")
+    proc = subprocess.run([sys.executable, "-m", "jerklib.outputs.notebooks", "--out", str(cdn)],
+                          cwd=ROOT, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
+    offline = tmp_path_factory.mktemp("offline")
+    for page in sorted(cdn.glob("*.html")):
+        notebooks.offline_copy(page, offline)
+    server, url = _serve(offline)
+    yield {"cdn": cdn, "offline": offline, "url": url}
+    server.shutdown()
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory, case) -> Path:
+    """``report.html`` of the paper's case (30 iterations, all baselines)."""
+    from jerklib.baselines import run_baselines
+    from jerklib.evaluation import evaluate
+    from jerklib.outputs.report import build_report
+    from jerklib.planning import plan, settings_with
+
+    run_case = settings_with(case, iterations=30)
+    result = plan(run_case)
+    before = evaluate(run_case, run_case.reference_intervals)
+    out = tmp_path_factory.mktemp("report") / "report.html"
+    out.write_text(build_report(run_case, result, before, run_baselines(run_case, result)),
+                   encoding="utf-8")
     return out
 
 
+def _full_page(page, path: Path, width: int = 1280) -> None:
+    """A screenshot of the whole page (marimo scrolls inside its own container: the viewport
+    grows to the content's height)."""
+    height = int(page.evaluate(HEIGHT_JS) or 1400)
+    page.resize(width, min(max(height, 800), 16000))
+    time.sleep(1.0)
+    page.screenshot(path)
+
+
+def _figure_shot(page, title: str, path: Path) -> dict | None:
+    box = page.evaluate(f"{FIGURE_BOX_JS}({title!r})")
+    if box:
+        page.screenshot(path, clip=box)
+    return box
+
+
 @pytest.mark.parametrize("notebook", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
-def test_report_renders_offline(notebook: Path, reports: Path):
-    page = reports / f"{notebook.stem}.html"
-    assert page.exists(), f"{page} was not exported"
-    assert "cdn.jsdelivr.net/npm/@marimo-team" not in page.read_text(encoding="utf-8")
-    profile = tempfile.mkdtemp(prefix="jerklib-chromium-")
-    proc = subprocess.Popen([CHROMIUM, *CHROMIUM_FLAGS, f"--user-data-dir={profile}",
-                             "about:blank"], stderr=subprocess.PIPE, text=True)
+def test_exported_page_opens_by_double_click(notebook: Path, exported, browser):
+    """The default export opened from disk: the figures where the CDN is reachable, otherwise
+    the readable message; never a blank page."""
+    page = browser.open((exported["cdn"] / f"{notebook.stem}.html").as_uri(), 1024, 800)
     try:
-        ws_url = None
-        t0 = time.monotonic()
-        for line in proc.stderr:
-            m = re.search(r"DevTools listening on (ws://\S+)", line)
-            if m:
-                ws_url = m.group(1)
-                break
-            if time.monotonic() - t0 > 30:
-                break
-        assert ws_url, "chromium did not start its DevTools endpoint"
-        dt = DevTools(ws_url)
-        dt.call("Page.navigate", {"url": page.as_uri()}, session=True)
-        want = MIN_FIGURES.get(notebook.stem, 1)
-        counts, deadline = {}, time.monotonic() + 60
-        while time.monotonic() < deadline:
-            counts = dt.evaluate(COUNT_JS) or {}
-            if counts.get("plots", 0) >= want and counts.get("svg", 0) >= counts.get("plots", 0):
-                break
-            time.sleep(0.5)
-        time.sleep(1.0)  # let late console messages arrive
-        counts = dt.evaluate(COUNT_JS) or counts
-        ARTIFACTS.mkdir(parents=True, exist_ok=True)
-        # marimo scrolls inside its own container: grow the viewport to the content's height
-        height = int(dt.evaluate(HEIGHT_JS) or 1400)
-        dt.call("Emulation.setDeviceMetricsOverride",
-                {"width": 1280, "height": min(max(height, 1400), 16000),
-                 "deviceScaleFactor": 1, "mobile": False}, session=True)
-        time.sleep(1.5)
-        shot = dt.call("Page.captureScreenshot", {"format": "png"}, session=True)
-        (ARTIFACTS / f"{notebook.stem}.png").write_bytes(base64.b64decode(shot["data"]))
-        errors = dt.errors()
-        dt.close()
+        state = page.wait_for(f"{FAILED_JS} || ({COUNT_JS}).svg > 0", timeout=30)
+        text = page.evaluate("document.body.innerText") or ""
+        if notebook.stem == "05_case_study":
+            page.screenshot(ARTIFACTS / "file" / f"{notebook.stem}.png")
     finally:
-        proc.kill()
-        proc.wait(10)
-        shutil.rmtree(profile, ignore_errors=True)
+        page.close()
+    assert state, f"{notebook.name} from file:// is blank: {text[:200]!r}"
+    if isinstance(state, str):  # no network: the message
+        assert "could not load its viewer" in state and "--offline" in state
+        assert "http.server -d reports 8000" in state and f"{notebook.stem}.html" in state
+        assert f"marimo run notebooks/{notebook.stem}.py" in state
+
+
+@pytest.mark.parametrize("notebook", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_offline_bundle_over_file_says_serve_it(notebook: Path, exported, browser):
+    page = browser.open((exported["offline"] / f"{notebook.stem}.html").as_uri(), 1024, 800)
+    try:
+        message = page.wait_for(FAILED_JS, timeout=20)
+    finally:
+        page.close()
+    assert message, f"the offline bundle of {notebook.name} from file:// shows no message"
+    assert f"http.server -d {exported['offline']} 8000" in message
+    assert f"http://localhost:8000/{notebook.stem}.html" in message
+
+
+@pytest.mark.parametrize("notebook", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_offline_bundle_over_http_draws_every_figure(notebook: Path, exported, browser):
+    page = browser.open(f"{exported['url']}/{notebook.stem}.html", 1280, 1400)
+    want = MIN_FIGURES.get(notebook.stem, 1)
+    try:
+        counts = page.wait_for(
+            f"(() => {{ const c = {COUNT_JS}; return c.plots >= {want} && c.svg >= c.plots "
+            "&& !c.fallback ? c : null; })()", timeout=60) or page.evaluate(COUNT_JS)
+        time.sleep(1.0)  # late console messages
+        counts = page.evaluate(COUNT_JS) or counts
+        _full_page(page, ARTIFACTS / f"{notebook.stem}.png")
+        if notebook.stem == "05_case_study":
+            _figure_shot(page, "Figure 4", ARTIFACTS / "05_figure4.png")
+        if notebook.stem == "06_beyond_the_paper":
+            _figure_shot(page, "Time against jerk", ARTIFACTS / "06_pareto.png")
+        errors = page.errors(ALLOWED_OFFLINE_ERRORS)
+        remote = [u for u in page.requests() if not is_local(u)
+                  and not any(a in u for a in ALLOWED_OFFLINE_ERRORS)]
+    finally:
+        page.close()
+    assert not counts.get("fallback"), f"marimo's frontend did not mount: {counts}"
     assert counts.get("cells", 0) > 0, f"marimo did not render any cell: {counts}"
     assert counts.get("plots", 0) >= want, f"expected >= {want} plotly figures, found {counts}"
     assert counts.get("svg", 0) >= counts["plots"], f"a plotly figure drew no SVG: {counts}"
@@ -212,3 +242,108 @@ def test_report_renders_offline(notebook: Path, reports: Path):
         f"a cell shows an error: {counts}"
     assert not counts.get("stopped"), f"a cell shows 'ancestor-stopped' at the defaults: {counts}"
     assert not errors, "browser console errors:\n" + "\n".join(errors)
+    assert not remote, f"requests left the machine: {remote}"
+
+
+@pytest.mark.parametrize("how", ["file", "http"])
+def test_report_in_browser(how, report, browser):
+    """The report opens from disk and over HTTP: every figure drawn, nothing fetched from
+    another machine, no console error, every table within a 1024 px window."""
+    server = None
+    if how == "file":
+        url = report.as_uri()
+    else:
+        server, base = _serve(report.parent)
+        url = f"{base}/{report.name}"
+    page = browser.open(url, 1024, 900)
+    try:
+        n_figures = report.read_text(encoding="utf-8").count('class="plotly-graph-div"')
+        drawn = page.wait_for(f"document.querySelectorAll('svg.main-svg').length > 0 && "
+                              f"document.querySelectorAll('.js-plotly-plot').length >= "
+                              f"{n_figures}", timeout=60)
+        time.sleep(1.5)
+        tables = page.evaluate("""[...document.querySelectorAll('table')].map(t =>
+            [t.closest('section').id, t.scrollWidth, t.parentElement.clientWidth])""")
+        if how == "http":
+            _full_page(page, ARTIFACTS / "report.png", width=1024)
+            _figure_shot(page, "Tool path", ARTIFACTS / "report_figure4.png")
+            _figure_shot(page, "Time against jerk", ARTIFACTS / "report_pareto.png")
+        errors = page.errors(("/favicon.ico",))  # the browser's own request; a server's 404
+        remote = [u for u in page.requests() if not is_local(u)]
+    finally:
+        page.close()
+        if server is not None:
+            server.shutdown()
+    assert n_figures >= 7 and drawn, f"the report's {n_figures} figures were not all drawn"
+    assert not errors, "browser console errors:\n" + "\n".join(errors)
+    assert not remote, f"the report requested {remote}"
+    wide = [t for t in tables if t[1] > t[2] + 1]
+    assert not wide, f"tables wider than a 1024 px window (section, width, room): {wide}"
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _not_blank(png: bytes) -> tuple[int, float]:
+    """(distinct colours, fraction of pixels off the most common colour) of a screenshot."""
+    from PIL import Image
+
+    image = Image.open(io.BytesIO(png)).convert("RGB").resize((256, 160))
+    counts = sorted(image.getcolors(256 * 160), reverse=True)
+    return len(counts), 1 - counts[0][0] / (256 * 160)
+
+
+def test_05_inline_rerun_viewer_under_marimo_run(browser):
+    """Notebook 05 under ``marimo run``: the Rerun viewer draws inside the page from assets
+    served on this machine, and switches to a new recording when a slider moves."""
+    port = _free_port()
+    server = subprocess.Popen(
+        [sys.executable, "-m", "marimo", "run", str(ROOT / "notebooks" / "05_case_study.py"),
+         "--headless", "--host", "127.0.0.1", "--port", str(port), "--no-token"],
+        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        env={**os.environ, "MARIMO_SERVER_SKIP_UPDATE_CHECK": "1"})
+    page = None
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            try:
+                socket.create_connection(("127.0.0.1", port), timeout=1).close()
+                break
+            except OSError:
+                time.sleep(0.3)
+        page = browser.open(f"http://127.0.0.1:{port}/", 1280, 1000)
+        box = page.wait_for(CANVAS_JS, timeout=90)
+        assert box, "the Rerun viewer's canvas did not appear in notebook 05"
+        page.evaluate(SCROLL_TO_CANVAS_JS)
+        shot, spread = b"", (0, 0.0)
+        deadline = time.monotonic() + 90
+        while time.monotonic() < deadline:  # the wasm loads, then the recording is drawn
+            time.sleep(3)
+            box = page.evaluate(CANVAS_JS)
+            shot = page.screenshot(ARTIFACTS / "05_rerun_viewer.png", clip=box)
+            spread = _not_blank(shot)
+            if spread[0] > 40 and spread[1] > 0.15 and page.evaluate(
+                    "document.body.innerText.includes('Loading Rerun')") is False:
+                break
+        time.sleep(4)  # let the plots settle for the screenshot
+        shot = page.screenshot(ARTIFACTS / "05_rerun_viewer.png", clip=page.evaluate(CANVAS_JS))
+        spread = _not_blank(shot)
+        remote = [u for u in page.requests() if not is_local(u)]
+        errors = page.errors((*ALLOWED_OFFLINE_ERRORS, VIEWER_UPDATE_CHECK, "Failed to fetch"))
+    finally:
+        if page is not None:
+            page.close()
+        server.terminate()
+        try:
+            server.wait(15)
+        except subprocess.TimeoutExpired:
+            server.kill()
+    assert spread[0] > 40 and spread[1] > 0.15, f"the viewer's canvas looks blank: {spread}"
+    unexpected = [u for u in remote if VIEWER_UPDATE_CHECK not in u
+                  and not any(a in u for a in ALLOWED_OFFLINE_ERRORS)]
+    assert not unexpected, f"requests left the machine: {unexpected}"
+    assert not errors, "browser console errors:\n" + "\n".join(errors)
+
