@@ -20,6 +20,14 @@ reference code ``HHO.m``. Choices:
 - Y and Z are clipped to the box before they are evaluated (``HHO.m`` evaluates them unclipped).
 - The rabbit is the best position so far; X_rand and mean X are from the positions at the start
   of the iteration (``HHO.m`` updates hawks in sequence).
+
+Departures, measured against a loop-per-hawk transcription of ``HHO.m`` (github.com/
+aliasgharheidaricom/Harris-Hawks-Optimization-Algorithm-and-Applications;
+``tests/test_optimizer_oracles.py``, 20 seeds): the same distribution on F1, F9, F10, F12; on
+F21 ``HHO.m`` converges tighter inside the same Shekel basins (-5.055 to four decimals against
+two here, p = 6e-6), because its hawks use mean(X) over the hawks already moved in the
+iteration. With the mean from the start of the iteration the transcription gives this
+module's distribution.
 """
 
 from __future__ import annotations
