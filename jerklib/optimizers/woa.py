@@ -11,6 +11,11 @@ Source: S. Mirjalili, A. Lewis, "The Whale Optimization Algorithm", Adv. Eng. So
 - All whales move at once from the positions at the start of the iteration (``WOA.m`` updates
   whales in sequence, so its X_rand may already have moved this iteration).
 - Positions leaving the box are clipped to it, as ``WOA.m`` does before evaluating.
+
+Departures: the whole-population update above, and a, a2 computed as 2 - 2t/t_max and
+-1 - t/t_max (``WOA.m``: 2 - t (2 / Max_iter), rounding only). Against a loop-per-whale
+transcription of ``WOA.m`` (github.com/alimirjalili/WOA; ``tests/test_optimizer_oracles.py``)
+the final values agree in distribution on F1, F9, F10, F12, F21 (20 seeds, rank-sum p >= 0.16).
 """
 
 from __future__ import annotations
