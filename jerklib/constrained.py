@@ -54,6 +54,10 @@ ALL_ROWS = 600
 SCREEN = 0.5
 """Utilization from which a row joins the working set of a larger problem."""
 WORKING_SET_ROUNDS = 8
+BAND_INTERVALS = 150
+"""From this many intervals on, the Jacobians come from
+``Interpolator.segment_maxima_band_gradients`` (each segment's derivatives by the intervals
+near it, the rest below 1e-17 relative) instead of the dense ones: O(n w), not O(n^2)."""
 MAXITER = 300
 FTOL = 1e-12
 VIOLATION_TOL = 1e-9
@@ -142,11 +146,20 @@ class ConstrainedProblem:
         if self._x is not None and np.array_equal(x, self._x):
             return
         h = np.clip(np.asarray(x, dtype=float), *resources.INTERVAL_RANGE)
-        m, g = self.interpolator.segment_maxima_gradients(h)
         N = self.case.n_joints
+        band = None
+        if h.size >= BAND_INTERVALS:
+            band = self.interpolator.segment_maxima_band_gradients(h)
+            m = band.values
+            maxima_gradients = [band.dense(d) for d in band.maxima]  # (n N, n) each
+            dS = band.jerk_squared_integral.sum(axis=0)
+        else:
+            m, g = self.interpolator.segment_maxima_gradients(h)
+            maxima_gradients = [d.reshape(-1, h.size) for d in (g.max_velocity,
+                                                                g.max_acceleration, g.max_jerk)]
+            dS = g.jerk_squared_integral.sum(axis=0)  # (n,)
         T = float(m.total_time)
         S = float(m.jerk_squared_integral.sum())
-        dS = g.jerk_squared_integral.sum(axis=0)  # (n,)
         w = self.weights
         if self.cost == "time":
             f, df = T, np.ones_like(h)
@@ -157,19 +170,20 @@ class ConstrainedProblem:
             f = w.k_t * N * T + a * S / T
             df = w.k_t * N + a * (dS / T - S / T**2)
         util, dutil = [], []
+        inverse = np.tile(1 / self._limits, (1, h.size))  # (3, n N): per row, segment-major
         for kind, maxima, grad in zip(range(3), (m.max_velocity, m.max_acceleration,
-                                                 m.max_jerk),
-                                      (g.max_velocity, g.max_acceleration, g.max_jerk),
-                                      strict=True):
+                                                 m.max_jerk), maxima_gradients, strict=True):
             util.append((maxima / self._limits[kind]).ravel())
-            dutil.append((grad / self._limits[kind][:, None]).reshape(-1, h.size))
+            dutil.append(grad * inverse[kind][:, None])
         if self.case.limits.position is not None:
             q_min, q_max, d_min, d_max = segment_position_extrema_gradients(
-                self.interpolator, h)
+                self.interpolator, h, band)
+            if band is not None:
+                d_min, d_max = band.dense(d_min), band.dense(d_max)
             util += [((q_max - self._centre) / self._half).ravel(),
                      ((self._centre - q_min) / self._half).ravel()]
-            dutil += [(d_max / self._half[:, None]).reshape(-1, h.size),
-                      (-d_min / self._half[:, None]).reshape(-1, h.size)]
+            scale = np.tile(1 / self._half, h.size)[:, None]
+            dutil += [d_max.reshape(-1, h.size) * scale, -d_min.reshape(-1, h.size) * scale]
         self._x = np.array(x, dtype=float)
         self.f, self.df = f, df
         self.util, self.dutil = np.concatenate(util), np.vstack(dutil)

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from jerklib.spline import Interpolator, Trajectory, _horner
+from jerklib.spline import Interpolator, Trajectory, _horner, _own_lane
 
 __all__ = ["position_extrema", "segment_position_extrema_gradients",
            "trajectory_position_extrema"]
@@ -92,7 +92,7 @@ def _extrema(c: np.ndarray, h: np.ndarray, via_points: np.ndarray):
     return lo, hi
 
 
-def segment_position_extrema_gradients(interp: Interpolator, intervals):
+def segment_position_extrema_gradients(interp: Interpolator, intervals, band=None):
     """Each segment's exact position extrema and their derivatives with respect to the
     intervals, for one timing.
 
@@ -105,6 +105,9 @@ def segment_position_extrema_gradients(interp: Interpolator, intervals):
     ----------
     interp : Interpolator
     intervals : array_like, shape (n,)
+    band : BandGradients, optional
+        ``interp.segment_maxima_band_gradients(intervals)``: the derivatives are then by the
+        band's lanes, shape (n, N, W), not by every interval.
 
     Returns
     -------
@@ -114,7 +117,12 @@ def segment_position_extrema_gradients(interp: Interpolator, intervals):
         ``[i, j, l]``: d/dh_l of segment i's minimum (maximum) of q_j, deg/s.
     """
     h = interp.check_intervals(intervals)  # (1, n)
-    c, dc = interp.coefficient_gradients(h[0])  # (6, n, N), (6, n, N, n)
+    if band is None:
+        c, dc = interp.coefficient_gradients(h[0])  # (6, n, N), (6, n, N, n)
+        own = np.arange(h.shape[1])
+    else:
+        c, dc = band.coefficients, band.coefficient_gradients  # (6, n, N), (6, n, N, W)
+        own = _own_lane(band.columns, band.valid)
     hi_ = h[0][:, None]
     cu = c * hi_ ** np.arange(6).reshape(6, 1, 1)
     u = _candidates(cu[:, None])[:, 0]  # (4, n, N)
@@ -127,8 +135,8 @@ def segment_position_extrema_gradients(interp: Interpolator, intervals):
     spow = s[..., None] ** k  # (6, n, N, 6)
     dq = np.einsum("kijl,cijk->cijl", dc, spow)  # (6, n, N, n) at the fixed time s
     slope = np.einsum("kij,cijk->cij", c[1:] * k[1:, None, None], spow[..., :-1])
-    diag = np.einsum("ciji->cij", dq)  # view: the point moves with its own interval
-    diag += u * slope
+    seg = np.arange(len(own))
+    dq[:, seg, :, own] += (u * slope).transpose(1, 0, 2)  # the point moves with its interval
     dq[4:] = 0.0
     out = []
     for pick in (q.argmin(axis=0), q.argmax(axis=0)):

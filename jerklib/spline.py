@@ -101,6 +101,10 @@ _BLOCK_COEFFS = np.array([
 
 # Unit-variable quintic Hermite segment: cu[1:6] = _HERMITE @ [dP, V0, A0, V1, A1], where
 # V = v h and A = a h^2 at the segment's start (0) and end (1), and cu[0] is the start position.
+BAND_RTOL = 1e-17
+"""``Interpolator.segment_maxima_band_gradients``: derivatives below this, relative to the
+largest of their kind, are dropped (under one ulp)."""
+
 _HERMITE = np.array([
     [0, 1, 0, 0, 0],
     [0, 0, 0.5, 0, 0],
@@ -192,6 +196,50 @@ class MetricsGradient:
 
     def __getitem__(self, index) -> MetricsGradient:
         return MetricsGradient(*(getattr(self, f)[index] for f in self.__dataclass_fields__))
+
+
+@dataclass(frozen=True, eq=False)
+class BandGradients:
+    """``Interpolator.segment_maxima_band_gradients``: derivatives of one timing's segment
+    figures by the intervals near each segment (a band of W lanes).
+
+    Attributes
+    ----------
+    values : Metrics
+        ``segment_maxima(intervals)`` without the batch axis: maxima (n, N).
+    maxima : tuple of 3 ndarrays, shape (n, N, W)
+        d/dh of each segment's maximum of the velocity, acceleration and jerk magnitude; entry
+        ``[i, j, o]`` is by the interval ``columns[i, o]``.
+    jerk_squared_integral : ndarray, shape (N, n)
+        The full gradient of the jerk integrals.
+    columns : ndarray of int, shape (n, W)
+        The interval of each lane (clipped into 0..n-1 near the ends).
+    valid : ndarray of bool, shape (n, W)
+        Lanes that are real (the others are 0).
+    coefficients : ndarray, shape (6, n, N)
+        As ``Interpolator.coefficients`` for this timing.
+    coefficient_gradients : ndarray, shape (6, n, N, W)
+        Their derivatives by the lanes' intervals.
+    """
+
+    values: Metrics
+    maxima: tuple
+    jerk_squared_integral: np.ndarray
+    columns: np.ndarray
+    valid: np.ndarray
+    coefficients: np.ndarray
+    coefficient_gradients: np.ndarray
+
+    def dense(self, lanes: np.ndarray) -> np.ndarray:
+        """``lanes`` of shape (n, K, W) (K rows per segment) as a dense (n K, n) Jacobian."""
+        n, K, W = lanes.shape
+        out = np.zeros((n, K, n))
+        seg = np.broadcast_to(np.arange(n)[:, None, None], lanes.shape)
+        row = np.broadcast_to(np.arange(K)[None, :, None], lanes.shape)
+        col = np.broadcast_to(self.columns[:, None, :], lanes.shape)
+        keep = np.broadcast_to(self.valid[:, None, :], lanes.shape)
+        out[seg[keep], row[keep], col[keep]] = lanes[keep]
+        return out.reshape(n * K, n)
 
 
 @dataclass(frozen=True, eq=False)
@@ -692,8 +740,78 @@ class Interpolator:
         h = self._intervals(intervals, per_segment=True)
         self._check_gradient_memory(h.shape)
         values = self._evaluate(h, per_segment=True)
-        c, dc = self._coefficient_gradients(h)  # (B, n, 6, N), (B, n, 6, N, n)
         B, n = h.shape
+        columns = np.broadcast_to(np.arange(n), (n, n))  # every interval for every segment
+        maxima, dint, _, _ = self._maxima_gradients(h, columns)
+        grad = MetricsGradient(max_velocity=maxima[0], max_acceleration=maxima[1],
+                               max_jerk=maxima[2], jerk_squared_integral=dint,
+                               total_time=np.ones((B, n)))
+        return (values[0], grad[0]) if np.ndim(intervals) == 1 else (values, grad)
+
+    def segment_maxima_band_gradients(self, intervals, rtol: float = BAND_RTOL):
+        """``segment_maxima_gradients`` of one timing with each segment's derivatives kept only
+        for the intervals near it: O(n w) instead of O(n^2) for long paths.
+
+        The derivative of segment i's figures by interval l decays geometrically with |i - l|
+        (by about 0.4 per via point: K^-1 of the interior system decays so). The band half-width
+        w is read off the exact K^-1 of this timing: the smallest w beyond which every entry of
+        K^-1 is below ``rtol`` times its largest, plus two for the segment's own two nodes; the
+        derivatives dropped are below ``rtol`` relative to the largest of their kind (for the
+        default 1e-17, under one ulp). When the band would cover every interval, it does.
+
+        Parameters
+        ----------
+        intervals : array_like, shape (n,)
+
+        Returns
+        -------
+        BandGradients
+        """
+        h = self._intervals(np.asarray(intervals, dtype=float)[None], per_segment=True)
+        values = self._evaluate(h, per_segment=True)[0]
+        n = h.shape[1]
+        w, K3 = self._band_width(h[0], rtol)
+        if 2 * w + 1 < n:
+            lanes = np.arange(n)[:, None] + np.arange(-w, w + 1)
+            valid = (lanes >= 0) & (lanes < n)
+            columns = np.clip(lanes, 0, n - 1)
+        else:
+            columns = np.broadcast_to(np.arange(n), (n, n))
+            valid, K3 = np.ones((n, n), dtype=bool), None
+        maxima, dint, c, dc = self._maxima_gradients(h, columns, valid, K3)
+        return BandGradients(values=values, maxima=tuple(m[0] for m in maxima),
+                             jerk_squared_integral=dint[0], columns=columns, valid=valid,
+                             coefficients=np.moveaxis(c[0], 1, 0),
+                             coefficient_gradients=np.moveaxis(dc[0], 1, 0))
+
+    def _band_width(self, h: np.ndarray, rtol: float):
+        """Half-width in segments of the band of ``segment_maxima_band_gradients``, and K^-1 of
+        the interior system by node pair, shape (m, 2, m, 2) (None without interior nodes)."""
+        m = h.size - 1
+        if m < 2:
+            return h.size, None
+        eye = np.eye(2 * m)
+        v, a = _banded_solve(h, eye[0::2], eye[1::2])
+        K3 = np.stack([v[..., 0], a[..., 0]], axis=1).reshape(m, 2, m, 2)  # K^-1 by node pair
+        nodes = np.abs(K3).max(axis=(1, 3))  # (m, m)
+        above = nodes > rtol * nodes.max()
+        idx = np.arange(m)
+        right = np.where(above, idx, -1).max(axis=1) - idx  # farthest entry kept, each row
+        left = idx - np.where(above, idx, m).min(axis=1)
+        return int(max(right.max(), left.max())) + 2, K3
+
+    def _maxima_gradients(self, h: np.ndarray, columns: np.ndarray, valid=None, K3=None):
+        """Derivatives of the segment maxima and of the jerk integrals, h (B, n).
+
+        ``columns`` (n, W): for each segment the intervals to differentiate by (entries where
+        ``valid`` is False are set to 0). Returns the three maxima gradients, each (B, n, N, W),
+        and the jerk integrals' gradient (B, N, n). ``K3``: see ``_coefficient_gradients``.
+        """
+        c, dc = self._coefficient_gradients(h, columns, valid, K3)  # (B,n,6,N), (B,n,6,N,W)
+        B, n = h.shape
+        N = self.n_joints
+        own = _own_lane(columns, valid)
+        seg = np.arange(n)
         maxima = []
         cu = c * h[:, :, None, None] ** np.arange(6)[:, None]  # unit-variable coefficients
         for g, u in enumerate(_extremum_candidates(cu), start=1):  # u: (C, B, n, N)
@@ -706,26 +824,28 @@ class Interpolator:
             fac = _falling(k, g)  # d^g/ds^g s^k = fac s^(k - g)
             spow = s[..., None] ** (k - g)  # (B, n, N, 6 - g)
             value = np.einsum("bikj,bijk->bij", c[:, :, g:], fac * spow)
-            d = np.einsum("bikjl,bijk->bijl", dc[:, :, g:], fac * spow)
+            d = np.einsum("bikjl,bijk->bijl", dc[:, :, g:], fac * spow, optimize=True)
             if g < 5:  # + u* q^(g+1)(s*) on the segment's own interval: the point moves with it
                 k1 = np.arange(g + 1, 6)
                 nxt = np.einsum("bikj,bijk->bij", c[:, :, g + 1:],
                                 _falling(k1, g + 1) * s[..., None] ** (k1 - g - 1))
-                diag = np.einsum("biji->bij", d)  # view of d[b, i, j, i]
-                diag += ustar * nxt
+                d[:, seg, :, own] += (ustar * nxt).transpose(1, 0, 2)
             d *= np.sign(value)[..., None]
             maxima.append(d)
         J = c[:, :, 3:] * np.array([6.0, 24.0, 60.0])[:, None]  # jerk = J0 + J1 s + J2 s^2
         dJ = dc[:, :, 3:] * np.array([6.0, 24.0, 60.0])[:, None, None]
         p = np.arange(3)
         gram = h[:, :, None, None] ** (p[:, None] + p + 1) / (p[:, None] + p + 1)  # (B, n, 3, 3)
-        dint = 2 * np.einsum("bipj,bipq,biqjl->bjl", J, gram, dJ)
+        lanes = 2 * np.einsum("bipj,bipq,biqjl->bjil", J, gram, dJ, optimize=True)
+        flat = lanes.reshape(B * N, -1)  # (B N, n W), the intervals of columns.ravel()
+        cols = np.broadcast_to(columns, (B * N, *columns.shape)).reshape(B * N, -1)
+        rows = np.broadcast_to(np.arange(B * N)[:, None], cols.shape)
+        dint = np.zeros((B * N, n))
+        np.add.at(dint, (rows, cols), flat)
+        dint = dint.reshape(B, N, n)
         end_jerk = (J * h[:, :, None, None] ** p[:, None]).sum(axis=2)  # (B, n, N)
         dint += (end_jerk * end_jerk).transpose(0, 2, 1)  # Leibniz: the upper limit h_l
-        grad = MetricsGradient(max_velocity=maxima[0], max_acceleration=maxima[1],
-                               max_jerk=maxima[2], jerk_squared_integral=dint,
-                               total_time=np.ones((B, n)))
-        return (values[0], grad[0]) if np.ndim(intervals) == 1 else (values, grad)
+        return maxima, dint, c, dc
 
     def coefficient_gradients(self, intervals) -> tuple[np.ndarray, np.ndarray]:
         """Power-basis coefficients and their exact derivatives with respect to the intervals.
@@ -755,23 +875,39 @@ class Interpolator:
         resources.check_memory(nbytes, f"gradients for intervals of shape {shape} with "
                                        f"{self.n_joints} joints")
 
-    def _coefficient_gradients(self, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Coefficients c (B, n, 6, N) in s = t - t_i and dc/dh (B, n, 6, N, n), h (B, n).
+    def _coefficient_gradients(self, h: np.ndarray, columns=None, valid=None, K3=None):
+        """Coefficients c (B, n, 6, N) in s = t - t_i and dc/dh (B, n, 6, N, W), h (B, n).
 
+        ``dc[b, i, k, j, o]`` is by the interval ``columns[i, o]`` (default: every interval,
+        W = n); entries where ``valid`` (n, W) is False are 0. With ``K3`` (K^-1 by node pair,
+        one timing) only the node derivatives in the band are formed (O(n W)).
         c_k = sum_z H[k - 1, z] Z_z h_i^(p_z - k) (k >= 1), with ``_HERMITE`` H, the Hermite
         inputs Z = (dP, v_i, a_i, v_{i+1}, a_{i+1}) and p = (0, 1, 2, 1, 2); c_0 = P_i.
         """
         B, n = h.shape
         N = self.n_joints
+        if columns is None:
+            columns = np.broadcast_to(np.arange(n), (n, n))
+        width = columns.shape[1]
         va = self._node_values(h, _inverse_powers(h))  # (2, n + 1, N, B)
-        dva = self._node_value_gradients(h, va)  # (2, n + 1, N, n, B)
-        va, dva = va.transpose(3, 0, 1, 2), dva.transpose(4, 0, 1, 2, 3)
+        dZ = np.empty((B, n, width, 4, N))  # d(v_i, a_i, v_i+1, a_i+1)/dh; dP does not move
+        seg = np.arange(n)
+        if K3 is not None:
+            GL, GR = self._residual_gradients(h, va)
+            dZ[0, :, :, :2] = _band_node_gradients(K3, GL[..., 0], GR[..., 0], seg, columns)
+            dZ[0, :, :, 2:] = _band_node_gradients(K3, GL[..., 0], GR[..., 0], seg + 1, columns)
+        else:
+            dva = self._node_value_gradients(h, va)  # (2, n + 1, N, n, B)
+            D = dva.transpose(4, 1, 3, 0, 2)  # (B, node, l, 2, N)
+            dZ[:, :, :, :2] = D[:, seg[:, None], columns]
+            dZ[:, :, :, 2:] = D[:, seg[:, None] + 1, columns]
+        va = va.transpose(3, 0, 1, 2)
         Z = np.empty((B, 5, n, N))
         Z[:, 0] = self._dP
         Z[:, 1:3], Z[:, 3:] = va[:, :, :-1], va[:, :, 1:]
-        dZ = np.empty((B, n, 4, N, n))  # d(v_i, a_i, v_i+1, a_i+1)/dh; dP does not move
-        dZ[:, :, :2] = dva[:, :, :-1].transpose(0, 2, 1, 3, 4)
-        dZ[:, :, 2:] = dva[:, :, 1:].transpose(0, 2, 1, 3, 4)
+        if valid is not None:
+            dZ[:, ~valid] = 0.0
+        dZ = dZ.transpose(0, 1, 3, 4, 2)  # (B, n, 4, N, W)
         E = np.array([0, 1, 2, 1, 2]) - np.arange(1, 6)[:, None]  # (k, z) powers of h_i
         hE = h[:, None, None, :] ** E[:, :, None]  # (B, 5, 5, n)
         W = _HERMITE[:, :, None] * hE
@@ -779,13 +915,14 @@ class Interpolator:
         c = np.empty((B, n, 6, N))
         c[:, :, 0] = self.via_points[:-1]
         c[:, :, 1:] = np.einsum("bkzi,bzij->bikj", W, Z)
-        dc = np.empty((B, n, 6, N, n))
+        dc = np.empty((B, n, 6, N, width))
         dc[:, :, 0] = 0.0
-        # one (5, 4) @ (4, N n) product per segment (batched matmul, BLAS)
+        # one (5, 4) @ (4, N W) product per segment (batched matmul, BLAS)
         Wt = np.ascontiguousarray(W[:, :, 1:].transpose(0, 3, 1, 2))  # (B, n, 5, 4)
-        dc[:, :, 1:] = np.matmul(Wt, dZ.reshape(B, n, 4, N * n)).reshape(B, n, 5, N, n)
-        own = np.einsum("bikji->bikj", dc)  # view of dc[b, i, k, j, i]
-        own[:, :, 1:] += np.einsum("bkzi,bzij->bikj", dW, Z)
+        dc[:, :, 1:] = np.matmul(Wt, np.ascontiguousarray(dZ).reshape(B, n, 4, N * width)
+                                 ).reshape(B, n, 5, N, width)
+        own = _own_lane(columns, valid)
+        dc[:, np.arange(n), 1:, :, own] += np.einsum("bkzi,bzij->ibkj", dW, Z)
         return c, dc
 
     def _node_value_gradients(self, h: np.ndarray, va: np.ndarray) -> np.ndarray:
@@ -799,6 +936,32 @@ class Interpolator:
         out = np.zeros((2, n + 1, N, n, B))
         if m == 0:
             return out
+        GL, GR = self._residual_gradients(h, va)
+        if B == 1:  # K^-1 once (2m right-hand sides, shared by the joints), then products
+            eye = np.eye(2 * m)
+            v, a = _banded_solve(h[0], eye[0::2], eye[1::2])
+            K_inv = np.empty((2 * m, 2 * m))
+            K_inv[0::2], K_inv[1::2] = v[..., 0], a[..., 0]
+            K3 = K_inv.reshape(2 * m, m, 2)  # columns grouped by node
+            dx = np.zeros((2 * m, N, n))
+            dx[:, :, :m] -= np.einsum("rip,ipj->rji", K3, GL[..., 0], optimize=True)
+            dx[:, :, 1:] -= np.einsum("rip,ipj->rji", K3, GR[..., 0], optimize=True)
+            out[0, 1:n] = dx[0::2, ..., None]
+            out[1, 1:n] = dx[1::2, ..., None]
+            return out
+        G = np.zeros((m, 2, N, n, B))
+        idx = np.arange(m)
+        G[idx, :, :, idx] = GL
+        G[idx, :, :, idx + 1] = GR
+        G = -G.reshape(m, 2, N * n, B)
+        v, a = _block_tridiagonal_solve(h.T, G[:, 0], G[:, 1])
+        out[0, 1:n] = v.reshape(m, N, n, B)
+        out[1, 1:n] = a.reshape(m, N, n, B)
+        return out
+
+    def _residual_gradients(self, h: np.ndarray, va: np.ndarray):
+        """dF/dh of the jerk (0) and snap (1) rows of each interior node i (F = K x - r): by
+        its left interval h_i (GL) and by its right one h_i+1 (GR), each (m, 2, N, B)."""
         hT = h.T
         iL, iR = (1 / hT[:-1])[:, None], (1 / hT[1:])[:, None]  # (m, 1, B)
         vL, aL = va[0, :-2], va[1, :-2]  # (m, N, B)
@@ -818,27 +981,7 @@ class Interpolator:
                        + 180 * dR * iR4,
                        576 * iR4 * vi + 72 * iR3 * ai + 504 * iR4 * vR - 48 * iR3 * aR
                        - 1440 * dR * iR4 * iR], axis=1)
-        if B == 1:  # K^-1 once (2m right-hand sides, shared by the joints), then products
-            eye = np.eye(2 * m)
-            v, a = _banded_solve(h[0], eye[0::2], eye[1::2])
-            K_inv = np.empty((2 * m, 2 * m))
-            K_inv[0::2], K_inv[1::2] = v[..., 0], a[..., 0]
-            K3 = K_inv.reshape(2 * m, m, 2)  # columns grouped by node
-            dx = np.zeros((2 * m, N, n))
-            dx[:, :, :m] -= np.einsum("rip,ipj->rji", K3, GL[..., 0], optimize=True)
-            dx[:, :, 1:] -= np.einsum("rip,ipj->rji", K3, GR[..., 0], optimize=True)
-            out[0, 1:n] = dx[0::2, ..., None]
-            out[1, 1:n] = dx[1::2, ..., None]
-            return out
-        G = np.zeros((m, 2, N, n, B))
-        idx = np.arange(m)
-        G[idx, :, :, idx] = GL
-        G[idx, :, :, idx + 1] = GR
-        G = -G.reshape(m, 2, N * n, B)
-        v, a = _block_tridiagonal_solve(hT, G[:, 0], G[:, 1])
-        out[0, 1:n] = v.reshape(m, N, n, B)
-        out[1, 1:n] = a.reshape(m, N, n, B)
-        return out
+        return GL, GR
 
     def metrics(self, intervals) -> Metrics:
         """Exact maxima and jerk integrals for a batch of interval vectors.
@@ -902,6 +1045,30 @@ def metrics(via_points, intervals, **boundary) -> Metrics:
 
 
 # --- exact extrema -------------------------------------------------------------------------
+
+
+def _band_node_gradients(K3, GL, GR, nodes, columns):
+    """d(v, a) at via point ``nodes[i]`` by the interval ``columns[i, o]``, shape (n, W, 2, N).
+
+    dx/dh_l = -K^-1 dF/dh_l, and h_l enters only the rows of interior nodes l (as its left
+    interval, ``GL[l]``) and l - 1 (as its right one, ``GR[l - 1]``); ``K3`` is K^-1 by node
+    pair (m, 2, m, 2). The end via points (0 and n) do not move.
+    """
+    m = K3.shape[0]
+    r = np.clip(nodes - 1, 0, m - 1)[:, None]  # interior index of each segment's node
+    inner = ((nodes >= 1) & (nodes <= m))[:, None]
+    lL, lR = np.clip(columns, 0, m - 1), np.clip(columns - 1, 0, m - 1)
+    KL, KR, gL, gR = K3[r, :, lL, :], K3[r, :, lR, :], GL[lL], GR[lR]  # (n, W, 2, 2 or N)
+    left = KL[..., :1] * gL[..., None, 0, :] + KL[..., 1:] * gL[..., None, 1, :]
+    right = KR[..., :1] * gR[..., None, 0, :] + KR[..., 1:] * gR[..., None, 1, :]
+    out = -(left * (columns <= m - 1)[..., None, None] + right * (columns >= 1)[..., None, None])
+    return out * inner[..., None, None]
+
+
+def _own_lane(columns: np.ndarray, valid=None) -> np.ndarray:
+    """For each segment i, the lane o with ``columns[i, o] == i`` (a valid one), shape (n,)."""
+    own = columns == np.arange(len(columns))[:, None]
+    return np.argmax(own if valid is None else own & valid, axis=1)
 
 
 def _inverse_powers(h: np.ndarray) -> np.ndarray:

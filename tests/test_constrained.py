@@ -206,3 +206,21 @@ def test_metrics_cost_per_via_point_is_linear():
             best[via] = min(best[via], (time.process_time() - t0) / (3 if via == 50 else 1))
     per = {via: t / via for via, t in best.items()}
     assert per[500] <= 3 * per[50], per
+
+
+def test_band_jacobians_equal_the_dense_ones(monkeypatch):
+    """Long paths take each segment's derivatives from a band of nearby intervals
+    (``segment_maxima_band_gradients``); they agree with the dense ones to rounding, position
+    rows included."""
+    case = random_case(130, seed=3, position=True)
+    x = np.random.default_rng(2).uniform(0.3, 3.0, case.n_intervals)
+    monkeypatch.setattr(constrained, "BAND_INTERVALS", 10**9)
+    dense = constrained.ConstrainedProblem(case)
+    monkeypatch.setattr(constrained, "BAND_INTERVALS", 1)
+    band = constrained.ConstrainedProblem(case)
+    lanes = case.interpolator().segment_maxima_band_gradients(x).columns.shape[1]
+    assert lanes < case.n_intervals  # a real band, not every interval
+    np.testing.assert_array_equal(band.utilization(x), dense.utilization(x))
+    Jd, Jb = dense.utilization_jacobian(x), band.utilization_jacobian(x)
+    np.testing.assert_allclose(Jb, Jd, rtol=0, atol=1e-11 * np.abs(Jd).max())
+    np.testing.assert_allclose(band.gradient(x), dense.gradient(x), rtol=1e-11)
