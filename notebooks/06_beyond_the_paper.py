@@ -119,21 +119,22 @@ def _(case, ext_button, mo, ours, run_baselines):
 
 @app.cell(hide_code=True)
 def _(before, external, front, mo, optimum, ours, paper_checks, plots):
+    # keyed by method: each point has the marker and colour it has in the report and notebook 05
     _t10 = paper_checks["table10_optimality"].values
     _points = {
-        "exact optimum of Eq. (1)": (optimum.total_time, optimum.mean_jerk_squared),
-        "IWOA-PSO (ours, 30 × 100)": (ours.evaluation.metrics.total_time,
-                                      ours.evaluation.mean_jerk_squared),
-        "paper's Table 10": (_t10["total_time"], _t10["mean_jerk_squared"]),
-        "unoptimized 30 s": (before.metrics.total_time, before.mean_jerk_squared),
+        "reference_optimum": (optimum.total_time, optimum.mean_jerk_squared),
+        "optimized": (ours.evaluation.metrics.total_time, ours.evaluation.mean_jerk_squared),
+        "paper_table10": (_t10["total_time"], _t10["mean_jerk_squared"]),
+        "unoptimized": (before.metrics.total_time, before.mean_jerk_squared),
     }
     if external is not None:
-        for _key, _label in (("toppra", "TOPP-RA (v, a only)"), ("ruckig", "Ruckig (stops)")):
+        for _key in ("toppra", "ruckig"):
             _b = external.get(_key)
             if _b is not None:
-                _points[_label] = (_b.total_time, _b.mean_jerk_squared)
+                _points[_key] = (_b.total_time, _b.mean_jerk_squared)
     mo.vstack([
-        plots.pareto_figure(front, _points, title="Time against jerk (all Table 9 limits held on the front)"),
+        plots.pareto_figure(front, _points, title="Time against jerk (all Table 9 limits held on the front)",
+                            labels={"optimized": "ours: IWOA-PSO (30 × 100)"}),
         mo.md(f"Front computed in {front.wall_time_s:.1f} s: minimum feasible time "
               f"{front.total_time[0]:.2f} s. "
               + ("TOPP-RA's jerk is a finite-difference estimate of a piecewise-constant "

@@ -59,6 +59,9 @@ def _title(text: str, size: int = 15) -> dict:
 
 MODEBAR = dict(orientation="v")
 """Every figure's mode bar: vertical at the right edge, so it never covers the title."""
+LEGEND_BELOW = dict(orientation="h", yref="container", y=0.0, yanchor="bottom", x=0.0,
+                    xanchor="left")
+"""Legends go below the plot, clear of the mode bar and of the data."""
 
 
 def decimate(t, y, max_points: int = MAX_POINTS) -> tuple[np.ndarray, np.ndarray]:
@@ -441,8 +444,9 @@ def utilization_figure(utilization_by_name: dict, title: str | None = None) -> g
     for c in range(3):
         fig.add_hline(y=100, row=1, col=c + 1, line=dict(color="black", dash="dash", width=1))
     fig.update_yaxes(title_text="max / limit (%)", row=1, col=1)
-    fig.update_layout(title=title or "Limit utilization", template=TEMPLATE, height=380,
-                      barmode="group", margin=dict(l=60, r=20, t=70, b=40))
+    fig.update_layout(title=_title(title or "Limit utilization"), template=TEMPLATE, height=420,
+                      modebar=MODEBAR, legend=LEGEND_BELOW,
+                      barmode="group", margin=dict(l=60, r=40, t=70, b=90))
     return fig
 
 
@@ -485,7 +489,7 @@ def experiment_convergence_figure(result, functions=None, title: str | None = No
                           row=k // cols + 1, col=k % cols + 1)
     fig.update_yaxes(type="log", exponentformat="power")
     fig.update_xaxes(type="log", title_text="iteration")
-    fig.update_layout(title=title or "Mean best-so-far − known minimum",
+    fig.update_layout(title=_title(title or "Mean best-so-far − known minimum"), modebar=MODEBAR,
                       height=300 * rows + 80, margin=dict(t=70, b=40))
     return fig
 
@@ -587,9 +591,10 @@ def basis_figure(knots, degree: int = 5, breaks=None, title: str | None = None) 
     shapes = [dict(type="line", xref="x", x0=float(b), x1=float(b), yref="paper", y0=0, y1=1,
                    line=dict(color="#bbbbbb", width=1)) for b in np.atleast_1d(
                        breaks if breaks is not None else [])]
-    fig.update_layout(title=title or f"The degree-{degree} B-spline basis", shapes=shapes,
+    fig.update_layout(title=_title(title or f"The degree-{degree} B-spline basis"), shapes=shapes,
+                      modebar=MODEBAR,
                       template=TEMPLATE, xaxis_title="t (s)", height=360,
-                      margin=dict(l=60, r=20, t=50, b=40))
+                      margin=dict(l=60, r=40, t=50, b=40))
     return fig
 
 
@@ -612,8 +617,9 @@ def elastic_sweep_figure(elastic, total_time, printed: float | None = None,
         fig.add_hline(y=printed, line_dash="dot", annotation_text=f"paper: {printed:g} s")
     fig.update_layout(xaxis_type="log", xaxis_title="∂ (elastic coefficient)",
                       yaxis_title="T (s)", template=TEMPLATE,
-                      title=title or "Optimal total time against ∂", height=340,
-                      margin=dict(l=60, r=20, t=50, b=40))
+                      title=_title(title or "Optimal total time against ∂"), height=340,
+                      modebar=MODEBAR,
+                      margin=dict(l=60, r=40, t=50, b=40))
     return fig
 
 
@@ -636,7 +642,7 @@ def inertia_figure(t_max: int, k: float, others=(0.1, 0.2, 0.4, 0.6, 1.0, 2.0),
 
     t = np.linspace(0, t_max, t_max + 1)
     fig = go.Figure()
-    for kk in others:
+    for kk in (x for x in others if x != k):
         fig.add_trace(go.Scatter(x=t, y=inertia(t, t_max, kk), mode="lines", name=f"k = {kk:g}",
                                  line=dict(width=1, dash="dot")))
     fig.add_trace(go.Scatter(x=t, y=inertia(t, t_max, k), mode="lines", name=f"k = {k:g}",
@@ -645,9 +651,10 @@ def inertia_figure(t_max: int, k: float, others=(0.1, 0.2, 0.4, 0.6, 1.0, 2.0),
                              name="PSO w, Eq. (8)", line=dict(color="grey")))
     if band is not None:
         fig.add_hrect(y0=band[0], y1=band[1], fillcolor="green", opacity=0.07, line_width=0)
-    fig.update_layout(title=title or f"Figure 1: w(t) = exp(-(t/t_max)^k), t_max = {t_max}",
-                      xaxis_title="iteration t", yaxis_title="w", template=TEMPLATE, height=380,
-                      margin=dict(l=60, r=20, t=50, b=40))
+    fig.update_layout(title=_title(title or "Figure 1: w(t) = exp(−(t/t_max)^k)"),
+                      modebar=MODEBAR, legend=LEGEND_BELOW,
+                      xaxis_title=f"iteration t (t_max = {t_max})", yaxis_title="w",
+                      template=TEMPLATE, height=440, margin=dict(l=60, r=40, t=50, b=130))
     return fig
 
 
@@ -659,8 +666,9 @@ def threshold_figure(t_max: int, title: str | None = None) -> go.Figure:
     fig = go.Figure(go.Scatter(x=t, y=threshold(t, t_max), mode="lines", name="p′ (Eq. 18)"))
     fig.add_trace(go.Scatter(x=[0, t_max], y=[1, 0], mode="lines", name="linear",
                              line=dict(dash="dot", color="grey")))
-    fig.update_layout(title=title or "Eq. (18): p′(t)", xaxis_title="iteration t",
-                      template=TEMPLATE, height=380, margin=dict(l=60, r=20, t=50, b=40))
+    fig.update_layout(title=_title(title or "Eq. (18): p′(t)"), xaxis_title="iteration t",
+                      modebar=MODEBAR, legend=LEGEND_BELOW,
+                      template=TEMPLATE, height=440, margin=dict(l=60, r=40, t=50, b=130))
     return fig
 
 
@@ -695,10 +703,11 @@ def crossover_figure(x, y, u: float, r: float, p_c: float, title: str | None = N
     lo = np.minimum(x, y) - 1
     hi = np.maximum(x, y) + 1
     fig.update_layout(
-        title=title or f"Eq. (21): u = {u:.2f} {'<' if crossed else '≥'} P_c = {p_c:.2f} → "
-                       f"{'crossed over' if crossed else 'parents pass unchanged'}",
+        modebar=MODEBAR,
+        title=_title(title or f"Eq. (21): u = {u:.2f} {'<' if crossed else '≥'} P_c = {p_c:.2f} "
+                     f"→ {'crossed over' if crossed else 'parents pass unchanged'}"),
         template=TEMPLATE, height=340, xaxis=dict(range=[lo[0], hi[0]]),
-        yaxis=dict(range=[lo[1], hi[1]], scaleanchor="x"), margin=dict(l=60, r=20, t=50, b=40),
+        yaxis=dict(range=[lo[1], hi[1]], scaleanchor="x"), margin=dict(l=60, r=40, t=50, b=40),
     )
     return fig
 
@@ -738,8 +747,9 @@ def population_figure(function, population, best_x=None, title: str | None = Non
     m = np.asarray(function.minimizer, dtype=float).reshape(-1, 2)
     fig.add_trace(go.Scatter(x=m[:, 0], y=m[:, 1], mode="markers", name="known minimiser",
                              marker=dict(color="orange", size=12, symbol="x")))
-    fig.update_layout(title=title or f"{function.name} ({function.title})", template=TEMPLATE,
-                      height=520, margin=dict(l=60, r=20, t=50, b=40),
+    fig.update_layout(title=_title(title or f"{function.name} ({function.title})"),
+                      template=TEMPLATE, modebar=MODEBAR,
+                      height=520, margin=dict(l=60, r=40, t=50, b=40),
                       legend=dict(orientation="h", y=-0.12))
     return fig
 
