@@ -65,7 +65,7 @@ def _(mo):
     ## Table 1: the symbols
 
     | symbol | meaning | here |
-    |---|---|---|
+    |:---|:---|:---|
     | $N$ | number of robot joints | 6 |
     | $n$ | number of intervals (the paper: "via points") | 5 (6 via points) |
     | $K_T$ | time weighting coefficient | slider below (paper: 0.7) |
@@ -84,7 +84,7 @@ def _(mo):
     return
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(load_case, mo):
     case = load_case(mo.notebook_dir().parent / "data" / "paper_case.toml")
     return (case,)
@@ -216,7 +216,7 @@ def _(mo, optimum, optimum_terms, raw_eval, raw_terms, raw_x, run, weights):
     return
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(optimum_eval, plots, raw_eval):
     plots.utilization_figure(
         {"exact optimum": optimum_eval.utilization, "IWOA-PSO raw best": raw_eval.utilization},

@@ -79,7 +79,7 @@ def _(case, evaluate, intervals_ui, make_interp_spline, np):
     return breaks, derivs, ev, h, scipy_gap, scipy_spline, t_samples
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(breaks, mo, np, plots, scipy_gap, scipy_spline):
     _fig = plots.basis_figure(scipy_spline.t, 5, breaks,
                               title="Eq. (3): the 10 quintic basis functions on the via-time knots")
@@ -142,6 +142,10 @@ def _(case, checks, uniform):
 
 @app.cell(hide_code=True)
 def _(V4, eq4, eq5, mo, np):
+    _eq4_table = "| row | from the basis | printed in the paper |\n|:---|:---|:---|\n" + "\n".join(
+        f"| {_k} | {' '.join(f'{_v:g}' for _v in eq4.values['derived'][_k])} | "
+        f"*{' '.join(f'{_v:g}' for _v in eq4.values['printed'][_k])}* |"
+        for _k in ("value", "velocity", "acceleration"))
     _cells = ", ".join(
         f"({r},{c}): printed {eq5.values['printed'][r - 1][c - 1]:g}, uniform basis "
         f"{eq5.values['derived'][r - 1][c - 1]:g}" for r, c in eq5.values["differing_cells_1based"])
@@ -149,8 +153,12 @@ def _(V4, eq4, eq5, mo, np):
     * $M$ from scipy's basis element (rounded): `{np.asarray(eq5.values['derived']).astype(int).tolist()}`
       (largest rounding residue {eq5.values['rounding_residue']:.1e}).
       Entries that differ from the printed $M$: {_cells or "none"}.
-    * Rows of Eq. (4) from the same basis (value, velocity, acceleration at a knot):
-      `{eq4.values['derived']}`; printed: `{eq4.values['printed']}`. The printed velocity row
+    * Rows of Eq. (4) from the same basis (value, velocity, acceleration at a knot), beside the
+      printed ones:
+
+    {_eq4_table}
+
+      The printed velocity row
       $[1, 10, 0, -10, 1]$ is not antisymmetric — a lost sign: a derivative row of a symmetric
       basis must read $\\pm[-1, -10, 0, 10, 1]$. Solved with the printed row, the end velocity is not
       zero and the spline is off by up to {eq4.values['gap_printed_rows_deg']:.1f}°.
@@ -190,13 +198,13 @@ def _(case, derivs, h, plots, t_samples):
     return (figures,)
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(figures, mo):
     mo.vstack(figures[:2])
     return
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(figures, mo):
     mo.vstack(figures[2:])
     return

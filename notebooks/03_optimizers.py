@@ -119,7 +119,7 @@ def _(mo, step_ui):
         f"{'**' + s + '**' if i + 1 == step_ui.value else s} | {c} |"
         for i, (s, c) in enumerate(_steps)
     )
-    mo.md("| | paper (Section III.D) | jerklib's reading |\n|---|---|---|\n" + _rows)
+    mo.md("| | paper (Section III.D) | jerklib's reading |\n|:---|:---|:---|\n" + _rows)
     return
 
 
@@ -194,7 +194,7 @@ def _(ALGORITHMS, algo_ui, bench_fn, iter_ui, seed_ui):
     return (strategy,)
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(algo_ui, bench_fn, plots, strategy):
     plots.population_figure(
         bench_fn, strategy.population, strategy.best_x,

@@ -59,7 +59,7 @@ def _(functions, mo):
     return
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(ExperimentResult, mo, tables):
     cached = ExperimentResult.read(mo.notebook_dir().parent / "data" / "bench" / "bench.json")
     paper_tables = tables.load_paper_tables()
@@ -111,7 +111,7 @@ def _(functions, mo):
     return (curves_ui,)
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(cached, curves_ui, experiment_convergence_figure):
     experiment_convergence_figure(
         cached, curves_ui.value or ["F1"],

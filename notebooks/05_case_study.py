@@ -45,7 +45,7 @@ def _(mo):
     return
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(evaluate, load_case, mo):
     case = load_case(mo.notebook_dir().parent / "data" / "paper_case.toml")
     before = evaluate(case, case.reference_intervals)
@@ -147,7 +147,7 @@ def _(jerk_after_check, mo, np, paper, result, total_check):
     return
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(figures, mo, position_check):
     _p = position_check.values
     mo.vstack([
@@ -160,31 +160,31 @@ def _(figures, mo, position_check):
     return
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(figures):
     figures["angle"]
     return
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(figures):
     figures["velocity"]
     return
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(figures):
     figures["acceleration"]
     return
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(figures):
     figures["jerk"]
     return
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(figures):
     figures["convergence"]
     return
@@ -271,16 +271,25 @@ def _(mo):
     return
 
 
-@app.cell
-def _(baselines, before, case, mo, recording, result):
+@app.cell(hide_code=True)
+def _(mo, recording):
     # the viewer needs a browser connected to the notebook (marimo edit or marimo run)
     live = mo.app_meta().request is not None
-    (recording.plan_viewer(case, result, before, baselines) if live else mo.md(
+    rerun_viewer = recording.viewer() if live else None
+    rerun_viewer if live else mo.md(
         "*This static page cannot run the Rerun viewer. Run the notebook to see it here: "
         "`.venv/bin/marimo run notebooks/05_case_study.py` from the repository's folder, or "
         "open the recording written by `jerklib plan` with `.venv/bin/rerun "
-        "out/paper/recording.rrd` (commands above).*"))
-    return (live,)
+        "out/paper/recording.rrd` (commands above).*")
+    return live, rerun_viewer
+
+
+@app.cell
+def _(baselines, before, case, live, recording, rerun_viewer, result):
+    # this plan's recording, sent to the viewer above (it switches to it)
+    shown_recording = recording.show_plan(rerun_viewer, case, result, before,
+                                          baselines) if live else None
+    return (shown_recording,)
 
 
 if __name__ == "__main__":

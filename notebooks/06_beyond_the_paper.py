@@ -117,7 +117,7 @@ def _(case, ext_button, mo, ours, run_baselines):
     return (external,)
 
 
-@app.cell(hide_code=True)
+@app.cell
 def _(before, external, front, mo, optimum, ours, paper_checks, plots):
     # keyed by method: each point has the marker and colour it has in the report and notebook 05
     _t10 = paper_checks["table10_optimality"].values
@@ -283,11 +283,18 @@ def _(mo, paper_checks):
 
 @app.cell(hide_code=True)
 def _(tables, json, mo):
+    _why = {"below_optimum": "mean below the known minimum",
+            "negative_mean": "negative mean of a non-negative function",
+            "negative_std": "negative standard deviation",
+            "std_exceeds_bound": "standard deviation larger than 20 runs allow",
+            "std_equals_mean": "standard deviation equal to the mean",
+            "extraction": "damaged in extraction", "suspect": "doubtful"}
     _tables = tables.load_paper_tables()
     _flagged = [(k, v) for k, v in _tables.items() if v["flag"]]
     _kinds = {}
     for (_fn, _stat, _alg), _v in _flagged:
-        _kinds.setdefault(_v["flag"], []).append(f"{_fn} {_stat} {tables.LABELS[_alg]}")
+        _label = " and ".join(_why.get(f, f) for f in _v["flag"].split(";"))
+        _kinds.setdefault(_label, []).append(f"{_fn} {_stat} {tables.LABELS[_alg]}")
     _by_alg = {}
     for (_fn, _stat, _alg), _v in _flagged:
         if _v["flag"] not in ("extraction", "suspect"):
@@ -299,7 +306,7 @@ def _(tables, json, mo):
     _theirs = sorted(_fr["paper_mean_ranks"], key=_fr["paper_mean_ranks"].get)
     mo.md(f"""
     **(h) Some cells of Tables 4–6 are impossible** (`jerklib/paper/paper_tables.csv`, {len(_flagged)}
-    flagged cells; `extraction` and `suspect` are damage or doubt, the others cannot be):
+    flagged cells; those damaged in extraction or doubtful aside, none of them can be):
 
     {_lines}
 
