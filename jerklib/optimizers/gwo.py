@@ -95,11 +95,13 @@ class GWO(Strategy):
     def _propose(self, t):
         a = 2 - t * (2 / self.iters)  # GWO.m: a = 2 - l*((2)/Max_iter)
         r = self._random(self.pop, self.dim, 3, 2)  # (r1, r2) per component and leader
-        A = 2 * a * r[..., 0] - a
-        C = 2 * r[..., 1]
-        L = np.moveaxis(self._LX, 1, -1)[:, None]  # (R, 1, dim, 3)
-        Xk = L - A * np.abs(C * L - self._X[..., None])
-        return (Xk[..., 0] + Xk[..., 1] + Xk[..., 2]) / 3
+        r = np.moveaxis(r, (3, 4), (0, 1))  # (3, 2, R, pop, dim) view: one leader at a time
+        total = None
+        for k in range(3):  # alpha, beta, delta: X_k = L - A |C L - X|, summed as GWO.m
+            L = self._LX[:, k, None, :]
+            Xk = L - (2 * a * r[k, 0] - a) * np.abs(2 * r[k, 1] * L - self._X)
+            total = Xk if total is None else total + Xk
+        return total / 3
 
     def _accept(self, X, F):
         self._X, self._F = X, F
