@@ -2,7 +2,9 @@
 
 - ``functions``: the F1-F23 registry.
 - ``config``: what to run (``BenchConfig``) and the seeding contract.
-- ``runner``: running the pairs (``run_pair``, ``run_experiment`` in a process pool, ``bench``).
+- ``runner``: running the (variant, algorithm, function, run-block) tasks in a process pool or on
+  a ``dask.distributed`` cluster, kept on disk for resuming (``run_block``, ``TaskStore``,
+  ``run_pairs``, ``run_experiment``, ``bench``).
 - ``results``: the immutable results (``PairResult``, ``ExperimentResult``), written to and read
   from ``bench.json``.
 - ``statistics``: Wilcoxon rank-sum and Friedman tests, mean ranks.
