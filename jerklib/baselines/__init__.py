@@ -3,7 +3,10 @@
 - ``spline_family``: the exact optimum of Eq. (1), the minimum time and the Pareto front inside
   the quintic B-spline family (SLSQP on the exact maxima).
 - ``external``: TOPP-RA (velocity and acceleration limits along the spline's path) and Ruckig
-  (jerk-limited, stopping at every via point).
+  (jerk-limited): stopping at every via point (``ruckig``), through the via points with the
+  plan's via-point states (``ruckig_via_states``), with those scaled by the factor that gives
+  the shortest duration (``ruckig_via_states_scaled``), and with every via-point state
+  optimized for the shortest duration (``ruckig_optimized_states``).
 - ``summary``: the one result type they all return.
 
 A baseline that fails does not stop the others or the plan: ``run_baselines`` records a
@@ -26,7 +29,8 @@ from jerklib.planning import PlanResult
 
 __all__ = ["BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront", "run_baselines"]
 
-ORDER = ("reference_optimum", "min_time", "toppra", "ruckig", "paper_table10")
+ORDER = ("reference_optimum", "min_time", "toppra", "ruckig", "ruckig_via_states",
+         "ruckig_via_states_scaled", "ruckig_optimized_states", "paper_table10")
 """Keys of ``Baselines.entries`` (and of ``baselines.json``), in this order when present."""
 
 
@@ -85,7 +89,14 @@ def run_baselines(case: Case, result: PlanResult) -> Baselines:
     evaluated only on the paper's own case.
     """
     from jerklib import paper
-    from jerklib.baselines.external import ruckig_baseline, toppra_baseline
+    from jerklib.baselines.external import (
+        ruckig_baseline,
+        ruckig_optimized_states,
+        ruckig_scaled_states,
+        ruckig_via_states,
+        toppra_baseline,
+        via_point_states,
+    )
     from jerklib.baselines.spline_family import (
         METHODS,
         min_time,
@@ -117,6 +128,27 @@ def run_baselines(case: Case, result: PlanResult) -> Baselines:
     if case.reference_intervals is not None:
         entries["toppra"] = _attempt("TOPP-RA", lambda: toppra_baseline(case))
     entries["ruckig"] = _attempt("Ruckig", lambda: ruckig_baseline(case))
+    h = result.evaluation.intervals
+    entries["ruckig_via_states"] = _attempt(
+        "Ruckig with the plan's via-point states", lambda: ruckig_via_states(case, h))
+    entries["ruckig_via_states_scaled"] = _attempt(
+        "Ruckig with the plan's via-point states, scaled", lambda: ruckig_scaled_states(case, h))
+
+    def optimized_states():
+        starts = [via_point_states(case, h)]
+        scaled = entries["ruckig_via_states_scaled"]
+        if isinstance(scaled, BaselineSummary):
+            c = scaled.details["state_scale"]
+            V, A = via_point_states(case, h)
+            V[1:-1] *= c
+            A[1:-1] *= c
+            starts.append((V, A))
+        if isinstance(entries["min_time"], BaselineSummary):
+            starts.append(via_point_states(case, entries["min_time"].intervals))
+        return ruckig_optimized_states(case, starts)
+
+    entries["ruckig_optimized_states"] = _attempt("Ruckig with optimized via-point states",
+                                                  optimized_states)
     if paper.is_paper_case(case):
         def table10():
             h = paper.TABLE10_AFTER

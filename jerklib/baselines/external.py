@@ -49,6 +49,7 @@ Choices made here (the paper gives neither baseline; paper-notes Section IV.B qu
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -57,7 +58,8 @@ from jerklib.errors import BaselineError, InputError
 from jerklib.motion import Motion
 from jerklib.spline import Trajectory, interpolate
 
-__all__ = ["ruckig_baseline", "toppra_baseline"]
+__all__ = ["ruckig_baseline", "ruckig_optimized_states", "ruckig_scaled_states",
+           "ruckig_via_states", "toppra_baseline", "via_point_states"]
 
 DEFAULT_RATE = 1000.0  # Hz, output sampling
 DEFAULT_GRID_POINTS = 1001  # uniform TOPP-RA grid points (plus end refinement)
@@ -327,8 +329,7 @@ def ruckig_baseline(case, rate: float = DEFAULT_RATE, tolerance: float = 1e-6) -
     Each segment P_i -> P_{i+1} starts and ends at rest (zero velocity and acceleration) and is
     computed offline by Ruckig under the case's velocity, acceleration and jerk limits, with
     Ruckig's default time synchronization (all joints finish the segment together). Passing
-    the intermediate via points without stopping needs Ruckig Pro (the community edition's
-    ``intermediate_positions`` is not available offline).
+    the intermediate via points with nonzero states is ``ruckig_via_states``.
 
     Parameters
     ----------
@@ -356,6 +357,235 @@ def ruckig_baseline(case, rate: float = DEFAULT_RATE, tolerance: float = 1e-6) -
     BaselineError
         If Ruckig reports an error for a segment.
     """
+    N = case.n_joints
+    zeros = np.zeros((case.n_intervals + 1, N))
+    return _ruckig_through(case, zeros, zeros, rate, tolerance,
+                           "Ruckig 0.19.4 community, stop at every via point, time "
+                           "synchronization")
+
+
+def via_point_states(case, intervals) -> tuple[np.ndarray, np.ndarray]:
+    """Velocities and accelerations of the case's spline at its via points, each (n + 1, N).
+
+    At the ends they are the case's boundary values.
+    """
+    traj = case.interpolator().trajectory(intervals)
+    return traj(traj.breaks, 1), traj(traj.breaks, 2)
+
+
+def ruckig_via_states(case, intervals, scale: float = 1.0, rate: float = DEFAULT_RATE,
+                      tolerance: float = 1e-6, method: str | None = None) -> BaselineSummary:
+    """Ruckig through the via points with the spline's own via-point states.
+
+    Segment i runs from (P_i, c v_i, c a_i) to (P_i+1, c v_i+1, c a_i+1), time-optimal under
+    every limit (Ruckig, time synchronization), with v and a the velocities and accelerations
+    of the spline at ``intervals`` at its interior via points (``via_point_states``) and
+    c = ``scale``; the ends keep the case's boundary states.
+
+    Raises
+    ------
+    BaselineError
+        Ruckig refuses a segment (a state it cannot reach within the limits) or needs a brake
+        pre-profile (a scaled state beyond the limits).
+    """
+    V, A = via_point_states(case, intervals)
+    V[1:-1] *= scale
+    A[1:-1] *= scale
+    label = method or (f"Ruckig 0.19.4 community through the via points with the plan's "
+                       f"via-point states x {scale:g}")
+    out = _ruckig_through(case, V, A, rate, tolerance, label)
+    return replace(out, details={**out.details, "state_scale": float(scale)})
+
+
+def _segment_durations(case, V, A) -> np.ndarray | None:
+    """Ruckig's time-optimal duration of every segment for via-point states ``V``, ``A``
+    (each (n + 1, N)); None when Ruckig refuses a segment or needs a brake pre-profile."""
+    import ruckig
+
+    P = np.asarray(case.via_points, dtype=float)
+    n, N = P.shape[0] - 1, P.shape[1]
+    generator = ruckig.Ruckig(N)
+    out = np.empty(n)
+    inp = ruckig.InputParameter(N)
+    inp.max_velocity = case.limits.velocity.tolist()
+    inp.max_acceleration = case.limits.acceleration.tolist()
+    inp.max_jerk = case.limits.jerk.tolist()
+    traj = ruckig.Trajectory(N)
+    for i in range(n):
+        inp.current_position, inp.target_position = P[i].tolist(), P[i + 1].tolist()
+        inp.current_velocity, inp.target_velocity = V[i].tolist(), V[i + 1].tolist()
+        inp.current_acceleration, inp.target_acceleration = A[i].tolist(), A[i + 1].tolist()
+        try:
+            result = generator.calculate(inp, traj)
+        except (RuntimeError, ruckig.RuckigError):  # input it refuses outright
+            return None
+        if result not in (ruckig.Result.Working, ruckig.Result.Finished) or any(
+                prof.brake.duration > 0 for prof in traj.profiles[0]):
+            return None
+        out[i] = traj.duration
+    return out
+
+
+def ruckig_scaled_states(case, intervals, scales=None, rate: float = DEFAULT_RATE,
+                         tolerance: float = 1e-6) -> BaselineSummary:
+    """``ruckig_via_states`` with the one scale factor c of the plan's via-point states that
+    gives the shortest total duration Ruckig can reach.
+
+    c is searched on ``scales`` (default 0, 0.05, ..., 4) and refined by a bounded scalar
+    search around the best grid point; c = 0 is the stop-at-every-via-point motion.
+    ``details["state_scale"]`` is the c found.
+    """
+    from scipy.optimize import minimize_scalar
+
+    t0 = time.perf_counter()
+    V0, A0 = via_point_states(case, intervals)
+
+    def total(c: float) -> float:
+        V, A = V0.copy(), A0.copy()
+        V[1:-1] *= c
+        A[1:-1] *= c
+        d = _segment_durations(case, V, A)
+        return np.inf if d is None else float(d.sum())
+
+    grid = np.linspace(0.0, 4.0, 81) if scales is None else np.asarray(scales, dtype=float)
+    values = np.array([total(c) for c in grid])
+    if not np.isfinite(values).any():
+        raise BaselineError("Ruckig reaches no scaled via-point state within the limits")
+    k = int(np.argmin(values))
+    lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
+    best = grid[k]
+    if hi > lo:
+        r = minimize_scalar(total, bounds=(lo, hi), method="bounded",
+                            options={"xatol": 1e-6})
+        if np.isfinite(r.fun) and r.fun < values[k]:
+            best = float(r.x)
+    out = ruckig_via_states(case, intervals, best, rate, tolerance,
+                            method=f"Ruckig 0.19.4 community through the via points with the "
+                                   f"plan's via-point states x c, c = {best:.4g} optimized for "
+                                   "the shortest duration")
+    return replace(out, wall_time_s=time.perf_counter() - t0)
+
+
+class _Segments:
+    """Ruckig's time-optimal duration of one segment between given via-point states."""
+
+    def __init__(self, case):
+        import ruckig
+
+        self._ruckig = ruckig
+        self.P = np.asarray(case.via_points, dtype=float)
+        N = self.P.shape[1]
+        self.generator = ruckig.Ruckig(N)
+        self.inp = ruckig.InputParameter(N)
+        self.inp.max_velocity = case.limits.velocity.tolist()
+        self.inp.max_acceleration = case.limits.acceleration.tolist()
+        self.inp.max_jerk = case.limits.jerk.tolist()
+        self.traj = ruckig.Trajectory(N)
+        self.calls = 0
+
+    def duration(self, i: int, v0, a0, v1, a1) -> float:
+        """Segment i from (P_i, v0, a0) to (P_i+1, v1, a1), s; inf when Ruckig refuses it or
+        needs a brake pre-profile (a state the limits cannot hold)."""
+        rk, inp = self._ruckig, self.inp
+        self.calls += 1
+        inp.current_position, inp.target_position = self.P[i].tolist(), self.P[i + 1].tolist()
+        inp.current_velocity, inp.target_velocity = list(v0), list(v1)
+        inp.current_acceleration, inp.target_acceleration = list(a0), list(a1)
+        try:
+            result = self.generator.calculate(inp, self.traj)
+        except (RuntimeError, rk.RuckigError):
+            return np.inf
+        if result not in (rk.Result.Working, rk.Result.Finished) or any(
+                prof.brake.duration > 0 for prof in self.traj.profiles[0]):
+            return np.inf
+        return float(self.traj.duration)
+
+
+MAX_RUCKIG_CALLS = 200_000
+"""``ruckig_optimized_states`` stops its search after this many Ruckig calls over all starts
+(about 4 s; the paper's case converges in under 20,000)."""
+
+
+def ruckig_optimized_states(case, starts, rate: float = DEFAULT_RATE, tolerance: float = 1e-6,
+                            step: float = 0.25, min_step: float = 1e-5,
+                            max_calls: int = MAX_RUCKIG_CALLS) -> BaselineSummary:
+    """Ruckig through the via points with every interior velocity and acceleration optimized
+    for the shortest total duration: the strongest time-optimal reference the community
+    edition allows (each segment is Ruckig's own time-optimal jerk-limited profile).
+
+    A compass search (derivative-free) over the 2 (n - 1) N via-point states, each within
+    |v| <= v_max and |a| <= a_max of its joint: every state in turn moves by +-step (in units
+    of its limit) when that shortens the two segments it joins; when no move helps, the step
+    halves, down to ``min_step``. Run from each of ``starts`` (a list of ``(V, A)`` pairs,
+    each (n + 1, N); their end rows are the case's boundary states, kept); the shortest wins.
+    A state Ruckig refuses counts as infinitely slow. Each start may spend ``max_calls`` /
+    len(starts) Ruckig calls; a search stopped by that budget is marked ``converged`` False.
+
+    ``details``: ``starts``, ``start_durations``, ``ruckig_calls``, ``converged`` (every
+    search reached ``min_step``), ``via_velocities``, ``via_accelerations``.
+    """
+    t0 = time.perf_counter()
+    n, N = case.n_intervals, case.n_joints
+    limit = np.stack([case.limits.velocity, case.limits.acceleration])  # (2, N)
+    seg = _Segments(case)
+    best, start_durations, converged = None, [], True
+    budget = max(1, int(max_calls) // max(len(starts), 1))
+    for V0, A0 in starts:
+        stop_at = seg.calls + budget
+        X = np.stack([np.asarray(V0, dtype=float), np.asarray(A0, dtype=float)])  # (2, n+1, N)
+        X[:, 1:-1] = np.clip(X[:, 1:-1], -limit[:, None], limit[:, None])
+        D = np.array([seg.duration(i, X[0, i], X[1, i], X[0, i + 1], X[1, i + 1])
+                      for i in range(n)])
+        start_durations.append(float(D.sum()))
+        if not np.all(np.isfinite(D)):
+            continue
+        h = step
+        while h >= min_step:
+            if seg.calls >= stop_at:
+                converged = False
+                break
+            moved = False
+            for k in range(1, n):
+                for c in range(2):
+                    for j in range(N):
+                        for sign in (1.0, -1.0):
+                            old = X[c, k, j]
+                            new = float(np.clip(old + sign * h * limit[c, j], -limit[c, j],
+                                                limit[c, j]))
+                            if new == old:
+                                continue
+                            X[c, k, j] = new
+                            left = seg.duration(k - 1, X[0, k - 1], X[1, k - 1], X[0, k],
+                                                X[1, k])
+                            right = seg.duration(k, X[0, k], X[1, k], X[0, k + 1],
+                                                 X[1, k + 1])
+                            if left + right < D[k - 1] + D[k] - 1e-12:
+                                D[k - 1], D[k] = left, right
+                                moved = True
+                                break
+                            X[c, k, j] = old
+            if not moved:
+                h /= 2
+        if best is None or D.sum() < best[0]:
+            best = (float(D.sum()), X.copy())
+    if best is None:
+        raise BaselineError("Ruckig reaches none of the start via-point states")
+    V, A = best[1]
+    out = _ruckig_through(case, V, A, rate, tolerance,
+                          "Ruckig 0.19.4 community through the via points, every via-point "
+                          "velocity and acceleration optimized for the shortest duration "
+                          "(compass search, several starts)")
+    return replace(out, wall_time_s=time.perf_counter() - t0,
+                   details={**out.details, "starts": len(starts),
+                            "start_durations": start_durations,
+                            "ruckig_calls": seg.calls, "converged": converged,
+                            "via_velocities": V.tolist(),
+                            "via_accelerations": A.tolist()})
+
+
+def _ruckig_through(case, V, A, rate: float, tolerance: float, method: str) -> BaselineSummary:
+    """Ruckig through the via points with the states ``V``, ``A`` (each (n + 1, N)) there:
+    the exact summary and sampled motion (see ``ruckig_baseline``)."""
     import ruckig
 
     P = np.asarray(case.via_points, dtype=float)
@@ -367,16 +597,19 @@ def ruckig_baseline(case, rate: float = DEFAULT_RATE, tolerance: float = 1e-6) -
     for i in range(n):
         inp = ruckig.InputParameter(N)
         inp.current_position = P[i].tolist()
-        inp.current_velocity = [0.0] * N
-        inp.current_acceleration = [0.0] * N
+        inp.current_velocity = V[i].tolist()
+        inp.current_acceleration = A[i].tolist()
         inp.target_position = P[i + 1].tolist()
-        inp.target_velocity = [0.0] * N
-        inp.target_acceleration = [0.0] * N
+        inp.target_velocity = V[i + 1].tolist()
+        inp.target_acceleration = A[i + 1].tolist()
         inp.max_velocity = case.limits.velocity.tolist()
         inp.max_acceleration = case.limits.acceleration.tolist()
         inp.max_jerk = case.limits.jerk.tolist()
         traj = ruckig.Trajectory(N)
-        result = generator.calculate(inp, traj)
+        try:
+            result = generator.calculate(inp, traj)
+        except (RuntimeError, ruckig.RuckigError) as exc:
+            raise BaselineError(f"ruckig refused segment {i} (P{i} -> P{i + 1}): {exc}") from None
         if result not in ok:
             raise BaselineError(f"ruckig failed on segment {i} (P{i} -> P{i + 1}): {result}")
         segments.append(traj)
@@ -391,7 +624,8 @@ def ruckig_baseline(case, rate: float = DEFAULT_RATE, tolerance: float = 1e-6) -
     for i, traj in enumerate(segments):
         for j, prof in enumerate(traj.profiles[0]):
             if prof.brake.duration > 0 or prof.accel.duration > 0:
-                raise BaselineError("ruckig returned a brake/accel pre-profile from rest")
+                raise BaselineError(f"ruckig needs a brake pre-profile on segment {i} (a "
+                                    "via-point state beyond what the limits allow)")
             ends[i, j] = np.concatenate([[0.0], np.cumsum(prof.t)])
             p0[i, j], v0[i, j], a0[i, j], jerk[i, j] = prof.p, prof.v, prof.a, prof.j
             if abs(ends[i, j, -1] - durations[i]) > 1e-9 * max(durations[i], 1):
@@ -439,7 +673,7 @@ def ruckig_baseline(case, rate: float = DEFAULT_RATE, tolerance: float = 1e-6) -
         "sample_rate": rate,
     }
     return BaselineSummary(
-        method="Ruckig 0.19.4 community, stop at every via point, time synchronization",
+        method=method,
         total_time=total,
         max_velocity=max_vel,
         max_acceleration=max_acc,

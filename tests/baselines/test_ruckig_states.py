@@ -1,0 +1,99 @@
+"""Ruckig through the via points with nonzero via-point states (issue 11): the plan's states,
+the same scaled by the best single factor, and every state optimized for the shortest time."""
+
+import numpy as np
+import pytest
+
+from jerklib.baselines.external import (
+    ruckig_baseline,
+    ruckig_optimized_states,
+    ruckig_scaled_states,
+    ruckig_via_states,
+    via_point_states,
+)
+from jerklib.errors import BaselineError
+from jerklib.planning import plan_slsqp
+
+pytest.importorskip("ruckig")
+
+
+@pytest.fixture(scope="module")
+def plan_h(case):
+    return plan_slsqp(case).evaluation.intervals
+
+
+@pytest.fixture(scope="module")
+def variants(case, plan_h):
+    via = ruckig_via_states(case, plan_h)
+    scaled = ruckig_scaled_states(case, plan_h)
+    c = scaled.details["state_scale"]
+    V, A = via_point_states(case, plan_h)
+    V[1:-1] *= c
+    A[1:-1] *= c
+    optimized = ruckig_optimized_states(case, [(V, A), via_point_states(case, plan_h)])
+    return {"stops": ruckig_baseline(case), "via": via, "scaled": scaled,
+            "optimized": optimized}
+
+
+def _at_via_points(summary):
+    starts = np.array(summary.details["segment_starts"])
+    idx = np.searchsorted(summary.motion.t, starts)
+    np.testing.assert_allclose(summary.motion.t[idx], starts, atol=1e-12)
+    return idx
+
+
+def test_passes_every_via_point_with_the_stated_states(case, plan_h, variants):
+    for key, c in (("via", 1.0), ("scaled", variants["scaled"].details["state_scale"])):
+        s = variants[key]
+        V, A = via_point_states(case, plan_h)
+        V[1:-1] *= c
+        A[1:-1] *= c
+        idx = _at_via_points(s)
+        np.testing.assert_allclose(s.motion.q[idx], case.via_points, atol=1e-8)
+        np.testing.assert_allclose(s.motion.dq[idx], V, atol=1e-8)
+        np.testing.assert_allclose(s.motion.ddq[idx], A, atol=1e-8)
+    o = variants["optimized"]
+    idx = _at_via_points(o)
+    np.testing.assert_allclose(o.motion.q[idx], case.via_points, atol=1e-8)
+    np.testing.assert_allclose(o.motion.dq[idx], o.details["via_velocities"], atol=1e-8)
+    np.testing.assert_allclose(o.motion.ddq[idx], o.details["via_accelerations"], atol=1e-8)
+
+
+def test_every_variant_holds_every_limit_on_a_dense_sample(case, variants):
+    for key, s in variants.items():
+        assert s.feasible, key
+        m = s.motion
+        for x, lim in ((m.dq, case.limits.velocity), (m.ddq, case.limits.acceleration),
+                       (m.dddq, case.limits.jerk)):
+            assert np.all(np.abs(x) <= lim * (1 + 1e-6)), key
+        fd = np.diff(m.ddq, axis=0) / np.diff(m.t)[:, None]
+        assert np.all(np.abs(fd) <= case.limits.jerk * (1 + 1e-6)), key
+
+
+def test_faster_in_order_and_exact_jerk_integrals(variants):
+    T = {k: v.total_time for k, v in variants.items()}
+    assert T["optimized"] <= T["scaled"] <= T["via"] < T["stops"], T
+    assert T["optimized"] < 11.1  # the issue's independent check: about 10.98 s
+    for key, s in variants.items():
+        m = s.motion
+        sampled = np.sum(m.dddq[:-1] ** 2 * np.diff(m.t)[:, None]) / s.total_time
+        assert sampled == pytest.approx(s.mean_jerk_squared, rel=2e-2), key
+
+
+def test_scale_zero_is_the_stopping_motion(case, plan_h, variants):
+    assert ruckig_via_states(case, plan_h, 0.0).total_time == pytest.approx(
+        variants["stops"].total_time, rel=1e-12)
+
+
+def test_unreachable_states_are_a_baseline_error(case, plan_h):
+    with pytest.raises(BaselineError, match="segment"):
+        ruckig_via_states(case, plan_h, 5.0)
+
+
+def test_search_budget_is_reported(case, plan_h):
+    start = via_point_states(case, plan_h)
+    short = ruckig_optimized_states(case, [start], max_calls=300)
+    full = ruckig_optimized_states(case, [start])
+    assert not short.details["converged"] and full.details["converged"]
+    assert short.details["ruckig_calls"] <= 300 + 2 * case.n_joints * 2
+    assert full.total_time <= short.total_time <= short.details["start_durations"][0]
