@@ -95,5 +95,6 @@ def test_search_budget_is_reported(case, plan_h):
     short = ruckig_optimized_states(case, [start], max_calls=300)
     full = ruckig_optimized_states(case, [start])
     assert not short.details["converged"] and full.details["converged"]
-    assert short.details["ruckig_calls"] <= 300 + 2 * case.n_joints * 2
+    sweep = 4 * (case.n_intervals - 1) * 2 * case.n_joints  # the budget is read per sweep
+    assert short.details["ruckig_calls"] <= 300 + sweep + case.n_intervals
     assert full.total_time <= short.total_time <= short.details["start_durations"][0]
