@@ -303,6 +303,8 @@ def worker_pool(max_workers: int) -> ProcessPoolExecutor:
 
 
 def _local(todo: list[Task], jobs: int) -> Iterator[tuple[Task, BlockResult]]:
+    if not todo:  # everything was stored
+        return
     if jobs == 1 or len(todo) == 1:
         for t in todo:
             yield t, run_block(t)
@@ -321,6 +323,8 @@ def _local(todo: list[Task], jobs: int) -> Iterator[tuple[Task, BlockResult]]:
 def _dask(todo: list[Task], client: Any) -> Iterator[tuple[Task, BlockResult]]:
     from distributed import as_completed as dask_completed
 
+    if not todo:
+        return
     futures = [client.submit(run_block, t, pure=False) for t in todo]
     owner = {f.key: t for f, t in zip(futures, todo, strict=True)}
     try:

@@ -54,6 +54,10 @@ def test_rerun_reuses_the_stored_tasks(tmp_path, monkeypatch, capsys):
     a, b = read(tmp_path / "a"), read(tmp_path / "b")
     assert a["records"] == b["records"]  # wall times too: they are stored with the tasks
     assert b["meta"]["tasks_stored"] == b["meta"]["tasks"] == 12
+    # the same with a process pool (nothing left to give it)
+    pooled = [a for a in args if a not in ("--jobs", "1")]
+    assert main([*pooled, "--jobs", "2", "--out", str(tmp_path / "b2")]) == 0
+    assert read(tmp_path / "b2")["records"] == a["records"]
     # an interrupted run keeps what it finished: drop half the files, only those are redone
     for p in stored[::2]:
         p.unlink()
