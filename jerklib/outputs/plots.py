@@ -12,6 +12,7 @@ plain stride would miss.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -37,6 +38,9 @@ __all__ = [
 ]
 
 MAX_POINTS = 600  # per trace
+PANEL_POINTS = 320
+"""Samples per curve in a plan's joint panels (notebook 05, the report): a panel is about 300
+px wide, so more points than this draw nothing new and only slow the redraw."""
 KIND_INDEX = {"angle": 0, "velocity": 1, "acceleration": 2, "jerk": 3}
 KIND_UNITS = {"angle": "deg", "velocity": "deg/s", "acceleration": "deg/s²", "jerk": "deg/s³"}
 KIND_LABELS = {"angle": "Joint angle", "velocity": "Joint velocity",
@@ -119,13 +123,29 @@ def _grid(n: int) -> tuple[int, int]:
     return math.ceil(n / cols), cols
 
 
+@functools.lru_cache(maxsize=1)
+def _template_json() -> dict:
+    """``TEMPLATE`` as a plain dict, expanded once (figures built without validation)."""
+    import plotly.io as pio
+
+    return pio.templates[TEMPLATE].to_plotly_json()
+
+
+def _domains(n: int, spacing: float) -> list[tuple[float, float]]:
+    """``n`` equal intervals of [0, 1] with ``spacing`` between them, first to last."""
+    size = (1.0 - (n - 1) * spacing) / n
+    return [(k * (size + spacing), k * (size + spacing) + size) for k in range(n)]
+
+
 def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | None = None,
                             hidden=(), colors: dict | None = None,
                             via: dict | None = None) -> go.Figure:
     """One subplot per joint of the angle, velocity, acceleration or jerk of several motions.
 
     The equivalent of the paper's Figures 5-8 (30 s, unoptimized) and 9-12 (optimized) with
-    the motions overlaid.
+    the motions overlaid. The figure is built as plain data (no per-property validation, so a
+    plan's four figures take milliseconds, not a second: notebook 05 redraws them per slider
+    move).
 
     Parameters
     ----------
@@ -168,79 +188,83 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
     unit = KIND_UNITS[kind]
     height = 260 * rows + 150
     lo, hi = np.full(N, np.inf), np.full(N, -np.inf)
-    traces, shapes = [], []
+    traces = []
     for k, (name, (t, values)) in enumerate(motions.items()):
         t = np.asarray(t, dtype=float)
         values = np.asarray(values, dtype=float)
         if t.shape != (values.shape[0],):
             raise ValueError(f"motion {name!r}: t has shape {t.shape} but values {values.shape}")
         color = (colors or {}).get(name, COLORS[k % len(COLORS)])
+        visible = "legendonly" if name in hidden else True
         if name not in hidden:
             lo, hi = np.minimum(lo, values.min(axis=0)), np.maximum(hi, values.max(axis=0))
         for j in range(N):
             tt, yy = (a.astype(np.float32) for a in decimate(t, values[:, j]))
-            traces.append(go.Scatter(
-                x=tt, y=yy, mode="lines", name=name, legendgroup=name, showlegend=j == 0,
-                line=dict(color=color, width=1.8), xaxis=_axis("x", j), yaxis=_axis("y", j),
-                visible="legendonly" if name in hidden else True,
+            traces.append(dict(
+                type="scatter", x=tt, y=yy, mode="lines", name=name, legendgroup=name,
+                showlegend=j == 0, line=dict(color=color, width=1.8), xaxis=_axis("x", j),
+                yaxis=_axis("y", j), visible=visible,
                 hovertemplate=f"{name}<br>t = %{{x:.3f}} s<br>%{{y:.4g}} {unit}<extra></extra>",
             ))
         if via and name in via:
             vt, vq = (np.asarray(a, dtype=float) for a in via[name])
             for j in range(N):
-                traces.append(go.Scatter(
-                    x=vt, y=vq[:, j], mode="markers", name=f"{name}: via points",
-                    legendgroup=name, showlegend=False, xaxis=_axis("x", j), yaxis=_axis("y", j),
-                    visible="legendonly" if name in hidden else True,
+                traces.append(dict(
+                    type="scatter", x=vt, y=vq[:, j], mode="markers",
+                    name=f"{name}: via points", legendgroup=name, showlegend=False,
+                    xaxis=_axis("x", j), yaxis=_axis("y", j), visible=visible,
                     marker=dict(color=color, size=7, symbol="circle",
                                 line=dict(width=1.2, color="white")),
                     hovertemplate=(f"{name}: via point<br>t = %{{x:.3f}} s<br>%{{y:.4g}} {unit}"
                                    "<extra></extra>"),
                 ))
-    subtitles = []
-    show_limit = np.zeros(N, dtype=bool)
-    for j in range(N):
-        text = f"joint {j + 1}"
-        if limits is not None and np.isfinite(hi[j]):
-            peak = max(abs(lo[j]), abs(hi[j])) / limits[j]
-            show_limit[j] = peak >= SHOW_LIMIT_FROM
-            text += f" · peak {100 * peak:.0f} % of ±{limits[j]:g}"
-        subtitles.append(text)
-    fig = make_subplots(rows=rows, cols=cols, subplot_titles=subtitles, horizontal_spacing=0.07,
-                        vertical_spacing=min(0.14, 70 / height))  # ~70 px between rows
-    for j in range(N):
-        r, c = j // cols + 1, j % cols + 1
-        y_range = None
-        if np.isfinite(hi[j]):
-            a, b = lo[j], hi[j]
-            if show_limit[j]:
-                a, b = min(a, -limits[j]), max(b, limits[j])
-            pad = 0.08 * (b - a) if b > a else max(1.0, abs(a)) * 0.1
-            y_range = [float(a - pad), float(b + pad)]
-        if limits is not None:  # shapes built directly: add_hline is slow on many subplots
-            shapes += [dict(type="line", xref=f"{_axis('x', j)} domain", x0=0, x1=1,
-                            yref=_axis("y", j), y0=s * limits[j], y1=s * limits[j],
-                            line=dict(color=LIMIT_COLOR, dash="dash", width=1.2))
-                       for s in (1, -1)]
-        fig.update_yaxes(title_text=f"{kind} ({unit})", row=r, col=c, title_standoff=2,
-                         range=y_range)
-        fig.update_xaxes(title_text="t (s)" if j + cols >= N else None, row=r, col=c)
     if limits is not None:  # one legend entry for the limit lines
-        traces.append(go.Scatter(x=[None], y=[None], mode="lines", name="± limit (Table 9)",
-                                 line=dict(color=LIMIT_COLOR, dash="dash", width=1.2)))
+        traces.append(dict(type="scatter", x=[None], y=[None], mode="lines",
+                           name="± limit (Table 9)",
+                           line=dict(color=LIMIT_COLOR, dash="dash", width=1.2)))
     if via:
-        traces.append(go.Scatter(x=[None], y=[None], mode="markers", name="via points",
-                                 marker=dict(color="#555555", size=7,
-                                             line=dict(width=1.2, color="white"))))
-    fig.add_traces(traces)
-    fig.update_annotations(font_size=12)
-    fig.update_layout(
-        shapes=shapes, title=_title(title or f"{KIND_LABELS[kind]} ({unit})"),
-        template=TEMPLATE, height=height, margin=dict(l=60, r=40, t=80, b=90), modebar=MODEBAR,
+        traces.append(dict(type="scatter", x=[None], y=[None], mode="markers", name="via points",
+                           marker=dict(color="#555555", size=7,
+                                       line=dict(width=1.2, color="white"))))
+    xd = _domains(cols, 0.07)
+    yd = _domains(rows, min(0.14, 70 / height))[::-1]  # ~70 px between rows; row 1 on top
+    layout = dict(
+        template=_template_json(), title=_title(title or f"{KIND_LABELS[kind]} ({unit})"),
+        height=height, margin=dict(l=60, r=40, t=80, b=90), modebar=MODEBAR,
         legend=dict(orientation="h", yref="container", y=0.0, yanchor="bottom", x=0.0,
                     xanchor="left"),
+        shapes=[], annotations=[],
     )
-    return fig
+    for j in range(N):
+        r, c = divmod(j, cols)
+        x_ax, y_ax = _axis("x", j), _axis("y", j)
+        text = f"joint {j + 1}"
+        y_range, show_limit = None, False
+        if np.isfinite(hi[j]):
+            a, b = lo[j], hi[j]
+            if limits is not None:
+                peak = max(abs(a), abs(b)) / limits[j]
+                text += f" · peak {100 * peak:.0f} % of ±{limits[j]:g}"
+                show_limit = peak >= SHOW_LIMIT_FROM
+                if show_limit:
+                    a, b = min(a, -limits[j]), max(b, limits[j])
+            pad = 0.08 * (b - a) if b > a else max(1.0, abs(a)) * 0.1
+            y_range = [float(a - pad), float(b + pad)]
+        layout[f"xaxis{'' if j == 0 else j + 1}"] = dict(
+            domain=list(xd[c]), anchor=y_ax,
+            title=dict(text="t (s)") if j + cols >= N else None)
+        layout[f"yaxis{'' if j == 0 else j + 1}"] = dict(
+            domain=list(yd[r]), anchor=x_ax, range=y_range,
+            title=dict(text=f"{kind} ({unit})", standoff=2))
+        layout["annotations"].append(dict(
+            text=text, x=(xd[c][0] + xd[c][1]) / 2, y=yd[r][1], xref="paper", yref="paper",
+            xanchor="center", yanchor="bottom", showarrow=False, font=dict(size=12)))
+        if limits is not None:
+            layout["shapes"] += [dict(type="line", xref=f"{x_ax} domain", x0=0, x1=1, yref=y_ax,
+                                      y0=s * limits[j], y1=s * limits[j],
+                                      line=dict(color=LIMIT_COLOR, dash="dash", width=1.2))
+                                 for s in (1, -1)]
+    return go.Figure(data=traces, layout=layout, _validate=False)
 
 
 def tool_path_figure(robot: Robot, q_by_name: dict, via_points=None,
@@ -266,7 +290,7 @@ def tool_path_figure(robot: Robot, q_by_name: dict, via_points=None,
     """
     if not q_by_name:
         raise ValueError("q_by_name is empty")
-    fig = go.Figure()
+    traces = []
     for k, (name, q) in enumerate(q_by_name.items()):
         q = np.asarray(q, dtype=float)
         if q.ndim != 2 or q.shape[1] != robot.n_joints:
@@ -275,33 +299,35 @@ def tool_path_figure(robot: Robot, q_by_name: dict, via_points=None,
         idx = np.unique(np.r_[np.arange(0, q.shape[0], step), q.shape[0] - 1])
         p = tool_pose(robot, q[idx])[:, :3, 3]
         color = (colors or {}).get(name, COLORS[k % len(COLORS)])
-        fig.add_trace(go.Scatter3d(x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="lines", name=name,
-                                   line=dict(color=color, width=6)))
+        traces.append(dict(type="scatter3d", x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="lines",
+                           name=name, line=dict(color=color, width=6)))
     first = np.asarray(next(iter(q_by_name.values())), dtype=float)
     for label, q, color in (("arm at start", first[0], "#555555"),
                             ("arm at end", first[-1], "#b0b0b0")):
         p = joint_positions(robot, q)
-        fig.add_trace(go.Scatter3d(x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="lines+markers",
-                                   name=label, line=dict(color=color, width=4),
-                                   marker=dict(size=2.5, color=color)))
+        traces.append(dict(type="scatter3d", x=p[:, 0], y=p[:, 1], z=p[:, 2],
+                           mode="lines+markers", name=label, line=dict(color=color, width=4),
+                           marker=dict(size=2.5, color=color)))
     if via_points is not None:
         vp = np.asarray(via_points, dtype=float)
         p = tool_pose(robot, vp)[:, :3, 3]
-        fig.add_trace(go.Scatter3d(x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="markers+text",
-                                   name="via points", text=[f"P{i}" for i in range(len(p))],
-                                   textposition="middle right", textfont=dict(size=13),
-                                   marker=dict(size=5, color="black", symbol="diamond")))
-    fig.update_layout(
-        title=_title(title or "Tool path in Cartesian space (mm)"), template=TEMPLATE,
+        traces.append(dict(type="scatter3d", x=p[:, 0], y=p[:, 1], z=p[:, 2],
+                           mode="markers+text", name="via points",
+                           text=[f"P{i}" for i in range(len(p))], textposition="middle right",
+                           textfont=dict(size=13),
+                           marker=dict(size=5, color="black", symbol="diamond")))
+    layout = dict(  # plain data, not validated: notebook 05 rebuilds it per slider move
+        title=_title(title or "Tool path in Cartesian space (mm)"), template=_template_json(),
         height=680, modebar=MODEBAR,
-        scene=dict(xaxis_title="x (mm)", yaxis_title="y (mm)", zaxis_title="z (mm)",
+        scene=dict(xaxis=dict(title=dict(text="x (mm)")), yaxis=dict(title=dict(text="y (mm)")),
+                   zaxis=dict(title=dict(text="z (mm)")),
                    aspectmode="data", domain=dict(x=[0, 1], y=[0.09, 0.94]),
                    camera=dict(eye=dict(x=1.75, y=1.75, z=0.95))),
         legend=dict(orientation="h", yref="container", y=0.01, yanchor="bottom", x=0.01,
                     xanchor="left"),
         margin=dict(l=10, r=40, t=50, b=10),
     )
-    return fig
+    return go.Figure(data=traces, layout=layout, _validate=False)
 
 
 def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
@@ -534,7 +560,8 @@ def plan_figures(case, result, before=None) -> dict[str, go.Figure]:
     evaluations = {"optimized": result.evaluation}
     if before is not None:
         evaluations = {"unoptimized": before, **evaluations}
-    samples = {names[k]: motion_samples(ev.trajectory) for k, ev in evaluations.items()}
+    samples = {names[k]: motion_samples(ev.trajectory, PANEL_POINTS)
+               for k, ev in evaluations.items()}
     colors = {names[k]: METHODS[k].color for k in evaluations}
     knots = {names[k]: np.r_[0.0, np.cumsum(ev.intervals)] for k, ev in evaluations.items()}
     limits = case.limits.as_dict()
@@ -754,6 +781,6 @@ def population_figure(function, population, best_x=None, title: str | None = Non
     return fig
 
 
-__all__ += ["MODEBAR", "PLAN_FIGURE_TITLES", "basis_figure", "crossover_figure",
+__all__ += ["MODEBAR", "PANEL_POINTS", "PLAN_FIGURE_TITLES", "basis_figure", "crossover_figure",
             "elastic_sweep_figure", "inertia_figure", "plan_figures", "plan_labels",
             "population_figure", "threshold_figure"]

@@ -1,8 +1,8 @@
 """Rerun logging of sampled joint motions, the arm in 3D and optimizer convergence.
 
-``record(path, ...)`` writes one ``.rrd`` file (Rerun SDK 0.41); ``viewer(...)`` logs the same
-content into memory and returns Rerun's notebook viewer (``rerun-notebook``), which a marimo or
-Jupyter cell shows inline. ``record_plan`` and ``plan_viewer`` do that for a plan (the
+``record(path, ...)`` writes one ``.rrd`` file (Rerun SDK 0.41); ``show(viewer(), ...)`` logs
+the same content into memory and sends it to Rerun's notebook viewer (``rerun-notebook``), which
+a marimo or Jupyter cell shows inline. ``record_plan`` and ``show_plan`` do that for a plan (the
 unoptimized, optimized and TOPP-RA motions). The content, for every motion ``name``:
 
 - ``/{name}/joints/q{j}/{kind}``: joint j's angle, velocity, acceleration and jerk
@@ -54,7 +54,7 @@ from jerklib.motion import Motion
 from jerklib.outputs.style import METHODS
 from jerklib.validation import finite_array
 
-__all__ = ["KINDS", "Motion", "plan_motions", "plan_viewer", "record", "record_plan",
+__all__ = ["KINDS", "Motion", "plan_motions", "record", "record_plan", "show", "show_plan",
            "viewer"]
 
 # Motion field -> entity name.
@@ -438,7 +438,42 @@ does not say (``RERUN_NOTEBOOK_ASSET``): from a small server on this machine, st
 first viewer, so it works offline (rerun-notebook's own default is app.rerun.io)."""
 
 
-def viewer(
+def viewer(height: int = 640):
+    """An empty inline Rerun viewer for a notebook (rerun-notebook's anywidget).
+
+    Show it as a cell's output, then send recordings to it from other cells with ``show`` or
+    ``show_plan``: the viewer loads once and each new recording becomes the active one.
+
+    Parameters
+    ----------
+    height : int
+        The viewer's height in px; its width follows the cell's.
+
+    Returns
+    -------
+    rerun.notebook.Viewer
+        Its assets are served from this machine (``VIEWER_ASSETS``) unless
+        ``RERUN_NOTEBOOK_ASSET`` says otherwise.
+
+    Raises
+    ------
+    JerklibError
+        Naming the package when rerun-notebook is not installed.
+    """
+    from jerklib.errors import JerklibError
+
+    os.environ.setdefault("RERUN_NOTEBOOK_ASSET", VIEWER_ASSETS)  # read on rerun_notebook import
+    try:
+        import rerun.notebook
+        import rerun_notebook  # noqa: F401 - the widget itself
+    except ImportError as exc:
+        raise JerklibError(f"the inline viewer needs rerun-notebook ({exc}); "
+                           "pip install 'rerun-notebook==0.41.*'") from None
+    return rerun.notebook.Viewer(width="auto", height=int(height), use_global_recording=False)
+
+
+def show(
+    shown,
     motions: Mapping[str, Motion | Mapping],
     robot: Robot | None = None,
     limits: Mapping[str, np.ndarray] | None = None,
@@ -446,51 +481,42 @@ def viewer(
     application_id: str = "jerklib",
     *,
     max_arm_frames: int = 200,
-    recording_id: str | None = None,
     colors: Mapping[str, tuple[int, int, int]] | None = None,
-    height: int = 640,
-):
-    """The content of ``record`` in Rerun's notebook viewer, logged into memory (no file).
+) -> str:
+    """Send the content of ``record`` to an inline viewer (``viewer``), logged into memory.
 
-    Parameters are those of ``record`` (without ``path``; keep ``recording_id`` random: two
-    viewers of one process showing recordings of the same id mix their data), and
-
-    height : int
-        The viewer's height in px; its width follows the cell's.
+    Parameters
+    ----------
+    shown : rerun.notebook.Viewer
+    motions, robot, limits, convergence, application_id, max_arm_frames, colors
+        As in ``record``.
 
     Returns
     -------
-    rerun.notebook.Viewer
-        A marimo cell that ends with it shows the viewer (rerun-notebook's anywidget); the
-        logged data reaches it when the cell finishes. The assets are served from this machine
-        (``VIEWER_ASSETS``) unless ``RERUN_NOTEBOOK_ASSET`` says otherwise.
+    str
+        The new recording's id (random: two recordings of one id in a viewer mix their data);
+        the viewer switches to it.
 
     Raises
     ------
     InputError
-        On inconsistent input; a ``JerklibError`` naming the package when rerun-notebook is
-        not installed.
+        On inconsistent input (before anything is sent).
     """
-    from jerklib.errors import JerklibError
+    import uuid
+
+    import rerun as rr
+    import rerun.blueprint as rrb
 
     checked, n, lims, curves = _check(motions, robot, limits, convergence, max_arm_frames)
-    os.environ.setdefault("RERUN_NOTEBOOK_ASSET", VIEWER_ASSETS)  # read on rerun_notebook import
-    try:
-        import rerun as rr
-        import rerun.blueprint as rrb
-        import rerun.notebook  # noqa: F401 - rr.notebook.Viewer
-        import rerun_notebook  # noqa: F401 - the widget itself
-    except ImportError as exc:
-        raise JerklibError(f"the inline viewer needs rerun-notebook ({exc}); "
-                           "pip install 'rerun-notebook==0.41.*'") from None
+    recording_id = uuid.uuid4().hex
     rec = rr.RecordingStream(application_id, recording_id=recording_id)
     memory = rec.memory_recording()
     rec.send_blueprint(_blueprint(rrb, checked, lims, robot, list(curves), colors))
     _log(rr, rec, checked, n, robot, lims, curves, colors, max_arm_frames)
-    shown = rr.notebook.Viewer(width="auto", height=height, use_global_recording=False)
-    # one message with the whole recording: the widget queues it until its frontend is ready
+    # one message with the whole recording; the widget queues it until its frontend is ready
     shown._viewer.send_rrd(memory.drain_as_bytes())
-    return shown
+    shown.set_active_recording(recording_id=recording_id)
+    return recording_id
 
 
 def plan_motions(case, result, before=None, baselines=None, rate: float = 100.0) -> dict:
@@ -527,14 +553,16 @@ def record_plan(path, case, result, before=None, baselines=None, rate: float = 1
                   recording_id="jerklib-plan")
 
 
-def plan_viewer(case, result, before=None, baselines=None, rate: float = 50.0,
-                height: int = 640):
-    """``record_plan``'s content in the inline viewer (memory only): what notebook 05 shows.
+def show_plan(shown, case, result, before=None, baselines=None, rate: float = 25.0,
+              max_arm_frames: int = 100) -> str:
+    """Send ``record_plan``'s content to an inline viewer (memory only): what notebook 05 shows
+    after each plan. Parameters are those of ``record_plan`` (without ``path``) after the
+    viewer, and ``record``'s ``max_arm_frames``; returns the new recording's id.
 
-    Parameters are those of ``record_plan`` (without ``path``) and ``viewer``'s ``height``;
-    returns a ``rerun.notebook.Viewer``.
-    """
-    return viewer(plan_motions(case, result, before, baselines, rate), robot=case.robot,
-                  limits=case.limits.as_dict(),
-                  convergence=None if result.optimizer is None else result.optimizer.history,
-                  height=height)
+    The defaults are lighter than the file's (25 Hz, 100 arm poses: about 1 MB) because the
+    viewer ingests a new recording on the browser's main thread with every slider move, while
+    the notebook's figures redraw."""
+    return show(shown, plan_motions(case, result, before, baselines, rate), robot=case.robot,
+                limits=case.limits.as_dict(),
+                convergence=None if result.optimizer is None else result.optimizer.history,
+                max_arm_frames=max_arm_frames)
