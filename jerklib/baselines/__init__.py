@@ -1,12 +1,13 @@
 """Baselines that a plan is compared with, and ``run_baselines``, which computes all of them.
 
 - ``spline_family``: the exact optimum of Eq. (1), the minimum time and the Pareto front inside
-  the quintic B-spline family (SLSQP on the exact maxima).
-- ``external``: TOPP-RA (velocity and acceleration limits along the spline's path) and Ruckig
-  (jerk-limited): stopping at every via point (``ruckig``), through the via points with the
-  plan's via-point states (``ruckig_via_states``), with those scaled by the factor that gives
-  the shortest duration (``ruckig_via_states_scaled``), and with every via-point state
-  optimized for the shortest duration (``ruckig_optimized_states``).
+  the quintic B-spline family (SLSQP with exact gradients on the exact maxima).
+- ``external``: TOPP-RA (velocity and acceleration limits along the plan's own path, and the
+  unoptimized one) and Ruckig (jerk-limited): stopping at every via point (``ruckig``),
+  through the via points with the plan's via-point states (``ruckig_via_states``), with those
+  scaled by the factor that gives the shortest duration (``ruckig_via_states_scaled``), and
+  with every via-point state optimized for the shortest duration
+  (``ruckig_optimized_states``).
 - ``summary``: the one result type they all return.
 
 A baseline that fails does not stop the others or the plan: ``run_baselines`` records a
@@ -29,8 +30,9 @@ from jerklib.planning import PlanResult
 
 __all__ = ["BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront", "run_baselines"]
 
-ORDER = ("reference_optimum", "min_time", "toppra", "ruckig", "ruckig_via_states",
-         "ruckig_via_states_scaled", "ruckig_optimized_states", "paper_table10")
+ORDER = ("reference_optimum", "min_time", "toppra", "toppra_unoptimized_path", "ruckig",
+         "ruckig_via_states", "ruckig_via_states_scaled", "ruckig_optimized_states",
+         "paper_table10")
 """Keys of ``Baselines.entries`` (and of ``baselines.json``), in this order when present."""
 
 
@@ -85,8 +87,10 @@ def _attempt(method: str, compute: Callable):
 def run_baselines(case: Case, result: PlanResult) -> Baselines:
     """Compute every baseline for ``result`` (a plan of ``case``), each isolated from the others.
 
-    TOPP-RA needs the case's ``reference_intervals`` (its path); the paper's Table 10 is
-    evaluated only on the paper's own case.
+    TOPP-RA retimes the plan's own geometric path (``toppra``: the spline at the plan's
+    intervals, the path the plan executes) and, labelled, the unoptimized one when the case has
+    ``reference_intervals`` (``toppra_unoptimized_path``); the paper's Table 10 is evaluated
+    only on the paper's own case.
     """
     from jerklib import paper
     from jerklib.baselines.external import (
@@ -125,8 +129,12 @@ def run_baselines(case: Case, result: PlanResult) -> Baselines:
 
     entries["reference_optimum"] = _attempt(METHODS["reference_optimum"], reference)
     entries["min_time"] = _attempt(METHODS["min_time"], lambda: min_time(case, weights))
+    plan_h = result.evaluation.intervals
+    entries["toppra"] = _attempt("TOPP-RA on the plan's path",
+                                 lambda: toppra_baseline(case, plan_h))
     if case.reference_intervals is not None:
-        entries["toppra"] = _attempt("TOPP-RA", lambda: toppra_baseline(case))
+        entries["toppra_unoptimized_path"] = _attempt(
+            "TOPP-RA on the unoptimized path", lambda: toppra_baseline(case))
     entries["ruckig"] = _attempt("Ruckig", lambda: ruckig_baseline(case))
     h = result.evaluation.intervals
     entries["ruckig_via_states"] = _attempt(

@@ -77,7 +77,7 @@ def test_failing_baseline_still_leaves_a_complete_plan(tmp_path, monkeypatch, ca
     import jerklib.baselines.external as external
     from jerklib.errors import BaselineError
 
-    def broken(case, **kwargs):
+    def broken(case, *args, **kwargs):
         raise BaselineError("toppra could not parametrize the path (test)")
 
     monkeypatch.setattr(external, "toppra_baseline", broken)
@@ -86,12 +86,15 @@ def test_failing_baseline_still_leaves_a_complete_plan(tmp_path, monkeypatch, ca
     for name in FILES:
         assert (out / name).is_file() and (out / name).stat().st_size > 0, name
     b = json.loads((out / "baselines.json").read_text())
-    assert b["toppra"] == {"method": "TOPP-RA",
-                           "error": "BaselineError: toppra could not parametrize the path (test)"}
+    error = "BaselineError: toppra could not parametrize the path (test)"
+    assert b["toppra"] == {"method": "TOPP-RA on the plan's path", "error": error}
+    assert b["toppra_unoptimized_path"] == {"method": "TOPP-RA on the unoptimized path",
+                                            "error": error}
     assert b["ruckig"]["feasible"] and b["reference_optimum"]["gap_percent"] >= -1e-6
     assert "could not parametrize" in (out / "report.html").read_text()
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "baseline toppra failed" in err[0]
+    assert len(err) == 2 and "baseline toppra failed" in err[0]
+    assert "baseline toppra_unoptimized_path failed" in err[1]
 
 
 def test_example_paper_equals_the_data_file(tmp_path):
