@@ -54,6 +54,9 @@ def test_exports_to_html(notebook: Path):
     )
     _check(proc, f"marimo export html {notebook.name}")
     assert out.exists() and out.stat().st_size > 10_000, f"{out} missing or empty"
+    if notebook.stem == "05_case_study":  # no viewer can run in a static page: it says so
+        assert "cannot run the Rerun viewer. Run the notebook to see it here: \\u003Ccode" in \
+            out.read_text(encoding="utf-8")
 
 
 def _app(name: str):
