@@ -219,8 +219,9 @@ def _(mo, optimum, optimum_terms, raw_eval, raw_terms, raw_x, run, weights):
 @app.cell
 def _(optimum_eval, plots, raw_eval):
     plots.utilization_figure(
-        {"exact optimum": optimum_eval.utilization, "IWOA-PSO raw best": raw_eval.utilization},
-        title="Utilisation of the limits: exact maximum / limit per joint")
+        {"reference_optimum": optimum_eval.utilization, "optimized": raw_eval.utilization},
+        title="Utilisation of the limits: exact maximum / limit per joint",
+        labels={"reference_optimum": "exact optimum", "optimized": "IWOA-PSO raw best"})
     return
 
 

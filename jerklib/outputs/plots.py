@@ -444,15 +444,19 @@ def convergence_figure(histories: dict, reference: float | None = None,
     return fig
 
 
-def utilization_figure(utilization_by_name: dict, title: str | None = None) -> go.Figure:
+def utilization_figure(utilization_by_name: dict, title: str | None = None,
+                       labels: dict | None = None) -> go.Figure:
     """Maximum over limit per joint, one subplot per kind, grouped bars per timing.
 
     Parameters
     ----------
     utilization_by_name : dict of str to dict
         ``{name: {"velocity": (N,), "acceleration": (N,), "jerk": (N,)}}``, ratios (1 = at the
-        limit), as ``Evaluation.utilization``.
+        limit), as ``Evaluation.utilization``. A key of ``jerklib.outputs.style.METHODS``
+        (``optimized``, ``reference_optimum``, ...) gives the method's colour and label.
     title : str, optional
+    labels : dict of str to str, optional
+        Legend names by key (default: the method's ``Style.label``, or the key).
 
     Returns
     -------
@@ -464,9 +468,11 @@ def utilization_figure(utilization_by_name: dict, title: str | None = None) -> g
     for k, (name, util) in enumerate(utilization_by_name.items()):
         for c, kind in enumerate(kinds):
             u = 100 * np.asarray(util[kind], dtype=float)
-            fig.add_trace(go.Bar(x=[f"J{j + 1}" for j in range(u.size)], y=u, name=name,
+            label = (labels or {}).get(name, METHODS[name].label if name in METHODS else name)
+            color = METHODS[name].color if name in METHODS else COLORS[k % len(COLORS)]
+            fig.add_trace(go.Bar(x=[f"J{j + 1}" for j in range(u.size)], y=u, name=label,
                                  legendgroup=name, showlegend=c == 0,
-                                 marker_color=COLORS[k % len(COLORS)]), row=1, col=c + 1)
+                                 marker_color=color), row=1, col=c + 1)
     for c in range(3):
         fig.add_hline(y=100, row=1, col=c + 1, line=dict(color="black", dash="dash", width=1))
     fig.update_yaxes(title_text="max / limit (%)", row=1, col=1)
