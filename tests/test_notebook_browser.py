@@ -172,7 +172,7 @@ def _full_page(page, path: Path, width: int = 1280) -> None:
     grows to the content's height)."""
     height = int(page.evaluate(HEIGHT_JS) or 1400)
     page.resize(width, min(max(height, 800), 16000))
-    time.sleep(1.0)
+    time.sleep(0.6)
     page.screenshot(path)
 
 
@@ -222,7 +222,7 @@ def test_offline_bundle_over_http_draws_every_figure(notebook: Path, exported, b
         counts = page.wait_for(
             f"(() => {{ const c = {COUNT_JS}; return c.plots >= {want} && c.svg >= c.plots "
             "&& !c.fallback ? c : null; })()", timeout=60) or page.evaluate(COUNT_JS)
-        time.sleep(1.0)  # late console messages
+        time.sleep(0.5)  # late console messages
         counts = page.evaluate(COUNT_JS) or counts
         _full_page(page, ARTIFACTS / f"{notebook.stem}.png")
         if notebook.stem == "05_case_study":
@@ -296,9 +296,20 @@ def _not_blank(png: bytes) -> tuple[int, float]:
     return len(counts), 1 - counts[0][0] / (256 * 160)
 
 
+def _difference(a: bytes, b: bytes) -> float:
+    """The fraction of pixels that differ between two screenshots of one size."""
+    from PIL import Image, ImageChops
+
+    ia, ib = (Image.open(io.BytesIO(x)).convert("RGB") for x in (a, b))
+    if ia.size != ib.size:
+        return 1.0
+    diff = ImageChops.difference(ia, ib).convert("L").point(lambda v: 255 if v > 16 else 0)
+    return sum(diff.histogram()[255:]) / (ia.size[0] * ia.size[1])
+
+
 def test_05_inline_rerun_viewer_under_marimo_run(browser):
     """Notebook 05 under ``marimo run``: the Rerun viewer draws inside the page from assets
-    served on this machine, and switches to a new recording when a slider moves."""
+    served on this machine, and shows the new plan's recording when a slider moves."""
     port = _free_port()
     server = subprocess.Popen(
         [sys.executable, "-m", "marimo", "run", str(ROOT / "notebooks" / "05_case_study.py"),
@@ -328,9 +339,24 @@ def test_05_inline_rerun_viewer_under_marimo_run(browser):
             if spread[0] > 40 and spread[1] > 0.15 and page.evaluate(
                     "document.body.innerText.includes('Loading Rerun')") is False:
                 break
-        time.sleep(4)  # let the plots settle for the screenshot
+        time.sleep(2)  # let the plots settle for the screenshot
         shot = page.screenshot(ARTIFACTS / "05_rerun_viewer.png", clip=page.evaluate(CANVAS_JS))
         spread = _not_blank(shot)
+        # a new plan (K_T 0.7 -> 0.8) reaches the viewer: its picture changes
+        page.call("Page.bringToFront")
+        assert page.evaluate(FOCUS_SLIDER_JS)
+        for _ in range(2):
+            for kind in ("keyDown", "keyUp"):
+                page.call("Input.dispatchKeyEvent", {"type": kind, "key": "ArrowRight",
+                                                     "code": "ArrowRight",
+                                                     "windowsVirtualKeyCode": 39})
+        changed, deadline = 0.0, time.monotonic() + 40
+        while time.monotonic() < deadline and changed < 0.005:
+            time.sleep(2)
+            page.evaluate(SCROLL_TO_CANVAS_JS)
+            after = page.screenshot(ARTIFACTS / "05_rerun_viewer_next_plan.png",
+                                    clip=page.evaluate(CANVAS_JS))
+            changed = _difference(shot, after)
         remote = [u for u in page.requests() if not is_local(u)]
         errors = page.errors((*ALLOWED_OFFLINE_ERRORS, VIEWER_UPDATE_CHECK, "Failed to fetch"))
     finally:
@@ -342,6 +368,7 @@ def test_05_inline_rerun_viewer_under_marimo_run(browser):
         except subprocess.TimeoutExpired:
             server.kill()
     assert spread[0] > 40 and spread[1] > 0.15, f"the viewer's canvas looks blank: {spread}"
+    assert changed >= 0.005, f"the viewer did not change with a new plan ({changed:.4f})"
     unexpected = [u for u in remote if VIEWER_UPDATE_CHECK not in u
                   and not any(a in u for a in ALLOWED_OFFLINE_ERRORS)]
     assert not unexpected, f"requests left the machine: {unexpected}"
