@@ -116,13 +116,13 @@ def _(case, checks):
 @app.cell(hide_code=True)
 def _(jerk_after_check, mo, np, paper, result, total_check):
     _h = result.evaluation.intervals
-    _rows = [{"interval": f"t{i + 1}", "before (s)": float(paper.TABLE10_BEFORE[i]),
-              "paper after (s)": float(paper.TABLE10_AFTER[i]), "ours after (s)": round(float(_h[i]), 3)}
-             for i in range(_h.size)]
-    _rows.append({"interval": "total", "before (s)": float(paper.TABLE10_BEFORE.sum()),
-                  "paper after (s)": f"{total_check.values['printed_total']} printed "
-                                     f"({total_check.values['sum']:.2f} summed)",
-                  "ours after (s)": round(float(_h.sum()), 3)})
+    _rows = [{"interval": f"t{i + 1}", "before (s)": f"{paper.TABLE10_BEFORE[i]:.2f}",
+              "paper after, printed (s)": f"{paper.TABLE10_AFTER[i]:.2f}",
+              "ours after (s)": f"{_h[i]:.3f}"} for i in range(_h.size)]
+    _rows.append({"interval": "total", "before (s)": f"{paper.TABLE10_BEFORE.sum():.2f}",
+                  "paper after, printed (s)": f"{total_check.values['printed_total']:.2f} "
+                                              f"(the column sums to {total_check.values['sum']:.2f})",
+                  "ours after (s)": f"{_h.sum():.3f}"})
     _m = result.evaluation.metrics
     _w = result.weights
     _status = ("all limits met" if result.feasible else result.infeasibility_message())
