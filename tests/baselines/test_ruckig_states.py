@@ -98,3 +98,20 @@ def test_search_budget_is_reported(case, plan_h):
     sweep = 4 * (case.n_intervals - 1) * 2 * case.n_joints  # the budget is read per sweep
     assert short.details["ruckig_calls"] <= 300 + sweep + case.n_intervals
     assert full.total_time <= short.total_time <= short.details["start_durations"][0]
+
+
+def test_toppra_runs_on_the_executed_path(case):
+    """``run_baselines``' TOPP-RA retimes the plan's own spline (and, labelled, the 30 s one)."""
+    from jerklib.baselines import run_baselines
+    from jerklib.planning import plan
+
+    result = plan(case)
+    b = run_baselines(case, result)
+    executed, unoptimized = b.get("toppra"), b.get("toppra_unoptimized_path")
+    h = result.evaluation.intervals
+    assert executed.details["path"].endswith(str([float(x) for x in h]))
+    assert unoptimized.details["path"].endswith(str([float(x) for x in case.reference_intervals]))
+    q = executed.motion.q  # starts and ends on the via points, along the plan's geometry
+    np.testing.assert_allclose(q[0], case.via_points[0], atol=1e-9)
+    np.testing.assert_allclose(q[-1], case.via_points[-1], atol=1e-9)
+    assert executed.total_time < unoptimized.total_time  # the issue measured 8.59 s vs 9.88 s
