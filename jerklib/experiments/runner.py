@@ -325,6 +325,12 @@ def _dask(todo: list[Task], client: Any) -> Iterator[tuple[Task, BlockResult]]:
 
     if not todo:
         return
+    from jerklib.memory import keep_freed_memory
+
+    try:  # the allocator setting the CLI makes for itself, in every worker process
+        client.run(keep_freed_memory)
+    except Exception:  # noqa: BLE001 - a speed-up only; workers without it still compute
+        pass
     futures = [client.submit(run_block, t, pure=False) for t in todo]
     owner = {f.key: t for f, t in zip(futures, todo, strict=True)}
     try:
