@@ -501,9 +501,10 @@ class _Segments:
         return float(self.traj.duration)
 
 
-MAX_RUCKIG_CALLS = 200_000
+MAX_RUCKIG_CALLS = 50_000
 """``ruckig_optimized_states`` stops its search after this many Ruckig calls over all starts
-(about 4 s; the paper's case converges in under 20,000)."""
+(about 1 s; the paper's case converges in under 20,000, a 20-interval path needs more and is
+reported ``converged`` False)."""
 
 
 def ruckig_optimized_states(case, starts, rate: float = DEFAULT_RATE, tolerance: float = 1e-6,
