@@ -314,8 +314,10 @@ def _local(todo: list[Task], jobs: int) -> Iterator[tuple[Task, BlockResult]]:
         futures = {pool.submit(run_block, t): t for t in todo}
         for fut in as_completed(futures):
             yield futures[fut], fut.result()
-    except BaseException:
-        pool.shutdown(wait=True, cancel_futures=True)  # do not finish the queued tasks
+    except BaseException:  # interrupted: stop the running tasks too, not only the queued ones
+        for process in list((getattr(pool, "_processes", None) or {}).values()):
+            process.terminate()
+        pool.shutdown(wait=True, cancel_futures=True)
         raise
     pool.shutdown(wait=True)
 
