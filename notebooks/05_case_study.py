@@ -225,7 +225,7 @@ def _(baselines, mo, np, result):
     _LABELS = {"reference_optimum": "exact optimum of Eq. (1) (SLSQP)",
                "min_time": "minimum time, all limits (spline family)",
                "toppra": "TOPP-RA (v, a limits only)",
-               "ruckig": "Ruckig (stops at each via point)",
+               "ruckig_stops": "Ruckig (stops at each via point)",
                "paper_table10": "paper's Table 10 timing"}
 
     def _row(label, b):

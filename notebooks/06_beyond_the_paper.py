@@ -128,7 +128,7 @@ def _(before, external, front, mo, optimum, ours, paper_checks, plots):
         "unoptimized": (before.metrics.total_time, before.mean_jerk_squared),
     }
     if external is not None:
-        for _key in ("toppra", "ruckig"):
+        for _key in ("toppra", "ruckig_stops"):
             _b = external.get(_key)
             if _b is not None:
                 _points[_key] = (_b.total_time, _b.mean_jerk_squared)

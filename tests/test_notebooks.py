@@ -103,7 +103,7 @@ def test_05_baselines_button():
     _, defs = _app("05_case_study").run(defs={"baselines_button": _Pressed(True)})
     baselines = defs["baselines"]
     assert isinstance(baselines, Baselines) and not baselines.failures
-    assert {"reference_optimum", "min_time", "toppra", "ruckig", "paper_table10"} <= set(
+    assert {"reference_optimum", "min_time", "toppra", "ruckig_stops", "paper_table10"} <= set(
         baselines.entries)
     assert defs["result"].feasible
     assert defs["live"] is False  # no browser: the page says how to open the recording

@@ -3,7 +3,7 @@
 - ``spline_family``: the exact optimum of Eq. (1), the minimum time and the Pareto front inside
   the quintic B-spline family (SLSQP with exact gradients on the exact maxima).
 - ``external``: TOPP-RA (velocity and acceleration limits along the plan's own path, and the
-  unoptimized one) and Ruckig (jerk-limited): stopping at every via point (``ruckig``),
+  unoptimized one) and Ruckig (jerk-limited): stopping at every via point (``ruckig_stops``),
   through the via points with the plan's via-point states (``ruckig_via_states``), with those
   scaled by the factor that gives the shortest duration (``ruckig_via_states_scaled``), and
   with every via-point state optimized for the shortest duration
@@ -30,7 +30,7 @@ from jerklib.planning import PlanResult
 
 __all__ = ["BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront", "run_baselines"]
 
-ORDER = ("reference_optimum", "min_time", "toppra", "toppra_unoptimized_path", "ruckig",
+ORDER = ("reference_optimum", "min_time", "toppra", "toppra_unoptimized_path", "ruckig_stops",
          "ruckig_via_states", "ruckig_via_states_scaled", "ruckig_optimized_states",
          "paper_table10")
 """Keys of ``Baselines.entries`` (and of ``baselines.json``), in this order when present."""
@@ -135,7 +135,8 @@ def run_baselines(case: Case, result: PlanResult) -> Baselines:
     if case.reference_intervals is not None:
         entries["toppra_unoptimized_path"] = _attempt(
             "TOPP-RA on the unoptimized path", lambda: toppra_baseline(case))
-    entries["ruckig"] = _attempt("Ruckig", lambda: ruckig_baseline(case))
+    entries["ruckig_stops"] = _attempt("Ruckig, stopping at every via point",
+                                     lambda: ruckig_baseline(case))
     h = result.evaluation.intervals
     entries["ruckig_via_states"] = _attempt(
         "Ruckig with the plan's via-point states", lambda: ruckig_via_states(case, h))

@@ -343,7 +343,7 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
     points : dict of str to (float, float), optional
         (T, Σ∫q'''²/T) points to mark, keyed by method (``jerklib.outputs.style.METHODS``:
         ``optimized``, ``reference_optimum``, ``min_time``, ``paper_table10``, ``toppra``,
-        ``ruckig``, ``unoptimized``), which fixes each one's marker and colour; any other key
+        ``ruckig_stops``, ``unoptimized``), which fixes each one's marker and colour; any other key
         is its own label, with a marker from a fixed cycle.
     title : str, optional
     log_y : bool

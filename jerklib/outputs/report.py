@@ -266,8 +266,9 @@ def _entries(baselines: Baselines | None) -> dict:
 
 
 ROLE_COLORS = {"before": METHODS["unoptimized"].color, "ours": METHODS["optimized"].color,
-               "toppra": METHODS["toppra"].color, "ruckig": METHODS["ruckig"].color}
-EXTERNAL_LABELS = {"toppra": "TOPP-RA", "ruckig": "Ruckig (stops at via points)"}
+               "toppra": METHODS["toppra"].color,
+               "ruckig_stops": METHODS["ruckig_stops"].color}
+EXTERNAL_LABELS = {"toppra": "TOPP-RA", "ruckig_stops": "Ruckig (stops at via points)"}
 
 
 def _motions(result: PlanResult, before, baselines):
@@ -613,8 +614,20 @@ BASELINE_LABELS = {
     "reference_optimum": ("exact optimum of Eq. (1)",
                           "multi-start SLSQP, exact maxima as constraints"),
     "min_time": ("minimum time, this spline family", "SLSQP: min Σtᵢ, every limit held"),
-    "toppra": ("TOPP-RA", "time-optimal on the 30 s spline's path, v and a limits only"),
-    "ruckig": ("Ruckig", "jerk-limited, stops at every via point"),
+    "toppra": ("TOPP-RA", "time-optimal on the plan's own path, v and a limits only"),
+    "toppra_unoptimized_path": ("TOPP-RA, unoptimized path",
+                                "time-optimal on the case's reference spline's path, v and a "
+                                "limits only"),
+    "ruckig_stops": ("Ruckig", "jerk-limited, stops at every via point"),
+    "ruckig_via_states": ("Ruckig, plan's via-point states",
+                          "jerk-limited through the via points with the plan's velocities and "
+                          "accelerations there"),
+    "ruckig_via_states_scaled": ("Ruckig, scaled via-point states",
+                                 "the same states times the one factor that gives the shortest "
+                                 "time"),
+    "ruckig_optimized_states": ("Ruckig, optimized via-point states",
+                                "every via-point velocity and acceleration searched for the "
+                                "shortest time"),
     "paper_table10": (_printed("paper Table 10 intervals"),
                       "the printed intervals, evaluated by jerklib"),
 }
@@ -697,7 +710,7 @@ def _baselines(case: Case, result: PlanResult, before, baselines) -> tuple[Block
             "so its true jerk is unbounded: the jerk figures shown are finite differences"
             + (f" at a {_f(1000 * float(step), 2)} ms step" if step is not None else "")
             + " and grow as the step shrinks.")))
-    rk = baselines.get("ruckig")
+    rk = baselines.get("ruckig_stops")
     if rk is not None:
         notes.append(("", (
             f"Ruckig (community edition, T = {_f(rk.total_time, 3)} s) holds every limit "
@@ -713,7 +726,7 @@ def _baselines(case: Case, result: PlanResult, before, baselines) -> tuple[Block
 
 
 PARETO_LABELS = {"reference_optimum": "exact optimum of Eq. (1)", "min_time": "minimum time",
-                 "paper_table10": "paper Table 10 intervals (evaluated)", "ruckig": "Ruckig",
+                 "paper_table10": "paper Table 10 intervals (evaluated)", "ruckig_stops": "Ruckig",
                  "toppra": "TOPP-RA (finite-difference jerk; unbounded in truth)"}
 
 

@@ -2,7 +2,7 @@
 the Rerun recording.
 
 ``METHODS`` maps a method's key to its ``Style``. The keys are those of the baselines
-(``jerklib.baselines``: ``reference_optimum``, ``min_time``, ``toppra``, ``ruckig``,
+(``jerklib.baselines``: ``reference_optimum``, ``min_time``, ``toppra``, ``ruckig_stops``,
 ``paper_table10``) plus ``unoptimized`` (the case's reference timing), ``optimized`` (our plan)
 and ``front`` (the Pareto front). ``style(key)`` looks one up. Colours are CSS hex strings
 (``Style.rgb`` gives the 0-255 triple Rerun takes); symbols are plotly marker names.
@@ -63,7 +63,7 @@ METHODS: dict[str, Style] = {
     "min_time": Style("minimum time, all limits", "#ff7f0e", "triangle-left", 13),
     "paper_table10": Style("paper's Table 10 timing", "#8c564b", "square"),
     "toppra": Style("TOPP-RA (v, a limits only)", "#2ca02c", "diamond", 13),
-    "ruckig": Style("Ruckig (stops at via points)", "#9467bd", "x", 13),
+    "ruckig_stops": Style("Ruckig (stops at via points)", "#9467bd", "x", 13),
     "front": Style("Pareto front (all limits held)", "#7f7f7f", "circle", 5),
 }
 """Method key -> style; see the module docstring."""

@@ -352,7 +352,8 @@ def iwoa_pso_result(case: Case, result=None, reference=None) -> PaperCheck:
 
 
 def time_bounds(case: Case, baselines=None) -> PaperCheck:
-    """What bounds the total time: minimum time in the spline family, TOPP-RA, Ruckig.
+    """What bounds the total time: minimum time in the spline family, TOPP-RA on the paper's
+    (unoptimized, 30 s) path, Ruckig stopping at every via point.
 
     ``baselines`` (``jerklib.baselines.Baselines``) is used when given; otherwise the three
     are computed (≈ 2 s).
@@ -361,8 +362,9 @@ def time_bounds(case: Case, baselines=None) -> PaperCheck:
     from jerklib.baselines.spline_family import min_time
 
     _require_paper_case(case)
-    compute = {"min_time": lambda: min_time(case), "toppra": lambda: toppra_baseline(case),
-               "ruckig": lambda: ruckig_baseline(case)}
+    compute = {"min_time": lambda: min_time(case),
+               "toppra_unoptimized_path": lambda: toppra_baseline(case),
+               "ruckig_stops": lambda: ruckig_baseline(case)}
     given = {k: baselines.get(k) if baselines is not None else None for k in compute}
     mt, tp, rk = (given[k] or compute[k]() for k in compute)
     jerk_fd = float(np.max(tp.max_jerk))
@@ -375,9 +377,11 @@ def time_bounds(case: Case, baselines=None) -> PaperCheck:
         verdict="context",
         values={"min_time": mt.total_time, "min_time_intervals": mt.intervals,
                 "toppra": tp.total_time, "toppra_max_jerk_fd": jerk_fd,
-                "ruckig": rk.total_time},
-        note="TOPP-RA is faster but has no jerk limit (its jerk is unbounded); Ruckig's "
-             "community edition must stop at every via point.",
+                "ruckig_stops": rk.total_time},
+        note="TOPP-RA is faster but has no jerk limit (its jerk is unbounded). Ruckig here "
+             "stops at every via point; through the via points with nonzero states it is "
+             "faster than the whole spline family (baselines.json: ruckig_via_states, "
+             "ruckig_via_states_scaled, ruckig_optimized_states).",
     )
 
 

@@ -59,10 +59,10 @@ def test_no_motion_gives_finite_figures(k_t):
     doc = baselines.to_dict()
     json.dumps(doc, allow_nan=False)  # strict: no NaN anywhere
     failures = baselines.failures
-    assert "reference_optimum" not in failures and "ruckig" not in failures, failures
+    assert "reference_optimum" not in failures and "ruckig_stops" not in failures, failures
     ref = baselines.get("reference_optimum")
     assert ref.details["gap_percent"] == pytest.approx(0.0, abs=1e-9)
-    assert baselines.get("ruckig").mean_jerk_squared == 0.0
+    assert baselines.get("ruckig_stops").mean_jerk_squared == 0.0
 
 
 def test_relative_gap_is_never_nan():

@@ -42,10 +42,10 @@ def test_plan_result_json_keys(planned):
 
 def test_plan_baselines_json(planned):
     b = json.loads((planned / "baselines.json").read_text())
-    for key in ("reference_optimum", "min_time", "toppra", "ruckig", "paper_table10",
+    for key in ("reference_optimum", "min_time", "toppra", "ruckig_stops", "paper_table10",
                 "pareto_front"):
         assert key in b, key
-    for key in ("reference_optimum", "min_time", "toppra", "ruckig", "paper_table10"):
+    for key in ("reference_optimum", "min_time", "toppra", "ruckig_stops", "paper_table10"):
         for field in ("total_time", "max_jerk", "mean_jerk_squared", "feasible", "wall_time_s"):
             assert field in b[key], (key, field)
     front = b["pareto_front"]
@@ -90,7 +90,7 @@ def test_failing_baseline_still_leaves_a_complete_plan(tmp_path, monkeypatch, ca
     assert b["toppra"] == {"method": "TOPP-RA on the plan's path", "error": error}
     assert b["toppra_unoptimized_path"] == {"method": "TOPP-RA on the unoptimized path",
                                             "error": error}
-    assert b["ruckig"]["feasible"] and b["reference_optimum"]["gap_percent"] >= -1e-6
+    assert b["ruckig_stops"]["feasible"] and b["reference_optimum"]["gap_percent"] >= -1e-6
     assert "could not parametrize" in (out / "report.html").read_text()
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 2 and "baseline toppra failed" in err[0]

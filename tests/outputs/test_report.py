@@ -142,7 +142,7 @@ def test_paper_report_numbers(paper_run, paper_html):
                                            weights=result.weights).values
     assert f"{optimality['percent_less_jerk']:.0f} % less" in paper_html
     # Baselines: TOPP-RA marked infeasible with its finite-difference caveat; the other times.
-    for key in ("toppra", "ruckig", "min_time"):
+    for key in ("toppra", "ruckig_stops", "min_time"):
         assert f"<td>{baselines.get(key).total_time:.3f}</td>" in paper_html, key
     assert "finite differences" in paper_html and "unbounded" in paper_html
     # TOPP-RA's jerk exceeds the limits: highlighted cells.
@@ -238,7 +238,7 @@ def test_failed_baselines_are_shown_and_the_rest_renders(paper_run):
     assert "<b>no</b>" not in _page(text)
     assert _esc("failed: ValueError: SLSQP failed") in text
     assert "TOPP-RA, T =" not in text  # its motion is absent from the figures
-    assert f"<td>{baselines.get('ruckig').total_time:.3f}</td>" in text  # the others remain
+    assert f"<td>{baselines.get('ruckig_stops').total_time:.3f}</td>" in text  # the others remain
     assert _figures(text) == 6  # no Pareto figure
     # A failed reference optimum: no gap, no optimum column, no dotted line.
     no_ref = Baselines(entries={**baselines.entries,

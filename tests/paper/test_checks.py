@@ -193,7 +193,8 @@ def test_all_checks_reuses_precomputed_inputs(case, reference, result, monkeypat
                         wall_time_s=0.0)
     baselines = Baselines(entries={"reference_optimum": reference, "min_time": sf.min_time(case),
                                    "toppra": toppra_baseline(case),
-                                   "ruckig": ruckig_baseline(case)},
+                                   "toppra_unoptimized_path": toppra_baseline(case),
+                                   "ruckig_stops": ruckig_baseline(case)},
                           pareto=front)
 
     def forbidden(*args, **kwargs):
@@ -216,7 +217,7 @@ def test_all_checks_reuses_precomputed_inputs(case, reference, result, monkeypat
     got = checks.all_checks(case, result=result, baselines=baselines)
     by_key = {c.key: c for c in got}
     assert by_key["table10_optimality"].values["best_source"] == "the given Pareto front"
-    assert by_key["time_bounds"].values["ruckig"] == pytest.approx(15.84, abs=0.01)
+    assert by_key["time_bounds"].values["ruckig_stops"] == pytest.approx(15.84, abs=0.01)
     assert by_key["time_bounds"].values["min_time"] == pytest.approx(13.52, abs=0.01)
     assert by_key["iwoa_pso_result"].values["optimum_objective"] == reference.objective
     assert sorted(solved) == [0.1, 0.2, 0.5, 1.0]  # 0.3 is the given reference itself
