@@ -74,9 +74,13 @@ def _infeasible(case: Case, objective: ObjectiveSettings, candidates) -> Infeasi
 
 def spline_summary(case: Case, intervals, wall_time_s: float, method: str,
                    objective: float | None = None, **details) -> BaselineSummary:
-    """The figures every baseline reports, from the exact evaluation of ``intervals``."""
+    """The figures every baseline reports, from the exact evaluation of ``intervals``; the
+    exact ``max_{velocity,acceleration,jerk}_utilization`` (max over joints of max / limit)
+    join ``details``, as the external baselines report them."""
     ev = evaluate(case, intervals)
     m = ev.metrics
+    details = {**{f"max_{kind}_utilization": float(np.max(ev.utilization[kind]))
+                  for kind in ("velocity", "acceleration", "jerk")}, **details}
     return BaselineSummary(
         method=method, total_time=float(m.total_time), max_velocity=m.max_velocity,
         max_acceleration=m.max_acceleration, max_jerk=m.max_jerk,

@@ -115,3 +115,19 @@ def test_toppra_runs_on_the_executed_path(case):
     np.testing.assert_allclose(q[0], case.via_points[0], atol=1e-9)
     np.testing.assert_allclose(q[-1], case.via_points[-1], atol=1e-9)
     assert executed.total_time < unoptimized.total_time  # the issue measured 8.59 s vs 9.88 s
+
+
+def test_every_baseline_reports_its_utilization(case):
+    """Issue 11's names in baselines.json, each with total_time, feasible and the three
+    utilizations (max over joints of max / limit)."""
+    from jerklib.baselines import run_baselines
+    from jerklib.planning import plan
+
+    doc = run_baselines(case, plan(case)).to_dict()
+    for key in ("toppra", "toppra_unoptimized_path", "ruckig_stops", "ruckig_via_states",
+                "ruckig_via_states_scaled", "ruckig_optimized_states", "min_time",
+                "reference_optimum", "paper_table10"):
+        entry = doc[key]
+        assert {"total_time", "feasible", "max_velocity_utilization",
+                "max_acceleration_utilization", "max_jerk_utilization"} <= set(entry), key
+    assert doc["min_time"]["max_jerk_utilization"] == pytest.approx(1.0, abs=1e-6)
