@@ -21,7 +21,7 @@ import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
-from bench_long_paths import random_case  # noqa: E402
+from bench_long_paths import metrics_seconds, random_case  # noqa: E402
 
 import jerklib  # noqa: E402
 from jerklib import constrained  # noqa: E402
@@ -40,18 +40,6 @@ def write_case(case: jerklib.Case, folder: Path) -> Path:
                     f"acceleration = {lim.acceleration.tolist()}\njerk = {lim.jerk.tolist()}\n",
                     encoding="utf-8")
     return path
-
-
-def metrics_rate(case) -> float:
-    interp = case.interpolator()
-    H = np.random.default_rng(1).uniform(0.5, 2.0, (30, case.n_intervals))
-    interp.metrics(H)
-    ts = []
-    for _ in range(7):
-        t0 = time.perf_counter()
-        interp.metrics(H)
-        ts.append(time.perf_counter() - t0)
-    return 30 / float(np.median(ts))
 
 
 def two_start_gap(case) -> tuple[float, float]:
@@ -86,7 +74,7 @@ def main():
     out = []
     for via in (int(v) for v in args.sizes.split(",")):
         case = random_case(via, paper)
-        rate = metrics_rate(case)
+        rate = 30 / metrics_seconds(case)
         with tempfile.TemporaryDirectory() as tmp:
             path = write_case(case, Path(tmp))
             t0 = time.perf_counter()

@@ -24,6 +24,19 @@ def random_case(via: int, paper: jerklib.Case) -> jerklib.Case:
                         limits=paper.limits)
 
 
+def metrics_seconds(case: jerklib.Case, batch: int = 30, repeats: int = 7) -> float:
+    """Median wall time of exact metrics for ``batch`` random timings of ``case``, s."""
+    interp = case.interpolator()
+    H = np.random.default_rng(1).uniform(0.5, 2.0, (batch, case.n_intervals))
+    interp.metrics(H)
+    ts = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        interp.metrics(H)
+        ts.append(time.perf_counter() - t0)
+    return float(np.median(ts))
+
+
 def main():
     keep_freed_memory()
     paper = jerklib.example_case("paper")
@@ -32,15 +45,7 @@ def main():
     print("|---|---|---|---|---|---|")
     for via in (6, 21, 51, 101, 501):
         case = random_case(via, paper)
-        interp = case.interpolator()
-        H = np.random.default_rng(1).uniform(0.5, 2.0, (30, via - 1))
-        interp.metrics(H)
-        ts = []
-        for _ in range(7):
-            t0 = time.perf_counter()
-            interp.metrics(H)
-            ts.append(time.perf_counter() - t0)
-        t = float(np.median(ts))
+        t = metrics_seconds(case)
         t0 = time.perf_counter()
         result = jerklib.plan(case)
         wall = time.perf_counter() - t0

@@ -42,8 +42,8 @@ from jerklib.case import Case, ObjectiveSettings
 from jerklib.errors import InputError
 from jerklib.positions import segment_position_extrema_gradients
 
-__all__ = ["COSTS", "ConstrainedProblem", "LocalResult", "default_starts", "multistart", "solve",
-           "starts", "stretched_per_segment"]
+__all__ = ["COSTS", "ConstrainedProblem", "LocalResult", "default_starts", "solve", "starts",
+           "stretched_per_segment"]
 
 COSTS = ("eq1", "time", "jerk")
 """``eq1``: K_T N T + elastic K_J sum_j integral q_j'''^2 dt / T (Eq. (1) without penalty);
@@ -223,18 +223,13 @@ def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER) -> LocalResul
         else problem.utilization(x) >= SCREEN
     iterates: list[np.ndarray] = []
     nit, success, message = 0, False, ""
-    eq = []
-    if problem.total_time is not None:
-        T = problem.total_time
-        eq = [{"type": "eq", "fun": lambda x: np.array([(x.sum() - T) / T]),
-               "jac": lambda x: np.full((1, n), 1 / T)}]
+    T = problem.total_time
     for _ in range(WORKING_SET_ROUNDS):
         s = x.copy()  # SLSQP works on y = h / s, 1 at its start
         index = np.flatnonzero(rows)
-        cons = list(eq)
-        if problem.total_time is not None:
-            cons = [{"type": "eq", "fun": lambda y, s=s: eq[0]["fun"](y * s),
-                     "jac": lambda y, s=s: eq[0]["jac"](y * s) * s}]
+        cons = [] if T is None else [{"type": "eq",
+                                      "fun": lambda y, s=s: np.array([(y @ s - T) / T]),
+                                      "jac": lambda y, s=s: (s / T)[None]}]
         if index.size:
             cons.append({"type": "ineq",
                          "fun": lambda y, i=index, s=s: 1 - MARGIN
@@ -309,11 +304,3 @@ def stretched_per_segment(case: Case, intervals, rounds: int = 10) -> np.ndarray
                                     np.cbrt((m.max_jerk / lim[2]).max(axis=1))])
         h = np.clip(h * np.where(factor > 0, factor, 1.0), lo, hi)
     return h
-
-
-def multistart(problem: ConstrainedProblem, x0s) -> tuple[LocalResult | None, list]:
-    """``solve`` from each of ``x0s``: the feasible result of least cost (None when none is
-    feasible) and every result, in order."""
-    results = [solve(problem, x0) for x0 in x0s]
-    feasible = [r for r in results if r.feasible]
-    return (min(feasible, key=lambda r: r.fun) if feasible else None), results

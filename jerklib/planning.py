@@ -40,6 +40,7 @@ from jerklib.optimizers import OptimizeResult, minimize
 __all__ = ["PlanResult", "make_feasible", "percent", "plan", "plan_slsqp", "settings_with"]
 
 SLSQP = "slsqp"
+MAX_STARTS = 1000  # plan_slsqp's starts: each is a full SLSQP solve
 
 
 
@@ -307,6 +308,9 @@ def plan_slsqp(case: Case, objective: ObjectiveSettings | None = None,
     from jerklib import constrained
 
     weights = objective or case.objective
+    if starts is not None and (isinstance(starts, bool) or not isinstance(starts, int | np.integer)
+                               or not 1 <= starts <= MAX_STARTS):
+        raise InputError(f"starts must be an integer in [1, {MAX_STARTS}], got {starts!r}")
     count = starts or constrained.default_starts(case.n_intervals)
     seed = case.optimizer.seed if seed is None else seed
     t0 = time.perf_counter()

@@ -224,3 +224,9 @@ def test_band_jacobians_equal_the_dense_ones(monkeypatch):
     Jd, Jb = dense.utilization_jacobian(x), band.utilization_jacobian(x)
     np.testing.assert_allclose(Jb, Jd, rtol=0, atol=1e-11 * np.abs(Jd).max())
     np.testing.assert_allclose(band.gradient(x), dense.gradient(x), rtol=1e-11)
+
+
+@pytest.mark.parametrize("starts", [0, -1, 1.5, float("nan"), True, "4", 10**9])
+def test_slsqp_starts_must_be_a_sensible_count(case, starts):
+    with pytest.raises(jerklib.InputError, match="starts"):
+        plan_slsqp(case, starts=starts)
