@@ -505,6 +505,41 @@ MAX_RUCKIG_CALLS = 50_000
 """``ruckig_optimized_states`` stops its search after this many Ruckig calls over all starts
 (about 1 s; the paper's case converges in under 20,000, a 20-interval path needs more and is
 reported ``converged`` False)."""
+SCREEN_STEP = 1 / 64
+"""Every start is searched down to this step (in units of the limits); only the best one goes
+on to ``min_step`` (on the paper's case and random 6-via-point paths the best start at this
+step is the best at 1e-5, and the screening halves the Ruckig calls)."""
+
+
+def _compass(seg: _Segments, X: np.ndarray, D: np.ndarray, limit: np.ndarray, h: float,
+             min_step: float, stop_at: int) -> float:
+    """Compass search over the interior via-point states ``X`` (2, n + 1, N), in place, with
+    the segment durations ``D`` (n,) kept current: from step ``h`` down to ``min_step`` (in
+    units of ``limit`` (2, N)) or until ``seg.calls`` reaches ``stop_at``. Returns the step
+    reached (below ``min_step`` when converged)."""
+    n, N = D.size, X.shape[2]
+    while h >= min_step and seg.calls < stop_at:
+        moved = False
+        for k in range(1, n):
+            for c in range(2):
+                for j in range(N):
+                    for sign in (1.0, -1.0):
+                        old = X[c, k, j]
+                        new = float(np.clip(old + sign * h * limit[c, j], -limit[c, j],
+                                            limit[c, j]))
+                        if new == old:
+                            continue
+                        X[c, k, j] = new
+                        left = seg.duration(k - 1, X[0, k - 1], X[1, k - 1], X[0, k], X[1, k])
+                        right = seg.duration(k, X[0, k], X[1, k], X[0, k + 1], X[1, k + 1])
+                        if left + right < D[k - 1] + D[k] - 1e-12:
+                            D[k - 1], D[k] = left, right
+                            moved = True
+                            break
+                        X[c, k, j] = old
+        if not moved:
+            h /= 2
+    return h
 
 
 def ruckig_optimized_states(case, starts, rate: float = DEFAULT_RATE, tolerance: float = 1e-6,
@@ -518,60 +553,37 @@ def ruckig_optimized_states(case, starts, rate: float = DEFAULT_RATE, tolerance:
     |v| <= v_max and |a| <= a_max of its joint: every state in turn moves by +-step (in units
     of its limit) when that shortens the two segments it joins; when no move helps, the step
     halves, down to ``min_step``. Run from each of ``starts`` (a list of ``(V, A)`` pairs,
-    each (n + 1, N); their end rows are the case's boundary states, kept); the shortest wins.
-    A state Ruckig refuses counts as infinitely slow. Each start may spend ``max_calls`` /
-    len(starts) Ruckig calls; a search stopped by that budget is marked ``converged`` False.
+    each (n + 1, N); their end rows are the case's boundary states, kept) down to
+    ``SCREEN_STEP``; the shortest of them goes on to ``min_step``. A state Ruckig refuses
+    counts as infinitely slow. The screening of each start may spend ``max_calls`` / (2 x
+    starts) Ruckig calls, the whole search ``max_calls``; a search stopped by that budget is
+    marked ``converged`` False.
 
-    ``details``: ``starts``, ``start_durations``, ``ruckig_calls``, ``converged`` (every
-    search reached ``min_step``), ``via_velocities``, ``via_accelerations``.
+    ``details``: ``starts``, ``start_durations``, ``screened_durations`` (each start's at
+    ``SCREEN_STEP``), ``ruckig_calls``, ``converged``, ``via_velocities``,
+    ``via_accelerations``.
     """
     t0 = time.perf_counter()
-    n, N = case.n_intervals, case.n_joints
+    n = case.n_intervals
     limit = np.stack([case.limits.velocity, case.limits.acceleration])  # (2, N)
     seg = _Segments(case)
-    best, start_durations, converged = None, [], True
-    budget = max(1, int(max_calls) // max(len(starts), 1))
+    searches, start_durations = [], []
+    screen = max(SCREEN_STEP, min_step)
+    screen_calls = max(1, int(max_calls) // (2 * max(len(starts), 1)))
     for V0, A0 in starts:
-        stop_at = seg.calls + budget
         X = np.stack([np.asarray(V0, dtype=float), np.asarray(A0, dtype=float)])  # (2, n+1, N)
         X[:, 1:-1] = np.clip(X[:, 1:-1], -limit[:, None], limit[:, None])
         D = np.array([seg.duration(i, X[0, i], X[1, i], X[0, i + 1], X[1, i + 1])
                       for i in range(n)])
         start_durations.append(float(D.sum()))
-        if not np.all(np.isfinite(D)):
-            continue
-        h = step
-        while h >= min_step:
-            if seg.calls >= stop_at:
-                converged = False
-                break
-            moved = False
-            for k in range(1, n):
-                for c in range(2):
-                    for j in range(N):
-                        for sign in (1.0, -1.0):
-                            old = X[c, k, j]
-                            new = float(np.clip(old + sign * h * limit[c, j], -limit[c, j],
-                                                limit[c, j]))
-                            if new == old:
-                                continue
-                            X[c, k, j] = new
-                            left = seg.duration(k - 1, X[0, k - 1], X[1, k - 1], X[0, k],
-                                                X[1, k])
-                            right = seg.duration(k, X[0, k], X[1, k], X[0, k + 1],
-                                                 X[1, k + 1])
-                            if left + right < D[k - 1] + D[k] - 1e-12:
-                                D[k - 1], D[k] = left, right
-                                moved = True
-                                break
-                            X[c, k, j] = old
-            if not moved:
-                h /= 2
-        if best is None or D.sum() < best[0]:
-            best = (float(D.sum()), X.copy())
-    if best is None:
+        if np.all(np.isfinite(D)):
+            h = _compass(seg, X, D, limit, step, screen, seg.calls + screen_calls)
+            searches.append((float(D.sum()), h, X, D))
+    if not searches:
         raise BaselineError("Ruckig reaches none of the start via-point states")
-    V, A = best[1]
+    _, h, X, D = min(searches, key=lambda s: s[0])
+    h = _compass(seg, X, D, limit, h, min_step, max_calls)
+    V, A = X
     out = _ruckig_through(case, V, A, rate, tolerance,
                           "Ruckig 0.19.4 community through the via points, every via-point "
                           "velocity and acceleration optimized for the shortest duration "
@@ -579,7 +591,8 @@ def ruckig_optimized_states(case, starts, rate: float = DEFAULT_RATE, tolerance:
     return replace(out, wall_time_s=time.perf_counter() - t0,
                    details={**out.details, "starts": len(starts),
                             "start_durations": start_durations,
-                            "ruckig_calls": seg.calls, "converged": converged,
+                            "screened_durations": [s[0] for s in searches],
+                            "ruckig_calls": seg.calls, "converged": bool(h < min_step),
                             "via_velocities": V.tolist(),
                             "via_accelerations": A.tolist()})
 

@@ -26,7 +26,6 @@ from jerklib.cli.progress import Progress
 from jerklib.errors import InputError
 from jerklib.experiments import functions
 from jerklib.experiments.config import ALGORITHM_ORDER, MAX_TASKS, BenchConfig, validate
-from jerklib.experiments.runner import TaskStore, bench, tasks
 from jerklib.optimizers.base import BUDGETS
 
 RESULT_PATHS = ("jerklib/optimizers", "jerklib/experiments")
@@ -178,6 +177,7 @@ def task_folder(args: argparse.Namespace) -> Path:
 
 def run(args: argparse.Namespace) -> int:
     """Run the experiment; input errors raise ``InputError`` (exit status 2)."""
+    from jerklib.experiments.runner import TaskStore, bench, tasks  # scipy.stats: 0.25 s
     from jerklib.outputs.files import check_output_folder
 
     if args.jobs is not None and args.jobs < 1:
