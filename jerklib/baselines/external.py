@@ -67,6 +67,26 @@ END_REFINEMENT = (20, 1e-3, 1 / 30)  # points per end; nearest, farthest distanc
 DEFAULT_JERK_STEP = 1.5e-3  # s, finite-difference step for TOPP-RA's jerk (paper-notes IV.B)
 
 
+def _import_toppra():
+    """toppra, with ``matplotlib.pyplot`` (which toppra imports at module level, only to plot)
+    loaded lazily: on first use rather than at import, which saves about 0.2 s per run."""
+    import importlib.util
+    import sys
+
+    if "matplotlib.pyplot" not in sys.modules and "toppra" not in sys.modules:
+        spec = importlib.util.find_spec("matplotlib.pyplot")
+        if spec is not None and spec.loader is not None:
+            spec.loader = importlib.util.LazyLoader(spec.loader)
+            module = importlib.util.module_from_spec(spec)
+            sys.modules["matplotlib.pyplot"] = module
+            spec.loader.exec_module(module)
+    import toppra
+    import toppra.algorithm
+    import toppra.constraint
+
+    return toppra
+
+
 def _sample_times(duration: float, rate: float, extra=()) -> np.ndarray:
     if not (np.isfinite(rate) and rate > 0):
         raise InputError(f"rate must be a positive number of Hz, got {rate!r}")
@@ -223,9 +243,7 @@ def toppra_baseline(
     BaselineError
         If toppra fails to parametrize the path (``compute_trajectory`` returned None).
     """
-    import toppra
-    import toppra.algorithm
-    import toppra.constraint
+    toppra = _import_toppra()
 
     if intervals is None:
         if case.reference_intervals is None:
