@@ -151,12 +151,11 @@ class ConstrainedProblem:
         if h.size >= BAND_INTERVALS:
             band = self.interpolator.segment_maxima_band_gradients(h)
             m = band.values
-            maxima_gradients = [band.dense(d) for d in band.maxima]  # (n N, n) each
+            maxima_gradients = band.maxima  # (n, N, W) each
             dS = band.jerk_squared_integral.sum(axis=0)
         else:
             m, g = self.interpolator.segment_maxima_gradients(h)
-            maxima_gradients = [d.reshape(-1, h.size) for d in (g.max_velocity,
-                                                                g.max_acceleration, g.max_jerk)]
+            maxima_gradients = (g.max_velocity, g.max_acceleration, g.max_jerk)  # (n, N, n)
             dS = g.jerk_squared_integral.sum(axis=0)  # (n,)
         T = float(m.total_time)
         S = float(m.jerk_squared_integral.sum())
@@ -169,24 +168,22 @@ class ConstrainedProblem:
             a = w.elastic * w.k_j
             f = w.k_t * N * T + a * S / T
             df = w.k_t * N + a * (dS / T - S / T**2)
-        util, dutil = [], []
-        inverse = np.tile(1 / self._limits, (1, h.size))  # (3, n N): per row, segment-major
+        util, lanes = [], []
         for kind, maxima, grad in zip(range(3), (m.max_velocity, m.max_acceleration,
                                                  m.max_jerk), maxima_gradients, strict=True):
             util.append((maxima / self._limits[kind]).ravel())
-            dutil.append(grad * inverse[kind][:, None])
+            lanes.append(grad / self._limits[kind][:, None])  # (n, N, W) or (n, N, n)
         if self.case.limits.position is not None:
             q_min, q_max, d_min, d_max = segment_position_extrema_gradients(
                 self.interpolator, h, band)
-            if band is not None:
-                d_min, d_max = band.dense(d_min), band.dense(d_max)
             util += [((q_max - self._centre) / self._half).ravel(),
                      ((self._centre - q_min) / self._half).ravel()]
-            scale = np.tile(1 / self._half, h.size)[:, None]
-            dutil += [d_max.reshape(-1, h.size) * scale, -d_min.reshape(-1, h.size) * scale]
+            lanes += [d_max / self._half[:, None], -d_min / self._half[:, None]]
         self._x = np.array(x, dtype=float)
         self.f, self.df = f, df
-        self.util, self.dutil = np.concatenate(util), np.vstack(dutil)
+        self.util = np.concatenate(util)
+        self._lanes = np.concatenate([d.reshape(-1, d.shape[-1]) for d in lanes])  # (rows, W)
+        self._band = band
         self.nfev += 1
 
     def value(self, x) -> float:
@@ -204,10 +201,23 @@ class ConstrainedProblem:
         self._evaluate(x)
         return self.util
 
-    def utilization_jacobian(self, x) -> np.ndarray:
-        """d utilization / dh, shape (n_rows, n)."""
+    def utilization_jacobian(self, x, rows=None) -> np.ndarray:
+        """d utilization / dh of ``rows`` (indices; default all), shape (len(rows), n).
+
+        Long paths keep each row's derivatives by the intervals near its segment only (see
+        ``BAND_INTERVALS``) and spread just the rows asked for into the dense matrix."""
         self._evaluate(x)
-        return self.dutil
+        rows = np.arange(self.n_rows) if rows is None else np.asarray(rows)
+        lanes = self._lanes[rows]
+        if self._band is None:
+            return lanes
+        n, N = self.case.n_intervals, self.case.n_joints
+        segment = (rows % (n * N)) // N
+        columns, valid = self._band.columns[segment], self._band.valid[segment]  # (k, W)
+        out = np.zeros((rows.size, n))
+        out[np.broadcast_to(np.arange(rows.size)[:, None], valid.shape)[valid],
+            columns[valid]] = lanes[valid]
+        return out
 
 
 def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER) -> LocalResult:
@@ -234,7 +244,7 @@ def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER) -> LocalResul
             cons.append({"type": "ineq",
                          "fun": lambda y, i=index, s=s: 1 - MARGIN
                          - problem.utilization(y * s)[i],
-                         "jac": lambda y, i=index, s=s: -problem.utilization_jacobian(y * s)[i]
+                         "jac": lambda y, i=index, s=s: -problem.utilization_jacobian(y * s, i)
                          * s})
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")

@@ -21,20 +21,23 @@ imported inside the functions, so importing jerklib never imports them (toppra's
 Choices made here (the paper gives neither baseline; paper-notes Section IV.B quotes ≈ 9.9 s and
 15.84 s):
 
-* TOPP-RA path: the exact piecewise-quintic spline of the case at ``intervals`` (default the
-  reference 6 s intervals), parametrized by its own time, wrapped as a toppra geometric path;
-  no re-interpolation. Solver wrapper ``seidel``; output parametrizer ``ParametrizeConstAccel``
-  (the algorithm's own discrete solution: constant path acceleration per grid cell). toppra's
-  default ``ParametrizeSpline`` refits a cubic spline through the grid points, which
-  overshoots the acceleration limits by 15–20 % on this case, so it is not used.
-* TOPP-RA grid: 1001 uniform points plus 20 geometrically spaced points at each end, from
-  1/1000 to 1/30 of the path length away from it. The path starts and ends at rest
-  (q' = q'' = 0), toppra enforces the constraints only at grid points, and near a rest end the
-  path derivatives vary like powers of the distance to it, so a uniform grid overshoots the
-  acceleration limit by about 2 % in the last milliseconds; this refinement brings that to
-  about 0.01 % on the paper case and on 1-joint cases of 0.5–30 s. It was chosen by trial:
-  finer end spacing (1e-4 of the path) or a wider refined zone make toppra fail
-  (``compute_trajectory`` returns None) or overshoot by 0.5–2 % on some of those cases.
+* TOPP-RA path: the exact piecewise-quintic spline of the case at ``intervals`` (in
+  ``run_baselines`` the plan's own timing, i.e. the path the plan executes, and, labelled
+  ``toppra_unoptimized_path``, the reference 6 s intervals), wrapped as a toppra geometric path
+  with no re-interpolation. Its parameter is the normalized joint-space arc length
+  (``_ArcLengthPath``), a regular one: |dq/dσ| is the path's length everywhere. (By the
+  spline's own time, dq/dt vanishes at the rest ends, toppra enforces the limits only at grid
+  points, and a uniform grid overshot the acceleration limit by about 2 % in the last
+  milliseconds; a tuned end refinement, ``default_grid``, is kept for ``parameter="time"``.)
+  Solver wrapper ``seidel``; output parametrizer ``ParametrizeConstAccel`` (the algorithm's
+  own discrete solution: constant path acceleration per grid cell). toppra's default
+  ``ParametrizeSpline`` refits a cubic spline through the grid points, which overshoots the
+  acceleration limits by 15–20 % on this case, so it is not used.
+* TOPP-RA grid: ``ARC_LENGTH_GRID_POINTS`` = 2001 uniform points in σ. The duration converges
+  like 1/G (``benchmarks/bench_toppra_grid.py``: the paper's 30 s path gives 9.8713, 9.8638,
+  9.8593, 9.8579 s at 1001, 2001, 5001, 10001 points; the optimized path 8.5970, 8.5918,
+  8.5886, 8.5876, 8.5874 s at 1001 ... 20001), so 2001 points are within 0.1 % of the
+  converged duration, and the limits hold to 0.1 % (``tolerance``) on a 10 kHz check.
 * TOPP-RA jerk: reported three ways, all labelled — (a) the exact jerk of the smooth part
   inside grid cells, q'''ṡ³ + 3q''ṡs̈; (b) the jumps of joint acceleration at grid points,
   q'(s_i)(s̈_i − s̈_{i−1}), which make the true jerk unbounded; (c) finite differences of the
@@ -43,7 +46,7 @@ Choices made here (the paper gives neither baseline; paper-notes Section IV.B qu
 * Ruckig: jerk is piecewise constant, read exactly from the per-joint phase profiles
   (``Trajectory.profiles``); ∫jerk² is the exact sum of duration × jerk² over the phases.
 * Feasibility: checked on the dense output sample, relative tolerance ``tolerance`` on each
-  limit (TOPP-RA default 1 %, because of its grid discretization; Ruckig default 1e-6).
+  limit (TOPP-RA default 0.1 %, because of its grid discretization; Ruckig default 1e-6).
 """
 
 from __future__ import annotations
@@ -62,7 +65,18 @@ __all__ = ["ruckig_baseline", "ruckig_optimized_states", "ruckig_scaled_states",
            "ruckig_via_states", "toppra_baseline", "via_point_states"]
 
 DEFAULT_RATE = 1000.0  # Hz, output sampling
-DEFAULT_GRID_POINTS = 1001  # uniform TOPP-RA grid points (plus end refinement)
+DEFAULT_GRID_POINTS = 1001  # TOPP-RA grid points by time (plus end refinement)
+ARC_LENGTH_GRID_POINTS = 2001
+"""Uniform TOPP-RA grid points by arc length: on the paper's case within 0.06 % of the
+duration at 20,001 points, and within 0.01 % of the acceleration limits on a 10 kHz check
+(``benchmarks/bench_toppra_grid.py``, ``docs/performance.md``)."""
+PATH_PARAMETERS = ("arc_length", "time")
+MAX_GRID_REFINEMENTS = 8
+"""With the default arc-length grid, a retiming whose output (at ``rate``) exceeds a velocity
+or acceleration limit by more than ``tolerance`` is recomputed with the grid cells around
+each excess halved, up to this many times (the limits hold only at grid points, and a path's
+curvature grows without bound at a rest end: the paper's 30 s path exceeds the acceleration
+limit by 0.13 % in its last cell on the uniform grid)."""
 END_REFINEMENT = (20, 1e-3, 1 / 30)  # points per end; nearest, farthest distance (x path length)
 DEFAULT_JERK_STEP = 1.5e-3  # s, finite-difference step for TOPP-RA's jerk (paper-notes IV.B)
 
@@ -139,6 +153,130 @@ class _ExactPath:
         return None
 
 
+class _ArcLengthPath:
+    """The spline's geometric path by its normalized joint-space arc length σ in [0, 1]
+    (duck-typed toppra AbstractGeometricPath): a regular parameter, |dq/dσ| = L (the path's
+    length, °) everywhere, where the spline's own time has dq/dt -> 0 at rest ends (which made
+    toppra overshoot there on a uniform grid).
+
+    σ(t) = (1/L) ∫_0^t |q'(τ)| dτ is tabulated per cell (``cells`` per segment, Gauss-Legendre
+    with ``GAUSS_NODES`` nodes) and inverted by safeguarded Newton steps to ``t`` within 1e-13
+    of the duration. Derivatives by σ from those by t, with u = q'/|q'|, r = |q'|:
+    q_σ = L u, q_σσ = L² w / r² with w = q'' - (u·q'') u, q_σσσ = L³ (w' / r³ - 2 (u·q'') w /
+    r⁴), w' = q''' - (u'·q'' + u·q''') u - (u·q'') u', u' = w / r. Next to a rest end q_σσ
+    grows without bound (like σ^(-2/3) when q' and q'' vanish there); at the rest end itself,
+    where TOPP-RA multiplies it by σ̇² = 0, q_σσ and q_σσσ are returned as 0 (their values a
+    relative 1e-9 inside, about 1e17, made toppra's solver fail), and q_σ as L u a relative
+    1e-9 inside.
+    """
+
+    GAUSS_NODES = 8
+
+    def __init__(self, trajectory: Trajectory, cells: int = 64):
+        pp = trajectory.ppoly
+        self._pp = [pp] + [pp.derivative(k) for k in range(1, 4)]
+        self._T = trajectory.duration
+        self._dof = trajectory.n_joints
+        edges = np.unique(np.concatenate([np.linspace(a, b, cells + 1) for a, b in
+                                          zip(trajectory.breaks[:-1], trajectory.breaks[1:],
+                                              strict=True)]))
+        self._t = edges
+        self._x, self._w = np.polynomial.legendre.leggauss(self.GAUSS_NODES)
+        lengths = self._integral(edges[:-1], edges[1:])
+        self._s = np.concatenate([[0.0], np.cumsum(lengths)])
+        self._r = self._speed(edges)
+        self.length = float(self._s[-1])
+        self._last = None
+        if not self.length > 0:
+            raise BaselineError("the path has zero length: every via point is the same")
+
+    def _speed(self, t):
+        return np.linalg.norm(self._pp[1](t), axis=-1)
+
+    def _integral(self, a, b):
+        """∫_a^b |q'| dt for arrays a, b (same shape)."""
+        mid, half = (a + b) / 2, (b - a) / 2
+        t = mid[..., None] + half[..., None] * self._x
+        return half * (self._speed(t.ravel()).reshape(t.shape) @ self._w)
+
+    def time_at(self, sigma) -> np.ndarray:
+        """The spline time t (s) at which the normalized arc length is ``sigma``, shape as σ."""
+        s = np.clip(np.asarray(sigma, dtype=float), 0.0, 1.0) * self.length
+        k = np.clip(np.searchsorted(self._s, s, side="right") - 1, 0, self._t.size - 2)
+        lo, hi = self._t[k].copy(), self._t[k + 1].copy()
+        base = self._s[k]
+        span = self._s[k + 1] - base
+        x = np.where(span > 0, (s - base) / np.where(span > 0, span, 1.0), 0.0)
+        # start: cubic Hermite of t(s) with slopes 1 / |q'| (linear in a cell at a rest end)
+        m0, m1 = self._r[k] * (hi - lo), self._r[k + 1] * (hi - lo)
+        hermite = (m0 > 0) & (m1 > 0)
+        d0 = np.where(hermite, span / np.where(hermite, m0, 1.0), 1.0)
+        d1 = np.where(hermite, span / np.where(hermite, m1, 1.0), 1.0)
+        x = x + x * (1 - x) * ((1 - x) * (d0 - 1) - x * (d1 - 1)) * hermite
+        t = lo + np.clip(x, 0.0, 1.0) * (hi - lo)
+        todo = np.arange(t.size)
+        for _ in range(100):  # Newton converges linearly only next to a rest end
+            kk, tt = k[todo], t[todo]
+            f = base[todo] + self._integral(self._t[kk], tt) - s[todo]
+            lo[todo] = np.where(f < 0, tt, lo[todo])
+            hi[todo] = np.where(f < 0, hi[todo], tt)
+            r = self._speed(tt)
+            new = tt - np.where(r > 0, f / np.where(r > 0, r, 1.0), np.inf)
+            bad = ~((new >= lo[todo]) & (new <= hi[todo]))  # NaN / inf too
+            new = np.where(bad, (lo[todo] + hi[todo]) / 2, new)
+            t[todo] = new
+            todo = todo[np.abs(new - tt) > 1e-13 * self._T]
+            if not todo.size:
+                break
+        return t
+
+    def __call__(self, sigma, order: int = 0):
+        scalar = np.ndim(sigma) == 0
+        sigma = np.atleast_1d(np.asarray(sigma, dtype=float))
+        if self._last is not None and np.array_equal(sigma, self._last[0]):
+            t = self._last[1]  # toppra and the output ask for several orders at the same σ
+        else:
+            t = self.time_at(sigma)
+            self._last = (sigma.copy(), t)
+        if order == 0:
+            out = self._pp[0](t)
+        else:
+            eps = 1e-9 * self._T
+            rest = self._r[[0, -1]] <= 1e-12 * self._r.max()  # q' = 0 at the start, the end
+            at_rest = ((t < eps) & rest[0]) | ((t > self._T - eps) & rest[1])
+            t = np.clip(t, eps, self._T - eps)
+            d1, d2, d3 = (self._pp[k](t) for k in (1, 2, 3))
+            r = np.linalg.norm(d1, axis=-1, keepdims=True)
+            u = d1 / r
+            L = self.length
+            if order == 1:
+                out = L * u
+            else:
+                uq2 = np.sum(u * d2, axis=-1, keepdims=True)
+                w = d2 - uq2 * u
+                if order == 2:
+                    out = L**2 * w / r**2
+                else:
+                    du = w / r
+                    dw = d3 - (np.sum(du * d2, axis=-1, keepdims=True)
+                               + np.sum(u * d3, axis=-1, keepdims=True)) * u - uq2 * du
+                    out = L**3 * (dw / r**3 - 2 * uq2 * w / r**4)
+                out = np.where(at_rest[:, None], 0.0, out)
+        return out[0] if scalar else out
+
+    @property
+    def dof(self) -> int:
+        return self._dof
+
+    @property
+    def path_interval(self) -> np.ndarray:
+        return np.array([0.0, 1.0])
+
+    @property
+    def waypoints(self):
+        return None
+
+
 def default_grid(path_end: float, points: int = DEFAULT_GRID_POINTS) -> np.ndarray:
     """Uniform grid over [0, ``path_end``] with geometric refinement at both rest ends.
 
@@ -200,7 +338,8 @@ def toppra_baseline(
     grid_points=None,
     rate: float = DEFAULT_RATE,
     jerk_step: float = DEFAULT_JERK_STEP,
-    tolerance: float = 1e-2,
+    tolerance: float = 1e-3,
+    parameter: str = "arc_length",
 ) -> BaselineSummary:
     """Time-optimal retiming of the case's spline path by TOPP-RA (no jerk constraint).
 
@@ -213,15 +352,20 @@ def toppra_baseline(
         Timing of the spline whose geometric path is retimed (s); default
         ``case.reference_intervals``.
     grid_points : int or array_like, shape (G,), optional
-        An int: that many uniform points plus the end refinement (``default_grid``); an array:
-        the path positions themselves (s, from 0 to the spline duration, increasing).
-        Default 1001.
+        An int: that many uniform points (with ``parameter="time"`` plus the end refinement of
+        ``default_grid``); an array: the path positions themselves (from 0 to the parameter's
+        end, increasing). Default ``ARC_LENGTH_GRID_POINTS`` (2001, halved where the output
+        exceeds a limit by more than ``tolerance``: ``MAX_GRID_REFINEMENTS``) or, by time, 1001.
     rate : float
         Output sampling rate, Hz (default 1000).
     jerk_step : float
         Step of the finite-difference jerk in the summary, s (default 1.5 ms).
     tolerance : float
-        Relative tolerance of the limit checks (default 1 %).
+        Relative tolerance of the limit checks (default 0.1 %).
+    parameter : {"arc_length", "time"}
+        The path parameter toppra sees: the normalized joint-space arc length (default; a
+        regular parameter, see ``_ArcLengthPath``) or the spline's own time (the earlier
+        choice, which needs the tuned end refinement of ``default_grid``).
 
     Returns
     -------
@@ -249,17 +393,31 @@ def toppra_baseline(
         if case.reference_intervals is None:
             raise InputError("case has no reference_intervals; pass intervals")
         intervals = case.reference_intervals
+    if parameter not in PATH_PARAMETERS:
+        raise InputError(f"parameter must be one of {', '.join(PATH_PARAMETERS)}, got "
+                         f"{parameter!r}")
     trajectory = interpolate(case.via_points, intervals, **case.boundary)
-    path = _ExactPath(trajectory)
-    end = trajectory.duration
-    if grid_points is None or np.ndim(grid_points) == 0:
-        grid = default_grid(end, DEFAULT_GRID_POINTS if grid_points is None else grid_points)
+    if parameter == "arc_length":
+        path = _ArcLengthPath(trajectory)
+        end = 1.0
+        points = ARC_LENGTH_GRID_POINTS if grid_points is None else grid_points
     else:
-        grid = np.asarray(grid_points, dtype=float)
+        path = _ExactPath(trajectory)
+        end = trajectory.duration
+        points = DEFAULT_GRID_POINTS if grid_points is None else grid_points
+    if np.ndim(points) == 0:
+        if parameter == "arc_length":
+            if isinstance(points, bool) or int(points) != points or points < 2:
+                raise InputError(f"grid_points must be an integer >= 2, got {points!r}")
+            grid = np.linspace(0.0, 1.0, int(points))
+        else:
+            grid = default_grid(end, points)
+    else:
+        grid = np.asarray(points, dtype=float)
         if grid.ndim != 1 or grid.size < 2 or not np.all(np.diff(grid) > 0):
             raise InputError("grid_points must be an int or an increasing 1-D array")
         if abs(grid[0]) > 1e-12 or abs(grid[-1] - end) > 1e-9 * max(end, 1):
-            raise InputError(f"grid_points must run from 0 to the spline duration {end:g} s")
+            raise InputError(f"grid_points must run from 0 to the path parameter's end {end:g}")
         grid = grid.copy()
         grid[0], grid[-1] = 0.0, end
     if not (np.isfinite(jerk_step) and jerk_step > 0):
@@ -270,28 +428,40 @@ def toppra_baseline(
         toppra.constraint.JointVelocityConstraint(case.limits.velocity),
         toppra.constraint.JointAccelerationConstraint(case.limits.acceleration),
     ]
-    algorithm = toppra.algorithm.TOPPRA(
-        constraints,
-        path,
-        gridpoints=grid,
-        solver_wrapper="seidel",
-        parametrizer="ParametrizeConstAccel",
-    )
-    output = algorithm.compute_trajectory(0.0, 0.0)
-    wall = time.perf_counter() - start
-    if output is None:
-        raise BaselineError(
-            f"toppra could not parametrize the path ({len(grid)} grid points): return code "
-            f"{algorithm.problem_data.return_code}"
+    refinements, refine = 0, grid_points is None and parameter == "arc_length"
+    while True:
+        algorithm = toppra.algorithm.TOPPRA(
+            constraints,
+            path,
+            gridpoints=grid,
+            solver_wrapper="seidel",
+            parametrizer="ParametrizeConstAccel",
         )
-    sd = np.asarray(algorithm.problem_data.sd_vec, dtype=float).ravel()
-    t_grid, sd, sdd = _const_accel_profile(grid, sd)
-    duration = float(output.duration)
-    if abs(t_grid[-1] - duration) > 1e-9 * duration:
-        raise BaselineError("internal: the const-accel profile disagrees with toppra's output")
-
-    t = _sample_times(duration, rate)
-    q, dq, ddq, jerk_smooth = _evaluate_const_accel(path, grid, t_grid, sd, sdd, t)
+        output = algorithm.compute_trajectory(0.0, 0.0)
+        if output is None:
+            raise BaselineError(
+                f"toppra could not parametrize the path ({len(grid)} grid points): return "
+                f"code {algorithm.problem_data.return_code}"
+            )
+        sd = np.asarray(algorithm.problem_data.sd_vec, dtype=float).ravel()
+        t_grid, sd, sdd = _const_accel_profile(grid, sd)
+        duration = float(output.duration)
+        if abs(t_grid[-1] - duration) > 1e-9 * duration:
+            raise BaselineError("internal: the const-accel profile disagrees with toppra's "
+                                "output")
+        t = _sample_times(duration, rate)
+        q, dq, ddq, jerk_smooth = _evaluate_const_accel(path, grid, t_grid, sd, sdd, t)
+        over = np.maximum(np.max(np.abs(dq) / case.limits.velocity, axis=1),
+                          np.max(np.abs(ddq) / case.limits.acceleration, axis=1)) > 1 + tolerance
+        if not (over.any() and refine and refinements < MAX_GRID_REFINEMENTS):
+            break
+        # the limits hold only at grid points: halve the cells where the output exceeds one,
+        # and two cells on each side of them
+        refinements += 1
+        cells = np.clip(np.searchsorted(t_grid, t[over], side="right") - 1, 0, grid.size - 2)
+        cells = np.unique(np.clip(cells[:, None] + np.arange(-2, 3), 0, grid.size - 2))
+        grid = np.unique(np.concatenate([grid, (grid[cells] + grid[cells + 1]) / 2]))
+    wall = time.perf_counter() - start
     dddq = np.gradient(ddq, t, axis=0)
 
     # Finite-difference jerk at jerk_step: forward differences of accelerations on a uniform grid.
@@ -307,8 +477,11 @@ def toppra_baseline(
     checks["jerk_within_limits"] = bool(jerk_fd_util <= 1 + tolerance)
     details = {
         "path": "exact quintic spline at intervals " + str([float(h) for h in intervals]),
-        "spline_duration": end,
+        "path_parameter": parameter,
+        "intervals": [float(h) for h in intervals],
+        "spline_duration": trajectory.duration,
         "grid_size": int(len(grid)),
+        "grid_refinements": refinements,
         **checks,
         "tolerance": tolerance,
         "jerk_note": "acceleration jumps at grid points: true jerk unbounded; "
@@ -324,7 +497,8 @@ def toppra_baseline(
         "sample_rate": rate,
     }
     return BaselineSummary(
-        method="TOPP-RA (toppra 0.6.10, seidel, ParametrizeConstAccel)",
+        method="TOPP-RA (toppra 0.6.10, seidel, ParametrizeConstAccel, "
+               + ("by arc length)" if parameter == "arc_length" else "by the spline's time)"),
         total_time=duration,
         max_velocity=np.max(np.abs(dq), axis=0),
         max_acceleration=np.max(np.abs(ddq), axis=0),

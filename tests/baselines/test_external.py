@@ -41,12 +41,65 @@ def one_joint(h=1.0, distance=10.0):
 
 
 def test_toppra_duration_matches_paper_notes(topp):
-    # paper-notes IV.B: ~9.9 s. Measured 9.880 s (1039 grid points); the figure depends on the
-    # grid (9.87 s with toppra's own 2407-point grid, 10.22 s with 101 uniform points), hence
-    # +-0.3 s around the quoted value; it must also be well below the 30 s spline.
+    # paper-notes IV.B: ~9.9 s. By arc length on 2001 points, refined twice at the end:
+    # 9.8637 s; the converged duration is about 9.8565 s (docs/performance.md).
     assert abs(topp.total_time - 9.9) < 0.3
-    assert topp.to_dict()["spline_duration"] == 30.0
-    assert topp.to_dict()["grid_size"] == 1039
+    d = topp.to_dict()
+    assert d["spline_duration"] == 30.0 and d["path_parameter"] == "arc_length"
+    assert d["grid_size"] > 2001 and d["grid_refinements"] >= 1
+
+
+def _check_10khz(case, res):
+    """Max velocity and acceleration utilization of a TOPP-RA result resampled at 10 kHz."""
+    again = toppra_baseline(case, res.details["intervals"], rate=10_000)
+    assert again.total_time == res.total_time  # the same grid: 1 kHz missed no excess
+    d = again.to_dict()
+    return d["max_velocity_utilization"], d["max_acceleration_utilization"]
+
+
+@pytest.fixture(scope="module")
+def executed(case):
+    from jerklib.planning import plan, settings_with
+
+    h = plan(settings_with(case, algorithm="slsqp")).evaluation.intervals
+    return h, toppra_baseline(case, h)
+
+
+def test_toppra_runs_on_the_executed_path(case, executed):
+    h, res = executed
+    from scipy.spatial import cKDTree
+
+    def gaps(trajectory):
+        dense = trajectory(np.linspace(0, trajectory.duration, 200_001))
+        return cKDTree(dense).query(res.motion.q)[0]  # distance to the nearest point, deg
+
+    # every TOPP-RA sample lies on the plan's own geometric path (to the dense sampling's step)
+    assert gaps(interpolate(case.via_points, h, **case.boundary)).max() < 1e-2
+    # and not on the unoptimized one, which differs by up to about 20 degrees
+    other = interpolate(case.via_points, case.reference_intervals, **case.boundary)
+    assert gaps(other).max() > 1.0
+
+
+def test_toppra_executed_path_converged_and_within_limits_at_10khz(case, executed):
+    _, res = executed
+    fine = toppra_baseline(case, res.details["intervals"], grid_points=8001)
+    assert res.total_time == pytest.approx(fine.total_time, rel=1e-3)  # converged to 0.1 %
+    assert res.total_time > fine.total_time  # and from above, like 1/G
+    v, a = _check_10khz(case, res)
+    assert v <= 1 + 1e-3 and a <= 1 + 1e-3
+    assert max(v, a) > 0.999  # time-optimal: a limit is reached
+
+
+def test_toppra_unoptimized_path_within_limits_at_10khz(case, topp):
+    v, a = _check_10khz(case, topp)
+    assert v <= 1 + 1e-3 and a <= 1 + 1e-3
+
+
+def test_toppra_by_time_is_the_earlier_tuned_grid(case):
+    res = toppra_baseline(case, parameter="time")
+    d = res.to_dict()
+    assert d["grid_size"] == 1039 and d["path_parameter"] == "time"
+    assert res.total_time == pytest.approx(9.8804, abs=1e-3)
 
 
 def test_toppra_respects_velocity_and_acceleration(topp, case):
@@ -100,7 +153,7 @@ def test_toppra_samples_agree_with_toppra_output(case):
         parametrizer="ParametrizeConstAccel",
     )
     out = algo.compute_trajectory(0, 0)
-    res = toppra_baseline(case, rate=50)
+    res = toppra_baseline(case, rate=50, parameter="time")
     assert res.total_time == pytest.approx(out.duration, rel=1e-12)
     for k, ours in enumerate((res.motion.q, res.motion.dq, res.motion.ddq)):
         np.testing.assert_allclose(out(res.motion.t, k), ours, rtol=1e-9, atol=1e-9)
