@@ -4,7 +4,11 @@ A case file (see ``data/paper_case.toml``) has these tables; units are degrees, 
 millimetres throughout::
 
     name = "..."
-    [robot]        # optional; standard DH: a, alpha, d, offset (mm, deg)
+    [robot]        # optional; standard DH: a, alpha, d, offset (mm, deg); or a URDF robot:
+                   # urdf = "arm.urdf" (relative to the case file) and tip = "tool0" (the
+                   # tool frame), or example = "ur5" / "panda" (example-robot-data), with
+                   # optional base (a frame), payload_mass (kg) and payload_com (3 numbers,
+                   # mm in the tip frame); see jerklib.urdf. Needs the robots extra.
     [path]         # via_points (n+1 rows x N joints, deg), or via_points_file: a CSV file
                    # of the same rows (relative to the case file; see read_via_points_csv);
                    # optional start_velocity,
@@ -14,9 +18,14 @@ millimetres throughout::
                    # x-y-z Euler angles in deg) and ik_seed (N, deg): the via points are then
                    # found by inverse kinematics along the path (the paper's Section IV.B step)
     [limits]       # velocity, acceleration, jerk: N positive numbers each (deg/s, /s^2, /s^3);
-                   # optional position = N pairs [min, max] (deg), holding every via point
+                   # optional position = N pairs [min, max] (deg), holding every via point;
+                   # torque = N positive numbers (N·m), with a URDF robot only. A URDF
+                   # robot's position, velocity and effort (torque) limits are the defaults
+                   # of position, velocity and torque; position = "none" or torque = "none"
+                   # switches such a default off. A URDF has no acceleration or jerk limits.
     [objective]    # k_t, k_j, elastic, penalty = [a1, a2, a3], interval_bounds = [lo, hi] (s),
-                   # position_penalty = a4 (used only with [limits] position)
+                   # position_penalty = a4 (used only with [limits] position),
+                   # torque_penalty = a5 per N·m (used only with torque limits)
     [optimizer]    # algorithm, population, iterations, seed, plus algorithm parameters
 
 Loading validates everything and raises ``CaseError`` (a ``ValueError``) whose one-line message
@@ -45,8 +54,9 @@ import numpy as np
 from jerklib import resources
 from jerklib.errors import CaseError, InputError
 from jerklib.kinematics import Robot
-from jerklib.limits import KINDS, POSITION, UNITS, Limits, as_vector
+from jerklib.limits import KINDS, POSITION, TORQUE, UNITS, Limits, as_vector
 from jerklib.spline import Interpolator
+from jerklib.urdf import UrdfRobot
 from jerklib.validation import finite_array
 
 __all__ = ["EXAMPLES", "Case", "Limits", "ObjectiveSettings", "OptimizerSettings", "example_case",
@@ -62,6 +72,7 @@ DEFAULT_K_T = 0.7
 DEFAULT_ELASTIC = 0.3  # not given in the paper; paper-notes: closest round value to T = 19.85 s
 DEFAULT_PENALTY = (1000.0, 1000.0, 1000.0)  # a1, a2, a3; see jerklib.objective
 DEFAULT_POSITION_PENALTY = 1000.0  # a4, per degree beyond [limits] position
+DEFAULT_TORQUE_PENALTY = 1000.0  # a5, per N·m beyond [limits] torque
 DEFAULT_INTERVAL_BOUNDS = (0.1, 10.0)  # s; not given in the paper
 DEFAULT_ALGORITHM = "iwoa-pso"
 DEFAULT_POPULATION = 30
@@ -124,7 +135,8 @@ class ObjectiveSettings:
     """The ``[objective]`` table: the weights of Eq. (1) (the callable is
     ``jerklib.objective.TimeJerkObjective``, its value ``PlanResult.objective_value``).
     ``k_t + k_j == 1``; ``penalty`` = (a1, a2, a3);
-    ``position_penalty`` = a4 (per degree beyond ``[limits] position``, when given)."""
+    ``position_penalty`` = a4 (per degree beyond ``[limits] position``, when given);
+    ``torque_penalty`` = a5 (per N·m beyond ``[limits] torque``, when given)."""
 
     k_t: float = DEFAULT_K_T
     k_j: float = 1 - DEFAULT_K_T
@@ -132,6 +144,7 @@ class ObjectiveSettings:
     penalty: tuple[float, float, float] = DEFAULT_PENALTY
     interval_bounds: tuple[float, float] = DEFAULT_INTERVAL_BOUNDS
     position_penalty: float = DEFAULT_POSITION_PENALTY
+    torque_penalty: float = DEFAULT_TORQUE_PENALTY
 
     def __post_init__(self):
         for name in ("k_t", "k_j"):
@@ -153,10 +166,11 @@ class ObjectiveSettings:
                 f"objective.penalty must be 3 numbers [a1, a2, a3] in [0, {WEIGHT_MAX:g}], got "
                 f"{self.penalty!r}"
             )
-        a4 = self.position_penalty
-        if not (_is_number(a4) and math.isfinite(a4) and 0 <= a4 <= WEIGHT_MAX):
-            raise InputError(f"objective.position_penalty must be a number in [0, "
-                             f"{WEIGHT_MAX:g}], got {a4!r}"[:200])
+        for key in ("position_penalty", "torque_penalty"):
+            a = getattr(self, key)
+            if not (_is_number(a) and math.isfinite(a) and 0 <= a <= WEIGHT_MAX):
+                raise InputError(f"objective.{key} must be a number in [0, "
+                                 f"{WEIGHT_MAX:g}], got {a!r}"[:200])
         bounds = tuple(self.interval_bounds) if isinstance(self.interval_bounds, tuple | list) \
             else ()
         if len(bounds) != 2 or not all(_is_number(b) and math.isfinite(b) for b in bounds) \
@@ -253,8 +267,8 @@ class Case:
         missing entries are zero. Each within the matching limit.
     limits : Limits
         (or a mapping with keys velocity, acceleration, jerk), N entries each.
-    robot : Robot or None
-        With N joints.
+    robot : Robot, UrdfRobot or None
+        With N joints; ``[limits] torque`` needs a ``UrdfRobot`` (a robot with dynamics).
     reference_intervals : ndarray, shape (n,), or None
         The unoptimized timing, s, positive (the paper: 6 s each).
     objective : ObjectiveSettings
@@ -273,7 +287,7 @@ class Case:
     via_points: np.ndarray
     boundary: dict
     limits: Limits
-    robot: Robot | None = None
+    robot: Robot | UrdfRobot | None = None
     reference_intervals: np.ndarray | None = None
     objective: ObjectiveSettings = field(default_factory=ObjectiveSettings)
     optimizer: OptimizerSettings = field(default_factory=OptimizerSettings)
@@ -289,10 +303,10 @@ class Case:
                   "ANGLE_MAX")
         limits = self.limits
         if isinstance(limits, Mapping):
-            unknown = set(limits) - {*KINDS, POSITION}
+            unknown = set(limits) - {*KINDS, POSITION, TORQUE}
             if unknown:
                 raise InputError(f"unknown key [limits] {sorted(unknown)[0]}; valid keys: "
-                                 + ", ".join((*KINDS, POSITION)))
+                                 + ", ".join((*KINDS, POSITION, TORQUE)))
             missing = [k for k in KINDS if k not in limits]
             if missing:
                 raise InputError(f"missing [limits] {missing[0]}")
@@ -305,6 +319,12 @@ class Case:
         for kind in KINDS:
             _in_range(limits.of(kind), f"[limits] {kind}", *resources.LIMIT_RANGE, UNITS[kind],
                       "LIMIT_RANGE")
+        if limits.torque is not None:
+            _in_range(limits.torque, f"[limits] {TORQUE}", *resources.LIMIT_RANGE,
+                      UNITS[TORQUE], "LIMIT_RANGE")
+            if not getattr(self.robot, "has_dynamics", False):
+                raise InputError("[limits] torque needs a [robot] with dynamics: urdf or "
+                                 "example (a DH table has no masses)")
         if limits.position is not None:
             lo, hi = limits.position.T
             out = np.argwhere((P < lo) | (P > hi))
@@ -331,8 +351,9 @@ class Case:
                     f"{limits.of(kind)[j]:g}; no timing can meet it"
                 )
         if self.robot is not None:
-            if not isinstance(self.robot, Robot):
-                raise InputError(f"robot must be a jerklib Robot, got {type(self.robot).__name__}")
+            if not isinstance(self.robot, Robot | UrdfRobot):
+                raise InputError("robot must be a jerklib Robot or UrdfRobot, got "
+                                 f"{type(self.robot).__name__}")
             if self.robot.n_joints != N:
                 raise InputError(f"[robot] has {self.robot.n_joints} joints; expected {N} "
                                  "(one per joint, as in [path] via_points)")
@@ -376,9 +397,14 @@ class Case:
         return Interpolator(self.via_points, **self.boundary)
 
 
+URDF_KEYS = ("urdf", "example", "tip", "base", "payload_mass", "payload_com")
+"""[robot] keys of a URDF robot (``jerklib.urdf.UrdfRobot``)."""
+OFF = "none"
+"""``[limits] position = "none"`` / ``torque = "none"``: no such limit (not the URDF's)."""
+
 _SCHEMA = {
     "": {"name", "robot", "path", "limits", "objective", "optimizer"},
-    "robot": {"a", "alpha", "d", "offset", "name"},
+    "robot": {"a", "alpha", "d", "offset", "name", *URDF_KEYS},
     "path": {
         "via_points",
         "start_velocity",
@@ -390,8 +416,9 @@ _SCHEMA = {
         "ik_seed",
         "via_points_file",
     },
-    "limits": {*KINDS, POSITION},
-    "objective": {"k_t", "k_j", "elastic", "penalty", "interval_bounds", "position_penalty"},
+    "limits": {*KINDS, POSITION, TORQUE},
+    "objective": {"k_t", "k_j", "elastic", "penalty", "interval_bounds", "position_penalty",
+                  "torque_penalty"},
 }
 _OPTIMIZER_KEYS = {"algorithm", "population", "iterations", "seed"}
 
@@ -467,8 +494,50 @@ def _table(data: dict, key: str, where: str, required: bool) -> dict | None:
     return data[key]
 
 
+def _is_urdf(rob: dict) -> bool:
+    return "urdf" in rob or "example" in rob
+
+
+def _urdf_robot(rob: dict, name: str, where: str, folder) -> UrdfRobot:
+    """A ``UrdfRobot`` from [robot] urdf (relative to ``folder``) or example."""
+    _check_keys(rob, "robot", where)
+    given = [k for k in ("urdf", "example", "a", "alpha", "d", "offset") if k in rob]
+    if len(given) > 1:
+        raise CaseError(f"{where}: [robot] has both {given[0]} and {given[1]}; give a DH table "
+                        "(a, alpha, d), a urdf file or an example, one of them")
+    kwargs = {}
+    for key in ("tip", "base"):
+        if key in rob:
+            kwargs[key] = _scalar(rob, key, "robot", where, None, str)
+    if "payload_mass" in rob:
+        kwargs["payload_mass"] = _scalar(rob, "payload_mass", "robot", where, 0.0)
+    if "payload_com" in rob:
+        kwargs["payload_com"] = tuple(_numbers(rob["payload_com"], "[robot] payload_com", where,
+                                               shape=(3,)))
+    if "name" in rob:
+        kwargs["name"] = _scalar(rob, "name", "robot", where, "", str)
+    try:
+        if "example" in rob:
+            return UrdfRobot.example(_scalar(rob, "example", "robot", where, "", str), **kwargs)
+        file = rob["urdf"]
+        if not isinstance(file, str) or not file.strip():
+            raise CaseError(f"{where}: [robot] urdf must be a file name, got {file!r}"[:200])
+        if "tip" not in rob:
+            raise CaseError(f"{where}: [robot] urdf needs tip, the name of the tool frame")
+        kwargs.setdefault("name", name)
+        return UrdfRobot(urdf=str(Path(folder or ".") / file), **kwargs)
+    except CaseError:
+        raise  # already names the file
+    except InputError as exc:
+        raise CaseError(f"{where}: {exc}") from None
+
+
 def _robot(rob: dict, N: int | None, name: str, where: str) -> Robot:
     _check_keys(rob, "robot", where)
+    urdf_only = [k for k in URDF_KEYS if k in rob]
+    if urdf_only:
+        raise CaseError(f"{where}: [robot] {urdf_only[0]} needs a URDF robot ([robot] urdf or "
+                        "example); a DH table has no frames or masses")
     for key in ("a", "alpha", "d"):
         if key not in rob:
             raise CaseError(f"{where}: missing [robot] {key}")
@@ -489,8 +558,10 @@ def _robot(rob: dict, N: int | None, name: str, where: str) -> Robot:
         raise CaseError(f"{where}: {exc}") from None
 
 
-def _via_points_from_poses(data: dict, path: dict, where: str) -> np.ndarray:
-    """Joint-space via points from [path] tool_poses by IK, seeded from ik_seed."""
+def _via_points_from_poses(data: dict, path: dict, where: str,
+                           robot: UrdfRobot | None = None) -> np.ndarray:
+    """Joint-space via points from [path] tool_poses by IK, seeded from ik_seed (with
+    ``robot`` when the case's is a URDF robot, already read)."""
     from scipy.spatial.transform import Rotation
 
     from jerklib.kinematics import UnreachablePoseError, ik_path
@@ -498,7 +569,8 @@ def _via_points_from_poses(data: dict, path: dict, where: str) -> np.ndarray:
     rob = _table(data, "robot", where, required=False)
     if rob is None:
         raise CaseError(f"{where}: [path] tool_poses needs a [robot] table for inverse kinematics")
-    robot = _robot(rob, None, str(data.get("name", "")), where)
+    if robot is None:
+        robot = _robot(rob, None, str(data.get("name", "")), where)
     poses = _numbers(path["tool_poses"], "[path] tool_poses", where)
     if poses.ndim != 2 or poses.shape[1] != 6:
         raise CaseError(
@@ -627,8 +699,10 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
     given = [k for k in ("via_points", "via_points_file", "tool_poses") if k in path]
     if len(given) > 1:
         raise CaseError(f"{where}: [path] has both {given[0]} and {given[1]}; give one")
+    rob = _table(data, "robot", where, required=False)
+    urdf = _urdf_robot(rob, name, where, folder) if rob is not None and _is_urdf(rob) else None
     if "tool_poses" in path:
-        P = _via_points_from_poses(data, path, where)
+        P = _via_points_from_poses(data, path, where, urdf)
     elif "via_points" in path:
         P = _numbers(path["via_points"], "[path] via_points", where)
     elif "via_points_file" in path:
@@ -646,6 +720,10 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
             f"got shape {P.shape}"
         )
     N = P.shape[1]
+    if urdf is not None and urdf.n_joints != N:
+        raise CaseError(f"{where}: [robot] has {urdf.n_joints} joints ("
+                        f"{', '.join(urdf.joint_names)}) but [path] via_points has {N} "
+                        "columns"[:300])
     boundary = {key: _numbers(path[key], f"[path] {key}", where)
                 for key in BOUNDARY_KEYS if key in path}
     ref = None
@@ -654,13 +732,7 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
 
     lim = _table(data, "limits", where, required=True)
     _check_keys(lim, "limits", where)
-    limits = {}
-    for key in KINDS:
-        if key not in lim:
-            raise CaseError(f"{where}: missing [limits] {key}")
-        limits[key] = _numbers(lim[key], f"[limits] {key}", where)
-    if POSITION in lim:
-        limits[POSITION] = _numbers(lim[POSITION], f"[limits] {POSITION}", where)
+    limits, defaults = _limits(lim, urdf, where)
     try:
         limits = Limits(**limits)
     except CaseError:
@@ -668,9 +740,8 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
     except InputError as exc:
         raise CaseError(f"{where}: {exc}") from None
 
-    robot = None
-    rob = _table(data, "robot", where, required=False)
-    if rob is not None:
+    robot = urdf
+    if rob is not None and urdf is None:
         robot = _robot(rob, N, name, where)
 
     obj = _table(data, "objective", where, required=False) or {}
@@ -700,6 +771,8 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
             interval_bounds=tuple(float(b) for b in bounds),
             position_penalty=_scalar(obj, "position_penalty", "objective", where,
                                      DEFAULT_POSITION_PENALTY),
+            torque_penalty=_scalar(obj, "torque_penalty", "objective", where,
+                                   DEFAULT_TORQUE_PENALTY),
         )
     except CaseError:
         raise  # already names the file
@@ -760,7 +833,33 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
     except CaseError:
         raise  # already names the file
     except InputError as exc:
-        raise CaseError(f"{where}: {exc}") from None
+        note = next((f" ([limits] {k} is the URDF's; set it in the case to override)"
+                     for k in defaults if f"[limits] {k}" in str(exc)), "")
+        raise CaseError(f"{where}: {exc}{note}") from None
+
+
+def _limits(lim: dict, robot: UrdfRobot | None, where: str) -> tuple[dict, list[str]]:
+    """The ``Limits`` arguments of [limits], with a URDF robot's limits where it sets none;
+    and the kinds taken from the URDF."""
+    urdf = {} if robot is None else {"velocity": robot.velocity_limits,
+                                     POSITION: robot.position_limits,
+                                     TORQUE: robot.effort_limits}
+    limits, defaults = {}, []
+    for key in (*KINDS, POSITION, TORQUE):
+        if key in lim:
+            if key in (POSITION, TORQUE) and lim[key] == OFF:
+                continue
+            limits[key] = _numbers(lim[key], f"[limits] {key}", where)
+        elif urdf.get(key) is not None:
+            limits[key], _ = urdf[key], defaults.append(key)
+        elif key in KINDS:
+            hint = ""
+            if robot is not None:
+                hint = (" (a URDF has no acceleration or jerk limits; give them in deg/s² and "
+                        "deg/s³)" if key != "velocity" else " (the URDF gives none for some "
+                        "joint)")
+            raise CaseError(f"{where}: missing [limits] {key}{hint}")
+    return limits, defaults
 
 
 def load_case(path: str | Path) -> Case:

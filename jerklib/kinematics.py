@@ -32,6 +32,12 @@ analytic geometric Jacobian, on the residual ``[p(q) - p*, L * rotvec(R(q) R*^T)
 mm, orientation in rad scaled by the length ``L`` = the robot's reach, so both are comparable).
 It returns the solution closest to the seed (each angle wrapped to within 180 deg of the seed) or
 raises ``UnreachablePoseError`` with the residual when it does not reach the tolerances.
+
+URDF robots
+-----------
+Every function here also takes a ``jerklib.urdf.UrdfRobot``: FK from pinocchio (``fk`` then
+gives N + 2 frames: base, each joint's frame, tip), IK by the same Levenberg-Marquardt (a
+damped least-squares method) on pinocchio's frame Jacobian.
 """
 
 from __future__ import annotations
@@ -44,6 +50,7 @@ from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
 from jerklib.errors import InputError
+from jerklib.urdf import UrdfRobot
 
 __all__ = [
     "PAPER_ROBOT",
@@ -161,8 +168,9 @@ PAPER_ROBOT = Robot(
 
 def _check_q(robot: Robot, q) -> tuple[np.ndarray, bool]:
     """Return ``q`` as float (M, N) and whether the input was 1-D."""
-    if not isinstance(robot, Robot):
-        raise InputError(f"robot must be a jerklib.kinematics.Robot, got {type(robot).__name__}")
+    if not isinstance(robot, Robot | UrdfRobot):
+        raise InputError("robot must be a jerklib.kinematics.Robot or jerklib.urdf.UrdfRobot, "
+                         f"got {type(robot).__name__}")
     try:
         arr = np.asarray(q, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -217,8 +225,8 @@ def fk(robot: Robot, q) -> np.ndarray:
 
     Parameters
     ----------
-    robot : Robot
-        The DH model (N joints).
+    robot : Robot or UrdfRobot
+        The DH model (N joints), or a URDF robot.
     q : array_like, shape (M, N) or (N,)
         Joint angles, degrees.
 
@@ -226,7 +234,8 @@ def fk(robot: Robot, q) -> np.ndarray:
     -------
     frames : ndarray, shape (M, N+1, 4, 4), or (N+1, 4, 4) for 1-D ``q``
         ``frames[:, 0]`` is the base (identity), ``frames[:, i]`` the frame of link i and
-        ``frames[:, N]`` the tool pose; translations in mm.
+        ``frames[:, N]`` the tool pose; translations in mm. For a ``UrdfRobot`` shape
+        (M, N+2, 4, 4): the base, the frame of joint i at ``frames[:, i]``, the tip last.
 
     Raises
     ------
@@ -234,7 +243,10 @@ def fk(robot: Robot, q) -> np.ndarray:
         If ``q`` has the wrong shape or non-finite values.
     """
     q2, single = _check_q(robot, q)
-    frames = _fk_rad(robot, np.radians(q2 + np.asarray(robot.offset)))
+    if isinstance(robot, UrdfRobot):
+        frames = robot._frames(np.radians(q2))
+    else:
+        frames = _fk_rad(robot, np.radians(q2 + np.asarray(robot.offset)))
     return frames[0] if single else frames
 
 
@@ -315,8 +327,8 @@ def ik_solve(
 
     Parameters
     ----------
-    robot : Robot
-        The DH model (N joints).
+    robot : Robot or UrdfRobot
+        The DH model (N joints), or a URDF robot (pinocchio's frame Jacobian).
     pose : array_like, shape (4, 4)
         Target tool pose in the base frame, translation in mm.
     seed : array_like, shape (N,)
@@ -344,30 +356,26 @@ def ik_solve(
     q0, single = _check_q(robot, seed)
     if not single:
         raise InputError(f"seed must have shape ({robot.n_joints},), got {np.shape(seed)}")
-    offset = np.radians(robot.offset)
     p_t, r_t = target[:3, 3], target[:3, :3]
     scale = max(robot.reach, 1.0)  # mm per rad for the orientation residual
 
-    cache: dict[bytes, np.ndarray] = {}
+    cache: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 
-    def frames_of(x: np.ndarray) -> np.ndarray:
+    def pose_jacobian(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         key = x.tobytes()
         if key not in cache:
             cache.clear()
-            cache[key] = _fk_rad(robot, (x + offset)[None])[0]
+            cache[key] = _pose_jacobian(robot, x)
         return cache[key]
 
     def residual(x: np.ndarray) -> np.ndarray:
-        f = frames_of(x)
-        rot = Rotation.from_matrix(f[-1, :3, :3] @ r_t.T).as_rotvec()
-        return np.concatenate([f[-1, :3, 3] - p_t, scale * rot])
+        f = pose_jacobian(x)[0]
+        rot = Rotation.from_matrix(f[:3, :3] @ r_t.T).as_rotvec()
+        return np.concatenate([f[:3, 3] - p_t, scale * rot])
 
     def jacobian(x: np.ndarray) -> np.ndarray:
-        # Geometric Jacobian: joint i turns about z of frame i-1 through its origin.
-        f = frames_of(x)
-        z, o = f[:-1, :3, 2], f[:-1, :3, 3]
-        jv = np.cross(z, f[-1, :3, 3] - o)
-        return np.concatenate([jv.T, scale * z.T])
+        J = pose_jacobian(x)[1]
+        return np.concatenate([J[:3], scale * J[3:]])
 
     x0 = np.radians(q0[0])
     sol = least_squares(
@@ -397,6 +405,17 @@ def ik_solve(
             q,
         )
     return IKResult(q=q, position_error=pos_err, orientation_error=ori_err, nfev=int(sol.nfev))
+
+
+def _pose_jacobian(robot, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Tool pose (4, 4), mm, and geometric Jacobian (6, N) (linear mm/rad, then angular) at
+    joint angles ``x`` (N,) in rad, offsets not included."""
+    if isinstance(robot, UrdfRobot):
+        return robot._pose_jacobian(x)
+    f = _fk_rad(robot, (x + np.radians(robot.offset))[None])[0]
+    # Geometric Jacobian: joint i turns about z of frame i-1 through its origin.
+    z, o = f[:-1, :3, 2], f[:-1, :3, 3]
+    return f[-1], np.concatenate([np.cross(z, f[-1, :3, 3] - o).T, z.T])
 
 
 def ik(robot: Robot, pose, seed, **kwargs) -> np.ndarray:

@@ -1,7 +1,8 @@
 """Joint limits: the kinds, their units, and one validated per-joint limit set.
 
 Units are degrees and seconds; every derivative limit is symmetric (|q'| <= velocity and so
-on); the optional position limits are a range [min, max] per joint. The spelling of the units
+on); the optional position limits are a range [min, max] per joint; the optional torque limits
+(N·m, a robot with dynamics only) are symmetric too: |tau_j| <= torque_j. The spelling of the units
 here is the one used in every message, table and figure.
 """
 
@@ -15,7 +16,7 @@ from jerklib import resources
 from jerklib.errors import InputError
 from jerklib.validation import finite_array
 
-__all__ = ["KINDS", "LABELS", "ORDER", "POSITION", "UNITS", "Limits", "as_vector"]
+__all__ = ["KINDS", "LABELS", "ORDER", "POSITION", "TORQUE", "UNITS", "Limits", "as_vector"]
 
 KINDS = ("velocity", "acceleration", "jerk")
 """The limited quantities, in derivative order."""
@@ -23,9 +24,12 @@ ORDER = {"velocity": 1, "acceleration": 2, "jerk": 3}
 """Time derivative of q each kind limits."""
 POSITION = "position"
 """The optional range limit on q itself (``Limits.position``, shape (N, 2))."""
-UNITS = {"position": "deg", "velocity": "deg/s", "acceleration": "deg/s²", "jerk": "deg/s³"}
+TORQUE = "torque"
+"""The optional limit on the joint torques (``Limits.torque``, shape (N,), N·m)."""
+UNITS = {"position": "deg", "velocity": "deg/s", "acceleration": "deg/s²", "jerk": "deg/s³",
+         "torque": "N·m"}
 LABELS = {"position": "angle", "velocity": "velocity", "acceleration": "acceleration",
-          "jerk": "jerk"}
+          "jerk": "jerk", "torque": "torque"}
 
 
 def as_vector(value, name: str, n: int | None = None, positive: bool = False) -> np.ndarray:
@@ -45,6 +49,8 @@ class Limits:
     position : array_like, shape (N, 2), optional
         ``[min, max]`` per joint, deg: finite, min < max, within ±``resources.ANGLE_MAX``.
         None (the default): no position limits.
+    torque : array_like, shape (N,), optional
+        |tau_j| <= torque_j, N·m, positive finite (``jerklib.dynamics``); None: no limit.
 
     Raises
     ------
@@ -57,6 +63,7 @@ class Limits:
     acceleration: np.ndarray
     jerk: np.ndarray
     position: np.ndarray | None = None
+    torque: np.ndarray | None = None
 
     def __post_init__(self):
         n = None
@@ -66,6 +73,9 @@ class Limits:
             object.__setattr__(self, kind, arr)
         if self.position is not None:
             object.__setattr__(self, "position", _position_ranges(self.position, n))
+        if self.torque is not None:
+            object.__setattr__(self, "torque", as_vector(self.torque, f"[limits] {TORQUE}", n,
+                                                         positive=True))
 
     @property
     def n_joints(self) -> int:
@@ -82,10 +92,13 @@ class Limits:
         return np.stack([self.velocity, self.acceleration, self.jerk])
 
     def as_dict(self) -> dict[str, list]:
-        """velocity, acceleration, jerk (N numbers each), and position (N pairs) when given."""
+        """velocity, acceleration, jerk (N numbers each), position (N pairs) and torque (N
+        numbers) when given."""
         out = {k: getattr(self, k).tolist() for k in KINDS}
         if self.position is not None:
             out[POSITION] = self.position.tolist()
+        if self.torque is not None:
+            out[TORQUE] = self.torque.tolist()
         return out
 
 

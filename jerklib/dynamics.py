@@ -1,0 +1,280 @@
+"""Joint torques along spline trajectories: pinocchio's inverse dynamics (RNEA) and their maxima.
+
+tau(t) = M(q) q'' + C(q, q') q' + g(q), N·m, for a ``jerklib.urdf.UrdfRobot`` (the URDF's link
+inertias, a payload at the tool if given, gravity 9.81 m/s² along -z of the URDF's root). q,
+q', q'' come from the exact spline in deg, deg/s, deg/s² and are converted to rad here.
+
+How the maximum of |tau_j| over a segment is found
+--------------------------------------------------
+Torque is not polynomial in time, so it has no closed-form maxima like the spline's
+derivatives. Per segment i and joint j:
+
+1. a grid of ``GRID + 1`` equally spaced points u = 0, 1/GRID, ..., 1 of the segment's unit
+   variable u = (t - t_i) / h_i (``GRID`` = 32 by default, so spacing h_i / 32);
+2. around the grid's largest |tau_j| (at u_k), golden-section search for the maximum of
+   |tau_j| on [u_{k-1}, u_{k+1}] (clipped to the segment), ``STEPS`` = 24 steps, which shrink
+   the bracket to 2/32 x 0.618^24 < 1e-6 of the segment; the result is the largest value seen.
+
+The value found is a value |tau_j| takes, so it never overstates the maximum; it understates
+it only if the true maximum lies in another grid cell than the grid's largest sample (two
+near-equal peaks) or the bracket is not unimodal. ``tests/test_torque.py`` measures the
+achieved accuracy against a grid 100x finer. All RNEA calls of one step are one batched call
+(``pinocchio.rneaInParallel`` on one thread).
+
+Derivatives with respect to the intervals (the SLSQP planner's torque rows) are analytic: at
+the maximizing u* (held fixed: the envelope theorem, since the domain [0, 1] of u does not
+depend on h), d tau / dh = dtau/dq dq/dh + dtau/dq' dq'/dh + M dq''/dh with pinocchio's
+``computeRNEADerivatives`` and the spline's exact coefficient gradients
+(``Interpolator.coefficient_gradients``) through q(t_i + h_i u) and its derivatives.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from jerklib import resources
+from jerklib.errors import InputError
+from jerklib.spline import Interpolator, Trajectory
+from jerklib.urdf import UrdfRobot, pinocchio
+
+__all__ = ["GRID", "STEPS", "TorqueMaxima", "joint_torques", "segment_torque_gradients",
+           "segment_torque_maxima", "torque_maxima", "trajectory_torques"]
+
+GRID = 32
+"""Grid intervals per segment of the first, sampled search."""
+STEPS = 24
+"""Golden-section steps around the grid's largest sample."""
+_GOLD = (np.sqrt(5.0) - 1) / 2
+_RAD = np.pi / 180.0
+_CHUNK = 1 << 18  # configurations per batched RNEA call: memory O(chunk)
+
+
+def _check_robot(robot) -> UrdfRobot:
+    if not isinstance(robot, UrdfRobot):
+        raise InputError("torques need a robot with dynamics (jerklib.urdf.UrdfRobot: [robot] "
+                         f"urdf or example), got {type(robot).__name__}")
+    return robot
+
+
+def _rnea(robot: UrdfRobot, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """Torques (M, N), N·m, at angles (M, N) rad, rad/s, rad/s² (validated)."""
+    pin = pinocchio()
+    pool = robot._rnea_pool()
+    out = np.empty(q.shape)
+    for s in range(0, q.shape[0], _CHUNK):
+        sl = slice(s, s + _CHUNK)
+        qc = robot._config(q[sl])
+        out[sl] = pin.rneaInParallel(1, pool, qc, np.asfortranarray(v[sl].T),
+                                     np.asfortranarray(a[sl].T)).T
+    return out
+
+
+def joint_torques(robot: UrdfRobot, q, dq, ddq) -> np.ndarray:
+    """Inverse dynamics (RNEA) at each sample.
+
+    Parameters
+    ----------
+    robot : UrdfRobot
+    q, dq, ddq : array_like, shape (M, N)
+        Joint angles (deg), velocities (deg/s) and accelerations (deg/s²).
+
+    Returns
+    -------
+    tau : ndarray, shape (M, N)
+        Joint torques, N·m.
+    """
+    from jerklib.validation import finite_array
+
+    robot = _check_robot(robot)
+    arrays = [finite_array(x, name, ndim=2) for x, name in ((q, "q"), (dq, "dq"), (ddq, "ddq"))]
+    shape = (arrays[0].shape[0], robot.n_joints)
+    for x, name in zip(arrays, ("q", "dq", "ddq"), strict=True):
+        if x.shape != shape:
+            raise InputError(f"{name} has shape {x.shape}; expected {shape} ({robot.n_joints} "
+                             "joints)")
+    resources.check_memory(8 * 8 * shape[0] * shape[1], f"torques of {shape[0]} samples")
+    return _rnea(robot, *(_RAD * x for x in arrays))
+
+
+def trajectory_torques(robot: UrdfRobot, traj: Trajectory, t) -> np.ndarray:
+    """``joint_torques`` along ``traj`` at times ``t`` (shape (M,), s): shape (M, N), N·m."""
+    return joint_torques(robot, *(traj(t, k) for k in range(3)))
+
+
+@dataclass(frozen=True, eq=False)
+class TorqueMaxima:
+    """Per segment and joint: the largest |tau_j| found and where.
+
+    Attributes
+    ----------
+    values : ndarray, shape (B, n, N)
+        max over segment i of |tau_j|, N·m (see the module docstring for the method).
+    u : ndarray, shape (B, n, N)
+        Where, as the unit variable u = (t - t_i) / h_i in [0, 1].
+    """
+
+    values: np.ndarray
+    u: np.ndarray
+
+    @property
+    def overall(self) -> np.ndarray:
+        """max over segments, shape (B, N)."""
+        return self.values.max(axis=1)
+
+
+def _states(c: np.ndarray, h: np.ndarray, u: np.ndarray) -> list[np.ndarray]:
+    """q, q', q'' (deg, deg/s, deg/s²) at unit points ``u`` (B, n, K) of every segment.
+
+    ``c`` (6, B, n, N) power-basis coefficients in s = t - t_i; returns three (B, n, K, N).
+    """
+    s = (u * h[:, :, None])[..., None]  # (B, n, K, 1)
+    cs = c[:, :, :, None, :]  # (6, B, n, 1, N)
+    out = []
+    for g in range(3):
+        acc = np.zeros(np.broadcast_shapes(s.shape, cs.shape[1:]))
+        for k in range(5, g - 1, -1):  # Horner on the g-th derivative
+            factor = np.prod(np.arange(k - g + 1, k + 1)) if g else 1
+            acc = acc * s + factor * cs[k]
+        out.append(acc)
+    return out
+
+
+def _batch_rnea(robot: UrdfRobot, states: list[np.ndarray]) -> np.ndarray:
+    shape = states[0].shape
+    flat = [_RAD * x.reshape(-1, shape[-1]) for x in states]
+    return _rnea(robot, *flat).reshape(shape)
+
+
+def segment_torque_maxima(robot: UrdfRobot, interp: Interpolator, intervals,
+                          grid: int = GRID, steps: int = STEPS) -> TorqueMaxima:
+    """The largest |tau_j| on every segment, by a grid and golden-section refinement.
+
+    Parameters
+    ----------
+    robot : UrdfRobot
+        With ``interp.n_joints`` joints.
+    interp : Interpolator
+    intervals : array_like, shape (B, n) or (n,)
+        s; checked as ``Interpolator.check_intervals`` does.
+    grid : int
+        Grid intervals per segment (at least 2).
+    steps : int
+        Golden-section steps (0: the grid only).
+
+    Returns
+    -------
+    TorqueMaxima
+        Arrays of shape (B, n, N) (the B axis kept for 1-D input too).
+    """
+    robot = _check_robot(robot)
+    if robot.n_joints != interp.n_joints:
+        raise InputError(f"robot has {robot.n_joints} joints but the via points have "
+                         f"{interp.n_joints}")
+    if isinstance(grid, bool) or not isinstance(grid, int | np.integer) or not 2 <= grid <= 10**6:
+        raise InputError(f"grid must be an integer in [2, 1e6], got {grid!r}")
+    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or not 0 <= steps <= 200:
+        raise InputError(f"steps must be an integer in [0, 200], got {steps!r}")
+    h = interp.check_intervals(intervals)  # (B, n)
+    B, n = h.shape
+    N = robot.n_joints
+    resources.check_memory(8 * 12 * B * n * (grid + 1 + N) * N,
+                           f"torques on a grid of {grid + 1} points x {n} segments x {B} timings")
+    c = interp.coefficients(h)  # (6, B, n, N)
+    u = np.broadcast_to(np.linspace(0.0, 1.0, grid + 1), (B, n, grid + 1))
+    tau = np.abs(_batch_rnea(robot, _states(c, h, u)))  # (B, n, K, N)
+    k = tau.argmax(axis=2)  # (B, n, N)
+    best = np.take_along_axis(tau, k[:, :, None, :], axis=2)[:, :, 0, :]
+    best_u = k / grid
+    if steps == 0:
+        return TorqueMaxima(best, best_u)
+    eye = np.arange(N)
+
+    def f(x: np.ndarray) -> np.ndarray:  # |tau_j| at x[b, i, j], (B, n, N)
+        t = _batch_rnea(robot, _states(c, h, x))  # (B, n, N points, N joints)
+        return np.abs(t[:, :, eye, eye])
+
+    a = np.maximum(best_u - 1 / grid, 0.0)
+    b = np.minimum(best_u + 1 / grid, 1.0)
+    x1, x2 = b - _GOLD * (b - a), a + _GOLD * (b - a)
+    f1, f2 = f(x1), f(x2)
+    for step in range(steps + 1):
+        for x, fx in ((x1, f1), (x2, f2)):
+            better = fx > best
+            best, best_u = np.where(better, fx, best), np.where(better, x, best_u)
+        if step == steps:
+            break
+        left = f1 > f2  # the maximum is in [a, x2]: x1 becomes the new x2
+        b, a = np.where(left, x2, b), np.where(left, a, x1)
+        kept_x, kept_f = np.where(left, x1, x2), np.where(left, f1, f2)
+        new = np.where(left, b - _GOLD * (b - a), a + _GOLD * (b - a))
+        fn = f(new)
+        x1, f1 = np.where(left, new, kept_x), np.where(left, fn, kept_f)
+        x2, f2 = np.where(left, kept_x, new), np.where(left, kept_f, fn)
+    return TorqueMaxima(best, best_u)
+
+
+def torque_maxima(robot: UrdfRobot, interp: Interpolator, intervals, **kwargs) -> np.ndarray:
+    """max over the trajectory of |tau_j|, N·m: shape (B, N), or (N,) for 1-D ``intervals``
+    (``segment_torque_maxima``; ``kwargs`` are its ``grid`` and ``steps``)."""
+    out = segment_torque_maxima(robot, interp, intervals, **kwargs).overall
+    return out[0] if np.ndim(intervals) == 1 else out
+
+
+def segment_torque_gradients(robot: UrdfRobot, interp: Interpolator, intervals,
+                             maxima: TorqueMaxima | None = None
+                             ) -> tuple[np.ndarray, np.ndarray]:
+    """Segment torque maxima of one timing and their derivatives by the intervals.
+
+    Parameters
+    ----------
+    robot : UrdfRobot
+    interp : Interpolator
+    intervals : array_like, shape (n,)
+    maxima : TorqueMaxima, optional
+        ``segment_torque_maxima`` of these intervals, if already computed.
+
+    Returns
+    -------
+    values : ndarray, shape (n, N)
+        max over segment i of |tau_j|, N·m.
+    gradient : ndarray, shape (n, N, n)
+        ``[i, j, l]`` = d values[i, j] / d h_l, N·m/s (at the maximizing u held fixed; one
+        sided where the maximum switches between points or signs).
+    """
+    pin = pinocchio()
+    robot = _check_robot(robot)
+    h = interp.check_intervals(np.asarray(intervals, dtype=float)[None])[0]
+    n, N = h.size, robot.n_joints
+    if maxima is None:
+        maxima = segment_torque_maxima(robot, interp, h)
+    u = maxima.u[0]  # (n, N): one point per segment and joint
+    c, dc = interp.coefficient_gradients(h)  # (6, n, N), (6, n, N, n)
+    s = u * h[:, None]  # (n, N points)
+    powers = s[..., None] ** np.arange(6)  # (n, P, 6)
+    model, data = robot._model, robot._data
+    values = np.empty((n, N))
+    grad = np.zeros((n, N, n))
+    for i in range(n):
+        for p in range(N):  # the point of joint p's maximum on segment i
+            x = []
+            dx = []
+            for g in range(3):
+                k = np.arange(g, 6)
+                fall = np.array([np.prod(np.arange(kk - g + 1, kk + 1)) for kk in k])
+                w = fall * powers[i, p, k - g]  # (6 - g,)
+                x.append(w @ c[k, i])  # (N,)
+                d = np.einsum("k,kjl->jl", w, dc[k, i])  # (N, n)
+                k1 = np.arange(g + 1, 6)  # the s = u h_i dependence: d/dh_i = u q^(g+1)
+                fall1 = np.array([np.prod(np.arange(kk - g, kk + 1)) for kk in k1])
+                d[:, i] += u[i, p] * (fall1 * powers[i, p, k1 - g - 1]) @ c[k1, i]
+                dx.append(d)
+            qc = robot._config(_RAD * x[0][None])[:, 0]
+            dq, dv, da = pin.computeRNEADerivatives(model, data, qc, _RAD * x[1], _RAD * x[2])
+            tau = pin.rnea(model, data, qc, _RAD * x[1], _RAD * x[2])
+            da = np.triu(da) + np.triu(da, 1).T  # pinocchio fills the upper triangle of M
+            dtau = _RAD * (dq @ dx[0] + dv @ dx[1] + da @ dx[2])  # (N, n)
+            values[i, p] = abs(tau[p])
+            grad[i, p] = np.sign(tau[p]) * dtau[p]
+    return values, grad
