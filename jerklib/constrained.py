@@ -117,7 +117,9 @@ class ConstrainedProblem:
         Adds the equality constraint sum(h) = total_time, s.
 
     The rows, in order: velocity, acceleration, jerk (each n x N, segment-major), then, with
-    position limits, the upper and the lower end of the range (each n x N).
+    position limits, the upper and the lower end of the range (each n x N), then, with torque
+    limits, max |tau_j| / torque_j per segment (n x N; ``jerklib.dynamics``: the maxima by a
+    grid and a local search, the Jacobian analytic at the maximizing point).
     """
 
     def __init__(self, case: Case, objective: ObjectiveSettings | None = None,
@@ -137,6 +139,7 @@ class ConstrainedProblem:
             self._half = (ranges[:, 1] - ranges[:, 0]) / 2
         n, N = case.n_intervals, case.n_joints
         self.n_rows = (3 + 2 * (ranges is not None)) * n * N
+        self.n_rows += n * N * (case.limits.torque is not None)  # torque rows
         resources.check_memory(8 * 2 * self.n_rows * n, f"the constraint Jacobian of {n} "
                                                         f"intervals and {N} joints")
         self._x = None
@@ -184,6 +187,12 @@ class ConstrainedProblem:
                      ((self._centre - q_min) / self._half).ravel()]
             scale = np.tile(1 / self._half, h.size)[:, None]
             dutil += [d_max.reshape(-1, h.size) * scale, -d_min.reshape(-1, h.size) * scale]
+        if self.case.limits.torque is not None:  # torque rows: a separate block, last
+            from jerklib.dynamics import segment_torque_gradients
+
+            tau, dtau = segment_torque_gradients(self.case.robot, self.interpolator, h)
+            util.append((tau / self.case.limits.torque).ravel())
+            dutil.append((dtau / self.case.limits.torque[:, None]).reshape(-1, h.size))
         self._x = np.array(x, dtype=float)
         self.f, self.df = f, df
         self.util, self.dutil = np.concatenate(util), np.vstack(dutil)

@@ -6,6 +6,10 @@ measured from the centre c = (lo + hi) / 2 in units of the half-width r = (hi - 
 max(q_max - c, c - q_min) / r, which is max |q| / L for a symmetric range [-L, L], 1.0 when q
 touches either end, and above 1.0 when it leaves the range (``position_utilization``).
 
+With torque limits (``[limits] torque``, a URDF robot) the torque utilization is max |tau_j| /
+torque_j, with the maximum found as ``jerklib.dynamics`` states (a grid and a local
+refinement per segment: not exact like the others, accurate to about 1e-9 relative).
+
 The position swing of a joint is how far its trajectory goes beyond the range of its via
 points: max(0, q_max - max via point, min via point - q_min), degrees
 (``Evaluation.position_swing``); it is reported with or without position limits.
@@ -22,12 +26,12 @@ from jerklib import resources
 from jerklib.case import Case
 from jerklib.errors import InputError
 from jerklib.kinematics import tool_pose
-from jerklib.limits import KINDS, POSITION
+from jerklib.limits import KINDS, POSITION, TORQUE
 from jerklib.positions import trajectory_position_extrema
 from jerklib.spline import Metrics, Trajectory
 
-__all__ = ["Evaluation", "evaluate", "feasibility", "position_utilization", "sample_count",
-           "trajectory_csv", "write_trajectory_csv"]
+__all__ = ["Evaluation", "evaluate", "feasibility", "has_dynamics", "position_utilization",
+           "sample_count", "torques_of", "trajectory_csv", "write_trajectory_csv"]
 
 FEASIBILITY_RTOL = 1e-12  # rounding allowance of the exact check (relative to the limit)
 
@@ -52,11 +56,29 @@ def position_utilization(q_min, q_max, ranges) -> np.ndarray:
     return np.maximum(np.asarray(q_max) - c, c - np.asarray(q_min)) / r
 
 
-def feasibility(m: Metrics, case: Case, positions=None) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+def has_dynamics(case: Case) -> bool:
+    """Whether the case's robot gives joint torques (a URDF robot)."""
+    return bool(getattr(case.robot, "has_dynamics", False))
+
+
+def torques_of(case: Case, interp, X) -> np.ndarray | None:
+    """max |tau_j| of each timing, shape (B, N) (N·m), when the case has torque limits; else
+    None (``jerklib.dynamics.torque_maxima``)."""
+    if case.limits.torque is None:
+        return None
+    from jerklib.dynamics import torque_maxima
+
+    return torque_maxima(case.robot, interp, np.atleast_2d(X))
+
+
+def feasibility(m: Metrics, case: Case, positions=None,
+                torques=None) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """Exact limits check of a batch: ``(feasible (B,), utilization {kind: (B, N)})``.
 
     ``positions`` = ``(q_min, q_max)``, each shape (B, N) (``jerklib.positions``), is required
     when the case has ``[limits] position``; ``utilization`` then has a ``position`` entry.
+    ``torques`` = max |tau_j|, shape (B, N), N·m (``torques_of``), is required when the case
+    has ``[limits] torque``; ``utilization`` then has a ``torque`` entry.
     """
     util = {kind: getattr(m, f"max_{kind}") / case.limits.of(kind) for kind in KINDS}
     worst = np.maximum(np.maximum(util["velocity"], util["acceleration"]), util["jerk"])
@@ -66,6 +88,12 @@ def feasibility(m: Metrics, case: Case, positions=None) -> tuple[np.ndarray, dic
                              "from jerklib.positions.position_extrema")
         util[POSITION] = position_utilization(*positions, case.limits.position)
         worst = np.maximum(worst, util[POSITION])
+    if case.limits.torque is not None:
+        if torques is None:
+            raise InputError("the case has [limits] torque: pass torques = max |tau| from "
+                             "jerklib.evaluation.torques_of")
+        util[TORQUE] = np.asarray(torques) / case.limits.torque
+        worst = np.maximum(worst, util[TORQUE])
     return worst.max(axis=-1) <= 1 + FEASIBILITY_RTOL, util
 
 
@@ -74,7 +102,8 @@ class Evaluation:
     """One timing of a case, evaluated exactly.
 
     ``min_position`` and ``max_position`` (shape (N,), deg) are the exact extrema of each
-    joint's q over the trajectory (``jerklib.positions``).
+    joint's q over the trajectory (``jerklib.positions``). ``max_torque`` (shape (N,), N·m)
+    is max |tau_j| when the robot has dynamics (``jerklib.dynamics``), else None.
     """
 
     case: Case
@@ -83,10 +112,11 @@ class Evaluation:
     metrics: Metrics
     min_position: np.ndarray
     max_position: np.ndarray
+    max_torque: np.ndarray | None = None
 
     @property
     def feasible(self) -> bool:
-        return bool(feasibility(self.metrics, self.case, self._positions)[0])
+        return bool(feasibility(self.metrics, self.case, self._positions, self.max_torque)[0])
 
     @property
     def _positions(self) -> tuple[np.ndarray, np.ndarray]:
@@ -110,11 +140,11 @@ class Evaluation:
     def utilization(self) -> dict[str, np.ndarray]:
         """Per kind, shape (N,): max / limit; ``position`` too with position limits (see the
         module docstring)."""
-        return feasibility(self.metrics, self.case, self._positions)[1]
+        return feasibility(self.metrics, self.case, self._positions, self.max_torque)[1]
 
     def binding(self) -> tuple[str, int, float]:
         """The most-utilized limit: (kind, joint index from 0, utilization); kind may be
-        ``position`` when the case has position limits."""
+        ``position`` or ``torque`` when the case has such limits."""
         util = self.utilization
         kind = max(util, key=lambda k: util[k].max())
         j = int(np.argmax(util[kind]))
@@ -136,6 +166,7 @@ class Evaluation:
             "limits": self.case.limits.as_dict(),
             "feasible": self.feasible,
             "utilization": {k: v.tolist() for k, v in self.utilization.items()},
+            **({} if self.max_torque is None else {"max_torque": self.max_torque.tolist()}),
         }
 
 
@@ -145,8 +176,13 @@ def evaluate(case: Case, intervals) -> Evaluation:
     h = np.asarray(intervals, dtype=float)
     traj = interp.trajectory(h)
     q_min, q_max = trajectory_position_extrema(traj, case.via_points)
+    tau = None
+    if has_dynamics(case):
+        from jerklib.dynamics import torque_maxima
+
+        tau = torque_maxima(case.robot, interp, h[None])[0]
     return Evaluation(case=case, intervals=h, trajectory=traj, metrics=traj.metrics(),
-                      min_position=q_min, max_position=q_max)
+                      min_position=q_min, max_position=q_max, max_torque=tau)
 
 
 CSV_CHUNK = 20_000  # rows per chunk: memory stays O(CSV_CHUNK × N) whatever the size
@@ -182,7 +218,8 @@ def write_trajectory_csv(fh, case: Case, traj: Trajectory, rate: float) -> int:
     """Write the trajectory sampled at ``rate`` Hz, both ends included, as CSV to ``fh``.
 
     Columns: t, q1..qN, dq1..dqN, ddq1..ddqN, dddq1..dddqN (deg, deg/s, deg/s², deg/s³), then
-    x, y, z (tool position, mm) when the case has a robot. Written in chunks, so memory does
+    x, y, z (tool position, mm) when the case has a robot, then tau1..tauN (joint torques, N·m,
+    ``jerklib.dynamics``) when the robot has dynamics. Written in chunks, so memory does
     not grow with the length; at most ``jerklib.resources.MAX_SAMPLES`` rows. Returns the
     number of rows.
     """
@@ -191,6 +228,11 @@ def write_trajectory_csv(fh, case: Case, traj: Trajectory, rate: float) -> int:
     names = ["t"] + [f"{p}q{j + 1}" for p in ("", "d", "dd", "ddd") for j in range(N)]
     if case.robot is not None:
         names += ["x", "y", "z"]
+    dynamics = has_dynamics(case)
+    if dynamics:
+        from jerklib.dynamics import joint_torques
+
+        names += [f"tau{j + 1}" for j in range(N)]
     fh.write(",".join(names) + "\n")
     pp, rows = traj.ppoly, 0
     for t in _chunk_times(traj.duration, rate):
@@ -198,6 +240,8 @@ def write_trajectory_csv(fh, case: Case, traj: Trajectory, rate: float) -> int:
         columns = [t[:, None], *d]
         if case.robot is not None:
             columns.append(tool_pose(case.robot, d[0])[:, :3, 3])
+        if dynamics:
+            columns.append(joint_torques(case.robot, *d[:3]))
         np.savetxt(fh, np.hstack(columns), delimiter=",", fmt="%.10g")
         rows += t.size
     return rows

@@ -153,6 +153,11 @@ class Robot:
         return len(self.a)
 
     @property
+    def has_dynamics(self) -> bool:
+        """False: a DH table has no masses (torques need a ``jerklib.urdf.UrdfRobot``)."""
+        return False
+
+    @property
     def reach(self) -> float:
         """An upper bound of the distance from the base to the tool, sum of |a_i| + |d_i|, mm."""
         return float(np.sum(np.abs(self.a)) + np.sum(np.abs(self.d)))

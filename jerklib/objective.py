@@ -8,7 +8,9 @@ maxima of |q'|, |q''|, |q'''| exceed the limits (0 when within). Units are the c
 and seconds, so the jerk term is in deg^2/s^6 and the time term in s. The last term is ours,
 only for a case with ``[limits] position``: Q_c,j = max(0, q_max,j - hi_j) + max(0, lo_j -
 q_min,j), the degrees by which the exact extrema of q (``jerklib.positions``) leave the range;
-without position limits the objective is evaluated exactly as before.
+without position limits the objective is evaluated exactly as before. Likewise with
+``[limits] torque`` (a URDF robot): + a5 * sum_j max(0, max |tau_j| - torque_j), N·m, with the
+torque maxima of ``jerklib.dynamics`` (``[objective] torque_penalty`` = a5, default 1000).
 
 Choices where the paper is silent (see ../shared/paper-notes.md, Section II.A):
 
@@ -92,6 +94,12 @@ class TimeJerkObjective:
             q_min, q_max = position_extrema(self.interpolator, X)
             beyond = np.maximum(q_max - ranges[:, 1], 0.0) + np.maximum(ranges[:, 0] - q_min, 0.0)
             penalty = penalty + w.position_penalty * beyond.sum(axis=1)
+        torque = self.case.limits.torque
+        if torque is not None:
+            from jerklib.dynamics import torque_maxima
+
+            tau = torque_maxima(self.case.robot, self.interpolator, X)  # (B, N)
+            penalty = penalty + w.torque_penalty * np.maximum(tau - torque, 0.0).sum(axis=1)
         return ObjectiveTerms(time=time, jerk=jerk, penalty=penalty, metrics=m)
 
     def __call__(self, intervals) -> np.ndarray:

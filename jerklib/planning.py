@@ -11,6 +11,10 @@ it is stretched uniformly in time (``make_feasible``), which is reported as
 ``repair_scale``. If even that leaves the bounds, the limits cannot be met within
 ``interval_bounds``: the result is marked infeasible and names the binding limit.
 
+With torque limits a stretch by s divides the dynamic part of the torque by s² (zero boundary
+velocity and acceleration) but not gravity's: ``make_feasible`` sizes s on the torque's grid
+samples from tau = g + (tau - g), and refuses at once when gravity alone exceeds a limit.
+
 A uniform stretch does not move the position extrema (with zero boundary velocity and
 acceleration the stretched spline is the same curve, slower), so a timing that leaves
 ``[limits] position`` is not repaired by stretching: the result is infeasible and names the
@@ -32,8 +36,8 @@ from jerklib.case import (
     check_algorithm,
 )
 from jerklib.errors import InfeasibleError, InputError
-from jerklib.evaluation import FEASIBILITY_RTOL, Evaluation, evaluate, feasibility
-from jerklib.limits import POSITION, UNITS
+from jerklib.evaluation import FEASIBILITY_RTOL, Evaluation, evaluate, feasibility, torques_of
+from jerklib.limits import POSITION, TORQUE, UNITS
 from jerklib.objective import TimeJerkObjective
 from jerklib.optimizers import OptimizeResult, minimize
 
@@ -76,7 +80,7 @@ def make_feasible(case: Case, intervals, max_rounds: int = 60,
     scale = 1.0
     for _ in range(max_rounds):
         positions = position_extrema(interp, h) if case.limits.position is not None else None
-        ok, util = feasibility(interp.metrics(h), case, positions)
+        ok, util = feasibility(interp.metrics(h), case, positions, torques_of(case, interp, h))
         if ok:
             return h, scale
         if POSITION in util and util[POSITION].max() > 1 + FEASIBILITY_RTOL:
@@ -86,6 +90,8 @@ def make_feasible(case: Case, intervals, max_rounds: int = 60,
                 "[limits] position (a uniform stretch does not move the position extrema)")
         s = max(util["velocity"].max(), util["acceleration"].max() ** 0.5,
                 util["jerk"].max() ** (1 / 3), 1.0)
+        if TORQUE in util and util[TORQUE].max() > 1 + FEASIBILITY_RTOL:
+            s = max(s, _torque_stretch(case, interp, h), util[TORQUE].max() ** 0.5)
         s *= 1 + 1e-12
         if not np.isfinite(s) or h.max() * s > max_interval:
             break
@@ -97,6 +103,31 @@ def make_feasible(case: Case, intervals, max_rounds: int = 60,
         f"{int(np.argmax(util[kind])) + 1} within its limit (boundary velocity or acceleration "
         "too large for the limits?)"
     )
+
+
+def _torque_stretch(case: Case, interp, h: np.ndarray) -> float:
+    """The stretch s with |g| + |tau - g| / s² <= limit at every grid sample of the torque
+    (``jerklib.dynamics.GRID`` per segment); ``InfeasibleError`` when gravity alone exceeds a
+    limit."""
+    from jerklib.dynamics import GRID, joint_torques
+
+    traj = interp.trajectory(h)
+    t = np.unique(np.concatenate([np.linspace(a, b, GRID + 1)
+                                  for a, b in zip(traj.breaks[:-1], traj.breaks[1:],
+                                                  strict=True)]))
+    q, dq, ddq = (traj(t, k) for k in range(3))
+    g = np.abs(joint_torques(case.robot, q, 0 * dq, 0 * ddq))
+    d = np.abs(joint_torques(case.robot, q, dq, ddq) - joint_torques(case.robot, q, 0 * dq,
+                                                                       0 * ddq))
+    lim = case.limits.torque
+    over = np.argwhere(g >= lim)
+    if over.size:
+        k, j = (int(i) for i in over[0])
+        raise InfeasibleError(
+            f"the gravity torque of joint {j + 1} alone reaches {g[k, j]:.4g} N·m at t = "
+            f"{t[k]:.4g} s, above [limits] torque[{j}] = {lim[j]:g} N·m; no timing of this path "
+            "meets it")
+    return float(np.sqrt(max((d / (lim - g)).max(), 1.0)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -151,8 +182,8 @@ class PlanResult:
         if kind == POSITION:
             return _position_message(self.evaluation, self.case, self.weights, j)
         m = self.evaluation.metrics
-        value = getattr(m, f"max_{kind}")[j]
-        limit = self.case.limits.of(kind)[j]
+        value = self.evaluation.max_torque[j] if kind == TORQUE else getattr(m, f"max_{kind}")[j]
+        limit = self.case.limits.torque[j] if kind == TORQUE else self.case.limits.of(kind)[j]
         lo, hi = self.weights.interval_bounds
         T = getattr(self, "requested_duration", None)  # also read from a plain view
         if T is not None:
@@ -177,7 +208,9 @@ class PlanResult:
             "objective": self.objective_value,
             "objective_terms": self.terms,
             "weights": {"k_t": w.k_t, "k_j": w.k_j, "elastic": w.elastic,
-                        "penalty": list(w.penalty), "position_penalty": w.position_penalty},
+                        "penalty": list(w.penalty), "position_penalty": w.position_penalty,
+                        **({"torque_penalty": w.torque_penalty}
+                           if self.case.limits.torque is not None else {})},
             "interval_bounds": list(w.interval_bounds),
         })
         if self.optimizer is None:  # plan_duration: the timing comes from SLSQP, not a search

@@ -163,12 +163,16 @@ class UrdfRobot:
         com = finite_array(self.payload_com, "[robot] payload_com", ndim=1, size=3)
         if np.abs(com).max() > LENGTH_MAX:
             raise InputError(f"[robot] payload_com must lie within ±{LENGTH_MAX:g} mm")
-        try:
-            full = pin.buildModelFromUrdf(str(path))
-        except Exception as exc:  # pinocchio raises ValueError or RuntimeError
-            first = (str(exc).strip().splitlines() or [type(exc).__name__])[0][:160]
+        with _stderr_captured() as said:
+            try:
+                full = pin.buildModelFromUrdf(str(path))
+            except Exception as exc:  # pinocchio raises ValueError or RuntimeError
+                full, error = None, exc
+        if full is None:
+            lines = [ln.strip() for ln in said.text.splitlines() if ln.strip()]
+            lines += str(error).strip().splitlines() or [type(error).__name__]
             raise InputError(f"[robot] urdf {path}: not a URDF pinocchio can read "
-                             f"({first})") from None
+                             f"({lines[0][:160]})") from None
         frames = [f.name for f in full.frames]
         for key, frame in (("tip", tip), ("base", base)):
             if frame and not full.existFrame(frame):
@@ -314,6 +318,38 @@ class UrdfRobot:
         if self._pool is None:
             object.__setattr__(self, "_pool", pinocchio().ModelPool(self._model, 1))
         return self._pool
+
+
+class _stderr_captured:
+    """Collect what C++ code writes to file descriptor 2 (urdfdom's parse errors) into
+    ``.text`` instead of the terminal, so a bad file gives one line, ours."""
+
+    def __enter__(self):
+        import os
+        import tempfile
+
+        self.text = ""
+        try:
+            sys_err = __import__("sys").stderr
+            sys_err.flush()
+            self._saved = os.dup(2)
+        except (OSError, ValueError, AttributeError):
+            self._saved = None
+            return self
+        self._file = tempfile.TemporaryFile()
+        os.dup2(self._file.fileno(), 2)
+        return self
+
+    def __exit__(self, *exc):
+        import os
+
+        if self._saved is not None:
+            os.dup2(self._saved, 2)
+            os.close(self._saved)
+            self._file.seek(0)
+            self.text = self._file.read(4096).decode("utf-8", "replace")
+            self._file.close()
+        return False
 
 
 def _rebuild(*args) -> UrdfRobot:

@@ -29,7 +29,7 @@ from jerklib.baselines.spline_family import reference_optimum
 from jerklib.baselines.summary import BaselineSummary, relative_gap
 from jerklib.case import Case
 from jerklib.errors import InputError
-from jerklib.evaluation import feasibility
+from jerklib.evaluation import feasibility, torques_of
 from jerklib.experiments.config import check_names
 from jerklib.objective import TimeJerkObjective
 from jerklib.optimizers import ALGORITHMS, minimize_runs
@@ -180,7 +180,8 @@ def compare(case: Case, runs: int = 20, algorithms: Sequence[str] | None = None,
         F = np.array([r.fun for r in results])
         positions = position_extrema(obj.interpolator, X) \
             if case.limits.position is not None else None
-        ok, _ = feasibility(obj.interpolator.metrics(X), case, positions)
+        ok, _ = feasibility(obj.interpolator.metrics(X), case, positions,
+                            torques_of(case, obj.interpolator, X))
         gaps = [relative_gap(f, f_ref) for f in F]
         notes = [note for _, note in gaps if note is not None]
         pct = None if notes else np.array([g for g, _ in gaps])
