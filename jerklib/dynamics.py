@@ -66,8 +66,9 @@ def _rnea(robot: UrdfRobot, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.n
     for s in range(0, q.shape[0], _CHUNK):
         sl = slice(s, s + _CHUNK)
         qc = robot._config(q[sl])
-        out[sl] = pin.rneaInParallel(1, pool, qc, np.asfortranarray(v[sl].T),
-                                     np.asfortranarray(a[sl].T)).T
+        tau = pin.rneaInParallel(1, pool, qc, np.asfortranarray(v[sl].T),
+                                 np.asfortranarray(a[sl].T))
+        out[sl] = np.reshape(tau, (q.shape[1], -1)).T
     return out
 
 

@@ -107,14 +107,17 @@ def make_feasible(case: Case, intervals, max_rounds: int = 60,
 
 def _torque_stretch(case: Case, interp, h: np.ndarray) -> float:
     """The stretch s with |g| + |tau - g| / s² <= limit at every grid sample of the torque
-    (``jerklib.dynamics.GRID`` per segment); ``InfeasibleError`` when gravity alone exceeds a
-    limit."""
-    from jerklib.dynamics import GRID, joint_torques
+    (``jerklib.dynamics.GRID`` per segment) and at each segment's maximizing point;
+    ``InfeasibleError`` when gravity alone exceeds a limit there."""
+    from jerklib.dynamics import GRID, joint_torques, segment_torque_maxima
 
     traj = interp.trajectory(h)
+    u = segment_torque_maxima(case.robot, interp, h).u[0]  # (n, N): the refined arg-maxima
     t = np.unique(np.concatenate([np.linspace(a, b, GRID + 1)
                                   for a, b in zip(traj.breaks[:-1], traj.breaks[1:],
-                                                  strict=True)]))
+                                                  strict=True)]
+                                 + [(traj.breaks[:-1, None] + u * h[:, None]).ravel()]))
+    t = np.clip(t, 0.0, traj.duration)
     q, dq, ddq = (traj(t, k) for k in range(3))
     g = np.abs(joint_torques(case.robot, q, 0 * dq, 0 * ddq))
     d = np.abs(joint_torques(case.robot, q, dq, ddq) - joint_torques(case.robot, q, 0 * dq,
