@@ -17,6 +17,9 @@ unoptimized, optimized and TOPP-RA motions). The content, for every motion ``nam
   ``max_arm_frames`` times, evenly spread over the samples: the trail of frame k holds k
   points, so its size grows quadratically.
 
+- ``/{name}/joints/q{j}/torque``: joint j's torque, N·m (``jerklib.dynamics``), when the
+  robot has dynamics (a URDF robot); each joint tab then has a fifth panel, the torque;
+
 and, once for all motions, ``/limits/q{j}/{kind}``: the limit as two constant series named
 "+limit 100 °/s" and "−limit" (dark and light grey), from 0 to the longest motion's end (for
 ``position``, the range's max and min), and ``/convergence/{label}``: best-so-far objective per
@@ -52,6 +55,7 @@ from jerklib.kinematics import Robot, fk
 from jerklib.limits import KINDS as KINDS_LIMITED
 from jerklib.motion import Motion
 from jerklib.outputs.style import METHODS
+from jerklib.urdf import UrdfRobot
 from jerklib.validation import finite_array
 
 __all__ = ["KINDS", "Motion", "plan_motions", "record", "record_plan", "show", "show_plan",
@@ -59,10 +63,11 @@ __all__ = ["KINDS", "Motion", "plan_motions", "record", "record_plan", "show", "
 
 # Motion field -> entity name.
 KINDS = {"q": "position", "dq": "velocity", "ddq": "acceleration", "dddq": "jerk"}
-_UNITS = {"position": "°", "velocity": "°/s", "acceleration": "°/s²", "jerk": "°/s³"}
+_UNITS = {"position": "°", "velocity": "°/s", "acceleration": "°/s²", "jerk": "°/s³",
+          "torque": "N·m"}
 # A plan's motion names -> method keys of jerklib.outputs.style (their colours).
 PLAN_METHODS = {"unoptimized": "unoptimized", "optimized": "optimized", "toppra": "toppra"}
-_LIMIT_KEYS = (*KINDS_LIMITED, "position")
+_LIMIT_KEYS = (*KINDS_LIMITED, "position", "torque")
 _NAME_RE = re.compile(r"^[A-Za-z0-9_.\-]+$")
 # Colours of motions that are not a plan's (Tableau 10); limits grey.
 _PALETTE = [
@@ -158,6 +163,23 @@ def _log_joints(rr, rec, name: str, motion: Motion, color) -> None:
             )
 
 
+def _torques(robot, motions: dict) -> dict[str, np.ndarray]:
+    """Each motion's joint torques (M, N), N·m, when the robot has dynamics; else empty."""
+    if not getattr(robot, "has_dynamics", False):
+        return {}
+    from jerklib.dynamics import joint_torques
+
+    return {name: joint_torques(robot, m.q, m.dq, m.ddq) for name, m in motions.items()}
+
+
+def _log_torques(rr, rec, name: str, motion: Motion, tau: np.ndarray, color) -> None:
+    time = _time_column(rr, motion.t)
+    for j in range(motion.n_joints):
+        path = f"/{name}/joints/q{j + 1}/torque"
+        rec.log(path, rr.SeriesLines(names=name, colors=color, widths=1.5), static=True)
+        rec.send_columns(path, indexes=[time], columns=rr.Scalars.columns(scalars=tau[:, j]))
+
+
 def _log_limits(rr, rec, limits: dict[str, np.ndarray], n: int, t_end: float) -> None:
     """The limits once, at ``/limits/q{j}/{kind}``, from 0 to ``t_end``."""
     ends = _time_column(rr, np.array([0.0, t_end]) if t_end > 0 else np.array([0.0]))
@@ -229,8 +251,10 @@ def _key(names: list[str], colors: dict, with_limits: bool) -> str:
 
 def _panel(motions: dict, j: int, kind: str, key: str, limits: dict) -> tuple[str, list | None]:
     """A joint panel's title and y range: scaled to its curves, out to the limits when the
-    curves reach ``SHOW_LIMIT_FROM`` of them."""
-    values = np.concatenate([getattr(m, key)[:, j] for m in motions.values()])
+    curves reach ``SHOW_LIMIT_FROM`` of them. ``motions`` values are Motions, or (for the
+    torque) arrays (M, N)."""
+    values = np.concatenate([m[:, j] if isinstance(m, np.ndarray) else getattr(m, key)[:, j]
+                             for m in motions.values()])
     lo, hi = float(values.min()), float(values.max())
     title = f"q{j + 1} {kind} ({_UNITS[kind]})"
     lim = limits.get(kind)
@@ -268,6 +292,7 @@ def _blueprint(rrb, motions: dict, limits: dict, robot: Robot | None, curves: li
     names = list(motions)
     n = next(iter(motions.values())).n_joints
     hidden = rrb.PlotLegend(visible=False)
+    torques = _torques(robot, motions)
     tabs = []
     for j in range(1, n + 1):
         plots = []
@@ -276,6 +301,14 @@ def _blueprint(rrb, motions: dict, limits: dict, robot: Robot | None, curves: li
             if kind in limits:
                 contents.append(f"+ /limits/q{j}/{kind}")
             title, y_range = _panel(motions, j - 1, kind, key, limits)
+            plots.append(rrb.TimeSeriesView(origin="/", contents=contents, name=title,
+                                            plot_legend=hidden,
+                                            axis_y=rrb.ScalarAxis(range=y_range)))
+        if torques:
+            contents = [f"+ /{name}/joints/q{j}/torque" for name in names]
+            if "torque" in limits:
+                contents.append(f"+ /limits/q{j}/torque")
+            title, y_range = _panel(torques, j - 1, "torque", "", limits)
             plots.append(rrb.TimeSeriesView(origin="/", contents=contents, name=title,
                                             plot_legend=hidden,
                                             axis_y=rrb.ScalarAxis(range=y_range)))
@@ -318,9 +351,10 @@ def _check(motions, robot, limits, convergence, max_arm_frames):
     if len(set(sizes.values())) > 1:
         raise InputError(f"motions have different numbers of joints: {sizes}")
     if robot is not None:
-        if not isinstance(robot, Robot):
+        if not isinstance(robot, Robot | UrdfRobot):
             raise InputError(
-                f"robot must be a jerklib.kinematics.Robot, got {type(robot).__name__}"
+                "robot must be a jerklib.kinematics.Robot or jerklib.urdf.UrdfRobot, got "
+                f"{type(robot).__name__}"
             )
         if robot.n_joints != n:
             raise InputError(f"robot has {robot.n_joints} joints but the motions have {n}")
@@ -338,8 +372,11 @@ def _log(rr, rec, motions, n, robot, lims, curves, colors, max_arm_frames) -> No
                                     media_type=rr.MediaType.MARKDOWN), static=True)
     if robot is not None:
         rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    torques = _torques(robot, motions)
     for name, motion in motions.items():
         _log_joints(rr, rec, name, motion, rgb[name])
+        if name in torques:
+            _log_torques(rr, rec, name, motion, torques[name], rgb[name])
         if robot is not None:
             _log_arm(rr, rec, name, motion, robot, int(max_arm_frames), rgb[name])
     if lims:

@@ -43,6 +43,7 @@ from jerklib.objective import TimeJerkObjective
 from jerklib.outputs.style import METHODS
 from jerklib.paper.checks import PaperCheck
 from jerklib.planning import PlanResult
+from jerklib.urdf import UrdfRobot
 
 __all__ = ["SECTIONS", "Figure", "Heading", "Items", "KeyValues", "Paragraph", "ReportModel",
            "Section", "Styled", "Table", "build_report", "render", "report_model"]
@@ -411,7 +412,16 @@ def _inputs(case: Case, pp) -> tuple[Block, ...]:
         "What the plan was computed from, as read from the case file"
         + (" (the paper's Tables 7-9)." if pp is not None else ".")
         + " Angles in degrees, lengths in millimetres.")]
-    if case.robot is not None:
+    if isinstance(case.robot, UrdfRobot):
+        r = case.robot
+        payload = (f"; payload {r.payload_mass:g} kg at {list(r.payload_com)} mm in the tip "
+                   "frame" if r.payload_mass else "")
+        blocks += [Heading("Robot: URDF (pinocchio)"),
+                   Paragraph(f"{r.name or 'URDF robot'}: {r.urdf}, tool frame {r.tip!r}"
+                             + (f", base frame {r.base!r}" if r.base else "") + payload + "."),
+                   Table(("joint", "URDF joint"),
+                         tuple((f"joint\u00a0{j + 1}", r.joint_names[j]) for j in range(N)))]
+    elif case.robot is not None:
         r = case.robot
         offset = r.offset if r.offset is not None else (0.0,) * N
         blocks += [Heading("Robot: standard DH parameters (Table 7)"),
@@ -426,11 +436,15 @@ def _inputs(case: Case, pp) -> tuple[Block, ...]:
     header = ["joint", *(f"{k} ({UNITS[k]})" for k in KINDS)]
     if lim.position is not None:
         header.append(f"position range ({UNITS['position']})")
+    if lim.torque is not None:
+        header.append(f"torque ({UNITS['torque']})")
     rows = []
     for j in range(N):
         row = [f"joint\u00a0{j + 1}", *(f"±{lim.of(k)[j]:g}" for k in KINDS)]
         if lim.position is not None:
             row.append(f"[{lim.position[j, 0]:g}, {lim.position[j, 1]:g}]")
+        if lim.torque is not None:
+            row.append(f"±{lim.torque[j]:g}")
         rows.append(tuple(row))
     blocks += [Heading("Limits (Table 9)"), Table(tuple(header), tuple(rows))]
     return tuple(blocks)
@@ -607,7 +621,43 @@ def _limits(case: Case, result: PlanResult, before) -> tuple[Block, ...]:
                      "end of the range, measured from its centre in half-widths."
                      if ranges is not None else "")),
         Table(tuple(header), tuple(rows), tuple(marks), groups),
+        *_torque_blocks(case, evs),
     )
+
+
+def _torque_blocks(case: Case, evs) -> tuple[Block, ...]:
+    """Torque against limit per joint, when the robot has dynamics (``jerklib.dynamics``)."""
+    if any(ev.max_torque is None for _, ev in evs):
+        return ()
+    from jerklib.dynamics import GRID, STEPS
+
+    lim = case.limits.torque
+    header = ["joint", "limit (N·m)"] + [f"max |τ| {name} (N·m)" + (" (% of limit)" if lim
+                                                                     is not None else "")
+                                         for name, _ in evs]
+    rows, marks = [], []
+    for j in range(case.n_joints):
+        row = [f"joint\u00a0{j + 1}", f"{lim[j]:g}" if lim is not None else "none"]
+        mark = ["", ""]
+        for _, ev in evs:
+            tau = float(ev.max_torque[j])
+            if lim is None:
+                row.append(_f(tau, 3))
+                mark.append("")
+                continue
+            u = tau / lim[j]
+            row.append(f"{_f(tau, 3)} ({_f(100 * u, 1)} %)")
+            mark.append("over" if u > 1 + 1e-9 else ("at" if u >= 0.995 else ""))
+        rows.append(tuple(row))
+        marks.append(tuple(mark))
+    return (Heading("Joint torques (inverse dynamics)"),
+            Paragraph("The largest |τ| per joint from pinocchio's RNEA along the trajectory "
+                      f"(gravity, the links' inertias and the payload), found on a grid of {GRID} "
+                      f"intervals per segment refined by {STEPS} golden-section steps around "
+                      "its largest sample (jerklib.dynamics; not exact like the kinematic "
+                      "maxima: about 1e-7 relative, measured against a 100x finer grid)."
+                      + ("" if lim is not None else " The case sets no torque limit.")),
+            Table(tuple(header), tuple(rows), tuple(marks)))
 
 
 BASELINE_LABELS = {
@@ -810,9 +860,12 @@ def _toolpath(case: Case, result: PlanResult, before, baselines, pp,
         extra.append("TOPP-RA retimes the unoptimized path (same curve).")
     if any(n.startswith("Ruckig") for n in q):
         extra.append("Ruckig takes its own curves between its stops at the via points.")
-    text = ("The tool position from forward kinematics (standard DH) along each motion, "
+    how = "pinocchio, from the URDF" if isinstance(case.robot, UrdfRobot) else "standard DH"
+    text = (f"The tool position from forward kinematics ({how}) along each motion, "
             "with the via points and the arm at the start and end configurations. "
-            + " ".join(extra) + " Final tool position (FK of Table 7 at the last via point): "
+            + " ".join(extra) + " Final tool position (FK"
+            + ("" if isinstance(case.robot, UrdfRobot) else " of Table 7")
+            + " at the last via point): "
             f"x, y, z = {', '.join(_f(v, 1) for v in end)} mm.")
     blocks: list[Block] = []
     if pp is not None and pp.eq22 is not None:
