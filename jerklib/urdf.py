@@ -109,8 +109,8 @@ class UrdfRobot:
     tip : str
         The tool frame (a link or frame name of the URDF, e.g. ``tool0``).
     base : str, optional
-        The frame the tool pose is expressed in (default: the model's root); it must not move
-        with the planned joints.
+        The frame the tool pose is expressed in (default: the model's root); it must lie
+        above the tip, and the joints above it are locked too (a sub-chain).
     payload_mass : float
         A point mass at the tool, kg, in [0, ``PAYLOAD_MASS_MAX``] (default 0).
     payload_com : sequence of 3 float
@@ -233,7 +233,7 @@ class UrdfRobot:
         while j != start:
             if j == 0:
                 raise InputError(f"[robot] base {base!r} is not on the chain from the root of "
-                                 f"{path.name} to the tip {tip!r} (or moves with it)")
+                                 f"{path.name} to the tip {tip!r}")
             chain.append(j)
             j = model.parents[j]
         chain.reverse()
