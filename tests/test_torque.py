@@ -136,3 +136,19 @@ def test_stretching_cannot_beat_gravity(ur5_case):
 def test_make_feasible_meets_a_torque_limit(ur5_case):
     h, scale = make_feasible(ur5_case, np.full(ur5_case.n_intervals, 0.5))
     assert scale > 1 and evaluate(ur5_case, h).feasible
+
+
+def test_report_and_recording_show_torques(ur5_case, tmp_path):
+    from jerklib.outputs import recording
+    from jerklib.outputs.report import build_report
+    from jerklib.planning import settings_with
+
+    result = plan(settings_with(ur5_case, algorithm="pso", population=4, iterations=2))
+    html = build_report(ur5_case, result, None, None)
+    assert "Joint torques (inverse dynamics)" in html and "URDF (pinocchio)" in html
+    motions = recording.plan_motions(ur5_case, result, rate=20.0)
+    tau = recording._torques(ur5_case.robot, motions)["optimized"]
+    m = motions["optimized"]
+    np.testing.assert_allclose(tau, dynamics.joint_torques(ur5_case.robot, m.q, m.dq, m.ddq))
+    path = recording.record_plan(tmp_path / "r.rrd", ur5_case, result, rate=20.0)
+    assert path.stat().st_size > 0
