@@ -396,6 +396,11 @@ class Case:
     def interpolator(self) -> Interpolator:
         return Interpolator(self.via_points, **self.boundary)
 
+    def with_limits(self, **changes) -> Case:
+        """A copy with ``Limits`` fields replaced (``case.with_limits(torque=None)``: the same
+        case without torque limits), validated again."""
+        return replace(self, limits=replace(self.limits, **changes))
+
 
 URDF_KEYS = ("urdf", "example", "tip", "base", "payload_mass", "payload_com")
 """[robot] keys of a URDF robot (``jerklib.urdf.UrdfRobot``)."""

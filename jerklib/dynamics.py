@@ -39,8 +39,9 @@ from jerklib.errors import InputError
 from jerklib.spline import Interpolator, Trajectory
 from jerklib.urdf import UrdfRobot, pinocchio
 
-__all__ = ["GRID", "STEPS", "TorqueMaxima", "joint_torques", "segment_torque_gradients",
-           "segment_torque_maxima", "torque_maxima", "trajectory_torques"]
+__all__ = ["GRID", "STEPS", "TorqueMaxima", "joint_torques", "sampled_torques",
+           "segment_torque_gradients", "segment_torque_maxima", "torque_maxima",
+           "trajectory_torques"]
 
 GRID = 32
 """Grid intervals per segment of the first, sampled search."""
@@ -102,6 +103,14 @@ def joint_torques(robot: UrdfRobot, q, dq, ddq) -> np.ndarray:
 def trajectory_torques(robot: UrdfRobot, traj: Trajectory, t) -> np.ndarray:
     """``joint_torques`` along ``traj`` at times ``t`` (shape (M,), s): shape (M, N), N·m."""
     return joint_torques(robot, *(traj(t, k) for k in range(3)))
+
+
+def sampled_torques(robot: UrdfRobot, traj: Trajectory,
+                    rate: float = 100.0) -> tuple[np.ndarray, np.ndarray]:
+    """``traj`` sampled at ``rate`` Hz (``Trajectory.sample``): times (M,), s, and the joint
+    torques there (M, N), N·m."""
+    m = traj.sample(rate)
+    return m.t, joint_torques(robot, m.q, m.dq, m.ddq)
 
 
 @dataclass(frozen=True, eq=False)

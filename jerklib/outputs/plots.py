@@ -42,9 +42,11 @@ PANEL_POINTS = 320
 """Samples per curve in a plan's joint panels (notebook 05, the report): a panel is about 300
 px wide, so more points than this draw nothing new and only slow the redraw."""
 KIND_INDEX = {"angle": 0, "velocity": 1, "acceleration": 2, "jerk": 3}
-KIND_UNITS = {"angle": "deg", "velocity": "deg/s", "acceleration": "deg/s²", "jerk": "deg/s³"}
+KIND_UNITS = {"angle": "deg", "velocity": "deg/s", "acceleration": "deg/s²", "jerk": "deg/s³",
+              "torque": "N·m"}
 KIND_LABELS = {"angle": "Joint angle", "velocity": "Joint velocity",
-               "acceleration": "Joint acceleration", "jerk": "Joint jerk"}
+               "acceleration": "Joint acceleration", "jerk": "Joint jerk",
+               "torque": "Joint torque"}  # torque: a URDF robot's (jerklib.dynamics)
 COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2",
           "#7f7f7f", "#bcbd22", "#17becf")
 LIMIT_COLOR = LIMIT.color
@@ -152,7 +154,7 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
     motions : dict of str to (t, values)
         ``t`` shape (M,) in s, ``values`` shape (M, N) in the unit of ``kind``; M may differ
         between motions, N may not. Each curve is thinned with ``decimate``.
-    kind : {"angle", "velocity", "acceleration", "jerk"}
+    kind : {"angle", "velocity", "acceleration", "jerk", "torque"}
     limits : array_like, shape (N,), optional
         Symmetric limit: dashed lines at ±limit. Each panel is scaled to its (visible) curves
         and reaches out to the lines when the curves use ``SHOW_LIMIT_FROM`` of the limit or
@@ -220,7 +222,7 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
                 ))
     if limits is not None:  # one legend entry for the limit lines
         traces.append(dict(type="scatter", x=[None], y=[None], mode="lines",
-                           name="± limit (Table 9)",
+                           name="± limit" + (" (Table 9)" if kind != "torque" else ""),
                            line=dict(color=LIMIT_COLOR, dash="dash", width=1.2)))
     if via:
         traces.append(dict(type="scatter", x=[None], y=[None], mode="markers", name="via points",

@@ -549,6 +549,15 @@ def _curves(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
         blocks.append(fig(joint_derivative_figure(data, kind, limits=limits, title=title,
                                                   hidden=hidden, colors=colors,
                                                   via=via if kind == "angle" else None)))
+    if getattr(case.robot, "has_dynamics", False):  # a URDF robot: the joint torques too
+        from jerklib.dynamics import joint_torques
+
+        data = {name: (m.t, joint_torques(case.robot, m.q, m.dq, m.ddq))
+                for name, m in motions.items()}
+        blocks.append(Heading(f"5. {KIND_LABELS['torque']}"))
+        blocks.append(fig(joint_derivative_figure(
+            data, "torque", limits=case.limits.torque, hidden=hidden, colors=colors,
+            title=f"{KIND_LABELS['torque']} ({KIND_UNITS['torque']}), inverse dynamics")))
     if pp is not None:
         blocks += _paper_maxima(result, pp)
     return tuple(blocks)
