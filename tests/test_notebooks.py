@@ -31,8 +31,8 @@ def _check(proc: subprocess.CompletedProcess, what: str) -> None:
     assert not bad, f"{what} printed {bad}:\n{out}"
 
 
-def test_six_notebooks():
-    assert [p.name[:2] for p in NOTEBOOKS] == ["01", "02", "03", "04", "05", "06"]
+def test_seven_notebooks():
+    assert [p.name[:2] for p in NOTEBOOKS] == ["01", "02", "03", "04", "05", "06", "07"]
 
 
 @pytest.mark.parametrize("notebook", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
