@@ -1,4 +1,4 @@
-"""Command-line interface: ``jerklib evaluate | plan | compare | bench``.
+"""Command-line interface: ``jerklib evaluate | plan | compare | bench | export``.
 
 Each subcommand lives in ``jerklib.cli.<name>`` and provides ``add_arguments(parser)`` and
 ``run(args) -> int``. Every failure ends as one line on stderr and the exit status of
@@ -23,6 +23,7 @@ COMMANDS = {
     "plan": "Optimise the interval times of a case (Eq. 1) and write result, report, recording.",
     "bench": "Run the 23 benchmark functions x 7 algorithms experiment (Tables 4-6).",
     "compare": "Compare the seven optimizers on a case's trajectory problem over many seeds.",
+    "export": "Export a plan's trajectory (result.json) for ROS 2: JointTrajectory YAML and MCAP.",
 }
 
 EXIT_STATUS = {

@@ -8,6 +8,7 @@ from jerklib.cli import args as types
 from jerklib.errors import InputError
 from jerklib.evaluation import evaluate, write_trajectory_csv
 from jerklib.outputs.files import OutputSet
+from jerklib.outputs.ros2 import case_record
 from jerklib.planning import percent
 
 
@@ -51,7 +52,8 @@ def run(args) -> int:
     ev = evaluate(case, intervals)
     result = ev.to_dict()
     with OutputSet(args.out, command=args.command_line) as outputs:
-        outputs.write_json("result.json", {**result, "run_id": outputs.run_id})
+        outputs.write_json("result.json", {**result, "case": case_record(case),
+                                           "run_id": outputs.run_id})
         with open(outputs.path("trajectory.csv"), "w", encoding="utf-8", newline="") as fh:
             write_trajectory_csv(fh, case, ev.trajectory, args.rate)
         outputs.commit()

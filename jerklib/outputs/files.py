@@ -36,6 +36,8 @@ RUN_FILE = ".jerklib-run.json"
 KNOWN_OUTPUTS = frozenset({
     "result.json", "trajectory.csv", "baselines.json", "recording.rrd", "report.html",
     "compare.json", "compare.csv", "bench.json", "bench.csv", "tables.md", RUN_FILE,
+    "trajectory.yaml", "goal.yaml", "trajectory.mcap",
+    "ros2",  # jerklib export's default folder inside a plan's output folder
 })
 """Every file name a jerklib command writes; a folder holding only these is jerklib's."""
 _STAGE_RE = re.compile(r"^\.(?P<name>.+)\.staging-(?P<pid>\d+)-")

@@ -1,0 +1,79 @@
+"""``jerklib export RESULT_DIR --format ros2 [--rate 100] [--topic /joint_trajectory]
+[--out DIR]``.
+
+Reads RESULT_DIR/result.json (written by ``jerklib plan`` or ``evaluate``), rebuilds the exact
+spline from its case and intervals (``jerklib.outputs.ros2.trajectory_from_result``) and
+writes, into DIR (default RESULT_DIR/ros2), the trajectory sampled at ``--rate`` Hz with the
+final point at T as a ``trajectory_msgs/msg/JointTrajectory`` in radians:
+
+- trajectory.yaml, for ``ros2 topic pub TOPIC trajectory_msgs/msg/JointTrajectory
+  "$(cat trajectory.yaml)"``;
+- goal.yaml, a ``control_msgs/action/FollowJointTrajectory`` goal for ``ros2 action
+  send_goal``;
+- trajectory.mcap, that one message on ``--topic``.
+
+A result marked infeasible is not exported (exit 3). A YAML file over 128 KiB cannot be passed
+as one command-line argument on Linux; the command then says so on stderr (the files are
+written all the same).
+"""
+
+from __future__ import annotations
+
+import sys
+
+from jerklib.cli import args as types
+from jerklib.errors import InputError
+from jerklib.outputs import ros2
+from jerklib.outputs.files import OutputSet
+
+FORMATS = ("ros2",)
+
+
+def add_arguments(p) -> None:
+    p.add_argument("result_dir", metavar="RESULT_DIR",
+                   help="output folder of jerklib plan (or evaluate) holding result.json")
+    p.add_argument("--format", required=True, choices=FORMATS,
+                   help="ros2: trajectory_msgs/msg/JointTrajectory as YAML (message and "
+                        "FollowJointTrajectory goal) and MCAP")
+    p.add_argument("--rate", type=types.rate, default=100.0,
+                   help="sampling rate of the trajectory points, Hz (default 100); the last "
+                        "point is at T")
+    p.add_argument("--topic", default=ros2.TOPIC,
+                   help=f"topic of the message in the MCAP file (default {ros2.TOPIC})")
+    p.add_argument("--out", help="output folder (default: RESULT_DIR/ros2)")
+
+
+def _check_topic(topic: str) -> str:
+    """A ROS 2 topic name: '/' then letters, digits, '_' and '/' (no '//', no trailing '/')."""
+    import re
+
+    if not re.fullmatch(r"/[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*", topic or ""):
+        raise InputError(f"--topic must be an absolute ROS 2 topic name such as "
+                         f"{ros2.TOPIC}, got {topic[:60]!r}")
+    return topic
+
+
+def run(args) -> int:
+    topic = _check_topic(args.topic)
+    out = args.out if args.out is not None else f"{args.result_dir.rstrip('/')}/ros2"
+    data = ros2.read_result(args.result_dir)
+    traj, names = ros2.trajectory_from_result(data, f"{args.result_dir}/result.json")
+    msg = ros2.joint_trajectory(traj, args.rate, names)
+    with OutputSet(out, command=args.command_line) as outputs:
+        message = ros2.message_yaml(msg)
+        goal = ros2.goal_yaml(msg)
+        outputs.write_text("trajectory.yaml", message)
+        outputs.write_text("goal.yaml", goal)
+        ros2.write_mcap(outputs.path("trajectory.mcap"), msg, topic)
+        files = outputs.files
+        outputs.commit()
+    print(f"{msg.n_points} points of {len(names)} joints ({', '.join(names)}) over "
+          f"T = {traj.duration:.6g} s; wrote {', '.join(files)} to {out}/")
+    big = max(len(message.encode()), len(goal.encode()))
+    if big > ros2.ARG_MAX_BYTES:
+        fit = args.rate * ros2.ARG_MAX_BYTES / big
+        print(f"jerklib export: note: goal.yaml is {len(goal.encode()) / 1024:.0f} KiB, over "
+              f"Linux's 128 KiB for one argument, so \"$(cat FILE)\" fails; use ros2 topic "
+              f"pub --yaml-file, the MCAP file, or --rate {fit * 0.9:.3g} or lower",
+              file=sys.stderr)
+    return 0

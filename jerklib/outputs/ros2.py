@@ -1,0 +1,368 @@
+"""ROS 2 output: a planned trajectory as a ``trajectory_msgs/msg/JointTrajectory``.
+
+``joint_trajectory(traj, rate, names)`` samples a jerklib trajectory at ``rate`` Hz (both ends
+included, the final point at T) into a ``JointTrajectoryMessage`` in ROS units: positions in
+rad, velocities in rad/s, accelerations in rad/s² (jerklib works in degrees), and
+``time_from_start`` as whole nanoseconds (``{sec, nanosec}``); the spline is evaluated at
+exactly those nanosecond times. It is then written as
+
+- YAML that ``ros2 topic pub TOPIC trajectory_msgs/msg/JointTrajectory "$(cat FILE)"`` (or
+  ``--yaml-file FILE`` on newer ROS 2) accepts (``message_yaml``), and the goal of a
+  ``control_msgs/action/FollowJointTrajectory`` (``goal_yaml``: the message under
+  ``trajectory:``) for ``ros2 action send_goal``;
+- an MCAP file with that one message on a topic (``write_mcap``; needs the ``ros2`` extra,
+  ``mcap-ros2-support``), with the message definition of ``JointTrajectory`` and its
+  dependencies shipped as package data (``ros2_msgs/``).
+
+The YAML is written here rather than by PyYAML (not a dependency of jerklib): every float in
+the form YAML 1.1 reads as a float (``1.0e-05``, not ``1e-05``, which PyYAML reads as a
+string), with the shortest text that reads back to the same double.
+
+``case_record(case)`` is what ``jerklib plan`` and ``evaluate`` store under ``"case"`` in
+result.json so that the exact trajectory can be rebuilt from the file
+(``trajectory_from_result``).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from dataclasses import dataclass
+from importlib import resources as importlib_resources
+from pathlib import Path
+
+import numpy as np
+
+from jerklib import resources
+from jerklib.errors import InfeasibleError, InputError, JerklibError
+from jerklib.spline import Trajectory
+
+__all__ = ["ARG_MAX_BYTES", "MAX_POINTS", "MESSAGE_TYPE", "TOPIC", "JointTrajectoryMessage",
+           "case_record", "goal_yaml", "joint_names", "joint_trajectory", "message_definition",
+           "message_yaml", "read_result", "trajectory_from_result", "write_mcap"]
+
+MESSAGE_TYPE = "trajectory_msgs/msg/JointTrajectory"
+TOPIC = "/joint_trajectory"
+MAX_POINTS = 1_000_000
+"""The most points of one exported message (read at call time, like ``jerklib.resources``):
+the MCAP encoder holds every point as Python objects, about 1 KB each for 6 joints."""
+MAX_DURATION_S = 2**31 - 1
+"""``builtin_interfaces/Duration.sec`` is an int32."""
+ARG_MAX_BYTES = 128 * 1024
+"""Linux's limit on one command-line argument (MAX_ARG_STRLEN): a YAML file larger than this
+cannot be passed as ``"$(cat FILE)"``."""
+_POINT_BYTES = 600  # per point, plus 100 per joint: the MCAP encoder's Python objects
+_NAME_RE = re.compile(r"^[^\x00-\x1f\x7f]+$")
+
+
+@dataclass(frozen=True, eq=False)
+class JointTrajectoryMessage:
+    """One ``trajectory_msgs/msg/JointTrajectory`` in ROS units (header stamp 0, frame_id '').
+
+    Attributes
+    ----------
+    joint_names : tuple of str, length N
+    time_ns : ndarray of int64, shape (P,)
+        ``time_from_start`` of each point, nanoseconds, strictly increasing from 0.
+    positions : ndarray, shape (P, N)
+        rad.
+    velocities : ndarray, shape (P, N)
+        rad/s.
+    accelerations : ndarray, shape (P, N)
+        rad/s².
+    """
+
+    joint_names: tuple
+    time_ns: np.ndarray
+    positions: np.ndarray
+    velocities: np.ndarray
+    accelerations: np.ndarray
+
+    @property
+    def n_points(self) -> int:
+        return int(self.time_ns.size)
+
+    def as_dict(self) -> dict:
+        """The message as nested dicts and lists (the form ``mcap_ros2``'s writer takes)."""
+        sec, nsec = np.divmod(self.time_ns, 1_000_000_000)
+        pts = [{"positions": p, "velocities": v, "accelerations": a, "effort": [],
+                "time_from_start": {"sec": s, "nanosec": n}}
+               for p, v, a, s, n in zip(self.positions.tolist(), self.velocities.tolist(),
+                                        self.accelerations.tolist(), sec.tolist(),
+                                        nsec.tolist(), strict=True)]
+        return {"header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": ""},
+                "joint_names": list(self.joint_names), "points": pts}
+
+
+def joint_names(robot, n_joints: int) -> tuple[str, ...]:
+    """The robot's ``joint_names`` attribute (a URDF robot's), else ``joint1..jointN``."""
+    names = getattr(robot, "joint_names", None) if robot is not None else None
+    if names is None:
+        return tuple(f"joint{j + 1}" for j in range(n_joints))
+    return check_joint_names(names, n_joints)
+
+
+def check_joint_names(names, n_joints: int, what: str = "joint_names") -> tuple[str, ...]:
+    """``names`` as a tuple of ``n_joints`` distinct non-empty strings without control
+    characters."""
+    if isinstance(names, str) or not isinstance(names, list | tuple):
+        raise InputError(f"{what} must be a list of {n_joints} strings, got "
+                         f"{type(names).__name__}")
+    if len(names) != n_joints:
+        raise InputError(f"{what} has {len(names)} entries; expected {n_joints} (one per joint)")
+    for j, name in enumerate(names):
+        if not isinstance(name, str) or not _NAME_RE.match(name):
+            raise InputError(f"{what}[{j}] must be a non-empty string without control "
+                             f"characters, got {str(name)[:40]!r}")
+    if len(set(names)) != len(names):
+        dup = next(x for x in names if names.count(x) > 1)
+        raise InputError(f"{what} names {dup!r} twice; joint names must be distinct")
+    return tuple(names)
+
+
+def sample_times_ns(duration: float, rate: float) -> np.ndarray:
+    """Sample times of ``duration`` s at ``rate`` Hz in whole nanoseconds, both ends included.
+
+    The times of ``Trajectory.sample`` (k / rate, then T), rounded to the nanosecond.
+
+    Raises
+    ------
+    InputError
+        For a rate that is not a positive finite number of at most 1e9 Hz (the resolution of
+        ``time_from_start``), more than ``MAX_POINTS`` points, or T above ``MAX_DURATION_S``.
+    """
+    if isinstance(rate, bool) or not isinstance(rate, int | float | np.integer | np.floating) \
+            or not (math.isfinite(rate) and 0 < rate <= 1e9):
+        raise InputError(f"rate must be a positive number of Hz up to 1e9 (time_from_start "
+                         f"counts nanoseconds), got {rate!r}")
+    if not math.isfinite(duration) or duration > MAX_DURATION_S:
+        raise InputError(f"T = {duration:.6g} s exceeds {MAX_DURATION_S} s, the longest "
+                         "builtin_interfaces/Duration (int32 seconds)")
+    points = math.floor(duration * rate + 1e-9) + 2
+    if points > MAX_POINTS:
+        raise InputError(f"rate {rate:g} Hz over T = {duration:.6g} s gives {points:.3g} "
+                         f"points; the cap is {MAX_POINTS:.0e} for one message "
+                         "(jerklib.outputs.ros2.MAX_POINTS): lower the rate")
+    count = points - 2
+    t = np.arange(count + 1) / rate
+    if duration - t[-1] > 1e-9:
+        t = np.append(t, duration)
+    t[-1] = min(t[-1], duration)
+    ns = np.rint(t * 1e9).astype(np.int64)
+    ns[-1] = min(ns[-1], int(math.floor(duration * 1e9)))  # never past T
+    keep = np.concatenate([np.diff(ns) > 0, [True]])  # a point within 1 ns of T: T wins
+    return ns[keep]
+
+
+def joint_trajectory(traj: Trajectory, rate: float, names) -> JointTrajectoryMessage:
+    """Sample ``traj`` (degrees) at ``rate`` Hz as a ROS message (radians).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A jerklib trajectory of N joints, deg.
+    rate : float
+        Hz; the final point is at T whatever the rate (``sample_times_ns``).
+    names : sequence of str, length N
+        Joint names (``joint_names``).
+
+    Returns
+    -------
+    JointTrajectoryMessage
+        P points; positions, velocities and accelerations of shape (P, N) in rad, rad/s,
+        rad/s², evaluated at ``time_ns / 1e9`` s.
+    """
+    names = check_joint_names(list(names), traj.n_joints)
+    ns = sample_times_ns(traj.duration, rate)
+    resources.check_memory(ns.size * (_POINT_BYTES + 100 * traj.n_joints),
+                           f"{ns.size} points x {traj.n_joints} joints")
+    t = ns / 1e9
+    q, dq, ddq = (np.deg2rad(traj(t, k)) for k in range(3))
+    return JointTrajectoryMessage(joint_names=names, time_ns=ns, positions=q, velocities=dq,
+                                  accelerations=ddq)
+
+
+def _float(x: float) -> str:
+    """The shortest text of ``x`` that YAML 1.1 (PyYAML) and 1.2 both read as this double."""
+    text = repr(float(x))
+    if "e" in text:
+        mantissa, exponent = text.split("e")
+        if "." not in mantissa:
+            mantissa += ".0"
+        if exponent[0] not in "+-":
+            exponent = "+" + exponent
+        text = f"{mantissa}e{exponent}"
+    return text
+
+
+def _row(values) -> str:
+    return "[" + ", ".join(map(_float, values)) + "]"
+
+
+def _message_lines(msg: JointTrajectoryMessage, indent: str):
+    yield f"{indent}header:"
+    yield f"{indent}  stamp:"
+    yield f"{indent}    sec: 0"
+    yield f"{indent}    nanosec: 0"
+    yield f"{indent}  frame_id: ''"
+    yield f"{indent}joint_names: [" + ", ".join(json.dumps(n) for n in msg.joint_names) + "]"
+    yield f"{indent}points:"
+    sec, nsec = np.divmod(msg.time_ns, 1_000_000_000)
+    for i in range(msg.n_points):
+        yield f"{indent}- positions: {_row(msg.positions[i])}"
+        yield f"{indent}  velocities: {_row(msg.velocities[i])}"
+        yield f"{indent}  accelerations: {_row(msg.accelerations[i])}"
+        yield f"{indent}  effort: []"
+        yield f"{indent}  time_from_start: {{sec: {int(sec[i])}, nanosec: {int(nsec[i])}}}"
+
+
+def message_yaml(msg: JointTrajectoryMessage) -> str:
+    """The message as YAML for ``ros2 topic pub TOPIC trajectory_msgs/msg/JointTrajectory``."""
+    return "\n".join(_message_lines(msg, "")) + "\n"
+
+
+def goal_yaml(msg: JointTrajectoryMessage) -> str:
+    """A ``control_msgs/action/FollowJointTrajectory`` goal: the message under ``trajectory:``
+    (the goal's other fields keep their defaults), for ``ros2 action send_goal``."""
+    return "trajectory:\n" + "\n".join(_message_lines(msg, "  ")) + "\n"
+
+
+def message_definition() -> str:
+    """``trajectory_msgs/msg/JointTrajectory`` and its dependencies (std_msgs/Header,
+    builtin_interfaces/Time and Duration, trajectory_msgs/JointTrajectoryPoint) in ROS 2's
+    concatenated message-definition format, as MCAP's ``ros2msg`` schema encoding wants."""
+    ref = importlib_resources.files("jerklib.outputs").joinpath(
+        "ros2_msgs/trajectory_msgs__msg__JointTrajectory.msg")
+    return ref.read_text(encoding="utf-8")
+
+
+def write_mcap(path, msg: JointTrajectoryMessage, topic: str = TOPIC) -> None:
+    """Write ``msg`` as the one message of an MCAP file (profile ros2, CDR, zstd chunks) on
+    ``topic``, logged and published at time 0.
+
+    Raises
+    ------
+    JerklibError
+        When ``mcap-ros2-support`` is not installed (the ``ros2`` extra).
+    """
+    try:
+        from mcap_ros2.writer import Writer
+    except ImportError:
+        raise JerklibError("the MCAP output needs the mcap-ros2-support package: "
+                           "pip install 'jerklib[ros2]'") from None
+    with open(path, "wb") as fh:
+        writer = Writer(fh)
+        schema = writer.register_msgdef(MESSAGE_TYPE, message_definition())
+        writer.write_message(topic, schema, msg.as_dict(), log_time=0, publish_time=0)
+        writer.finish()
+
+
+# -- result.json ---------------------------------------------------------------------------
+
+def case_record(case) -> dict:
+    """What result.json stores under ``"case"``: enough to rebuild the exact trajectory.
+
+    ``name``, ``source``, ``joint_names`` (``joint_names(case.robot, N)``), ``via_points``
+    ((n + 1) rows of N, deg) and the four boundary vectors (N each, deg/s, deg/s²).
+    """
+    record = {"name": case.name, "source": case.source,
+              "joint_names": list(joint_names(case.robot, case.n_joints)),
+              "via_points": case.via_points.tolist()}
+    record.update({k: v.tolist() for k, v in case.boundary.items()})
+    return record
+
+
+def read_result(result_dir) -> dict:
+    """result.json of a plan's (or evaluate's) output folder, strict JSON, as a dict.
+
+    Raises
+    ------
+    InputError
+        For a missing folder or file, or a file that is not a strict JSON object.
+    """
+    folder = Path(result_dir)
+    if not folder.is_dir():
+        raise InputError(f"result folder {result_dir} does not exist or is not a directory")
+    path = folder / "result.json"
+    if not path.is_file():
+        raise InputError(f"{path} does not exist; give the output folder of jerklib plan")
+
+    def reject(token):
+        raise ValueError(f"non-finite number {token}")
+
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"), parse_constant=reject)
+    except UnicodeDecodeError:
+        raise InputError(f"{path} is not UTF-8 text") from None
+    except (ValueError, RecursionError) as exc:
+        raise InputError(f"{path} is not valid JSON ({str(exc)[:120]})") from None
+    if not isinstance(data, dict):
+        raise InputError(f"{path} must hold a JSON object, got {type(data).__name__}")
+    return data
+
+
+def trajectory_from_result(data: dict, where: str = "result.json"):
+    """The exact trajectory of a result.json (``read_result``) and its joint names.
+
+    The case is rebuilt from ``data["case"]`` (``case_record``) and ``data["limits"]`` and
+    validated as a ``jerklib.case.Case``; the spline of ``data["intervals"]`` is checked to
+    reproduce the file's ``total_time`` and ``max_velocity``.
+
+    Returns
+    -------
+    traj : Trajectory
+        deg, s.
+    names : tuple of str, length N
+
+    Raises
+    ------
+    InputError
+        A missing or malformed entry, named (``result.json: case.via_points ...``).
+    InfeasibleError
+        The result is marked infeasible: a trajectory that breaks its limits is not exported.
+    """
+    from jerklib.case import BOUNDARY_KEYS, Case
+    from jerklib.limits import Limits
+
+    rec = data.get("case")
+    if not isinstance(rec, dict):
+        raise InputError(f"{where} has no 'case' entry (written by jerklib plan or evaluate "
+                         "since the export command); run jerklib plan again")
+    for key in ("via_points", "joint_names", "name"):
+        if key not in rec:
+            raise InputError(f"{where}: case.{key} is missing")
+    for key in ("intervals", "limits", "feasible", "total_time", "max_velocity"):
+        if key not in data:
+            raise InputError(f"{where}: {key} is missing")
+    if not isinstance(data["limits"], dict):
+        raise InputError(f"{where}: limits must be an object")
+    try:
+        limits = Limits(**{k: v for k, v in data["limits"].items()})
+        case = Case(name=rec["name"], via_points=rec["via_points"], limits=limits,
+                    boundary={k: rec[k] for k in BOUNDARY_KEYS if k in rec})
+        names = check_joint_names(rec["joint_names"], case.n_joints, "case.joint_names")
+        if not isinstance(data["intervals"], list):
+            raise InputError(f"intervals must be a list of {case.n_intervals} numbers (s)")
+        traj = case.interpolator().trajectory(data["intervals"])
+    except TypeError as exc:  # an unknown key of limits
+        raise InputError(f"{where}: limits: {exc}") from None
+    except InputError as exc:
+        raise InputError(f"{where}: {exc}") from None
+    if data["feasible"] is not True:
+        raise InfeasibleError(f"{where} is marked infeasible (a limit is broken); a trajectory "
+                              "that breaks its limits is not exported")
+    m = traj.metrics()
+    T, vmax = data["total_time"], data["max_velocity"]
+    ok = isinstance(T, int | float) and not isinstance(T, bool) \
+        and abs(m.total_time - T) <= 1e-9 * max(1.0, abs(m.total_time))
+    try:
+        vmax = np.asarray(vmax, dtype=float)
+        ok = ok and vmax.shape == m.max_velocity.shape \
+            and np.allclose(m.max_velocity, vmax, rtol=1e-9, atol=0)
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
+        raise InputError(f"{where}: intervals and case do not reproduce its total_time and "
+                         "max_velocity; the file was edited or is corrupt")
+    return traj, names
