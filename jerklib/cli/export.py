@@ -60,19 +60,20 @@ def run(args) -> int:
     traj, names = ros2.trajectory_from_result(data, f"{args.result_dir}/result.json")
     msg = ros2.joint_trajectory(traj, args.rate, names)
     with OutputSet(out, command=args.command_line) as outputs:
-        message = ros2.message_yaml(msg)
-        goal = ros2.goal_yaml(msg)
-        outputs.write_text("trajectory.yaml", message)
-        outputs.write_text("goal.yaml", goal)
+        sizes = {}
+        for name, goal in (("trajectory.yaml", False), ("goal.yaml", True)):
+            with open(outputs.path(name), "w", encoding="utf-8", newline="\n") as fh:
+                ros2.write_message_yaml(fh, msg, goal=goal)
+            sizes[name] = outputs.path(name).stat().st_size
         ros2.write_mcap(outputs.path("trajectory.mcap"), msg, topic)
         files = outputs.files
         outputs.commit()
     print(f"{msg.n_points} points of {len(names)} joints ({', '.join(names)}) over "
           f"T = {traj.duration:.6g} s; wrote {', '.join(files)} to {out}/")
-    big = max(len(message.encode()), len(goal.encode()))
+    big = sizes["goal.yaml"]
     if big > ros2.ARG_MAX_BYTES:
         fit = args.rate * ros2.ARG_MAX_BYTES / big
-        print(f"jerklib export: note: goal.yaml is {len(goal.encode()) / 1024:.0f} KiB, over "
+        print(f"jerklib export: note: goal.yaml is {big / 1024:.0f} KiB, over "
               f"Linux's 128 KiB for one argument, so \"$(cat FILE)\" fails; use ros2 topic "
               f"pub --yaml-file, the MCAP file, or --rate {fit * 0.9:.3g} or lower",
               file=sys.stderr)

@@ -6,10 +6,11 @@ rad, velocities in rad/s, accelerations in rad/s² (jerklib works in degrees), a
 ``time_from_start`` as whole nanoseconds (``{sec, nanosec}``); the spline is evaluated at
 exactly those nanosecond times. It is then written as
 
-- YAML that ``ros2 topic pub TOPIC trajectory_msgs/msg/JointTrajectory "$(cat FILE)"`` (or
-  ``--yaml-file FILE`` on newer ROS 2) accepts (``message_yaml``), and the goal of a
-  ``control_msgs/action/FollowJointTrajectory`` (``goal_yaml``: the message under
-  ``trajectory:``) for ``ros2 action send_goal``;
+- YAML (``write_message_yaml``) that ``ros2 topic pub TOPIC
+  trajectory_msgs/msg/JointTrajectory "$(cat FILE)"`` (or ``--yaml-file FILE`` on newer ROS 2)
+  accepts, and the goal of a
+  ``control_msgs/action/FollowJointTrajectory`` (the message under ``trajectory:``) for
+  ``ros2 action send_goal``;
 - an MCAP file with that one message on a topic (``write_mcap``; needs the ``ros2`` extra,
   ``mcap-ros2-support``), with the message definition of ``JointTrajectory`` and its
   dependencies shipped as package data (``ros2_msgs/``).
@@ -40,19 +41,20 @@ from jerklib.spline import Trajectory
 
 __all__ = ["ARG_MAX_BYTES", "MAX_POINTS", "MESSAGE_TYPE", "TOPIC", "JointTrajectoryMessage",
            "case_record", "goal_yaml", "joint_names", "joint_trajectory", "message_definition",
-           "message_yaml", "read_result", "trajectory_from_result", "write_mcap"]
+           "message_yaml", "read_result", "trajectory_from_result", "write_mcap",
+           "write_message_yaml"]
 
 MESSAGE_TYPE = "trajectory_msgs/msg/JointTrajectory"
 TOPIC = "/joint_trajectory"
 MAX_POINTS = 1_000_000
 """The most points of one exported message (read at call time, like ``jerklib.resources``):
-the MCAP encoder holds every point as Python objects, about 1 KB each for 6 joints."""
+the MCAP encoder holds every point as Python objects, about 2.5 KB each for 6 joints."""
 MAX_DURATION_S = 2**31 - 1
 """``builtin_interfaces/Duration.sec`` is an int32."""
 ARG_MAX_BYTES = 128 * 1024
 """Linux's limit on one command-line argument (MAX_ARG_STRLEN): a YAML file larger than this
 cannot be passed as ``"$(cat FILE)"``."""
-_POINT_BYTES = 600  # per point, plus 100 per joint: the MCAP encoder's Python objects
+_POINT_BYTES = 2000  # per point, plus 100 per joint: the MCAP encoder's objects (measured)
 _NAME_RE = re.compile(r"^[^\x00-\x1f\x7f]+$")
 
 
@@ -217,14 +219,27 @@ def _message_lines(msg: JointTrajectoryMessage, indent: str):
         yield f"{indent}  time_from_start: {{sec: {int(sec[i])}, nanosec: {int(nsec[i])}}}"
 
 
+def write_message_yaml(fh, msg: JointTrajectoryMessage, goal: bool = False) -> None:
+    """Write the message as YAML to the text file ``fh``, line by line.
+
+    ``goal=False``: for ``ros2 topic pub TOPIC trajectory_msgs/msg/JointTrajectory``.
+    ``goal=True``: a ``control_msgs/action/FollowJointTrajectory`` goal, the message under
+    ``trajectory:`` (the goal's other fields keep their defaults), for ``ros2 action
+    send_goal``.
+    """
+    if goal:
+        fh.write("trajectory:\n")
+    for line in _message_lines(msg, "  " if goal else ""):
+        fh.write(line + "\n")
+
+
 def message_yaml(msg: JointTrajectoryMessage) -> str:
-    """The message as YAML for ``ros2 topic pub TOPIC trajectory_msgs/msg/JointTrajectory``."""
+    """``write_message_yaml`` into a string (the message)."""
     return "\n".join(_message_lines(msg, "")) + "\n"
 
 
 def goal_yaml(msg: JointTrajectoryMessage) -> str:
-    """A ``control_msgs/action/FollowJointTrajectory`` goal: the message under ``trajectory:``
-    (the goal's other fields keep their defaults), for ``ros2 action send_goal``."""
+    """``write_message_yaml(goal=True)`` into a string (the FollowJointTrajectory goal)."""
     return "trajectory:\n" + "\n".join(_message_lines(msg, "  ")) + "\n"
 
 

@@ -4,6 +4,7 @@ documented exit status, one line naming the field, no traceback, nothing half-wr
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -67,8 +68,8 @@ RESULTS = [
     ("no-via-points", _edit(case__via_points=None), (), 2, "case.via_points is missing"),
     ("via-strings", _edit(case__via_points=[["a"] * 6] * 6), (), 2, "only numbers"),
     ("via-1e300", _edit(case__via_points=[[1e300] * 6] * 6), (), 2, "via_points"),
-    ("via-inf", lambda d: json.dumps(d).replace('"via_points": [[', '"via_points": [[1e999, ',
-                                                1), (), 2, "not finite"),
+    ("via-inf", lambda d: re.sub(r'"via_points": \[\[[^,]+', '"via_points": [[1e999',
+                                 json.dumps(d)), (), 2, "not finite"),
     ("via-ragged", _edit(case__via_points=[[0.0] * 6, [0.0]]), (), 2, "rectangular"),
     ("via-too-many", _edit(case__via_points=[[0.0] * 6] * 20_000), (), 2, "via_points"),
     ("via-wrong-count", _edit(case__via_points=[[0.0] * 6] * 4), (), 2, "intervals"),
