@@ -205,3 +205,24 @@ def test_floats_read_back_exactly_as_floats(x):
 def test_sample_times(T, rate, count, last):
     ns = ros2.sample_times_ns(T, rate)
     assert ns.size == count and ns[0] == 0 and ns[-1] == last and np.all(np.diff(ns) > 0)
+
+
+def test_rerun_reads_the_mcap(evaluated, tmp_path):
+    """Rerun's own MCAP importer (0.41): check passes, and the converted .rrd verifies with the
+    message decoded by reflection from the schema shipped here."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    rerun = Path(sys.executable).with_name("rerun")
+    if not rerun.exists():
+        pytest.skip("no rerun executable beside this Python")
+    mcap = evaluated / "ros2" / "trajectory.mcap"
+    subprocess.run([rerun, "mcap", "check", mcap], check=True, capture_output=True, timeout=60)
+    rrd = tmp_path / "t.rrd"
+    subprocess.run([rerun, "mcap", "convert", mcap, "-o", rrd], check=True,
+                   capture_output=True, timeout=60)
+    subprocess.run([rerun, "rrd", "verify", rrd], check=True, capture_output=True, timeout=60)
+    printed = subprocess.run([rerun, "rrd", "print", rrd], check=True, capture_output=True,
+                             text=True, timeout=60).stdout
+    assert "/joint_trajectory" in printed and "trajectory_msgs.msg.JointTrajectory" in printed
