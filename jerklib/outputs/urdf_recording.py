@@ -1,0 +1,275 @@
+"""The robot's own meshes in a Rerun recording, moving along a joint trajectory (Rerun 0.41).
+
+``log_urdf_motion(rec, urdf, joint_names, t, q)`` logs a URDF robot into an open
+``rerun.RecordingStream`` through Rerun's URDF support (``rerun.urdf.UrdfTree``): every link's
+visual and collision geometry (meshes as ``Asset3D``, primitives as boxes, cylinders, spheres)
+and the fixed transforms once, as static data; then, for each of jerklib's joints, the joint's
+transform at every sample time, column-wise on the ``time`` timeline (a duration timeline, the
+one ``jerklib.outputs.recording`` uses), so the arm moves with the plots. ``record_urdf_motion``
+writes the same into a file of its own. No pinocchio: Rerun reads the URDF itself.
+
+Entity paths and frames (Rerun's URDF conventions): the model under
+``/{prefix}/{robot name}/visual_geometries/{link}/visual_{i}`` and
+``.../collision_geometries/...``, the fixed transforms on ``/{prefix}/tf_static`` (one row per
+URDF joint, frames named after the links, ``{frame_prefix}`` before each), the moving joints on
+``/{prefix}/joints/{joint}``: ``Transform3D`` rows with ``parent_frame`` and ``child_frame`` set,
+which move the child link's frame and everything below it. Lengths are the URDF's (metres), z
+up; jerklib's stick figure is in millimetres, so the two do not share a scale.
+
+``package://NAME/...`` mesh paths are resolved as ROS does, through ``ROS_PACKAGE_PATH``: the
+folders given as ``package_dirs``, then every ancestor of the URDF file that holds a folder
+``NAME`` (so the robots of ``example-robot-data`` resolve with no setting). A mesh that does
+not resolve to an existing file is an error here, not a silent gap in the picture.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import tempfile
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from jerklib.errors import InputError
+from jerklib.validation import finite_array
+
+__all__ = ["MOVING_JOINT_TYPES", "UrdfEntities", "log_urdf_motion", "record_urdf_motion"]
+
+MOVING_JOINT_TYPES = ("revolute", "continuous", "prismatic")
+"""URDF joint types that jerklib can drive (q in rad, or m for prismatic)."""
+TIMELINE = "time"
+_PACKAGE_RE = re.compile(r"^package://([^/]+)/(.+)$")
+
+
+@dataclass(frozen=True)
+class UrdfEntities:
+    """Where ``log_urdf_motion`` logged the robot (entity paths, for a blueprint).
+
+    ``root``: the model (``/{prefix}/{robot}``); ``visual`` and ``collision``: the geometry
+    subtrees (hide ``collision`` to see the visual meshes alone); ``joints``: one entity per
+    moving joint, in jerklib's joint order; ``robot``: the URDF's robot name.
+    """
+
+    robot: str
+    root: str
+    visual: str
+    collision: str
+    joints: tuple
+
+
+def _check_urdf(urdf_path) -> tuple[Path, ET.Element]:
+    if not isinstance(urdf_path, str | os.PathLike):
+        raise InputError(f"urdf must be a path to a .urdf file, got {type(urdf_path).__name__}")
+    path = Path(urdf_path)
+    if not path.is_file():
+        raise InputError(f"urdf {urdf_path} does not exist or is not a file")
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, UnicodeDecodeError, ValueError) as exc:
+        raise InputError(f"urdf {urdf_path} is not valid XML ({str(exc)[:120]})") from None
+    if root.tag != "robot":
+        raise InputError(f"urdf {urdf_path}: the root element is <{root.tag}>, not <robot>")
+    return path, root
+
+
+def _package_dirs(path: Path, root: ET.Element, given) -> list[str]:
+    """The folders to put on ROS_PACKAGE_PATH; every mesh checked to exist."""
+    dirs = [Path(d) for d in (given or ())]
+    for d in dirs:
+        if not d.is_dir():
+            raise InputError(f"package_dirs entry {d} is not a directory")
+    for mesh in root.iter("mesh"):
+        name = mesh.get("filename") or ""
+        m = _PACKAGE_RE.match(name)
+        if m:
+            pkg, rel = m.groups()
+            found = next((d for d in dirs if (d / pkg / rel).is_file()), None)
+            if found is None:
+                found = next((a for a in path.resolve().parents if (a / pkg / rel).is_file()),
+                             None)
+                if found is not None:
+                    dirs.append(found)
+            if found is None:
+                raise InputError(f"urdf {path}: mesh {name} not found (package {pkg!r} is not "
+                                 "in package_dirs nor beside an ancestor of the URDF file)")
+        else:
+            file = Path(name[len("file://"):] if name.startswith("file://") else name)
+            file = file if file.is_absolute() else path.parent / file
+            if not file.is_file():
+                raise InputError(f"urdf {path}: mesh {name} not found ({file})")
+    return list(dict.fromkeys(str(d) for d in dirs))
+
+
+def _check_motion(t, q, n: int) -> tuple[np.ndarray, np.ndarray]:
+    t = finite_array(t, "t", ndim=1)
+    q = finite_array(q, "q", ndim=2)
+    if t.size == 0:
+        raise InputError("t is empty; give at least one sample time")
+    if q.shape != (t.size, n):
+        raise InputError(f"q has shape {q.shape}; expected ({t.size}, {n}) (samples of t x "
+                         "joint_names)")
+    if t.size > 1 and not np.all(np.diff(t) > 0):
+        i = int(np.argmin(np.diff(t) > 0))
+        raise InputError(f"t must increase strictly; t[{i + 1}] = {t[i + 1]:g} s follows "
+                         f"t[{i}] = {t[i]:g} s")
+    return t, q
+
+
+def log_urdf_motion(rec, urdf_path, joint_names, t, q, *, entity_path_prefix: str = "urdf",
+                    frame_prefix: str | None = None, package_dirs=None) -> UrdfEntities:
+    """Log a URDF robot's meshes into ``rec`` and move its joints along ``q(t)``.
+
+    Parameters
+    ----------
+    rec : rerun.RecordingStream
+        An open stream (a file sink or memory); the caller saves and closes it.
+    urdf_path : str or os.PathLike
+        The URDF file.
+    joint_names : sequence of str, length N
+        The URDF joints driven by jerklib's joints 1..N, in that order; each a revolute,
+        continuous or prismatic joint of the URDF. Joints not named stay at their zero pose.
+    t : array_like, shape (M,)
+        Sample times, s, strictly increasing (logged as durations on the ``time`` timeline).
+    q : array_like, shape (M, N)
+        Joint values at ``t``: rad (revolute, continuous) or m (prismatic). Not clamped to
+        the URDF's limits: the recording shows the motion as planned.
+    entity_path_prefix : str
+        Entity path under which the model and the joints are logged (``/urdf``).
+    frame_prefix : str, optional
+        Prefix of every frame name (``"optimized/"``), to show the same robot twice.
+    package_dirs : sequence of path, optional
+        Folders that hold the packages of ``package://`` mesh paths (see the module docstring).
+
+    Returns
+    -------
+    UrdfEntities
+        The entity paths logged.
+
+    Raises
+    ------
+    InputError
+        One line naming the field: a missing or malformed URDF, a mesh that does not resolve,
+        an unknown or fixed joint name, or ``t`` and ``q`` of the wrong shape or not finite.
+        Everything is checked before anything is logged.
+    """
+    import rerun as rr
+
+    path, root = _check_urdf(urdf_path)
+    dirs = _package_dirs(path, root, package_dirs)
+    if isinstance(joint_names, str) or not isinstance(joint_names, list | tuple):
+        raise InputError(f"joint_names must be a list of strings, got "
+                         f"{type(joint_names).__name__}")
+    names = list(joint_names)
+    if not names:
+        raise InputError("joint_names is empty; give one URDF joint per jerklib joint")
+    if len(set(map(str, names))) != len(names):
+        raise InputError("joint_names names a joint twice; each URDF joint drives one jerklib "
+                         "joint")
+    t, q = _check_motion(t, q, len(names))
+    prefix = "/" + str(entity_path_prefix).strip("/")
+    if prefix == "/":
+        raise InputError("entity_path_prefix must be a non-empty entity path")
+
+    old = os.environ.get("ROS_PACKAGE_PATH")
+    os.environ["ROS_PACKAGE_PATH"] = os.pathsep.join(dirs + ([old] if old else []))
+    try:
+        tree = rr.urdf.UrdfTree.from_file_path(
+            path, prefix.lstrip("/"), frame_prefix=frame_prefix,
+            static_transform_entity_path=f"{prefix}/tf_static")
+        joints = []
+        for j, name in enumerate(names):
+            joint = tree.get_joint_by_name(name) if isinstance(name, str) else None
+            if joint is None:
+                moving = [x.name for x in tree.joints() if x.joint_type in MOVING_JOINT_TYPES]
+                raise InputError(f"joint_names[{j}] = {str(name)[:60]!r} is not a joint of "
+                                 f"{path.name}; its moving joints: {', '.join(moving)}")
+            if joint.joint_type not in MOVING_JOINT_TYPES:
+                raise InputError(f"joint_names[{j}] = {name!r} is a {joint.joint_type} joint; "
+                                 f"jerklib drives {', '.join(MOVING_JOINT_TYPES)} joints")
+            joints.append(joint)
+        tree.log_urdf_to_recording(rec)
+    except (RuntimeError, OSError) as exc:  # Rerun's own URDF parser
+        raise InputError(f"urdf {path}: Rerun cannot load it ({str(exc)[:160]})") from None
+    finally:
+        if old is None:
+            os.environ.pop("ROS_PACKAGE_PATH", None)
+        else:
+            os.environ["ROS_PACKAGE_PATH"] = old
+
+    ns = np.round(t * 1e9).astype(np.int64).astype("timedelta64[ns]")
+    time = rr.TimeColumn(TIMELINE, duration=ns)
+    paths = []
+    for j, joint in enumerate(joints):
+        entity = f"{prefix}/joints/{rr.escape_entity_path_part(joint.name)}"
+        rec.send_columns(entity, indexes=[time],
+                         columns=joint.compute_transform_columns(q[:, j].tolist(), clamp=False))
+        paths.append(entity)
+    base = f"{prefix}/{rr.escape_entity_path_part(tree.name)}"
+    return UrdfEntities(robot=tree.name, root=base, visual=f"{base}/visual_geometries",
+                        collision=f"{base}/collision_geometries", joints=tuple(paths))
+
+
+def _eye(rrb, urdf_path):
+    """A camera from the front right, above, at a distance of the summed joint offsets."""
+    _, root = _check_urdf(urdf_path)
+    reach = 0.0
+    for origin in root.iter("origin"):
+        try:
+            reach += float(np.linalg.norm([float(x) for x in (origin.get("xyz") or "0 0 0")
+                                           .split()]))
+        except ValueError:
+            continue
+    reach = min(max(reach / 2, 0.3), 100.0)  # visual and joint origins both count
+    centre = np.array([0.0, 0.0, 0.4 * reach])
+    direction = np.array([1.0, -1.2, 0.8]) / np.linalg.norm([1.0, -1.2, 0.8])
+    return rrb.EyeControls3D(position=centre + 1.4 * reach * direction, look_target=centre,
+                             eye_up=(0.0, 0.0, 1.0))
+
+
+def record_urdf_motion(path, urdf_path, joint_names, t, q, *, application_id: str = "jerklib",
+                       recording_id: str | None = None, show_collision: bool = False,
+                       **kwargs) -> Path:
+    """``log_urdf_motion`` into an ``.rrd`` file of its own, with a 3-D view blueprint.
+
+    The file is written to a temporary sibling and renamed when complete (no partial file on
+    failure); Rerun's strict mode is on for the call. The blueprint hides the collision
+    geometry unless ``show_collision``. ``kwargs`` go to ``log_urdf_motion``.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    import rerun as rr
+    import rerun.blueprint as rrb
+
+    path = Path(path)
+    _check_urdf(urdf_path)  # before any file is created
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    os.chmod(tmp, 0o644)
+    strict = rr.strict_mode()
+    rr.set_strict_mode(True)
+    rec = rr.RecordingStream(application_id, recording_id=recording_id)
+    try:
+        rec.save(tmp)
+        entities = log_urdf_motion(rec, urdf_path, joint_names, t, q, **kwargs)
+        overrides = {} if show_collision else {entities.collision:
+                                                rrb.EntityBehavior(visible=False)}
+        rec.send_blueprint(rrb.Blueprint(rrb.Spatial3DView(
+            name=entities.robot, origin="/", overrides=overrides,
+            eye_controls=_eye(rrb, urdf_path))))
+        rec.flush()
+        rec.disconnect()
+        os.replace(tmp, path)
+    except BaseException:
+        rec.disconnect()
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    finally:
+        rr.set_strict_mode(strict)
+    return path
