@@ -13,8 +13,10 @@ Entity paths and frames (Rerun's URDF conventions): the model under
 ``.../collision_geometries/...``, the fixed transforms on ``/{prefix}/tf_static`` (one row per
 URDF joint, frames named after the links, ``{frame_prefix}`` before each), the moving joints on
 ``/{prefix}/joints/{joint}``: ``Transform3D`` rows with ``parent_frame`` and ``child_frame`` set,
-which move the child link's frame and everything below it. Lengths are the URDF's (metres), z
-up; jerklib's stick figure is in millimetres, so the two do not share a scale.
+which move the child link's frame and everything below it; ``/{prefix}/root`` attaches the
+URDF's root link to the entity ``/{prefix}`` (its implicit frame ``tf#/{prefix}``), scaled by
+``scale``. Lengths are the URDF's (metres), z up; ``scale=1000`` puts the robot in the
+millimetres of jerklib's stick figure.
 
 ``package://NAME/...`` mesh paths are resolved as ROS does, through ``ROS_PACKAGE_PATH``: the
 folders given as ``package_dirs``, then every ancestor of the URDF file that holds a folder
@@ -42,6 +44,8 @@ MOVING_JOINT_TYPES = ("revolute", "continuous", "prismatic")
 """URDF joint types that jerklib can drive (q in rad, or m for prismatic)."""
 TIMELINE = "time"
 _PACKAGE_RE = re.compile(r"^package://([^/]+)/(.+)$")
+# Rerun 0.41's UrdfTree escapes a '/' in its prefix into one path part: allow one part only.
+_PART_RE = re.compile(r"^[A-Za-z0-9_.\-]+$")
 
 
 @dataclass(frozen=True)
@@ -119,7 +123,8 @@ def _check_motion(t, q, n: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def log_urdf_motion(rec, urdf_path, joint_names, t, q, *, entity_path_prefix: str = "urdf",
-                    frame_prefix: str | None = None, package_dirs=None) -> UrdfEntities:
+                    frame_prefix: str | None = None, package_dirs=None,
+                    scale: float = 1.0) -> UrdfEntities:
     """Log a URDF robot's meshes into ``rec`` and move its joints along ``q(t)``.
 
     Parameters
@@ -137,11 +142,18 @@ def log_urdf_motion(rec, urdf_path, joint_names, t, q, *, entity_path_prefix: st
         Joint values at ``t``: rad (revolute, continuous) or m (prismatic). Not clamped to
         the URDF's limits: the recording shows the motion as planned.
     entity_path_prefix : str
-        Entity path under which the model and the joints are logged (``/urdf``).
+        The top-level entity under which the model and the joints are logged (``urdf``:
+        ``/urdf/...``); one path part, since Rerun 0.41's ``UrdfTree`` would escape a ``/``
+        inside it. Move the whole robot by logging a transform on ``/{prefix}``.
     frame_prefix : str, optional
         Prefix of every frame name (``"optimized/"``), to show the same robot twice.
     package_dirs : sequence of path, optional
         Folders that hold the packages of ``package://`` mesh paths (see the module docstring).
+    scale : float
+        Length unit of the scene per URDF metre: 1 (metres, the default) or 1000 to sit
+        beside jerklib's stick figure in millimetres. The URDF's root link is attached to the
+        entity ``/{prefix}`` by a static ``Transform3D`` of this scale, so any transform logged
+        on ``/{prefix}`` or above it moves the whole robot.
 
     Returns
     -------
@@ -169,15 +181,20 @@ def log_urdf_motion(rec, urdf_path, joint_names, t, q, *, entity_path_prefix: st
         raise InputError("joint_names names a joint twice; each URDF joint drives one jerklib "
                          "joint")
     t, q = _check_motion(t, q, len(names))
-    prefix = "/" + str(entity_path_prefix).strip("/")
-    if prefix == "/":
-        raise InputError("entity_path_prefix must be a non-empty entity path")
+    if isinstance(scale, bool) or not isinstance(scale, int | float | np.integer | np.floating) \
+            or not (np.isfinite(scale) and 1e-6 <= scale <= 1e6):
+        raise InputError(f"scale must be a number in [1e-6, 1e6] (scene units per metre), "
+                         f"got {scale!r}")
+    if not isinstance(entity_path_prefix, str) or not _PART_RE.match(entity_path_prefix):
+        raise InputError(f"entity_path_prefix must be one entity-path part (letters, digits, "
+                         f"'_', '-', '.'), got {str(entity_path_prefix)[:60]!r}")
+    prefix = "/" + entity_path_prefix
 
     old = os.environ.get("ROS_PACKAGE_PATH")
     os.environ["ROS_PACKAGE_PATH"] = os.pathsep.join(dirs + ([old] if old else []))
     try:
         tree = rr.urdf.UrdfTree.from_file_path(
-            path, prefix.lstrip("/"), frame_prefix=frame_prefix,
+            path, entity_path_prefix, frame_prefix=frame_prefix,
             static_transform_entity_path=f"{prefix}/tf_static")
         joints = []
         for j, name in enumerate(names):
@@ -191,6 +208,7 @@ def log_urdf_motion(rec, urdf_path, joint_names, t, q, *, entity_path_prefix: st
                                  f"jerklib drives {', '.join(MOVING_JOINT_TYPES)} joints")
             joints.append(joint)
         tree.log_urdf_to_recording(rec)
+        root_frame = (frame_prefix or "") + tree.root_link().name
     except (RuntimeError, OSError) as exc:  # Rerun's own URDF parser
         raise InputError(f"urdf {path}: Rerun cannot load it ({str(exc)[:160]})") from None
     finally:
@@ -199,6 +217,8 @@ def log_urdf_motion(rec, urdf_path, joint_names, t, q, *, entity_path_prefix: st
         else:
             os.environ["ROS_PACKAGE_PATH"] = old
 
+    rec.log(f"{prefix}/root", rr.Transform3D(parent_frame=f"tf#{prefix}", child_frame=root_frame,
+                                             scale=float(scale)), static=True)
     ns = np.round(t * 1e9).astype(np.int64).astype("timedelta64[ns]")
     time = rr.TimeColumn(TIMELINE, duration=ns)
     paths = []
@@ -212,7 +232,7 @@ def log_urdf_motion(rec, urdf_path, joint_names, t, q, *, entity_path_prefix: st
                         collision=f"{base}/collision_geometries", joints=tuple(paths))
 
 
-def _eye(rrb, urdf_path):
+def _eye(rrb, urdf_path, scale: float = 1.0):
     """A camera from the front right, above, at a distance of the summed joint offsets."""
     _, root = _check_urdf(urdf_path)
     reach = 0.0
@@ -225,8 +245,8 @@ def _eye(rrb, urdf_path):
     reach = min(max(reach / 2, 0.3), 100.0)  # visual and joint origins both count
     centre = np.array([0.0, 0.0, 0.4 * reach])
     direction = np.array([1.0, -1.2, 0.8]) / np.linalg.norm([1.0, -1.2, 0.8])
-    return rrb.EyeControls3D(position=centre + 1.4 * reach * direction, look_target=centre,
-                             eye_up=(0.0, 0.0, 1.0))
+    return rrb.EyeControls3D(position=scale * (centre + 1.4 * reach * direction),
+                             look_target=scale * centre, eye_up=(0.0, 0.0, 1.0))
 
 
 def record_urdf_motion(path, urdf_path, joint_names, t, q, *, application_id: str = "jerklib",
@@ -262,7 +282,7 @@ def record_urdf_motion(path, urdf_path, joint_names, t, q, *, application_id: st
                                                 rrb.EntityBehavior(visible=False)}
         rec.send_blueprint(rrb.Blueprint(rrb.Spatial3DView(
             name=entities.robot, origin="/", overrides=overrides,
-            eye_controls=_eye(rrb, urdf_path))))
+            eye_controls=_eye(rrb, urdf_path, kwargs.get("scale", 1.0)))))
         rec.flush()
         rec.disconnect()
         os.replace(tmp, path)

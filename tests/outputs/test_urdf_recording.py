@@ -185,3 +185,40 @@ def test_mesh_that_does_not_resolve(tmp_path):
     (tmp_path / "bad.urdf").write_text("<robot><link")
     with pytest.raises(InputError, match="not valid XML"):
         log_urdf_motion(rec, tmp_path / "bad.urdf", NAMES, t, q)
+
+
+def test_prefix_frames_and_scale(tmp_path):
+    """A second robot under its own entity and frames, in millimetres: the model is where
+    ``UrdfEntities`` says, every frame is prefixed, and the root is attached scaled."""
+    t, q = _motion(5)
+    rec = rr.RecordingStream("t")
+    rec.save(tmp_path / "x.rrd")
+    e = log_urdf_motion(rec, _ur5(), NAMES, t, q, entity_path_prefix="optimized_urdf",
+                        frame_prefix="optimized/", scale=1000.0)
+    rec.flush()
+    rec.disconnect()
+    chunks = _chunks(tmp_path / "x.rrd")
+    assert e.root == "/optimized_urdf/ur5" and e.joints[2] == "/optimized_urdf/joints/elbow_joint"
+    assert f"{e.visual}/forearm_link/visual_0" in chunks and e.collision + \
+        "/mesh/forearm_link/collision_0" in chunks
+    root, = chunks["/optimized_urdf/root"]
+    assert root.column("Transform3D:parent_frame").to_pylist() == [["tf#/optimized_urdf"]]
+    assert root.column("Transform3D:child_frame").to_pylist() == [["optimized/world"]]
+    np.testing.assert_allclose(root.column("Transform3D:scale").to_pylist()[0][0], [1000.0] * 3)
+    b, = chunks["/optimized_urdf/joints/elbow_joint"]
+    assert set(map(tuple, b.column("Transform3D:child_frame").to_pylist())) == \
+        {("optimized/forearm_link",)}
+
+
+@pytest.mark.parametrize("kw, message", [
+    ({"entity_path_prefix": "a/b"}, "one entity-path part"),
+    ({"entity_path_prefix": ""}, "one entity-path part"),
+    ({"scale": float("nan")}, "scale"),
+    ({"scale": 1e300}, "scale"),
+    ({"scale": True}, "scale"),
+    ({"package_dirs": ["/nonexistent-dir"]}, "not a directory"),
+])
+def test_bad_options(kw, message):
+    t, q = _motion(3)
+    with pytest.raises(InputError, match=message):
+        log_urdf_motion(rr.RecordingStream("t"), _ur5(), NAMES, t, q, **kw)
