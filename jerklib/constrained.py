@@ -283,9 +283,11 @@ def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER) -> LocalResul
 
 
 def default_starts(n_intervals: int) -> int:
-    """Starts of a multi-start solve by default: 4 up to 50 intervals, 2 beyond (a long path's
-    solve is slow, and its starts agree to within 1e-4; ``docs/performance.md``)."""
-    return 4 if n_intervals <= 50 else 2
+    """Starts of a multi-start solve by default: 4 up to 50 intervals, 2 up to
+    ``BAND_INTERVALS``, 1 beyond. A long path's solve takes minutes, and two independent starts
+    agreed to 1.4e-11 at 500 intervals and 6.5e-12 at 100 (``docs/performance.md``); pass
+    ``starts`` for more."""
+    return 4 if n_intervals <= 50 else 2 if n_intervals < BAND_INTERVALS else 1
 
 
 def starts(case: Case, objective: ObjectiveSettings | None, count: int,
