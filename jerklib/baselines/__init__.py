@@ -17,6 +17,7 @@ A baseline that fails does not stop the others or the plan: ``run_baselines`` re
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 
 from jerklib.baselines.summary import (
@@ -28,7 +29,8 @@ from jerklib.baselines.summary import (
 from jerklib.case import Case
 from jerklib.planning import PlanResult
 
-__all__ = ["BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront", "run_baselines"]
+__all__ = ["BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront",
+           "independent_baselines", "run_baselines"]
 
 ORDER = ("reference_optimum", "min_time", "toppra", "toppra_unoptimized_path", "ruckig_stops",
          "ruckig_via_states", "ruckig_via_states_scaled", "ruckig_optimized_states",
@@ -84,13 +86,31 @@ def _attempt(method: str, compute: Callable):
         return BaselineFailure(method=method, error=f"{type(exc).__name__}: {exc}".strip())
 
 
-def run_baselines(case: Case, result: PlanResult) -> Baselines:
+def independent_baselines(case: Case, objective=None) -> tuple:
+    """The spline-family baselines that do not depend on a plan: the minimum time, then the
+    Pareto front from it, each a summary or a ``BaselineFailure`` (``run_baselines``'
+    ``independent``; ``jerklib plan`` computes them in a second process on long paths)."""
+    from jerklib.baselines.spline_family import METHODS, min_time, pareto_front
+
+    weights = objective or case.objective
+    fastest = _attempt(METHODS["min_time"], lambda: min_time(case, weights))
+    t_min, start = (fastest.total_time, fastest.intervals) \
+        if isinstance(fastest, BaselineSummary) else (None, None)
+    front = _attempt("Pareto front", lambda: pareto_front(case, objective=weights, t_min=t_min,
+                                                          start=start))
+    return fastest, front
+
+
+def run_baselines(case: Case, result: PlanResult,
+                  independent: Callable[[], tuple] | None = None) -> Baselines:
     """Compute every baseline for ``result`` (a plan of ``case``), each isolated from the others.
 
     TOPP-RA retimes the plan's own geometric path (``toppra``: the spline at the plan's
     intervals, the path the plan executes) and, labelled, the unoptimized one when the case has
     ``reference_intervals`` (``toppra_unoptimized_path``); the paper's Table 10 is evaluated
-    only on the paper's own case.
+    only on the paper's own case. ``independent``, when given, returns what
+    ``independent_baselines(case, result.weights)`` returns (computed elsewhere, e.g. in
+    another process while the plan ran); otherwise they are computed here.
     """
     from jerklib import paper
     from jerklib.baselines.external import (
@@ -103,8 +123,6 @@ def run_baselines(case: Case, result: PlanResult) -> Baselines:
     )
     from jerklib.baselines.spline_family import (
         METHODS,
-        min_time,
-        pareto_front,
         reference_optimum,
         spline_summary,
     )
@@ -128,7 +146,10 @@ def run_baselines(case: Case, result: PlanResult) -> Baselines:
         return replace(ref, details={**ref.details, **extra})
 
     entries["reference_optimum"] = _attempt(METHODS["reference_optimum"], reference)
-    entries["min_time"] = _attempt(METHODS["min_time"], lambda: min_time(case, weights))
+    if independent is None:
+        entries["min_time"], front = independent_baselines(case, weights)
+    else:
+        entries["min_time"], front = independent()
     plan_h = result.evaluation.intervals
     entries["toppra"] = _attempt("TOPP-RA on the plan's path",
                                  lambda: toppra_baseline(case, plan_h))
@@ -165,9 +186,31 @@ def run_baselines(case: Case, result: PlanResult) -> Baselines:
             return spline_summary(case, h, 0.0, METHODS["paper_table10"], objective=f,
                                   printed_total_time=paper.TABLE10_TOTAL_PRINTED)
         entries["paper_table10"] = _attempt(METHODS["paper_table10"], table10)
-    fastest = entries["min_time"]
-    t_min, start = (fastest.total_time, fastest.intervals) \
-        if isinstance(fastest, BaselineSummary) else (None, None)
-    front = _attempt("Pareto front", lambda: pareto_front(case, objective=weights, t_min=t_min,
-                                                          start=start))
     return Baselines(entries=entries, pareto=front)
+
+
+@contextmanager
+def independent_in_background(case: Case, objective=None):
+    """Start ``independent_baselines(case, objective)`` in a second process; yield a callable
+    that waits for its result (``run_baselines``' ``independent``). The worker ends with this
+    process, and is stopped when the block is left, whether or not it finished; if it dies,
+    the callable computes the baselines here instead."""
+    from concurrent.futures.process import BrokenProcessPool
+
+    from jerklib.experiments.runner import worker_pool
+
+    pool = worker_pool(1)
+    future = pool.submit(independent_baselines, case, objective)
+
+    def result() -> tuple:
+        try:
+            return future.result()
+        except BrokenProcessPool:
+            return independent_baselines(case, objective)
+
+    try:
+        yield result
+    finally:
+        for process in list((getattr(pool, "_processes", None) or {}).values()):
+            process.terminate()
+        pool.shutdown(wait=True, cancel_futures=True)

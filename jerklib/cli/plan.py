@@ -23,6 +23,7 @@ from __future__ import annotations
 import os
 import shlex
 import sys
+from contextlib import ExitStack
 from pathlib import Path
 
 from jerklib.case import GRADIENT_ALGORITHMS
@@ -93,7 +94,12 @@ def run(args) -> int:
                              f"no population or iterations to set, so {given[0]} has no "
                              "effect; drop it")
     with OutputSet(args.out, command=args.command_line) as outputs, \
-            Status("jerklib plan") as status:
+            Status("jerklib plan") as status, ExitStack() as background:
+        independent = None
+        if _in_background(args, case):
+            from jerklib.baselines import independent_in_background
+
+            independent = background.enter_context(independent_in_background(case))
         if args.duration is not None:
             from jerklib.baselines.spline_family import plan_duration
 
@@ -124,7 +130,7 @@ def run(args) -> int:
 
         status.update("baselines (reference optimum, minimum time, TOPP-RA, Ruckig, Pareto "
                       "front)")
-        baselines = None if args.no_baselines else run_baselines(case, result)
+        baselines = None if args.no_baselines else run_baselines(case, result, independent)
         status.update("recording and report")
         record_plan(outputs.path("recording.rrd"), case, result, before, baselines,
                     rate=args.rate)
@@ -151,3 +157,16 @@ def run(args) -> int:
     print(f"open: {_rerun_command()} {shlex.quote(f'{args.out}/recording.rrd')}   and   "
           f"{args.out}/report.html in a browser")
     return 0
+
+
+BACKGROUND_INTERVALS = 150
+"""From this many intervals on, where each SLSQP solve takes minutes, the minimum time and the
+Pareto front (``jerklib.baselines.independent_baselines``) run in a second process while the
+plan runs."""
+
+
+def _in_background(args, case) -> bool:
+    """Whether the minimum time and the Pareto front run in a second process while the plan
+    runs: long paths (each solve takes minutes), with baselines, on two cores or more."""
+    return (not args.no_baselines and args.duration is None
+            and case.n_intervals >= BACKGROUND_INTERVALS and (os.cpu_count() or 1) >= 2)

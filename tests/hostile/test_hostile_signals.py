@@ -13,6 +13,7 @@ import time
 import uuid
 from pathlib import Path
 
+import numpy as np
 import pytest
 from harness import RUN_FILE, check_folder, snapshot
 
@@ -140,3 +141,29 @@ def test_output_folder_on_another_filesystem(tmp_path, capsys):
         import shutil
 
         shutil.rmtree(shm, ignore_errors=True)
+
+
+def _long_case(tmp_path, via: int = 151) -> str:
+    """A 150-interval path: ``jerklib plan`` computes its minimum time and Pareto front in a
+    second process while it plans (``jerklib.cli.plan.BACKGROUND_INTERVALS``)."""
+    rng = np.random.default_rng(0)
+    P = np.vstack([np.zeros(6), np.cumsum(rng.normal(0, 8, (via - 1, 6)), axis=0)])
+    np.savetxt(tmp_path / "path.csv", P, delimiter=",", header="q1,q2,q3,q4,q5,q6",
+               comments="")
+    (tmp_path / "case.toml").write_text(
+        '[path]\nvia_points_file = "path.csv"\n[limits]\n'
+        "velocity = [100.0, 95.0, 100.0, 150.0, 130.0, 110.0]\n"
+        "acceleration = [45.0, 40.0, 75.0, 70.0, 90.0, 80.0]\n"
+        "jerk = [60.0, 60.0, 55.0, 70.0, 75.0, 70.0]\n", encoding="utf-8")
+    return "case.toml"
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=lambda s: s.name)
+def test_long_plan_interrupted_stops_its_background_worker(tmp_path, sig):
+    from jerklib.cli.plan import BACKGROUND_INTERVALS
+
+    assert 151 - 1 >= BACKGROUND_INTERVALS
+    argv = ["plan", _long_case(tmp_path), "--algorithm", "slsqp", "--out", "out"]
+    status, err = _interrupt(argv, tmp_path, sig, 4.0)  # no process left: the worker too
+    assert status == STATUS[sig], (status, err)
+    assert not (tmp_path / "out").exists()
