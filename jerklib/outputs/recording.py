@@ -17,6 +17,12 @@ unoptimized, optimized and TOPP-RA motions). The content, for every motion ``nam
   ``max_arm_frames`` times, evenly spread over the samples: the trail of frame k holds k
   points, so its size grows quadratically.
 
+- ``/{name}_meshes/...``: for a URDF robot (``jerklib.urdf.UrdfRobot``), one motion's arm (the
+  optimized one by default, ``meshes``) also drawn with the robot's own meshes
+  (``jerklib.outputs.urdf_recording.log_urdf_motion``: the model under
+  ``/{name}_meshes/{robot}/visual_geometries`` and ``.../collision_geometries``, the latter
+  hidden in the blueprint; the URDF joints ``robot.joint_names`` at the arm's poses, in rad),
+  scaled to mm and placed in the base frame, over its stick figure;
 - ``/{name}/joints/q{j}/torque``: joint j's torque, N·m (``jerklib.dynamics``), when the
   robot has dynamics (a URDF robot); each joint tab then has a fifth panel, the torque;
 
@@ -44,6 +50,7 @@ from __future__ import annotations
 
 import os
 import re
+import sys
 import tempfile
 from collections.abc import Mapping
 from pathlib import Path
@@ -58,8 +65,8 @@ from jerklib.outputs.style import METHODS
 from jerklib.urdf import UrdfRobot
 from jerklib.validation import finite_array
 
-__all__ = ["KINDS", "Motion", "plan_motions", "record", "record_plan", "show", "show_plan",
-           "viewer"]
+__all__ = ["KINDS", "Motion", "mesh_problem", "plan_motions", "record", "record_plan", "show",
+           "show_plan", "viewer"]
 
 # Motion field -> entity name.
 KINDS = {"q": "position", "dq": "velocity", "ddq": "acceleration", "dddq": "jerk"}
@@ -201,8 +208,7 @@ def _log_limits(rr, rec, limits: dict[str, np.ndarray], n: int, t_end: float) ->
 
 def _log_arm(rr, rec, name: str, motion: Motion, robot: Robot, max_frames: int,
              color) -> None:
-    m = motion.t.size
-    idx = np.unique(np.linspace(0, m - 1, min(m, max_frames)).round().astype(int))
+    idx = _arm_samples(motion, max_frames)
     frames = fk(robot, motion.q[idx])  # (K, N+1, 4, 4), mm
     time = _time_column(rr, motion.t[idx])
     base = f"/{name}/arm"
@@ -269,6 +275,66 @@ def _panel(motions: dict, j: int, kind: str, key: str, limits: dict) -> tuple[st
     return title, [lo - pad, hi + pad]
 
 
+def _mesh_motion(meshes, robot, motions) -> str | None:
+    """The motion drawn with the robot's meshes: ``meshes`` (a name), or for ``True`` the
+    optimized motion (else the first); None for a DH robot, no robot or ``meshes`` False/None."""
+    if not isinstance(robot, UrdfRobot) or meshes is None or meshes is False:
+        return None
+    if meshes is True:
+        name = "optimized" if "optimized" in motions else next(iter(motions))
+    elif not isinstance(meshes, str) or meshes not in motions:
+        raise InputError(f"meshes must be True, False, None or one of the motions "
+                         f"{list(motions)}, got {str(meshes)[:60]!r}")
+    else:
+        name = meshes
+    mesh_problem(robot, raise_it=True)  # before anything is written
+    return name
+
+
+def mesh_problem(robot, raise_it: bool = False) -> str | None:
+    """Why the robot's meshes cannot be drawn (a URDF mesh that does not resolve, see
+    ``jerklib.outputs.urdf_recording``), or None when they can."""
+    from jerklib.outputs.urdf_recording import _check_urdf, _package_dirs
+
+    try:
+        path, root = _check_urdf(robot.urdf)
+        _package_dirs(path, root, None)
+    except InputError as exc:
+        if raise_it:
+            raise InputError(f"meshes: {exc}") from None
+        return str(exc)
+    return None
+
+
+def _mesh_collision(rr, robot: UrdfRobot, name: str) -> str:
+    """The entity of the collision geometry ``log_urdf_motion`` logs (hidden in the view)."""
+    import xml.etree.ElementTree as ET
+
+    robot_name = ET.parse(robot.urdf).getroot().get("name") or ""
+    return f"/{name}_meshes/{rr.escape_entity_path_part(robot_name)}/collision_geometries"
+
+
+def _arm_samples(motion: Motion, max_frames: int) -> np.ndarray:
+    """Indices of the samples at which the arm is drawn (at most ``max_frames``, even)."""
+    m = motion.t.size
+    return np.unique(np.linspace(0, m - 1, min(m, max_frames)).round().astype(int))
+
+
+def _log_meshes(rr, rec, name: str, motion: Motion, robot: UrdfRobot, max_frames: int) -> None:
+    """The robot's meshes at the arm's poses: URDF metres scaled to mm, the URDF's root placed
+    in the base frame of the stick figure (``robot.base``)."""
+    from jerklib.outputs.urdf_recording import log_urdf_motion
+
+    idx = _arm_samples(motion, max_frames)
+    prefix = f"{name}_meshes"
+    root = np.asarray(robot._base_inverse)  # the URDF root in the base frame, m
+    rec.log(f"/{prefix}", rr.Transform3D(translation=1000.0 * root[:3, 3], mat3x3=root[:3, :3]),
+            static=True)
+    log_urdf_motion(rec, robot.urdf, list(robot.joint_names), motion.t[idx],
+                    np.radians(motion.q[idx]), entity_path_prefix=prefix,
+                    frame_prefix=f"{name}/", scale=1000.0)
+
+
 def _eye(rrb, robot: Robot, motions: dict):
     """A 3-D camera that frames the base and every tool path, from the front right, above."""
     from jerklib.kinematics import tool_pose
@@ -286,7 +352,7 @@ def _eye(rrb, robot: Robot, motions: dict):
 
 
 def _blueprint(rrb, motions: dict, limits: dict, robot: Robot | None, curves: list[str],
-               colors: dict | None = None):
+               colors: dict | None = None, mesh: str | None = None):
     """One tab per joint (its four quantities, every motion overlaid, its limits), a one-line
     key above them instead of legends over the plots, and one 3-D view of every arm beside."""
     names = list(motions)
@@ -320,16 +386,24 @@ def _blueprint(rrb, motions: dict, limits: dict, robot: Robot | None, curves: li
     main = rrb.Vertical(rrb.TextDocumentView(origin="/key", name="key"),
                         rrb.Tabs(*tabs, active_tab=0), row_shares=[1, 9])
     if robot is not None:
-        arm = rrb.Spatial3DView(origin="/", contents=[f"+ /{name}/arm/**" for name in names],
-                                name="arm and tool path (mm), every motion",
+        contents = [f"+ /{name}/arm/**" for name in names]
+        overrides = {}
+        if mesh is not None:
+            import rerun as rr
+
+            contents.append(f"+ /{mesh}_meshes/**")
+            overrides[_mesh_collision(rr, robot, mesh)] = rrb.EntityBehavior(visible=False)
+        arm = rrb.Spatial3DView(origin="/", contents=contents, overrides=overrides,
+                                name="arm and tool path (mm), every motion"
+                                + (f"; {mesh} with the robot's meshes" if mesh else ""),
                                 eye_controls=_eye(rrb, robot, motions))
         main = rrb.Horizontal(main, arm, column_shares=[3, 2])
     return rrb.Blueprint(main, rrb.TimePanel(timeline="time", state="collapsed"),
                          collapse_panels=True)
 
 
-def _check(motions, robot, limits, convergence, max_arm_frames):
-    """Validate ``record``'s arguments; returns (motions, n, limits, curves)."""
+def _check(motions, robot, limits, convergence, max_arm_frames, meshes=True):
+    """Validate ``record``'s arguments; returns (motions, n, limits, curves, mesh motion)."""
     if not isinstance(motions, Mapping) or not motions:
         raise InputError("motions must be a non-empty mapping of name to Motion")
     checked: dict[str, Motion] = {}
@@ -362,10 +436,11 @@ def _check(motions, robot, limits, convergence, max_arm_frames):
     curves = _check_convergence(convergence)
     if int(max_arm_frames) < 1:
         raise InputError(f"max_arm_frames must be at least 1, got {max_arm_frames}")
-    return checked, n, lims, curves
+    return checked, n, lims, curves, _mesh_motion(meshes, robot, checked)
 
 
-def _log(rr, rec, motions, n, robot, lims, curves, colors, max_arm_frames) -> None:
+def _log(rr, rec, motions, n, robot, lims, curves, colors, max_arm_frames,
+         mesh: str | None = None) -> None:
     """Everything of the recording into ``rec`` (file or memory)."""
     rgb = _colors(list(motions), colors)
     rec.log("/key", rr.TextDocument(_key(list(motions), dict(colors or {}), bool(lims)),
@@ -379,6 +454,8 @@ def _log(rr, rec, motions, n, robot, lims, curves, colors, max_arm_frames) -> No
             _log_torques(rr, rec, name, motion, torques[name], rgb[name])
         if robot is not None:
             _log_arm(rr, rec, name, motion, robot, int(max_arm_frames), rgb[name])
+        if name == mesh:
+            _log_meshes(rr, rec, name, motion, robot, int(max_arm_frames))
     if lims:
         _log_limits(rr, rec, lims, n, max(float(m.t[-1]) for m in motions.values()))
     for label, curve in curves.items():
@@ -402,6 +479,7 @@ def record(
     max_arm_frames: int = 500,
     recording_id: str | None = None,
     colors: Mapping[str, tuple[int, int, int]] | None = None,
+    meshes: str | bool | None = True,
 ) -> Path:
     """Write motions (and optionally the arm and the convergence) to one Rerun ``.rrd`` file.
 
@@ -412,7 +490,7 @@ def record(
     motions : mapping of str to Motion (or to a mapping with keys t, q, dq, ddq, dddq)
         Each motion becomes the entity tree ``/{name}/...``; names are letters, digits,
         ``_``, ``-``, ``.``. All motions have the same number of joints N.
-    robot : Robot, optional
+    robot : Robot or UrdfRobot, optional
         If given (with N joints), the arm is drawn from FK of ``q`` under ``/{name}/arm``.
     limits : mapping, optional
         ``{'velocity': (N,), 'acceleration': (N,), 'jerk': (N,)}`` (any subset), positive,
@@ -430,6 +508,11 @@ def record(
     colors : mapping of str to (int, int, int), optional
         RGB per motion name; by default a plan's motions (``unoptimized``, ``optimized``,
         ``toppra``) take their method's colour, others a fixed palette.
+    meshes : str, bool or None
+        For a ``UrdfRobot``: the motion whose arm is also drawn with the robot's meshes
+        (``/{name}_meshes``, at the same ``max_arm_frames`` poses); True (default): the
+        ``optimized`` motion, else the first; False or None: stick figures only. Ignored for
+        a DH robot. A URDF mesh that does not resolve raises ``InputError``.
 
     Returns
     -------
@@ -444,7 +527,8 @@ def record(
     import rerun as rr
     import rerun.blueprint as rrb
 
-    checked, n, lims, curves = _check(motions, robot, limits, convergence, max_arm_frames)
+    checked, n, lims, curves, mesh = _check(motions, robot, limits, convergence, max_arm_frames,
+                                            meshes)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
@@ -454,9 +538,9 @@ def record(
     rr.set_strict_mode(True)  # raise instead of warning, so errors abort the write
     rec = rr.RecordingStream(application_id, recording_id=recording_id)
     try:
-        blueprint = _blueprint(rrb, checked, lims, robot, list(curves), colors)
+        blueprint = _blueprint(rrb, checked, lims, robot, list(curves), colors, mesh)
         rec.save(tmp, default_blueprint=blueprint)
-        _log(rr, rec, checked, n, robot, lims, curves, colors, max_arm_frames)
+        _log(rr, rec, checked, n, robot, lims, curves, colors, max_arm_frames, mesh)
         rec.flush()
         rec.disconnect()  # closes the file and writes the footer
         os.replace(tmp, path)
@@ -519,13 +603,14 @@ def show(
     *,
     max_arm_frames: int = 200,
     colors: Mapping[str, tuple[int, int, int]] | None = None,
+    meshes: str | bool | None = True,
 ) -> str:
     """Send the content of ``record`` to an inline viewer (``viewer``), logged into memory.
 
     Parameters
     ----------
     shown : rerun.notebook.Viewer
-    motions, robot, limits, convergence, application_id, max_arm_frames, colors
+    motions, robot, limits, convergence, application_id, max_arm_frames, colors, meshes
         As in ``record``.
 
     Returns
@@ -544,12 +629,13 @@ def show(
     import rerun as rr
     import rerun.blueprint as rrb
 
-    checked, n, lims, curves = _check(motions, robot, limits, convergence, max_arm_frames)
+    checked, n, lims, curves, mesh = _check(motions, robot, limits, convergence, max_arm_frames,
+                                            meshes)
     recording_id = uuid.uuid4().hex
     rec = rr.RecordingStream(application_id, recording_id=recording_id)
     memory = rec.memory_recording()
-    rec.send_blueprint(_blueprint(rrb, checked, lims, robot, list(curves), colors))
-    _log(rr, rec, checked, n, robot, lims, curves, colors, max_arm_frames)
+    rec.send_blueprint(_blueprint(rrb, checked, lims, robot, list(curves), colors, mesh))
+    _log(rr, rec, checked, n, robot, lims, curves, colors, max_arm_frames, mesh)
     # one message with the whole recording; the widget queues it until its frontend is ready
     shown._viewer.send_rrd(memory.drain_as_bytes())
     shown.set_active_recording(recording_id=recording_id)
@@ -569,9 +655,11 @@ def plan_motions(case, result, before=None, baselines=None, rate: float = 100.0)
     return motions
 
 
-def record_plan(path, case, result, before=None, baselines=None, rate: float = 100.0) -> Path:
+def record_plan(path, case, result, before=None, baselines=None, rate: float = 100.0,
+                meshes: str | bool | None = True) -> Path:
     """The recording of ``jerklib plan``: the unoptimized, optimized and TOPP-RA motions, the
-    arm, the limits and the convergence curve.
+    arm (for a URDF robot the optimized motion's also with the robot's meshes), the limits and
+    the convergence curve.
 
     Parameters
     ----------
@@ -583,11 +671,20 @@ def record_plan(path, case, result, before=None, baselines=None, rate: float = 1
     baselines : jerklib.baselines.Baselines, optional
     rate : float
         Sampling rate of the spline motions, Hz.
+    meshes : str, bool or None
+        As in ``record``. When a URDF robot's meshes do not resolve, the recording is written
+        with stick figures only and one warning line goes to stderr (the plan is not lost).
     """
+    if meshes not in (None, False) and isinstance(case.robot, UrdfRobot):
+        problem = mesh_problem(case.robot)
+        if problem is not None:
+            print(f"jerklib: warning: the recording shows stick figures only ({problem})",
+                  file=sys.stderr)
+            meshes = False
     return record(path, plan_motions(case, result, before, baselines, rate), robot=case.robot,
                   limits=case.limits.as_dict(),
                   convergence=None if result.optimizer is None else result.optimizer.history,
-                  recording_id="jerklib-plan")
+                  recording_id="jerklib-plan", meshes=meshes)
 
 
 def show_plan(shown, case, result, before=None, baselines=None, rate: float = 25.0,

@@ -1,0 +1,180 @@
+"""``jerklib plan``'s recording for a URDF robot (the UR5 case of data/): the optimized arm drawn
+with the robot's own meshes beside the stick figures. The .rrd verifies with the rerun CLI, holds
+every link's visual mesh, and the logged transforms (base placement, scale to mm, URDF joints)
+composed put tool0 where the stick figure's last frame is."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+rr = pytest.importorskip("rerun")
+pytest.importorskip("pinocchio")
+
+from jerklib.case import load_case  # noqa: E402
+from jerklib.errors import InputError  # noqa: E402
+from jerklib.motion import Motion  # noqa: E402
+from jerklib.outputs.recording import record, record_plan  # noqa: E402
+from jerklib.urdf import UrdfRobot  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+LINKS = ["base_link", "shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link",
+         "wrist_2_link", "wrist_3_link"]
+RATE = 10  # Hz: a short recording
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    from jerklib.baselines.spline_family import plan_duration
+
+    case = load_case(ROOT / "data" / "ur5_case.toml")
+    result = plan_duration(case, 12.0)
+    path = record_plan(tmp_path_factory.mktemp("ur5") / "recording.rrd", case, result,
+                       rate=RATE)
+    return path, case, result
+
+
+def _chunks(path):
+    out = {}
+    for c in rr.chunk.RrdReader(path).stream():
+        out.setdefault(c.entity_path, []).append(c.to_record_batch())
+    return out
+
+
+def _T(translation, quaternion=None, mat3x3=None, scale=None) -> np.ndarray:
+    T = np.eye(4)
+    if quaternion is not None:
+        T[:3, :3] = Rotation.from_quat(quaternion).as_matrix()
+    if mat3x3 is not None:
+        T[:3, :3] = np.reshape(mat3x3, (3, 3)).T  # Rerun stores 3x3 column-major
+    if scale is not None:
+        T[:3, :3] = T[:3, :3] @ np.diag(scale)
+    T[:3, 3] = translation if translation is not None else 0.0
+    return T
+
+
+def _col(batch, name):
+    return batch.column(f"Transform3D:{name}").to_pylist() if f"Transform3D:{name}" in \
+        batch.schema.names else [None] * batch.num_rows
+
+
+def _tool_from_meshes(chunks, prefix: str, k: int) -> np.ndarray:
+    """tool0 in the scene (mm) at arm pose k: /{prefix} placement, root scale, tf_static,
+    joint rows."""
+    edges = {}
+    for b in chunks[f"/{prefix}/tf_static"]:
+        for child, parent, tr, qu in zip(_col(b, "child_frame"), _col(b, "parent_frame"),
+                                         _col(b, "translation"), _col(b, "quaternion"),
+                                         strict=True):
+            edges[child[0]] = (parent[0], _T(tr[0], qu[0] if qu else None))
+    for name in [p for p in chunks if p.startswith(f"/{prefix}/joints/")]:
+        b, = chunks[name]
+        child, parent, tr, qu = (_col(b, key)[k] for key in ("child_frame", "parent_frame",
+                                                             "translation", "quaternion"))
+        edges[child[0]] = (parent[0], _T(tr[0], qu[0]))
+    root, = chunks[f"/{prefix}/root"]
+    top = _col(root, "parent_frame")[0][0]
+    edges[_col(root, "child_frame")[0][0]] = (top, _T(None, scale=_col(root, "scale")[0][0]))
+    T, frame = np.eye(4), "optimized/tool0"
+    while frame in edges:
+        parent, step = edges[frame]
+        T = step @ T
+        frame = parent
+    assert frame == f"tf#/{prefix}"
+    placement, = chunks[f"/{prefix}"]
+    return (_T(_col(placement, "translation")[0][0],
+               mat3x3=_col(placement, "mat3x3")[0][0]) @ T)[:3, 3]
+
+
+def _stick_tool(chunks, n: int) -> np.ndarray:
+    """The stick figure's tool positions (K, 3), mm (its last frame, f{N+1} for a URDF arm)."""
+    stick, = [b for b in chunks[f"/optimized/arm/frames/f{n + 1}"]
+              if "Transform3D:translation" in b.schema.names]
+    return np.array([tr[0] for tr in _col(stick, "translation")])
+
+
+def test_plan_recording_has_the_meshes_and_verifies(recorded):
+    path = recorded[0]
+    chunks = _chunks(path)
+    for link in LINKS:
+        blobs = [b for b in chunks[f"/optimized_meshes/ur5/visual_geometries/{link}/visual_0"]
+                 if "Asset3D:blob" in b.schema.names]
+        assert len(blobs) == 1 and len(blobs[0].column("Asset3D:blob").to_pylist()[0][0]) \
+            > 10_000, link
+    assert "/optimized/arm/links" in chunks  # the stick figure stays
+    assert not any("unoptimized_meshes" in p for p in chunks)  # one robot with meshes
+    exe = Path(sys.executable).with_name("rerun")
+    exe = str(exe) if exe.exists() else shutil.which("rerun")
+    if exe is None:
+        pytest.skip("the rerun command-line binary is not installed")
+    proc = subprocess.run([exe, "rrd", "verify", str(path)], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_meshes_move_with_the_stick_figure(recorded):
+    path, case, result = recorded
+    chunks = _chunks(path)
+    tools = _stick_tool(chunks, case.robot.n_joints)
+    joint, = chunks["/optimized_meshes/joints/elbow_joint"]
+    assert joint.num_rows == tools.shape[0] > 50
+    for k in (0, tools.shape[0] // 3, tools.shape[0] - 1):
+        np.testing.assert_allclose(_tool_from_meshes(chunks, "optimized_meshes", k), tools[k],
+                                   atol=0.02)  # mm; Rerun stores float32
+    assert np.ptp(tools, axis=0).max() > 300  # the tool moves (mm)
+
+
+def _motion(n: int, m: int = 9) -> Motion:
+    t = np.linspace(0.0, 1.0, m)
+    q = 30.0 * np.sin(np.outer(t, np.arange(1, n + 1)))
+    z = np.zeros_like(q)
+    return Motion(t=t, q=q, dq=z, ddq=z, dddq=z)
+
+
+def test_a_base_frame_places_the_meshes(tmp_path):
+    """With ``base`` a frame above the root, the URDF's root is drawn at the base's inverse."""
+    robot = UrdfRobot.example("ur5", base="shoulder_link")
+    path = record(tmp_path / "r.rrd", {"optimized": _motion(robot.n_joints)}, robot=robot,
+                  max_arm_frames=4, recording_id="t")
+    chunks = _chunks(path)
+    tools = _stick_tool(chunks, robot.n_joints)
+    assert tools.shape[0] == 4
+    for k in range(4):
+        np.testing.assert_allclose(_tool_from_meshes(chunks, "optimized_meshes", k), tools[k],
+                                   atol=0.02)
+
+
+def test_meshes_option_and_missing_meshes(tmp_path, capsys):
+    robot = UrdfRobot.example("ur5")
+    motions = {"a": _motion(6), "b": _motion(6)}
+    path = record(tmp_path / "b.rrd", motions, robot=robot, meshes="b", max_arm_frames=3)
+    assert any(p.startswith("/b_meshes/") for p in _chunks(path))
+    path = record(tmp_path / "none.rrd", motions, robot=robot, meshes=False, max_arm_frames=3)
+    assert not any("_meshes" in p for p in _chunks(path))
+    for bad in ("c", 3, 1.5):
+        with pytest.raises(InputError, match="meshes must be"):
+            record(tmp_path / "x.rrd", motions, robot=robot, meshes=bad)
+    assert not (tmp_path / "x.rrd").exists()
+    # a URDF whose meshes do not resolve: record refuses before writing ...
+    text = Path(robot.urdf).read_text().replace("package://example-robot-data/",
+                                                "package://nowhere/")
+    (tmp_path / "ur5.urdf").write_text(text)
+    lost = UrdfRobot(str(tmp_path / "ur5.urdf"), tip="tool0")
+    with pytest.raises(InputError, match="^meshes: .*package://nowhere/.* not found"):
+        record(tmp_path / "x.rrd", motions, robot=lost)
+    assert not (tmp_path / "x.rrd").exists()
+    # ... and jerklib plan's record_plan writes the stick figures with one warning line
+    from types import SimpleNamespace
+
+
+    case = SimpleNamespace(robot=lost, limits=SimpleNamespace(as_dict=lambda: {}))
+    traj = SimpleNamespace(sample=lambda rate: _motion(6))
+    result = SimpleNamespace(evaluation=SimpleNamespace(trajectory=traj), optimizer=None)
+    path = record_plan(tmp_path / "plan.rrd", case, result)
+    assert not any("_meshes" in p for p in _chunks(path))
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("jerklib: warning: the recording shows stick")
