@@ -10,10 +10,10 @@ def _():
 
     from jerklib.case import load_case
     from jerklib.dynamics import sampled_torques
-    from jerklib.outputs import plots, recording
+    from jerklib.outputs import plots, recording, ros2
     from jerklib.planning import plan
 
-    return load_case, mo, plan, plots, recording, sampled_torques
+    return load_case, mo, plan, plots, recording, ros2, sampled_torques
 
 
 @app.cell(hide_code=True)
@@ -104,7 +104,8 @@ def _(mo):
 
     The tool path of both plans from forward kinematics through pinocchio, with the arm (a stick
     figure through the joint frames) at the start and the end; below, the Rerun viewer with the
-    arm moving along the torque-limited plan and a torque panel per joint.
+    UR5's own meshes moving along the torque-limited plan, over the stick figures, and a torque
+    panel per joint.
     """)
     return
 
@@ -136,6 +137,51 @@ def _(mo, recording):
 def _(case, limited, live, recording, rerun_viewer):
     shown_recording = recording.show_plan(rerun_viewer, case, limited) if live else None
     return (shown_recording,)
+
+
+@app.cell(hide_code=True)
+def _(mo):
+    mo.md(r"""
+    ## The ROS 2 export
+
+    What `jerklib export RESULT_DIR --format ros2` writes for the torque-limited plan: a
+    `trajectory_msgs/msg/JointTrajectory` sampled at 20 Hz (the last point at T), with the
+    URDF's joint names and positions in radians, as YAML for `ros2 topic pub` (and, in the
+    command, a `FollowJointTrajectory` goal for `ros2 action send_goal`) and as an MCAP file
+    holding that one message. Here into a temporary folder, removed afterwards.
+    """)
+    return
+
+
+@app.cell
+def _(case, limited, ros2):
+    ros2_message = ros2.joint_trajectory(limited.evaluation.trajectory, 20.0,
+                                         ros2.joint_names(case.robot, case.n_joints))
+    return (ros2_message,)
+
+
+@app.cell
+def _(ros2, ros2_message):
+    import tempfile
+    from pathlib import Path
+
+    from mcap.reader import make_reader
+
+    with tempfile.TemporaryDirectory(prefix="jerklib-07-") as _folder:
+        ros2.write_mcap(Path(_folder) / "trajectory.mcap", ros2_message)
+        with open(Path(_folder) / "trajectory.mcap", "rb") as _fh:
+            mcap_messages = make_reader(_fh).get_summary().statistics.message_count
+    ros2_yaml = ros2.message_yaml(ros2_message)
+    return mcap_messages, ros2_yaml
+
+
+@app.cell(hide_code=True)
+def _(mcap_messages, mo, ros2_message, ros2_yaml):
+    _head = "\n".join(ros2_yaml.splitlines()[:14])
+    mo.md(f"{ros2_message.n_points} points of {len(ros2_message.joint_names)} joints; the "
+          f"MCAP file holds {mcap_messages} message. The YAML's first lines:\n\n"
+          f"```yaml\n{_head}\n...\n```")
+    return
 
 
 if __name__ == "__main__":

@@ -205,3 +205,32 @@ def test_export_one_notebook(tmp_path):
     assert (tmp_path / "offline" / "_marimo" / ".marimo-version").exists()
     assert "cdn.jsdelivr.net/npm/@marimo-team" not in text
     assert text.count(f'id="{notebooks.FALLBACK_ID}"') == 1 and "http.server" in text
+
+
+def test_07_ros2_export_cell():
+    """Notebook 07 exports the torque-limited plan as jerklib export does: the message of
+    ros2.joint_trajectory at 20 Hz, its YAML parsing back to the same positions and times, and
+    an MCAP file of one message."""
+    import math
+
+    import numpy as np
+    import yaml
+
+    from jerklib.cli import export
+
+    pytest.importorskip("pinocchio")
+    pytest.importorskip("mcap_ros2")
+    _, defs = _app("07_your_robot").run()
+    msg, traj = defs["ros2_message"], defs["limited"].evaluation.trajectory
+    assert defs["mcap_messages"] == 1
+    assert msg.joint_names == defs["case"].robot.joint_names
+    assert msg.n_points == math.ceil(traj.duration * 20 - 1e-9) + 1
+    parsed = yaml.safe_load(defs["ros2_yaml"])
+    times = [p["time_from_start"]["sec"] + 1e-9 * p["time_from_start"]["nanosec"]
+             for p in parsed["points"]]
+    np.testing.assert_allclose(times, msg.time_ns / 1e9, atol=1e-12)
+    np.testing.assert_allclose([p["positions"] for p in parsed["points"]],
+                               np.radians(traj(np.array(times), 0)), atol=1e-12)
+    source = (ROOT / "notebooks" / "07_your_robot.py").read_text(encoding="utf-8")
+    assert "ros2.joint_trajectory(" in source and "ros2.write_mcap(" in source
+    assert export.ros2.joint_trajectory is defs["ros2"].joint_trajectory  # what the CLI calls
