@@ -320,8 +320,9 @@ def read_result(result_dir) -> dict:
 def trajectory_from_result(data: dict, where: str = "result.json"):
     """The exact trajectory of a result.json (``read_result``) and its joint names.
 
-    The case is rebuilt from ``data["case"]`` (``case_record``) and ``data["limits"]`` and
-    validated as a ``jerklib.case.Case``; the spline of ``data["intervals"]`` is checked to
+    The case is rebuilt from ``data["case"]`` (``case_record``) and ``data["limits"]`` (less a
+    ``torque`` entry, which needs the robot's dynamics) and validated as a
+    ``jerklib.case.Case``; the spline of ``data["intervals"]`` is checked to
     reproduce the file's ``total_time`` and ``max_velocity``.
 
     Returns
@@ -353,7 +354,9 @@ def trajectory_from_result(data: dict, where: str = "result.json"):
     if not isinstance(data["limits"], dict):
         raise InputError(f"{where}: limits must be an object")
     try:
-        limits = Limits(**{k: v for k, v in data["limits"].items()})
+        Limits(**data["limits"])  # every entry checked, the torque's too
+        # the spline needs no torque limit (nor the robot it needs): see data["feasible"]
+        limits = Limits(**{k: v for k, v in data["limits"].items() if k != "torque"})
         case = Case(name=rec["name"], via_points=rec["via_points"], limits=limits,
                     boundary={k: rec[k] for k in BOUNDARY_KEYS if k in rec})
         names = check_joint_names(rec["joint_names"], case.n_joints, "case.joint_names")

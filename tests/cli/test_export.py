@@ -226,3 +226,20 @@ def test_rerun_reads_the_mcap(evaluated, tmp_path):
     printed = subprocess.run([rerun, "rrd", "print", rrd], check=True, capture_output=True,
                              text=True, timeout=60).stdout
     assert "/joint_trajectory" in printed and "trajectory_msgs.msg.JointTrajectory" in printed
+
+
+def test_a_torque_limited_urdf_plan_exports(tmp_path):
+    """The UR5 case (URDF joint names, [limits] torque): plan then export, the new user's way."""
+    pytest.importorskip("pinocchio")
+    from pathlib import Path
+
+    case_file = Path(__file__).resolve().parents[2] / "data" / "ur5_case.toml"
+    res = tmp_path / "ur5"
+    assert main(["plan", str(case_file), "--duration", "12", "--no-baselines", "--rate", "10",
+                 "--out", str(res)]) == 0
+    assert "torque" in json.loads((res / "result.json").read_text())["limits"]
+    assert main(["export", str(res), "--format", "ros2", "--rate", "5"]) == 0
+    msg = yaml.safe_load((res / "ros2" / "trajectory.yaml").read_text())
+    assert msg["joint_names"][0] == "shoulder_pan_joint" and len(msg["points"]) == 61
+    np.testing.assert_allclose(msg["points"][-1]["positions"],
+                               np.radians([180, -90, 90, -90, -90, 180]), atol=1e-12)
