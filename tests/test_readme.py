@@ -23,3 +23,21 @@ def test_ci_runs_the_readme_test_command_verbatim():
     assert len(commands) == 2
     assert "jerklib plan data/paper_case.toml" in commands[0]
     assert commands[1] in (ROOT / ".ci" / "run").read_text().splitlines()
+
+
+def test_readme_documents_the_extras_and_the_robot_keys():
+    """Every optional extra of pyproject.toml (robots, ros2, ...) has its install line in the
+    README and its packages in ``dev``; every [robot] key of a URDF robot and the torque keys
+    appear in the README's case-file text."""
+    import tomllib
+
+    from jerklib.case import URDF_KEYS
+
+    text = (ROOT / "README.md").read_text()
+    extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"][
+        "optional-dependencies"]
+    for name in ("robots", "ros2"):
+        assert f"pip install -e '.[{name}]'" in text, name
+        assert set(extras[name]) <= set(extras["dev"]), name
+    for key in (*URDF_KEYS, "torque", "torque_penalty"):
+        assert re.search(rf"\b{key} = |`{key}`", text), key
