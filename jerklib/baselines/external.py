@@ -71,12 +71,15 @@ ARC_LENGTH_GRID_POINTS = 2001
 duration at 20,001 points, and within 0.01 % of the acceleration limits on a 10 kHz check
 (``benchmarks/bench_toppra_grid.py``, ``docs/performance.md``)."""
 PATH_PARAMETERS = ("arc_length", "time")
-MAX_GRID_REFINEMENTS = 8
-"""With the default arc-length grid, a retiming whose output (at ``rate``) exceeds a velocity
-or acceleration limit by more than ``tolerance`` is recomputed with the grid cells around
-each excess halved, up to this many times (the limits hold only at grid points, and a path's
-curvature grows without bound at a rest end: the paper's 30 s path exceeds the acceleration
-limit by 0.13 % in its last cell on the uniform grid)."""
+MAX_GRID_REFINEMENTS = 16
+"""With the default arc-length grid, the cells inside which the retiming exceeds a velocity
+or acceleration limit by more than ``tolerance`` (checked at ``CELL_CHECKS`` points per cell,
+then on the output at ``rate``) are halved with their neighbours, and toppra runs again, up to
+this many times. The limits hold only at grid points, and the path's curvature in σ can grow
+without bound: at a rest end (the paper's 30 s path exceeds the acceleration limit by 0.13 %
+in its last cell on the uniform grid) and where the joint-space speed is low and the path
+turns (a random 101-via-point path: 40 % over on 2001 points, 0.1 % after 9 refinements)."""
+
 END_REFINEMENT = (20, 1e-3, 1 / 30)  # points per end; nearest, farthest distance (x path length)
 DEFAULT_JERK_STEP = 1.5e-3  # s, finite-difference step for TOPP-RA's jerk (paper-notes IV.B)
 
@@ -332,6 +335,25 @@ def _evaluate_const_accel(path, gridpoints, t_grid, sd, sdd, t):
     ])
 
 
+CELL_CHECKS = 8
+"""Points inside each grid cell at which the grid refinement checks the limits."""
+
+
+def _cells_over(path, limits, grid, sd, sdd, tolerance: float) -> np.ndarray:
+    """Grid cells inside which the const-accel retiming exceeds a velocity or acceleration
+    limit by more than ``tolerance``, checked at ``CELL_CHECKS`` points per cell: indices."""
+    frac = (np.arange(CELL_CHECKS) + 0.5) / CELL_CHECKS
+    ds = np.diff(grid)
+    s = (grid[:-1, None] + ds[:, None] * frac).ravel()
+    x = np.maximum((sd[:-1, None] ** 2 + 2 * sdd[:, None] * ds[:, None] * frac).ravel(), 0.0)
+    u = np.repeat(sdd, CELL_CHECKS)
+    d1, d2 = path(s, 1), path(s, 2)
+    util = np.maximum(np.max(np.abs(d1 * np.sqrt(x)[:, None]) / limits.velocity, axis=1),
+                      np.max(np.abs(d1 * u[:, None] + d2 * x[:, None]) / limits.acceleration,
+                             axis=1))
+    return np.unique(np.flatnonzero(util > 1 + tolerance) // CELL_CHECKS)
+
+
 def toppra_baseline(
     case,
     intervals=None,
@@ -340,6 +362,7 @@ def toppra_baseline(
     jerk_step: float = DEFAULT_JERK_STEP,
     tolerance: float = 1e-3,
     parameter: str = "arc_length",
+    check_rate: float | None = None,
 ) -> BaselineSummary:
     """Time-optimal retiming of the case's spline path by TOPP-RA (no jerk constraint).
 
@@ -362,6 +385,9 @@ def toppra_baseline(
         Step of the finite-difference jerk in the summary, s (default 1.5 ms).
     tolerance : float
         Relative tolerance of the limit checks (default 0.1 %).
+    check_rate : float, optional
+        Sampling rate (Hz) of the output check that drives the grid refinement; default
+        ``rate``.
     parameter : {"arc_length", "time"}
         The path parameter toppra sees: the normalized joint-space arc length (default; a
         regular parameter, see ``_ArcLengthPath``) or the spline's own time (the earlier
@@ -420,6 +446,9 @@ def toppra_baseline(
             raise InputError(f"grid_points must run from 0 to the path parameter's end {end:g}")
         grid = grid.copy()
         grid[0], grid[-1] = 0.0, end
+    if check_rate is not None and not (isinstance(check_rate, int | float)
+                                       and np.isfinite(check_rate) and check_rate > 0):
+        raise InputError(f"check_rate must be a positive number of Hz, got {check_rate!r}")
     if not (np.isfinite(jerk_step) and jerk_step > 0):
         raise InputError(f"jerk_step must be a positive number of seconds, got {jerk_step!r}")
 
@@ -449,19 +478,28 @@ def toppra_baseline(
         if abs(t_grid[-1] - duration) > 1e-9 * duration:
             raise BaselineError("internal: the const-accel profile disagrees with toppra's "
                                 "output")
-        t = _sample_times(duration, rate)
-        q, dq, ddq, jerk_smooth = _evaluate_const_accel(path, grid, t_grid, sd, sdd, t)
-        over = np.maximum(np.max(np.abs(dq) / case.limits.velocity, axis=1),
-                          np.max(np.abs(ddq) / case.limits.acceleration, axis=1)) > 1 + tolerance
-        if not (over.any() and refine and refinements < MAX_GRID_REFINEMENTS):
-            break
-        # the limits hold only at grid points: halve the cells where the output exceeds one,
-        # and two cells on each side of them
+        more = refine and refinements < MAX_GRID_REFINEMENTS
+        cells = _cells_over(path, case.limits, grid, sd, sdd, tolerance) if more else []
+        if not len(cells):  # on samples at check_rate
+            t = _sample_times(duration, check_rate or rate)
+            q, dq, ddq, jerk_smooth = _evaluate_const_accel(path, grid, t_grid, sd, sdd, t)
+            over = np.maximum(np.max(np.abs(dq) / case.limits.velocity, axis=1),
+                              np.max(np.abs(ddq) / case.limits.acceleration, axis=1))
+            if more:
+                cells = np.unique(np.searchsorted(t_grid, t[over > 1 + tolerance],
+                                                  side="right") - 1)
+            if not len(cells):
+                break
+        # the limits hold only at grid points: halve the cells where the motion inside exceeds
+        # one, and the cell on each side of them
         refinements += 1
-        cells = np.clip(np.searchsorted(t_grid, t[over], side="right") - 1, 0, grid.size - 2)
-        cells = np.unique(np.clip(cells[:, None] + np.arange(-2, 3), 0, grid.size - 2))
+        cells = np.unique(np.clip(np.asarray(cells)[:, None] + np.arange(-1, 2), 0,
+                                  grid.size - 2))
         grid = np.unique(np.concatenate([grid, (grid[cells] + grid[cells + 1]) / 2]))
     wall = time.perf_counter() - start
+    if check_rate is not None and check_rate != rate:
+        t = _sample_times(duration, rate)
+        q, dq, ddq, jerk_smooth = _evaluate_const_accel(path, grid, t_grid, sd, sdd, t)
     dddq = np.gradient(ddq, t, axis=0)
 
     # Finite-difference jerk at jerk_step: forward differences of accelerations on a uniform grid.

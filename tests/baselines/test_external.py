@@ -51,8 +51,9 @@ def test_toppra_duration_matches_paper_notes(topp):
 
 def _check_10khz(case, res):
     """Max velocity and acceleration utilization of a TOPP-RA result resampled at 10 kHz."""
-    again = toppra_baseline(case, res.details["intervals"], rate=10_000)
-    assert again.total_time == res.total_time  # the same grid: 1 kHz missed no excess
+    again = toppra_baseline(case, res.details["intervals"], rate=10_000,
+                            check_rate=res.details["sample_rate"])
+    assert again.total_time == res.total_time  # the same grid, resampled
     d = again.to_dict()
     return d["max_velocity_utilization"], d["max_acceleration_utilization"]
 
@@ -187,6 +188,8 @@ def test_toppra_failure_is_explicit(case, monkeypatch):
         {"intervals": [6, 6]},
         {"rate": 0.0},
         {"jerk_step": -1.0},
+        {"check_rate": 0.0},
+        {"check_rate": float("nan")},
     ],
 )
 def test_toppra_rejects_bad_input(case, kwargs):
