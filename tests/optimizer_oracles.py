@@ -238,9 +238,10 @@ def woa(fun, lower, upper, pop, iters, seeds, b=1.0):
     return leader_s, np.array(history).T
 
 
-def hho(fun, lower, upper, pop, iters, seeds):
+def hho(fun, lower, upper, pop, iters, seeds, clip_dives=False):
     """``HHO.m``: hawks move one after the other; rapid dives evaluate Y and Z on the spot
-    (those evaluations do not update the rabbit, as in ``HHO.m``); Y, Z are not clipped."""
+    (those evaluations do not update the rabbit, as in ``HHO.m``); Y, Z are not clipped
+    (``clip_dives``: clipped before they are evaluated and kept clipped, as jerklib does)."""
     lo, hi, rngs, X = _start(lower, upper, pop, seeds)
     R, dim = X.shape[0], X.shape[2]
     rabbit_s, rabbit = np.full(R, np.inf), np.zeros((R, dim))
@@ -277,6 +278,8 @@ def hho(fun, lower, upper, pop, iters, seeds):
             levy = sigma * nrm[:, i, 0] / np.abs(nrm[:, i, 1]) ** (1 / 1.5)
             Y = rabbit - E * np.abs(J * rabbit - ref)
             Z = Y + S[:, i] * levy
+            if clip_dives:
+                Y, Z = np.clip(Y, lo, hi), np.clip(Z, lo, hi)
             f_x = _fitness(fun, x)
             f_y, f_z = _fitness(fun, Y), _fitness(fun, Z)
             dive = np.where((f_y < f_x)[:, None], Y, np.where((f_z < f_x)[:, None], Z, x))

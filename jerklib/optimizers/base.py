@@ -333,30 +333,42 @@ class Strategy:
         Parameters
         ----------
         fitness : array_like, shape (pop,), or (R, pop) for a batch of runs
-            Objective values; NaN and +-inf are treated as +inf (worst, never the best).
+            Objective values, one per asked point (HHO asks for fewer at a time, see
+            `jerklib.optimizers.hho`); NaN and +-inf are treated as +inf (worst, never the best).
         """
         if self._asked is None:
             raise InputError("tell() called before ask()")
         F = np.asarray(fitness, dtype=float)
-        want = (self.runs, self.pop) if self.batched else (self.pop,)
+        shape = self._asked.shape[:-1]  # (R, m)
+        want = shape if self.batched else shape[1:]
         if F.shape != want:
             raise InputError(
                 f"fitness has shape {F.shape}; expected {want} (one value per asked point)"
             )
-        F = F.reshape(self.runs, self.pop)
+        F = F.reshape(shape)
         F = np.where(np.isfinite(F), F, np.inf)
         X, self._asked = self._asked, None
-        rows = np.arange(self.runs)
-        i = np.argmin(F, axis=1)
-        f = F[rows, i]
         if self._X is None:
-            self._best_x, self._best_f = X[rows, i].copy(), f
+            rows = np.arange(self.runs)
+            i = np.argmin(F, axis=1)
+            self._best_x, self._best_f = X[rows, i].copy(), F[rows, i]
             self._X, self._F = X, F
             self._setup(X, F)
             return
+        self._told(X, F)
+
+    def _improve(self, X: np.ndarray, F: np.ndarray) -> None:
+        """Best-so-far update from evaluated points X (R, m, dim), F (R, m)."""
+        rows = np.arange(self.runs)
+        i = np.argmin(F, axis=1)
+        f = F[rows, i]
         better = f < self._best_f
         self._best_f = np.where(better, f, self._best_f)
         self._best_x = np.where(better[:, None], X[rows, i], self._best_x)
+
+    def _told(self, X: np.ndarray, F: np.ndarray) -> None:
+        """Bookkeeping after an evaluated step: best so far, `_accept`, history."""
+        self._improve(X, F)
         self._accept(X, F)
         self._step += 1
         if self._step % self._per_entry == 0:
@@ -460,10 +472,9 @@ def run(strategy: Strategy, fun: Callable) -> Strategy:
     shape (R * pop, dim).
     """
     _check_fun(fun)
-    shape = (strategy.runs, strategy.pop)
     while True:
         X = strategy.ask()
         F = _evaluate(fun, X.reshape(-1, strategy.dim))
-        strategy.tell(F.reshape(shape) if strategy.batched else F)
+        strategy.tell(F.reshape(X.shape[:-1]))
         if strategy.done:
             return strategy

@@ -1,106 +1,262 @@
-"""Harris hawks optimization (Heidari et al. 2019), after the authors' MATLAB code.
+"""Harris hawks optimization (Heidari et al. 2019), as the authors' MATLAB code ``HHO.m`` runs it.
 
 Source: A. A. Heidari, S. Mirjalili, H. Faris, I. Aljarah, M. Mafarja, H. Chen, "Harris hawks
 optimization: Algorithm and applications", Future Gener. Comput. Syst. 97 (2019) 849-872, and its
-reference code ``HHO.m``. Choices:
+reference code ``HHO.m`` (github.com/aliasgharheidaricom/
+Harris-Hawks-Optimization-Algorithm-and-Applications). A run equals the loop-per-hawk
+transcription ``hho`` in ``tests/optimizer_oracles.py`` bit for bit (with its ``clip_dives``).
 
-- As in ``HHO.m``: E = 2 (1 - t/t_max) (2 rand - 1) per hawk; exploration (|E| >= 1) with
-  q < 0.5 ``X_rand - r1 |X_rand - 2 r2 X|``, else ``(X_rabbit - mean X) - r3 (lb + r4 (ub - lb))``
-  (scalar r3, r4 per hawk); soft / hard besiege; jump strength J = 2 (1 - rand); the Levy flight
-  ``Levy(dim)`` of ``HHO.m`` without the paper's 0.01 factor (Mantegna, beta = 1.5).
-- Progressive rapid dives (r < 0.5, |E| < 1): ``HHO.m`` evaluates Y, keeps it if better, else
-  evaluates Z = Y + S * LF and keeps it if better, within the same iteration. Here an iteration
-  is two ask/tell steps (`steps_per_iteration` = 2): the first evaluates every hawk's move (a
-  diving hawk's Y), the second the Z of the hawks whose Y was not better (the other hawks
-  re-submit their position, an evaluation that changes nothing; ``nfev`` counts it, so it is
-  ``pop * (2 iters + 1)``, above ``HHO.m``'s pop plus two to four per diving hawk).
-  ``budget="evaluations"`` keeps one step per iteration instead: a hawk whose Y failed proposes
-  its Z in the next iteration in place of a new move (jerklib's only behaviour before; its
-  distribution differs from ``HHO.m``'s on F1 and F21, rank-sum p < 0.001).
-- Y and Z are clipped to the box before they are evaluated (``HHO.m`` evaluates them unclipped).
-- The rabbit is the best position so far; X_rand and mean X are from the positions at the start
-  of the iteration (``HHO.m`` updates hawks in sequence).
+``HHO.m``'s iteration: evaluate every hawk and update the rabbit (the best hawk so far); then move
+the hawks one after the other, each seeing the hawks already moved (mean(X) and X_rand):
 
-Departures, measured against a loop-per-hawk transcription of ``HHO.m`` (github.com/
-aliasgharheidaricom/Harris-Hawks-Optimization-Algorithm-and-Applications;
-``tests/test_optimizer_oracles.py``, 20 seeds): the same distribution on F1, F9, F10, F12; on
-F21 ``HHO.m`` converges tighter inside the same Shekel basins (-5.055 to four decimals against
-two here, p = 6e-6), because its hawks use mean(X) over the hawks already moved in the
-iteration. With the mean from the start of the iteration the transcription gives this
-module's distribution.
+- E = 2 (1 - t/t_max) (2 rand - 1) per hawk; exploration (|E| >= 1): with q < 0.5
+  ``X_rand - r1 |X_rand - 2 r2 X|``, else ``(X_rabbit - mean X) - r3 (lb + r4 (ub - lb))``;
+  soft / hard besiege (r >= 0.5); jump strength J = 2 (1 - rand).
+- progressive rapid dives (r < 0.5, |E| < 1): Y = X_rabbit - E |J X_rabbit - X| (hard dive:
+  mean X in place of X) is evaluated on the spot and kept if better than the hawk; else
+  Z = Y + S * Levy(dim) is evaluated and kept if better. ``Levy(dim)`` is ``HHO.m``'s (Mantegna,
+  beta = 1.5, without the paper's 0.01). These evaluations do not update the rabbit.
+
+Ask/tell: each ask holds the next evaluations of every run in ``HHO.m``'s order: the hawks of an
+iteration's evaluation loop, or one dive point Y or Z. The moves that need no evaluation are made
+between two asks, hawk by hawk. A single run asks for its whole population at once (shape
+(pop, dim)) and for each dive point alone ((1, dim)); a batch of runs asks for (R, m, dim) with
+m the number every run has ready (the population only when every run is at the start of its
+evaluation loop, else 1), so no point is asked for nothing and run r of a batch equals the
+single run (a finished run re-submits its best point, not counted and not used).
+The random numbers of an iteration are drawn per run when its moves start: 8 uniforms per hawk
+(E, q, r, J, r1..r4), S (pop, dim), the Levy normals (pop, 2, dim), the X_rand indices (pop,).
+
+``nfev`` counts what is evaluated: pop per iteration plus one or two per dive, so it differs
+between runs (about 21 400 at pop 30 and 500 iterations; ``HHO.m`` also re-evaluates the hawk
+before each comparison, two more per dive). ``budget="evaluations"`` stops each run after
+exactly ``pop * (iters + 1)`` evaluations, with t/t_max in E replaced by the fraction of the
+evaluations after the initial population used when the iteration's moves start; the history
+then holds the best-so-far after every pop evaluations.
+
+Departures from ``HHO.m``: Y and Z are clipped to the box before they are evaluated and kept
+clipped (``HHO.m`` evaluates them unclipped); the last iteration's moves are evaluated.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import math
+
 import numpy as np
 
-from jerklib.optimizers.base import Strategy, levy
+from jerklib.optimizers.base import Strategy
+
+_EVAL, _MOVE, _Y, _Z, _DONE = range(5)  # phase of a run
+_BESIEGE, _EXPLORE, _SOFT_DIVE, _HARD_DIVE = range(4)  # kind of a hawk's move
+_BETA = 1.5
+_SIGMA = (math.gamma(1 + _BETA) * math.sin(math.pi * _BETA / 2)
+          / (math.gamma((1 + _BETA) / 2) * _BETA * 2 ** ((_BETA - 1) / 2))) ** (1 / _BETA)
+"""Mantegna's sigma of ``HHO.m``'s ``Levy``."""
 
 
 class HHO(Strategy):
-    """Harris hawks optimization; see the module docstring for the choices."""
+    """Harris hawks optimization with ``HHO.m``'s sequential hawks; see the module docstring.
+
+    State per run r (arrays with a leading runs axis): the working positions ``_X`` (R, pop,
+    dim), where hawks moved in this iteration stay unclipped until evaluated, as in ``HHO.m``;
+    their fitness ``_F`` (R, pop) from the last evaluation loop; the rabbit; and a phase: in the
+    evaluation loop at hawk ``_i[r]``, waiting for a dive's Y or Z of hawk ``_i[r]``, or done.
+    """
 
     name = "hho"
-    steps_per_iteration = 2  # the moves, then the Z of the hawks whose dive Y failed
     defaults = {}
 
     def _setup(self, X, F):
-        self._pending = np.zeros(F.shape, dtype=bool)  # hawks whose Z is due
-        self._Z = np.zeros_like(X)
-        self._greedy = np.zeros(F.shape, dtype=bool)
+        R, m, d = self.runs, self.pop, self.dim
+        self._X, self._F = X.copy(), F.copy()
+        self._rab_f, self._rab_x = np.full(R, np.inf), np.zeros((R, d))  # HHO.m's rabbit
+        self._scan_rabbit(np.arange(R), X, F)
+        self._phase = np.full(R, _MOVE)
+        self._i = np.zeros(R, dtype=int)
+        self._t = np.zeros(R, dtype=int)  # iterations (move rounds) done
+        self._nfev = np.full(R, m)
+        self._hist = np.full((R, self.iters), np.nan)
+        self._nhist = np.zeros(R, dtype=int)
+        self._cap = m * (self.iters + 1)  # budget="evaluations"
+        self._dive = np.zeros((R, 2, d))  # pending Y, Z
+        # the iteration's draws of each run, and what follows from them
+        self._u = np.zeros((R, m, 8))  # E0, q, r, J, r1, r2, r3, r4 of each hawk
+        self._E, self._J = np.zeros((R, m)), np.zeros((R, m))
+        self._kind = np.zeros((R, m), dtype=np.int8)
+        self._nxt = np.zeros((R, m + 1), dtype=int)  # first hawk >= i that is not besieging
+        self._idx = np.zeros((R, m), dtype=int)  # X_rand's hawk
+        self._besiege = np.zeros((R, m, d))
+        self._y_soft = np.zeros((R, m, d))
+        self._step_z = np.zeros((R, m, d))  # Z - Y = S * Levy
+        self._begin_moves(np.arange(R))
+        self._advance()
 
-    def _propose(self, t):
-        if self.budget == "evaluations":
-            return self._move(t, self.iters, deferred=True)
-        if t % 2 == 0:
-            return self._move(t // 2, self.iters, deferred=False)
-        # second step of the iteration: the hawks whose Y failed try Z, the others stay put
-        due = self._pending[..., None]
-        self._greedy = self._pending.copy()
-        self._dove = np.zeros_like(self._pending)
-        self._next_Z = self._Z
-        return np.where(due, self._Z, self._X)
+    def _scan_rabbit(self, runs, X, F):
+        """``if fitness < Rabbit_Energy`` over the hawks X (n, k, dim), F (n, k) in order."""
+        j = np.argmin(F, axis=1)
+        k = np.arange(runs.size)
+        up = F[k, j] < self._rab_f[runs]
+        self._rab_f[runs[up]] = F[k[up], j[up]]
+        self._rab_x[runs[up]] = X[k[up], j[up]]
 
-    def _move(self, t, T, deferred):
-        """The moves of iteration `t` of `T`; with `deferred`, hawks with a pending Z take it."""
+    # -- the moves --------------------------------------------------------------------------
+    def _begin_moves(self, runs):
+        """Draw the iteration's numbers of `runs` and precompute what needs no other hawk:
+        each hawk's kind of move, the besiege moves and the soft dives' Y."""
+        if runs.size == 0:
+            return
         m, d = self.pop, self.dim
-        u = self._random(m, 9)
-        S = self._random(m, d)
-        nrm = self._normal(2, m, d)
-        idx = self._integers(m, m)
-        X = self._X
-        rab = self._best_x[:, None, :]
-        E = (2 * (1 - t / T) * (2 * u[..., 0] - 1))[..., None]
-        q, r = u[..., 1:2], u[..., 2:3]
-        J = 2 * (1 - u[..., 3:4])
-        r1, r2, r3, r4 = (u[..., k:k + 1] for k in range(4, 8))
-        Xm = X.mean(axis=1, keepdims=True)
-        Xr = np.take_along_axis(X, idx[..., None], axis=1)
-        aE = np.abs(E)
-        # exploration
-        explore = np.where(q < 0.5, Xr - r1 * np.abs(Xr - 2 * r2 * X),
-                           (rab - Xm) - r3 * (self.lower + r4 * (self.upper - self.lower)))
-        # besiege without dives
+        for r in runs:
+            g = self._rngs[r]
+            self._u[r] = g.random((m, 8))
+            S = g.random((m, d))
+            nrm = g.standard_normal((m, 2, d))
+            self._idx[r] = g.integers(0, m, m)
+            self._step_z[r] = S * (_SIGMA * nrm[:, 0] / np.abs(nrm[:, 1]) ** (1 / _BETA))
+        if self.budget == "evaluations":
+            s = (self._nfev[runs] - m) / (self._cap - m)
+        else:
+            s = self._t[runs] / self.iters
+        u = self._u[runs]
+        E = (2 * (1 - s))[:, None] * (2 * u[..., 0] - 1)
+        aE, r, J = np.abs(E), u[..., 2], 2 * (1 - u[..., 3])
+        self._E[runs], self._J[runs] = E, J
+        kind = np.where(aE >= 1, _EXPLORE, np.where(r >= 0.5, _BESIEGE,
+                                                    np.where(aE < 0.5, _HARD_DIVE, _SOFT_DIVE)))
+        self._kind[runs] = kind
+        special = np.where(kind != _BESIEGE, np.arange(m), m)
+        self._nxt[runs, :m] = np.minimum.accumulate(special[:, ::-1], axis=1)[:, ::-1]
+        self._nxt[runs, m] = m
+        X, rab = self._X[runs], self._rab_x[runs][:, None, :]
+        E, J = E[..., None], J[..., None]
         hard = rab - E * np.abs(rab - X)
         soft = (rab - X) - E * np.abs(J * rab - X)
-        # progressive rapid dives: Y, and Z = Y + S * LF
-        Y = rab - E * np.abs(J * rab - np.where(aE < 0.5, Xm, X))
-        Z = Y + S * levy(nrm)
-        dive = (aE < 1) & (r < 0.5)
-        new = np.where(aE >= 1, explore,
-                       np.where(r >= 0.5, np.where(aE < 0.5, hard, soft), Y))
-        due = (self._pending if deferred else np.zeros_like(self._pending))[..., None]
-        cand = np.where(due, self._Z, new)
-        self._greedy = due[..., 0] | dive[..., 0]
-        self._next_Z = np.where(dive & ~due, Z, self._Z)
-        self._dove = dive[..., 0] & ~due[..., 0]
-        return cand
+        self._besiege[runs] = np.where(aE[..., None] < 0.5, hard, soft)
+        self._y_soft[runs] = rab - E * np.abs(J * rab - X)
+        self._phase[runs] = _MOVE
+        self._i[runs] = 0
 
-    def _accept(self, X, F):
-        g = self._greedy
-        keep = g & ~(F < self._F)  # greedy hawks keep their position unless improved
-        self._X = np.where(keep[..., None], self._X, X)
-        self._F = np.where(keep, self._F, F)
-        # a hawk whose Y failed proposes its Z next iteration
-        self._pending = self._dove & keep
-        self._Z = self._next_Z
+    def _advance(self):
+        """Move the hawks of every run in phase _MOVE, in order, up to its next dive (then
+        phase _Y) or the end of the iteration's moves (then the evaluation loop)."""
+        m = self.pop
+        while True:
+            runs = np.flatnonzero(self._phase == _MOVE)
+            if runs.size == 0:
+                return
+            i = self._i[runs]
+            j = self._nxt[runs, i]
+            n = j - i
+            if n.any():  # besieging hawks up to j: from their own position and the rabbit
+                rr = np.repeat(runs, n)
+                kk = np.arange(rr.size) - np.repeat(np.cumsum(n) - n - i, n)
+                self._X[rr, kk] = self._besiege[rr, kk]
+            end = j == m
+            self._i[runs] = np.where(end, 0, j)
+            self._phase[runs[end]] = _EVAL
+            if not end.all():
+                self._special(runs[~end], j[~end])
+
+    def _special(self, runs, i):
+        """Hawk `i` of each of `runs`: an exploration (made now) or a dive (Y, Z pending)."""
+        kind = self._kind[runs, i]
+        q = self._u[runs, i, 1]
+        uses_mean = np.flatnonzero(((kind == _EXPLORE) & (q >= 0.5)) | (kind == _HARD_DIVE))
+        mean = np.empty((runs.size, self.dim))
+        if uses_mean.size:
+            mean[uses_mean] = self._X[runs[uses_mean]].mean(axis=1)  # hawks already moved
+        rab = self._rab_x[runs]
+        ex = np.flatnonzero(kind == _EXPLORE)
+        if ex.size:
+            r, h = runs[ex], i[ex]
+            r1, r2, r3, r4 = (self._u[r, h, c, None] for c in (4, 5, 6, 7))
+            x, x_rand = self._X[r, h], self._X[r, self._idx[r, h]]
+            self._X[r, h] = np.where(
+                q[ex, None] < 0.5, x_rand - r1 * np.abs(x_rand - 2 * r2 * x),
+                (rab[ex] - mean[ex]) - r3 * ((self.upper - self.lower) * r4 + self.lower))
+            self._i[r] += 1
+        dv = np.flatnonzero(kind != _EXPLORE)
+        if dv.size:
+            r, h = runs[dv], i[dv]
+            Y = self._y_soft[r, h]
+            hd = np.flatnonzero(kind[dv] == _HARD_DIVE)
+            if hd.size:
+                E, J = self._E[r[hd], h[hd], None], self._J[r[hd], h[hd], None]
+                Y[hd] = rab[dv[hd]] - E * np.abs(J * rab[dv[hd]] - mean[dv[hd]])
+            self._dive[r, 0] = Y
+            self._dive[r, 1] = Y + self._step_z[r, h]
+            self._phase[r] = _Y
+
+    # -- ask / tell ---------------------------------------------------------------------------
+    def _propose(self, step):
+        ready = np.where(self._phase == _EVAL, self.pop - self._i, 1)
+        if self.budget == "evaluations":
+            ready = np.minimum(ready, self._cap - self._nfev)
+        m = int(ready[self._phase != _DONE].min())
+        cols = np.minimum(self._i[:, None] + np.arange(m), self.pop - 1)
+        out = self._X[np.arange(self.runs)[:, None], cols]  # the evaluation loop's hawks
+        for p, src in ((_Y, self._dive[:, 0]), (_Z, self._dive[:, 1]), (_DONE, self._best_x)):
+            r = np.flatnonzero(self._phase == p)
+            if r.size:
+                out[r] = src[r, None]  # a finished run's point is neither counted nor used
+        return out
+
+    def _told(self, X, F):
+        m = F.shape[1]
+        phase = self._phase.copy()
+        live = np.flatnonzero(phase != _DONE)
+        best_before = self._best_f.copy()
+        self._improve(X, np.where((phase != _DONE)[:, None], F, np.inf))
+        n0 = self._nfev.copy()
+        self._nfev[live] += m
+        ev = np.flatnonzero(phase == _EVAL)
+        if ev.size:
+            cols = self._i[ev, None] + np.arange(m)
+            self._X[ev[:, None], cols] = X[ev]
+            self._F[ev[:, None], cols] = F[ev]
+            self._scan_rabbit(ev, X[ev], F[ev])
+            self._i[ev] += m
+        for p in (_Y, _Z):
+            dv = np.flatnonzero(phase == p)
+            if dv.size:
+                i = self._i[dv]
+                kept = F[dv, 0] < self._F[dv, i]  # improved move? (fobj(X(i,:)) of HHO.m)
+                self._X[dv[kept], i[kept]] = X[dv[kept], 0]
+                on = kept | (p == _Z)
+                self._i[dv[on]] += 1
+                self._phase[dv] = np.where(on, _MOVE, _Z)
+        looped = ev[self._i[ev] == self.pop]  # an iteration is complete
+        self._t[looped] += 1
+        if self.budget == "iterations":
+            self._hist[looped, self._t[looped] - 1] = self._best_f[looped]
+            self._nhist[looped] += 1
+            over = looped[self._t[looped] == self.iters]
+        else:  # an entry after every pop evaluations
+            thr = self.pop * (self._nhist[live] + 2)
+            hit = (n0[live] < thr) & (self._nfev[live] >= thr)
+            if hit.any():
+                r = live[hit]
+                first = np.minimum.accumulate(F[r], axis=1)[np.arange(r.size),
+                                                           thr[hit] - n0[r] - 1]
+                self._hist[r, self._nhist[r]] = np.minimum(best_before[r], first)
+                self._nhist[r] += 1
+            over = live[self._nfev[live] >= self._cap]
+        self._phase[over] = _DONE
+        self._begin_moves(looped[self._phase[looped] != _DONE])
+        self._advance()
+        self._step += 1
+        self.nit = int(self._nhist.min())
+
+    @property
+    def done(self) -> bool:
+        """True once every run has finished."""
+        return self._X is not None and bool(np.all(self._phase == _DONE))
+
+    def results(self):
+        out = super().results()
+        if self._X is None:
+            return out
+        return [dataclasses.replace(res, history=self._hist[r, :self._nhist[r]].copy(),
+                                    nfev=int(self._nfev[r]), nit=int(self._nhist[r]))
+                for r, res in enumerate(out)]
