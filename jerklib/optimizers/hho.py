@@ -79,7 +79,9 @@ class HHO(Strategy):
         self._hist = np.full((R, self.iters), np.nan)
         self._nhist = np.zeros(R, dtype=int)
         self._cap = m * (self.iters + 1)  # budget="evaluations"
-        self._dive = np.zeros((R, 2, d))  # pending Y, Z
+        self._next = np.zeros((R, d))  # the point of a run not in the evaluation loop
+        self._z = np.zeros((R, d))  # the pending Z of a diving hawk
+        self._rows = np.arange(R)
         # the iteration's draws of each run, and what follows from them
         self._u = np.zeros((R, m, 8))  # E0, q, r, J, r1, r2, r3, r4 of each hawk
         self._E, self._J = np.zeros((R, m)), np.zeros((R, m))
@@ -184,65 +186,77 @@ class HHO(Strategy):
             if hd.size:
                 E, J = self._E[r[hd], h[hd], None], self._J[r[hd], h[hd], None]
                 Y[hd] = rab[dv[hd]] - E * np.abs(J * rab[dv[hd]] - mean[dv[hd]])
-            self._dive[r, 0] = Y
-            self._dive[r, 1] = Y + self._step_z[r, h]
+            self._next[r] = Y
+            self._z[r] = Y + self._step_z[r, h]
             self._phase[r] = _Y
 
     # -- ask / tell ---------------------------------------------------------------------------
     def _propose(self, step):
-        ready = np.where(self._phase == _EVAL, self.pop - self._i, 1)
+        phase, i = self._phase, self._i
+        ready = np.where(phase == _EVAL, self.pop - i, 1)
         if self.budget == "evaluations":
             ready = np.minimum(ready, self._cap - self._nfev)
-        m = int(ready[self._phase != _DONE].min())
-        cols = np.minimum(self._i[:, None] + np.arange(m), self.pop - 1)
-        out = self._X[np.arange(self.runs)[:, None], cols]  # the evaluation loop's hawks
-        for p, src in ((_Y, self._dive[:, 0]), (_Z, self._dive[:, 1]), (_DONE, self._best_x)):
-            r = np.flatnonzero(self._phase == p)
-            if r.size:
-                out[r] = src[r, None]  # a finished run's point is neither counted nor used
+        m = int(ready[phase != _DONE].min())
+        if m > 1:  # every live run is in its evaluation loop
+            out = self._X[self._rows[:, None], np.minimum(i[:, None] + np.arange(m),
+                                                          self.pop - 1)]
+        else:
+            out = self._X[self._rows, i][:, None]
+        other = phase != _EVAL  # a dive point, or a finished run's (neither counted nor used)
+        out[other] = self._next[other, None]
         return out
 
     def _told(self, X, F):
-        m = F.shape[1]
-        phase = self._phase.copy()
-        live = np.flatnonzero(phase != _DONE)
-        best_before = self._best_f.copy()
-        self._improve(X, np.where((phase != _DONE)[:, None], F, np.inf))
+        R, m = F.shape
+        phase, i, rows = self._phase, self._i, self._rows
+        live = phase != _DONE
+        best_before = self._best_f
+        self._improve(X, np.where(live[:, None], F, np.inf))
         n0 = self._nfev.copy()
-        self._nfev[live] += m
-        ev = np.flatnonzero(phase == _EVAL)
-        if ev.size:
-            cols = self._i[ev, None] + np.arange(m)
-            self._X[ev[:, None], cols] = X[ev]
-            self._F[ev[:, None], cols] = F[ev]
-            self._scan_rabbit(ev, X[ev], F[ev])
-            self._i[ev] += m
-        for p in (_Y, _Z):
-            dv = np.flatnonzero(phase == p)
-            if dv.size:
-                i = self._i[dv]
-                kept = F[dv, 0] < self._F[dv, i]  # improved move? (fobj(X(i,:)) of HHO.m)
-                self._X[dv[kept], i[kept]] = X[dv[kept], 0]
-                on = kept | (p == _Z)
-                self._i[dv[on]] += 1
-                self._phase[dv] = np.where(on, _MOVE, _Z)
-        looped = ev[self._i[ev] == self.pop]  # an iteration is complete
+        self._nfev += m * live
+        ev = phase == _EVAL
+        if m > 1:
+            e = np.flatnonzero(ev)
+            cols = i[e, None] + np.arange(m)
+            self._X[e[:, None], cols] = X[e]
+            self._F[e[:, None], cols] = F[e]
+            self._scan_rabbit(e, X[e], F[e])
+            looped = self._i == self.pop - m  # i is updated below
+            self._i = np.where(ev, i + m, i)
+        else:
+            x, f = X[:, 0], F[:, 0]
+            dive = (phase == _Y) | (phase == _Z)
+            kept = dive & (f < self._F[rows, i])  # improved move? (fobj(X(i,:)) of HHO.m)
+            put = ev | kept
+            self._X[rows[put], i[put]] = x[put]
+            self._F[rows[ev], i[ev]] = f[ev]
+            up = ev & (f < self._rab_f)  # the evaluation loop's rabbit update
+            self._rab_f = np.where(up, f, self._rab_f)
+            self._rab_x[up] = x[up]
+            failed = (phase == _Y) & ~kept
+            self._next[failed] = self._z[failed]
+            self._phase = np.where(failed, _Z, np.where(dive, _MOVE, phase))
+            self._i = i + (ev | (dive & ~failed))
+            looped = ev & (self._i == self.pop)
+        looped = np.flatnonzero(looped & ev)  # an iteration is complete
         self._t[looped] += 1
         if self.budget == "iterations":
             self._hist[looped, self._t[looped] - 1] = self._best_f[looped]
             self._nhist[looped] += 1
             over = looped[self._t[looped] == self.iters]
         else:  # an entry after every pop evaluations
-            thr = self.pop * (self._nhist[live] + 2)
-            hit = (n0[live] < thr) & (self._nfev[live] >= thr)
-            if hit.any():
-                r = live[hit]
-                first = np.minimum.accumulate(F[r], axis=1)[np.arange(r.size),
-                                                           thr[hit] - n0[r] - 1]
-                self._hist[r, self._nhist[r]] = np.minimum(best_before[r], first)
-                self._nhist[r] += 1
-            over = live[self._nfev[live] >= self._cap]
-        self._phase[over] = _DONE
+            thr = self.pop * (self._nhist + 2)
+            hit = np.flatnonzero(live & (n0 < thr) & (self._nfev >= thr))
+            if hit.size:
+                first = np.minimum.accumulate(F[hit], axis=1)[np.arange(hit.size),
+                                                             thr[hit] - n0[hit] - 1]
+                self._hist[hit, self._nhist[hit]] = np.minimum(best_before[hit], first)
+                self._nhist[hit] += 1
+            over = np.flatnonzero(live & (self._nfev >= self._cap))
+        if over.size:
+            self._phase[over] = _DONE
+            self._i[over] = 0
+            self._next[over] = self._best_x[over]
         self._begin_moves(looped[self._phase[looped] != _DONE])
         self._advance()
         self._step += 1
