@@ -48,7 +48,7 @@ import numpy as np
 from jerklib.optimizers.base import Strategy
 
 _EVAL, _MOVE, _Y, _Z, _DONE = range(5)  # phase of a run
-_BESIEGE, _EXPLORE, _SOFT_DIVE, _HARD_DIVE = range(4)  # kind of a hawk's move
+_NEAR, _FAR, _BESIEGE, _SOFT_DIVE, _HARD_DIVE = range(5)  # kind of move (explorations first)
 _BETA = 1.5
 _SIGMA = (math.gamma(1 + _BETA) * math.sin(math.pi * _BETA / 2)
           / (math.gamma((1 + _BETA) / 2) * _BETA * 2 ** ((_BETA - 1) / 2))) ** (1 / _BETA)
@@ -88,8 +88,7 @@ class HHO(Strategy):
         self._kind = np.zeros((R, m), dtype=np.int8)
         self._nxt = np.zeros((R, m + 1), dtype=int)  # first hawk >= i that is not besieging
         self._idx = np.zeros((R, m), dtype=int)  # X_rand's hawk
-        self._besiege = np.zeros((R, m, d))
-        self._y_soft = np.zeros((R, m, d))
+        self._fixed = np.zeros((R, m, d))  # the part of each move that needs no other hawk
         self._step_z = np.zeros((R, m, d))  # Z - Y = S * Levy
         self._begin_moves(np.arange(R))
         self._advance()
@@ -104,38 +103,44 @@ class HHO(Strategy):
 
     # -- the moves --------------------------------------------------------------------------
     def _begin_moves(self, runs):
-        """Draw the iteration's numbers of `runs` and precompute what needs no other hawk:
-        each hawk's kind of move, the besiege moves and the soft dives' Y."""
+        """Draw the iteration's numbers of `runs` and precompute what needs no other hawk.
+
+        `_fixed` holds, per hawk: the besiege move; a soft dive's Y; for an exploration near
+        a random hawk ``2 r2 X``; for one on a random tree ``r3 (lb + r4 (ub - lb))``."""
         if runs.size == 0:
             return
         m, d = self.pop, self.dim
-        for r in runs:
+        S, nrm = np.empty((runs.size, m, d)), np.empty((runs.size, m, 2, d))
+        for k, r in enumerate(runs):
             g = self._rngs[r]
-            self._u[r] = g.random((m, 8))
-            S = g.random((m, d))
-            nrm = g.standard_normal((m, 2, d))
+            g.random(out=self._u[r])
+            g.random(out=S[k])
+            g.standard_normal(out=nrm[k])
             self._idx[r] = g.integers(0, m, m)
-            self._step_z[r] = S * (_SIGMA * nrm[:, 0] / np.abs(nrm[:, 1]) ** (1 / _BETA))
+        self._step_z[runs] = S * (_SIGMA * nrm[:, :, 0] / np.abs(nrm[:, :, 1]) ** (1 / _BETA))
         if self.budget == "evaluations":
             s = (self._nfev[runs] - m) / (self._cap - m)
         else:
             s = self._t[runs] / self.iters
         u = self._u[runs]
         E = (2 * (1 - s))[:, None] * (2 * u[..., 0] - 1)
-        aE, r, J = np.abs(E), u[..., 2], 2 * (1 - u[..., 3])
+        aE, q, r, J = np.abs(E), u[..., 1], u[..., 2], 2 * (1 - u[..., 3])
         self._E[runs], self._J[runs] = E, J
-        kind = np.where(aE >= 1, _EXPLORE, np.where(r >= 0.5, _BESIEGE,
-                                                    np.where(aE < 0.5, _HARD_DIVE, _SOFT_DIVE)))
+        kind = np.where(aE >= 1, np.where(q < 0.5, _NEAR, _FAR),
+                        np.where(r >= 0.5, _BESIEGE, np.where(aE < 0.5, _HARD_DIVE, _SOFT_DIVE)))
         self._kind[runs] = kind
         special = np.where(kind != _BESIEGE, np.arange(m), m)
         self._nxt[runs, :m] = np.minimum.accumulate(special[:, ::-1], axis=1)[:, ::-1]
         self._nxt[runs, m] = m
         X, rab = self._X[runs], self._rab_x[runs][:, None, :]
-        E, J = E[..., None], J[..., None]
-        hard = rab - E * np.abs(rab - X)
-        soft = (rab - X) - E * np.abs(J * rab - X)
-        self._besiege[runs] = np.where(aE[..., None] < 0.5, hard, soft)
-        self._y_soft[runs] = rab - E * np.abs(J * rab - X)
+        E, J, kind = E[..., None], J[..., None], kind[..., None]
+        jump = E * np.abs(J * rab - X)
+        besiege = np.where(aE[..., None] < 0.5, rab - E * np.abs(rab - X), (rab - X) - jump)
+        self._fixed[runs] = np.where(
+            kind == _NEAR, 2 * u[..., 5:6] * X,
+            np.where(kind == _FAR, u[..., 6:7] * ((self.upper - self.lower) * u[..., 7:8]
+                                                  + self.lower),
+                     np.where(kind == _BESIEGE, besiege, rab - jump)))
         self._phase[runs] = _MOVE
         self._i[runs] = 0
 
@@ -153,7 +158,7 @@ class HHO(Strategy):
             if n.any():  # besieging hawks up to j: from their own position and the rabbit
                 rr = np.repeat(runs, n)
                 kk = np.arange(rr.size) - np.repeat(np.cumsum(n) - n - i, n)
-                self._X[rr, kk] = self._besiege[rr, kk]
+                self._X[rr, kk] = self._fixed[rr, kk]
             end = j == m
             self._i[runs] = np.where(end, 0, j)
             self._phase[runs[end]] = _EVAL
@@ -161,34 +166,24 @@ class HHO(Strategy):
                 self._special(runs[~end], j[~end])
 
     def _special(self, runs, i):
-        """Hawk `i` of each of `runs`: an exploration (made now) or a dive (Y, Z pending)."""
-        kind = self._kind[runs, i]
-        q = self._u[runs, i, 1]
-        uses_mean = np.flatnonzero(((kind == _EXPLORE) & (q >= 0.5)) | (kind == _HARD_DIVE))
-        mean = np.empty((runs.size, self.dim))
-        if uses_mean.size:
-            mean[uses_mean] = self._X[runs[uses_mean]].mean(axis=1)  # hawks already moved
-        rab = self._rab_x[runs]
-        ex = np.flatnonzero(kind == _EXPLORE)
-        if ex.size:
-            r, h = runs[ex], i[ex]
-            r1, r2, r3, r4 = (self._u[r, h, c, None] for c in (4, 5, 6, 7))
-            x, x_rand = self._X[r, h], self._X[r, self._idx[r, h]]
-            self._X[r, h] = np.where(
-                q[ex, None] < 0.5, x_rand - r1 * np.abs(x_rand - 2 * r2 * x),
-                (rab[ex] - mean[ex]) - r3 * ((self.upper - self.lower) * r4 + self.lower))
-            self._i[r] += 1
-        dv = np.flatnonzero(kind != _EXPLORE)
-        if dv.size:
-            r, h = runs[dv], i[dv]
-            Y = self._y_soft[r, h]
-            hd = np.flatnonzero(kind[dv] == _HARD_DIVE)
-            if hd.size:
-                E, J = self._E[r[hd], h[hd], None], self._J[r[hd], h[hd], None]
-                Y[hd] = rab[dv[hd]] - E * np.abs(J * rab[dv[hd]] - mean[dv[hd]])
-            self._next[r] = Y
-            self._z[r] = Y + self._step_z[r, h]
-            self._phase[r] = _Y
+        """Hawk `i` of each of `runs`: an exploration (made now) or a dive (Y, Z pending);
+        both see the hawks already moved (mean X, X_rand)."""
+        kind, fixed = self._kind[runs, i, None], self._fixed[runs, i]
+        rab, X = self._rab_x[runs], self._X[runs]
+        mean = X.mean(axis=1)
+        x_rand = X[np.arange(runs.size), self._idx[runs, i]]
+        r1, E, J = self._u[runs, i, 4:5], self._E[runs, i, None], self._J[runs, i, None]
+        new = np.where(kind == _NEAR, x_rand - r1 * np.abs(x_rand - fixed),
+                       np.where(kind == _FAR, (rab - mean) - fixed,
+                                np.where(kind == _HARD_DIVE,
+                                         rab - E * np.abs(J * rab - mean), fixed)))
+        ex = kind[:, 0] <= _FAR
+        self._X[runs[ex], i[ex]] = new[ex]
+        self._i[runs[ex]] += 1
+        r = runs[~ex]
+        self._next[r] = new[~ex]
+        self._z[r] = new[~ex] + self._step_z[r, i[~ex]]
+        self._phase[r] = _Y
 
     # -- ask / tell ---------------------------------------------------------------------------
     def _propose(self, step):
