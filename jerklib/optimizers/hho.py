@@ -148,10 +148,8 @@ class HHO(Strategy):
         """Move the hawks of every run in phase _MOVE, in order, up to its next dive (then
         phase _Y) or the end of the iteration's moves (then the evaluation loop)."""
         m = self.pop
-        while True:
-            runs = np.flatnonzero(self._phase == _MOVE)
-            if runs.size == 0:
-                return
+        runs = np.flatnonzero(self._phase == _MOVE)
+        while runs.size:
             i = self._i[runs]
             j = self._nxt[runs, i]
             n = j - i
@@ -162,16 +160,16 @@ class HHO(Strategy):
             end = j == m
             self._i[runs] = np.where(end, 0, j)
             self._phase[runs[end]] = _EVAL
-            if not end.all():
-                self._special(runs[~end], j[~end])
+            runs = self._special(runs[~end], j[~end]) if not end.all() else runs[:0]
 
     def _special(self, runs, i):
         """Hawk `i` of each of `runs`: an exploration (made now) or a dive (Y, Z pending);
-        both see the hawks already moved (mean X, X_rand)."""
+        both see the hawks already moved (mean X, X_rand). Returns the runs that explored."""
         kind, fixed = self._kind[runs, i, None], self._fixed[runs, i]
-        rab, X = self._rab_x[runs], self._X[runs]
-        mean = X.mean(axis=1)
-        x_rand = X[np.arange(runs.size), self._idx[runs, i]]
+        rab = self._rab_x[runs]
+        uses_mean = np.any((kind == _FAR) | (kind == _HARD_DIVE))
+        mean = self._X[runs].mean(axis=1) if uses_mean else rab
+        x_rand = self._X[runs, self._idx[runs, i]]
         r1, E, J = self._u[runs, i, 4:5], self._E[runs, i, None], self._J[runs, i, None]
         new = np.where(kind == _NEAR, x_rand - r1 * np.abs(x_rand - fixed),
                        np.where(kind == _FAR, (rab - mean) - fixed,
@@ -184,6 +182,7 @@ class HHO(Strategy):
         self._next[r] = new[~ex]
         self._z[r] = new[~ex] + self._step_z[r, i[~ex]]
         self._phase[r] = _Y
+        return runs[ex]
 
     # -- ask / tell ---------------------------------------------------------------------------
     def _propose(self, step):
