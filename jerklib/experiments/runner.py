@@ -149,10 +149,9 @@ def _objective(task: Task):
         return f
     gens = [np.random.default_rng(s) for s in
             noise_seeds(task.seed, task.algorithm, task.function, range(task.first, task.last))]
-    pop = task.pop
-
-    def noisy(X):  # rows of run r are r * pop .. (r + 1) * pop - 1 (minimize_runs)
-        return f.noiseless(X) + np.concatenate([g.random(pop) for g in gens])
+    def noisy(X):  # rows of run r are r * m .. (r + 1) * m - 1 (minimize_runs; HHO: m varies)
+        m = len(X) // len(gens)
+        return f.noiseless(X) + np.concatenate([g.random(m) for g in gens])
 
     noisy.lower, noisy.upper = f.lower, f.upper
     return noisy

@@ -50,8 +50,10 @@ def minimize(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop: int 
     Parameters
     ----------
     fun : callable
-        ``fun(X) -> f`` with ``X`` of shape (pop, dim) and ``f`` of shape (pop,); called once
-        per iteration plus once for the initial population. NaN and +-inf count as worst.
+        ``fun(X) -> f`` with ``X`` of shape (m, dim) and ``f`` of shape (m,); called with the
+        initial population, then once per iteration with m = pop (MPA twice), except HHO,
+        which asks for each rapid dive's point alone (m = 1; see `jerklib.optimizers.hho`).
+        NaN and +-inf count as worst.
     lower, upper : array_like, shape (dim,)
         Box bounds, lower < upper.
     algorithm : str
@@ -105,8 +107,9 @@ def minimize_runs(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop:
     Parameters
     ----------
     fun : callable
-        ``fun(X) -> f`` with ``X`` of shape (R * pop, dim) (run r in rows
-        ``r * pop .. (r + 1) * pop - 1``) and ``f`` of shape (R * pop,).
+        ``fun(X) -> f`` with ``X`` of shape (R * m, dim) (run r in rows
+        ``r * m .. (r + 1) * m - 1``) and ``f`` of shape (R * m,); m = pop except for HHO,
+        whose runs evaluate one point at a time when any of them is in a rapid dive.
     lower, upper, algorithm, pop, iters, **params
         As in `minimize`.
     seeds : sequence of int, SeedSequence or Generator

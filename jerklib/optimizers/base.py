@@ -25,9 +25,11 @@ reference codes); the update rules never loop over agents in Python.
 Conventions shared by the subclasses: the update of iteration ``t`` (``t = 0 .. iters-1``) uses
 its schedules at ``t`` with ``t_max = iters`` (Mirjalili's codes evaluate the schedules at
 ``t = 0 .. Max_iter-1`` in the same way). Where a reference code updates agents one after the
-other and later agents see earlier agents' new positions (a random whale or hawk, the mean
-position in HHO), the whole population is updated at once from the positions at the start of the
-iteration.
+other and later agents see earlier agents' new positions (a random whale in WOA), the whole
+population is updated at once from the positions at the start of the iteration. HHO is the
+exception: it follows ``HHO.m``'s hawk-by-hawk moves and evaluates each rapid dive on the spot,
+so its asks hold (R, m, dim) points with m = pop or 1 and its evaluations per run vary
+(`jerklib.optimizers.hho`).
 """
 
 from __future__ import annotations
@@ -468,8 +470,8 @@ def _evaluate(fun: Callable, X: np.ndarray) -> np.ndarray:
 def run(strategy: Strategy, fun: Callable) -> Strategy:
     """Drive `strategy` through all its iterations with `fun` ((m, dim) -> (m,)).
 
-    A batch of runs is evaluated in one call per iteration with all rows stacked,
-    shape (R * pop, dim).
+    A batch of runs is evaluated in one call per ask with all rows stacked, shape (R * m, dim)
+    (m = pop, or 1 for HHO's single points).
     """
     _check_fun(fun)
     while True:
