@@ -1,11 +1,12 @@
 """jerklib's peers against loop-per-agent transcriptions of their authors' codes.
 
-The transcriptions are in ``optimizer_oracles.py``. GWO, PSO and MPA draw their random numbers
-in the reference codes' order, so a run equals its transcription bit for bit. WOA and HHO
-update agents one after the other in their reference codes (a later agent sees the new position
-of an earlier one), which the vectorized updates do not, so they are compared in distribution:
-20 seeds each, Mann-Whitney rank-sum on the final values of F1, F9, F10, F12, F21, for all five
-algorithms. Against jerklib's earlier MPA (250 MPA.m iterations), PSO (clamp 0.03 of the range)
+The transcriptions are in ``optimizer_oracles.py``. GWO, PSO, MPA and HHO draw their random
+numbers in the reference codes' order, so a run equals its transcription bit for bit (HHO with
+the transcription's ``clip_dives``: jerklib clips the dive points Y and Z, ``HHO.m`` does not).
+WOA.m updates whales one after the other (a later whale sees the new position of an earlier
+one), which the vectorized update does not, so it is compared in distribution: 20 seeds each,
+Mann-Whitney rank-sum on the final values of F1, F9, F10, F12, F21, for all five algorithms
+(HHO against the literal, unclipped transcription). Against jerklib's earlier MPA (250 MPA.m iterations), PSO (clamp 0.03 of the range)
 and GWO (true top three as leaders) these tests fail (``oracles_against_old.py`` reruns them
 and prints the p-values; they are in docs/benchmarks.md).
 """
@@ -19,7 +20,7 @@ from jerklib.experiments import functions
 from jerklib.optimizers import minimize_runs
 from jerklib.optimizers.gwo import update_leaders
 
-ALIGNED = ("gwo", "pso", "mpa")
+ALIGNED = ("gwo", "pso", "mpa", "hho")
 DISTRIBUTION_FUNCTIONS = ("F1", "F9", "F10", "F12", "F21")
 P_MIN = 1e-3
 """A rank-sum p-value below this is a different distribution."""
@@ -31,7 +32,8 @@ SEEDS, ORACLE_SEEDS = tuple(range(20)), tuple(range(1000, 1020))
 def test_equals_transcription_bit_for_bit(algorithm, function, pop):
     f = functions.get(function)
     seeds = (0, 1, 2)
-    best, history = ORACLES[algorithm](f, f.lower, f.upper, pop, 60, seeds)
+    extra = {"clip_dives": True} if algorithm == "hho" else {}
+    best, history = ORACLES[algorithm](f, f.lower, f.upper, pop, 60, seeds, **extra)
     runs = minimize_runs(f, f.lower, f.upper, algorithm, pop=pop, iters=60, seeds=seeds)
     assert np.array_equal(best, [r.fun for r in runs])
     assert np.array_equal(history, np.array([r.history for r in runs]))
@@ -82,26 +84,9 @@ def rank_sum_p(a, b) -> float:
     return float(mannwhitneyu(a, b).pvalue)
 
 
-# HHO.m's hawks take mean(X) over the positions already moved in this iteration; with the
-# mean from the start of the iteration (jerklib's vectorized move) the transcription gives
-# jerklib's distribution (checked by hand). On F21 both reach the same basins, HHO.m to four
-# decimals (-5.0550 .. -5.0432), jerklib to two (-5.0528 .. -4.9023).
-KNOWN = {("hho", "F21"): "HHO.m's sequential mean(X) converges tighter in Shekel's basins"}
-
-
 @pytest.mark.parametrize("function", DISTRIBUTION_FUNCTIONS)
 @pytest.mark.parametrize("algorithm", ["gwo", "pso", "mpa", "woa", "hho"])
 def test_same_distribution_as_transcription(algorithm, function):
-    if (algorithm, function) in KNOWN:
-        pytest.xfail(KNOWN[algorithm, function])
     ours, theirs = finals(algorithm, function)
     p = rank_sum_p(ours, theirs)
     assert p > P_MIN, (algorithm, function, p, np.median(ours), np.median(theirs))
-
-
-def test_hho_f21_same_basins():
-    # the one known difference: the same local minima (-10.15, -5.10 / -5.06, -2.68 ...: the
-    # nearest integer names the basin), not the same precision
-    ours, theirs = finals("hho", "F21")
-    assert rank_sum_p(np.round(ours), np.round(theirs)) > P_MIN
-    assert rank_sum_p(ours, theirs) < P_MIN  # still true: update the KNOWN entry if not

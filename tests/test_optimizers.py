@@ -41,11 +41,15 @@ def sphere_runs():
     ("pso", 1e-1),  # PSO.m's Vmax = 6 and w_min = 0.2; see test_pso_reference_settings
 ])
 def test_sphere_convergence(sphere_runs, algorithm, tol):
-    steps = 500 * ALGORITHMS[algorithm].steps_per_iteration  # MPA.m and HHO.m: two per iteration
+    steps = 500 * ALGORITHMS[algorithm].steps_per_iteration  # MPA.m: two per iteration
     for r in sphere_runs[algorithm]:
         assert r.fun < tol, (algorithm, r.seed, r.fun)
         assert r.fun == r.history[-1] and np.all(np.diff(r.history) <= 0)
-        assert len(r.history) == 500 and r.nfev == 30 * (steps + 1) and r.nit == 500
+        assert len(r.history) == 500 and r.nit == 500
+        if algorithm == "hho":  # HHO.m: pop per iteration plus one or two per rapid dive
+            assert 30 * 501 < r.nfev < 30 * 501 + 2 * 30 * 500
+        else:
+            assert r.nfev == 30 * (steps + 1)
 
 
 @pytest.mark.parametrize("algorithm", NAMES)
@@ -54,6 +58,39 @@ def test_evaluation_budget(algorithm):
     r = minimize(sphere, LO30[:4], HI30[:4], algorithm, pop=8, iters=30, seed=0,
                  budget="evaluations")
     assert r.nfev == 8 * 31 and len(r.history) == 30 and r.budget == "evaluations"
+
+
+def test_hho_counts_what_it_evaluates():
+    # nfev is the rows a single run asked for; under budget="evaluations" exactly
+    # pop * (iters + 1), and history[k] is the best of the first pop * (k + 2) values
+    seen = []
+
+    def f(X):
+        F = camel(X[:, :2]) + X[:, 2] ** 2
+        seen.extend(F)
+        return F
+
+    lo, hi = [-3, -2, -1], [3, 2, 1]
+    r = minimize(f, lo, hi, "hho", pop=7, iters=25, seed=5)
+    assert r.nfev == len(seen) > 7 * 26
+    seen.clear()
+    r = minimize(f, lo, hi, "hho", pop=7, iters=25, seed=5, budget="evaluations")
+    assert r.nfev == len(seen) == 7 * 26 and len(r.history) == 25
+    assert np.array_equal(r.history, [min(seen[:7 * (k + 2)]) for k in range(25)])
+    runs = minimize_runs(f, lo, hi, "hho", pop=7, iters=25, seeds=range(4),
+                         budget="evaluations")
+    assert [q.nfev for q in runs] == [7 * 26] * 4 and runs[1].fun == minimize(
+        f, lo, hi, "hho", pop=7, iters=25, seed=1, budget="evaluations").fun
+
+
+def test_hho_tell_checks_the_asked_shape():
+    s = ALGORITHMS["hho"]([-1, -1], [1, 1], pop=6, iters=50, seed=0)
+    s.tell(sphere(s.ask()))
+    while s.ask().shape[0] == 6:  # until a rapid dive asks for one point
+        s.tell(sphere(s.ask()))
+    with pytest.raises(InputError, match=r"expected \(1,\)"):
+        s.tell(np.zeros(6))
+    s.tell(np.zeros(1))
 
 
 def test_mpa_budgets():
@@ -104,6 +141,16 @@ def test_minimize_equals_manual_loop(algorithm):
 
     res = minimize(camel_plus, lo, hi, algorithm, pop=10, iters=15, seed=7)
     s = ALGORITHMS[algorithm](lo, hi, pop=10, iters=15, seed=7)
+    if algorithm == "hho":  # the population, or one rapid dive's point
+        rows = 0
+        while not s.done:
+            X = s.ask()
+            assert X.shape in ((10, 3), (1, 3))
+            s.tell(camel_plus(X))
+            rows += len(X)
+        assert np.array_equal(res.x, s.best_x) and res.fun == s.best_f
+        assert np.array_equal(res.history, s.result().history) and res.nfev == rows
+        return
     per = s.steps_per_iteration  # evaluations of the population per iteration
     hist = []
     for _ in range(1 + 15 * per):
@@ -127,7 +174,11 @@ def test_minimize_runs_equals_separate_runs(algorithm):
         return sphere(X - 1) + np.cos(X[:, 0])
 
     batch = minimize_runs(f, lo, hi, algorithm, pop=12, iters=40, seeds=seeds)
-    assert calls[0] == (36, 6) and len(calls) == 1 + 40 * ALGORITHMS[algorithm].steps_per_iteration
+    if algorithm == "hho":  # m = 1 .. 12 points per run and call
+        assert calls[0] == (36, 6) and all(n % 3 == 0 and n <= 36 for n, _ in calls)
+    else:
+        n = 1 + 40 * ALGORITHMS[algorithm].steps_per_iteration
+        assert calls[0] == (36, 6) and len(calls) == n
     for seed, rb in zip(seeds, batch, strict=True):
         r1 = minimize(f, lo, hi, algorithm, pop=12, iters=40, seed=seed)
         assert np.array_equal(r1.x, rb.x) and r1.fun == rb.fun
