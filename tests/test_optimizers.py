@@ -83,25 +83,24 @@ def test_hho_counts_what_it_evaluates():
         f, lo, hi, "hho", pop=7, iters=25, seed=1, budget="evaluations").fun
 
 
+@pytest.mark.parametrize("dives_only", [False, True])
 @pytest.mark.parametrize("budget", ["iterations", "evaluations"])
 @pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf, 1e300, -1e300])
-def test_hho_hostile_values(budget, value):
+def test_hho_hostile_values(budget, value, dives_only):
     # every value, or every dive point's value, NaN / +-inf / +-1e300: the run finishes, its
     # best is finite unless every value is non-finite, and nothing leaves the box
     lo, hi = [0, -1], [1, 2]
-    for dives_only in (False, True):
-        asked = []
+    asked = []
 
-        def f(X):
-            asked.append(X)
-            v = np.full(len(X), value) if not dives_only or len(X) == 1 else sphere(X)
-            return v
+    def f(X):
+        asked.append(X)
+        return np.full(len(X), value) if not dives_only or len(X) == 1 else sphere(X)
 
-        r = minimize(f, lo, hi, "hho", pop=5, iters=12, seed=3, budget=budget)
-        P = np.concatenate(asked)
-        assert np.all((P >= lo) & (P <= hi)) and np.all((r.x >= lo) & (r.x <= hi))
-        assert len(r.history) == 12 and r.nfev == len(P)
-        assert (r.fun == np.inf) == (not dives_only and not np.isfinite(value))
+    r = minimize(f, lo, hi, "hho", pop=5, iters=12, seed=3, budget=budget)
+    P = np.concatenate(asked)
+    assert np.all((P >= lo) & (P <= hi)) and np.all((r.x >= lo) & (r.x <= hi))
+    assert len(r.history) == 12 and r.nfev == len(P)
+    assert (r.fun == np.inf) == (not dives_only and not np.isfinite(value))
 
 
 def test_hho_tell_checks_the_asked_shape():

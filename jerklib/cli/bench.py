@@ -104,9 +104,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="dimension of the scalable functions F1-F13 (default 30); "
                              "F14-F23 keep theirs")
     parser.add_argument("--budget", choices=BUDGETS, default="iterations",
-                        help="iterations: each algorithm's reference-code iterations (MPA and "
-                             "HHO evaluate twice per iteration); evaluations: pop * (iters + 1) "
-                             "evaluations for all (default iterations)")
+                        help="iterations: each algorithm's reference-code iterations (MPA "
+                             "evaluates twice per iteration, HHO once plus its rapid dives); "
+                             "evaluations: pop * (iters + 1) evaluations for all (default "
+                             "iterations)")
     parser.add_argument("--sweep", type=sweep_item, action="append", default=[],
                         metavar="NAME=V1,V2,...",
                         help="sweep an algorithm parameter (k, P_c, ...) or pop over values; "

@@ -102,8 +102,9 @@ def to_markdown(config: BenchConfig, records: Sequence[PairResult], stats_: dict
     lines = [
         f"Runs: {config.runs} per pair, {config.iters} iterations, population {config.pop}, "
         f"seed {config.seed}{dims}. Budget: `{config.budget}` ("
-        + ("each algorithm's reference-code iterations; MPA.m and HHO.m evaluate their "
-           "population twice per iteration" if config.budget == "iterations" else
+        + ("each algorithm's reference-code iterations; MPA.m evaluates its population twice "
+           "per iteration, HHO.m once plus one or two points per rapid dive, so HHO's count "
+           "varies (below: one run of the last function)" if config.budget == "iterations" else
            "the same number of evaluations for every algorithm")
         + "). Evaluations per run: " + ", ".join(
             f"{LABELS.get(a, a)} {n:,}" for a, n in nfev.items())
