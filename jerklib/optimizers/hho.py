@@ -17,22 +17,27 @@ the hawks one after the other, each seeing the hawks already moved (mean(X) and 
   Z = Y + S * Levy(dim) is evaluated and kept if better. ``Levy(dim)`` is ``HHO.m``'s (Mantegna,
   beta = 1.5, without the paper's 0.01). These evaluations do not update the rabbit.
 
-Ask/tell: each ask holds the next evaluations of every run in ``HHO.m``'s order: the hawks of an
-iteration's evaluation loop, or one dive point Y or Z. The moves that need no evaluation are made
-between two asks, hawk by hawk. A single run asks for its whole population at once (shape
-(pop, dim)) and for each dive point alone ((1, dim)); a batch of runs asks for (R, m, dim) with
-m the number every run has ready (the population only when every run is at the start of its
-evaluation loop, else 1), so no point is asked for nothing and run r of a batch equals the
-single run (a finished run re-submits its best point, not counted and not used).
-The random numbers of an iteration are drawn per run when its moves start: 8 uniforms per hawk
-(E, q, r, J, r1..r4), S (pop, dim), the Levy normals (pop, 2, dim), the X_rand indices (pop,).
+Ask/tell: each ask holds the next evaluations of every run in ``HHO.m``'s order: hawks of an
+iteration's evaluation loop, or one dive point Y or Z. The moves that need no evaluation are
+made between two asks, hawk by hawk. A single run asks for its whole population at once (shape
+(pop, dim)) and for each dive point alone ((1, dim)). A batch of runs asks for (R, m, dim),
+m the most every run has ready: several only while every run is in its evaluation loop, else
+1. So no run is padded, run r of a batch equals the single run, and a per-run noisy objective
+(F7) sees the same rows in either; a finished run re-submits its best point (neither counted
+nor used) until the others finish. The random numbers of an iteration are drawn per run when
+its moves start: 8 uniforms per hawk (E, q, r, J, r1..r4), S (pop, dim), the Levy normals
+(pop, 2, dim), the X_rand indices (pop,).
 
 ``nfev`` counts what is evaluated: pop per iteration plus one or two per dive, so it differs
-between runs (about 21 400 at pop 30 and 500 iterations; ``HHO.m`` also re-evaluates the hawk
-before each comparison, two more per dive). ``budget="evaluations"`` stops each run after
-exactly ``pop * (iters + 1)`` evaluations, with t/t_max in E replaced by the fraction of the
-evaluations after the initial population used when the iteration's moves start; the history
-then holds the best-so-far after every pop evaluations.
+between runs (22 730 to 22 936 on F1 at pop 30 and 500 iterations, seeds 0-7; ``HHO.m`` also
+re-evaluates the hawk before each comparison, two more per dive). ``budget="evaluations"``
+stops each run after exactly ``pop * (iters + 1)`` evaluations, with t/t_max in E replaced by
+the share of the evaluations after the initial population used when the iteration's moves
+start; the history then holds the best-so-far after every pop evaluations.
+
+Cost: a batch of runs takes about as many asks as one run has evaluations (pop 30, 500
+iterations: about 23 000 asks of one point per run, against 1001 asks of the whole population
+when the hawks moved together), so HHO is several times slower than the other optimizers.
 
 Departures from ``HHO.m``: Y and Z are clipped to the box before they are evaluated and kept
 clipped (``HHO.m`` evaluates them unclipped); the last iteration's moves are evaluated.
