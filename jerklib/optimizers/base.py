@@ -62,7 +62,8 @@ class OptimizeResult:
         ``budget="evaluations"`` after each step.
     nfev : int
         Number of objective evaluations, ``pop * (steps + 1)`` (``steps = iters`` except for
-        MPA under ``budget="iterations"``, ``2 iters``).
+        MPA under ``budget="iterations"``, ``2 iters``; HHO under ``budget="iterations"``:
+        ``pop * (iters + 1)`` plus its rapid dives' points, different for every run).
     algorithm : str
         Registry name of the algorithm.
     seed : int, SeedSequence, Generator or None
@@ -313,8 +314,9 @@ class Strategy:
         Returns
         -------
         ndarray, shape (pop, dim), or (R, pop, dim) for a batch of runs
-            The initial population at the first call, then one iteration's candidates. Asking
-            again before `tell` returns the same points.
+            The initial population at the first call, then one iteration's candidates (HHO:
+            (m, dim) or (R, m, dim), m <= pop; see `jerklib.optimizers.hho`). Asking again
+            before `tell` returns the same points.
         """
         if self._asked is None:
             if self._X is None:
