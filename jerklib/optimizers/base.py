@@ -25,9 +25,11 @@ reference codes); the update rules never loop over agents in Python.
 Conventions shared by the subclasses: the update of iteration ``t`` (``t = 0 .. iters-1``) uses
 its schedules at ``t`` with ``t_max = iters`` (Mirjalili's codes evaluate the schedules at
 ``t = 0 .. Max_iter-1`` in the same way). Where a reference code updates agents one after the
-other and later agents see earlier agents' new positions (a random whale or hawk, the mean
-position in HHO), the whole population is updated at once from the positions at the start of the
-iteration.
+other and later agents see earlier agents' new positions (a random whale in WOA), the whole
+population is updated at once from the positions at the start of the iteration. HHO is the
+exception: it follows ``HHO.m``'s hawk-by-hawk moves and evaluates each rapid dive on the spot,
+so its asks hold (R, m, dim) points with m = pop or 1 and its evaluations per run vary
+(`jerklib.optimizers.hho`).
 """
 
 from __future__ import annotations
@@ -60,7 +62,8 @@ class OptimizeResult:
         ``budget="evaluations"`` after each step.
     nfev : int
         Number of objective evaluations, ``pop * (steps + 1)`` (``steps = iters`` except for
-        MPA under ``budget="iterations"``, ``2 iters``).
+        MPA under ``budget="iterations"``, ``2 iters``; HHO under ``budget="iterations"``:
+        ``pop * (iters + 1)`` plus its rapid dives' points, different for every run).
     algorithm : str
         Registry name of the algorithm.
     seed : int, SeedSequence, Generator or None
@@ -311,8 +314,9 @@ class Strategy:
         Returns
         -------
         ndarray, shape (pop, dim), or (R, pop, dim) for a batch of runs
-            The initial population at the first call, then one iteration's candidates. Asking
-            again before `tell` returns the same points.
+            The initial population at the first call, then one iteration's candidates (HHO:
+            (m, dim) or (R, m, dim), m <= pop; see `jerklib.optimizers.hho`). Asking again
+            before `tell` returns the same points.
         """
         if self._asked is None:
             if self._X is None:
@@ -333,30 +337,42 @@ class Strategy:
         Parameters
         ----------
         fitness : array_like, shape (pop,), or (R, pop) for a batch of runs
-            Objective values; NaN and +-inf are treated as +inf (worst, never the best).
+            Objective values, one per asked point (HHO asks for fewer at a time, see
+            `jerklib.optimizers.hho`); NaN and +-inf are treated as +inf (worst, never the best).
         """
         if self._asked is None:
             raise InputError("tell() called before ask()")
         F = np.asarray(fitness, dtype=float)
-        want = (self.runs, self.pop) if self.batched else (self.pop,)
+        shape = self._asked.shape[:-1]  # (R, m)
+        want = shape if self.batched else shape[1:]
         if F.shape != want:
             raise InputError(
                 f"fitness has shape {F.shape}; expected {want} (one value per asked point)"
             )
-        F = F.reshape(self.runs, self.pop)
+        F = F.reshape(shape)
         F = np.where(np.isfinite(F), F, np.inf)
         X, self._asked = self._asked, None
-        rows = np.arange(self.runs)
-        i = np.argmin(F, axis=1)
-        f = F[rows, i]
         if self._X is None:
-            self._best_x, self._best_f = X[rows, i].copy(), f
+            rows = np.arange(self.runs)
+            i = np.argmin(F, axis=1)
+            self._best_x, self._best_f = X[rows, i].copy(), F[rows, i]
             self._X, self._F = X, F
             self._setup(X, F)
             return
+        self._told(X, F)
+
+    def _improve(self, X: np.ndarray, F: np.ndarray) -> None:
+        """Best-so-far update from evaluated points X (R, m, dim), F (R, m)."""
+        rows = np.arange(self.runs)
+        i = np.argmin(F, axis=1)
+        f = F[rows, i]
         better = f < self._best_f
         self._best_f = np.where(better, f, self._best_f)
         self._best_x = np.where(better[:, None], X[rows, i], self._best_x)
+
+    def _told(self, X: np.ndarray, F: np.ndarray) -> None:
+        """Bookkeeping after an evaluated step: best so far, `_accept`, history."""
+        self._improve(X, F)
         self._accept(X, F)
         self._step += 1
         if self._step % self._per_entry == 0:
@@ -456,14 +472,13 @@ def _evaluate(fun: Callable, X: np.ndarray) -> np.ndarray:
 def run(strategy: Strategy, fun: Callable) -> Strategy:
     """Drive `strategy` through all its iterations with `fun` ((m, dim) -> (m,)).
 
-    A batch of runs is evaluated in one call per iteration with all rows stacked,
-    shape (R * pop, dim).
+    A batch of runs is evaluated in one call per ask with all rows stacked, shape (R * m, dim)
+    (m = pop, or 1 for HHO's single points).
     """
     _check_fun(fun)
-    shape = (strategy.runs, strategy.pop)
     while True:
         X = strategy.ask()
         F = _evaluate(fun, X.reshape(-1, strategy.dim))
-        strategy.tell(F.reshape(shape) if strategy.batched else F)
+        strategy.tell(F.reshape(X.shape[:-1]))
         if strategy.done:
             return strategy
