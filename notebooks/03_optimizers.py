@@ -189,7 +189,7 @@ def _(ALGORITHMS, algo_ui, bench_fn, iter_ui, seed_ui):
     strategy = ALGORITHMS[algo_ui.value](bench_fn.lower, bench_fn.upper, pop=20, iters=40,
                                          seed=int(seed_ui.value))
     strategy.tell(bench_fn(strategy.ask()))  # the initial population
-    for _ in range(iter_ui.value):
+    while strategy.nit < iter_ui.value and not strategy.done:  # HHO asks hawk by hawk
         strategy.tell(bench_fn(strategy.ask()))
     return (strategy,)
 
