@@ -189,17 +189,28 @@ def run_baselines(case: Case, result: PlanResult,
     return Baselines(entries=entries, pareto=front)
 
 
+def _background_worker() -> None:
+    """Initializer of ``independent_in_background``'s worker: Ctrl-C is the parent's to handle
+    (it stops the worker), SIGTERM ends it quietly, and it ends when the parent is gone."""
+    import signal
+
+    from jerklib.experiments.runner import _exit_with_parent
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _exit_with_parent()
+
+
 @contextmanager
 def independent_in_background(case: Case, objective=None):
     """Start ``independent_baselines(case, objective)`` in a second process; yield a callable
     that waits for its result (``run_baselines``' ``independent``). The worker ends with this
     process, and is stopped when the block is left, whether or not it finished; if it dies,
     the callable computes the baselines here instead."""
+    from concurrent.futures import ProcessPoolExecutor
     from concurrent.futures.process import BrokenProcessPool
 
-    from jerklib.experiments.runner import worker_pool
-
-    pool = worker_pool(1)
+    pool = ProcessPoolExecutor(max_workers=1, initializer=_background_worker)
     future = pool.submit(independent_baselines, case, objective)
 
     def result() -> tuple:

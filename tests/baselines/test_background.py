@@ -72,3 +72,25 @@ def test_leaving_early_stops_the_worker(short):
     while _children() - before and time.time() < deadline:
         time.sleep(0.1)
     assert not _children() - before
+
+
+def test_plan_with_the_background_worker_prints_no_traceback(tmp_path, short):
+    import subprocess
+    import sys
+
+    np.savetxt(tmp_path / "path.csv", short.via_points, delimiter=",",
+               header="q1,q2,q3,q4,q5,q6", comments="")
+    lim = short.limits
+    (tmp_path / "case.toml").write_text(
+        f'[path]\nvia_points_file = "path.csv"\n[limits]\nvelocity = {lim.velocity.tolist()}\n'
+        f"acceleration = {lim.acceleration.tolist()}\njerk = {lim.jerk.tolist()}\n",
+        encoding="utf-8")
+    code = ("import jerklib.cli.plan as cp\ncp.BACKGROUND_INTERVALS = 1\n"
+            "from jerklib.cli import main\n"
+            "raise SystemExit(main(['plan', 'case.toml', '--algorithm', 'slsqp', '--out', "
+            "'out']))\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       cwd=tmp_path, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert "Traceback" not in r.stderr and not r.stderr.strip(), r.stderr
+    assert (tmp_path / "out" / "baselines.json").exists()
