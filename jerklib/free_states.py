@@ -1,0 +1,987 @@
+"""The ``free_states`` family: piecewise quintics through the via points with free via states.
+
+The paper's C4 spline (``jerklib.spline``) fixes every interior via-point velocity and
+acceleration by jerk and snap continuity; only the n intervals are free. Here they are decision
+variables too, and each interval is split into m quintic pieces whose sub-knot positions,
+velocities and accelerations are free as well. Each piece is the quintic Hermite interpolant of
+its end states (q, q', q'') over its duration, so the trajectory interpolates the via points and
+is C2 everywhere; the jerk may jump at a knot. The case's boundary states hold at both ends.
+
+Variables (``FreeStatesProblem``): the M = n m piece durations, the sub-knots' positions and every
+interior knot's velocity and acceleration, (M + n (m - 1) N + 2 (M - 1) N) numbers. Limits are
+checked exactly on the polynomials: on each piece |q'''| is a quadratic (rows at both ends and
+at its vertex), |q''| a cubic (rows at the two roots of the jerk quadratic, and one per
+interior knot), |q'| a quartic (one row: its maximum over the ends and the real roots
+of the acceleration cubic) and, with ``[limits] position``, q a quintic (its extrema at the real
+roots of q', ``jerklib.positions``). Every row is ``1 - utilization >= 0``. The Hermite
+coefficients are linear in the states and polynomial in the duration (in the unit variable
+u = t / tau), so every row's gradient is exact: the partial derivative at its point u, a piece
+end or a stationary point (the envelope theorem), plus, for an acceleration row whose jerk roots
+are complex (it then sits at their real part, the vertex, continuous as the pair turns complex),
+the motion of that point. At a switch of an arg-max the gradient is one-sided, as for the
+spline. The result is checked once more by the C4
+spline's own exact-extrema code (``Trajectory.metrics``), which knows nothing of the rows.
+
+Units: degrees and seconds (``q`` deg, durations s).
+
+Choices where nothing is given:
+
+- The m pieces of an interval start equal and move independently; each piece's duration lies in
+  ``interval_bounds / m``, so every interval (the time between via points) lies within
+  ``interval_bounds``.
+- Scaled variables for SLSQP: durations by the start's mean piece duration, positions by the
+  joint's via-point span, velocities and accelerations by their limits.
+- A solution that SLSQP leaves a hair beyond a limit (it holds its constraints to its tolerance)
+  is stretched uniformly in time (durations x s, velocities / s, accelerations / s^2, the
+  boundary states kept), which is exact with the rest boundaries of every case we have.
+"""
+
+from __future__ import annotations
+
+import time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import minimize as scipy_minimize
+
+from jerklib import resources
+from jerklib.case import Case, ObjectiveSettings
+from jerklib.errors import InfeasibleError, InputError
+from jerklib.evaluation import Evaluation, feasibility
+from jerklib.motion import Motion
+from jerklib.positions import _candidates as _position_candidates
+from jerklib.positions import trajectory_position_extrema
+from jerklib.spline import (
+    _HERMITE,
+    Metrics,
+    Trajectory,
+    _cubic_roots_unit,
+    _horner,
+    _quadratic_roots,
+)
+
+__all__ = ["COSTS", "DEFAULT_PIECES", "FreeStates", "FreeStatesFront", "FreeStatesProblem",
+           "FreeStatesResult", "MAX_PIECES", "evaluate_states", "from_spline", "from_states",
+           "hermite_coefficients", "min_jerk_at", "min_time", "optimum", "pareto_front",
+           "solve"]
+
+DEFAULT_PIECES = 3
+"""m by default (``docs/performance.md``: the m = 1..5 table on the paper's case)."""
+MAX_PIECES = 20
+MAX_VARIABLES = 5000
+"""The most decision variables a problem may have (SLSQP's subproblem is dense: O(vars^2)
+memory, O(vars^3) time per iteration)."""
+COSTS = ("eq1", "time", "jerk")
+"""As ``jerklib.constrained.COSTS``: Eq. (1)'s time and jerk terms, T, or sum_j int q'''^2 / T."""
+MAXITER = {"time": 60, "jerk": 40, "eq1": 60}
+"""SLSQP iterations per start and working-set round, by cost: enough on the paper's case to
+come within 0.2 % of a 500-iteration run (``docs/performance.md``) at a fraction of its time."""
+FTOL = 1e-10
+MARGIN = 1e-9
+VIOLATION_TOL = 1e-9
+SCREEN = 0.5
+"""Utilization from which a row joins SLSQP's working set (``solve``)."""
+WORKING_SET_ROUNDS = 6
+PROJECT_MAXITER = 50
+_E = np.array([0, 1, 2, 1, 2])  # power of tau in w = (dP, v0 tau, a0 tau^2, v1 tau, a1 tau^2)
+
+
+def _derivative_basis(g: int) -> np.ndarray:
+    """(6 - g, 5): ascending u-coefficients of d^g/du^g of the unit Hermite basis (c1..c5 part).
+
+    Column r is the basis polynomial of w_r; row k is the coefficient of u^k (k = 0..5-g).
+    """
+    out = np.zeros((6 - g, 5))
+    for k in range(1, 6):  # c_k u^k -> k!/(k-g)! c_k u^(k-g)
+        if k >= g:
+            out[k - g] += np.prod(np.arange(k - g + 1, k + 1)) * _HERMITE[k - 1]
+    return out
+
+
+_BASIS = [_derivative_basis(g) for g in range(4)]
+_GRAM = _BASIS[3].T @ (1 / (np.arange(3)[:, None] + np.arange(3) + 1)) @ _BASIS[3]  # (5, 5)
+
+
+def _check_pieces(pieces) -> int:
+    if isinstance(pieces, bool | np.bool_) or not isinstance(pieces, int | np.integer) \
+            or not 1 <= pieces <= MAX_PIECES:
+        raise InputError(f"pieces must be an integer from 1 to {MAX_PIECES} (quintic pieces per "
+                         f"interval), got {pieces!r}")
+    return int(pieces)
+
+
+def hermite_coefficients(durations, positions, velocities, accelerations) -> np.ndarray:
+    """Power-basis coefficients of the quintic Hermite pieces through the given knot states.
+
+    Parameters
+    ----------
+    durations : ndarray, shape (M,)
+        Piece durations, s, positive.
+    positions, velocities, accelerations : ndarray, shape (M + 1, N)
+        Knot states: deg, deg/s, deg/s².
+
+    Returns
+    -------
+    ndarray, shape (M, 6, N)
+        Piece p is ``sum_k c[p, k] (t - t_p)**k`` (ascending; ``Trajectory.coefficients``).
+    """
+    tau = np.asarray(durations, dtype=float)[:, None]
+    X, V, A = (np.asarray(a, dtype=float) for a in (positions, velocities, accelerations))
+    w = np.stack([X[1:] - X[:-1], V[:-1] * tau, A[:-1] * tau**2, V[1:] * tau,
+                  A[1:] * tau**2])  # (5, M, N)
+    cu = np.einsum("kr,rpj->kpj", _HERMITE, w)  # c1..c5 in u
+    c = np.empty((tau.shape[0], 6, X.shape[1]))
+    c[:, 0] = X[:-1]
+    c[:, 1:] = (cu / tau[None] ** np.arange(1, 6)[:, None, None]).transpose(1, 0, 2)
+    return c
+
+
+@dataclass(frozen=True, eq=False)
+class FreeStates:
+    """One trajectory of the family: piece durations and knot states (immutable).
+
+    Attributes
+    ----------
+    durations : ndarray, shape (M,)
+        Piece durations, s; M = n m.
+    positions, velocities, accelerations : ndarray, shape (M + 1, N)
+        Knot states (deg, deg/s, deg/s²); knot k = i m is via point i.
+    pieces : int
+        m, quintic pieces per interval.
+    """
+
+    durations: np.ndarray
+    positions: np.ndarray
+    velocities: np.ndarray
+    accelerations: np.ndarray
+    pieces: int
+
+    @property
+    def n_intervals(self) -> int:
+        return self.durations.size // self.pieces
+
+    @property
+    def knot_times(self) -> np.ndarray:
+        """Shape (M + 1,), s, from 0."""
+        return np.concatenate([[0.0], np.cumsum(self.durations)])
+
+    @property
+    def intervals(self) -> np.ndarray:
+        """Time between consecutive via points, shape (n,), s."""
+        return self.durations.reshape(-1, self.pieces).sum(axis=1)
+
+    @property
+    def duration(self) -> float:
+        return float(self.durations.sum())
+
+    @property
+    def via_velocities(self) -> np.ndarray:
+        """Shape (n + 1, N), deg/s."""
+        return self.velocities[::self.pieces]
+
+    @property
+    def via_accelerations(self) -> np.ndarray:
+        """Shape (n + 1, N), deg/s²."""
+        return self.accelerations[::self.pieces]
+
+    @property
+    def trajectory(self) -> Trajectory:
+        """The same motion as a ``jerklib.spline.Trajectory`` with M segments (its exact
+        metrics, sampling and CSV writer apply)."""
+        return Trajectory(self.knot_times, hermite_coefficients(
+            self.durations, self.positions, self.velocities, self.accelerations))
+
+    def stretched(self, s: float, boundary: dict) -> FreeStates:
+        """Time scaled by ``s``: durations x s, velocities / s, accelerations / s²; the ends
+        keep ``boundary`` (``Case.boundary``)."""
+        V, A = self.velocities / s, self.accelerations / s**2
+        V[0], V[-1] = boundary["start_velocity"], boundary["end_velocity"]
+        A[0], A[-1] = boundary["start_acceleration"], boundary["end_acceleration"]
+        return FreeStates(self.durations * s, self.positions.copy(), V, A, self.pieces)
+
+    def refined(self, pieces: int) -> FreeStates:
+        """The same motion with ``pieces`` per interval (a multiple of ``self.pieces``): each
+        piece split into equal parts, its states read off the piece (exact: a quintic split is
+        the Hermite interpolant of its own states)."""
+        k = _check_pieces(pieces) // self.pieces
+        if k * self.pieces != pieces:
+            raise InputError(f"pieces {pieces} is not a multiple of {self.pieces}")
+        traj = self.trajectory
+        tau = np.repeat(self.durations / k, k)
+        t = np.concatenate([[0.0], np.cumsum(tau)])
+        t[::k] = self.knot_times
+        X, V, A = (traj(t, d) for d in range(3))
+        X[::k], V[::k], A[::k] = self.positions, self.velocities, self.accelerations
+        return FreeStates(tau, X, V, A, pieces)
+
+    def coarsened(self) -> FreeStates:
+        """One piece per interval: the via-point states and the intervals only (a start for
+        the one-piece family; not the same motion when m > 1)."""
+        m = self.pieces
+        return FreeStates(self.intervals, self.positions[::m].copy(),
+                          self.velocities[::m].copy(), self.accelerations[::m].copy(), 1)
+
+    def to_dict(self) -> dict:
+        return {"pieces_per_interval": self.pieces, "piece_durations": self.durations.tolist(),
+                "knot_positions": self.positions.tolist(),
+                "knot_velocities": self.velocities.tolist(),
+                "knot_accelerations": self.accelerations.tolist()}
+
+
+def evaluate_states(case: Case, states: FreeStates) -> Evaluation:
+    """The exact ``Evaluation`` of a ``FreeStates`` trajectory: maxima and jerk integral by
+    ``Trajectory.metrics``, position extrema by ``jerklib.positions``; ``intervals`` are the
+    via-point intervals (n,)."""
+    traj = states.trajectory
+    q_min, q_max = trajectory_position_extrema(traj, states.positions)
+    return Evaluation(case=case, intervals=states.intervals, trajectory=traj,
+                      metrics=traj.metrics(), min_position=q_min, max_position=q_max)
+
+
+def _check_case(case: Case, pieces: int) -> None:
+    vars_ = case.n_intervals * pieces * (1 + 3 * case.n_joints)
+    if vars_ > MAX_VARIABLES:
+        raise InputError(f"free_states with {pieces} pieces x {case.n_intervals} intervals x "
+                         f"{case.n_joints} joints has about {vars_} variables; the cap is "
+                         f"{MAX_VARIABLES} (jerklib.free_states.MAX_VARIABLES): fewer pieces "
+                         "or via points")
+
+
+def from_spline(case: Case, intervals, pieces: int = DEFAULT_PIECES) -> FreeStates:
+    """The case's C4 spline at ``intervals`` (shape (n,), s) as a ``FreeStates`` start: its
+    via-point states, and sub-knots at equal fractions of each interval sampled from it."""
+    pieces = _check_pieces(pieces)
+    h = case.interpolator().check_intervals(intervals)[0]
+    traj = case.interpolator().trajectory(h)
+    tau = np.repeat(h / pieces, pieces)
+    t = np.concatenate([[0.0], np.cumsum(tau)])
+    t[-1] = traj.duration
+    X, V, A = (traj(t, k) for k in range(3))
+    X[::pieces] = case.via_points
+    return _with_boundary(case, FreeStates(tau, X, V, A, pieces))
+
+
+def from_states(case: Case, durations, velocities, accelerations,
+                pieces: int = DEFAULT_PIECES, motion: Motion | None = None) -> FreeStates:
+    """A start from via-point states (e.g. Ruckig's): interval ``durations`` (n,), s, and
+    ``velocities``, ``accelerations`` (n + 1, N). Sub-knot states are read from ``motion``
+    (sampled, linear interpolation between samples) when given, else from the quintic Hermite
+    interpolant of each interval's end states."""
+    pieces = _check_pieces(pieces)
+    d = np.asarray(durations, dtype=float)
+    Vv, Av = (np.asarray(a, dtype=float) for a in (velocities, accelerations))
+    n, N = case.n_intervals, case.n_joints
+    if d.shape != (n,) or Vv.shape != (n + 1, N) or Av.shape != (n + 1, N) \
+            or not (np.all(np.isfinite(d)) and np.all(d > 0)
+                    and np.all(np.isfinite(Vv)) and np.all(np.isfinite(Av))):
+        raise InputError(f"start states must be {n} positive durations and ({n + 1}, {N}) finite "
+                         "velocities and accelerations")
+    tau = np.repeat(d / pieces, pieces)
+    t = np.concatenate([[0.0], np.cumsum(tau)])
+    if motion is not None:
+        tm = np.clip(t, motion.t[0], motion.t[-1])
+        X, V, A = (np.stack([np.interp(tm, motion.t, y[:, j]) for j in range(N)], axis=1)
+                   for y in (motion.q, motion.dq, motion.ddq))
+    else:
+        coarse = Trajectory(np.concatenate([[0.0], np.cumsum(d)]),
+                            hermite_coefficients(d, case.via_points, Vv, Av))
+        t[-1] = coarse.duration
+        X, V, A = (coarse(t, k) for k in range(3))
+    X[::pieces], V[::pieces], A[::pieces] = case.via_points, Vv, Av
+    return _with_boundary(case, FreeStates(tau, X, V, A, pieces))
+
+
+def _with_boundary(case: Case, s: FreeStates) -> FreeStates:
+    b = case.boundary
+    s.velocities[0], s.velocities[-1] = b["start_velocity"], b["end_velocity"]
+    s.accelerations[0], s.accelerations[-1] = b["start_acceleration"], b["end_acceleration"]
+    return s
+
+
+class FreeStatesProblem:
+    """Cost, gradient, constraint rows and Jacobian of the family on one case.
+
+    Parameters
+    ----------
+    case : Case
+    pieces : int
+        m, quintic pieces per interval (1 to ``MAX_PIECES``).
+    objective : ObjectiveSettings, optional
+        Weights and interval bounds; default ``case.objective``.
+    cost : {"eq1", "time", "jerk"}
+    total_time : float, optional
+        Adds sum(durations) = total_time, s.
+    scale_time : float, optional
+        s: the duration that is 1 in the scaled variables (default: the mean piece duration of
+        the reference timing, else the middle of the bounds).
+
+    The variable vector z (scaled, ``pack`` / ``unpack``): M durations, then the free positions
+    (sub-knots), velocities and accelerations (interior knots), knot-major, N per knot.
+    """
+
+    def __init__(self, case: Case, pieces: int = DEFAULT_PIECES,
+                 objective: ObjectiveSettings | None = None, cost: str = "time",
+                 total_time: float | None = None, scale_time: float | None = None):
+        if cost not in COSTS:
+            raise InputError(f"cost must be one of {', '.join(COSTS)}, got {cost!r}")
+        m = _check_pieces(pieces)
+        _check_case(case, m)
+        self.case, self.pieces, self.cost, self.total_time = case, m, cost, total_time
+        self.weights = objective or case.objective
+        n, N = case.n_intervals, case.n_joints
+        M = n * m
+        self.M, self.N = M, N
+        lo, hi = self.weights.interval_bounds
+        if scale_time is None:
+            ref = case.reference_intervals
+            scale_time = float(ref.mean() / m) if ref is not None else 0.5 * (lo + hi) / m
+        self.scale_time = scale_time
+        P = case.via_points
+        span = np.maximum(P.max(axis=0) - P.min(axis=0), 1e-6 * np.maximum(np.abs(P).max(axis=0),
+                                                                          1.0))
+        vmax, amax = case.limits.velocity, case.limits.acceleration
+        K = M + 1
+        sub = np.arange(K) % m != 0
+        inner = (np.arange(K) > 0) & (np.arange(K) < M)
+        # index of each (knot, joint) state in z, -1 where fixed
+        ix, iv, ia = (np.full((K, N), -1) for _ in range(3))
+        count = M
+        scale = [np.full(M, scale_time)]
+        lower = [np.full(M, lo / m / scale_time)]
+        upper = [np.full(M, hi / m / scale_time)]
+        # states are unbounded for SLSQP (infinite bounds cost it nothing): every knot state
+        # is held by a row (velocity and position rows include the piece ends, and each
+        # interior knot's acceleration has a row of its own)
+        for idx, mask, sc in ((ix, sub, span), (iv, inner, vmax), (ia, inner, amax)):
+            k = int(mask.sum())
+            idx[mask] = count + np.arange(k * N).reshape(k, N)
+            count += k * N
+            scale.append(np.tile(sc, k))
+            lower.append(np.full(k * N, -np.inf))
+            upper.append(np.full(k * N, np.inf))
+        self.n_vars = count
+        self._ix, self._iv, self._ia = ix, iv, ia
+        self.var_scale = np.concatenate(scale)
+        self.bounds = list(zip(np.concatenate(lower), np.concatenate(upper), strict=True))
+        # variables of each piece-joint: (tau, x0, v0, a0, x1, v1, a1), shape (M, N, 7)
+        p = np.arange(M)
+        self._vars = np.stack([np.broadcast_to(p[:, None], (M, N)), ix[:-1], iv[:-1], ia[:-1],
+                               ix[1:], iv[1:], ia[1:]], axis=-1)
+        self._limits = case.limits.stacked()
+        ranges = case.limits.position
+        self._ranges = ranges
+        if ranges is not None:
+            self._centre = ranges.mean(axis=1)
+            self._half = (ranges[:, 1] - ranges[:, 0]) / 2
+        self.rows_per_piece = 6 + 2 * (ranges is not None)
+        self.n_rows = self.rows_per_piece * M * N + (M - 1) * N
+        resources.check_memory(8 * (self.n_rows + 4 * self.n_vars) * self.n_vars,
+                               f"the free_states Jacobian of {self.n_vars} variables")
+        self._z = None
+        self.nfev = 0
+
+    # --- variables ---------------------------------------------------------------------------
+
+    def pack(self, s: FreeStates) -> np.ndarray:
+        """``s`` as the scaled variable vector z, shape (n_vars,)."""
+        z = np.empty(self.n_vars)
+        z[:self.M] = s.durations
+        for idx, arr in ((self._ix, s.positions), (self._iv, s.velocities),
+                         (self._ia, s.accelerations)):
+            free = idx >= 0
+            z[idx[free]] = arr[free]
+        return z / self.var_scale
+
+    def unpack(self, z) -> FreeStates:
+        """The ``FreeStates`` of z (shape (n_vars,))."""
+        x = np.asarray(z, dtype=float) * self.var_scale
+        case, K, N = self.case, self.M + 1, self.N
+        X = np.empty((K, N))
+        X[::self.pieces] = case.via_points
+        V, A = np.zeros((K, N)), np.zeros((K, N))
+        for idx, arr in ((self._ix, X), (self._iv, V), (self._ia, A)):
+            free = idx >= 0
+            arr[free] = x[idx[free]]
+        return _with_boundary(case, FreeStates(np.maximum(x[:self.M], 1e-300), X, V, A,
+                                               self.pieces))
+
+    # --- evaluation --------------------------------------------------------------------------
+
+    def _evaluate(self, z) -> None:
+        if self._z is not None and np.array_equal(z, self._z):
+            return
+        s = self.unpack(z)
+        tau = s.durations[:, None]  # (M, 1)
+        X, V, A = s.positions, s.velocities, s.accelerations
+        sv = np.stack([X[1:] - X[:-1], V[:-1], A[:-1], V[1:], A[1:]])  # (5, M, N)
+        tpow = tau[None] ** _E[:, None, None]  # (5, M, 1)
+        w = sv * tpow
+        cu = np.einsum("kr,rpj->kpj", _HERMITE, w)  # (5, M, N): c1..c5 in u
+        rows, grads = [], []  # utilization (R, M, N), d/d(tau, x0, v0, a0, x1, v1, a1) (R, M, N, 7)
+        u = self._points(cu)
+        for g, us, pick in u:
+            f, d = self._at(g, us, sv, tau, X[:-1], pick)
+            if g == 2:
+                d = d + self._vertex_motion(us, sv, tau, cu)
+            if g > 0:
+                lim = self._limits[g - 1]
+                rows.append(np.abs(f) / lim)
+                grads.append(np.sign(f)[..., None] * d / lim[:, None])
+            else:  # position: max and min over the candidates
+                top = np.argmax(f, axis=0)[None]
+                bot = np.argmin(f, axis=0)[None]
+                c, r = self._centre, self._half
+                fmax = np.take_along_axis(f, top, 0)[0]
+                fmin = np.take_along_axis(f, bot, 0)[0]
+                rows += [((fmax - c) / r)[None], ((c - fmin) / r)[None]]
+                dmax = np.take_along_axis(d, top[..., None], 0)[0]
+                dmin = np.take_along_axis(d, bot[..., None], 0)[0]
+                grads += [(dmax / r[:, None])[None], (-dmin / r[:, None])[None]]
+        util = np.concatenate(rows)  # (R, M, N)
+        dutil = np.concatenate(grads)  # (R, M, N, 7)
+        # jerk energy S = sum tau^-5 w^T G w, and its derivatives
+        ew = _E[:, None] + _E[None] - 5  # (5, 5)
+        tp = tau[..., None, None] ** ew  # (M, 1, 5, 5)
+        Gt = _GRAM * tp  # (M, 1, 5, 5)
+        svt = sv.transpose(1, 2, 0)  # (M, N, 5)
+        S_pj = np.einsum("pjr,pjrc,pjc->pj", svt, np.broadcast_to(Gt, svt.shape[:2] + (5, 5)),
+                         svt)
+        dS_ds = 2 * np.einsum("pjrc,pjc->pjr", np.broadcast_to(Gt, svt.shape[:2] + (5, 5)), svt)
+        dS_dt = np.einsum("pjr,prc,pjc->pj", svt, (Gt * ew / tau[..., None, None])[:, 0], svt)
+        dS = np.stack([dS_dt, -dS_ds[..., 0], dS_ds[..., 1], dS_ds[..., 2], dS_ds[..., 0],
+                       dS_ds[..., 3], dS_ds[..., 4]], axis=-1)  # (M, N, 7)
+        S = float(S_pj.sum())
+        gS = self._scatter_vector(dS)
+        T = s.duration
+        gT = np.zeros(self.n_vars)
+        gT[:self.M] = 1.0
+        if self.cost == "time":
+            f, df = T, gT
+        elif self.cost == "jerk":
+            f, df = S / T, gS / T - S / T**2 * gT
+        else:
+            w_ = self.weights
+            a = w_.elastic * w_.k_j
+            f = w_.k_t * self.N * T + a * S / T
+            df = w_.k_t * self.N * gT + a * (gS / T - S / T**2 * gT)
+        self._z = np.array(z, dtype=float)
+        self.states, self.S, self.T = s, S, T
+        self.f, self.df = float(f), df * self.var_scale
+        # interior knot accelerations: |a_k| / limit
+        a_in = A[1:-1]
+        knot = np.abs(a_in) / self._limits[1]
+        dknot = np.zeros((knot.size, self.n_vars))
+        dknot[np.arange(knot.size), self._ia[1:-1].ravel()] = np.sign(a_in).ravel()  # z = a/amax
+        self.util = np.concatenate([util.reshape(-1), knot.ravel()])
+        self.dutil = np.vstack([self._scatter_rows(dutil), dknot])
+        self.nfev += 1
+
+    def _points(self, cu):
+        """Candidate unit points per derivative order: [(g, u of shape (C, M, N)), ...]."""
+        M, N = cu.shape[1:]
+        scale = np.abs(cu).max(axis=0)
+        cn = cu / np.where(scale > 0, scale, 1.0)  # same roots, no underflow
+        c1, c2, c3, c4, c5 = cn
+        out = []
+        with np.errstate(all="ignore"):
+            # jerk / 6 = c3 + 4 c4 u + 10 c5 u^2: ends and vertex
+            vertex = -c4 / (5 * c5)
+            jerk_u = np.stack([np.zeros((M, N)), np.ones((M, N)), vertex])
+            # acceleration extrema: the roots of the jerk quadratic; where they are complex, the
+            # real part (their double root as they turn complex, so the row is continuous)
+            roots = _quadratic_roots(10 * c5, 4 * c4, c3, np.empty((2, M, N)))
+            self._complex = ~np.isfinite(roots[0])
+            roots = np.where(np.isfinite(roots), roots, vertex)
+            # velocity extrema: roots of the acceleration cubic 2 c2 + 6 c3 u + ... + 20 c5 u^3
+            acc = np.stack([2 * c2, 6 * c3, 12 * c4, 20 * c5])
+            vr = np.empty((3, M, N))
+            _cubic_roots_unit(acc, vr)
+            jerk = np.stack([6 * c3, 24 * c4, 60 * c5])
+            for _ in range(3):
+                step = vr - _horner(acc, vr) / _horner(jerk, vr)
+                np.copyto(vr, step, where=np.isfinite(step))
+            vel_u = np.concatenate([vr, np.zeros((1, M, N)), np.ones((1, M, N))])
+        ends = [np.zeros((1, M, N)), np.ones((1, M, N))]
+        out = [(3, jerk_u, False), (2, roots, False), (1, vel_u, True)]
+        out = [(g, np.clip(np.nan_to_num(u, nan=0.0), 0.0, 1.0), pick) for g, u, pick in out]
+        if self._ranges is not None:
+            full = np.concatenate([np.zeros((1, M, N)), cn])[:, None]  # (6, 1, M, N)
+            pu = _position_candidates(full)[:, 0]
+            out.append((0, np.concatenate([pu, *ends]), False))
+        return out
+
+    def _vertex_motion(self, u, sv, tau, cu):
+        """The acceleration rows' extra derivative where the jerk roots are complex: the row
+        sits at the vertex u_v = -c4 / (5 c5) of the jerk quadratic, which moves with the
+        variables, so its derivative gains (dq''/du at u_v) du_v/dtheta. Zero where u_v is
+        clipped to an end. Shape (2, M, N, 7), or 0.0 where no row needs it."""
+        c4, c5 = cu[3], cu[4]
+        inside = self._complex & (u[0] > 0) & (u[0] < 1)
+        if not inside.any():
+            return 0.0
+        with np.errstate(all="ignore"):
+            dw = (-1 / (5 * c5))[None] * _HERMITE[3][:, None, None] \
+                + (c4 / (5 * c5 * c5))[None] * _HERMITE[4][:, None, None]  # du_v / dw_r
+            du_s = dw * tau[None] ** _E[:, None, None]  # du_v / ds_r, (5, M, N)
+            du_t = np.sum(dw * sv * _E[:, None, None] * tau[None] ** (_E[:, None, None] - 1),
+                          axis=0)
+            # dq''/du at u_v: tau^-2 times the third u-derivative of the piece there
+            b3 = u[0][..., None] ** np.arange(3) @ _BASIS[3]  # (M, N, 5)
+            slope = np.einsum("pjr,rpj->pj", b3, sv * tau[None] ** _E[:, None, None]) / tau**2
+            d = np.stack([du_t, -du_s[0], du_s[1], du_s[2], du_s[0], du_s[3], du_s[4]], axis=-1)
+            d = d * slope[..., None]
+        return np.where(inside[..., None], d, 0.0)[None]
+
+    @staticmethod
+    def _at(g: int, u, sv, tau, x0, pick: bool):
+        """d^g q / dt^g at unit points u (C, M, N) and its derivatives by the piece's
+        (tau, x0, v0, a0, x1, v1, a1): values (C, M, N), derivatives (C, M, N, 7); with
+        ``pick`` only the candidate of largest |value| is kept (C = 1)."""
+        basis = _BASIS[g]  # (6 - g, 5)
+        powers = u[..., None] ** np.arange(basis.shape[0])  # (C, M, N, 6 - g)
+        B = powers @ basis  # (C, M, N, 5)
+        te = tau[..., None] ** (_E - g)  # (M, 1, 5): tau^(e_r - g)
+        Bs = B * te  # d f / d s_r
+        f = np.einsum("cpjr,rpj->cpj", Bs, sv)
+        if g == 0:
+            f = f + x0[None]
+        if pick:  # the largest |value| over the candidates (the envelope theorem holds there)
+            pick = np.argmax(np.abs(f), axis=0)[None]
+            f = np.take_along_axis(f, pick, 0)
+            B = np.take_along_axis(B, pick[..., None], 0)
+            Bs = np.take_along_axis(Bs, pick[..., None], 0)
+        dt = np.einsum("cpjr,rpj->cpj", B * (tau[..., None] ** (_E - g - 1)) * (_E - g), sv)
+        d = np.stack([dt, -Bs[..., 0], Bs[..., 1], Bs[..., 2], Bs[..., 0], Bs[..., 3],
+                      Bs[..., 4]], axis=-1)
+        if g == 0:
+            d[..., 1] += 1.0
+        return f, d
+
+    def _scatter_vector(self, d) -> np.ndarray:
+        """Sum per-piece derivatives d (M, N, 7) into a gradient over the variables (unscaled)."""
+        out = np.zeros(self.n_vars)
+        keep = self._vars >= 0
+        np.add.at(out, self._vars[keep], d[keep])
+        return out
+
+    def _scatter_rows(self, d) -> np.ndarray:
+        """Row derivatives d (R, M, N, 7) as the dense scaled Jacobian (R M N, n_vars)."""
+        R = d.shape[0]
+        J = np.zeros((R, self.M, self.N, self.n_vars))
+        idx = np.broadcast_to(self._vars, d.shape)
+        keep = idx >= 0
+        r, p, j, _ = np.nonzero(keep)
+        J[r, p, j, idx[keep]] = d[keep]
+        J = J.reshape(R * self.M * self.N, self.n_vars)
+        J *= self.var_scale
+        return J
+
+    def value(self, z) -> float:
+        self._evaluate(z)
+        return self.f
+
+    def gradient(self, z) -> np.ndarray:
+        """d cost / dz, shape (n_vars,)."""
+        self._evaluate(z)
+        return self.df
+
+    def utilization(self, z) -> np.ndarray:
+        """Every row's utilization (1.0 at a limit), shape (n_rows,): rows by kind (jerk at
+        u = 0, 1, vertex; acceleration at the two jerk roots; velocity maximum; [position
+        maximum and minimum]), each (M, N) piece-major."""
+        self._evaluate(z)
+        return self.util
+
+    def utilization_jacobian(self, z) -> np.ndarray:
+        """d utilization / dz, shape (n_rows, n_vars)."""
+        self._evaluate(z)
+        return self.dutil
+
+
+# --- solving -----------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class LocalSolve:
+    """One SLSQP run: its last point, cost, largest row utilization, report and iterations."""
+
+    states: FreeStates
+    fun: float
+    max_utilization: float
+    success: bool
+    nit: int
+    message: str
+
+
+def solve(problem: FreeStatesProblem, start: FreeStates, maxiter: int = 60) -> LocalSolve:
+    """SLSQP with exact gradients on ``problem`` from ``start`` (clipped into the bounds).
+
+    SLSQP sees a working set of rows: those at ``SCREEN`` utilization or more at the start;
+    after it stops, the rows at that utilization at its point join and it restarts from there,
+    until no row left out exceeds its limit (at most ``WORKING_SET_ROUNDS`` rounds).
+    """
+    lo, hi = np.array(problem.bounds).T
+    z = np.clip(problem.pack(start), lo, hi)
+    scale = 1.0 / max(abs(problem.value(z)), 1e-300)
+    rows = problem.utilization(z) >= SCREEN
+    T = problem.total_time
+    eq = []
+    if T is not None:
+        row = np.zeros(problem.n_vars)
+        row[:problem.M] = problem.scale_time / T
+        eq = [{"type": "eq", "fun": lambda z: np.array([row @ z - 1.0]),
+               "jac": lambda z: row[None]}]
+    nit, res = 0, None
+    for _ in range(WORKING_SET_ROUNDS):
+        index = np.flatnonzero(rows)
+        cons = eq + [{"type": "ineq", "fun": lambda z, i=index: 1 - MARGIN
+                      - problem.utilization(z)[i],
+                      "jac": lambda z, i=index: -problem.utilization_jacobian(z)[i]}]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            res = scipy_minimize(lambda z: scale * problem.value(z), z,
+                                 jac=lambda z: scale * problem.gradient(z), method="SLSQP",
+                                 bounds=problem.bounds, constraints=cons,
+                                 options={"maxiter": maxiter, "ftol": FTOL})
+        z = np.clip(res.x, lo, hi)
+        nit += int(res.nit)
+        util = problem.utilization(z)
+        if not (~rows & (util > 1 + VIOLATION_TOL)).any():
+            break
+        rows |= util >= SCREEN
+    util = problem.utilization(z)
+    return LocalSolve(states=problem.unpack(z), fun=problem.value(z),
+                      max_utilization=float(util.max()), success=bool(res.success),
+                      nit=nit, message=str(res.message))
+
+
+def project(problem: FreeStatesProblem, states: FreeStates, maxiter: int = PROJECT_MAXITER
+            ) -> FreeStates:
+    """The point nearest ``states`` (in the scaled variables) that meets every row, by SLSQP
+    from ``states``: SLSQP's last point on a degenerate vertex is often a little beyond its
+    linearized constraints, and this restores them at a cost of well under 1e-3 in time.
+    The rows below ``SCREEN`` stay out (they are checked exactly afterwards)."""
+    lo, hi = np.array(problem.bounds).T
+    z0 = np.clip(problem.pack(states), lo, hi)
+    index = np.flatnonzero(problem.utilization(z0) >= SCREEN)
+    cons = [{"type": "ineq", "fun": lambda z: 1 - MARGIN - problem.utilization(z)[index],
+             "jac": lambda z: -problem.utilization_jacobian(z)[index]}]
+    if problem.total_time is not None:
+        row = np.zeros(problem.n_vars)
+        row[:problem.M] = problem.scale_time / problem.total_time
+        cons.append({"type": "eq", "fun": lambda z: np.array([row @ z - 1.0]),
+                     "jac": lambda z: row[None]})
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = scipy_minimize(lambda z: 0.5 * np.sum((z - z0) ** 2), z0, jac=lambda z: z - z0,
+                             method="SLSQP", bounds=problem.bounds, constraints=cons,
+                             options={"maxiter": maxiter, "ftol": 1e-12})
+    return problem.unpack(np.clip(res.x, lo, hi))
+
+
+def _feasible(case: Case, ev: Evaluation) -> tuple[bool, dict]:
+    return feasibility(ev.metrics, case, (ev.min_position, ev.max_position)
+                       if case.limits.position is not None else None)
+
+
+def _repaired(case: Case, states: FreeStates, rounds: int = 8):
+    """``states`` made exactly feasible by a uniform stretch (see the module docstring):
+    ``(states, evaluation, scale)``, or None when the position limits fail (a stretch does not
+    move them) or stretching does not help."""
+    scale = 1.0
+    for _ in range(rounds):
+        ev = evaluate_states(case, states)
+        ok, util = _feasible(case, ev)
+        if ok:
+            return states, ev, scale
+        if "position" in util and util["position"].max() > 1 + 1e-12:
+            return None
+        s = max(util["velocity"].max(), util["acceleration"].max() ** 0.5,
+                util["jerk"].max() ** (1 / 3), 1.0) * (1 + 1e-12)
+        if not np.isfinite(s) or s > 1.5:
+            return None
+        states, scale = states.stretched(s, case.boundary), scale * s
+    return None
+
+
+@dataclass(frozen=True, eq=False)
+class FreeStatesResult:
+    """A solved problem of the family, checked exactly.
+
+    Attributes
+    ----------
+    states : FreeStates
+    evaluation : Evaluation
+        Exact figures of ``states.trajectory`` (``evaluate_states``).
+    cost : str
+        The cost minimized (``COSTS``).
+    objective : float
+        Eq. (1)'s time and jerk terms at the result (penalty 0: every limit holds), under
+        ``weights``.
+    weights : ObjectiveSettings
+    starts : list of dict
+        Per start: ``label``, ``cost`` (at its end; None when it ended infeasible),
+        ``iterations``, ``success``.
+    repair_scale : float
+        The uniform stretch applied to SLSQP's point (1 + O(1e-9)).
+    wall_time_s : float
+    requested_duration : float or None
+    """
+
+    states: FreeStates
+    evaluation: Evaluation
+    cost: str
+    objective: float
+    weights: ObjectiveSettings
+    starts: list
+    repair_scale: float
+    wall_time_s: float
+    requested_duration: float | None = None
+    details: dict = field(default_factory=dict)
+
+    @property
+    def feasible(self) -> bool:
+        return self.evaluation.feasible
+
+    @property
+    def total_time(self) -> float:
+        return self.states.duration
+
+    @property
+    def mean_jerk_squared(self) -> float:
+        return self.evaluation.mean_jerk_squared
+
+    @property
+    def iterations(self) -> int:
+        return int(sum(s["iterations"] for s in self.starts))
+
+    def to_dict(self) -> dict:
+        return {"family": "free_states", "cost": self.cost, **self.states.to_dict(),
+                "starts": self.starts, "iterations": self.iterations,
+                "repair_scale": self.repair_scale}
+
+
+def eq1_value(case: Case, weights: ObjectiveSettings, m: Metrics) -> tuple[float, dict]:
+    """Eq. (1)'s time and jerk terms of exact metrics ``m`` (one trajectory within every limit,
+    so the penalty is 0): ``(value, {"time", "jerk", "penalty"})``."""
+    T = float(m.total_time)
+    time_ = weights.k_t * case.n_joints * T
+    jerk = weights.elastic * weights.k_j * float(m.jerk_squared_integral.sum()) / T
+    return time_ + jerk, {"time": time_, "jerk": jerk, "penalty": 0.0}
+
+
+def _run(case: Case, pieces: int, objective, cost: str, starts, total_time=None,
+         maxiter: int = 60) -> FreeStatesResult:
+    """Multi-start: SLSQP from each ``(label, FreeStates)`` start, repaired, best cost wins."""
+    t0 = time.perf_counter()
+    weights = objective or case.objective
+    if not starts:
+        raise InputError("free_states needs at least one start")
+    problem = FreeStatesProblem(case, pieces, weights, cost, total_time,
+                                scale_time=starts[0][1].duration / (case.n_intervals * pieces))
+    best, report, closest = None, [], None
+    for label, s in starts:
+        if s.pieces != problem.pieces:
+            raise InputError(f"start {label!r} has {s.pieces} pieces per interval; the problem "
+                             f"has {problem.pieces}")
+        if total_time is not None:
+            s = s.stretched(total_time / s.duration, case.boundary)
+        r = solve(problem, s, maxiter)
+        end = r.states if r.max_utilization <= 1 + VIOLATION_TOL else project(problem, r.states)
+        fixed = _repaired(case, end)
+        if fixed is not None and total_time is not None \
+                and abs(fixed[0].duration - total_time) > 1e-6 * total_time:
+            fixed = None
+        value = None
+        if fixed is not None:
+            problem_value = problem.value(problem.pack(fixed[0]))
+            value = float(problem_value)
+            if best is None or value < best[0]:
+                best = (value, fixed)
+        if closest is None or r.max_utilization < closest[0]:
+            closest = (r.max_utilization, r.states)
+        report.append({"label": label, "cost": value, "iterations": r.nit,
+                       "success": r.success})
+    if best is None:
+        ev = evaluate_states(case, closest[1])
+        kind, j, u = ev.binding()
+        what = f"of total time {total_time:.6g} s " if total_time is not None else ""
+        raise InfeasibleError(
+            f"free_states found no trajectory {what}within the limits: the closest exceeds the "
+            f"{kind} limit of joint {j + 1} by {100 * (u - 1):.3g}%")
+    states, ev, scale = best[1]
+    f, _ = eq1_value(case, weights, ev.metrics)
+    return FreeStatesResult(states=states, evaluation=ev, cost=cost, objective=f,
+                            weights=weights, starts=report, repair_scale=scale,
+                            wall_time_s=time.perf_counter() - t0, requested_duration=total_time)
+
+
+def _default_starts(case: Case, pieces: int, objective, total_time=None):
+    """The C4 spline's timing near the limits (``stretched_per_segment`` of the reference
+    timing, else of uniform intervals), or scaled to ``total_time``."""
+    from jerklib.constrained import stretched_per_segment
+
+    lo, hi = (objective or case.objective).interval_bounds
+    n = case.n_intervals
+    h0 = case.reference_intervals if case.reference_intervals is not None \
+        else np.full(n, 0.5 * (lo + hi))
+    h = stretched_per_segment(case, h0) if total_time is None else h0 * total_time / h0.sum()
+    return [("C4 spline", from_spline(case, np.clip(h, lo, hi), pieces))]
+
+
+def _with_one_piece(case: Case, pieces: int, objective, cost: str, starts, total_time=None):
+    """``starts`` and, for m > 1, the one-piece family's optimum of the same problem split into
+    m pieces (a cheap, well-converged start: that family has a sixth of the variables)."""
+    if pieces == 1:
+        return starts
+    one = [(label, s.coarsened()) for label, s in starts]
+    try:
+        r = _run(case, 1, objective, cost, one, total_time, 200)
+    except InfeasibleError:
+        return starts
+    return [*starts, ("one-piece optimum", r.states.refined(pieces))]
+
+
+def _duration(case: Case, T, objective) -> float:
+    lo, hi = (objective or case.objective).interval_bounds
+    n = case.n_intervals
+    if isinstance(T, bool | np.bool_) or not isinstance(T, int | float | np.integer
+                                                        | np.floating) \
+            or not np.isfinite(T) or T <= 0:
+        raise InputError(f"duration must be a positive finite number of seconds, got {T!r}")
+    if not lo * n <= T <= hi * n:
+        raise InputError(f"duration {float(T):g} s is outside interval_bounds [{lo:g}, {hi:g}] s"
+                         f" x {n} intervals = [{lo * n:g}, {hi * n:g}] s; widen [objective] "
+                         "interval_bounds")
+    return float(T)
+
+
+def min_time(case: Case, pieces: int = DEFAULT_PIECES, starts=None,
+             objective: ObjectiveSettings | None = None) -> FreeStatesResult:
+    """The shortest total time of the family with every limit held.
+
+    ``starts``: a list of ``(label, FreeStates)`` with ``pieces`` pieces per interval
+    (``from_spline``, ``from_states``); default the C4 spline near its limits. For m > 1 the
+    one-piece family's minimum time (split) is one more start.
+
+    Raises
+    ------
+    InfeasibleError
+        No start ends within the limits.
+    """
+    pieces = _check_pieces(pieces)
+    _check_case(case, pieces)
+    starts = list(starts or _default_starts(case, pieces, objective))
+    return _run(case, pieces, objective, "time", starts, maxiter=MAXITER["time"])
+
+
+def min_jerk_at(case: Case, T: float, pieces: int = DEFAULT_PIECES, starts=None,
+                objective: ObjectiveSettings | None = None) -> FreeStatesResult:
+    """The least mean squared jerk (sum over joints of the integral of q'''², over T) of the
+    family at total time ``T`` (s), every limit held. Starts (default: the C4 spline at the
+    reference timing scaled to ``T``, and for m > 1 the one-piece optimum at ``T`` split) are
+    scaled to ``T``.
+
+    Raises
+    ------
+    InputError
+        ``T`` not a positive finite number, or outside ``interval_bounds`` x n.
+    InfeasibleError
+        No start ends within the limits (``T`` below the family's minimum time).
+    """
+    pieces = _check_pieces(pieces)
+    T = _duration(case, T, objective)
+    _check_case(case, pieces)
+    starts = list(starts or _default_starts(case, pieces, objective, T))
+    starts = _with_one_piece(case, pieces, objective, "jerk", starts, T)
+    return _run(case, pieces, objective, "jerk", starts, total_time=T, maxiter=MAXITER["jerk"])
+
+
+def optimum(case: Case, pieces: int = DEFAULT_PIECES, starts=None,
+            objective: ObjectiveSettings | None = None) -> FreeStatesResult:
+    """The minimum of Eq. (1)'s time and jerk terms in the family, every limit held (the
+    family's counterpart of ``jerklib.planning.plan_slsqp``). Default starts: the C4 spline
+    near its limits and at the reference timing, and for m > 1 the one-piece optimum split."""
+    pieces = _check_pieces(pieces)
+    _check_case(case, pieces)
+    if not starts:
+        weights = objective or case.objective
+        lo, hi = weights.interval_bounds
+        n = case.n_intervals
+        starts = _default_starts(case, pieces, objective)
+        h = case.reference_intervals if case.reference_intervals is not None \
+            else np.full(n, 0.5 * (lo + hi))
+        starts.append(("C4 spline, reference timing", from_spline(case, np.clip(h, lo, hi),
+                                                                  pieces)))
+    starts = _with_one_piece(case, pieces, objective, "eq1", list(starts))
+    return _run(case, pieces, objective, "eq1", starts, maxiter=MAXITER["eq1"])
+
+
+@dataclass(frozen=True, eq=False)
+class FreeStatesFront:
+    """The family's time-jerk Pareto front: least sum_j int q'''^2 dt / T at each T.
+
+    Attributes
+    ----------
+    total_time, mean_jerk_squared : ndarray, shape (P,)
+        s and deg²/s⁶, T increasing.
+    intervals : ndarray, shape (P, n)
+        Via-point intervals, s.
+    pieces : int
+    wall_time_s : float
+    """
+
+    total_time: np.ndarray
+    mean_jerk_squared: np.ndarray
+    intervals: np.ndarray
+    pieces: int
+    wall_time_s: float
+
+    def to_dict(self) -> dict:
+        return {"total_time": self.total_time.tolist(),
+                "mean_jerk_squared": self.mean_jerk_squared.tolist(),
+                "intervals": self.intervals.tolist(), "pieces_per_interval": self.pieces,
+                "wall_time_s": self.wall_time_s}
+
+
+def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: int = 8,
+                 objective: ObjectiveSettings | None = None, maxiter: int = 40
+                 ) -> FreeStatesFront:
+    """An epsilon-constraint sweep on T from ``fastest`` (a ``min_time`` result, the first
+    point) to ``t_max`` s: at each T the least mean squared jerk (sum over joints of the
+    integral of jerk squared, over T).
+
+    Each point is the better of two SLSQP runs of at most ``maxiter`` iterations: from the
+    previous point stretched to T, and from the one-piece family's own optimum at T
+    (continued along the sweep; cheap and well converged) split into m pieces. Points where
+    neither ends feasible are left out.
+    """
+    t0 = time.perf_counter()
+    pieces = fastest.states.pieces
+    grid = np.linspace(fastest.total_time, max(t_max, fastest.total_time), int(points))
+    T_out, J_out, h_out = [fastest.total_time], [fastest.mean_jerk_squared], \
+        [fastest.states.intervals]
+    prev, coarse = fastest.states, None
+    for Tk in grid[1:]:
+        starts = [("previous point", prev)]
+        if pieces > 1:
+            one = [("previous one-piece point", coarse)] if coarse is not None else \
+                _default_starts(case, 1, objective, float(Tk))
+            try:
+                coarse = _run(case, 1, objective, "jerk", one, total_time=float(Tk)).states
+                starts.append(("one-piece optimum", coarse.refined(pieces)))
+            except InfeasibleError:
+                coarse = None
+        try:
+            r = _run(case, pieces, objective, "jerk", starts, total_time=float(Tk),
+                     maxiter=maxiter)
+        except InfeasibleError:
+            continue
+        prev = r.states
+        T_out.append(r.total_time)
+        J_out.append(r.mean_jerk_squared)
+        h_out.append(r.states.intervals)
+    return FreeStatesFront(total_time=np.array(T_out), mean_jerk_squared=np.array(J_out),
+                           intervals=np.array(h_out), pieces=pieces,
+                           wall_time_s=time.perf_counter() - t0)
