@@ -64,9 +64,9 @@ from jerklib.spline import (
 __all__ = ["COSTS", "DEFAULT_PIECES", "FreeStates", "FreeStatesFront", "FreeStatesProblem",
            "FreeStatesResult", "MAX_PIECES", "evaluate_states", "from_spline", "from_states",
            "hermite_coefficients", "min_jerk_at", "min_time", "optimum", "pareto_front",
-           "solve"]
+           "solve", "variable_count"]
 
-DEFAULT_PIECES = 3
+DEFAULT_PIECES = 2
 """m by default (``docs/performance.md``: the m = 1..5 table on the paper's case)."""
 MAX_PIECES = 20
 MAX_VARIABLES = 5000
@@ -239,11 +239,19 @@ def evaluate_states(case: Case, states: FreeStates) -> Evaluation:
                       metrics=traj.metrics(), min_position=q_min, max_position=q_max)
 
 
+def variable_count(case: Case, pieces: int = DEFAULT_PIECES) -> int:
+    """Decision variables of the family on ``case`` with ``pieces`` per interval:
+    M + n (m - 1) N + 2 (M - 1) N with M = n m."""
+    n, N, m = case.n_intervals, case.n_joints, _check_pieces(pieces)
+    M = n * m
+    return M + n * (m - 1) * N + 2 * (M - 1) * N
+
+
 def _check_case(case: Case, pieces: int) -> None:
-    vars_ = case.n_intervals * pieces * (1 + 3 * case.n_joints)
+    vars_ = variable_count(case, pieces)
     if vars_ > MAX_VARIABLES:
         raise InputError(f"free_states with {pieces} pieces x {case.n_intervals} intervals x "
-                         f"{case.n_joints} joints has about {vars_} variables; the cap is "
+                         f"{case.n_joints} joints has {vars_} variables; the cap is "
                          f"{MAX_VARIABLES} (jerklib.free_states.MAX_VARIABLES): fewer pieces "
                          "or via points")
 
@@ -946,8 +954,8 @@ class FreeStatesFront:
 
 
 def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: int = 8,
-                 objective: ObjectiveSettings | None = None, maxiter: int = 40
-                 ) -> FreeStatesFront:
+                 objective: ObjectiveSettings | None = None, maxiter: int = 40,
+                 extra_times=()) -> FreeStatesFront:
     """An epsilon-constraint sweep on T from ``fastest`` (a ``min_time`` result, the first
     point) to ``t_max`` s: at each T the least mean squared jerk (sum over joints of the
     integral of jerk squared, over T).
@@ -955,11 +963,14 @@ def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: in
     Each point is the better of two SLSQP runs of at most ``maxiter`` iterations: from the
     previous point stretched to T, and from the one-piece family's own optimum at T
     (continued along the sweep; cheap and well converged) split into m pieces. Points where
-    neither ends feasible are left out.
+    neither ends feasible are left out. ``extra_times`` (s) join the grid where they lie
+    within it (e.g. another family's minimum time, to compare at the same T).
     """
     t0 = time.perf_counter()
     pieces = fastest.states.pieces
     grid = np.linspace(fastest.total_time, max(t_max, fastest.total_time), int(points))
+    extra = [float(t) for t in extra_times if grid[0] < t < grid[-1]]
+    grid = np.unique(np.concatenate([grid, extra]))
     T_out, J_out, h_out = [fastest.total_time], [fastest.mean_jerk_squared], \
         [fastest.states.intervals]
     prev, coarse = fastest.states, None

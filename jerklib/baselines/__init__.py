@@ -8,6 +8,11 @@
   scaled by the factor that gives the shortest duration (``ruckig_via_states_scaled``), and
   with every via-point state optimized for the shortest duration
   (``ruckig_optimized_states``).
+- ``free_states_min_time``: the minimum time of the second family, ``jerklib.free_states``
+  (free via-point states, m quintic pieces per interval), warm-started from the C4 spline's
+  minimum time and from Ruckig's optimized states; its Pareto front sits beside the C4
+  spline's (``free_states_pareto_front``); both only up to ``FREE_STATES_MAX_VARIABLES``
+  variables (absent beyond).
 - ``summary``: the one result type they all return.
 
 A baseline that fails does not stop the others or the plan: ``run_baselines`` records a
@@ -20,6 +25,8 @@ from collections.abc import Callable, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
 
+import numpy as np
+
 from jerklib.baselines.summary import (
     BaselineFailure,
     BaselineSummary,
@@ -30,11 +37,11 @@ from jerklib.case import Case
 from jerklib.planning import PlanResult
 
 __all__ = ["BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront",
-           "independent_baselines", "run_baselines"]
+           "free_states_summary", "independent_baselines", "run_baselines"]
 
 ORDER = ("reference_optimum", "min_time", "toppra", "toppra_unoptimized_path", "ruckig_stops",
          "ruckig_via_states", "ruckig_via_states_scaled", "ruckig_optimized_states",
-         "paper_table10")
+         "free_states_min_time", "paper_table10")
 """Keys of ``Baselines.entries`` (and of ``baselines.json``), in this order when present."""
 
 
@@ -49,10 +56,13 @@ class Baselines:
         plan's objective above the exact optimum in percent, or None with the reason in
         ``details["gap_note"]`` when the optimum's objective is 0 (``relative_gap``).
     pareto : ParetoFront, BaselineFailure or None
+    free_states_pareto : ParetoFront, BaselineFailure or None
+        The free_states family's front (``intervals`` are its via-point intervals).
     """
 
     entries: Mapping[str, BaselineSummary | BaselineFailure]
     pareto: ParetoFront | BaselineFailure | None = None
+    free_states_pareto: ParetoFront | BaselineFailure | None = None
 
     def get(self, key: str) -> BaselineSummary | None:
         """The summary under ``key``, or None when it is absent or failed."""
@@ -64,11 +74,18 @@ class Baselines:
         return self.pareto if isinstance(self.pareto, ParetoFront) else None
 
     @property
+    def free_front(self) -> ParetoFront | None:
+        return self.free_states_pareto if isinstance(self.free_states_pareto, ParetoFront) \
+            else None
+
+    @property
     def failures(self) -> dict[str, str]:
         """``{key: reason}`` of the baselines that failed."""
         out = {k: v.error for k, v in self.entries.items() if isinstance(v, BaselineFailure)}
         if isinstance(self.pareto, BaselineFailure):
             out["pareto_front"] = self.pareto.error
+        if isinstance(self.free_states_pareto, BaselineFailure):
+            out["free_states_pareto_front"] = self.free_states_pareto.error
         return out
 
     def to_dict(self) -> dict:
@@ -76,7 +93,46 @@ class Baselines:
         out = {k: v.to_dict() for k, v in self.entries.items()}
         if self.pareto is not None:
             out["pareto_front"] = self.pareto.to_dict()
+        if self.free_states_pareto is not None:
+            out["free_states_pareto_front"] = {**self.free_states_pareto.to_dict(),
+                                               **self._free_front_details}
         return out
+
+    @property
+    def _free_front_details(self) -> dict:
+        s = self.get("free_states_min_time")
+        if s is None or not isinstance(self.free_states_pareto, ParetoFront):
+            return {}
+        return {"pieces_per_interval": s.details["pieces_per_interval"],
+                "intervals_note": "time between via points (the family has m pieces each)"}
+
+
+FREE_STATES_MAX_VARIABLES = 400
+"""``free_states_min_time`` and its front are computed only for cases whose free_states problem
+has at most this many variables (the paper's case: 148; about 12 intervals of 6 joints):
+SLSQP's dense subproblem makes a larger one take tens of seconds to minutes."""
+FREE_STATES_METHOD = ("free_states (free via-point states, {m} quintic pieces per interval): "
+                      "minimum total time, SLSQP with exact gradients, every limit held")
+
+
+def free_states_summary(case: Case, r, method: str) -> BaselineSummary:
+    """A ``jerklib.free_states.FreeStatesResult`` as a ``BaselineSummary``: the exact figures,
+    ``intervals`` None (its timing is not a C4 spline's), the pieces and states in
+    ``details``, the motion sampled at 1 kHz."""
+    ev = r.evaluation
+    m = ev.metrics
+    details = {**{f"max_{kind}_utilization": float(np.max(ev.utilization[kind]))
+                  for kind in ("velocity", "acceleration", "jerk")},
+               "intervals_between_via_points": ev.intervals.tolist(),
+               "via_velocities": r.states.via_velocities.tolist(),
+               "via_accelerations": r.states.via_accelerations.tolist(),
+               **r.to_dict()}
+    return BaselineSummary(
+        method=method, total_time=float(m.total_time), max_velocity=m.max_velocity,
+        max_acceleration=m.max_acceleration, max_jerk=m.max_jerk,
+        mean_jerk_squared=ev.mean_jerk_squared, feasible=ev.feasible,
+        wall_time_s=r.wall_time_s, objective=r.objective, details=details,
+        motion=ev.trajectory.sample(1000.0))
 
 
 def _attempt(method: str, compute: Callable):
@@ -179,6 +235,28 @@ def run_baselines(case: Case, result: PlanResult,
 
     entries["ruckig_optimized_states"] = _attempt("Ruckig with optimized via-point states",
                                                   optimized_states)
+
+    from jerklib import free_states as fs
+
+    pieces = fs.DEFAULT_PIECES
+    free_result = {}
+
+    def free_fastest():
+        starts = []
+        mt, rk = entries["min_time"], entries["ruckig_optimized_states"]
+        if isinstance(mt, BaselineSummary):
+            starts.append(("C4 spline minimum time", fs.from_spline(case, mt.intervals, pieces)))
+        if isinstance(rk, BaselineSummary):
+            starts.append(("Ruckig optimized states", fs.from_states(
+                case, rk.details["segment_durations"], rk.details["via_velocities"],
+                rk.details["via_accelerations"], pieces, rk.motion)))
+        r = fs.min_time(case, pieces, starts or None, weights)
+        free_result["fastest"] = r
+        return free_states_summary(case, r, FREE_STATES_METHOD.format(m=pieces))
+
+    if fs.variable_count(case, pieces) <= FREE_STATES_MAX_VARIABLES:
+        entries["free_states_min_time"] = _attempt(FREE_STATES_METHOD.format(m=pieces),
+                                                   free_fastest)
     if paper.is_paper_case(case):
         def table10():
             h = paper.TABLE10_AFTER
@@ -186,7 +264,22 @@ def run_baselines(case: Case, result: PlanResult,
             return spline_summary(case, h, 0.0, METHODS["paper_table10"], objective=f,
                                   printed_total_time=paper.TABLE10_TOTAL_PRINTED)
         entries["paper_table10"] = _attempt(METHODS["paper_table10"], table10)
-    return Baselines(entries=entries, pareto=front)
+    fastest = entries["min_time"]
+    t_min = fastest.total_time if isinstance(fastest, BaselineSummary) else None
+    free_front = None
+    if "fastest" in free_result:
+        def free_states_front():
+            r = free_result["fastest"]
+            t_max = float(case.reference_intervals.sum()) \
+                if case.reference_intervals is not None else 30.0
+            t_max = max(t_max, 2 * r.total_time)
+            f = fs.pareto_front(case, r, t_max, objective=weights,
+                                extra_times=() if t_min is None else (t_min,))
+            return ParetoFront(total_time=f.total_time, mean_jerk_squared=f.mean_jerk_squared,
+                               intervals=f.intervals, wall_time_s=f.wall_time_s)
+
+        free_front = _attempt("free_states Pareto front", free_states_front)
+    return Baselines(entries=entries, pareto=front, free_states_pareto=free_front)
 
 
 def _background_worker() -> None:
