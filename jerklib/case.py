@@ -26,7 +26,9 @@ millimetres throughout::
     [objective]    # k_t, k_j, elastic, penalty = [a1, a2, a3], interval_bounds = [lo, hi] (s),
                    # position_penalty = a4 (used only with [limits] position),
                    # torque_penalty = a5 per N·m (used only with torque limits)
-    [optimizer]    # algorithm, population, iterations, seed, plus algorithm parameters
+    [optimizer]    # algorithm, population, iterations, seed, plus algorithm parameters;
+                   # family = "spline" (default, the paper's C4 spline) or "free_states"
+                   # (jerklib.free_states; solved by algorithm "slsqp", the default there)
 
 Loading validates everything and raises ``CaseError`` (a ``ValueError``) whose one-line message
 names the file, the key and the problem. Unknown keys are errors, with a suggestion for
@@ -59,8 +61,8 @@ from jerklib.spline import Interpolator
 from jerklib.urdf import UrdfRobot
 from jerklib.validation import finite_array
 
-__all__ = ["EXAMPLES", "Case", "Limits", "ObjectiveSettings", "OptimizerSettings", "example_case",
-           "load_case", "parse_case", "read_via_points_csv"]
+__all__ = ["EXAMPLES", "FAMILIES", "Case", "Limits", "ObjectiveSettings", "OptimizerSettings",
+           "example_case", "load_case", "parse_case", "read_via_points_csv"]
 
 EXAMPLES_DIR = Path(__file__).with_name("examples")
 EXAMPLES = {"paper": "the paper's case study: Tables 7-9 and the Section IV.B settings"}
@@ -85,6 +87,15 @@ GRADIENT_ALGORITHMS = ("slsqp",)
 """Algorithms that are not metaheuristics: ``slsqp`` is multi-start SLSQP with exact gradients
 on the constrained problem (``jerklib.planning.plan_slsqp``); population, iterations and
 algorithm parameters do not apply to it."""
+
+
+FAMILIES = ("spline", "free_states")
+"""Trajectory families a plan can use: ``spline``, the paper's C4 quintic B-spline (only the
+intervals are free; every algorithm), and ``free_states`` (``jerklib.free_states``: the
+via-point velocities and accelerations are free too; SLSQP with exact gradients only)."""
+FAMILY_ALGORITHM = ("family 'free_states' is solved by SLSQP with exact gradients (algorithm "
+                    "'slsqp'); the metaheuristics optimise the C4 spline's intervals only, got "
+                    "algorithm {algorithm!r}")
 
 
 def check_algorithm(name) -> str:
@@ -209,6 +220,7 @@ class OptimizerSettings:
     iterations: int = DEFAULT_ITERATIONS
     seed: int = 0
     params: dict = field(default_factory=dict)
+    family: str = "spline"  # FAMILIES; "free_states" needs algorithm "slsqp"
 
     def algorithm_params(self, algorithm: str | None = None) -> dict:
         """Parameters for ``algorithm`` (default: ours): Section IV.B defaults, then the user's."""
@@ -224,6 +236,11 @@ class OptimizerSettings:
         if not isinstance(self.algorithm, str):
             raise InputError(f"optimizer.algorithm must be a string, got {self.algorithm!r}")
         check_algorithm(self.algorithm)  # exact registry name, else the list of valid ones
+        if not isinstance(self.family, str) or self.family not in FAMILIES:
+            raise InputError(f"optimizer.family must be one of {', '.join(FAMILIES)}, got "
+                             f"{self.family!r}"[:200])
+        if self.family == "free_states" and self.algorithm not in GRADIENT_ALGORITHMS:
+            raise InputError(FAMILY_ALGORITHM.format(algorithm=self.algorithm))
         for name, low, cap in (("population", 2, "MAX_POPULATION"),
                                ("iterations", 1, "MAX_ITERATIONS"),
                                ("seed", 0, "MAX_SEED")):
@@ -425,7 +442,7 @@ _SCHEMA = {
     "objective": {"k_t", "k_j", "elastic", "penalty", "interval_bounds", "position_penalty",
                   "torque_penalty"},
 }
-_OPTIMIZER_KEYS = {"algorithm", "population", "iterations", "seed"}
+_OPTIMIZER_KEYS = {"algorithm", "population", "iterations", "seed", "family"}
 
 
 def _check_keys(table: dict, section: str, where: str) -> None:
@@ -818,9 +835,15 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
             f"{where}: [optimizer] algorithm {opt['algorithm']!r} is unknown; valid: "
             f"{', '.join([*ALGORITHMS, *GRADIENT_ALGORITHMS])}"
         )
+    family = _scalar(opt, "family", "optimizer", where, "spline", str)
+    if family not in FAMILIES:
+        raise CaseError(f"{where}: [optimizer] family {family!r} is unknown; valid: "
+                        f"{', '.join(FAMILIES)}"[:300])
     try:
         optimizer = OptimizerSettings(
-            algorithm=_scalar(opt, "algorithm", "optimizer", where, DEFAULT_ALGORITHM, str),
+            family=family,
+            algorithm=_scalar(opt, "algorithm", "optimizer", where,
+                              "slsqp" if family == "free_states" else DEFAULT_ALGORITHM, str),
             population=_scalar(opt, "population", "optimizer", where, DEFAULT_POPULATION, int),
             iterations=_scalar(opt, "iterations", "optimizer", where, DEFAULT_ITERATIONS, int),
             seed=_scalar(opt, "seed", "optimizer", where, 0, int),

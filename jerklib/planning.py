@@ -15,6 +15,10 @@ With torque limits a stretch by s divides the dynamic part of the torque by s² 
 velocity and acceleration) but not gravity's: ``make_feasible`` sizes s on the torque's grid
 samples from tau = g + (tau - g), and refuses at once when gravity alone exceeds a limit.
 
+With ``[optimizer] family = "free_states"`` (``plan_free_states``) the trajectory is the
+``jerklib.free_states`` family's optimum of Eq. (1)'s time and jerk terms, every limit held, by
+multi-start SLSQP with exact gradients; the metaheuristics optimise the C4 spline only.
+
 A uniform stretch does not move the position extrema (with zero boundary velocity and
 acceleration the stretched spline is the same curve, slower), so a timing that leaves
 ``[limits] position`` is not repaired by stretching: the result is infeasible and names the
@@ -29,6 +33,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from jerklib.case import (
+    DEFAULT_ALGORITHM,
     GRADIENT_ALGORITHMS,
     Case,
     ObjectiveSettings,
@@ -41,7 +46,8 @@ from jerklib.limits import POSITION, TORQUE, UNITS
 from jerklib.objective import TimeJerkObjective
 from jerklib.optimizers import OptimizeResult, minimize
 
-__all__ = ["PlanResult", "make_feasible", "percent", "plan", "plan_slsqp", "settings_with"]
+__all__ = ["PlanResult", "make_feasible", "percent", "plan", "plan_free_states", "plan_slsqp",
+           "settings_with"]
 
 SLSQP = "slsqp"
 MAX_STARTS = 1000  # plan_slsqp's starts: each is a full SLSQP solve
@@ -164,8 +170,14 @@ class PlanResult:
     wall_time_s: float
     requested_duration: float | None = None
     polish: dict | None = None
+    free_states: object | None = None  # jerklib.free_states.FreeStatesResult (that family)
 
     DURATION_ALGORITHM = "min-jerk-at-duration"
+
+    @property
+    def family(self) -> str:
+        """``spline`` (the C4 spline) or ``free_states`` (``jerklib.free_states``)."""
+        return "spline" if self.free_states is None else "free_states"
 
     @property
     def feasible(self) -> bool:
@@ -204,6 +216,13 @@ class PlanResult:
         )
 
     def to_dict(self) -> dict:
+        out = self._to_dict()
+        if self.free_states is not None:  # the pieces and knot states of that family
+            out["family"] = "free_states"
+            out["free_states"] = self.free_states.to_dict()
+        return out
+
+    def _to_dict(self) -> dict:
         out = self.evaluation.to_dict()
         out["feasible"] = self.feasible
         w = self.weights
@@ -265,13 +284,26 @@ def percent(x: float) -> str:
 
 
 def settings_with(case: Case, *, algorithm=None, seed=None, population=None, iterations=None,
-                  k_t=None, elastic=None, params=None) -> Case:
+                  k_t=None, elastic=None, params=None, family=None) -> Case:
     """A copy of ``case`` with overrides of its optimizer and weights applied.
 
     ``params`` (e.g. ``{"k": 0.5, "P_c": 0.3}``) update the algorithm parameters; ``k_t`` sets
-    K_T and K_J = 1 - K_T.
+    K_T and K_J = 1 - K_T. ``family="free_states"`` selects that family; its algorithm is
+    "slsqp" (an ``algorithm`` given with it must be), whatever the case's own was.
     """
+    from jerklib.case import FAMILIES, FAMILY_ALGORITHM
+
     opt, obj = case.optimizer, case.objective
+    if family is not None:
+        if family not in FAMILIES:
+            raise InputError(f"family must be one of {', '.join(FAMILIES)}, got {family!r}")
+        if family == "free_states":
+            if algorithm is not None and algorithm != SLSQP:
+                raise InputError(FAMILY_ALGORITHM.format(algorithm=algorithm))
+            algorithm = SLSQP
+        opt = replace(opt, family=family, algorithm=algorithm or (
+            opt.algorithm if opt.family == family else DEFAULT_ALGORITHM))
+        algorithm = None
     changes = {k: v for k, v in dict(algorithm=algorithm, seed=seed, population=population,
                                       iterations=iterations).items() if v is not None}
     if params:
@@ -373,6 +405,52 @@ def plan_slsqp(case: Case, objective: ObjectiveSettings | None = None,
     return _result(case, weights, res, {}, time.perf_counter() - t0, settings=settings)
 
 
+def plan_free_states(case: Case, objective: ObjectiveSettings | None = None,
+                     duration: float | None = None, pieces: int | None = None) -> PlanResult:
+    """The ``jerklib.free_states`` family's plan: the optimum of Eq. (1)'s time and jerk terms
+    (``free_states.optimum``), or with ``duration`` T (s) the least mean squared jerk of total
+    time T (``free_states.min_jerk_at``); every limit held, multi-start SLSQP with exact
+    gradients, ``pieces`` (default ``free_states.DEFAULT_PIECES``) quintics per interval.
+
+    Returns
+    -------
+    PlanResult
+        ``free_states`` the family's result; ``evaluation.trajectory`` its pieces,
+        ``evaluation.intervals`` the time between via points. With ``duration``, ``optimizer``
+        is None and ``requested_duration`` T; else ``optimizer.algorithm`` "slsqp" with
+        ``history`` the best Eq. (1) value after each start.
+
+    Raises
+    ------
+    InfeasibleError
+        No start ends within the limits (for ``duration``: T below the family's minimum
+        time).
+    """
+    from jerklib import free_states as fs
+
+    weights = objective or case.objective
+    m = fs.DEFAULT_PIECES if pieces is None else pieces
+    t0 = time.perf_counter()
+    r = fs.optimum(case, m, objective=weights) if duration is None \
+        else fs.min_jerk_at(case, duration, m, objective=weights)
+    wall = time.perf_counter() - t0
+    f, terms = fs.eq1_value(case, weights, r.evaluation.metrics)
+    settings = replace(case.optimizer, algorithm=SLSQP, family="free_states")
+    res = None
+    if duration is None:
+        ends = [s["cost"] for s in r.starts if s["cost"] is not None]
+        res = OptimizeResult(x=r.states.intervals, fun=f,
+                             history=np.minimum.accumulate(np.asarray(ends, dtype=float)),
+                             nfev=len(r.starts), algorithm=SLSQP, seed=case.optimizer.seed,
+                             nit=r.iterations,
+                             params={"starts": len(r.starts),
+                                     "converged": sum(bool(s["success"]) for s in r.starts)})
+    return PlanResult(case=case, weights=weights, settings=settings, params={}, optimizer=res,
+                      evaluation=r.evaluation, objective_value=f, terms=terms,
+                      repair_scale=r.repair_scale, within_bounds=True, wall_time_s=wall,
+                      requested_duration=r.requested_duration, free_states=r)
+
+
 def plan(case: Case, callback=None, polish: bool = False) -> PlanResult:
     """Optimise ``case``'s interval times with its ``[optimizer]`` settings.
 
@@ -382,6 +460,11 @@ def plan(case: Case, callback=None, polish: bool = False) -> PlanResult:
     metaheuristic's result and keeps the better of the two (``PlanResult.polish``).
     """
     settings = case.optimizer
+    if settings.family == "free_states":
+        if polish:
+            raise InputError("polish refines a metaheuristic's result; family 'free_states' is "
+                             "already solved by the local solver")
+        return plan_free_states(case)
     if settings.algorithm in GRADIENT_ALGORITHMS:
         if polish:
             raise InputError("polish refines a metaheuristic's result; algorithm 'slsqp' is "

@@ -188,7 +188,8 @@ def run_baselines(case: Case, result: PlanResult,
     entries: dict = {}
 
     def reference():
-        if result.algorithm == "slsqp" and result.settings.seed == 0 and result.feasible:
+        if result.algorithm == "slsqp" and result.settings.seed == 0 and result.feasible \
+                and result.free_states is None:
             # the plan is reference_optimum(case, weights) itself: same solver and starts
             ref = spline_summary(case, result.evaluation.intervals, result.wall_time_s,
                                  METHODS["reference_optimum"], objective=result.objective_value,
@@ -207,18 +208,23 @@ def run_baselines(case: Case, result: PlanResult,
     else:
         entries["min_time"], front = independent()
     plan_h = result.evaluation.intervals
-    entries["toppra"] = _attempt("TOPP-RA on the plan's path",
-                                 lambda: toppra_baseline(case, plan_h))
+    # a free_states plan's path is not a C4 spline's: TOPP-RA and Ruckig's via-point states then
+    # come from the C4 spline at the plan's intervals, and say so
+    on = "the plan's path" if result.free_states is None \
+        else "the C4 spline at the plan's intervals"
+    entries["toppra"] = _attempt(f"TOPP-RA on {on}", lambda: toppra_baseline(case, plan_h))
     if case.reference_intervals is not None:
         entries["toppra_unoptimized_path"] = _attempt(
             "TOPP-RA on the unoptimized path", lambda: toppra_baseline(case))
     entries["ruckig_stops"] = _attempt("Ruckig, stopping at every via point",
                                      lambda: ruckig_baseline(case))
     h = result.evaluation.intervals
+    states = "the plan's via-point states" if result.free_states is None \
+        else "the C4 spline's via-point states at the plan's intervals"
     entries["ruckig_via_states"] = _attempt(
-        "Ruckig with the plan's via-point states", lambda: ruckig_via_states(case, h))
+        f"Ruckig with {states}", lambda: ruckig_via_states(case, h))
     entries["ruckig_via_states_scaled"] = _attempt(
-        "Ruckig with the plan's via-point states, scaled", lambda: ruckig_scaled_states(case, h))
+        f"Ruckig with {states}, scaled", lambda: ruckig_scaled_states(case, h))
 
     def optimized_states():
         starts = [via_point_states(case, h)]

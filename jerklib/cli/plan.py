@@ -1,6 +1,6 @@
 """``jerklib plan CASE.toml | --example paper [--algorithm iwoa-pso|slsqp] [--polish] [--seed 0]
 [--pop 30] [--iters 100] [--kt 0.7] [--elastic 0.3] [--rate 100] [--no-baselines]
-[--duration T] --out DIR``.
+[--duration T] [--family spline|free_states] --out DIR``.
 
 ``--algorithm slsqp`` solves the constrained problem (Eq. (1)'s time and jerk terms, every limit
 as a constraint) by multi-start SLSQP with exact gradients (``jerklib.planning.plan_slsqp``);
@@ -13,6 +13,12 @@ within the interval bounds. With ``--duration T`` no metaheuristic runs: the tim
 minimum-jerk one of total time T (``jerklib.baselines.spline_family.plan_duration``, the
 Pareto front's point at T), result.json says ``"algorithm": "min-jerk-at-duration"`` and
 ``requested_duration``; exit 3 naming the binding limit when T is below the minimum time.
+``--family free_states`` (or ``[optimizer] family``) plans in the ``jerklib.free_states``
+family (free via-point velocities and accelerations, quintic pieces) by SLSQP with exact
+gradients (``jerklib.planning.plan_free_states``); result.json then has ``"family":
+"free_states"`` and the pieces and knot states under ``free_states``, and trajectory.csv is
+sampled from the pieces. The metaheuristics, ``--polish``, ``--pop`` and ``--iters`` optimise
+the C4 spline only and are refused with it.
 On a terminal, a run longer than two seconds shows one status line on stderr (nothing
 otherwise). A baseline that fails is recorded in baselines.json with its error
 (and named on stderr); the plan's own files are written all the same.
@@ -72,11 +78,25 @@ def add_arguments(p) -> None:
     p.add_argument("--duration", type=types.positive_float, metavar="T",
                    help="total time T, s: return the minimum-jerk timing of that duration "
                         "(SLSQP, every limit held) instead of running the optimizer")
+    p.add_argument("--family", choices=("spline", "free_states"),
+                   help="trajectory family (default: the case's, spline = the paper's C4 "
+                        "spline): free_states frees the via-point velocities and accelerations "
+                        "(jerklib.free_states; solved by SLSQP with exact gradients)")
     p.add_argument("--out", required=True, help="output folder")
 
 
 def run(args) -> int:
     case = types.case_from_args(args)
+    family = args.family or case.optimizer.family
+    if family == "free_states":
+        given = [f for f, v in (("--pop", args.pop), ("--iters", args.iters),
+                                ("--polish", args.polish or None)) if v is not None]
+        if args.algorithm not in (None, "slsqp"):
+            given.insert(0, f"--algorithm {args.algorithm}")
+        if given:
+            raise InputError(f"--family free_states is solved by SLSQP with exact gradients; "
+                             f"{given[0]} applies to the metaheuristics, which optimise the C4 "
+                             "spline's intervals only: drop it")
     if args.duration is not None:
         given = [f for f, v in (("--algorithm", args.algorithm), ("--seed", args.seed),
                                 ("--pop", args.pop), ("--iters", args.iters),
@@ -85,7 +105,8 @@ def run(args) -> int:
             raise InputError(f"--duration runs no optimizer, so {given[0]} has no effect; "
                              "drop one of them")
     case = settings_with(case, algorithm=args.algorithm, seed=args.seed, population=args.pop,
-                         iterations=args.iters, k_t=args.kt, elastic=args.elastic)
+                         iterations=args.iters, k_t=args.kt, elastic=args.elastic,
+                         family=args.family)
     if case.optimizer.algorithm in GRADIENT_ALGORITHMS:
         given = [f for f, v in (("--pop", args.pop), ("--iters", args.iters),
                                 ("--polish", args.polish or None)) if v is not None]
@@ -100,7 +121,12 @@ def run(args) -> int:
             from jerklib.baselines import independent_in_background
 
             independent = background.enter_context(independent_in_background(case))
-        if args.duration is not None:
+        if family == "free_states":
+            from jerklib.planning import plan_free_states
+
+            status.update("free_states: multi-start SLSQP, exact gradients")
+            result = plan_free_states(case, duration=args.duration)
+        elif args.duration is not None:
             from jerklib.baselines.spline_family import plan_duration
 
             status.update(f"minimum-jerk timing of T = {args.duration:g} s")
