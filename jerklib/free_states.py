@@ -807,8 +807,10 @@ def _run(case: Case, pieces: int, objective, cost: str, starts, total_time=None,
             value = float(problem_value)
             if best is None or value < best[0]:
                 best = (value, fixed)
-        if closest is None or r.max_utilization < closest[0]:
-            closest = (r.max_utilization, r.states)
+        u0 = float(problem.utilization(problem.pack(s)).max())
+        for u, point in ((r.max_utilization, r.states), (u0, s)):
+            if closest is None or u < closest[0]:
+                closest = (u, point)
         report.append({"label": label, "cost": value, "iterations": r.nit,
                        "success": r.success})
     if best is None:
