@@ -34,6 +34,7 @@ from jerklib.baselines.summary import (
     relative_gap,
 )
 from jerklib.case import Case
+from jerklib.errors import InfeasibleError
 from jerklib.planning import PlanResult
 
 __all__ = ["BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront",
@@ -248,15 +249,26 @@ def run_baselines(case: Case, result: PlanResult,
     free_result = {}
 
     def free_fastest():
+        # from Ruckig's optimized states (the closer start on the paper's case); from the C4
+        # spline's minimum time when that start is missing or ends infeasible (half the cost
+        # of running both: docs/performance.md)
         starts = []
         mt, rk = entries["min_time"], entries["ruckig_optimized_states"]
-        if isinstance(mt, BaselineSummary):
-            starts.append(("C4 spline minimum time", fs.from_spline(case, mt.intervals, pieces)))
         if isinstance(rk, BaselineSummary):
             starts.append(("Ruckig optimized states", fs.from_states(
                 case, rk.details["segment_durations"], rk.details["via_velocities"],
                 rk.details["via_accelerations"], pieces, rk.motion)))
-        r = fs.min_time(case, pieces, starts or None, weights)
+        if isinstance(mt, BaselineSummary):
+            starts.append(("C4 spline minimum time", fs.from_spline(case, mt.intervals, pieces)))
+        r, error = None, None
+        for start in starts or [None]:
+            try:
+                r = fs.min_time(case, pieces, None if start is None else [start], weights)
+                break
+            except InfeasibleError as exc:
+                error = exc
+        if r is None:
+            raise error
         free_result["fastest"] = r
         return free_states_summary(case, r, FREE_STATES_METHOD.format(m=pieces))
 

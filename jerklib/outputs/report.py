@@ -344,6 +344,10 @@ def _summary(case: Case, result: PlanResult, before, baselines) -> tuple[Block, 
     rows = [
         ("case", case.name or "(unnamed)"),
         ("algorithm", f"{r.algorithm} (parameters: {params})"),
+        *([("trajectory family", "free_states: "
+             f"{r.free_states.states.pieces} quintic pieces per interval, the via-point "
+             "velocities and accelerations free (jerklib.free_states), C2")]
+          if r.free_states is not None else []),
         *([("seed", str(r.settings.seed)),
            ("starts × iterations", f"{r.optimizer.params['starts']} starts, "
                                    f"{int(r.optimizer.nit)} SLSQP iterations in all "
@@ -396,13 +400,15 @@ def _summary(case: Case, result: PlanResult, before, baselines) -> tuple[Block, 
     if before is not None:
         rows.append(("unoptimized timing", (f"T = {_f(before.metrics.total_time, 3)} s, "
                                             "feasible ", before.feasible)))
-    return (
-        Paragraph("The interval times between the via points are optimised for Eq. (1), the "
-                  "weighted sum of total time and mean squared jerk with penalties on exceeded "
-                  "limits, and the resulting quintic B-spline is checked exactly against every "
-                  "velocity, acceleration and jerk limit."),
-        KeyValues(tuple(rows)),
-    )
+    intro = ("The interval times between the via points are optimised for Eq. (1), the "
+             "weighted sum of total time and mean squared jerk with penalties on exceeded "
+             "limits, and the resulting quintic B-spline is checked exactly against every "
+             "velocity, acceleration and jerk limit.")
+    if r.free_states is not None:
+        intro = ("The free_states family (quintic pieces through the via points, their "
+                 "velocities and accelerations free) is optimised by SLSQP with every limit as a "
+                 "constraint, and the result is checked exactly against every limit.")
+    return (Paragraph(intro), KeyValues(tuple(rows)))
 
 
 def _inputs(case: Case, pp) -> tuple[Block, ...]:
@@ -687,6 +693,9 @@ BASELINE_LABELS = {
     "ruckig_optimized_states": ("Ruckig, optimized via-point states",
                                 "every via-point velocity and acceleration searched for the "
                                 "shortest time"),
+    "free_states_min_time": ("minimum time, free_states family",
+                             "SLSQP: min T with the via-point velocities and accelerations "
+                             "free, every limit held"),
     "paper_table10": (_printed("paper Table 10 intervals"),
                       "the printed intervals, evaluated by jerklib"),
 }
@@ -786,7 +795,49 @@ def _baselines(case: Case, result: PlanResult, before, baselines) -> tuple[Block
 
 PARETO_LABELS = {"reference_optimum": "exact optimum of Eq. (1)", "min_time": "minimum time",
                  "paper_table10": "paper Table 10 intervals (evaluated)", "ruckig_stops": "Ruckig",
-                 "toppra": "TOPP-RA (finite-difference jerk; unbounded in truth)"}
+                 "toppra": "TOPP-RA (finite-difference jerk; unbounded in truth)",
+                 "toppra_unoptimized_path": "TOPP-RA, unoptimized path (finite-difference jerk)",
+                 "ruckig_via_states": "Ruckig, plan's via-point states",
+                 "ruckig_via_states_scaled": "Ruckig, scaled via-point states",
+                 "ruckig_optimized_states": "Ruckig, optimized via-point states",
+                 "free_states_min_time": "free_states minimum time"}
+ACTIVE_RTOL = 1e-3
+"""A limit is active when its utilization is within this of 1 (``_comparison``)."""
+
+
+def _active(util: dict) -> str:
+    """The limits at their bound (within ``ACTIVE_RTOL``) or beyond, from ``{kind: max
+    utilization}``."""
+    out = []
+    for kind in KINDS:
+        u = util.get(kind)
+        if u is None:
+            continue
+        if u > 1 + ACTIVE_RTOL:
+            out.append(f"{kind} exceeded (×{_g(u, 3)})")
+        elif u >= 1 - ACTIVE_RTOL:
+            out.append(kind)
+    return ", ".join(out) or "none"
+
+
+def _comparison(result: PlanResult, baselines) -> Table:
+    """T, max jerk utilization, Σ∫q'''²/T and the active limits of the plan and every
+    baseline that has them."""
+    rows = []
+    util = {k: float(np.max(v)) for k, v in result.evaluation.utilization.items()}
+    rows.append((f"ours ({result.algorithm}, {result.family})",
+                 _f(result.evaluation.metrics.total_time, 3), _f(util["jerk"], 3),
+                 _short(result.evaluation.mean_jerk_squared), _active(util)))
+    for key, label in PARETO_LABELS.items():
+        s = baselines.get(key)
+        if s is None:
+            continue
+        u = {k: s.details.get(f"max_{k}_utilization") for k in KINDS}
+        ju = u["jerk"]
+        rows.append((label, _f(s.total_time, 3), "—" if ju is None else _g(ju, 4),
+                     _short(s.mean_jerk_squared), _active(u)))
+    return Table(("method", "T (s)", "max jerk utilization", "Σ∫q'''²dt / T (deg²/s⁶)",
+                  "active limits"), tuple(rows))
 
 
 def _pareto(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple[Block, ...]:
@@ -814,6 +865,14 @@ def _pareto(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
             f"minimum time {_f(np.min(front.total_time), 2)} s to "
             f"{_f(np.max(front.total_time), 2)} s). Eq. (1) picks one point of it by its "
             f"weights; timings above the front waste jerk for their time.")
+    free = baselines.free_front
+    if free is not None:
+        text += (f" The second front is the free_states family's (via-point velocities and "
+                 f"accelerations free, {len(free.total_time)} points from its minimum time "
+                 f"{_f(np.min(free.total_time), 2)} s): it reaches times near Ruckig's with "
+                 "every limit held and a continuous acceleration, and it meets the C4 "
+                 "spline's front at long durations, where no limit is active and the C4 "
+                 "spline is the least-jerk interpolant of the via points.")
     tp = baselines.get("toppra")
     if tp is not None:
         step = tp.details.get("jerk_fd_step")
@@ -830,7 +889,22 @@ def _pareto(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
                  f"intervals, {_f(v['percent_less_jerk'], 0)} % less. {pp.optimality.note}")
     text += (" Our plan (a star) and the exact optimum (a ring) nearly coincide when the "
              "optimizer converged; the ring is drawn around the star so both stay visible.")
-    return (Paragraph(text), fig(pareto_figure(front, pts, labels=labels)))
+    figure = pareto_figure(front, pts, labels=labels)
+    if free is not None:
+        import plotly.graph_objects as go
+
+        st = METHODS["free_states_front"]
+        figure.add_trace(go.Scatter(
+            x=free.total_time, y=free.mean_jerk_squared, mode="lines+markers", name=st.label,
+            line=dict(color=st.color, dash="dot"), marker=dict(size=st.size, color=st.color,
+                                                                symbol=st.symbol),
+            hovertemplate="T = %{x:.3f} s<br>Σ∫q'''²/T = %{y:.4g}<extra>free_states</extra>"))
+    return (Paragraph(text), fig(figure),
+            Heading("Time, jerk and active limits of every method"),
+            _comparison(result, baselines),
+            Paragraph(f"A limit is active when its utilization (maximum over joints of max / "
+                      f"limit) is within {100 * ACTIVE_RTOL:g} % of 1. TOPP-RA has no jerk "
+                      "limit; its jerk utilization is from finite differences.", note=True))
 
 
 def _convergence(result: PlanResult, baselines, fig) -> tuple[Block, ...]:
@@ -839,6 +913,13 @@ def _convergence(result: PlanResult, baselines, fig) -> tuple[Block, ...]:
     if result.optimizer is None:
         return (Paragraph("No metaheuristic ran: the timing is the minimum-jerk one of the "
                           "requested duration (SLSQP), so there is no convergence curve."),)
+    if result.free_states is not None:
+        ends = ", ".join("infeasible" if s["cost"] is None else _f(s["cost"], 4)
+                         for s in result.free_states.starts)
+        return (Paragraph(f"The free_states family is solved by multi-start SLSQP "
+                          f"({len(result.free_states.starts)} starts, "
+                          f"{result.free_states.iterations} iterations in all); Eq. (1) at "
+                          f"each start's end: {ends}."),)
     h = np.asarray(result.optimizer.history, dtype=float)
     ref = baselines.get("reference_optimum") if baselines is not None else None
     f_ref = ref.objective if ref is not None else None

@@ -3,9 +3,11 @@ the Rerun recording.
 
 ``METHODS`` maps a method's key to its ``Style``. The keys are those of the baselines
 (``jerklib.baselines``: ``reference_optimum``, ``min_time``, ``toppra``, ``ruckig_stops``,
-``paper_table10``) plus ``unoptimized`` (the case's reference timing), ``optimized`` (our plan)
-and ``front`` (the Pareto front). ``style(key)`` looks one up. Colours are CSS hex strings
-(``Style.rgb`` gives the 0-255 triple Rerun takes); symbols are plotly marker names.
+``paper_table10``, the other TOPP-RA and Ruckig variants, ``free_states_min_time``) plus
+``free_states_front`` (that family's Pareto front), ``unoptimized`` (the case's reference
+timing), ``optimized`` (our plan) and ``front`` (the Pareto front). ``style(key)`` looks one
+up. Colours are CSS hex strings (``Style.rgb`` gives the 0-255 triple Rerun takes); symbols
+are plotly marker names.
 
 Where two methods can land on the same point (our plan and the exact optimum of Eq. (1) differ
 by well under 1 % in T), one is a large open ring and the other a filled star drawn inside it,
@@ -65,6 +67,17 @@ METHODS: dict[str, Style] = {
     "toppra": Style("TOPP-RA (v, a limits only)", "#2ca02c", "diamond", 13),
     "ruckig_stops": Style("Ruckig (stops at via points)", "#9467bd", "x", 13),
     "front": Style("Pareto front (all limits held)", "#7f7f7f", "circle", 5),
+    "toppra_unoptimized_path": Style("TOPP-RA, unoptimized path (v, a limits only)", "#98df8a",
+                                     "diamond-open", 13),
+    "ruckig_via_states": Style("Ruckig, plan's via-point states", "#c5b0d5", "x-open", 13),
+    "ruckig_via_states_scaled": Style("Ruckig, scaled via-point states", "#9467bd",
+                                      "triangle-down", 13),
+    "ruckig_optimized_states": Style("Ruckig, optimized via-point states", "#5b2a86", "cross",
+                                     13),
+    "free_states_min_time": Style("free_states minimum time, all limits", "#17becf",
+                                  "triangle-right", 13),
+    "free_states_front": Style("free_states Pareto front (all limits held)", "#17becf",
+                               "square", 5),
 }
 """Method key -> style; see the module docstring."""
 
