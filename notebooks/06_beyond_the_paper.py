@@ -17,7 +17,7 @@ def _():
     from jerklib.evaluation import evaluate
     from jerklib.experiments import tables
     from jerklib.experiments.compare import compare
-    from jerklib.outputs import plots
+    from jerklib.outputs import plots, report
     from jerklib.paper import checks
     from jerklib.planning import plan
 
@@ -33,6 +33,7 @@ def _():
         plan,
         plots,
         reference_optimum,
+        report,
         run_baselines,
         tables,
     )
@@ -102,7 +103,7 @@ def _(case, checks, front, optimum, ours):
 
 @app.cell(hide_code=True)
 def _(mo):
-    ext_button = mo.ui.run_button(label="Add TOPP-RA and Ruckig (≈ 3 s)")
+    ext_button = mo.ui.run_button(label="Add TOPP-RA, Ruckig and the free_states family (≈ 8 s)")
     ext_button
     return (ext_button,)
 
@@ -118,7 +119,7 @@ def _(case, ext_button, mo, ours, run_baselines):
 
 
 @app.cell
-def _(before, external, front, mo, optimum, ours, paper_checks, plots):
+def _(before, external, front, mo, optimum, ours, paper_checks, report):
     # keyed by method: each point has the marker and colour it has in the report and notebook 05
     _t10 = paper_checks["table10_optimality"].values
     _points = {
@@ -128,19 +129,26 @@ def _(before, external, front, mo, optimum, ours, paper_checks, plots):
         "unoptimized": (before.metrics.total_time, before.mean_jerk_squared),
     }
     if external is not None:
-        for _key in ("toppra", "ruckig_stops"):
+        for _key in report.PARETO_LABELS:  # both TOPP-RA paths, four Ruckig variants, free_states
             _b = external.get(_key)
             if _b is not None:
                 _points[_key] = (_b.total_time, _b.mean_jerk_squared)
     mo.vstack([
-        plots.pareto_figure(front, _points, title="Time against jerk (all Table 9 limits held on the front)",
-                            labels={"optimized": "ours: IWOA-PSO (30 × 100)"}),
+        report.fronts_figure(front, external.free_front if external is not None else None,
+                             _points, title="Time against jerk (all Table 9 limits held on the fronts)",
+                             labels={"optimized": "ours: IWOA-PSO (30 × 100)"}),
+        mo.ui.table([dict(zip(report.COMPARISON_COLUMNS, _r, strict=True))
+                     for _r in report.comparison_rows(ours, external)], selection=None)
+        if external is not None else mo.md(""),
         mo.md(f"Front computed in {front.wall_time_s:.1f} s: minimum feasible time "
               f"{front.total_time[0]:.2f} s. "
               + ("TOPP-RA's jerk is a finite-difference estimate of a piecewise-constant "
                  "acceleration, so it is huge: it is the time lower bound for the path, not a "
-                 "smooth motion." if external is not None else
-                 "*Press the button above to add TOPP-RA and Ruckig.*")),
+                 "smooth motion. The dotted front is the free_states family's (via-point "
+                 "velocities and accelerations free, `jerklib.free_states`): it starts near "
+                 "Ruckig's time and meets the C4 spline's front at long durations."
+                 if external is not None else
+                 "*Press the button above to add TOPP-RA, Ruckig and the free_states family.*")),
     ])
     return
 

@@ -46,7 +46,8 @@ from jerklib.planning import PlanResult
 from jerklib.urdf import UrdfRobot
 
 __all__ = ["SECTIONS", "Figure", "Heading", "Items", "KeyValues", "Paragraph", "ReportModel",
-           "Section", "Styled", "Table", "build_report", "render", "report_model"]
+           "Section", "Styled", "Table", "build_report", "comparison_rows", "fronts_figure",
+           "render", "report_model"]
 
 SECTIONS = {
     "summary": "Summary",
@@ -820,29 +821,50 @@ def _active(util: dict) -> str:
     return ", ".join(out) or "none"
 
 
-def _comparison(result: PlanResult, baselines) -> Table:
-    """T, max jerk utilization, Σ∫q'''²/T and the active limits of the plan and every
-    baseline that has them."""
+COMPARISON_COLUMNS = ("method", "T (s)", "max jerk utilization", "Σ∫q'''²dt / T (deg²/s⁶)",
+                      "active limits")
+
+
+def comparison_rows(result: PlanResult, baselines) -> list[tuple[str, ...]]:
+    """T, max jerk utilization, mean squared jerk and the active limits
+    (``COMPARISON_COLUMNS``) of the plan and of every baseline of ``PARETO_LABELS`` that
+    ``baselines`` holds, formatted."""
     rows = []
     util = {k: float(np.max(v)) for k, v in result.evaluation.utilization.items()}
     rows.append((f"ours ({result.algorithm}, {result.family})",
                  _f(result.evaluation.metrics.total_time, 3), _f(util["jerk"], 3),
                  _short(result.evaluation.mean_jerk_squared), _active(util)))
     for key, label in PARETO_LABELS.items():
-        s = baselines.get(key)
+        s = baselines.get(key) if baselines is not None else None
         if s is None:
             continue
         u = {k: s.details.get(f"max_{k}_utilization") for k in KINDS}
         ju = u["jerk"]
         rows.append((label, _f(s.total_time, 3), "—" if ju is None else _g(ju, 4),
                      _short(s.mean_jerk_squared), _active(u)))
-    return Table(("method", "T (s)", "max jerk utilization", "Σ∫q'''²dt / T (deg²/s⁶)",
-                  "active limits"), tuple(rows))
+    return rows
+
+
+def fronts_figure(front, free_front, points: dict, labels: dict | None = None, title=None):
+    """``plots.pareto_figure`` of the C4 spline's ``front`` with ``points``, and the
+    free_states family's ``free_front`` (a ``ParetoFront`` or None) as a second, dotted
+    curve in its ``style.METHODS["free_states_front"]`` colour."""
+    from jerklib.outputs.plots import pareto_figure
+
+    figure = pareto_figure(front, points, labels=labels, title=title)
+    if free_front is not None:
+        import plotly.graph_objects as go
+
+        st = METHODS["free_states_front"]
+        figure.add_trace(go.Scatter(
+            x=free_front.total_time, y=free_front.mean_jerk_squared, mode="lines+markers",
+            name=st.label, line=dict(color=st.color, dash="dot"),
+            marker=dict(size=st.size, color=st.color, symbol=st.symbol),
+            hovertemplate="T = %{x:.3f} s<br>Σ∫q'''²/T = %{y:.4g}<extra>free_states</extra>"))
+    return figure
 
 
 def _pareto(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple[Block, ...]:
-    from jerklib.outputs.plots import pareto_figure
-
     if baselines is None:
         return (Paragraph("Not computed (--no-baselines)."),)
     if isinstance(baselines.pareto, BaselineFailure):
@@ -889,19 +911,10 @@ def _pareto(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
                  f"intervals, {_f(v['percent_less_jerk'], 0)} % less. {pp.optimality.note}")
     text += (" Our plan (a star) and the exact optimum (a ring) nearly coincide when the "
              "optimizer converged; the ring is drawn around the star so both stay visible.")
-    figure = pareto_figure(front, pts, labels=labels)
-    if free is not None:
-        import plotly.graph_objects as go
-
-        st = METHODS["free_states_front"]
-        figure.add_trace(go.Scatter(
-            x=free.total_time, y=free.mean_jerk_squared, mode="lines+markers", name=st.label,
-            line=dict(color=st.color, dash="dot"), marker=dict(size=st.size, color=st.color,
-                                                                symbol=st.symbol),
-            hovertemplate="T = %{x:.3f} s<br>Σ∫q'''²/T = %{y:.4g}<extra>free_states</extra>"))
+    figure = fronts_figure(front, free, pts, labels=labels)
     return (Paragraph(text), fig(figure),
             Heading("Time, jerk and active limits of every method"),
-            _comparison(result, baselines),
+            Table(COMPARISON_COLUMNS, tuple(comparison_rows(result, baselines))),
             Paragraph(f"A limit is active when its utilization (maximum over joints of max / "
                       f"limit) is within {100 * ACTIVE_RTOL:g} % of 1. TOPP-RA has no jerk "
                       "limit; its jerk utilization is from finite differences.", note=True))
