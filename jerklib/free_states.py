@@ -84,6 +84,10 @@ SCREEN = 0.5
 """Utilization from which a row joins SLSQP's working set (``solve``)."""
 WORKING_SET_ROUNDS = 6
 PROJECT_MAXITER = 50
+COST_SCALE = {"time": 0.1, "jerk": 1.0, "eq1": 1.0}
+"""The cost SLSQP sees is this at its start, by cost. For the minimum time a smaller value
+shortens SLSQP's first steps from a vertex where many limits are active, which kept it from
+diverging with 3 and 4 pieces per interval on the paper's case (``docs/performance.md``)."""
 _E = np.array([0, 1, 2, 1, 2])  # power of tau in w = (dP, v0 tau, a0 tau^2, v1 tau, a1 tau^2)
 
 
@@ -631,7 +635,7 @@ def solve(problem: FreeStatesProblem, start: FreeStates, maxiter: int = 60) -> L
     """
     lo, hi = np.array(problem.bounds).T
     z = np.clip(problem.pack(start), lo, hi)
-    scale = 1.0 / max(abs(problem.value(z)), 1e-300)
+    scale = COST_SCALE[problem.cost] / max(abs(problem.value(z)), 1e-300)
     rows = problem.utilization(z) >= SCREEN
     T = problem.total_time
     eq = []
