@@ -220,3 +220,37 @@ def test_too_many_variables(case):
     big = Case("big", P, {}, case.limits)
     with pytest.raises(InputError, match="MAX_VARIABLES"):
         fs.min_time(big, 2)
+
+
+def test_plan_with_the_family(case):
+    """``plan`` on a case with family free_states: the family's Eq. (1) optimum, which on the
+    paper's case is the C4 spline's (no limit is active there), with the pieces in to_dict."""
+    from jerklib.planning import plan, plan_slsqp, settings_with
+
+    free = settings_with(case, family="free_states")
+    assert free.optimizer.algorithm == "slsqp" and free.optimizer.family == "free_states"
+    r = plan(free)
+    assert r.family == "free_states" and r.feasible
+    ref = plan_slsqp(case)
+    assert r.objective_value == pytest.approx(ref.objective_value, rel=1e-6)
+    d = r.to_dict()
+    assert d["family"] == "free_states" and d["free_states"]["pieces_per_interval"] == 2
+    assert len(d["free_states"]["piece_durations"]) == 2 * case.n_intervals
+    t = np.linspace(0, r.evaluation.trajectory.duration, 7)
+    assert r.evaluation.trajectory(t).shape == (7, case.n_joints)
+    back = settings_with(free, family="spline")
+    assert back.optimizer.family == "spline" and back.optimizer.algorithm == "iwoa-pso"
+
+
+def test_family_refuses_metaheuristics(case):
+    from jerklib.case import OptimizerSettings
+    from jerklib.planning import settings_with
+
+    with pytest.raises(InputError, match="metaheuristics"):
+        settings_with(case, family="free_states", algorithm="pso")
+    with pytest.raises(InputError, match="metaheuristics"):
+        OptimizerSettings(family="free_states")
+    with pytest.raises(InputError, match="family"):
+        OptimizerSettings(family="bspline")
+    with pytest.raises(InputError, match="family"):
+        settings_with(case, family="nope")
