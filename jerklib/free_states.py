@@ -252,6 +252,10 @@ def variable_count(case: Case, pieces: int = DEFAULT_PIECES) -> int:
 
 
 def _check_case(case: Case, pieces: int) -> None:
+    if getattr(case.limits, "torque", None) is not None:
+        raise InputError("free_states does not check [limits] torque (the torque needs the "
+                         "robot's dynamics along the pieces): plan such a case with the C4 "
+                         "spline (--family spline)")
     vars_ = variable_count(case, pieces)
     if vars_ > MAX_VARIABLES:
         raise InputError(f"free_states with {pieces} pieces x {case.n_intervals} intervals x "

@@ -12,7 +12,7 @@
   (free via-point states, m quintic pieces per interval), warm-started from the C4 spline's
   minimum time and from Ruckig's optimized states; its Pareto front sits beside the C4
   spline's (``free_states_pareto_front``); both only up to ``FREE_STATES_MAX_VARIABLES``
-  variables (absent beyond).
+  variables and without torque limits (absent otherwise).
 - ``summary``: the one result type they all return.
 
 A baseline that fails does not stop the others or the plan: ``run_baselines`` records a
@@ -272,7 +272,8 @@ def run_baselines(case: Case, result: PlanResult,
         free_result["fastest"] = r
         return free_states_summary(case, r, FREE_STATES_METHOD.format(m=pieces))
 
-    if fs.variable_count(case, pieces) <= FREE_STATES_MAX_VARIABLES:
+    if fs.variable_count(case, pieces) <= FREE_STATES_MAX_VARIABLES \
+            and getattr(case.limits, "torque", None) is None:
         entries["free_states_min_time"] = _attempt(FREE_STATES_METHOD.format(m=pieces),
                                                    free_fastest)
     if paper.is_paper_case(case):

@@ -1,7 +1,11 @@
 """Hostile input for the free_states family: ``--family`` and ``[optimizer] family``."""
 
+from pathlib import Path
+
 import pytest
 from harness import DELETE, Hostile, run
+
+UR5 = str(Path(__file__).resolve().parents[2] / "data" / "ur5_case.toml")  # torque limits
 
 NAN, INF = float("nan"), float("inf")
 FREE = ("plan", "{case}", "--family", "free_states", "--no-baselines", "--out", "{out}")
@@ -65,6 +69,8 @@ CASES = [
     Hostile("free-too-many-via-points", FREE,
             case={"path.via_points": [[float(i)] * 6 for i in range(1001)],
                   "path.reference_intervals": DELETE}, message="MAX_VARIABLES"),
+    Hostile("free-torque-limits", ("plan", UR5, "--family", "free_states", "--no-baselines",
+                                   "--out", "{out}"), message="torque"),
     Hostile("free-position-limits", FREE,
             case={"limits.position": [[0.0, 200.0], [-100.0, 100.0], [-100.0, 100.0],
                                       [-100.0, 100.0], [-100.0, 100.0], [-100.0, 100.0]]},
