@@ -31,9 +31,20 @@ Choices where nothing is given:
   ``interval_bounds``.
 - Scaled variables for SLSQP: durations by the start's mean piece duration, positions by the
   joint's via-point span, velocities and accelerations by their limits.
-- A solution that SLSQP leaves a hair beyond a limit (it holds its constraints to its tolerance)
-  is stretched uniformly in time (durations x s, velocities / s, accelerations / s^2, the
-  boundary states kept), which is exact with the rest boundaries of every case we have.
+- SLSQP works on a working set of rows (those at 50 % utilization or more, ``SCREEN``), its
+  states unbounded (infinite bounds cost its dense subproblem nothing; every state is held by a
+  row), the minimum-time cost shown at 0.1 of its start value (``COST_SCALE``).
+- SLSQP's last point on a degenerate vertex is often a little beyond its linearized
+  constraints: it is projected back (``project``: the nearest point, in the scaled variables,
+  that holds every row), then any hair left beyond a limit is removed by a uniform stretch in
+  time (durations x s, velocities / s, accelerations / s^2, the boundary states kept; exact
+  with rest boundaries).
+- Each problem is started from given ``(label, FreeStates)`` starts (``from_spline``,
+  ``from_states``; by default the C4 spline near its limits) and, for the jerk and Eq. (1)
+  problems with m > 1, from the one-piece family's optimum split into m pieces; the best
+  feasible end wins.
+- Torque limits are not supported (``InputError``): they need the robot's dynamics along the
+  pieces.
 """
 
 from __future__ import annotations
@@ -75,8 +86,9 @@ memory, O(vars^3) time per iteration)."""
 COSTS = ("eq1", "time", "jerk")
 """As ``jerklib.constrained.COSTS``: Eq. (1)'s time and jerk terms, T, or sum_j int q'''^2 / T."""
 MAXITER = {"time": 60, "jerk": 40, "eq1": 60}
-"""SLSQP iterations per start and working-set round, by cost: enough on the paper's case to
-come within 0.2 % of a 500-iteration run (``docs/performance.md``) at a fraction of its time."""
+"""SLSQP iterations per start and working-set round, by cost: on the paper's case the minimum
+time with m = 2 is within 0.2 % of a 300-iteration run (``docs/performance.md``) at a third
+of its time."""
 FTOL = 1e-10
 MARGIN = 1e-9
 VIOLATION_TOL = 1e-9
