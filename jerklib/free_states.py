@@ -977,20 +977,25 @@ class FreeStatesFront:
 
 def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: int = 8,
                  objective: ObjectiveSettings | None = None, maxiter: int = 40,
-                 extra_times=()) -> FreeStatesFront:
+                 extra_times=(), spline_front=None) -> FreeStatesFront:
     """An epsilon-constraint sweep on T from ``fastest`` (a ``min_time`` result, the first
-    point) to ``t_max`` s: at each T the least mean squared jerk (sum over joints of the
-    integral of jerk squared, over T).
+    point) to ``t_max`` s, ``points`` times spaced geometrically: at each T the least mean
+    squared jerk (sum over joints of the integral of jerk squared, over T).
 
     Each point is the better of two SLSQP runs of at most ``maxiter`` iterations: from the
     previous point stretched to T, and from the one-piece family's own optimum at T
     (continued along the sweep; cheap and well converged) split into m pieces. Points where
     neither ends feasible are left out. ``extra_times`` (s) join the grid where they lie
     within it (e.g. another family's minimum time, to compare at the same T).
+    ``spline_front`` = ``(total_time (P,), intervals (P, n))``, the C4 spline's front: its
+    timing interpolated at each T is one more start of the one-piece problem (the C4 spline is
+    a point of that family, so the sweep does not end above the spline's front for want of a
+    start).
     """
     t0 = time.perf_counter()
     pieces = fastest.states.pieces
-    grid = np.linspace(fastest.total_time, max(t_max, fastest.total_time), int(points))
+    # geometric spacing: denser near the minimum time, where time and jerk trade most
+    grid = np.geomspace(fastest.total_time, max(t_max, fastest.total_time), int(points))
     extra = [float(t) for t in extra_times if grid[0] < t < grid[-1]]
     grid = np.unique(np.concatenate([grid, extra]))
     T_out, J_out, h_out = [fastest.total_time], [fastest.mean_jerk_squared], \
@@ -1001,6 +1006,10 @@ def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: in
         if pieces > 1:
             one = [("previous one-piece point", coarse)] if coarse is not None else \
                 _default_starts(case, 1, objective, float(Tk))
+            if spline_front is not None:
+                t_s, h_s = (np.asarray(a, dtype=float) for a in spline_front)
+                h = np.array([np.interp(Tk, t_s, col) for col in h_s.T])
+                one.append(("C4 spline front", from_spline(case, h * Tk / h.sum(), 1)))
             try:
                 coarse = _run(case, 1, objective, "jerk", one, total_time=float(Tk)).states
                 starts.append(("one-piece optimum", coarse.refined(pieces)))

@@ -292,8 +292,11 @@ def run_baselines(case: Case, result: PlanResult,
             t_max = float(case.reference_intervals.sum()) \
                 if case.reference_intervals is not None else 30.0
             t_max = max(t_max, 2 * r.total_time)
+            spline = (front.total_time, front.intervals) if isinstance(front, ParetoFront) \
+                else None
             f = fs.pareto_front(case, r, t_max, objective=weights,
-                                extra_times=() if t_min is None else (t_min,))
+                                extra_times=() if t_min is None else (t_min,),
+                                spline_front=spline)
             return ParetoFront(total_time=f.total_time, mean_jerk_squared=f.mean_jerk_squared,
                                intervals=f.intervals, wall_time_s=f.wall_time_s)
 
