@@ -189,7 +189,8 @@ def test_front_decreases(case, fastest):
     assert f.intervals.shape == (f.total_time.size, case.n_intervals)
 
 
-@pytest.mark.parametrize("pieces", [0, -1, 2.5, True, "2", None, fs.MAX_PIECES + 1])
+@pytest.mark.parametrize("pieces", [0, -1, 2.5, True, "2", None, float("nan"), float("inf"),
+                                    1e300, 10**300, fs.MAX_PIECES + 1])
 def test_bad_pieces(case, pieces):
     with pytest.raises(InputError, match="pieces"):
         fs.FreeStatesProblem(case, pieces)
