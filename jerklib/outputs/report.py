@@ -790,6 +790,15 @@ def _baselines(case: Case, result: PlanResult, before, baselines) -> tuple[Block
     if mt is not None:
         notes.append(("", f"The minimum time within this spline family with all limits held is "
                           f"{_f(mt.total_time, 3)} s."))
+    fm = baselines.get("free_states_min_time")
+    if fm is not None:
+        notes.append(("", (
+            f"The free_states family (jerklib.free_states: "
+            f"{fm.details.get('pieces_per_interval', '?')} quintic pieces per interval, the "
+            f"via-point velocities and accelerations free, C2) reaches "
+            f"{_f(fm.total_time, 3)} s with every limit held, at Σ∫q'''²/T = "
+            f"{_short(fm.mean_jerk_squared)}; its jerk may jump at a knot but stays within its "
+            "limit.")))
     blocks.append(Items(tuple(notes)))
     return tuple(blocks)
 
