@@ -80,9 +80,10 @@ __all__ = ["COSTS", "DEFAULT_PIECES", "FreeStates", "FreeStatesFront", "FreeStat
 DEFAULT_PIECES = 2
 """m by default (``docs/performance.md``: the m = 1..5 table on the paper's case)."""
 MAX_PIECES = 20
-MAX_VARIABLES = 5000
-"""The most decision variables a problem may have (SLSQP's subproblem is dense: O(vars^2)
-memory, O(vars^3) time per iteration)."""
+MAX_VARIABLES = 1200
+"""The most decision variables a problem may have (about 37 intervals of 6 joints at m = 2):
+SLSQP's subproblem is dense, O(vars^2) memory and O(vars^3) time per iteration: about 0.5 s
+of CPU per iteration at this size with 1,500 rows, so a few minutes per start."""
 COSTS = ("eq1", "time", "jerk")
 """As ``jerklib.constrained.COSTS``: Eq. (1)'s time and jerk terms, T, or sum_j int q'''^2 / T."""
 MAXITER = {"time": 60, "jerk": 40, "eq1": 60}
