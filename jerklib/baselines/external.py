@@ -335,6 +335,22 @@ def _evaluate_const_accel(path, gridpoints, t_grid, sd, sdd, t):
     ])
 
 
+def _stops_inside(trajectory: Trajectory, cells: int = 64) -> bool:
+    """Whether the joint-space velocity vanishes inside the path (every joint at rest at
+    once), seen on ``cells`` points per segment: one joint that reverses, or a speed below
+    1e-9 of the largest."""
+    t = np.unique(np.concatenate([np.linspace(a, b, cells + 1) for a, b in
+                                  zip(trajectory.breaks[:-1], trajectory.breaks[1:],
+                                      strict=True)]))[1:-1]
+    if not t.size:
+        return False
+    v = trajectory.ppoly.derivative(1)(t)  # (M, N)
+    speed = np.linalg.norm(v, axis=1)
+    if np.any(speed <= 1e-9 * speed.max()):
+        return True
+    return v.shape[1] == 1 and bool(np.any(np.diff(np.sign(v[:, 0])) != 0))
+
+
 CELL_CHECKS = 8
 """Points inside each grid cell at which the grid refinement checks the limits."""
 
@@ -423,6 +439,9 @@ def toppra_baseline(
         raise InputError(f"parameter must be one of {', '.join(PATH_PARAMETERS)}, got "
                          f"{parameter!r}")
     trajectory = interpolate(case.via_points, intervals, **case.boundary)
+    stops = parameter == "arc_length" and _stops_inside(trajectory)
+    if stops:  # arc length is not a parameter through a stop (the direction flips there)
+        parameter = "time"
     if parameter == "arc_length":
         path = _ArcLengthPath(trajectory)
         end = 1.0
@@ -516,6 +535,8 @@ def toppra_baseline(
     details = {
         "path": "exact quintic spline at intervals " + str([float(h) for h in intervals]),
         "path_parameter": parameter,
+        **({"path_parameter_note": "the joint-space velocity vanishes inside the path, where "
+            "arc length is no parameter: TOPP-RA sees the spline's own time"} if stops else {}),
         "intervals": [float(h) for h in intervals],
         "spline_duration": trajectory.duration,
         "grid_size": int(len(grid)),

@@ -277,3 +277,16 @@ def test_ruckig_one_joint_closed_form():
 def test_ruckig_is_slower_than_toppra_but_jerk_feasible(topp, ruck):
     assert topp.total_time < ruck.total_time < 30.0
     assert ruck.to_dict()["feasible"] and not topp.to_dict()["feasible"]
+
+
+def test_toppra_path_that_stops_inside_is_parametrized_by_time(recwarn):
+    # one joint out and back: its velocity vanishes at the turn, where arc length flips
+    case = parse_case({
+        "path": {"via_points": [[0.0], [10.0], [0.0]], "reference_intervals": [2.0, 2.0]},
+        "limits": {"velocity": [5.0], "acceleration": [3.0], "jerk": [2.0]},
+    })
+    res = toppra_baseline(case)
+    d = res.to_dict()
+    assert d["path_parameter"] == "time" and "path_parameter_note" in d
+    assert d["velocity_within_limits"] and d["acceleration_within_limits"]
+    assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]
