@@ -10,11 +10,18 @@ import os
 import signal
 import sys
 
+BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+"""Set to 1 for the command unless the environment sets them: jerklib's matrices are small
+(SLSQP's subproblems, the spline's banded systems), and BLAS threads only contend; on 2 cores
+they made ``jerklib plan`` 1.5-2.5x slower in wall time (4.4 s against 5-10 s)."""
+
 
 def main() -> int:
     def terminated(signum, frame):
         raise SystemExit(143)
 
+    for name in BLAS_THREADS:  # before numpy loads its BLAS
+        os.environ.setdefault(name, "1")
     signal.signal(signal.SIGTERM, terminated)
     status = 1
     try:
