@@ -81,8 +81,9 @@ class Baselines:
 
     @property
     def failures(self) -> dict[str, str]:
-        """``{key: reason}`` of the baselines that failed."""
-        out = {k: v.error for k, v in self.entries.items() if isinstance(v, BaselineFailure)}
+        """``{key: reason}`` of the baselines that failed (not of those skipped)."""
+        out = {k: v.error for k, v in self.entries.items()
+               if isinstance(v, BaselineFailure) and not v.skipped}
         if isinstance(self.pareto, BaselineFailure):
             out["pareto_front"] = self.pareto.error
         if isinstance(self.free_states_pareto, BaselineFailure):
@@ -272,10 +273,17 @@ def run_baselines(case: Case, result: PlanResult,
         free_result["fastest"] = r
         return free_states_summary(case, r, FREE_STATES_METHOD.format(m=pieces))
 
-    if fs.variable_count(case, pieces) <= FREE_STATES_MAX_VARIABLES \
+    variables = fs.variable_count(case, pieces)
+    if variables <= FREE_STATES_MAX_VARIABLES \
             and getattr(case.limits, "torque", None) is None:
         entries["free_states_min_time"] = _attempt(FREE_STATES_METHOD.format(m=pieces),
                                                    free_fastest)
+    else:
+        why = (f"{variables:,} variables, above the {FREE_STATES_MAX_VARIABLES:,} of a "
+               "baseline (SLSQP's dense subproblem)" if variables > FREE_STATES_MAX_VARIABLES
+               else "the family has no torque model, and the case has torque limits")
+        entries["free_states_min_time"] = BaselineFailure(FREE_STATES_METHOD.format(m=pieces),
+                                                          why, skipped=True)
     if paper.is_paper_case(case):
         def table10():
             h = paper.TABLE10_AFTER

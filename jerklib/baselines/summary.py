@@ -153,9 +153,12 @@ class BaselineFailure:
 
     method: str
     error: str
+    skipped: bool = False
+    """True for a baseline not attempted (``error`` says why), e.g. too large a problem."""
 
     def to_dict(self) -> dict:
-        return {"method": self.method, "error": self.error}
+        return {"method": self.method, "error": self.error,
+                **({"skipped": True} if self.skipped else {})}
 
 
 @dataclass(frozen=True, eq=False)

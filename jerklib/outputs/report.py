@@ -260,7 +260,7 @@ def _label_before(before: Evaluation) -> str:
 
 
 def _failed(entry: BaselineFailure) -> str:
-    return f"failed: {entry.error}"
+    return f"not computed: {entry.error}" if entry.skipped else f"failed: {entry.error}"
 
 
 def _entries(baselines: Baselines | None) -> dict:
