@@ -1,7 +1,11 @@
 import marimo
 
 __generated_with = "0.26.0"
-app = marimo.App(width="medium", app_title="01 · The time-jerk problem (Section II.A)")
+app = marimo.App(
+    width="medium",
+    app_title="01 · The time-jerk problem (Section II.A)",
+    html_head_file="head.html",
+)
 
 
 @app.cell(hide_code=True)

@@ -1,7 +1,11 @@
 import marimo
 
 __generated_with = "0.26.0"
-app = marimo.App(width="medium", app_title="03 · PSO, WOA, IWOA, IWOA-PSO (Section III)")
+app = marimo.App(
+    width="medium",
+    app_title="03 · PSO, WOA, IWOA, IWOA-PSO (Section III)",
+    html_head_file="head.html",
+)
 
 
 @app.cell(hide_code=True)

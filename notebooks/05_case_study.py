@@ -1,7 +1,11 @@
 import marimo
 
 __generated_with = "0.26.0"
-app = marimo.App(width="medium", app_title="05 · Experiment 2: the 6-DOF case study (Section IV.B)")
+app = marimo.App(
+    width="medium",
+    app_title="05 · Experiment 2: the 6-DOF case study (Section IV.B)",
+    html_head_file="head.html",
+)
 
 
 @app.cell(hide_code=True)

@@ -16,15 +16,18 @@ plotly inside shadow roots, which ``chromium --dump-dom`` does not serialize.
 - The offline bundle of the same pages (``notebooks.offline_copy``, what ``--offline``
   writes) is opened over ``file://`` (the message says to serve the folder) and over a local
   HTTP server, where every plotly figure must draw its SVG with no cell error, no "ancestor
-  stopped" box and no console error except the one expected offline (marimo's plotly renderer
-  asks the CDN for MathJax). A full-page screenshot per notebook goes to
+  stopped" box, no console error and no request leaving the machine (marimo's plotly renderer
+  would ask jsDelivr for MathJax; ``notebooks/head.html`` stops it). A full-page screenshot per
+  notebook goes to
   ``tests/artifacts/browser/``, plus Figure 4 (05) and the Pareto plot (06).
 - ``report.html`` of the paper's case is opened over ``file://`` and HTTP: every figure draws,
   nothing is requested from another machine, every table fits a 1024 px window; screenshots
   of the page, its Figure 4 and its Pareto plot.
 - Notebook 05 under ``marimo run``: the Rerun viewer's canvas appears inside the notebook and is
-  not blank (a screenshot), with no request leaving the machine except the viewer's own
-  update check (``VIEWER_UPDATE_CHECK``, which fails offline and changes nothing).
+  not blank (a screenshot), and changes with a new plan, with no request leaving the machine:
+  every URL Chromium requests is recorded, and only this machine's (loopback, ``file:``,
+  ``data:``, ``blob:``) may appear. The viewer's update check (api.github.com) is switched off by
+  ``jerklib.outputs.recording.viewer``.
 
 Without ``chromium`` the tests skip, unless ``CI`` is set, when they fail.
 """
@@ -50,8 +53,7 @@ from browser import Browser, chromium, is_local  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.py"))
 ARTIFACTS = ROOT / "tests" / "artifacts" / "browser"
-ALLOWED_OFFLINE_ERRORS = ("cdn.jsdelivr.net/npm/mathjax",)
-VIEWER_UPDATE_CHECK = "https://api.github.com/repos/rerun-io/rerun/releases/latest"
+ALLOWED_OFFLINE_ERRORS = ()
 # how many plotly figures each exported page must show (at least)
 MIN_FIGURES = {
     "01_problem": 2,
@@ -230,8 +232,7 @@ def test_offline_bundle_over_http_draws_every_figure(notebook: Path, exported, b
         if notebook.stem == "06_beyond_the_paper":
             _figure_shot(page, "Time against jerk", ARTIFACTS / "06_pareto.png")
         errors = page.errors(ALLOWED_OFFLINE_ERRORS)
-        remote = [u for u in page.requests() if not is_local(u)
-                  and not any(a in u for a in ALLOWED_OFFLINE_ERRORS)]
+        remote = [u for u in page.requests() if not is_local(u)]
     finally:
         page.close()
     assert not counts.get("fallback"), f"marimo's frontend did not mount: {counts}"
@@ -358,7 +359,7 @@ def test_05_inline_rerun_viewer_under_marimo_run(browser):
                                     clip=page.evaluate(CANVAS_JS))
             changed = _difference(shot, after)
         remote = [u for u in page.requests() if not is_local(u)]
-        errors = page.errors((*ALLOWED_OFFLINE_ERRORS, VIEWER_UPDATE_CHECK, "Failed to fetch"))
+        errors = page.errors(ALLOWED_OFFLINE_ERRORS)
     finally:
         if page is not None:
             page.close()
@@ -369,9 +370,7 @@ def test_05_inline_rerun_viewer_under_marimo_run(browser):
             server.kill()
     assert spread[0] > 40 and spread[1] > 0.15, f"the viewer's canvas looks blank: {spread}"
     assert changed >= 0.005, f"the viewer did not change with a new plan ({changed:.4f})"
-    unexpected = [u for u in remote if VIEWER_UPDATE_CHECK not in u
-                  and not any(a in u for a in ALLOWED_OFFLINE_ERRORS)]
-    assert not unexpected, f"requests left the machine: {unexpected}"
+    assert not remote, f"requests left the machine: {remote}"
     assert not errors, "browser console errors:\n" + "\n".join(errors)
 
 

@@ -48,6 +48,7 @@ Rerun is imported lazily: the numerical core does not depend on it.
 
 from __future__ import annotations
 
+import functools
 import os
 import re
 import sys
@@ -558,6 +559,30 @@ VIEWER_ASSETS = "serve-local"
 does not say (``RERUN_NOTEBOOK_ASSET``): from a small server on this machine, started with the
 first viewer, so it works offline (rerun-notebook's own default is app.rerun.io)."""
 
+NO_UPDATE_CHECK_JS = """// jerklib: the viewer's own setting "Check for updates on startup", off
+try {
+  const k = "app", s = localStorage.getItem(k), f = "check_for_updates_on_startup:";
+  if (s === null) localStorage.setItem(k, "(app_options:(" + f + "false))");
+  else if (s.includes(f + "true")) localStorage.setItem(k, s.replace(f + "true", f + "false"));
+  else if (!s.includes(f) && s.startsWith("(app_options:("))
+    localStorage.setItem(k, s.replace("(app_options:(", "(app_options:(" + f + "false,"));
+} catch (e) {}
+"""
+"""Run in the page before the viewer starts. The Rerun web viewer 0.41 asks
+api.github.com for its latest release when it starts unless its stored setting
+``check_for_updates_on_startup`` (the ``app`` entry of the page's localStorage, in RON, the
+same setting as its Settings > "Check for updates on startup") is false; this sets it, for the
+notebook server's origin only, so no request leaves the machine."""
+
+
+def _without_update_check(esm: str) -> str:
+    """rerun-notebook's widget module (a URL, or the module's code for ``inline``) preceded by
+    ``NO_UPDATE_CHECK_JS``."""
+    if esm.startswith(("http://", "https://")):
+        return (NO_UPDATE_CHECK_JS + f"const m = await import({esm!r});\n"
+                "export default m.default;\n")
+    return NO_UPDATE_CHECK_JS + esm
+
 
 def viewer(height: int = 640):
     """An empty inline Rerun viewer for a notebook (rerun-notebook's anywidget).
@@ -574,7 +599,8 @@ def viewer(height: int = 640):
     -------
     rerun.notebook.Viewer
         Its assets are served from this machine (``VIEWER_ASSETS``) unless
-        ``RERUN_NOTEBOOK_ASSET`` says otherwise.
+        ``RERUN_NOTEBOOK_ASSET`` says otherwise; its update check is off
+        (``NO_UPDATE_CHECK_JS``).
 
     Raises
     ------
@@ -586,11 +612,24 @@ def viewer(height: int = 640):
     os.environ.setdefault("RERUN_NOTEBOOK_ASSET", VIEWER_ASSETS)  # read on rerun_notebook import
     try:
         import rerun.notebook
-        import rerun_notebook  # noqa: F401 - the widget itself
+        import rerun_notebook
     except ImportError as exc:
         raise JerklibError(f"the inline viewer needs rerun-notebook ({exc}); "
                            "pip install 'rerun-notebook==0.41.*'") from None
-    return rerun.notebook.Viewer(width="auto", height=int(height), use_global_recording=False)
+    # rerun.notebook.Viewer builds its widget from this module global: swapped for the call
+    widget, rerun.notebook._Viewer = rerun.notebook._Viewer, _quiet_widget(rerun_notebook)
+    try:
+        return rerun.notebook.Viewer(width="auto", height=int(height), use_global_recording=False)
+    finally:
+        rerun.notebook._Viewer = widget
+
+
+@functools.cache
+def _quiet_widget(rerun_notebook):
+    """rerun-notebook's widget class with ``NO_UPDATE_CHECK_JS`` run before its module (the
+    module is sent when the widget is created, so it must be the class's)."""
+    return type("Viewer", (rerun_notebook.Viewer,),
+                {"_esm": _without_update_check(str(rerun_notebook.ESM_MOD))})
 
 
 def show(

@@ -265,3 +265,24 @@ def test_motion_is_immutable_copy():
     assert m.q[0, 0] == 0.0 and m.t.dtype == float
     with pytest.raises(ValueError):
         m.q[0, 0] = 1.0
+
+
+def test_inline_viewer_runs_without_its_update_check():
+    """``viewer()``'s widget module first switches the web viewer's update check off (its
+    stored setting), then loads rerun-notebook's own module; rerun's class is restored."""
+    pytest.importorskip("rerun_notebook")
+    import rerun.notebook
+    import rerun_notebook
+
+    from jerklib.outputs import recording
+
+    before = rerun.notebook._Viewer
+    shown = recording.viewer(height=300)
+    esm = str(shown._viewer._esm)
+    assert rerun.notebook._Viewer is before
+    assert esm.startswith(recording.NO_UPDATE_CHECK_JS)
+    assert "check_for_updates_on_startup:" in esm and '"false' in esm
+    served = str(rerun_notebook.ESM_MOD)
+    if served.startswith("http"):
+        assert f"await import({served!r})" in esm and esm.rstrip().endswith("m.default;")
+    assert isinstance(shown._viewer, rerun_notebook.Viewer)

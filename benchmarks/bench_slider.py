@@ -1,0 +1,146 @@
+"""Notebook 05 in the browser: the time from a slider's input event to the last figure drawn.
+
+    .venv/bin/python benchmarks/bench_slider.py [--moves 9] [--notebook notebooks/05_case_study.py]
+
+Starts ``marimo run`` on the notebook (loopback only), opens it in headless Chromium
+(``tests/browser.py``: offline, no flag that changes what a page may load), waits until every
+plotly figure and the inline Rerun viewer have drawn, then presses the K_T slider's arrow key
+``--moves`` times (right, left, ...). For each move it records, in the page, the time of the key
+event and, every animation frame, when each plotly figure first shows data it did not show
+before (``_fullData`` changed: plotly has drawn it); the move's time is the last figure's. The
+first move warms up and is dropped; the median and the range of the others are printed, with
+the load average. Kernel-side, ``benchmarks/bench_replan.py`` times the compute cell alone.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import socket
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+from browser import Browser, chromium  # noqa: E402
+
+OFFLINE = "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1, EXCLUDE localhost"
+PLOTS_JS = """(() => { const out = [];
+  const walk = (root) => { root.querySelectorAll('.js-plotly-plot').forEach(p => out.push(p));
+    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); }); };
+  walk(document); return out; })"""
+# resolves ``timeout`` ms after it is called with, per plotly figure whose data changed, the time
+# (ms after the key event) at which it first showed its new data
+WATCH_JS = """window.__watch = (timeout) => new Promise(resolve => {
+  const found = PLOTS(), plots = () => found;  // the same elements across moves
+  const sig = (p) => (p._fullData || []).map(d => { const a = d.y || d.z || [];
+    return a.length + ':' + a[Math.floor(a.length / 2)]; }).join('|');
+  const before = new Map(plots().map(p => [p, sig(p)]));
+  let t0 = null; const times = [];
+  window.addEventListener('keydown', (e) => { t0 = e.timeStamp; }, {once: true, capture: true});
+  const start = performance.now();
+  const tick = () => { const now = performance.now();
+    plots().forEach(p => { const s = sig(p);
+      if (t0 !== null && before.get(p) !== s) { before.set(p, s); times.push(now - t0); } });
+    if (now - start > timeout) resolve({figures: plots().length, times});
+    else requestAnimationFrame(tick); };
+  requestAnimationFrame(tick); });""".replace("PLOTS", PLOTS_JS)
+FOCUS_SLIDER_JS = """(() => { let found = null;
+  const walk = (root) => { root.querySelectorAll('[role=slider]').forEach(s => {
+      if (!found) found = s; });
+    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); }); };
+  walk(document); if (found) { found.scrollIntoView(); found.focus(); } return !!found; })()"""
+VIEWER_DRAWN_JS = """(() => { let c = null;
+  const walk = (root) => { root.querySelectorAll('.rerun_notebook canvas').forEach(x => c = x);
+    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); }); };
+  walk(document); return !!c && !document.body.innerText.includes('Loading Rerun'); })()"""
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def measure(notebook: Path, moves: int, settle: float = 5.0, figures: int = 6) -> list[list[float]]:
+    """Per move after the first, the drawing times (ms after the key event) of every figure
+    that changed."""
+    exe = chromium()
+    if exe is None:
+        raise SystemExit("bench_slider: chromium is not installed (apt-get install -y chromium)")
+    port = free_port()
+    server = subprocess.Popen(
+        [sys.executable, "-m", "marimo", "run", str(notebook), "--headless", "--host",
+         "127.0.0.1", "--port", str(port), "--no-token"],
+        cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        env={**os.environ, "MARIMO_SERVER_SKIP_UPDATE_CHECK": "1"})
+    browser = None
+    out = []
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            try:
+                socket.create_connection(("127.0.0.1", port), timeout=1).close()
+                break
+            except OSError:
+                time.sleep(0.3)
+        browser = Browser(exe, extra_flags=[OFFLINE])
+        page = browser.open(f"http://127.0.0.1:{port}/", 1280, 1000)
+        page.call("Page.bringToFront")  # key events go to the focused page
+        if not page.wait_for(f"{PLOTS_JS}().length >= {figures}", timeout=120):
+            raise SystemExit(f"bench_slider: fewer than {figures} plotly figures appeared")
+        if page.evaluate("document.body.innerHTML.includes('rerun')") or True:
+            page.wait_for(VIEWER_DRAWN_JS, timeout=float(os.environ.get('VIEWER_WAIT', 90)))
+        time.sleep(settle)
+        page.evaluate(WATCH_JS)
+        for k in range(moves):
+            if not page.evaluate(FOCUS_SLIDER_JS):
+                raise SystemExit("bench_slider: no slider found")
+            page.call("Runtime.evaluate", {"expression": "window.__res = window.__watch(10000)"})
+            key, code = ("ArrowRight", 39) if k % 2 == 0 else ("ArrowLeft", 37)
+            for kind in ("keyDown", "keyUp"):
+                page.call("Input.dispatchKeyEvent", {"type": kind, "key": key, "code": key,
+                                                     "windowsVirtualKeyCode": code})
+            res = page.evaluate("window.__res", timeout=60)
+            if k > 0 and len(res["times"]) < figures:
+                raise SystemExit(f"bench_slider: move {k}: only {len(res['times'])} of "
+                                 f"{figures} figures redrawn in 10 s ({res})")
+            out.append(res["times"])
+            time.sleep(1.5)
+        page.close()
+    finally:
+        if browser is not None:
+            browser.close()
+        server.terminate()
+        try:
+            server.wait(15)
+        except subprocess.TimeoutExpired:
+            server.kill()
+    return out[1:]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--moves", type=int, default=9, help="slider moves (the first warms up)")
+    ap.add_argument("--notebook", type=Path, default=ROOT / "notebooks" / "05_case_study.py")
+    ap.add_argument("--figures", type=int, default=6, help="plotly figures that must redraw")
+    args = ap.parse_args()
+    if args.moves < 2:
+        raise SystemExit("bench_slider: --moves must be at least 2")
+    load = Path("/proc/loadavg").read_text().split()[:3] if Path("/proc/loadavg").exists() else []
+    runs = measure(args.notebook, args.moves, figures=args.figures)
+    last = sorted(max(r) for r in runs)
+    first = sorted(min(r) for r in runs)
+    load_after = Path("/proc/loadavg").read_text().split()[:3] if load else []
+    print(f"slider to last of {args.figures} figures drawn, {len(runs)} moves: median "
+          f"{statistics.median(last):.0f} ms (range {last[0]:.0f}-{last[-1]:.0f}); first figure "
+          f"median {statistics.median(first):.0f} ms; load average {' '.join(load)} before, "
+          f"{' '.join(load_after)} after")
+    print("per move, figures in drawing order (ms):", [[round(t) for t in r] for r in runs])
+
+
+if __name__ == "__main__":
+    main()
