@@ -76,6 +76,6 @@ def test_wheel_bench_has_the_paper_tables(installed):
                 "--runs", "2", "--iters", "5", "--jobs", "1", "--out", "b")
     assert proc.returncode == 0, proc.stderr
     tables = (work / "b" / "tables.md").read_text()
-    assert "| | | paper |" in tables and "4.0" in tables  # printed means beside ours
+    assert "Mean, paper (printed)" in tables and "4.0" in tables  # printed means beside ours
     doc = json.loads((work / "b" / "bench.json").read_text())
     assert any(r.get("paper_mean") is not None for r in doc["records"])

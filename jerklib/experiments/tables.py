@@ -84,8 +84,6 @@ def to_csv(records: Sequence[PairResult], stats_: dict) -> str:
 def _fmt(x: float | None, function: str) -> str:
     if x is None or not math.isfinite(x):
         return str(x)
-    if x == 0:
-        return "0"
     if function in registry.NAMES[13:]:
         return f"{x:.7g}"
     return f"{x:.3e}"
@@ -93,7 +91,11 @@ def _fmt(x: float | None, function: str) -> str:
 
 def to_markdown(config: BenchConfig, records: Sequence[PairResult], stats_: dict,
                 paper: dict, command: str = "") -> str:
-    """``tables.md``: our Tables 4-6 beside the paper's, Wilcoxon and Friedman summaries."""
+    """``tables.md``: our Tables 4-6 beside the paper's, Wilcoxon and Friedman summaries.
+
+    Tables 4-6 have one row per (function, algorithm): our mean and std, each followed by the
+    paper's printed string (verbatim, in backticks, flagged cells marked ⚠ and explained below
+    the table), so every column holds one notation."""
     algorithms = list(dict.fromkeys(r.label for r in records))
     functions = list(dict.fromkeys(r.function for r in records))
     by = {(r.label, r.function): r for r in records}
@@ -108,15 +110,17 @@ def to_markdown(config: BenchConfig, records: Sequence[PairResult], stats_: dict
            "the same number of evaluations for every algorithm")
         + "). Evaluations per run: " + ", ".join(
             f"{LABELS.get(a, a)} {n:,}" for a, n in nfev.items())
-        + ". Std with ddof = 1. Each function has two rows per statistic: "
-        "**ours** and the paper's printed value (⚠ = flagged in `jerklib/paper/paper_tables.csv`, "
-        "see the notes below each table).",
+        + ". Std with ddof = 1. One row per function and algorithm: our mean and std in one "
+        "notation per column (`%.3e`; `%.7g` for F14-F23), each beside the paper's value "
+        "**as printed** (verbatim, its own notation; ⚠ = flagged in "
+        "`jerklib/paper/paper_tables.csv`, see the notes below each table; — = not printed).",
         "",
     ]
     if command:
         lines[0:0] = [f"Command: `{command}`", ""]
-    head = "| Function | Stat | Source | " + " | ".join(LABELS.get(a, a) for a in algorithms) + " |"
-    sep = "|" + "---|" * (3 + len(algorithms))
+    head = ("| Function | Algorithm | Mean, ours | Mean, paper (printed) | Std, ours "
+            "| Std, paper (printed) |")
+    sep = "|---|---|---:|---:|---:|---:|"
     for title, what, names in TABLES:
         names = [f for f in names if f in functions]
         if not names:
@@ -125,13 +129,12 @@ def to_markdown(config: BenchConfig, records: Sequence[PairResult], stats_: dict
         notes = []
         for f in names:
             opt = registry.get(f).optimum
-            for stat in ("mean", "std"):
-                ours = [_fmt(getattr(by[(a, f)], stat), f) for a in algorithms]
-                label = f"{f} (min {opt:.6g})" if stat == "mean" else ""
-                lines.append(f"| {label} | {stat.capitalize()} | ours | " + " | ".join(ours) + " |")
-                cells = []
-                for a in algorithms:
-                    c = paper.get((f, stat, a)) if by[(a, f)].paper else None
+            for k, a in enumerate(algorithms):
+                r = by[(a, f)]
+                cells = [f"{f} (min {opt:.6g})" if k == 0 else "", LABELS.get(a, a)]
+                for stat in ("mean", "std"):
+                    cells.append(_fmt(getattr(r, stat), f))
+                    c = paper.get((f, stat, a)) if r.paper else None
                     if c is None:
                         cells.append("—")
                         continue
@@ -140,8 +143,8 @@ def to_markdown(config: BenchConfig, records: Sequence[PairResult], stats_: dict
                         notes.append(f"- {f} {stat} {LABELS.get(a, a)} `{c['printed']}`: "
                                      f"{c['flag']} — {c['note']}")
                         mark = f" ⚠{len(notes)}"
-                    cells.append(f"{c['printed']}{mark}")
-                lines.append("| | | paper | " + " | ".join(cells) + " |")
+                    cells.append(f"`{c['printed']}`{mark}")
+                lines.append("| " + " | ".join(cells) + " |")
         lines.append("")
         if notes:
             lines += ["Flagged paper cells:", ""]

@@ -92,5 +92,28 @@ def test_markdown_without_paper_cells():
     result = ExperimentResult.read(BENCH / "bench.json")
     md = tables.to_markdown(result.config, result.records[:2], result.statistics, {})
     assert not md.startswith("Command")
-    assert "| | | paper | — | —" not in md  # one algorithm, so one dash per row
-    assert "| | | paper | — |" in md and "Flagged paper cells" not in md
+    assert "Flagged paper cells" not in md
+    rows = [line for line in md.splitlines() if line.startswith("| F") and "(min" in line]
+    assert rows and all(line.count(" — |") == 2 and "`" not in line for line in rows)
+
+
+def test_one_notation_per_column(paper):
+    """Tables 4-6: ours in one notation per column (%.3e, %.7g for F14-F23), the paper's
+    strings verbatim in their own columns, marked as printed."""
+    import re
+
+    result = ExperimentResult.read(BENCH / "bench.json")
+    md = tables.to_markdown(result.config, result.records, result.statistics, paper)
+    sci = re.compile(r"^-?\d\.\d{3}e[+-]\d{2}$")
+    for part in md.split("\n### ")[1:4]:
+        title = part.split("\n", 1)[0]
+        rows = [line.split(" | ") for line in part.splitlines() if line.startswith("| ")][2:]
+        assert rows, title
+        ours = [r[k] for r in rows for k in (2, 4)]
+        printed = [r[k] for r in rows for k in (3, 5)]
+        if title.startswith("Table 6"):
+            assert not any(sci.match(x) for x in ours), title  # %.7g
+        else:
+            assert all(sci.match(x) for x in ours), [x for x in ours if not sci.match(x)]
+        assert all(x == "—" or x.startswith("`") for x in printed), title
+    assert "`1.36 E-4`" in md  # PSO's printed F1 mean, verbatim
