@@ -77,6 +77,11 @@ COUNT_JS = """(() => {
   out.stopped = text.includes('ancestor-stopped') ? 1 : 0;
   out.traceback = text.includes('Traceback (most recent call last)') ? 1 : 0;
   out.fallback = document.getElementById('jerklib-fallback') ? 1 : 0;
+  // code shown in full (opaque, not cut to one line) and code shown as a faint clipped line
+  const shown = [...document.querySelectorAll('.marimo-cell .tray .cm')]
+    .filter(e => getComputedStyle(e).display !== 'none');
+  out.faint_code = shown.filter(e => +getComputedStyle(e).opacity < 0.9).length;
+  out.legible_code = shown.length - out.faint_code;
   return out;
 })()"""
 FAILED_JS = """(() => { const f = document.querySelector('#jerklib-fallback [data-state=failed]');
@@ -242,6 +247,8 @@ def test_offline_bundle_over_http_draws_every_figure(notebook: Path, exported, b
     assert counts.get("errors", 0) == 0 and not counts.get("traceback"), \
         f"a cell shows an error: {counts}"
     assert not counts.get("stopped"), f"a cell shows 'ancestor-stopped' at the defaults: {counts}"
+    assert counts.get("legible_code", 0) >= 1 and counts.get("faint_code", 1) == 0, \
+        f"code cells must be legible or hidden, not a faint clipped line: {counts}"
     assert not errors, "browser console errors:\n" + "\n".join(errors)
     assert not remote, f"requests left the machine: {remote}"
 

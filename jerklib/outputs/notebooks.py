@@ -26,9 +26,12 @@ A page whose frontend cannot load (offline with CDN links, or the offline bundle
 disk) shows a readable message instead of a blank page: the notebook's title, why, and the
 command that makes it viewable. The message sits inside marimo's ``#root`` element, which the
 frontend replaces when it mounts; a small inline script (``FALLBACK_SCRIPT``, no module, so it
-runs from ``file://``) fills in the command for the page's own file name. Either way marimo's
-plotly renderer asks the CDN for MathJax; offline that one request fails and plots render
-without it.
+runs from ``file://``) fills in the command for the page's own file name.
+
+The notebooks' ``notebooks/head.html`` (marimo's ``html_head_file``, part of every exported
+page and of ``marimo run``) keeps marimo's plotly renderer from asking the CDN for MathJax, and
+shows a cell whose code is hidden (prose, controls) by its output alone instead of a faint line
+of code cut off after one line; the compute cells' code is shown in full.
 """
 
 from __future__ import annotations
