@@ -1,13 +1,15 @@
-"""Time notebook 05's compute cell: what one slider move costs (re-plan + figures).
+"""Time what one slider move of notebook 05 costs in the kernel (re-plan + figures).
 
     .venv/bin/python benchmarks/bench_replan.py [--repeats 20]
 
-Runs what the cell of ``notebooks/05_case_study.py`` that reads the sliders runs:
-``settings_with`` + ``plan`` (IWOA-PSO, 30 x 100 by default) and
-``jerklib.outputs.plots.plan_figures`` (Figures 4 and 9-12, the convergence curve): the same
-two library calls, so the timing cannot drift from the notebook. The Rerun recording
-(``jerklib.outputs.recording.record_plan``) is written by a separate cell after it and is timed
-separately. Each repeat uses another K_T so nothing is cached.
+Runs what the cells of ``notebooks/05_case_study.py`` that depend on the sliders run: the
+compute cell (``settings_with`` + ``plan``, IWOA-PSO, 30 x 100 by default) and the six figure
+cells (``jerklib.outputs.plots.plan_figure`` of each of ``PLAN_FIGURES``: Figures 4 and 9-12,
+the convergence curve), then marimo's own formatting of each figure for the browser (plotly's
+JSON), so the timing cannot drift from the notebook. The Rerun recording
+(``jerklib.outputs.recording.record_plan``) is timed separately. Each repeat uses another K_T
+so nothing is cached. The browser's side (slider to last figure drawn) is
+``benchmarks/bench_slider.py``.
 """
 
 from __future__ import annotations
@@ -20,18 +22,25 @@ from pathlib import Path
 
 from jerklib.case import example_case
 from jerklib.evaluation import evaluate
-from jerklib.outputs.plots import plan_figures
+from jerklib.outputs.plots import PLAN_FIGURES, plan_figure
 from jerklib.outputs.recording import record_plan
 from jerklib.planning import plan, settings_with
 
 
 def compute_cell(case, before, k_t, k=0.4, population=30, iterations=100, seed=0):
-    """The body of 05_case_study.py's compute cell."""
+    """The bodies of 05_case_study.py's compute cell and its six figure cells."""
     run_case = settings_with(case, k_t=k_t, population=population, iterations=iterations,
                              seed=seed, params={"k": k})
     result = plan(run_case)
-    figures = plan_figures(case, result, before)
+    figures = {kind: plan_figure(kind, case, result, before) for kind in PLAN_FIGURES}
     return run_case, result, figures
+
+
+def to_browser(figures) -> int:
+    """What marimo does with each figure cell's output: plotly's JSON (bytes, summed)."""
+    import plotly.io as pio
+
+    return sum(len(pio.to_json(f)) for f in figures.values() if f is not None)
 
 
 def main() -> None:
@@ -47,6 +56,7 @@ def main() -> None:
             k_t = 0.3 + 0.6 * i / max(1, args.repeats - 1)
             t0 = time.perf_counter()
             run_case, result, figures = compute_cell(case, before, k_t)
+            size = to_browser(figures)
             cell.append(time.perf_counter() - t0)
             planning.append(result.wall_time_s)
             t0 = time.perf_counter()
@@ -56,8 +66,8 @@ def main() -> None:
     def fmt(xs):
         return f"median {statistics.median(xs) * 1000:.0f} ms, max {max(xs) * 1000:.0f} ms"
 
-    print(f"compute cell (plan + {len(figures)} figures), {args.repeats} slider moves: "
-          f"{fmt(cell)}")
+    print(f"compute cell + {len(figures)} figure cells (plan, figures, their JSON: "
+          f"{size / 1000:.0f} kB), {args.repeats} slider moves: {fmt(cell)}")
     print(f"  of which the optimizer (plan's wall_time_s): {fmt(planning)}")
     print(f"recording cell (record_plan, .rrd): {fmt(rec)}")
 

@@ -99,14 +99,13 @@ def _(mo):
 
 
 @app.cell
-def _(before, case, iters_ui, k_t_ui, k_ui, plan, plots, pop_ui, seed_ui, settings_with):
-    # the compute cell timed by benchmarks/bench_replan.py (docs/performance.md)
+def _(case, iters_ui, k_t_ui, k_ui, plan, pop_ui, seed_ui, settings_with):
+    # the compute cell; it and the six figure cells below are timed by benchmarks/bench_replan.py
     run_case = settings_with(case, k_t=k_t_ui.value, population=int(pop_ui.value),
                              iterations=int(iters_ui.value), seed=int(seed_ui.value),
                              params={"k": k_ui.value})
     result = plan(run_case)
-    figures = plots.plan_figures(case, result, before)
-    return figures, result, run_case
+    return result, run_case
 
 
 @app.cell
@@ -152,10 +151,10 @@ def _(jerk_after_check, mo, np, paper, result, total_check):
 
 
 @app.cell
-def _(figures, mo, position_check):
+def _(before, case, mo, plots, position_check, result):
     _p = position_check.values
     mo.vstack([
-        figures["path"],
+        plots.plan_figure("path", case, result, before),
         mo.md("The tool path depends on the timing: the joint splines bend differently between "
               f"the same via points. Note Eq. (22)'s tool position at P5 has z = "
               f"{_p['printed_mm'][2]:.1f} mm where FK of Table 7 gives {_p['fk_mm'][2]:.1f} mm "
@@ -165,32 +164,32 @@ def _(figures, mo, position_check):
 
 
 @app.cell
-def _(figures):
-    figures["angle"]
+def _(before, case, plots, result):
+    plots.plan_figure("angle", case, result, before)
     return
 
 
 @app.cell
-def _(figures):
-    figures["velocity"]
+def _(before, case, plots, result):
+    plots.plan_figure("velocity", case, result, before)
     return
 
 
 @app.cell
-def _(figures):
-    figures["acceleration"]
+def _(before, case, plots, result):
+    plots.plan_figure("acceleration", case, result, before)
     return
 
 
 @app.cell
-def _(figures):
-    figures["jerk"]
+def _(before, case, plots, result):
+    plots.plan_figure("jerk", case, result, before)
     return
 
 
 @app.cell
-def _(figures):
-    figures["convergence"]
+def _(before, case, plots, result):
+    plots.plan_figure("convergence", case, result, before)
     return
 
 

@@ -159,12 +159,15 @@ def test_05_compute_cell_is_what_bench_replan_times():
     spec.loader.exec_module(bench)
     from jerklib.outputs import plots
 
-    assert bench.plan_figures is plots.plan_figures
+    assert bench.plan_figure is plots.plan_figure and bench.PLAN_FIGURES == plots.PLAN_FIGURES
     _, defs = _app("05_case_study").run()
-    _, _, figures = bench.compute_cell(defs["case"], defs["before"], 0.7)
-    assert list(figures) == list(defs["figures"])
+    _, result, figures = bench.compute_cell(defs["case"], defs["before"], 0.7)
+    assert list(figures) == list(plots.PLAN_FIGURES) and all(figures.values())
+    assert result.objective_value == defs["result"].objective_value  # the same plan
     nb = (ROOT / "notebooks" / "05_case_study.py").read_text(encoding="utf-8")
-    assert "plots.plan_figures(case, result, before)" in nb
+    for kind in plots.PLAN_FIGURES:  # each figure in its own cell, one library call
+        assert nb.count(f'plots.plan_figure("{kind}", case, result, before)') == 1, kind
+    assert "result = plan(run_case)" in nb
 
 
 def test_export_finds_the_notebooks():

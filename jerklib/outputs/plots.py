@@ -115,6 +115,16 @@ def motion_samples(trajectory, points: int = MAX_POINTS) -> Motion:
     return trajectory.sample(rate)
 
 
+def _x(t: np.ndarray) -> dict:
+    """A trace's x: ``x0`` and ``dx`` when ``t`` is uniform (plotly then builds it; half the
+    data to send and parse), else the samples."""
+    if t.size >= 3:
+        dt = (t[-1] - t[0]) / (t.size - 1)
+        if dt > 0 and np.allclose(np.diff(t), dt, rtol=1e-9, atol=1e-12 * abs(t[-1])):
+            return dict(x0=float(t[0]), dx=float(dt))
+    return dict(x=t.astype(np.float32))
+
+
 def _axis(letter: str, j: int) -> str:
     """Name of subplot ``j``'s (from 0) x or y axis: "x", "x2", ..."""
     return letter if j == 0 else f"{letter}{j + 1}"
@@ -201,9 +211,10 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
         if name not in hidden:
             lo, hi = np.minimum(lo, values.min(axis=0)), np.maximum(hi, values.max(axis=0))
         for j in range(N):
-            tt, yy = (a.astype(np.float32) for a in decimate(t, values[:, j]))
+            tt, yy = decimate(t, values[:, j])
             traces.append(dict(
-                type="scatter", x=tt, y=yy, mode="lines", name=name, legendgroup=name,
+                type="scatter", **_x(tt), y=yy.astype(np.float32), mode="lines", name=name,
+                legendgroup=name,
                 showlegend=j == 0, line=dict(color=color, width=1.8), xaxis=_axis("x", j),
                 yaxis=_axis("y", j), visible=visible,
                 hovertemplate=f"{name}<br>t = %{{x:.3f}} s<br>%{{y:.4g}} {unit}<extra></extra>",
@@ -253,10 +264,10 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
             pad = 0.08 * (b - a) if b > a else max(1.0, abs(a)) * 0.1
             y_range = [float(a - pad), float(b + pad)]
         layout[f"xaxis{'' if j == 0 else j + 1}"] = dict(
-            domain=list(xd[c]), anchor=y_ax,
+            domain=list(xd[c]), anchor=y_ax, ticklabeloverflow="allow",
             title=dict(text="t (s)") if j + cols >= N else None)
         layout[f"yaxis{'' if j == 0 else j + 1}"] = dict(
-            domain=list(yd[r]), anchor=x_ax, range=y_range,
+            domain=list(yd[r]), anchor=x_ax, range=y_range, ticklabeloverflow="allow",
             title=dict(text=f"{kind} ({unit})", standoff=2))
         layout["annotations"].append(dict(
             text=text, x=(xd[c][0] + xd[c][1]) / 2, y=yd[r][1], xref="paper", yref="paper",
@@ -547,11 +558,20 @@ def plan_labels(result, before=None) -> dict[str, str]:
     return out
 
 
-def plan_figures(case, result, before=None) -> dict[str, go.Figure]:
-    """Every figure of one plan: what notebook 05 shows after each slider move.
+PLAN_FIGURES = ("path", "angle", "velocity", "acceleration", "jerk", "convergence")
+"""The figures of a plan (``plan_figure``), in notebook 05's order."""
+
+
+def plan_figure(kind: str, case, result, before=None) -> go.Figure | None:
+    """One figure of a plan: notebook 05 builds each in its own cell, so marimo ships each
+    to the browser as soon as it is built, while the next is being built.
 
     Parameters
     ----------
+    kind : {"path", "angle", "velocity", "acceleration", "jerk", "convergence"}
+        ``angle`` ... ``jerk``: the paper's Figures 9-12 (one panel per joint, the Table 9
+        limits; the via points marked on the angles); ``path``: Figure 4; ``convergence``: the
+        optimizer's best-so-far curve.
     case : jerklib.case.Case
     result : jerklib.planning.PlanResult
     before : jerklib.evaluation.Evaluation, optional
@@ -559,11 +579,23 @@ def plan_figures(case, result, before=None) -> dict[str, go.Figure]:
 
     Returns
     -------
-    dict of str to plotly.graph_objects.Figure
-        ``angle``, ``velocity``, ``acceleration``, ``jerk`` (the paper's Figures 9-12 with the
-        Table 9 limits; the via points marked on the angles), ``path`` (Figure 4, when the
-        case has a robot) and ``convergence``. Colours are the methods' (``jerklib.outputs.style``).
+    plotly.graph_objects.Figure or None
+        None for ``path`` when the case has no robot and for ``convergence`` when the plan has
+        no optimizer run. Every curve is the motion sampled at ``PANEL_POINTS`` points (a
+        panel is about that many pixels wide), for display only: the limits are checked on
+        the exact polynomials by ``jerklib.planning.plan``. Colours are the methods'
+        (``jerklib.outputs.style``).
     """
+    if kind not in PLAN_FIGURES:
+        raise ValueError(f"kind must be one of {', '.join(PLAN_FIGURES)}, got {kind!r}")
+    if kind == "convergence":
+        if result.optimizer is None:
+            return None
+        return convergence_figure(
+            {f"{plan_labels(result)['optimized']}: best so far": result.optimizer.history},
+            title="Convergence of this run")
+    if kind == "path" and case.robot is None:
+        return None
     names = plan_labels(result, before)
     evaluations = {"optimized": result.evaluation}
     if before is not None:
@@ -571,27 +603,33 @@ def plan_figures(case, result, before=None) -> dict[str, go.Figure]:
     samples = {names[k]: motion_samples(ev.trajectory, PANEL_POINTS)
                for k, ev in evaluations.items()}
     colors = {names[k]: METHODS[k].color for k in evaluations}
-    knots = {names[k]: np.r_[0.0, np.cumsum(ev.intervals)] for k, ev in evaluations.items()}
-    limits = case.limits.as_dict()
-    figures = {}
-    for kind, title in PLAN_FIGURE_TITLES.items():
-        order = KIND_INDEX[kind]
-        via = {names[k]: (knots[names[k]], ev.trajectory(knots[names[k]]))
-               for k, ev in evaluations.items()} if kind == "angle" else None
-        figures[kind] = joint_derivative_figure(
-            {name: (m.t, m.of(order)) for name, m in samples.items()}, kind,
-            limits.get(kind), title=title, colors=colors, via=via)
-    if case.robot is not None:
-        figures["path"] = tool_path_figure(
+    if kind == "path":
+        return tool_path_figure(
             case.robot, {name: m.q for name, m in samples.items()}, case.via_points,
             title="Figure 4: tool path in Cartesian space (FK of the joint trajectories, mm)",
             colors=colors)
-    figures["convergence"] = convergence_figure(
-        {f"{names['optimized']}: best so far": result.optimizer.history},
-        title="Convergence of this run") if result.optimizer is not None else None
-    if figures["convergence"] is None:
-        del figures["convergence"]
-    return figures
+    via = None
+    if kind == "angle":
+        via = {}
+        for k, ev in evaluations.items():
+            knots = np.r_[0.0, np.cumsum(ev.intervals)]
+            via[names[k]] = (knots, ev.trajectory(knots))
+    return joint_derivative_figure(
+        {name: (m.t, m.of(KIND_INDEX[kind])) for name, m in samples.items()}, kind,
+        case.limits.as_dict().get(kind), title=PLAN_FIGURE_TITLES[kind], colors=colors, via=via)
+
+
+def plan_figures(case, result, before=None) -> dict[str, go.Figure]:
+    """Every figure of one plan (``plan_figure`` of each of ``PLAN_FIGURES``).
+
+    Returns
+    -------
+    dict of str to plotly.graph_objects.Figure
+        By kind, in ``PLAN_FIGURES`` order; ``path`` and ``convergence`` only when
+        ``plan_figure`` gives them.
+    """
+    figures = {k: plan_figure(k, case, result, before) for k in PLAN_FIGURES}
+    return {k: f for k, f in figures.items() if f is not None}
 
 
 def basis_figure(knots, degree: int = 5, breaks=None, title: str | None = None) -> go.Figure:
@@ -789,6 +827,6 @@ def population_figure(function, population, best_x=None, title: str | None = Non
     return fig
 
 
-__all__ += ["MODEBAR", "PANEL_POINTS", "PLAN_FIGURE_TITLES", "basis_figure", "crossover_figure",
-            "elastic_sweep_figure", "inertia_figure", "plan_figures", "plan_labels",
-            "population_figure", "threshold_figure"]
+__all__ += ["MODEBAR", "PANEL_POINTS", "PLAN_FIGURES", "PLAN_FIGURE_TITLES", "basis_figure",
+            "crossover_figure", "elastic_sweep_figure", "inertia_figure", "plan_figure",
+            "plan_figures", "plan_labels", "population_figure", "threshold_figure"]

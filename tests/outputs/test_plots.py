@@ -91,3 +91,33 @@ def test_numerical_core_does_not_import_plotly():
     code = ("import sys, jerklib, jerklib.planning, jerklib.evaluation, "
             "jerklib.baselines.spline_family; assert 'plotly' not in sys.modules, 'plotly imported'")
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_plan_figure_is_each_of_plan_figures(case, timings):
+    """Notebook 05 builds each figure in its own cell with ``plan_figure``; together they are
+    ``plan_figures``. The curves are the motions sampled for display (uniform: sent as x0, dx),
+    at most PANEL_POINTS per curve, and they are the sampled motion itself."""
+    import dataclasses
+
+    from jerklib.outputs.plots import PANEL_POINTS, PLAN_FIGURES, plan_figure, plan_figures
+    from jerklib.planning import plan, settings_with
+
+    before, _ = timings
+    result = plan(settings_with(case, iterations=20))
+    figures = plan_figures(case, result, before)
+    assert list(figures) == list(PLAN_FIGURES)
+    for kind in PLAN_FIGURES:
+        one = plan_figure(kind, case, result, before)
+        assert one.to_plotly_json() == figures[kind].to_plotly_json(), kind
+    curves = [tr for tr in figures["jerk"].data if tr.mode == "lines" and tr.y is not None
+              and len(tr.y) > 1]
+    assert len(curves) == 2 * 6
+    assert all(len(tr.y) <= PANEL_POINTS and tr.x is None for tr in curves)
+    ours = curves[6]  # the optimized motion's joint 1, after the unoptimized motion's six
+    m = motion_samples(result.evaluation.trajectory, PANEL_POINTS)
+    t = ours.x0 + ours.dx * np.arange(len(ours.y))
+    np.testing.assert_allclose(t, m.t, rtol=0, atol=1e-9 * m.t[-1])
+    np.testing.assert_allclose(np.asarray(ours.y), m.dddq[:, 0].astype(np.float32))
+    assert plan_figure("path", dataclasses.replace(case, robot=None), result, before) is None
+    with pytest.raises(ValueError, match="kind must be one of"):
+        plan_figure("snap", case, result, before)
