@@ -120,7 +120,7 @@ def to_markdown(config: BenchConfig, records: Sequence[PairResult], stats_: dict
         lines[0:0] = [f"Command: `{command}`", ""]
     head = ("| Function | Algorithm | Mean, ours | Mean, paper (printed) | Std, ours "
             "| Std, paper (printed) |")
-    sep = "|---|---|---:|---:|---:|---:|"
+    sep = "|:---|:---|---:|---:|---:|---:|"
     for title, what, names in TABLES:
         names = [f for f in names if f in functions]
         if not names:
@@ -162,7 +162,7 @@ def to_markdown(config: BenchConfig, records: Sequence[PairResult], stats_: dict
             "= : no significant difference.",
             "",
             "| Function | " + " | ".join(LABELS.get(a, a) for a in peers) + " |",
-            "|" + "---|" * (1 + len(peers)),
+            "|:---|" + "---:|" * len(peers),
         ]
         p = {(d["function"], d["algorithm"]): d for d in stats_["ranksums"]}
         for f in functions:
@@ -180,7 +180,7 @@ def to_markdown(config: BenchConfig, records: Sequence[PairResult], stats_: dict
     elif fr.get("note"):
         lines += [f"Friedman test: not computed ({fr['note']}).", ""]
     lines += ["| Source | " + " | ".join(LABELS.get(a, a) for a in algorithms) + " |",
-              "|" + "---|" * (1 + len(algorithms)),
+              "|:---|" + "---:|" * len(algorithms),
               "| ours | " + " | ".join(f"{fr['mean_ranks'][a]:.2f}" for a in algorithms) + " |"]
     if "paper_mean_ranks" in fr:
         pr = fr["paper_mean_ranks"]
