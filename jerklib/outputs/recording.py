@@ -575,38 +575,9 @@ same setting as its Settings > "Check for updates on startup") is false; this se
 notebook server's origin only, so no request leaves the machine."""
 
 
-VIEWER_QUIET_MS = 300
-"""How long the inline viewer waits after the last message from Python before it takes them."""
-
-FIGURES_FIRST_JS = """// jerklib: figures first. The viewer takes the messages from Python (a new
-// recording, a switch to it), in order, once none has come for JERKLIB_QUIET_MS ms, not on
-// arrival while the notebook's plots redraw: ingesting a recording holds the main thread.
-const jerklibQueue = [];
-let jerklibTimer = null;
-const jerklibDrain = () => {
-  jerklibTimer = null;
-  for (const [cb, args] of jerklibQueue.splice(0)) cb(...args);
-};
-const jerklibLater = (cb) => (...args) => {
-  jerklibQueue.push([cb, args]);
-  clearTimeout(jerklibTimer);
-  jerklibTimer = setTimeout(jerklibDrain, JERKLIB_QUIET_MS);
-};
-const jerklibModel = (model) => new Proxy(model, {get(target, key) {
-  if (key === "on") return (name, cb, ...rest) =>
-    target.on(name, name === "msg:custom" ? jerklibLater(cb) : cb, ...rest);
-  const value = Reflect.get(target, key);
-  return typeof value === "function" ? value.bind(target) : value;
-}});
-""".replace("JERKLIB_QUIET_MS", str(VIEWER_QUIET_MS))
-"""Wraps the widget's ``render`` so the viewer's custom messages wait until none has come for
-``VIEWER_QUIET_MS``: notebook 05's figures redraw before the viewer ingests the new plan's
-recording, and a run of slider moves costs the viewer its work once, at the end."""
-
-
 def _widget_module(esm: str) -> str:
     """rerun-notebook's widget module (a URL, or the module's code for ``inline``) behind
-    ``NO_UPDATE_CHECK_JS`` and ``FIGURES_FIRST_JS``."""
+    ``NO_UPDATE_CHECK_JS``."""
     if esm.startswith(("http://", "https://")):
         load = f"const jerklibWidget = (await import({esm!r})).default;\n"
     else:  # the module's own code, its default export renamed
@@ -614,9 +585,7 @@ def _widget_module(esm: str) -> str:
             raise RuntimeError("rerun-notebook's inline widget has an unexpected form")
         load = esm.replace("widget_default as default", "widget_default as rerunWidget") + \
             "\nconst jerklibWidget = widget_default;\n"
-    return (NO_UPDATE_CHECK_JS + FIGURES_FIRST_JS + load +
-            "export default {...jerklibWidget, render: (props) => jerklibWidget.render("
-            "{...props, model: jerklibModel(props.model)})};\n")
+    return NO_UPDATE_CHECK_JS + load + "export default jerklibWidget;\n"
 
 
 def viewer(height: int = 640):
@@ -635,8 +604,7 @@ def viewer(height: int = 640):
     rerun.notebook.Viewer
         Its assets are served from this machine (``VIEWER_ASSETS``) unless
         ``RERUN_NOTEBOOK_ASSET`` says otherwise; its update check is off
-        (``NO_UPDATE_CHECK_JS``) and it takes new recordings when the page is idle
-        (``FIGURES_FIRST_JS``).
+        (``NO_UPDATE_CHECK_JS``).
 
     Raises
     ------
@@ -662,9 +630,8 @@ def viewer(height: int = 640):
 
 @functools.cache
 def _quiet_widget(rerun_notebook):
-    """rerun-notebook's widget class with its module behind ``NO_UPDATE_CHECK_JS`` and
-    ``FIGURES_FIRST_JS`` (the module is sent when the widget is created, so it must be the
-    class's)."""
+    """rerun-notebook's widget class with its module behind ``NO_UPDATE_CHECK_JS`` (the
+    module is sent when the widget is created, so it must be the class's)."""
     return type("Viewer", (rerun_notebook.Viewer,),
                 {"_esm": _widget_module(str(rerun_notebook.ESM_MOD))})
 
