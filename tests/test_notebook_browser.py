@@ -106,6 +106,12 @@ SCROLL_TO_CANVAS_JS = """(() => { const walk = (root) => {
     for (const e of root.querySelectorAll('*')) { if (e.shadowRoot && walk(e.shadowRoot)) return true; }
     return false; }; return walk(document); })()"""
 
+FOCUS_SLIDER_JS = """(() => { let found = null;
+  const walk = (root) => { root.querySelectorAll('[role=slider]').forEach(s => {
+      if (!found) found = s; });
+    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); }); };
+  walk(document); if (found) { found.scrollIntoView(); found.focus(); } return !!found; })()"""
+
 CHROMIUM = chromium()
 if CHROMIUM is None:
     if os.environ.get("CI"):
@@ -379,70 +385,3 @@ def test_05_inline_rerun_viewer_under_marimo_run(browser):
     assert changed >= 0.005, f"the viewer did not change with a new plan ({changed:.4f})"
     assert not remote, f"requests left the machine: {remote}"
     assert not errors, "browser console errors:\n" + "\n".join(errors)
-
-
-
-PLOTS_JS = """(() => { const out = [];
-  const walk = (root) => { root.querySelectorAll('.js-plotly-plot').forEach(p => out.push(p));
-    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); }); };
-  walk(document); return out; })"""
-# resolves, ``timeout`` ms after it is called, with the time (ms) at which each plotly figure
-# first showed data it did not show before: a figure counts as drawn once plotly has its new
-# data (``_fullData``), read every animation frame
-WATCH_JS = """window.__watch = (timeout) => new Promise(resolve => {
-  const plots = PLOTS;
-  const sig = (p) => (p._fullData || []).map(d => { const a = d.y || d.z || [];
-    return a.length + ':' + a[Math.floor(a.length / 2)]; }).join('|');
-  const before = new Set(plots().map(sig));
-  const t0 = performance.now(), seen = new Set(), times = [];
-  const tick = () => { const now = performance.now();
-    plots().forEach(p => { const s = sig(p);
-      if (!before.has(s) && !seen.has(s)) { seen.add(s); times.push(now - t0); } });
-    if (now - t0 > timeout) resolve({figures: plots().length, times});
-    else requestAnimationFrame(tick); };
-  requestAnimationFrame(tick); });""".replace("PLOTS", PLOTS_JS)
-FOCUS_SLIDER_JS = """(() => { let found = null;
-  const walk = (root) => { root.querySelectorAll('[role=slider]').forEach(s => {
-      if (!found) found = s; });
-    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); }); };
-  walk(document); if (found) { found.scrollIntoView(); found.focus(); } return !!found; })()"""
-
-
-@pytest.mark.skipif(not os.environ.get("JERKLIB_MEASURE_REDRAW"),
-                    reason="a measurement, not a check: set JERKLIB_MEASURE_REDRAW=1")
-def test_05_slider_to_redraw_time(browser, capsys):
-    """Notebook 05 under ``marimo run``: the time from a K_T key press (the slider's input
-    event) to the last plotly figure drawn, five moves; printed (docs/performance.md)."""
-    port = _free_port()
-    server = subprocess.Popen(
-        [sys.executable, "-m", "marimo", "run", str(ROOT / "notebooks" / "05_case_study.py"),
-         "--headless", "--host", "127.0.0.1", "--port", str(port), "--no-token"],
-        cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-        env={**os.environ, "MARIMO_SERVER_SKIP_UPDATE_CHECK": "1"})
-    results = []
-    try:
-        time.sleep(6)
-        page = browser.open(f"http://127.0.0.1:{port}/", 1280, 1000)
-        page.call("Page.bringToFront")  # key events go to the focused page
-        assert page.wait_for(f"{PLOTS_JS}().length >= 6", timeout=90)
-        time.sleep(20)  # the Rerun viewer loads and draws its first recording
-        page.evaluate(WATCH_JS)
-        for k in range(6):
-            assert page.evaluate(FOCUS_SLIDER_JS)
-            page.call("Runtime.evaluate", {"expression": "window.__res = window.__watch(6000)"})
-            key, code = ("ArrowRight", 39) if k % 2 == 0 else ("ArrowLeft", 37)
-            for kind in ("keyDown", "keyUp"):
-                page.call("Input.dispatchKeyEvent", {"type": kind, "key": key, "code": key,
-                                                     "windowsVirtualKeyCode": code})
-            results.append(page.evaluate("window.__res", timeout=60))
-            time.sleep(2)
-        page.close()
-    finally:
-        server.terminate()
-        server.wait(15)
-    lasts = sorted(max(r["times"]) for r in results[1:] if r["times"])  # the first warms up
-    with capsys.disabled():
-        print(f"\nslider to last figure drawn (ms): {[round(x) for x in lasts]}, median "
-              f"{lasts[len(lasts) // 2]:.0f}; per move, figures in drawing order: "
-              f"{[[round(t) for t in r['times']] for r in results[1:]]}")
-    assert all(len(r["times"]) >= 6 for r in results), f"a figure was not redrawn: {results}"
