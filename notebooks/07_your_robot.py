@@ -1,7 +1,11 @@
 import marimo
 
 __generated_with = "0.26.0"
-app = marimo.App(width="medium", app_title="07 · Your robot: a UR5 from its URDF, with torque limits")
+app = marimo.App(
+    width="medium",
+    app_title="07 · Your robot: a UR5 from its URDF, with torque limits",
+    html_head_file="head.html",
+)
 
 
 @app.cell(hide_code=True)
