@@ -326,7 +326,7 @@ def tool_path_figure(robot: Robot, q_by_name: dict, via_points=None,
         p = tool_pose(robot, vp)[:, :3, 3]
         traces.append(dict(type="scatter3d", x=p[:, 0], y=p[:, 1], z=p[:, 2],
                            mode="markers+text", name="via points",
-                           text=[f"   P{i}" for i in range(len(p))], textposition="middle right",
+                           text=[f"P{i}" for i in range(len(p))], textposition="top right",
                            textfont=dict(size=13),
                            marker=dict(size=5, color="black", symbol="diamond")))
     layout = dict(  # plain data, not validated: notebook 05 rebuilds it per slider move
