@@ -156,7 +156,7 @@ class _ExactPath:
         return None
 
 
-class _ArcLengthPath:
+class _ArcLengthPath(_ExactPath):
     """The spline's geometric path by its normalized joint-space arc length σ in [0, 1]
     (duck-typed toppra AbstractGeometricPath): a regular parameter, |dq/dσ| = L (the path's
     length, °) everywhere, where the spline's own time has dq/dt -> 0 at rest ends (which made
@@ -176,10 +176,8 @@ class _ArcLengthPath:
     GAUSS_NODES = 8
 
     def __init__(self, trajectory: Trajectory, cells: int = 64):
-        pp = trajectory.ppoly
-        self._pp = [pp] + [pp.derivative(k) for k in range(1, 4)]
+        super().__init__(trajectory)
         self._T = trajectory.duration
-        self._dof = trajectory.n_joints
         edges = np.unique(np.concatenate([np.linspace(a, b, cells + 1) for a, b in
                                           zip(trajectory.breaks[:-1], trajectory.breaks[1:],
                                               strict=True)]))
@@ -268,16 +266,8 @@ class _ArcLengthPath:
         return out[0] if scalar else out
 
     @property
-    def dof(self) -> int:
-        return self._dof
-
-    @property
     def path_interval(self) -> np.ndarray:
         return np.array([0.0, 1.0])
-
-    @property
-    def waypoints(self):
-        return None
 
 
 def default_grid(path_end: float, points: int = DEFAULT_GRID_POINTS) -> np.ndarray:
