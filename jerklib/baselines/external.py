@@ -34,10 +34,10 @@ Choices made here (the paper gives neither baseline; paper-notes Section IV.B qu
   ``ParametrizeSpline`` refits a cubic spline through the grid points, which overshoots the
   acceleration limits by 15–20 % on this case, so it is not used.
 * TOPP-RA grid: ``ARC_LENGTH_GRID_POINTS`` = 2001 uniform points in σ. The duration converges
-  like 1/G (``benchmarks/bench_toppra_grid.py``: the paper's 30 s path gives 9.8713, 9.8638,
-  9.8593, 9.8579 s at 1001, 2001, 5001, 10001 points; the optimized path 8.5970, 8.5918,
-  8.5886, 8.5876, 8.5874 s at 1001 ... 20001), so 2001 points are within 0.1 % of the
-  converged duration, and the limits hold to 0.1 % (``tolerance``) on a 10 kHz check.
+  like 1/G (``benchmarks/bench_toppra_grid.py``: the paper's 30 s path gives 9.8711, 9.8637,
+  9.8592, 9.8579, 9.8576 s at 1001, 2001, 5001, 10001, 20001 points; the optimized path
+  8.5970, 8.5918, 8.5886, 8.5876, 8.5874 s), so 2001 points are within 0.1 % of the converged
+  duration, and the limits hold to 0.1 % (``tolerance``) on a 10 kHz check.
 * TOPP-RA jerk: reported three ways, all labelled — (a) the exact jerk of the smooth part
   inside grid cells, q'''ṡ³ + 3q''ṡs̈; (b) the jumps of joint acceleration at grid points,
   q'(s_i)(s̈_i − s̈_{i−1}), which make the true jerk unbounded; (c) finite differences of the
