@@ -15,15 +15,17 @@ from jerklib.baselines import (
     run_baselines,
 )
 from jerklib.case import Case
+from jerklib.limits import Limits
 from jerklib.planning import plan, settings_with
 
 
 @pytest.fixture(scope="module")
 def short(case):
-    rng = np.random.default_rng(3)
-    P = case.via_points[0] + np.vstack([np.zeros(6), np.cumsum(rng.normal(0, 8, (8, 6)),
-                                                               axis=0)])
-    return Case(name="9 via points", via_points=P, boundary={}, limits=case.limits)
+    rng = np.random.default_rng(3)  # 6 via points, 3 joints: quick, free_states included
+    P = np.vstack([np.zeros(3), np.cumsum(rng.normal(0, 8, (5, 3)), axis=0)])
+    limits = Limits(velocity=case.limits.velocity[:3], acceleration=case.limits.acceleration[:3],
+                    jerk=case.limits.jerk[:3])
+    return Case(name="6 via points", via_points=P, boundary={}, limits=limits)
 
 
 def _children() -> set[int]:
@@ -78,8 +80,8 @@ def test_plan_with_the_background_worker_prints_no_traceback(tmp_path, short):
     import subprocess
     import sys
 
-    np.savetxt(tmp_path / "path.csv", short.via_points, delimiter=",",
-               header="q1,q2,q3,q4,q5,q6", comments="")
+    np.savetxt(tmp_path / "path.csv", short.via_points, delimiter=",", header="q1,q2,q3",
+               comments="")
     lim = short.limits
     (tmp_path / "case.toml").write_text(
         f'[path]\nvia_points_file = "path.csv"\n[limits]\nvelocity = {lim.velocity.tolist()}\n'
