@@ -75,8 +75,10 @@ def paper_dict() -> dict:
         return tomllib.load(fh)
 
 
-def mutated(changes: dict) -> dict:
-    data = paper_dict()
+def mutated(changes: dict, data: dict | None = None) -> dict:
+    """``data`` (default the paper's case) with ``changes`` (``{"robot.tip": ...}``; ``DELETE``
+    removes a key), in place."""
+    data = paper_dict() if data is None else data
     for dotted, value in changes.items():
         node = data
         *parents, last = dotted.split(".")

@@ -6,7 +6,7 @@ import tomllib
 from pathlib import Path
 
 import pytest
-from harness import DELETE, Hostile, run, to_toml
+from harness import DELETE, Hostile, mutated, run, to_toml
 
 pytest.importorskip("pinocchio")
 
@@ -20,17 +20,7 @@ _FOLDER = Path(tempfile.mkdtemp(prefix="hostile-urdf-"))
 def ur5(changes: dict) -> str:
     """The UR5 case with ``changes`` (``{"robot.tip": ...}``; ``DELETE`` removes a key)."""
     with UR5.open("rb") as fh:
-        data = tomllib.load(fh)
-    for dotted, value in changes.items():
-        node = data
-        *parents, last = dotted.split(".")
-        for key in parents:
-            node = node.setdefault(key, {})
-        if value is DELETE:
-            node.pop(last, None)
-        else:
-            node[last] = value
-    return to_toml(data)
+        return to_toml(mutated(changes, tomllib.load(fh)))
 
 
 def _file(name: str, content: bytes, size: int | None = None) -> str:
