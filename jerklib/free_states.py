@@ -983,15 +983,17 @@ def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: in
     point) to ``t_max`` s, ``points`` times spaced geometrically: at each T the least mean
     squared jerk (sum over joints of the integral of jerk squared, over T).
 
-    Each point is the better of two SLSQP runs of at most ``maxiter`` iterations: from the
-    previous point stretched to T, and from the one-piece family's own optimum at T
-    (continued along the sweep; cheap and well converged) split into m pieces. Points where
-    neither ends feasible are left out. ``extra_times`` (s) join the grid where they lie
-    within it (e.g. another family's minimum time, to compare at the same T).
-    ``spline_front`` = ``(total_time (P,), intervals (P, n))``, the C4 spline's front: its
-    timing interpolated at each T is one more start of the one-piece problem (the C4 spline is
-    a point of that family, so the sweep does not end above the spline's front for want of a
-    start).
+    Each point is one SLSQP run of at most ``maxiter`` iterations from the one-piece family's
+    own optimum at T (cheap and well converged) split into m pieces; where that run ends
+    outside the limits, or the one-piece problem has no solution, from the previous point
+    stretched to T instead. Points where neither ends feasible are left out. (Run from both,
+    the one-piece start was the better or equal at every point of the paper's case and of a
+    random 6-via-point path, at half the cost: docs/performance.md.) ``extra_times`` (s) join
+    the grid where they lie within it (e.g. another family's minimum time, to compare at the
+    same T). ``spline_front`` = ``(total_time (P,), intervals (P, n))``, the C4 spline's
+    front: its timing interpolated at each T starts the one-piece problem (the C4 spline is a
+    point of that family, so the sweep does not end above the spline's front for want of a
+    start); without it, the previous one-piece point does (the first: ``_default_starts``).
     """
     t0 = time.perf_counter()
     pieces = fastest.states.pieces
@@ -1005,21 +1007,27 @@ def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: in
     for Tk in grid[1:]:
         starts = [("previous point", prev)]
         if pieces > 1:
-            one = [("previous one-piece point", coarse)] if coarse is not None else \
-                _default_starts(case, 1, objective, float(Tk))
             if spline_front is not None:
                 t_s, h_s = (np.asarray(a, dtype=float) for a in spline_front)
                 h = np.array([np.interp(Tk, t_s, col) for col in h_s.T])
-                one.append(("C4 spline front", from_spline(case, h * Tk / h.sum(), 1)))
+                one = [("C4 spline front", from_spline(case, h * Tk / h.sum(), 1))]
+            else:
+                one = [("previous one-piece point", coarse)] if coarse is not None else \
+                    _default_starts(case, 1, objective, float(Tk))
             try:
                 coarse = _run(case, 1, objective, "jerk", one, total_time=float(Tk)).states
-                starts.append(("one-piece optimum", coarse.refined(pieces)))
+                starts.insert(0, ("one-piece optimum", coarse.refined(pieces)))
             except InfeasibleError:
                 coarse = None
-        try:
-            r = _run(case, pieces, objective, "jerk", starts, total_time=float(Tk),
-                     maxiter=maxiter)
-        except InfeasibleError:
+        r = None
+        for start in starts:  # the first that ends within the limits
+            try:
+                r = _run(case, pieces, objective, "jerk", [start], total_time=float(Tk),
+                         maxiter=maxiter)
+                break
+            except InfeasibleError:
+                continue
+        if r is None:
             continue
         prev = r.states
         T_out.append(r.total_time)

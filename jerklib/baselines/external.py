@@ -85,18 +85,24 @@ DEFAULT_JERK_STEP = 1.5e-3  # s, finite-difference step for TOPP-RA's jerk (pape
 
 
 def _import_toppra():
-    """toppra, with ``matplotlib.pyplot`` (which toppra imports at module level, only to plot)
-    loaded lazily: on first use rather than at import, which saves about 0.2 s per run."""
-    import importlib.util
+    """toppra, without importing ``matplotlib.pyplot`` (which toppra imports at module level,
+    only to plot; 0.3-0.5 s): while toppra loads, ``matplotlib.pyplot`` is a stand-in that
+    imports the real module on first attribute use, and it leaves ``sys.modules`` afterwards."""
     import sys
+    import types
 
-    if "matplotlib.pyplot" not in sys.modules and "toppra" not in sys.modules:
-        spec = importlib.util.find_spec("matplotlib.pyplot")
-        if spec is not None and spec.loader is not None:
-            spec.loader = importlib.util.LazyLoader(spec.loader)
-            module = importlib.util.module_from_spec(spec)
-            sys.modules["matplotlib.pyplot"] = module
-            spec.loader.exec_module(module)
+    if "toppra.algorithm" not in sys.modules and "matplotlib.pyplot" not in sys.modules:
+        class _Deferred(types.ModuleType):
+            def __getattr__(self, name):
+                import importlib
+
+                return getattr(importlib.import_module("matplotlib.pyplot"), name)
+
+        sys.modules["matplotlib.pyplot"] = _Deferred("matplotlib.pyplot")
+        try:
+            import toppra.algorithm  # noqa: F401
+        finally:
+            del sys.modules["matplotlib.pyplot"]
     import toppra
     import toppra.algorithm
     import toppra.constraint

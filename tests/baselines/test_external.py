@@ -290,3 +290,16 @@ def test_toppra_path_that_stops_inside_is_parametrized_by_time(recwarn):
     assert d["path_parameter"] == "time" and "path_parameter_note" in d
     assert d["velocity_within_limits"] and d["acceleration_within_limits"]
     assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]
+
+
+def test_toppra_loads_without_pyplot_and_pyplot_still_imports_after():
+    # toppra imports matplotlib.pyplot at module level only to plot; jerklib keeps it out
+    import subprocess
+    import sys
+
+    code = ("import sys; from jerklib.baselines.external import _import_toppra; _import_toppra();"
+            "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot was imported';"
+            "import matplotlib.pyplot as plt; assert hasattr(plt, 'plot');"
+            "import toppra.parametrizer as p; assert p.plt.plot is plt.plot")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
