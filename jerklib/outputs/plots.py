@@ -233,7 +233,7 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
                 ))
     if limits is not None:  # one legend entry for the limit lines
         traces.append(dict(type="scatter", x=[None], y=[None], mode="lines",
-                           name="± limit" + (" (Table 9)" if kind != "torque" else ""),
+                           name="± limit",
                            line=dict(color=LIMIT_COLOR, dash="dash", width=1.2)))
     if via:
         traces.append(dict(type="scatter", x=[None], y=[None], mode="markers", name="via points",

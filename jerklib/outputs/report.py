@@ -45,22 +45,33 @@ from jerklib.paper.checks import PaperCheck
 from jerklib.planning import PlanResult
 from jerklib.urdf import UrdfRobot
 
-__all__ = ["SECTIONS", "Figure", "Heading", "Items", "KeyValues", "Paragraph", "ReportModel",
-           "Section", "Styled", "Table", "build_report", "comparison_rows", "fronts_figure",
-           "render", "report_model"]
+__all__ = ["PAPER_REFERENCES", "SECTIONS", "Figure", "Heading", "Items", "KeyValues",
+           "Paragraph", "ReportModel", "Section", "Styled", "Table", "build_report",
+           "comparison_rows", "fronts_figure", "render", "report_model", "section_titles"]
 
 SECTIONS = {
     "summary": "Summary",
-    "inputs": "The case (Tables 7-9)",
-    "timing": "Interval times (Table 10)",
-    "curves": "Joint curves (Figures 5-12)",
+    "inputs": "The case",
+    "timing": "Interval times",
+    "curves": "Joint curves",
     "limits": "Limit utilization",
     "baselines": "Baselines",
     "pareto": "Pareto front",
     "convergence": "Convergence",
-    "toolpath": "Tool path (Figure 4)",
+    "toolpath": "Tool path",
 }
-"""Section key (the page anchor) -> title, in page order."""
+"""Section key (the page anchor) -> title, in page order (``section_titles``)."""
+
+PAPER_REFERENCES = {"inputs": "Tables 7-9", "timing": "Table 10", "curves": "Figures 5-12",
+                    "toolpath": "Figure 4"}
+"""The paper's tables and figures each section corresponds to, named on the paper's own case
+only: another case's report has no Table 7."""
+
+
+def section_titles(paper_case: bool) -> dict[str, str]:
+    """Section key -> title, with the paper's table and figure numbers when ``paper_case``."""
+    return {k: f"{t} ({PAPER_REFERENCES[k]})" if paper_case and k in PAPER_REFERENCES else t
+            for k, t in SECTIONS.items()}
 
 TEMPLATE = "report.html.j2"
 
@@ -431,12 +442,12 @@ def _inputs(case: Case, pp) -> tuple[Block, ...]:
     elif case.robot is not None:
         r = case.robot
         offset = r.offset if r.offset is not None else (0.0,) * N
-        blocks += [Heading("Robot: standard DH parameters (Table 7)"),
+        blocks += [Heading("Robot: standard DH parameters" + (" (Table 7)" if pp else "")),
                    Table(("joint", "a (mm)", "α (°)", "d (mm)", "θ offset (°)"),
                          tuple((f"joint\u00a0{j + 1}", f"{r.a[j]:g}", f"{r.alpha[j]:g}",
                                 f"{r.d[j]:g}", f"{offset[j]:g}") for j in range(N)))]
     vp = np.asarray(case.via_points, dtype=float)
-    blocks += [Heading("Via points (Table 8), joint angles (°)"),
+    blocks += [Heading("Via points" + (" (Table 8)" if pp else "") + ", joint angles (°)"),
                Table(("via point", *(f"joint\u00a0{j + 1}" for j in range(N))),
                      tuple((f"P{i}", *(f"{v:g}" for v in vp[i])) for i in range(vp.shape[0])))]
     lim = case.limits
@@ -453,7 +464,8 @@ def _inputs(case: Case, pp) -> tuple[Block, ...]:
         if lim.torque is not None:
             row.append(f"±{lim.torque[j]:g}")
         rows.append(tuple(row))
-    blocks += [Heading("Limits (Table 9)"), Table(tuple(header), tuple(rows))]
+    blocks += [Heading("Limits" + (" (Table 9)" if pp else "")),
+               Table(tuple(header), tuple(rows))]
     return tuple(blocks)
 
 
@@ -523,10 +535,12 @@ def _curves(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
                "overlaid" if before is not None else
                "here each quantity has one figure of our optimized timing (the case has no "
                "unoptimized reference timing)")
+    paper_note = ("The paper shows the unoptimized 30 s trajectory in Figures 5-8 and the "
+                  f"optimized one in Figures 9-12; {overlay}" if pp is not None else
+                  overlay[0].upper() + overlay[1:])
     blocks: list[Block] = [Paragraph(
-        "The paper shows the unoptimized 30 s trajectory in Figures 5-8 and the optimized one "
-        f"in Figures 9-12; {overlay}, one subplot per joint, the via points marked on the "
-        "angles. Each subplot is scaled to its curves; its title gives the joint's limit and "
+        f"{paper_note}, one subplot per joint, the via points marked on the angles. "
+        "Each subplot is scaled to its curves; its title gives the joint's limit and "
         "the peak's share of it, and the dashed limit lines come into view where the peak "
         "reaches 60 % of the limit. "
         "The jerk is continuous (a quintic B-spline is C⁴), and the velocity and acceleration "
@@ -550,7 +564,8 @@ def _curves(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
         via[name] = (knots, ev.trajectory(knots))
     for i, kind in enumerate(("angle", "velocity", "acceleration", "jerk")):
         data = {name: (m.t, m.of(KIND_INDEX[kind])) for name, m in motions.items()}
-        title = f"{KIND_LABELS[kind]} ({KIND_UNITS[kind]}), paper Figures {paper_figs[kind]}"
+        title = f"{KIND_LABELS[kind]} ({KIND_UNITS[kind]})" \
+            + (f", paper Figures {paper_figs[kind]}" if pp is not None else "")
         limits = case.limits.of(kind) if kind in KINDS else None
         blocks.append(Heading(f"{i + 1}. {KIND_LABELS[kind]}"))
         blocks.append(fig(joint_derivative_figure(data, kind, limits=limits, title=title,
@@ -976,7 +991,7 @@ def _toolpath(case: Case, result: PlanResult, before, baselines, pp,
     text = (f"The tool position from forward kinematics ({how}) along each motion, "
             "with the via points and the arm at the start and end configurations. "
             + " ".join(extra) + " Final tool position (FK"
-            + ("" if isinstance(case.robot, UrdfRobot) else " of Table 7")
+            + ("" if isinstance(case.robot, UrdfRobot) or pp is None else " of Table 7")
             + " at the last via point): "
             f"x, y, z = {', '.join(_f(v, 1) for v in end)} mm.")
     blocks: list[Block] = []
@@ -1009,10 +1024,12 @@ def report_model(case: Case, result: PlanResult, before: Evaluation | None,
     Returns
     -------
     ReportModel
-        Sections in the order of ``SECTIONS``; the tool path only when the case has a robot.
+        Sections in the order of ``SECTIONS``, titled by ``section_titles``; the tool path
+        only when the case has a robot.
     """
     fig = _Figures()
     pp = _paper(case, result, baselines)
+    titles = section_titles(pp is not None)
     body = {
         "summary": _summary(case, result, before, baselines),
         "inputs": _inputs(case, pp),
@@ -1029,7 +1046,7 @@ def report_model(case: Case, result: PlanResult, before: Evaluation | None,
         title=f"jerklib plan: {case.name or 'case'}",
         source=str(case.source or ""),
         version=jerklib.__version__,
-        sections=tuple(Section(k, SECTIONS[k], v) for k, v in body.items()),
+        sections=tuple(Section(k, titles[k], v) for k, v in body.items()),
     )
 
 

@@ -26,6 +26,7 @@ from jerklib.outputs.report import (
     plain_strings,
     render,
     report_model,
+    section_titles,
 )
 from jerklib.paper import checks
 from jerklib.planning import plan, settings_with
@@ -109,7 +110,7 @@ def _model_strings(model: ReportModel):
 
 def test_paper_report_is_one_offline_document(paper_html):
     _check_document(paper_html)
-    assert _headings(paper_html) == [_esc(v) for v in SECTIONS.values()]
+    assert _headings(paper_html) == [_esc(v) for v in section_titles(True).values()]
     # One figure div per joint-curve kind, plus Pareto, convergence and the tool path.
     assert _figures(paper_html) == 7
     # The only scripts are plotly.js in the head and one per figure.
@@ -208,7 +209,7 @@ def test_report_without_baselines(paper_run):
     assert "--no-baselines" in text
     assert "TOPP-RA, T =" not in text  # no baseline motions plotted
     assert "19.85" in text  # the printed Table 10 still shows for the paper case
-    assert _headings(text) == [_esc(v) for v in SECTIONS.values()]
+    assert _headings(text) == [_esc(v) for v in section_titles(True).values()]
     assert _figures(text) == 6  # no Pareto front
 
 
@@ -217,7 +218,7 @@ def test_report_without_before_and_robot(paper_run):
     case2 = replace(case, robot=None, reference_intervals=None)
     text = build_report(case2, result, None, baselines)
     _check_document(text)
-    assert _esc(SECTIONS["toolpath"]) not in _headings(text)
+    assert not [h for h in _headings(text) if h.startswith("Tool path")]
     assert "unoptimized (T =" not in text
     assert _figures(text) == 6
 
@@ -232,7 +233,7 @@ def test_failed_baselines_are_shown_and_the_rest_renders(paper_run):
     assert broken.get("toppra") is None and set(broken.failures) == {"toppra", "pareto_front"}
     text = build_report(case, result, before, broken)
     _check_document(text)
-    assert _headings(text) == [_esc(v) for v in SECTIONS.values()]
+    assert _headings(text) == [_esc(v) for v in section_titles(True).values()]
     escaped = _esc(f"failed: {reason}")
     assert f'<td class="bad span" colspan="10">{escaped}</td>' in text
     assert "<b>no</b>" not in _page(text)
@@ -279,7 +280,13 @@ def test_report_generic_case_ours_vs_reference(small_run):
     assert "Maxima beside the paper" not in text
     assert "exact optimum (SLSQP)" in text
     assert f"{result.evaluation.metrics.total_time:.3f} s" in text
-    assert _esc(SECTIONS["toolpath"]) not in _headings(text)
+    # another case's report names none of the paper's tables or figures
+    headings = _headings(text)
+    assert headings == [_esc(v) for k, v in section_titles(False).items() if k != "toolpath"]
+    assert not [h for h in headings if "Table" in h or "Figure" in h]
+    for ref in ("Table 7", "Table 8", "Table 9", "Figures 5", "paper Figures"):
+        assert ref not in _page(text), ref
+    assert not [h for h in _headings(text) if h.startswith("Tool path")]
     _check_document(build_report(case, result, None, None))
 
 
