@@ -90,13 +90,14 @@ def run(args) -> int:
     family = args.family or case.optimizer.family
     if family == "free_states":
         given = [f for f, v in (("--pop", args.pop), ("--iters", args.iters),
-                                ("--polish", args.polish or None)) if v is not None]
+                                ("--polish", args.polish or None), ("--seed", args.seed))
+                 if v is not None]
         if args.algorithm not in (None, "slsqp"):
             given.insert(0, f"--algorithm {args.algorithm}")
         if given:
-            raise InputError(f"--family free_states is solved by SLSQP with exact gradients; "
-                             f"{given[0]} applies to the metaheuristics, which optimise the C4 "
-                             "spline's intervals only: drop it")
+            raise InputError(f"--family free_states is solved by SLSQP with exact gradients "
+                             f"from fixed starts; {given[0]} applies to the metaheuristics, "
+                             "which optimise the C4 spline's intervals only: drop it")
     if args.duration is not None:
         given = [f for f, v in (("--algorithm", args.algorithm), ("--seed", args.seed),
                                 ("--pop", args.pop), ("--iters", args.iters),
