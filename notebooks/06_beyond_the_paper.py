@@ -123,7 +123,7 @@ def _(case, ext_button, mo, ours, run_baselines):
 
 
 @app.cell
-def _(before, external, front, mo, optimum, ours, paper_checks, report):
+def _(before, external, front, mo, optimum, ours, paper_checks, plots, report):
     # keyed by method: each point has the marker and colour it has in the report and notebook 05
     _t10 = paper_checks["table10_optimality"].values
     _points = {
@@ -138,9 +138,9 @@ def _(before, external, front, mo, optimum, ours, paper_checks, report):
             if _b is not None:
                 _points[_key] = (_b.total_time, _b.mean_jerk_squared)
     mo.vstack([
-        report.fronts_figure(front, external.free_front if external is not None else None,
-                             _points, title="Time against jerk (all Table 9 limits held on the fronts)",
-                             labels={"optimized": "ours: IWOA-PSO (30 × 100)"}),
+        plots.fronts_figure(front, external.free_front if external is not None else None,
+                            _points, title="Time against jerk (all Table 9 limits held on the fronts)",
+                            labels={"optimized": "ours: IWOA-PSO (30 × 100)"}),
         mo.ui.table([dict(zip(report.COMPARISON_COLUMNS, _r, strict=True))
                      for _r in report.comparison_rows(ours, external)], selection=None)
         if external is not None else mo.md(""),

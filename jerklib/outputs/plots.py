@@ -30,6 +30,7 @@ __all__ = [
     "MAX_POINTS",
     "convergence_figure",
     "decimate",
+    "fronts_figure",
     "joint_derivative_figure",
     "motion_samples",
     "pareto_figure",
@@ -408,6 +409,21 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
         margin=dict(l=70, r=40, t=50, b=140),
     )
     return fig
+
+
+def fronts_figure(front, free_front, points: dict, labels: dict | None = None, title=None):
+    """``plots.pareto_figure`` of the C4 spline's ``front`` with ``points``, and the
+    free_states family's ``free_front`` (a ``ParetoFront`` or None) as a second, dotted
+    curve in its ``style.METHODS["free_states_front"]`` colour."""
+    figure = pareto_figure(front, points, labels=labels, title=title)
+    if free_front is not None:
+        st = METHODS["free_states_front"]
+        figure.add_trace(go.Scatter(
+            x=free_front.total_time, y=free_front.mean_jerk_squared, mode="lines+markers",
+            name=st.label, line=dict(color=st.color, dash="dot"),
+            marker=dict(size=st.size, color=st.color, symbol=st.symbol),
+            hovertemplate="T = %{x:.3f} s<br>Σ∫q'''²/T = %{y:.4g}<extra>free_states</extra>"))
+    return figure
 
 
 def convergence_figure(histories: dict, reference: float | None = None,

@@ -47,7 +47,7 @@ from jerklib.urdf import UrdfRobot
 
 __all__ = ["PAPER_REFERENCES", "SECTIONS", "Figure", "Heading", "Items", "KeyValues",
            "Paragraph", "ReportModel", "Section", "Styled", "Table", "build_report",
-           "comparison_rows", "fronts_figure", "render", "report_model", "section_titles"]
+           "comparison_rows", "render", "report_model", "section_titles"]
 
 SECTIONS = {
     "summary": "Summary",
@@ -869,25 +869,6 @@ def comparison_rows(result: PlanResult, baselines) -> list[tuple[str, ...]]:
     return rows
 
 
-def fronts_figure(front, free_front, points: dict, labels: dict | None = None, title=None):
-    """``plots.pareto_figure`` of the C4 spline's ``front`` with ``points``, and the
-    free_states family's ``free_front`` (a ``ParetoFront`` or None) as a second, dotted
-    curve in its ``style.METHODS["free_states_front"]`` colour."""
-    from jerklib.outputs.plots import pareto_figure
-
-    figure = pareto_figure(front, points, labels=labels, title=title)
-    if free_front is not None:
-        import plotly.graph_objects as go
-
-        st = METHODS["free_states_front"]
-        figure.add_trace(go.Scatter(
-            x=free_front.total_time, y=free_front.mean_jerk_squared, mode="lines+markers",
-            name=st.label, line=dict(color=st.color, dash="dot"),
-            marker=dict(size=st.size, color=st.color, symbol=st.symbol),
-            hovertemplate="T = %{x:.3f} s<br>Σ∫q'''²/T = %{y:.4g}<extra>free_states</extra>"))
-    return figure
-
-
 def _pareto(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple[Block, ...]:
     if baselines is None:
         return (Paragraph("Not computed (--no-baselines)."),)
@@ -935,6 +916,8 @@ def _pareto(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
                  f"intervals, {_f(v['percent_less_jerk'], 0)} % less. {pp.optimality.note}")
     text += (" Our plan (a star) and the exact optimum (a ring) nearly coincide when the "
              "optimizer converged; the ring is drawn around the star so both stay visible.")
+    from jerklib.outputs.plots import fronts_figure
+
     figure = fronts_figure(front, free, pts, labels=labels)
     return (Paragraph(text), fig(figure),
             Heading("Time, jerk and active limits of every method"),
