@@ -25,6 +25,7 @@ import re
 import shutil
 import tempfile
 import uuid
+from contextlib import contextmanager
 from pathlib import Path
 
 from jerklib.errors import InputError
@@ -236,3 +237,41 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> None:
 def write_json_atomic(path: str | os.PathLike, data) -> None:
     """Write ``data`` as strict indented JSON (atomic, see ``write_text_atomic``)."""
     write_text_atomic(path, dump_json(data))
+
+
+@contextmanager
+def recording_file(path: str | os.PathLike, application_id: str,
+                   recording_id: str | None = None, default_blueprint=None):
+    """A Rerun ``RecordingStream`` saving into ``path`` atomically; yields the stream.
+
+    The stream writes to a temporary sibling of ``path``, which is renamed to ``path`` once the
+    block has completed and the stream is flushed and disconnected (which writes the RRD
+    footer). On any exception or signal in the block the temporary file is removed and
+    ``path`` is left as it was. Rerun's strict mode is on inside the block, so a logging
+    error raises instead of warning and aborts the write. ``default_blueprint`` may be a
+    function of no arguments returning the blueprint: it is then built in strict mode too.
+    """
+    import rerun as rr
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    os.chmod(tmp, 0o644)  # mkstemp creates 0600; a recording is an ordinary output file
+    strict = rr.strict_mode()
+    rr.set_strict_mode(True)
+    rec = rr.RecordingStream(application_id, recording_id=recording_id)
+    try:
+        if callable(default_blueprint):
+            default_blueprint = default_blueprint()
+        rec.save(tmp, default_blueprint=default_blueprint)
+        yield rec
+        rec.flush()
+        rec.disconnect()
+        os.replace(tmp, path)
+    except BaseException:
+        rec.disconnect()
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    finally:
+        rr.set_strict_mode(strict)

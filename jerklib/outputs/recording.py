@@ -52,7 +52,6 @@ import functools
 import os
 import re
 import sys
-import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -62,6 +61,7 @@ from jerklib.errors import InputError
 from jerklib.kinematics import Robot, fk
 from jerklib.limits import KINDS as KINDS_LIMITED
 from jerklib.motion import Motion
+from jerklib.outputs.files import recording_file
 from jerklib.outputs.style import METHODS
 from jerklib.urdf import UrdfRobot
 from jerklib.validation import finite_array
@@ -530,28 +530,12 @@ def record(
 
     checked, n, lims, curves, mesh = _check(motions, robot, limits, convergence, max_arm_frames,
                                             meshes)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    os.chmod(tmp, 0o644)  # mkstemp creates 0600; a recording is an ordinary output file
-    strict = rr.strict_mode()
-    rr.set_strict_mode(True)  # raise instead of warning, so errors abort the write
-    rec = rr.RecordingStream(application_id, recording_id=recording_id)
-    try:
-        blueprint = _blueprint(rrb, checked, lims, robot, list(curves), colors, mesh)
-        rec.save(tmp, default_blueprint=blueprint)
+    def blueprint():
+        return _blueprint(rrb, checked, lims, robot, list(curves), colors, mesh)
+
+    with recording_file(path, application_id, recording_id, blueprint) as rec:
         _log(rr, rec, checked, n, robot, lims, curves, colors, max_arm_frames, mesh)
-        rec.flush()
-        rec.disconnect()  # closes the file and writes the footer
-        os.replace(tmp, path)
-    except BaseException:
-        rec.disconnect()
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    finally:
-        rr.set_strict_mode(strict)
-    return path
+    return Path(path)
 
 
 VIEWER_ASSETS = "serve-local"

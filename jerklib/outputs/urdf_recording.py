@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import os
 import re
-import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
@@ -263,33 +262,16 @@ def record_urdf_motion(path, urdf_path, joint_names, t, q, *, application_id: st
     Path
         The written file.
     """
-    import rerun as rr
     import rerun.blueprint as rrb
 
-    path = Path(path)
+    from jerklib.outputs.files import recording_file
+
     _check_urdf(urdf_path)  # before any file is created
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    os.chmod(tmp, 0o644)
-    strict = rr.strict_mode()
-    rr.set_strict_mode(True)
-    rec = rr.RecordingStream(application_id, recording_id=recording_id)
-    try:
-        rec.save(tmp)
+    with recording_file(path, application_id, recording_id) as rec:
         entities = log_urdf_motion(rec, urdf_path, joint_names, t, q, **kwargs)
         overrides = {} if show_collision else {entities.collision:
                                                 rrb.EntityBehavior(visible=False)}
         rec.send_blueprint(rrb.Blueprint(rrb.Spatial3DView(
             name=entities.robot, origin="/", overrides=overrides,
             eye_controls=_eye(rrb, urdf_path, kwargs.get("scale", 1.0)))))
-        rec.flush()
-        rec.disconnect()
-        os.replace(tmp, path)
-    except BaseException:
-        rec.disconnect()
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    finally:
-        rr.set_strict_mode(strict)
-    return path
+    return Path(path)
