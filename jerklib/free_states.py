@@ -61,16 +61,9 @@ from jerklib.case import Case, ObjectiveSettings
 from jerklib.errors import InfeasibleError, InputError
 from jerklib.evaluation import Evaluation, feasibility
 from jerklib.motion import Motion
-from jerklib.positions import _candidates as _position_candidates
-from jerklib.positions import trajectory_position_extrema
-from jerklib.spline import (
-    _HERMITE,
-    Metrics,
-    Trajectory,
-    _cubic_roots_unit,
-    _horner,
-    _quadratic_roots,
-)
+from jerklib.polynomials import cubic_roots_unit, horner, quadratic_roots
+from jerklib.positions import extremum_candidates, trajectory_position_extrema
+from jerklib.spline import HERMITE, Metrics, Trajectory
 
 __all__ = ["COSTS", "DEFAULT_PIECES", "FreeStates", "FreeStatesFront", "FreeStatesProblem",
            "FreeStatesResult", "MAX_PIECES", "evaluate_states", "from_spline", "from_states",
@@ -112,7 +105,7 @@ def _derivative_basis(g: int) -> np.ndarray:
     out = np.zeros((6 - g, 5))
     for k in range(1, 6):  # c_k u^k -> k!/(k-g)! c_k u^(k-g)
         if k >= g:
-            out[k - g] += np.prod(np.arange(k - g + 1, k + 1)) * _HERMITE[k - 1]
+            out[k - g] += np.prod(np.arange(k - g + 1, k + 1)) * HERMITE[k - 1]
     return out
 
 
@@ -147,7 +140,7 @@ def hermite_coefficients(durations, positions, velocities, accelerations) -> np.
     X, V, A = (np.asarray(a, dtype=float) for a in (positions, velocities, accelerations))
     w = np.stack([X[1:] - X[:-1], V[:-1] * tau, A[:-1] * tau**2, V[1:] * tau,
                   A[1:] * tau**2])  # (5, M, N)
-    cu = np.einsum("kr,rpj->kpj", _HERMITE, w)  # c1..c5 in u
+    cu = np.einsum("kr,rpj->kpj", HERMITE, w)  # c1..c5 in u
     c = np.empty((tau.shape[0], 6, X.shape[1]))
     c[:, 0] = X[:-1]
     c[:, 1:] = (cu / tau[None] ** np.arange(1, 6)[:, None, None]).transpose(1, 0, 2)
@@ -446,7 +439,7 @@ class FreeStatesProblem:
         sv = np.stack([X[1:] - X[:-1], V[:-1], A[:-1], V[1:], A[1:]])  # (5, M, N)
         tpow = tau[None] ** _E[:, None, None]  # (5, M, 1)
         w = sv * tpow
-        cu = np.einsum("kr,rpj->kpj", _HERMITE, w)  # (5, M, N): c1..c5 in u
+        cu = np.einsum("kr,rpj->kpj", HERMITE, w)  # (5, M, N): c1..c5 in u
         rows, grads = [], []  # utilization (R, M, N), d/d(tau, x0, v0, a0, x1, v1, a1) (R, M, N, 7)
         u = self._points(cu)
         for g, us, pick in u:
@@ -519,16 +512,16 @@ class FreeStatesProblem:
             jerk_u = np.stack([np.zeros((M, N)), np.ones((M, N)), vertex])
             # acceleration extrema: the roots of the jerk quadratic; where they are complex, the
             # real part (their double root as they turn complex, so the row is continuous)
-            roots = _quadratic_roots(10 * c5, 4 * c4, c3, np.empty((2, M, N)))
+            roots = quadratic_roots(10 * c5, 4 * c4, c3, np.empty((2, M, N)))
             self._complex = ~np.isfinite(roots[0])
             roots = np.where(np.isfinite(roots), roots, vertex)
             # velocity extrema: roots of the acceleration cubic 2 c2 + 6 c3 u + ... + 20 c5 u^3
             acc = np.stack([2 * c2, 6 * c3, 12 * c4, 20 * c5])
             vr = np.empty((3, M, N))
-            _cubic_roots_unit(acc, vr)
+            cubic_roots_unit(acc, vr)
             jerk = np.stack([6 * c3, 24 * c4, 60 * c5])
             for _ in range(3):
-                step = vr - _horner(acc, vr) / _horner(jerk, vr)
+                step = vr - horner(acc, vr) / horner(jerk, vr)
                 np.copyto(vr, step, where=np.isfinite(step))
             vel_u = np.concatenate([vr, np.zeros((1, M, N)), np.ones((1, M, N))])
         ends = [np.zeros((1, M, N)), np.ones((1, M, N))]
@@ -536,7 +529,7 @@ class FreeStatesProblem:
         out = [(g, np.clip(np.nan_to_num(u, nan=0.0), 0.0, 1.0), pick) for g, u, pick in out]
         if self._ranges is not None:
             full = np.concatenate([np.zeros((1, M, N)), cn])[:, None]  # (6, 1, M, N)
-            pu = _position_candidates(full)[:, 0]
+            pu = extremum_candidates(full)[:, 0]
             out.append((0, np.concatenate([pu, *ends]), False))
         return out
 
@@ -550,8 +543,8 @@ class FreeStatesProblem:
         if not inside.any():
             return 0.0
         with np.errstate(all="ignore"):
-            dw = (-1 / (5 * c5))[None] * _HERMITE[3][:, None, None] \
-                + (c4 / (5 * c5 * c5))[None] * _HERMITE[4][:, None, None]  # du_v / dw_r
+            dw = (-1 / (5 * c5))[None] * HERMITE[3][:, None, None] \
+                + (c4 / (5 * c5 * c5))[None] * HERMITE[4][:, None, None]  # du_v / dw_r
             du_s = dw * tau[None] ** _E[:, None, None]  # du_v / ds_r, (5, M, N)
             du_t = np.sum(dw * sv * _E[:, None, None] * tau[None] ** (_E[:, None, None] - 1),
                           axis=0)

@@ -22,9 +22,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from jerklib.spline import Interpolator, Trajectory, _horner, _own_lane
+from jerklib.polynomials import horner
+from jerklib.spline import Interpolator, Trajectory, _own_lane
 
-__all__ = ["position_extrema", "segment_position_extrema_gradients",
+__all__ = ["extremum_candidates", "position_extrema", "segment_position_extrema_gradients",
            "trajectory_position_extrema"]
 
 _LEADING_MIN = 1e-12  # relative size of the quartic's leading coefficient, see the docstring
@@ -66,7 +67,7 @@ def trajectory_position_extrema(traj: Trajectory, via_points) -> tuple[np.ndarra
     return lo[0], hi[0]
 
 
-def _candidates(cu: np.ndarray) -> np.ndarray:
+def extremum_candidates(cu: np.ndarray) -> np.ndarray:
     """Interior candidates u in [0, 1] of each segment's position extrema, shape (4, B, n, N),
     from unit-variable coefficients ``cu`` (6, B, n, N)."""
     d = cu[1:] * np.arange(1, 6).reshape(5, 1, 1, 1)  # q' * h: d0 + d1 u + ... + d4 u^4
@@ -74,8 +75,8 @@ def _candidates(cu: np.ndarray) -> np.ndarray:
     np.clip(u, 0.0, 1.0, out=u)
     with np.errstate(all="ignore"):
         for _ in range(_NEWTON_STEPS):
-            f = _horner(d, u)
-            df = _horner(d[1:] * np.arange(1, 5).reshape(4, 1, 1, 1), u)
+            f = horner(d, u)
+            df = horner(d[1:] * np.arange(1, 5).reshape(4, 1, 1, 1), u)
             nxt = u - f / df
             u = np.where(np.isfinite(nxt), np.clip(nxt, 0.0, 1.0), u)
     return u
@@ -85,7 +86,7 @@ def _extrema(c: np.ndarray, h: np.ndarray, via_points: np.ndarray):
     """Extrema from power-basis coefficients ``c`` (6, B, n, N) in t - t_i, intervals ``h``
     (B, n): ``(q_min, q_max)``, each (B, N)."""
     cu = c * h[None, :, :, None] ** np.arange(6).reshape(6, 1, 1, 1)  # unit variable u
-    q = _horner(cu, _candidates(cu))  # (4, B, n, N)
+    q = horner(cu, extremum_candidates(cu))  # (4, B, n, N)
     ends = np.stack([via_points[:-1], via_points[1:]])[:, None]  # (2, 1, n, N)
     lo = np.minimum(q.min(axis=0), ends.min(axis=0)).min(axis=1)
     hi = np.maximum(q.max(axis=0), ends.max(axis=0)).max(axis=1)
@@ -125,10 +126,10 @@ def segment_position_extrema_gradients(interp: Interpolator, intervals, band=Non
         own = _own_lane(band.columns, band.valid)
     hi_ = h[0][:, None]
     cu = c * hi_ ** np.arange(6).reshape(6, 1, 1)
-    u = _candidates(cu[:, None])[:, 0]  # (4, n, N)
+    u = extremum_candidates(cu[:, None])[:, 0]  # (4, n, N)
     P = interp.via_points
     u = np.concatenate([u, np.zeros((1, *u.shape[1:])), np.ones((1, *u.shape[1:]))])
-    q = _horner(cu, u)  # (6, n, N)
+    q = horner(cu, u)  # (6, n, N)
     q[4], q[5] = P[:-1], P[1:]  # the ends are the via points, exactly
     s = u * hi_  # (6, n, N) time from the segment's start
     k = np.arange(6)

@@ -40,8 +40,9 @@ from scipy.linalg import solve_banded
 from jerklib import resources
 from jerklib.errors import InputError
 from jerklib.motion import Motion
+from jerklib.polynomials import cubic_roots_unit, horner, quadratic_roots
 
-__all__ = ["Interpolator", "Metrics", "MetricsGradient", "Trajectory", "interpolate",
+__all__ = ["HERMITE", "Interpolator", "Metrics", "MetricsGradient", "Trajectory", "interpolate",
            "metrics"]
 
 _CHUNK = 512  # candidates per block in Interpolator.metrics
@@ -99,19 +100,20 @@ _BLOCK_COEFFS = np.array([
     [0, 0, 36, -36, 0, 0], [0, 0, 0, 0, 0, -168], [0, 0, 0, 24, 0, 0],
 ], dtype=float)
 
-# Unit-variable quintic Hermite segment: cu[1:6] = _HERMITE @ [dP, V0, A0, V1, A1], where
-# V = v h and A = a h^2 at the segment's start (0) and end (1), and cu[0] is the start position.
 BAND_RTOL = 1e-17
 """``Interpolator.segment_maxima_band_gradients``: derivatives below this, relative to the
 largest of their kind, are dropped (under one ulp)."""
 
-_HERMITE = np.array([
+HERMITE = np.array([  # (5, 5)
     [0, 1, 0, 0, 0],
     [0, 0, 0.5, 0, 0],
     [10, -6, -1.5, -4, 0.5],
     [-15, 8, 1.5, 7, -1],
     [6, -3, -0.5, -3, 0.5],
 ])
+"""The unit-variable quintic Hermite segment: ``cu[1:6] = HERMITE @ [dP, V0, A0, V1, A1]``,
+with V = v h and A = a h^2 at the segment's start (u = 0) and end (u = 1), and cu[0] the start
+position (``jerklib.free_states`` builds its pieces from it)."""
 
 
 def _derivative_rows() -> np.ndarray:
@@ -135,7 +137,7 @@ def _derivative_rows() -> np.ndarray:
 
 
 _DERIV = _derivative_rows()
-_DERIV_HERMITE = _DERIV @ _HERMITE
+_DERIV_HERMITE = _DERIV @ HERMITE
 
 
 def _dense_index(m: int):
@@ -521,7 +523,7 @@ class Interpolator:
             ``q(t_i + h_i u) = sum_k cu[k] u**k``.
         """
         va = self._node_values(h, _inverse_powers(h))
-        rows = self._unit_rows(h, va, _HERMITE)
+        rows = self._unit_rows(h, va, HERMITE)
         cu = np.empty((6,) + rows.shape[1:])
         cu[0] = self.via_points[:-1, :, None]
         cu[1:] = rows
@@ -536,7 +538,7 @@ class Interpolator:
         va : ndarray, shape (2, n + 1, N, B)
             Velocities and accelerations at the via points.
         matrix : ndarray, shape (R, 5)
-            ``_HERMITE`` (unit coefficients cu[1:6]) or ``_DERIV_HERMITE`` (rows of _metrics).
+            ``HERMITE`` (unit coefficients cu[1:6]) or ``_DERIV_HERMITE`` (rows of _metrics).
 
         Returns
         -------
@@ -816,7 +818,7 @@ class Interpolator:
         cu = c * h[:, :, None, None] ** np.arange(6)[:, None]  # unit-variable coefficients
         for g, u in enumerate(_extremum_candidates(cu), start=1):  # u: (C, B, n, N)
             poly = _unit_derivative(cu, g)  # (6 - g, B, n, N): d^g/du^g q(t_i + h_i u)
-            vals = np.abs(_horner(poly, u))
+            vals = np.abs(horner(poly, u))
             ustar = np.take_along_axis(u, vals.argmax(axis=0)[None], axis=0)[0]  # (B, n, N)
             ustar = _polish_interior(cu, g, ustar)
             s = ustar * h[:, :, None]  # time from the segment's start
@@ -881,7 +883,7 @@ class Interpolator:
         ``dc[b, i, k, j, o]`` is by the interval ``columns[i, o]`` (default: every interval,
         W = n); entries where ``valid`` (n, W) is False are 0. With ``K3`` (K^-1 by node pair,
         one timing) only the node derivatives in the band are formed (O(n W)).
-        c_k = sum_z H[k - 1, z] Z_z h_i^(p_z - k) (k >= 1), with ``_HERMITE`` H, the Hermite
+        c_k = sum_z H[k - 1, z] Z_z h_i^(p_z - k) (k >= 1), with ``HERMITE`` H, the Hermite
         inputs Z = (dP, v_i, a_i, v_{i+1}, a_{i+1}) and p = (0, 1, 2, 1, 2); c_0 = P_i.
         """
         B, n = h.shape
@@ -910,8 +912,8 @@ class Interpolator:
         dZ = dZ.transpose(0, 1, 3, 4, 2)  # (B, n, 4, N, W)
         E = np.array([0, 1, 2, 1, 2]) - np.arange(1, 6)[:, None]  # (k, z) powers of h_i
         hE = h[:, None, None, :] ** E[:, :, None]  # (B, 5, 5, n)
-        W = _HERMITE[:, :, None] * hE
-        dW = (_HERMITE * E)[:, :, None] * hE / h[:, None, None, :]  # d W / d h_i
+        W = HERMITE[:, :, None] * hE
+        dW = (HERMITE * E)[:, :, None] * hE / h[:, None, None, :]  # d W / d h_i
         c = np.empty((B, n, 6, N))
         c[:, :, 0] = self.via_points[:-1]
         c[:, :, 1:] = np.einsum("bkzi,bzij->bikj", W, Z)
@@ -1082,105 +1084,6 @@ def _inverse_powers(h: np.ndarray) -> np.ndarray:
     return pw
 
 
-def _horner(coeffs, x):
-    """Evaluate sum_k coeffs[k] * x**k (coeffs ascending, degree >= 1), broadcasting x."""
-    out = coeffs[-1] * x
-    for ck in coeffs[-2:0:-1]:
-        out += ck
-        out *= x
-    out += coeffs[0]
-    return out
-
-
-def _quadratic_roots(c2, c1, c0, out):
-    """Real roots of c2 x^2 + c1 x + c0 in the numerically stable form, written to out (2, ...).
-
-    NaN or inf where a root does not exist (no real roots, or c2 == 0 for the first). Call with
-    floating-point warnings off.
-    """
-    q = np.sqrt(c1 * c1 - 4 * c2 * c0)
-    np.copysign(q, c1, out=q)
-    q += c1
-    q *= -0.5
-    np.divide(q, c2, out=out[0])
-    np.divide(c0, q, out=out[1])
-    return out
-
-
-def _cubic_roots_unit(coeffs, out):
-    """Candidate real roots of c3 u^3 + c2 u^2 + c1 u + c0, written to out (3, ...).
-
-    Closed form (trigonometric for three real roots, Cardano for one), with the quadratic
-    formula where the cubic term is negligible. The caller clips the candidates into [0, 1]:
-    extra candidates are harmless, since a maximum over points of the domain is never
-    overstated, and the function whose maximum is sought is stationary at these roots, so a
-    root error delta changes that maximum only by O(delta^2). Call with floating-point
-    warnings off.
-
-    Parameters
-    ----------
-    coeffs : ndarray, shape (4, ...)
-        c0, c1, c2, c3 (ascending).
-    out : ndarray, shape (3, ...)
-
-    Returns
-    -------
-    ndarray, shape (...)
-        c2 / (3 c3): minus the inflection point, i.e. minus the vertex of the derivative.
-    """
-    c0, c1, c2, c3 = coeffs
-    degenerate = np.abs(c3) <= 1e-9 * np.abs(coeffs[:3]).sum(axis=0)
-    inv = 1 / c3
-    b3 = c2 * inv / 3
-    c, d = c1 * inv, c0 * inv
-    p3 = c / 3 - b3 * b3  # p / 3 of the depressed cubic x^3 + p x + q, u = x - b/3
-    q2 = b3 * (b3 * b3 - c / 2) + d / 2  # q / 2
-    disc = q2 * q2 + p3 * p3 * p3
-    sq = np.sqrt(np.maximum(disc, 0))
-    one = np.cbrt(sq - q2) - np.cbrt(sq + q2)
-    r = np.sqrt(np.maximum(-p3, 0))
-    # fmin/fmax map the 0/0 of a triple root (r = q2 = 0) to -1, which gives that root
-    cphi = np.cos(np.arccos(np.fmin(np.fmax(-q2 / (r * r * r), -1), 1)) / 3)
-    sphi = np.sqrt(3 * (1 - cphi * cphi))  # sqrt(3) sin(phi), phi in [0, pi/3]
-    np.multiply(cphi, 2, out=out[0])
-    np.subtract(sphi, cphi, out=out[1])  # 2 cos(phi -+ 2 pi / 3)
-    np.add(sphi, cphi, out=out[2])
-    np.negative(out[2], out=out[2])
-    out *= r
-    np.copyto(out, one, where=disc > 0)
-    out -= b3
-    if degenerate.any():
-        quad = _quadratic_roots(c2, c1, c0, np.empty((2,) + c3.shape))
-        np.copyto(out[:2], quad, where=degenerate)
-        np.copyto(out[2], quad[0], where=degenerate)
-    near = np.abs(c3) <= NEAR_QUADRATIC * np.abs(coeffs[:3]).sum(axis=0)
-    if near.any():
-        _polish_near_quadratic(coeffs, out, near)
-    return b3
-
-
-NEAR_QUADRATIC = 1e-3
-"""Below this relative size of the cubic term the closed form loses digits to cancellation:
-there the roots start from the quadratic part's and are polished by Newton steps on the
-cubic (``_polish_near_quadratic``)."""
-
-
-def _polish_near_quadratic(coeffs, out, near, steps: int = 4):
-    """Roots of nearly quadratic cubics (``near``, a mask over ``...``): the quadratic part's
-    roots as starts, then Newton steps on the full cubic; written into ``out[:, near]``."""
-    c0, c1, c2, c3 = (c[near] for c in coeffs)
-    x = _quadratic_roots(c2, c1, c0, np.empty((2,) + c3.shape))
-    x = np.stack([x[0], x[1], x[1]])
-    vertex = -c1 / (2 * c2)  # where the quadratic part has no real root
-    x = np.where(np.isfinite(x), x, vertex)
-    for _ in range(steps):
-        p = ((c3 * x + c2) * x + c1) * x + c0
-        dp = (3 * c3 * x + 2 * c2) * x + c1
-        step = p / dp
-        x = np.where(np.isfinite(step), x - step, x)
-    out[:, near] = x
-
-
 def _metrics(rows: np.ndarray, va: np.ndarray, h: np.ndarray, pw: np.ndarray,
              per_segment: bool = False) -> Metrics:
     """Metrics from the unit-variable derivative rows (batch axis last).
@@ -1205,15 +1108,15 @@ def _metrics(rows: np.ndarray, va: np.ndarray, h: np.ndarray, pw: np.ndarray,
     with np.errstate(all="ignore"):
         # |velocity| peaks at roots of the acceleration cubic; the cubic's inflection point is
         # the vertex of the jerk quadratic, whose roots are where |acceleration| peaks.
-        b3 = _cubic_roots_unit(coef[:4, 1, 0], u[0])
+        b3 = cubic_roots_unit(coef[:4, 1, 0], u[0])
         jerk = coef[:3, 2, 0]
-        _quadratic_roots(jerk[2], jerk[1], jerk[0], u[1, :2])
+        quadratic_roots(jerk[2], jerk[1], jerk[0], u[1, :2])
         np.negative(b3, out=u[2, 2])
         u.reshape(9, n, N, B)[5:7] = 0.0  # unused third acceleration point; jerk at u = 0
         u[2, 1] = 1.0
         np.fmax(u, 0.0, out=u)  # clip into [0, 1]; NaN (no root) becomes 0
         np.fmin(u, 1.0, out=u)
-        values = _horner(coef, u)  # (3, 3, n, N, B)
+        values = horner(coef, u)  # (3, 3, n, N, B)
         np.abs(values, out=values)
         seg = values.max(axis=1)  # (3, n, N, B), in unit-variable scale
         seg *= pw[:, :3].transpose(1, 2, 0)[:, :, None]  # to time units: h^-1, h^-2, h^-3
@@ -1270,7 +1173,7 @@ def _extremum_candidates(cu: np.ndarray) -> list[np.ndarray]:
     linear), Newton-polished three times; each array has shape (C, B, n, N). The coefficients
     are scaled to at most 1 first, so that no discriminant underflows for tiny motions. The
     cubic's candidates also include the roots of its quadratic part, polished on the cubic:
-    where the cubic term is small but above ``_cubic_roots_unit``'s threshold for a quadratic,
+    where the cubic term is small but above ``cubic_roots_unit``'s threshold for a quadratic,
     the closed form loses its accuracy (extra candidates are harmless, see there).
     """
     cu = _normalized(cu)
@@ -1278,13 +1181,13 @@ def _extremum_candidates(cu: np.ndarray) -> list[np.ndarray]:
     out = []
     with np.errstate(all="ignore"):
         roots = np.empty((5,) + cu.shape[:2] + cu.shape[3:])
-        _cubic_roots_unit(acc, roots[:3])
-        _quadratic_roots(acc[2], acc[1], acc[0], roots[3:])
-        quad = _quadratic_roots(jerk[2], jerk[1], jerk[0], np.empty((2,) + roots.shape[1:]))
+        cubic_roots_unit(acc, roots[:3])
+        quadratic_roots(acc[2], acc[1], acc[0], roots[3:])
+        quad = quadratic_roots(jerk[2], jerk[1], jerk[0], np.empty((2,) + roots.shape[1:]))
         vertex = -snap[0] / snap[1]
         for u, f, df in ((roots, acc, jerk), (quad, jerk, snap)):
             for _ in range(3):
-                step = u - _horner(f, u) / _horner(df, u)
+                step = u - horner(f, u) / horner(df, u)
                 np.copyto(u, step, where=np.isfinite(step))
         for u in (roots, quad, vertex[None]):
             ends = np.zeros((2,) + u.shape[1:])
@@ -1303,8 +1206,8 @@ def _polish_interior(cu: np.ndarray, g: int, u: np.ndarray) -> np.ndarray:
     interior = (u > 0) & (u < 1)
     with np.errstate(all="ignore"):
         for _ in range(2):
-            step = u - (_horner(f, u) if len(f) > 1 else f[0]) \
-                / (_horner(df, u) if len(df) > 1 else df[0])
+            step = u - (horner(f, u) if len(f) > 1 else f[0]) \
+                / (horner(df, u) if len(df) > 1 else df[0])
             u = np.where(interior & np.isfinite(step) & (step > 0) & (step < 1), step, u)
     return u
 

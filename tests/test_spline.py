@@ -229,7 +229,7 @@ def test_dense_and_block_solvers_agree():
 
 
 def test_cubic_root_candidates_cover_every_real_root_in_unit_interval():
-    from jerklib.spline import _cubic_roots_unit
+    from jerklib.polynomials import cubic_roots_unit
 
     rng = np.random.default_rng(21)
     cubics = [rng.normal(size=4) for _ in range(200)]
@@ -239,7 +239,7 @@ def test_cubic_root_candidates_cover_every_real_root_in_unit_interval():
     coeffs = np.array(cubics).T  # (4, M), ascending
     out = np.empty((3, coeffs.shape[1]))
     with np.errstate(all="ignore"):
-        b3 = _cubic_roots_unit(coeffs, out)
+        b3 = cubic_roots_unit(coeffs, out)
     np.testing.assert_allclose(b3[:-3], coeffs[2, :-3] / (3 * coeffs[3, :-3]))
     for j, c in enumerate(cubics):
         roots = np.roots(c[::-1][np.argmax(c[::-1] != 0):])
