@@ -41,3 +41,9 @@ def test_readme_documents_the_extras_and_the_robot_keys():
         assert set(extras[name]) <= set(extras["dev"]), name
     for key in (*URDF_KEYS, "torque", "torque_penalty"):
         assert re.search(rf"\b{key} = |`{key}`", text), key
+
+
+def test_benchmarks_doc_holds_the_generated_tables_verbatim():
+    doc = (ROOT / "docs" / "benchmarks.md").read_text(encoding="utf-8")
+    tables = (ROOT / "data" / "bench" / "tables.md").read_text(encoding="utf-8")
+    assert doc.endswith(tables), "docs/benchmarks.md's tables differ from data/bench/tables.md"
