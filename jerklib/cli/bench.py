@@ -14,6 +14,7 @@ module adds the command line, the progress bar and the checkout's commit to the 
 from __future__ import annotations
 
 import argparse
+import gc
 import logging
 import math
 import shlex
@@ -161,11 +162,16 @@ def connect(address: str, timeout: float):
         return Client(address, timeout=timeout)
     except Exception as exc:  # noqa: BLE001 - any failure to connect is the address's fault
         text = " ".join(str(exc).split())[:160] or type(exc).__name__
-        raise InputError(f"--scheduler {address[:80]!r}: cannot connect within {timeout:g} s "
-                         f"({text})") from None
     finally:
         for lg, level in zip(quiet, levels, strict=True):
             lg.setLevel(level)
+    # The half-built Client lives on in the exception's frames, with its IO loop started. Close
+    # it now: left to a later garbage collection, its __del__ can run inside another Client's
+    # start, and both take distributed's one LoopRunner lock (not re-entrant), which hangs the
+    # process (seen in the test suite, distributed 2026.11.0).
+    gc.collect()
+    raise InputError(f"--scheduler {address[:80]!r}: cannot connect within {timeout:g} s "
+                     f"({text})")
 
 
 def task_folder(args: argparse.Namespace) -> Path:

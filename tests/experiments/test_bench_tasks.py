@@ -144,3 +144,24 @@ def test_two_worker_cluster_gives_the_local_records(tmp_path, cluster, capsys):
     assert "(2 workers)" in on_dask["meta"]["executor"]
     assert "--scheduler" in on_dask["meta"]["command"]
     capsys.readouterr()
+
+
+def test_a_failed_connection_leaves_no_open_client_behind():
+    # an unclosed Client's __del__, run by a later garbage collection inside another Client's
+    # start, takes distributed's LoopRunner lock a second time and hangs the process
+    import gc
+
+    from distributed import Client
+
+    from jerklib.cli.bench import connect
+    from jerklib.errors import InputError
+
+    gc.disable()  # only connect's own collection may close it
+    try:
+        for address in ("not a scheduler", "tcp://127.0.0.1:1"):  # no port; nobody listens
+            with pytest.raises(InputError, match="cannot connect"):
+                connect(address, 0.5)
+        left = [c for c in gc.get_objects() if isinstance(c, Client) and c.status != "closed"]
+    finally:
+        gc.enable()
+    assert not left, f"{len(left)} Client(s) left open"
