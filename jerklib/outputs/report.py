@@ -191,12 +191,15 @@ class ReportModel:
         jerklib's version.
     sections : tuple of Section
         In page order, keys from ``SECTIONS``.
+    paper_case : bool
+        The paper's own case: the page then marks the paper's printed numbers.
     """
 
     title: str
     source: str
     version: str
     sections: tuple[Section, ...]
+    paper_case: bool = False
 
     def section(self, key: str) -> Section:
         """The section ``key``; KeyError when the page has none."""
@@ -1030,6 +1033,7 @@ def report_model(case: Case, result: PlanResult, before: Evaluation | None,
         source=str(case.source or ""),
         version=jerklib.__version__,
         sections=tuple(Section(k, titles[k], v) for k, v in body.items()),
+        paper_case=pp is not None,
     )
 
 

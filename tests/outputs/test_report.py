@@ -110,6 +110,7 @@ def _model_strings(model: ReportModel):
 
 def test_paper_report_is_one_offline_document(paper_html):
     _check_document(paper_html)
+    assert "are printed in the paper" in paper_html and "(Section IV.B of the paper)" in paper_html
     assert _headings(paper_html) == [_esc(v) for v in section_titles(True).values()]
     # One figure div per joint-curve kind, plus Pareto, convergence and the tool path.
     assert _figures(paper_html) == 7
@@ -284,7 +285,8 @@ def test_report_generic_case_ours_vs_reference(small_run):
     headings = _headings(text)
     assert headings == [_esc(v) for k, v in section_titles(False).items() if k != "toolpath"]
     assert not [h for h in headings if "Table" in h or "Figure" in h]
-    for ref in ("Table 7", "Table 8", "Table 9", "Figures 5", "paper Figures"):
+    for ref in ("Table 7", "Table 8", "Table 9", "Figures 5", "paper Figures",
+                "are printed in the paper", "Section IV.B"):
         assert ref not in _page(text), ref
     assert not [h for h in _headings(text) if h.startswith("Tool path")]
     _check_document(build_report(case, result, None, None))
