@@ -28,24 +28,33 @@ sys.path.insert(0, str(ROOT / "tests"))
 from browser import Browser, chromium  # noqa: E402
 
 OFFLINE = "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1, EXCLUDE localhost"
-PLOTS_JS = """(() => { const out = [];
-  const walk = (root) => { root.querySelectorAll('.js-plotly-plot').forEach(p => out.push(p));
-    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); }); };
-  walk(document); return out; })"""
-# resolves ``timeout`` ms after it is called with, per plotly figure whose data changed, the time
-# (ms after the key event) at which it first showed its new data
-WATCH_JS = """window.__watch = (timeout) => new Promise(resolve => {
-  const found = PLOTS(), plots = () => found;  // the same elements across moves
+# Every shadow root the page makes is kept in ``__roots`` (installed before the page's own
+# scripts), so the plotly figures (inside marimo's shadow roots) are found each animation frame
+# without walking the whole page: a figure that marimo mounts anew (a tab's, a re-rendered
+# cell's) is seen as soon as it exists.
+ROOTS_JS = """window.__roots = new Set();
+  const attach = Element.prototype.attachShadow;
+  Element.prototype.attachShadow = function (init) {
+    const root = attach.call(this, init); window.__roots.add(root); return root; };"""
+# the plotly figures on the page that are shown (not in a closed tab, not display: none)
+PLOTS_JS = """(() => [document, ...(window.__roots || [])].flatMap(r =>
+  r.isConnected === false ? [] : [...r.querySelectorAll('.js-plotly-plot')])
+  .filter(p => p.isConnected && p.getClientRects().length > 0))"""
+# resolves with, per plotly figure whose data changed, the time (ms after the key event) at which
+# it first showed its new data: ``timeout`` ms after it is called, or 2 s after the last change
+# once ``expected`` figures have changed
+WATCH_JS = """window.__watch = (timeout, expected) => new Promise(resolve => {
   const sig = (p) => (p._fullData || []).map(d => { const a = d.y || d.z || [];
     return a.length + ':' + a[Math.floor(a.length / 2)]; }).join('|');
-  const before = new Map(plots().map(p => [p, sig(p)]));
+  const before = new Map(PLOTS().map(p => [p, sig(p)]));
   let t0 = null; const times = [];
   window.addEventListener('keydown', (e) => { t0 = e.timeStamp; }, {once: true, capture: true});
   const start = performance.now();
-  const tick = () => { const now = performance.now();
-    plots().forEach(p => { const s = sig(p);
-      if (t0 !== null && before.get(p) !== s) { before.set(p, s); times.push(now - t0); } });
-    if (now - start > timeout) resolve({figures: plots().length, times});
+  const tick = () => { const now = performance.now(), plots = PLOTS();
+    plots.forEach(p => { const s = sig(p);
+      if (t0 !== null && s && before.get(p) !== s) { before.set(p, s); times.push(now - t0); } });
+    const quiet = times.length >= expected && now - t0 - times[times.length - 1] > 2000;
+    if (quiet || now - start > timeout) resolve({figures: plots.length, times});
     else requestAnimationFrame(tick); };
   requestAnimationFrame(tick); });""".replace("PLOTS", PLOTS_JS)
 FOCUS_SLIDER_JS = """(() => { let found = null;
@@ -65,9 +74,11 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def measure(notebook: Path, moves: int, settle: float = 5.0, figures: int = 6) -> list[list[float]]:
-    """Per move after the first, the drawing times (ms after the key event) of every figure
-    that changed."""
+def measure(notebook: Path, moves: int, settle: float = 5.0,
+            figures: int | None = None) -> tuple[int, list[list[float]]]:
+    """The number of figures shown and, per move after the first, the drawing times (ms after
+    the key event) of every figure that changed; each move must redraw ``figures`` of them
+    (by default every figure shown)."""
     exe = chromium()
     if exe is None:
         raise SystemExit("bench_slider: chromium is not installed (apt-get install -y chromium)")
@@ -88,18 +99,22 @@ def measure(notebook: Path, moves: int, settle: float = 5.0, figures: int = 6) -
             except OSError:
                 time.sleep(0.3)
         browser = Browser(exe, extra_flags=[OFFLINE])
-        page = browser.open(f"http://127.0.0.1:{port}/", 1280, 1000)
+        page = browser.open("about:blank", 1280, 1000)
+        page.call("Page.addScriptToEvaluateOnNewDocument", {"source": ROOTS_JS})
+        page.call("Page.navigate", {"url": f"http://127.0.0.1:{port}/"})
         page.call("Page.bringToFront")  # key events go to the focused page
-        if not page.wait_for(f"{PLOTS_JS}().length >= {figures}", timeout=120):
-            raise SystemExit(f"bench_slider: fewer than {figures} plotly figures appeared")
-        if page.evaluate("document.body.innerHTML.includes('rerun')") or True:
-            page.wait_for(VIEWER_DRAWN_JS, timeout=float(os.environ.get('VIEWER_WAIT', 90)))
+        if not page.wait_for(f"{PLOTS_JS}().length >= {figures or 1}", timeout=120):
+            raise SystemExit(f"bench_slider: fewer than {figures or 1} plotly figures appeared")
+        page.wait_for(VIEWER_DRAWN_JS, timeout=90)
         time.sleep(settle)
+        shown = page.evaluate(f"{PLOTS_JS}().length")
+        figures = figures or shown
         page.evaluate(WATCH_JS)
         for k in range(moves):
             if not page.evaluate(FOCUS_SLIDER_JS):
                 raise SystemExit("bench_slider: no slider found")
-            page.call("Runtime.evaluate", {"expression": "window.__res = window.__watch(10000)"})
+            page.call("Runtime.evaluate",
+                      {"expression": f"window.__res = window.__watch(10000, {figures})"})
             key, code = ("ArrowRight", 39) if k % 2 == 0 else ("ArrowLeft", 37)
             for kind in ("keyDown", "keyUp"):
                 page.call("Input.dispatchKeyEvent", {"type": kind, "key": key, "code": key,
@@ -119,23 +134,25 @@ def measure(notebook: Path, moves: int, settle: float = 5.0, figures: int = 6) -
             server.wait(15)
         except subprocess.TimeoutExpired:
             server.kill()
-    return out[1:]
+    return shown, out[1:]
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--moves", type=int, default=9, help="slider moves (the first warms up)")
     ap.add_argument("--notebook", type=Path, default=ROOT / "notebooks" / "05_case_study.py")
-    ap.add_argument("--figures", type=int, default=6, help="plotly figures that must redraw")
+    ap.add_argument("--figures", type=int, default=None,
+                    help="plotly figures that must redraw (default: every figure shown)")
     args = ap.parse_args()
     if args.moves < 2:
         raise SystemExit("bench_slider: --moves must be at least 2")
     load = Path("/proc/loadavg").read_text().split()[:3] if Path("/proc/loadavg").exists() else []
-    runs = measure(args.notebook, args.moves, figures=args.figures)
+    shown, runs = measure(args.notebook, args.moves, figures=args.figures)
     last = sorted(max(r) for r in runs)
     first = sorted(min(r) for r in runs)
     load_after = Path("/proc/loadavg").read_text().split()[:3] if load else []
-    print(f"slider to last of {args.figures} figures drawn, {len(runs)} moves: median "
+    print(f"{args.notebook}: {shown} figures shown; slider to last of "
+          f"{args.figures or shown} figures drawn, {len(runs)} moves: median "
           f"{statistics.median(last):.0f} ms (range {last[0]:.0f}-{last[-1]:.0f}); first figure "
           f"median {statistics.median(first):.0f} ms; load average {' '.join(load)} before, "
           f"{' '.join(load_after)} after")

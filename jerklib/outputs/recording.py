@@ -559,9 +559,50 @@ same setting as its Settings > "Check for updates on startup") is false; this se
 notebook server's origin only, so no request leaves the machine."""
 
 
+VIEWER_QUIET_MS = 300
+"""On screen, the inline viewer takes the messages from Python once none has come for this long
+(a run of slider moves costs it one recording, not one per move)."""
+
+ON_SCREEN_JS = """// jerklib: the viewer takes a new recording only while it is on screen.
+// Ingesting a recording holds the page's main thread for a second or more (software
+// rendering), so while the viewer is scrolled away (notebook 05's sliders and figures are
+// thousands of pixels above it) the messages from Python (a recording, a switch to it) wait,
+// a newer recording replacing the ones still waiting; once the viewer is on screen it takes
+// them, JERKLIB_QUIET_MS ms after the last one. It always shows the latest plan when seen.
+const jerklibOnScreen = (model, el) => {
+  const held = [];
+  let seen = false, timer = null;
+  const drain = () => { timer = null; if (seen) for (const [cb, a] of held.splice(0)) cb(...a); };
+  const later = () => { clearTimeout(timer); timer = setTimeout(drain, JERKLIB_QUIET_MS); };
+  new IntersectionObserver((entries) => {
+    seen = entries[entries.length - 1].isIntersecting;
+    if (seen) later();
+  }).observe(el);
+  const hold = (cb) => (msg, buffers) => {
+    if (msg?.type === "rrd") {  // a newer recording: the older ones waiting are never shown
+      for (let i = held.length - 1; i >= 0; i--) {
+        if (["rrd", "recording_id"].includes(held[i][1][0]?.type)) held.splice(i, 1);
+      }
+    }
+    held.push([cb, [msg, buffers]]);
+    if (seen) later();
+  };
+  return new Proxy(model, {get(target, key) {
+    if (key === "on") return (name, cb, ...rest) =>
+      target.on(name, name === "msg:custom" ? hold(cb) : cb, ...rest);
+    const value = Reflect.get(target, key);
+    return typeof value === "function" ? value.bind(target) : value;
+  }});
+};
+""".replace("JERKLIB_QUIET_MS", str(VIEWER_QUIET_MS))
+"""Wraps the widget's ``render`` (``_widget_module``) so that the viewer's messages from Python
+wait while the viewer is off screen (an ``IntersectionObserver``) and, on screen, until none
+has come for ``VIEWER_QUIET_MS``; of the recordings waiting only the newest is kept."""
+
+
 def _widget_module(esm: str) -> str:
     """rerun-notebook's widget module (a URL, or the module's code for ``inline``) behind
-    ``NO_UPDATE_CHECK_JS``."""
+    ``NO_UPDATE_CHECK_JS``, its ``render`` behind ``ON_SCREEN_JS``."""
     if esm.startswith(("http://", "https://")):
         load = f"const jerklibWidget = (await import({esm!r})).default;\n"
     else:  # the module's own code, its default export renamed
@@ -569,7 +610,9 @@ def _widget_module(esm: str) -> str:
             raise RuntimeError("rerun-notebook's inline widget has an unexpected form")
         load = esm.replace("widget_default as default", "widget_default as rerunWidget") + \
             "\nconst jerklibWidget = widget_default;\n"
-    return NO_UPDATE_CHECK_JS + load + "export default jerklibWidget;\n"
+    return (NO_UPDATE_CHECK_JS + ON_SCREEN_JS + load +
+            "export default {...jerklibWidget, render: (props) => jerklibWidget.render("
+            "{...props, model: jerklibOnScreen(props.model, props.el)})};\n")
 
 
 def viewer(height: int = 640):
@@ -588,7 +631,8 @@ def viewer(height: int = 640):
     rerun.notebook.Viewer
         Its assets are served from this machine (``VIEWER_ASSETS``) unless
         ``RERUN_NOTEBOOK_ASSET`` says otherwise; its update check is off
-        (``NO_UPDATE_CHECK_JS``).
+        (``NO_UPDATE_CHECK_JS``); it takes new recordings only while on screen
+        (``ON_SCREEN_JS``).
 
     Raises
     ------
@@ -614,8 +658,9 @@ def viewer(height: int = 640):
 
 @functools.cache
 def _quiet_widget(rerun_notebook):
-    """rerun-notebook's widget class with its module behind ``NO_UPDATE_CHECK_JS`` (the
-    module is sent when the widget is created, so it must be the class's)."""
+    """rerun-notebook's widget class with its module behind ``NO_UPDATE_CHECK_JS`` and
+    ``ON_SCREEN_JS`` (the module is sent when the widget is created, so it must be the
+    class's)."""
     return type("Viewer", (rerun_notebook.Viewer,),
                 {"_esm": _widget_module(str(rerun_notebook.ESM_MOD))})
 

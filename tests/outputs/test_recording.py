@@ -269,8 +269,9 @@ def test_motion_is_immutable_copy():
 
 def test_inline_viewer_module():
     """``viewer()``'s widget module first switches the web viewer's update check off (its
-    stored setting), then loads rerun-notebook's own module; rerun's class is restored. The
-    inline form too."""
+    stored setting), then loads rerun-notebook's own module and wraps its ``render`` so that
+    messages wait while the viewer is off screen; rerun's class is restored. The inline form
+    too."""
     pytest.importorskip("rerun_notebook")
     import rerun.notebook
     import rerun_notebook
@@ -280,12 +281,13 @@ def test_inline_viewer_module():
     esm = str(shown._viewer._esm)
     assert rerun.notebook._Viewer is before
     assert isinstance(shown._viewer, rerun_notebook.Viewer)
-    assert esm.startswith(recording.NO_UPDATE_CHECK_JS)
+    assert esm.startswith(recording.NO_UPDATE_CHECK_JS + recording.ON_SCREEN_JS)
+    assert "IntersectionObserver" in esm and str(recording.VIEWER_QUIET_MS) in esm
     assert "check_for_updates_on_startup:" in esm and '"false' in esm
     served = str(rerun_notebook.ESM_MOD)
     if served.startswith("http"):
         assert f"await import({served!r})" in esm
-    assert esm.rstrip().endswith("export default jerklibWidget;")
+    assert esm.rstrip().endswith("model: jerklibOnScreen(props.model, props.el)})};")
     code = rerun_notebook.WIDGET_PATH.read_text(encoding="utf-8")
     inline = recording._widget_module(code)
     assert inline.count("export default") == 1 and "widget_default as rerunWidget" in inline
