@@ -10,6 +10,8 @@ app = marimo.App(
 
 @app.cell(hide_code=True)
 def _():
+    import functools
+
     import marimo as mo
     import numpy as np
 
@@ -24,6 +26,7 @@ def _():
     return (
         checks,
         evaluate,
+        functools,
         load_case,
         mo,
         np,
@@ -54,6 +57,14 @@ def _(evaluate, load_case, mo):
     case = load_case(mo.notebook_dir().parent / "data" / "paper_case.toml")
     before = evaluate(case, case.reference_intervals)
     return before, case
+
+
+@app.cell(hide_code=True)
+def _(mo):
+    # a browser is connected to the notebook (marimo edit or marimo run): the Rerun viewer
+    # can run, and Figures 9-12 are built one tab at a time
+    live = mo.app_meta().request is not None
+    return (live,)
 
 
 @app.cell(hide_code=True)
@@ -163,27 +174,26 @@ def _(before, case, mo, plots, position_check, result):
     return
 
 
-@app.cell
-def _(before, case, plots, result):
-    plots.plan_figure("angle", case, result, before)
-    return
+@app.cell(hide_code=True)
+def _(mo, plots):
+    # the open tab's label, kept across plans (a plain dict: opening a tab re-runs no cell)
+    joint_tab = {"open": plots.JOINT_TABS["angle"]}
+    mo.md(r"""
+    Figures 9-12, one tab each. In the running notebook a new plan rebuilds and redraws only
+    the open tab's figure; another tab's is built when that tab is opened (`mo.lazy`), for the
+    plan of the moment. A static page holds all four.
+    """)
+    return (joint_tab,)
 
 
 @app.cell
-def _(before, case, plots, result):
-    plots.plan_figure("velocity", case, result, before)
-    return
-
-
-@app.cell
-def _(before, case, plots, result):
-    plots.plan_figure("acceleration", case, result, before)
-    return
-
-
-@app.cell
-def _(before, case, plots, result):
-    plots.plan_figure("jerk", case, result, before)
+def _(before, case, functools, joint_tab, live, mo, plots, result):
+    mo.ui.tabs(
+        {label: plots.plan_figure(kind, case, result, before)
+         if label == joint_tab["open"] or not live
+         else mo.lazy(functools.partial(plots.plan_figure, kind, case, result, before))
+         for kind, label in plots.JOINT_TABS.items()},
+        value=joint_tab["open"], on_change=lambda label: joint_tab.update(open=label))
     return
 
 
@@ -275,16 +285,14 @@ def _(mo):
 
 
 @app.cell(hide_code=True)
-def _(mo, recording):
-    # the viewer needs a browser connected to the notebook (marimo edit or marimo run)
-    live = mo.app_meta().request is not None
+def _(live, mo, recording):
     rerun_viewer = recording.viewer() if live else None
     rerun_viewer if live else mo.md(
         "*This static page cannot run the Rerun viewer. Run the notebook to see it here: "
         "`.venv/bin/marimo run notebooks/05_case_study.py` from the repository's folder, or "
         "open the recording written by `jerklib plan` with `.venv/bin/rerun "
         "out/paper/recording.rrd` (commands above).*")
-    return live, rerun_viewer
+    return (rerun_viewer,)
 
 
 @app.cell

@@ -165,8 +165,12 @@ def test_05_compute_cell_is_what_bench_replan_times():
     assert list(figures) == list(plots.PLAN_FIGURES) and all(figures.values())
     assert result.objective_value == defs["result"].objective_value  # the same plan
     nb = (ROOT / "notebooks" / "05_case_study.py").read_text(encoding="utf-8")
-    for kind in plots.PLAN_FIGURES:  # each figure in its own cell, one library call
+    for kind in ("path", "convergence"):  # each figure in its own cell, one library call
         assert nb.count(f'plots.plan_figure("{kind}", case, result, before)') == 1, kind
+    # Figures 9-12 in one cell of tabs: the open tab's built, the others lazily
+    assert set(plots.JOINT_TABS) == set(plots.PLAN_FIGURES) - {"path", "convergence"}
+    assert nb.count("plots.plan_figure(kind, case, result, before)") == 1
+    assert nb.count("mo.lazy(functools.partial(plots.plan_figure, kind, case, result, before))") == 1
     assert "result = plan(run_case)" in nb
 
 

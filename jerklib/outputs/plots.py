@@ -576,6 +576,9 @@ def plan_labels(result, before=None) -> dict[str, str]:
 
 PLAN_FIGURES = ("path", "angle", "velocity", "acceleration", "jerk", "convergence")
 """The figures of a plan (``plan_figure``), in notebook 05's order."""
+JOINT_TABS = {"angle": "Figure 9: angles", "velocity": "Figure 10: velocities",
+              "acceleration": "Figure 11: accelerations", "jerk": "Figure 12: jerks"}
+"""The joint figures' tab labels in notebook 05 (one tab per figure), by ``plan_figure`` kind."""
 
 
 def plan_figure(kind: str, case, result, before=None) -> go.Figure | None:
