@@ -3,13 +3,19 @@
     .venv/bin/python benchmarks/bench_slider.py [--moves 9] [--notebook notebooks/05_case_study.py]
 
 Starts ``marimo run`` on the notebook (loopback only), opens it in headless Chromium
-(``tests/browser.py``: offline, no flag that changes what a page may load), waits until every
-plotly figure and the inline Rerun viewer have drawn, then presses the K_T slider's arrow key
-``--moves`` times (right, left, ...). For each move it records, in the page, the time of the key
-event and, every animation frame, when each plotly figure first shows data it did not show
-before (``_fullData`` changed: plotly has drawn it); the move's time is the last figure's. The
-first move warms up and is dropped; the median and the range of the others are printed, with
-the load average. Kernel-side, ``benchmarks/bench_replan.py`` times the compute cell alone.
+(``tests/browser.py``: offline, no flag that changes what a page may load; a 1280 x 1000
+window), waits until the plotly figures and the inline Rerun viewer have drawn, then presses
+the K_T slider's arrow key ``--moves`` times (right, left, ...). For each move it records, in
+the page, the time of the key event and, every animation frame, when each plotly figure shown
+first shows data it did not show before (``_fullData`` changed: plotly has drawn it); the
+move's time is the last figure's. Every figure shown must redraw (``--figures`` to require
+fewer). A figure is shown when it is in the page and not hidden (``display: none``): on or off
+screen, but not in a closed tab, so with notebook 05's Figures 9-12 in tabs (only the open
+tab's figure is rebuilt per plan) a move is timed to the last of three figures (Figure 4, the
+open tab's, the convergence), against six before. A move ends 2 s after its last expected
+figure (or at 10 s). The first move warms up and is dropped; the median and the range of the
+others are printed, with the load average. Kernel-side, ``benchmarks/bench_replan.py`` times
+the compute cell alone.
 """
 
 from __future__ import annotations

@@ -277,7 +277,10 @@ def _(mo):
     same axes: one tab per joint with its angle, velocity, acceleration and jerk and its Table 9
     limits, the arm from forward kinematics and the tool's path beside them, and the convergence.
     It is logged into memory for the viewer below and rebuilt with every plan; nothing is written
-    to disk. The same recording as a file, from the repository's folder:
+    to disk. The viewer takes the new plan's recording when it is on screen: while you move the
+    sliders above, it is scrolled away and waits (taking a recording costs the page a second or
+    more here, which the figures would wait for), and when you scroll to it, it shows the
+    latest plan. The same recording as a file, from the repository's folder:
     `.venv/bin/jerklib plan data/paper_case.toml --out out/paper`, then
     `.venv/bin/rerun out/paper/recording.rrd`.
     """)

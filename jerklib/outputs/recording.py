@@ -766,8 +766,8 @@ def show_plan(shown, case, result, before=None, baselines=None, rate: float = 25
     viewer, and ``record``'s ``max_arm_frames``; returns the new recording's id.
 
     The defaults are lighter than the file's (25 Hz, 100 arm poses: about 1 MB) because the
-    viewer ingests a new recording on the browser's main thread with every slider move, while
-    the notebook's figures redraw."""
+    viewer ingests a new recording on the browser's main thread (``viewer``'s widget does so
+    only while it is on screen, and only the newest of the recordings sent meanwhile)."""
     return show(shown, plan_motions(case, result, before, baselines, rate), robot=case.robot,
                 limits=case.limits.as_dict(),
                 convergence=None if result.optimizer is None else result.optimizer.history,
