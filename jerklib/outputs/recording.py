@@ -563,28 +563,42 @@ VIEWER_QUIET_MS = 300
 """On screen, the inline viewer takes the messages from Python once none has come for this long
 (a run of slider moves costs it one recording, not one per move)."""
 
+VIEWER_REQUEST = "jerklib:send-recording"
+"""What the inline viewer's widget sends Python (``viewer``) to have the plan recording that
+waits there (``show_plan``) logged and sent."""
+
 ON_SCREEN_JS = """// jerklib: the viewer takes a new recording only while it is on screen.
-// Ingesting a recording holds the page's main thread for a second or more (software
-// rendering), so while the viewer is scrolled away (notebook 05's sliders and figures are
-// thousands of pixels above it) the messages from Python (a recording, a switch to it) wait,
-// a newer recording replacing the ones still waiting; once the viewer is on screen it takes
-// them, JERKLIB_QUIET_MS ms after the last one. It always shows the latest plan when seen.
+// Logging and ingesting a recording costs the kernel about 0.1 s and the page's main thread
+// a second or more (software rendering), so while the viewer is scrolled away (notebook 05's
+// sliders and figures are thousands of pixels above it) a new plan's recording waits in Python
+// ("jerklib_pending"), and messages from Python (a recording, a switch to it) wait here, a
+// newer recording replacing the ones still waiting. Once the viewer is on screen, and
+// JERKLIB_QUIET_MS ms after the last message, it asks Python for the waiting recording
+// (JERKLIB_REQUEST) and takes what has come. It always shows the latest plan when seen.
 const jerklibOnScreen = (model, el) => {
   const held = [];
-  let seen = false, timer = null;
-  const drain = () => { timer = null; if (seen) for (const [cb, a] of held.splice(0)) cb(...a); };
+  let seen = false, timer = null, wanted = false;
+  const drain = () => {
+    timer = null;
+    if (!seen) return;
+    if (wanted) { wanted = false; model.send("JERKLIB_REQUEST"); }
+    for (const [cb, a] of held.splice(0)) cb(...a);
+  };
   const later = () => { clearTimeout(timer); timer = setTimeout(drain, JERKLIB_QUIET_MS); };
   new IntersectionObserver((entries) => {
     seen = entries[entries.length - 1].isIntersecting;
     if (seen) later();
   }).observe(el);
   const hold = (cb) => (msg, buffers) => {
-    if (msg?.type === "rrd") {  // a newer recording: the older ones waiting are never shown
-      for (let i = held.length - 1; i >= 0; i--) {
-        if (["rrd", "recording_id"].includes(held[i][1][0]?.type)) held.splice(i, 1);
+    if (msg?.type === "jerklib_pending") wanted = true;  // Python has a new plan's recording
+    else {
+      if (msg?.type === "rrd") {  // a newer recording: the older ones waiting are never shown
+        for (let i = held.length - 1; i >= 0; i--) {
+          if (["rrd", "recording_id"].includes(held[i][1][0]?.type)) held.splice(i, 1);
+        }
       }
+      held.push([cb, [msg, buffers]]);
     }
-    held.push([cb, [msg, buffers]]);
     if (seen) later();
   };
   return new Proxy(model, {get(target, key) {
@@ -594,10 +608,11 @@ const jerklibOnScreen = (model, el) => {
     return typeof value === "function" ? value.bind(target) : value;
   }});
 };
-""".replace("JERKLIB_QUIET_MS", str(VIEWER_QUIET_MS))
-"""Wraps the widget's ``render`` (``_widget_module``) so that the viewer's messages from Python
-wait while the viewer is off screen (an ``IntersectionObserver``) and, on screen, until none
-has come for ``VIEWER_QUIET_MS``; of the recordings waiting only the newest is kept."""
+""".replace("JERKLIB_QUIET_MS", str(VIEWER_QUIET_MS)).replace("JERKLIB_REQUEST", VIEWER_REQUEST)
+"""Wraps the widget's ``render`` (``_widget_module``): the viewer asks Python for a waiting plan
+recording (``show_plan``) and takes the messages from Python only while it is on screen (an
+``IntersectionObserver``) and once none has come for ``VIEWER_QUIET_MS``; of the recordings
+sent meanwhile only the newest is kept."""
 
 
 def _widget_module(esm: str) -> str:
@@ -631,8 +646,8 @@ def viewer(height: int = 640):
     rerun.notebook.Viewer
         Its assets are served from this machine (``VIEWER_ASSETS``) unless
         ``RERUN_NOTEBOOK_ASSET`` says otherwise; its update check is off
-        (``NO_UPDATE_CHECK_JS``); it takes new recordings only while on screen
-        (``ON_SCREEN_JS``).
+        (``NO_UPDATE_CHECK_JS``); it asks for ``show_plan``'s recordings and takes new
+        recordings only while on screen (``ON_SCREEN_JS``).
 
     Raises
     ------
@@ -651,9 +666,22 @@ def viewer(height: int = 640):
     # rerun.notebook.Viewer builds its widget from this module global: swapped for the call
     widget, rerun.notebook._Viewer = rerun.notebook._Viewer, _quiet_widget(rerun_notebook)
     try:
-        return rerun.notebook.Viewer(width="auto", height=int(height), use_global_recording=False)
+        shown = rerun.notebook.Viewer(width="auto", height=int(height),
+                                      use_global_recording=False)
     finally:
         rerun.notebook._Viewer = widget
+    shown._viewer._jerklib_pending = None  # show_plan's recording, until the widget asks
+
+    def on_request(widget, content, buffers) -> None:  # every message the widget sends Python
+        if content != VIEWER_REQUEST:
+            return
+        send, widget._jerklib_pending = widget._jerklib_pending, None
+        if send is not None:
+            send()
+
+    # its own handler, not rerun's raw-event callbacks (rerun's first one parses each as JSON)
+    shown._viewer.on_msg(on_request)
+    return shown
 
 
 @functools.cache
@@ -676,6 +704,7 @@ def show(
     max_arm_frames: int = 200,
     colors: Mapping[str, tuple[int, int, int]] | None = None,
     meshes: str | bool | None = True,
+    recording_id: str | None = None,
 ) -> str:
     """Send the content of ``record`` to an inline viewer (``viewer``), logged into memory.
 
@@ -684,12 +713,14 @@ def show(
     shown : rerun.notebook.Viewer
     motions, robot, limits, convergence, application_id, max_arm_frames, colors, meshes
         As in ``record``.
+    recording_id : str, optional
+        The new recording's id; random by default (two recordings of one id in a viewer mix
+        their data).
 
     Returns
     -------
     str
-        The new recording's id (random: two recordings of one id in a viewer mix their data);
-        the viewer switches to it.
+        The new recording's id; the viewer switches to it.
 
     Raises
     ------
@@ -703,7 +734,7 @@ def show(
 
     checked, n, lims, curves, mesh = _check(motions, robot, limits, convergence, max_arm_frames,
                                             meshes)
-    recording_id = uuid.uuid4().hex
+    recording_id = recording_id or uuid.uuid4().hex
     rec = rr.RecordingStream(application_id, recording_id=recording_id)
     memory = rec.memory_recording()
     rec.send_blueprint(_blueprint(rrb, checked, lims, robot, list(curves), colors, mesh))
@@ -765,10 +796,24 @@ def show_plan(shown, case, result, before=None, baselines=None, rate: float = 25
     after each plan. Parameters are those of ``record_plan`` (without ``path``) after the
     viewer, and ``record``'s ``max_arm_frames``; returns the new recording's id.
 
+    With a viewer from ``viewer`` the recording is logged and sent when the viewer asks for it:
+    at once while it is on screen, else when it is scrolled into view (``ON_SCREEN_JS``); a
+    newer plan's recording replaces one still waiting. The input is checked now.
+
     The defaults are lighter than the file's (25 Hz, 100 arm poses: about 1 MB) because the
-    viewer ingests a new recording on the browser's main thread (``viewer``'s widget does so
-    only while it is on screen, and only the newest of the recordings sent meanwhile)."""
-    return show(shown, plan_motions(case, result, before, baselines, rate), robot=case.robot,
-                limits=case.limits.as_dict(),
-                convergence=None if result.optimizer is None else result.optimizer.history,
-                max_arm_frames=max_arm_frames)
+    viewer ingests a new recording on the browser's main thread."""
+    import uuid
+
+    motions = plan_motions(case, result, before, baselines, rate)
+    limits = case.limits.as_dict()
+    convergence = None if result.optimizer is None else result.optimizer.history
+    _check(motions, case.robot, limits, convergence, max_arm_frames)  # raises now, not later
+    send = functools.partial(show, shown, motions, robot=case.robot, limits=limits,
+                             convergence=convergence, max_arm_frames=max_arm_frames,
+                             recording_id=uuid.uuid4().hex)
+    widget = getattr(shown, "_viewer", None)
+    if not hasattr(widget, "_jerklib_pending"):  # not from viewer(): send now
+        return send()
+    widget._jerklib_pending = send
+    widget.send({"type": "jerklib_pending"})
+    return send.keywords["recording_id"]

@@ -293,3 +293,38 @@ def test_inline_viewer_module():
     assert inline.count("export default") == 1 and "widget_default as rerunWidget" in inline
     with pytest.raises(RuntimeError, match="unexpected form"):
         recording._widget_module("export default 1;")
+
+
+def test_show_plan_waits_until_the_viewer_asks():
+    """With ``viewer()``'s widget, ``show_plan`` checks its input and tells the widget a plan
+    waits; the recording is logged and sent only when the widget asks (on screen), once, and
+    a newer plan replaces one still waiting. Another viewer gets the recording at once."""
+    pytest.importorskip("rerun_notebook")
+    from jerklib.case import example_case
+    from jerklib.planning import plan, settings_with
+
+    case = example_case("paper")
+    plans = [plan(settings_with(case, k_t=k_t, population=4, iterations=5)) for k_t in (0.6, 0.7)]
+    shown = recording.viewer(height=300)
+    widget, sent = shown._viewer, []
+    widget._ready = True  # as after the frontend's "ready"
+    widget.send = lambda content, buffers=None: sent.append(
+        (content.get("type"), len(buffers[0]) if buffers else 0))
+    first = recording.show_plan(shown, case, plans[0])
+    second = recording.show_plan(shown, case, plans[1])
+    assert first != second and sent == [("jerklib_pending", 0), ("jerklib_pending", 0)]
+    widget._handle_custom_msg("something else", [])
+    assert len(sent) == 2
+    widget._handle_custom_msg(recording.VIEWER_REQUEST, [])
+    assert [kind for kind, _ in sent[2:]] == ["rrd", "recording_id"] and sent[2][1] > 10_000
+    widget._handle_custom_msg(recording.VIEWER_REQUEST, [])  # nothing waits any more
+    assert len(sent) == 4
+
+    class Plain:  # any other viewer with rerun's widget: sent now
+        _viewer = type("W", (), {"send_rrd": lambda self, data: sent.append(("rrd", len(data)))})()
+
+        def set_active_recording(self, recording_id):
+            sent.append(("recording_id", 0))
+
+    recording.show_plan(Plain(), case, plans[0])
+    assert [kind for kind, _ in sent[4:]] == ["rrd", "recording_id"]
