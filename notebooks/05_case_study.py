@@ -165,7 +165,7 @@ def _(jerk_after_check, mo, np, paper, result, total_check):
 def _(before, case, mo, plots, position_check, result):
     _p = position_check.values
     mo.vstack([
-        plots.plan_figure("path", case, result, before),
+        mo.ui.plotly(plots.plan_figure("path", case, result, before), config=plots.GL_CONFIG),
         mo.md("The tool path depends on the timing: the joint splines bend differently between "
               f"the same via points. Note Eq. (22)'s tool position at P5 has z = "
               f"{_p['printed_mm'][2]:.1f} mm where FK of Table 7 gives {_p['fk_mm'][2]:.1f} mm "

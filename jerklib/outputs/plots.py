@@ -576,6 +576,11 @@ def plan_labels(result, before=None) -> dict[str, str]:
 
 PLAN_FIGURES = ("path", "angle", "velocity", "acceleration", "jerk", "convergence")
 """The figures of a plan (``plan_figure``), in notebook 05's order."""
+GL_CONFIG = {"plotGlPixelRatio": 1}
+"""plotly's config for a WebGL figure that redraws per slider move (notebook 05's Figure 4):
+its 3-D scene drawn at one canvas pixel per CSS pixel, not plotly's default of two (a quarter
+of the pixels to rasterize; with software WebGL, 80-100 ms instead of 110-130 ms per redraw in
+a bare page). On a high-density screen the scene is a little less sharp."""
 JOINT_TABS = {"angle": "Figure 9: angles", "velocity": "Figure 10: velocities",
               "acceleration": "Figure 11: accelerations", "jerk": "Figure 12: jerks"}
 """The joint figures' tab labels in notebook 05 (one tab per figure), by ``plan_figure`` kind."""
