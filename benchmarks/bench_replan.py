@@ -3,10 +3,12 @@
     .venv/bin/python benchmarks/bench_replan.py [--repeats 20]
 
 Runs what the cells of ``notebooks/05_case_study.py`` that depend on the sliders run: the
-compute cell (``settings_with`` + ``plan``, IWOA-PSO, 30 x 100 by default) and the six figure
-cells (``jerklib.outputs.plots.plan_figure`` of each of ``PLAN_FIGURES``: Figures 4 and 9-12,
-the convergence curve), then marimo's own formatting of each figure for the browser (plotly's
-JSON), so the timing cannot drift from the notebook. The Rerun recording
+compute cell (``settings_with`` + ``plan``, IWOA-PSO, 30 x 100 by default) and the six figures
+(``jerklib.outputs.plots.plan_figure`` of each of ``PLAN_FIGURES``: Figures 4 and 9-12, the
+convergence curve), then marimo's own formatting of each figure for the browser (plotly's
+JSON), so the timing cannot drift from the notebook. (The notebook itself builds three per
+move in ``marimo run``: Figures 9-12 are tabs and only the open tab's is rebuilt; so this is
+an upper bound.) The Rerun recording
 (``jerklib.outputs.recording.record_plan``) is timed separately. Each repeat uses another K_T
 so nothing is cached. The browser's side (slider to last figure drawn) is
 ``benchmarks/bench_slider.py``.
@@ -28,7 +30,7 @@ from jerklib.planning import plan, settings_with
 
 
 def compute_cell(case, before, k_t, k=0.4, population=30, iterations=100, seed=0):
-    """The bodies of 05_case_study.py's compute cell and its six figure cells."""
+    """The bodies of 05_case_study.py's compute cell and its figure cells (all six figures)."""
     run_case = settings_with(case, k_t=k_t, population=population, iterations=iterations,
                              seed=seed, params={"k": k})
     result = plan(run_case)

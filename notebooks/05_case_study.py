@@ -111,7 +111,7 @@ def _(mo):
 
 @app.cell
 def _(case, iters_ui, k_t_ui, k_ui, plan, pop_ui, seed_ui, settings_with):
-    # the compute cell; it and the six figure cells below are timed by benchmarks/bench_replan.py
+    # the compute cell; it and the six figures below are timed by benchmarks/bench_replan.py
     run_case = settings_with(case, k_t=k_t_ui.value, population=int(pop_ui.value),
                              iterations=int(iters_ui.value), seed=int(seed_ui.value),
                              params={"k": k_ui.value})
