@@ -181,19 +181,20 @@ def _(mo, plots):
     mo.md(r"""
     Figures 9-12, one tab each. In the running notebook a new plan rebuilds and redraws only
     the open tab's figure; another tab's is built when that tab is opened (`mo.lazy`), for the
-    plan of the moment. A static page holds all four.
+    plan of the moment. A static page shows all four, one below the other.
     """)
     return (joint_tab,)
 
 
 @app.cell
 def _(before, case, functools, joint_tab, live, mo, plots, result):
-    mo.ui.tabs(
-        {label: plots.plan_figure(kind, case, result, before)
-         if label == joint_tab["open"] or not live
-         else mo.lazy(functools.partial(plots.plan_figure, kind, case, result, before))
-         for kind, label in plots.JOINT_TABS.items()},
-        value=joint_tab["open"], on_change=lambda label: joint_tab.update(open=label))
+    _figures = {label: plots.plan_figure(kind, case, result, before)
+                if label == joint_tab["open"] or not live
+                else mo.lazy(functools.partial(plots.plan_figure, kind, case, result, before))
+                for kind, label in plots.JOINT_TABS.items()}
+    mo.ui.tabs(_figures, value=joint_tab["open"],
+               on_change=lambda label: joint_tab.update(open=label)) if live else mo.vstack(
+        list(_figures.values()))
     return
 
 

@@ -23,8 +23,9 @@ plotly inside shadow roots, which ``chromium --dump-dom`` does not serialize.
 - ``report.html`` of the paper's case is opened over ``file://`` and HTTP: every figure draws,
   nothing is requested from another machine, every table fits a 1024 px window; screenshots
   of the page, its Figure 4 and its Pareto plot.
-- Notebook 05 under ``marimo run``: the Rerun viewer's canvas appears inside the notebook and is
-  not blank (a screenshot), and changes with a new plan, with no request leaving the machine:
+- Notebook 05 under ``marimo run``: the Rerun viewer's canvas appears inside the notebook and
+  shows the plan (a screenshot with the optimized motion's red curves, not Rerun's welcome
+  screen), and changes with a new plan, with no request leaving the machine:
   every URL Chromium requests is recorded, and only this machine's (loopback, ``file:``,
   ``data:``, ``blob:``) may appear. The viewer's update check (api.github.com) is switched off by
   ``jerklib.outputs.recording.viewer``.
@@ -54,6 +55,7 @@ ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.py"))
 ARTIFACTS = ROOT / "tests" / "artifacts" / "browser"
 ALLOWED_OFFLINE_ERRORS = ()
+OURS = (214, 39, 40)  # the optimized motion's colour (jerklib.outputs.style.METHODS)
 # how many plotly figures each exported page must show (at least)
 MIN_FIGURES = {
     "01_problem": 2,
@@ -310,6 +312,16 @@ def _not_blank(png: bytes) -> tuple[int, float]:
     return len(counts), 1 - counts[0][0] / (256 * 160)
 
 
+def _colour_share(png: bytes, rgb: tuple[int, int, int], tolerance: int = 40) -> float:
+    """The fraction of a screenshot's pixels within ``tolerance`` of the colour ``rgb``."""
+    from PIL import Image
+
+    image = Image.open(io.BytesIO(png)).convert("RGB")
+    near = sum(n for n, c in image.getcolors(image.size[0] * image.size[1])
+               if max(abs(a - b) for a, b in zip(c, rgb, strict=True)) <= tolerance)
+    return near / (image.size[0] * image.size[1])
+
+
 def _difference(a: bytes, b: bytes) -> float:
     """The fraction of pixels that differ between two screenshots of one size."""
     from PIL import Image, ImageChops
@@ -350,8 +362,8 @@ def test_05_inline_rerun_viewer_under_marimo_run(browser):
             box = page.evaluate(CANVAS_JS)
             shot = page.screenshot(ARTIFACTS / "05_rerun_viewer.png", clip=box)
             spread = _not_blank(shot)
-            if spread[0] > 40 and spread[1] > 0.15 and page.evaluate(
-                    "document.body.innerText.includes('Loading Rerun')") is False:
+            if spread[0] > 40 and spread[1] > 0.15 and _colour_share(shot, OURS) > 0.001 and \
+                    page.evaluate("document.body.innerText.includes('Loading Rerun')") is False:
                 break
         time.sleep(2)  # let the plots settle for the screenshot
         shot = page.screenshot(ARTIFACTS / "05_rerun_viewer.png", clip=page.evaluate(CANVAS_JS))
@@ -382,6 +394,9 @@ def test_05_inline_rerun_viewer_under_marimo_run(browser):
         except subprocess.TimeoutExpired:
             server.kill()
     assert spread[0] > 40 and spread[1] > 0.15, f"the viewer's canvas looks blank: {spread}"
+    # a recording, not Rerun's welcome screen: the optimized motion's curves in its colour
+    assert _colour_share(shot, OURS) > 0.001, "the viewer shows no plan (no curve in red)"
+    assert _colour_share(after, OURS) > 0.001, "the viewer shows no plan after the new one"
     assert changed >= 0.005, f"the viewer did not change with a new plan ({changed:.4f})"
     assert not remote, f"requests left the machine: {remote}"
     assert not errors, "browser console errors:\n" + "\n".join(errors)
