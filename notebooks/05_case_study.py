@@ -10,6 +10,8 @@ app = marimo.App(
 
 @app.cell(hide_code=True)
 def _():
+    import functools
+
     import marimo as mo
     import numpy as np
 
@@ -24,6 +26,7 @@ def _():
     return (
         checks,
         evaluate,
+        functools,
         load_case,
         mo,
         np,
@@ -54,6 +57,14 @@ def _(evaluate, load_case, mo):
     case = load_case(mo.notebook_dir().parent / "data" / "paper_case.toml")
     before = evaluate(case, case.reference_intervals)
     return before, case
+
+
+@app.cell(hide_code=True)
+def _(mo):
+    # a browser is connected to the notebook (marimo edit or marimo run): the Rerun viewer
+    # can run, and Figures 9-12 are built one tab at a time
+    live = mo.app_meta().request is not None
+    return (live,)
 
 
 @app.cell(hide_code=True)
@@ -100,7 +111,7 @@ def _(mo):
 
 @app.cell
 def _(case, iters_ui, k_t_ui, k_ui, plan, pop_ui, seed_ui, settings_with):
-    # the compute cell; it and the six figure cells below are timed by benchmarks/bench_replan.py
+    # the compute cell; it and the six figures below are timed by benchmarks/bench_replan.py
     run_case = settings_with(case, k_t=k_t_ui.value, population=int(pop_ui.value),
                              iterations=int(iters_ui.value), seed=int(seed_ui.value),
                              params={"k": k_ui.value})
@@ -154,7 +165,7 @@ def _(jerk_after_check, mo, np, paper, result, total_check):
 def _(before, case, mo, plots, position_check, result):
     _p = position_check.values
     mo.vstack([
-        plots.plan_figure("path", case, result, before),
+        mo.ui.plotly(plots.plan_figure("path", case, result, before), config=plots.GL_CONFIG),
         mo.md("The tool path depends on the timing: the joint splines bend differently between "
               f"the same via points. Note Eq. (22)'s tool position at P5 has z = "
               f"{_p['printed_mm'][2]:.1f} mm where FK of Table 7 gives {_p['fk_mm'][2]:.1f} mm "
@@ -163,27 +174,27 @@ def _(before, case, mo, plots, position_check, result):
     return
 
 
-@app.cell
-def _(before, case, plots, result):
-    plots.plan_figure("angle", case, result, before)
-    return
+@app.cell(hide_code=True)
+def _(mo, plots):
+    # the open tab's label, kept across plans (a plain dict: opening a tab re-runs no cell)
+    joint_tab = {"open": plots.JOINT_TABS["angle"]}
+    mo.md(r"""
+    Figures 9-12, one tab each. In the running notebook a new plan rebuilds and redraws only
+    the open tab's figure; another tab's is built when that tab is opened (`mo.lazy`), for the
+    plan of the moment. A static page shows all four, one below the other.
+    """)
+    return (joint_tab,)
 
 
 @app.cell
-def _(before, case, plots, result):
-    plots.plan_figure("velocity", case, result, before)
-    return
-
-
-@app.cell
-def _(before, case, plots, result):
-    plots.plan_figure("acceleration", case, result, before)
-    return
-
-
-@app.cell
-def _(before, case, plots, result):
-    plots.plan_figure("jerk", case, result, before)
+def _(before, case, functools, joint_tab, live, mo, plots, result):
+    _figures = {label: plots.plan_figure(kind, case, result, before)
+                if label == joint_tab["open"] or not live
+                else mo.lazy(functools.partial(plots.plan_figure, kind, case, result, before))
+                for kind, label in plots.JOINT_TABS.items()}
+    mo.ui.tabs(_figures, value=joint_tab["open"],
+               on_change=lambda label: joint_tab.update(open=label)) if live else mo.vstack(
+        list(_figures.values()))
     return
 
 
@@ -267,7 +278,10 @@ def _(mo):
     same axes: one tab per joint with its angle, velocity, acceleration and jerk and its Table 9
     limits, the arm from forward kinematics and the tool's path beside them, and the convergence.
     It is logged into memory for the viewer below and rebuilt with every plan; nothing is written
-    to disk. The same recording as a file, from the repository's folder:
+    to disk. The viewer takes the new plan's recording when it is on screen: while you move the
+    sliders above, it is scrolled away and waits (taking a recording costs the page a second or
+    more here, which the figures would wait for), and when you scroll to it, it shows the
+    latest plan. The same recording as a file, from the repository's folder:
     `.venv/bin/jerklib plan data/paper_case.toml --out out/paper`, then
     `.venv/bin/rerun out/paper/recording.rrd`.
     """)
@@ -275,16 +289,14 @@ def _(mo):
 
 
 @app.cell(hide_code=True)
-def _(mo, recording):
-    # the viewer needs a browser connected to the notebook (marimo edit or marimo run)
-    live = mo.app_meta().request is not None
+def _(live, mo, recording):
     rerun_viewer = recording.viewer() if live else None
     rerun_viewer if live else mo.md(
         "*This static page cannot run the Rerun viewer. Run the notebook to see it here: "
         "`.venv/bin/marimo run notebooks/05_case_study.py` from the repository's folder, or "
         "open the recording written by `jerklib plan` with `.venv/bin/rerun "
         "out/paper/recording.rrd` (commands above).*")
-    return live, rerun_viewer
+    return (rerun_viewer,)
 
 
 @app.cell
