@@ -428,6 +428,9 @@ def _summary(case: Case, result: PlanResult, before, baselines) -> tuple[Block, 
 
 def _inputs(case: Case, pp) -> tuple[Block, ...]:
     """The case as read: the robot (Table 7), the via points (Table 8), the limits (Table 9)."""
+    def ref(table: str) -> str:  # the paper's numbering, on its own case only
+        return f" ({table})" if pp is not None else ""
+
     N = case.n_joints
     blocks: list[Block] = [Paragraph(
         "What the plan was computed from, as read from the case file"
@@ -445,12 +448,12 @@ def _inputs(case: Case, pp) -> tuple[Block, ...]:
     elif case.robot is not None:
         r = case.robot
         offset = r.offset if r.offset is not None else (0.0,) * N
-        blocks += [Heading("Robot: standard DH parameters" + (" (Table 7)" if pp else "")),
+        blocks += [Heading(f"Robot: standard DH parameters{ref('Table 7')}"),
                    Table(("joint", "a (mm)", "α (°)", "d (mm)", "θ offset (°)"),
                          tuple((f"joint\u00a0{j + 1}", f"{r.a[j]:g}", f"{r.alpha[j]:g}",
                                 f"{r.d[j]:g}", f"{offset[j]:g}") for j in range(N)))]
     vp = np.asarray(case.via_points, dtype=float)
-    blocks += [Heading("Via points" + (" (Table 8)" if pp else "") + ", joint angles (°)"),
+    blocks += [Heading(f"Via points{ref('Table 8')}, joint angles (°)"),
                Table(("via point", *(f"joint\u00a0{j + 1}" for j in range(N))),
                      tuple((f"P{i}", *(f"{v:g}" for v in vp[i])) for i in range(vp.shape[0])))]
     lim = case.limits
@@ -467,7 +470,7 @@ def _inputs(case: Case, pp) -> tuple[Block, ...]:
         if lim.torque is not None:
             row.append(f"±{lim.torque[j]:g}")
         rows.append(tuple(row))
-    blocks += [Heading("Limits" + (" (Table 9)" if pp else "")),
+    blocks += [Heading(f"Limits{ref('Table 9')}"),
                Table(tuple(header), tuple(rows))]
     return tuple(blocks)
 
