@@ -57,6 +57,7 @@ __all__ = [
     "IKResult",
     "Robot",
     "UnreachablePoseError",
+    "check_joint_angles",
     "fk",
     "ik",
     "ik_path",
@@ -171,8 +172,10 @@ PAPER_ROBOT = Robot(
 )
 
 
-def _check_q(robot: Robot, q) -> tuple[np.ndarray, bool]:
-    """Return ``q`` as float (M, N) and whether the input was 1-D."""
+def check_joint_angles(robot: Robot, q) -> tuple[np.ndarray, bool]:
+    """``q`` (degrees, shape (M, N) or (N,)) checked against ``robot`` (a ``Robot`` or
+    ``jerklib.urdf.UrdfRobot``): as float (M, N), and whether the input was 1-D. Raises
+    ``InputError`` naming the problem (type, shape, joint count, a non-finite entry)."""
     if not isinstance(robot, Robot | UrdfRobot):
         raise InputError("robot must be a jerklib.kinematics.Robot or jerklib.urdf.UrdfRobot, "
                          f"got {type(robot).__name__}")
@@ -247,7 +250,7 @@ def fk(robot: Robot, q) -> np.ndarray:
     InputError
         If ``q`` has the wrong shape or non-finite values.
     """
-    q2, single = _check_q(robot, q)
+    q2, single = check_joint_angles(robot, q)
     if isinstance(robot, UrdfRobot):
         frames = robot._frames(np.radians(q2))
     else:
@@ -358,7 +361,7 @@ def ik_solve(
         On malformed ``pose`` or ``seed``.
     """
     target = _check_pose(pose)
-    q0, single = _check_q(robot, seed)
+    q0, single = check_joint_angles(robot, seed)
     if not single:
         raise InputError(f"seed must have shape ({robot.n_joints},), got {np.shape(seed)}")
     p_t, r_t = target[:3, 3], target[:3, :3]

@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from jerklib.polynomials import horner
-from jerklib.spline import Interpolator, Trajectory, _own_lane
+from jerklib.spline import Interpolator, Trajectory, own_lane
 
 __all__ = ["extremum_candidates", "position_extrema", "segment_position_extrema_gradients",
            "trajectory_position_extrema"]
@@ -123,7 +123,7 @@ def segment_position_extrema_gradients(interp: Interpolator, intervals, band=Non
         own = np.arange(h.shape[1])
     else:
         c, dc = band.coefficients, band.coefficient_gradients  # (6, n, N), (6, n, N, W)
-        own = _own_lane(band.columns, band.valid)
+        own = own_lane(band.columns, band.valid)
     hi_ = h[0][:, None]
     cu = c * hi_ ** np.arange(6).reshape(6, 1, 1)
     u = extremum_candidates(cu[:, None])[:, 0]  # (4, n, N)

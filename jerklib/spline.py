@@ -43,7 +43,7 @@ from jerklib.motion import Motion
 from jerklib.polynomials import cubic_roots_unit, horner, quadratic_roots
 
 __all__ = ["HERMITE", "Interpolator", "Metrics", "MetricsGradient", "Trajectory", "interpolate",
-           "metrics"]
+           "metrics", "own_lane"]
 
 _CHUNK = 512  # candidates per block in Interpolator.metrics
 _CHUNK_BYTES = 256 << 20  # and at most this much working memory per block
@@ -812,7 +812,7 @@ class Interpolator:
         c, dc = self._coefficient_gradients(h, columns, valid, K3)  # (B,n,6,N), (B,n,6,N,W)
         B, n = h.shape
         N = self.n_joints
-        own = _own_lane(columns, valid)
+        own = own_lane(columns, valid)
         seg = np.arange(n)
         maxima = []
         cu = c * h[:, :, None, None] ** np.arange(6)[:, None]  # unit-variable coefficients
@@ -923,7 +923,7 @@ class Interpolator:
         Wt = np.ascontiguousarray(W[:, :, 1:].transpose(0, 3, 1, 2))  # (B, n, 5, 4)
         dc[:, :, 1:] = np.matmul(Wt, np.ascontiguousarray(dZ).reshape(B, n, 4, N * width)
                                  ).reshape(B, n, 5, N, width)
-        own = _own_lane(columns, valid)
+        own = own_lane(columns, valid)
         dc[:, np.arange(n), 1:, :, own] += np.einsum("bkzi,bzij->ibkj", dW, Z)
         return c, dc
 
@@ -1067,8 +1067,21 @@ def _band_node_gradients(K3, GL, GR, nodes, columns):
     return out * inner[..., None, None]
 
 
-def _own_lane(columns: np.ndarray, valid=None) -> np.ndarray:
-    """For each segment i, the lane o with ``columns[i, o] == i`` (a valid one), shape (n,)."""
+def own_lane(columns: np.ndarray, valid=None) -> np.ndarray:
+    """For each segment i, the lane o of a banded Jacobian with ``columns[i, o] == i`` (a valid
+    one): where segment i's own interval sits in its band.
+
+    Parameters
+    ----------
+    columns : ndarray of int, shape (n, w)
+        The interval each lane of segment i's band refers to.
+    valid : ndarray of bool, shape (n, w), optional
+        Lanes that hold an interval (the band is clipped at the ends).
+
+    Returns
+    -------
+    ndarray of int, shape (n,)
+    """
     own = columns == np.arange(len(columns))[:, None]
     return np.argmax(own if valid is None else own & valid, axis=1)
 

@@ -386,9 +386,9 @@ def frame_jacobian(robot: UrdfRobot, q) -> np.ndarray:
         Rows: the tip origin's linear velocity, mm/rad, then the angular velocity, rad/rad
         (pinocchio's ``LOCAL_WORLD_ALIGNED`` frame Jacobian, rotated into the base frame).
     """
-    from jerklib.kinematics import _check_q
+    from jerklib.kinematics import check_joint_angles
 
-    q2, single = _check_q(robot, q)
+    q2, single = check_joint_angles(robot, q)
     theta = np.radians(q2)
     J = np.stack([robot._pose_jacobian(x)[1] for x in theta])  # no batched Jacobian in pin
     return J[0] if single else J

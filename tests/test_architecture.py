@@ -67,3 +67,17 @@ def test_notebooks_folder_holds_only_notebooks():
     folder = PACKAGE.parent / "notebooks"
     for path in folder.glob("*.py"):
         assert "marimo.App(" in path.read_text(encoding="utf-8"), f"{path.name} is no notebook"
+
+
+ALL_MODULES = sorted(PACKAGE.rglob("*.py"))
+
+
+@pytest.mark.parametrize("path", ALL_MODULES, ids=lambda p: p.relative_to(PACKAGE).as_posix())
+def test_no_module_imports_another_modules_private_names(path):
+    """A name another module needs is public there (in its ``__all__`` or at least without the
+    underscore): private names stay private to their module."""
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("jerklib"):
+            private = [a.name for a in node.names
+                       if a.name.startswith("_") and not a.name.startswith("__")]
+            assert not private, f"{path.name} imports {node.module}.{private[0]}"

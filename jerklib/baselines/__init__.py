@@ -317,11 +317,11 @@ def _background_worker() -> None:
     (it stops the worker), SIGTERM ends it quietly, and it ends when the parent is gone."""
     import signal
 
-    from jerklib.experiments.runner import _exit_with_parent
+    from jerklib.processes import exit_with_parent
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    _exit_with_parent()
+    exit_with_parent()
 
 
 @contextmanager
@@ -330,10 +330,11 @@ def independent_in_background(case: Case, objective=None):
     that waits for its result (``run_baselines``' ``independent``). The worker ends with this
     process, and is stopped when the block is left, whether or not it finished; if it dies,
     the callable computes the baselines here instead."""
-    from concurrent.futures import ProcessPoolExecutor
     from concurrent.futures.process import BrokenProcessPool
 
-    pool = ProcessPoolExecutor(max_workers=1, initializer=_background_worker)
+    from jerklib.processes import worker_pool
+
+    pool = worker_pool(1, initializer=_background_worker)
     future = pool.submit(independent_baselines, case, objective)
 
     def result() -> tuple:

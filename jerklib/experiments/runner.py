@@ -23,7 +23,8 @@ Choices where the paper is silent
   environment.
 - Statistics: see ``jerklib.experiments.statistics``.
 - Worker processes of the local pool end when the process that started them ends (killed
-  included): each polls its parent's pid (`worker_pool`), so no orphan keeps computing.
+  included): each polls its parent's pid (`jerklib.processes.worker_pool`), so no orphan keeps
+  computing.
 - Task files (`TaskStore`): one ``.npz`` per finished task, named by a hash of the task and of
   the source of the code its numbers depend on (``jerklib/optimizers``, the benchmark
   functions, the seeding), written atomically; a changed algorithm therefore never reuses an
@@ -38,7 +39,7 @@ import os
 import threading
 import time
 from collections.abc import Iterator, Mapping
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Protocol
@@ -61,12 +62,11 @@ from jerklib.experiments.config import (
 )
 from jerklib.experiments.results import ExperimentResult, PairResult, attach_paper
 from jerklib.experiments.statistics import experiment_statistics
+from jerklib.processes import worker_pool
 
 __all__ = ["BlockResult", "Progress", "Task", "TaskStore", "bench", "run_block",
-           "run_experiment", "run_pair", "run_pairs", "tasks", "worker_pool"]
+           "run_experiment", "run_pair", "run_pairs", "tasks"]
 
-PARENT_POLL_S = 1.0
-"""How often a worker checks that its parent is alive, seconds."""
 
 
 class Progress(Protocol):
@@ -276,29 +276,6 @@ class TaskStore:
         np.savez(tmp, finals=result.finals, curves=result.curves, nfev=result.nfev,
                  wall_s=result.wall_s)
         os.replace(tmp, p)
-
-
-def _exit_with_parent(interval: float = PARENT_POLL_S) -> None:
-    """Pool initializer: end this worker as soon as its parent process is gone.
-
-    A daemon thread compares ``os.getppid()`` with the parent seen at start-up; an orphan is
-    re-parented (to init or a subreaper), so a change means the parent died, however it died.
-    """
-    parent = os.getppid()
-
-    def watch() -> None:
-        while True:
-            time.sleep(interval)
-            if os.getppid() != parent:
-                os._exit(1)
-
-    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
-
-
-def worker_pool(max_workers: int) -> ProcessPoolExecutor:
-    """A process pool whose workers end with the process that created it (see
-    `_exit_with_parent`)."""
-    return ProcessPoolExecutor(max_workers=max_workers, initializer=_exit_with_parent)
 
 
 def _local(todo: list[Task], jobs: int) -> Iterator[tuple[Task, BlockResult]]:

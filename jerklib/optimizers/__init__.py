@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 
 from jerklib.errors import InputError
-from jerklib.optimizers.base import OptimizeResult, SeedLike, Strategy, _evaluate, run
+from jerklib.optimizers.base import OptimizeResult, SeedLike, Strategy, run
 from jerklib.optimizers.gwo import GWO
 from jerklib.optimizers.hho import HHO
 from jerklib.optimizers.iwoa import IWOA
@@ -85,15 +85,7 @@ def minimize(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop: int 
     if callback is not None and not callable(callback):
         raise InputError(f"callback must be callable, got {type(callback).__name__}")
     strategy = cls(lower, upper, pop=pop, iters=iters, seed=seed, **params)
-    if callback is None:
-        return run(strategy, fun).result()
-    last = None
-    while not strategy.done:  # the loop of ``run``, with the callback after each iteration
-        strategy.tell(_evaluate(fun, strategy.ask()))
-        if strategy.nit != last:
-            last = strategy.nit
-            callback(strategy.nit, strategy.best_f)
-    return strategy.result()
+    return run(strategy, fun, callback).result()
 
 
 def minimize_runs(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop: int = 30,

@@ -469,16 +469,23 @@ def _evaluate(fun: Callable, X: np.ndarray) -> np.ndarray:
     return F
 
 
-def run(strategy: Strategy, fun: Callable) -> Strategy:
+def run(strategy: Strategy, fun: Callable, callback: Callable | None = None) -> Strategy:
     """Drive `strategy` through all its iterations with `fun` ((m, dim) -> (m,)).
 
     A batch of runs is evaluated in one call per ask with all rows stacked, shape (R * m, dim)
-    (m = pop, or 1 for HHO's single points).
+    (m = pop, or 1 for HHO's single points). ``callback(nit, best_f)``, when given, is called
+    once after each completed iteration.
     """
     _check_fun(fun)
+    if callback is not None and not callable(callback):
+        raise InputError(f"callback must be callable, got {type(callback).__name__}")
+    last = None
     while True:
         X = strategy.ask()
         F = _evaluate(fun, X.reshape(-1, strategy.dim))
         strategy.tell(F.reshape(X.shape[:-1]))
+        if callback is not None and strategy.nit != last:
+            last = strategy.nit
+            callback(strategy.nit, strategy.best_f)
         if strategy.done:
             return strategy

@@ -295,11 +295,10 @@ def _mesh_motion(meshes, robot, motions) -> str | None:
 def mesh_problem(robot, raise_it: bool = False) -> str | None:
     """Why the robot's meshes cannot be drawn (a URDF mesh that does not resolve, see
     ``jerklib.outputs.urdf_recording``), or None when they can."""
-    from jerklib.outputs.urdf_recording import _check_urdf, _package_dirs
+    from jerklib.outputs.urdf_recording import check_meshes
 
     try:
-        path, root = _check_urdf(robot.urdf)
-        _package_dirs(path, root, None)
+        check_meshes(robot.urdf)
     except InputError as exc:
         if raise_it:
             raise InputError(f"meshes: {exc}") from None

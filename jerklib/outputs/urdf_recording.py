@@ -37,7 +37,8 @@ import numpy as np
 from jerklib.errors import InputError
 from jerklib.validation import finite_array
 
-__all__ = ["MOVING_JOINT_TYPES", "UrdfEntities", "log_urdf_motion", "record_urdf_motion"]
+__all__ = ["MOVING_JOINT_TYPES", "UrdfEntities", "check_meshes", "log_urdf_motion",
+           "record_urdf_motion"]
 
 MOVING_JOINT_TYPES = ("revolute", "continuous", "prismatic")
 """URDF joint types that jerklib can drive (q in rad, or m for prismatic)."""
@@ -104,6 +105,21 @@ def _package_dirs(path: Path, root: ET.Element, given) -> list[str]:
             if not file.is_file():
                 raise InputError(f"urdf {path}: mesh {name} not found ({file})")
     return list(dict.fromkeys(str(d) for d in dirs))
+
+
+def check_meshes(urdf_path, package_dirs=None) -> list[str]:
+    """Check that ``urdf_path`` is a URDF file whose every mesh resolves to an existing file
+    (``package://`` paths as in the module docstring); return the folders to put on
+    ``ROS_PACKAGE_PATH`` for them.
+
+    Raises
+    ------
+    InputError
+        One line: not a path, not a file, not valid XML, no ``<robot>`` root, a
+        ``package_dirs`` entry that is not a directory, or a mesh that does not resolve.
+    """
+    path, root = _check_urdf(urdf_path)
+    return _package_dirs(path, root, package_dirs)
 
 
 def _check_motion(t, q, n: int) -> tuple[np.ndarray, np.ndarray]:

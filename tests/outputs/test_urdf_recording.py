@@ -16,7 +16,11 @@ from scipy.spatial.transform import Rotation
 from jerklib.errors import InputError
 
 rr = pytest.importorskip("rerun")
-from jerklib.outputs.urdf_recording import log_urdf_motion, record_urdf_motion  # noqa: E402
+from jerklib.outputs.urdf_recording import (  # noqa: E402
+    check_meshes,
+    log_urdf_motion,
+    record_urdf_motion,
+)
 
 NAMES = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
          "wrist_2_joint", "wrist_3_joint"]
@@ -185,6 +189,20 @@ def test_mesh_that_does_not_resolve(tmp_path):
     (tmp_path / "bad.urdf").write_text("<robot><link")
     with pytest.raises(InputError, match="not valid XML"):
         log_urdf_motion(rec, tmp_path / "bad.urdf", NAMES, t, q)
+
+
+def test_check_meshes(tmp_path):
+    dirs = check_meshes(_ur5())
+    assert dirs and all(Path(d).is_dir() for d in dirs)
+    assert any((Path(d) / "example-robot-data").is_dir() for d in dirs)
+    text = _ur5().read_text().replace("package://example-robot-data/", "package://nowhere/", 1)
+    (tmp_path / "r.urdf").write_text(text)
+    with pytest.raises(InputError, match="package://nowhere/.* not found"):
+        check_meshes(tmp_path / "r.urdf")
+    with pytest.raises(InputError, match="not a directory"):
+        check_meshes(_ur5(), [tmp_path / "missing"])
+    with pytest.raises(InputError, match="must be a path"):
+        check_meshes(42)
 
 
 def test_prefix_frames_and_scale(tmp_path):
