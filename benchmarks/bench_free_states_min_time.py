@@ -6,7 +6,9 @@ On the paper's case and two random smooth paths (``bench_long_paths.random_case`
 via points), each from the start ``run_baselines`` uses (Ruckig's optimized via-point states),
 ``free_states.min_time`` with the default settings and with each variant of the working-set
 screening threshold (``SCREEN``), the iteration cap per round (``MAXITER["time"]``), the number
-of working-set rounds (``WORKING_SET_ROUNDS``) and a shorter cap for the rounds after the first.
+of working-set rounds (``WORKING_SET_ROUNDS``) and a shorter cap for the rounds after the first;
+and, as another start, the one-piece family's minimum time (from the same Ruckig states) split
+into two pieces, at caps of 20, 30 and 60 (its wall time includes the one-piece solve).
 Prints T, its change against the default in %, the wall time and the SLSQP iterations, or
 "infeasible" where no start ends within the limits. Single-threaded BLAS.
 """
@@ -35,6 +37,9 @@ VARIANTS = [  # (label, SCREEN, MAXITER["time"], WORKING_SET_ROUNDS, cap of the 
     ("2 rounds", fs.SCREEN, fs.MAXITER["time"], 2, None),
     ("later rounds 40", fs.SCREEN, fs.MAXITER["time"], fs.WORKING_SET_ROUNDS, 40),
     ("later rounds 20", fs.SCREEN, fs.MAXITER["time"], fs.WORKING_SET_ROUNDS, 20),
+    ("one-piece start, cap 20", fs.SCREEN, 20, fs.WORKING_SET_ROUNDS, "one-piece"),
+    ("one-piece start, cap 30", fs.SCREEN, 30, fs.WORKING_SET_ROUNDS, "one-piece"),
+    ("one-piece start, cap 60", fs.SCREEN, 60, fs.WORKING_SET_ROUNDS, "one-piece"),
 ]
 
 
@@ -53,7 +58,7 @@ def main():
     print("|---|" + "---|" * len(cases))
     for label, screen, cap, rounds, later in VARIANTS:
         fs.SCREEN, fs.MAXITER["time"], fs.WORKING_SET_ROUNDS = screen, cap, rounds
-        if later is not None:
+        if isinstance(later, int):
             def capped(problem, start, maxiter=60, later=later, rounds=rounds):
                 # the first round as set, each later one from the previous round's end
                 fs.WORKING_SET_ROUNDS = 1
@@ -72,11 +77,17 @@ def main():
         cells = []
         for name, case in cases.items():
             weights, rk = starts[name]
+            pieces = 1 if later == "one-piece" else fs.DEFAULT_PIECES
             start = fs.from_states(case, rk.details["segment_durations"],
                                    rk.details["via_velocities"], rk.details["via_accelerations"],
-                                   fs.DEFAULT_PIECES, rk.motion)
+                                   pieces, rk.motion)
             t0 = time.perf_counter()
             try:
+                if later == "one-piece":
+                    fs.MAXITER["time"] = defaults[1]
+                    one = fs.min_time(case, 1, [("Ruckig", start)], weights)
+                    fs.MAXITER["time"] = cap
+                    start = one.states.refined(fs.DEFAULT_PIECES)
                 r = fs.min_time(case, fs.DEFAULT_PIECES, [("Ruckig", start)], weights)
             except InfeasibleError:
                 cells.append(f"infeasible ({time.perf_counter() - t0:.2f} s)")
