@@ -85,9 +85,11 @@ DEFAULT_JERK_STEP = 1.5e-3  # s, finite-difference step for TOPP-RA's jerk (pape
 
 
 def _import_toppra():
-    """toppra, without importing ``matplotlib.pyplot`` (which toppra imports at module level,
-    only to plot; 0.3-0.5 s): while toppra loads, ``matplotlib.pyplot`` is a stand-in that
-    imports the real module on first attribute use, and it leaves ``sys.modules`` afterwards."""
+    """toppra, without importing matplotlib (toppra imports ``matplotlib.pyplot`` at module
+    level, only to plot; 0.3-0.5 s, of which the ``matplotlib`` package itself about 0.1 s):
+    while toppra loads, ``matplotlib`` and ``matplotlib.pyplot`` are stand-ins that import the
+    real modules on first attribute use, and they leave ``sys.modules`` afterwards (only those
+    not already imported are stood in for; with pyplot imported, toppra simply loads)."""
     import sys
     import types
 
@@ -96,13 +98,19 @@ def _import_toppra():
             def __getattr__(self, name):
                 import importlib
 
-                return getattr(importlib.import_module("matplotlib.pyplot"), name)
+                return getattr(importlib.import_module(self.__name__), name)
 
-        sys.modules["matplotlib.pyplot"] = _Deferred("matplotlib.pyplot")
+        stand_ins = {"matplotlib.pyplot": _Deferred("matplotlib.pyplot")}
+        if "matplotlib" not in sys.modules:
+            package = stand_ins["matplotlib"] = _Deferred("matplotlib")
+            package.__path__ = []  # a package, so that ``import matplotlib.pyplot`` finds pyplot
+            package.pyplot = stand_ins["matplotlib.pyplot"]
+        sys.modules.update(stand_ins)
         try:
             import toppra.algorithm  # noqa: F401
         finally:
-            del sys.modules["matplotlib.pyplot"]
+            for name in stand_ins:
+                del sys.modules[name]
     import toppra
     import toppra.algorithm
     import toppra.constraint

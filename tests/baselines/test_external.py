@@ -298,8 +298,18 @@ def test_toppra_loads_without_pyplot_and_pyplot_still_imports_after():
     import sys
 
     code = ("import sys; from jerklib.baselines.external import _import_toppra; _import_toppra();"
+            "assert 'matplotlib' not in sys.modules, 'matplotlib was imported';"
             "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot was imported';"
             "import matplotlib.pyplot as plt; assert hasattr(plt, 'plot');"
-            "import toppra.parametrizer as p; assert p.plt.plot is plt.plot")
+            "import matplotlib; assert matplotlib.pyplot is plt and hasattr(matplotlib, 'rcParams');"
+            "import toppra.parametrizer as p; assert p.plt.plot is plt.plot;"
+            "import toppra.algorithm.algorithm as a; assert a.plt.subplots is plt.subplots")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    # with the matplotlib package already imported (not pyplot), pyplot is still kept out
+    code = ("import sys, matplotlib; from jerklib.baselines.external import _import_toppra;"
+            "_import_toppra(); assert 'matplotlib.pyplot' not in sys.modules;"
+            "import toppra.parametrizer as p; import matplotlib.pyplot as plt;"
+            "assert p.plt.plot is plt.plot and sys.modules['matplotlib'] is matplotlib")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
