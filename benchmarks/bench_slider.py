@@ -7,12 +7,14 @@ Starts ``marimo run`` on the notebook (loopback only), opens it in headless Chro
 window), waits until the plotly figures and the inline Rerun viewer have drawn, then presses
 the K_T slider's arrow key ``--moves`` times (right, left, ...). For each move it records, in
 the page, the time of the key event and, every animation frame, when each plotly figure shown
-first shows data it did not show before (``_fullData`` changed: plotly has drawn it); the
-move's time is the last figure's. Every figure shown must redraw (``--figures`` to require
-fewer). A figure is shown when it is in the page and not hidden (``display: none``): on or off
-screen, but not in a closed tab, so with notebook 05's Figures 9-12 in tabs (only the open
-tab's figure is rebuilt per plan) a move is timed to the last of three figures (Figure 4, the
-open tab's, the convergence), against six before. A move ends 2 s after its last expected
+shows data or axis ranges it did not show before (``_fullData``, ``_fullLayout``'s axes:
+plotly has drawn it); the move's time is the last such change, so a figure drawn first with
+its new data but the previous plan's axes and then again with its own counts at the second.
+Every figure shown must redraw (``--figures`` to require fewer). A figure is shown when it
+is in the page and not hidden (``display: none``): on or off screen, but not in a closed tab,
+so with notebook 05's Figures 9-12 in tabs (only the open tab's figure is rebuilt per plan) a
+move is timed to the last of three figures (Figure 4, the open tab's, the convergence),
+against six before. A move ends 2 s after its last expected
 figure (or at 10 s). The first move warms up and is dropped; the median and the range of the
 others are printed, with the load average. Kernel-side, ``benchmarks/bench_replan.py`` times
 the compute cell alone.
@@ -46,21 +48,26 @@ ROOTS_JS = """window.__roots = new Set();
 PLOTS_JS = """(() => [document, ...(window.__roots || [])].flatMap(r =>
   r.isConnected === false ? [] : [...r.querySelectorAll('.js-plotly-plot')])
   .filter(p => p.isConnected && p.getClientRects().length > 0))"""
-# resolves with, per plotly figure whose data changed, the time (ms after the key event) at which
-# it first showed its new data: ``timeout`` ms after it is called, or 2 s after the last change
-# once ``expected`` figures have changed
+# resolves with the times (ms after the key event) of every change a plotly figure shows, in
+# its data or in its axes' ranges (a figure first drawn with new data but the previous plan's
+# axes, then redrawn with its own, is drawn at the second): ``timeout`` ms after it is called,
+# or 2 s after the last change once ``expected`` changes have been seen
 WATCH_JS = """window.__watch = (timeout, expected) => new Promise(resolve => {
   const sig = (p) => (p._fullData || []).map(d => { const a = d.y || d.z || [];
-    return a.length + ':' + a[Math.floor(a.length / 2)]; }).join('|');
+    return a.length + ':' + a[Math.floor(a.length / 2)]; }).join('|') + '/' +
+    Object.entries(p._fullLayout || {}).filter(([k]) => /^[xy]axis/.test(k))
+      .map(([k, ax]) => k + String(ax.range)).join('|');
   const before = new Map(PLOTS().map(p => [p, sig(p)]));
-  let t0 = null; const times = [];
+  let t0 = null; const times = []; const changed = new Set();
   window.addEventListener('keydown', (e) => { t0 = e.timeStamp; }, {once: true, capture: true});
   const start = performance.now();
   const tick = () => { const now = performance.now(), plots = PLOTS();
     plots.forEach(p => { const s = sig(p);
-      if (t0 !== null && s && before.get(p) !== s) { before.set(p, s); times.push(now - t0); } });
-    const quiet = times.length >= expected && now - t0 - times[times.length - 1] > 2000;
-    if (quiet || now - start > timeout) resolve({figures: plots.length, times});
+      if (t0 !== null && s && before.get(p) !== s) {
+        before.set(p, s); changed.add(p); times.push(now - t0); } });
+    const quiet = changed.size >= expected && now - t0 - times[times.length - 1] > 2000;
+    if (quiet || now - start > timeout) resolve({figures: plots.length, changed: changed.size,
+                                                 times});
     else requestAnimationFrame(tick); };
   requestAnimationFrame(tick); });""".replace("PLOTS", PLOTS_JS)
 FOCUS_SLIDER_JS = """(() => { let found = null;
@@ -126,8 +133,8 @@ def measure(notebook: Path, moves: int, settle: float = 5.0,
                 page.call("Input.dispatchKeyEvent", {"type": kind, "key": key, "code": key,
                                                      "windowsVirtualKeyCode": code})
             res = page.evaluate("window.__res", timeout=60)
-            if k > 0 and len(res["times"]) < figures:
-                raise SystemExit(f"bench_slider: move {k}: only {len(res['times'])} of "
+            if k > 0 and res["changed"] < figures:
+                raise SystemExit(f"bench_slider: move {k}: only {res['changed']} of "
                                  f"{figures} figures redrawn in 10 s ({res})")
             out.append(res["times"])
             time.sleep(1.5)

@@ -40,6 +40,14 @@ def _():
 
 
 @app.cell(hide_code=True)
+def _(plots):
+    # Figure 4's WebGL scene at one canvas pixel per CSS pixel: plotly's renderer config,
+    # which marimo applies to every figure shown (see plots.GL_CONFIG)
+    plots.use_renderer_config(plots.GL_CONFIG)
+    return
+
+
+@app.cell(hide_code=True)
 def _(mo):
     mo.md(r"""
     # Experiment 2: time-jerk optimal planning of the feeding manipulator (Section IV.B)
@@ -165,7 +173,7 @@ def _(jerk_after_check, mo, np, paper, result, total_check):
 def _(before, case, mo, plots, position_check, result):
     _p = position_check.values
     mo.vstack([
-        mo.ui.plotly(plots.plan_figure("path", case, result, before), config=plots.GL_CONFIG),
+        plots.plan_figure("path", case, result, before),
         mo.md("The tool path depends on the timing: the joint splines bend differently between "
               f"the same via points. Note Eq. (22)'s tool position at P5 has z = "
               f"{_p['printed_mm'][2]:.1f} mm where FK of Table 7 gives {_p['fk_mm'][2]:.1f} mm "

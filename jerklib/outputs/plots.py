@@ -116,19 +116,71 @@ def motion_samples(trajectory, points: int = MAX_POINTS) -> Motion:
     return trajectory.sample(rate)
 
 
+DIGITS = 6
+"""Significant digits (of a trace's largest magnitude) of the values a figure redrawn per
+slider move carries (``plain``)."""
+
+
+def plain(values, digits: int = DIGITS) -> list:
+    """A trace's values as a plain list of floats, rounded to ``digits`` significant digits of
+    the largest finite magnitude among them (non-finite values kept: plotly's JSON makes them
+    null).
+
+    The figures notebook 05 redraws per slider move carry their data so, not as numpy arrays
+    (which plotly.py sends as base64 typed arrays): marimo's plotly component calls
+    ``Plotly.react`` twice per update, the second time with the same data, and plotly.js knows
+    a data array unchanged only when it is the same array object; it decodes a typed array
+    anew on every call, so that second call redrew the whole figure (a six-panel joint figure
+    70-80 ms in headless Chromium), while with lists it finds nothing to redraw.
+
+    Parameters
+    ----------
+    values : array_like, shape (M,)
+    digits : int
+        At least 1.
+
+    Returns
+    -------
+    list of float, length M
+    """
+    if digits < 1:
+        raise ValueError(f"digits must be at least 1, got {digits}")
+    a = np.asarray(values, dtype=float)
+    if a.ndim != 1:
+        raise ValueError(f"values must be 1-D, got shape {a.shape}")
+    finite = np.abs(a[np.isfinite(a)])
+    scale = float(finite.max()) if finite.size else 0.0
+    decimals = digits - 1 - math.floor(math.log10(scale)) if scale > 0 else digits
+    return np.round(a, decimals).tolist()
+
+
 def _x(t: np.ndarray) -> dict:
     """A trace's x: ``x0`` and ``dx`` when ``t`` is uniform (plotly then builds it; half the
-    data to send and parse), else the samples."""
+    data to send and parse), else the samples (``plain``)."""
     if t.size >= 3:
         dt = (t[-1] - t[0]) / (t.size - 1)
         if dt > 0 and np.allclose(np.diff(t), dt, rtol=1e-9, atol=1e-12 * abs(t[-1])):
             return dict(x0=float(t[0]), dx=float(dt))
-    return dict(x=t.astype(np.float32))
+    return dict(x=plain(t))
+
+
+FIRST_AXIS = 2
+"""The figures that notebook 05 redraws per slider move number their cartesian axes from 2
+(``xaxis2``, ``yaxis2``, ...), never ``xaxis``/``yaxis``: marimo's plotly component keeps a
+figure's ``xaxis`` and ``yaxis`` across updates (to keep the user's zoom), so a new figure is
+first drawn with the previous plan's axes and then, as they differ, drawn again in full with
+its own. Without them each update is drawn once, with its own axes (the second
+``Plotly.react`` marimo makes then finds nothing changed)."""
 
 
 def _axis(letter: str, j: int) -> str:
-    """Name of subplot ``j``'s (from 0) x or y axis: "x", "x2", ..."""
-    return letter if j == 0 else f"{letter}{j + 1}"
+    """Name of subplot ``j``'s (from 0) x or y axis, from ``FIRST_AXIS``: "x2", "x3", ..."""
+    return f"{letter}{j + FIRST_AXIS}"
+
+
+def _axis_key(letter: str, j: int) -> str:
+    """The layout key of subplot ``j``'s x or y axis: "xaxis2", ..."""
+    return f"{letter}axis{j + FIRST_AXIS}"
 
 
 def _grid(n: int) -> tuple[int, int]:
@@ -214,7 +266,7 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
         for j in range(N):
             tt, yy = decimate(t, values[:, j])
             traces.append(dict(
-                type="scatter", **_x(tt), y=yy.astype(np.float32), mode="lines", name=name,
+                type="scatter", **_x(tt), y=plain(yy), mode="lines", name=name,
                 legendgroup=name,
                 showlegend=j == 0, line=dict(color=color, width=1.8), xaxis=_axis("x", j),
                 yaxis=_axis("y", j), visible=visible,
@@ -224,7 +276,7 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
             vt, vq = (np.asarray(a, dtype=float) for a in via[name])
             for j in range(N):
                 traces.append(dict(
-                    type="scatter", x=vt, y=vq[:, j], mode="markers",
+                    type="scatter", x=plain(vt), y=plain(vq[:, j]), mode="markers",
                     name=f"{name}: via points", legendgroup=name, showlegend=False,
                     xaxis=_axis("x", j), yaxis=_axis("y", j), visible=visible,
                     marker=dict(color=color, size=7, symbol="circle",
@@ -234,10 +286,11 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
                 ))
     if limits is not None:  # one legend entry for the limit lines
         traces.append(dict(type="scatter", x=[None], y=[None], mode="lines",
-                           name="± limit",
+                           name="± limit", xaxis=_axis("x", 0), yaxis=_axis("y", 0),
                            line=dict(color=LIMIT_COLOR, dash="dash", width=1.2)))
     if via:
         traces.append(dict(type="scatter", x=[None], y=[None], mode="markers", name="via points",
+                           xaxis=_axis("x", 0), yaxis=_axis("y", 0),
                            marker=dict(color="#555555", size=7,
                                        line=dict(width=1.2, color="white"))))
     xd = _domains(cols, 0.07)
@@ -264,10 +317,10 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
                     a, b = min(a, -limits[j]), max(b, limits[j])
             pad = 0.08 * (b - a) if b > a else max(1.0, abs(a)) * 0.1
             y_range = [float(a - pad), float(b + pad)]
-        layout[f"xaxis{'' if j == 0 else j + 1}"] = dict(
+        layout[_axis_key("x", j)] = dict(
             domain=list(xd[c]), anchor=y_ax, ticklabeloverflow="allow",
             title=dict(text="t (s)") if j + cols >= N else None)
-        layout[f"yaxis{'' if j == 0 else j + 1}"] = dict(
+        layout[_axis_key("y", j)] = dict(
             domain=list(yd[r]), anchor=x_ax, range=y_range, ticklabeloverflow="allow",
             title=dict(text=f"{kind} ({unit})", standoff=2))
         layout["annotations"].append(dict(
@@ -279,6 +332,11 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
                                       line=dict(color=LIMIT_COLOR, dash="dash", width=1.2))
                                  for s in (1, -1)]
     return go.Figure(data=traces, layout=layout, _validate=False)
+
+
+def _xyz(p: np.ndarray) -> dict:
+    """A 3-D trace's x, y, z from points of shape (M, 3) (``plain``)."""
+    return dict(x=plain(p[:, 0]), y=plain(p[:, 1]), z=plain(p[:, 2]))
 
 
 def tool_path_figure(robot: Robot, q_by_name: dict, via_points=None,
@@ -313,19 +371,19 @@ def tool_path_figure(robot: Robot, q_by_name: dict, via_points=None,
         idx = np.unique(np.r_[np.arange(0, q.shape[0], step), q.shape[0] - 1])
         p = tool_pose(robot, q[idx])[:, :3, 3]
         color = (colors or {}).get(name, COLORS[k % len(COLORS)])
-        traces.append(dict(type="scatter3d", x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="lines",
+        traces.append(dict(type="scatter3d", **_xyz(p), mode="lines",
                            name=name, line=dict(color=color, width=6)))
     first = np.asarray(next(iter(q_by_name.values())), dtype=float)
     for label, q, color in (("arm at start", first[0], "#555555"),
                             ("arm at end", first[-1], "#b0b0b0")):
         p = joint_positions(robot, q)
-        traces.append(dict(type="scatter3d", x=p[:, 0], y=p[:, 1], z=p[:, 2],
+        traces.append(dict(type="scatter3d", **_xyz(p),
                            mode="lines+markers", name=label, line=dict(color=color, width=4),
                            marker=dict(size=2.5, color=color)))
     if via_points is not None:
         vp = np.asarray(via_points, dtype=float)
         p = tool_pose(robot, vp)[:, :3, 3]
-        traces.append(dict(type="scatter3d", x=p[:, 0], y=p[:, 1], z=p[:, 2],
+        traces.append(dict(type="scatter3d", **_xyz(p),
                            mode="markers+text", name="via points",
                            text=[f"P{i}" for i in range(len(p))], textposition="top right",
                            textfont=dict(size=13),
@@ -445,32 +503,36 @@ def convergence_figure(histories: dict, reference: float | None = None,
     plotly.graph_objects.Figure
         Log y axis when every value is positive.
     """
-    fig = go.Figure()
-    values = []
+    traces, values = [], []
     for k, (name, h) in enumerate(histories.items()):
         h = np.asarray(h, dtype=float).ravel()
         values.append(h[np.isfinite(h)])
         color = (colors or {}).get(name, METHODS["optimized"].color if k == 0 else
                                    COLORS[k % len(COLORS)])
-        fig.add_trace(go.Scatter(x=np.arange(1, h.size + 1), y=h, mode="lines", name=name,
-                                 line=dict(color=color, width=2)))
+        traces.append(dict(type="scatter", x0=1, dx=1, y=plain(h), mode="lines", name=name,
+                           xaxis=_axis("x", 0), yaxis=_axis("y", 0),
+                           line=dict(color=color, width=2)))
     if reference is not None:  # a trace, not add_hline: shapes take log10 units on log axes
         values.append(np.array([reference]))
         n = max((np.size(h) for h in histories.values()), default=1)
-        fig.add_trace(go.Scatter(x=[1, n], y=[reference, reference], mode="lines",
-                                 name=f"exact optimum {reference:.6g}",
-                                 line=dict(color=METHODS["reference_optimum"].color, dash="dot",
-                                           width=1.2)))
+        traces.append(dict(type="scatter", x=[1, n], y=[reference, reference], mode="lines",
+                           name=f"exact optimum {reference:.6g}", xaxis=_axis("x", 0),
+                           yaxis=_axis("y", 0),
+                           line=dict(color=METHODS["reference_optimum"].color, dash="dot",
+                                     width=1.2)))
     allv = np.concatenate(values) if values else np.array([])
-    fig.update_layout(
-        title=_title(title or "Convergence"), template=TEMPLATE, height=420, modebar=MODEBAR,
-        xaxis_title="iteration", yaxis_title="best objective f (Eq. 1)",
-        yaxis_type="log" if allv.size and np.all(allv > 0) else "linear",
+    layout = dict(  # plain data, not validated: notebook 05 rebuilds it per slider move
+        title=_title(title or "Convergence"), template=_template_json(), height=420,
+        modebar=MODEBAR, **{_axis_key("x", 0): dict(title=dict(text="iteration"),
+                                                      anchor=_axis("y", 0)),
+                            _axis_key("y", 0): dict(
+                                title=dict(text="best objective f (Eq. 1)"), anchor=_axis("x", 0),
+                                type="log" if allv.size and np.all(allv > 0) else "linear")},
         legend=dict(orientation="h", yref="container", y=0.0, yanchor="bottom", x=0.0,
                     xanchor="left"),
         margin=dict(l=70, r=40, t=50, b=90),
     )
-    return fig
+    return go.Figure(data=traces, layout=layout, _validate=False)
 
 
 def utilization_figure(utilization_by_name: dict, title: str | None = None,
@@ -580,7 +642,39 @@ GL_CONFIG = {"plotGlPixelRatio": 1}
 """plotly's config for a WebGL figure that redraws per slider move (notebook 05's Figure 4):
 its 3-D scene drawn at one canvas pixel per CSS pixel, not plotly's default of two (a quarter
 of the pixels to rasterize; with software WebGL, 80-100 ms instead of 110-130 ms per redraw in
-a bare page). On a high-density screen the scene is a little less sharp."""
+a bare page). On a high-density screen the scene is a little less sharp. Notebook 05 gives it
+through ``use_renderer_config``, not ``mo.ui.plotly(..., config=...)``: marimo's plotly UI
+element drew Figure 4 in full three times per plan, a plain figure output once (and a second,
+unchanged ``Plotly.react`` that redraws nothing)."""
+
+
+def use_renderer_config(config: dict) -> dict:
+    """Make ``config`` the config of plotly's default renderer, which marimo applies to every
+    plotly figure a cell shows (and ``Figure.show`` to every figure it opens).
+
+    Sets the default renderer to ``"browser"`` when none is set (marimo does the same before
+    it shows its first figure).
+
+    Parameters
+    ----------
+    config : dict
+        plotly.js config options, e.g. ``GL_CONFIG``.
+
+    Returns
+    -------
+    dict
+        The renderer's previous config (empty if it had none), to restore it.
+    """
+    import plotly.io as pio
+
+    if not isinstance(config, dict):
+        raise TypeError(f"config must be a dict, got {type(config).__name__}")
+    if not pio.renderers.default or pio.renderers.default not in pio.renderers:
+        pio.renderers.default = "browser"
+    renderer = pio.renderers[pio.renderers.default]
+    previous = dict(getattr(renderer, "config", None) or {})
+    renderer.config = dict(config)
+    return previous
 JOINT_TABS = {"angle": "Figure 9: angles", "velocity": "Figure 10: velocities",
               "acceleration": "Figure 11: accelerations", "jerk": "Figure 12: jerks"}
 """The joint figures' tab labels in notebook 05 (one tab per figure), by ``plan_figure`` kind."""
@@ -851,6 +945,7 @@ def population_figure(function, population, best_x=None, title: str | None = Non
     return fig
 
 
-__all__ += ["MODEBAR", "PANEL_POINTS", "PLAN_FIGURES", "PLAN_FIGURE_TITLES", "basis_figure",
-            "crossover_figure", "elastic_sweep_figure", "inertia_figure", "plan_figure",
-            "plan_figures", "plan_labels", "population_figure", "threshold_figure"]
+__all__ += ["DIGITS", "FIRST_AXIS", "MODEBAR", "PANEL_POINTS", "PLAN_FIGURES",
+            "PLAN_FIGURE_TITLES", "basis_figure", "crossover_figure", "elastic_sweep_figure",
+            "inertia_figure", "plain", "plan_figure", "plan_figures", "plan_labels",
+            "population_figure", "threshold_figure", "use_renderer_config"]

@@ -60,7 +60,7 @@ def test_joint_derivative_figure(case, timings):
     assert all(len(tr.x) <= MAX_POINTS for tr in lines)
     assert {tr.visible for tr in lines if tr.name == "toppra"} == {"legendonly"}
     assert sum(1 for s in fig.layout.shapes) == 2 * 6  # +-limit per joint
-    assert "deg/s³" in fig.layout.yaxis.title.text and fig.layout.xaxis4.title.text == "t (s)"
+    assert "deg/s³" in fig.layout.yaxis2.title.text and fig.layout.xaxis5.title.text == "t (s)"
     with pytest.raises(ValueError, match="kind"):
         joint_derivative_figure(motions, "snap")
     with pytest.raises(ValueError, match="limits"):
@@ -81,8 +81,8 @@ def test_other_figures(case, timings):
     assert fig.layout.yaxis.type == "log" and len(fig.data) == 2
     np.testing.assert_array_equal(fig.data[0].x, front.total_time)
     fig = convergence_figure({"a": [120.0, 100.0, 98.0]}, reference=97.0)
-    assert fig.layout.yaxis.type == "log"
-    assert convergence_figure({"a": [-1.0, -2.0]}).layout.yaxis.type == "linear"
+    assert fig.layout.yaxis2.type == "log"
+    assert convergence_figure({"a": [-1.0, -2.0]}).layout.yaxis2.type == "linear"
     fig = utilization_figure({"before": before.utilization, "after": table10.utilization})
     assert len(fig.data) == 6
 
@@ -117,7 +117,81 @@ def test_plan_figure_is_each_of_plan_figures(case, timings):
     m = motion_samples(result.evaluation.trajectory, PANEL_POINTS)
     t = ours.x0 + ours.dx * np.arange(len(ours.y))
     np.testing.assert_allclose(t, m.t, rtol=0, atol=1e-9 * m.t[-1])
-    np.testing.assert_allclose(np.asarray(ours.y), m.dddq[:, 0].astype(np.float32))
+    y = m.dddq[:, 0]
+    np.testing.assert_allclose(np.asarray(ours.y), y, rtol=0, atol=1e-5 * np.abs(y).max())
     assert plan_figure("path", dataclasses.replace(case, robot=None), result, before) is None
     with pytest.raises(ValueError, match="kind must be one of"):
         plan_figure("snap", case, result, before)
+
+
+def test_plain_rounds_to_significant_digits_of_the_largest():
+    from jerklib.outputs.plots import plain
+
+    out = plain(np.array([123.456789, -0.000123456, np.nan, 1.0 / 3.0]))
+    assert isinstance(out, list) and all(type(v) is float for v in out)
+    assert out[0] == 123.457 and out[1] == -0.0 and out[3] == 0.333
+    assert np.isnan(out[2])
+    assert plain([2.5e-7, 1.0e-7], digits=2) == [2.5e-7, 1.0e-7]
+    assert plain([0.0, 0.0]) == [0.0, 0.0] and plain([]) == []
+    with pytest.raises(ValueError, match="digits"):
+        plain([1.0], digits=0)
+    with pytest.raises(ValueError, match="1-D"):
+        plain(np.ones((2, 2)))
+
+
+def _arrays(node, path=""):
+    """(path, value) of every list or ndarray value in a figure's JSON-like dict."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _arrays(v, f"{path}.{k}")
+    elif isinstance(node, (list, tuple)) and node and isinstance(node[0], dict):
+        for i, v in enumerate(node):
+            yield from _arrays(v, f"{path}[{i}]")
+    elif isinstance(node, (list, tuple, np.ndarray)):
+        yield path, node
+
+
+def test_plan_figures_redraw_once_in_marimo(case, timings):
+    """What notebook 05 redraws per slider move is built so that marimo's plotly component
+    draws each new figure once, with its own axes: data as plain lists (plotly.js finds the
+    same data unchanged only when it is the same array, and decodes typed arrays anew on every
+    ``Plotly.react``), and no ``xaxis``/``yaxis`` (which marimo carries over from the previous
+    figure and then replaces, a second full redraw). Every figure is also valid plotly,
+    though built without validation."""
+    import plotly.graph_objects as go
+
+    from jerklib.outputs.plots import FIRST_AXIS, PLAN_FIGURES, plan_figure
+    from jerklib.planning import plan, settings_with
+
+    before, _ = timings
+    result = plan(settings_with(case, iterations=20))
+    for kind in PLAN_FIGURES:
+        fig = plan_figure(kind, case, result, before)
+        spec = fig.to_plotly_json()
+        arrays = [(p, v) for p, v in _arrays({"data": spec["data"]})]
+        assert arrays, kind
+        numpy = [p for p, v in arrays if isinstance(v, np.ndarray)]
+        assert not numpy, f"{kind}: numpy arrays (sent as typed arrays) at {numpy}"
+        assert "xaxis" not in spec["layout"] and "yaxis" not in spec["layout"], kind
+        if kind != "path":
+            assert f"yaxis{FIRST_AXIS}" in spec["layout"], kind
+            assert {tr.get("xaxis") for tr in spec["data"]} <= {
+                f"x{j + FIRST_AXIS}" for j in range(6)}, kind
+        go.Figure(fig.to_dict())  # validates every property: raises on a wrong one
+
+
+def test_use_renderer_config_sets_and_restores():
+    import plotly.io as pio
+
+    from jerklib.outputs.plots import GL_CONFIG, use_renderer_config
+
+    default = pio.renderers.default
+    try:
+        previous = use_renderer_config(GL_CONFIG)
+        assert pio.renderers[pio.renderers.default].config == GL_CONFIG
+        assert use_renderer_config(previous) == GL_CONFIG
+        assert pio.renderers[pio.renderers.default].config == previous
+        with pytest.raises(TypeError, match="dict"):
+            use_renderer_config(None)
+    finally:
+        pio.renderers.default = default
