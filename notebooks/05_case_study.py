@@ -19,7 +19,7 @@ def _():
     from jerklib.baselines import run_baselines
     from jerklib.case import load_case
     from jerklib.evaluation import evaluate
-    from jerklib.outputs import plots, recording
+    from jerklib.outputs import markdown, plots, recording
     from jerklib.paper import checks
     from jerklib.planning import plan, settings_with
 
@@ -28,6 +28,7 @@ def _():
         evaluate,
         functools,
         load_case,
+        markdown,
         mo,
         np,
         paper,
@@ -136,7 +137,7 @@ def _(case, checks):
 
 
 @app.cell(hide_code=True)
-def _(jerk_after_check, mo, np, paper, result, total_check):
+def _(jerk_after_check, markdown, mo, np, paper, result, total_check):
     _h = result.evaluation.intervals
     _rows = [{"interval": f"t{i + 1}", "before (s)": f"{paper.TABLE10_BEFORE[i]:.2f}",
               "paper after, printed (s)": f"{paper.TABLE10_AFTER[i]:.2f}",
@@ -158,7 +159,7 @@ def _(jerk_after_check, mo, np, paper, result, total_check):
     K_J = {_w.k_j:.2f}; {result.optimizer.nfev} evaluations in {result.wall_time_s * 1000:.0f} ms;
     repair scale {result.repair_scale:.4f}; {_status}.
     """),
-        mo.ui.table(_rows, selection=None, pagination=False, show_download=False, show_search=False),
+        mo.md(markdown.table(_rows)),
         mo.md(f"""
     Maximum |jerk| after optimization, ours: `{np.round(_m.max_jerk, 3).tolist()}` °/s³.
     The paper prints `{_after['printed']}`, which are the maxima of the *unoptimized* 30 s
