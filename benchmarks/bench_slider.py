@@ -16,7 +16,10 @@ so with notebook 05's Figures 9-12 in tabs (only the open tab's figure is rebuil
 move is timed to the last of three figures (Figure 4, the open tab's, the convergence),
 against six before. A move ends 2 s after its last expected
 figure (or at 10 s). The first move warms up and is dropped; the median and the range of the
-others are printed, with the load average. Kernel-side, ``benchmarks/bench_replan.py`` times
+others are printed, with the load average. marimo runs in the notebook's checkout (the folder
+above ``notebooks/``), so the notebook imports that checkout's jerklib: ``--notebook
+/tmp/old/notebooks/05_case_study.py`` times the old code, library and notebook (Python puts
+the working folder before ``PYTHONPATH``). Kernel-side, ``benchmarks/bench_replan.py`` times
 the compute cell alone.
 """
 
@@ -99,7 +102,7 @@ def measure(notebook: Path, moves: int, settle: float = 5.0,
     server = subprocess.Popen(
         [sys.executable, "-m", "marimo", "run", str(notebook), "--headless", "--host",
          "127.0.0.1", "--port", str(port), "--no-token"],
-        cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        cwd=notebook.resolve().parents[1], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
         env={**os.environ, "MARIMO_SERVER_SKIP_UPDATE_CHECK": "1"})
     browser = None
     out = []
