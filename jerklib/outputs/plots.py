@@ -675,6 +675,8 @@ def use_renderer_config(config: dict) -> dict:
     previous = dict(getattr(renderer, "config", None) or {})
     renderer.config = dict(config)
     return previous
+
+
 JOINT_TABS = {"angle": "Figure 9: angles", "velocity": "Figure 10: velocities",
               "acceleration": "Figure 11: accelerations", "jerk": "Figure 12: jerks"}
 """The joint figures' tab labels in notebook 05 (one tab per figure), by ``plan_figure`` kind."""
