@@ -1,6 +1,7 @@
 """Notebook 05 in the browser: the time from a slider's input event to the last figure drawn.
 
     .venv/bin/python benchmarks/bench_slider.py [--moves 9] [--notebook notebooks/05_case_study.py]
+        [--tabs]
 
 Starts ``marimo run`` on the notebook (loopback only), opens it in headless Chromium
 (``tests/browser.py``: offline, no flag that changes what a page may load; a 1280 x 1000
@@ -21,6 +22,11 @@ above ``notebooks/``), so the notebook imports that checkout's jerklib: ``--note
 /tmp/old/notebooks/05_case_study.py`` times the old code, library and notebook (Python puts
 the working folder before ``PYTHONPATH``). Kernel-side, ``benchmarks/bench_replan.py`` times
 the compute cell alone.
+
+With ``--tabs``, after the moves it also opens each closed tab of Figures 9-12 in turn (a click
+on its label, then back to the first): the time from the click to that tab's figure drawn,
+which is what a hidden tab costs its reader (``mo.lazy`` builds it for the plan of the moment
+when it opens).
 """
 
 from __future__ import annotations
@@ -84,6 +90,26 @@ VIEWER_DRAWN_JS = """(() => { let c = null;
   walk(document); return !!c && !document.body.innerText.includes('Loading Rerun'); })()"""
 
 
+# opens the tab labelled ``label`` (a click on it) and resolves with the time (ms) from the
+# click to the first shown plotly figure that was not shown before the click having drawn data
+TAB_JS = """(label) => new Promise(resolve => {
+  let tab = null;
+  [document, ...(window.__roots || [])].forEach(r => r.querySelectorAll('[role=tab]')
+    .forEach(e => { if (!tab && e.textContent.trim() === label) tab = e; }));
+  if (!tab) { resolve(null); return; }
+  const before = new Set(PLOTS());
+  const t0 = performance.now();
+  tab.dispatchEvent(new MouseEvent('mousedown', {bubbles: true}));
+  tab.dispatchEvent(new PointerEvent('pointerdown', {bubbles: true}));
+  tab.click();
+  const tick = () => { const now = performance.now();
+    const fresh = PLOTS().filter(p => !before.has(p) && (p._fullData || []).length > 0);
+    if (fresh.length) resolve(now - t0);
+    else if (now - t0 > 10000) resolve(-1);
+    else requestAnimationFrame(tick); };
+  requestAnimationFrame(tick); })""".replace("PLOTS", PLOTS_JS)
+
+
 def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -91,10 +117,12 @@ def free_port() -> int:
 
 
 def measure(notebook: Path, moves: int, settle: float = 5.0,
-            figures: int | None = None) -> tuple[int, list[list[float]]]:
-    """The number of figures shown and, per move after the first, the drawing times (ms after
-    the key event) of every figure that changed; each move must redraw ``figures`` of them
-    (by default every figure shown)."""
+            figures: int | None = None, tabs=()) -> tuple[int, list[list[float]], dict]:
+    """The number of figures shown; per move after the first, the drawing times (ms after
+    the key event) of every figure that changed (each move must redraw ``figures`` of them, by
+    default every figure shown); and, after the moves, for each tab label in ``tabs`` opened in
+    turn, the ms from the click on it to its figure drawn (-1: not in 10 s, None: no such
+    tab)."""
     exe = chromium()
     if exe is None:
         raise SystemExit("bench_slider: chromium is not installed (apt-get install -y chromium)")
@@ -141,6 +169,10 @@ def measure(notebook: Path, moves: int, settle: float = 5.0,
                                  f"{figures} figures redrawn in 10 s ({res})")
             out.append(res["times"])
             time.sleep(1.5)
+        opened = {}
+        for label in tabs:
+            opened[label] = page.evaluate(f"({TAB_JS})({label!r})", timeout=60)
+            time.sleep(1.5)
         page.close()
     finally:
         if browser is not None:
@@ -150,7 +182,7 @@ def measure(notebook: Path, moves: int, settle: float = 5.0,
             server.wait(15)
         except subprocess.TimeoutExpired:
             server.kill()
-    return shown, out[1:]
+    return shown, out[1:], opened
 
 
 def main() -> None:
@@ -159,11 +191,20 @@ def main() -> None:
     ap.add_argument("--notebook", type=Path, default=ROOT / "notebooks" / "05_case_study.py")
     ap.add_argument("--figures", type=int, default=None,
                     help="plotly figures that must redraw (default: every figure shown)")
+    ap.add_argument("--tabs", action="store_true",
+                    help="then open each closed tab of Figures 9-12 and time its figure")
     args = ap.parse_args()
     if args.moves < 2:
         raise SystemExit("bench_slider: --moves must be at least 2")
     load = Path("/proc/loadavg").read_text().split()[:3] if Path("/proc/loadavg").exists() else []
-    shown, runs = measure(args.notebook, args.moves, figures=args.figures)
+    tabs = ()
+    if args.tabs:
+        sys.path.insert(0, str(args.notebook.resolve().parents[1]))
+        from jerklib.outputs.plots import JOINT_TABS
+
+        labels = list(JOINT_TABS.values())
+        tabs = [*labels[1:], labels[0]]
+    shown, runs, opened = measure(args.notebook, args.moves, figures=args.figures, tabs=tabs)
     last = sorted(max(r) for r in runs)
     first = sorted(min(r) for r in runs)
     load_after = Path("/proc/loadavg").read_text().split()[:3] if load else []
@@ -173,6 +214,9 @@ def main() -> None:
           f"median {statistics.median(first):.0f} ms; load average {' '.join(load)} before, "
           f"{' '.join(load_after)} after")
     print("per move, figures in drawing order (ms):", [[round(t) for t in r] for r in runs])
+    if opened:
+        print("tab opened after the moves, click to its figure drawn (ms):",
+              {k: None if v is None else round(v) for k, v in opened.items()})
 
 
 if __name__ == "__main__":
