@@ -15,6 +15,12 @@ __all__ = ["NEAR_QUADRATIC", "cubic_roots_unit", "horner", "polish_near_quadrati
            "quadratic_roots"]
 
 
+NEAR_QUADRATIC = 1e-3
+"""Below this relative size of the cubic term the closed form loses digits to cancellation:
+there the roots start from the quadratic part's and are polished by Newton steps on the
+cubic (``polish_near_quadratic``)."""
+
+
 def horner(coeffs, x):
     """Evaluate sum_k coeffs[k] * x**k (coeffs ascending, degree >= 1), broadcasting x."""
     out = coeffs[-1] * x
@@ -90,12 +96,6 @@ def cubic_roots_unit(coeffs, out):
     if near.any():
         polish_near_quadratic(coeffs, out, near)
     return b3
-
-
-NEAR_QUADRATIC = 1e-3
-"""Below this relative size of the cubic term the closed form loses digits to cancellation:
-there the roots start from the quadratic part's and are polished by Newton steps on the
-cubic (``polish_near_quadratic``)."""
 
 
 def polish_near_quadratic(coeffs, out, near, steps: int = 4):

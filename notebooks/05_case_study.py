@@ -159,7 +159,7 @@ def _(jerk_after_check, markdown, mo, np, paper, result, total_check):
     K_J = {_w.k_j:.2f}; {result.optimizer.nfev} evaluations in {result.wall_time_s * 1000:.0f} ms;
     repair scale {result.repair_scale:.4f}; {_status}.
     """),
-        mo.md(markdown.table(_rows)),
+        mo.md(markdown.table(_rows, align="left")),
         mo.md(f"""
     Maximum |jerk| after optimization, ours: `{np.round(_m.max_jerk, 3).tolist()}` °/s³.
     The paper prints `{_after['printed']}`, which are the maxima of the *unoptimized* 30 s

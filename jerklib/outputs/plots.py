@@ -638,6 +638,7 @@ def plan_labels(result, before=None) -> dict[str, str]:
 
 PLAN_FIGURES = ("path", "angle", "velocity", "acceleration", "jerk", "convergence")
 """The figures of a plan (``plan_figure``), in notebook 05's order."""
+
 GL_CONFIG = {"plotGlPixelRatio": 1}
 """plotly's config for a WebGL figure that redraws per slider move (notebook 05's Figure 4):
 its 3-D scene drawn at one canvas pixel per CSS pixel, not plotly's default of two (a quarter
