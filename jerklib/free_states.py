@@ -65,10 +65,10 @@ from jerklib.polynomials import cubic_roots_unit, horner, quadratic_roots
 from jerklib.positions import extremum_candidates, trajectory_position_extrema
 from jerklib.spline import HERMITE, Metrics, Trajectory
 
-__all__ = ["COSTS", "DEFAULT_PIECES", "FreeStates", "FreeStatesFront", "FreeStatesProblem",
-           "FreeStatesResult", "MAX_PIECES", "evaluate_states", "from_spline", "from_states",
-           "hermite_coefficients", "min_jerk_at", "min_time", "optimum", "pareto_front",
-           "solve", "variable_count"]
+__all__ = ["COSTS", "DEFAULT_PIECES", "FRONT_CHAINS", "FreeStates", "FreeStatesFront",
+           "FreeStatesProblem", "FreeStatesResult", "MAX_PIECES", "evaluate_states",
+           "from_spline", "from_states", "front_chain", "front_grid", "hermite_coefficients",
+           "min_jerk_at", "min_time", "optimum", "pareto_front", "solve", "variable_count"]
 
 DEFAULT_PIECES = 2
 """m by default (``docs/performance.md``: the m = 1..5 table on the paper's case)."""
@@ -969,35 +969,30 @@ class FreeStatesFront:
                 "wall_time_s": self.wall_time_s}
 
 
-def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: int = 8,
-                 objective: ObjectiveSettings | None = None, maxiter: int = 40,
-                 extra_times=(), spline_front=None) -> FreeStatesFront:
-    """An epsilon-constraint sweep on T from ``fastest`` (a ``min_time`` result, the first
-    point) to ``t_max`` s, ``points`` times spaced geometrically: at each T the least mean
-    squared jerk (sum over joints of the integral of jerk squared, over T).
+FRONT_CHAINS = 2
+"""The Pareto front's points after the first are computed in this many interleaved chains (the
+grid's points 1, 3, 5, ... and 2, 4, 6, ...), each warm-started only from its own previous
+point, so that the chains can run in separate processes with the same result
+(``pareto_front``'s ``submit``)."""
 
-    Each point is one SLSQP run of at most ``maxiter`` iterations from the one-piece family's
-    own optimum at T (cheap and well converged) split into m pieces; where that run ends
-    outside the limits, or the one-piece problem has no solution, from the previous point
-    stretched to T instead. Points where neither ends feasible are left out. (Run from both,
-    the one-piece start was the better or equal at every point of the paper's case and of a
-    random 6-via-point path, at half the cost: docs/performance.md.) ``extra_times`` (s) join
-    the grid where they lie within it (e.g. another family's minimum time, to compare at the
-    same T). ``spline_front`` = ``(total_time (P,), intervals (P, n))``, the C4 spline's
-    front: its timing interpolated at each T starts the one-piece problem (the C4 spline is a
-    point of that family, so the sweep does not end above the spline's front for want of a
-    start); without it, the previous one-piece point does (the first: ``_default_starts``).
-    """
-    t0 = time.perf_counter()
-    pieces = fastest.states.pieces
-    # geometric spacing: denser near the minimum time, where time and jerk trade most
-    grid = np.geomspace(fastest.total_time, max(t_max, fastest.total_time), int(points))
+
+def front_grid(t_min: float, t_max: float, points: int = 8, extra_times=()) -> np.ndarray:
+    """The times of ``pareto_front``, s: ``points`` spaced geometrically from ``t_min`` to
+    ``t_max`` (denser near the minimum time, where time and jerk trade most), with
+    ``extra_times`` that lie strictly between them; increasing, unique."""
+    grid = np.geomspace(t_min, max(t_max, t_min), int(points))
     extra = [float(t) for t in extra_times if grid[0] < t < grid[-1]]
-    grid = np.unique(np.concatenate([grid, extra]))
-    T_out, J_out, h_out = [fastest.total_time], [fastest.mean_jerk_squared], \
-        [fastest.states.intervals]
-    prev, coarse = fastest.states, None
-    for Tk in grid[1:]:
+    return np.unique(np.concatenate([grid, extra]))
+
+
+def front_chain(case: Case, fastest: FreeStatesResult, times, objective=None,
+                maxiter: int = 40, spline_front=None) -> list:
+    """One chain of ``pareto_front``: the least mean squared jerk at each T of ``times`` (s,
+    increasing), in order; a ``FreeStatesResult``, or None where no start ends within the
+    limits. The previous point is that of this chain (``fastest`` for the first)."""
+    pieces = fastest.states.pieces
+    out, prev, coarse = [], fastest.states, None
+    for Tk in times:
         starts = [("previous point", prev)]
         if pieces > 1:
             if spline_front is not None:
@@ -1020,12 +1015,49 @@ def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: in
                 break
             except InfeasibleError:
                 continue
-        if r is None:
-            continue
-        prev = r.states
-        T_out.append(r.total_time)
-        J_out.append(r.mean_jerk_squared)
-        h_out.append(r.states.intervals)
-    return FreeStatesFront(total_time=np.array(T_out), mean_jerk_squared=np.array(J_out),
-                           intervals=np.array(h_out), pieces=pieces,
-                           wall_time_s=time.perf_counter() - t0)
+        out.append(r)
+        if r is not None:
+            prev = r.states
+    return out
+
+
+def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: int = 8,
+                 objective: ObjectiveSettings | None = None, maxiter: int = 40,
+                 extra_times=(), spline_front=None, submit=None) -> FreeStatesFront:
+    """An epsilon-constraint sweep on T from ``fastest`` (a ``min_time`` result, the first
+    point) to ``t_max`` s (``front_grid``: ``points`` times spaced geometrically): at each T
+    the least mean squared jerk (sum over joints of the integral of jerk squared, over T).
+
+    Each point is one SLSQP run of at most ``maxiter`` iterations from the one-piece family's
+    own optimum at T (cheap and well converged) split into m pieces; where that run ends
+    outside the limits, or the one-piece problem has no solution, from the previous point of
+    its chain (``FRONT_CHAINS``) stretched to T instead. Points where neither ends feasible
+    are left out. (Run from both, the one-piece start was the better or equal at every point
+    of the paper's case and of a random 6-via-point path, at half the cost:
+    docs/performance.md.) ``extra_times`` (s) join the grid where they lie within it (e.g.
+    another family's minimum time, to compare at the same T). ``spline_front`` =
+    ``(total_time (P,), intervals (P, n))``, the C4 spline's front: its timing interpolated at
+    each T starts the one-piece problem (the C4 spline is a point of that family, so the sweep
+    does not end above the spline's front for want of a start); without it, the previous
+    one-piece point of the chain does (the first: ``_default_starts``). ``submit``, when given
+    (``jerklib.baselines.Background.submit``), runs every chain but the first elsewhere
+    (``submit(front_chain, *args)`` returns a callable that waits for its list); the result
+    is the same.
+    """
+    t0 = time.perf_counter()
+    grid = front_grid(fastest.total_time, t_max, points, extra_times)
+    chains = [grid[1 + c::FRONT_CHAINS] for c in range(FRONT_CHAINS)]
+
+    def args(times):
+        return case, fastest, times, objective, maxiter, spline_front
+
+    pending = [submit(front_chain, *args(t)) for t in chains[1:]] if submit is not None \
+        else [lambda t=t: front_chain(*args(t)) for t in chains[1:]]
+    ends = dict(zip(chains[0], front_chain(*args(chains[0])), strict=True))
+    for times, wait in zip(chains[1:], pending, strict=True):
+        ends.update(zip(times, wait(), strict=True))
+    points_ = [fastest] + [ends[t] for t in grid[1:] if ends[t] is not None]
+    return FreeStatesFront(total_time=np.array([r.total_time for r in points_]),
+                           mean_jerk_squared=np.array([r.mean_jerk_squared for r in points_]),
+                           intervals=np.array([r.states.intervals for r in points_]),
+                           pieces=fastest.states.pieces, wall_time_s=time.perf_counter() - t0)

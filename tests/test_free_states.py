@@ -189,6 +189,27 @@ def test_front_decreases(case, fastest):
     assert f.intervals.shape == (f.total_time.size, case.n_intervals)
 
 
+def test_front_chains_elsewhere_give_the_same_front(case, fastest):
+    """``submit`` runs every chain but the first elsewhere (``jerklib plan``: its second
+    process); the chains are interleaved on the grid and each falls back only on its own
+    previous point, so the front does not depend on where they run."""
+    calls = []
+
+    def submit(fn, *args):
+        calls.append(args[2])
+        out = fn(*args)
+        return lambda: out
+
+    alone = fs.pareto_front(case, fastest, 20.0, points=5)
+    there = fs.pareto_front(case, fastest, 20.0, points=5, submit=submit)
+    assert len(calls) == fs.FRONT_CHAINS - 1
+    grid = fs.front_grid(fastest.total_time, 20.0, 5)
+    np.testing.assert_array_equal(calls[0], grid[2::fs.FRONT_CHAINS])
+    np.testing.assert_array_equal(there.total_time, alone.total_time)
+    np.testing.assert_array_equal(there.mean_jerk_squared, alone.mean_jerk_squared)
+    assert there.total_time.size == grid.size  # no point left out on this case
+
+
 @pytest.mark.parametrize("pieces", [0, -1, 2.5, True, "2", None, float("nan"), float("inf"),
                                     1e300, 10**300, fs.MAX_PIECES + 1])
 def test_bad_pieces(case, pieces):

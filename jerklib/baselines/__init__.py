@@ -37,8 +37,11 @@ from jerklib.case import Case
 from jerklib.errors import InfeasibleError
 from jerklib.planning import PlanResult
 
-__all__ = ["BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront",
-           "free_states_summary", "independent_baselines", "run_baselines"]
+__all__ = ["Background", "BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront",
+           "free_states_applies", "free_states_front", "free_states_min_time",
+           "free_states_summary",
+           "in_background", "independent_baselines", "independent_in_background",
+           "run_baselines"]
 
 ORDER = ("reference_optimum", "min_time", "toppra", "toppra_unoptimized_path", "ruckig_stops",
          "ruckig_via_states", "ruckig_via_states_scaled", "ruckig_optimized_states",
@@ -159,8 +162,95 @@ def independent_baselines(case: Case, objective=None) -> tuple:
     return fastest, front
 
 
+def free_states_applies(case: Case) -> str | None:
+    """Why ``free_states_min_time`` and its front are skipped for ``case``, or None when they
+    are computed: more than ``FREE_STATES_MAX_VARIABLES`` variables, or torque limits (the
+    family has no dynamics model)."""
+    from jerklib import free_states as fs
+
+    variables = fs.variable_count(case, fs.DEFAULT_PIECES)
+    if variables > FREE_STATES_MAX_VARIABLES:
+        return (f"{variables:,} variables, above the {FREE_STATES_MAX_VARIABLES:,} of a "
+                "baseline (SLSQP's dense subproblem)")
+    if getattr(case.limits, "torque", None) is not None:
+        return "the family has no torque model, and the case has torque limits"
+    return None
+
+
+def free_states_min_time(case: Case, objective, min_time, ruckig) -> tuple:
+    """``free_states_min_time``: ``(entry, result)``, the entry a summary or a
+    ``BaselineFailure`` and ``result`` the ``jerklib.free_states.FreeStatesResult`` (None where
+    it failed or is skipped, ``free_states_applies``).
+
+    ``min_time`` and ``ruckig`` are ``run_baselines``' entries ``min_time`` and
+    ``ruckig_optimized_states``: it starts from Ruckig's optimized states (the closer start on
+    the paper's case) and from the C4 spline's minimum time only when that start is missing or
+    ends infeasible (half the cost of running both: docs/performance.md). A module-level
+    function, so that ``jerklib plan`` can run it in its second process.
+    """
+    from jerklib import free_states as fs
+
+    pieces = fs.DEFAULT_PIECES
+    method = FREE_STATES_METHOD.format(m=pieces)
+    skipped = free_states_applies(case)
+    if skipped is not None:
+        return BaselineFailure(method, skipped, skipped=True), None
+    fastest = {}
+
+    def compute():
+        starts = []
+        if isinstance(ruckig, BaselineSummary):
+            starts.append(("Ruckig optimized states", fs.from_states(
+                case, ruckig.details["segment_durations"], ruckig.details["via_velocities"],
+                ruckig.details["via_accelerations"], pieces, ruckig.motion)))
+        if isinstance(min_time, BaselineSummary):
+            starts.append(("C4 spline minimum time",
+                           fs.from_spline(case, min_time.intervals, pieces)))
+        r, error = None, None
+        for start in starts or [None]:
+            try:
+                r = fs.min_time(case, pieces, None if start is None else [start], objective)
+                break
+            except InfeasibleError as exc:
+                error = exc
+        if r is None:
+            raise error
+        fastest["result"] = r
+        return free_states_summary(case, r, method)
+
+    entry = _attempt(method, compute)
+    return entry, fastest.get("result")
+
+
+def free_states_front(case: Case, objective, fastest, min_time, front,
+                      submit: Callable | None = None):
+    """The free_states Pareto front (a ``ParetoFront``, or a ``BaselineFailure``) from
+    ``fastest``, ``free_states_min_time``'s result, to the case's unoptimized total time (30 s
+    without one) or twice the minimum time, whichever is longer, with the C4 spline's minimum
+    time (``min_time``, an entry) among its points and the C4 spline's front (``front``) as
+    starts. ``submit`` (``Background.submit``) runs half of its points in the second process
+    (``jerklib.free_states.pareto_front``); the result is the same."""
+    from jerklib import free_states as fs
+
+    def compute():
+        t_max = float(case.reference_intervals.sum()) \
+            if case.reference_intervals is not None else 30.0
+        t_max = max(t_max, 2 * fastest.total_time)
+        t_min = (min_time.total_time,) if isinstance(min_time, BaselineSummary) else ()
+        spline = (front.total_time, front.intervals) if isinstance(front, ParetoFront) \
+            else None
+        f = fs.pareto_front(case, fastest, t_max, objective=objective, extra_times=t_min,
+                            spline_front=spline, submit=submit)
+        return ParetoFront(total_time=f.total_time, mean_jerk_squared=f.mean_jerk_squared,
+                           intervals=f.intervals, wall_time_s=f.wall_time_s)
+
+    return _attempt("free_states Pareto front", compute)
+
+
 def run_baselines(case: Case, result: PlanResult,
-                  independent: Callable[[], tuple] | None = None) -> Baselines:
+                  independent: Callable[[], tuple] | None = None,
+                  background: Background | None = None,
+                  while_waiting: Callable[[Baselines], object] | None = None) -> Baselines:
     """Compute every baseline for ``result`` (a plan of ``case``), each isolated from the others.
 
     TOPP-RA retimes the plan's own geometric path (``toppra``: the spline at the plan's
@@ -169,6 +259,12 @@ def run_baselines(case: Case, result: PlanResult,
     only on the paper's own case. ``independent``, when given, returns what
     ``independent_baselines(case, result.weights)`` returns (computed elsewhere, e.g. in
     another process while the plan ran); otherwise they are computed here.
+    ``background`` (``in_background``), when given, runs the dearest part in its second
+    process: ``free_states_min_time`` while the TOPP-RA and Table 10 baselines are computed
+    here, then half of the free_states front's points.
+    ``while_waiting``, when given, is called with every baseline but the free_states ones
+    before those are waited for (``jerklib plan`` writes the recording then). The result is the
+    same either way.
     """
     from jerklib import paper
     from jerklib.baselines.external import (
@@ -209,18 +305,11 @@ def run_baselines(case: Case, result: PlanResult,
         entries["min_time"], front = independent_baselines(case, weights)
     else:
         entries["min_time"], front = independent()
-    plan_h = result.evaluation.intervals
-    # a free_states plan's path is not a C4 spline's: TOPP-RA and Ruckig's via-point states then
-    # come from the C4 spline at the plan's intervals, and say so
-    on = "the plan's path" if result.free_states is None \
-        else "the C4 spline at the plan's intervals"
-    entries["toppra"] = _attempt(f"TOPP-RA on {on}", lambda: toppra_baseline(case, plan_h))
-    if case.reference_intervals is not None:
-        entries["toppra_unoptimized_path"] = _attempt(
-            "TOPP-RA on the unoptimized path", lambda: toppra_baseline(case))
+    h = result.evaluation.intervals
     entries["ruckig_stops"] = _attempt("Ruckig, stopping at every via point",
                                      lambda: ruckig_baseline(case))
-    h = result.evaluation.intervals
+    # a free_states plan's path is not a C4 spline's: TOPP-RA and Ruckig's via-point states then
+    # come from the C4 spline at the plan's intervals, and say so
     states = "the plan's via-point states" if result.free_states is None \
         else "the C4 spline's via-point states at the plan's intervals"
     entries["ruckig_via_states"] = _attempt(
@@ -243,78 +332,39 @@ def run_baselines(case: Case, result: PlanResult,
 
     entries["ruckig_optimized_states"] = _attempt("Ruckig with optimized via-point states",
                                                   optimized_states)
-
-    from jerklib import free_states as fs
-
-    pieces = fs.DEFAULT_PIECES
-    free_result = {}
-
-    def free_fastest():
-        # from Ruckig's optimized states (the closer start on the paper's case); from the C4
-        # spline's minimum time when that start is missing or ends infeasible (half the cost
-        # of running both: docs/performance.md)
-        starts = []
-        mt, rk = entries["min_time"], entries["ruckig_optimized_states"]
-        if isinstance(rk, BaselineSummary):
-            starts.append(("Ruckig optimized states", fs.from_states(
-                case, rk.details["segment_durations"], rk.details["via_velocities"],
-                rk.details["via_accelerations"], pieces, rk.motion)))
-        if isinstance(mt, BaselineSummary):
-            starts.append(("C4 spline minimum time", fs.from_spline(case, mt.intervals, pieces)))
-        r, error = None, None
-        for start in starts or [None]:
-            try:
-                r = fs.min_time(case, pieces, None if start is None else [start], weights)
-                break
-            except InfeasibleError as exc:
-                error = exc
-        if r is None:
-            raise error
-        free_result["fastest"] = r
-        return free_states_summary(case, r, FREE_STATES_METHOD.format(m=pieces))
-
-    variables = fs.variable_count(case, pieces)
-    if variables <= FREE_STATES_MAX_VARIABLES \
-            and getattr(case.limits, "torque", None) is None:
-        entries["free_states_min_time"] = _attempt(FREE_STATES_METHOD.format(m=pieces),
-                                                   free_fastest)
-    else:
-        why = (f"{variables:,} variables, above the {FREE_STATES_MAX_VARIABLES:,} of a "
-               "baseline (SLSQP's dense subproblem)" if variables > FREE_STATES_MAX_VARIABLES
-               else "the family has no torque model, and the case has torque limits")
-        entries["free_states_min_time"] = BaselineFailure(FREE_STATES_METHOD.format(m=pieces),
-                                                          why, skipped=True)
+    free_args = (case, weights, entries["min_time"], entries["ruckig_optimized_states"])
+    free_fastest = background.submit(free_states_min_time, *free_args) \
+        if background is not None and free_states_applies(case) is None \
+        else (lambda: free_states_min_time(*free_args))
+    on = "the plan's path" if result.free_states is None \
+        else "the C4 spline at the plan's intervals"
+    entries["toppra"] = _attempt(f"TOPP-RA on {on}", lambda: toppra_baseline(case, h))
+    if case.reference_intervals is not None:
+        entries["toppra_unoptimized_path"] = _attempt(
+            "TOPP-RA on the unoptimized path", lambda: toppra_baseline(case))
     if paper.is_paper_case(case):
         def table10():
-            h = paper.TABLE10_AFTER
-            f = float(TimeJerkObjective(case, weights)(h[None])[0])
-            return spline_summary(case, h, 0.0, METHODS["paper_table10"], objective=f,
+            t = paper.TABLE10_AFTER
+            f = float(TimeJerkObjective(case, weights)(t[None])[0])
+            return spline_summary(case, t, 0.0, METHODS["paper_table10"], objective=f,
                                   printed_total_time=paper.TABLE10_TOTAL_PRINTED)
         entries["paper_table10"] = _attempt(METHODS["paper_table10"], table10)
-    fastest = entries["min_time"]
-    t_min = fastest.total_time if isinstance(fastest, BaselineSummary) else None
-    free_front = None
-    if "fastest" in free_result:
-        def free_states_front():
-            r = free_result["fastest"]
-            t_max = float(case.reference_intervals.sum()) \
-                if case.reference_intervals is not None else 30.0
-            t_max = max(t_max, 2 * r.total_time)
-            spline = (front.total_time, front.intervals) if isinstance(front, ParetoFront) \
-                else None
-            f = fs.pareto_front(case, r, t_max, objective=weights,
-                                extra_times=() if t_min is None else (t_min,),
-                                spline_front=spline)
-            return ParetoFront(total_time=f.total_time, mean_jerk_squared=f.mean_jerk_squared,
-                               intervals=f.intervals, wall_time_s=f.wall_time_s)
+    if while_waiting is not None:
+        while_waiting(Baselines(entries=_ordered(entries), pareto=front))
+    entries["free_states_min_time"], fastest = free_fastest()
+    free_front = None if fastest is None else free_states_front(
+        case, weights, fastest, entries["min_time"], front,
+        submit=background.submit if background is not None else None)
+    return Baselines(entries=_ordered(entries), pareto=front, free_states_pareto=free_front)
 
-        free_front = _attempt("free_states Pareto front", free_states_front)
-    return Baselines(entries=entries, pareto=front, free_states_pareto=free_front)
+
+def _ordered(entries: dict) -> dict:
+    return {k: entries[k] for k in ORDER if k in entries}
 
 
 def _background_worker() -> None:
-    """Initializer of ``independent_in_background``'s worker: Ctrl-C is the parent's to handle
-    (it stops the worker), SIGTERM ends it quietly, and it ends when the parent is gone."""
+    """Initializer of ``in_background``'s worker: Ctrl-C is the parent's to handle (it stops
+    the worker), SIGTERM ends it quietly, and it ends when the parent is gone."""
     import signal
 
     from jerklib.processes import exit_with_parent
@@ -324,28 +374,54 @@ def _background_worker() -> None:
     exit_with_parent()
 
 
+class Background:
+    """A second process for baselines (``in_background``): ``submit(fn, *args)`` starts
+    ``fn(*args)`` there, in submission order, and returns a callable that waits for its result
+    and returns it, or raises what it raised. Where the worker has died, that callable computes
+    ``fn(*args)`` in this process instead. ``fn`` must be a module-level function; ``args`` and
+    the result must pickle."""
+
+    def __init__(self, pool):
+        self._pool = pool
+
+    def submit(self, fn: Callable, *args) -> Callable[[], object]:
+        from concurrent.futures.process import BrokenProcessPool
+
+        try:
+            future = self._pool.submit(fn, *args)
+        except BrokenProcessPool:
+            return lambda: fn(*args)
+
+        def result():
+            try:
+                return future.result()
+            except BrokenProcessPool:
+                return fn(*args)
+
+        return result
+
+
+@contextmanager
+def in_background():
+    """Yield a ``Background`` with one worker process (on Linux a fork of this one, so it starts
+    with the modules imported here). The worker ends with this process, and is stopped when the
+    block is left, whether or not its work finished."""
+    from jerklib.processes import worker_pool
+
+    pool = worker_pool(1, initializer=_background_worker)
+    try:
+        yield Background(pool)
+    finally:
+        for process in list((getattr(pool, "_processes", None) or {}).values()):
+            process.terminate()
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
 @contextmanager
 def independent_in_background(case: Case, objective=None):
     """Start ``independent_baselines(case, objective)`` in a second process; yield a callable
     that waits for its result (``run_baselines``' ``independent``). The worker ends with this
     process, and is stopped when the block is left, whether or not it finished; if it dies,
     the callable computes the baselines here instead."""
-    from concurrent.futures.process import BrokenProcessPool
-
-    from jerklib.processes import worker_pool
-
-    pool = worker_pool(1, initializer=_background_worker)
-    future = pool.submit(independent_baselines, case, objective)
-
-    def result() -> tuple:
-        try:
-            return future.result()
-        except BrokenProcessPool:
-            return independent_baselines(case, objective)
-
-    try:
-        yield result
-    finally:
-        for process in list((getattr(pool, "_processes", None) or {}).values()):
-            process.terminate()
-        pool.shutdown(wait=True, cancel_futures=True)
+    with in_background() as background:
+        yield background.submit(independent_baselines, case, objective)

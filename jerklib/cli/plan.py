@@ -117,11 +117,13 @@ def run(args) -> int:
                              "effect; drop it")
     with OutputSet(args.out, command=args.command_line) as outputs, \
             Status("jerklib plan") as status, ExitStack() as background:
-        independent = None
-        if _in_background(args, case):
-            from jerklib.baselines import independent_in_background
+        independent = worker = None
+        if _in_background(args):
+            from jerklib.baselines import in_background, independent_baselines
 
-            independent = background.enter_context(independent_in_background(case))
+            worker = background.enter_context(in_background())
+            if args.duration is None:
+                independent = worker.submit(independent_baselines, case)
         if family == "free_states":
             from jerklib.planning import plan_free_states
 
@@ -153,17 +155,31 @@ def run(args) -> int:
 
         from jerklib.baselines import run_baselines
         from jerklib.outputs.recording import record_plan
-        from jerklib.outputs.report import build_report
+        from jerklib.outputs.report import draft_report
 
         status.update("baselines (reference optimum, minimum time, TOPP-RA, Ruckig, Pareto "
                       "front)")
-        baselines = None if args.no_baselines else run_baselines(case, result, independent)
-        status.update("recording and report")
-        record_plan(outputs.path("recording.rrd"), case, result, before, baselines,
-                    rate=args.rate)
+        report = []
+
+        def record_and_draft(baselines) -> None:
+            # what needs only the baselines known so far, while the last ones may be running in
+            # the worker
+            status.update("recording")
+            record_plan(outputs.path("recording.rrd"), case, result, before, baselines,
+                        rate=args.rate)
+            report.append(draft_report(case, result, before, baselines))
+            status.update("free_states baselines (minimum time, Pareto front)")
+
+        if args.no_baselines:
+            baselines = None
+            record_and_draft(None)
+        else:
+            baselines = run_baselines(case, result, independent, worker,
+                                      while_waiting=record_and_draft)
+        status.update("report")
         if baselines is not None:
             outputs.write_json("baselines.json", baselines.to_dict())
-        outputs.write_text("report.html", build_report(case, result, before, baselines))
+        outputs.write_text("report.html", report[0](baselines))
         files = outputs.files
         outputs.commit()
     r = result.to_dict()
@@ -186,14 +202,9 @@ def run(args) -> int:
     return 0
 
 
-BACKGROUND_INTERVALS = 150
-"""From this many intervals on, where each SLSQP solve takes minutes, the minimum time and the
-Pareto front (``jerklib.baselines.independent_baselines``) run in a second process while the
-plan runs."""
-
-
-def _in_background(args, case) -> bool:
-    """Whether the minimum time and the Pareto front run in a second process while the plan
-    runs: long paths (each solve takes minutes), with baselines, on two cores or more."""
-    return (not args.no_baselines and args.duration is None
-            and case.n_intervals >= BACKGROUND_INTERVALS and (os.cpu_count() or 1) >= 2)
+def _in_background(args) -> bool:
+    """Whether the baselines use a second process: the minimum time and the Pareto front run
+    there while the plan runs (not with ``--duration``, whose plan computes the minimum time
+    itself), and the free_states baselines while the recording is written. Only with baselines
+    and on two cores or more."""
+    return not args.no_baselines and (os.cpu_count() or 1) >= 2

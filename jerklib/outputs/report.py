@@ -26,6 +26,7 @@ names, baseline methods and error messages, is text that the template escapes. I
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -47,7 +48,7 @@ from jerklib.urdf import UrdfRobot
 
 __all__ = ["PAPER_REFERENCES", "SECTIONS", "Figure", "Heading", "Items", "KeyValues",
            "Paragraph", "ReportModel", "Section", "Styled", "Table", "build_report",
-           "comparison_rows", "render", "report_model", "section_titles"]
+           "comparison_rows", "draft_report", "render", "report_model", "section_titles"]
 
 SECTIONS = {
     "summary": "Summary",
@@ -1018,12 +1019,17 @@ def report_model(case: Case, result: PlanResult, before: Evaluation | None,
     """
     fig = _Figures()
     pp = _paper(case, result, baselines)
+    return _model(case, result, before, baselines, pp, fig,
+                  _curves(case, result, before, baselines, pp, fig))
+
+
+def _model(case, result, before, baselines, pp, fig, curves) -> ReportModel:
     titles = section_titles(pp is not None)
     body = {
         "summary": _summary(case, result, before, baselines),
         "inputs": _inputs(case, pp),
         "timing": _timing(case, result, before, baselines, pp),
-        "curves": _curves(case, result, before, baselines, pp, fig),
+        "curves": curves,
         "limits": _limits(case, result, before),
         "baselines": _baselines(case, result, before, baselines),
         "pareto": _pareto(case, result, before, baselines, pp, fig),
@@ -1065,3 +1071,31 @@ def build_report(case: Case, result: PlanResult, before: Evaluation | None,
     Parameters are those of ``report_model``. Returns a complete HTML document.
     """
     return render(report_model(case, result, before, baselines))
+
+
+def draft_report(case: Case, result: PlanResult, before: Evaluation | None,
+                 baselines: Baselines | None) -> Callable[[Baselines | None], str]:
+    """``build_report`` in two steps, for a caller that has time to spare while the last
+    baselines are computed (``jerklib plan``, while the free_states ones run elsewhere).
+
+    The joint figures, the dearest part, show the plan, the unoptimized timing and only the
+    TOPP-RA and Ruckig-stops baselines (``EXTERNAL_LABELS``): they are built now from
+    ``baselines`` (those known so far, or None). Returns ``finish(baselines)``, which builds
+    the rest with every baseline and returns the page, the same as ``build_report(case,
+    result, before, baselines)``; where those baselines' TOPP-RA or Ruckig-stops entries are
+    not the ones drafted with, ``finish`` draws the joint figures again.
+    """
+    fig = _Figures()
+    pp = _paper(case, result, baselines)
+    curves = _curves(case, result, before, baselines, pp, fig)
+    drafted = {k: baselines.entries.get(k) if baselines is not None else None
+               for k in EXTERNAL_LABELS}
+
+    def finish(final: Baselines | None) -> str:
+        now = {k: final.entries.get(k) if final is not None else None for k in EXTERNAL_LABELS}
+        if any(now[k] is not drafted[k] for k in EXTERNAL_LABELS):
+            return build_report(case, result, before, final)
+        return render(_model(case, result, before, final, _paper(case, result, final), fig,
+                             curves))
+
+    return finish

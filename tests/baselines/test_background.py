@@ -1,6 +1,7 @@
-"""``independent_in_background``: the minimum time and the Pareto front in a second process
-(``jerklib plan`` on long paths) give what the same calls give in this one, and the worker
-does not outlive the block."""
+"""``in_background``: the minimum time and the Pareto front (while the plan runs) and the
+free_states baselines (while the recording is written) in a second process, as ``jerklib plan``
+runs them, give what the same calls give in this one; a worker that dies is replaced by this
+process, and no worker outlives the block."""
 
 import os
 import time
@@ -9,7 +10,10 @@ import numpy as np
 import pytest
 
 from jerklib.baselines import (
+    ORDER,
     BaselineSummary,
+    ParetoFront,
+    in_background,
     independent_baselines,
     independent_in_background,
     run_baselines,
@@ -87,12 +91,54 @@ def test_plan_with_the_background_worker_prints_no_traceback(tmp_path, short):
         f'[path]\nvia_points_file = "path.csv"\n[limits]\nvelocity = {lim.velocity.tolist()}\n'
         f"acceleration = {lim.acceleration.tolist()}\njerk = {lim.jerk.tolist()}\n",
         encoding="utf-8")
-    code = ("import jerklib.cli.plan as cp\ncp.BACKGROUND_INTERVALS = 1\n"
-            "from jerklib.cli import main\n"
-            "raise SystemExit(main(['plan', 'case.toml', '--algorithm', 'slsqp', '--out', "
-            "'out']))\n")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+    r = subprocess.run([sys.executable, "-m", "jerklib", "plan", "case.toml", "--algorithm",
+                        "slsqp", "--out", "out"], capture_output=True, text=True,
                        cwd=tmp_path, timeout=300)
     assert r.returncode == 0, r.stderr
     assert "Traceback" not in r.stderr and not r.stderr.strip(), r.stderr
-    assert (tmp_path / "out" / "baselines.json").exists()
+    import json
+
+    b = json.loads((tmp_path / "out" / "baselines.json").read_text())
+    assert b["free_states_min_time"]["feasible"] and b["free_states_pareto_front"]["total_time"]
+
+
+def test_free_states_in_the_worker_equal_those_computed_here(short):
+    result = plan(settings_with(short, algorithm="slsqp"))
+    seen = []
+
+    def waiting(partial):
+        seen.append(list(partial.entries))
+
+    with in_background() as worker:
+        there = run_baselines(short, result, background=worker, while_waiting=waiting)
+    here = run_baselines(short, result)
+    assert seen and "free_states_min_time" not in seen[0] and "toppra" in seen[0]
+    assert list(there.entries) == [k for k in ORDER if k in there.entries]
+    assert list(there.entries) == list(here.entries)
+    a, b = there.get("free_states_min_time"), here.get("free_states_min_time")
+    assert a is not None and a.total_time == b.total_time
+    assert isinstance(there.free_states_pareto, ParetoFront)
+    assert there.free_states_pareto.total_time.tolist() == \
+        here.free_states_pareto.total_time.tolist()
+    assert there.free_states_pareto.mean_jerk_squared.tolist() == \
+        here.free_states_pareto.mean_jerk_squared.tolist()
+
+
+PARENT = os.getpid()
+
+
+def _dies_in_a_worker(x: int) -> int:
+    if os.getpid() != PARENT:
+        os._exit(1)
+    return 2 * x
+
+
+def test_a_dead_worker_is_replaced_by_this_process():
+    before = _children()
+    with in_background() as worker:
+        assert worker.submit(_dies_in_a_worker, 21)() == 42
+        assert worker.submit(_dies_in_a_worker, 5)() == 10  # the pool is broken by now
+    deadline = time.time() + 10
+    while _children() - before and time.time() < deadline:
+        time.sleep(0.1)
+    assert not _children() - before

@@ -145,7 +145,7 @@ def test_output_folder_on_another_filesystem(tmp_path, capsys):
 
 def _long_case(tmp_path, via: int = 151) -> str:
     """A 150-interval path: ``jerklib plan`` computes its minimum time and Pareto front in a
-    second process while it plans (``jerklib.cli.plan.BACKGROUND_INTERVALS``)."""
+    second process while it plans (``jerklib.baselines.in_background``), for minutes."""
     rng = np.random.default_rng(0)
     P = np.vstack([np.zeros(6), np.cumsum(rng.normal(0, 8, (via - 1, 6)), axis=0)])
     np.savetxt(tmp_path / "path.csv", P, delimiter=",", header="q1,q2,q3,q4,q5,q6",
@@ -160,10 +160,46 @@ def _long_case(tmp_path, via: int = 151) -> str:
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=lambda s: s.name)
 def test_long_plan_interrupted_stops_its_background_worker(tmp_path, sig):
-    from jerklib.cli.plan import BACKGROUND_INTERVALS
-
-    assert 151 - 1 >= BACKGROUND_INTERVALS
     argv = ["plan", _long_case(tmp_path), "--algorithm", "slsqp", "--out", "out"]
     status, err = _interrupt(argv, tmp_path, sig, 4.0)  # no process left: the worker too
     assert status == STATUS[sig], (status, err)
     assert not (tmp_path / "out").exists()
+
+
+def _children_of(pid: int) -> list[int]:
+    out = []
+    for proc in Path("/proc").iterdir():
+        if proc.name.isdigit():
+            try:
+                if (proc / "stat").read_text().rsplit(")", 1)[1].split()[1] == str(pid):
+                    out.append(int(proc.name))
+            except OSError:
+                continue
+    return out
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=lambda s: s.name)
+@pytest.mark.parametrize("after", [0.3, 1.0])
+def test_short_plan_interrupted_while_its_worker_computes(tmp_path, sig, after):
+    """6 via points: the free_states baselines run in the second process while the recording is
+    written; a signal ``after`` s once that worker exists ends both."""
+    argv = ["plan", _long_case(tmp_path, via=6), "--algorithm", "slsqp", "--out", "out"]
+    mark = uuid.uuid4().hex
+    proc = _spawn(argv, tmp_path, mark)
+    deadline = time.time() + 60
+    while not _children_of(proc.pid) and proc.poll() is None and time.time() < deadline:
+        time.sleep(0.02)
+    assert _children_of(proc.pid), "no worker process was started"
+    time.sleep(after)
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=60)
+    deadline = time.time() + 10
+    while _marked_processes(mark) and time.time() < deadline:
+        time.sleep(0.2)
+    assert not _marked_processes(mark), "processes left running after the command ended"
+    assert "Traceback" not in err and len(err.strip().splitlines()) <= 1, err
+    assert proc.returncode in (STATUS[sig], 0), (proc.returncode, err)
+    assert not list((tmp_path / "tmp").iterdir()), "temporary files left behind"
+    check_folder(tmp_path / "out", proc.returncode)
+    if proc.returncode != 0:
+        assert not (tmp_path / "out").exists()

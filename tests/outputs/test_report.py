@@ -23,6 +23,7 @@ from jerklib.outputs.report import (
     Styled,
     Table,
     build_report,
+    draft_report,
     plain_strings,
     render,
     report_model,
@@ -312,3 +313,21 @@ def test_hostile_name_and_source_are_escaped(small_run):
 def test_report_size_reasonable(paper_html):
     figures = len(paper_html) - len(_plotlyjs())
     assert figures < 2_500_000, f"figure data {figures / 1e6:.1f} MB"
+
+
+def test_draft_report_finished_is_the_report(paper_run, paper_html):
+    """``jerklib plan`` drafts the report with the baselines known before the free_states ones
+    (``run_baselines``' ``while_waiting``) and finishes it with all of them."""
+    case, result, before, baselines = paper_run
+    later = ("free_states_min_time",)
+    partial = Baselines(entries={k: v for k, v in baselines.entries.items() if k not in later},
+                        pareto=baselines.pareto)
+    assert draft_report(case, result, before, partial)(baselines) == paper_html
+    # a TOPP-RA entry other than the drafted one: the joint figures are drawn again
+    other = Baselines(entries={**baselines.entries,
+                               "toppra": BaselineFailure("TOPP-RA", "failed here")},
+                      pareto=baselines.pareto, free_states_pareto=baselines.free_states_pareto)
+    assert draft_report(case, result, before, partial)(other) == \
+        build_report(case, result, before, other)
+    assert draft_report(case, result, before, None)(None) == \
+        build_report(case, result, before, None)
