@@ -68,7 +68,8 @@ from jerklib.spline import HERMITE, Metrics, Trajectory
 __all__ = ["COSTS", "DEFAULT_PIECES", "FRONT_CHAINS", "FreeStates", "FreeStatesFront",
            "FreeStatesProblem", "FreeStatesResult", "MAX_PIECES", "evaluate_states",
            "from_spline", "from_states", "front_chain", "front_grid", "hermite_coefficients",
-           "min_jerk_at", "min_time", "optimum", "pareto_front", "solve", "variable_count"]
+           "min_jerk_at", "min_time", "newton_project", "optimum", "pareto_front", "project",
+           "solve", "variable_count"]
 
 DEFAULT_PIECES = 2
 """m by default (``docs/performance.md``: the m = 1..5 table on the paper's case)."""
@@ -90,6 +91,11 @@ SCREEN = 0.5
 """Utilization from which a row joins SLSQP's working set (``solve``)."""
 WORKING_SET_ROUNDS = 6
 PROJECT_MAXITER = 50
+PROJECT_COST_TOL = 2e-4
+"""``project`` keeps ``newton_project``'s point when its cost is at most this much (relative)
+above the cost at the point it corrects; otherwise it runs SLSQP's projection too (on 10 small
+cases: the Newton point kept on 7, within 1e-4 in cost; the SLSQP one better on 2 of the
+other 3, docs/performance.md)."""
 COST_SCALE = {"time": 0.1, "jerk": 1.0, "eq1": 1.0}
 """The cost SLSQP sees is this at its start, by cost. For the minimum time a smaller value
 shortens SLSQP's first steps from a vertex where many limits are active, which kept it from
@@ -680,13 +686,23 @@ def solve(problem: FreeStatesProblem, start: FreeStates, maxiter: int = 60) -> L
 
 def project(problem: FreeStatesProblem, states: FreeStates, maxiter: int = PROJECT_MAXITER
             ) -> FreeStates:
-    """The point nearest ``states`` (in the scaled variables) that meets every row, by SLSQP
-    from ``states``: SLSQP's last point on a degenerate vertex is often a little beyond its
-    linearized constraints, and this restores them at a cost of well under 1e-3 in time.
-    The rows below ``SCREEN`` stay out (they are checked exactly afterwards)."""
+    """A point near ``states`` (in the scaled variables) that meets every row: SLSQP's last point
+    on a degenerate vertex is often a little beyond its linearized constraints.
+
+    First ``newton_project`` (a few ms); where that point's cost is more than
+    ``PROJECT_COST_TOL`` above the cost at ``states``, also the nearest such point by SLSQP
+    from ``states`` (``maxiter`` iterations, about 0.2 s on the paper's case), and the cheaper
+    of the two that meets every row. The rows below ``SCREEN`` stay out (they are checked
+    exactly afterwards).
+    """
     lo, hi = np.array(problem.bounds).T
     z0 = np.clip(problem.pack(states), lo, hi)
     index = np.flatnonzero(problem.utilization(z0) >= SCREEN)
+    fast = newton_project(problem, states, index, maxiter)
+    f0, f_fast = problem.value(z0), problem.value(problem.pack(fast))
+    fast_ok = problem.utilization(problem.pack(fast))[index].max() <= 1 + VIOLATION_TOL
+    if fast_ok and f_fast <= f0 + PROJECT_COST_TOL * abs(f0):
+        return fast
     cons = [{"type": "ineq", "fun": lambda z: 1 - MARGIN - problem.utilization(z)[index],
              "jac": lambda z: -problem.utilization_jacobian(z)[index]}]
     if problem.total_time is not None:
@@ -699,7 +715,41 @@ def project(problem: FreeStatesProblem, states: FreeStates, maxiter: int = PROJE
         res = scipy_minimize(lambda z: 0.5 * np.sum((z - z0) ** 2), z0, jac=lambda z: z - z0,
                              method="SLSQP", bounds=problem.bounds, constraints=cons,
                              options={"maxiter": maxiter, "ftol": 1e-12})
-    return problem.unpack(np.clip(res.x, lo, hi))
+    z = np.clip(res.x, lo, hi)
+    slow_ok = problem.utilization(z)[index].max() <= 1 + VIOLATION_TOL
+    if fast_ok and (not slow_ok or f_fast <= problem.value(z)):
+        return fast
+    return problem.unpack(z)
+
+
+def newton_project(problem: FreeStatesProblem, states: FreeStates, index=None,
+                   maxiter: int = PROJECT_MAXITER) -> FreeStates:
+    """Minimum-norm corrections (in the scaled variables): at each step the rows of ``index``
+    (default: all) above their limit so far are set to it to first order, the total time kept
+    when it is fixed, by the least-norm solution of that linear system (``numpy.linalg.lstsq``);
+    until no row of ``index`` is above its limit, at most ``maxiter`` steps. Not the nearest
+    such point (``project`` checks its cost), but a few ms where SLSQP takes tenths of a
+    second; on 10 small cases it took 3-27 steps."""
+    lo, hi = np.array(problem.bounds).T
+    z = np.clip(problem.pack(states), lo, hi)
+    index = np.arange(problem.utilization(z).size) if index is None else np.asarray(index)
+    target = 1 - MARGIN
+    fixed = None
+    if problem.total_time is not None:
+        fixed = np.zeros(problem.n_vars)
+        fixed[:problem.M] = problem.scale_time / problem.total_time
+    held = np.zeros(index.size, dtype=bool)
+    for _ in range(maxiter):
+        u = problem.utilization(z)[index]
+        over = u > target
+        if not over.any():
+            break
+        held |= over
+        A, b = problem.utilization_jacobian(z)[index[held]], target - u[held]
+        if fixed is not None:
+            A, b = np.vstack([A, fixed]), np.r_[b, 1.0 - fixed @ z]
+        z = np.clip(z + np.linalg.lstsq(A, b, rcond=None)[0], lo, hi)
+    return problem.unpack(z)
 
 
 def _feasible(case: Case, ev: Evaluation) -> tuple[bool, dict]:

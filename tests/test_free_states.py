@@ -276,3 +276,22 @@ def test_family_refuses_metaheuristics(case):
         OptimizerSettings(family="bspline")
     with pytest.raises(InputError, match="family"):
         settings_with(case, family="nope")
+
+
+@pytest.mark.parametrize("total_time", [None, "fixed"])
+def test_projections_meet_every_row(case, c4_fastest, total_time):
+    """From the C4 spline's minimum time 3 % faster (beyond its limits), ``newton_project``
+    and ``project`` end where every row holds, at the same total time when it is fixed."""
+    h = 0.97 * np.asarray(c4_fastest.intervals)
+    start = fs.from_spline(case, h, 2)
+    T = float(h.sum()) if total_time else None
+    problem = fs.FreeStatesProblem(case, 2, cost="jerk" if T else "time", total_time=T,
+                                   scale_time=start.duration / (2 * case.n_intervals))
+    z = problem.pack(start)
+    assert problem.utilization(z).max() > 1.02
+    for end in (fs.newton_project(problem, start), fs.project(problem, start)):
+        u = problem.utilization(problem.pack(end))
+        assert u.max() <= 1 + fs.VIOLATION_TOL
+        if T is not None:
+            assert end.duration == pytest.approx(T, rel=1e-9)
+        assert np.all(end.intervals > 0)
