@@ -726,10 +726,10 @@ def newton_project(problem: FreeStatesProblem, states: FreeStates, index=None,
                    maxiter: int = PROJECT_MAXITER) -> FreeStates:
     """Minimum-norm corrections (in the scaled variables): at each step the rows of ``index``
     (default: all) above their limit so far are set to it to first order, the total time kept
-    when it is fixed, by the least-norm solution of that linear system (``numpy.linalg.lstsq``);
-    until no row of ``index`` is above its limit, at most ``maxiter`` steps. Not the nearest
-    such point (``project`` checks its cost), but a few ms where SLSQP takes tenths of a
-    second; on 10 small cases it took 3-27 steps."""
+    when it is fixed, by the least-norm solution of that linear system (``numpy.linalg.lstsq``),
+    until every row of ``index`` is at most 1 - ``MARGIN`` / 2, or for ``maxiter`` steps. Not
+    the nearest such point (``project`` checks its cost), but a few ms where SLSQP takes
+    tenths of a second; on 10 small cases it took 3-27 steps."""
     lo, hi = np.array(problem.bounds).T
     z = np.clip(problem.pack(states), lo, hi)
     index = np.arange(problem.utilization(z).size) if index is None else np.asarray(index)
@@ -741,10 +741,9 @@ def newton_project(problem: FreeStatesProblem, states: FreeStates, index=None,
     held = np.zeros(index.size, dtype=bool)
     for _ in range(maxiter):
         u = problem.utilization(z)[index]
-        over = u > target
-        if not over.any():
+        if u.max() <= target + 0.5 * MARGIN:  # held rows end within rounding of the target
             break
-        held |= over
+        held |= u > target
         A, b = problem.utilization_jacobian(z)[index[held]], target - u[held]
         if fixed is not None:
             A, b = np.vstack([A, fixed]), np.r_[b, 1.0 - fixed @ z]

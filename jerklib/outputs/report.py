@@ -26,6 +26,7 @@ names, baseline methods and error messages, is text that the template escapes. I
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import ClassVar
@@ -1046,7 +1047,10 @@ def _model(case, result, before, baselines, pp, fig, curves) -> ReportModel:
     )
 
 
+@functools.cache
 def _environment():
+    """The page's jinja2 environment, made once per process (it caches the compiled
+    template)."""
     from jinja2 import Environment, PackageLoader, StrictUndefined
 
     return Environment(loader=PackageLoader("jerklib.outputs", "templates"), autoescape=True,
@@ -1080,14 +1084,16 @@ def draft_report(case: Case, result: PlanResult, before: Evaluation | None,
 
     The joint figures, the dearest part, show the plan, the unoptimized timing and only the
     TOPP-RA and Ruckig-stops baselines (``EXTERNAL_LABELS``): they are built now from
-    ``baselines`` (those known so far, or None). Returns ``finish(baselines)``, which builds
-    the rest with every baseline and returns the page, the same as ``build_report(case,
-    result, before, baselines)``; where those baselines' TOPP-RA or Ruckig-stops entries are
-    not the ones drafted with, ``finish`` draws the joint figures again.
+    ``baselines`` (those known so far, or None), and the page template compiled. Returns
+    ``finish(baselines)``, which builds the rest with every baseline and returns the page, the
+    same as ``build_report(case, result, before, baselines)``; where those baselines' TOPP-RA
+    or Ruckig-stops entries are not the ones drafted with, ``finish`` draws the joint figures
+    again.
     """
     fig = _Figures()
     pp = _paper(case, result, baselines)
     curves = _curves(case, result, before, baselines, pp, fig)
+    _environment().get_template(TEMPLATE)  # compiled now, once
     drafted = {k: baselines.entries.get(k) if baselines is not None else None
                for k in EXTERNAL_LABELS}
 
