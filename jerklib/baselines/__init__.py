@@ -16,7 +16,9 @@
 - ``summary``: the one result type they all return.
 
 A baseline that fails does not stop the others or the plan: ``run_baselines`` records a
-``BaselineFailure`` with the reason in its place.
+``BaselineFailure`` with the reason in its place. ``in_background`` gives ``run_baselines`` a
+second process for the dearest ones (``jerklib plan`` on two cores or more), with the same
+results.
 """
 
 from __future__ import annotations
@@ -150,7 +152,7 @@ def _attempt(method: str, compute: Callable):
 def independent_baselines(case: Case, objective=None) -> tuple:
     """The spline-family baselines that do not depend on a plan: the minimum time, then the
     Pareto front from it, each a summary or a ``BaselineFailure`` (``run_baselines``'
-    ``independent``; ``jerklib plan`` computes them in a second process on long paths)."""
+    ``independent``; ``jerklib plan`` computes them in a second process while it plans)."""
     from jerklib.baselines.spline_family import METHODS, min_time, pareto_front
 
     weights = objective or case.objective
