@@ -379,25 +379,24 @@ def _background_worker() -> None:
 class Background:
     """A second process for baselines (``in_background``): ``submit(fn, *args)`` starts
     ``fn(*args)`` there, in submission order, and returns a callable that waits for its result
-    and returns it, or raises what it raised. Where the worker has died, that callable computes
-    ``fn(*args)`` in this process instead. ``fn`` must be a module-level function; ``args`` and
-    the result must pickle."""
+    and returns it. Where that fails for any reason (the worker died, ``fn`` raised, its
+    arguments or result did not pickle), the callable computes ``fn(*args)`` in this process
+    instead, so it returns or raises what ``fn(*args)`` does here. ``fn`` must be a
+    module-level function."""
 
     def __init__(self, pool):
         self._pool = pool
 
     def submit(self, fn: Callable, *args) -> Callable[[], object]:
-        from concurrent.futures.process import BrokenProcessPool
-
         try:
             future = self._pool.submit(fn, *args)
-        except BrokenProcessPool:
+        except Exception:  # a broken pool, or one shut down
             return lambda: fn(*args)
 
         def result():
             try:
                 return future.result()
-            except BrokenProcessPool:
+            except Exception:  # computed here instead: the same result, or the same error
                 return fn(*args)
 
         return result

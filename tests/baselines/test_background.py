@@ -142,3 +142,19 @@ def test_a_dead_worker_is_replaced_by_this_process():
     while _children() - before and time.time() < deadline:
         time.sleep(0.1)
     assert not _children() - before
+
+
+def _unpicklable_result(x: int):
+    return (lambda: x) if os.getpid() != PARENT else 3 * x
+
+
+def _raises(x: int):
+    raise ValueError(f"no {x}")
+
+
+def test_what_fails_in_the_worker_is_computed_here():
+    with in_background() as worker:
+        assert worker.submit(_unpicklable_result, 7)() == 21
+        with pytest.raises(ValueError, match="no 4"):
+            worker.submit(_raises, 4)()
+        assert worker.submit(_dies_in_a_worker, 1)() == 2

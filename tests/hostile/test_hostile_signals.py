@@ -179,7 +179,7 @@ def _children_of(pid: int) -> list[int]:
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=lambda s: s.name)
-@pytest.mark.parametrize("after", [0.3, 1.0])
+@pytest.mark.parametrize("after", [0.3, 1.0, 1.8])
 def test_short_plan_interrupted_while_its_worker_computes(tmp_path, sig, after):
     """6 via points: the free_states baselines run in the second process while the recording is
     written; a signal ``after`` s once that worker exists ends both."""
