@@ -93,9 +93,10 @@ WORKING_SET_ROUNDS = 6
 PROJECT_MAXITER = 50
 PROJECT_COST_TOL = 2e-4
 """``project`` keeps ``newton_project``'s point when its cost is at most this much (relative)
-above the cost at the point it corrects; otherwise it runs SLSQP's projection too (on 10 small
-cases: the Newton point kept on 7, within 1e-4 in cost; the SLSQP one better on 2 of the
-other 3, docs/performance.md)."""
+above the cost at the point it corrects; otherwise it runs SLSQP's projection too and keeps the
+cheaper. On the paper's case and 9 random paths the minimum time ended within 2e-6 of the
+SLSQP-only projection's (lower on 6), with SLSQP run on 3 of the 10
+(``benchmarks/bench_free_states_projection.py``, docs/performance.md)."""
 COST_SCALE = {"time": 0.1, "jerk": 1.0, "eq1": 1.0}
 """The cost SLSQP sees is this at its start, by cost. For the minimum time a smaller value
 shortens SLSQP's first steps from a vertex where many limits are active, which kept it from
@@ -684,25 +685,30 @@ def solve(problem: FreeStatesProblem, start: FreeStates, maxiter: int = 60) -> L
                       nit=nit, message=str(res.message))
 
 
-def project(problem: FreeStatesProblem, states: FreeStates, maxiter: int = PROJECT_MAXITER
-            ) -> FreeStates:
+def project(problem: FreeStatesProblem, states: FreeStates, maxiter: int = PROJECT_MAXITER,
+            method: str = "auto") -> FreeStates:
     """A point near ``states`` (in the scaled variables) that meets every row: SLSQP's last point
     on a degenerate vertex is often a little beyond its linearized constraints.
 
-    First ``newton_project`` (a few ms); where that point's cost is more than
-    ``PROJECT_COST_TOL`` above the cost at ``states``, also the nearest such point by SLSQP
-    from ``states`` (``maxiter`` iterations, about 0.2 s on the paper's case), and the cheaper
-    of the two that meets every row. The rows below ``SCREEN`` stay out (they are checked
-    exactly afterwards).
+    ``method="auto"``: first ``newton_project`` (a few ms); where that point's cost is more
+    than ``PROJECT_COST_TOL`` above the cost at ``states``, also the nearest such point by
+    SLSQP from ``states`` (``maxiter`` iterations, about 0.2 s on the paper's case), and the
+    cheaper of the two that meets every row. ``"slsqp"``: the SLSQP point only (what this did
+    before ``newton_project``; ``benchmarks/bench_free_states_projection.py`` compares them).
+    The rows below ``SCREEN`` stay out (they are checked exactly afterwards).
     """
+    if method not in ("auto", "slsqp"):
+        raise InputError(f"project method must be 'auto' or 'slsqp', not {method!r}")
     lo, hi = np.array(problem.bounds).T
     z0 = np.clip(problem.pack(states), lo, hi)
     index = np.flatnonzero(problem.utilization(z0) >= SCREEN)
-    fast = newton_project(problem, states, index, maxiter)
-    f0, f_fast = problem.value(z0), problem.value(problem.pack(fast))
-    fast_ok = problem.utilization(problem.pack(fast))[index].max() <= 1 + VIOLATION_TOL
-    if fast_ok and f_fast <= f0 + PROJECT_COST_TOL * abs(f0):
-        return fast
+    fast_ok = False
+    if method == "auto":
+        fast = newton_project(problem, states, index, maxiter)
+        f0, f_fast = problem.value(z0), problem.value(problem.pack(fast))
+        fast_ok = problem.utilization(problem.pack(fast))[index].max() <= 1 + VIOLATION_TOL
+        if fast_ok and f_fast <= f0 + PROJECT_COST_TOL * abs(f0):
+            return fast
     cons = [{"type": "ineq", "fun": lambda z: 1 - MARGIN - problem.utilization(z)[index],
              "jac": lambda z: -problem.utilization_jacobian(z)[index]}]
     if problem.total_time is not None:
