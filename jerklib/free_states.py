@@ -95,7 +95,7 @@ PROJECT_COST_TOL = 2e-4
 """``project`` keeps ``newton_project``'s point when its cost is at most this much (relative)
 above the cost at the point it corrects; otherwise it runs SLSQP's projection too and keeps the
 cheaper. On the paper's case and 9 random paths the minimum time ended within 2e-6 of the
-SLSQP-only projection's (lower on 6), with SLSQP run on 3 of the 10
+SLSQP-only projection's (lower or equal on 8), with SLSQP run on 3 of the 10
 (``benchmarks/bench_free_states_projection.py``, docs/performance.md)."""
 COST_SCALE = {"time": 0.1, "jerk": 1.0, "eq1": 1.0}
 """The cost SLSQP sees is this at its start, by cost. For the minimum time a smaller value
