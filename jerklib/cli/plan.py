@@ -172,7 +172,7 @@ def run(args) -> int:
             record_plan(outputs.path("recording.rrd"), case, result, before, baselines,
                         rate=args.rate)
             report.append(draft_report(case, result, before, baselines))
-            status.update("free_states baselines (minimum time, Pareto front)")
+            status.update("the last baselines")
 
         if args.no_baselines:
             baselines = None
