@@ -43,7 +43,7 @@ __all__ = ["Background", "BaselineFailure", "BaselineSummary", "Baselines", "Par
            "free_states_applies", "free_states_front", "free_states_min_time",
            "free_states_summary",
            "in_background", "independent_baselines", "independent_in_background",
-           "run_baselines"]
+           "run_baselines", "toppra_on_plan"]
 
 ORDER = ("reference_optimum", "min_time", "toppra", "toppra_unoptimized_path", "ruckig_stops",
          "ruckig_via_states", "ruckig_via_states_scaled", "ruckig_optimized_states",
@@ -249,6 +249,15 @@ def free_states_front(case: Case, objective, fastest, min_time, front,
     return _attempt("free_states Pareto front", compute)
 
 
+def toppra_on_plan(case: Case, intervals, on: str):
+    """``run_baselines``' ``toppra`` entry: TOPP-RA on the C4 spline at ``intervals`` (``on``
+    says which path that is), a summary or a ``BaselineFailure``; module-level, so that it can
+    run in the second process."""
+    from jerklib.baselines.external import toppra_baseline
+
+    return _attempt(f"TOPP-RA on {on}", lambda: toppra_baseline(case, intervals))
+
+
 def run_baselines(case: Case, result: PlanResult,
                   independent: Callable[[], tuple] | None = None,
                   background: Background | None = None,
@@ -261,9 +270,10 @@ def run_baselines(case: Case, result: PlanResult,
     only on the paper's own case. ``independent``, when given, returns what
     ``independent_baselines(case, result.weights)`` returns (computed elsewhere, e.g. in
     another process while the plan ran); otherwise they are computed here.
-    ``background`` (``in_background``), when given, runs the dearest part in its second
-    process: ``free_states_min_time`` while the TOPP-RA and Table 10 baselines are computed
-    here, then half of the free_states front's points.
+    ``background`` (``in_background``), when given, runs parts in its second process: TOPP-RA
+    on the plan's path while Ruckig's baselines are computed here, then
+    ``free_states_min_time`` while the rest are (and ``while_waiting`` runs), then half of the
+    free_states front's points.
     ``while_waiting``, when given, is called with every baseline but the free_states ones
     before those are waited for (``jerklib plan`` writes the recording then). The result is the
     same either way.
@@ -308,10 +318,14 @@ def run_baselines(case: Case, result: PlanResult,
     else:
         entries["min_time"], front = independent()
     h = result.evaluation.intervals
-    entries["ruckig_stops"] = _attempt("Ruckig, stopping at every via point",
-                                     lambda: ruckig_baseline(case))
     # a free_states plan's path is not a C4 spline's: TOPP-RA and Ruckig's via-point states then
     # come from the C4 spline at the plan's intervals, and say so
+    on = "the plan's path" if result.free_states is None \
+        else "the C4 spline at the plan's intervals"
+    toppra = background.submit(toppra_on_plan, case, h, on) if background is not None \
+        else (lambda: toppra_on_plan(case, h, on))
+    entries["ruckig_stops"] = _attempt("Ruckig, stopping at every via point",
+                                     lambda: ruckig_baseline(case))
     states = "the plan's via-point states" if result.free_states is None \
         else "the C4 spline's via-point states at the plan's intervals"
     entries["ruckig_via_states"] = _attempt(
@@ -338,9 +352,7 @@ def run_baselines(case: Case, result: PlanResult,
     free_fastest = background.submit(free_states_min_time, *free_args) \
         if background is not None and free_states_applies(case) is None \
         else (lambda: free_states_min_time(*free_args))
-    on = "the plan's path" if result.free_states is None \
-        else "the C4 spline at the plan's intervals"
-    entries["toppra"] = _attempt(f"TOPP-RA on {on}", lambda: toppra_baseline(case, h))
+    entries["toppra"] = toppra()
     if case.reference_intervals is not None:
         entries["toppra_unoptimized_path"] = _attempt(
             "TOPP-RA on the unoptimized path", lambda: toppra_baseline(case))
