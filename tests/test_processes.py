@@ -56,3 +56,49 @@ def test_workers_die_with_their_parent():
         for p in pids:
             if _alive(p):
                 os.kill(p, signal.SIGKILL)
+
+
+def _large(n: int):
+    import numpy as np
+
+    return np.ones(n)
+
+
+def _pid() -> int:
+    return os.getpid()
+
+
+def test_worker_runs_calls_in_order_and_reports_failures():
+    worker = processes.Worker()
+    try:
+        first, second = worker.submit(_pid), worker.submit(divmod, 7, 2)
+        bad = worker.submit(divmod, 1, 0)
+        unpicklable = worker.submit(_pid, lambda: 0)
+        assert second() == (True, (3, 1))
+        ok, pid = first()
+        assert ok and pid != os.getpid()
+        assert bad() == (False, None)
+        assert unpicklable() == (False, None)
+    finally:
+        worker.close()
+
+
+def test_worker_killed_while_it_sends_a_large_result():
+    """Killed with a result half sent (the pipe is full, nobody reads yet), the reader then
+    sees the end of the file, not a wait for the rest of the message for ever (what a
+    ProcessPoolExecutor's manager thread does), and close() returns at once."""
+    import threading
+
+    worker = processes.Worker()
+    wait = worker.submit(_large, 20_000_000)  # 160 MB: it blocks on the full pipe
+    time.sleep(2.0)
+    os.kill(worker._process.pid, signal.SIGKILL)
+    outcome = []
+    reader = threading.Thread(target=lambda: outcome.append(wait()), daemon=True)
+    reader.start()
+    reader.join(20)
+    assert not reader.is_alive(), "the reader waits for the rest of the message"
+    assert outcome == [(False, None)]
+    t0 = time.perf_counter()
+    worker.close()
+    assert time.perf_counter() - t0 < 10

@@ -396,38 +396,32 @@ class Background:
     instead, so it returns or raises what ``fn(*args)`` does here. ``fn`` must be a
     module-level function."""
 
-    def __init__(self, pool):
-        self._pool = pool
+    def __init__(self, worker):
+        self._worker = worker
 
     def submit(self, fn: Callable, *args) -> Callable[[], object]:
-        try:
-            future = self._pool.submit(fn, *args)
-        except Exception:  # a broken pool, or one shut down
-            return lambda: fn(*args)
+        wait = self._worker.submit(fn, *args)
 
         def result():
-            try:
-                return future.result()
-            except Exception:  # computed here instead: the same result, or the same error
-                return fn(*args)
+            ok, value = wait()
+            return value if ok else fn(*args)  # computed here: the same result, or error
 
         return result
 
 
 @contextmanager
 def in_background():
-    """Yield a ``Background`` with one worker process (on Linux a fork of this one, so it starts
-    with the modules imported here). The worker ends with this process, and is stopped when the
-    block is left, whether or not its work finished."""
-    from jerklib.processes import worker_pool
+    """Yield a ``Background`` with one worker process (``jerklib.processes.Worker``: on Linux a
+    fork of this one, so it starts with the modules imported here). The worker ends with this
+    process, and is stopped when the block is left, whether or not its work finished, even
+    in the middle of sending a result."""
+    from jerklib.processes import Worker
 
-    pool = worker_pool(1, initializer=_background_worker)
+    worker = Worker(initializer=_background_worker)
     try:
-        yield Background(pool)
+        yield Background(worker)
     finally:
-        for process in list((getattr(pool, "_processes", None) or {}).values()):
-            process.terminate()
-        pool.shutdown(wait=True, cancel_futures=True)
+        worker.close()
 
 
 @contextmanager
