@@ -83,11 +83,14 @@ class Worker:
         threading.Thread(target=self._send, name="jerklib-worker-send", daemon=True).start()
 
     def _send(self) -> None:
-        while (message := self._outbox.get()) is not None:
-            try:
+        # the only user of the task pipe's end here, so the one to close it (at close())
+        try:
+            while (message := self._outbox.get()) is not None:
                 self._task_writer.send_bytes(message)
-            except (OSError, ValueError):  # the worker is gone, or the pipe closed
-                return
+        except OSError:  # the worker is gone
+            pass
+        finally:
+            self._task_writer.close()
 
     def submit(self, fn: Callable, *args) -> Callable[[], tuple]:
         try:
@@ -120,7 +123,6 @@ class Worker:
         if self._process.is_alive():
             self._process.kill()
             self._process.join()
-        self._task_writer.close()
         self._result_reader.close()
 
 

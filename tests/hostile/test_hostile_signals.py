@@ -178,6 +178,19 @@ def _children_of(pid: int) -> list[int]:
     return out
 
 
+def _forks_of(pid: int) -> list[int]:
+    """The children of ``pid`` that run its own command line (forks, such as its worker; not a
+    short-lived helper program that an import may start)."""
+    def cmdline(p):
+        try:
+            return (Path("/proc") / str(p) / "cmdline").read_bytes()
+        except OSError:
+            return None
+
+    own = cmdline(pid)
+    return [c for c in _children_of(pid) if own is not None and cmdline(c) == own]
+
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=lambda s: s.name)
 @pytest.mark.parametrize("after", [0.3, 1.0, 1.8])
 def test_short_plan_interrupted_while_its_worker_computes(tmp_path, sig, after):
@@ -187,9 +200,11 @@ def test_short_plan_interrupted_while_its_worker_computes(tmp_path, sig, after):
     mark = uuid.uuid4().hex
     proc = _spawn(argv, tmp_path, mark)
     deadline = time.time() + 60
-    while not _children_of(proc.pid) and proc.poll() is None and time.time() < deadline:
+    worker = []
+    while not worker and proc.poll() is None and time.time() < deadline:
         time.sleep(0.02)
-    assert _children_of(proc.pid), "no worker process was started"
+        worker = _forks_of(proc.pid)
+    assert worker, "no worker process was started"
     time.sleep(after)
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
