@@ -376,8 +376,11 @@ def test_05_inline_rerun_viewer_under_marimo_run(browser):
                 page.call("Input.dispatchKeyEvent", {"type": kind, "key": "ArrowRight",
                                                      "code": "ArrowRight",
                                                      "windowsVirtualKeyCode": 39})
-        changed, deadline = 0.0, time.monotonic() + 40
-        while time.monotonic() < deadline and changed < 0.005:
+        # changed, and drawn again in full (the first changed frame can be the viewer still
+        # loading the new recording: empty plots, no curve in our colour)
+        changed, after, deadline = 0.0, b"", time.monotonic() + 40
+        while time.monotonic() < deadline and (
+                changed < 0.005 or _colour_share(after, OURS) <= 0.001):
             time.sleep(2)
             page.evaluate(SCROLL_TO_CANVAS_JS)
             after = page.screenshot(ARTIFACTS / "05_rerun_viewer_next_plan.png",
