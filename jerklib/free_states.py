@@ -1111,8 +1111,8 @@ def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: in
     ends = dict(zip(chains[0], front_chain(*args(chains[0])), strict=True))
     for times, wait in zip(chains[1:], pending, strict=True):
         ends.update(zip(times, wait(), strict=True))
-    points_ = [fastest] + [ends[t] for t in grid[1:] if ends[t] is not None]
-    return FreeStatesFront(total_time=np.array([r.total_time for r in points_]),
-                           mean_jerk_squared=np.array([r.mean_jerk_squared for r in points_]),
-                           intervals=np.array([r.states.intervals for r in points_]),
+    kept = [fastest] + [ends[t] for t in grid[1:] if ends[t] is not None]
+    return FreeStatesFront(total_time=np.array([r.total_time for r in kept]),
+                           mean_jerk_squared=np.array([r.mean_jerk_squared for r in kept]),
+                           intervals=np.array([r.states.intervals for r in kept]),
                            pieces=fastest.states.pieces, wall_time_s=time.perf_counter() - t0)

@@ -197,9 +197,7 @@ def free_states_min_time(case: Case, objective, min_time, ruckig) -> tuple:
     skipped = free_states_applies(case)
     if skipped is not None:
         return BaselineFailure(method, skipped, skipped=True), None
-    fastest = {}
-
-    def compute():
+    def compute() -> tuple:
         starts = []
         if isinstance(ruckig, BaselineSummary):
             starts.append(("Ruckig optimized states", fs.from_states(
@@ -217,11 +215,10 @@ def free_states_min_time(case: Case, objective, min_time, ruckig) -> tuple:
                 error = exc
         if r is None:
             raise error
-        fastest["result"] = r
-        return free_states_summary(case, r, method)
+        return free_states_summary(case, r, method), r
 
-    entry = _attempt(method, compute)
-    return entry, fastest.get("result")
+    out = _attempt(method, compute)
+    return (out, None) if isinstance(out, BaselineFailure) else out
 
 
 def free_states_front(case: Case, objective, fastest, min_time, front,

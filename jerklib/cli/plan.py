@@ -20,9 +20,9 @@ gradients (``jerklib.planning.plan_free_states``); result.json then has ``"famil
 sampled from the pieces. The metaheuristics, ``--polish``, ``--pop`` and ``--iters`` optimise
 the C4 spline only and are refused with it.
 With baselines, on two cores or more, a second process (``jerklib.baselines.in_background``)
-computes the minimum time and the Pareto front while the plan runs, the free_states minimum
-time while the recording is written and the report drafted, then half of the free_states
-front's points; ending the command (Ctrl-C, SIGTERM, a crash) ends it too.
+computes the minimum time and the Pareto front while the plan runs, TOPP-RA while Ruckig runs,
+the free_states minimum time while the recording is written and the report drafted, then half
+of the free_states front's points; ending the command (Ctrl-C, SIGTERM, a crash) ends it too.
 On a terminal, a run longer than two seconds shows one status line on stderr (nothing
 otherwise). A baseline that fails is recorded in baselines.json with its error
 (and named on stderr); the plan's own files are written all the same.
