@@ -33,6 +33,7 @@ PARTS = [
     ("jerklib.baselines.external", None, "ruckig_optimized_states"),
     ("jerklib.outputs.recording", None, "record_plan"),
     ("jerklib.outputs.report", None, "draft_report"),
+    ("jerklib.outputs.report", None, "draft_curves"),
     ("jerklib.outputs.files", "OutputSet", "commit"),
 ]
 

@@ -128,17 +128,35 @@ class Worker:
 
 def _serve(tasks, results, initializer, parent_ends) -> None:
     """``Worker``'s process: run each call received on ``tasks``, send its outcome on
-    ``results``; end at the end of ``tasks`` (the parent closed it, or died)."""
+    ``results``; end at the end of ``tasks`` (the parent closed it, or died). Outcomes go out
+    through a thread of their own, so that a large one the parent does not read yet (a full
+    pipe) does not hold up the next call."""
     for end in parent_ends:  # the fork's copies of the parent's ends
         end.close()
     initializer()
-    while True:
-        try:
-            k, fn, args = pickle.loads(tasks.recv_bytes())
-        except (EOFError, OSError):
-            return
-        try:
-            payload, ok = pickle.dumps(fn(*args), pickle.HIGHEST_PROTOCOL), True
-        except Exception:
-            payload, ok = b"", False
-        results.send_bytes(pickle.dumps((k, ok, payload), pickle.HIGHEST_PROTOCOL))
+    outbox: queue.SimpleQueue = queue.SimpleQueue()
+    sender = threading.Thread(target=_send_outcomes, args=(outbox, results),
+                              name="jerklib-worker-results", daemon=True)
+    sender.start()
+    try:
+        while True:
+            try:
+                k, fn, args = pickle.loads(tasks.recv_bytes())
+            except (EOFError, OSError):
+                return
+            try:
+                payload, ok = pickle.dumps(fn(*args), pickle.HIGHEST_PROTOCOL), True
+            except Exception:
+                payload, ok = b"", False
+            outbox.put(pickle.dumps((k, ok, payload), pickle.HIGHEST_PROTOCOL))
+    finally:
+        outbox.put(None)
+        sender.join()
+
+
+def _send_outcomes(outbox: queue.SimpleQueue, results) -> None:
+    try:
+        while (message := outbox.get()) is not None:
+            results.send_bytes(message)
+    except OSError:  # the parent is gone
+        pass

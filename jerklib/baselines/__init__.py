@@ -43,7 +43,7 @@ __all__ = ["Background", "BaselineFailure", "BaselineSummary", "Baselines", "Par
            "free_states_applies", "free_states_front", "free_states_min_time",
            "free_states_summary",
            "in_background", "independent_baselines", "independent_in_background",
-           "run_baselines", "toppra_on_plan"]
+           "plan_path", "run_baselines", "toppra_on_plan"]
 
 ORDER = ("reference_optimum", "min_time", "toppra", "toppra_unoptimized_path", "ruckig_stops",
          "ruckig_via_states", "ruckig_via_states_scaled", "ruckig_optimized_states",
@@ -187,8 +187,7 @@ def free_states_min_time(case: Case, objective, min_time, ruckig) -> tuple:
     ``min_time`` and ``ruckig`` are ``run_baselines``' entries ``min_time`` and
     ``ruckig_optimized_states``: it starts from Ruckig's optimized states (the closer start on
     the paper's case) and from the C4 spline's minimum time only when that start is missing or
-    ends infeasible (half the cost of running both: docs/performance.md). A module-level
-    function, so that ``jerklib plan`` can run it in its second process.
+    ends infeasible (half the cost of running both: docs/performance.md).
     """
     from jerklib import free_states as fs
 
@@ -197,6 +196,7 @@ def free_states_min_time(case: Case, objective, min_time, ruckig) -> tuple:
     skipped = free_states_applies(case)
     if skipped is not None:
         return BaselineFailure(method, skipped, skipped=True), None
+
     def compute() -> tuple:
         starts = []
         if isinstance(ruckig, BaselineSummary):
@@ -255,6 +255,14 @@ def toppra_on_plan(case: Case, intervals, on: str):
     return _attempt(f"TOPP-RA on {on}", lambda: toppra_baseline(case, intervals))
 
 
+def plan_path(result: PlanResult) -> str:
+    """Which path TOPP-RA retimes for ``result`` (``toppra_on_plan``'s ``on``): the plan's own,
+    or for a free_states plan (whose path is not a C4 spline's) the C4 spline at its
+    intervals."""
+    return "the plan's path" if result.free_states is None \
+        else "the C4 spline at the plan's intervals"
+
+
 def run_baselines(case: Case, result: PlanResult,
                   independent: Callable[[], tuple] | None = None,
                   background: Background | None = None,
@@ -268,12 +276,12 @@ def run_baselines(case: Case, result: PlanResult,
     ``independent_baselines(case, result.weights)`` returns (computed elsewhere, e.g. in
     another process while the plan ran); otherwise they are computed here.
     ``background`` (``in_background``), when given, runs parts in its second process: TOPP-RA
-    on the plan's path while Ruckig's baselines are computed here, then
-    ``free_states_min_time`` while the rest are (and ``while_waiting`` runs), then half of the
+    on the plan's path while Ruckig's baselines are computed here, and half of the
     free_states front's points.
     ``while_waiting``, when given, is called with every baseline but the free_states ones
-    before those are waited for (``jerklib plan`` writes the recording then). The result is the
-    same either way.
+    before those are computed (``jerklib plan`` hands its worker the recording and the
+    report's joint figures then, made there while the free_states minimum time is computed
+    here). The result is the same either way.
     """
     from jerklib import paper
     from jerklib.baselines.external import (
@@ -317,8 +325,7 @@ def run_baselines(case: Case, result: PlanResult,
     h = result.evaluation.intervals
     # a free_states plan's path is not a C4 spline's: TOPP-RA and Ruckig's via-point states then
     # come from the C4 spline at the plan's intervals, and say so
-    on = "the plan's path" if result.free_states is None \
-        else "the C4 spline at the plan's intervals"
+    on = plan_path(result)
     toppra = background.submit(toppra_on_plan, case, h, on) if background is not None \
         else (lambda: toppra_on_plan(case, h, on))
     entries["ruckig_stops"] = _attempt("Ruckig, stopping at every via point",
@@ -345,10 +352,6 @@ def run_baselines(case: Case, result: PlanResult,
 
     entries["ruckig_optimized_states"] = _attempt("Ruckig with optimized via-point states",
                                                   optimized_states)
-    free_args = (case, weights, entries["min_time"], entries["ruckig_optimized_states"])
-    free_fastest = background.submit(free_states_min_time, *free_args) \
-        if background is not None and free_states_applies(case) is None \
-        else (lambda: free_states_min_time(*free_args))
     entries["toppra"] = toppra()
     if case.reference_intervals is not None:
         entries["toppra_unoptimized_path"] = _attempt(
@@ -362,7 +365,8 @@ def run_baselines(case: Case, result: PlanResult,
         entries["paper_table10"] = _attempt(METHODS["paper_table10"], table10)
     if while_waiting is not None:
         while_waiting(Baselines(entries=_ordered(entries), pareto=front))
-    entries["free_states_min_time"], fastest = free_fastest()
+    entries["free_states_min_time"], fastest = free_states_min_time(
+        case, weights, entries["min_time"], entries["ruckig_optimized_states"])
     free_front = None if fastest is None else free_states_front(
         case, weights, fastest, entries["min_time"], front,
         submit=background.submit if background is not None else None)

@@ -21,8 +21,9 @@ sampled from the pieces. The metaheuristics, ``--polish``, ``--pop`` and ``--ite
 the C4 spline only and are refused with it.
 With baselines, on two cores or more, a second process (``jerklib.baselines.in_background``)
 computes the minimum time and the Pareto front while the plan runs, TOPP-RA while Ruckig runs,
-the free_states minimum time while the recording is written and the report drafted, then half
-of the free_states front's points; ending the command (Ctrl-C, SIGTERM, a crash) ends it too.
+the recording and the report's joint figures while the free_states minimum time is computed,
+then half of the free_states front's points; ending the command (Ctrl-C, SIGTERM, a crash) ends
+it too.
 On a terminal, a run longer than two seconds shows one status line on stderr (nothing
 otherwise). A baseline that fails is recorded in baselines.json with its error
 (and named on stderr); the plan's own files are written all the same.
@@ -159,27 +160,35 @@ def run(args) -> int:
 
         from jerklib.baselines import run_baselines
         from jerklib.outputs.recording import record_plan
-        from jerklib.outputs.report import draft_report
+        from jerklib.outputs.report import draft_curves, draft_report
 
         status.update("baselines (reference optimum, minimum time, TOPP-RA, Ruckig, Pareto "
                       "front)")
-        report = []
+        report, recorded = [], []
+        recording = outputs.path("recording.rrd")
 
-        def record_and_draft(baselines) -> None:
-            # what needs only the baselines known so far, while the last ones may be running in
-            # the worker
-            status.update("recording")
-            record_plan(outputs.path("recording.rrd"), case, result, before, baselines,
-                        rate=args.rate)
-            report.append(draft_report(case, result, before, baselines))
+        def draft(baselines) -> None:
+            # what needs only the baselines known so far, made (in the worker, if any) while
+            # the last ones are computed
+            if worker is None:
+                status.update("recording")
+                record_plan(recording, case, result, before, baselines, rate=args.rate)
+                report.append(draft_report(case, result, before, baselines))
+            else:
+                recorded.append(worker.submit(record_plan, recording, case, result, before,
+                                              baselines, args.rate))
+                report.append(draft_report(case, result, before, baselines,
+                                           curves=worker.submit(draft_curves, case, result,
+                                                                before, baselines)))
             status.update("the last baselines")
 
         if args.no_baselines:
             baselines = None
-            record_and_draft(None)
+            draft(None)
         else:
-            baselines = run_baselines(case, result, independent, worker,
-                                      while_waiting=record_and_draft)
+            baselines = run_baselines(case, result, independent, worker, while_waiting=draft)
+        for wait in recorded:
+            wait()
         status.update("report")
         if baselines is not None:
             outputs.write_json("baselines.json", baselines.to_dict())

@@ -32,6 +32,7 @@ __all__ = [
     "decimate",
     "fronts_figure",
     "joint_derivative_figure",
+    "joint_derivative_spec",
     "motion_samples",
     "pareto_figure",
     "tool_path_figure",
@@ -99,13 +100,22 @@ def decimate(t, y, max_points: int = MAX_POINTS) -> tuple[np.ndarray, np.ndarray
         return t, y
     buckets = (max_points - 2) // 2
     edges = np.linspace(1, m - 1, buckets + 1).astype(int)
-    keep = [0, m - 1]
-    for lo, hi in zip(edges[:-1], edges[1:], strict=True):
-        if hi <= lo:
-            continue
-        seg = y[lo:hi]
-        keep += [lo + int(np.argmin(seg)), lo + int(np.argmax(seg))]
-    idx = np.unique(keep)
+    if not np.isfinite(y).all():  # argmin/argmax's NaN rules, bucket by bucket
+        keep = [0, m - 1]
+        for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+            if hi > lo:
+                seg = y[lo:hi]
+                keep += [lo + int(np.argmin(seg)), lo + int(np.argmax(seg))]
+        idx = np.unique(keep)
+        return t[idx], y[idx]
+    starts = np.unique(edges[:-1][edges[1:] > edges[:-1]])  # the non-empty buckets
+    inner = y[1:m - 1]
+    bucket = np.repeat(np.arange(starts.size), np.diff(np.r_[starts, m - 1]))
+    keep = [[0, m - 1]]
+    for reduce in (np.minimum, np.maximum):  # each bucket's first minimum and first maximum
+        at = np.flatnonzero(inner == reduce.reduceat(inner, starts - 1)[bucket])
+        keep.append(1 + at[np.searchsorted(bucket[at], np.arange(starts.size))])
+    idx = np.unique(np.concatenate(keep))
     return t[idx], y[idx]
 
 
@@ -236,6 +246,15 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
     -------
     plotly.graph_objects.Figure
     """
+    return go.Figure(**joint_derivative_spec(motions, kind, limits, title, hidden, colors, via),
+                     _validate=False)
+
+
+def joint_derivative_spec(motions: dict, kind: str, limits=None, title: str | None = None,
+                          hidden=(), colors: dict | None = None, via: dict | None = None) -> dict:
+    """``joint_derivative_figure`` as plotly's plain figure data, ``{"data": [...], "layout":
+    {...}}``, with the same parameters: what the report renders (``plotly.io.to_html`` with
+    ``validate=False``) without the copies of the data a ``Figure`` makes."""
     if kind not in KIND_UNITS:
         raise ValueError(f"kind must be one of {', '.join(KIND_UNITS)}, got {kind!r}")
     if not motions:
@@ -319,10 +338,11 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
             y_range = [float(a - pad), float(b + pad)]
         layout[_axis_key("x", j)] = dict(
             domain=list(xd[c]), anchor=y_ax, ticklabeloverflow="allow",
-            title=dict(text="t (s)") if j + cols >= N else None)
+            **({"title": dict(text="t (s)")} if j + cols >= N else {}))
         layout[_axis_key("y", j)] = dict(
-            domain=list(yd[r]), anchor=x_ax, range=y_range, ticklabeloverflow="allow",
-            title=dict(text=f"{kind} ({unit})", standoff=2))
+            domain=list(yd[r]), anchor=x_ax, ticklabeloverflow="allow",
+            title=dict(text=f"{kind} ({unit})", standoff=2),
+            **({"range": y_range} if y_range is not None else {}))
         layout["annotations"].append(dict(
             text=text, x=(xd[c][0] + xd[c][1]) / 2, y=yd[r][1], xref="paper", yref="paper",
             xanchor="center", yanchor="bottom", showarrow=False, font=dict(size=12)))
@@ -331,7 +351,7 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
                                       y0=s * limits[j], y1=s * limits[j],
                                       line=dict(color=LIMIT_COLOR, dash="dash", width=1.2))
                                  for s in (1, -1)]
-    return go.Figure(data=traces, layout=layout, _validate=False)
+    return dict(data=traces, layout=layout)
 
 
 def _xyz(p: np.ndarray) -> dict:
@@ -434,11 +454,11 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
     if T.shape != J.shape or T.ndim != 1:
         raise ValueError(f"pareto total_time and mean_jerk_squared differ: {T.shape}, {J.shape}")
     front = METHODS["front"]
-    fig = go.Figure(go.Scatter(
-        x=T, y=J, mode="lines+markers", name=front.label,
+    traces = [dict(
+        type="scatter", x=T.tolist(), y=J.tolist(), mode="lines+markers", name=front.label,
         line=dict(color=front.color), marker=dict(size=front.size, color=front.color),
         hovertemplate="T = %{x:.3f} s<br>Σ∫q'''²/T = %{y:.4g}<extra>front</extra>",
-    ))
+    )]
     symbols = ("hexagon", "triangle-up", "cross", "pentagon", "triangle-down", "star-square")
     ys = list(J)
     items = sorted((points or {}).items(), key=lambda kv: kv[0] != "reference_optimum")
@@ -451,22 +471,23 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
             name = (labels or {}).get(key, key)
             marker = dict(size=12, symbol=symbols[k % len(symbols)],
                           color=COLORS[k % len(COLORS)], line=dict(width=1, color="#222222"))
-        fig.add_trace(go.Scatter(
-            x=[t], y=[j], mode="markers", name=name, marker=marker,
+        traces.append(dict(
+            type="scatter", x=[float(t)], y=[float(j)], mode="markers", name=name,
+            marker=marker,
             hovertemplate=f"{name}<br>T = %{{x:.3f}} s<br>Σ∫q'''²/T = %{{y:.4g}}<extra></extra>",
         ))
     positive = bool(np.all(np.asarray(ys, dtype=float) > 0))
-    fig.update_layout(
-        title=_title(title or "Time against jerk: the Pareto front"), template=TEMPLATE,
+    layout = dict(  # plain data, not validated: a tenth of the time of the validated figure
+        title=_title(title or "Time against jerk: the Pareto front"), template=_template_json(),
         height=560, modebar=MODEBAR,
-        xaxis_title="total time T (s)",
-        yaxis_title="Σⱼ ∫ qⱼ'''² dt / T (deg²/s⁶)",
-        yaxis_type="log" if log_y and positive else "linear",
+        xaxis=dict(title=dict(text="total time T (s)")),
+        yaxis=dict(title=dict(text="Σⱼ ∫ qⱼ'''² dt / T (deg²/s⁶)"),
+                   type="log" if log_y and positive else "linear"),
         legend=dict(orientation="h", yref="container", y=0.0, yanchor="bottom", x=0.0,
                     xanchor="left"),
         margin=dict(l=70, r=40, t=50, b=140),
     )
-    return fig
+    return go.Figure(data=traces, layout=layout, _validate=False)
 
 
 def fronts_figure(front, free_front, points: dict, labels: dict | None = None, title=None):
@@ -476,9 +497,10 @@ def fronts_figure(front, free_front, points: dict, labels: dict | None = None, t
     figure = pareto_figure(front, points, labels=labels, title=title)
     if free_front is not None:
         st = METHODS["free_states_front"]
-        figure.add_trace(go.Scatter(
-            x=free_front.total_time, y=free_front.mean_jerk_squared, mode="lines+markers",
-            name=st.label, line=dict(color=st.color, dash="dot"),
+        figure.add_trace(dict(
+            type="scatter", x=np.asarray(free_front.total_time, dtype=float).tolist(),
+            y=np.asarray(free_front.mean_jerk_squared, dtype=float).tolist(),
+            mode="lines+markers", name=st.label, line=dict(color=st.color, dash="dot"),
             marker=dict(size=st.size, color=st.color, symbol=st.symbol),
             hovertemplate="T = %{x:.3f} s<br>Σ∫q'''²/T = %{y:.4g}<extra>free_states</extra>"))
     return figure

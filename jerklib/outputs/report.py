@@ -49,7 +49,8 @@ from jerklib.urdf import UrdfRobot
 
 __all__ = ["PAPER_REFERENCES", "SECTIONS", "Figure", "Heading", "Items", "KeyValues",
            "Paragraph", "ReportModel", "Section", "Styled", "Table", "build_report",
-           "comparison_rows", "draft_report", "render", "report_model", "section_titles"]
+           "ReportDraft", "comparison_rows", "draft_curves", "draft_report", "render",
+           "report_model", "section_titles"]
 
 SECTIONS = {
     "summary": "Summary",
@@ -254,15 +255,21 @@ def _joints(numbers) -> str:
 
 
 class _Figures:
-    """Renders figures as divs with ids fig1, fig2, ...; plotly.js goes once into the head."""
+    """Renders figures as divs with ids fig1, fig2, ... (after ``count`` made elsewhere);
+    plotly.js goes once into the head."""
 
-    def __init__(self):
-        self.count = 0
+    def __init__(self, count: int = 0):
+        self.count = count
 
     def __call__(self, fig) -> Figure:
+        """A ``plotly.graph_objects.Figure``, or plotly's plain figure data (a dict, rendered
+        as it is)."""
+        import plotly.io as pio
+
         self.count += 1
-        return Figure(fig.to_html(full_html=False, include_plotlyjs=False, include_mathjax=False,
-                                  div_id=f"fig{self.count}", default_width="100%",
+        return Figure(pio.to_html(fig, validate=False, full_html=False, include_plotlyjs=False,
+                                  include_mathjax=False, div_id=f"fig{self.count}",
+                                  default_width="100%",
                                   config={"displaylogo": False, "responsive": True}))
 
 
@@ -534,7 +541,7 @@ def _timing(case: Case, result: PlanResult, before, baselines, pp) -> tuple[Bloc
 
 
 def _curves(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple[Block, ...]:
-    from jerklib.outputs.plots import KIND_INDEX, KIND_LABELS, KIND_UNITS, joint_derivative_figure
+    from jerklib.outputs.plots import KIND_INDEX, KIND_LABELS, KIND_UNITS, joint_derivative_spec
 
     motions, hidden, colors = _motions(result, before, baselines)
     paper_figs = {"angle": "5 / 9", "velocity": "6 / 10", "acceleration": "7 / 11",
@@ -576,16 +583,16 @@ def _curves(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
             + (f", paper Figures {paper_figs[kind]}" if pp is not None else "")
         limits = case.limits.of(kind) if kind in KINDS else None
         blocks.append(Heading(f"{i + 1}. {KIND_LABELS[kind]}"))
-        blocks.append(fig(joint_derivative_figure(data, kind, limits=limits, title=title,
-                                                  hidden=hidden, colors=colors,
-                                                  via=via if kind == "angle" else None)))
+        blocks.append(fig(joint_derivative_spec(data, kind, limits=limits, title=title,
+                                                hidden=hidden, colors=colors,
+                                                via=via if kind == "angle" else None)))
     if getattr(case.robot, "has_dynamics", False):  # a URDF robot: the joint torques too
         from jerklib.dynamics import joint_torques
 
         data = {name: (m.t, joint_torques(case.robot, m.q, m.dq, m.ddq))
                 for name, m in motions.items()}
         blocks.append(Heading(f"5. {KIND_LABELS['torque']}"))
-        blocks.append(fig(joint_derivative_figure(
+        blocks.append(fig(joint_derivative_spec(
             data, "torque", limits=case.limits.torque, hidden=hidden, colors=colors,
             title=f"{KIND_LABELS['torque']} ({KIND_UNITS['torque']}), inverse dynamics")))
     if pp is not None:
@@ -1077,22 +1084,42 @@ def build_report(case: Case, result: PlanResult, before: Evaluation | None,
     return render(report_model(case, result, before, baselines))
 
 
-def draft_report(case: Case, result: PlanResult, before: Evaluation | None,
-                 baselines: Baselines | None) -> Callable[[Baselines | None], str]:
-    """``build_report`` in two steps, for a caller that has time to spare while the last
-    baselines are computed (``jerklib plan``, while the free_states ones run elsewhere).
+@dataclass(frozen=True)
+class ReportDraft:
+    """``draft_curves``' result: the blocks of the report's joint figures, and how many figures
+    they hold."""
 
-    The joint figures, the dearest part, show the plan, the unoptimized timing and only the
-    TOPP-RA and Ruckig-stops baselines (``EXTERNAL_LABELS``): they are built now from
-    ``baselines`` (those known so far, or None), and the page template compiled. Returns
-    ``finish(baselines)``, which builds the rest with every baseline and returns the page, the
-    same as ``build_report(case, result, before, baselines)``; where those baselines' TOPP-RA
-    or Ruckig-stops entries are not the ones drafted with, ``finish`` draws the joint figures
-    again.
-    """
+    curves: tuple
+    figures: int
+
+
+def draft_curves(case: Case, result: PlanResult, before: Evaluation | None,
+                 baselines: Baselines | None) -> ReportDraft:
+    """The report's joint figures, its dearest part, which show the plan, the unoptimized
+    timing and only the TOPP-RA and Ruckig-stops baselines (``EXTERNAL_LABELS``), from
+    ``baselines`` (those known so far, or None). A module-level function, so that ``jerklib
+    plan``'s worker can make them (``draft_report``'s ``curves``)."""
     fig = _Figures()
-    pp = _paper(case, result, baselines)
-    curves = _curves(case, result, before, baselines, pp, fig)
+    curves = _curves(case, result, before, baselines, _paper(case, result, baselines), fig)
+    return ReportDraft(curves, fig.count)
+
+
+def draft_report(case: Case, result: PlanResult, before: Evaluation | None,
+                 baselines: Baselines | None,
+                 curves: Callable[[], ReportDraft] | None = None
+                 ) -> Callable[[Baselines | None], str]:
+    """``build_report`` in two steps, for a caller that has time to spare while the last
+    baselines are computed (``jerklib plan``, while the free_states ones are).
+
+    The joint figures (``draft_curves``) are made now from ``baselines`` (those known so far,
+    or None), or elsewhere: ``curves``, when given, returns ``draft_curves(case, result,
+    before, baselines)`` (``jerklib plan``'s worker makes them). The page template is compiled
+    now. Returns ``finish(baselines)``, which builds the rest with every baseline and returns
+    the page, the same as ``build_report(case, result, before, baselines)``; where those
+    baselines' TOPP-RA or Ruckig-stops entries are not the ones drafted with, ``finish`` draws
+    the joint figures again.
+    """
+    made = draft_curves(case, result, before, baselines) if curves is None else None
     _environment().get_template(TEMPLATE)  # compiled now, once
     drafted = {k: baselines.entries.get(k) if baselines is not None else None
                for k in EXTERNAL_LABELS}
@@ -1101,7 +1128,8 @@ def draft_report(case: Case, result: PlanResult, before: Evaluation | None,
         now = {k: final.entries.get(k) if final is not None else None for k in EXTERNAL_LABELS}
         if any(now[k] is not drafted[k] for k in EXTERNAL_LABELS):
             return build_report(case, result, before, final)
-        return render(_model(case, result, before, final, _paper(case, result, final), fig,
-                             curves))
+        draft = made if made is not None else curves()
+        return render(_model(case, result, before, final, _paper(case, result, final),
+                             _Figures(draft.figures), draft.curves))
 
     return finish
