@@ -83,6 +83,32 @@ def test_worker_runs_calls_in_order_and_reports_failures():
         worker.close()
 
 
+def _touch(path: str) -> int:
+    with open(path, "w"):
+        pass
+    return 0
+
+
+def test_a_large_outcome_nobody_reads_yet_does_not_hold_up_the_next_call(tmp_path):
+    """An outcome larger than the pipe holds waits to be read while the worker goes on with the
+    next call (the report's joint figures, then a chain of the Pareto front, in ``jerklib
+    plan``)."""
+    worker = processes.Worker()
+    try:
+        big = worker.submit(_large, 2_000_000)  # 16 MB
+        marker = tmp_path / "second call ran"
+        second = worker.submit(_touch, str(marker))
+        deadline = time.time() + 30
+        while not marker.exists() and time.time() < deadline:
+            time.sleep(0.05)
+        assert marker.exists(), "the second call waited for the first outcome to be read"
+        assert second() == (True, 0)
+        ok, value = big()
+        assert ok and value.shape == (2_000_000,)
+    finally:
+        worker.close()
+
+
 def test_worker_killed_while_it_sends_a_large_result():
     """Killed with a result half sent (the pipe is full, nobody reads yet), the reader then
     sees the end of the file, not a wait for the rest of the message for ever (what a

@@ -6,6 +6,8 @@ import sys
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from jerklib.baselines import ParetoFront
 from jerklib.baselines.external import toppra_baseline
@@ -40,6 +42,37 @@ def test_decimate_keeps_peaks_and_ends():
     assert t2.size == 10
     with pytest.raises(ValueError):
         decimate(t, y[:-1])
+
+
+def _decimate_bucket_by_bucket(t, y, max_points):
+    """``decimate`` as it was written before it was vectorized: each bucket's first minimum and
+    first maximum by argmin and argmax."""
+    m = t.size
+    if m <= max_points:
+        return t, y
+    edges = np.linspace(1, m - 1, (max_points - 2) // 2 + 1).astype(int)
+    keep = [0, m - 1]
+    for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+        if hi > lo:
+            keep += [lo + int(np.argmin(y[lo:hi])), lo + int(np.argmax(y[lo:hi]))]
+    idx = np.unique(keep)
+    return t[idx], y[idx]
+
+
+@settings(max_examples=300, deadline=None)
+@given(m=st.integers(1, 3000), max_points=st.integers(4, 700), levels=st.integers(0, 6),
+       seed=st.integers(0, 2**32 - 1), bad=st.sampled_from([None, np.nan, np.inf, -np.inf]))
+def test_decimate_keeps_each_bucket_s_first_minimum_and_maximum(m, max_points, levels, seed,
+                                                                 bad):
+    """Ties (few distinct values), non-finite values, every size against the bucket count."""
+    rng = np.random.default_rng(seed)
+    t = np.cumsum(rng.uniform(0.001, 1, m))
+    y = rng.normal(size=m) if levels == 0 else rng.integers(0, levels, m).astype(float)
+    if bad is not None:
+        y[rng.integers(0, m)] = bad
+    got, want = decimate(t, y, max_points), _decimate_bucket_by_bucket(t, y, max_points)
+    np.testing.assert_array_equal(got[0], want[0])
+    np.testing.assert_array_equal(got[1], want[1])
 
 
 def test_motion_samples(timings):

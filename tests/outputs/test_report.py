@@ -2,6 +2,7 @@
 markup; the page is one offline document, escapes every string and survives failed baselines."""
 
 import dataclasses
+import pickle
 import re
 from dataclasses import replace
 
@@ -23,6 +24,7 @@ from jerklib.outputs.report import (
     Styled,
     Table,
     build_report,
+    draft_curves,
     draft_report,
     plain_strings,
     render,
@@ -323,6 +325,10 @@ def test_draft_report_finished_is_the_report(paper_run, paper_html):
     partial = Baselines(entries={k: v for k, v in baselines.entries.items() if k not in later},
                         pareto=baselines.pareto)
     assert draft_report(case, result, before, partial)(baselines) == paper_html
+    # the joint figures made elsewhere (jerklib plan's worker) and sent here
+    curves = pickle.loads(pickle.dumps(draft_curves(case, result, before, partial)))
+    assert draft_report(case, result, before, partial, curves=lambda: curves)(baselines) == \
+        paper_html
     # a TOPP-RA entry other than the drafted one: the joint figures are drawn again
     other = Baselines(entries={**baselines.entries,
                                "toppra": BaselineFailure("TOPP-RA", "failed here")},
