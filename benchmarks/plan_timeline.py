@@ -34,6 +34,9 @@ PARTS = [
     ("jerklib.outputs.recording", None, "record_plan"),
     ("jerklib.outputs.report", None, "draft_report"),
     ("jerklib.outputs.report", None, "draft_curves"),
+    ("jerklib.outputs.files", "OutputSet", "write_json"),
+    ("jerklib.outputs.files", "OutputSet", "write_text"),
+    ("jerklib.outputs.report", None, "render"),
     ("jerklib.outputs.files", "OutputSet", "commit"),
 ]
 
@@ -72,7 +75,8 @@ class _WrapOnLoad:
             exec_module(module)
             for owner, attr in parts:
                 holder = getattr(module, owner) if owner else module
-                setattr(holder, attr, timed(getattr(holder, attr), attr))
+                if hasattr(holder, attr):  # parts of other versions of the code are left out
+                    setattr(holder, attr, timed(getattr(holder, attr), attr))
 
         spec.loader.exec_module = exec_and_wrap
         return spec

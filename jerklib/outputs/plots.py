@@ -17,7 +17,6 @@ import math
 
 import numpy as np
 import plotly.graph_objects as go
-from plotly.subplots import make_subplots
 
 from jerklib.kinematics import Robot, joint_positions, tool_pose
 from jerklib.motion import Motion
@@ -29,13 +28,17 @@ __all__ = [
     "KIND_UNITS",
     "MAX_POINTS",
     "convergence_figure",
+    "convergence_spec",
     "decimate",
     "fronts_figure",
+    "fronts_spec",
     "joint_derivative_figure",
     "joint_derivative_spec",
     "motion_samples",
     "pareto_figure",
+    "pareto_spec",
     "tool_path_figure",
+    "tool_path_spec",
     "utilization_figure",
 ]
 
@@ -200,10 +203,20 @@ def _grid(n: int) -> tuple[int, int]:
 
 @functools.lru_cache(maxsize=1)
 def _template_json() -> dict:
-    """``TEMPLATE`` as a plain dict, expanded once (figures built without validation)."""
-    import plotly.io as pio
+    """``TEMPLATE`` as a plain dict, read once (figures built without validation): the JSON
+    file plotly.io's template registry loads it from (``plotly/package_data/templates``),
+    without building the registry's validated ``Template`` (0.06 s); from the registry where
+    that file is not found."""
+    import importlib.resources
+    import json
 
-    return pio.templates[TEMPLATE].to_plotly_json()
+    try:
+        source = importlib.resources.files("plotly") / "package_data" / "templates"
+        return json.loads((source / f"{TEMPLATE}.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        import plotly.io as pio
+
+        return pio.templates[TEMPLATE].to_plotly_json()
 
 
 def _domains(n: int, spacing: float) -> list[tuple[float, float]]:
@@ -380,6 +393,14 @@ def tool_path_figure(robot: Robot, q_by_name: dict, via_points=None,
         Positions in mm; the arm (base and link origins) is drawn thin at the first motion's
         start and end configuration. The legend sits below the scene, which fills the width.
     """
+    return go.Figure(**tool_path_spec(robot, q_by_name, via_points, title, colors),
+                     _validate=False)
+
+
+def tool_path_spec(robot: Robot, q_by_name: dict, via_points=None, title: str | None = None,
+                   colors: dict | None = None) -> dict:
+    """``tool_path_figure`` as plotly's plain figure data (``joint_derivative_spec``), with the
+    same parameters."""
     if not q_by_name:
         raise ValueError("q_by_name is empty")
     traces = []
@@ -419,7 +440,7 @@ def tool_path_figure(robot: Robot, q_by_name: dict, via_points=None,
                     xanchor="left"),
         margin=dict(l=10, r=40, t=50, b=10),
     )
-    return go.Figure(data=traces, layout=layout, _validate=False)
+    return dict(data=traces, layout=layout)
 
 
 def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
@@ -449,6 +470,13 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
         The exact optimum, when given, is a large open ring drawn first, so a plan on top of
         it (a filled star) stays visible.
     """
+    return go.Figure(**pareto_spec(pareto, points, title, log_y, labels), _validate=False)
+
+
+def pareto_spec(pareto, points: dict | None = None, title: str | None = None,
+                log_y: bool = True, labels: dict | None = None) -> dict:
+    """``pareto_figure`` as plotly's plain figure data (``joint_derivative_spec``), with the
+    same parameters."""
     T = np.asarray(pareto.total_time, dtype=float)
     J = np.asarray(pareto.mean_jerk_squared, dtype=float)
     if T.shape != J.shape or T.ndim != 1:
@@ -487,23 +515,30 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
                     xanchor="left"),
         margin=dict(l=70, r=40, t=50, b=140),
     )
-    return go.Figure(data=traces, layout=layout, _validate=False)
+    return dict(data=traces, layout=layout)
 
 
 def fronts_figure(front, free_front, points: dict, labels: dict | None = None, title=None):
     """``plots.pareto_figure`` of the C4 spline's ``front`` with ``points``, and the
     free_states family's ``free_front`` (a ``ParetoFront`` or None) as a second, dotted
     curve in its ``style.METHODS["free_states_front"]`` colour."""
-    figure = pareto_figure(front, points, labels=labels, title=title)
+    return go.Figure(**fronts_spec(front, free_front, points, labels, title), _validate=False)
+
+
+def fronts_spec(front, free_front, points: dict, labels: dict | None = None,
+                title=None) -> dict:
+    """``fronts_figure`` as plotly's plain figure data (``joint_derivative_spec``), with the
+    same parameters."""
+    spec = pareto_spec(front, points, labels=labels, title=title)
     if free_front is not None:
         st = METHODS["free_states_front"]
-        figure.add_trace(dict(
+        spec["data"].append(dict(
             type="scatter", x=np.asarray(free_front.total_time, dtype=float).tolist(),
             y=np.asarray(free_front.mean_jerk_squared, dtype=float).tolist(),
             mode="lines+markers", name=st.label, line=dict(color=st.color, dash="dot"),
             marker=dict(size=st.size, color=st.color, symbol=st.symbol),
             hovertemplate="T = %{x:.3f} s<br>Σ∫q'''²/T = %{y:.4g}<extra>free_states</extra>"))
-    return figure
+    return spec
 
 
 def convergence_figure(histories: dict, reference: float | None = None,
@@ -525,6 +560,13 @@ def convergence_figure(histories: dict, reference: float | None = None,
     plotly.graph_objects.Figure
         Log y axis when every value is positive.
     """
+    return go.Figure(**convergence_spec(histories, reference, title, colors), _validate=False)
+
+
+def convergence_spec(histories: dict, reference: float | None = None,
+                     title: str | None = None, colors: dict | None = None) -> dict:
+    """``convergence_figure`` as plotly's plain figure data (``joint_derivative_spec``), with
+    the same parameters."""
     traces, values = [], []
     for k, (name, h) in enumerate(histories.items()):
         h = np.asarray(h, dtype=float).ravel()
@@ -554,7 +596,7 @@ def convergence_figure(histories: dict, reference: float | None = None,
                     xanchor="left"),
         margin=dict(l=70, r=40, t=50, b=90),
     )
-    return go.Figure(data=traces, layout=layout, _validate=False)
+    return dict(data=traces, layout=layout)
 
 
 def utilization_figure(utilization_by_name: dict, title: str | None = None,
@@ -577,6 +619,8 @@ def utilization_figure(utilization_by_name: dict, title: str | None = None,
         Bars in percent with a line at 100 %.
     """
     kinds = ("velocity", "acceleration", "jerk")
+    from plotly.subplots import make_subplots
+
     fig = make_subplots(rows=1, cols=3, subplot_titles=kinds, shared_yaxes=True)
     for k, (name, util) in enumerate(utilization_by_name.items()):
         for c, kind in enumerate(kinds):
@@ -621,6 +665,8 @@ def experiment_convergence_figure(result, functions=None, title: str | None = No
     iters = result.curve_iters
     cols = 2
     rows = max(1, -(-len(names) // cols))
+    from plotly.subplots import make_subplots
+
     fig = make_subplots(rows=rows, cols=cols, subplot_titles=names)
     for k, name in enumerate(names):
         opt = registry.get(name).optimum

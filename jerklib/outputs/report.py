@@ -931,9 +931,9 @@ def _pareto(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
                  f"intervals, {_f(v['percent_less_jerk'], 0)} % less. {pp.optimality.note}")
     text += (" Our plan (a star) and the exact optimum (a ring) nearly coincide when the "
              "optimizer converged; the ring is drawn around the star so both stay visible.")
-    from jerklib.outputs.plots import fronts_figure
+    from jerklib.outputs.plots import fronts_spec
 
-    figure = fronts_figure(front, free, pts, labels=labels)
+    figure = fronts_spec(front, free, pts, labels=labels)
     return (Paragraph(text), fig(figure),
             Heading("Time, jerk and active limits of every method"),
             Table(COMPARISON_COLUMNS, tuple(comparison_rows(result, baselines))),
@@ -943,7 +943,7 @@ def _pareto(case: Case, result: PlanResult, before, baselines, pp, fig) -> tuple
 
 
 def _convergence(result: PlanResult, baselines, fig) -> tuple[Block, ...]:
-    from jerklib.outputs.plots import convergence_figure
+    from jerklib.outputs.plots import convergence_spec
 
     if result.optimizer is None:
         return (Paragraph("No metaheuristic ran: the timing is the minimum-jerk one of the "
@@ -966,13 +966,13 @@ def _convergence(result: PlanResult, baselines, fig) -> tuple[Block, ...]:
             f"{_f(h[-1], 4)})." + (f" The dotted line is the exact optimum f = {_f(f_ref, 4)}."
                                     if f_ref is not None else ""))
     return (Paragraph(text),
-            fig(convergence_figure({result.algorithm: h}, reference=f_ref)))
+            fig(convergence_spec({result.algorithm: h}, reference=f_ref)))
 
 
 def _toolpath(case: Case, result: PlanResult, before, baselines, pp,
               fig) -> tuple[Block, ...]:
     from jerklib.kinematics import tool_pose
-    from jerklib.outputs.plots import tool_path_figure
+    from jerklib.outputs.plots import tool_path_spec
 
     motions, _, colors = _motions(result, before, baselines)
     q = {name: m.q for name, m in motions.items()}
@@ -999,8 +999,8 @@ def _toolpath(case: Case, result: PlanResult, before, baselines, pp,
         text += (f" Eq. (22) prints the tool position at P5 as x, y, z = {printed} mm: "
                  f"{pp.eq22.note}")
     blocks.append(Paragraph(text))
-    blocks.append(fig(tool_path_figure(case.robot, q, via_points=case.via_points,
-                                       colors=colors)))
+    blocks.append(fig(tool_path_spec(case.robot, q, via_points=case.via_points,
+                                     colors=colors)))
     return tuple(blocks)
 
 

@@ -228,3 +228,13 @@ def test_use_renderer_config_sets_and_restores():
             use_renderer_config(None)
     finally:
         pio.renderers.default = default
+
+
+def test_template_read_from_plotly_s_file_is_its_registry_s():
+    """The figures' template is read from the JSON file plotly.io's registry loads it from,
+    without the registry's validated Template: the same dict."""
+    import plotly.io as pio
+
+    from jerklib.outputs.plots import TEMPLATE, _template_json
+
+    assert _template_json() == pio.templates[TEMPLATE].to_plotly_json()
