@@ -736,24 +736,36 @@ class _Segments:
         self.inp.max_acceleration = case.limits.acceleration.tolist()
         self.inp.max_jerk = case.limits.jerk.tolist()
         self.traj = ruckig.Trajectory(N)
+        self._points = self.P.tolist()
+        self._known: dict = {}
         self.calls = 0
 
     def duration(self, i: int, v0, a0, v1, a1) -> float:
-        """Segment i from (P_i, v0, a0) to (P_i+1, v1, a1), s; inf when Ruckig refuses it or
-        needs a brake pre-profile (a state the limits cannot hold)."""
-        rk, inp = self._ruckig, self.inp
+        """Segment i from (P_i, v0, a0) to (P_i+1, v1, a1) (arrays of shape (N,)), s; inf when
+        Ruckig refuses it or needs a brake pre-profile (a state the limits cannot hold).
+        Each distinct segment is solved once (a compass search asks for about a third of
+        them again); ``calls`` counts every request."""
         self.calls += 1
-        inp.current_position, inp.target_position = self.P[i].tolist(), self.P[i + 1].tolist()
-        inp.current_velocity, inp.target_velocity = list(v0), list(v1)
-        inp.current_acceleration, inp.target_acceleration = list(a0), list(a1)
+        v0, a0, v1, a1 = v0.tolist(), a0.tolist(), v1.tolist(), a1.tolist()
+        key = (i, *v0, *a0, *v1, *a1)
+        known = self._known.get(key)
+        if known is not None:
+            return known
+        rk, inp = self._ruckig, self.inp
+        inp.current_position, inp.target_position = self._points[i], self._points[i + 1]
+        inp.current_velocity, inp.target_velocity = v0, v1
+        inp.current_acceleration, inp.target_acceleration = a0, a1
         try:
             result = self.generator.calculate(inp, self.traj)
         except (RuntimeError, rk.RuckigError):
-            return np.inf
+            result = None
         if result not in (rk.Result.Working, rk.Result.Finished) or any(
                 prof.brake.duration > 0 for prof in self.traj.profiles[0]):
-            return np.inf
-        return float(self.traj.duration)
+            out = np.inf
+        else:
+            out = float(self.traj.duration)
+        self._known[key] = out
+        return out
 
 
 MAX_RUCKIG_CALLS = 50_000
@@ -778,10 +790,10 @@ def _compass(seg: _Segments, X: np.ndarray, D: np.ndarray, limit: np.ndarray, h:
         for k in range(1, n):
             for c in range(2):
                 for j in range(N):
+                    lim = float(limit[c, j])
                     for sign in (1.0, -1.0):
-                        old = X[c, k, j]
-                        new = float(np.clip(old + sign * h * limit[c, j], -limit[c, j],
-                                            limit[c, j]))
+                        old = float(X[c, k, j])
+                        new = min(max(old + sign * h * lim, -lim), lim)
                         if new == old:
                             continue
                         X[c, k, j] = new

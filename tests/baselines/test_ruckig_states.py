@@ -131,3 +131,29 @@ def test_every_baseline_reports_its_utilization(case):
         assert {"total_time", "feasible", "max_velocity_utilization",
                 "max_acceleration_utilization", "max_jerk_utilization"} <= set(entry), key
     assert doc["min_time"]["max_jerk_utilization"] == pytest.approx(1.0, abs=1e-6)
+
+
+def test_a_segment_asked_for_again_is_not_solved_again(case, plan_h):
+    """The compass search asks for about a third of its segments again: each distinct one is
+    solved once, with the duration a fresh solve gives, and every request is counted."""
+    from jerklib.baselines.external import _Segments
+
+    V, A = via_point_states(case, plan_h)
+    seg, fresh = _Segments(case), _Segments(case)
+    solves = []
+    calculate = seg.generator.calculate
+
+    class Counting:
+        def calculate(self, inp, traj):
+            solves.append(1)
+            return calculate(inp, traj)
+
+    seg.generator = Counting()
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        i = int(rng.integers(0, case.n_intervals))
+        scale = rng.uniform(0, 1.2)
+        args = (i, scale * V[i], scale * A[i], scale * V[i + 1], scale * A[i + 1])
+        first = seg.duration(*args)
+        assert seg.duration(*args) == first == fresh.duration(*args)
+    assert seg.calls == 40 and len(solves) == 20
