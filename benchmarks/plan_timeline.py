@@ -37,6 +37,7 @@ PARTS = [
     ("jerklib.outputs.files", "OutputSet", "write_json"),
     ("jerklib.outputs.files", "OutputSet", "write_text"),
     ("jerklib.outputs.report", None, "render"),
+    ("jerklib.outputs.report", None, "write_report"),
     ("jerklib.outputs.files", "OutputSet", "commit"),
 ]
 

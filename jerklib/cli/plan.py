@@ -22,8 +22,8 @@ the C4 spline only and are refused with it.
 With baselines, on two cores or more, a second process (``jerklib.baselines.in_background``)
 computes the minimum time and the Pareto front while the plan runs, TOPP-RA while Ruckig runs,
 the recording and the report's joint figures while the free_states minimum time is computed,
-then half of the free_states front's points; ending the command (Ctrl-C, SIGTERM, a crash) ends
-it too.
+then half of the free_states front's points, and last the report page; ending the command
+(Ctrl-C, SIGTERM, a crash) ends it too.
 On a terminal, a run longer than two seconds shows one status line on stderr (nothing
 otherwise). A baseline that fails is recorded in baselines.json with its error
 (and named on stderr); the plan's own files are written all the same.
@@ -160,11 +160,11 @@ def run(args) -> int:
 
         from jerklib.baselines import run_baselines
         from jerklib.outputs.recording import record_plan
-        from jerklib.outputs.report import draft_curves, draft_report
+        from jerklib.outputs.report import draft_curves, draft_report, drafted_with, write_report
 
         status.update("baselines (reference optimum, minimum time, TOPP-RA, Ruckig, Pareto "
                       "front)")
-        report, recorded = [], []
+        drafts, recorded = [], []
         recording = outputs.path("recording.rrd")
 
         def draft(baselines) -> None:
@@ -173,13 +173,12 @@ def run(args) -> int:
             if worker is None:
                 status.update("recording")
                 record_plan(recording, case, result, before, baselines, rate=args.rate)
-                report.append(draft_report(case, result, before, baselines))
+                drafts.append(draft_report(case, result, before, baselines))
             else:
                 recorded.append(worker.submit(record_plan, recording, case, result, before,
                                               baselines, args.rate))
-                report.append(draft_report(case, result, before, baselines,
-                                           curves=worker.submit(draft_curves, case, result,
-                                                                before, baselines)))
+                drafts.append((baselines, worker.submit(draft_curves, case, result, before,
+                                                        baselines)))
             status.update("the last baselines")
 
         if args.no_baselines:
@@ -187,12 +186,18 @@ def run(args) -> int:
             draft(None)
         else:
             baselines = run_baselines(case, result, independent, worker, while_waiting=draft)
-        for wait in recorded:
-            wait()
         status.update("report")
+        if worker is None:
+            outputs.write_text("report.html", drafts[0](baselines))
+        else:  # the worker, which drafted the joint figures, writes the page
+            partial, curves = drafts[0]
+            written = worker.submit(write_report, outputs.path("report.html"), case, result,
+                                    before, baselines,
+                                    curves() if drafted_with(partial, baselines) else None)
         if baselines is not None:
             outputs.write_json("baselines.json", baselines.to_dict())
-        outputs.write_text("report.html", report[0](baselines))
+        for wait in recorded + ([written] if worker is not None else []):
+            wait()
         files = outputs.files
         outputs.commit()
     r = result.to_dict()

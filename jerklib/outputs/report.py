@@ -29,6 +29,7 @@ from __future__ import annotations
 import functools
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import ClassVar
 
 import numpy as np
@@ -49,8 +50,8 @@ from jerklib.urdf import UrdfRobot
 
 __all__ = ["PAPER_REFERENCES", "SECTIONS", "Figure", "Heading", "Items", "KeyValues",
            "Paragraph", "ReportModel", "Section", "Styled", "Table", "build_report",
-           "ReportDraft", "comparison_rows", "draft_curves", "draft_report", "render",
-           "report_model", "section_titles"]
+           "ReportDraft", "comparison_rows", "draft_curves", "draft_report", "drafted_with",
+           "finish_report", "render", "report_model", "section_titles", "write_report"]
 
 SECTIONS = {
     "summary": "Summary",
@@ -1097,39 +1098,58 @@ def draft_curves(case: Case, result: PlanResult, before: Evaluation | None,
                  baselines: Baselines | None) -> ReportDraft:
     """The report's joint figures, its dearest part, which show the plan, the unoptimized
     timing and only the TOPP-RA and Ruckig-stops baselines (``EXTERNAL_LABELS``), from
-    ``baselines`` (those known so far, or None). A module-level function, so that ``jerklib
-    plan``'s worker can make them (``draft_report``'s ``curves``)."""
+    ``baselines`` (those known so far, or None); the page template is compiled in this process
+    too, so that ``finish_report`` here renders at once. A module-level function, so that
+    ``jerklib plan``'s worker can make them."""
     fig = _Figures()
     curves = _curves(case, result, before, baselines, _paper(case, result, baselines), fig)
+    _environment().get_template(TEMPLATE)  # compiled now, once per process
     return ReportDraft(curves, fig.count)
 
 
-def draft_report(case: Case, result: PlanResult, before: Evaluation | None,
-                 baselines: Baselines | None,
-                 curves: Callable[[], ReportDraft] | None = None
-                 ) -> Callable[[Baselines | None], str]:
-    """``build_report`` in two steps, for a caller that has time to spare while the last
-    baselines are computed (``jerklib plan``, while the free_states ones are).
+def drafted_with(drafted: Baselines | None, final: Baselines | None) -> bool:
+    """Whether joint figures drafted with the baselines ``drafted`` are those of ``final``:
+    both have the same TOPP-RA and Ruckig-stops entries (the same objects, or both none)."""
+    def entry(b, key):
+        return b.entries.get(key) if b is not None else None
 
-    The joint figures (``draft_curves``) are made now from ``baselines`` (those known so far,
-    or None), or elsewhere: ``curves``, when given, returns ``draft_curves(case, result,
-    before, baselines)`` (``jerklib plan``'s worker makes them). The page template is compiled
-    now. Returns ``finish(baselines)``, which builds the rest with every baseline and returns
-    the page, the same as ``build_report(case, result, before, baselines)``; where those
-    baselines' TOPP-RA or Ruckig-stops entries are not the ones drafted with, ``finish`` draws
-    the joint figures again.
+    return all(entry(final, k) is entry(drafted, k) for k in EXTERNAL_LABELS)
+
+
+def finish_report(case: Case, result: PlanResult, before: Evaluation | None,
+                  baselines: Baselines | None, draft: ReportDraft | None = None) -> str:
+    """The report page with every baseline, the same as ``build_report(case, result, before,
+    baselines)``, with the joint figures of ``draft`` where given (``draft_curves`` made
+    with baselines that ``drafted_with`` finds the same), else drawn now."""
+    if draft is None:
+        return build_report(case, result, before, baselines)
+    return render(_model(case, result, before, baselines, _paper(case, result, baselines),
+                         _Figures(draft.figures), draft.curves))
+
+
+def write_report(path, case: Case, result: PlanResult, before: Evaluation | None,
+                 baselines: Baselines | None, draft: ReportDraft | None = None) -> Path:
+    """``finish_report``'s page written to ``path`` (UTF-8); a module-level function, so that
+    ``jerklib plan``'s worker, which drafted the joint figures, writes the page too."""
+    path = Path(path)
+    with open(path, "w", encoding="utf-8", newline="") as fh:
+        fh.write(finish_report(case, result, before, baselines, draft))
+    return path
+
+
+def draft_report(case: Case, result: PlanResult, before: Evaluation | None,
+                 baselines: Baselines | None) -> Callable[[Baselines | None], str]:
+    """``build_report`` in two steps, for a caller that has time to spare while the last
+    baselines are computed: the joint figures (``draft_curves``) are made now from
+    ``baselines`` (those known so far, or None). Returns ``finish(baselines)``, which builds
+    the rest with every baseline and returns the page, the same as ``build_report(case,
+    result, before, baselines)``; where those baselines' TOPP-RA or Ruckig-stops entries are
+    not the ones drafted with (``drafted_with``), ``finish`` draws the joint figures again.
     """
-    made = draft_curves(case, result, before, baselines) if curves is None else None
-    _environment().get_template(TEMPLATE)  # compiled now, once
-    drafted = {k: baselines.entries.get(k) if baselines is not None else None
-               for k in EXTERNAL_LABELS}
+    draft = draft_curves(case, result, before, baselines)
 
     def finish(final: Baselines | None) -> str:
-        now = {k: final.entries.get(k) if final is not None else None for k in EXTERNAL_LABELS}
-        if any(now[k] is not drafted[k] for k in EXTERNAL_LABELS):
-            return build_report(case, result, before, final)
-        draft = made if made is not None else curves()
-        return render(_model(case, result, before, final, _paper(case, result, final),
-                             _Figures(draft.figures), draft.curves))
+        return finish_report(case, result, before, final,
+                             draft if drafted_with(baselines, final) else None)
 
     return finish

@@ -26,10 +26,13 @@ from jerklib.outputs.report import (
     build_report,
     draft_curves,
     draft_report,
+    drafted_with,
+    finish_report,
     plain_strings,
     render,
     report_model,
     section_titles,
+    write_report,
 )
 from jerklib.paper import checks
 from jerklib.planning import plan, settings_with
@@ -325,10 +328,11 @@ def test_draft_report_finished_is_the_report(paper_run, paper_html):
     partial = Baselines(entries={k: v for k, v in baselines.entries.items() if k not in later},
                         pareto=baselines.pareto)
     assert draft_report(case, result, before, partial)(baselines) == paper_html
-    # the joint figures made elsewhere (jerklib plan's worker) and sent here
-    curves = pickle.loads(pickle.dumps(draft_curves(case, result, before, partial)))
-    assert draft_report(case, result, before, partial, curves=lambda: curves)(baselines) == \
-        paper_html
+    # the joint figures made elsewhere (jerklib plan's worker), pickled, and the page finished
+    # with them
+    assert drafted_with(partial, baselines)
+    draft = pickle.loads(pickle.dumps(draft_curves(case, result, before, partial)))
+    assert finish_report(case, result, before, baselines, draft) == paper_html
     # a TOPP-RA entry other than the drafted one: the joint figures are drawn again
     other = Baselines(entries={**baselines.entries,
                                "toppra": BaselineFailure("TOPP-RA", "failed here")},
@@ -337,3 +341,11 @@ def test_draft_report_finished_is_the_report(paper_run, paper_html):
         build_report(case, result, before, other)
     assert draft_report(case, result, before, None)(None) == \
         build_report(case, result, before, None)
+    assert not drafted_with(partial, other) and drafted_with(None, None)
+    assert not drafted_with(None, baselines)
+
+
+def test_write_report_writes_the_finished_page(paper_run, paper_html, tmp_path):
+    case, result, before, baselines = paper_run
+    path = write_report(tmp_path / "report.html", case, result, before, baselines)
+    assert path.read_text(encoding="utf-8") == paper_html
