@@ -223,6 +223,6 @@ def run(args) -> int:
 def _in_background(args) -> bool:
     """Whether the baselines use a second process: the minimum time and the Pareto front run
     there while the plan runs (not with ``--duration``, whose plan computes the minimum time
-    itself), and the free_states baselines while the recording is written. Only with baselines
-    and on two cores or more."""
+    itself), the recording and the report while the last baselines are computed here (the
+    module docstring lists the parts). Only with baselines and on two cores or more."""
     return not args.no_baselines and (os.cpu_count() or 1) >= 2
