@@ -164,7 +164,7 @@ def run(args) -> int:
 
         status.update("baselines (reference optimum, minimum time, TOPP-RA, Ruckig, Pareto "
                       "front)")
-        drafts, recorded = [], []
+        drafts, pending = [], []  # pending: the worker's files, waited for before the commit
         recording = outputs.path("recording.rrd")
 
         def draft(baselines) -> None:
@@ -175,8 +175,8 @@ def run(args) -> int:
                 record_plan(recording, case, result, before, baselines, rate=args.rate)
                 drafts.append(draft_report(case, result, before, baselines))
             else:
-                recorded.append(worker.submit(record_plan, recording, case, result, before,
-                                              baselines, args.rate))
+                pending.append(worker.submit(record_plan, recording, case, result, before,
+                                             baselines, args.rate))
                 drafts.append((baselines, worker.submit(draft_curves, case, result, before,
                                                         baselines)))
             status.update("the last baselines")
@@ -191,12 +191,12 @@ def run(args) -> int:
             outputs.write_text("report.html", drafts[0](baselines))
         else:  # the worker, which drafted the joint figures, writes the page
             partial, curves = drafts[0]
-            written = worker.submit(write_report, outputs.path("report.html"), case, result,
-                                    before, baselines,
-                                    curves() if drafted_with(partial, baselines) else None)
+            pending.append(worker.submit(write_report, outputs.path("report.html"), case, result,
+                                         before, baselines,
+                                         curves() if drafted_with(partial, baselines) else None))
         if baselines is not None:
             outputs.write_json("baselines.json", baselines.to_dict())
-        for wait in recorded + ([written] if worker is not None else []):
+        for wait in pending:
             wait()
         files = outputs.files
         outputs.commit()
