@@ -1,10 +1,12 @@
-"""``in_background``: the minimum time and the Pareto front (while the plan runs) and the
-free_states baselines (while the recording is written) in a second process, as ``jerklib plan``
-runs them, give what the same calls give in this one; a worker that dies is replaced by this
-process, and no worker outlives the block."""
+"""``in_background``: the minimum time and the Pareto front (while the plan runs), TOPP-RA and
+half of the free_states front in a second process, as ``jerklib plan`` runs them (with the
+recording and the report, made there while the free_states minimum time is computed here),
+give what the same calls give in this one; a worker that dies is replaced by this process, and
+no worker outlives the block."""
 
 import os
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -158,3 +160,51 @@ def test_what_fails_in_the_worker_is_computed_here():
         with pytest.raises(ValueError, match="no 4"):
             worker.submit(_raises, 4)()
         assert worker.submit(_dies_in_a_worker, 1)() == 2
+
+
+def _without_wall_times(value):
+    if isinstance(value, dict):
+        return {k: _without_wall_times(v) for k, v in value.items() if "wall" not in k}
+    if isinstance(value, list):
+        return [_without_wall_times(v) for v in value]
+    return value
+
+
+def test_plan_s_files_are_those_of_one_process(tmp_path, short, monkeypatch):
+    """``jerklib plan`` with its worker (which writes the recording and the report page) and
+    in one process: the same baselines.json, trajectory.csv and report.html (but for its
+    wall-time cells), and a recording that verifies."""
+    import json
+    import re
+    import subprocess
+    import sys
+
+    from jerklib.cli import main
+    from jerklib.cli import plan as plan_command
+
+    np.savetxt(tmp_path / "path.csv", short.via_points, delimiter=",", header="q1,q2,q3",
+               comments="")
+    lim = short.limits
+    (tmp_path / "case.toml").write_text(
+        f'[path]\nvia_points_file = "path.csv"\n[limits]\nvelocity = {lim.velocity.tolist()}\n'
+        f"acceleration = {lim.acceleration.tolist()}\njerk = {lim.jerk.tolist()}\n",
+        encoding="utf-8")
+    outs = {}
+    for worker in (True, False):
+        monkeypatch.setattr(plan_command, "_in_background", lambda args, w=worker: w)
+        out = outs[worker] = tmp_path / f"out-{worker}"
+        assert main(["plan", str(tmp_path / "case.toml"), "--algorithm", "slsqp",
+                     "--out", str(out)]) == 0
+    there, here = outs[True], outs[False]
+    assert (there / "trajectory.csv").read_bytes() == (here / "trajectory.csv").read_bytes()
+    assert _without_wall_times(json.loads((there / "baselines.json").read_text())) == \
+        _without_wall_times(json.loads((here / "baselines.json").read_text()))
+    timed = re.compile(r"<td>[0-9.e+-]+ s</td>|<td>[0-9.e+-]+</td></tr>")  # wall-time cells
+    pages = [timed.subn("", (o / "report.html").read_text(encoding="utf-8"))
+             for o in outs.values()]
+    assert pages[0][0] == pages[1][0] and len(pages[0][0]) > 1_000_000
+    assert 5 <= pages[0][1] <= 40  # the wall-time cells, not the page's numbers at large
+    rerun = Path(sys.executable).with_name("rerun")
+    r = subprocess.run([str(rerun), "rrd", "verify", str(there / "recording.rrd")],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
