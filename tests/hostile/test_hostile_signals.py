@@ -194,8 +194,9 @@ def _forks_of(pid: int) -> list[int]:
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=lambda s: s.name)
 @pytest.mark.parametrize("after", [0.3, 1.0, 1.8])
 def test_short_plan_interrupted_while_its_worker_computes(tmp_path, sig, after):
-    """6 via points: the free_states baselines run in the second process while the recording is
-    written; a signal ``after`` s once that worker exists ends both."""
+    """6 via points: the second process writes the recording and the report and computes half
+    of the free_states front while this one computes the rest; a signal ``after`` s once that
+    worker exists ends both."""
     argv = ["plan", _long_case(tmp_path, via=6), "--algorithm", "slsqp", "--out", "out"]
     mark = uuid.uuid4().hex
     proc = _spawn(argv, tmp_path, mark)
