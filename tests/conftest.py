@@ -1,8 +1,15 @@
+import signal
 from pathlib import Path
 
 import pytest
 
 from jerklib import paper
+
+if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
+    # pytest started with Ctrl-C ignored (in the background of a shell without job control,
+    # under nohup): the commands the signal tests spawn would inherit that and never see the
+    # SIGINT they are sent. Handled here, the signal is back at its default in every child.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER_CASE = ROOT / "data" / "paper_case.toml"
