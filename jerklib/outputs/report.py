@@ -49,8 +49,8 @@ from jerklib.planning import PlanResult
 from jerklib.urdf import UrdfRobot
 
 __all__ = ["PAPER_REFERENCES", "SECTIONS", "Figure", "Heading", "Items", "KeyValues",
-           "Paragraph", "ReportModel", "Section", "Styled", "Table", "build_report",
-           "ReportDraft", "comparison_rows", "draft_curves", "draft_report", "drafted_with",
+           "Paragraph", "ReportDraft", "ReportModel", "Section", "Styled", "Table",
+           "build_report", "comparison_rows", "draft_curves", "draft_report", "drafted_with",
            "finish_report", "render", "report_model", "section_titles", "write_report"]
 
 SECTIONS = {
