@@ -85,10 +85,7 @@ class Worker:
     def _send(self) -> None:
         # the only user of the task pipe's end here, so the one to close it (at close())
         try:
-            while (message := self._outbox.get()) is not None:
-                self._task_writer.send_bytes(message)
-        except OSError:  # the worker is gone
-            pass
+            _forward(self._outbox, self._task_writer)
         finally:
             self._task_writer.close()
 
@@ -135,7 +132,7 @@ def _serve(tasks, results, initializer, parent_ends) -> None:
         end.close()
     initializer()
     outbox: queue.SimpleQueue = queue.SimpleQueue()
-    sender = threading.Thread(target=_send_outcomes, args=(outbox, results),
+    sender = threading.Thread(target=_forward, args=(outbox, results),
                               name="jerklib-worker-results", daemon=True)
     sender.start()
     try:
@@ -154,9 +151,11 @@ def _serve(tasks, results, initializer, parent_ends) -> None:
         sender.join()
 
 
-def _send_outcomes(outbox: queue.SimpleQueue, results) -> None:
+def _forward(outbox: queue.SimpleQueue, connection) -> None:
+    """Send each message put in ``outbox`` on ``connection`` until a None, or until the other
+    end is gone."""
     try:
         while (message := outbox.get()) is not None:
-            results.send_bytes(message)
-    except OSError:  # the parent is gone
+            connection.send_bytes(message)
+    except OSError:
         pass

@@ -82,17 +82,24 @@ def test_leaving_early_stops_the_worker(short):
     assert not _children() - before
 
 
+def _write_case(folder: Path, case: Case) -> Path:
+    """``case`` as ``folder/case.toml`` with its via points in ``folder/path.csv``."""
+    np.savetxt(folder / "path.csv", case.via_points, delimiter=",",
+               header=",".join(f"q{j + 1}" for j in range(case.n_joints)), comments="")
+    lim = case.limits
+    path = folder / "case.toml"
+    path.write_text(
+        f'[path]\nvia_points_file = "path.csv"\n[limits]\nvelocity = {lim.velocity.tolist()}\n'
+        f"acceleration = {lim.acceleration.tolist()}\njerk = {lim.jerk.tolist()}\n",
+        encoding="utf-8")
+    return path
+
+
 def test_plan_with_the_background_worker_prints_no_traceback(tmp_path, short):
     import subprocess
     import sys
 
-    np.savetxt(tmp_path / "path.csv", short.via_points, delimiter=",", header="q1,q2,q3",
-               comments="")
-    lim = short.limits
-    (tmp_path / "case.toml").write_text(
-        f'[path]\nvia_points_file = "path.csv"\n[limits]\nvelocity = {lim.velocity.tolist()}\n'
-        f"acceleration = {lim.acceleration.tolist()}\njerk = {lim.jerk.tolist()}\n",
-        encoding="utf-8")
+    _write_case(tmp_path, short)
     r = subprocess.run([sys.executable, "-m", "jerklib", "plan", "case.toml", "--algorithm",
                         "slsqp", "--out", "out"], capture_output=True, text=True,
                        cwd=tmp_path, timeout=300)
@@ -182,13 +189,7 @@ def test_plan_s_files_are_those_of_one_process(tmp_path, short, monkeypatch):
     from jerklib.cli import main
     from jerklib.cli import plan as plan_command
 
-    np.savetxt(tmp_path / "path.csv", short.via_points, delimiter=",", header="q1,q2,q3",
-               comments="")
-    lim = short.limits
-    (tmp_path / "case.toml").write_text(
-        f'[path]\nvia_points_file = "path.csv"\n[limits]\nvelocity = {lim.velocity.tolist()}\n'
-        f"acceleration = {lim.acceleration.tolist()}\njerk = {lim.jerk.tolist()}\n",
-        encoding="utf-8")
+    _write_case(tmp_path, short)
     outs = {}
     for worker in (True, False):
         monkeypatch.setattr(plan_command, "_in_background", lambda args, w=worker: w)
