@@ -102,6 +102,14 @@ COST_SCALE = {"time": 0.1, "jerk": 1.0, "eq1": 1.0}
 shortens SLSQP's first steps from a vertex where many limits are active, which kept it from
 diverging with 3 and 4 pieces per interval on the paper's case (``docs/performance.md``)."""
 _E = np.array([0, 1, 2, 1, 2])  # power of tau in w = (dP, v0 tau, a0 tau^2, v1 tau, a1 tau^2)
+_BY_STATE = np.array([0, 0, 1, 2, 0, 3, 4])  # s_r of each (tau, x0, v0, a0, x1, v1, a1): ± d/ds_r
+# candidate points of each piece-joint (``FreeStatesProblem._points``): jerk at 0, 1 and the
+# vertex; acceleration at the two jerk roots; velocity at the three acceleration roots, 0, 1;
+# position at the four roots of the velocity, 0, 1; and the derivative order g of each
+_JERK, _ACCELERATION, _VELOCITY, _POSITION = slice(0, 3), slice(3, 5), slice(5, 10), slice(10, 16)
+_ORDERS = ((3, _JERK), (2, _ACCELERATION), (1, _VELOCITY), (0, _POSITION))
+_EXPONENTS = np.concatenate([np.broadcast_to(_E - g, (k.stop - k.start, 5))
+                             for g, k in _ORDERS])[:, None, None]  # (16, 1, 1, 5)
 
 
 def _derivative_basis(g: int) -> np.ndarray:
@@ -118,6 +126,7 @@ def _derivative_basis(g: int) -> np.ndarray:
 
 _BASIS = [_derivative_basis(g) for g in range(4)]
 _GRAM = _BASIS[3].T @ (1 / (np.arange(3)[:, None] + np.arange(3) + 1)) @ _BASIS[3]  # (5, 5)
+_GRAM_EXPONENTS = _E[:, None] + _E[None] - 5  # tau's power in each term of the jerk energy
 
 
 def _check_pieces(pieces) -> int:
@@ -398,6 +407,7 @@ class FreeStatesProblem:
         self._vars = np.stack([np.broadcast_to(p[:, None], (M, N)), ix[:-1], iv[:-1], ia[:-1],
                                ix[1:], iv[1:], ia[1:]], axis=-1)
         self._limits = case.limits.stacked()
+        self._row_limits = self._limits[[2, 2, 2, 1, 1, 0]][:, None]  # (6, 1, N), by row
         ranges = case.limits.position
         self._ranges = ranges
         if ranges is not None:
@@ -407,6 +417,17 @@ class FreeStatesProblem:
         self.n_rows = self.rows_per_piece * M * N + (M - 1) * N
         resources.check_memory(8 * (self.n_rows + 4 * self.n_vars) * self.n_vars,
                                f"the free_states Jacobian of {self.n_vars} variables")
+        # where each piece row's derivatives (R, M, N, 7) and each knot row's go in the flat
+        # Jacobian (n_rows * n_vars), and the variables' scales there
+        R = self.rows_per_piece
+        cols = np.broadcast_to(self._vars, (R, M, N, 7))
+        self._row_keep = (cols >= 0).reshape(-1)
+        row = np.arange(R * M * N).reshape(R, M, N, 1)
+        self._row_flat = (row * count + cols).reshape(-1)[self._row_keep]
+        self._row_scale = self.var_scale[cols.reshape(-1)[self._row_keep]]
+        knots = ia[1:-1].ravel()
+        self._knot_flat = (R * M * N + np.arange(knots.size)) * count + knots
+        self._pick = np.indices((M, N))  # (2, M, N): every piece-joint, for picking candidates
         self._z = None
         self.nfev = 0
 
@@ -447,39 +468,36 @@ class FreeStatesProblem:
         tpow = tau[None] ** _E[:, None, None]  # (5, M, 1)
         w = sv * tpow
         cu = np.einsum("kr,rpj->kpj", HERMITE, w)  # (5, M, N): c1..c5 in u
-        rows, grads = [], []  # utilization (R, M, N), d/d(tau, x0, v0, a0, x1, v1, a1) (R, M, N, 7)
-        u = self._points(cu)
-        for g, us, pick in u:
-            f, d = self._at(g, us, sv, tau, X[:-1], pick)
-            if g == 2:
-                d = d + self._vertex_motion(us, sv, tau, cu)
-            if g > 0:
-                lim = self._limits[g - 1]
-                rows.append(np.abs(f) / lim)
-                grads.append(np.sign(f)[..., None] * d / lim[:, None])
-            else:  # position: max and min over the candidates
-                top = np.argmax(f, axis=0)[None]
-                bot = np.argmin(f, axis=0)[None]
-                c, r = self._centre, self._half
-                fmax = np.take_along_axis(f, top, 0)[0]
-                fmin = np.take_along_axis(f, bot, 0)[0]
-                rows += [((fmax - c) / r)[None], ((c - fmin) / r)[None]]
-                dmax = np.take_along_axis(d, top[..., None], 0)[0]
-                dmin = np.take_along_axis(d, bot[..., None], 0)[0]
-                grads += [(dmax / r[:, None])[None], (-dmin / r[:, None])[None]]
-        util = np.concatenate(rows)  # (R, M, N)
-        dutil = np.concatenate(grads)  # (R, M, N, 7)
+        u, complex_roots = self._points(cu)
+        f, d = self._at(u, sv, tau)  # every candidate: (C, M, N), (C, M, N, 7)
+        d[_ACCELERATION] += self._vertex_motion(u[_ACCELERATION][0], complex_roots, sv, tau, cu)
+        # rows: jerk at 0, 1 and the vertex, acceleration at the jerk roots, velocity at its
+        # candidate of largest |value| (the envelope theorem holds there): (6, M, N), and their
+        # derivatives by (tau, x0, v0, a0, x1, v1, a1), (6, M, N, 7)
+        vel = (np.argmax(np.abs(f[_VELOCITY]), axis=0)[None] + _VELOCITY.start, *self._pick)
+        f_rows = np.concatenate([f[:_VELOCITY.start], f[vel]])
+        d_rows = np.concatenate([d[:_VELOCITY.start], d[vel]])
+        util = np.abs(f_rows) / self._row_limits  # (6, M, N)
+        dutil = np.sign(f_rows)[..., None] * d_rows / self._row_limits[..., None]
+        if self._ranges is not None:  # position: max and min over the candidates
+            f[_POSITION] += X[:-1]
+            d[_POSITION, ..., 1] += 1.0
+            top = (np.argmax(f[_POSITION], axis=0) + _POSITION.start, *self._pick)
+            bot = (np.argmin(f[_POSITION], axis=0) + _POSITION.start, *self._pick)
+            c, r = self._centre, self._half
+            util = np.concatenate([util, ((f[top] - c) / r)[None], ((c - f[bot]) / r)[None]])
+            dutil = np.concatenate([dutil, (d[top] / r[:, None])[None],
+                                    (-d[bot] / r[:, None])[None]])
         # jerk energy S = sum tau^-5 w^T G w, and its derivatives
-        ew = _E[:, None] + _E[None] - 5  # (5, 5)
-        tp = tau[..., None, None] ** ew  # (M, 1, 5, 5)
-        Gt = _GRAM * tp  # (M, 1, 5, 5)
+        ew = _GRAM_EXPONENTS
+        Gt = _GRAM * tau[..., None, None] ** ew  # (M, 1, 5, 5)
         svt = sv.transpose(1, 2, 0)  # (M, N, 5)
-        S_pj = np.einsum("pjr,pjrc,pjc->pj", svt, np.broadcast_to(Gt, svt.shape[:2] + (5, 5)),
-                         svt)
-        dS_ds = 2 * np.einsum("pjrc,pjc->pjr", np.broadcast_to(Gt, svt.shape[:2] + (5, 5)), svt)
-        dS_dt = np.einsum("pjr,prc,pjc->pj", svt, (Gt * ew / tau[..., None, None])[:, 0], svt)
-        dS = np.stack([dS_dt, -dS_ds[..., 0], dS_ds[..., 1], dS_ds[..., 2], dS_ds[..., 0],
-                       dS_ds[..., 3], dS_ds[..., 4]], axis=-1)  # (M, N, 7)
+        Gb = np.broadcast_to(Gt, svt.shape[:2] + (5, 5))
+        S_pj = np.einsum("pjr,pjrc,pjc->pj", svt, Gb, svt)
+        dS = 2 * np.einsum("pjrc,pjc->pjr", Gb, svt)[..., _BY_STATE]  # (M, N, 7)
+        dS[..., 0] = np.einsum("pjr,prc,pjc->pj", svt, (Gt * ew / tau[..., None, None])[:, 0],
+                               svt)
+        np.negative(dS[..., 1], out=dS[..., 1])
         S = float(S_pj.sum())
         gS = self._scatter_vector(dS)
         T = s.duration
@@ -497,56 +515,54 @@ class FreeStatesProblem:
         self._z = np.array(z, dtype=float)
         self.states, self.S, self.T = s, S, T
         self.f, self.df = float(f), df * self.var_scale
-        # interior knot accelerations: |a_k| / limit
+        # interior knot accelerations: |a_k| / limit, d/dz = sign(a_k) (z = a / a_max)
         a_in = A[1:-1]
         knot = np.abs(a_in) / self._limits[1]
-        dknot = np.zeros((knot.size, self.n_vars))
-        dknot[np.arange(knot.size), self._ia[1:-1].ravel()] = np.sign(a_in).ravel()  # z = a/amax
         self.util = np.concatenate([util.reshape(-1), knot.ravel()])
-        self.dutil = np.vstack([self._scatter_rows(dutil), dknot])
+        self.dutil = self._jacobian(dutil, np.sign(a_in).ravel())
         self.nfev += 1
 
     def _points(self, cu):
-        """Candidate unit points per derivative order: [(g, u of shape (C, M, N)), ...]."""
+        """Every piece-joint's candidate unit points, (C, M, N) in the order of ``_ORDERS``
+        (C = 10, or 16 with position limits), and where the jerk roots are complex (M, N)."""
         M, N = cu.shape[1:]
         scale = np.abs(cu).max(axis=0)
         cn = cu / np.where(scale > 0, scale, 1.0)  # same roots, no underflow
         c1, c2, c3, c4, c5 = cn
-        out = []
+        u = np.empty((10, M, N))  # jerk: 0, 1, vertex; acceleration: 2 roots; velocity: 3, 0, 1
+        u[[0, 8]], u[[1, 9]] = 0.0, 1.0
         with np.errstate(all="ignore"):
             # jerk / 6 = c3 + 4 c4 u + 10 c5 u^2: ends and vertex
-            vertex = -c4 / (5 * c5)
-            jerk_u = np.stack([np.zeros((M, N)), np.ones((M, N)), vertex])
+            vertex = np.divide(-c4, 5 * c5, out=u[2])
             # acceleration extrema: the roots of the jerk quadratic; where they are complex, the
             # real part (their double root as they turn complex, so the row is continuous)
-            roots = quadratic_roots(10 * c5, 4 * c4, c3, np.empty((2, M, N)))
-            self._complex = ~np.isfinite(roots[0])
-            roots = np.where(np.isfinite(roots), roots, vertex)
+            roots = quadratic_roots(10 * c5, 4 * c4, c3, u[3:5])
+            complex_roots = ~np.isfinite(roots[0])
+            np.copyto(roots, vertex, where=~np.isfinite(roots))
             # velocity extrema: roots of the acceleration cubic 2 c2 + 6 c3 u + ... + 20 c5 u^3
             acc = np.stack([2 * c2, 6 * c3, 12 * c4, 20 * c5])
-            vr = np.empty((3, M, N))
+            vr = u[5:8]
             cubic_roots_unit(acc, vr)
             jerk = np.stack([6 * c3, 24 * c4, 60 * c5])
             for _ in range(3):
                 step = vr - horner(acc, vr) / horner(jerk, vr)
                 np.copyto(vr, step, where=np.isfinite(step))
-            vel_u = np.concatenate([vr, np.zeros((1, M, N)), np.ones((1, M, N))])
-        ends = [np.zeros((1, M, N)), np.ones((1, M, N))]
-        out = [(3, jerk_u, False), (2, roots, False), (1, vel_u, True)]
-        out = [(g, np.clip(np.nan_to_num(u, nan=0.0), 0.0, 1.0), pick) for g, u, pick in out]
+        u = np.where(u > 0, np.minimum(u, 1.0), 0.0)  # into [0, 1]; NaN to 0
         if self._ranges is not None:
             full = np.concatenate([np.zeros((1, M, N)), cn])[:, None]  # (6, 1, M, N)
-            pu = extremum_candidates(full)[:, 0]
-            out.append((0, np.concatenate([pu, *ends]), False))
-        return out
+            u = np.concatenate([u, extremum_candidates(full)[:, 0], np.zeros((1, M, N)),
+                                np.ones((1, M, N))])
+        return u, complex_roots
 
-    def _vertex_motion(self, u, sv, tau, cu):
+    @staticmethod
+    def _vertex_motion(root, complex_roots, sv, tau, cu):
         """The acceleration rows' extra derivative where the jerk roots are complex: the row
         sits at the vertex u_v = -c4 / (5 c5) of the jerk quadratic, which moves with the
         variables, so its derivative gains (dq''/du at u_v) du_v/dtheta. Zero where u_v is
-        clipped to an end. Shape (2, M, N, 7), or 0.0 where no row needs it."""
+        clipped to an end. ``root``: the first acceleration candidate (M, N), u_v where the
+        roots are complex. Shape (1, M, N, 7), or 0.0 where no row needs it."""
         c4, c5 = cu[3], cu[4]
-        inside = self._complex & (u[0] > 0) & (u[0] < 1)
+        inside = complex_roots & (root > 0) & (root < 1)
         if not inside.any():
             return 0.0
         with np.errstate(all="ignore"):
@@ -556,35 +572,29 @@ class FreeStatesProblem:
             du_t = np.sum(dw * sv * _E[:, None, None] * tau[None] ** (_E[:, None, None] - 1),
                           axis=0)
             # dq''/du at u_v: tau^-2 times the third u-derivative of the piece there
-            b3 = u[0][..., None] ** np.arange(3) @ _BASIS[3]  # (M, N, 5)
+            b3 = root[..., None] ** np.arange(3) @ _BASIS[3]  # (M, N, 5)
             slope = np.einsum("pjr,rpj->pj", b3, sv * tau[None] ** _E[:, None, None]) / tau**2
-            d = np.stack([du_t, -du_s[0], du_s[1], du_s[2], du_s[0], du_s[3], du_s[4]], axis=-1)
+            d = np.moveaxis(du_s[_BY_STATE], 0, -1)  # (M, N, 7)
+            d[..., 0] = du_t
+            np.negative(d[..., 1], out=d[..., 1])
             d = d * slope[..., None]
         return np.where(inside[..., None], d, 0.0)[None]
 
     @staticmethod
-    def _at(g: int, u, sv, tau, x0, pick: bool):
-        """d^g q / dt^g at unit points u (C, M, N) and its derivatives by the piece's
-        (tau, x0, v0, a0, x1, v1, a1): values (C, M, N), derivatives (C, M, N, 7); with
-        ``pick`` only the candidate of largest |value| is kept (C = 1)."""
-        basis = _BASIS[g]  # (6 - g, 5)
-        powers = u[..., None] ** np.arange(basis.shape[0])  # (C, M, N, 6 - g)
-        B = powers @ basis  # (C, M, N, 5)
-        te = tau[..., None] ** (_E - g)  # (M, 1, 5): tau^(e_r - g)
-        Bs = B * te  # d f / d s_r
+    def _at(u, sv, tau):
+        """d^g q / dt^g at every candidate u (C, M, N) of ``_points`` (g by ``_ORDERS``; the
+        position without the piece's start x0), and its derivatives by the piece's (tau, x0,
+        v0, a0, x1, v1, a1) (x0's without q's own 1): (C, M, N) and (C, M, N, 7)."""
+        C = u.shape[0]
+        B = np.concatenate([(u[k, ..., None] ** np.arange(6 - g)) @ _BASIS[g]
+                            for g, k in _ORDERS if k.start < C])  # (C, M, N, 5)
+        e = _EXPONENTS[:C]  # (C, 1, 1, 5): e_r - g
+        t = tau[None, ..., None]  # (1, M, 1, 1)
+        Bs = B * t ** e  # d f / d s_r
         f = np.einsum("cpjr,rpj->cpj", Bs, sv)
-        if g == 0:
-            f = f + x0[None]
-        if pick:  # the largest |value| over the candidates (the envelope theorem holds there)
-            pick = np.argmax(np.abs(f), axis=0)[None]
-            f = np.take_along_axis(f, pick, 0)
-            B = np.take_along_axis(B, pick[..., None], 0)
-            Bs = np.take_along_axis(Bs, pick[..., None], 0)
-        dt = np.einsum("cpjr,rpj->cpj", B * (tau[..., None] ** (_E - g - 1)) * (_E - g), sv)
-        d = np.stack([dt, -Bs[..., 0], Bs[..., 1], Bs[..., 2], Bs[..., 0], Bs[..., 3],
-                      Bs[..., 4]], axis=-1)
-        if g == 0:
-            d[..., 1] += 1.0
+        d = Bs[..., _BY_STATE]  # (tau, x0, v0, a0, x1, v1, a1) from s = (dP, v0, a0, v1, a1)
+        d[..., 0] = np.einsum("cpjr,rpj->cpj", B * t ** (e - 1) * e, sv)
+        np.negative(d[..., 1], out=d[..., 1])
         return f, d
 
     def _scatter_vector(self, d) -> np.ndarray:
@@ -594,17 +604,13 @@ class FreeStatesProblem:
         np.add.at(out, self._vars[keep], d[keep])
         return out
 
-    def _scatter_rows(self, d) -> np.ndarray:
-        """Row derivatives d (R, M, N, 7) as the dense scaled Jacobian (R M N, n_vars)."""
-        R = d.shape[0]
-        J = np.zeros((R, self.M, self.N, self.n_vars))
-        idx = np.broadcast_to(self._vars, d.shape)
-        keep = idx >= 0
-        r, p, j, _ = np.nonzero(keep)
-        J[r, p, j, idx[keep]] = d[keep]
-        J = J.reshape(R * self.M * self.N, self.n_vars)
-        J *= self.var_scale
-        return J
+    def _jacobian(self, d, knot_signs) -> np.ndarray:
+        """The dense scaled Jacobian (n_rows, n_vars) of the piece rows, from their derivatives
+        d (R, M, N, 7) by the piece's unscaled variables, and of the knot rows (their signs)."""
+        J = np.zeros(self.n_rows * self.n_vars)
+        J[self._row_flat] = d.reshape(-1)[self._row_keep] * self._row_scale
+        J[self._knot_flat] = knot_signs
+        return J.reshape(self.n_rows, self.n_vars)
 
     def value(self, z) -> float:
         self._evaluate(z)

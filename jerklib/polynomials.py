@@ -106,9 +106,18 @@ def polish_near_quadratic(coeffs, out, near, steps: int = 4):
     x = np.stack([x[0], x[1], x[1]])
     vertex = -c1 / (2 * c2)  # where the quadratic part has no real root
     x = np.where(np.isfinite(x), x, vertex)
+    c3_3, c2_2 = 3 * c3, 2 * c2
     for _ in range(steps):
-        p = ((c3 * x + c2) * x + c1) * x + c0
-        dp = (3 * c3 * x + 2 * c2) * x + c1
-        step = p / dp
-        x = np.where(np.isfinite(step), x - step, x)
+        p = c3 * x
+        p += c2
+        p *= x
+        p += c1
+        p *= x
+        p += c0
+        dp = c3_3 * x
+        dp += c2_2
+        dp *= x
+        dp += c1
+        p /= dp  # the Newton step
+        np.subtract(x, p, out=x, where=np.isfinite(p))
     out[:, near] = x
