@@ -823,14 +823,14 @@ class Interpolator:
             ustar = _polish_interior(cu, g, ustar)
             s = ustar * h[:, :, None]  # time from the segment's start
             k = np.arange(g, 6)
-            fac = _falling(k, g)  # d^g/ds^g s^k = fac s^(k - g)
+            fac = _FALLING[g]  # d^g/ds^g s^k = fac s^(k - g)
             spow = s[..., None] ** (k - g)  # (B, n, N, 6 - g)
             value = np.einsum("bikj,bijk->bij", c[:, :, g:], fac * spow)
             d = np.einsum("bikjl,bijk->bijl", dc[:, :, g:], fac * spow, optimize=True)
             if g < 5:  # + u* q^(g+1)(s*) on the segment's own interval: the point moves with it
                 k1 = np.arange(g + 1, 6)
                 nxt = np.einsum("bikj,bijk->bij", c[:, :, g + 1:],
-                                _falling(k1, g + 1) * s[..., None] ** (k1 - g - 1))
+                                _FALLING[g + 1] * s[..., None] ** (k1 - g - 1))
                 d[:, seg, :, own] += (ustar * nxt).transpose(1, 0, 2)
             d *= np.sign(value)[..., None]
             maxima.append(d)
@@ -1155,12 +1155,17 @@ def _metrics(rows: np.ndarray, va: np.ndarray, h: np.ndarray, pw: np.ndarray,
 # --- exact gradients -----------------------------------------------------------------------
 
 
-def _falling(k: np.ndarray, g: int) -> np.ndarray:
-    """k (k - 1) ... (k - g + 1): the factor of d^g/ds^g s^k."""
+def _falling_factors(g: int) -> np.ndarray:
+    """k (k - 1) ... (k - g + 1) for k = g..5: the factors of d^g/ds^g s^k (read-only)."""
+    k = np.arange(g, 6)
     out = np.ones(len(k))
     for r in range(g):
         out *= k - r
+    out.flags.writeable = False
     return out
+
+
+_FALLING = [_falling_factors(g) for g in range(6)]
 
 
 def _normalized(cu: np.ndarray) -> np.ndarray:
@@ -1175,8 +1180,7 @@ def _normalized(cu: np.ndarray) -> np.ndarray:
 
 def _unit_derivative(cu: np.ndarray, g: int) -> np.ndarray:
     """Ascending coefficients of d^g/du^g of sum_k cu[:, :, k] u^k, shape (6 - g, B, n, N)."""
-    k = np.arange(g, 6)
-    return np.moveaxis(cu[:, :, g:] * _falling(k, g)[:, None], 2, 0)
+    return np.moveaxis(cu[:, :, g:] * _FALLING[g][:, None], 2, 0)
 
 
 def _extremum_candidates(cu: np.ndarray) -> list[np.ndarray]:
