@@ -102,6 +102,8 @@ COST_SCALE = {"time": 0.1, "jerk": 1.0, "eq1": 1.0}
 shortens SLSQP's first steps from a vertex where many limits are active, which kept it from
 diverging with 3 and 4 pieces per interval on the paper's case (``docs/performance.md``)."""
 _E = np.array([0, 1, 2, 1, 2])  # power of tau in w = (dP, v0 tau, a0 tau^2, v1 tau, a1 tau^2)
+_ACC_FACTORS = np.array([2.0, 6.0, 12.0, 20.0])[:, None, None]  # q'' of c2..c5: k (k - 1) c_k
+_JERK_FACTORS = np.array([6.0, 24.0, 60.0])[:, None, None]  # q''' of c3..c5: k (k - 1) (k - 2) c_k
 _BY_STATE = np.array([0, 0, 1, 2, 0, 3, 4])  # s_r of each (tau, x0, v0, a0, x1, v1, a1): ± d/ds_r
 # candidate points of each piece-joint (``FreeStatesProblem._points``): jerk at 0, 1 and the
 # vertex; acceleration at the two jerk roots; velocity at the three acceleration roots, 0, 1;
@@ -470,7 +472,8 @@ class FreeStatesProblem:
         cu = np.einsum("kr,rpj->kpj", HERMITE, w)  # (5, M, N): c1..c5 in u
         u, complex_roots = self._points(cu)
         f, d = self._at(u, sv, tau)  # every candidate: (C, M, N), (C, M, N, 7)
-        d[_ACCELERATION] += self._vertex_motion(u[_ACCELERATION][0], complex_roots, sv, tau, cu)
+        d[_ACCELERATION] += self._vertex_motion(u[_ACCELERATION][0], complex_roots, sv, tau, w,
+                                                tpow, cu)
         # rows: jerk at 0, 1 and the vertex, acceleration at the jerk roots, velocity at its
         # candidate of largest |value| (the envelope theorem holds there): (6, M, N), and their
         # derivatives by (tau, x0, v0, a0, x1, v1, a1), (6, M, N, 7)
@@ -528,7 +531,7 @@ class FreeStatesProblem:
         M, N = cu.shape[1:]
         scale = np.abs(cu).max(axis=0)
         cn = cu / np.where(scale > 0, scale, 1.0)  # same roots, no underflow
-        c1, c2, c3, c4, c5 = cn
+        c3, c4, c5 = cn[2:]
         u = np.empty((10, M, N))  # jerk: 0, 1, vertex; acceleration: 2 roots; velocity: 3, 0, 1
         u[[0, 8]], u[[1, 9]] = 0.0, 1.0
         with np.errstate(all="ignore"):
@@ -540,10 +543,10 @@ class FreeStatesProblem:
             complex_roots = ~np.isfinite(roots[0])
             np.copyto(roots, vertex, where=~np.isfinite(roots))
             # velocity extrema: roots of the acceleration cubic 2 c2 + 6 c3 u + ... + 20 c5 u^3
-            acc = np.stack([2 * c2, 6 * c3, 12 * c4, 20 * c5])
+            acc = cn[1:] * _ACC_FACTORS  # (4, M, N)
             vr = u[5:8]
             cubic_roots_unit(acc, vr)
-            jerk = np.stack([6 * c3, 24 * c4, 60 * c5])
+            jerk = cn[2:] * _JERK_FACTORS  # (3, M, N)
             for _ in range(3):
                 step = vr - horner(acc, vr) / horner(jerk, vr)
                 np.copyto(vr, step, where=np.isfinite(step))
@@ -555,12 +558,13 @@ class FreeStatesProblem:
         return u, complex_roots
 
     @staticmethod
-    def _vertex_motion(root, complex_roots, sv, tau, cu):
+    def _vertex_motion(root, complex_roots, sv, tau, w, tpow, cu):
         """The acceleration rows' extra derivative where the jerk roots are complex: the row
         sits at the vertex u_v = -c4 / (5 c5) of the jerk quadratic, which moves with the
         variables, so its derivative gains (dq''/du at u_v) du_v/dtheta. Zero where u_v is
         clipped to an end. ``root``: the first acceleration candidate (M, N), u_v where the
-        roots are complex. Shape (1, M, N, 7), or 0.0 where no row needs it."""
+        roots are complex; ``w`` = s_r tau^e_r and ``tpow`` = tau^e_r as in ``_evaluate``.
+        Shape (1, M, N, 7), or 0.0 where no row needs it."""
         c4, c5 = cu[3], cu[4]
         inside = complex_roots & (root > 0) & (root < 1)
         if not inside.any():
@@ -568,12 +572,12 @@ class FreeStatesProblem:
         with np.errstate(all="ignore"):
             dw = (-1 / (5 * c5))[None] * HERMITE[3][:, None, None] \
                 + (c4 / (5 * c5 * c5))[None] * HERMITE[4][:, None, None]  # du_v / dw_r
-            du_s = dw * tau[None] ** _E[:, None, None]  # du_v / ds_r, (5, M, N)
+            du_s = dw * tpow  # du_v / ds_r, (5, M, N)
             du_t = np.sum(dw * sv * _E[:, None, None] * tau[None] ** (_E[:, None, None] - 1),
                           axis=0)
             # dq''/du at u_v: tau^-2 times the third u-derivative of the piece there
             b3 = root[..., None] ** np.arange(3) @ _BASIS[3]  # (M, N, 5)
-            slope = np.einsum("pjr,rpj->pj", b3, sv * tau[None] ** _E[:, None, None]) / tau**2
+            slope = np.einsum("pjr,rpj->pj", b3, w) / tau**2
             d = np.moveaxis(du_s[_BY_STATE], 0, -1)  # (M, N, 7)
             d[..., 0] = du_t
             np.negative(d[..., 1], out=d[..., 1])
