@@ -95,6 +95,15 @@ class Baselines:
             out["free_states_pareto_front"] = self.free_states_pareto.error
         return out
 
+    def with_motions(self, keys) -> Baselines:
+        """A copy in which only the entries under ``keys`` keep their sampled motions (most
+        of the size, several MB: what is sent to a process that draws or records only
+        those)."""
+        entries = {k: replace(v, motion=None) if k not in keys
+                   and isinstance(v, BaselineSummary) and v.motion is not None else v
+                   for k, v in self.entries.items()}
+        return replace(self, entries=entries)
+
     def to_dict(self) -> dict:
         """The ``baselines.json`` document."""
         out = {k: v.to_dict() for k, v in self.entries.items()}

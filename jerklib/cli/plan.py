@@ -159,8 +159,18 @@ def run(args) -> int:
             )
 
         from jerklib.baselines import run_baselines
-        from jerklib.outputs.recording import record_plan
-        from jerklib.outputs.report import draft_curves, draft_report, drafted_with, write_report
+        from jerklib.outputs.recording import RECORDED_MOTIONS, record_plan
+        from jerklib.outputs.report import (
+            SHOWN_MOTIONS,
+            draft_curves,
+            draft_report,
+            drafted_with,
+            write_report,
+        )
+
+        def sent(baselines):  # to the worker: only the motions it draws or records
+            return None if baselines is None \
+                else baselines.with_motions(RECORDED_MOTIONS + SHOWN_MOTIONS)
 
         status.update("baselines (reference optimum, minimum time, TOPP-RA, Ruckig, Pareto "
                       "front)")
@@ -175,10 +185,11 @@ def run(args) -> int:
                 record_plan(recording, case, result, before, baselines, rate=args.rate)
                 drafts.append(draft_report(case, result, before, baselines))
             else:
+                shown = sent(baselines)
                 pending.append(worker.submit(record_plan, recording, case, result, before,
-                                             baselines, args.rate))
+                                             shown, args.rate))
                 drafts.append((baselines, worker.submit(draft_curves, case, result, before,
-                                                        baselines)))
+                                                        shown)))
             status.update("the last baselines")
 
         if args.no_baselines:
@@ -192,7 +203,7 @@ def run(args) -> int:
         else:  # the worker, which drafted the joint figures, writes the page
             partial, curves = drafts[0]
             pending.append(worker.submit(write_report, outputs.path("report.html"), case, result,
-                                         before, baselines,
+                                         before, sent(baselines),
                                          curves() if drafted_with(partial, baselines) else None))
         if baselines is not None:
             outputs.write_json("baselines.json", baselines.to_dict())

@@ -744,6 +744,10 @@ def show(
     return recording_id
 
 
+RECORDED_MOTIONS = ("toppra",)
+"""The baselines whose sampled motions ``record_plan`` records (``Baselines.with_motions``)."""
+
+
 def plan_motions(case, result, before=None, baselines=None, rate: float = 100.0) -> dict:
     """The motions a plan's recording shows: ``unoptimized`` (with ``before``), ``optimized``
     and ``toppra`` (with the baselines' TOPP-RA), sampled at ``rate`` Hz."""
@@ -751,7 +755,7 @@ def plan_motions(case, result, before=None, baselines=None, rate: float = 100.0)
     if before is not None:
         motions["unoptimized"] = before.trajectory.sample(rate)
     motions["optimized"] = result.evaluation.trajectory.sample(rate)
-    toppra = baselines.get("toppra") if baselines is not None else None
+    toppra = baselines.get(RECORDED_MOTIONS[0]) if baselines is not None else None
     if toppra is not None and toppra.motion is not None:
         motions["toppra"] = toppra.motion.resampled(rate)
     return motions

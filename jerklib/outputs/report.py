@@ -295,6 +295,8 @@ ROLE_COLORS = {"before": METHODS["unoptimized"].color, "ours": METHODS["optimize
                "toppra": METHODS["toppra"].color,
                "ruckig_stops": METHODS["ruckig_stops"].color}
 EXTERNAL_LABELS = {"toppra": "TOPP-RA", "ruckig_stops": "Ruckig (stops at via points)"}
+SHOWN_MOTIONS = tuple(EXTERNAL_LABELS)
+"""The baselines whose sampled motions the report draws (``Baselines.with_motions``)."""
 
 
 def _motions(result: PlanResult, before, baselines):

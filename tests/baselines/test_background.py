@@ -72,6 +72,24 @@ def test_run_baselines_with_the_background_result(short):
     assert b.front.total_time.tolist() == alone.front.total_time.tolist()
 
 
+def test_with_motions_keeps_only_the_motions_asked_for(short):
+    """What ``jerklib plan`` sends its worker: the same baselines, with the sampled motions of
+    the entries asked for only (the same objects); the JSON document is unchanged."""
+    b = run_baselines(short, plan(settings_with(short, algorithm="slsqp")))
+    kept = b.with_motions(("toppra", "ruckig_stops"))
+    assert kept.entries.keys() == b.entries.keys()
+    stripped = 0
+    for key, entry in b.entries.items():
+        if key in ("toppra", "ruckig_stops") or getattr(entry, "motion", None) is None:
+            assert kept.entries[key] is entry
+        else:
+            assert kept.entries[key].motion is None
+            stripped += 1
+    assert b.get("toppra").motion is not None and stripped >= 3
+    assert kept.to_dict() == b.to_dict()
+    assert kept.pareto is b.pareto and kept.free_states_pareto is b.free_states_pareto
+
+
 def test_leaving_early_stops_the_worker(short):
     before = _children()
     with independent_in_background(short):
