@@ -31,6 +31,7 @@ anything is allocated.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -838,7 +839,7 @@ class Interpolator:
         dJ = dc[:, :, 3:] * np.array([6.0, 24.0, 60.0])[:, None, None]
         p = np.arange(3)
         gram = h[:, :, None, None] ** (p[:, None] + p + 1) / (p[:, None] + p + 1)  # (B, n, 3, 3)
-        lanes = 2 * np.einsum("bipj,bipq,biqjl->bjil", J, gram, dJ, optimize=True)
+        lanes = 2 * _einsum("bipj,bipq,biqjl->bjil", J, gram, dJ)
         flat = lanes.reshape(B * N, -1)  # (B N, n W), the intervals of columns.ravel()
         cols = np.broadcast_to(columns, (B * N, *columns.shape)).reshape(B * N, -1)
         rows = np.broadcast_to(np.arange(B * N)[:, None], cols.shape)
@@ -946,8 +947,8 @@ class Interpolator:
             K_inv[0::2], K_inv[1::2] = v[..., 0], a[..., 0]
             K3 = K_inv.reshape(2 * m, m, 2)  # columns grouped by node
             dx = np.zeros((2 * m, N, n))
-            dx[:, :, :m] -= np.einsum("rip,ipj->rji", K3, GL[..., 0], optimize=True)
-            dx[:, :, 1:] -= np.einsum("rip,ipj->rji", K3, GR[..., 0], optimize=True)
+            dx[:, :, :m] -= _einsum("rip,ipj->rji", K3, GL[..., 0])
+            dx[:, :, 1:] -= _einsum("rip,ipj->rji", K3, GR[..., 0])
             out[0, 1:n] = dx[0::2, ..., None]
             out[1, 1:n] = dx[1::2, ..., None]
             return out
@@ -1155,6 +1156,19 @@ def _metrics(rows: np.ndarray, va: np.ndarray, h: np.ndarray, pw: np.ndarray,
 # --- exact gradients -----------------------------------------------------------------------
 
 
+@functools.lru_cache(maxsize=256)
+def _einsum_path(subscripts: str, *shapes) -> list:
+    return np.einsum_path(subscripts, *(np.broadcast_to(0.0, s) for s in shapes),
+                          optimize=True)[0]
+
+
+def _einsum(subscripts: str, *operands) -> np.ndarray:
+    """``np.einsum(subscripts, *operands, optimize=True)``, its contraction path found once per
+    subscripts and shapes (the search costs more than the contraction on small arrays)."""
+    path = _einsum_path(subscripts, *(op.shape for op in operands))
+    return np.einsum(subscripts, *operands, optimize=path)
+
+
 def _falling_factors(g: int) -> np.ndarray:
     """k (k - 1) ... (k - g + 1) for k = g..5: the factors of d^g/ds^g s^k (read-only)."""
     k = np.arange(g, 6)
@@ -1180,7 +1194,7 @@ def _normalized(cu: np.ndarray) -> np.ndarray:
 
 def _unit_derivative(cu: np.ndarray, g: int) -> np.ndarray:
     """Ascending coefficients of d^g/du^g of sum_k cu[:, :, k] u^k, shape (6 - g, B, n, N)."""
-    return np.moveaxis(cu[:, :, g:] * _FALLING[g][:, None], 2, 0)
+    return (cu[:, :, g:] * _FALLING[g][:, None]).transpose(2, 0, 1, 3)  # axis 2 first
 
 
 def _extremum_candidates(cu: np.ndarray) -> list[np.ndarray]:
