@@ -817,11 +817,13 @@ class Interpolator:
         seg = np.arange(n)
         maxima = []
         cu = c * h[:, :, None, None] ** np.arange(6)[:, None]  # unit-variable coefficients
-        for g, u in enumerate(_extremum_candidates(cu), start=1):  # u: (C, B, n, N)
+        # d^g/du^g of the coefficients scaled to at most 1 (the same roots, no underflow)
+        unit = dict(zip(range(2, 6), _unit_derivatives(_normalized(cu)), strict=True))
+        for g, u in enumerate(_extremum_candidates(unit), start=1):  # u: (C, B, n, N)
             poly = _unit_derivative(cu, g)  # (6 - g, B, n, N): d^g/du^g q(t_i + h_i u)
             vals = np.abs(horner(poly, u))
             ustar = np.take_along_axis(u, vals.argmax(axis=0)[None], axis=0)[0]  # (B, n, N)
-            ustar = _polish_interior(cu, g, ustar)
+            ustar = _polish_interior(unit[g + 1], unit[g + 2], ustar)
             s = ustar * h[:, :, None]  # time from the segment's start
             k = np.arange(g, 6)
             fac = _FALLING[g]  # d^g/ds^g s^k = fac s^(k - g)
@@ -1197,21 +1199,26 @@ def _unit_derivative(cu: np.ndarray, g: int) -> np.ndarray:
     return (cu[:, :, g:] * _FALLING[g][:, None]).transpose(2, 0, 1, 3)  # axis 2 first
 
 
-def _extremum_candidates(cu: np.ndarray) -> list[np.ndarray]:
+def _unit_derivatives(cn: np.ndarray) -> list[np.ndarray]:
+    """``_unit_derivative(cn, g)`` for g = 2..5 (acceleration to the fifth derivative)."""
+    return [_unit_derivative(cn, g) for g in range(2, 6)]
+
+
+def _extremum_candidates(unit: dict) -> list[np.ndarray]:
     """Candidate points u in [0, 1] of the maxima of |velocity|, |acceleration|, |jerk|.
 
     Both ends of the segment and the real roots of the next derivative (cubic, quadratic,
-    linear), Newton-polished three times; each array has shape (C, B, n, N). The coefficients
-    are scaled to at most 1 first, so that no discriminant underflows for tiny motions. The
-    cubic's candidates also include the roots of its quadratic part, polished on the cubic:
-    where the cubic term is small but above ``cubic_roots_unit``'s threshold for a quadratic,
-    the closed form loses its accuracy (extra candidates are harmless, see there).
+    linear), Newton-polished three times; each array has shape (C, B, n, N). ``unit``: {g:
+    ``_unit_derivative(_normalized(cu), g)``} for g = 2, 3, 4 at least, from coefficients
+    scaled to at most 1, so that no discriminant underflows for tiny motions. The cubic's
+    candidates also include the roots of its quadratic part, polished on the cubic: where the
+    cubic term is small but above ``cubic_roots_unit``'s threshold for a quadratic, the closed
+    form loses its accuracy (extra candidates are harmless, see there).
     """
-    cu = _normalized(cu)
-    acc, jerk, snap = (_unit_derivative(cu, g) for g in (2, 3, 4))
+    acc, jerk, snap = unit[2], unit[3], unit[4]
     out = []
     with np.errstate(all="ignore"):
-        roots = np.empty((5,) + cu.shape[:2] + cu.shape[3:])
+        roots = np.empty((5,) + acc.shape[1:])
         cubic_roots_unit(acc, roots[:3])
         quadratic_roots(acc[2], acc[1], acc[0], roots[3:])
         quad = quadratic_roots(jerk[2], jerk[1], jerk[0], np.empty((2,) + roots.shape[1:]))
@@ -1228,12 +1235,11 @@ def _extremum_candidates(cu: np.ndarray) -> list[np.ndarray]:
     return out
 
 
-def _polish_interior(cu: np.ndarray, g: int, u: np.ndarray) -> np.ndarray:
+def _polish_interior(f: np.ndarray, df: np.ndarray, u: np.ndarray) -> np.ndarray:
     """Interior maximizing points u (B, n, N) of |d^g/du^g q| Newton-polished twice more as
     roots of the next derivative (the derivative of the maximum is only as accurate as u);
-    end points stay."""
-    cu = _normalized(cu)
-    f, df = _unit_derivative(cu, g + 1), _unit_derivative(cu, g + 2)
+    end points stay. ``f``, ``df``: the next two derivatives' ascending coefficients
+    (``_unit_derivative`` of the normalized coefficients, g + 1 and g + 2)."""
     interior = (u > 0) & (u < 1)
     with np.errstate(all="ignore"):
         for _ in range(2):
