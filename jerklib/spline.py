@@ -818,7 +818,8 @@ class Interpolator:
         maxima = []
         cu = c * h[:, :, None, None] ** np.arange(6)[:, None]  # unit-variable coefficients
         # d^g/du^g of the coefficients scaled to at most 1 (the same roots, no underflow)
-        unit = dict(zip(range(2, 6), _unit_derivatives(_normalized(cu)), strict=True))
+        cn = _normalized(cu)
+        unit = {g: _unit_derivative(cn, g) for g in range(2, 6)}
         for g, u in enumerate(_extremum_candidates(unit), start=1):  # u: (C, B, n, N)
             poly = _unit_derivative(cu, g)  # (6 - g, B, n, N): d^g/du^g q(t_i + h_i u)
             vals = np.abs(horner(poly, u))
@@ -1197,11 +1198,6 @@ def _normalized(cu: np.ndarray) -> np.ndarray:
 def _unit_derivative(cu: np.ndarray, g: int) -> np.ndarray:
     """Ascending coefficients of d^g/du^g of sum_k cu[:, :, k] u^k, shape (6 - g, B, n, N)."""
     return (cu[:, :, g:] * _FALLING[g][:, None]).transpose(2, 0, 1, 3)  # axis 2 first
-
-
-def _unit_derivatives(cn: np.ndarray) -> list[np.ndarray]:
-    """``_unit_derivative(cn, g)`` for g = 2..5 (acceleration to the fifth derivative)."""
-    return [_unit_derivative(cn, g) for g in range(2, 6)]
 
 
 def _extremum_candidates(unit: dict) -> list[np.ndarray]:
