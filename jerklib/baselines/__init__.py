@@ -43,7 +43,7 @@ __all__ = ["Background", "BaselineFailure", "BaselineSummary", "Baselines", "Par
            "free_states_applies", "free_states_front", "free_states_min_time",
            "free_states_summary",
            "in_background", "independent_baselines", "independent_in_background",
-           "plan_path", "run_baselines", "toppra_on_plan"]
+           "run_baselines", "toppra_on_plan"]
 
 ORDER = ("reference_optimum", "min_time", "toppra", "toppra_unoptimized_path", "ruckig_stops",
          "ruckig_via_states", "ruckig_via_states_scaled", "ruckig_optimized_states",
@@ -264,14 +264,6 @@ def toppra_on_plan(case: Case, intervals, on: str):
     return _attempt(f"TOPP-RA on {on}", lambda: toppra_baseline(case, intervals))
 
 
-def plan_path(result: PlanResult) -> str:
-    """Which path TOPP-RA retimes for ``result`` (``toppra_on_plan``'s ``on``): the plan's own,
-    or for a free_states plan (whose path is not a C4 spline's) the C4 spline at its
-    intervals."""
-    return "the plan's path" if result.free_states is None \
-        else "the C4 spline at the plan's intervals"
-
-
 def run_baselines(case: Case, result: PlanResult,
                   independent: Callable[[], tuple] | None = None,
                   background: Background | None = None,
@@ -334,7 +326,8 @@ def run_baselines(case: Case, result: PlanResult,
     h = result.evaluation.intervals
     # a free_states plan's path is not a C4 spline's: TOPP-RA and Ruckig's via-point states then
     # come from the C4 spline at the plan's intervals, and say so
-    on = plan_path(result)
+    on = "the plan's path" if result.free_states is None \
+        else "the C4 spline at the plan's intervals"
     toppra = background.submit(toppra_on_plan, case, h, on) if background is not None \
         else (lambda: toppra_on_plan(case, h, on))
     entries["ruckig_stops"] = _attempt("Ruckig, stopping at every via point",
