@@ -65,7 +65,7 @@ from jerklib.polynomials import cubic_roots_unit, horner, quadratic_roots
 from jerklib.positions import extremum_candidates, trajectory_position_extrema
 from jerklib.spline import HERMITE, Metrics, Trajectory
 
-__all__ = ["COSTS", "DEFAULT_PIECES", "FRONT_CHAINS", "FreeStates", "FreeStatesFront",
+__all__ = ["COSTS", "DEFAULT_PIECES", "FreeStates", "FreeStatesFront",
            "FreeStatesProblem", "FreeStatesResult", "MAX_PIECES", "evaluate_states",
            "from_spline", "from_states", "front_chain", "front_grid", "hermite_coefficients",
            "min_jerk_at", "min_time", "newton_project", "optimum", "pareto_front", "project",
@@ -1034,13 +1034,6 @@ class FreeStatesFront:
                 "wall_time_s": self.wall_time_s}
 
 
-FRONT_CHAINS = 2
-"""The Pareto front's points after the first are computed in this many interleaved chains (the
-grid's points 1, 3, 5, ... and 2, 4, 6, ...), each warm-started only from its own previous
-point, so that the chains can run in separate processes with the same result
-(``pareto_front``'s ``submit``)."""
-
-
 def front_grid(t_min: float, t_max: float, points: int = 8, extra_times=()) -> np.ndarray:
     """The times of ``pareto_front``, s: ``points`` spaced geometrically from ``t_min`` to
     ``t_max`` (denser near the minimum time, where time and jerk trade most), with
@@ -1088,7 +1081,7 @@ def front_chain(case: Case, fastest: FreeStatesResult, times, objective=None,
 
 def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: int = 8,
                  objective: ObjectiveSettings | None = None, maxiter: int = 40,
-                 extra_times=(), spline_front=None, submit=None) -> FreeStatesFront:
+                 extra_times=(), spline_front=None) -> FreeStatesFront:
     """An epsilon-constraint sweep on T from ``fastest`` (a ``min_time`` result, the first
     point) to ``t_max`` s (``front_grid``: ``points`` times spaced geometrically): at each T
     the least mean squared jerk (sum over joints of the integral of jerk squared, over T).
@@ -1096,31 +1089,24 @@ def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: in
     Each point is one SLSQP run of at most ``maxiter`` iterations from the one-piece family's
     own optimum at T (cheap and well converged) split into m pieces; where that run ends
     outside the limits, or the one-piece problem has no solution, from the previous point of
-    its chain (``FRONT_CHAINS``) stretched to T instead. Points where neither ends feasible
-    are left out. (Run from both, the one-piece start was the better or equal at every point
-    of the paper's case and of a random 6-via-point path, at half the cost:
-    docs/performance.md.) ``extra_times`` (s) join the grid where they lie within it (e.g.
-    another family's minimum time, to compare at the same T). ``spline_front`` =
-    ``(total_time (P,), intervals (P, n))``, the C4 spline's front: its timing interpolated at
-    each T starts the one-piece problem (the C4 spline is a point of that family, so the sweep
-    does not end above the spline's front for want of a start); without it, the previous
-    one-piece point of the chain does (the first: ``_default_starts``). ``submit``, when given
-    (``jerklib.baselines.Background.submit``), runs every chain but the first elsewhere
-    (``submit(front_chain, *args)`` returns a callable that waits for its list); the result
-    is the same.
+    its chain stretched to T instead: the grid's points after the first form two interleaved
+    chains (points 1, 3, 5, ... and 2, 4, 6, ...), each warm-started from its own previous point
+    (``front_chain``; the first point of each from ``fastest``). Points where neither ends
+    feasible are left out. (Run from both, the one-piece start was the better or equal at every
+    point of the paper's case and of a random 6-via-point path, at half the cost.)
+    ``extra_times`` (s) join the grid where they lie within it (e.g. another family's minimum
+    time, to compare at the same T). ``spline_front`` = ``(total_time (P,), intervals (P,
+    n))``, the C4 spline's front: its timing interpolated at each T starts the one-piece
+    problem (the C4 spline is a point of that family, so the sweep does not end above the
+    spline's front for want of a start); without it, the previous one-piece point of the chain
+    does (the first: ``_default_starts``).
     """
     t0 = time.perf_counter()
     grid = front_grid(fastest.total_time, t_max, points, extra_times)
-    chains = [grid[1 + c::FRONT_CHAINS] for c in range(FRONT_CHAINS)]
-
-    def args(times):
-        return case, fastest, times, objective, maxiter, spline_front
-
-    pending = [submit(front_chain, *args(t)) for t in chains[1:]] if submit is not None \
-        else [lambda t=t: front_chain(*args(t)) for t in chains[1:]]
-    ends = dict(zip(chains[0], front_chain(*args(chains[0])), strict=True))
-    for times, wait in zip(chains[1:], pending, strict=True):
-        ends.update(zip(times, wait(), strict=True))
+    ends = {}
+    for times in (grid[1::2], grid[2::2]):
+        ends.update(zip(times, front_chain(case, fastest, times, objective, maxiter,
+                                           spline_front), strict=True))
     kept = [fastest] + [ends[t] for t in grid[1:] if ends[t] is not None]
     return FreeStatesFront(total_time=np.array([r.total_time for r in kept]),
                            mean_jerk_squared=np.array([r.mean_jerk_squared for r in kept]),

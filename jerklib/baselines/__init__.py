@@ -16,15 +16,12 @@
 - ``summary``: the one result type they all return.
 
 A baseline that fails does not stop the others or the plan: ``run_baselines`` records a
-``BaselineFailure`` with the reason in its place. ``in_background`` gives ``run_baselines`` a
-second process for the dearest ones (``jerklib plan`` on two cores or more), with the same
-results.
+``BaselineFailure`` with the reason in its place.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from contextlib import contextmanager
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -39,11 +36,9 @@ from jerklib.case import Case
 from jerklib.errors import InfeasibleError
 from jerklib.planning import PlanResult
 
-__all__ = ["Background", "BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront",
+__all__ = ["BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront",
            "free_states_applies", "free_states_front", "free_states_min_time",
-           "free_states_summary",
-           "in_background", "independent_baselines", "independent_in_background",
-           "run_baselines", "toppra_on_plan"]
+           "free_states_summary", "run_baselines"]
 
 ORDER = ("reference_optimum", "min_time", "toppra", "toppra_unoptimized_path", "ruckig_stops",
          "ruckig_via_states", "ruckig_via_states_scaled", "ruckig_optimized_states",
@@ -94,15 +89,6 @@ class Baselines:
         if isinstance(self.free_states_pareto, BaselineFailure):
             out["free_states_pareto_front"] = self.free_states_pareto.error
         return out
-
-    def with_motions(self, keys) -> Baselines:
-        """A copy in which only the entries under ``keys`` keep their sampled motions (most
-        of the size, several MB: what is sent to a process that draws or records only
-        those)."""
-        entries = {k: replace(v, motion=None) if k not in keys
-                   and isinstance(v, BaselineSummary) and v.motion is not None else v
-                   for k, v in self.entries.items()}
-        return replace(self, entries=entries)
 
     def to_dict(self) -> dict:
         """The ``baselines.json`` document."""
@@ -156,21 +142,6 @@ def _attempt(method: str, compute: Callable):
         return compute()
     except Exception as exc:  # a failed baseline is reported, never fatal
         return BaselineFailure(method=method, error=f"{type(exc).__name__}: {exc}".strip())
-
-
-def independent_baselines(case: Case, objective=None) -> tuple:
-    """The spline-family baselines that do not depend on a plan: the minimum time, then the
-    Pareto front from it, each a summary or a ``BaselineFailure`` (``run_baselines``'
-    ``independent``; ``jerklib plan`` computes them in a second process while it plans)."""
-    from jerklib.baselines.spline_family import METHODS, min_time, pareto_front
-
-    weights = objective or case.objective
-    fastest = _attempt(METHODS["min_time"], lambda: min_time(case, weights))
-    t_min, start = (fastest.total_time, fastest.intervals) \
-        if isinstance(fastest, BaselineSummary) else (None, None)
-    front = _attempt("Pareto front", lambda: pareto_front(case, objective=weights, t_min=t_min,
-                                                          start=start))
-    return fastest, front
 
 
 def free_states_applies(case: Case) -> str | None:
@@ -230,14 +201,12 @@ def free_states_min_time(case: Case, objective, min_time, ruckig) -> tuple:
     return (out, None) if isinstance(out, BaselineFailure) else out
 
 
-def free_states_front(case: Case, objective, fastest, min_time, front,
-                      submit: Callable | None = None):
+def free_states_front(case: Case, objective, fastest, min_time, front):
     """The free_states Pareto front (a ``ParetoFront``, or a ``BaselineFailure``) from
     ``fastest``, ``free_states_min_time``'s result, to the case's unoptimized total time (30 s
     without one) or twice the minimum time, whichever is longer, with the C4 spline's minimum
     time (``min_time``, an entry) among its points and the C4 spline's front (``front``) as
-    starts. ``submit`` (``Background.submit``) runs half of its points in the second process
-    (``jerklib.free_states.pareto_front``); the result is the same."""
+    starts."""
     from jerklib import free_states as fs
 
     def compute():
@@ -248,190 +217,112 @@ def free_states_front(case: Case, objective, fastest, min_time, front,
         spline = (front.total_time, front.intervals) if isinstance(front, ParetoFront) \
             else None
         f = fs.pareto_front(case, fastest, t_max, objective=objective, extra_times=t_min,
-                            spline_front=spline, submit=submit)
+                            spline_front=spline)
         return ParetoFront(total_time=f.total_time, mean_jerk_squared=f.mean_jerk_squared,
                            intervals=f.intervals, wall_time_s=f.wall_time_s)
 
     return _attempt("free_states Pareto front", compute)
 
 
-def toppra_on_plan(case: Case, intervals, on: str):
-    """``run_baselines``' ``toppra`` entry: TOPP-RA on the C4 spline at ``intervals`` (``on``
-    says which path that is), a summary or a ``BaselineFailure``; module-level, so that it can
-    run in the second process."""
-    from jerklib.baselines.external import toppra_baseline
+def _reference(case: Case, result: PlanResult) -> BaselineSummary:
+    """``reference_optimum`` with the plan's gap to it in ``details``."""
+    from jerklib.baselines.spline_family import METHODS, reference_optimum, spline_summary
 
-    return _attempt(f"TOPP-RA on {on}", lambda: toppra_baseline(case, intervals))
+    if result.algorithm == "slsqp" and result.settings.seed == 0 and result.feasible \
+            and result.free_states is None:
+        # the plan is reference_optimum(case, weights) itself: same solver and starts
+        ref = spline_summary(case, result.evaluation.intervals, result.wall_time_s,
+                             METHODS["reference_optimum"], objective=result.objective_value,
+                             starts=result.optimizer.params["starts"],
+                             converged=result.optimizer.params["converged"],
+                             iterations=int(result.optimizer.nit), same_as_plan=True)
+    else:
+        ref = reference_optimum(case, result.weights)
+    gap, note = relative_gap(result.objective_value, ref.objective)
+    extra = {"gap_percent": gap} if note is None else {"gap_percent": None, "gap_note": note}
+    return replace(ref, details={**ref.details, **extra})
 
 
-def run_baselines(case: Case, result: PlanResult,
-                  independent: Callable[[], tuple] | None = None,
-                  background: Background | None = None,
-                  while_waiting: Callable[[Baselines], object] | None = None) -> Baselines:
-    """Compute every baseline for ``result`` (a plan of ``case``), each isolated from the others.
+def _ruckig(case: Case, h, states: str, min_time) -> dict:
+    """The four Ruckig entries through the via points of ``case``; ``h`` the plan's intervals,
+    ``states`` what its via-point states are, ``min_time`` the ``min_time`` entry."""
+    from jerklib.baselines import external as ex
+
+    out = {"ruckig_stops": _attempt("Ruckig, stopping at every via point",
+                                    lambda: ex.ruckig_baseline(case)),
+           "ruckig_via_states": _attempt(f"Ruckig with {states}",
+                                         lambda: ex.ruckig_via_states(case, h)),
+           "ruckig_via_states_scaled": _attempt(f"Ruckig with {states}, scaled",
+                                                lambda: ex.ruckig_scaled_states(case, h))}
+
+    def optimized_states():
+        starts = [ex.via_point_states(case, h)]
+        scaled = out["ruckig_via_states_scaled"]
+        if isinstance(scaled, BaselineSummary):
+            c = scaled.details["state_scale"]
+            V, A = ex.via_point_states(case, h)
+            V[1:-1] *= c
+            A[1:-1] *= c
+            starts.append((V, A))
+        if isinstance(min_time, BaselineSummary):
+            starts.append(ex.via_point_states(case, min_time.intervals))
+        return ex.ruckig_optimized_states(case, starts)
+
+    out["ruckig_optimized_states"] = _attempt("Ruckig with optimized via-point states",
+                                              optimized_states)
+    return out
+
+
+def _table10(case: Case, weights) -> BaselineSummary:
+    """The paper's Table 10 timing evaluated on its own case."""
+    from jerklib import paper
+    from jerklib.baselines.spline_family import METHODS, spline_summary
+    from jerklib.objective import TimeJerkObjective
+
+    t = paper.TABLE10_AFTER
+    f = float(TimeJerkObjective(case, weights)(t[None])[0])
+    return spline_summary(case, t, 0.0, METHODS["paper_table10"], objective=f,
+                          printed_total_time=paper.TABLE10_TOTAL_PRINTED)
+
+
+def run_baselines(case: Case, result: PlanResult) -> Baselines:
+    """Compute every baseline for ``result`` (a plan of ``case``), each isolated from the others
+    (a failure is recorded as a ``BaselineFailure``), in this process, one after another.
 
     TOPP-RA retimes the plan's own geometric path (``toppra``: the spline at the plan's
     intervals, the path the plan executes) and, labelled, the unoptimized one when the case has
     ``reference_intervals`` (``toppra_unoptimized_path``); the paper's Table 10 is evaluated
-    only on the paper's own case. ``independent``, when given, returns what
-    ``independent_baselines(case, result.weights)`` returns (computed elsewhere, e.g. in
-    another process while the plan ran); otherwise they are computed here.
-    ``background`` (``in_background``), when given, runs parts in its second process: TOPP-RA
-    on the plan's path while Ruckig's baselines are computed here, and half of the
-    free_states front's points.
-    ``while_waiting``, when given, is called with every baseline but the free_states ones
-    before those are computed (``jerklib plan`` hands its worker the recording and the
-    report's joint figures then, made there while the free_states minimum time is computed
-    here). The result is the same either way.
+    only on the paper's own case.
     """
     from jerklib import paper
-    from jerklib.baselines.external import (
-        ruckig_baseline,
-        ruckig_optimized_states,
-        ruckig_scaled_states,
-        ruckig_via_states,
-        toppra_baseline,
-        via_point_states,
-    )
-    from jerklib.baselines.spline_family import (
-        METHODS,
-        reference_optimum,
-        spline_summary,
-    )
-    from jerklib.objective import TimeJerkObjective
+    from jerklib.baselines import external
+    from jerklib.baselines.spline_family import METHODS, min_time, pareto_front
 
-    weights = result.weights
-    entries: dict = {}
-
-    def reference():
-        if result.algorithm == "slsqp" and result.settings.seed == 0 and result.feasible \
-                and result.free_states is None:
-            # the plan is reference_optimum(case, weights) itself: same solver and starts
-            ref = spline_summary(case, result.evaluation.intervals, result.wall_time_s,
-                                 METHODS["reference_optimum"], objective=result.objective_value,
-                                 starts=result.optimizer.params["starts"],
-                                 converged=result.optimizer.params["converged"],
-                                 iterations=int(result.optimizer.nit), same_as_plan=True)
-        else:
-            ref = reference_optimum(case, weights)
-        gap, note = relative_gap(result.objective_value, ref.objective)
-        extra = {"gap_percent": gap} if note is None else {"gap_percent": None, "gap_note": note}
-        return replace(ref, details={**ref.details, **extra})
-
-    entries["reference_optimum"] = _attempt(METHODS["reference_optimum"], reference)
-    if independent is None:
-        entries["min_time"], front = independent_baselines(case, weights)
-    else:
-        entries["min_time"], front = independent()
-    h = result.evaluation.intervals
+    weights, h = result.weights, result.evaluation.intervals
+    entries = {"reference_optimum": _attempt(METHODS["reference_optimum"],
+                                             lambda: _reference(case, result)),
+               "min_time": _attempt(METHODS["min_time"], lambda: min_time(case, weights))}
+    fastest = entries["min_time"]
+    t_min, start = (fastest.total_time, fastest.intervals) \
+        if isinstance(fastest, BaselineSummary) else (None, None)
+    front = _attempt("Pareto front", lambda: pareto_front(case, objective=weights, t_min=t_min,
+                                                          start=start))
     # a free_states plan's path is not a C4 spline's: TOPP-RA and Ruckig's via-point states then
     # come from the C4 spline at the plan's intervals, and say so
-    on = "the plan's path" if result.free_states is None \
-        else "the C4 spline at the plan's intervals"
-    toppra = background.submit(toppra_on_plan, case, h, on) if background is not None \
-        else (lambda: toppra_on_plan(case, h, on))
-    entries["ruckig_stops"] = _attempt("Ruckig, stopping at every via point",
-                                     lambda: ruckig_baseline(case))
-    states = "the plan's via-point states" if result.free_states is None \
-        else "the C4 spline's via-point states at the plan's intervals"
-    entries["ruckig_via_states"] = _attempt(
-        f"Ruckig with {states}", lambda: ruckig_via_states(case, h))
-    entries["ruckig_via_states_scaled"] = _attempt(
-        f"Ruckig with {states}, scaled", lambda: ruckig_scaled_states(case, h))
-
-    def optimized_states():
-        starts = [via_point_states(case, h)]
-        scaled = entries["ruckig_via_states_scaled"]
-        if isinstance(scaled, BaselineSummary):
-            c = scaled.details["state_scale"]
-            V, A = via_point_states(case, h)
-            V[1:-1] *= c
-            A[1:-1] *= c
-            starts.append((V, A))
-        if isinstance(entries["min_time"], BaselineSummary):
-            starts.append(via_point_states(case, entries["min_time"].intervals))
-        return ruckig_optimized_states(case, starts)
-
-    entries["ruckig_optimized_states"] = _attempt("Ruckig with optimized via-point states",
-                                                  optimized_states)
-    entries["toppra"] = toppra()
+    spline = result.free_states is None
+    on = "the plan's path" if spline else "the C4 spline at the plan's intervals"
+    entries["toppra"] = _attempt(f"TOPP-RA on {on}", lambda: external.toppra_baseline(case, h))
     if case.reference_intervals is not None:
         entries["toppra_unoptimized_path"] = _attempt(
-            "TOPP-RA on the unoptimized path", lambda: toppra_baseline(case))
+            "TOPP-RA on the unoptimized path", lambda: external.toppra_baseline(case))
+    states = "the plan's via-point states" if spline \
+        else "the C4 spline's via-point states at the plan's intervals"
+    entries.update(_ruckig(case, h, states, fastest))
     if paper.is_paper_case(case):
-        def table10():
-            t = paper.TABLE10_AFTER
-            f = float(TimeJerkObjective(case, weights)(t[None])[0])
-            return spline_summary(case, t, 0.0, METHODS["paper_table10"], objective=f,
-                                  printed_total_time=paper.TABLE10_TOTAL_PRINTED)
-        entries["paper_table10"] = _attempt(METHODS["paper_table10"], table10)
-    if while_waiting is not None:
-        while_waiting(Baselines(entries=_ordered(entries), pareto=front))
-    entries["free_states_min_time"], fastest = free_states_min_time(
-        case, weights, entries["min_time"], entries["ruckig_optimized_states"])
-    free_front = None if fastest is None else free_states_front(
-        case, weights, fastest, entries["min_time"], front,
-        submit=background.submit if background is not None else None)
-    return Baselines(entries=_ordered(entries), pareto=front, free_states_pareto=free_front)
-
-
-def _ordered(entries: dict) -> dict:
-    return {k: entries[k] for k in ORDER if k in entries}
-
-
-def _background_worker() -> None:
-    """Initializer of ``in_background``'s worker: Ctrl-C is the parent's to handle (it stops
-    the worker), SIGTERM ends it quietly, and it ends when the parent is gone."""
-    import signal
-
-    from jerklib.processes import exit_with_parent
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    exit_with_parent()
-
-
-class Background:
-    """A second process for baselines (``in_background``): ``submit(fn, *args)`` starts
-    ``fn(*args)`` there, in submission order, and returns a callable that waits for its result
-    and returns it. Where that fails for any reason (the worker died, ``fn`` raised, its
-    arguments or result did not pickle), the callable computes ``fn(*args)`` in this process
-    instead, so it returns or raises what ``fn(*args)`` does here. ``fn`` must be a
-    module-level function."""
-
-    def __init__(self, worker):
-        self._worker = worker
-
-    def submit(self, fn: Callable, *args) -> Callable[[], object]:
-        wait = self._worker.submit(fn, *args)
-
-        def result():
-            ok, value = wait()
-            return value if ok else fn(*args)  # computed here: the same result, or error
-
-        return result
-
-
-@contextmanager
-def in_background():
-    """Yield a ``Background`` with one worker process (``jerklib.processes.Worker``: on Linux a
-    fork of this one, so it starts with the modules imported here). The worker ends with this
-    process, and is stopped when the block is left, whether or not its work finished, even
-    in the middle of sending a result."""
-    from jerklib.processes import Worker
-
-    worker = Worker(initializer=_background_worker)
-    try:
-        yield Background(worker)
-    finally:
-        worker.close()
-
-
-@contextmanager
-def independent_in_background(case: Case, objective=None):
-    """Start ``independent_baselines(case, objective)`` in a second process; yield a callable
-    that waits for its result (``run_baselines``' ``independent``). The worker ends with this
-    process, and is stopped when the block is left, whether or not it finished; if it dies,
-    the callable computes the baselines here instead."""
-    with in_background() as background:
-        yield background.submit(independent_baselines, case, objective)
+        entries["paper_table10"] = _attempt(METHODS["paper_table10"],
+                                            lambda: _table10(case, weights))
+    entries["free_states_min_time"], free = free_states_min_time(
+        case, weights, fastest, entries["ruckig_optimized_states"])
+    free_front = None if free is None else free_states_front(case, weights, free, fastest, front)
+    return Baselines(entries={k: entries[k] for k in ORDER if k in entries}, pareto=front,
+                     free_states_pareto=free_front)

@@ -19,11 +19,7 @@ gradients (``jerklib.planning.plan_free_states``); result.json then has ``"famil
 "free_states"`` and the pieces and knot states under ``free_states``, and trajectory.csv is
 sampled from the pieces. The metaheuristics, ``--polish``, ``--pop`` and ``--iters`` optimise
 the C4 spline only and are refused with it.
-With baselines, on two cores or more, a second process (``jerklib.baselines.in_background``)
-computes the minimum time and the Pareto front while the plan runs, TOPP-RA while Ruckig runs,
-the recording and the report's joint figures while the free_states minimum time is computed,
-then half of the free_states front's points, and last the report page; ending the command
-(Ctrl-C, SIGTERM, a crash) ends it too.
+The baselines are computed after the plan, in the same process.
 On a terminal, a run longer than two seconds shows one status line on stderr (nothing
 otherwise). A baseline that fails is recorded in baselines.json with its error
 (and named on stderr); the plan's own files are written all the same.
@@ -34,7 +30,6 @@ from __future__ import annotations
 import os
 import shlex
 import sys
-from contextlib import ExitStack
 from pathlib import Path
 
 from jerklib.case import GRADIENT_ALGORITHMS
@@ -45,6 +40,17 @@ from jerklib.evaluation import evaluate, sample_count, write_trajectory_csv
 from jerklib.outputs.files import OutputSet
 from jerklib.outputs.ros2 import case_record
 from jerklib.planning import plan, settings_with
+
+CONFLICTS = (  # (what is asked, flags that have no effect then, the message)
+    ("free_states", ("algorithm", "pop", "iters", "polish", "seed"),
+     "--family free_states is solved by SLSQP with exact gradients from fixed starts; {flag} "
+     "applies to the metaheuristics, which optimise the C4 spline's intervals only: drop it"),
+    ("duration", ("algorithm", "seed", "pop", "iters", "polish"),
+     "--duration runs no optimizer, so {flag} has no effect; drop one of them"),
+    ("local solver", ("pop", "iters", "polish"),
+     "--algorithm {algorithm} is a local solver with no population or iterations to set, so "
+     "{flag} has no effect; drop it"),
+)
 
 
 def _rerun_command() -> str:
@@ -90,61 +96,50 @@ def add_arguments(p) -> None:
     p.add_argument("--out", required=True, help="output folder")
 
 
+def _refuse_conflicts(args, family: str, algorithm: str) -> None:
+    """``InputError`` naming the first flag that has no effect with what else is asked
+    (``CONFLICTS``); ``--algorithm slsqp`` is what ``--family free_states`` runs anyway."""
+    asked = {"free_states": family == "free_states", "duration": args.duration is not None,
+             "local solver": algorithm in GRADIENT_ALGORITHMS}
+    for what, flags, message in CONFLICTS:
+        values = {f: getattr(args, f) for f in flags}
+        given = [f"--{f} {v}" if f == "algorithm" else f"--{f}" for f, v in values.items()
+                 if v is not None and v is not False
+                 and not (what == "free_states" and v == "slsqp")]
+        if asked[what] and given:
+            raise InputError(message.format(flag=given[0], algorithm=algorithm))
+
+
+def _plan(case, family: str, args, status: Status):
+    """The plan asked for: the free_states family, the minimum-jerk timing of ``--duration``,
+    or the case's optimizer."""
+    if family == "free_states":
+        from jerklib.planning import plan_free_states
+
+        status.update("free_states: multi-start SLSQP, exact gradients")
+        return plan_free_states(case, duration=args.duration)
+    if args.duration is not None:
+        from jerklib.baselines.spline_family import plan_duration
+
+        status.update(f"minimum-jerk timing of T = {args.duration:g} s")
+        return plan_duration(case, args.duration)
+    opt = case.optimizer
+    if opt.algorithm in GRADIENT_ALGORITHMS:
+        status.update(f"{opt.algorithm}: multi-start, exact gradients")
+    return plan(case, callback=status.optimizer_callback(opt.algorithm, opt.iterations),
+                polish=args.polish)
+
+
 def run(args) -> int:
     case = types.case_from_args(args)
     family = args.family or case.optimizer.family
-    if family == "free_states":
-        given = [f for f, v in (("--pop", args.pop), ("--iters", args.iters),
-                                ("--polish", args.polish or None), ("--seed", args.seed))
-                 if v is not None]
-        if args.algorithm not in (None, "slsqp"):
-            given.insert(0, f"--algorithm {args.algorithm}")
-        if given:
-            raise InputError(f"--family free_states is solved by SLSQP with exact gradients "
-                             f"from fixed starts; {given[0]} applies to the metaheuristics, "
-                             "which optimise the C4 spline's intervals only: drop it")
-    if args.duration is not None:
-        given = [f for f, v in (("--algorithm", args.algorithm), ("--seed", args.seed),
-                                ("--pop", args.pop), ("--iters", args.iters),
-                                ("--polish", args.polish or None)) if v is not None]
-        if given:
-            raise InputError(f"--duration runs no optimizer, so {given[0]} has no effect; "
-                             "drop one of them")
+    _refuse_conflicts(args, family, args.algorithm or case.optimizer.algorithm)
     case = settings_with(case, algorithm=args.algorithm, seed=args.seed, population=args.pop,
                          iterations=args.iters, k_t=args.kt, elastic=args.elastic,
                          family=args.family)
-    if case.optimizer.algorithm in GRADIENT_ALGORITHMS:
-        given = [f for f, v in (("--pop", args.pop), ("--iters", args.iters),
-                                ("--polish", args.polish or None)) if v is not None]
-        if given:
-            raise InputError(f"--algorithm {case.optimizer.algorithm} is a local solver with "
-                             f"no population or iterations to set, so {given[0]} has no "
-                             "effect; drop it")
     with OutputSet(args.out, command=args.command_line) as outputs, \
-            Status("jerklib plan") as status, ExitStack() as background:
-        independent = worker = None
-        if _in_background(args):
-            from jerklib.baselines import in_background, independent_baselines
-
-            worker = background.enter_context(in_background())
-            if args.duration is None:
-                independent = worker.submit(independent_baselines, case)
-        if family == "free_states":
-            from jerklib.planning import plan_free_states
-
-            status.update("free_states: multi-start SLSQP, exact gradients")
-            result = plan_free_states(case, duration=args.duration)
-        elif args.duration is not None:
-            from jerklib.baselines.spline_family import plan_duration
-
-            status.update(f"minimum-jerk timing of T = {args.duration:g} s")
-            result = plan_duration(case, args.duration)
-        else:
-            opt = case.optimizer
-            if opt.algorithm in GRADIENT_ALGORITHMS:
-                status.update(f"{opt.algorithm}: multi-start, exact gradients")
-            result = plan(case, callback=status.optimizer_callback(opt.algorithm, opt.iterations),
-                          polish=args.polish)
+            Status("jerklib plan") as status:
+        result = _plan(case, family, args, status)
         sample_count(result.evaluation.metrics.total_time, args.rate)
         before = evaluate(case, case.reference_intervals) \
             if case.reference_intervals is not None else None
@@ -154,63 +149,31 @@ def run(args) -> int:
             write_trajectory_csv(fh, case, result.evaluation.trajectory, args.rate)
         if not result.feasible:
             outputs.commit()
-            raise InfeasibleError(
-                f"{result.infeasibility_message()}; wrote {args.out}/result.json"
-            )
+            raise InfeasibleError(f"{result.infeasibility_message()}; wrote {args.out}/result.json")
 
-        from jerklib.baselines import run_baselines
-        from jerklib.outputs.recording import RECORDED_MOTIONS, record_plan
-        from jerklib.outputs.report import (
-            SHOWN_MOTIONS,
-            draft_curves,
-            draft_report,
-            drafted_with,
-            write_report,
-        )
+        from jerklib.outputs.recording import record_plan
+        from jerklib.outputs.report import build_report
 
-        def sent(baselines):  # to the worker: only the motions it draws or records
-            return None if baselines is None \
-                else baselines.with_motions(RECORDED_MOTIONS + SHOWN_MOTIONS)
+        baselines = None
+        if not args.no_baselines:
+            from jerklib.baselines import run_baselines
 
-        status.update("baselines (reference optimum, minimum time, TOPP-RA, Ruckig, Pareto "
-                      "front)")
-        drafts, pending = [], []  # pending: the worker's files, waited for before the commit
-        recording = outputs.path("recording.rrd")
-
-        def draft(baselines) -> None:
-            # what needs only the baselines known so far, made (in the worker, if any) while
-            # the last ones are computed
-            if worker is None:
-                status.update("recording")
-                record_plan(recording, case, result, before, baselines, rate=args.rate)
-                drafts.append(draft_report(case, result, before, baselines))
-            else:
-                shown = sent(baselines)
-                pending.append(worker.submit(record_plan, recording, case, result, before,
-                                             shown, args.rate))
-                drafts.append((baselines, worker.submit(draft_curves, case, result, before,
-                                                        shown)))
-            status.update("the last baselines")
-
-        if args.no_baselines:
-            baselines = None
-            draft(None)
-        else:
-            baselines = run_baselines(case, result, independent, worker, while_waiting=draft)
-        status.update("report")
-        if worker is None:
-            outputs.write_text("report.html", drafts[0](baselines))
-        else:  # the worker, which drafted the joint figures, writes the page
-            partial, curves = drafts[0]
-            pending.append(worker.submit(write_report, outputs.path("report.html"), case, result,
-                                         before, sent(baselines),
-                                         curves() if drafted_with(partial, baselines) else None))
-        if baselines is not None:
+            status.update("baselines (reference optimum, minimum time, TOPP-RA, Ruckig, Pareto "
+                          "fronts)")
+            baselines = run_baselines(case, result)
             outputs.write_json("baselines.json", baselines.to_dict())
-        for wait in pending:
-            wait()
+        status.update("recording")
+        record_plan(outputs.path("recording.rrd"), case, result, before, baselines, rate=args.rate)
+        status.update("report")
+        outputs.write_text("report.html", build_report(case, result, before, baselines))
         files = outputs.files
         outputs.commit()
+    _summary(args, result, baselines, files)
+    return 0
+
+
+def _summary(args, result, baselines, files) -> None:
+    """The command's last lines: the plan's figures on stdout, failed baselines on stderr."""
     r = result.to_dict()
     msg = (f"{result.algorithm}: T = {r['total_time']:.4g} s, objective "
            f"{r['objective']:.6g} in {r['wall_time_s']:.3f} s")
@@ -228,12 +191,3 @@ def run(args) -> int:
     print(f"wrote {', '.join(files)} to {args.out}/")
     print(f"open: {_rerun_command()} {shlex.quote(f'{args.out}/recording.rrd')}   and   "
           f"{args.out}/report.html in a browser")
-    return 0
-
-
-def _in_background(args) -> bool:
-    """Whether the baselines use a second process: the minimum time and the Pareto front run
-    there while the plan runs (not with ``--duration``, whose plan computes the minimum time
-    itself), the recording and the report while the last baselines are computed here (the
-    module docstring lists the parts). Only with baselines and on two cores or more."""
-    return not args.no_baselines and (os.cpu_count() or 1) >= 2
