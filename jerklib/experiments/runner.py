@@ -22,9 +22,8 @@ Choices where the paper is silent
 - Std is the sample standard deviation (``ddof = 1``, MATLAB's ``std``), the paper's
   environment.
 - Statistics: see ``jerklib.experiments.statistics``.
-- Worker processes of the local pool end when the process that started them ends (killed
-  included): each polls its parent's pid (`jerklib.processes.worker_pool`), so no orphan keeps
-  computing.
+- Worker processes of the local pool (``concurrent.futures.ProcessPoolExecutor``) end when the
+  process that started them ends, killed included: each polls its parent's pid.
 - Task files (`TaskStore`): one ``.npz`` per finished task, named by a hash of the task and of
   the source of the code its numbers depend on (``jerklib/optimizers``, the benchmark
   functions, the seeding), written atomically; a changed algorithm therefore never reuses an
@@ -39,7 +38,7 @@ import os
 import threading
 import time
 from collections.abc import Iterator, Mapping
-from concurrent.futures import as_completed
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Protocol
@@ -62,11 +61,9 @@ from jerklib.experiments.config import (
 )
 from jerklib.experiments.results import ExperimentResult, PairResult, attach_paper
 from jerklib.experiments.statistics import experiment_statistics
-from jerklib.processes import worker_pool
 
 __all__ = ["BlockResult", "Progress", "Task", "TaskStore", "bench", "run_block",
            "run_experiment", "run_pair", "run_pairs", "tasks"]
-
 
 
 class Progress(Protocol):
@@ -278,24 +275,34 @@ class TaskStore:
         os.replace(tmp, p)
 
 
+def _exit_with_parent() -> None:
+    """Pool initializer: end this worker once the process that started it is gone (killed
+    included; an orphan is re-parented, so its parent pid changes), so no orphan computes on."""
+    parent = os.getppid()
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
 def _local(todo: list[Task], jobs: int) -> Iterator[tuple[Task, BlockResult]]:
-    if not todo:  # everything was stored
+    if jobs == 1 or len(todo) <= 1:
+        yield from ((t, run_block(t)) for t in todo)
         return
-    if jobs == 1 or len(todo) == 1:
-        for t in todo:
-            yield t, run_block(t)
-        return
-    pool = worker_pool(min(jobs, len(todo)))
+    pool = ProcessPoolExecutor(min(jobs, len(todo)), initializer=_exit_with_parent)
     try:
         futures = {pool.submit(run_block, t): t for t in todo}
         for fut in as_completed(futures):
             yield futures[fut], fut.result()
     except BaseException:  # interrupted: stop the running tasks too, not only the queued ones
-        for process in list((getattr(pool, "_processes", None) or {}).values()):
+        for process in list((pool._processes or {}).values()):
             process.terminate()
-        pool.shutdown(wait=True, cancel_futures=True)
         raise
-    pool.shutdown(wait=True)
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _dask(todo: list[Task], client: Any) -> Iterator[tuple[Task, BlockResult]]:

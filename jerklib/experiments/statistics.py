@@ -14,13 +14,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy import stats
-
-if TYPE_CHECKING:
-    from jerklib.experiments.results import PairResult
 
 __all__ = ["ALPHA", "REFERENCE", "experiment_statistics", "mean_ranks"]
 
@@ -54,7 +50,7 @@ def mean_ranks(table: dict[str, dict[str, float]], algorithms: Sequence[str],
     return {a: float(r) for a, r in zip(algorithms, R.mean(axis=0), strict=True)}
 
 
-def experiment_statistics(records: Sequence[PairResult], paper: dict | None = None) -> dict:
+def experiment_statistics(records: Sequence, paper: dict | None = None) -> dict:
     """Wilcoxon rank-sum tests against the reference and the Friedman test.
 
     Parameters

@@ -12,15 +12,10 @@ import io
 import math
 import os
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 from jerklib.experiments import functions as registry
-from jerklib.experiments.statistics import ALPHA
+from jerklib.outputs.markdown import header, row
 from jerklib.paper import TABLES_FILE
-
-if TYPE_CHECKING:
-    from jerklib.experiments.config import BenchConfig
-    from jerklib.experiments.results import PairResult
 
 __all__ = ["CSV_FIELDS", "LABELS", "TABLES", "load_paper_tables", "to_csv", "to_markdown"]
 
@@ -48,16 +43,16 @@ def load_paper_tables(path: str | os.PathLike = TABLES_FILE) -> dict[tuple[str, 
     """
     table = {}
     with open(path, newline="", encoding="utf-8") as fh:
-        for row in csv.DictReader(fh):
-            table[(row["function"], row["statistic"], row["algorithm"])] = {
-                "value": float(row["value"]), "printed": row["printed"],
-                "flag": row["flag"], "note": row["note"],
-            }
+        for r in csv.DictReader(fh):
+            table[(r["function"], r["statistic"], r["algorithm"])] = {
+                "value": float(r["value"]), "printed": r["printed"], "flag": r["flag"],
+                "note": r["note"]}
     return table
 
 
-def to_csv(records: Sequence[PairResult], stats_: dict) -> str:
-    """The ``bench.csv`` text: one row per pair; ``finals`` is space-separated."""
+def to_csv(records: Sequence, stats_: dict) -> str:
+    """The ``bench.csv`` text of `records` (`PairResult`) and their statistics: one row per
+    pair; ``finals`` is space-separated."""
     p = {(d["algorithm"], d["function"]): d for d in stats_["ranksums"]}
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=CSV_FIELDS, lineterminator="\n")
@@ -81,6 +76,10 @@ def to_csv(records: Sequence[PairResult], stats_: dict) -> str:
     return buf.getvalue()
 
 
+def _label(algorithm: str) -> str:
+    return LABELS.get(algorithm, algorithm)
+
+
 def _fmt(x: float | None, function: str) -> str:
     if x is None or not math.isfinite(x):
         return str(x)
@@ -89,104 +88,114 @@ def _fmt(x: float | None, function: str) -> str:
     return f"{x:.3e}"
 
 
-def to_markdown(config: BenchConfig, records: Sequence[PairResult], stats_: dict,
-                paper: dict, command: str = "") -> str:
+def to_markdown(config, records: Sequence, stats_: dict, paper: dict, command: str = "") -> str:
     """``tables.md``: our Tables 4-6 beside the paper's, Wilcoxon and Friedman summaries.
+
+    Parameters
+    ----------
+    config : BenchConfig
+    records : sequence of PairResult
+    stats_ : dict
+        ``jerklib.experiments.statistics.experiment_statistics`` of the records.
+    paper : dict
+        `load_paper_tables`.
+    command : str
+        Shown at the top when not empty.
 
     Tables 4-6 have one row per (function, algorithm): our mean and std, each followed by the
     paper's printed string (verbatim, in backticks, flagged cells marked ⚠ and explained below
     the table), so every column holds one notation."""
     algorithms = list(dict.fromkeys(r.label for r in records))
     functions = list(dict.fromkeys(r.function for r in records))
-    by = {(r.label, r.function): r for r in records}
+    lines = [f"Command: `{command}`", ""] if command else []
+    lines += [_summary(config, records), ""]
+    lines += _paper_tables(records, paper, algorithms, functions)
+    lines += _wilcoxon(config, stats_, algorithms, functions)
+    lines += _friedman(stats_["friedman"], algorithms, functions)
+    return "\n".join(lines)
+
+
+def _summary(config, records: Sequence) -> str:
     nfev = {r.label: r.nfev for r in records}
     dims = "" if config.dim is None else f", F1-F13 in {config.dim} dimensions"
-    lines = [
-        f"Runs: {config.runs} per pair, {config.iters} iterations, population {config.pop}, "
-        f"seed {config.seed}{dims}. Budget: `{config.budget}` ("
-        + ("each algorithm's reference-code iterations; MPA.m evaluates its population twice "
-           "per iteration, HHO.m once plus one or two points per rapid dive, so HHO's count "
-           "varies (below: one run of the last function)" if config.budget == "iterations" else
-           "the same number of evaluations for every algorithm")
-        + "). Evaluations per run: " + ", ".join(
-            f"{LABELS.get(a, a)} {n:,}" for a, n in nfev.items())
-        + ". Std with ddof = 1. One row per function and algorithm: our mean and std in one "
-        "notation per column (`%.3e`; `%.7g` for F14-F23), each beside the paper's value "
-        "**as printed** (verbatim, its own notation; ⚠ = flagged in "
-        "`jerklib/paper/paper_tables.csv`, see the notes below each table; — = not printed).",
-        "",
-    ]
-    if command:
-        lines[0:0] = [f"Command: `{command}`", ""]
-    head = ("| Function | Algorithm | Mean, ours | Mean, paper (printed) | Std, ours "
-            "| Std, paper (printed) |")
-    sep = "|:---|:---|---:|---:|---:|---:|"
+    budget = ("each algorithm's reference-code iterations; MPA.m evaluates its population twice "
+              "per iteration, HHO.m once plus one or two points per rapid dive, so HHO's count "
+              "varies (below: one run of the last function)" if config.budget == "iterations"
+              else "the same number of evaluations for every algorithm")
+    return (f"Runs: {config.runs} per pair, {config.iters} iterations, population {config.pop}, "
+            f"seed {config.seed}{dims}. Budget: `{config.budget}` ({budget}). Evaluations per "
+            "run: " + ", ".join(f"{_label(a)} {n:,}" for a, n in nfev.items())
+            + ". Std with ddof = 1. One row per function and algorithm: our mean and std in one "
+            "notation per column (`%.3e`; `%.7g` for F14-F23), each beside the paper's value "
+            "**as printed** (verbatim, its own notation; ⚠ = flagged in "
+            "`jerklib/paper/paper_tables.csv`, see the notes below each table; — = not printed).")
+
+
+def _paper_tables(records: Sequence, paper: dict, algorithms: list, functions: list) -> list:
+    """Tables 4-6: one row per function and algorithm, flagged paper cells noted below."""
+    by = {(r.label, r.function): r for r in records}
+    columns = ["Function", "Algorithm", "Mean, ours", "Mean, paper (printed)", "Std, ours",
+               "Std, paper (printed)"]
+    lines = []
     for title, what, names in TABLES:
         names = [f for f in names if f in functions]
         if not names:
             continue
-        lines += [f"### {title}: {what}", "", head, sep]
-        notes = []
+        notes, rows = [], []
         for f in names:
-            opt = registry.get(f).optimum
             for k, a in enumerate(algorithms):
                 r = by[(a, f)]
-                cells = [f"{f} (min {opt:.6g})" if k == 0 else "", LABELS.get(a, a)]
+                cells = [f"{f} (min {registry.get(f).optimum:.6g})" if k == 0 else "", _label(a)]
                 for stat in ("mean", "std"):
-                    cells.append(_fmt(getattr(r, stat), f))
                     c = paper.get((f, stat, a)) if r.paper else None
-                    if c is None:
-                        cells.append("—")
-                        continue
-                    mark = ""
-                    if c["flag"]:
-                        notes.append(f"- {f} {stat} {LABELS.get(a, a)} `{c['printed']}`: "
-                                     f"{c['flag']} — {c['note']}")
-                        mark = f" ⚠{len(notes)}"
-                    cells.append(f"`{c['printed']}`{mark}")
-                lines.append("| " + " | ".join(cells) + " |")
-        lines.append("")
+                    if c is not None and c["flag"]:
+                        notes.append(f"{f} {stat} {_label(a)} `{c['printed']}`: {c['flag']} — "
+                                     f"{c['note']}")
+                    mark = f" ⚠{len(notes)}" if c is not None and c["flag"] else ""
+                    cells += [_fmt(getattr(r, stat), f),
+                              "—" if c is None else f"`{c['printed']}`{mark}"]
+                rows.append(cells)
+        lines += [f"### {title}: {what}", "", header(columns, ["left"] * 2 + ["right"] * 4),
+                  *map(row, rows), ""]
         if notes:
-            lines += ["Flagged paper cells:", ""]
-            lines += [f"{i}. {n[2:]}" for i, n in enumerate(notes, 1)]
-            lines.append("")
-    # Wilcoxon
+            lines += ["Flagged paper cells:", "", *(f"{i}. {n}" for i, n in enumerate(notes, 1)),
+                      ""]
+    return lines
+
+
+def _wilcoxon(config, stats_: dict, algorithms: list, functions: list) -> list:
     ref = stats_["reference"]
     peers = [a for a in algorithms if a != ref]
-    if peers:
-        lines += [
-            f"### Wilcoxon rank-sum test, {LABELS.get(ref, ref)} against each peer",
-            "",
+    if not peers:
+        return []
+    p = {(d["function"], d["algorithm"]): d for d in stats_["ranksums"]}
+    w = stats_["wins"]
+    rows = [[f, *(f"{p[(f, a)]['p_value']:.2e} {p[(f, a)]['outcome']}" for a in peers)]
+            for f in functions]
+    rows.append(["+/=/−", *(f"{w[a]['+']}/{w[a]['=']}/{w[a]['-']}" for a in peers)])
+    return [f"### Wilcoxon rank-sum test, {_label(ref)} against each peer", "",
             f"p-values of `scipy.stats.ranksums` on the {config.runs} final values; "
-            f"+ / − : {LABELS.get(ref, ref)} significantly better / worse (p < {ALPHA}), "
-            "= : no significant difference.",
-            "",
-            "| Function | " + " | ".join(LABELS.get(a, a) for a in peers) + " |",
-            "|:---|" + "---:|" * len(peers),
-        ]
-        p = {(d["function"], d["algorithm"]): d for d in stats_["ranksums"]}
-        for f in functions:
-            lines.append(f"| {f} | " + " | ".join(
-                f"{p[(f, a)]['p_value']:.2e} {p[(f, a)]['outcome']}" for a in peers) + " |")
-        w = stats_["wins"]
-        lines.append("| +/=/− | " + " | ".join(
-            f"{w[a]['+']}/{w[a]['=']}/{w[a]['-']}" for a in peers) + " |")
-        lines.append("")
-    fr = stats_["friedman"]
-    lines += ["### Friedman mean ranks over the functions (1 = best)", ""]
+            f"+ / − : {_label(ref)} significantly better / worse (p < {stats_['alpha']}), "
+            "= : no significant difference.", "",
+            header(["Function", *map(_label, peers)], ["left"] + ["right"] * len(peers)),
+            *map(row, rows), ""]
+
+
+def _friedman(fr: dict, algorithms: list, functions: list) -> list:
+    lines = ["### Friedman mean ranks over the functions (1 = best)", ""]
     if fr.get("statistic") is not None:
         lines += [f"Friedman chi-square = {fr['statistic']:.3f}, p = {fr['p_value']:.2e} "
                   f"({len(functions)} functions, {len(algorithms)} algorithms).", ""]
     elif fr.get("note"):
         lines += [f"Friedman test: not computed ({fr['note']}).", ""]
-    lines += ["| Source | " + " | ".join(LABELS.get(a, a) for a in algorithms) + " |",
-              "|:---|" + "---:|" * len(algorithms),
-              "| ours | " + " | ".join(f"{fr['mean_ranks'][a]:.2f}" for a in algorithms) + " |"]
-    if "paper_mean_ranks" in fr:
-        pr = fr["paper_mean_ranks"]
-        lines.append("| paper (printed means) | " + " | ".join(
-            f"{pr[a]:.2f}" if a in pr else "—" for a in algorithms) + " |")
+    rows = [["ours", *(f"{fr['mean_ranks'][a]:.2f}" for a in algorithms)]]
+    pr = fr.get("paper_mean_ranks")
+    if pr is not None:
+        rows.append(["paper (printed means)",
+                     *(f"{pr[a]:.2f}" if a in pr else "—" for a in algorithms)])
+    lines += [header(["Source", *map(_label, algorithms)], ["left"] + ["right"] * len(algorithms)),
+              *map(row, rows)]
+    if pr is not None:
         lines += ["", "The paper's ranks use its printed means as read (flagged cells included, "
                   "extraction damage repaired as in `jerklib/paper/paper_tables.csv`)."]
-    lines.append("")
-    return "\n".join(lines)
+    return [*lines, ""]
