@@ -3,61 +3,59 @@
 Both answer "how fast could the case's motion be without the paper's optimizer?", and both
 miss part of the paper's problem, which is why they are baselines and not competitors:
 
-* ``toppra_baseline`` — TOPP-RA (Pham & Pham, "A New Approach to Time-Optimal Path
-  Parameterization Based on Reachability Analysis", IEEE T-RO 2018; package ``toppra`` 0.6.10)
-  retimes the *geometric path* of the case's spline under the velocity and acceleration limits.
-  It has no jerk constraint: its output has piecewise-constant path acceleration over the grid,
-  so the joint acceleration jumps at grid points and the jerk is unbounded (Dirac impulses).
-* ``ruckig_baseline`` — Ruckig (Berscheid & Kröger, "Jerk-limited Real-time Trajectory
-  Generation with Arbitrary Target States", RSS 2021; package ``ruckig`` 0.19.4, community
-  edition) moves from via point to via point with a full stop (zero velocity and acceleration)
-  at each, time-optimal under velocity, acceleration and jerk limits, all joints synchronized
-  per segment. Passing intermediate waypoints without stopping needs Ruckig Pro.
+* ``toppra_baseline``: TOPP-RA (Pham & Pham, "A New Approach to Time-Optimal Path
+  Parameterization Based on Reachability Analysis", IEEE T-RO 2018) retimes the *geometric
+  path* of the case's spline under the velocity and acceleration limits. It has no jerk
+  constraint: its path acceleration is constant over each grid cell, so the joint acceleration
+  jumps at grid points and the jerk is unbounded.
+* ``ruckig_baseline`` and the ``ruckig_*_states`` variants: Ruckig (Berscheid & Kröger,
+  "Jerk-limited Real-time Trajectory Generation with Arbitrary Target States", RSS 2021,
+  community edition) moves from via point to via point, time-optimal under velocity,
+  acceleration and jerk limits, all joints synchronized per segment. Passing intermediate
+  waypoints without prescribing their states needs Ruckig Pro.
 
-Units: degrees and seconds throughout (limits in °/s, °/s², °/s³). toppra and ruckig are
-imported inside the functions, so importing jerklib never imports them (toppra's
-``algorithm`` module imports matplotlib at import time).
+On the paper's case (the 30 s reference spline, Table 9 limits) TOPP-RA gives about 9.9 s and
+Ruckig with a full stop at every via point 15.84 s. Units: degrees and seconds throughout
+(limits in °/s, °/s², °/s³). The method labels carry the installed package versions.
 
-Choices made here (the paper gives neither baseline; paper-notes Section IV.B quotes ≈ 9.9 s and
-15.84 s):
+Choices made here (the paper gives neither baseline):
 
-* TOPP-RA path: the exact piecewise-quintic spline of the case at ``intervals`` (in
-  ``run_baselines`` the plan's own timing, i.e. the path the plan executes, and, labelled
-  ``toppra_unoptimized_path``, the reference 6 s intervals), wrapped as a toppra geometric path
-  with no re-interpolation. Its parameter is the normalized joint-space arc length
-  (``_ArcLengthPath``), a regular one: |dq/dσ| is the path's length everywhere. (By the
-  spline's own time, dq/dt vanishes at the rest ends, toppra enforces the limits only at grid
-  points, and a uniform grid overshot the acceleration limit by about 2 % in the last
-  milliseconds; a tuned end refinement, ``default_grid``, is kept for ``parameter="time"``.)
-  Solver wrapper ``seidel``; output parametrizer ``ParametrizeConstAccel`` (the algorithm's
-  own discrete solution: constant path acceleration per grid cell). toppra's default
+* TOPP-RA path: the exact piecewise-quintic spline of the case at ``intervals``, wrapped as a
+  toppra geometric path with no re-interpolation, by its normalized joint-space arc length
+  (``_ArcLengthPath``, a regular parameter) or, with ``parameter="time"`` or a path whose
+  joint-space velocity vanishes inside, by the spline's own time (``_ExactPath``, with the end
+  refinement of ``default_grid``). Solver wrapper ``seidel``; output parametrizer
+  ``ParametrizeConstAccel`` (the algorithm's own discrete solution). toppra's default
   ``ParametrizeSpline`` refits a cubic spline through the grid points, which overshoots the
-  acceleration limits by 15–20 % on this case, so it is not used.
-* TOPP-RA grid: ``ARC_LENGTH_GRID_POINTS`` = 2001 uniform points in σ. The duration converges
-  like 1/G (``benchmarks/bench_toppra_grid.py``: the paper's 30 s path gives 9.8711, 9.8637,
-  9.8592, 9.8579, 9.8576 s at 1001, 2001, 5001, 10001, 20001 points; the optimized path
-  8.5970, 8.5918, 8.5886, 8.5876, 8.5874 s), so 2001 points are within 0.1 % of the converged
+  acceleration limits by 15–20 % on the paper's case.
+* TOPP-RA grid: ``ARC_LENGTH_GRID_POINTS`` uniform points in σ, refined where the output
+  exceeds a limit (``MAX_GRID_REFINEMENTS``). The duration converges like 1/G
+  (``benchmarks/bench_toppra_grid.py``): 2001 points are within 0.1 % of the converged
   duration, and the limits hold to 0.1 % (``tolerance``) on a 10 kHz check.
-* TOPP-RA jerk: reported three ways, all labelled — (a) the exact jerk of the smooth part
+* TOPP-RA jerk, reported three ways, all labelled: (a) the exact jerk of the smooth part
   inside grid cells, q'''ṡ³ + 3q''ṡs̈; (b) the jumps of joint acceleration at grid points,
-  q'(s_i)(s̈_i − s̈_{i−1}), which make the true jerk unbounded; (c) finite differences of the
-  acceleration sampled at ``jerk_step`` (default 1.5 ms), whose maximum and ∫jerk² grow like
-  1/step because of (b). The returned ``dddq`` is (c) at the output sampling step.
-* Ruckig: jerk is piecewise constant, read exactly from the per-joint phase profiles
-  (``Trajectory.profiles``); ∫jerk² is the exact sum of duration × jerk² over the phases.
+  q'(s_i)(s̈_i − s̈_{i−1}); (c) finite differences of the acceleration sampled at
+  ``jerk_step`` (default 1.5 ms), whose maximum and ∫jerk² grow like 1/step because of (b).
+* Ruckig: jerk is piecewise constant, read exactly from the per-joint phase profiles;
+  ∫jerk² is the exact sum of duration × jerk² over the phases.
 * Feasibility: checked on the dense output sample, relative tolerance ``tolerance`` on each
-  limit (TOPP-RA default 0.1 %, because of its grid discretization; Ruckig default 1e-6).
+  limit (TOPP-RA default 0.1 %, because of its grid; Ruckig default 1e-6).
 """
 
 from __future__ import annotations
 
+import numbers
 import time
 from dataclasses import replace
+from importlib.metadata import version
+from typing import NamedTuple
 
 import numpy as np
+import ruckig
 
 from jerklib.baselines.summary import BaselineSummary, mean_over
 from jerklib.errors import BaselineError, InputError
+from jerklib.limits import KINDS
 from jerklib.motion import Motion
 from jerklib.spline import Trajectory, interpolate
 
@@ -68,59 +66,35 @@ DEFAULT_RATE = 1000.0  # Hz, output sampling
 DEFAULT_GRID_POINTS = 1001  # TOPP-RA grid points by time (plus end refinement)
 ARC_LENGTH_GRID_POINTS = 2001
 """Uniform TOPP-RA grid points by arc length: on the paper's case within 0.06 % of the
-duration at 20,001 points, and within 0.01 % of the acceleration limits on a 10 kHz check
-(``benchmarks/bench_toppra_grid.py``, ``docs/performance.md``)."""
+duration at 20,001 points (``benchmarks/bench_toppra_grid.py``)."""
 PATH_PARAMETERS = ("arc_length", "time")
 MAX_GRID_REFINEMENTS = 16
 """With the default arc-length grid, the cells inside which the retiming exceeds a velocity
 or acceleration limit by more than ``tolerance`` (checked at ``CELL_CHECKS`` points per cell,
-then on the output at ``rate``) are halved with their neighbours, and toppra runs again, up to
-this many times. The limits hold only at grid points, and the path's curvature in σ can grow
-without bound: at a rest end (the paper's 30 s path exceeds the acceleration limit by 0.13 %
-in its last cell on the uniform grid) and where the joint-space speed is low and the path
-turns (a random 101-via-point path: 40 % over on 2001 points, 0.1 % after 9 refinements)."""
-
+then on the output at ``check_rate``) are halved with their neighbours, and toppra runs again,
+up to this many times: the limits hold only at grid points, and the path's curvature in σ
+grows without bound at a rest end and where the joint-space speed is low and the path turns."""
+CELL_CHECKS = 8
+"""Points inside each grid cell at which the grid refinement checks the limits."""
 END_REFINEMENT = (20, 1e-3, 1 / 30)  # points per end; nearest, farthest distance (x path length)
-DEFAULT_JERK_STEP = 1.5e-3  # s, finite-difference step for TOPP-RA's jerk (paper-notes IV.B)
+DEFAULT_JERK_STEP = 1.5e-3  # s, finite-difference step for TOPP-RA's jerk
+MAX_RUCKIG_CALLS = 50_000
+"""``ruckig_optimized_states`` stops its search after this many Ruckig calls over all starts
+(about 1 s; the paper's case converges in under 20,000, a 20-interval path needs more and is
+reported ``converged`` False)."""
+SCREEN_STEP = 1 / 64
+"""Every start is searched down to this step (in units of the limits); only the best one goes
+on to ``min_step`` (on the paper's case and random 6-via-point paths the best start at this
+step is the best at 1e-5, and the screening halves the Ruckig calls)."""
 
 
-def _import_toppra():
-    """toppra, without importing matplotlib (toppra imports ``matplotlib.pyplot`` at module
-    level, only to plot; 0.3-0.5 s, of which the ``matplotlib`` package itself about 0.1 s):
-    while toppra loads, ``matplotlib`` and ``matplotlib.pyplot`` are stand-ins that import the
-    real modules on first attribute use, and they leave ``sys.modules`` afterwards (only those
-    not already imported are stood in for; with pyplot imported, toppra simply loads)."""
-    import sys
-    import types
-
-    if "toppra.algorithm" not in sys.modules and "matplotlib.pyplot" not in sys.modules:
-        class _Deferred(types.ModuleType):
-            def __getattr__(self, name):
-                import importlib
-
-                return getattr(importlib.import_module(self.__name__), name)
-
-        stand_ins = {"matplotlib.pyplot": _Deferred("matplotlib.pyplot")}
-        if "matplotlib" not in sys.modules:
-            package = stand_ins["matplotlib"] = _Deferred("matplotlib")
-            package.__path__ = []  # a package, so that ``import matplotlib.pyplot`` finds pyplot
-            package.pyplot = stand_ins["matplotlib.pyplot"]
-        sys.modules.update(stand_ins)
-        try:
-            import toppra.algorithm  # noqa: F401
-        finally:
-            for name in stand_ins:
-                del sys.modules[name]
-    import toppra
-    import toppra.algorithm
-    import toppra.constraint
-
-    return toppra
+def _positive(name: str, value, unit: str) -> None:
+    if not (isinstance(value, numbers.Real) and np.isfinite(value) and value > 0):
+        raise InputError(f"{name} must be a positive number of {unit}, got {value!r}")
 
 
 def _sample_times(duration: float, rate: float, extra=()) -> np.ndarray:
-    if not (np.isfinite(rate) and rate > 0):
-        raise InputError(f"rate must be a positive number of Hz, got {rate!r}")
+    """Samples at ``rate`` (Hz) over [0, ``duration``], with the end and ``extra`` times."""
     count = int(np.floor(duration * rate + 1e-9))
     t = np.concatenate([np.arange(count + 1) / rate, [duration], np.asarray(extra, float)])
     return np.unique(np.clip(t, 0.0, duration))
@@ -129,14 +103,35 @@ def _sample_times(duration: float, rate: float, extra=()) -> np.ndarray:
 def _limit_check(limits, dq, ddq, dddq, tolerance: float) -> dict:
     """Max utilization per kind (max over samples and joints of |x| / limit) and pass flags."""
     out = {}
-    for name, x in (("velocity", dq), ("acceleration", ddq), ("jerk", dddq)):
+    for name, x in zip(KINDS, (dq, ddq, dddq), strict=True):
         util = float(np.max(np.abs(x) / getattr(limits, name)))
         out[f"max_{name}_utilization"] = util
         out[f"{name}_within_limits"] = bool(util <= 1 + tolerance)
     return out
 
 
+def _summary(method: str, motion: Motion, maxima, jerk_squared: float, checks: dict,
+             wall: float, details: dict) -> BaselineSummary:
+    """An external baseline's summary, its total time the motion's last sample time:
+    ``maxima`` of |q'|, |q''|, |q'''| (each (N,)), ``jerk_squared`` = Σⱼ∫qⱼ'''²dt, ``checks``
+    from ``_limit_check`` (they decide ``feasible``)."""
+    total = float(motion.t[-1])
+    return BaselineSummary(
+        method=method, total_time=total, max_velocity=maxima[0], max_acceleration=maxima[1],
+        max_jerk=maxima[2], mean_jerk_squared=mean_over(jerk_squared, total),
+        feasible=all(checks[f"{kind}_within_limits"] for kind in KINDS), wall_time_s=wall,
+        details={**details, **checks}, motion=motion,
+    )
+
+
 # --- TOPP-RA -------------------------------------------------------------------------------
+
+
+def _cell_times(trajectory: Trajectory, cells: int) -> np.ndarray:
+    """``cells`` equal cells per spline segment: their edges (s), increasing."""
+    return np.unique(np.concatenate([
+        np.linspace(a, b, cells + 1)
+        for a, b in zip(trajectory.breaks[:-1], trajectory.breaks[1:], strict=True)]))
 
 
 class _ExactPath:
@@ -150,41 +145,33 @@ class _ExactPath:
         pp = trajectory.ppoly
         self._pp = [pp] + [pp.derivative(k) for k in range(1, 4)]
         self._end = trajectory.duration
-        self._dof = trajectory.n_joints
+        self.dof = trajectory.n_joints
+        self.waypoints = None
+        self.path_interval = np.array([0.0, self._end])
 
     def __call__(self, s, order: int = 0):
         scalar = np.ndim(s) == 0
         out = self._pp[order](np.clip(np.atleast_1d(np.asarray(s, float)), 0.0, self._end))
         return out[0] if scalar else out
 
-    @property
-    def dof(self) -> int:
-        return self._dof
-
-    @property
-    def path_interval(self) -> np.ndarray:
-        return np.array([0.0, self._end])
-
-    @property
-    def waypoints(self):
-        return None
-
 
 class _ArcLengthPath(_ExactPath):
     """The spline's geometric path by its normalized joint-space arc length σ in [0, 1]
     (duck-typed toppra AbstractGeometricPath): a regular parameter, |dq/dσ| = L (the path's
-    length, °) everywhere, where the spline's own time has dq/dt -> 0 at rest ends (which made
-    toppra overshoot there on a uniform grid).
+    length, °) everywhere, where the spline's own time has dq/dt -> 0 at rest ends.
 
     σ(t) = (1/L) ∫_0^t |q'(τ)| dτ is tabulated per cell (``cells`` per segment, Gauss-Legendre
     with ``GAUSS_NODES`` nodes) and inverted by safeguarded Newton steps to ``t`` within 1e-13
     of the duration. Derivatives by σ from those by t, with u = q'/|q'|, r = |q'|:
     q_σ = L u, q_σσ = L² w / r² with w = q'' - (u·q'') u, q_σσσ = L³ (w' / r³ - 2 (u·q'') w /
-    r⁴), w' = q''' - (u'·q'' + u·q''') u - (u·q'') u', u' = w / r. Next to a rest end q_σσ
-    grows without bound (like σ^(-2/3) when q' and q'' vanish there); at the rest end itself,
-    where TOPP-RA multiplies it by σ̇² = 0, q_σσ and q_σσσ are returned as 0 (their values a
-    relative 1e-9 inside, about 1e17, made toppra's solver fail), and q_σ as L u a relative
-    1e-9 inside.
+    r⁴), w' = q''' - (u'·q'' + u·q''') u - (u·q'') u', u' = w / r. At a rest end itself, where
+    TOPP-RA multiplies them by σ̇² = 0, q_σσ and q_σσσ are returned as 0 (they grow without
+    bound next to it), and q_σ as L u a relative 1e-9 inside.
+
+    Raises
+    ------
+    BaselineError
+        The path has zero length.
     """
 
     GAUSS_NODES = 8
@@ -192,15 +179,12 @@ class _ArcLengthPath(_ExactPath):
     def __init__(self, trajectory: Trajectory, cells: int = 64):
         super().__init__(trajectory)
         self._T = trajectory.duration
-        edges = np.unique(np.concatenate([np.linspace(a, b, cells + 1) for a, b in
-                                          zip(trajectory.breaks[:-1], trajectory.breaks[1:],
-                                              strict=True)]))
-        self._t = edges
+        self._t = edges = _cell_times(trajectory, cells)
         self._x, self._w = np.polynomial.legendre.leggauss(self.GAUSS_NODES)
-        lengths = self._integral(edges[:-1], edges[1:])
-        self._s = np.concatenate([[0.0], np.cumsum(lengths)])
+        self._s = np.concatenate([[0.0], np.cumsum(self._integral(edges[:-1], edges[1:]))])
         self._r = self._speed(edges)
         self.length = float(self._s[-1])
+        self.path_interval = np.array([0.0, 1.0])
         self._last = None
         if not self.length > 0:
             raise BaselineError("the path has zero length: every via point is the same")
@@ -279,73 +263,12 @@ class _ArcLengthPath(_ExactPath):
                 out = np.where(at_rest[:, None], 0.0, out)
         return out[0] if scalar else out
 
-    @property
-    def path_interval(self) -> np.ndarray:
-        return np.array([0.0, 1.0])
-
-
-def default_grid(path_end: float, points: int = DEFAULT_GRID_POINTS) -> np.ndarray:
-    """Uniform grid over [0, ``path_end``] with geometric refinement at both rest ends.
-
-    Returns
-    -------
-    ndarray, shape (G,)
-        Strictly increasing path positions (s); see the module docstring for why.
-    """
-    if int(points) != points or points < 2:
-        raise InputError(f"grid_points must be an integer >= 2, got {points!r}")
-    grid = np.linspace(0.0, path_end, int(points))
-    count, near, far = END_REFINEMENT
-    ends = np.geomspace(near * path_end, far * path_end, count)
-    return np.unique(np.concatenate([grid, ends, path_end - ends]))
-
-
-def _const_accel_profile(gridpoints, sd):
-    """Grid times, path velocities and per-cell path accelerations of the const-accel output.
-
-    Same formulas as ``toppra.parametrizer.ParametrizeConstAccel`` (vectorized).
-
-    Returns
-    -------
-    t_grid : ndarray, shape (G,)
-    sd : ndarray, shape (G,)
-    sdd : ndarray, shape (G - 1,)
-    """
-    ds = np.diff(gridpoints)
-    sdd = 0.5 * np.diff(sd**2) / ds
-    t_grid = np.concatenate([[0.0], np.cumsum(2 * ds / (sd[:-1] + sd[1:]))])
-    return t_grid, sd, sdd
-
-
-def _evaluate_const_accel(path, gridpoints, t_grid, sd, sdd, t):
-    """Joint q, q', q'' and the smooth-part q''' of the retimed path at times t.
-
-    Returns
-    -------
-    ndarray, shape (4, M, N)
-    """
-    i = np.clip(np.searchsorted(t_grid, t, side="right") - 1, 0, len(sdd) - 1)
-    tau = t - t_grid[i]
-    u = sdd[i]
-    v = sd[i] + u * tau
-    s = gridpoints[i] + sd[i] * tau + 0.5 * u * tau**2
-    d1, d2, d3 = path(s, 1), path(s, 2), path(s, 3)
-    v_, u_ = v[:, None], u[:, None]
-    return np.stack([
-        path(s, 0),
-        d1 * v_,
-        d2 * v_**2 + d1 * u_,
-        d3 * v_**3 + 3 * d2 * v_ * u_,
-    ])
-
 
 def _stops_inside(trajectory: Trajectory, cells: int = 64) -> bool:
     """Whether the joint-space velocity vanishes inside the path (every joint at rest at
     once), seen on ``cells`` points per segment: one joint that reverses, or a speed below
     1e-9 of the largest."""
-    t = np.unique(np.concatenate([np.linspace(a, b, cells + 1) for a, b in
-                                  zip(trajectory.breaks[:-1], trajectory.breaks[1:],
-                                      strict=True)]))[1:-1]
+    t = _cell_times(trajectory, cells)[1:-1]
     if not t.size:
         return False
     v = trajectory.ppoly.derivative(1)(t)  # (M, N)
@@ -355,23 +278,164 @@ def _stops_inside(trajectory: Trajectory, cells: int = 64) -> bool:
     return v.shape[1] == 1 and bool(np.any(np.diff(np.sign(v[:, 0])) != 0))
 
 
-CELL_CHECKS = 8
-"""Points inside each grid cell at which the grid refinement checks the limits."""
+def default_grid(path_end: float, points: int = DEFAULT_GRID_POINTS,
+                 refine_ends: bool = True) -> np.ndarray:
+    """``points`` uniform positions over [0, ``path_end``], with ``END_REFINEMENT``'s geometric
+    refinement at both ends unless ``refine_ends`` is False.
+
+    Returns
+    -------
+    ndarray, shape (G,)
+        Strictly increasing path positions (s).
+
+    Raises
+    ------
+    InputError
+        ``points`` is not an integer >= 2.
+    """
+    if int(points) != points or points < 2:
+        raise InputError(f"grid_points must be an integer >= 2, got {points!r}")
+    grid = np.linspace(0.0, path_end, int(points))
+    if not refine_ends:
+        return grid
+    count, near, far = END_REFINEMENT
+    ends = np.geomspace(near * path_end, far * path_end, count)
+    return np.unique(np.concatenate([grid, ends, path_end - ends]))
 
 
-def _cells_over(path, limits, grid, sd, sdd, tolerance: float) -> np.ndarray:
-    """Grid cells inside which the const-accel retiming exceeds a velocity or acceleration
-    limit by more than ``tolerance``, checked at ``CELL_CHECKS`` points per cell: indices."""
-    frac = (np.arange(CELL_CHECKS) + 0.5) / CELL_CHECKS
-    ds = np.diff(grid)
-    s = (grid[:-1, None] + ds[:, None] * frac).ravel()
-    x = np.maximum((sd[:-1, None] ** 2 + 2 * sdd[:, None] * ds[:, None] * frac).ravel(), 0.0)
-    u = np.repeat(sdd, CELL_CHECKS)
-    d1, d2 = path(s, 1), path(s, 2)
-    util = np.maximum(np.max(np.abs(d1 * np.sqrt(x)[:, None]) / limits.velocity, axis=1),
-                      np.max(np.abs(d1 * u[:, None] + d2 * x[:, None]) / limits.acceleration,
-                             axis=1))
-    return np.unique(np.flatnonzero(util > 1 + tolerance) // CELL_CHECKS)
+def _given_grid(points, end: float) -> np.ndarray:
+    """``grid_points`` given as path positions: checked, its ends set to 0 and ``end``."""
+    grid = np.array(points, dtype=float)
+    if grid.ndim != 1 or grid.size < 2 or not np.all(np.diff(grid) > 0):
+        raise InputError("grid_points must be an int or an increasing 1-D array")
+    if abs(grid[0]) > 1e-12 or abs(grid[-1] - end) > 1e-9 * max(end, 1):
+        raise InputError(f"grid_points must run from 0 to the path parameter's end {end:g}")
+    grid[0], grid[-1] = 0.0, end
+    return grid
+
+
+class _Retiming(NamedTuple):
+    """TOPP-RA's const-accel solution on ``grid`` (G,): grid times ``t_grid`` (G,), path
+    velocities ``sd`` (G,), path accelerations per cell ``sdd`` (G - 1,) and toppra's
+    ``duration`` (s). Same formulas as ``toppra.parametrizer.ParametrizeConstAccel``."""
+
+    grid: np.ndarray
+    t_grid: np.ndarray
+    sd: np.ndarray
+    sdd: np.ndarray
+    duration: float
+
+    @classmethod
+    def solve(cls, toppra, constraints, path, grid) -> _Retiming:
+        algorithm = toppra.algorithm.TOPPRA(constraints, path, gridpoints=grid,
+                                            solver_wrapper="seidel",
+                                            parametrizer="ParametrizeConstAccel")
+        output = algorithm.compute_trajectory(0.0, 0.0)
+        if output is None:
+            raise BaselineError(f"toppra could not parametrize the path ({len(grid)} grid "
+                                f"points): return code {algorithm.problem_data.return_code}")
+        sd = np.asarray(algorithm.problem_data.sd_vec, dtype=float).ravel()
+        ds = np.diff(grid)
+        t_grid = np.concatenate([[0.0], np.cumsum(2 * ds / (sd[:-1] + sd[1:]))])
+        duration = float(output.duration)
+        if abs(t_grid[-1] - duration) > 1e-9 * duration:
+            raise BaselineError("internal: the const-accel profile disagrees with toppra's output")
+        return cls(grid, t_grid, sd, 0.5 * np.diff(sd**2) / ds, duration)
+
+    def at(self, path, t) -> np.ndarray:
+        """Joint q, q', q'' and the smooth-part q''' at times ``t`` (M,): shape (4, M, N)."""
+        i = np.clip(np.searchsorted(self.t_grid, t, side="right") - 1, 0, len(self.sdd) - 1)
+        tau = t - self.t_grid[i]
+        u = self.sdd[i]
+        v = self.sd[i] + u * tau
+        s = self.grid[i] + self.sd[i] * tau + 0.5 * u * tau**2
+        d1, d2, d3 = path(s, 1), path(s, 2), path(s, 3)
+        v_, u_ = v[:, None], u[:, None]
+        return np.stack([path(s, 0), d1 * v_, d2 * v_**2 + d1 * u_, d3 * v_**3 + 3 * d2 * v_ * u_])
+
+    def cells_over(self, path, limits, tolerance: float) -> np.ndarray:
+        """Grid cells inside which a velocity or acceleration limit is exceeded by more than
+        ``tolerance``, checked at ``CELL_CHECKS`` points per cell: indices."""
+        frac = (np.arange(CELL_CHECKS) + 0.5) / CELL_CHECKS
+        ds = np.diff(self.grid)[:, None]
+        s = (self.grid[:-1, None] + ds * frac).ravel()
+        x = np.maximum((self.sd[:-1, None] ** 2 + 2 * self.sdd[:, None] * ds * frac).ravel(), 0)
+        u = np.repeat(self.sdd, CELL_CHECKS)
+        d1, d2 = path(s, 1), path(s, 2)
+        util = np.maximum(np.max(np.abs(d1 * np.sqrt(x)[:, None]) / limits.velocity, axis=1),
+                          np.max(np.abs(d1 * u[:, None] + d2 * x[:, None]) / limits.acceleration,
+                                 axis=1))
+        return np.unique(np.flatnonzero(util > 1 + tolerance) // CELL_CHECKS)
+
+
+def _toppra_path(case, intervals, parameter: str, grid_points):
+    """``(path, grid, refine, details)``: the toppra path of the case's spline at
+    ``intervals`` by ``parameter`` (by time where the joint-space velocity vanishes inside:
+    arc length flips its direction there), its grid from ``grid_points`` (see
+    ``toppra_baseline``), whether ``_retime`` refines it, and the path's ``details``."""
+    if intervals is None:
+        if case.reference_intervals is None:
+            raise InputError("case has no reference_intervals; pass intervals")
+        intervals = case.reference_intervals
+    if parameter not in PATH_PARAMETERS:
+        raise InputError(f"parameter must be one of {', '.join(PATH_PARAMETERS)}, got "
+                         f"{parameter!r}")
+    trajectory = interpolate(case.via_points, intervals, **case.boundary)
+    intervals = [float(h) for h in intervals]
+    details = {"path": f"exact quintic spline at intervals {intervals}"}
+    if parameter == "arc_length" and _stops_inside(trajectory):
+        parameter = "time"
+        details["path_parameter_note"] = ("the joint-space velocity vanishes inside the path, "
+                                          "where arc length is no parameter: TOPP-RA sees the "
+                                          "spline's own time")
+    details.update(path_parameter=parameter, intervals=intervals,
+                   spline_duration=trajectory.duration)
+    if parameter == "time":
+        path, end, points = _ExactPath(trajectory), trajectory.duration, DEFAULT_GRID_POINTS
+    else:
+        path, end, points = _ArcLengthPath(trajectory), 1.0, ARC_LENGTH_GRID_POINTS
+    if grid_points is None:
+        grid = default_grid(end, points, parameter == "time")
+    elif np.ndim(grid_points) == 0:
+        grid = default_grid(end, grid_points, parameter == "time")
+    else:
+        grid = _given_grid(grid_points, end)
+    return path, grid, grid_points is None and parameter != "time", details
+
+
+def _retime(case, path, grid, refine: bool, tolerance: float, rate: float):
+    """TOPP-RA on ``grid``; with ``refine``, halve the cells (and their neighbours) where the
+    retiming exceeds a limit, inside a cell or on the output sampled at ``rate``, and solve
+    again, up to ``MAX_GRID_REFINEMENTS`` times.
+
+    Returns
+    -------
+    (_Retiming, refinements, t (M,), samples (4, M, N) of ``_Retiming.at``)
+    """
+    import toppra
+
+    limits = case.limits
+    constraints = [toppra.constraint.JointVelocityConstraint(limits.velocity),
+                   toppra.constraint.JointAccelerationConstraint(limits.acceleration)]
+    refinements = 0
+    while True:
+        r = _Retiming.solve(toppra, constraints, path, grid)
+        more = refine and refinements < MAX_GRID_REFINEMENTS
+        cells = r.cells_over(path, limits, tolerance) if more else []
+        if not len(cells):
+            t = _sample_times(r.duration, rate)
+            samples = r.at(path, t)
+            if more:
+                util = np.maximum(np.max(np.abs(samples[1]) / limits.velocity, axis=1),
+                                  np.max(np.abs(samples[2]) / limits.acceleration, axis=1))
+                cells = np.unique(np.searchsorted(r.t_grid, t[util > 1 + tolerance],
+                                                  side="right") - 1)
+            if not len(cells):
+                return r, refinements, t, samples
+        refinements += 1
+        cells = np.unique(np.clip(np.asarray(cells)[:, None] + np.arange(-1, 2), 0,
+                                  grid.size - 2))
+        grid = np.unique(np.concatenate([grid, (grid[cells] + grid[cells + 1]) / 2]))
 
 
 def toppra_baseline(
@@ -389,193 +453,160 @@ def toppra_baseline(
     Parameters
     ----------
     case : jerklib.case.Case
-        Via points (°) and Table-9-style limits; only velocity and acceleration constrain
-        TOPP-RA, jerk is only checked.
+        Via points (°) and limits; only velocity and acceleration constrain TOPP-RA, jerk is
+        only checked.
     intervals : array_like, shape (n,), optional
         Timing of the spline whose geometric path is retimed (s); default
         ``case.reference_intervals``.
     grid_points : int or array_like, shape (G,), optional
         An int: that many uniform points (with ``parameter="time"`` plus the end refinement of
         ``default_grid``); an array: the path positions themselves (from 0 to the parameter's
-        end, increasing). Default ``ARC_LENGTH_GRID_POINTS`` (2001, halved where the output
-        exceeds a limit by more than ``tolerance``: ``MAX_GRID_REFINEMENTS``) or, by time, 1001.
+        end, increasing). Default ``ARC_LENGTH_GRID_POINTS``, refined where the output
+        exceeds a limit by more than ``tolerance``, or, by time, ``DEFAULT_GRID_POINTS``.
     rate : float
-        Output sampling rate, Hz (default 1000).
+        Output sampling rate, Hz.
     jerk_step : float
-        Step of the finite-difference jerk in the summary, s (default 1.5 ms).
+        Step of the finite-difference jerk in the summary, s.
     tolerance : float
-        Relative tolerance of the limit checks (default 0.1 %).
+        Relative tolerance of the limit checks.
+    parameter : {"arc_length", "time"}
+        The path parameter toppra sees: the normalized joint-space arc length or the spline's
+        own time. A path whose joint-space velocity vanishes inside is retimed by time.
     check_rate : float, optional
         Sampling rate (Hz) of the output check that drives the grid refinement; default
         ``rate``.
-    parameter : {"arc_length", "time"}
-        The path parameter toppra sees: the normalized joint-space arc length (default; a
-        regular parameter, see ``_ArcLengthPath``) or the spline's own time (the earlier
-        choice, which needs the tuned end refinement of ``default_grid``).
 
     Returns
     -------
     BaselineSummary
-        ``total_time`` (s), ``max_jerk`` (the finite-difference jerk), ``mean_jerk_squared``
-        (from it; grows like 1/step), ``motion``; ``details``: ``grid_size``, ``max_velocity`` /
-        ``max_acceleration`` (per joint, °/s, °/s²), ``max_*_utilization`` and
-        ``*_within_limits`` (velocity, acceleration; jerk uses the finite-difference jerk),
-        ``feasible`` (all three), ``max_jerk_smooth`` (per joint, exact inside grid cells),
-        ``max_acceleration_jump`` (per joint, °/s², at grid points), ``max_jerk_fd`` (per
-        joint, at ``jerk_fd_step``), ``jerk_squared_integral_over_T_sampled`` (sum over joints
-        of ∫jerk²/T from that finite-difference jerk; grows like 1/step),
-        ``jerk_squared_integral_over_T_smooth`` (smooth part only, trapezoid on the output
-        sample), ``wall_time`` (s, toppra setup and solve). ``dddq`` is the
-        finite-difference jerk at the output step (np.gradient of ``ddq``).
+        ``max_jerk`` and ``mean_jerk_squared`` from the finite-difference jerk (they grow like
+        1/step); ``details``: ``grid_size``, ``grid_refinements``, ``max_*_utilization`` and
+        ``*_within_limits`` (jerk from the finite-difference jerk), ``max_jerk_smooth`` (per
+        joint, exact inside grid cells), ``max_acceleration_jump`` (per joint, °/s², at grid
+        points), ``jerk_fd_step``, ``jerk_squared_integral_over_T_smooth`` (smooth part only,
+        trapezoid on the output sample). ``motion.dddq`` is np.gradient of ``ddq``.
 
     Raises
     ------
+    InputError
+        A bad argument, named.
     BaselineError
-        If toppra fails to parametrize the path (``compute_trajectory`` returned None).
+        toppra fails to parametrize the path.
     """
-    toppra = _import_toppra()
-
-    if intervals is None:
-        if case.reference_intervals is None:
-            raise InputError("case has no reference_intervals; pass intervals")
-        intervals = case.reference_intervals
-    if parameter not in PATH_PARAMETERS:
-        raise InputError(f"parameter must be one of {', '.join(PATH_PARAMETERS)}, got "
-                         f"{parameter!r}")
-    trajectory = interpolate(case.via_points, intervals, **case.boundary)
-    stops = parameter == "arc_length" and _stops_inside(trajectory)
-    if stops:  # arc length is not a parameter through a stop (the direction flips there)
-        parameter = "time"
-    if parameter == "arc_length":
-        path = _ArcLengthPath(trajectory)
-        end = 1.0
-        points = ARC_LENGTH_GRID_POINTS if grid_points is None else grid_points
-    else:
-        path = _ExactPath(trajectory)
-        end = trajectory.duration
-        points = DEFAULT_GRID_POINTS if grid_points is None else grid_points
-    if np.ndim(points) == 0:
-        if parameter == "arc_length":
-            if isinstance(points, bool) or int(points) != points or points < 2:
-                raise InputError(f"grid_points must be an integer >= 2, got {points!r}")
-            grid = np.linspace(0.0, 1.0, int(points))
-        else:
-            grid = default_grid(end, points)
-    else:
-        grid = np.asarray(points, dtype=float)
-        if grid.ndim != 1 or grid.size < 2 or not np.all(np.diff(grid) > 0):
-            raise InputError("grid_points must be an int or an increasing 1-D array")
-        if abs(grid[0]) > 1e-12 or abs(grid[-1] - end) > 1e-9 * max(end, 1):
-            raise InputError(f"grid_points must run from 0 to the path parameter's end {end:g}")
-        grid = grid.copy()
-        grid[0], grid[-1] = 0.0, end
-    if check_rate is not None and not (isinstance(check_rate, int | float)
-                                       and np.isfinite(check_rate) and check_rate > 0):
-        raise InputError(f"check_rate must be a positive number of Hz, got {check_rate!r}")
-    if not (np.isfinite(jerk_step) and jerk_step > 0):
-        raise InputError(f"jerk_step must be a positive number of seconds, got {jerk_step!r}")
-
+    _positive("rate", rate, "Hz")
+    _positive("jerk_step", jerk_step, "seconds")
+    if check_rate is not None:
+        _positive("check_rate", check_rate, "Hz")
+    path, grid, refine, details = _toppra_path(case, intervals, parameter, grid_points)
     start = time.perf_counter()
-    constraints = [
-        toppra.constraint.JointVelocityConstraint(case.limits.velocity),
-        toppra.constraint.JointAccelerationConstraint(case.limits.acceleration),
-    ]
-    refinements, refine = 0, grid_points is None and parameter == "arc_length"
-    while True:
-        algorithm = toppra.algorithm.TOPPRA(
-            constraints,
-            path,
-            gridpoints=grid,
-            solver_wrapper="seidel",
-            parametrizer="ParametrizeConstAccel",
-        )
-        output = algorithm.compute_trajectory(0.0, 0.0)
-        if output is None:
-            raise BaselineError(
-                f"toppra could not parametrize the path ({len(grid)} grid points): return "
-                f"code {algorithm.problem_data.return_code}"
-            )
-        sd = np.asarray(algorithm.problem_data.sd_vec, dtype=float).ravel()
-        t_grid, sd, sdd = _const_accel_profile(grid, sd)
-        duration = float(output.duration)
-        if abs(t_grid[-1] - duration) > 1e-9 * duration:
-            raise BaselineError("internal: the const-accel profile disagrees with toppra's "
-                                "output")
-        more = refine and refinements < MAX_GRID_REFINEMENTS
-        cells = _cells_over(path, case.limits, grid, sd, sdd, tolerance) if more else []
-        if not len(cells):  # on samples at check_rate
-            t = _sample_times(duration, check_rate or rate)
-            q, dq, ddq, jerk_smooth = _evaluate_const_accel(path, grid, t_grid, sd, sdd, t)
-            over = np.maximum(np.max(np.abs(dq) / case.limits.velocity, axis=1),
-                              np.max(np.abs(ddq) / case.limits.acceleration, axis=1))
-            if more:
-                cells = np.unique(np.searchsorted(t_grid, t[over > 1 + tolerance],
-                                                  side="right") - 1)
-            if not len(cells):
-                break
-        # the limits hold only at grid points: halve the cells where the motion inside exceeds
-        # one, and the cell on each side of them
-        refinements += 1
-        cells = np.unique(np.clip(np.asarray(cells)[:, None] + np.arange(-1, 2), 0,
-                                  grid.size - 2))
-        grid = np.unique(np.concatenate([grid, (grid[cells] + grid[cells + 1]) / 2]))
+    r, refinements, t, samples = _retime(case, path, grid, refine, tolerance,
+                                         check_rate or rate)
     wall = time.perf_counter() - start
     if check_rate is not None and check_rate != rate:
-        t = _sample_times(duration, rate)
-        q, dq, ddq, jerk_smooth = _evaluate_const_accel(path, grid, t_grid, sd, sdd, t)
-    dddq = np.gradient(ddq, t, axis=0)
+        t = _sample_times(r.duration, rate)
+        samples = r.at(path, t)
+    details.update(grid_size=int(len(r.grid)), grid_refinements=refinements,
+                   tolerance=tolerance, sample_rate=rate)
+    return _toppra_summary(case, path, r, t, samples, jerk_step, wall, details)
 
-    # Finite-difference jerk at jerk_step: forward differences of accelerations on a uniform grid.
-    t_fd = np.linspace(0.0, duration, max(int(np.ceil(duration / jerk_step)), 1) + 1)
+
+def _toppra_summary(case, path, r: _Retiming, t, samples, jerk_step: float, wall: float,
+                    details: dict) -> BaselineSummary:
+    """``toppra_baseline``'s summary of the retiming ``r`` sampled at ``t`` (``samples`` from
+    ``_Retiming.at``), with its jerk figures added to ``details``."""
+    q, dq, ddq, jerk_smooth = samples
+    # finite-difference jerk at jerk_step: forward differences on a uniform grid
+    t_fd = np.linspace(0.0, r.duration, max(int(np.ceil(r.duration / jerk_step)), 1) + 1)
     step = t_fd[1] - t_fd[0]
-    acc_fd = _evaluate_const_accel(path, grid, t_grid, sd, sdd, t_fd)[2]
-    jerk_fd = np.diff(acc_fd, axis=0) / step
-    jumps = path(grid[1:-1], 1) * np.diff(sdd)[:, None]  # (G - 2, N)
-
-    checks = _limit_check(case.limits, dq, ddq, dddq, tolerance)
-    jerk_fd_util = float(np.max(np.abs(jerk_fd) / case.limits.jerk))
-    checks["max_jerk_utilization"] = jerk_fd_util
-    checks["jerk_within_limits"] = bool(jerk_fd_util <= 1 + tolerance)
+    jerk_fd = np.diff(r.at(path, t_fd)[2], axis=0) / step
+    jumps = path(r.grid[1:-1], 1) * np.diff(r.sdd)[:, None]  # (G - 2, N)
     details = {
-        "path": "exact quintic spline at intervals " + str([float(h) for h in intervals]),
-        "path_parameter": parameter,
-        **({"path_parameter_note": "the joint-space velocity vanishes inside the path, where "
-            "arc length is no parameter: TOPP-RA sees the spline's own time"} if stops else {}),
-        "intervals": [float(h) for h in intervals],
-        "spline_duration": trajectory.duration,
-        "grid_size": int(len(grid)),
-        "grid_refinements": refinements,
-        **checks,
-        "tolerance": tolerance,
+        **details,
         "jerk_note": "acceleration jumps at grid points: true jerk unbounded; "
         "max_jerk and mean_jerk_squared grow like 1/jerk_fd_step",
         "max_jerk_source": "max_jerk_fd",
         "max_jerk_smooth": np.max(np.abs(jerk_smooth), axis=0).tolist(),
-        "max_acceleration_jump": np.max(np.abs(jumps), axis=0).tolist()
-        if jumps.size
+        "max_acceleration_jump": np.max(np.abs(jumps), axis=0).tolist() if jumps.size
         else [0.0] * case.n_joints,
         "jerk_fd_step": step,
         "jerk_squared_integral_over_T_smooth": mean_over(
-            float(np.sum(np.trapezoid(jerk_smooth**2, t, axis=0))), duration),
-        "sample_rate": rate,
+            float(np.sum(np.trapezoid(jerk_smooth**2, t, axis=0))), r.duration),
     }
-    return BaselineSummary(
-        method="TOPP-RA (toppra 0.6.10, seidel, ParametrizeConstAccel, "
-               + ("by arc length)" if parameter == "arc_length" else "by the spline's time)"),
-        total_time=duration,
-        max_velocity=np.max(np.abs(dq), axis=0),
-        max_acceleration=np.max(np.abs(ddq), axis=0),
-        max_jerk=np.max(np.abs(jerk_fd), axis=0),
-        mean_jerk_squared=mean_over(float(np.sum(jerk_fd**2) * step), duration),
-        feasible=bool(checks["velocity_within_limits"] and checks["acceleration_within_limits"]
-                      and checks["jerk_within_limits"]),
-        wall_time_s=wall,
-        details=details,
-        motion=Motion(t, q, dq, ddq, dddq),
-    )
+    by = "by the spline's time" if details["path_parameter"] == "time" else "by arc length"
+    method = f"TOPP-RA (toppra {version('toppra')}, seidel, ParametrizeConstAccel, {by})"
+    maxima = [np.max(np.abs(x), axis=0) for x in (dq, ddq, jerk_fd)]
+    checks = _limit_check(case.limits, dq, ddq, jerk_fd, details["tolerance"])
+    return _summary(method, Motion(t, q, dq, ddq, np.gradient(ddq, t, axis=0)), maxima,
+                    float(np.sum(jerk_fd**2) * step), checks, wall, details)
 
 
 # --- Ruckig --------------------------------------------------------------------------------
+
+
+def _ruckig(what: str) -> str:
+    return f"Ruckig {version('ruckig')} community{what}"
+
+
+class _Segments:
+    """Ruckig's time-optimal segments between given via-point states of ``case``."""
+
+    def __init__(self, case):
+        self.P = np.asarray(case.via_points, dtype=float)
+        N = self.P.shape[1]
+        self.generator = ruckig.Ruckig(N)
+        self.inp = ruckig.InputParameter(N)
+        self.inp.max_velocity = case.limits.velocity.tolist()
+        self.inp.max_acceleration = case.limits.acceleration.tolist()
+        self.inp.max_jerk = case.limits.jerk.tolist()
+        self.traj = ruckig.Trajectory(N)
+        self._points = self.P.tolist()
+        self._known: dict = {}
+        self.calls = 0
+
+    def solve(self, i: int, v0, a0, v1, a1, traj) -> None:
+        """Segment i from (P_i, v0, a0) to (P_i+1, v1, a1) (lists of N floats) into ``traj``.
+
+        Raises
+        ------
+        BaselineError
+            Ruckig refuses the segment.
+        """
+        inp = self.inp
+        inp.current_position, inp.target_position = self._points[i], self._points[i + 1]
+        inp.current_velocity, inp.target_velocity = v0, v1
+        inp.current_acceleration, inp.target_acceleration = a0, a1
+        try:
+            result = self.generator.calculate(inp, traj)
+        except (RuntimeError, ruckig.RuckigError) as exc:
+            raise BaselineError(f"ruckig refused segment {i} (P{i} -> P{i + 1}): {exc}") from None
+        if result not in (ruckig.Result.Working, ruckig.Result.Finished):
+            raise BaselineError(f"ruckig failed on segment {i} (P{i} -> P{i + 1}): {result}")
+
+    def duration(self, i: int, v0, a0, v1, a1) -> float:
+        """Segment i from (P_i, v0, a0) to (P_i+1, v1, a1) (arrays of shape (N,)), s; inf when
+        Ruckig refuses it or needs a brake pre-profile (a state the limits cannot hold).
+        Each distinct segment is solved once (a compass search asks for about a third of
+        them again); ``calls`` counts every request."""
+        self.calls += 1
+        v0, a0, v1, a1 = v0.tolist(), a0.tolist(), v1.tolist(), a1.tolist()
+        key = (i, *v0, *a0, *v1, *a1)
+        known = self._known.get(key)
+        if known is not None:
+            return known
+        try:
+            self.solve(i, v0, a0, v1, a1, self.traj)
+        except BaselineError:
+            out = np.inf
+        else:
+            braking = any(prof.brake.duration > 0 for prof in self.traj.profiles[0])
+            out = np.inf if braking else float(self.traj.duration)
+        self._known[key] = out
+        return out
+
+    def durations(self, V, A) -> np.ndarray:
+        """Every segment's ``duration`` for via-point states ``V``, ``A`` (each (n + 1, N))."""
+        return np.array([self.duration(i, V[i], A[i], V[i + 1], A[i + 1])
+                         for i in range(len(self.P) - 1)])
 
 
 def ruckig_baseline(case, rate: float = DEFAULT_RATE, tolerance: float = 1e-6) -> BaselineSummary:
@@ -591,32 +622,27 @@ def ruckig_baseline(case, rate: float = DEFAULT_RATE, tolerance: float = 1e-6) -
     case : jerklib.case.Case
         Via points, shape (n + 1, N), °; limits °/s, °/s², °/s³.
     rate : float
-        Output sampling rate, Hz (default 1000); the segment boundaries are always sampled.
+        Output sampling rate, Hz; the segment boundaries are always sampled.
     tolerance : float
-        Relative tolerance of the limit checks (default 1e-6).
+        Relative tolerance of the limit checks.
 
     Returns
     -------
     BaselineSummary
-        ``total_time`` (s), exact maxima and ``mean_jerk_squared``, ``motion``; ``details``:
-        ``segment_durations`` (n, s), ``segment_starts``,
-        ``max_velocity`` / ``max_acceleration`` / ``max_jerk`` (per joint, exact from the
-        phase profiles), ``max_*_utilization`` and ``*_within_limits`` on the sample,
-        ``feasible``, ``jerk_squared_integral_over_T`` (sum over joints of ∫jerk² / T,
-        exact), ``wall_time`` (s, Ruckig calculation of all segments). The samples are evaluated
-        exactly from the phase profiles (they agree with ``Trajectory.at_time``); ``dddq`` is
-        the piecewise-constant jerk (right-continuous).
+        Exact maxima (from the phase profiles) and ``mean_jerk_squared``, ``motion`` (exact
+        samples of the phase profiles; ``dddq`` is the piecewise-constant jerk,
+        right-continuous); ``details``: ``segment_durations`` (n, s), ``segment_starts``,
+        ``max_*_utilization`` and ``*_within_limits`` on the sample, ``jerk_squared_integral``
+        (per joint, exact).
 
     Raises
     ------
     BaselineError
         If Ruckig reports an error for a segment.
     """
-    N = case.n_joints
-    zeros = np.zeros((case.n_intervals + 1, N))
+    zeros = np.zeros((case.n_intervals + 1, case.n_joints))
     return _ruckig_through(case, zeros, zeros, rate, tolerance,
-                           "Ruckig 0.19.4 community, stop at every via point, time "
-                           "synchronization")
+                           _ruckig(", stop at every via point, time synchronization"))
 
 
 def via_point_states(case, intervals) -> tuple[np.ndarray, np.ndarray]:
@@ -626,6 +652,14 @@ def via_point_states(case, intervals) -> tuple[np.ndarray, np.ndarray]:
     """
     traj = case.interpolator().trajectory(intervals)
     return traj(traj.breaks, 1), traj(traj.breaks, 2)
+
+
+def _scaled(states, scale: float) -> tuple[np.ndarray, np.ndarray]:
+    """Copies of the via-point states ``(V, A)`` with their interior rows times ``scale``."""
+    V, A = (x.copy() for x in states)
+    V[1:-1] *= scale
+    A[1:-1] *= scale
+    return V, A
 
 
 def ruckig_via_states(case, intervals, scale: float = 1.0, rate: float = DEFAULT_RATE,
@@ -643,42 +677,11 @@ def ruckig_via_states(case, intervals, scale: float = 1.0, rate: float = DEFAULT
         Ruckig refuses a segment (a state it cannot reach within the limits) or needs a brake
         pre-profile (a scaled state beyond the limits).
     """
-    V, A = via_point_states(case, intervals)
-    V[1:-1] *= scale
-    A[1:-1] *= scale
-    label = method or (f"Ruckig 0.19.4 community through the via points with the plan's "
-                       f"via-point states x {scale:g}")
+    V, A = _scaled(via_point_states(case, intervals), scale)
+    label = method or _ruckig(f" through the via points with the plan's via-point states x "
+                              f"{scale:g}")
     out = _ruckig_through(case, V, A, rate, tolerance, label)
     return replace(out, details={**out.details, "state_scale": float(scale)})
-
-
-def _segment_durations(case, V, A) -> np.ndarray | None:
-    """Ruckig's time-optimal duration of every segment for via-point states ``V``, ``A``
-    (each (n + 1, N)); None when Ruckig refuses a segment or needs a brake pre-profile."""
-    import ruckig
-
-    P = np.asarray(case.via_points, dtype=float)
-    n, N = P.shape[0] - 1, P.shape[1]
-    generator = ruckig.Ruckig(N)
-    out = np.empty(n)
-    inp = ruckig.InputParameter(N)
-    inp.max_velocity = case.limits.velocity.tolist()
-    inp.max_acceleration = case.limits.acceleration.tolist()
-    inp.max_jerk = case.limits.jerk.tolist()
-    traj = ruckig.Trajectory(N)
-    for i in range(n):
-        inp.current_position, inp.target_position = P[i].tolist(), P[i + 1].tolist()
-        inp.current_velocity, inp.target_velocity = V[i].tolist(), V[i + 1].tolist()
-        inp.current_acceleration, inp.target_acceleration = A[i].tolist(), A[i + 1].tolist()
-        try:
-            result = generator.calculate(inp, traj)
-        except (RuntimeError, ruckig.RuckigError):  # input it refuses outright
-            return None
-        if result not in (ruckig.Result.Working, ruckig.Result.Finished) or any(
-                prof.brake.duration > 0 for prof in traj.profiles[0]):
-            return None
-        out[i] = traj.duration
-    return out
 
 
 def ruckig_scaled_states(case, intervals, scales=None, rate: float = DEFAULT_RATE,
@@ -689,18 +692,19 @@ def ruckig_scaled_states(case, intervals, scales=None, rate: float = DEFAULT_RAT
     c is searched on ``scales`` (default 0, 0.05, ..., 4) and refined by a bounded scalar
     search around the best grid point; c = 0 is the stop-at-every-via-point motion.
     ``details["state_scale"]`` is the c found.
+
+    Raises
+    ------
+    BaselineError
+        Ruckig reaches no scaled state within the limits.
     """
     from scipy.optimize import minimize_scalar
 
     t0 = time.perf_counter()
-    V0, A0 = via_point_states(case, intervals)
+    seg, states = _Segments(case), via_point_states(case, intervals)
 
     def total(c: float) -> float:
-        V, A = V0.copy(), A0.copy()
-        V[1:-1] *= c
-        A[1:-1] *= c
-        d = _segment_durations(case, V, A)
-        return np.inf if d is None else float(d.sum())
+        return float(seg.durations(*_scaled(states, c)).sum())
 
     grid = np.linspace(0.0, 4.0, 81) if scales is None else np.asarray(scales, dtype=float)
     values = np.array([total(c) for c in grid])
@@ -710,72 +714,14 @@ def ruckig_scaled_states(case, intervals, scales=None, rate: float = DEFAULT_RAT
     lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
     best = grid[k]
     if hi > lo:
-        r = minimize_scalar(total, bounds=(lo, hi), method="bounded",
-                            options={"xatol": 1e-6})
+        r = minimize_scalar(total, bounds=(lo, hi), method="bounded", options={"xatol": 1e-6})
         if np.isfinite(r.fun) and r.fun < values[k]:
             best = float(r.x)
     out = ruckig_via_states(case, intervals, best, rate, tolerance,
-                            method=f"Ruckig 0.19.4 community through the via points with the "
-                                   f"plan's via-point states x c, c = {best:.4g} optimized for "
-                                   "the shortest duration")
+                            method=_ruckig(f" through the via points with the plan's via-point "
+                                           f"states x c, c = {best:.4g} optimized for the "
+                                           "shortest duration"))
     return replace(out, wall_time_s=time.perf_counter() - t0)
-
-
-class _Segments:
-    """Ruckig's time-optimal duration of one segment between given via-point states."""
-
-    def __init__(self, case):
-        import ruckig
-
-        self._ruckig = ruckig
-        self.P = np.asarray(case.via_points, dtype=float)
-        N = self.P.shape[1]
-        self.generator = ruckig.Ruckig(N)
-        self.inp = ruckig.InputParameter(N)
-        self.inp.max_velocity = case.limits.velocity.tolist()
-        self.inp.max_acceleration = case.limits.acceleration.tolist()
-        self.inp.max_jerk = case.limits.jerk.tolist()
-        self.traj = ruckig.Trajectory(N)
-        self._points = self.P.tolist()
-        self._known: dict = {}
-        self.calls = 0
-
-    def duration(self, i: int, v0, a0, v1, a1) -> float:
-        """Segment i from (P_i, v0, a0) to (P_i+1, v1, a1) (arrays of shape (N,)), s; inf when
-        Ruckig refuses it or needs a brake pre-profile (a state the limits cannot hold).
-        Each distinct segment is solved once (a compass search asks for about a third of
-        them again); ``calls`` counts every request."""
-        self.calls += 1
-        v0, a0, v1, a1 = v0.tolist(), a0.tolist(), v1.tolist(), a1.tolist()
-        key = (i, *v0, *a0, *v1, *a1)
-        known = self._known.get(key)
-        if known is not None:
-            return known
-        rk, inp = self._ruckig, self.inp
-        inp.current_position, inp.target_position = self._points[i], self._points[i + 1]
-        inp.current_velocity, inp.target_velocity = v0, v1
-        inp.current_acceleration, inp.target_acceleration = a0, a1
-        try:
-            result = self.generator.calculate(inp, self.traj)
-        except (RuntimeError, rk.RuckigError):
-            result = None
-        if result not in (rk.Result.Working, rk.Result.Finished) or any(
-                prof.brake.duration > 0 for prof in self.traj.profiles[0]):
-            out = np.inf
-        else:
-            out = float(self.traj.duration)
-        self._known[key] = out
-        return out
-
-
-MAX_RUCKIG_CALLS = 50_000
-"""``ruckig_optimized_states`` stops its search after this many Ruckig calls over all starts
-(about 1 s; the paper's case converges in under 20,000, a 20-interval path needs more and is
-reported ``converged`` False)."""
-SCREEN_STEP = 1 / 64
-"""Every start is searched down to this step (in units of the limits); only the best one goes
-on to ``min_step`` (on the paper's case and random 6-via-point paths the best start at this
-step is the best at 1e-5, and the screening halves the Ruckig calls)."""
 
 
 def _compass(seg: _Segments, X: np.ndarray, D: np.ndarray, limit: np.ndarray, h: float,
@@ -829,9 +775,13 @@ def ruckig_optimized_states(case, starts, rate: float = DEFAULT_RATE, tolerance:
     ``details``: ``starts``, ``start_durations``, ``screened_durations`` (each start's at
     ``SCREEN_STEP``), ``ruckig_calls``, ``converged``, ``via_velocities``,
     ``via_accelerations``.
+
+    Raises
+    ------
+    BaselineError
+        Ruckig reaches none of the starts.
     """
     t0 = time.perf_counter()
-    n = case.n_intervals
     limit = np.stack([case.limits.velocity, case.limits.acceleration])  # (2, N)
     seg = _Segments(case)
     searches, start_durations = [], []
@@ -840,8 +790,7 @@ def ruckig_optimized_states(case, starts, rate: float = DEFAULT_RATE, tolerance:
     for V0, A0 in starts:
         X = np.stack([np.asarray(V0, dtype=float), np.asarray(A0, dtype=float)])  # (2, n+1, N)
         X[:, 1:-1] = np.clip(X[:, 1:-1], -limit[:, None], limit[:, None])
-        D = np.array([seg.duration(i, X[0, i], X[1, i], X[0, i + 1], X[1, i + 1])
-                      for i in range(n)])
+        D = seg.durations(*X)
         start_durations.append(float(D.sum()))
         if np.all(np.isfinite(D)):
             h = _compass(seg, X, D, limit, step, screen, seg.calls + screen_calls)
@@ -852,117 +801,109 @@ def ruckig_optimized_states(case, starts, rate: float = DEFAULT_RATE, tolerance:
     h = _compass(seg, X, D, limit, h, min_step, max_calls)
     V, A = X
     out = _ruckig_through(case, V, A, rate, tolerance,
-                          "Ruckig 0.19.4 community through the via points, every via-point "
-                          "velocity and acceleration optimized for the shortest duration "
-                          "(compass search, several starts)")
+                          _ruckig(" through the via points, every via-point velocity and "
+                                  "acceleration optimized for the shortest duration (compass "
+                                  "search, several starts)"))
     return replace(out, wall_time_s=time.perf_counter() - t0,
                    details={**out.details, "starts": len(starts),
                             "start_durations": start_durations,
                             "screened_durations": [s[0] for s in searches],
                             "ruckig_calls": seg.calls, "converged": bool(h < min_step),
-                            "via_velocities": V.tolist(),
-                            "via_accelerations": A.tolist()})
+                            "via_velocities": V.tolist(), "via_accelerations": A.tolist()})
+
+
+class _Phases(NamedTuple):
+    """Ruckig's seven jerk phases per segment i and joint j: boundaries ``ends`` (n, N, 8)
+    from the segment's start (s), start states ``p0``, ``v0``, ``a0`` (n, N, 8) and ``jerk``
+    (n, N, 7)."""
+
+    ends: np.ndarray
+    p0: np.ndarray
+    v0: np.ndarray
+    a0: np.ndarray
+    jerk: np.ndarray
+
+    @classmethod
+    def of(cls, segments: list, durations: np.ndarray) -> _Phases:
+        """The phases of Ruckig's ``segments`` (n Trajectory objects).
+
+        Raises
+        ------
+        BaselineError
+            A segment needs a brake pre-profile, or a profile does not span its segment.
+        """
+        n, N = len(segments), len(segments[0].profiles[0])
+        ends, p0, v0, a0 = (np.empty((n, N, 8)) for _ in range(4))
+        jerk = np.empty((n, N, 7))
+        for i, traj in enumerate(segments):
+            for j, prof in enumerate(traj.profiles[0]):
+                if prof.brake.duration > 0 or prof.accel.duration > 0:
+                    raise BaselineError(f"ruckig needs a brake pre-profile on segment {i} (a "
+                                        "via-point state beyond what the limits allow)")
+                ends[i, j] = np.concatenate([[0.0], np.cumsum(prof.t)])
+                p0[i, j], v0[i, j], a0[i, j], jerk[i, j] = prof.p, prof.v, prof.a, prof.j
+                if abs(ends[i, j, -1] - durations[i]) > 1e-9 * max(durations[i], 1):
+                    raise BaselineError(f"ruckig profile of joint {j} does not span segment {i}")
+        return cls(ends, p0, v0, a0, jerk)
+
+    def maxima(self):
+        """Exact per-joint maxima of |q'|, |q''|, |q'''| and ∫q'''² dt, each (N,): |a| peaks at
+        phase boundaries, |v| there or where a = 0 inside a phase."""
+        widths = np.diff(self.ends, axis=2)
+        a0, v0, jerk = self.a0[..., :7], self.v0[..., :7], self.jerk
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tv = np.where(jerk != 0, -a0 / jerk, -1.0)
+        inside = (tv > 0) & (tv < widths)
+        v_vertex = np.where(inside, v0 - 0.5 * a0**2 / np.where(jerk != 0, jerk, 1.0), 0.0)
+        max_vel = np.maximum(np.max(np.abs(self.v0), axis=(0, 2)),
+                             np.max(np.abs(v_vertex), axis=(0, 2)))
+        max_jerk = np.max(np.where(widths > 0, np.abs(jerk), 0.0), axis=(0, 2))
+        return ((max_vel, np.max(np.abs(self.a0), axis=(0, 2)), max_jerk),
+                np.sum(widths * jerk**2, axis=(0, 2)))
+
+    def sample(self, t: np.ndarray, starts: np.ndarray, durations: np.ndarray) -> Motion:
+        """The exact motion at times ``t`` (M,), segment i running ``durations[i]`` from
+        ``starts[i]``."""
+        n, N = self.jerk.shape[:2]
+        seg = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, n - 1)
+        tau = np.minimum(t - starts[seg], durations[seg])
+        k = np.empty((t.size, N), dtype=int)  # phase per sample and joint, right-continuous
+        for i in range(n):
+            rows = seg == i
+            k[rows] = np.sum(self.ends[i] <= tau[rows, None, None], axis=2) - 1
+        at = (seg[:, None], np.arange(N), np.clip(k, 0, 6))
+        d = tau[:, None] - self.ends[at]
+        jj, aa, vv, pp = self.jerk[at], self.a0[at], self.v0[at], self.p0[at]
+        return Motion(t, pp + d * (vv + d * (aa / 2 + d * jj / 6)), vv + d * (aa + d * jj / 2),
+                      aa + d * jj, jj)
 
 
 def _ruckig_through(case, V, A, rate: float, tolerance: float, method: str) -> BaselineSummary:
     """Ruckig through the via points with the states ``V``, ``A`` (each (n + 1, N)) there:
     the exact summary and sampled motion (see ``ruckig_baseline``)."""
-    import ruckig
-
-    P = np.asarray(case.via_points, dtype=float)
-    n, N = P.shape[0] - 1, P.shape[1]
-    ok = (ruckig.Result.Working, ruckig.Result.Finished)
+    _positive("rate", rate, "Hz")
+    seg = _Segments(case)
     start = time.perf_counter()
-    generator = ruckig.Ruckig(N)
     segments = []
-    for i in range(n):
-        inp = ruckig.InputParameter(N)
-        inp.current_position = P[i].tolist()
-        inp.current_velocity = V[i].tolist()
-        inp.current_acceleration = A[i].tolist()
-        inp.target_position = P[i + 1].tolist()
-        inp.target_velocity = V[i + 1].tolist()
-        inp.target_acceleration = A[i + 1].tolist()
-        inp.max_velocity = case.limits.velocity.tolist()
-        inp.max_acceleration = case.limits.acceleration.tolist()
-        inp.max_jerk = case.limits.jerk.tolist()
-        traj = ruckig.Trajectory(N)
-        try:
-            result = generator.calculate(inp, traj)
-        except (RuntimeError, ruckig.RuckigError) as exc:
-            raise BaselineError(f"ruckig refused segment {i} (P{i} -> P{i + 1}): {exc}") from None
-        if result not in ok:
-            raise BaselineError(f"ruckig failed on segment {i} (P{i} -> P{i + 1}): {result}")
+    for i in range(case.n_intervals):
+        traj = ruckig.Trajectory(case.n_joints)
+        seg.solve(i, V[i].tolist(), A[i].tolist(), V[i + 1].tolist(), A[i + 1].tolist(), traj)
         segments.append(traj)
     wall = time.perf_counter() - start
-
     durations = np.array([s.duration for s in segments])
     starts = np.concatenate([[0.0], np.cumsum(durations)])
-    total = float(starts[-1])
-    # Phases per segment and joint, exact: boundaries (8,), start states (8,), jerks (7,).
-    ends, p0, v0, a0 = (np.empty((n, N, 8)) for _ in range(4))
-    jerk = np.empty((n, N, 7))
-    for i, traj in enumerate(segments):
-        for j, prof in enumerate(traj.profiles[0]):
-            if prof.brake.duration > 0 or prof.accel.duration > 0:
-                raise BaselineError(f"ruckig needs a brake pre-profile on segment {i} (a "
-                                    "via-point state beyond what the limits allow)")
-            ends[i, j] = np.concatenate([[0.0], np.cumsum(prof.t)])
-            p0[i, j], v0[i, j], a0[i, j], jerk[i, j] = prof.p, prof.v, prof.a, prof.j
-            if abs(ends[i, j, -1] - durations[i]) > 1e-9 * max(durations[i], 1):
-                raise BaselineError(f"ruckig profile of joint {j} does not span segment {i}")
-    widths = np.diff(ends, axis=2)
-    jerk_sq = np.sum(widths * jerk**2, axis=(0, 2))  # (N,)
-    max_jerk = np.max(np.where(widths > 0, np.abs(jerk), 0.0), axis=(0, 2))
-    # Exact maxima: |a| is piecewise linear (peaks at phase boundaries), v piecewise quadratic
-    # (peaks at boundaries or where a = 0 inside a phase).
-    max_acc = np.max(np.abs(a0), axis=(0, 2))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        tv = np.where(jerk != 0, -a0[..., :7] / jerk, -1.0)
-    inside = (tv > 0) & (tv < widths)
-    v_vertex = np.where(inside, v0[..., :7] - 0.5 * a0[..., :7] ** 2 / np.where(
-        jerk != 0, jerk, 1.0), 0.0)
-    max_vel = np.maximum(np.max(np.abs(v0), axis=(0, 2)), np.max(np.abs(v_vertex), axis=(0, 2)))
-
-    t = _sample_times(total, rate, extra=starts)
-    seg = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, n - 1)
-    tau = np.minimum(t - starts[seg], durations[seg])
-    q, dq, ddq, dddq = (np.empty((t.size, N)) for _ in range(4))
-    for j in range(N):
-        # Phase k of segment i for every sample (right-continuous, last phase closed).
-        k = np.empty(t.size, dtype=int)
-        for i in range(n):
-            rows = seg == i
-            k[rows] = np.searchsorted(ends[i, j], tau[rows], side="right") - 1
-        k = np.clip(k, 0, 6)
-        d = tau - ends[seg, j, k]
-        jj, aa, vv, pp = jerk[seg, j, k], a0[seg, j, k], v0[seg, j, k], p0[seg, j, k]
-        q[:, j] = pp + d * (vv + d * (aa / 2 + d * jj / 6))
-        dq[:, j] = vv + d * (aa + d * jj / 2)
-        ddq[:, j] = aa + d * jj
-        dddq[:, j] = jj
-
-    checks = _limit_check(case.limits, dq, ddq, dddq, tolerance)
+    phases = _Phases.of(segments, durations)
+    maxima, jerk_sq = phases.maxima()
+    motion = phases.sample(_sample_times(float(starts[-1]), rate, extra=starts), starts,
+                           durations)
     details = {
         "segment_durations": durations.tolist(),
         "segment_starts": starts.tolist(),
-        **checks,
         "tolerance": tolerance,
         "max_jerk_source": "max_jerk",
         "jerk_squared_integral": jerk_sq.tolist(),
         "jerk_squared_integral_note": "exact: sum over phases of duration * jerk**2",
         "sample_rate": rate,
     }
-    return BaselineSummary(
-        method=method,
-        total_time=total,
-        max_velocity=max_vel,
-        max_acceleration=max_acc,
-        max_jerk=max_jerk,
-        mean_jerk_squared=mean_over(float(np.sum(jerk_sq)), total),
-        feasible=bool(checks["velocity_within_limits"] and checks["acceleration_within_limits"]
-                      and checks["jerk_within_limits"]),
-        wall_time_s=wall,
-        details=details,
-        motion=Motion(t, q, dq, ddq, dddq),
-    )
+    checks = _limit_check(case.limits, motion.dq, motion.ddq, motion.dddq, tolerance)
+    return _summary(method, motion, maxima, float(np.sum(jerk_sq)), checks, wall, details)

@@ -1,4 +1,4 @@
-"""TOPP-RA and Ruckig baselines: paper-notes figures, limits, and closed-form 1-joint cases."""
+"""TOPP-RA and Ruckig baselines: the paper case's figures, limits, and closed-form 1-joint cases."""
 
 import json
 
@@ -40,8 +40,8 @@ def one_joint(h=1.0, distance=10.0):
 # --- TOPP-RA ---------------------------------------------------------------------------------
 
 
-def test_toppra_duration_matches_paper_notes(topp):
-    # paper-notes IV.B: ~9.9 s. By arc length on 2001 points, refined twice at the end:
+def test_toppra_duration_on_the_paper_case(topp):
+    # about 9.9 s on the 30 s reference spline. By arc length on 2001 points, refined at the end:
     # 9.8637 s; the converged duration is about 9.8565 s (docs/performance.md).
     assert abs(topp.total_time - 9.9) < 0.3
     d = topp.to_dict()
@@ -198,15 +198,16 @@ def test_toppra_rejects_bad_input(case, kwargs):
 
 
 def test_summaries_are_json_ready(topp, ruck):
-    json.dumps(topp.to_dict())
-    json.dumps(ruck.to_dict())
+    for summary in (topp, ruck):  # plain JSON types only: a round trip gives them back equal
+        d = summary.to_dict()
+        assert json.loads(json.dumps(d, allow_nan=False)) == d
 
 
 # --- Ruckig ----------------------------------------------------------------------------------
 
 
-def test_ruckig_total_matches_paper_notes(ruck):
-    # paper-notes IV.B: 15.84 s in total (measured 15.836 s).
+def test_ruckig_total_on_the_paper_case(ruck):
+    # a full stop at every via point: 15.84 s in total (measured 15.836 s).
     assert ruck.total_time == pytest.approx(15.84, abs=0.05)
     assert sum(ruck.to_dict()["segment_durations"]) == pytest.approx(ruck.total_time, rel=1e-12)
     assert len(ruck.to_dict()["segment_durations"]) == 5
@@ -292,24 +293,8 @@ def test_toppra_path_that_stops_inside_is_parametrized_by_time(recwarn):
     assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]
 
 
-def test_toppra_loads_without_pyplot_and_pyplot_still_imports_after():
-    # toppra imports matplotlib.pyplot at module level only to plot; jerklib keeps it out
-    import subprocess
-    import sys
+def test_method_labels_carry_the_installed_versions(topp, ruck):
+    from importlib.metadata import version
 
-    code = ("import sys; from jerklib.baselines.external import _import_toppra; _import_toppra();"
-            "assert 'matplotlib' not in sys.modules, 'matplotlib was imported';"
-            "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot was imported';"
-            "import matplotlib.pyplot as plt; assert hasattr(plt, 'plot');"
-            "import matplotlib; assert matplotlib.pyplot is plt and hasattr(matplotlib, 'rcParams');"
-            "import toppra.parametrizer as p; assert p.plt.plot is plt.plot;"
-            "import toppra.algorithm.algorithm as a; assert a.plt.subplots is plt.subplots")
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr
-    # with the matplotlib package already imported (not pyplot), pyplot is still kept out
-    code = ("import sys, matplotlib; from jerklib.baselines.external import _import_toppra;"
-            "_import_toppra(); assert 'matplotlib.pyplot' not in sys.modules;"
-            "import toppra.parametrizer as p; import matplotlib.pyplot as plt;"
-            "assert p.plt.plot is plt.plot and sys.modules['matplotlib'] is matplotlib")
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr
+    assert f"toppra {version('toppra')}," in topp.method
+    assert ruck.method.startswith(f"Ruckig {version('ruckig')} community")
