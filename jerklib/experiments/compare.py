@@ -28,9 +28,9 @@ from jerklib import resources
 from jerklib.baselines.spline_family import reference_optimum
 from jerklib.baselines.summary import BaselineSummary, relative_gap
 from jerklib.case import Case
-from jerklib.errors import InputError
 from jerklib.evaluation import feasibility, torques_of
-from jerklib.experiments.config import check_names
+from jerklib.experiments.config import check_int, check_names
+from jerklib.experiments.results import summary
 from jerklib.objective import TimeJerkObjective
 from jerklib.optimizers import ALGORITHMS, minimize_runs
 from jerklib.positions import position_extrema
@@ -151,13 +151,8 @@ def compare(case: Case, runs: int = 20, algorithms: Sequence[str] | None = None,
     InfeasibleError
         The limits cannot be met within ``interval_bounds`` (from the exact optimum).
     """
-    if isinstance(runs, bool) or not isinstance(runs, int | np.integer) or runs < 1:
-        raise InputError(f"runs must be a positive integer, got {runs!r}")
-    resources.check_count("runs", int(runs), "MAX_RUNS")
-    if isinstance(algorithms, str):
-        raise InputError(f"algorithms must be a sequence of names, got the string "
-                         f"{algorithms!r}")
-    names = list(ALGORITHMS) if algorithms is None else list(algorithms)
+    runs = resources.check_count("runs", check_int("runs", runs, 1), "MAX_RUNS")
+    names = list(ALGORITHMS) if algorithms is None else algorithms
     check_names("algorithms", names, list(ALGORITHMS))
     opt = case.optimizer
     n, N, rows = case.n_intervals, case.n_joints, runs * opt.population
@@ -186,12 +181,7 @@ def compare(case: Case, runs: int = 20, algorithms: Sequence[str] | None = None,
         notes = [note for _, note in gaps if note is not None]
         pct = None if notes else np.array([g for g, _ in gaps])
         records.append(CompareRecord(
-            algorithm=name,
-            mean=float(F.mean()),
-            std=float(F.std(ddof=1)) if runs > 1 else 0.0,
-            best=float(F.min()),
-            worst=float(F.max()),
-            median=float(np.median(F)),
+            algorithm=name, **summary(F),
             gap_mean_percent=None if pct is None else float(pct.mean()),
             gap_best_percent=None if pct is None else float(pct.min()),
             within_0_5_percent=int((F <= f_ref).sum() if pct is None else (pct <= 0.5).sum()),

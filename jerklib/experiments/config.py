@@ -26,11 +26,13 @@ import numpy as np
 from jerklib import resources
 from jerklib.errors import InputError
 from jerklib.experiments import functions as registry
+from jerklib.optimizers import ALGORITHMS
+from jerklib.optimizers.base import BUDGETS
 
 __all__ = [
     "ALGORITHM_ORDER", "CURVE_POINTS", "MAX_DIM", "MAX_TASKS", "SEEDING", "BenchConfig",
-    "algorithm_index", "check_names", "curve_iterations", "function_index", "noise_seeds",
-    "pair_bytes", "run_seeds", "validate", "variants",
+    "algorithm_index", "check_int", "check_names", "curve_iterations", "function_dim",
+    "function_index", "noise_seeds", "pair_bytes", "run_seeds", "validate", "variants",
 ]
 
 ALGORITHM_ORDER = ("iwoa-pso", "iwoa", "woa", "pso", "gwo", "mpa", "hho")
@@ -109,53 +111,52 @@ def check_names(field: str, values: Sequence[str], valid: Sequence[str]) -> None
     if isinstance(values, str):
         raise InputError(f"{field} must be a sequence of names, got the string {values!r}")
     values = list(values)
-    if not values:
-        raise InputError(f"{field} is empty; valid: {', '.join(valid)}")
-    bad = [v for v in values if v not in valid]
-    if bad:
-        raise InputError(
-            f"{field} has unknown name(s) {', '.join(map(str, bad))}; valid: {', '.join(valid)}"
-        )
+    bad = [str(v) for v in values if v not in valid]
     twice = list(dict.fromkeys(v for v in values if values.count(v) > 1))
+    if not values or bad:
+        problem = f"has unknown name(s) {', '.join(bad)}" if values else "is empty"
+        raise InputError(f"{field} {problem}; valid: {', '.join(valid)}")
     if twice:
         raise InputError(f"{field} lists {', '.join(twice)} more than once")
+
+
+def _is_int(value, low: int) -> bool:
+    return isinstance(value, int | np.integer) and not isinstance(value, bool) and value >= low
+
+
+def check_int(name: str, value, low: int, hint: str = "") -> int:
+    """`value` as an int, or `InputError` ``"{name} = {value!r}; expected an integer {name} >=
+    {low}{hint}"`` unless it is an integer (not a bool) of at least `low`."""
+    if not _is_int(value, low):
+        raise InputError(f"{name} = {value!r}; expected an integer {name} >= {low}{hint}")
+    return int(value)
+
+
+def _largest(config: BenchConfig) -> tuple[int, int]:
+    """The most variables of a selected function and the largest population of `config`."""
+    return (max(function_dim(config, f) for f in config.functions),
+            max([config.pop, *dict(config.sweep).get("pop", ())]))
 
 
 def validate(config: BenchConfig) -> None:
     """Raise `InputError` (one line, naming the field) for a bad configuration: names, sizes
     within the caps of ``jerklib.resources`` and the memory of one pair (`pair_bytes`)."""
-    from jerklib.optimizers import ALGORITHMS
-
     check_names("algorithms", config.algorithms, list(ALGORITHMS))
     check_names("functions", config.functions, registry.NAMES)
-    for name, low, why, cap in (("runs", 2, " (for a standard deviation)", "MAX_RUNS"),
-                                ("iters", 1, "", "MAX_ITERATIONS"),
-                                ("pop", 2, "", "MAX_POPULATION"), ("seed", 0, "", "MAX_SEED")):
-        value = getattr(config, name)
-        if not isinstance(value, int | np.integer) or isinstance(value, bool) or value < low:
-            expected = "a non-negative integer" if low == 0 else \
-                f"an integer {name} >= {low}{why}"
-            raise InputError(f"{name} = {value!r}; expected {expected}")
-        resources.check_count(name, int(value), cap)
-    if config.dim is not None:
-        d = config.dim
-        if isinstance(d, bool) or not isinstance(d, int | np.integer) or d < 2:
-            raise InputError(f"dim = {d!r}; expected an integer dim >= 2 (or none: 30)")
-        if d > MAX_DIM:
-            shown = str(d) if d < 10**30 else f"an integer of {int(d).bit_length()} bits"
-            raise InputError(f"dim = {shown} exceeds the cap of {MAX_DIM:,} "
-                             "(jerklib.experiments.config.MAX_DIM)")
-    from jerklib.optimizers.base import BUDGETS
-
-    if not isinstance(config.budget, str) or config.budget not in BUDGETS:
+    for name, low, hint, cap in (("runs", 2, " (for a standard deviation)", "MAX_RUNS"),
+                                 ("iters", 1, "", "MAX_ITERATIONS"),
+                                 ("pop", 2, "", "MAX_POPULATION"), ("seed", 0, "", "MAX_SEED")):
+        resources.check_count(name, check_int(name, getattr(config, name), low, hint), cap)
+    if config.dim is not None and check_int("dim", config.dim, 2, " (or none: 30)") > MAX_DIM:
+        d = int(config.dim)
+        shown = str(d) if d < 10**30 else f"an integer of {d.bit_length()} bits"
+        raise InputError(f"dim = {shown} exceeds the cap of {MAX_DIM:,} "
+                         "(jerklib.experiments.config.MAX_DIM)")
+    if config.budget not in BUDGETS:
         raise InputError(f"budget = {config.budget!r}; valid: {', '.join(BUDGETS)}")
     if config.block is not None:
-        b = config.block
-        if isinstance(b, bool) or not isinstance(b, int | np.integer) or b < 1:
-            raise InputError(f"block = {b!r}; expected an integer block >= 1 (runs per task)")
+        check_int("block", config.block, 1, " (runs per task)")
     _check_sweep(config)
-    from jerklib.optimizers import ALGORITHMS
-
     combos = sum(math.prod(len(v) for n, v in config.sweep
                            if n == "pop" or n in ALGORITHMS[a].defaults)
                  for a in config.algorithms)  # an upper bound of the variants, not enumerated
@@ -163,15 +164,12 @@ def validate(config: BenchConfig) -> None:
     if tasks > MAX_TASKS:
         raise InputError(f"{tasks:,} tasks exceed the cap of {MAX_TASKS:,} "
                          "(jerklib.experiments.config.MAX_TASKS)")
-    dim = max(function_dim(config, f) for f in config.functions)
-    pop = max([config.pop, *dict(config.sweep).get("pop", ())])
+    dim, pop = _largest(config)
     resources.check_memory(pair_bytes(config), f"runs = {config.run_block} x pop = {pop} x "
                                                f"{dim} variables over iters = {config.iters}")
 
 
 def _check_sweep(config: BenchConfig) -> None:
-    from jerklib.optimizers import ALGORITHMS
-
     if not isinstance(config.sweep, tuple):
         raise InputError(f"sweep must be a tuple of (name, values) pairs, got {config.sweep!r}")
     names = [n for n, _ in config.sweep]
@@ -184,27 +182,23 @@ def _check_sweep(config: BenchConfig) -> None:
             raise InputError(f"{label} has no values; expected a list of numbers")
         if len(values) > MAX_TASKS:
             raise InputError(f"{label} has {len(values):,} values; the cap is {MAX_TASKS:,}")
-        if name == "pop":
-            for v in values:
-                if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < 2:
-                    raise InputError(f"{label} value {v!r}; expected integers pop >= 2")
-                resources.check_count(label, int(v), "MAX_POPULATION")
-            continue
         owners = [a for a in config.algorithms if name in ALGORITHMS[a].defaults]
-        if not owners:
+        if name != "pop" and not owners:
             valid = sorted({p for a in config.algorithms for p in ALGORITHMS[a].defaults})
             raise InputError(f"{label}: no selected algorithm has a parameter {name!r}; valid: "
                              f"pop, {', '.join(valid)}")
-        for a in owners:
-            for v in values:
+        for v in values:
+            if name == "pop" and not _is_int(v, 2):
+                raise InputError(f"{label} value {v!r}; expected integers pop >= 2")
+            if name == "pop":
+                resources.check_count(label, int(v), "MAX_POPULATION")
+            for a in owners:
                 ALGORITHMS[a].check_param(name, v, label)
 
 
 def variants(config: BenchConfig, algorithm: str) -> list[dict]:
     """The sweep's settings for `algorithm`: every combination of the values of the swept
     names that apply to it (its parameters and ``pop``), in order; ``[{}]`` without a sweep."""
-    from jerklib.optimizers import ALGORITHMS
-
     own = [(n, v) for n, v in config.sweep if n == "pop" or n in ALGORITHMS[algorithm].defaults]
     combos = itertools.product(*[[(n, x) for x in v] for n, v in own])
     return list({tuple(c): dict(c) for c in combos}.values())
@@ -219,19 +213,15 @@ def pair_bytes(config: BenchConfig) -> int:
     """Estimated memory of one task of `config`, bytes: the runs' state and history
     (``jerklib.resources.optimizer_bytes``) plus the stacked (runs, iters) history and its copy
     sent back from a worker."""
-    dim = max(function_dim(config, f) for f in config.functions)
-    pop = max([config.pop, *dict(config.sweep).get("pop", ())])
+    dim, pop = _largest(config)
     runs = config.run_block
-    return (resources.optimizer_bytes(runs, pop, dim, 2 * config.iters)
-            + 2 * 8 * runs * config.iters)
+    return resources.optimizer_bytes(runs, pop, dim, 2 * config.iters) + 16 * runs * config.iters
 
 
 def algorithm_index(name: str) -> int:
     """Seed index of an algorithm: its position in `ALGORITHM_ORDER` (extras follow)."""
     if name in ALGORITHM_ORDER:
         return ALGORITHM_ORDER.index(name)
-    from jerklib.optimizers import ALGORITHMS
-
     extras = [a for a in ALGORITHMS if a not in ALGORITHM_ORDER]
     return len(ALGORITHM_ORDER) + extras.index(name)
 

@@ -87,21 +87,16 @@ class BenchmarkFunction:
     noisy: bool = False
     rng: np.random.Generator | None = field(default=None, repr=False)
 
-    def _check(self, X) -> tuple[np.ndarray, bool]:
+    def _evaluate(self, X, rng: np.random.Generator | None) -> np.ndarray:
         X = np.asarray(X, dtype=float)
-        single = X.ndim == 1
-        if single:
-            X = X[None, :]
-        if X.ndim != 2:
-            raise InputError(
-                f"{self.name}: X must have shape (m, {self.dim}) or ({self.dim},); got {X.shape}"
-            )
-        if X.shape[1] != self.dim:
-            raise InputError(
-                f"{self.name} takes {self.dim} variables per row but X has {X.shape[1]} "
-                f"columns (shape {X.shape}); expected shape (m, {self.dim})"
-            )
-        return X, single
+        if X.ndim not in (1, 2) or X.shape[-1] != self.dim:
+            columns = X.shape[-1] if X.ndim else 0
+            raise InputError(f"{self.name} takes {self.dim} variables per row but X has "
+                             f"{columns} columns (shape {X.shape}); X must have shape "
+                             f"(m, {self.dim}) or ({self.dim},)")
+        Y = X.reshape(-1, self.dim)
+        out = self._f(Y) if rng is None else self._f(Y) + rng.random(Y.shape[0])
+        return out[0] if X.ndim == 1 else out
 
     def noiseless(self, X) -> np.ndarray:
         """Evaluate without noise (identical to ``__call__`` except for F7).
@@ -114,9 +109,7 @@ class BenchmarkFunction:
         -------
         ndarray, shape (m,) or ()
         """
-        X, single = self._check(X)
-        out = self._f(X)
-        return out[0] if single else out
+        return self._evaluate(X, None)
 
     def __call__(self, X, rng: np.random.Generator | None = None) -> np.ndarray:
         """Evaluate the function on each row of ``X``.
@@ -133,12 +126,8 @@ class BenchmarkFunction:
         ndarray, shape (m,) or ()
             Function values (a 0-d array for a 1-D ``X``).
         """
-        X, single = self._check(X)
-        out = self._f(X)
-        if self.noisy:
-            gen = rng if rng is not None else self.rng
-            out = out + gen.random(X.shape[0])
-        return out[0] if single else out
+        noise = (rng if rng is not None else self.rng) if self.noisy else None
+        return self._evaluate(X, noise)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -352,69 +341,56 @@ _YAO = "Yao, Liu & Lin (1999); Mirjalili & Lewis (2016) reference code"
 _DS = "Dixon & Szegő (1978); Mirjalili & Lewis (2016) reference code"
 
 
-def _spec(name, title, kind, f, dim, lower, upper, optimum, minimizer, source, noisy=False):
-    lower = np.broadcast_to(np.asarray(lower, dtype=float), (dim,)).copy()
-    upper = np.broadcast_to(np.asarray(upper, dtype=float), (dim,)).copy()
-    minimizer = np.broadcast_to(np.asarray(minimizer, dtype=float), (dim,)).copy()
-    for a in (lower, upper, minimizer):
-        a.setflags(write=False)
-    return BenchmarkFunction(
-        name=name, title=title, kind=kind, dim=dim, lower=lower, upper=upper,
-        optimum=float(optimum), minimizer=minimizer, _f=f, source=source, noisy=noisy,
-    )
+def _spec(name, title, f, dim, lower, upper, optimum, minimizer, source=_DS):
+    """A registry entry; the kind follows from the number (F1-F7, F8-F13, F14-F23)."""
+    k = int(name[1:])
+    kind = KINDS[0] if k <= 7 else KINDS[1] if k <= 13 else KINDS[2]
+    arrays = [np.broadcast_to(np.asarray(v, dtype=float), (dim,)).copy()
+              for v in (lower, upper, minimizer)]
+    for v in arrays:
+        v.setflags(write=False)
+    return BenchmarkFunction(name=name, title=title, kind=kind, dim=dim, lower=arrays[0],
+                             upper=arrays[1], optimum=float(optimum), minimizer=arrays[2], _f=f,
+                             source=source, noisy=name == "F7")
 
 
-_SPECS: dict[str, BenchmarkFunction] = {
-    s.name: s
-    for s in (
-        _spec("F1", "sphere", "unimodal", _f1, 30, -100, 100, 0.0, 0.0, _YAO),
-        _spec("F2", "Schwefel 2.22", "unimodal", _f2, 30, -10, 10, 0.0, 0.0, _YAO),
-        _spec("F3", "Schwefel 1.2", "unimodal", _f3, 30, -100, 100, 0.0, 0.0, _YAO),
-        _spec("F4", "Schwefel 2.21", "unimodal", _f4, 30, -100, 100, 0.0, 0.0, _YAO),
-        _spec("F5", "Rosenbrock", "unimodal", _f5, 30, -30, 30, 0.0, 1.0, _YAO),
-        _spec("F6", "shifted sphere (step without floor)", "unimodal", _f6, 30, -100, 100,
-              0.0, -0.5, _YAO),
-        _spec("F7", "quartic with noise", "unimodal", _f7, 30, -1.28, 1.28, 0.0, 0.0, _YAO,
-              noisy=True),
-        _spec("F8", "Schwefel 2.26", "multimodal", _f8, 30, -500, 500,
-              -418.9828872724338 * 30, 420.96874369616904, _YAO),
-        _spec("F9", "Rastrigin", "multimodal", _f9, 30, -5.12, 5.12, 0.0, 0.0, _YAO),
-        _spec("F10", "Ackley", "multimodal", _f10, 30, -32, 32, 0.0, 0.0, _YAO),
-        _spec("F11", "Griewank", "multimodal", _f11, 30, -600, 600, 0.0, 0.0, _YAO),
-        _spec("F12", "generalised penalized 1", "multimodal", _f12, 30, -50, 50, 0.0, -1.0,
-              _YAO),
-        _spec("F13", "generalised penalized 2", "multimodal", _f13, 30, -50, 50, 0.0, 1.0,
-              _YAO),
-        _spec("F14", "Shekel's foxholes", "fixed-dimension", _f14, 2, -65.536, 65.536,
-              0.998003837794449, [-31.97833447228534, -31.97834078747712], _DS),
-        _spec("F15", "Kowalik", "fixed-dimension", _f15, 4, -5, 5, 3.0748598780560557e-4,
-              [0.19283345304275123, 0.1908362402759693, 0.12311729907602714,
-               0.13576599033984196], _YAO),
-        _spec("F16", "six-hump camel back", "fixed-dimension", _f16, 2, -5, 5,
-              -1.0316284534898776, [0.0898420183216192, -0.7126564022959372], _DS),
-        _spec("F17", "Branin", "fixed-dimension", _f17, 2, [-5, 0], [10, 15],
-              5.0 / (4.0 * np.pi), [np.pi, 2.275], _DS),
-        _spec("F18", "Goldstein-Price", "fixed-dimension", _f18, 2, -2, 2, 3.0, [0.0, -1.0],
-              _DS),
-        _spec("F19", "Hartmann 3", "fixed-dimension", _hartmann(_HART3_A, _HART3_P), 3, 0, 1,
-              -3.8627821478207554,
-              [0.11461434203082951, 0.5556488507905384, 0.8525469538460251], _DS),
-        _spec("F20", "Hartmann 6 (reference-code constants)", "fixed-dimension",
-              _hartmann(_HART6_A, _HART6_P), 6, 0, 1, -3.3219951715842426,
-              [0.20170761825894223, 0.1467809475053053, 0.4767448548165625,
-               0.2753423912560093, 0.3116518758660136, 0.6572751650906795], _DS),
-        _spec("F21", "Shekel 5", "fixed-dimension", _shekel(5), 4, 0, 10, -10.153199679058229,
-              [4.000037152376549, 4.000133278657566, 4.000037151057555, 4.000133277090425],
-              _DS),
-        _spec("F22", "Shekel 7", "fixed-dimension", _shekel(7), 4, 0, 10, -10.402940566818662,
-              [4.000572914277084, 4.000689366040889, 3.9994897107938447, 3.9996061600067923],
-              _DS),
-        _spec("F23", "Shekel 10", "fixed-dimension", _shekel(10), 4, 0, 10,
-              -10.536409816692045,
-              [4.000746530253313, 4.000592936779709, 3.9996633957714787, 3.9995097993299975],
-              _DS),
-    )
-}
+_SPECS: dict[str, BenchmarkFunction] = {s.name: s for s in (
+    _spec("F1", "sphere", _f1, 30, -100, 100, 0.0, 0.0, _YAO),
+    _spec("F2", "Schwefel 2.22", _f2, 30, -10, 10, 0.0, 0.0, _YAO),
+    _spec("F3", "Schwefel 1.2", _f3, 30, -100, 100, 0.0, 0.0, _YAO),
+    _spec("F4", "Schwefel 2.21", _f4, 30, -100, 100, 0.0, 0.0, _YAO),
+    _spec("F5", "Rosenbrock", _f5, 30, -30, 30, 0.0, 1.0, _YAO),
+    _spec("F6", "shifted sphere (step without floor)", _f6, 30, -100, 100, 0.0, -0.5, _YAO),
+    _spec("F7", "quartic with noise", _f7, 30, -1.28, 1.28, 0.0, 0.0, _YAO),
+    _spec("F8", "Schwefel 2.26", _f8, 30, -500, 500, -418.9828872724338 * 30,
+          420.96874369616904, _YAO),
+    _spec("F9", "Rastrigin", _f9, 30, -5.12, 5.12, 0.0, 0.0, _YAO),
+    _spec("F10", "Ackley", _f10, 30, -32, 32, 0.0, 0.0, _YAO),
+    _spec("F11", "Griewank", _f11, 30, -600, 600, 0.0, 0.0, _YAO),
+    _spec("F12", "generalised penalized 1", _f12, 30, -50, 50, 0.0, -1.0, _YAO),
+    _spec("F13", "generalised penalized 2", _f13, 30, -50, 50, 0.0, 1.0, _YAO),
+    _spec("F14", "Shekel's foxholes", _f14, 2, -65.536, 65.536, 0.998003837794449,
+          [-31.97833447228534, -31.97834078747712]),
+    _spec("F15", "Kowalik", _f15, 4, -5, 5, 3.0748598780560557e-4,
+          [0.19283345304275123, 0.1908362402759693, 0.12311729907602714, 0.13576599033984196],
+          _YAO),
+    _spec("F16", "six-hump camel back", _f16, 2, -5, 5, -1.0316284534898776,
+          [0.0898420183216192, -0.7126564022959372]),
+    _spec("F17", "Branin", _f17, 2, [-5, 0], [10, 15], 5.0 / (4.0 * np.pi), [np.pi, 2.275]),
+    _spec("F18", "Goldstein-Price", _f18, 2, -2, 2, 3.0, [0.0, -1.0]),
+    _spec("F19", "Hartmann 3", _hartmann(_HART3_A, _HART3_P), 3, 0, 1, -3.8627821478207554,
+          [0.11461434203082951, 0.5556488507905384, 0.8525469538460251]),
+    _spec("F20", "Hartmann 6 (reference-code constants)", _hartmann(_HART6_A, _HART6_P), 6, 0,
+          1, -3.3219951715842426,
+          [0.20170761825894223, 0.1467809475053053, 0.4767448548165625, 0.2753423912560093,
+           0.3116518758660136, 0.6572751650906795]),
+    _spec("F21", "Shekel 5", _shekel(5), 4, 0, 10, -10.153199679058229,
+          [4.000037152376549, 4.000133278657566, 4.000037151057555, 4.000133277090425]),
+    _spec("F22", "Shekel 7", _shekel(7), 4, 0, 10, -10.402940566818662,
+          [4.000572914277084, 4.000689366040889, 3.9994897107938447, 3.9996061600067923]),
+    _spec("F23", "Shekel 10", _shekel(10), 4, 0, 10, -10.536409816692045,
+          [4.000746530253313, 4.000592936779709, 3.9996633957714787, 3.9995097993299975]),
+)}
 
 NAMES: tuple[str, ...] = tuple(f"F{i}" for i in range(1, 24))
 assert tuple(_SPECS) == NAMES
@@ -426,8 +402,8 @@ def _with_dim(spec: BenchmarkFunction, dim: int) -> BenchmarkFunction:
     """`spec` (one of `SCALABLE`) in `dim` variables: the same box per variable and minimiser
     per variable; F8's optimum scales with the dimension (-418.98... per variable)."""
     optimum = spec.optimum / spec.dim * dim if spec.name == "F8" else spec.optimum
-    return _spec(spec.name, spec.title, spec.kind, spec._f, dim, spec.lower[0], spec.upper[0],
-                 optimum, spec.minimizer[0], spec.source, spec.noisy)
+    return _spec(spec.name, spec.title, spec._f, dim, spec.lower[0], spec.upper[0], optimum,
+                 spec.minimizer[0], spec.source)
 
 
 def get(name: str, rng: np.random.Generator | None = None,

@@ -16,15 +16,28 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from jerklib.errors import InputError
+from jerklib.experiments import functions as registry
 from jerklib.experiments import tables
 from jerklib.experiments.config import SEEDING, BenchConfig, curve_iterations
+from jerklib.outputs.files import OutputSet
 
-__all__ = ["EXPERIMENT", "PAPER_KEYS", "ExperimentResult", "PairResult", "attach_paper"]
+__all__ = ["EXPERIMENT", "PAPER_KEYS", "ExperimentResult", "PairResult", "attach_paper",
+           "summary"]
 
 EXPERIMENT = "Experiment 1 (Section IV.A, Tables 4-6)"
 PAPER_KEYS = ("paper_mean", "paper_std", "paper_mean_printed", "paper_std_printed", "paper_flag")
 """The paper's columns of a record (`PairResult.paper`), flattened into ``bench.json``."""
+
+
+def summary(values) -> dict:
+    """``mean``, ``std`` (``ddof = 1``; 0 for one value), ``best``, ``worst`` and ``median`` of
+    `values` (at least one number), as floats."""
+    v = np.asarray(values, dtype=float)
+    return {"mean": float(v.mean()), "std": float(v.std(ddof=1)) if v.size > 1 else 0.0,
+            "best": float(v.min()), "worst": float(v.max()), "median": float(np.median(v))}
 
 
 @dataclass(frozen=True)
@@ -76,10 +89,8 @@ class PairResult:
 
     def to_json(self) -> dict:
         """The record of ``bench.json``: the fields with the paper's columns flattened in."""
-        d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "paper"}
-        d["finals"], d["curve"] = list(self.finals), list(self.curve)
-        d["variant"] = dict(self.variant)
-        d.update(self.paper)
+        d = dataclasses.asdict(self)
+        d.update(d.pop("paper"))
         return _clean(d)
 
     @classmethod
@@ -113,9 +124,7 @@ def attach_paper(records: Sequence[PairResult], paper: dict) -> tuple[PairResult
 
 
 def _paper_cells(r: PairResult, paper: dict) -> dict:
-    from jerklib.experiments import functions
-
-    if r.variant or (r.dim and r.dim != functions.get(r.function).dim):
+    if r.variant or (r.dim and r.dim != registry.get(r.function).dim):
         return {}  # the paper ran its own settings only
     m = paper.get((r.function, "mean", r.algorithm))
     s = paper.get((r.function, "std", r.algorithm))
@@ -193,8 +202,6 @@ class ExperimentResult:
         Everything is rendered before the first file is written; the three files replace the
         folder's earlier content as a unit (``jerklib.outputs.files.OutputSet``).
         """
-        from jerklib.outputs.files import OutputSet
-
         doc, csv_text, md = self.to_json(), self.to_csv(), self.to_markdown(paper)
         with OutputSet(out, command=str(self.meta.get("command", ""))) as outputs:
             outputs.write_json("bench.json", doc)
@@ -205,9 +212,9 @@ class ExperimentResult:
     @classmethod
     def from_json(cls, doc: Mapping) -> ExperimentResult:
         """Rebuild a result from a ``bench.json`` document (the inverse of `to_json`)."""
-        for key in ("config", "records", "statistics"):
-            if key not in doc:
-                raise InputError(f"bench document has no {key!r} entry")
+        missing = [key for key in ("config", "records", "statistics") if key not in doc]
+        if missing:
+            raise InputError(f"bench document has no {missing[0]!r} entry")
         return cls(config=BenchConfig.from_dict(doc["config"]),
                    records=tuple(PairResult.from_json(r) for r in doc["records"]),
                    statistics=doc["statistics"], meta=dict(doc.get("meta", {})))

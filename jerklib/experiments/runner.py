@@ -47,11 +47,11 @@ import numpy as np
 import scipy
 
 from jerklib import resources
-from jerklib.errors import InputError
 from jerklib.experiments import functions as registry
 from jerklib.experiments import tables
 from jerklib.experiments.config import (
     BenchConfig,
+    check_int,
     curve_iterations,
     noise_seeds,
     pair_bytes,
@@ -59,7 +59,7 @@ from jerklib.experiments.config import (
     validate,
     variants,
 )
-from jerklib.experiments.results import ExperimentResult, PairResult, attach_paper
+from jerklib.experiments.results import ExperimentResult, PairResult, attach_paper, summary
 from jerklib.experiments.statistics import experiment_statistics
 
 __all__ = ["BlockResult", "Progress", "Task", "TaskStore", "bench", "run_block",
@@ -182,12 +182,10 @@ def _join(task: Task, blocks: list[BlockResult], dim: int) -> PairResult:
     finals = np.concatenate([b.finals for b in blocks])
     curves = np.concatenate([b.curves for b in blocks])
     return PairResult(
-        algorithm=task.algorithm, function=task.function,
-        mean=float(np.mean(finals)), std=float(np.std(finals, ddof=1)),
-        best=float(np.min(finals)), worst=float(np.max(finals)),
-        median=float(np.median(finals)), finals=tuple(finals.tolist()),
-        curve=tuple(curves.mean(axis=0).tolist()), nfev=blocks[0].nfev,
-        wall_s=float(sum(b.wall_s for b in blocks)), variant=dict(task.variant), dim=dim,
+        algorithm=task.algorithm, function=task.function, **summary(finals),
+        finals=tuple(finals.tolist()), curve=tuple(curves.mean(axis=0).tolist()),
+        nfev=blocks[0].nfev, wall_s=float(sum(b.wall_s for b in blocks)),
+        variant=dict(task.variant), dim=dim,
     )
 
 
@@ -352,22 +350,17 @@ def run_pairs(config: BenchConfig, jobs: int | None = None, progress: Progress |
         In the order algorithms x variants x functions, without the paper's cells.
     """
     validate(config)
-    jobs = (os.cpu_count() or 1) if jobs is None else jobs
-    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
-        raise InputError(f"jobs = {jobs!r}; expected an integer jobs >= 1")
+    jobs = check_int("jobs", (os.cpu_count() or 1) if jobs is None else jobs, 1)
     todo = tasks(config)
     workers = 1 if jobs == 1 or client is not None else min(jobs, len(todo))
     resources.check_memory(workers * pair_bytes(config),
                            f"jobs = {workers} pairs at once, each of runs = {config.run_block} "
                            f"x pop = {config.pop} over iters = {config.iters}")
-    done: dict[Task, BlockResult] = {}
-    if store is not None:
-        for t in todo:
-            r = store.get(t)
-            if r is not None:
-                done[t] = r
-                if progress:
-                    progress.step("stored")
+    stored = ((t, store.get(t)) for t in todo) if store is not None else ()
+    done: dict[Task, BlockResult] = {t: r for t, r in stored if r is not None}
+    for _ in done:
+        if progress:
+            progress.step("stored")
     left = [t for t in todo if t not in done]
     if counts is not None:
         counts.update(tasks=len(todo), stored=len(done), run=len(left))

@@ -3,8 +3,8 @@
 Each function returns a frozen :class:`PaperCheck`; the HTML report, ``benchmarks/paper_checks.py``
 (hence ``docs/findings.md``), notebook 06 and ``tests/paper/test_checks.py`` all read them, so a
 number about the paper is computed in one place only. The printed numbers come from
-``jerklib.paper.printed``; ``../shared/paper-notes.md`` lists the same findings, computed
-independently.
+``jerklib.paper.printed``; the tests hold the same findings' values, computed independently of
+jerklib.
 
 API
 ---
@@ -58,6 +58,7 @@ of a case together take about 3 s without precomputed inputs.
 from __future__ import annotations
 
 import csv
+import json
 import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field, replace
@@ -66,6 +67,7 @@ import numpy as np
 
 from jerklib.case import Case
 from jerklib.errors import InputError
+from jerklib.outputs.markdown import table
 from jerklib.paper import printed as P
 
 __all__ = ["CHECKS", "TABLE2_CORRECTIONS", "VERDICTS", "PaperCheck", "all_checks",
@@ -96,19 +98,7 @@ ELASTIC_SWEEP = (0.1, 0.2, 0.3, 0.5, 1.0)
 
 def _json(x):
     """``x`` with numpy scalars and arrays turned into floats, ints, bools and lists."""
-    if isinstance(x, Mapping):
-        return {str(k): _json(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_json(v) for v in x]
-    if isinstance(x, np.ndarray):
-        return _json(x.tolist())
-    if isinstance(x, (bool, np.bool_)):
-        return bool(x)
-    if isinstance(x, (int, np.integer)):
-        return int(x)
-    if isinstance(x, (float, np.floating)):
-        return float(x)
-    return x
+    return json.loads(json.dumps(x, default=lambda v: v.tolist()))
 
 
 @dataclass(frozen=True)
@@ -665,13 +655,7 @@ def all_checks(case: Case, *, reference=None, front=None, result=None,
     ]
 
 
-def _cell(text: str) -> str:
-    return text.replace("|", "\\|").replace("\n", " ")
-
-
 def to_markdown(checks: Iterable[PaperCheck]) -> str:
     """A markdown table: check, paper prints, jerklib computes, verdict."""
-    lines = ["| check | paper prints | jerklib computes | verdict |", "|---|---|---|---|"]
-    lines += [f"| {_cell(c.title)} | {_cell(c.printed)} | {_cell(c.computed)} | {c.verdict} |"
-              for c in checks]
-    return "\n".join(lines) + "\n"
+    return table([[c.title, c.printed, c.computed, c.verdict] for c in checks],
+                 columns=["check", "paper prints", "jerklib computes", "verdict"])

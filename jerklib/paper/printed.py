@@ -1,7 +1,7 @@
 """Numbers printed in the paper, transcribed for side-by-side comparison only.
 
 Nothing in jerklib computes with these; reports and tests put them next to jerklib's own
-results. Section and table numbers refer to the paper (../shared/paper.md).
+results. Section, table and equation numbers are the paper's.
 """
 
 import numpy as np
@@ -11,7 +11,7 @@ __all__ = ["EQ4_ROWS_PRINTED", "EQ5_MATRIX_PRINTED", "EQ22_PRINTED", "MAX_JERK_A
            "TABLE2_CORRECTIONS", "TABLE10_TOTAL_PRINTED", "is_paper_case"]
 
 # Table 10: interval times before and after IWOA-PSO (s). The "after" column sums to 19.78 s,
-# not the printed total of 19.85 s (paper-notes, Section IV.B).
+# not the printed total of 19.85 s (checks.table10_total).
 TABLE10_BEFORE = np.array([6.0, 6.0, 6.0, 6.0, 6.0])
 TABLE10_AFTER = np.array([5.13, 3.93, 2.53, 2.49, 5.7])
 TABLE10_TOTAL_PRINTED = 19.85
@@ -19,7 +19,7 @@ TABLE10_TOTAL_PRINTED = 19.85
 # Section IV.B: maximum joint speeds of the unoptimized 30 s trajectory (deg/s).
 MAX_SPEED_30S = np.array([8.05, 14.21, 9.60, 41.07, 13.26, 21.34])
 # Section IV.B: "maximum jerk before optimization" and "after optimization" (deg/s^3). The
-# "after" figures coincide with the *unoptimized* 30 s trajectory (paper-notes).
+# "after" figures coincide with the *unoptimized* 30 s trajectory (checks.max_jerk_after).
 MAX_JERK_BEFORE_PRINTED = np.array([2.627, 6.861, 3.051, 19.829, 7.339, 21.971])
 MAX_JERK_AFTER_PRINTED = np.array([0.533, 5.801, 3.166, 18.163, 5.655, 7.388])
 

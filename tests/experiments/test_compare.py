@@ -51,7 +51,7 @@ def test_algorithms_validated(case, reference, algorithms, message):
 
 @pytest.mark.parametrize("runs", [0, -1, 1.5, True])
 def test_runs_validated(case, reference, runs):
-    with pytest.raises(InputError, match="runs must be a positive integer"):
+    with pytest.raises(InputError, match="runs = .*; expected an integer runs >= 1"):
         compare(case, runs=runs, reference=reference)
 
 

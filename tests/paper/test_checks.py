@@ -1,4 +1,5 @@
-"""jerklib.paper.checks against the independently computed values of ../shared/paper-notes.md."""
+"""jerklib.paper.checks against values computed independently of jerklib (the paper's spline
+evaluated outside the package)."""
 
 import json
 
@@ -9,10 +10,10 @@ from jerklib import paper
 from jerklib.errors import InputError
 from jerklib.paper import checks
 
-# paper-notes, Section II.B: the 30 s trajectory
+# Section II.B: the 30 s trajectory, max |speed| (deg/s) and max |jerk| (deg/s^3)
 SPEED_30S = [8.046, 14.214, 9.597, 41.072, 13.264, 21.351]
 JERK_30S = [0.533, 5.801, 3.166, 18.163, 5.655, 7.473]
-# paper-notes, Section IV.B: Table 10 evaluated exactly
+# Section IV.B: Table 10's timing evaluated exactly, max |jerk| (deg/s^3)
 JERK_TABLE10 = [1.487, 9.873, 2.834, 32.477, 9.604, 18.575]
 
 
