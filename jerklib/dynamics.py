@@ -1,8 +1,10 @@
 """Joint torques along spline trajectories: pinocchio's inverse dynamics (RNEA) and their maxima.
 
-tau(t) = M(q) q'' + C(q, q') q' + g(q), N·m, for a ``jerklib.urdf.UrdfRobot`` (the URDF's link
-inertias, a payload at the tool if given, gravity 9.81 m/s² along -z of the URDF's root). q,
-q', q'' come from the exact spline in deg, deg/s, deg/s² and are converted to rad here.
+tau(t) = M(q) q'' + C(q, q') q' + g(q), N·m, for a robot that ``has_dynamics`` (a
+``jerklib.urdf.UrdfRobot``: the URDF's link inertias, a payload at the tool if given, gravity
+9.81 m/s² along -z of the URDF's root), through its ``inverse_dynamics`` and
+``inverse_dynamics_derivatives``. q, q', q'' come from the exact spline in deg, deg/s, deg/s² and
+are converted to rad here.
 
 How the maximum of |tau_j| over a segment is found
 --------------------------------------------------
@@ -18,13 +20,12 @@ derivatives. Per segment i and joint j:
 The value found is a value |tau_j| takes, so it never overstates the maximum; it understates
 it only if the true maximum lies in another grid cell than the grid's largest sample (two
 near-equal peaks) or the bracket is not unimodal. ``tests/test_torque.py`` measures the
-achieved accuracy against a grid 100x finer. All RNEA calls of one step are one batched call
-(``pinocchio.rneaInParallel`` on one thread).
+achieved accuracy against a grid 100x finer. All RNEA calls of one step are one batched call.
 
 Derivatives with respect to the intervals (the SLSQP planner's torque rows) are analytic: at
 the maximizing u* (held fixed: the envelope theorem, since the domain [0, 1] of u does not
 depend on h), d tau / dh = dtau/dq dq/dh + dtau/dq' dq'/dh + M dq''/dh with pinocchio's
-``computeRNEADerivatives`` and the spline's exact coefficient gradients
+derivatives of RNEA and the spline's exact coefficient gradients
 (``Interpolator.coefficient_gradients``) through q(t_i + h_i u) and its derivatives.
 """
 
@@ -36,49 +37,33 @@ import numpy as np
 
 from jerklib import resources
 from jerklib.errors import InputError
+from jerklib.kinematics import SerialRobot
 from jerklib.spline import Interpolator, Trajectory
-from jerklib.urdf import UrdfRobot, pinocchio
+from jerklib.validation import finite_array
 
 __all__ = ["GRID", "STEPS", "TorqueMaxima", "joint_torques", "sampled_torques",
            "segment_torque_gradients", "segment_torque_maxima", "torque_maxima",
            "trajectory_torques"]
 
-GRID = 32
-"""Grid intervals per segment of the first, sampled search."""
-STEPS = 24
-"""Golden-section steps around the grid's largest sample."""
+GRID = 32  # grid intervals per segment of the first, sampled search
+STEPS = 24  # golden-section steps around the grid's largest sample
 _GOLD = (np.sqrt(5.0) - 1) / 2
 _RAD = np.pi / 180.0
-_CHUNK = 1 << 18  # configurations per batched RNEA call: memory O(chunk)
 
 
-def _check_robot(robot) -> UrdfRobot:
-    if not isinstance(robot, UrdfRobot):
+def _check_robot(robot) -> SerialRobot:
+    if not getattr(robot, "has_dynamics", False):
         raise InputError("torques need a robot with dynamics (jerklib.urdf.UrdfRobot: [robot] "
                          f"urdf or example), got {type(robot).__name__}")
     return robot
 
 
-def _rnea(robot: UrdfRobot, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """Torques (M, N), N·m, at angles (M, N) rad, rad/s, rad/s² (validated)."""
-    pin = pinocchio()
-    pool = robot._rnea_pool()
-    out = np.empty(q.shape)
-    for s in range(0, q.shape[0], _CHUNK):
-        sl = slice(s, s + _CHUNK)
-        qc = robot._config(q[sl])
-        tau = pin.rneaInParallel(1, pool, qc, np.asfortranarray(v[sl].T),
-                                 np.asfortranarray(a[sl].T))
-        out[sl] = np.reshape(tau, (q.shape[1], -1)).T
-    return out
-
-
-def joint_torques(robot: UrdfRobot, q, dq, ddq) -> np.ndarray:
+def joint_torques(robot: SerialRobot, q, dq, ddq) -> np.ndarray:
     """Inverse dynamics (RNEA) at each sample.
 
     Parameters
     ----------
-    robot : UrdfRobot
+    robot : SerialRobot
     q, dq, ddq : array_like, shape (M, N)
         Joint angles (deg), velocities (deg/s) and accelerations (deg/s²).
 
@@ -87,8 +72,6 @@ def joint_torques(robot: UrdfRobot, q, dq, ddq) -> np.ndarray:
     tau : ndarray, shape (M, N)
         Joint torques, N·m.
     """
-    from jerklib.validation import finite_array
-
     robot = _check_robot(robot)
     arrays = [finite_array(x, name, ndim=2) for x, name in ((q, "q"), (dq, "dq"), (ddq, "ddq"))]
     shape = (arrays[0].shape[0], robot.n_joints)
@@ -97,15 +80,15 @@ def joint_torques(robot: UrdfRobot, q, dq, ddq) -> np.ndarray:
             raise InputError(f"{name} has shape {x.shape}; expected {shape} ({robot.n_joints} "
                              "joints)")
     resources.check_memory(8 * 8 * shape[0] * shape[1], f"torques of {shape[0]} samples")
-    return _rnea(robot, *(_RAD * x for x in arrays))
+    return robot.inverse_dynamics(*(_RAD * x for x in arrays))
 
 
-def trajectory_torques(robot: UrdfRobot, traj: Trajectory, t) -> np.ndarray:
+def trajectory_torques(robot: SerialRobot, traj: Trajectory, t) -> np.ndarray:
     """``joint_torques`` along ``traj`` at times ``t`` (shape (M,), s): shape (M, N), N·m."""
     return joint_torques(robot, *(traj(t, k) for k in range(3)))
 
 
-def sampled_torques(robot: UrdfRobot, traj: Trajectory,
+def sampled_torques(robot: SerialRobot, traj: Trajectory,
                     rate: float = 100.0) -> tuple[np.ndarray, np.ndarray]:
     """``traj`` sampled at ``rate`` Hz (``Trajectory.sample``): times (M,), s, and the joint
     torques there (M, N), N·m."""
@@ -151,19 +134,19 @@ def _states(c: np.ndarray, h: np.ndarray, u: np.ndarray) -> list[np.ndarray]:
     return out
 
 
-def _batch_rnea(robot: UrdfRobot, states: list[np.ndarray]) -> np.ndarray:
+def _batch_rnea(robot: SerialRobot, states: list[np.ndarray]) -> np.ndarray:
     shape = states[0].shape
     flat = [_RAD * x.reshape(-1, shape[-1]) for x in states]
-    return _rnea(robot, *flat).reshape(shape)
+    return robot.inverse_dynamics(*flat).reshape(shape)
 
 
-def segment_torque_maxima(robot: UrdfRobot, interp: Interpolator, intervals,
+def segment_torque_maxima(robot: SerialRobot, interp: Interpolator, intervals,
                           grid: int = GRID, steps: int = STEPS) -> TorqueMaxima:
     """The largest |tau_j| on every segment, by a grid and golden-section refinement.
 
     Parameters
     ----------
-    robot : UrdfRobot
+    robot : SerialRobot
         With ``interp.n_joints`` joints.
     interp : Interpolator
     intervals : array_like, shape (B, n) or (n,)
@@ -225,21 +208,21 @@ def segment_torque_maxima(robot: UrdfRobot, interp: Interpolator, intervals,
     return TorqueMaxima(best, best_u)
 
 
-def torque_maxima(robot: UrdfRobot, interp: Interpolator, intervals, **kwargs) -> np.ndarray:
+def torque_maxima(robot: SerialRobot, interp: Interpolator, intervals, **kwargs) -> np.ndarray:
     """max over the trajectory of |tau_j|, N·m: shape (B, N), or (N,) for 1-D ``intervals``
     (``segment_torque_maxima``; ``kwargs`` are its ``grid`` and ``steps``)."""
     out = segment_torque_maxima(robot, interp, intervals, **kwargs).overall
     return out[0] if np.ndim(intervals) == 1 else out
 
 
-def segment_torque_gradients(robot: UrdfRobot, interp: Interpolator, intervals,
+def segment_torque_gradients(robot: SerialRobot, interp: Interpolator, intervals,
                              maxima: TorqueMaxima | None = None
                              ) -> tuple[np.ndarray, np.ndarray]:
     """Segment torque maxima of one timing and their derivatives by the intervals.
 
     Parameters
     ----------
-    robot : UrdfRobot
+    robot : SerialRobot
     interp : Interpolator
     intervals : array_like, shape (n,)
     maxima : TorqueMaxima, optional
@@ -253,7 +236,6 @@ def segment_torque_gradients(robot: UrdfRobot, interp: Interpolator, intervals,
         ``[i, j, l]`` = d values[i, j] / d h_l, N·m/s (at the maximizing u held fixed; one
         sided where the maximum switches between points or signs).
     """
-    pin = pinocchio()
     robot = _check_robot(robot)
     h = interp.check_intervals(np.asarray(intervals, dtype=float)[None])[0]
     n, N = h.size, robot.n_joints
@@ -263,7 +245,6 @@ def segment_torque_gradients(robot: UrdfRobot, interp: Interpolator, intervals,
     c, dc = interp.coefficient_gradients(h)  # (6, n, N), (6, n, N, n)
     s = u * h[:, None]  # (n, N points)
     powers = s[..., None] ** np.arange(6)  # (n, P, 6)
-    model, data = robot._model, robot._data
     values = np.empty((n, N))
     grad = np.zeros((n, N, n))
     for i in range(n):
@@ -280,10 +261,7 @@ def segment_torque_gradients(robot: UrdfRobot, interp: Interpolator, intervals,
                 fall1 = np.array([np.prod(np.arange(kk - g, kk + 1)) for kk in k1])
                 d[:, i] += u[i, p] * (fall1 * powers[i, p, k1 - g - 1]) @ c[k1, i]
                 dx.append(d)
-            qc = robot._config(_RAD * x[0][None])[:, 0]
-            dq, dv, da = pin.computeRNEADerivatives(model, data, qc, _RAD * x[1], _RAD * x[2])
-            tau = pin.rnea(model, data, qc, _RAD * x[1], _RAD * x[2])
-            da = np.triu(da) + np.triu(da, 1).T  # pinocchio fills the upper triangle of M
+            tau, dq, dv, da = robot.inverse_dynamics_derivatives(*(_RAD * y for y in x))
             dtau = _RAD * (dq @ dx[0] + dv @ dx[1] + da @ dx[2])  # (N, n)
             values[i, p] = abs(tau[p])
             grad[i, p] = np.sign(tau[p]) * dtau[p]

@@ -33,11 +33,16 @@ mm, orientation in rad scaled by the length ``L`` = the robot's reach, so both a
 It returns the solution closest to the seed (each angle wrapped to within 180 deg of the seed) or
 raises ``UnreachablePoseError`` with the residual when it does not reach the tolerances.
 
-URDF robots
------------
-Every function here also takes a ``jerklib.urdf.UrdfRobot``: FK from pinocchio (``fk`` then
-gives N + 2 frames: base, each joint's frame, tip), IK by the same Levenberg-Marquardt (a
-damped least-squares method) on pinocchio's frame Jacobian.
+One robot interface
+-------------------
+``SerialRobot`` is what every robot offers, the DH ``Robot`` here and
+``jerklib.urdf.UrdfRobot``: ``fk``, ``tool_pose``, ``joint_positions``, ``jacobian``,
+``ik_solve``, ``ik``, ``ik_path``, ``joint_names``, ``reach``, the limits it gives
+(``position_limits``, ``velocity_limits``, ``effort_limits``; None when it gives none),
+``urdf`` (its file, or None) and, when ``has_dynamics``, inverse dynamics
+(``jerklib.dynamics``). A robot defines two primitives on checked angles, ``_frames`` and
+``_pose_jacobian``; everything else is written once here. The module functions ``fk(robot, q)``
+etc. call the methods.
 """
 
 from __future__ import annotations
@@ -50,21 +55,10 @@ from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
 from jerklib.errors import InputError
-from jerklib.urdf import UrdfRobot
+from jerklib.validation import finite_array
 
-__all__ = [
-    "PAPER_ROBOT",
-    "IKResult",
-    "Robot",
-    "UnreachablePoseError",
-    "check_joint_angles",
-    "fk",
-    "ik",
-    "ik_path",
-    "ik_solve",
-    "joint_positions",
-    "tool_pose",
-]
+__all__ = ["PAPER_ROBOT", "IKResult", "Robot", "SerialRobot", "UnreachablePoseError", "fk", "ik",
+           "ik_path", "ik_solve", "joint_positions", "tool_pose"]
 
 
 class UnreachablePoseError(InputError):
@@ -87,23 +81,192 @@ class UnreachablePoseError(InputError):
         self.q = np.asarray(q, dtype=float)
 
 
-def _as_param_tuple(name: str, value) -> tuple[float, ...]:
-    """Validate one DH column and return it as a tuple of floats."""
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"robot.{name} must be a sequence of numbers ({exc})") from None
-    if arr.ndim != 1:
-        raise InputError(f"robot.{name} must be 1-D (one entry per joint), got shape {arr.shape}")
-    bad = np.flatnonzero(~np.isfinite(arr))
-    if bad.size:
-        i = int(bad[0])
-        raise InputError(f"robot.{name}[{i}] is not finite ({arr[i]})")
-    return tuple(float(x) for x in arr)
+@dataclass(frozen=True)
+class IKResult:
+    """Outcome of one IK solve.
+
+    Attributes
+    ----------
+    q : ndarray, shape (N,)
+        Solution, degrees, each angle within 180 deg of the seed.
+    position_error : float
+        |p(q) - p*|, mm.
+    orientation_error : float
+        Angle of R(q) R*^T, rad.
+    nfev : int
+        Residual evaluations used by the solver.
+    """
+
+    q: np.ndarray
+    position_error: float
+    orientation_error: float
+    nfev: int
+
+
+class SerialRobot:
+    """The interface of every robot (see the module docstring); no joint state.
+
+    A subclass gives ``n_joints``, ``joint_names``, ``reach`` (mm, an upper bound of the
+    base-to-tool distance), ``urdf`` (the URDF file it was read from, or None) and the
+    primitives ``_frames(q)`` (checked angles (M, N), deg ->
+    frames (M, F, 4, 4), mm, base first and tool last) and ``_pose_jacobian(x)`` (angles (N,),
+    rad -> tool pose (4, 4), mm, and geometric Jacobian (6, N): linear mm/rad, then angular).
+    """
+
+    position_limits = velocity_limits = effort_limits = None  # limits the model gives
+    has_dynamics = False  # True: ``inverse_dynamics`` works (``jerklib.dynamics``)
+
+    def _angles(self, q) -> tuple[np.ndarray, bool]:
+        """``q`` (deg, shape (M, N) or (N,)) as float (M, N), and whether it was 1-D."""
+        arr, n = finite_array(q, "q"), self.n_joints
+        if arr.ndim not in (1, 2):
+            raise InputError(f"q must have shape (M, {n}) or ({n},), got shape {arr.shape}")
+        if arr.shape[-1] != n:
+            raise InputError(f"q has {arr.shape[-1]} joint values per configuration but the "
+                             f"robot has {n} joints")
+        return arr.reshape(-1, n), arr.ndim == 1
+
+    def fk(self, q) -> np.ndarray:
+        """Forward kinematics: the base frame, the robot's frames and the tool pose.
+
+        Parameters
+        ----------
+        q : array_like, shape (M, N) or (N,)
+            Joint angles, degrees.
+
+        Returns
+        -------
+        frames : ndarray, shape (M, F, 4, 4), or (F, 4, 4) for 1-D ``q``
+            ``frames[:, 0]`` the base (identity), ``frames[:, -1]`` the tool; translations in
+            mm. A DH ``Robot`` gives F = N + 1 (its link frames), a ``UrdfRobot`` F = N + 2
+            (each joint's frame, then the tip).
+
+        Raises
+        ------
+        InputError
+            If ``q`` has the wrong shape or non-finite values.
+        """
+        q2, single = self._angles(q)
+        frames = self._frames(q2)
+        return frames[0] if single else frames
+
+    def tool_pose(self, q) -> np.ndarray:
+        """The tool pose (the last frame of ``fk``): shape (M, 4, 4), or (4, 4) for 1-D ``q``
+        (deg), mm."""
+        return self.fk(q)[..., -1, :, :]
+
+    def joint_positions(self, q) -> np.ndarray:
+        """The origins of ``fk``'s frames, to draw the arm as a line strip: shape (M, F, 3), or
+        (F, 3) for 1-D ``q`` (deg), mm, base first and tool last."""
+        return self.fk(q)[..., :3, 3]
+
+    def jacobian(self, q) -> np.ndarray:
+        """The tool's geometric Jacobian in the base frame: shape (M, 6, N), or (6, N) for 1-D
+        ``q`` (deg); rows the tool origin's linear velocity, mm/rad, then the angular, rad/rad."""
+        q2, single = self._angles(q)
+        J = np.stack([self._pose_jacobian(x)[1] for x in np.radians(q2)])
+        return J[0] if single else J
+
+    def ik_solve(self, pose, seed, *, position_tol: float = 1e-6, orientation_tol: float = 1e-9,
+                 max_nfev: int = 200) -> IKResult:
+        """Numerical inverse kinematics of one tool pose, with diagnostics.
+
+        Parameters
+        ----------
+        pose : array_like, shape (4, 4)
+            Target tool pose in the base frame, translation in mm.
+        seed : array_like, shape (N,)
+            Starting configuration, degrees.
+        position_tol, orientation_tol : float
+            Accepted position error, mm, and orientation error, rad.
+        max_nfev : int
+            Budget of residual evaluations for Levenberg-Marquardt.
+
+        Raises
+        ------
+        UnreachablePoseError
+            If the tolerances are not met (the pose is outside the workspace or not reachable
+            from this seed); the exception carries the residual and the best configuration.
+        InputError
+            On malformed ``pose`` or ``seed``.
+        """
+        target = _check_pose(pose)
+        q0, single = self._angles(seed)
+        if not single:
+            raise InputError(f"seed must have shape ({self.n_joints},), got {np.shape(seed)}")
+        p_t, r_t = target[:3, 3], target[:3, :3]
+        scale = max(self.reach, 1.0)  # mm per rad for the orientation residual
+        cache: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+
+        def pose_jacobian(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            key = x.tobytes()
+            if key not in cache:
+                cache.clear()
+                cache[key] = self._pose_jacobian(x)
+            return cache[key]
+
+        def residual(x: np.ndarray) -> np.ndarray:
+            f = pose_jacobian(x)[0]
+            rot = Rotation.from_matrix(f[:3, :3] @ r_t.T).as_rotvec()
+            return np.concatenate([f[:3, 3] - p_t, scale * rot])
+
+        def jacobian(x: np.ndarray) -> np.ndarray:
+            J = pose_jacobian(x)[1]
+            return np.concatenate([J[:3], scale * J[3:]])
+
+        x0 = np.radians(q0[0])
+        sol = least_squares(residual, x0, jac=jacobian, method="lm", xtol=1e-15, ftol=1e-15,
+                            gtol=1e-15, max_nfev=max_nfev)
+        r = residual(sol.x)
+        pos_err, ori_err = float(np.linalg.norm(r[:3])), float(np.linalg.norm(r[3:]) / scale)
+        # Closest equivalent angles to the seed: wrap x - x0 into [-pi, pi).
+        q = np.degrees(x0 + (sol.x - x0 + math.pi) % (2 * math.pi) - math.pi)
+        if not (pos_err <= position_tol and ori_err <= orientation_tol):
+            raise UnreachablePoseError(
+                f"IK did not reach the pose from the seed: position error {pos_err:.3g} mm "
+                f"(tolerance {position_tol:g}), orientation error {ori_err:.3g} rad "
+                f"(tolerance {orientation_tol:g}); the pose is likely outside the workspace",
+                pos_err, ori_err, q)
+        return IKResult(q=q, position_error=pos_err, orientation_error=ori_err, nfev=int(sol.nfev))
+
+    def ik(self, pose, seed, **kwargs) -> np.ndarray:
+        """``ik_solve(pose, seed, **kwargs).q``: joint angles (N,), deg, within 180 deg of the
+        seed; raises ``UnreachablePoseError`` if the pose is not reached within tolerance."""
+        return self.ik_solve(pose, seed, **kwargs).q
+
+    def ik_path(self, poses, seed, **kwargs) -> np.ndarray:
+        """IK along tool poses (M, 4, 4), mm, each solve seeded with the previous solution (the
+        first with ``seed``, deg): joint angles (M, N), deg. ``kwargs`` as ``ik_solve``'s.
+        Errors name the index of the first pose not reached (``poses[k]: ...``)."""
+        arr = np.asarray(poses, dtype=float)
+        if arr.ndim != 3 or arr.shape[1:] != (4, 4):
+            raise InputError(f"poses must have shape (M, 4, 4), got shape {arr.shape}")
+        out = np.empty((arr.shape[0], self.n_joints))
+        current = seed
+        for k, pose in enumerate(arr):
+            try:
+                current = out[k] = self.ik(pose, current, **kwargs)
+            except UnreachablePoseError as exc:
+                raise UnreachablePoseError(f"poses[{k}]: {exc}", exc.position_error,
+                                           exc.orientation_error, exc.q) from None
+            except InputError as exc:
+                raise InputError(f"poses[{k}]: {exc}") from None
+        return out
+
+    def inverse_dynamics(self, q, v, a) -> np.ndarray:
+        """Joint torques (M, N), N·m, at angles, velocities and accelerations (M, N) in rad,
+        rad/s, rad/s² (checked); only for a robot that ``has_dynamics``."""
+        raise InputError(f"torques need a robot with dynamics ([robot] urdf or example), not "
+                         f"{type(self).__name__}")
+
+
+def _column(name: str, value) -> tuple[float, ...]:
+    """One DH column, checked, as a tuple of floats."""
+    return tuple(float(x) for x in finite_array(value, f"robot.{name}", ndim=1))
 
 
 @dataclass(frozen=True)
-class Robot:
+class Robot(SerialRobot):
     """A serial manipulator with revolute joints, as a table of standard DH parameters.
 
     Parameters
@@ -130,21 +293,19 @@ class Robot:
     d: tuple[float, ...]
     offset: tuple[float, ...] | None = None
     name: str = field(default="")
+    urdf = None  # a DH table, no URDF file
 
     def __post_init__(self) -> None:
-        a = _as_param_tuple("a", self.a)
+        a = _column("a", self.a)
         if not a:
             raise InputError("robot.a is empty; a robot needs at least 1 joint")
-        cols = {"a": a}
+        object.__setattr__(self, "a", a)
+        if self.offset is None:
+            object.__setattr__(self, "offset", (0.0,) * len(a))
         for name in ("alpha", "d", "offset"):
-            value = getattr(self, name)
-            if name == "offset" and value is None:
-                value = (0.0,) * len(a)
-            col = _as_param_tuple(name, value)
+            col = _column(name, getattr(self, name))
             if len(col) != len(a):
                 raise InputError(f"robot.{name} has {len(col)} entries but robot.a has {len(a)}")
-            cols[name] = col
-        for name, col in cols.items():
             object.__setattr__(self, name, col)
         object.__setattr__(self, "name", str(self.name))
 
@@ -154,14 +315,23 @@ class Robot:
         return len(self.a)
 
     @property
-    def has_dynamics(self) -> bool:
-        """False: a DH table has no masses (torques need a ``jerklib.urdf.UrdfRobot``)."""
-        return False
+    def joint_names(self) -> tuple[str, ...]:
+        """``joint1`` .. ``jointN``."""
+        return tuple(f"joint{j + 1}" for j in range(self.n_joints))
 
     @property
     def reach(self) -> float:
         """An upper bound of the distance from the base to the tool, sum of |a_i| + |d_i|, mm."""
         return float(np.sum(np.abs(self.a)) + np.sum(np.abs(self.d)))
+
+    def _frames(self, q: np.ndarray) -> np.ndarray:
+        return _dh_frames(self, np.radians(q + np.asarray(self.offset)))
+
+    def _pose_jacobian(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        f = _dh_frames(self, (x + np.radians(self.offset))[None])[0]
+        # Geometric Jacobian: joint i turns about z of frame i-1 through its origin.
+        z, o = f[:-1, :3, 2], f[:-1, :3, 3]
+        return f[-1], np.concatenate([np.cross(z, f[-1, :3, 3] - o).T, z.T])
 
 
 PAPER_ROBOT = Robot(
@@ -172,34 +342,8 @@ PAPER_ROBOT = Robot(
 )
 
 
-def check_joint_angles(robot: Robot, q) -> tuple[np.ndarray, bool]:
-    """``q`` (degrees, shape (M, N) or (N,)) checked against ``robot`` (a ``Robot`` or
-    ``jerklib.urdf.UrdfRobot``): as float (M, N), and whether the input was 1-D. Raises
-    ``InputError`` naming the problem (type, shape, joint count, a non-finite entry)."""
-    if not isinstance(robot, Robot | UrdfRobot):
-        raise InputError("robot must be a jerklib.kinematics.Robot or jerklib.urdf.UrdfRobot, "
-                         f"got {type(robot).__name__}")
-    try:
-        arr = np.asarray(q, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"q must be an array of joint angles in degrees ({exc})") from None
-    n = robot.n_joints
-    if arr.ndim not in (1, 2):
-        raise InputError(f"q must have shape (M, {n}) or ({n},), got shape {arr.shape}")
-    if arr.shape[-1] != n:
-        raise InputError(
-            f"q has {arr.shape[-1]} joint values per configuration but the robot has {n} joints"
-        )
-    bad = np.argwhere(~np.isfinite(arr))
-    if bad.size:
-        where = tuple(int(i) for i in bad[0])
-        raise InputError(f"q contains a non-finite value at index {where}")
-    single = arr.ndim == 1
-    return arr.reshape(-1, n), single
-
-
-def _fk_rad(robot: Robot, theta: np.ndarray) -> np.ndarray:
-    """FK on validated joint angles in radians (offsets included), (M, N) -> (M, N+1, 4, 4)."""
+def _dh_frames(robot: Robot, theta: np.ndarray) -> np.ndarray:
+    """FK on joint angles in radians (offsets included), (M, N) -> (M, N+1, 4, 4)."""
     m, n = theta.shape
     ct, st = np.cos(theta), np.sin(theta)
     alpha = np.radians(robot.alpha)
@@ -209,17 +353,9 @@ def _fk_rad(robot: Robot, theta: np.ndarray) -> np.ndarray:
     sa[np.abs(sa) < 1e-15] = 0.0
     a, d = np.asarray(robot.a), np.asarray(robot.d)
     links = np.zeros((m, n, 4, 4))
-    links[..., 0, 0] = ct
-    links[..., 0, 1] = -st * ca
-    links[..., 0, 2] = st * sa
-    links[..., 0, 3] = a * ct
-    links[..., 1, 0] = st
-    links[..., 1, 1] = ct * ca
-    links[..., 1, 2] = -ct * sa
-    links[..., 1, 3] = a * st
-    links[..., 2, 1] = sa
-    links[..., 2, 2] = ca
-    links[..., 2, 3] = d
+    links[..., 0, :] = np.stack([ct, -st * ca, st * sa, a * ct], axis=-1)
+    links[..., 1, :] = np.stack([st, ct * ca, -ct * sa, a * st], axis=-1)
+    links[..., 2, 1:] = np.broadcast_to(np.stack([sa, ca, d], axis=-1), (m, n, 3))
     links[..., 3, 3] = 1.0
     frames = np.empty((m, n + 1, 4, 4))
     frames[:, 0] = np.eye(4)
@@ -228,69 +364,10 @@ def _fk_rad(robot: Robot, theta: np.ndarray) -> np.ndarray:
     return frames
 
 
-def fk(robot: Robot, q) -> np.ndarray:
-    """Forward kinematics: the base frame and every link frame.
-
-    Parameters
-    ----------
-    robot : Robot or UrdfRobot
-        The DH model (N joints), or a URDF robot.
-    q : array_like, shape (M, N) or (N,)
-        Joint angles, degrees.
-
-    Returns
-    -------
-    frames : ndarray, shape (M, N+1, 4, 4), or (N+1, 4, 4) for 1-D ``q``
-        ``frames[:, 0]`` is the base (identity), ``frames[:, i]`` the frame of link i and
-        ``frames[:, N]`` the tool pose; translations in mm. For a ``UrdfRobot`` shape
-        (M, N+2, 4, 4): the base, the frame of joint i at ``frames[:, i]``, the tip last.
-
-    Raises
-    ------
-    InputError
-        If ``q`` has the wrong shape or non-finite values.
-    """
-    q2, single = check_joint_angles(robot, q)
-    if isinstance(robot, UrdfRobot):
-        frames = robot._frames(np.radians(q2))
-    else:
-        frames = _fk_rad(robot, np.radians(q2 + np.asarray(robot.offset)))
-    return frames[0] if single else frames
-
-
-def tool_pose(robot: Robot, q) -> np.ndarray:
-    """Tool pose (last frame of ``fk``).
-
-    Parameters
-    ----------
-    robot : Robot
-    q : array_like, shape (M, N) or (N,)
-        Joint angles, degrees.
-
-    Returns
-    -------
-    pose : ndarray, shape (M, 4, 4), or (4, 4) for 1-D ``q``
-        Homogeneous transform of the tool in the base frame, mm.
-    """
-    return fk(robot, q)[..., -1, :, :]
-
-
-def joint_positions(robot: Robot, q) -> np.ndarray:
-    """Origins of the base and link frames, to draw the arm as a line strip: for ``q`` of
-    shape (M, N) (or (N,)), degrees, positions of shape (M, N+1, 3) (or (N+1, 3)) in mm, base
-    first and tool last."""
-    return fk(robot, q)[..., :3, 3]
-
-
 def _check_pose(pose, name: str = "pose") -> np.ndarray:
-    try:
-        arr = np.asarray(pose, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"{name} must be a 4x4 homogeneous transform ({exc})") from None
+    arr = finite_array(pose, name)
     if arr.shape != (4, 4):
         raise InputError(f"{name} must have shape (4, 4), got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise InputError(f"{name} contains non-finite values")
     if not np.allclose(arr[3], [0.0, 0.0, 0.0, 1.0], atol=1e-9):
         raise InputError(f"{name} last row must be [0, 0, 0, 1], got {arr[3].tolist()}")
     r = arr[:3, :3]
@@ -300,197 +377,39 @@ def _check_pose(pose, name: str = "pose") -> np.ndarray:
     return arr
 
 
-@dataclass(frozen=True)
-class IKResult:
-    """Outcome of one IK solve.
-
-    Attributes
-    ----------
-    q : ndarray, shape (N,)
-        Solution, degrees, each angle within 180 deg of the seed.
-    position_error : float
-        |p(q) - p*|, mm.
-    orientation_error : float
-        Angle of R(q) R*^T, rad.
-    nfev : int
-        Residual evaluations used by the solver.
-    """
-
-    q: np.ndarray
-    position_error: float
-    orientation_error: float
-    nfev: int
+def _robot(robot) -> SerialRobot:
+    if not isinstance(robot, SerialRobot):
+        raise InputError("robot must be a jerklib.kinematics.Robot or jerklib.urdf.UrdfRobot, "
+                         f"got {type(robot).__name__}")
+    return robot
 
 
-def ik_solve(
-    robot: Robot,
-    pose,
-    seed,
-    *,
-    position_tol: float = 1e-6,
-    orientation_tol: float = 1e-9,
-    max_nfev: int = 200,
-) -> IKResult:
-    """Numerical inverse kinematics of one tool pose, with diagnostics.
-
-    Parameters
-    ----------
-    robot : Robot or UrdfRobot
-        The DH model (N joints), or a URDF robot (pinocchio's frame Jacobian).
-    pose : array_like, shape (4, 4)
-        Target tool pose in the base frame, translation in mm.
-    seed : array_like, shape (N,)
-        Starting configuration, degrees.
-    position_tol : float
-        Accepted position error, mm.
-    orientation_tol : float
-        Accepted orientation error, rad.
-    max_nfev : int
-        Budget of residual evaluations for Levenberg-Marquardt.
-
-    Returns
-    -------
-    IKResult
-
-    Raises
-    ------
-    UnreachablePoseError
-        If the tolerances are not met (the pose is outside the workspace or not reachable from
-        this seed); the exception carries the residual and the best configuration.
-    InputError
-        On malformed ``pose`` or ``seed``.
-    """
-    target = _check_pose(pose)
-    q0, single = check_joint_angles(robot, seed)
-    if not single:
-        raise InputError(f"seed must have shape ({robot.n_joints},), got {np.shape(seed)}")
-    p_t, r_t = target[:3, 3], target[:3, :3]
-    scale = max(robot.reach, 1.0)  # mm per rad for the orientation residual
-
-    cache: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
-
-    def pose_jacobian(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        key = x.tobytes()
-        if key not in cache:
-            cache.clear()
-            cache[key] = _pose_jacobian(robot, x)
-        return cache[key]
-
-    def residual(x: np.ndarray) -> np.ndarray:
-        f = pose_jacobian(x)[0]
-        rot = Rotation.from_matrix(f[:3, :3] @ r_t.T).as_rotvec()
-        return np.concatenate([f[:3, 3] - p_t, scale * rot])
-
-    def jacobian(x: np.ndarray) -> np.ndarray:
-        J = pose_jacobian(x)[1]
-        return np.concatenate([J[:3], scale * J[3:]])
-
-    x0 = np.radians(q0[0])
-    sol = least_squares(
-        residual,
-        x0,
-        jac=jacobian,
-        method="lm",
-        xtol=1e-15,
-        ftol=1e-15,
-        gtol=1e-15,
-        max_nfev=max_nfev,
-    )
-    x = sol.x
-    r = residual(x)
-    pos_err = float(np.linalg.norm(r[:3]))
-    ori_err = float(np.linalg.norm(r[3:]) / scale)
-    # Closest equivalent angles to the seed: wrap x - x0 into [-pi, pi).
-    x = x0 + (x - x0 + math.pi) % (2 * math.pi) - math.pi
-    q = np.degrees(x)
-    if not (pos_err <= position_tol and ori_err <= orientation_tol):
-        raise UnreachablePoseError(
-            f"IK did not reach the pose from the seed: position error {pos_err:.3g} mm "
-            f"(tolerance {position_tol:g}), orientation error {ori_err:.3g} rad "
-            f"(tolerance {orientation_tol:g}); the pose is likely outside the workspace",
-            pos_err,
-            ori_err,
-            q,
-        )
-    return IKResult(q=q, position_error=pos_err, orientation_error=ori_err, nfev=int(sol.nfev))
+def fk(robot: SerialRobot, q) -> np.ndarray:
+    """``robot.fk(q)`` (``SerialRobot.fk``): frames (M, F, 4, 4), mm, for ``q`` (M, N), deg."""
+    return _robot(robot).fk(q)
 
 
-def _pose_jacobian(robot, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Tool pose (4, 4), mm, and geometric Jacobian (6, N) (linear mm/rad, then angular) at
-    joint angles ``x`` (N,) in rad, offsets not included."""
-    if isinstance(robot, UrdfRobot):
-        return robot._pose_jacobian(x)
-    f = _fk_rad(robot, (x + np.radians(robot.offset))[None])[0]
-    # Geometric Jacobian: joint i turns about z of frame i-1 through its origin.
-    z, o = f[:-1, :3, 2], f[:-1, :3, 3]
-    return f[-1], np.concatenate([np.cross(z, f[-1, :3, 3] - o).T, z.T])
+def tool_pose(robot: SerialRobot, q) -> np.ndarray:
+    """``robot.tool_pose(q)``: the tool pose (M, 4, 4), mm, for ``q`` (M, N), deg."""
+    return _robot(robot).tool_pose(q)
 
 
-def ik(robot: Robot, pose, seed, **kwargs) -> np.ndarray:
-    """Numerical inverse kinematics of one tool pose from a seed configuration.
-
-    Parameters
-    ----------
-    robot : Robot
-        The DH model (N joints).
-    pose : array_like, shape (4, 4)
-        Target tool pose, translation in mm.
-    seed : array_like, shape (N,)
-        Starting configuration, degrees.
-    **kwargs
-        ``position_tol`` (mm), ``orientation_tol`` (rad), ``max_nfev``: see ``ik_solve``.
-
-    Returns
-    -------
-    q : ndarray, shape (N,)
-        Joint angles, degrees, each within 180 deg of the seed.
-
-    Raises
-    ------
-    UnreachablePoseError
-        If the pose is not reached within tolerance.
-    """
-    return ik_solve(robot, pose, seed, **kwargs).q
+def joint_positions(robot: SerialRobot, q) -> np.ndarray:
+    """``robot.joint_positions(q)``: frame origins (M, F, 3), mm, for ``q`` (M, N), deg."""
+    return _robot(robot).joint_positions(q)
 
 
-def ik_path(robot: Robot, poses, seed, **kwargs) -> np.ndarray:
-    """IK along a path of tool poses, each solve seeded with the previous solution.
+def ik_solve(robot: SerialRobot, pose, seed, **kwargs) -> IKResult:
+    """``robot.ik_solve(pose, seed, **kwargs)`` (``SerialRobot.ik_solve``)."""
+    return _robot(robot).ik_solve(pose, seed, **kwargs)
 
-    This is the paper's Cartesian-to-joint step (via points in Cartesian space to Table 8).
 
-    Parameters
-    ----------
-    robot : Robot
-    poses : array_like, shape (M, 4, 4)
-        Tool poses in order, mm.
-    seed : array_like, shape (N,)
-        Seed of the first solve, degrees.
-    **kwargs
-        Tolerances, see ``ik_solve``.
+def ik(robot: SerialRobot, pose, seed, **kwargs) -> np.ndarray:
+    """``robot.ik(pose, seed, **kwargs)``: joint angles (N,), deg."""
+    return _robot(robot).ik(pose, seed, **kwargs)
 
-    Returns
-    -------
-    q : ndarray, shape (M, N)
-        Joint angles, degrees.
 
-    Raises
-    ------
-    UnreachablePoseError
-        Naming the index of the first pose that is not reached.
-    """
-    arr = np.asarray(poses, dtype=float)
-    if arr.ndim != 3 or arr.shape[1:] != (4, 4):
-        raise InputError(f"poses must have shape (M, 4, 4), got shape {arr.shape}")
-    out = np.empty((arr.shape[0], robot.n_joints))
-    current = seed
-    for k, pose in enumerate(arr):
-        try:
-            current = ik(robot, pose, current, **kwargs)
-        except UnreachablePoseError as exc:
-            raise UnreachablePoseError(
-                f"poses[{k}]: {exc}", exc.position_error, exc.orientation_error, exc.q
-            ) from None
-        except InputError as exc:
-            raise InputError(f"poses[{k}]: {exc}") from None
-        out[k] = current
-    return out
+def ik_path(robot: SerialRobot, poses, seed, **kwargs) -> np.ndarray:
+    """``robot.ik_path(poses, seed, **kwargs)``: the paper's Cartesian-to-joint step (tool
+    poses (M, 4, 4), mm, to joint angles (M, N), deg)."""
+    return _robot(robot).ik_path(poses, seed, **kwargs)

@@ -1,10 +1,10 @@
 """URDF robots through pinocchio: the model as data, batched FK, Jacobians and inverse dynamics.
 
 A ``UrdfRobot`` is a URDF file, the name of the tool frame (``tip``) and optionally of a base
-frame and a payload; it stands beside the DH ``jerklib.kinematics.Robot`` and the functions of
-``jerklib.kinematics`` (``fk``, ``tool_pose``, ``joint_positions``, ``ik_solve``, ``ik_path``)
-take either. It holds no joint state: the pinocchio model built from the file is a cache of the
-data, every function takes the configuration explicitly.
+frame and a payload. It offers the interface of every robot (``jerklib.kinematics.SerialRobot``:
+``fk``, ``jacobian``, ``ik_solve``, ... as the DH ``Robot`` does) and inverse dynamics
+(``inverse_dynamics``, used by ``jerklib.dynamics``). It holds no joint state: the pinocchio
+model built from the file is a cache of the data, every method takes the configuration.
 
 Conventions
 -----------
@@ -16,7 +16,7 @@ Conventions
   are refused (jerklib plans angles in degrees).
 - Units: degrees, deg/s, deg/s² and millimetres at the interface, as in the rest of jerklib;
   pinocchio works in radians and metres, and the conversion happens only in this module
-  (``_config``, ``_to_mm``) and in ``jerklib.dynamics``. Torques are N·m, masses kg.
+  (``_config``, ``_to_mm``). Torques are N·m, masses kg.
 - ``fk`` gives N + 2 frames: the base (identity), the frame of each planned joint (where its
   axis is, after its motion) and the tip. A DH table gives N + 1 (its link frames); both end
   with the tool.
@@ -35,8 +35,13 @@ pinocchio (the ``pin`` package) is imported on first use; without it every entry
 
 from __future__ import annotations
 
+import contextlib
 import difflib
+import importlib.metadata
 import math
+import os
+import sys
+import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -44,23 +49,23 @@ import numpy as np
 
 from jerklib import resources
 from jerklib.errors import InputError
+from jerklib.kinematics import SerialRobot
 from jerklib.validation import finite_array
 
-__all__ = ["EXAMPLE_ROBOTS", "EXTRA", "UrdfRobot", "example_robots_dir", "frame_jacobian",
-           "pinocchio"]
+__all__ = ["EXAMPLE_ROBOTS", "EXTRA", "UrdfRobot", "example_robots_dir", "pinocchio"]
 
 EXTRA = "pip install -e '.[robots]'"
+# Name -> (URDF path below the package's ``robots`` folder, default tip frame).
 EXAMPLE_ROBOTS = {
     "ur5": ("ur_description/urdf/ur5_robot.urdf", "tool0"),
     "panda": ("panda_description/urdf/panda.urdf", "panda_hand_tcp"),
 }
-"""Name -> (URDF path below the package's ``robots`` folder, default tip frame)."""
 _SHARE = "cmeel.prefix/share/example-robot-data/robots"
-MAX_URDF_BYTES = 64 * 2**20
-"""The largest URDF file read (a URDF with its meshes referenced is a few hundred kB)."""
+MAX_URDF_BYTES = 64 * 2**20  # the largest URDF read (one with its meshes referenced: ~100 kB)
 PAYLOAD_MASS_MAX = 1e4  # kg
 LENGTH_MAX = 1e6  # mm: the largest |payload_com| entry
 _ABSENT = 1e10  # a URDF limit at or above this (or zero, or not finite) counts as not given
+_CHUNK = 1 << 18  # configurations per batched RNEA call: memory O(chunk)
 
 
 def pinocchio(what: str = "a URDF robot"):
@@ -74,11 +79,9 @@ def pinocchio(what: str = "a URDF robot"):
 
 def example_robots_dir() -> Path:
     """The ``robots`` folder of the installed ``example-robot-data`` (version 6 layout)."""
-    import importlib.metadata as md
-
     try:
-        dist = md.distribution("example-robot-data")
-    except md.PackageNotFoundError:
+        dist = importlib.metadata.distribution("example-robot-data")
+    except importlib.metadata.PackageNotFoundError:
         raise InputError(f"[robot] example needs the robots extra: {EXTRA}") from None
     folder = Path(dist.locate_file(_SHARE))
     if not folder.is_dir():
@@ -87,19 +90,8 @@ def example_robots_dir() -> Path:
     return folder
 
 
-def _name(value, label: str, allow_empty: bool = False) -> str:
-    if not isinstance(value, str) or (not allow_empty and not value.strip()):
-        raise InputError(f"{label} must be a frame name (a non-empty string), got "
-                         f"{value!r}"[:200])
-    return value
-
-
-def _absent(x: np.ndarray) -> bool:
-    return bool(np.any(~np.isfinite(x) | (np.abs(x) >= _ABSENT)))
-
-
 @dataclass(frozen=True, eq=False)
-class UrdfRobot:
+class UrdfRobot(SerialRobot):
     """A serial chain of revolute joints read from a URDF file by pinocchio.
 
     Parameters
@@ -142,9 +134,46 @@ class UrdfRobot:
     payload_mass: float = 0.0
     payload_com: tuple = (0.0, 0.0, 0.0)
     name: str = field(default="")
+    has_dynamics = True
 
     def __post_init__(self) -> None:
         pin = pinocchio()
+        path, tip, base, mass, com = self._checked()
+        full = _read_model(pin, path)
+        frames = [f.name for f in full.frames]
+        for key, frame in (("tip", tip), ("base", base)):
+            if frame and not full.existFrame(frame):
+                close = difflib.get_close_matches(frame, frames, n=1)
+                hint = f" (did you mean '{close[0]}'?)" if close else ""
+                raise InputError(f"[robot] {key} {frame!r} is not a frame of {path.name}{hint}"
+                                 f"; frames: {', '.join(frames[1:12])}"[:300])
+        chain = _chain(full, tip, base, path)
+        locked = [j for j in range(1, full.njoints) if j not in chain]
+        model = pin.buildReducedModel(full, locked, pin.neutral(full)) if locked else full
+        tip_id = model.getFrameId(tip)
+        if mass > 0:  # a point mass at payload_com of the tip frame
+            frame = model.frames[tip_id]
+            inertia = pin.Inertia(float(mass), frame.placement.act(com / 1000.0), np.zeros((3, 3)))
+            model.appendBodyToJoint(frame.parentJoint, inertia, pin.SE3.Identity())
+        data = model.createData()
+        pin.framesForwardKinematics(model, data, pin.neutral(model))
+        base_pose = data.oMf[model.getFrameId(base)].homogeneous if base else np.eye(4)
+        joints = range(1, model.njoints)
+        reach = sum(float(np.linalg.norm(model.jointPlacements[j].translation)) for j in joints)
+        reach += float(np.linalg.norm(model.frames[tip_id].placement.translation))
+        reach += float(np.linalg.norm(com)) / 1000.0
+        values = dict(urdf=str(path), tip=tip, base=base, payload_mass=float(mass),
+                      payload_com=tuple(float(c) for c in com), name=str(self.name),
+                      joint_names=tuple(model.names[1:]), reach=1000.0 * reach,
+                      _base_inverse=np.linalg.inv(base_pose),
+                      _model=model, _data=data, _tip_id=tip_id, _pool=None,
+                      _nq=np.array([model.joints[j].nq for j in joints]),
+                      _idx_q=np.array([model.joints[j].idx_q for j in joints]))
+        for key, value in {**values, **_limits(model, values["_idx_q"], values["_nq"])}.items():
+            object.__setattr__(self, key, value)
+
+    def _checked(self) -> tuple[Path, str, str, float, np.ndarray]:
+        """The constructor's arguments, checked: path, tip, base, payload mass and com."""
         if not isinstance(self.urdf, str | Path) or not str(self.urdf).strip():
             raise InputError(f"[robot] urdf must be a file name, got {self.urdf!r}"[:200])
         path = Path(self.urdf)
@@ -153,8 +182,7 @@ class UrdfRobot:
             raise InputError(f"[robot] urdf {path}: {what}, expected a URDF file")
         if path.stat().st_size > MAX_URDF_BYTES:
             raise InputError(f"[robot] urdf {path}: larger than {MAX_URDF_BYTES >> 20} MiB")
-        tip = _name(self.tip, "[robot] tip")
-        base = _name(self.base, "[robot] base", allow_empty=True)
+        tip, base = _name(self.tip, "[robot] tip"), _name(self.base, "[robot] base", True)
         mass = self.payload_mass
         if isinstance(mass, bool) or not isinstance(mass, int | float | np.number) \
                 or not math.isfinite(mass) or not 0 <= mass <= PAYLOAD_MASS_MAX:
@@ -163,91 +191,7 @@ class UrdfRobot:
         com = finite_array(self.payload_com, "[robot] payload_com", ndim=1, size=3)
         if np.abs(com).max() > LENGTH_MAX:
             raise InputError(f"[robot] payload_com must lie within ±{LENGTH_MAX:g} mm")
-        with _stderr_captured() as said:
-            try:
-                full = pin.buildModelFromUrdf(str(path))
-            except Exception as exc:  # pinocchio raises ValueError or RuntimeError
-                full, error = None, exc
-        if full is None:
-            lines = [ln.strip() for ln in said.text.splitlines() if ln.strip()]
-            lines += str(error).strip().splitlines() or [type(error).__name__]
-            raise InputError(f"[robot] urdf {path}: not a URDF pinocchio can read "
-                             f"({lines[0][:160]})") from None
-        frames = [f.name for f in full.frames]
-        for key, frame in (("tip", tip), ("base", base)):
-            if frame and not full.existFrame(frame):
-                close = difflib.get_close_matches(frame, frames, n=1)
-                hint = f" (did you mean '{close[0]}'?)" if close else ""
-                raise InputError(f"[robot] {key} {frame!r} is not a frame of {path.name}{hint}"
-                                 f"; frames: {', '.join(frames[1:12])}"[:300])
-        chain = self._chain(full, tip, base, path)
-        locked = [j for j in range(1, full.njoints) if j not in chain]
-        model = pin.buildReducedModel(full, locked, pin.neutral(full)) if locked else full
-        tip_id = model.getFrameId(tip)
-        if mass > 0:  # a point mass at payload_com of the tip frame
-            frame = model.frames[tip_id]
-            lever = frame.placement.act(com / 1000.0)
-            model.appendBodyToJoint(frame.parentJoint, pin.Inertia(float(mass), lever,
-                                                                    np.zeros((3, 3))),
-                                    pin.SE3.Identity())
-        data = model.createData()
-        q0 = pin.neutral(model)
-        pin.framesForwardKinematics(model, data, q0)
-        base_pose = data.oMf[model.getFrameId(base)].homogeneous if base else np.eye(4)
-        nq = np.array([model.joints[j].nq for j in range(1, model.njoints)])
-        idx_q = np.array([model.joints[j].idx_q for j in range(1, model.njoints)])
-        lower = np.array([model.lowerPositionLimit[i] for i in idx_q])
-        upper = np.array([model.upperPositionLimit[i] for i in idx_q])
-        position = None
-        if np.all(nq == 1) and not _absent(np.r_[lower, upper]) and np.all(lower < upper):
-            position = np.degrees(np.stack([lower, upper], axis=1))
-            if np.abs(position).max() > resources.ANGLE_MAX:
-                position = None
-        velocity = np.degrees(np.array(model.velocityLimit, dtype=float))
-        effort = np.array(model.effortLimit, dtype=float)
-        reach = sum(float(np.linalg.norm(model.jointPlacements[j].translation))
-                    for j in range(1, model.njoints))
-        reach += float(np.linalg.norm(model.frames[tip_id].placement.translation))
-        reach += float(np.linalg.norm(com)) / 1000.0
-        for key, value in (("urdf", str(path)), ("tip", tip), ("base", base),
-                           ("payload_mass", float(mass)),
-                           ("payload_com", tuple(float(c) for c in com)),
-                           ("name", str(self.name)),
-                           ("joint_names", tuple(model.names[1:])),
-                           ("position_limits", _frozen(position)),
-                           ("velocity_limits", None if _absent(velocity) or np.any(velocity <= 0)
-                            else _frozen(velocity)),
-                           ("effort_limits", None if _absent(effort) or np.any(effort <= 0)
-                            else _frozen(effort)),
-                           ("reach", 1000.0 * reach),
-                           ("_model", model), ("_data", data), ("_tip_id", tip_id),
-                           ("_base_inverse", np.linalg.inv(base_pose)),
-                           ("_nq", nq), ("_idx_q", idx_q), ("_pool", None)):
-            object.__setattr__(self, key, value)
-
-    @staticmethod
-    def _chain(model, tip: str, base: str, path: Path) -> list[int]:
-        """Joint ids from below the base frame to the tip, root first; every one revolute."""
-        start = model.frames[model.getFrameId(base)].parentJoint if base else 0
-        chain, j = [], model.frames[model.getFrameId(tip)].parentJoint
-        while j != start:
-            if j == 0:
-                raise InputError(f"[robot] base {base!r} is not on the chain from the root of "
-                                 f"{path.name} to the tip {tip!r}")
-            chain.append(j)
-            j = model.parents[j]
-        chain.reverse()
-        if not chain:
-            raise InputError(f"[robot] tip {tip!r}: no movable joint between the base and the "
-                             f"tip in {path.name}")
-        for j in chain:
-            joint = model.joints[j]
-            kind = joint.shortname()
-            if joint.nv != 1 or not kind.startswith(("JointModelR", "JointModelRevolute")):
-                raise InputError(f"[robot] urdf {path.name}: joint {model.names[j]!r} is "
-                                 f"{kind.removeprefix('JointModel')}; jerklib plans revolute "
-                                 "joints only (angles in degrees)")
-        return chain
+        return path, tip, base, mass, com
 
     @classmethod
     def example(cls, name: str, **kwargs) -> UrdfRobot:
@@ -262,8 +206,8 @@ class UrdfRobot:
         return cls(urdf=str(example_robots_dir() / file), **kwargs)
 
     def __reduce__(self):  # pickled as its data; the pinocchio model is rebuilt
-        return (_rebuild, (self.urdf, self.tip, self.base, self.payload_mass,
-                           self.payload_com, self.name))
+        return (UrdfRobot, (self.urdf, self.tip, self.base, self.payload_mass, self.payload_com,
+                            self.name))
 
     @property
     def n_joints(self) -> int:
@@ -271,15 +215,14 @@ class UrdfRobot:
         return len(self.joint_names)
 
     @property
-    def has_dynamics(self) -> bool:
-        """Always True: a URDF gives the links' inertias (``jerklib.dynamics``)."""
-        return True
+    def root_in_base(self) -> np.ndarray:
+        """The pose of the URDF's root link in the base frame (4, 4), mm."""
+        return _to_mm(self._base_inverse)
 
     def _config(self, theta: np.ndarray) -> np.ndarray:
         """pinocchio configurations (nq, M), Fortran order, from angles (M, N) in rad
         (a continuous joint takes cos and sin)."""
-        m = theta.shape[0]
-        q = np.empty((self._model.nq, m), order="F")
+        q = np.empty((self._model.nq, theta.shape[0]), order="F")
         one = self._nq == 1
         q[self._idx_q[one]] = theta[:, one].T
         q[self._idx_q[~one]] = np.cos(theta[:, ~one]).T
@@ -287,8 +230,6 @@ class UrdfRobot:
         return q
 
     def _pose_jacobian(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Tool pose (4, 4), mm, and geometric Jacobian (6, N) (linear mm/rad, angular), in the
-        base frame, at one configuration ``x`` (N,) in rad."""
         pin = pinocchio()
         q = self._config(x[None])[:, 0]
         J = pin.computeFrameJacobian(self._model, self._data, q, self._tip_id,
@@ -298,15 +239,15 @@ class UrdfRobot:
         r = self._base_inverse[:3, :3]
         return pose, np.concatenate([1000.0 * r @ J[:3], r @ J[3:]])
 
-    def _frames(self, theta: np.ndarray) -> np.ndarray:
-        """FK on validated angles (M, N) in rad: (M, N+2, 4, 4) in the base frame, mm."""
+    def _frames(self, q: np.ndarray) -> np.ndarray:
+        """(M, N+2, 4, 4): the base, each joint's frame, the tip."""
         pin = pinocchio()
         model, data = self._model, self._data
-        q = self._config(theta)
-        out = np.empty((theta.shape[0], self.n_joints + 2, 4, 4))
+        config = self._config(np.radians(q))
+        out = np.empty((q.shape[0], self.n_joints + 2, 4, 4))
         out[:, 0] = np.eye(4)
-        for k in range(theta.shape[0]):  # pinocchio has no batched FK: loop over configurations
-            pin.forwardKinematics(model, data, q[:, k])
+        for k in range(q.shape[0]):  # pinocchio has no batched FK: loop over configurations
+            pin.forwardKinematics(model, data, config[:, k])
             pin.updateFramePlacement(model, data, self._tip_id)
             for j in range(1, model.njoints):
                 out[k, j] = data.oMi[j].homogeneous
@@ -314,46 +255,113 @@ class UrdfRobot:
         out[:, 1:] = self._base_inverse @ out[:, 1:]
         return _to_mm(out)
 
-    def _rnea_pool(self):
+    def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """Joint torques (M, N), N·m, at angles (M, N), rad, rad/s, rad/s² (checked): RNEA,
+        batched (``pinocchio.rneaInParallel`` on one thread)."""
+        pin = pinocchio()
         if self._pool is None:
-            object.__setattr__(self, "_pool", pinocchio().ModelPool(self._model, 1))
-        return self._pool
+            object.__setattr__(self, "_pool", pin.ModelPool(self._model, 1))
+        out = np.empty(q.shape)
+        for s in range(0, q.shape[0], _CHUNK):
+            sl = slice(s, s + _CHUNK)
+            tau = pin.rneaInParallel(1, self._pool, self._config(q[sl]),
+                                     np.asfortranarray(v[sl].T), np.asfortranarray(a[sl].T))
+            out[sl] = np.reshape(tau, (q.shape[1], -1)).T
+        return out
+
+    def inverse_dynamics_derivatives(self, q: np.ndarray, v: np.ndarray, a: np.ndarray):
+        """At one state (N,), rad, rad/s, rad/s²: the torques (N,), N·m, and their derivatives
+        (N, N) by q, v and a (the last the mass matrix)."""
+        pin = pinocchio()
+        qc = self._config(q[None])[:, 0]
+        dq, dv, da = pin.computeRNEADerivatives(self._model, self._data, qc, v, a)
+        tau = pin.rnea(self._model, self._data, qc, v, a)
+        return tau, dq, dv, np.triu(da) + np.triu(da, 1).T  # pinocchio fills M's upper half
 
 
-class _stderr_captured:
-    """Collect what C++ code writes to file descriptor 2 (urdfdom's parse errors) into
-    ``.text`` instead of the terminal, so a bad file gives one line, ours."""
+def _name(value, label: str, allow_empty: bool = False) -> str:
+    if not isinstance(value, str) or (not allow_empty and not value.strip()):
+        raise InputError(f"{label} must be a frame name (a non-empty string), got "
+                         f"{value!r}"[:200])
+    return value
 
-    def __enter__(self):
-        import os
-        import tempfile
 
-        self.text = ""
+def _read_model(pin, path: Path):
+    """The pinocchio model of the URDF file, or one line saying why pinocchio cannot read it."""
+    with _stderr_captured() as said:
         try:
-            sys_err = __import__("sys").stderr
-            sys_err.flush()
-            self._saved = os.dup(2)
-        except (OSError, ValueError, AttributeError):
-            self._saved = None
-            return self
-        self._file = tempfile.TemporaryFile()
-        os.dup2(self._file.fileno(), 2)
-        return self
-
-    def __exit__(self, *exc):
-        import os
-
-        if self._saved is not None:
-            os.dup2(self._saved, 2)
-            os.close(self._saved)
-            self._file.seek(0)
-            self.text = self._file.read(4096).decode("utf-8", "replace")
-            self._file.close()
-        return False
+            return pin.buildModelFromUrdf(str(path))
+        except Exception as exc:  # pinocchio raises ValueError or RuntimeError
+            error = exc
+    lines = [ln.strip() for ln in "".join(said).splitlines() if ln.strip()]
+    lines += str(error).strip().splitlines() or [type(error).__name__]
+    raise InputError(f"[robot] urdf {path}: not a URDF pinocchio can read "
+                     f"({lines[0][:160]})") from None
 
 
-def _rebuild(*args) -> UrdfRobot:
-    return UrdfRobot(*args)
+@contextlib.contextmanager
+def _stderr_captured():
+    """Collect what C++ code writes to file descriptor 2 (urdfdom's parse errors) into the
+    yielded list instead of the terminal, so a bad file gives one line, ours."""
+    said: list[str] = []
+    try:
+        sys.stderr.flush()
+        saved = os.dup(2)
+    except (OSError, ValueError, AttributeError):
+        yield said
+        return
+    with tempfile.TemporaryFile() as file:
+        os.dup2(file.fileno(), 2)
+        try:
+            yield said
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            file.seek(0)
+            said.append(file.read(4096).decode("utf-8", "replace"))
+
+
+def _chain(model, tip: str, base: str, path: Path) -> list[int]:
+    """Joint ids from below the base frame to the tip, root first; every one revolute."""
+    start = model.frames[model.getFrameId(base)].parentJoint if base else 0
+    chain, j = [], model.frames[model.getFrameId(tip)].parentJoint
+    while j != start:
+        if j == 0:
+            raise InputError(f"[robot] base {base!r} is not on the chain from the root of "
+                             f"{path.name} to the tip {tip!r}")
+        chain.append(j)
+        j = model.parents[j]
+    if not chain:
+        raise InputError(f"[robot] tip {tip!r}: no movable joint between the base and the "
+                         f"tip in {path.name}")
+    for j in chain:
+        kind = model.joints[j].shortname()
+        if model.joints[j].nv != 1 or not kind.startswith(("JointModelR", "JointModelRevolute")):
+            raise InputError(f"[robot] urdf {path.name}: joint {model.names[j]!r} is "
+                             f"{kind.removeprefix('JointModel')}; jerklib plans revolute "
+                             "joints only (angles in degrees)")
+    return chain[::-1]
+
+
+def _limits(model, idx_q: np.ndarray, nq: np.ndarray) -> dict:
+    """The URDF's limits: position (N, 2), deg, velocity (N,), deg/s, effort (N,), N·m; each
+    None where some joint has none."""
+    lower, upper = model.lowerPositionLimit[idx_q], model.upperPositionLimit[idx_q]
+    position = None
+    if np.all(nq == 1) and not _absent(np.r_[lower, upper]) and np.all(lower < upper):
+        position = np.degrees(np.stack([lower, upper], axis=1))
+        if np.abs(position).max() > resources.ANGLE_MAX:
+            position = None
+    velocity = np.degrees(np.array(model.velocityLimit, dtype=float))
+    effort = np.array(model.effortLimit, dtype=float)
+    return {"position_limits": _frozen(position),
+            "velocity_limits": None if _absent(velocity) or np.any(velocity <= 0)
+            else _frozen(velocity),
+            "effort_limits": None if _absent(effort) or np.any(effort <= 0) else _frozen(effort)}
+
+
+def _absent(x: np.ndarray) -> bool:
+    return bool(np.any(~np.isfinite(x) | (np.abs(x) >= _ABSENT)))
 
 
 def _frozen(arr):
@@ -369,26 +377,3 @@ def _to_mm(T: np.ndarray) -> np.ndarray:
     T = np.array(T, dtype=float)
     T[..., :3, 3] *= 1000.0
     return T
-
-
-def frame_jacobian(robot: UrdfRobot, q) -> np.ndarray:
-    """The tip's geometric Jacobian in the base frame.
-
-    Parameters
-    ----------
-    robot : UrdfRobot
-    q : array_like, shape (M, N) or (N,)
-        Joint angles, deg.
-
-    Returns
-    -------
-    J : ndarray, shape (M, 6, N), or (6, N) for 1-D ``q``
-        Rows: the tip origin's linear velocity, mm/rad, then the angular velocity, rad/rad
-        (pinocchio's ``LOCAL_WORLD_ALIGNED`` frame Jacobian, rotated into the base frame).
-    """
-    from jerklib.kinematics import check_joint_angles
-
-    q2, single = check_joint_angles(robot, q)
-    theta = np.radians(q2)
-    J = np.stack([robot._pose_jacobian(x)[1] for x in theta])  # no batched Jacobian in pin
-    return J[0] if single else J

@@ -183,9 +183,9 @@ def test_integer_input_equals_float():
         (np.zeros((2, 7)), "7 joint values"),
         (np.zeros((2, 3, 6)), r"shape \(M, 6\) or \(6,\)"),
         (np.float64(1.0), r"shape \(M, 6\) or \(6,\)"),
-        ([[0, 0, np.nan, 0, 0, 0]], r"non-finite value at index \(0, 2\)"),
-        ([0, 0, 0, np.inf, 0, 0], r"non-finite value at index \(3,\)"),
-        (["a"] * 6, "array of joint angles"),
+        ([[0, 0, np.nan, 0, 0, 0]], r"q\[0, 2\] is not finite"),
+        ([0, 0, 0, np.inf, 0, 0], r"q\[3\] is not finite"),
+        (["a"] * 6, "q must contain only numbers"),
     ],
 )
 def test_bad_q_raises_clear_value_error(q, match):
@@ -204,7 +204,7 @@ def test_bad_q_raises_clear_value_error(q, match):
         (dict(a=[0, np.nan], alpha=[0, 0], d=[0, 0]), r"robot.a\[1\] is not finite"),
         (dict(a=[0, 0], alpha=[0, np.inf], d=[0, 0]), r"robot.alpha\[1\] is not finite"),
         (dict(a=[[0, 0]], alpha=[0, 0], d=[0, 0]), "robot.a must be 1-D"),
-        (dict(a=["x"], alpha=[0], d=[0]), "robot.a must be a sequence of numbers"),
+        (dict(a=["x"], alpha=[0], d=[0]), "robot.a must contain only numbers"),
     ],
 )
 def test_bad_robot_raises(kwargs, match):
@@ -268,7 +268,7 @@ def test_ik_unreachable_raises_with_residual():
     "pose, match",
     [
         (np.eye(3), r"shape \(4, 4\)"),
-        (np.full((4, 4), np.nan), "non-finite"),
+        (np.full((4, 4), np.nan), r"pose\[0, 0\] is not finite"),
         (np.diag([1.0, 1.0, -1.0, 1.0]), "not a proper rotation"),
         (2 * np.eye(4), "last row"),
     ],

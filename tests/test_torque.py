@@ -139,6 +139,8 @@ def test_make_feasible_meets_a_torque_limit(ur5_case):
 
 
 def test_report_and_recording_show_torques(ur5_case, tmp_path):
+    import rerun as rr
+
     from jerklib.outputs import recording
     from jerklib.outputs.report import build_report
     from jerklib.planning import settings_with
@@ -146,9 +148,11 @@ def test_report_and_recording_show_torques(ur5_case, tmp_path):
     result = plan(settings_with(ur5_case, algorithm="pso", population=4, iterations=2))
     html = build_report(ur5_case, result, None, None)
     assert "Joint torques (inverse dynamics)" in html and "URDF (pinocchio)" in html
-    motions = recording.plan_motions(ur5_case, result, rate=20.0)
-    tau = recording._torques(ur5_case.robot, motions)["optimized"]
-    m = motions["optimized"]
-    np.testing.assert_allclose(tau, dynamics.joint_torques(ur5_case.robot, m.q, m.dq, m.ddq))
+    m = recording.plan_motions(ur5_case, result, rate=20.0)["optimized"]
     path = recording.record_plan(tmp_path / "r.rrd", ur5_case, result, rate=20.0)
-    assert path.stat().st_size > 0
+    tau = dynamics.joint_torques(ur5_case.robot, m.q, m.dq, m.ddq)
+    for j in (1, 6):  # the torques logged, joint by joint, as computed by jerklib.dynamics
+        rows = [c.to_record_batch() for c in rr.chunk.RrdReader(path).stream()
+                if c.entity_path == f"/optimized/joints/q{j}/torque" and not c.is_static]
+        logged = np.concatenate([rb.column("Scalars:scalars").to_pylist() for rb in rows])
+        np.testing.assert_allclose(np.sort(logged.ravel()), np.sort(tau[:, j - 1]))

@@ -20,7 +20,7 @@ from jerklib.kinematics import (  # noqa: E402
     joint_positions,
     tool_pose,
 )
-from jerklib.urdf import UrdfRobot, example_robots_dir, frame_jacobian  # noqa: E402
+from jerklib.urdf import UrdfRobot, example_robots_dir  # noqa: E402
 
 RNG = np.random.default_rng(12)
 # UR5's published DH parameters (Universal Robots), mm and deg
@@ -97,7 +97,7 @@ def test_continuous_joints(tmp_path):
 
 def test_jacobian_matches_finite_differences_and_dh(ur5, paper_urdf):
     q = RNG.uniform(-150, 150, (5, 6))
-    J = frame_jacobian(ur5, q)
+    J = ur5.jacobian(q)
     eps = 1e-6  # deg
     for k in range(len(q)):
         for j in range(6):
@@ -106,12 +106,29 @@ def test_jacobian_matches_finite_differences_and_dh(ur5, paper_urdf):
             dp = (tool_pose(ur5, q[k] + dq)[:3, 3] - tool_pose(ur5, q[k] - dq)[:3, 3]) / (
                 2 * np.radians(eps))
             np.testing.assert_allclose(J[k, :3, j], dp, atol=1e-4)
-    from jerklib.kinematics import _pose_jacobian
-
     robot = UrdfRobot(str(paper_urdf), tip="tool")
-    for x in np.radians(q):
-        np.testing.assert_allclose(_pose_jacobian(robot, x)[1], _pose_jacobian(PAPER_ROBOT, x)[1],
-                                   atol=1e-9)
+    np.testing.assert_allclose(robot.jacobian(q), PAPER_ROBOT.jacobian(q), atol=1e-9)
+    assert robot.jacobian(q[0]).shape == (6, 6)
+
+
+def test_both_robots_offer_one_interface(ur5, paper_urdf):
+    """The DH and the URDF robot answer the same calls; only the URDF one has dynamics."""
+    q = np.array([10.0, -60.0, 70.0, -90.0, -80.0, 20.0])
+    for robot in (PAPER_ROBOT, ur5):
+        assert len(robot.joint_names) == robot.n_joints == 6 and robot.reach > 0
+        pose = robot.tool_pose(q)
+        np.testing.assert_array_equal(pose, tool_pose(robot, q))
+        np.testing.assert_array_equal(robot.joint_positions(q), joint_positions(robot, q))
+        np.testing.assert_allclose(robot.ik(pose, q + 3.0), q, atol=1e-6)
+        np.testing.assert_allclose(robot.ik_path(pose[None], q + 3.0), q[None], atol=1e-6)
+        assert robot.jacobian(q).shape == (6, 6)
+    assert PAPER_ROBOT.joint_names == tuple(f"joint{j}" for j in range(1, 7))
+    assert PAPER_ROBOT.urdf is None and PAPER_ROBOT.position_limits is None
+    assert ur5.urdf.endswith(".urdf") and ur5.position_limits.shape == (6, 2)
+    assert ur5.has_dynamics and not PAPER_ROBOT.has_dynamics
+    with pytest.raises(InputError, match="torques need a robot with dynamics"):
+        PAPER_ROBOT.inverse_dynamics(np.zeros((1, 6)), np.zeros((1, 6)), np.zeros((1, 6)))
+    np.testing.assert_allclose(UrdfRobot(str(paper_urdf), tip="tool").root_in_base, np.eye(4))
 
 
 def test_ik_round_trip(ur5):

@@ -52,18 +52,19 @@ import functools
 import os
 import re
 import sys
+import uuid
 from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from jerklib.errors import InputError
-from jerklib.kinematics import Robot, fk
+from jerklib.kinematics import SerialRobot
 from jerklib.limits import KINDS as KINDS_LIMITED
 from jerklib.motion import Motion
 from jerklib.outputs.files import recording_file
 from jerklib.outputs.style import METHODS
-from jerklib.urdf import UrdfRobot
 from jerklib.validation import finite_array
 
 __all__ = ["KINDS", "Motion", "mesh_problem", "plan_motions", "record", "record_plan", "show",
@@ -73,213 +74,126 @@ __all__ = ["KINDS", "Motion", "mesh_problem", "plan_motions", "record", "record_
 KINDS = {"q": "position", "dq": "velocity", "ddq": "acceleration", "dddq": "jerk"}
 _UNITS = {"position": "°", "velocity": "°/s", "acceleration": "°/s²", "jerk": "°/s³",
           "torque": "N·m"}
-# A plan's motion names -> method keys of jerklib.outputs.style (their colours).
-PLAN_METHODS = {"unoptimized": "unoptimized", "optimized": "optimized", "toppra": "toppra"}
 _LIMIT_KEYS = (*KINDS_LIMITED, "position", "torque")
 _NAME_RE = re.compile(r"^[A-Za-z0-9_.\-]+$")
-# Colours of motions that are not a plan's (Tableau 10); limits grey.
+# A plan's motions take their method's colour (jerklib.outputs.style), named in the key.
+_COLOR_WORDS = {"unoptimized": "blue", "optimized": "red", "toppra": "green"}
+# Colours of other motions (Tableau 10); limits grey.
 _PALETTE = [
     (31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189),
     (140, 86, 75), (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207),
 ]  # fmt: skip
 _LIMIT_COLORS = ((90, 90, 90), (170, 170, 170))  # +limit (or max), -limit (or min)
+# A panel's y range reaches out to the limit lines when the curves use this fraction of the
+# limit or more; below it the panel is scaled to the curves (its title gives the limit).
+SHOW_LIMIT_FROM = 0.6
+
+
+@dataclass(frozen=True)
+class _Content:
+    """``record``'s arguments, checked: everything the recording shows."""
+
+    motions: dict[str, Motion]
+    series: dict[str, dict[str, np.ndarray]]  # name -> kind -> (M, N), "torque" with dynamics
+    robot: SerialRobot | None
+    limits: dict[str, np.ndarray]
+    curves: dict[str, np.ndarray]
+    colors: dict  # the caller's colours by motion name
+    max_frames: int
+    mesh: str | None  # the motion drawn with the robot's meshes
+
+    @property
+    def n(self) -> int:
+        return next(iter(self.motions.values())).n_joints
 
 
 def _check_name(name: str, what: str) -> str:
     if not isinstance(name, str) or not _NAME_RE.match(name):
-        raise InputError(
-            f"{what} name {name!r} must be non-empty letters, digits, '_', '-' or '.' "
-            "(it becomes an entity path)"
-        )
+        raise InputError(f"{what} name {name!r} must be non-empty letters, digits, '_', '-' or "
+                         "'.' (it becomes an entity path)")
     return name
+
+
+def _check_motion(name: str, motion) -> Motion:
+    if isinstance(motion, Motion):
+        return motion
+    if not isinstance(motion, Mapping):
+        raise InputError(f"motions[{name!r}] must be a Motion or a mapping, got "
+                         f"{type(motion).__name__}")
+    try:
+        return Motion.from_mapping(motion)
+    except InputError as exc:
+        raise InputError(f"motions[{name!r}]: {exc}") from None
 
 
 def _check_limits(limits, n: int) -> dict[str, np.ndarray]:
     if limits is None:
         return {}
     if not isinstance(limits, Mapping):
-        raise InputError(
-            "limits must be a mapping of 'velocity', 'acceleration', 'jerk' to arrays"
-        )
+        raise InputError("limits must be a mapping of 'velocity', 'acceleration', 'jerk' to "
+                         "arrays")
     unknown = sorted(set(limits) - set(_LIMIT_KEYS))
     if unknown:
         raise InputError(f"limits has unknown key(s) {unknown}; expected {list(_LIMIT_KEYS)}")
     out = {}
     for key, value in limits.items():
-        if key == "position":  # [min, max] per joint
-            arr = finite_array(value, "limits.position", ndim=2)
-            if arr.shape != (n, 2) or np.any(arr[:, 0] >= arr[:, 1]):
-                raise InputError(f"limits.position must be {n} pairs [min, max] with min < max, "
-                                 f"got shape {arr.shape}")
-            out[key] = arr
+        if key != "position":
+            out[key] = finite_array(value, f"limits.{key}", size=n, positive=True)
             continue
-        arr = finite_array(value, f"limits.{key}", ndim=1)
-        if arr.size != n:
-            raise InputError(
-                f"limits.{key} has {arr.size} entries but the motions have {n} joints"
-            )
-        if np.any(arr <= 0):
-            raise InputError(f"limits.{key} must be positive")
-        out[key] = arr
+        out[key] = finite_array(value, "limits.position", ndim=2)  # [min, max] per joint
+        if out[key].shape != (n, 2) or np.any(out[key][:, 0] >= out[key][:, 1]):
+            raise InputError(f"limits.position must be {n} pairs [min, max] with min < max, "
+                             f"got shape {out[key].shape}")
     return out
 
 
 def _check_convergence(convergence) -> dict[str, np.ndarray]:
     if convergence is None:
         return {}
-    if isinstance(convergence, Mapping):
-        items = convergence.items()
-    else:
-        items = [("best", convergence)]
+    items = convergence.items() if isinstance(convergence, Mapping) else [("best", convergence)]
     out = {}
     for label, curve in items:
         _check_name(label, "convergence")
-        arr = finite_array(curve, f"convergence[{label!r}]", ndim=1)
-        if arr.size == 0:
+        out[label] = finite_array(curve, f"convergence[{label!r}]", ndim=1)
+        if out[label].size == 0:
             raise InputError(f"convergence[{label!r}] is empty")
-        out[label] = arr
     return out
 
 
-def _time_column(rr, t: np.ndarray):
-    # Round to whole nanoseconds ourselves (rerun truncates float seconds * 1e9).
-    ns = np.round(t * 1e9).astype(np.int64).astype("timedelta64[ns]")
-    return rr.TimeColumn("time", duration=ns)
+def _prepare(motions, robot, limits, convergence, max_arm_frames, colors=None,
+             meshes=True) -> _Content:
+    """Check ``record``'s arguments (raising ``InputError`` before anything is logged) and
+    compute what is logged: each motion's quantities and, with dynamics, its torques."""
+    if not isinstance(motions, Mapping) or not motions:
+        raise InputError("motions must be a non-empty mapping of name to Motion")
+    checked = {_check_name(name, "motion"): _check_motion(name, m) for name, m in motions.items()}
+    sizes = {name: m.n_joints for name, m in checked.items()}
+    n = next(iter(sizes.values()))
+    if len(set(sizes.values())) > 1:
+        raise InputError(f"motions have different numbers of joints: {sizes}")
+    if robot is not None and not isinstance(robot, SerialRobot):
+        raise InputError("robot must be a jerklib.kinematics.Robot or jerklib.urdf.UrdfRobot, "
+                         f"got {type(robot).__name__}")
+    if robot is not None and robot.n_joints != n:
+        raise InputError(f"robot has {robot.n_joints} joints but the motions have {n}")
+    lims, curves = _check_limits(limits, n), _check_convergence(convergence)
+    if int(max_arm_frames) < 1:
+        raise InputError(f"max_arm_frames must be at least 1, got {max_arm_frames}")
+    series = {name: {kind: getattr(m, key) for key, kind in KINDS.items()}
+              for name, m in checked.items()}
+    if robot is not None and robot.has_dynamics:
+        from jerklib.dynamics import joint_torques
 
-
-def _colors(names, colors: Mapping | None) -> dict[str, tuple[int, int, int]]:
-    """Each motion's colour: given, else its method's (``PLAN_METHODS``), else a palette."""
-    out = {}
-    for k, name in enumerate(names):
-        if colors and name in colors:
-            out[name] = tuple(int(c) for c in colors[name])
-        elif name in PLAN_METHODS:
-            out[name] = METHODS[PLAN_METHODS[name]].rgb
-        else:
-            out[name] = _PALETTE[k % len(_PALETTE)]
-    return out
-
-
-def _log_joints(rr, rec, name: str, motion: Motion, color) -> None:
-    time = _time_column(rr, motion.t)
-    for j in range(motion.n_joints):
-        for key, kind in KINDS.items():
-            path = f"/{name}/joints/q{j + 1}/{kind}"
-            rec.log(path, rr.SeriesLines(names=name, colors=color, widths=1.5), static=True)
-            rec.send_columns(
-                path, indexes=[time], columns=rr.Scalars.columns(scalars=getattr(motion, key)[:, j])
-            )
-
-
-def _torques(robot, motions: dict) -> dict[str, np.ndarray]:
-    """Each motion's joint torques (M, N), N·m, when the robot has dynamics; else empty."""
-    if not getattr(robot, "has_dynamics", False):
-        return {}
-    from jerklib.dynamics import joint_torques
-
-    return {name: joint_torques(robot, m.q, m.dq, m.ddq) for name, m in motions.items()}
-
-
-def _log_torques(rr, rec, name: str, motion: Motion, tau: np.ndarray, color) -> None:
-    time = _time_column(rr, motion.t)
-    for j in range(motion.n_joints):
-        path = f"/{name}/joints/q{j + 1}/torque"
-        rec.log(path, rr.SeriesLines(names=name, colors=color, widths=1.5), static=True)
-        rec.send_columns(path, indexes=[time], columns=rr.Scalars.columns(scalars=tau[:, j]))
-
-
-def _log_limits(rr, rec, limits: dict[str, np.ndarray], n: int, t_end: float) -> None:
-    """The limits once, at ``/limits/q{j}/{kind}``, from 0 to ``t_end``."""
-    ends = _time_column(rr, np.array([0.0, t_end]) if t_end > 0 else np.array([0.0]))
-    for kind, lim in limits.items():
-        unit = _UNITS[kind]
-        for j in range(n):
-            path = f"/limits/q{j + 1}/{kind}"
-            if kind == "position":  # a range [min, max]
-                lo, hi = lim[j]
-                values = np.tile([hi, lo], (len(ends.times), 1))
-                names = [f"max {hi:g} {unit}", f"min {lo:g} {unit}"]
-            else:
-                values = np.tile([lim[j], -lim[j]], (len(ends.times), 1))
-                names = [f"+limit {lim[j]:g} {unit}", "\u2212limit"]
-            rec.log(path, rr.SeriesLines(names=names, colors=list(_LIMIT_COLORS), widths=1.0),
-                    static=True)
-            rec.send_columns(path, indexes=[ends], columns=rr.Scalars.columns(scalars=values))
-
-
-def _log_arm(rr, rec, name: str, motion: Motion, robot: Robot, max_frames: int,
-             color) -> None:
-    idx = _arm_samples(motion, max_frames)
-    frames = fk(robot, motion.q[idx])  # (K, N+1, 4, 4), mm
-    time = _time_column(rr, motion.t[idx])
-    base = f"/{name}/arm"
-    points = frames[:, :, :3, 3]
-    dark = tuple(int(0.55 * c + 0.45 * 60) for c in color)  # the links: the colour, darker
-    rec.log(f"{base}/links", rr.LineStrips3D.from_fields(radii=4.0, colors=dark), static=True)
-    rec.send_columns(
-        f"{base}/links", indexes=[time], columns=rr.LineStrips3D.columns(strips=list(points))
-    )
-    axis = 0.08 * max(robot.reach, 1.0)
-    for i in range(frames.shape[1]):
-        path = f"{base}/frames/f{i}"
-        rec.log(path, rr.TransformAxes3D(axis_length=axis), static=True)
-        rec.send_columns(
-            path,
-            indexes=[time],
-            columns=rr.Transform3D.columns(
-                translation=frames[:, i, :3, 3], mat3x3=frames[:, i, :3, :3]
-            ),
-        )
-    tool = points[:, -1]
-    rec.log(f"{base}/trail", rr.LineStrips3D.from_fields(radii=2.0, colors=color), static=True)
-    rec.send_columns(
-        f"{base}/trail",
-        indexes=[time],
-        columns=rr.LineStrips3D.columns(strips=[tool[: k + 1] for k in range(len(idx))]),
-    )
-
-
-SHOW_LIMIT_FROM = 0.6
-"""A panel's y range reaches out to the limit lines when the curves use this fraction of the
-limit or more; below it the panel is scaled to the curves (its title gives the limit)."""
-_COLOR_WORDS = {"unoptimized": "blue", "optimized": "red", "toppra": "green"}
-
-
-def _key(names: list[str], colors: dict, with_limits: bool) -> str:
-    """The one legend of the recording (a text view above the plots)."""
-    words = {name: _COLOR_WORDS.get(name) if name in PLAN_METHODS and name not in colors
-             else None for name in names}
-    parts = [f"**{words[name] or 'colour ' + str(k + 1)}** {name}"
-             for k, name in enumerate(names)]
-    if with_limits:
-        parts.append("**grey** limit (dark +, light −)")
-    return " · ".join(parts)
-
-
-def _panel(motions: dict, j: int, kind: str, key: str, limits: dict) -> tuple[str, list | None]:
-    """A joint panel's title and y range: scaled to its curves, out to the limits when the
-    curves reach ``SHOW_LIMIT_FROM`` of them. ``motions`` values are Motions, or (for the
-    torque) arrays (M, N)."""
-    values = np.concatenate([m[:, j] if isinstance(m, np.ndarray) else getattr(m, key)[:, j]
-                             for m in motions.values()])
-    lo, hi = float(values.min()), float(values.max())
-    title = f"q{j + 1} {kind} ({_UNITS[kind]})"
-    lim = limits.get(kind)
-    if lim is not None and kind != "position":
-        peak = max(abs(lo), abs(hi)) / lim[j]
-        title = f"q{j + 1} {kind} · ±{lim[j]:g} {_UNITS[kind]} · peak {100 * peak:.0f} %"
-        if peak >= SHOW_LIMIT_FROM:
-            lo, hi = min(lo, -lim[j]), max(hi, lim[j])
-    elif lim is not None:
-        title += f" · range [{lim[j, 0]:g}, {lim[j, 1]:g}]"
-    pad = 0.08 * (hi - lo) if hi > lo else max(1.0, abs(lo)) * 0.1
-    return title, [lo - pad, hi + pad]
+        for name, m in checked.items():
+            series[name]["torque"] = joint_torques(robot, m.q, m.dq, m.ddq)
+    return _Content(checked, series, robot, lims, curves, dict(colors or {}), int(max_arm_frames),
+                    _mesh_motion(meshes, robot, checked))
 
 
 def _mesh_motion(meshes, robot, motions) -> str | None:
     """The motion drawn with the robot's meshes: ``meshes`` (a name), or for ``True`` the
-    optimized motion (else the first); None for a DH robot, no robot or ``meshes`` False/None."""
-    if not isinstance(robot, UrdfRobot) or meshes is None or meshes is False:
+    optimized motion (else the first); None without a URDF robot or for ``meshes`` False/None."""
+    if robot is None or robot.urdf is None or meshes is None or meshes is False:
         return None
     if meshes is True:
         name = "optimized" if "optimized" in motions else next(iter(motions))
@@ -306,12 +220,82 @@ def mesh_problem(robot, raise_it: bool = False) -> str | None:
     return None
 
 
-def _mesh_collision(rr, robot: UrdfRobot, name: str) -> str:
-    """The entity of the collision geometry ``log_urdf_motion`` logs (hidden in the view)."""
-    import xml.etree.ElementTree as ET
+def _time_column(rr, t: np.ndarray):
+    # Round to whole nanoseconds ourselves (rerun truncates float seconds * 1e9).
+    ns = np.round(t * 1e9).astype(np.int64).astype("timedelta64[ns]")
+    return rr.TimeColumn("time", duration=ns)
 
-    robot_name = ET.parse(robot.urdf).getroot().get("name") or ""
-    return f"/{name}_meshes/{rr.escape_entity_path_part(robot_name)}/collision_geometries"
+
+def _colors(names, colors: dict) -> dict[str, tuple[int, int, int]]:
+    """Each motion's colour: given, else its method's (a plan's motions), else a palette."""
+    out = {}
+    for k, name in enumerate(names):
+        if name in colors:
+            out[name] = tuple(int(c) for c in colors[name])
+        elif name in _COLOR_WORDS:
+            out[name] = METHODS[name].rgb
+        else:
+            out[name] = _PALETTE[k % len(_PALETTE)]
+    return out
+
+
+def _key(names: list[str], colors: dict, with_limits: bool) -> str:
+    """The one legend of the recording (a text view above the plots)."""
+    parts = []
+    for k, name in enumerate(names):
+        word = None if name in colors else _COLOR_WORDS.get(name)
+        parts.append(f"**{word or f'colour {k + 1}'}** {name}")
+    if with_limits:
+        parts.append("**grey** limit (dark +, light −)")
+    return " · ".join(parts)
+
+
+def _log(rr, rec, c: _Content) -> None:
+    """Everything of the recording into ``rec`` (file or memory)."""
+    rgb = _colors(list(c.motions), c.colors)
+    rec.log("/key", rr.TextDocument(_key(list(c.motions), c.colors, bool(c.limits)),
+                                    media_type=rr.MediaType.MARKDOWN), static=True)
+    if c.robot is not None:
+        rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    for name, motion in c.motions.items():
+        time = _time_column(rr, motion.t)
+        for kind, values in c.series[name].items():
+            for j in range(motion.n_joints):
+                path = f"/{name}/joints/q{j + 1}/{kind}"
+                rec.log(path, rr.SeriesLines(names=name, colors=rgb[name], widths=1.5),
+                        static=True)
+                rec.send_columns(path, indexes=[time],
+                                 columns=rr.Scalars.columns(scalars=values[:, j]))
+        if c.robot is not None:
+            _log_arm(rr, rec, name, motion, c.robot, c.max_frames, rgb[name])
+        if name == c.mesh:
+            _log_meshes(rr, rec, name, motion, c.robot, c.max_frames)
+    if c.limits:
+        _log_limits(rr, rec, c.limits, c.n, max(float(m.t[-1]) for m in c.motions.values()))
+    for label, curve in c.curves.items():
+        rec.log(f"/convergence/{label}",
+                rr.SeriesLines(names=label, colors=METHODS["optimized"].rgb), static=True)
+        rec.send_columns(f"/convergence/{label}",
+                         indexes=[rr.TimeColumn("iteration", sequence=np.arange(curve.size))],
+                         columns=rr.Scalars.columns(scalars=curve))
+
+
+def _log_limits(rr, rec, limits: dict[str, np.ndarray], n: int, t_end: float) -> None:
+    """The limits once, at ``/limits/q{j}/{kind}``, from 0 to ``t_end``."""
+    ends = _time_column(rr, np.array([0.0, t_end]) if t_end > 0 else np.array([0.0]))
+    for kind, lim in limits.items():
+        unit = _UNITS[kind]
+        for j in range(n):
+            if kind == "position":  # a range [min, max]
+                lo, hi = lim[j]
+                values, names = [hi, lo], [f"max {hi:g} {unit}", f"min {lo:g} {unit}"]
+            else:
+                values, names = [lim[j], -lim[j]], [f"+limit {lim[j]:g} {unit}", "\u2212limit"]
+            path = f"/limits/q{j + 1}/{kind}"
+            rec.log(path, rr.SeriesLines(names=names, colors=list(_LIMIT_COLORS), widths=1.0),
+                    static=True)
+            rec.send_columns(path, indexes=[ends], columns=rr.Scalars.columns(
+                scalars=np.tile(values, (len(ends.times), 1))))
 
 
 def _arm_samples(motion: Motion, max_frames: int) -> np.ndarray:
@@ -320,158 +304,123 @@ def _arm_samples(motion: Motion, max_frames: int) -> np.ndarray:
     return np.unique(np.linspace(0, m - 1, min(m, max_frames)).round().astype(int))
 
 
-def _log_meshes(rr, rec, name: str, motion: Motion, robot: UrdfRobot, max_frames: int) -> None:
+def _log_arm(rr, rec, name: str, motion: Motion, robot: SerialRobot, max_frames: int,
+             color) -> None:
+    idx = _arm_samples(motion, max_frames)
+    frames = robot.fk(motion.q[idx])  # (K, F, 4, 4), mm
+    time = _time_column(rr, motion.t[idx])
+    base = f"/{name}/arm"
+    points = frames[:, :, :3, 3]
+    dark = tuple(int(0.55 * c + 0.45 * 60) for c in color)  # the links: the colour, darker
+    rec.log(f"{base}/links", rr.LineStrips3D.from_fields(radii=4.0, colors=dark), static=True)
+    rec.send_columns(f"{base}/links", indexes=[time],
+                     columns=rr.LineStrips3D.columns(strips=list(points)))
+    axis = 0.08 * max(robot.reach, 1.0)
+    for i in range(frames.shape[1]):
+        path = f"{base}/frames/f{i}"
+        rec.log(path, rr.TransformAxes3D(axis_length=axis), static=True)
+        rec.send_columns(path, indexes=[time], columns=rr.Transform3D.columns(
+            translation=frames[:, i, :3, 3], mat3x3=frames[:, i, :3, :3]))
+    tool = points[:, -1]
+    rec.log(f"{base}/trail", rr.LineStrips3D.from_fields(radii=2.0, colors=color), static=True)
+    rec.send_columns(f"{base}/trail", indexes=[time], columns=rr.LineStrips3D.columns(
+        strips=[tool[: k + 1] for k in range(len(idx))]))
+
+
+def _log_meshes(rr, rec, name: str, motion: Motion, robot, max_frames: int) -> None:
     """The robot's meshes at the arm's poses: URDF metres scaled to mm, the URDF's root placed
-    in the base frame of the stick figure (``robot.base``)."""
+    in the base frame of the stick figure (``robot.root_in_base``)."""
     from jerklib.outputs.urdf_recording import log_urdf_motion
 
     idx = _arm_samples(motion, max_frames)
-    prefix = f"{name}_meshes"
-    root = np.asarray(robot._base_inverse)  # the URDF root in the base frame, m
-    rec.log(f"/{prefix}", rr.Transform3D(translation=1000.0 * root[:3, 3], mat3x3=root[:3, :3]),
+    root = robot.root_in_base
+    rec.log(f"/{name}_meshes", rr.Transform3D(translation=root[:3, 3], mat3x3=root[:3, :3]),
             static=True)
     log_urdf_motion(rec, robot.urdf, list(robot.joint_names), motion.t[idx],
-                    np.radians(motion.q[idx]), entity_path_prefix=prefix,
+                    np.radians(motion.q[idx]), entity_path_prefix=f"{name}_meshes",
                     frame_prefix=f"{name}/", scale=1000.0)
 
 
-def _eye(rrb, robot: Robot, motions: dict):
-    """A 3-D camera that frames the base and every tool path, from the front right, above."""
-    from jerklib.kinematics import tool_pose
+def _panel(values: list[np.ndarray], j: int, kind: str, limits: dict) -> tuple[str, list]:
+    """A joint panel's title and y range, from every motion's values (M, N) of ``kind``:
+    scaled to its curves, out to the limits when the curves reach ``SHOW_LIMIT_FROM`` of them."""
+    values = np.concatenate([v[:, j] for v in values])
+    lo, hi = float(values.min()), float(values.max())
+    title = f"q{j + 1} {kind} ({_UNITS[kind]})"
+    lim = limits.get(kind)
+    if lim is not None and kind != "position":
+        peak = max(abs(lo), abs(hi)) / lim[j]
+        title = f"q{j + 1} {kind} · ±{lim[j]:g} {_UNITS[kind]} · peak {100 * peak:.0f} %"
+        if peak >= SHOW_LIMIT_FROM:
+            lo, hi = min(lo, -lim[j]), max(hi, lim[j])
+    elif lim is not None:
+        title += f" · range [{lim[j, 0]:g}, {lim[j, 1]:g}]"
+    pad = 0.08 * (hi - lo) if hi > lo else max(1.0, abs(lo)) * 0.1
+    return title, [lo - pad, hi + pad]
 
-    pts = [np.zeros((1, 3))]
-    for m in motions.values():
-        idx = np.unique(np.linspace(0, m.t.size - 1, min(m.t.size, 100)).astype(int))
-        pts.append(tool_pose(robot, m.q[idx])[:, :3, 3])
-    pts = np.concatenate(pts)
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
-    centre, size = (lo + hi) / 2, float(np.linalg.norm(hi - lo))
-    direction = np.array([1.0, -1.2, 0.8]) / np.linalg.norm([1.0, -1.2, 0.8])
-    return rrb.EyeControls3D(position=centre + 1.05 * max(size, 1.0) * direction,
-                             look_target=centre, eye_up=(0.0, 0.0, 1.0))
 
-
-def _blueprint(rrb, motions: dict, limits: dict, robot: Robot | None, curves: list[str],
-               colors: dict | None = None, mesh: str | None = None):
-    """One tab per joint (its four quantities, every motion overlaid, its limits), a one-line
-    key above them instead of legends over the plots, and one 3-D view of every arm beside."""
-    names = list(motions)
-    n = next(iter(motions.values())).n_joints
+def _blueprint(rrb, c: _Content):
+    """One tab per joint (its quantities, every motion overlaid, its limits), a one-line key
+    above them instead of legends over the plots, and one 3-D view of every arm beside."""
+    names = list(c.motions)
     hidden = rrb.PlotLegend(visible=False)
-    torques = _torques(robot, motions)
     tabs = []
-    for j in range(1, n + 1):
+    for j in range(1, c.n + 1):
         plots = []
-        for key, kind in KINDS.items():
+        for kind in c.series[names[0]]:
             contents = [f"+ /{name}/joints/q{j}/{kind}" for name in names]
-            if kind in limits:
+            if kind in c.limits:
                 contents.append(f"+ /limits/q{j}/{kind}")
-            title, y_range = _panel(motions, j - 1, kind, key, limits)
-            plots.append(rrb.TimeSeriesView(origin="/", contents=contents, name=title,
-                                            plot_legend=hidden,
-                                            axis_y=rrb.ScalarAxis(range=y_range)))
-        if torques:
-            contents = [f"+ /{name}/joints/q{j}/torque" for name in names]
-            if "torque" in limits:
-                contents.append(f"+ /limits/q{j}/torque")
-            title, y_range = _panel(torques, j - 1, "torque", "", limits)
+            title, y_range = _panel([s[kind] for s in c.series.values()], j - 1, kind, c.limits)
             plots.append(rrb.TimeSeriesView(origin="/", contents=contents, name=title,
                                             plot_legend=hidden,
                                             axis_y=rrb.ScalarAxis(range=y_range)))
         tabs.append(rrb.Grid(*plots, grid_columns=2, name=f"joint {j}"))
-    if curves:
+    if c.curves:
         tabs.append(rrb.TimeSeriesView(origin="/convergence",
                                        name="convergence (pick the iteration timeline)",
                                        plot_legend=rrb.PlotLegend(corner=rrb.Corner2D.RightTop)))
     main = rrb.Vertical(rrb.TextDocumentView(origin="/key", name="key"),
                         rrb.Tabs(*tabs, active_tab=0), row_shares=[1, 9])
-    if robot is not None:
-        contents = [f"+ /{name}/arm/**" for name in names]
-        overrides = {}
-        if mesh is not None:
-            import rerun as rr
-
-            contents.append(f"+ /{mesh}_meshes/**")
-            overrides[_mesh_collision(rr, robot, mesh)] = rrb.EntityBehavior(visible=False)
-        arm = rrb.Spatial3DView(origin="/", contents=contents, overrides=overrides,
-                                name="arm and tool path (mm), every motion"
-                                + (f"; {mesh} with the robot's meshes" if mesh else ""),
-                                eye_controls=_eye(rrb, robot, motions))
-        main = rrb.Horizontal(main, arm, column_shares=[3, 2])
+    if c.robot is not None:
+        main = rrb.Horizontal(main, _arm_view(rrb, c), column_shares=[3, 2])
     return rrb.Blueprint(main, rrb.TimePanel(timeline="time", state="collapsed"),
                          collapse_panels=True)
 
 
-def _check(motions, robot, limits, convergence, max_arm_frames, meshes=True):
-    """Validate ``record``'s arguments; returns (motions, n, limits, curves, mesh motion)."""
-    if not isinstance(motions, Mapping) or not motions:
-        raise InputError("motions must be a non-empty mapping of name to Motion")
-    checked: dict[str, Motion] = {}
-    for name, motion in motions.items():
-        _check_name(name, "motion")
-        if isinstance(motion, Motion):
-            checked[name] = motion
-        elif isinstance(motion, Mapping):
-            try:
-                checked[name] = Motion.from_mapping(motion)
-            except InputError as exc:
-                raise InputError(f"motions[{name!r}]: {exc}") from None
-        else:
-            raise InputError(
-                f"motions[{name!r}] must be a Motion or a mapping, got {type(motion).__name__}"
-            )
-    sizes = {name: m.n_joints for name, m in checked.items()}
-    n = next(iter(sizes.values()))
-    if len(set(sizes.values())) > 1:
-        raise InputError(f"motions have different numbers of joints: {sizes}")
-    if robot is not None:
-        if not isinstance(robot, Robot | UrdfRobot):
-            raise InputError(
-                "robot must be a jerklib.kinematics.Robot or jerklib.urdf.UrdfRobot, got "
-                f"{type(robot).__name__}"
-            )
-        if robot.n_joints != n:
-            raise InputError(f"robot has {robot.n_joints} joints but the motions have {n}")
-    lims = _check_limits(limits, n)
-    curves = _check_convergence(convergence)
-    if int(max_arm_frames) < 1:
-        raise InputError(f"max_arm_frames must be at least 1, got {max_arm_frames}")
-    return checked, n, lims, curves, _mesh_motion(meshes, robot, checked)
+def _arm_view(rrb, c: _Content):
+    """The 3-D view of every motion's arm and tool path (and the meshes, collision hidden),
+    its camera from the front right, above, framing the base and every tool path."""
+    import xml.etree.ElementTree as ET
 
+    import rerun as rr
 
-def _log(rr, rec, motions, n, robot, lims, curves, colors, max_arm_frames,
-         mesh: str | None = None) -> None:
-    """Everything of the recording into ``rec`` (file or memory)."""
-    rgb = _colors(list(motions), colors)
-    rec.log("/key", rr.TextDocument(_key(list(motions), dict(colors or {}), bool(lims)),
-                                    media_type=rr.MediaType.MARKDOWN), static=True)
-    if robot is not None:
-        rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
-    torques = _torques(robot, motions)
-    for name, motion in motions.items():
-        _log_joints(rr, rec, name, motion, rgb[name])
-        if name in torques:
-            _log_torques(rr, rec, name, motion, torques[name], rgb[name])
-        if robot is not None:
-            _log_arm(rr, rec, name, motion, robot, int(max_arm_frames), rgb[name])
-        if name == mesh:
-            _log_meshes(rr, rec, name, motion, robot, int(max_arm_frames))
-    if lims:
-        _log_limits(rr, rec, lims, n, max(float(m.t[-1]) for m in motions.values()))
-    for label, curve in curves.items():
-        rec.log(f"/convergence/{label}",
-                rr.SeriesLines(names=label, colors=METHODS["optimized"].rgb), static=True)
-        rec.send_columns(
-            f"/convergence/{label}",
-            indexes=[rr.TimeColumn("iteration", sequence=np.arange(curve.size))],
-            columns=rr.Scalars.columns(scalars=curve),
-        )
+    contents, overrides = [f"+ /{name}/arm/**" for name in c.motions], {}
+    if c.mesh is not None:
+        contents.append(f"+ /{c.mesh}_meshes/**")
+        robot_name = rr.escape_entity_path_part(ET.parse(c.robot.urdf).getroot().get("name") or "")
+        overrides[f"/{c.mesh}_meshes/{robot_name}/collision_geometries"] = \
+            rrb.EntityBehavior(visible=False)
+    pts = [np.zeros((1, 3))]
+    for m in c.motions.values():
+        idx = np.unique(np.linspace(0, m.t.size - 1, min(m.t.size, 100)).astype(int))
+        pts.append(c.robot.tool_pose(m.q[idx])[:, :3, 3])
+    pts = np.concatenate(pts)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    centre, size = (lo + hi) / 2, float(np.linalg.norm(hi - lo))
+    direction = np.array([1.0, -1.2, 0.8]) / np.linalg.norm([1.0, -1.2, 0.8])
+    eye = rrb.EyeControls3D(position=centre + 1.05 * max(size, 1.0) * direction,
+                            look_target=centre, eye_up=(0.0, 0.0, 1.0))
+    return rrb.Spatial3DView(origin="/", contents=contents, overrides=overrides,
+                             name="arm and tool path (mm), every motion"
+                             + (f"; {c.mesh} with the robot's meshes" if c.mesh else ""),
+                             eye_controls=eye)
 
 
 def record(
     path: str | os.PathLike,
     motions: Mapping[str, Motion | Mapping],
-    robot: Robot | None = None,
+    robot: SerialRobot | None = None,
     limits: Mapping[str, np.ndarray] | None = None,
     convergence=None,
     application_id: str = "jerklib",
@@ -491,11 +440,13 @@ def record(
         Each motion becomes the entity tree ``/{name}/...``; names are letters, digits,
         ``_``, ``-``, ``.``. All motions have the same number of joints N.
     robot : Robot or UrdfRobot, optional
-        If given (with N joints), the arm is drawn from FK of ``q`` under ``/{name}/arm``.
+        If given (with N joints), the arm is drawn from FK of ``q`` under ``/{name}/arm``;
+        with dynamics, each motion's joint torques are logged too.
     limits : mapping, optional
-        ``{'velocity': (N,), 'acceleration': (N,), 'jerk': (N,)}`` (any subset), positive,
-        deg/s^k; drawn once per joint as constant +-limit lines (``/limits/q{j}/{kind}``); and
-        ``'position': (N, 2)``, ``[min, max]`` per joint (deg), drawn as two lines.
+        ``{'velocity': (N,), 'acceleration': (N,), 'jerk': (N,), 'torque': (N,)}`` (any
+        subset), positive, deg/s^k or N·m; drawn once per joint as constant +-limit lines
+        (``/limits/q{j}/{kind}``); and ``'position': (N, 2)``, ``[min, max]`` per joint (deg),
+        drawn as two lines.
     convergence : array_like, shape (iterations,), or mapping of str to such arrays, optional
         Best-so-far objective per iteration, logged at ``/convergence/best`` (or
         ``/convergence/{label}`` per mapping entry) on the ``iteration`` timeline.
@@ -509,7 +460,7 @@ def record(
         RGB per motion name; by default a plan's motions (``unoptimized``, ``optimized``,
         ``toppra``) take their method's colour, others a fixed palette.
     meshes : str, bool or None
-        For a ``UrdfRobot``: the motion whose arm is also drawn with the robot's meshes
+        For a robot with a URDF: the motion whose arm is also drawn with the robot's meshes
         (``/{name}_meshes``, at the same ``max_arm_frames`` poses); True (default): the
         ``optimized`` motion, else the first; False or None: stick figures only. Ignored for
         a DH robot. A URDF mesh that does not resolve raises ``InputError``.
@@ -527,106 +478,94 @@ def record(
     import rerun as rr
     import rerun.blueprint as rrb
 
-    checked, n, lims, curves, mesh = _check(motions, robot, limits, convergence, max_arm_frames,
-                                            meshes)
-    def blueprint():
-        return _blueprint(rrb, checked, lims, robot, list(curves), colors, mesh)
-
-    with recording_file(path, application_id, recording_id, blueprint) as rec:
-        _log(rr, rec, checked, n, robot, lims, curves, colors, max_arm_frames, mesh)
+    content = _prepare(motions, robot, limits, convergence, max_arm_frames, colors, meshes)
+    with recording_file(path, application_id, recording_id,
+                        lambda: _blueprint(rrb, content)) as rec:
+        _log(rr, rec, content)
     return Path(path)
 
 
+def plan_motions(case, result, before=None, baselines=None, rate: float = 100.0) -> dict:
+    """The motions a plan's recording shows: ``unoptimized`` (with ``before``), ``optimized``
+    and ``toppra`` (with the baselines' TOPP-RA), sampled at ``rate`` Hz."""
+    motions = {}
+    if before is not None:
+        motions["unoptimized"] = before.trajectory.sample(rate)
+    motions["optimized"] = result.evaluation.trajectory.sample(rate)
+    toppra = baselines.get("toppra") if baselines is not None else None
+    if toppra is not None and toppra.motion is not None:
+        motions["toppra"] = toppra.motion.resampled(rate)
+    return motions
+
+
+def _plan_arguments(case, result, before, baselines, rate: float) -> dict:
+    """``record``'s motions, robot, limits and convergence for a plan."""
+    return dict(motions=plan_motions(case, result, before, baselines, rate), robot=case.robot,
+                limits=case.limits.as_dict(),
+                convergence=None if result.optimizer is None else result.optimizer.history)
+
+
+def record_plan(path, case, result, before=None, baselines=None, rate: float = 100.0,
+                meshes: str | bool | None = True) -> Path:
+    """The recording of ``jerklib plan``: the unoptimized, optimized and TOPP-RA motions, the
+    arm (for a URDF robot the optimized motion's also with the robot's meshes), the limits and
+    the convergence curve.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    case : jerklib.case.Case
+    result : jerklib.planning.PlanResult
+    before : jerklib.evaluation.Evaluation, optional
+        The case's unoptimized timing.
+    baselines : jerklib.baselines.Baselines, optional
+    rate : float
+        Sampling rate of the spline motions, Hz.
+    meshes : str, bool or None
+        As in ``record``. When a URDF robot's meshes do not resolve, the recording is written
+        with stick figures only and one warning line goes to stderr (the plan is not lost).
+    """
+    robot = case.robot
+    if meshes not in (None, False) and robot is not None and robot.urdf is not None:
+        problem = mesh_problem(robot)
+        if problem is not None:
+            print(f"jerklib: warning: the recording shows stick figures only ({problem})",
+                  file=sys.stderr)
+            meshes = False
+    return record(path, **_plan_arguments(case, result, before, baselines, rate),
+                  recording_id="jerklib-plan", meshes=meshes)
+
+
+# How ``viewer`` has rerun-notebook load the viewer's web assets when ``RERUN_NOTEBOOK_ASSET``
+# does not say: from a small server on this machine, so it works offline (its default is
+# app.rerun.io).
 VIEWER_ASSETS = "serve-local"
-"""How ``viewer`` has ``rerun-notebook`` load the viewer's web assets when the environment
-does not say (``RERUN_NOTEBOOK_ASSET``): from a small server on this machine, started with the
-first viewer, so it works offline (rerun-notebook's own default is app.rerun.io)."""
-
-NO_UPDATE_CHECK_JS = """// jerklib: the viewer's own setting "Check for updates on startup", off
-try {
-  const k = "app", s = localStorage.getItem(k), f = "check_for_updates_on_startup:";
-  if (s === null) localStorage.setItem(k, "(app_options:(" + f + "false))");
-  else if (s.includes(f + "true")) localStorage.setItem(k, s.replace(f + "true", f + "false"));
-  else if (!s.includes(f) && s.startsWith("(app_options:("))
-    localStorage.setItem(k, s.replace("(app_options:(", "(app_options:(" + f + "false,"));
-} catch (e) {}
-"""
-"""Run in the page before the viewer starts. The Rerun web viewer 0.41 asks
-api.github.com for its latest release when it starts unless its stored setting
-``check_for_updates_on_startup`` (the ``app`` entry of the page's localStorage, in RON, the
-same setting as its Settings > "Check for updates on startup") is false; this sets it, for the
-notebook server's origin only, so no request leaves the machine."""
-
-
+# On screen, the inline viewer takes the messages from Python once none has come for this long.
 VIEWER_QUIET_MS = 300
-"""On screen, the inline viewer takes the messages from Python once none has come for this long
-(a run of slider moves costs it one recording, not one per move)."""
-
+# What the viewer's widget sends Python to have the plan recording that waits there
+# (``show_plan``) logged and sent.
 VIEWER_REQUEST = "jerklib:send-recording"
-"""What the inline viewer's widget sends Python (``viewer``) to have the plan recording that
-waits there (``show_plan``) logged and sent."""
-
-ON_SCREEN_JS = """// jerklib: the viewer takes a new recording only while it is on screen.
-// Logging and ingesting a recording costs the kernel about 0.1 s and the page's main thread
-// a second or more (software rendering), so while the viewer is scrolled away (notebook 05's
-// sliders and figures are thousands of pixels above it) a new plan's recording waits in Python
-// ("jerklib_pending"), and messages from Python (a recording, a switch to it) wait here, a
-// newer recording replacing the ones still waiting. Once the viewer is on screen, and
-// JERKLIB_QUIET_MS ms after the last message, it asks Python for the waiting recording
-// (JERKLIB_REQUEST) and takes what has come. It always shows the latest plan when seen.
-const jerklibOnScreen = (model, el) => {
-  const held = [];
-  let seen = false, timer = null, wanted = false;
-  const drain = () => {
-    timer = null;
-    if (!seen) return;
-    if (wanted) { wanted = false; model.send("JERKLIB_REQUEST"); }
-    for (const [cb, a] of held.splice(0)) cb(...a);
-  };
-  const later = () => { clearTimeout(timer); timer = setTimeout(drain, JERKLIB_QUIET_MS); };
-  new IntersectionObserver((entries) => {
-    seen = entries[entries.length - 1].isIntersecting;
-    if (seen) later();
-  }).observe(el);
-  const hold = (cb) => (msg, buffers) => {
-    if (msg?.type === "jerklib_pending") wanted = true;  // Python has a new plan's recording
-    else {
-      if (msg?.type === "rrd") {  // a newer recording: the older ones waiting are never shown
-        for (let i = held.length - 1; i >= 0; i--) {
-          if (["rrd", "recording_id"].includes(held[i][1][0]?.type)) held.splice(i, 1);
-        }
-      }
-      held.push([cb, [msg, buffers]]);
-    }
-    if (seen) later();
-  };
-  return new Proxy(model, {get(target, key) {
-    if (key === "on") return (name, cb, ...rest) =>
-      target.on(name, name === "msg:custom" ? hold(cb) : cb, ...rest);
-    const value = Reflect.get(target, key);
-    return typeof value === "function" ? value.bind(target) : value;
-  }});
-};
-""".replace("JERKLIB_QUIET_MS", str(VIEWER_QUIET_MS)).replace("JERKLIB_REQUEST", VIEWER_REQUEST)
-"""Wraps the widget's ``render`` (``_widget_module``): the viewer asks Python for a waiting plan
-recording (``show_plan``) and takes the messages from Python only while it is on screen (an
-``IntersectionObserver``) and once none has come for ``VIEWER_QUIET_MS``; of the recordings
-sent meanwhile only the newest is kept."""
 
 
 def _widget_module(esm: str) -> str:
-    """rerun-notebook's widget module (a URL, or the module's code for ``inline``) behind
-    ``NO_UPDATE_CHECK_JS``, its ``render`` behind ``ON_SCREEN_JS``."""
+    """rerun-notebook's widget module ``esm`` (a URL, or the module's code for ``inline``)
+    inside ``templates/viewer_widget.js.j2``: the viewer's update check off, and its ``render``
+    wrapped so that it asks Python for a waiting plan recording (``show_plan``) and takes the
+    messages from Python only while on screen and once none has come for ``VIEWER_QUIET_MS``;
+    of the recordings sent meanwhile only the newest is kept."""
+    from jinja2 import Environment, PackageLoader
+
     if esm.startswith(("http://", "https://")):
-        load = f"const jerklibWidget = (await import({esm!r})).default;\n"
+        load = f"const jerklibWidget = (await import({esm!r})).default;"
     else:  # the module's own code, its default export renamed
         if esm.count("widget_default as default") != 1:
             raise RuntimeError("rerun-notebook's inline widget has an unexpected form")
         load = esm.replace("widget_default as default", "widget_default as rerunWidget") + \
-            "\nconst jerklibWidget = widget_default;\n"
-    return (NO_UPDATE_CHECK_JS + ON_SCREEN_JS + load +
-            "export default {...jerklibWidget, render: (props) => jerklibWidget.render("
-            "{...props, model: jerklibOnScreen(props.model, props.el)})};\n")
+            "\nconst jerklibWidget = widget_default;"
+    env = Environment(loader=PackageLoader("jerklib.outputs", "templates"),
+                      keep_trailing_newline=True)  # JavaScript: no autoescape
+    return env.get_template("viewer_widget.js.j2").render(quiet_ms=VIEWER_QUIET_MS,
+                                                          request=VIEWER_REQUEST, load=load)
 
 
 def viewer(height: int = 640):
@@ -644,9 +583,9 @@ def viewer(height: int = 640):
     -------
     rerun.notebook.Viewer
         Its assets are served from this machine (``VIEWER_ASSETS``) unless
-        ``RERUN_NOTEBOOK_ASSET`` says otherwise; its update check is off
-        (``NO_UPDATE_CHECK_JS``); it asks for ``show_plan``'s recordings and takes new
-        recordings only while on screen (``ON_SCREEN_JS``).
+        ``RERUN_NOTEBOOK_ASSET`` says otherwise; its update check is off; it asks for
+        ``show_plan``'s recordings and takes new recordings only while on screen
+        (``_widget_module``).
 
     Raises
     ------
@@ -685,9 +624,8 @@ def viewer(height: int = 640):
 
 @functools.cache
 def _quiet_widget(rerun_notebook):
-    """rerun-notebook's widget class with its module behind ``NO_UPDATE_CHECK_JS`` and
-    ``ON_SCREEN_JS`` (the module is sent when the widget is created, so it must be the
-    class's)."""
+    """rerun-notebook's widget class with its module inside ``_widget_module``'s (the module is
+    sent when the widget is created, so it must be the class's)."""
     return type("Viewer", (rerun_notebook.Viewer,),
                 {"_esm": _widget_module(str(rerun_notebook.ESM_MOD))})
 
@@ -695,7 +633,7 @@ def _quiet_widget(rerun_notebook):
 def show(
     shown,
     motions: Mapping[str, Motion | Mapping],
-    robot: Robot | None = None,
+    robot: SerialRobot | None = None,
     limits: Mapping[str, np.ndarray] | None = None,
     convergence=None,
     application_id: str = "jerklib",
@@ -726,71 +664,22 @@ def show(
     InputError
         On inconsistent input (before anything is sent).
     """
-    import uuid
+    content = _prepare(motions, robot, limits, convergence, max_arm_frames, colors, meshes)
+    return _send(shown, content, application_id, recording_id or uuid.uuid4().hex)
 
+
+def _send(shown, content: _Content, application_id: str, recording_id: str) -> str:
     import rerun as rr
     import rerun.blueprint as rrb
 
-    checked, n, lims, curves, mesh = _check(motions, robot, limits, convergence, max_arm_frames,
-                                            meshes)
-    recording_id = recording_id or uuid.uuid4().hex
     rec = rr.RecordingStream(application_id, recording_id=recording_id)
     memory = rec.memory_recording()
-    rec.send_blueprint(_blueprint(rrb, checked, lims, robot, list(curves), colors, mesh))
-    _log(rr, rec, checked, n, robot, lims, curves, colors, max_arm_frames, mesh)
+    rec.send_blueprint(_blueprint(rrb, content))
+    _log(rr, rec, content)
     # one message with the whole recording; the widget queues it until its frontend is ready
     shown._viewer.send_rrd(memory.drain_as_bytes())
     shown.set_active_recording(recording_id=recording_id)
     return recording_id
-
-
-RECORDED_MOTIONS = ("toppra",)
-"""The baselines whose sampled motions ``record_plan`` records (``Baselines.with_motions``)."""
-
-
-def plan_motions(case, result, before=None, baselines=None, rate: float = 100.0) -> dict:
-    """The motions a plan's recording shows: ``unoptimized`` (with ``before``), ``optimized``
-    and ``toppra`` (with the baselines' TOPP-RA), sampled at ``rate`` Hz."""
-    motions = {}
-    if before is not None:
-        motions["unoptimized"] = before.trajectory.sample(rate)
-    motions["optimized"] = result.evaluation.trajectory.sample(rate)
-    toppra = baselines.get(RECORDED_MOTIONS[0]) if baselines is not None else None
-    if toppra is not None and toppra.motion is not None:
-        motions["toppra"] = toppra.motion.resampled(rate)
-    return motions
-
-
-def record_plan(path, case, result, before=None, baselines=None, rate: float = 100.0,
-                meshes: str | bool | None = True) -> Path:
-    """The recording of ``jerklib plan``: the unoptimized, optimized and TOPP-RA motions, the
-    arm (for a URDF robot the optimized motion's also with the robot's meshes), the limits and
-    the convergence curve.
-
-    Parameters
-    ----------
-    path : str or os.PathLike
-    case : jerklib.case.Case
-    result : jerklib.planning.PlanResult
-    before : jerklib.evaluation.Evaluation, optional
-        The case's unoptimized timing.
-    baselines : jerklib.baselines.Baselines, optional
-    rate : float
-        Sampling rate of the spline motions, Hz.
-    meshes : str, bool or None
-        As in ``record``. When a URDF robot's meshes do not resolve, the recording is written
-        with stick figures only and one warning line goes to stderr (the plan is not lost).
-    """
-    if meshes not in (None, False) and isinstance(case.robot, UrdfRobot):
-        problem = mesh_problem(case.robot)
-        if problem is not None:
-            print(f"jerklib: warning: the recording shows stick figures only ({problem})",
-                  file=sys.stderr)
-            meshes = False
-    return record(path, plan_motions(case, result, before, baselines, rate), robot=case.robot,
-                  limits=case.limits.as_dict(),
-                  convergence=None if result.optimizer is None else result.optimizer.history,
-                  recording_id="jerklib-plan", meshes=meshes)
 
 
 def show_plan(shown, case, result, before=None, baselines=None, rate: float = 25.0,
@@ -800,23 +689,18 @@ def show_plan(shown, case, result, before=None, baselines=None, rate: float = 25
     viewer, and ``record``'s ``max_arm_frames``; returns the new recording's id.
 
     With a viewer from ``viewer`` the recording is logged and sent when the viewer asks for it:
-    at once while it is on screen, else when it is scrolled into view (``ON_SCREEN_JS``); a
+    at once while it is on screen, else when it is scrolled into view (``_widget_module``); a
     newer plan's recording replaces one still waiting. The input is checked now.
 
     The defaults are lighter than the file's (25 Hz, 100 arm poses: about 1 MB) because the
     viewer ingests a new recording on the browser's main thread."""
-    import uuid
-
-    motions = plan_motions(case, result, before, baselines, rate)
-    limits = case.limits.as_dict()
-    convergence = None if result.optimizer is None else result.optimizer.history
-    _check(motions, case.robot, limits, convergence, max_arm_frames)  # raises now, not later
-    send = functools.partial(show, shown, motions, robot=case.robot, limits=limits,
-                             convergence=convergence, max_arm_frames=max_arm_frames,
-                             recording_id=uuid.uuid4().hex)
+    content = _prepare(**_plan_arguments(case, result, before, baselines, rate),
+                       max_arm_frames=max_arm_frames)
+    recording_id = uuid.uuid4().hex
+    send = functools.partial(_send, shown, content, "jerklib", recording_id)
     widget = getattr(shown, "_viewer", None)
     if not hasattr(widget, "_jerklib_pending"):  # not from viewer(): send now
         return send()
     widget._jerklib_pending = send
     widget.send({"type": "jerklib_pending"})
-    return send.keywords["recording_id"]
+    return recording_id

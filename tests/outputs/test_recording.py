@@ -281,7 +281,8 @@ def test_inline_viewer_module():
     esm = str(shown._viewer._esm)
     assert rerun.notebook._Viewer is before
     assert isinstance(shown._viewer, rerun_notebook.Viewer)
-    assert esm.startswith(recording.NO_UPDATE_CHECK_JS + recording.ON_SCREEN_JS)
+    assert esm.index("check_for_updates_on_startup") < esm.index("IntersectionObserver") \
+        < esm.index("const jerklibWidget")
     assert "IntersectionObserver" in esm and str(recording.VIEWER_QUIET_MS) in esm
     assert "check_for_updates_on_startup:" in esm and '"false' in esm
     served = str(rerun_notebook.ESM_MOD)
