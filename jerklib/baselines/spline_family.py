@@ -60,6 +60,26 @@ def _feasible_within(case: Case, x: np.ndarray, hi: float) -> np.ndarray | None:
     return h if _within(h, hi) else None
 
 
+def _best_solution(case: Case, problem: ConstrainedProblem, starts, hi: float, tried: list,
+                   rank) -> tuple[tuple | None, int]:
+    """SLSQP on ``problem`` from each of ``starts`` (shape (n,) each), each solution made exactly
+    feasible by ``make_feasible``; the one ``rank`` (of the timing) puts lowest, as ``(rank, h,
+    x)`` with ``x`` SLSQP's point before stretching, or None when none ends feasible within
+    ``hi``. Points that do not are appended to ``tried``. Also returns SLSQP's iterations."""
+    best, iterations = None, 0
+    for x0 in starts:
+        res = solve(problem, x0)
+        iterations += res.nit
+        h = _feasible_within(case, res.x, hi)
+        if h is None:
+            tried.append(res.x)
+            continue
+        value = rank(h)
+        if best is None or value < best[0]:
+            best = (value, h, res.x)
+    return best, iterations
+
+
 def _infeasible(case: Case, objective: ObjectiveSettings, candidates) -> InfeasibleError:
     """The error for limits that no timing found within the interval bounds meets.
 
@@ -125,19 +145,13 @@ def min_time(case: Case, objective: ObjectiveSettings | None = None,
     lo, hi = weights.interval_bounds
     problem = ConstrainedProblem(case, weights, cost="time")
     count = starts or constrained.default_starts(case.n_intervals)
-    best, tried, iterations = None, [np.full(case.n_intervals, hi)], 0
-    for x0 in constrained.starts(case, weights, count, np.random.default_rng(seed)):
-        res = solve(problem, constrained.stretched_per_segment(case, x0))
-        iterations += res.nit
-        h = _feasible_within(case, res.x, hi)
-        if h is None:
-            tried.append(res.x)
-            continue
-        if best is None or h.sum() < best.sum():
-            best = h
+    tried = [np.full(case.n_intervals, hi)]
+    starts = (constrained.stretched_per_segment(case, x0) for x0 in
+              constrained.starts(case, weights, count, np.random.default_rng(seed)))
+    best, iterations = _best_solution(case, problem, starts, hi, tried, np.sum)
     if best is None:
         raise _infeasible(case, weights, tried)
-    return spline_summary(case, best, time.perf_counter() - t0, METHODS["min_time"],
+    return spline_summary(case, best[1], time.perf_counter() - t0, METHODS["min_time"],
                           starts=count, iterations=iterations)
 
 
@@ -151,24 +165,15 @@ def _min_jerk_point(case: Case, weights: ObjectiveSettings, T: float, candidates
 
     Returns
     -------
-    (h, J, x) or None
-        The best feasible timing within the bounds, its mean squared jerk, and SLSQP's point
-        before stretching; None when no start ends feasible within the bounds. Points that do
-        not are appended to ``tried``.
+    (J, h, x) or None
+        The mean squared jerk of the best feasible timing ``h`` within the bounds, ``h``, and
+        SLSQP's point before stretching; None when no start ends feasible within the bounds.
+        Points that do not are appended to ``tried``.
     """
     lo, hi = weights.interval_bounds
     problem = ConstrainedProblem(case, weights, cost="jerk", total_time=T)
-    best = None
-    for x0 in candidates:
-        res = solve(problem, np.clip(x0, lo, hi))
-        h = _feasible_within(case, res.x, hi)
-        if h is None:
-            tried.append(res.x)
-            continue
-        J = float(problem.value(h))
-        if best is None or J < best[1]:
-            best = (h, J, res.x)
-    return best
+    return _best_solution(case, problem, (np.clip(x0, lo, hi) for x0 in candidates), hi, tried,
+                          lambda h: float(problem.value(h)))[0]
 
 
 DURATION_RTOL = 1e-9
@@ -231,7 +236,7 @@ def plan_duration(case: Case, T: float, objective: ObjectiveSettings | None = No
     best = _min_jerk_point(case, obj.weights, T, candidates, tried)
     h, scale = None, 1.0
     if best is not None:
-        hb = best[0]
+        hb = best[1]
         if abs(hb.sum() - T) <= DURATION_RTOL * T:
             h2 = hb * (T / hb.sum())  # undo a stretch of a few ulps, if the limits still hold
             h = h2 if _within(h2, hi) and evaluate(case, h2).feasible else hb
@@ -317,7 +322,7 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
             # there, spends its iterations on a vertex where every limit is active)
             h = _feasible_within(case, prev, hi)
             if h is not None:
-                best = (h, float(ConstrainedProblem(case, obj.weights, cost="jerk").value(h)),
+                best = (float(ConstrainedProblem(case, obj.weights, cost="jerk").value(h)), h,
                         h)
         if best is None and prev is not None:  # continue from the previous point
             best = _min_jerk_point(case, obj.weights, Tk, [prev * Tk / prev.sum()], tried)
@@ -325,10 +330,10 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
             best = _min_jerk_point(case, obj.weights, Tk, [np.full(n, Tk / n)], tried)
         if best is None:
             continue
-        prev = best[0]
-        out_T.append(float(best[0].sum()))
-        out_J.append(best[1])
-        out_h.append(best[0].tolist())
+        J, prev, _ = best
+        out_T.append(float(prev.sum()))
+        out_J.append(J)
+        out_h.append(prev.tolist())
     if not out_T:
         raise _infeasible(case, obj.weights, tried)
     return ParetoFront(total_time=np.array(out_T), mean_jerk_squared=np.array(out_J),

@@ -14,6 +14,7 @@ and ``gap_note``; see ``relative_gap``).
 
 from __future__ import annotations
 
+import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -57,22 +58,14 @@ def _floats(x) -> list[float]:
     return [float(v) for v in np.asarray(x, dtype=float).ravel()]
 
 
-def _check_finite(what: str, value) -> None:
-    """Raise ``BaselineError`` if a number anywhere in ``value`` (nested lists, tuples, dicts
-    and arrays) is NaN or infinite."""
-    if value is None or isinstance(value, str | bool | np.bool_):
-        return
-    if isinstance(value, Mapping):
-        for k, v in value.items():
-            _check_finite(f"{what}.{k}", v)
-        return
-    if isinstance(value, list | tuple):
-        for i, v in enumerate(value):
-            _check_finite(f"{what}[{i}]", v)
-        return
-    arr = np.asarray(value)
-    if arr.dtype.kind in "fc" and not np.all(np.isfinite(arr)):
-        raise BaselineError(f"{what} is not finite ({_floats(arr)[:3]})")
+def _check_finite(label: str, values: Mapping) -> None:
+    """``BaselineError`` naming the first of ``values`` (numbers, arrays, None, JSON-ready lists
+    and dicts) that holds a NaN or an infinity, found by dumping each as strict JSON."""
+    for name, value in values.items():
+        try:
+            json.dumps(value, allow_nan=False, default=_floats)
+        except ValueError:
+            raise BaselineError(f"{label}: {name} is not finite ({str(value)[:60]})") from None
 
 
 @dataclass(frozen=True, eq=False)
@@ -121,30 +114,28 @@ class BaselineSummary:
     error = None  # a summary always has its figures; see BaselineFailure
 
     def __post_init__(self):
-        label = self.method.split(":")[0].split(",")[0]
-        for name in ("total_time", "max_velocity", "max_acceleration", "max_jerk",
-                     "mean_jerk_squared", "intervals", "objective"):
-            _check_finite(f"{label}: {name}", getattr(self, name))
-        _check_finite(f"{label}: details", dict(self.details))
+        names = ("total_time", "max_velocity", "max_acceleration", "max_jerk",
+                 "mean_jerk_squared", "intervals", "objective")
+        _check_finite(self.method.split(":")[0].split(",")[0],
+                      {**{name: getattr(self, name) for name in names},
+                       **{f"details.{key}": value for key, value in self.details.items()}})
 
     def to_dict(self) -> dict:
-        """JSON-ready: the common fields, then ``details``."""
-        out = {"total_time": float(self.total_time)}
-        if self.intervals is not None:
-            out["intervals"] = _floats(self.intervals)
-        out.update({
+        """JSON-ready: the common fields (``intervals`` and ``objective`` where not None), then
+        ``details``."""
+        out = {
+            "total_time": float(self.total_time),
+            "intervals": None if self.intervals is None else _floats(self.intervals),
             "max_velocity": _floats(self.max_velocity),
             "max_acceleration": _floats(self.max_acceleration),
             "max_jerk": _floats(self.max_jerk),
             "mean_jerk_squared": float(self.mean_jerk_squared),
             "feasible": bool(self.feasible),
             "wall_time_s": float(self.wall_time_s),
-        })
-        if self.objective is not None:
-            out["objective"] = float(self.objective)
-        out["method"] = self.method
-        out.update(self.details)
-        return out
+            "objective": None if self.objective is None else float(self.objective),
+            "method": self.method,
+        }
+        return {**{key: value for key, value in out.items() if value is not None}, **self.details}
 
 
 @dataclass(frozen=True)
@@ -182,8 +173,8 @@ class ParetoFront:
     wall_time_s: float
 
     def __post_init__(self):
-        for name in ("total_time", "mean_jerk_squared", "intervals"):
-            _check_finite(f"Pareto front: {name}", getattr(self, name))
+        _check_finite("Pareto front", {name: getattr(self, name) for name in
+                                       ("total_time", "mean_jerk_squared", "intervals")})
 
     def at(self, T: float) -> float:
         """Linear interpolation of the front at total time ``T`` (NaN outside its range)."""
