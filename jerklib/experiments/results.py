@@ -9,7 +9,6 @@ In ``bench.json`` non-finite numbers are written as ``null`` (strict JSON); read
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import os
 from collections.abc import Mapping, Sequence
@@ -22,7 +21,7 @@ from jerklib.errors import InputError
 from jerklib.experiments import functions as registry
 from jerklib.experiments import tables
 from jerklib.experiments.config import SEEDING, BenchConfig, curve_iterations
-from jerklib.outputs.files import OutputSet
+from jerklib.outputs.files import OutputSet, read_json
 
 __all__ = ["EXPERIMENT", "PAPER_KEYS", "ExperimentResult", "PairResult", "attach_paper",
            "summary"]
@@ -222,12 +221,7 @@ class ExperimentResult:
     @classmethod
     def read(cls, path: str | os.PathLike) -> ExperimentResult:
         """Read a ``bench.json`` file (``jerklib bench --out DIR`` writes ``DIR/bench.json``)."""
-        with open(path, encoding="utf-8") as fh:
-            try:
-                doc = json.load(fh)
-            except json.JSONDecodeError as exc:
-                raise InputError(f"{path} is not JSON: {exc}") from None
-        return cls.from_json(doc)
+        return cls.from_json(read_json(path))
 
 
 def _number(x) -> float:

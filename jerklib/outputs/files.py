@@ -29,7 +29,7 @@ from pathlib import Path
 from jerklib.errors import InputError
 
 __all__ = ["KNOWN_OUTPUTS", "RUN_FILE", "OutputSet", "check_output_folder", "dump_json",
-           "recording_file", "write_outputs"]
+           "read_json", "recording_file", "write_outputs"]
 
 RUN_FILE = ".jerklib-run.json"
 KNOWN_OUTPUTS = frozenset({
@@ -64,6 +64,27 @@ def dump_json(data, name: str = "JSON") -> str:
             raise
         raise ValueError(f"{name}: {found[0]} is not finite ({found[1]}); no file written "
                          "(please report this input)") from None
+
+
+def _reject(token: str):
+    raise ValueError(f"non-finite number {token}")
+
+
+def read_json(path: str | os.PathLike):
+    """The strict JSON document of the file `path` (NaN and infinities refused).
+
+    Raises
+    ------
+    InputError
+        The file is not UTF-8 or not valid strict JSON (naming the file). A missing file raises
+        ``FileNotFoundError``.
+    """
+    try:
+        return json.loads(Path(path).read_text(encoding="utf-8"), parse_constant=_reject)
+    except UnicodeDecodeError:
+        raise InputError(f"{path} is not UTF-8 text") from None
+    except (ValueError, RecursionError) as exc:
+        raise InputError(f"{path} is not valid JSON ({str(exc)[:120]})") from None
 
 
 def check_output_folder(out_dir) -> Path:

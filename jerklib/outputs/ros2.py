@@ -37,10 +37,11 @@ import numpy as np
 
 from jerklib import resources
 from jerklib.errors import InfeasibleError, InputError, JerklibError
+from jerklib.outputs.files import read_json
 from jerklib.spline import Trajectory
 
 __all__ = ["ARG_MAX_BYTES", "MAX_POINTS", "MESSAGE_TYPE", "TOPIC", "JointTrajectoryMessage",
-           "case_record", "goal_yaml", "joint_names", "joint_trajectory", "message_definition",
+           "case_record", "joint_names", "joint_trajectory", "message_definition",
            "message_yaml", "read_result", "trajectory_from_result", "write_mcap",
            "write_message_yaml"]
 
@@ -238,11 +239,6 @@ def message_yaml(msg: JointTrajectoryMessage) -> str:
     return "\n".join(_message_lines(msg, "")) + "\n"
 
 
-def goal_yaml(msg: JointTrajectoryMessage) -> str:
-    """``write_message_yaml(goal=True)`` into a string (the FollowJointTrajectory goal)."""
-    return "trajectory:\n" + "\n".join(_message_lines(msg, "  ")) + "\n"
-
-
 def message_definition() -> str:
     """``trajectory_msgs/msg/JointTrajectory`` and its dependencies (std_msgs/Header,
     builtin_interfaces/Time and Duration, trajectory_msgs/JointTrajectoryPoint) in ROS 2's
@@ -302,16 +298,7 @@ def read_result(result_dir) -> dict:
     path = folder / "result.json"
     if not path.is_file():
         raise InputError(f"{path} does not exist; give the output folder of jerklib plan")
-
-    def reject(token):
-        raise ValueError(f"non-finite number {token}")
-
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"), parse_constant=reject)
-    except UnicodeDecodeError:
-        raise InputError(f"{path} is not UTF-8 text") from None
-    except (ValueError, RecursionError) as exc:
-        raise InputError(f"{path} is not valid JSON ({str(exc)[:120]})") from None
+    data = read_json(path)
     if not isinstance(data, dict):
         raise InputError(f"{path} must hold a JSON object, got {type(data).__name__}")
     return data
@@ -345,12 +332,11 @@ def trajectory_from_result(data: dict, where: str = "result.json"):
     if not isinstance(rec, dict):
         raise InputError(f"{where} has no 'case' entry (written by jerklib plan or evaluate "
                          "since the export command); run jerklib plan again")
-    for key in ("via_points", "joint_names", "name"):
-        if key not in rec:
-            raise InputError(f"{where}: case.{key} is missing")
-    for key in ("intervals", "limits", "feasible", "total_time", "max_velocity"):
-        if key not in data:
-            raise InputError(f"{where}: {key} is missing")
+    missing = [f"case.{k}" for k in ("via_points", "joint_names", "name") if k not in rec]
+    missing += [k for k in ("intervals", "limits", "feasible", "total_time", "max_velocity")
+                if k not in data]
+    if missing:
+        raise InputError(f"{where}: {missing[0]} is missing")
     if not isinstance(data["limits"], dict):
         raise InputError(f"{where}: limits must be an object")
     try:

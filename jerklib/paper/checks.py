@@ -65,10 +65,18 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from jerklib import uniform
+from jerklib.baselines.spline_family import min_time, pareto_front, reference_optimum
 from jerklib.case import Case
 from jerklib.errors import InputError
+from jerklib.evaluation import evaluate
+from jerklib.kinematics import tool_pose
+from jerklib.objective import TimeJerkObjective
+from jerklib.optimizers.iwoa import inertia
 from jerklib.outputs.markdown import table
+from jerklib.paper import TABLES_FILE
 from jerklib.paper import printed as P
+from jerklib.planning import plan
 
 __all__ = ["CHECKS", "TABLE2_CORRECTIONS", "VERDICTS", "PaperCheck", "all_checks",
            "elastic_sweep", "eq4_rows", "eq5_matrix", "eq19_inertia", "eq22_position",
@@ -153,12 +161,6 @@ def _require_paper_case(case: Case) -> None:
                          "use jerklib.case.example_case('paper')")
 
 
-def _evaluate(case: Case, intervals):
-    from jerklib.evaluation import evaluate
-
-    return evaluate(case, intervals)
-
-
 # -- Table 10 and the maxima of Section IV.B ---------------------------------------------------
 
 def table10_total() -> PaperCheck:
@@ -180,7 +182,7 @@ def table10_total() -> PaperCheck:
 def max_speed_30s(case: Case) -> PaperCheck:
     """Maximum joint speeds of the unoptimized 30 s timing (6 s per interval)."""
     _require_paper_case(case)
-    v = _evaluate(case, P.TABLE10_BEFORE).metrics.max_velocity
+    v = evaluate(case, P.TABLE10_BEFORE).metrics.max_velocity
     diff = v - P.MAX_SPEED_30S
     within = np.abs(diff) <= 0.005 + 1e-9  # the printed two decimals
     off = [j + 1 for j in np.flatnonzero(~within)]
@@ -198,8 +200,8 @@ def max_speed_30s(case: Case) -> PaperCheck:
 
 
 def _jerks(case: Case):
-    return (_evaluate(case, P.TABLE10_BEFORE).metrics.max_jerk,
-            _evaluate(case, P.TABLE10_AFTER).metrics.max_jerk)
+    return (evaluate(case, P.TABLE10_BEFORE).metrics.max_jerk,
+            evaluate(case, P.TABLE10_AFTER).metrics.max_jerk)
 
 
 def _max_jerk_check(case: Case, which: str) -> PaperCheck:
@@ -241,11 +243,7 @@ def max_jerk_before(case: Case) -> PaperCheck:
 
 
 def _reference(case: Case, weights, reference):
-    if reference is not None:
-        return reference
-    from jerklib.baselines.spline_family import reference_optimum
-
-    return reference_optimum(case, weights)
+    return reference if reference is not None else reference_optimum(case, weights)
 
 
 def _best_at(case: Case, T: float, weights, front) -> tuple[float, np.ndarray, str]:
@@ -255,8 +253,6 @@ def _best_at(case: Case, T: float, weights, front) -> tuple[float, np.ndarray, s
         if k.size:
             return (float(front.mean_jerk_squared[k[0]]), np.asarray(front.intervals[k[0]]),
                     "the given Pareto front")
-    from jerklib.baselines.spline_family import pareto_front
-
     one = pareto_front(case, points=1, t_max=T, t_min=T, objective=weights)
     return float(one.mean_jerk_squared[0]), one.intervals[0], "SLSQP at fixed T"
 
@@ -275,13 +271,11 @@ def table10_optimality(case: Case, reference=None, front=None, weights=None) -> 
     weights : jerklib.case.ObjectiveSettings, optional
         Default ``case.objective`` (∂ = 0.3 in the paper's case file).
     """
-    from jerklib.objective import TimeJerkObjective
-
     _require_paper_case(case)
     weights = weights or case.objective
     h = P.TABLE10_AFTER
     T = float(h.sum())
-    ev = _evaluate(case, h)
+    ev = evaluate(case, h)
     j10 = ev.mean_jerk_squared
     f10 = float(TimeJerkObjective(case, weights)(h[None])[0])
     ref = _reference(case, weights, reference)
@@ -317,8 +311,6 @@ def iwoa_pso_result(case: Case, result=None, reference=None) -> PaperCheck:
     """
     _require_paper_case(case)
     if result is None:
-        from jerklib.planning import plan
-
         result = plan(case)
     ref = _reference(case, result.weights, reference)
     m = result.evaluation.metrics
@@ -349,8 +341,6 @@ def time_bounds(case: Case, baselines=None) -> PaperCheck:
     are computed (≈ 2 s).
     """
     from jerklib.baselines.external import ruckig_baseline, toppra_baseline
-    from jerklib.baselines.spline_family import min_time
-
     _require_paper_case(case)
     compute = {"min_time": lambda: min_time(case),
                "toppra_unoptimized_path": lambda: toppra_baseline(case),
@@ -378,8 +368,6 @@ def time_bounds(case: Case, baselines=None) -> PaperCheck:
 # -- Eq. (22): the tool pose at P5 --------------------------------------------------------------
 
 def _pose(case: Case) -> np.ndarray:
-    from jerklib.kinematics import tool_pose
-
     _require_paper_case(case)
     return tool_pose(case.robot, case.via_points[-1])
 
@@ -430,18 +418,14 @@ _H_UNIFORM = 6.0
 def _uniform_gap(case: Case, rows=None, matrix=None) -> float:
     """Largest |q| difference (deg) between Eq. (4)/(5) with the given rows / matrix and
     jerklib's spline, 6 s intervals."""
-    from jerklib import uniform
-
     V = uniform.control_points(case.via_points, _H_UNIFORM, rows)
     t, q = uniform.evaluate_segments(V, _H_UNIFORM, _U_GRID, matrix)
-    traj = _evaluate(case, np.full(case.n_intervals, _H_UNIFORM)).trajectory
+    traj = evaluate(case, np.full(case.n_intervals, _H_UNIFORM)).trajectory
     return float(np.max(np.abs(q - traj(t))))
 
 
 def eq4_rows(case: Case) -> PaperCheck:
     """Eq. (4)'s rows against the uniform quintic basis element."""
-    from jerklib import uniform
-
     _require_paper_case(case)
     rows = uniform.eq4_rows()
     vel = rows["velocity"]
@@ -465,8 +449,6 @@ def eq4_rows(case: Case) -> PaperCheck:
 
 def eq5_matrix(case: Case) -> PaperCheck:
     """Eq. (5)'s matrix against the uniform quintic basis element; its prefactor."""
-    from jerklib import uniform
-
     _require_paper_case(case)
     M = uniform.eq5_matrix()
     Mp = P.EQ5_MATRIX_PRINTED
@@ -496,8 +478,6 @@ def eq5_matrix(case: Case) -> PaperCheck:
 
 def eq19_inertia(k: float = 0.4, t_max: int = 500) -> PaperCheck:
     """The claim that k = 0.4 keeps the inertia weight of Eq. (19) in [0.4, 0.9]."""
-    from jerklib.optimizers.iwoa import inertia
-
     w0, wh, w1 = (float(inertia(t, t_max, k)) for t in (0, t_max / 2, t_max))
     lo, hi = (-math.log(0.9)) ** (1 / k), (-math.log(0.4)) ** (1 / k)
     return PaperCheck(
@@ -523,8 +503,6 @@ def elastic_sweep(case: Case, elastic: Iterable[float] = ELASTIC_SWEEP,
     known : mapping of float to BaselineSummary, optional
         Reference optima already computed, by ∂ (under ``case.objective`` otherwise).
     """
-    from jerklib.baselines.spline_family import reference_optimum
-
     _require_paper_case(case)
     elastic = [float(e) for e in elastic]
     known = dict(known or {})
@@ -566,8 +544,6 @@ def table2_corrections() -> PaperCheck:
 
 def tables_flagged(path=None) -> PaperCheck:
     """The flagged cells of Tables 4-6 (``jerklib.paper.TABLES_FILE`` by default)."""
-    from jerklib.paper import TABLES_FILE
-
     with open(path or TABLES_FILE, newline="", encoding="utf-8") as fh:
         rows = list(csv.DictReader(fh))
     flagged = [r for r in rows if r["flag"]]
@@ -626,12 +602,8 @@ def all_checks(case: Case, *, reference=None, front=None, result=None,
         if reference is None and (result is None or result.weights == case.objective):
             reference = reference_plan
     if result is None:
-        from jerklib.planning import plan
-
         result = plan(case)
     if reference is None:
-        from jerklib.baselines.spline_family import reference_optimum
-
         reference = reference_optimum(case)
     if reference_plan is None and result.weights == case.objective:
         reference_plan = reference

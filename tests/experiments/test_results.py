@@ -104,7 +104,7 @@ def test_from_json_errors_name_the_entry(doc, message):
 def test_read_not_json(tmp_path):
     bad = tmp_path / "bench.json"
     bad.write_text("{")
-    with pytest.raises(InputError, match="is not JSON"):
+    with pytest.raises(InputError, match="is not valid JSON"):
         ExperimentResult.read(bad)
 
 
