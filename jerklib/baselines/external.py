@@ -16,7 +16,9 @@ miss part of the paper's problem, which is why they are baselines and not compet
 
 On the paper's case (the 30 s reference spline, Table 9 limits) TOPP-RA gives about 9.9 s and
 Ruckig with a full stop at every via point 15.84 s. Units: degrees and seconds throughout
-(limits in °/s, °/s², °/s³). The method labels carry the installed package versions.
+(limits in °/s, °/s², °/s³). The method labels carry the installed package versions. toppra
+is imported when TOPP-RA runs: it imports matplotlib.pyplot (about 0.2-0.5 s), which nothing
+else in jerklib needs.
 
 Choices made here (the paper gives neither baseline):
 
@@ -314,6 +316,12 @@ def _given_grid(points, end: float) -> np.ndarray:
     return grid
 
 
+def _utilization(limits, dq, ddq) -> np.ndarray:
+    """Per sample (row), the larger of max |q'| / v_max and max |q''| / a_max over joints."""
+    return np.maximum(np.max(np.abs(dq) / limits.velocity, axis=1),
+                      np.max(np.abs(ddq) / limits.acceleration, axis=1))
+
+
 class _Retiming(NamedTuple):
     """TOPP-RA's const-accel solution on ``grid`` (G,): grid times ``t_grid`` (G,), path
     velocities ``sd`` (G,), path accelerations per cell ``sdd`` (G - 1,) and toppra's
@@ -362,9 +370,7 @@ class _Retiming(NamedTuple):
         x = np.maximum((self.sd[:-1, None] ** 2 + 2 * self.sdd[:, None] * ds * frac).ravel(), 0)
         u = np.repeat(self.sdd, CELL_CHECKS)
         d1, d2 = path(s, 1), path(s, 2)
-        util = np.maximum(np.max(np.abs(d1 * np.sqrt(x)[:, None]) / limits.velocity, axis=1),
-                          np.max(np.abs(d1 * u[:, None] + d2 * x[:, None]) / limits.acceleration,
-                                 axis=1))
+        util = _utilization(limits, d1 * np.sqrt(x)[:, None], d1 * u[:, None] + d2 * x[:, None])
         return np.unique(np.flatnonzero(util > 1 + tolerance) // CELL_CHECKS)
 
 
@@ -394,13 +400,11 @@ def _toppra_path(case, intervals, parameter: str, grid_points):
         path, end, points = _ExactPath(trajectory), trajectory.duration, DEFAULT_GRID_POINTS
     else:
         path, end, points = _ArcLengthPath(trajectory), 1.0, ARC_LENGTH_GRID_POINTS
-    if grid_points is None:
-        grid = default_grid(end, points, parameter == "time")
-    elif np.ndim(grid_points) == 0:
-        grid = default_grid(end, grid_points, parameter == "time")
-    else:
-        grid = _given_grid(grid_points, end)
-    return path, grid, grid_points is None and parameter != "time", details
+    refine = grid_points is None and parameter != "time"
+    points = points if grid_points is None else grid_points
+    if np.ndim(points):
+        return path, _given_grid(points, end), refine, details
+    return path, default_grid(end, points, parameter == "time"), refine, details
 
 
 def _retime(case, path, grid, refine: bool, tolerance: float, rate: float):
@@ -412,7 +416,7 @@ def _retime(case, path, grid, refine: bool, tolerance: float, rate: float):
     -------
     (_Retiming, refinements, t (M,), samples (4, M, N) of ``_Retiming.at``)
     """
-    import toppra
+    import toppra  # here, not at the top: it imports matplotlib.pyplot
 
     limits = case.limits
     constraints = [toppra.constraint.JointVelocityConstraint(limits.velocity),
@@ -426,10 +430,8 @@ def _retime(case, path, grid, refine: bool, tolerance: float, rate: float):
             t = _sample_times(r.duration, rate)
             samples = r.at(path, t)
             if more:
-                util = np.maximum(np.max(np.abs(samples[1]) / limits.velocity, axis=1),
-                                  np.max(np.abs(samples[2]) / limits.acceleration, axis=1))
-                cells = np.unique(np.searchsorted(r.t_grid, t[util > 1 + tolerance],
-                                                  side="right") - 1)
+                over = _utilization(limits, samples[1], samples[2]) > 1 + tolerance
+                cells = np.unique(np.searchsorted(r.t_grid, t[over], side="right") - 1)
             if not len(cells):
                 return r, refinements, t, samples
         refinements += 1
@@ -551,15 +553,14 @@ class _Segments:
     """Ruckig's time-optimal segments between given via-point states of ``case``."""
 
     def __init__(self, case):
-        self.P = np.asarray(case.via_points, dtype=float)
-        N = self.P.shape[1]
+        N = case.n_joints
         self.generator = ruckig.Ruckig(N)
         self.inp = ruckig.InputParameter(N)
         self.inp.max_velocity = case.limits.velocity.tolist()
         self.inp.max_acceleration = case.limits.acceleration.tolist()
         self.inp.max_jerk = case.limits.jerk.tolist()
         self.traj = ruckig.Trajectory(N)
-        self._points = self.P.tolist()
+        self._points = np.asarray(case.via_points, dtype=float).tolist()
         self._known: dict = {}
         self.calls = 0
 
@@ -606,7 +607,7 @@ class _Segments:
     def durations(self, V, A) -> np.ndarray:
         """Every segment's ``duration`` for via-point states ``V``, ``A`` (each (n + 1, N))."""
         return np.array([self.duration(i, V[i], A[i], V[i + 1], A[i + 1])
-                         for i in range(len(self.P) - 1)])
+                         for i in range(len(self._points) - 1)])
 
 
 def ruckig_baseline(case, rate: float = DEFAULT_RATE, tolerance: float = 1e-6) -> BaselineSummary:
