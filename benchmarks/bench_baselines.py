@@ -17,6 +17,7 @@ import time
 
 from jerklib.baselines.external import ruckig_baseline, toppra_baseline
 from jerklib.case import load_case
+from jerklib.outputs.markdown import header, row
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -39,14 +40,14 @@ def main():
     case = load_case(os.path.join(ROOT, "data", "paper_case.toml"))
     print(f"python {platform.python_version()}, {platform.machine()}, {os.cpu_count()} cpus; "
           f"medians of {args.repeats}")
-    print("| baseline | duration (s) | solver (ms) | whole call (ms) | notes |")
-    print("|---|---:|---:|---:|---|")
+    print(header(["baseline", "duration (s)", "solver (ms)", "whole call (ms)", "notes"],
+                 [None, "right", "right", "right", None]))
     res, solver, whole = bench(toppra_baseline, case, args.repeats)
-    print(f"| TOPP-RA | {res.total_time:.3f} | {solver * 1e3:.1f} | {whole * 1e3:.1f} | "
-          f"{res.details['grid_size']} grid points |")
+    print(row(["TOPP-RA", f"{res.total_time:.3f}", f"{solver * 1e3:.1f}", f"{whole * 1e3:.1f}",
+               f"{res.details['grid_size']} grid points"]))
     res, solver, whole = bench(ruckig_baseline, case, args.repeats)
-    print(f"| Ruckig | {res.total_time:.3f} | {solver * 1e3:.2f} | {whole * 1e3:.1f} | "
-          f"{len(res.details['segment_durations'])} stop-to-stop segments |")
+    print(row(["Ruckig", f"{res.total_time:.3f}", f"{solver * 1e3:.2f}", f"{whole * 1e3:.1f}",
+               f"{len(res.details['segment_durations'])} stop-to-stop segments"]))
 
 
 if __name__ == "__main__":

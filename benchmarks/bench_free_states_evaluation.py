@@ -21,6 +21,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from jerklib.outputs.markdown import header, row
+
 HERE = Path(__file__).resolve().parent
 
 CHILD = r"""
@@ -84,13 +86,13 @@ def main():
             for c in checkouts), flush=True)
     keys = ("evaluation_us", "min_time_s", "min_jerk_at_s")
     first = {key: statistics.median(r[key] for r in runs[checkouts[0]]) for key in keys}
-    print("\n| checkout | evaluation (us) | min_time (s) | min_jerk_at (s) | ratios to the first |")
-    print("|---|---|---|---|---|")
+    print("\n" + header(["checkout", "evaluation (us)", "min_time (s)", "min_jerk_at (s)",
+                         "ratios to the first"]))
     for c in checkouts:
         med = {key: statistics.median(r[key] for r in runs[c]) for key in keys}
-        print(f"| {c} | {med['evaluation_us']:.0f} | {med['min_time_s']:.3f} | "
-              f"{med['min_jerk_at_s']:.3f} | "
-              + " / ".join(f"{med[key] / first[key]:.2f}" for key in keys) + " |")
+        print(row([c, f"{med['evaluation_us']:.0f}", f"{med['min_time_s']:.3f}",
+                   f"{med['min_jerk_at_s']:.3f}",
+                   " / ".join(f"{med[key] / first[key]:.2f}" for key in keys)]))
     for c in checkouts:
         print(f"{c}: {runs[c][0]['module']}")
     results = {json.dumps(r["results"]) for c in checkouts for r in runs[c]}

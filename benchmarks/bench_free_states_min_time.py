@@ -25,6 +25,7 @@ import jerklib  # noqa: E402
 from jerklib import free_states as fs  # noqa: E402
 from jerklib.baselines import run_baselines  # noqa: E402
 from jerklib.errors import InfeasibleError  # noqa: E402
+from jerklib.outputs.markdown import header, row  # noqa: E402
 from jerklib.planning import plan, settings_with  # noqa: E402
 
 VARIANTS = [  # (label, SCREEN, MAXITER["time"], WORKING_SET_ROUNDS, cap of the later rounds)
@@ -54,8 +55,7 @@ def main():
         starts[name] = (result.weights, rk)
     solve, defaults = fs.solve, (fs.SCREEN, fs.MAXITER["time"], fs.WORKING_SET_ROUNDS)
     reference = {}
-    print("| variant | " + " | ".join(cases) + " |")
-    print("|---|" + "---|" * len(cases))
+    print(header(["variant", *cases]))
     for label, screen, cap, rounds, later in VARIANTS:
         fs.SCREEN, fs.MAXITER["time"], fs.WORKING_SET_ROUNDS = screen, cap, rounds
         if isinstance(later, int):
@@ -97,7 +97,7 @@ def main():
             cells.append(f"{r.total_time:.4f} s ({100 * (r.total_time / ref - 1):+.2f} %), "
                          f"{wall:.2f} s, {r.iterations} it.")
         fs.solve = solve
-        print(f"| {label} | " + " | ".join(cells) + " |", flush=True)
+        print(row([label, *cells]), flush=True)
     fs.SCREEN, fs.MAXITER["time"], fs.WORKING_SET_ROUNDS = defaults
 
 

@@ -22,6 +22,7 @@ import numpy as np  # noqa: E402
 import jerklib  # noqa: E402
 from jerklib import free_states as fs  # noqa: E402
 from jerklib.baselines import free_states_min_time, run_baselines  # noqa: E402
+from jerklib.outputs.markdown import header, row  # noqa: E402
 from jerklib.planning import plan, settings_with  # noqa: E402
 
 PATHS = [(6, 0), (5, 0), (6, 1), (6, 2), (6, 3), (5, 4), (4, 5), (7, 6), (6, 7)]
@@ -49,9 +50,8 @@ def main():
             return out
         return project
 
-    print("| case | SLSQP projection: T (s), projecting (s) | default: T (s), change, "
-          "projecting (s) |")
-    print("|---|---|---|")
+    print(header(["case", "SLSQP projection: T (s), projecting (s)",
+                  "default: T (s), change, projecting (s)"]))
     try:
         for case in cases:
             case = settings_with(case, algorithm="slsqp")
@@ -65,8 +65,9 @@ def main():
                 _, r = free_states_min_time(*args)
                 cells.append((r.total_time, sum(spent)))
             (t_old, p_old), (t_new, p_new) = cells
-            print(f"| {case.name} | {t_old:.5f}, {p_old:.3f} | {t_new:.5f}, "
-                  f"{100 * (t_new / t_old - 1):+.3f} %, {p_new:.3f} |", flush=True)
+            print(row([case.name, f"{t_old:.5f}, {p_old:.3f}",
+                       f"{t_new:.5f}, {100 * (t_new / t_old - 1):+.3f} %, {p_new:.3f}"]),
+                  flush=True)
     finally:
         fs.project = original
 

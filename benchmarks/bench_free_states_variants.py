@@ -28,6 +28,7 @@ import jerklib  # noqa: E402
 from jerklib import free_states as fs  # noqa: E402
 from jerklib.baselines import run_baselines  # noqa: E402
 from jerklib.errors import InfeasibleError  # noqa: E402
+from jerklib.outputs import markdown  # noqa: E402
 from jerklib.planning import plan, settings_with  # noqa: E402
 
 VARIANTS = [  # (label, start, SCREEN, MAXITER["time"])
@@ -69,8 +70,7 @@ def main():
     args = p.parse_args()
     paper = jerklib.example_case("paper")
     cases = [paper] + [random_path(v, s, paper) for v, s in PATHS]
-    print("| case | " + " | ".join(v[0] for v in VARIANTS) + " |")
-    print("|---|" + "---|" * len(VARIANTS))
+    print(markdown.header(["case", *(v[0] for v in VARIANTS)]))
     for case in cases:
         case = settings_with(case, algorithm="slsqp")
         starts, weights = starts_of(case)
@@ -82,7 +82,7 @@ def main():
                 continue
             base = base or T
             cells.append(f"{T:.5f} s ({100 * (T / base - 1):+.2f} %), {wall:.2f} s")
-        print(f"| {case.name} | " + " | ".join(cells) + " |", flush=True)
+        print(markdown.row([case.name, *cells]), flush=True)
     if args.long:
         case = settings_with(random_case(6, paper), algorithm="slsqp")
         starts, weights = starts_of(case)

@@ -27,6 +27,7 @@ import jerklib  # noqa: E402
 from jerklib import constrained  # noqa: E402
 from jerklib.cli import main as cli  # noqa: E402
 from jerklib.memory import keep_freed_memory  # noqa: E402
+from jerklib.outputs import markdown  # noqa: E402
 from jerklib.planning import plan, settings_with  # noqa: E402
 
 
@@ -96,12 +97,13 @@ def main():
                                                        / result["objective"] for r in rows]))}
         out.append(row)
         print(json.dumps(row), flush=True)
-    print("| via points | metrics, candidates/s (batch 30) | plan --algorithm slsqp with all "
-          "baselines (s) | two-start gap | IWOA-PSO 30 × 100 + polish within 0.1 % |")
-    print("|---|---|---|---|---|")
+    print(markdown.header(["via points", "metrics, candidates/s (batch 30)",
+                           "plan --algorithm slsqp with all baselines (s)", "two-start gap",
+                           "IWOA-PSO 30 × 100 + polish within 0.1 %"]))
     for r in out:
-        print(f"| {r['via_points']} | {r['metrics_per_s']:,.0f} | {r['plan_wall_s']:.1f} | "
-              f"{r['two_start_gap']:.1e} | {r['polish_within_0.1%']} |")
+        print(markdown.row([r["via_points"], f"{r['metrics_per_s']:,.0f}",
+                            f"{r['plan_wall_s']:.1f}", f"{r['two_start_gap']:.1e}",
+                            r["polish_within_0.1%"]]))
 
 
 if __name__ == "__main__":

@@ -14,6 +14,7 @@ import numpy as np  # noqa: E402
 
 import jerklib  # noqa: E402
 from jerklib.memory import keep_freed_memory  # noqa: E402
+from jerklib.outputs import markdown  # noqa: E402
 
 
 def random_case(via: int, paper: jerklib.Case) -> jerklib.Case:
@@ -40,17 +41,18 @@ def metrics_seconds(case: jerklib.Case, batch: int = 30, repeats: int = 7) -> fl
 def main():
     keep_freed_memory()
     paper = jerklib.example_case("paper")
-    print("| via points | metrics, batch 30 (ms) | per candidate per interval (µs) | "
-          "IWOA-PSO 30 × 100 (s) | T (s) | feasible |")
-    print("|---|---|---|---|---|---|")
+    print(markdown.header(["via points", "metrics, batch 30 (ms)",
+                           "per candidate per interval (µs)", "IWOA-PSO 30 × 100 (s)", "T (s)",
+                           "feasible"]))
     for via in (6, 21, 51, 101, 501):
         case = random_case(via, paper)
         t = metrics_seconds(case)
         t0 = time.perf_counter()
         result = jerklib.plan(case)
         wall = time.perf_counter() - t0
-        print(f"| {via} | {1e3 * t:.2f} | {1e6 * t / 30 / (via - 1):.2f} | {wall:.2f} | "
-              f"{result.evaluation.metrics.total_time:.2f} | {result.feasible} |")
+        print(markdown.row([via, f"{1e3 * t:.2f}", f"{1e6 * t / 30 / (via - 1):.2f}",
+                            f"{wall:.2f}", f"{result.evaluation.metrics.total_time:.2f}",
+                            result.feasible]))
 
 
 if __name__ == "__main__":

@@ -17,6 +17,7 @@ import time
 import numpy as np
 
 from jerklib.optimizers import ALGORITHMS, minimize, minimize_runs
+from jerklib.outputs import markdown
 
 
 def sphere(X):
@@ -28,8 +29,8 @@ def main(argv=None) -> None:
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args(argv)
     lo, hi = -100 * np.ones(30), 100 * np.ones(30)
-    print("| algorithm | 1 run (s) | 20 runs batched (s) | per run in batch (ms) | F1 at seed 0 |")
-    print("|---|---:|---:|---:|---:|")
+    print(markdown.header(["algorithm", "1 run (s)", "20 runs batched (s)",
+                           "per run in batch (ms)", "F1 at seed 0"], [None] + ["right"] * 4))
     for name in ALGORITHMS:
         one, batch = [], []
         for _ in range(args.repeats):
@@ -40,7 +41,8 @@ def main(argv=None) -> None:
             minimize_runs(sphere, lo, hi, name, pop=30, iters=500, seeds=range(20))
             batch.append(time.perf_counter() - t0)
         m1, mb = statistics.median(one), statistics.median(batch)
-        print(f"| {name} | {m1:.3f} | {mb:.3f} | {1000 * mb / 20:.1f} | {r.fun:.3g} |")
+        print(markdown.row([name, f"{m1:.3f}", f"{mb:.3f}", f"{1000 * mb / 20:.1f}",
+                            f"{r.fun:.3g}"]))
 
 
 if __name__ == "__main__":

@@ -23,6 +23,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from jerklib.outputs import markdown
+
 HERE = Path(__file__).resolve().parent
 
 
@@ -91,12 +93,12 @@ def main():
             print(f"round {k + 1}: reference loop {loop:.3f} s, load {os.getloadavg()[0]:.2f}; "
                   + "; ".join(cells), flush=True)
     first = statistics.median(walls[checkouts[0]])
-    print("\n| checkout | wall, median (range) | CPU, median | wall / first |")
-    print("|---|---|---|---|")
+    print("\n" + markdown.header(["checkout", "wall, median (range)", "CPU, median",
+                                  "wall / first"]))
     for c in checkouts:
         w = statistics.median(walls[c])
-        print(f"| {c} | {w:.2f} s ({min(walls[c]):.2f}-{max(walls[c]):.2f}) | "
-              f"{statistics.median(cpus[c]):.2f} s | {w / first:.2f} |")
+        print(markdown.row([c, f"{w:.2f} s ({min(walls[c]):.2f}-{max(walls[c]):.2f})",
+                            f"{statistics.median(cpus[c]):.2f} s", f"{w / first:.2f}"]))
 
 
 if __name__ == "__main__":

@@ -21,6 +21,7 @@ from scipy.interpolate import make_interp_spline  # noqa: E402
 
 from jerklib.case import load_case  # noqa: E402
 from jerklib.memory import keep_freed_memory  # noqa: E402
+from jerklib.outputs import markdown  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -69,13 +70,13 @@ def main():
     tuned = measure(interp, rng) if keep_freed_memory() else None
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"numpy {np.__version__}, python {platform.python_version()}")
-    print("| batch | jerklib, default malloc (cand/s) | jerklib, keep_freed_memory (cand/s) "
-          "| scipy loop (cand/s) | ratio (default / tuned) |")
-    print("|---:|---:|---:|---:|---:|")
+    print(markdown.header(["batch", "jerklib, default malloc (cand/s)",
+                           "jerklib, keep_freed_memory (cand/s)", "scipy loop (cand/s)",
+                           "ratio (default / tuned)"], "right"))
     for B in default:
         t = tuned[B] if tuned else float("nan")
-        print(f"| {B} | {default[B]:,.0f} | {t:,.0f} | {loop_rate:,.0f} | "
-              f"{default[B] / loop_rate:,.0f}x / {t / loop_rate:,.0f}x |")
+        print(markdown.row([B, f"{default[B]:,.0f}", f"{t:,.0f}", f"{loop_rate:,.0f}",
+                            f"{default[B] / loop_rate:,.0f}x / {t / loop_rate:,.0f}x"]))
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ import time
 
 import jerklib
 from jerklib.baselines.external import toppra_baseline
+from jerklib.outputs import markdown
 from jerklib.planning import plan, settings_with
 
 GRIDS = (1001, 2001, 5001, 10001, 20001)
@@ -35,12 +36,11 @@ def main():
         rows.append(row(case, h, "spline time, tuned grid (earlier)", parameter="time"))
         finest = rows[len(GRIDS) - 1][1]
         print(f"\n{name}\n")
-        print("| grid | points | T (s) | T / T(20001) - 1 | max v util (10 kHz) | "
-              "max a util (10 kHz) | CPU (s) |")
-        print("|---|---|---|---|---|---|---|")
+        print(markdown.header(["grid", "points", "T (s)", "T / T(20001) - 1",
+                               "max v util (10 kHz)", "max a util (10 kHz)", "CPU (s)"]))
         for label, T, g, v, a, cpu in rows:
-            print(f"| {label} | {g} | {T:.4f} | {T / finest - 1:+.2e} | {v:.6f} | {a:.6f} | "
-                  f"{cpu:.2f} |")
+            print(markdown.row([label, g, f"{T:.4f}", f"{T / finest - 1:+.2e}", f"{v:.6f}",
+                                f"{a:.6f}", f"{cpu:.2f}"]))
 
 
 if __name__ == "__main__":

@@ -6,11 +6,14 @@ Run: ``git worktree add /tmp/old REV`` then
 fresh process of this venv; run it twice, the machine is noisy).
 """
 
+import json
 import subprocess
 import sys
 
+from jerklib.outputs import markdown
+
 CODE = r"""
-import os, sys, time
+import json, os, sys, time
 os.environ["OPENBLAS_NUM_THREADS"] = "1"
 sys.path.insert(0, sys.argv[1])
 import numpy as np
@@ -38,17 +41,17 @@ for _ in range(5):
     t0 = time.perf_counter()
     plan(case)
     ts.append(time.perf_counter() - t0)
-print(" | ".join(f"{r:,.0f}" for r in rates), "|", f"{np.median(ts):.4f}")
+print(json.dumps([*(f"{r:,.0f}" for r in rates), f"{np.median(ts):.4f}"]))
 """
 
 
 def main(paths):
-    print("| checkout | batch 1 (cand/s) | batch 30 | batch 1000 | plan 30x100 (s) |")
-    print("|---|---|---|---|---|")
+    print(markdown.header(["checkout", "batch 1 (cand/s)", "batch 30", "batch 1000",
+                           "plan 30x100 (s)"]))
     for path in paths:
         out = subprocess.run([sys.executable, "-c", CODE, path], capture_output=True, text=True,
                              check=True, cwd=path).stdout.strip()
-        print(f"| {path} | {out} |")
+        print(markdown.row([path, *json.loads(out)]))
 
 
 if __name__ == "__main__":

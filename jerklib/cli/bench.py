@@ -76,16 +76,8 @@ def read_sweep_file(path: str) -> tuple:
     if not isinstance(table, dict) or extra:
         what = f"unknown key(s) {', '.join(extra)}" if extra else "no [sweep] table"
         raise InputError(f"--sweep-file {path}: {what}; expected [sweep] with NAME = [values]")
-    out = []
-    for name, values in table.items():
-        if not isinstance(values, list) or not values:
-            raise InputError(f"--sweep-file {path}: sweep.{name} must be a non-empty list of "
-                             f"numbers, got {str(values)[:40]}")
-        if len(values) > MAX_TASKS:
-            raise InputError(f"--sweep-file {path}: sweep.{name} has {len(values):,} values; "
-                             f"the cap is {MAX_TASKS:,}")
-        out.append((name, tuple(values)))
-    return tuple(out)
+    # the values are checked with the command line's (jerklib.experiments.config.validate)
+    return tuple((name, tuple(v) if isinstance(v, list) else v) for name, v in table.items())
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -154,17 +146,14 @@ def connect(address: str, timeout: float):
     except ImportError:
         raise InputError("--scheduler needs dask.distributed: pip install 'jerklib[cluster]'") \
             from None
-    quiet = [logging.getLogger(n) for n in ("distributed", "tornado", "asyncio")]
-    levels = [lg.level for lg in quiet]
-    for lg in quiet:
-        lg.setLevel(logging.CRITICAL)
+    previous = logging.root.manager.disable
+    logging.disable(logging.CRITICAL)  # distributed's retries log tracebacks
     try:
         return Client(address, timeout=timeout)
     except Exception as exc:  # noqa: BLE001 - any failure to connect is the address's fault
         text = " ".join(str(exc).split())[:160] or type(exc).__name__
     finally:
-        for lg, level in zip(quiet, levels, strict=True):
-            lg.setLevel(level)
+        logging.disable(previous)
     # The half-built Client lives on in the exception's frames, with its IO loop started. Close
     # it now: left to a later garbage collection, its __del__ can run inside another Client's
     # start, and both take distributed's one LoopRunner lock (not re-entrant), which hangs the

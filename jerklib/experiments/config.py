@@ -179,7 +179,8 @@ def _check_sweep(config: BenchConfig) -> None:
     for name, values in config.sweep:
         label = f"sweep {name}"
         if not isinstance(values, tuple) or not values:
-            raise InputError(f"{label} has no values; expected a list of numbers")
+            raise InputError(f"{label} must be a non-empty list of numbers, got "
+                             f"{str(values)[:40]}")
         if len(values) > MAX_TASKS:
             raise InputError(f"{label} has {len(values):,} values; the cap is {MAX_TASKS:,}")
         owners = [a for a in config.algorithms if name in ALGORITHMS[a].defaults]
