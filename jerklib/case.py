@@ -48,6 +48,7 @@ import difflib
 import math
 import tomllib
 from collections.abc import Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -56,13 +57,13 @@ import numpy as np
 from jerklib import resources
 from jerklib.errors import CaseError, InputError
 from jerklib.kinematics import Robot
-from jerklib.limits import KINDS, POSITION, TORQUE, UNITS, Limits, as_vector
+from jerklib.limits import KINDS, POSITION, TORQUE, UNITS, Limits
 from jerklib.spline import Interpolator
 from jerklib.urdf import UrdfRobot
-from jerklib.validation import finite_array
+from jerklib.validation import check_range, finite_array, show
 
-__all__ = ["EXAMPLES", "FAMILIES", "Case", "Limits", "ObjectiveSettings", "OptimizerSettings",
-           "example_case", "load_case", "parse_case", "read_via_points_csv"]
+__all__ = ["EXAMPLES", "FAMILIES", "KEYS", "Case", "Key", "Limits", "ObjectiveSettings",
+           "OptimizerSettings", "example_case", "load_case", "parse_case", "read_via_points_csv"]
 
 EXAMPLES_DIR = Path(__file__).with_name("examples")
 EXAMPLES = {"paper": "the paper's case study: Tables 7-9 and the Section IV.B settings"}
@@ -71,7 +72,9 @@ the repository is the same file as ``paper``, the one to copy and edit."""
 
 # Section IV.B settings, and the documented choices where the paper is silent.
 DEFAULT_K_T = 0.7
-DEFAULT_ELASTIC = 0.3  # not given in the paper; paper-notes: closest round value to T = 19.85 s
+# Not given in the paper: with K_T = 0.7 the round value whose exact constrained optimum
+# (T = 19.89 s) is closest to the paper's T = 19.85 s.
+DEFAULT_ELASTIC = 0.3
 DEFAULT_PENALTY = (1000.0, 1000.0, 1000.0)  # a1, a2, a3; see jerklib.objective
 DEFAULT_POSITION_PENALTY = 1000.0  # a4, per degree beyond [limits] position
 DEFAULT_TORQUE_PENALTY = 1000.0  # a5, per N·m beyond [limits] torque
@@ -87,8 +90,6 @@ GRADIENT_ALGORITHMS = ("slsqp",)
 """Algorithms that are not metaheuristics: ``slsqp`` is multi-start SLSQP with exact gradients
 on the constrained problem (``jerklib.planning.plan_slsqp``); population, iterations and
 algorithm parameters do not apply to it."""
-
-
 FAMILIES = ("spline", "free_states")
 """Trajectory families a plan can use: ``spline``, the paper's C4 quintic B-spline (only the
 intervals are free; every algorithm), and ``free_states`` (``jerklib.free_states``: the
@@ -96,6 +97,135 @@ via-point velocities and accelerations are free too; SLSQP with exact gradients 
 FAMILY_ALGORITHM = ("family 'free_states' is solved by SLSQP with exact gradients (algorithm "
                     "'slsqp'); the metaheuristics optimise the C4 spline's intervals only, got "
                     "algorithm {algorithm!r}")
+WEIGHT_MAX = 1e12  # the largest elastic coefficient and penalty weight accepted
+BOUNDARY_KEYS = ("start_velocity", "start_acceleration", "end_velocity", "end_acceleration")
+URDF_KEYS = ("urdf", "example", "tip", "base", "payload_mass", "payload_com")
+"""[robot] keys of a URDF robot (``jerklib.urdf.UrdfRobot``)."""
+DH_KEYS = ("a", "alpha", "d", "offset")
+OFF = "none"
+"""``[limits] position = "none"`` / ``torque = "none"``: no such limit (not the URDF's)."""
+
+
+@dataclass(frozen=True)
+class Key:
+    """One key of a case file: what it holds, its shape, range and unit.
+
+    ``kind`` is "table", "string", "file" (a non-blank file name), "integer", "number" or
+    "array". An array has ``shape`` (-1: any length; the joint and interval counts are matched
+    by ``Case``), described by ``what`` in messages. Numbers lie in [``lo``, ``hi``] ``unit``
+    (and > 0 when ``positive``), a range set by the ``jerklib.resources`` constant ``source``
+    (for an integer: its cap). A string is one of ``choices`` when given; ``off`` accepts the
+    string "none" too (no such limit).
+    """
+
+    kind: str
+    shape: tuple[int, ...] | None = None
+    what: str = ""
+    lo: float = -math.inf
+    hi: float = math.inf
+    unit: str = ""
+    source: str = ""
+    positive: bool = False
+    choices: tuple[str, ...] = ()
+    off: bool = False
+
+    def check(self, value, label: str):
+        """``value`` checked and converted (a str, int, float, dict or read-only float array);
+        else ``InputError`` naming ``label`` and the problem, on one line."""
+        if self.off and isinstance(value, str) and value == OFF:
+            return OFF
+        if self.kind == "table":
+            if not isinstance(value, dict):
+                raise InputError(f"{label} must be a table")
+            return value
+        if self.kind in ("string", "file"):
+            if not isinstance(value, str) or (self.kind == "file" and not value.strip()):
+                what = "a file name" if self.kind == "file" else "a string"
+                raise InputError(f"{label} must be {what}, got {show(value)}")
+            if self.choices and value not in self.choices:
+                raise InputError(f"{label} must be one of {', '.join(self.choices)}, got "
+                                 f"{show(value)}")
+            return value
+        if self.kind == "integer":
+            if isinstance(value, bool) or not isinstance(value, int | np.integer) \
+                    or value < self.lo:
+                raise InputError(f"{label} must be an integer >= {self.lo:g}, got {show(value)}")
+            return resources.check_count(label, int(value), self.source)
+        if self.kind == "number" and (isinstance(value, bool) or not isinstance(
+                value, int | float | np.integer | np.floating)):
+            raise InputError(f"{label} must be a number, got {show(value)}")
+        bounded = math.isfinite(self.lo) or math.isfinite(self.hi)
+        arr = finite_array(value, label, positive=self.positive, unit=self.unit,
+                           within=(self.lo, self.hi) if bounded else None, source=self.source)
+        if self.kind == "number":
+            return float(arr)
+        if self.shape is not None and (arr.ndim != len(self.shape) or any(
+                s not in (-1, a) for s, a in zip(self.shape, arr.shape, strict=False))):
+            raise InputError(f"{label} has shape {arr.shape}; expected {self.what}")
+        return arr
+
+
+_ANGLES = Key("array", (-1,), "one angle per joint (deg)", unit="deg")
+_WEIGHT = Key("number", lo=0, hi=WEIGHT_MAX)
+KEYS = {
+    "": {"name": Key("string"), **{t: Key("table") for t in ("robot", "path", "limits",
+                                                              "objective", "optimizer")}},
+    "robot": {**{k: Key("array", (-1,), "one number per joint") for k in DH_KEYS},
+              "name": Key("string"), "urdf": Key("file"), "example": Key("string"),
+              "tip": Key("string"), "base": Key("string"),
+              "payload_mass": Key("number", unit="kg"),
+              "payload_com": Key("array", (3,), "(3,): x, y, z (mm)", unit="mm")},
+    "path": {"via_points": Key("array", (-1, -1), "rows of angles (deg), one per via point",
+                               -resources.ANGLE_MAX, resources.ANGLE_MAX, "deg", "ANGLE_MAX"),
+             "via_points_file": Key("file"),
+             "tool_poses": Key("array", (-1, 6), "rows of 6 numbers (x, y, z mm; rx, ry, rz "
+                                                "deg)"),
+             "ik_seed": _ANGLES,
+             **{k: Key("array", (-1,), "one value per joint") for k in BOUNDARY_KEYS},
+             "reference_intervals": Key("array", (-1,), "one interval per segment (s)",
+                                        *resources.INTERVAL_BOUNDS_RANGE, "s",
+                                        "INTERVAL_BOUNDS_RANGE", positive=True)},
+    "limits": {**{k: Key("array") for k in KINDS},
+               POSITION: Key("array", off=True), TORQUE: Key("array", off=True)},
+    "objective": {"k_t": Key("number", lo=0, hi=1), "k_j": Key("number", lo=0, hi=1),
+                  "elastic": Key("number", lo=0, hi=WEIGHT_MAX, positive=True),
+                  "penalty": Key("array", (3,), "(3,): [a1, a2, a3]", 0, WEIGHT_MAX),
+                  "interval_bounds": Key("array", (2,), "(2,): [lo, hi] (s)",
+                                         *resources.INTERVAL_BOUNDS_RANGE, "s",
+                                         "INTERVAL_BOUNDS_RANGE"),
+                  "position_penalty": _WEIGHT, "torque_penalty": _WEIGHT},
+    "optimizer": {"algorithm": Key("string"), "family": Key("string", choices=FAMILIES),
+                  "population": Key("integer", lo=2, source="MAX_POPULATION"),
+                  "iterations": Key("integer", lo=1, source="MAX_ITERATIONS"),
+                  "seed": Key("integer", lo=0, source="MAX_SEED")},
+}
+"""The case-file schema: every key of every table (``""`` the top level), with its ``Key``.
+``[optimizer]`` also takes every algorithm parameter (``_keys("optimizer")``): a number."""
+
+
+def _keys(section: str) -> dict[str, Key]:
+    """The keys of ``[section]``: ``KEYS``, plus the algorithm parameters in [optimizer]."""
+    if section != "optimizer":
+        return KEYS[section]
+    from jerklib.optimizers import ALGORITHMS
+
+    params = set(PARAM_ALIASES).union(*(cls.defaults for cls in ALGORITHMS.values()))
+    return {**{p: Key("number") for p in sorted(params)}, **KEYS[section]}
+
+
+def _read(table: Mapping, section: str) -> dict:
+    """The entries of ``[section]`` (``""``: the top level), each checked by its ``Key``;
+    ``InputError`` for the first bad one, or an unknown key with the closest valid one."""
+    keys = _keys(section)
+    out = {}
+    for key, value in table.items():
+        label = f"[{section}] {key}" if section else key
+        if key not in keys:
+            close = difflib.get_close_matches(str(key), sorted(keys), n=1)
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            raise InputError(f"unknown key {label}{hint}; valid keys: {', '.join(sorted(keys))}")
+        out[key] = keys[key].check(value, f"[{key}]" if keys[key].kind == "table" else label)
+    return out
 
 
 def check_algorithm(name) -> str:
@@ -103,41 +233,29 @@ def check_algorithm(name) -> str:
     ``GRADIENT_ALGORITHMS``; else ``InputError`` listing the valid names."""
     from jerklib.optimizers import ALGORITHMS
 
-    if isinstance(name, str) and (name in ALGORITHMS or name in GRADIENT_ALGORITHMS):
+    if not isinstance(name, str):
+        raise InputError(f"[optimizer] algorithm must be a string, got {show(name)}")
+    if name in ALGORITHMS or name in GRADIENT_ALGORITHMS:
         return name
-    raise InputError(f"unknown algorithm {name!r}; valid: "
+    raise InputError(f"unknown algorithm {show(name)}; valid: "
                      f"{', '.join([*ALGORITHMS, *GRADIENT_ALGORITHMS])}")
-WEIGHT_MAX = 1e12  # the largest elastic coefficient and penalty weight accepted
-
-
-def _is_number(value) -> bool:
-    return not isinstance(value, bool | np.bool_) and isinstance(value, int | float | np.integer
-                                                                 | np.floating)
-
-
-def _in_range(arr: np.ndarray, name: str, lo: float, hi: float, unit: str, constant: str) -> None:
-    """Raise ``InputError`` naming the first entry of ``arr`` outside [lo, hi]."""
-    bad = np.argwhere((arr < lo) | (arr > hi))
-    if bad.size:
-        idx = tuple(int(i) for i in bad[0])
-        label = f"{name}{list(idx)}".replace("[]", "")
-        raise InputError(f"{label} = {arr[idx]:g} is outside [{lo:g}, {hi:g}] {unit} "
-                         f"(jerklib.resources.{constant})")
 
 
 def check_params(params: Mapping, label: str = "optimizer parameter") -> dict:
-    """Algorithm parameters (names as stored: ``P_c``, not ``crossover``), each a finite
-    number within the range of every algorithm that has it; raises ``InputError`` naming it."""
+    """Algorithm parameters by their stored names (``crossover`` becomes ``P_c``), each a finite
+    number within the range of every algorithm that has it; ``InputError`` naming
+    ``{label} {key}`` otherwise."""
     from jerklib.optimizers import ALGORITHMS
 
     out = {}
     for key, value in params.items():
-        owners = [cls for cls in ALGORITHMS.values() if key in cls.defaults]
+        name = PARAM_ALIASES.get(key, key)
+        owners = [cls for cls in ALGORITHMS.values() if name in cls.defaults]
         if not owners:
             known = sorted(set(PARAM_ALIASES).union(*(c.defaults for c in ALGORITHMS.values())))
             raise InputError(f"{label} {key!r} is unknown; valid: {', '.join(known)}")
         for cls in owners:
-            out[key] = cls.check_param(key, value, f"{label} {key}")
+            out[name] = cls.check_param(name, value, f"{label} {key}")
     return out
 
 
@@ -147,7 +265,8 @@ class ObjectiveSettings:
     ``jerklib.objective.TimeJerkObjective``, its value ``PlanResult.objective_value``).
     ``k_t + k_j == 1``; ``penalty`` = (a1, a2, a3);
     ``position_penalty`` = a4 (per degree beyond ``[limits] position``, when given);
-    ``torque_penalty`` = a5 (per N·m beyond ``[limits] torque``, when given)."""
+    ``torque_penalty`` = a5 (per N·m beyond ``[limits] torque``, when given).
+    Each field is checked by its ``KEYS["objective"]`` entry; ``InputError`` names it."""
 
     k_t: float = DEFAULT_K_T
     k_j: float = 1 - DEFAULT_K_T
@@ -158,51 +277,20 @@ class ObjectiveSettings:
     torque_penalty: float = DEFAULT_TORQUE_PENALTY
 
     def __post_init__(self):
-        for name in ("k_t", "k_j"):
-            value = getattr(self, name)
-            if not (_is_number(value) and math.isfinite(value) and 0 <= value <= 1):
-                raise InputError(f"objective.{name} must be in [0, 1], got {value!r}")
+        for name, key in KEYS["objective"].items():
+            value = key.check(getattr(self, name), f"[objective] {name}")
+            object.__setattr__(self, name, tuple(value.tolist()) if key.kind == "array"
+                               else value)
         if abs(self.k_t + self.k_j - 1) > 1e-9:
-            raise InputError(
-                f"objective.k_t + objective.k_j must equal 1, got {self.k_t} + {self.k_j}"
-            )
-        if not (_is_number(self.elastic) and math.isfinite(self.elastic)
-                and 0 < self.elastic <= WEIGHT_MAX):
-            raise InputError(f"objective.elastic must be positive and at most {WEIGHT_MAX:g}, "
-                             f"got {self.elastic!r}")
-        penalty = tuple(self.penalty) if isinstance(self.penalty, tuple | list) else ()
-        if len(penalty) != 3 or not all(_is_number(p) and math.isfinite(p)
-                                        and 0 <= p <= WEIGHT_MAX for p in penalty):
-            raise InputError(
-                f"objective.penalty must be 3 numbers [a1, a2, a3] in [0, {WEIGHT_MAX:g}], got "
-                f"{self.penalty!r}"
-            )
-        for key in ("position_penalty", "torque_penalty"):
-            a = getattr(self, key)
-            if not (_is_number(a) and math.isfinite(a) and 0 <= a <= WEIGHT_MAX):
-                raise InputError(f"objective.{key} must be a number in [0, "
-                                 f"{WEIGHT_MAX:g}], got {a!r}"[:200])
-        bounds = tuple(self.interval_bounds) if isinstance(self.interval_bounds, tuple | list) \
-            else ()
-        if len(bounds) != 2 or not all(_is_number(b) and math.isfinite(b) for b in bounds) \
-                or not 0 < bounds[0] < bounds[1]:
-            raise InputError(
-                f"objective.interval_bounds must be [lo, hi] with 0 < lo < hi (s), got "
-                f"{self.interval_bounds!r}"
-            )
-        lo, hi = resources.INTERVAL_BOUNDS_RANGE
-        if bounds[0] < lo or bounds[1] > hi:
-            raise InputError(
-                f"objective.interval_bounds {list(bounds)} must lie within [{lo:g}, {hi:g}] s "
-                "(jerklib.resources.INTERVAL_BOUNDS_RANGE)"
-            )
+            raise InputError(f"[objective] k_t + k_j must equal 1, got {self.k_t} + {self.k_j}")
+        if not self.interval_bounds[0] < self.interval_bounds[1]:
+            raise InputError("[objective] interval_bounds must be [lo, hi] with lo < hi (s), got "
+                             f"{list(self.interval_bounds)}")
 
     def with_k_t(self, k_t: float) -> ObjectiveSettings:
         """The same objective with K_T = ``k_t`` and K_J = 1 - ``k_t``."""
-        if isinstance(k_t, bool) or not isinstance(k_t, (int, float, np.floating)) \
-                or not (math.isfinite(k_t) and 0 <= k_t <= 1):
-            raise InputError(f"objective.k_t must be in [0, 1], got {k_t!r}")
-        return replace(self, k_t=float(k_t), k_j=1 - float(k_t))
+        k_t = KEYS["objective"]["k_t"].check(k_t, "[objective] k_t")
+        return replace(self, k_t=k_t, k_j=1 - k_t)
 
 
 @dataclass(frozen=True)
@@ -212,7 +300,8 @@ class OptimizerSettings:
     ``params`` holds the algorithm parameters the user gave (``crossover`` is stored as the
     optimizer's ``P_c``). Each applies to the algorithms that have it, so one case file serves
     every algorithm (``jerklib compare``); a name no algorithm knows is an error at load time.
-    ``algorithm_params()`` adds the Section IV.B values where they apply.
+    ``algorithm_params()`` adds the Section IV.B values where they apply. Each field is checked
+    by its ``KEYS["optimizer"]`` entry; ``InputError`` names it.
     """
 
     algorithm: str = DEFAULT_ALGORITHM
@@ -233,41 +322,15 @@ class OptimizerSettings:
         return {k: v for k, v in merged.items() if k in defaults}
 
     def __post_init__(self):
-        if not isinstance(self.algorithm, str):
-            raise InputError(f"optimizer.algorithm must be a string, got {self.algorithm!r}")
-        check_algorithm(self.algorithm)  # exact registry name, else the list of valid ones
-        if not isinstance(self.family, str) or self.family not in FAMILIES:
-            raise InputError(f"optimizer.family must be one of {', '.join(FAMILIES)}, got "
-                             f"{self.family!r}"[:200])
+        check_algorithm(self.algorithm)
+        for name in ("family", "population", "iterations", "seed"):
+            value = KEYS["optimizer"][name].check(getattr(self, name), f"[optimizer] {name}")
+            object.__setattr__(self, name, value)
         if self.family == "free_states" and self.algorithm not in GRADIENT_ALGORITHMS:
             raise InputError(FAMILY_ALGORITHM.format(algorithm=self.algorithm))
-        for name, low, cap in (("population", 2, "MAX_POPULATION"),
-                               ("iterations", 1, "MAX_ITERATIONS"),
-                               ("seed", 0, "MAX_SEED")):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < low:
-                what = "a non-negative integer" if low == 0 else f"an integer >= {low}"
-                raise InputError(f"optimizer.{name} must be {what}, got {value!r}")
-            resources.check_count(f"optimizer.{name}", value, cap)
         if not isinstance(self.params, Mapping):
-            raise InputError(f"optimizer.params must be a mapping, got {self.params!r}")
-        object.__setattr__(self, "params", check_params(self.params, "optimizer parameter"))
-
-
-BOUNDARY_KEYS = ("start_velocity", "start_acceleration", "end_velocity", "end_acceleration")
-
-
-def _finite_matrix(value, name: str) -> np.ndarray:
-    """A read-only (rows >= 2, cols >= 1) float matrix with finite entries."""
-    arr = finite_array(value, name)
-    if arr.ndim != 2:
-        raise InputError(f"{name} must be a list of rows (one per via point), got shape "
-                         f"{arr.shape}")
-    if arr.shape[0] < 2:
-        raise InputError(f"{name} needs at least 2 via points, got {arr.shape[0]}")
-    if arr.shape[1] < 1:
-        raise InputError(f"{name} rows are empty")
-    return arr
+            raise InputError(f"[optimizer] params must be a mapping, got {show(self.params)}")
+        object.__setattr__(self, "params", check_params(self.params))
 
 
 @dataclass(frozen=True, eq=False)
@@ -311,88 +374,33 @@ class Case:
     source: str = ""
 
     def __post_init__(self):
-        if not isinstance(self.name, str):
-            raise InputError(f"name must be a string, got {self.name!r}")
-        P = _finite_matrix(self.via_points, "[path] via_points")
+        KEYS[""]["name"].check(self.name, "name")
+        P = KEYS["path"]["via_points"].check(self.via_points, "[path] via_points")
         n1, N = P.shape
+        if n1 < 2:
+            raise InputError(f"[path] via_points needs at least 2 via points, got {n1}")
+        if N < 1:
+            raise InputError("[path] via_points rows are empty")
         resources.check_count("[path] via_points rows", n1, "MAX_VIA_POINTS")
-        _in_range(P, "[path] via_points", -resources.ANGLE_MAX, resources.ANGLE_MAX, "deg",
-                  "ANGLE_MAX")
-        limits = self.limits
-        if isinstance(limits, Mapping):
-            unknown = set(limits) - {*KINDS, POSITION, TORQUE}
-            if unknown:
-                raise InputError(f"unknown key [limits] {sorted(unknown)[0]}; valid keys: "
-                                 + ", ".join((*KINDS, POSITION, TORQUE)))
-            missing = [k for k in KINDS if k not in limits]
-            if missing:
-                raise InputError(f"missing [limits] {missing[0]}")
-            limits = Limits(**limits)
-        if not isinstance(limits, Limits):
-            raise InputError(f"limits must be a jerklib Limits, got {type(limits).__name__}")
-        if limits.n_joints != N:
-            raise InputError(f"[limits] velocity has {limits.n_joints} entries; expected {N} "
-                             "(one per joint)")
-        for kind in KINDS:
-            _in_range(limits.of(kind), f"[limits] {kind}", *resources.LIMIT_RANGE, UNITS[kind],
-                      "LIMIT_RANGE")
-        if limits.torque is not None:
-            _in_range(limits.torque, f"[limits] {TORQUE}", *resources.LIMIT_RANGE,
-                      UNITS[TORQUE], "LIMIT_RANGE")
-            if not getattr(self.robot, "has_dynamics", False):
-                raise InputError("[limits] torque needs a [robot] with dynamics: urdf or "
-                                 "example (a DH table has no masses)")
-        if limits.position is not None:
-            lo, hi = limits.position.T
-            out = np.argwhere((P < lo) | (P > hi))
-            if out.size:
-                i, j = (int(k) for k in out[0])
-                raise InputError(
-                    f"[path] via_points[{i}, {j}] = {P[i, j]:g} is outside [limits] "
-                    f"position[{j}] = [{lo[j]:g}, {hi[j]:g}] deg; no timing can meet it")
-        if not isinstance(self.boundary, Mapping):
-            raise InputError(f"boundary must be a mapping, got {type(self.boundary).__name__}")
-        unknown = set(self.boundary) - set(BOUNDARY_KEYS)
-        if unknown:
-            raise InputError(f"unknown boundary key {sorted(unknown)[0]!r}; valid: "
-                             + ", ".join(BOUNDARY_KEYS))
-        boundary = {key: as_vector(self.boundary.get(key, np.zeros(N)), f"[path] {key}", N)
-                    for key in BOUNDARY_KEYS}
-        for key in BOUNDARY_KEYS:
-            kind = key.split("_")[1]
-            over = np.flatnonzero(np.abs(boundary[key]) > limits.of(kind))
-            if over.size:
-                j = int(over[0])
-                raise InputError(
-                    f"[path] {key}[{j}] = {boundary[key][j]:g} exceeds [limits] {kind}[{j}] = "
-                    f"{limits.of(kind)[j]:g}; no timing can meet it"
-                )
+        limits = _case_limits(self.limits, P, self.robot)
+        boundary = _boundary(self.boundary, limits)
         if self.robot is not None:
             if not isinstance(self.robot, Robot | UrdfRobot):
                 raise InputError("robot must be a jerklib Robot or UrdfRobot, got "
                                  f"{type(self.robot).__name__}")
             if self.robot.n_joints != N:
                 raise InputError(f"[robot] has {self.robot.n_joints} joints; expected {N} "
-                                 "(one per joint, as in [path] via_points)")
+                                 "(one per column of [path] via_points)")
         ref = self.reference_intervals
         if ref is not None:
-            ref = np.atleast_1d(np.asarray(ref, dtype=object))
-            if ref.ndim != 1 or ref.size != n1 - 1:
-                raise InputError(
-                    f"[path] reference_intervals has {ref.size} entries; expected {n1 - 1} "
-                    f"(one per interval between the {n1} via points)"
-                )
-            ref = as_vector(ref.tolist(), "[path] reference_intervals", n1 - 1, positive=True)
-            _in_range(ref, "[path] reference_intervals", *resources.INTERVAL_BOUNDS_RANGE,
-                      "s", "INTERVAL_BOUNDS_RANGE")
-        if not isinstance(self.objective, ObjectiveSettings):
-            raise InputError(
-                f"objective must be ObjectiveSettings, got {type(self.objective).__name__}"
-            )
-        if not isinstance(self.optimizer, OptimizerSettings):
-            raise InputError(
-                f"optimizer must be OptimizerSettings, got {type(self.optimizer).__name__}"
-            )
+            ref = KEYS["path"]["reference_intervals"].check(ref, "[path] reference_intervals")
+            if ref.size != n1 - 1:
+                raise InputError(f"[path] reference_intervals has {ref.size} entries; expected "
+                                 f"{n1 - 1} (one per interval between the {n1} via points)")
+        for key, cls in (("objective", ObjectiveSettings), ("optimizer", OptimizerSettings)):
+            if not isinstance(getattr(self, key), cls):
+                raise InputError(f"{key} must be {cls.__name__}, got "
+                                 f"{type(getattr(self, key)).__name__}")
         opt = self.optimizer
         resources.check_memory(
             resources.optimizer_bytes(1, opt.population, n1 - 1, opt.iterations),
@@ -419,202 +427,221 @@ class Case:
         return replace(self, limits=replace(self.limits, **changes))
 
 
-URDF_KEYS = ("urdf", "example", "tip", "base", "payload_mass", "payload_com")
-"""[robot] keys of a URDF robot (``jerklib.urdf.UrdfRobot``)."""
-OFF = "none"
-"""``[limits] position = "none"`` / ``torque = "none"``: no such limit (not the URDF's)."""
-
-_SCHEMA = {
-    "": {"name", "robot", "path", "limits", "objective", "optimizer"},
-    "robot": {"a", "alpha", "d", "offset", "name", *URDF_KEYS},
-    "path": {
-        "via_points",
-        "start_velocity",
-        "start_acceleration",
-        "end_velocity",
-        "end_acceleration",
-        "reference_intervals",
-        "tool_poses",
-        "ik_seed",
-        "via_points_file",
-    },
-    "limits": {*KINDS, POSITION, TORQUE},
-    "objective": {"k_t", "k_j", "elastic", "penalty", "interval_bounds", "position_penalty",
-                  "torque_penalty"},
-}
-_OPTIMIZER_KEYS = {"algorithm", "population", "iterations", "seed", "family"}
-
-
-def _check_keys(table: dict, section: str, where: str) -> None:
-    allowed = _SCHEMA[section]
-    for key in table:
-        if key not in allowed:
-            label = f"[{section}] {key}" if section else key
-            close = difflib.get_close_matches(key, sorted(allowed), n=1)
-            hint = f" (did you mean '{close[0]}'?)" if close else ""
-            valid = ", ".join(sorted(allowed))
-            raise CaseError(f"{where}: unknown key {label}{hint}; valid keys: {valid}")
+def _case_limits(limits, P: np.ndarray, robot) -> Limits:
+    """``Case.limits`` as ``Limits`` for the via points ``P``: N joints, every limit within
+    ``resources.LIMIT_RANGE``, torque limits only with dynamics, every via point within the
+    position limits."""
+    if isinstance(limits, Mapping):
+        given = _read(limits, "limits")
+        missing = [k for k in KINDS if k not in given]
+        if missing:
+            raise InputError(f"missing [limits] {missing[0]}")
+        limits = Limits(**{k: v for k, v in given.items() if not isinstance(v, str)})
+    if not isinstance(limits, Limits):
+        raise InputError(f"limits must be a jerklib Limits, got {type(limits).__name__}")
+    N = P.shape[1]
+    if limits.n_joints != N:
+        raise InputError(f"[limits] velocity has {limits.n_joints} entries; expected {N} "
+                         "(one per column of [path] via_points)")
+    for kind in (*KINDS, TORQUE):
+        if getattr(limits, kind) is not None:
+            check_range(getattr(limits, kind), f"[limits] {kind}", *resources.LIMIT_RANGE,
+                        UNITS[kind], "LIMIT_RANGE")
+    if limits.torque is not None and not getattr(robot, "has_dynamics", False):
+        raise InputError("[limits] torque needs a [robot] with dynamics: urdf or example (a DH "
+                         "table has no masses)")
+    if limits.position is not None:
+        lo, hi = limits.position.T
+        out = np.argwhere((P < lo) | (P > hi))
+        if out.size:
+            i, j = (int(k) for k in out[0])
+            raise InputError(f"[path] via_points[{i}, {j}] = {P[i, j]:g} is outside [limits] "
+                             f"position[{j}] = [{lo[j]:g}, {hi[j]:g}] deg; no timing can meet it")
+    return limits
 
 
-def _numbers(value, key: str, where: str, shape: tuple | None = None) -> np.ndarray:
-    """A numeric array from TOML lists; booleans and strings are rejected."""
+def _boundary(boundary, limits: Limits) -> dict:
+    """``Case.boundary`` with every key of ``BOUNDARY_KEYS`` (zeros where missing), each within
+    its limit."""
+    if not isinstance(boundary, Mapping):
+        raise InputError(f"boundary must be a mapping, got {type(boundary).__name__}")
+    unknown = set(boundary) - set(BOUNDARY_KEYS)
+    if unknown:
+        raise InputError(f"unknown boundary key {sorted(unknown)[0]!r}; valid: "
+                         + ", ".join(BOUNDARY_KEYS))
+    N = limits.n_joints
+    out = {}
+    for key in BOUNDARY_KEYS:
+        out[key] = finite_array(boundary.get(key, np.zeros(N)), f"[path] {key}", 1, N)
+        kind = key.split("_")[1]
+        over = np.flatnonzero(np.abs(out[key]) > limits.of(kind))
+        if over.size:
+            j = int(over[0])
+            raise InputError(f"[path] {key}[{j}] = {out[key][j]:g} exceeds [limits] {kind}[{j}] "
+                             f"= {limits.of(kind)[j]:g}; no timing can meet it")
+    return out
 
-    def bad(item):
-        return isinstance(item, bool) or not isinstance(item, (int, float, list))
 
-    stack = [value]
-    while stack:
-        item = stack.pop()
-        if bad(item):
-            raise CaseError(f"{where}: {key} must contain only numbers, found {item!r}")
-        if isinstance(item, list):
-            stack.extend(item)
+@contextmanager
+def _in_file(where: str):
+    """Re-raise an ``InputError`` of the block as a ``CaseError`` prefixed with ``where``; a
+    ``CaseError`` (which already names its file: the case, a via-point CSV) passes as it is."""
     try:
-        arr = np.asarray(value, dtype=float)
-    except ValueError:
-        raise CaseError(f"{where}: {key} must be a rectangular array of numbers") from None
-    except OverflowError:  # an integer beyond float range
-        raise CaseError(f"{where}: {key} contains a number too large to be finite") from None
-    if shape is not None and arr.shape != shape:
-        raise CaseError(f"{where}: {key} has shape {arr.shape}; expected {shape}")
-    bad_idx = np.argwhere(~np.isfinite(arr))
-    if bad_idx.size:
-        idx = tuple(int(i) for i in bad_idx[0])
-        raise CaseError(f"{where}: {key}{list(idx)} is not finite ({arr[idx]})")
-    return arr
-
-
-def _scalar(table: dict, key: str, section: str, where: str, default, kind=float):
-    if key not in table:
-        return default
-    value = table[key]
-    label = f"[{section}] {key}"
-    if kind is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise CaseError(f"{where}: {label} must be an integer, got {value!r}"[:200])
-        return value
-    if kind is str:
-        if not isinstance(value, str):
-            raise CaseError(f"{where}: {label} must be a string, got {value!r}"[:200])
-        return value
-    try:
-        number = float(value) if not isinstance(value, bool) else math.nan
-    except (TypeError, ValueError, OverflowError):  # not a number, or an int beyond float
-        number = math.nan
-    if not isinstance(value, (int, float)) or not math.isfinite(number):
-        raise CaseError(f"{where}: {label} must be a finite number, got {value!r}"[:200])
-    return number
-
-
-def _table(data: dict, key: str, where: str, required: bool) -> dict | None:
-    if key not in data:
-        if required:
-            raise CaseError(f"{where}: missing table [{key}]")
-        return None
-    if not isinstance(data[key], dict):
-        raise CaseError(f"{where}: [{key}] must be a table")
-    return data[key]
-
-
-def _is_urdf(rob: dict) -> bool:
-    return "urdf" in rob or "example" in rob
-
-
-def _urdf_robot(rob: dict, name: str, where: str, folder) -> UrdfRobot:
-    """A ``UrdfRobot`` from [robot] urdf (relative to ``folder``) or example."""
-    _check_keys(rob, "robot", where)
-    given = [k for k in ("urdf", "example", "a", "alpha", "d", "offset") if k in rob]
-    if len(given) > 1:
-        raise CaseError(f"{where}: [robot] has both {given[0]} and {given[1]}; give a DH table "
-                        "(a, alpha, d), a urdf file or an example, one of them")
-    kwargs = {}
-    for key in ("tip", "base"):
-        if key in rob:
-            kwargs[key] = _scalar(rob, key, "robot", where, None, str)
-    if "payload_mass" in rob:
-        kwargs["payload_mass"] = _scalar(rob, "payload_mass", "robot", where, 0.0)
-    if "payload_com" in rob:
-        kwargs["payload_com"] = tuple(_numbers(rob["payload_com"], "[robot] payload_com", where,
-                                               shape=(3,)))
-    if "name" in rob:
-        kwargs["name"] = _scalar(rob, "name", "robot", where, "", str)
-    try:
-        if "example" in rob:
-            return UrdfRobot.example(_scalar(rob, "example", "robot", where, "", str), **kwargs)
-        file = rob["urdf"]
-        if not isinstance(file, str) or not file.strip():
-            raise CaseError(f"{where}: [robot] urdf must be a file name, got {file!r}"[:200])
-        if "tip" not in rob:
-            raise CaseError(f"{where}: [robot] urdf needs tip, the name of the tool frame")
-        kwargs.setdefault("name", name)
-        return UrdfRobot(urdf=str(Path(folder or ".") / file), **kwargs)
+        yield
     except CaseError:
-        raise  # already names the file
+        raise
     except InputError as exc:
         raise CaseError(f"{where}: {exc}") from None
 
 
-def _robot(rob: dict, N: int | None, name: str, where: str) -> Robot:
-    _check_keys(rob, "robot", where)
-    urdf_only = [k for k in URDF_KEYS if k in rob]
-    if urdf_only:
-        raise CaseError(f"{where}: [robot] {urdf_only[0]} needs a URDF robot ([robot] urdf or "
-                        "example); a DH table has no frames or masses")
+def parse_case(data: dict, where: str = "case", folder: str | Path | None = None) -> Case:
+    """Validate a case given as a dict (the parsed TOML); see the module docstring.
+
+    ``folder`` is where a relative ``[path] via_points_file`` or ``[robot] urdf`` is looked
+    for: ``load_case`` passes the case file's folder; by default the current folder. Every key
+    is checked by its ``KEYS`` entry; errors are ``CaseError`` prefixed with ``where``.
+    """
+    folder = Path(folder or ".")
+    with _in_file(where):
+        top = _read(data, "")
+        for table in ("path", "limits"):
+            if table not in top:
+                raise InputError(f"missing table [{table}]")
+        path, lim = _read(top["path"], "path"), _read(top["limits"], "limits")
+        name = top.get("name", "")
+        robot = _robot(_read(top["robot"], "robot"), name, folder) if "robot" in top else None
+        P = _via_points(path, robot, folder)
+        limits, defaults = _limits(lim, robot)
+        objective = _objective(_read(top.get("objective", {}), "objective"))
+        optimizer = _optimizer(_read(top.get("optimizer", {}), "optimizer"))
+        try:
+            return Case(name=name, via_points=P, limits=Limits(**limits), robot=robot,
+                        boundary={k: path[k] for k in BOUNDARY_KEYS if k in path},
+                        reference_intervals=path.get("reference_intervals"),
+                        objective=objective, optimizer=optimizer, source=where)
+        except InputError as exc:  # a URDF's own limit at fault: say so
+            note = next((f" ([limits] {k} is the URDF's; set it in the case to override)"
+                         for k in defaults if f"[limits] {k}" in str(exc)), "")
+            raise InputError(f"{exc}{note}") from None
+
+
+def _robot(rob: dict, name: str, folder: Path) -> Robot | UrdfRobot:
+    """The robot of a checked [robot] table: a URDF (``urdf``, relative to ``folder``, or
+    ``example``) or a DH table."""
+    urdf = [k for k in ("urdf", "example") if k in rob]
+    dh = [k for k in DH_KEYS if k in rob]
+    if urdf:
+        if len(urdf + dh) > 1:
+            raise InputError(f"[robot] has both {(urdf + dh)[0]} and {(urdf + dh)[1]}; give a DH "
+                             "table (a, alpha, d), a urdf file or an example, one of them")
+        kwargs = {k: rob[k] for k in ("tip", "base", "payload_mass", "name") if k in rob}
+        if "payload_com" in rob:
+            kwargs["payload_com"] = tuple(rob["payload_com"])
+        if "example" in rob:
+            return UrdfRobot.example(rob["example"], **kwargs)
+        if "tip" not in rob:
+            raise InputError("[robot] urdf needs tip, the name of the tool frame")
+        return UrdfRobot(urdf=str(folder / rob["urdf"]), **{"name": name, **kwargs})
+    extra = [k for k in URDF_KEYS if k in rob]
+    if extra:
+        raise InputError(f"[robot] {extra[0]} needs a URDF robot ([robot] urdf or example); a "
+                         "DH table has no frames or masses")
     for key in ("a", "alpha", "d"):
         if key not in rob:
-            raise CaseError(f"{where}: missing [robot] {key}")
-    cols = {k: _numbers(rob[k], f"[robot] {k}", where) for k in ("a", "alpha", "d", "offset")
-            if k in rob}
-    for k, col in cols.items():
-        if col.ndim != 1 or (N is not None and col.shape != (N,)):
-            expected = N if N is not None else len(np.atleast_1d(cols["a"]))
-            raise CaseError(
-                f"{where}: [robot] {k} has {col.size} entries; expected {expected} "
-                f"(one per joint, as in [path] via_points)"
-            )
-    try:
-        return Robot(name=str(rob.get("name", name)), **cols)
-    except CaseError:
-        raise  # already names the file
-    except InputError as exc:
-        raise CaseError(f"{where}: {exc}") from None
+            raise InputError(f"missing [robot] {key}")
+    cols = {k: rob[k] for k in dh}
+    for key, col in cols.items():
+        if col.size != cols["a"].size:
+            raise InputError(f"[robot] {key} has {col.size} entries; expected "
+                             f"{cols['a'].size} (one per joint, as [robot] a)")
+    return Robot(name=rob.get("name", name), **cols)
 
 
-def _via_points_from_poses(data: dict, path: dict, where: str,
-                           robot: UrdfRobot | None = None) -> np.ndarray:
-    """Joint-space via points from [path] tool_poses by IK, seeded from ik_seed (with
-    ``robot`` when the case's is a URDF robot, already read)."""
+def _via_points(path: dict, robot, folder: Path):
+    """The via points of a checked [path] table: inline, from a CSV file, or by inverse
+    kinematics of ``tool_poses``."""
+    given = [k for k in ("via_points", "via_points_file", "tool_poses") if k in path]
+    if len(given) > 1:
+        raise InputError(f"[path] has both {given[0]} and {given[1]}; give one")
+    if not given:
+        raise InputError("missing [path] via_points (or via_points_file, or tool_poses with a "
+                         "[robot])")
+    if given[0] == "via_points":
+        return path["via_points"]
+    if given[0] == "via_points_file":
+        return read_via_points_csv(folder / path["via_points_file"])
+    return _via_points_from_poses(path, robot)
+
+
+def _via_points_from_poses(path: dict, robot) -> np.ndarray:
+    """Joint-space via points from [path] tool_poses by IK along the path (the paper's Section
+    IV.B step), seeded from ik_seed."""
     from scipy.spatial.transform import Rotation
 
     from jerklib.kinematics import UnreachablePoseError, ik_path
 
-    rob = _table(data, "robot", where, required=False)
-    if rob is None:
-        raise CaseError(f"{where}: [path] tool_poses needs a [robot] table for inverse kinematics")
     if robot is None:
-        robot = _robot(rob, None, str(data.get("name", "")), where)
-    poses = _numbers(path["tool_poses"], "[path] tool_poses", where)
-    if poses.ndim != 2 or poses.shape[1] != 6:
-        raise CaseError(
-            f"{where}: [path] tool_poses must be rows of 6 numbers (x, y, z mm; rx, ry, rz deg), "
-            f"got shape {poses.shape}"
-        )
+        raise InputError("[path] tool_poses needs a [robot] table for inverse kinematics")
+    poses = path["tool_poses"]
     if poses.shape[0] < 2:
-        raise CaseError(f"{where}: [path] tool_poses needs at least 2 poses, got {poses.shape[0]}")
+        raise InputError(f"[path] tool_poses needs at least 2 poses, got {poses.shape[0]}")
     if "ik_seed" not in path:
-        raise CaseError(f"{where}: [path] tool_poses needs ik_seed ({robot.n_joints} angles, deg)")
-    seed = _numbers(path["ik_seed"], "[path] ik_seed", where)
+        raise InputError(f"[path] tool_poses needs ik_seed ({robot.n_joints} angles, deg)")
+    seed = path["ik_seed"]
     if seed.shape != (robot.n_joints,):
-        raise CaseError(
-            f"{where}: [path] ik_seed has {seed.size} entries; expected {robot.n_joints}"
-        )
+        raise InputError(f"[path] ik_seed has {seed.size} entries; expected {robot.n_joints}")
     T = np.tile(np.eye(4), (len(poses), 1, 1))
     T[:, :3, :3] = Rotation.from_euler("xyz", poses[:, 3:], degrees=True).as_matrix()
     T[:, :3, 3] = poses[:, :3]
     try:
         return ik_path(robot, T, seed)
     except UnreachablePoseError as exc:
-        raise CaseError(f"{where}: [path] tool_poses: {exc}") from None
+        raise InputError(f"[path] tool_poses: {exc}") from None
+
+
+def _limits(lim: dict, robot) -> tuple[dict, list[str]]:
+    """The ``Limits`` arguments of a checked [limits] table, with a URDF robot's limits where
+    it sets none; and the kinds taken from the URDF."""
+    model = {"velocity": getattr(robot, "velocity_limits", None),
+             POSITION: getattr(robot, "position_limits", None),
+             TORQUE: getattr(robot, "effort_limits", None)}
+    limits, defaults = {}, []
+    for key in (*KINDS, POSITION, TORQUE):
+        if key in lim:
+            if not isinstance(lim[key], str):  # "none": no such limit
+                limits[key] = lim[key]
+        elif model.get(key) is not None:
+            limits[key] = model[key]
+            defaults.append(key)
+        elif key in KINDS:
+            hint = ""
+            if isinstance(robot, UrdfRobot):
+                hint = (" (the URDF gives none for some joint)" if key == "velocity" else
+                        " (a URDF has no acceleration or jerk limits; give them in deg/s² and "
+                        "deg/s³)")
+            raise InputError(f"missing [limits] {key}{hint}")
+    return limits, defaults
+
+
+def _objective(obj: dict) -> ObjectiveSettings:
+    """A checked [objective] table; K_J = 1 - K_T when only one of them is given."""
+    k_t, k_j = obj.get("k_t"), obj.get("k_j")
+    if k_t is None and k_j is None:
+        k_t, k_j = DEFAULT_K_T, 1 - DEFAULT_K_T
+    elif k_t is None:
+        k_t = 1 - k_j
+    elif k_j is None:
+        k_j = 1 - k_t
+    return ObjectiveSettings(**{**obj, "k_t": k_t, "k_j": k_j})
+
+
+def _optimizer(opt: dict) -> OptimizerSettings:
+    """A checked [optimizer] table: its settings, and the rest as algorithm parameters."""
+    settings = {k: v for k, v in opt.items() if k in KEYS["optimizer"]}
+    if settings.get("family") == "free_states":
+        settings.setdefault("algorithm", GRADIENT_ALGORITHMS[0])
+    params = check_params({k: v for k, v in opt.items() if k not in settings}, "[optimizer]")
+    return OptimizerSettings(**settings, params=params)
 
 
 def _csv_number(text: str, label: str) -> float:
@@ -703,191 +730,6 @@ def _is_float(text: str) -> bool:
     except ValueError:
         return False
     return True
-
-
-def parse_case(data: dict, where: str = "case", folder: str | Path | None = None) -> Case:
-    """Validate a case given as a dict (the parsed TOML); see the module docstring.
-
-    ``folder`` is where a relative ``[path] via_points_file`` is looked for: ``load_case``
-    passes the case file's folder; by default the current folder.
-    """
-    _check_keys(data, "", where)
-    name = data.get("name", "")
-    if not isinstance(name, str):
-        raise CaseError(f"{where}: name must be a string")
-
-    path = _table(data, "path", where, required=True)
-    _check_keys(path, "path", where)
-    given = [k for k in ("via_points", "via_points_file", "tool_poses") if k in path]
-    if len(given) > 1:
-        raise CaseError(f"{where}: [path] has both {given[0]} and {given[1]}; give one")
-    rob = _table(data, "robot", where, required=False)
-    urdf = _urdf_robot(rob, name, where, folder) if rob is not None and _is_urdf(rob) else None
-    if "tool_poses" in path:
-        P = _via_points_from_poses(data, path, where, urdf)
-    elif "via_points" in path:
-        P = _numbers(path["via_points"], "[path] via_points", where)
-    elif "via_points_file" in path:
-        file = path["via_points_file"]
-        if not isinstance(file, str) or not file.strip():
-            raise CaseError(f"{where}: [path] via_points_file must be a file name, got "
-                            f"{file!r}"[:200])
-        P = read_via_points_csv(Path(folder or ".") / file)
-    else:
-        raise CaseError(f"{where}: missing [path] via_points (or via_points_file, or "
-                        "tool_poses with a [robot])")
-    if P.ndim != 2:
-        raise CaseError(
-            f"{where}: [path] via_points must be a list of rows (one per via point), "
-            f"got shape {P.shape}"
-        )
-    N = P.shape[1]
-    if urdf is not None and urdf.n_joints != N:
-        raise CaseError(f"{where}: [robot] has {urdf.n_joints} joints ("
-                        f"{', '.join(urdf.joint_names)}) but [path] via_points has {N} "
-                        "columns"[:300])
-    boundary = {key: _numbers(path[key], f"[path] {key}", where)
-                for key in BOUNDARY_KEYS if key in path}
-    ref = None
-    if "reference_intervals" in path:
-        ref = _numbers(path["reference_intervals"], "[path] reference_intervals", where)
-
-    lim = _table(data, "limits", where, required=True)
-    _check_keys(lim, "limits", where)
-    limits, defaults = _limits(lim, urdf, where)
-    try:
-        limits = Limits(**limits)
-    except CaseError:
-        raise  # already names the file
-    except InputError as exc:
-        raise CaseError(f"{where}: {exc}") from None
-
-    robot = urdf
-    if rob is not None and urdf is None:
-        robot = _robot(rob, N, name, where)
-
-    obj = _table(data, "objective", where, required=False) or {}
-    _check_keys(obj, "objective", where)
-    k_t = _scalar(obj, "k_t", "objective", where, None)
-    k_j = _scalar(obj, "k_j", "objective", where, None)
-    if k_t is None and k_j is None:
-        k_t, k_j = DEFAULT_K_T, 1 - DEFAULT_K_T
-    elif k_t is None:
-        k_t = 1 - k_j
-    elif k_j is None:
-        k_j = 1 - k_t
-    penalty = DEFAULT_PENALTY
-    if "penalty" in obj:
-        penalty = tuple(_numbers(obj["penalty"], "[objective] penalty", where, shape=(3,)))
-    bounds = DEFAULT_INTERVAL_BOUNDS
-    if "interval_bounds" in obj:
-        bounds = tuple(
-            _numbers(obj["interval_bounds"], "[objective] interval_bounds", where, shape=(2,))
-        )
-    try:
-        objective = ObjectiveSettings(
-            k_t=k_t,
-            k_j=k_j,
-            elastic=_scalar(obj, "elastic", "objective", where, DEFAULT_ELASTIC),
-            penalty=tuple(float(p) for p in penalty),
-            interval_bounds=tuple(float(b) for b in bounds),
-            position_penalty=_scalar(obj, "position_penalty", "objective", where,
-                                     DEFAULT_POSITION_PENALTY),
-            torque_penalty=_scalar(obj, "torque_penalty", "objective", where,
-                                   DEFAULT_TORQUE_PENALTY),
-        )
-    except CaseError:
-        raise  # already names the file
-    except InputError as exc:
-        raise CaseError(f"{where}: {exc}") from None
-
-    opt = _table(data, "optimizer", where, required=False) or {}
-    params = {}
-    for key, value in opt.items():
-        if key in _OPTIMIZER_KEYS:
-            continue
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise CaseError(f"{where}: [optimizer] {key} must be a number, got {value!r}"[:200])
-        params[PARAM_ALIASES.get(key, key)] = value
-    from jerklib.optimizers import ALGORITHMS
-
-    known = set(PARAM_ALIASES).union(*(cls.defaults for cls in ALGORITHMS.values()))
-    for key in opt:
-        if key not in _OPTIMIZER_KEYS and key not in known:
-            close = difflib.get_close_matches(key, sorted(known | _OPTIMIZER_KEYS), n=1)
-            hint = f" (did you mean '{close[0]}'?)" if close else ""
-            raise CaseError(
-                f"{where}: unknown key [optimizer] {key}{hint}; valid: "
-                f"{', '.join(sorted(_OPTIMIZER_KEYS))} and algorithm parameters "
-                f"{', '.join(sorted(known))}"
-            )
-    for key, value in opt.items():  # finite and in range for every algorithm that has it
-        param = PARAM_ALIASES.get(key, key)
-        for cls in ALGORITHMS.values():
-            if key not in _OPTIMIZER_KEYS and param in cls.defaults:
-                try:
-                    cls.check_param(param, value, f"[optimizer] {key}")
-                except InputError as exc:
-                    raise CaseError(f"{where}: {exc}") from None
-    if isinstance(opt.get("algorithm"), str) and opt["algorithm"] not in ALGORITHMS \
-            and opt["algorithm"] not in GRADIENT_ALGORITHMS:
-        raise CaseError(
-            f"{where}: [optimizer] algorithm {opt['algorithm']!r} is unknown; valid: "
-            f"{', '.join([*ALGORITHMS, *GRADIENT_ALGORITHMS])}"
-        )
-    family = _scalar(opt, "family", "optimizer", where, "spline", str)
-    if family not in FAMILIES:
-        raise CaseError(f"{where}: [optimizer] family {family!r} is unknown; valid: "
-                        f"{', '.join(FAMILIES)}"[:300])
-    try:
-        optimizer = OptimizerSettings(
-            family=family,
-            algorithm=_scalar(opt, "algorithm", "optimizer", where,
-                              "slsqp" if family == "free_states" else DEFAULT_ALGORITHM, str),
-            population=_scalar(opt, "population", "optimizer", where, DEFAULT_POPULATION, int),
-            iterations=_scalar(opt, "iterations", "optimizer", where, DEFAULT_ITERATIONS, int),
-            seed=_scalar(opt, "seed", "optimizer", where, 0, int),
-            params=params,
-        )
-    except CaseError:
-        raise  # already names the file
-    except InputError as exc:
-        raise CaseError(f"{where}: {exc}") from None
-
-    try:
-        return Case(name=name, via_points=P, boundary=boundary, limits=limits, robot=robot,
-                    reference_intervals=ref, objective=objective, optimizer=optimizer,
-                    source=where)
-    except CaseError:
-        raise  # already names the file
-    except InputError as exc:
-        note = next((f" ([limits] {k} is the URDF's; set it in the case to override)"
-                     for k in defaults if f"[limits] {k}" in str(exc)), "")
-        raise CaseError(f"{where}: {exc}{note}") from None
-
-
-def _limits(lim: dict, robot: UrdfRobot | None, where: str) -> tuple[dict, list[str]]:
-    """The ``Limits`` arguments of [limits], with a URDF robot's limits where it sets none;
-    and the kinds taken from the URDF."""
-    urdf = {} if robot is None else {"velocity": robot.velocity_limits,
-                                     POSITION: robot.position_limits,
-                                     TORQUE: robot.effort_limits}
-    limits, defaults = {}, []
-    for key in (*KINDS, POSITION, TORQUE):
-        if key in lim:
-            if key in (POSITION, TORQUE) and lim[key] == OFF:
-                continue
-            limits[key] = _numbers(lim[key], f"[limits] {key}", where)
-        elif urdf.get(key) is not None:
-            limits[key], _ = urdf[key], defaults.append(key)
-        elif key in KINDS:
-            hint = ""
-            if robot is not None:
-                hint = (" (a URDF has no acceleration or jerk limits; give them in deg/s² and "
-                        "deg/s³)" if key != "velocity" else " (the URDF gives none for some "
-                        "joint)")
-            raise CaseError(f"{where}: missing [limits] {key}{hint}")
-    return limits, defaults
 
 
 def load_case(path: str | Path) -> Case:

@@ -17,7 +17,6 @@ points: max(0, q_max - max via point, min via point - q_min), degrees
 
 from __future__ import annotations
 
-import io
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,10 +27,10 @@ from jerklib.errors import InputError
 from jerklib.kinematics import tool_pose
 from jerklib.limits import KINDS, POSITION, TORQUE
 from jerklib.positions import trajectory_position_extrema
-from jerklib.spline import Metrics, Trajectory
+from jerklib.spline import Metrics, Trajectory, sample_times
 
 __all__ = ["Evaluation", "evaluate", "feasibility", "has_dynamics", "position_utilization",
-           "sample_count", "torques_of", "trajectory_csv", "write_trajectory_csv"]
+           "sample_count", "torques_of", "write_trajectory_csv"]
 
 FEASIBILITY_RTOL = 1e-12  # rounding allowance of the exact check (relative to the limit)
 
@@ -202,18 +201,6 @@ def sample_count(duration: float, rate: float, what: str = "rate") -> int:
     return int(rows)
 
 
-def _chunk_times(duration: float, rate: float):
-    """The sample times of ``Trajectory.sample(rate)``, in chunks of at most CSV_CHUNK."""
-    count = int(np.floor(duration * rate + 1e-9))
-    for start in range(0, count + 1, CSV_CHUNK):
-        t = np.arange(start, min(start + CSV_CHUNK, count + 1)) / rate
-        if start + CSV_CHUNK > count:  # the last chunk: end exactly at the duration
-            if duration - t[-1] > 1e-9:
-                t = np.append(t, duration)
-            t[-1] = min(t[-1], duration)
-        yield t
-
-
 def write_trajectory_csv(fh, case: Case, traj: Trajectory, rate: float) -> int:
     """Write the trajectory sampled at ``rate`` Hz, both ends included, as CSV to ``fh``.
 
@@ -235,7 +222,7 @@ def write_trajectory_csv(fh, case: Case, traj: Trajectory, rate: float) -> int:
         names += [f"tau{j + 1}" for j in range(N)]
     fh.write(",".join(names) + "\n")
     pp, rows = traj.ppoly, 0
-    for t in _chunk_times(traj.duration, rate):
+    for t in sample_times(traj.duration, rate, CSV_CHUNK):
         d = [pp(t, nu=k) for k in range(4)]
         columns = [t[:, None], *d]
         if case.robot is not None:
@@ -246,9 +233,3 @@ def write_trajectory_csv(fh, case: Case, traj: Trajectory, rate: float) -> int:
         rows += t.size
     return rows
 
-
-def trajectory_csv(case: Case, traj: Trajectory, rate: float) -> str:
-    """``write_trajectory_csv`` into a string."""
-    buf = io.StringIO()
-    write_trajectory_csv(buf, case, traj, rate)
-    return buf.getvalue()

@@ -16,7 +16,7 @@ from jerklib import resources
 from jerklib.errors import InputError
 from jerklib.validation import finite_array
 
-__all__ = ["KINDS", "LABELS", "ORDER", "POSITION", "TORQUE", "UNITS", "Limits", "as_vector"]
+__all__ = ["KINDS", "LABELS", "ORDER", "POSITION", "TORQUE", "UNITS", "Limits"]
 
 KINDS = ("velocity", "acceleration", "jerk")
 """The limited quantities, in derivative order."""
@@ -30,11 +30,6 @@ UNITS = {"position": "deg", "velocity": "deg/s", "acceleration": "deg/s²", "jer
          "torque": "N·m"}
 LABELS = {"position": "angle", "velocity": "velocity", "acceleration": "acceleration",
           "jerk": "jerk", "torque": "torque"}
-
-
-def as_vector(value, name: str, n: int | None = None, positive: bool = False) -> np.ndarray:
-    """A read-only float vector of shape (n,), finite (and > 0 if ``positive``)."""
-    return finite_array(value, name, ndim=1, size=n, positive=positive)
 
 
 @dataclass(frozen=True, eq=False)
@@ -68,14 +63,14 @@ class Limits:
     def __post_init__(self):
         n = None
         for kind in KINDS:
-            arr = as_vector(getattr(self, kind), f"[limits] {kind}", n, positive=True)
+            arr = finite_array(getattr(self, kind), f"[limits] {kind}", 1, n, positive=True)
             n = arr.size
             object.__setattr__(self, kind, arr)
         if self.position is not None:
             object.__setattr__(self, "position", _position_ranges(self.position, n))
         if self.torque is not None:
-            object.__setattr__(self, "torque", as_vector(self.torque, f"[limits] {TORQUE}", n,
-                                                         positive=True))
+            object.__setattr__(self, "torque", finite_array(self.torque, f"[limits] {TORQUE}", 1,
+                                                            n, positive=True))
 
     @property
     def n_joints(self) -> int:
@@ -105,16 +100,11 @@ class Limits:
 def _position_ranges(value, n: int) -> np.ndarray:
     """``[limits] position`` as a read-only (n, 2) array of ranges min < max within ANGLE_MAX."""
     name = f"[limits] {POSITION}"
-    arr = finite_array(value, name)
+    amax = resources.ANGLE_MAX
+    arr = finite_array(value, name, within=(-amax, amax), unit="deg", source="ANGLE_MAX")
     if arr.shape != (n, 2):
         raise InputError(f"{name} has shape {arr.shape}; expected ({n}, 2), one [min, max] "
                          "pair per joint (deg)")
-    amax = resources.ANGLE_MAX
-    out = np.argwhere(np.abs(arr) > amax)
-    if out.size:
-        j, k = (int(i) for i in out[0])
-        raise InputError(f"{name}[{j}, {k}] = {arr[j, k]:g} is outside [{-amax:g}, {amax:g}] "
-                         "deg (jerklib.resources.ANGLE_MAX)")
     empty = np.flatnonzero(arr[:, 0] >= arr[:, 1])
     if empty.size:
         j = int(empty[0])

@@ -38,7 +38,7 @@ from jerklib.case import (
     Case,
     ObjectiveSettings,
     OptimizerSettings,
-    check_algorithm,
+    check_params,
 )
 from jerklib.errors import InfeasibleError, InputError
 from jerklib.evaluation import FEASIBILITY_RTOL, Evaluation, evaluate, feasibility, torques_of
@@ -285,50 +285,28 @@ def percent(x: float) -> str:
 
 def settings_with(case: Case, *, algorithm=None, seed=None, population=None, iterations=None,
                   k_t=None, elastic=None, params=None, family=None) -> Case:
-    """A copy of ``case`` with overrides of its optimizer and weights applied.
+    """A copy of ``case`` with overrides of its optimizer and weights applied, validated as
+    ``OptimizerSettings`` and ``ObjectiveSettings`` validate them.
 
     ``params`` (e.g. ``{"k": 0.5, "P_c": 0.3}``) update the algorithm parameters; ``k_t`` sets
     K_T and K_J = 1 - K_T. ``family="free_states"`` selects that family; its algorithm is
     "slsqp" (an ``algorithm`` given with it must be), whatever the case's own was.
     """
-    from jerklib.case import FAMILIES, FAMILY_ALGORITHM
-
     opt, obj = case.optimizer, case.objective
-    if family is not None:
-        if family not in FAMILIES:
-            raise InputError(f"family must be one of {', '.join(FAMILIES)}, got {family!r}")
-        if family == "free_states":
-            if algorithm is not None and algorithm != SLSQP:
-                raise InputError(FAMILY_ALGORITHM.format(algorithm=algorithm))
-            algorithm = SLSQP
-        opt = replace(opt, family=family, algorithm=algorithm or (
-            opt.algorithm if opt.family == family else DEFAULT_ALGORITHM))
-        algorithm = None
+    if family is not None and algorithm is None:
+        algorithm = SLSQP if family == "free_states" else \
+            opt.algorithm if opt.family == family else DEFAULT_ALGORITHM
     changes = {k: v for k, v in dict(algorithm=algorithm, seed=seed, population=population,
-                                      iterations=iterations).items() if v is not None}
+                                      iterations=iterations, family=family).items()
+               if v is not None}
     if params:
-        from jerklib.optimizers import ALGORITHMS
-
-        known = {"crossover"}.union(*(cls.defaults for cls in ALGORITHMS.values()))
-        for key, value in params.items():
-            if key not in known:
-                raise InputError(f"optimizer parameter {key!r} is unknown; valid: "
-                                 f"{', '.join(sorted(known))}")
-            if isinstance(value, bool) or not isinstance(value, (int, float)) \
-                    or not np.isfinite(value):
-                raise InputError(f"optimizer parameter {key} must be a finite number, "
-                                 f"got {value!r}")
-        aliases = {"crossover": "P_c"}
-        changes["params"] = {**opt.params,
-                             **{aliases.get(k, k): float(v) for k, v in params.items()}}
-    if "algorithm" in changes:
-        check_algorithm(changes["algorithm"])  # unknown name: error listing the valid ones
+        changes["params"] = {**opt.params, **check_params(params)}
     if changes:
         opt = replace(opt, **changes)
     if k_t is not None:
         obj = obj.with_k_t(k_t)
     if elastic is not None:
-        obj = replace(obj, elastic=float(elastic))
+        obj = replace(obj, elastic=elastic)
     return replace(case, optimizer=opt, objective=obj)
 
 

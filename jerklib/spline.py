@@ -42,9 +42,10 @@ from jerklib import resources
 from jerklib.errors import InputError
 from jerklib.motion import Motion
 from jerklib.polynomials import cubic_roots_unit, horner, quadratic_roots
+from jerklib.validation import check_range, finite_array, show
 
 __all__ = ["HERMITE", "Interpolator", "Metrics", "MetricsGradient", "Trajectory", "interpolate",
-           "metrics", "own_lane"]
+           "metrics", "own_lane", "sample_times"]
 
 _CHUNK = 512  # candidates per block in Interpolator.metrics
 _CHUNK_BYTES = 256 << 20  # and at most this much working memory per block
@@ -52,45 +53,7 @@ _DENSE_BELOW = 128  # batches up to this size solve the interior system densely 
 _DENSE_MAX_INTERVALS = 10  # ... when there are at most this many intervals (else O(n) blocks)
 _DENSE_MAP_BYTES = 8 << 20  # ... and the dense system map (``_dense_system_map``) is this small
 BOUNDARY_MAX = 1e9  # |start/end velocity and acceleration|: the largest limit accepted
-_NOT_REAL = (bool, np.bool_, str, bytes, complex, np.complexfloating, type(None))
 
-
-def _show(value) -> str:
-    """``repr(value)`` shortened to a readable part of a one-line message."""
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-def _real_array(value, name: str) -> np.ndarray:
-    """``value`` as a float array; booleans, strings, complex numbers and None are rejected.
-
-    A float or integer ndarray passes without a scan (the hot path); Python sequences are
-    scanned element by element, since numpy would silently turn ``True`` into 1.0.
-    """
-    if isinstance(value, np.ndarray) and value.dtype.kind not in "fiuO":
-        raise InputError(f"{name} must contain only real numbers, got an array of {value.dtype}")
-    if not isinstance(value, np.ndarray) or value.dtype.kind == "O":
-        try:
-            flat = np.asarray(value, dtype=object).ravel()
-        except (TypeError, ValueError):
-            flat = ()
-        if any(isinstance(v, _NOT_REAL) for v in flat):
-            raise InputError(f"{name} must contain only real numbers, got {_show(value)}")
-    try:
-        return np.asarray(value, dtype=float)
-    except OverflowError:
-        raise InputError(f"{name} contains a number too large to be finite") from None
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be a rectangular array of numbers, got "
-                         f"{_show(value)}") from None
-
-
-def _first(mask: np.ndarray) -> tuple[int, ...]:
-    return tuple(int(i) for i in np.argwhere(mask)[0])
-
-
-def _label(name: str, idx: tuple[int, ...]) -> str:
-    return f"{name}[{', '.join(map(str, idx))}]" if idx else name
 
 # Entries of the jerk (first 6) and snap (last 6) rows of the interior system, in the order
 # (v, a) of nodes i-1, i, i+1, as combinations of [1/hL, 1/hR, 1/hL^2, 1/hR^2, 1/hL^3, 1/hR^3].
@@ -291,15 +254,15 @@ class Trajectory:
         -------
         ndarray, shape (M, N)
         """
-        t = np.atleast_1d(_real_array(t, "t"))
-        if t.ndim != 1 or not np.all(np.isfinite(t)):
-            raise InputError("t must be a finite 1-D array of times")
+        t = np.atleast_1d(finite_array(t, "t", copy=False))
+        if t.ndim != 1:
+            raise InputError(f"t must be a 1-D array of times, got shape {t.shape}")
         eps = 1e-9 * max(self.duration, 1.0)
         if t.size and (t.min() < self.breaks[0] - eps or t.max() > self.breaks[-1] + eps):
             raise InputError(f"t must lie in [0, {self.duration:g}] s")
         if isinstance(derivative, bool | np.bool_) or not isinstance(derivative, int | np.integer) \
                 or not 0 <= derivative <= 5:
-            raise InputError(f"derivative must be an integer from 0 to 5, got {_show(derivative)}")
+            raise InputError(f"derivative must be an integer from 0 to 5, got {show(derivative)}")
         resources.check_memory(4.0 * t.size * self.n_joints * 8,
                                f"t of {t.size} times x {self.n_joints} joints")
         return self.ppoly(np.clip(t, self.breaks[0], self.breaks[-1]), nu=derivative)
@@ -315,18 +278,14 @@ class Trajectory:
         if isinstance(rate, bool | np.bool_) or not isinstance(rate, int | float | np.integer
                                                                  | np.floating) \
                 or not np.isfinite(rate) or rate <= 0:
-            raise InputError(f"rate must be a positive number of Hz, got {_show(rate)}")
+            raise InputError(f"rate must be a positive number of Hz, got {show(rate)}")
         samples = self.duration * float(rate) + 2
         # t and four (M, N) derivatives, PPoly's temporaries and Motion's validated copies
         resources.check_memory(
             samples * (2 + 9 * self.n_joints) * 8,
             f"sampling T = {self.duration:.6g} s at rate = {rate:g} Hz ({samples:.3g} samples "
             f"x {self.n_joints} joints)")
-        count = int(np.floor(self.duration * rate + 1e-9))
-        t = np.arange(count + 1) / rate
-        if self.duration - t[-1] > 1e-9:
-            t = np.append(t, self.duration)
-        t[-1] = min(t[-1], self.duration)
+        t = next(sample_times(self.duration, rate))
         pp = self.ppoly
         return Motion(t, *(pp(t, nu=k) for k in range(4)))
 
@@ -361,60 +320,27 @@ class Interpolator:
         One line naming the argument (and the first bad entry).
     """
 
-    def __init__(
-        self,
-        via_points,
-        start_velocity=None,
-        start_acceleration=None,
-        end_velocity=None,
-        end_acceleration=None,
-    ):
-        P = _real_array(via_points, "via_points").copy()
-        if P.ndim == 1:
-            P = P[:, None]
-        if P.ndim != 2:
-            raise InputError(f"via_points must be 2-D (n+1, N), got shape {P.shape}")
-        if P.shape[0] < 2:
-            raise InputError(f"via_points needs at least 2 rows, got {P.shape[0]}")
-        if P.shape[1] < 1:
-            raise InputError("via_points needs at least 1 joint column")
+    def __init__(self, via_points, start_velocity=None, start_acceleration=None,
+                 end_velocity=None, end_acceleration=None):
+        amax = resources.ANGLE_MAX
+        P = finite_array(via_points, "via_points", within=(-amax, amax), source="ANGLE_MAX")
+        P = P[:, None] if P.ndim == 1 else P
+        if P.ndim != 2 or P.shape[0] < 2 or P.shape[1] < 1:
+            raise InputError(f"via_points has shape {P.shape}; expected (n + 1, N) with at least "
+                             "2 rows and 1 joint column")
         resources.check_count("via_points rows", P.shape[0], "MAX_VIA_POINTS")
-        if not np.all(np.isfinite(P)):
-            idx = _first(~np.isfinite(P))
-            raise InputError(f"via_points contains non-finite values ({_label('via_points', idx)}"
-                             f" = {P[idx]})")
-        if np.any(np.abs(P) > resources.ANGLE_MAX):
-            idx = _first(np.abs(P) > resources.ANGLE_MAX)
-            raise InputError(f"{_label('via_points', idx)} = {P[idx]:g} is outside "
-                             f"[-{resources.ANGLE_MAX:g}, {resources.ANGLE_MAX:g}] "
-                             "(jerklib.resources.ANGLE_MAX)")
+        self.via_points = P
         N = P.shape[1]
-        bc = {}
-        for name, value in [
-            ("start_velocity", start_velocity),
-            ("start_acceleration", start_acceleration),
-            ("end_velocity", end_velocity),
-            ("end_acceleration", end_acceleration),
-        ]:
-            arr = np.zeros(N) if value is None else _real_array(value, name).copy()
-            if arr.ndim == 0:
-                arr = np.full(N, float(arr))
+        for name, value in (("start_velocity", start_velocity),
+                            ("start_acceleration", start_acceleration),
+                            ("end_velocity", end_velocity), ("end_acceleration", end_acceleration)):
+            arr = np.zeros(N) if value is None else \
+                finite_array(value, name, within=(-BOUNDARY_MAX, BOUNDARY_MAX))
+            arr = np.full(N, float(arr)) if arr.ndim == 0 else arr
             if arr.shape != (N,):
                 raise InputError(f"{name} has shape {arr.shape}; expected ({N},) for {N} joints")
-            if not np.all(np.isfinite(arr)):
-                raise InputError(f"{name} contains non-finite values")
-            if np.any(np.abs(arr) > BOUNDARY_MAX):
-                j = _first(np.abs(arr) > BOUNDARY_MAX)
-                raise InputError(f"{_label(name, j)} = {arr[j]:g} is outside "
-                                 f"[-{BOUNDARY_MAX:g}, {BOUNDARY_MAX:g}]")
-            bc[name] = arr
-        self.via_points = P
-        self.start_velocity = bc["start_velocity"]
-        self.start_acceleration = bc["start_acceleration"]
-        self.end_velocity = bc["end_velocity"]
-        self.end_acceleration = bc["end_acceleration"]
-        for arr in (P, *bc.values()):
             arr.setflags(write=False)
+            setattr(self, name, arr)
         self._dP = np.diff(P, axis=0)  # (n, N)
         self._nonzero_start = bool(np.any(self.start_velocity) or np.any(self.start_acceleration))
         self._nonzero_end = bool(np.any(self.end_velocity) or np.any(self.end_acceleration))
@@ -439,21 +365,17 @@ class Interpolator:
     def n_joints(self) -> int:
         return self.via_points.shape[1]
 
-    def check_intervals(self, intervals) -> np.ndarray:
+    def check_intervals(self, intervals, per_segment: bool = False) -> np.ndarray:
         """Validate intervals of shape (n,) or (B, n); return them as float (B, n).
 
         Every entry a real number (not a bool or string) in ``resources.INTERVAL_RANGE``
         ([1e-6, 1e20] s), each row's longest at most ``resources.INTERVAL_RATIO_MAX`` (1e13)
         times its shortest, B >= 1, and the batch's estimated memory within
-        ``resources.MEMORY_CAP`` (checked first); else ``InputError`` naming ``intervals`` and
-        the first bad entry.
+        ``resources.MEMORY_CAP`` (checked first: that of ``metrics``, or with ``per_segment``
+        that of ``segment_maxima`` and ``coefficients``); else ``InputError`` naming
+        ``intervals`` and the first bad entry.
         """
-        return self._intervals(intervals)
-
-    def _intervals(self, intervals, per_segment: bool = False) -> np.ndarray:
-        """``check_intervals``, with the memory estimate of ``metrics`` (or, with
-        ``per_segment``, of ``segment_maxima`` and ``coefficients``)."""
-        h = _real_array(intervals, "intervals")
+        h = finite_array(intervals, "intervals", finite=False, copy=False)
         n = self.n_intervals
         if h.ndim not in (1, 2) or h.shape[-1] != n:
             raise InputError(
@@ -464,17 +386,7 @@ class Interpolator:
             raise InputError(f"intervals has shape {h.shape}, an empty batch; expected (B, {n}) "
                              "with B >= 1")
         self._check_batch_memory(h.shape if h.ndim == 2 else (1, n), per_segment)
-        lo, hi = resources.INTERVAL_RANGE
-        if not (h >= lo).all() or not (h <= hi).all():  # NaN fails both
-            bad = ~((h >= lo) & (h <= hi))
-            idx = _first(bad)
-            where = f"{_label('intervals', idx)} = {h[idx]:g}"
-            if not np.isfinite(h[idx]):
-                raise InputError(f"intervals contains non-finite values ({where})")
-            if h[idx] <= 0:
-                raise InputError(f"intervals must all be positive (seconds); {where}")
-            raise InputError(f"{where} is outside [{lo:g}, {hi:g}] s "
-                             "(jerklib.resources.INTERVAL_RANGE)")
+        check_range(h, "intervals", *resources.INTERVAL_RANGE, "s", "INTERVAL_RANGE")
         h = h if h.ndim == 2 else h[None]
         if n > 1:
             ratio = h.max(axis=1) / h.min(axis=1)
@@ -499,7 +411,7 @@ class Interpolator:
         ndarray, shape (6, B, n, N)
             ``c[k, b, i, j]`` multiplies ``(t - t_i)**k`` for candidate b, segment i, joint j.
         """
-        return self._coefficients(self._intervals(intervals, per_segment=True))
+        return self._coefficients(self.check_intervals(intervals, per_segment=True))
 
     def _coefficients(self, h: np.ndarray) -> np.ndarray:
         cu = self._unit_coefficients(h)
@@ -618,11 +530,6 @@ class Interpolator:
         x = np.linalg.solve(K, rhs)  # (B, 2m, N), rows (v, a) of nodes 1 .. m
         return x.reshape(B, m, 2, N).transpose(2, 1, 3, 0)
 
-    def _solve_dense(self, hT: np.ndarray):
-        """Interior velocities and accelerations, each (n-1, N, B), by the dense solve."""
-        va = self._solve_dense_powers(_inverse_powers(hT.T))
-        return va[0], va[1]
-
     def _rhs(self, iL, iR):
         """Right-hand sides of the jerk and snap rows, each (m, N, B), boundary terms included."""
         iL2, iR2 = iL * iL, iR * iR
@@ -640,58 +547,14 @@ class Interpolator:
         return rj, rs
 
     def _solve_blocks(self, hT: np.ndarray):
-        n, B = hT.shape
-        m = n - 1
-        N = self.n_joints
-        iL, iR = 1 / hT[:-1], 1 / hT[1:]  # (m, B)
-        if B == 1:  # one candidate (the gradient planners): LAPACK's banded solver
-            rj, rs = self._rhs(iL, iR)
-            return _banded_solve(hT[:, 0], rj[..., 0], rs[..., 0])
-        iL2, iR2 = iL * iL, iR * iR
-        iL3, iR3 = iL2 * iL, iR2 * iR
-        # Rows: jerk (j) and snap (s); columns: v and a of nodes i-1 (L), i (D), i+1 (U).
-        Ljv, Lja, Lsv, Lsa = -24 * iL2, -3 * iL, -168 * iL3, -24 * iL2
-        Djv, Dja = 36 * (iR2 - iL2), 9 * (iL + iR)
-        Dsv, Dsa = -192 * (iL3 + iR3), 36 * (iL2 - iR2)
-        Ujv, Uja, Usv, Usa = 24 * iR2, -3 * iR, -168 * iR3, 24 * iR2
-        rj, rs = self._rhs(iL, iR)
-        # Forward elimination: D'_i = D_i - L_i D'_{i-1}^{-1} U_{i-1}, r'_i likewise.
-        d = [Djv[0], Dja[0], Dsv[0], Dsa[0]]
-        inv = []  # inverses of D'_i as 4 arrays (B,)
-        r = [(rj[0], rs[0])]
-        for i in range(m):
-            if i:
-                p, q, s_, t = inv[-1]
-                w11 = Ljv[i] * p + Lja[i] * s_  # W = L_i D'^{-1}_{i-1}
-                w12 = Ljv[i] * q + Lja[i] * t
-                w21 = Lsv[i] * p + Lsa[i] * s_
-                w22 = Lsv[i] * q + Lsa[i] * t
-                u11, u12, u21, u22 = Ujv[i - 1], Uja[i - 1], Usv[i - 1], Usa[i - 1]
-                d = [
-                    Djv[i] - (w11 * u11 + w12 * u21),
-                    Dja[i] - (w11 * u12 + w12 * u22),
-                    Dsv[i] - (w21 * u11 + w22 * u21),
-                    Dsa[i] - (w21 * u12 + w22 * u22),
-                ]
-                pj, ps = r[-1]
-                r.append((rj[i] - (w11 * pj + w12 * ps), rs[i] - (w21 * pj + w22 * ps)))
-            det = d[0] * d[3] - d[1] * d[2]
-            inv.append((d[3] / det, -d[1] / det, -d[2] / det, d[0] / det))
-        v = np.empty((m, N, B))
-        a = np.empty((m, N, B))
-        for i in range(m - 1, -1, -1):
-            bj, bs = r[i]
-            if i < m - 1:
-                bj = bj - (Ujv[i] * v[i + 1] + Uja[i] * a[i + 1])
-                bs = bs - (Usv[i] * v[i + 1] + Usa[i] * a[i + 1])
-            p, q, s_, t = inv[i]
-            v[i] = p * bj + q * bs
-            a[i] = s_ * bj + t * bs
-        return v, a
+        """Interior velocities and accelerations, each (n - 1, N, B), by block elimination
+        vectorized over the batch (``_block_tridiagonal_solve``; one candidate: LAPACK's banded
+        solver)."""
+        return _block_tridiagonal_solve(hT, *self._rhs(1 / hT[:-1], 1 / hT[1:]))
 
     def trajectory(self, intervals) -> Trajectory:
         """The trajectory for one interval vector of shape (n,)."""
-        h = _real_array(intervals, "intervals")
+        h = finite_array(intervals, "intervals", finite=False, copy=False)
         if h.ndim != 1:
             raise InputError(f"intervals must have shape ({self.n_intervals},), got {h.shape}")
         h2 = self.check_intervals(h)
@@ -710,7 +573,7 @@ class Interpolator:
         maxima (fewer arg-max switches), which suits gradient methods
         (``jerklib.baselines.spline_family``).
         """
-        return self._evaluate(self._intervals(intervals, per_segment=True), per_segment=True)
+        return self._evaluate(self.check_intervals(intervals, per_segment=True), per_segment=True)
 
     def segment_maxima_gradients(self, intervals) -> tuple[Metrics, MetricsGradient]:
         """``segment_maxima`` and its exact derivatives with respect to the intervals.
@@ -740,7 +603,7 @@ class Interpolator:
         MetricsGradient
             The derivatives: (B, n, N, n), (B, N, n) and (B, n) (without B for 1-D input).
         """
-        h = self._intervals(intervals, per_segment=True)
+        h = self.check_intervals(intervals, per_segment=True)
         self._check_gradient_memory(h.shape)
         values = self._evaluate(h, per_segment=True)
         B, n = h.shape
@@ -770,7 +633,7 @@ class Interpolator:
         -------
         BandGradients
         """
-        h = self._intervals(np.asarray(intervals, dtype=float)[None], per_segment=True)
+        h = self.check_intervals(np.asarray(intervals, dtype=float)[None], per_segment=True)
         values = self._evaluate(h, per_segment=True)[0]
         n = h.shape[1]
         w, K3 = self._band_width(h[0], rtol)
@@ -868,7 +731,7 @@ class Interpolator:
             ``dc[k, b, i, j, l] = d c[k, b, i, j] / d intervals[b, l]``.
         (Without the B axis for 1-D input.)
         """
-        h = self._intervals(intervals, per_segment=True)
+        h = self.check_intervals(intervals, per_segment=True)
         self._check_gradient_memory(h.shape)
         c, dc = self._coefficient_gradients(h)
         c, dc = np.moveaxis(c, 2, 0), np.moveaxis(dc, 2, 0)
@@ -1001,7 +864,7 @@ class Interpolator:
         Metrics
             Arrays of shape (B, N) (or (N,) for 1-D input) and total_time (B,) (or scalar).
         """
-        h = self._intervals(intervals)
+        h = self.check_intervals(intervals)
         single = np.ndim(intervals) == 1
         chunk = self._chunk
         if len(h) <= chunk:
@@ -1029,6 +892,20 @@ class Interpolator:
         pw = _inverse_powers(h)
         va = self._node_values(h, pw)
         return _metrics(self._unit_rows(h, va, _DERIV_HERMITE), va, h, pw, per_segment)
+
+def sample_times(duration: float, rate: float, chunk: int | None = None):
+    """The times of ``Trajectory.sample(rate)`` over [0, ``duration``] s, both ends included:
+    a generator of arrays of at most ``chunk`` times each (default: one array)."""
+    count = int(np.floor(duration * rate + 1e-9))
+    step = chunk or count + 1
+    for start in range(0, count + 1, step):
+        t = np.arange(start, min(start + step, count + 1)) / rate
+        if start + step > count:  # the last chunk: end exactly at the duration
+            if duration - t[-1] > 1e-9:
+                t = np.append(t, duration)
+            t[-1] = min(t[-1], duration)
+        yield t
+
 
 def interpolate(via_points, intervals, **boundary) -> Trajectory:
     """Build the clamped quintic B-spline trajectory through ``via_points``.

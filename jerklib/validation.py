@@ -10,17 +10,27 @@ import numpy as np
 
 from jerklib.errors import InputError
 
-__all__ = ["finite_array"]
+__all__ = ["check_range", "finite_array", "show"]
+
+_NOT_NUMBERS = (bool, np.bool_, str, bytes, complex, np.complexfloating, type(None))
+
+
+def show(value, width: int = 60) -> str:
+    """``repr(value)`` shortened to a readable part of a one-line message."""
+    text = repr(value)
+    return text if len(text) <= width else text[: width - 3] + "..."
 
 
 def finite_array(value, name: str, ndim: int | None = None, size: int | None = None,
-                 positive: bool = False) -> np.ndarray:
-    """A read-only float copy of ``value`` with finite entries.
+                 positive: bool = False, *, within: tuple[float, float] | None = None,
+                 unit: str = "", source: str = "", finite: bool = True,
+                 copy: bool = True) -> np.ndarray:
+    """``value`` as a float array, checked.
 
     Parameters
     ----------
     value : array_like
-        Numbers only: booleans and strings are rejected rather than converted.
+        Numbers only: booleans, strings, complex numbers and None are rejected, not converted.
     name : str
         The field, for messages.
     ndim : int, optional
@@ -29,41 +39,84 @@ def finite_array(value, name: str, ndim: int | None = None, size: int | None = N
         Required length (of a 1-D array), with "one per joint" in the message.
     positive : bool
         Require every entry > 0.
+    within : (lo, hi), optional
+        Require lo <= entry <= hi (``check_range``, with ``unit`` and the ``jerklib.resources``
+        constant ``source`` named in the message).
+    finite : bool
+        Reject NaN and infinities (False: the caller's own range check does).
+    copy : bool
+        True: a read-only copy. False: a float or integer ndarray passes without a copy or a
+        scan (the hot path), and stays writable.
 
     Raises
     ------
     InputError
-        ``{name} must contain only numbers``, ``... must be a rectangular array``, ``... has
-        shape ...``, ``{name} has k entries; expected n``, ``{name}[i, j] is not finite``,
-        ``{name}[i] must be positive``.
+        ``{name} must contain only numbers``, ``... must be a rectangular array``, ``...
+        contains a number too large to be finite``, ``... must be k-D``, ``{name} has k
+        entries; expected n``, ``{name}[i, j] is not finite``, ``{name}[i] must be positive``,
+        ``{name}[i] = v is outside [lo, hi]``.
     """
-    if isinstance(value, np.ndarray) and value.dtype.kind in "iuf":
-        arr = value.astype(float)  # a numeric array: no per-element scan (a copy)
-    else:
-        try:
-            flat = np.asarray(value, dtype=object).ravel()
-        except ValueError:  # ragged nesting
-            raise InputError(f"{name} must be a rectangular array of numbers") from None
-        if value is None or any(isinstance(v, (bool, np.bool_, str, bytes, type(None)))
-                                or (isinstance(v, np.ndarray) and v.dtype.kind == "b")
-                                for v in flat):
-            raise InputError(f"{name} must contain only numbers, got {value!r}"[:200])
-        try:
-            arr = np.array(value, dtype=float)  # a copy
-        except OverflowError:
-            raise InputError(f"{name} has a number too large for a float") from None
-        except (TypeError, ValueError):
-            raise InputError(f"{name} must be a rectangular array of numbers") from None
+    arr = _floats(value, name, copy)
     if ndim is not None and arr.ndim != ndim:
         raise InputError(f"{name} must be {ndim}-D, got shape {arr.shape}")
     if size is not None and arr.shape != (size,):
         raise InputError(f"{name} has {arr.size} entries; expected {size} (one per joint)")
-    bad = np.argwhere(~np.isfinite(arr))
-    if bad.size:
-        idx = tuple(int(i) for i in bad[0])
-        raise InputError(f"{name}{list(idx)} is not finite ({arr[idx]})".replace("[]", ""))
+    if finite and not np.isfinite(arr).all():
+        idx = _first(~np.isfinite(arr))
+        raise InputError(f"{_label(name, idx)} is not finite ({arr[idx]})")
     if positive and np.any(arr <= 0):
-        idx = tuple(int(i) for i in np.argwhere(arr <= 0)[0])
-        raise InputError(f"{name}{list(idx)} must be positive, got {arr[idx]:g}")
-    arr.setflags(write=False)
+        idx = _first(arr <= 0)
+        raise InputError(f"{_label(name, idx)} must be positive, got {arr[idx]:g}")
+    if within is not None:
+        check_range(arr, name, *within, unit=unit, source=source)
+    if copy:
+        arr.setflags(write=False)
     return arr
+
+
+def check_range(arr: np.ndarray, name: str, lo: float, hi: float, unit: str = "",
+                source: str = "") -> None:
+    """Raise ``InputError`` naming the first entry of ``arr`` outside [lo, hi] (NaN included):
+    ``{name}[i] is not finite``, ``... must be positive`` (when lo > 0 >= the entry), else
+    ``{name}[i] = v is outside [lo, hi] unit (jerklib.resources.{source})``."""
+    bad = ~((arr >= lo) & (arr <= hi))
+    if not bad.any():
+        return
+    idx = _first(bad)
+    label, v = _label(name, idx), arr[idx]
+    if not np.isfinite(v):
+        raise InputError(f"{label} is not finite ({v})")
+    if lo > 0 >= v:
+        raise InputError(f"{label} must be positive, got {v:g}")
+    where = f" (jerklib.resources.{source})" if source else ""
+    raise InputError(f"{label} = {v:g} is outside [{lo:g}, {hi:g}]{' ' * bool(unit)}{unit}{where}")
+
+
+def _floats(value, name: str, copy: bool) -> np.ndarray:
+    """``value`` as a float ndarray after the type checks of ``finite_array``."""
+    if isinstance(value, np.ndarray) and value.dtype.kind in "iuf":
+        return value.astype(float) if copy else np.asarray(value, dtype=float)
+    if isinstance(value, np.ndarray) and value.dtype.kind != "O":
+        raise InputError(f"{name} must contain only numbers, got an array of {value.dtype}")
+    try:
+        flat = np.asarray(value, dtype=object).ravel()
+    except ValueError:  # ragged nesting
+        raise InputError(f"{name} must be a rectangular array of numbers") from None
+    if value is None or any(isinstance(v, _NOT_NUMBERS) or (isinstance(v, np.ndarray)
+                                                             and v.dtype.kind not in "iufO")
+                            for v in flat):
+        raise InputError(f"{name} must contain only numbers, got {show(value)}")
+    try:
+        return np.array(value, dtype=float)  # a copy
+    except OverflowError:
+        raise InputError(f"{name} contains a number too large to be finite") from None
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be a rectangular array of numbers") from None
+
+
+def _first(mask: np.ndarray) -> tuple[int, ...]:
+    return tuple(int(i) for i in np.argwhere(mask)[0])
+
+
+def _label(name: str, idx: tuple[int, ...]) -> str:
+    return f"{name}[{', '.join(map(str, idx))}]" if idx else name

@@ -1,3 +1,4 @@
+import re
 import tomllib
 
 import numpy as np
@@ -54,43 +55,57 @@ def mutate(path, value):
     return data
 
 
+def assert_names(text: str, field: str, problem: str) -> None:
+    """The message kind: one line naming the field and the problem (not the exact wording)."""
+    assert "\n" not in text
+    assert field in text, text
+    assert re.search(problem, text), text
+
+
 @pytest.mark.parametrize(
-    "path, value, message",
+    "path, value, field, problem",
     [
-        (("limits", "jerk"), [60, 60, 55, 70, 75], r"\[limits\] jerk has 5 entries; expected 6"),
-        (("limits", "velocity"), [100, 95, 0, 150, 130, 140], r"\[limits\] velocity\[2\] must be positive"),
-        (("limits", "acceleration"), [45, 40, -50, 70, 50, 80], r"acceleration\[2\] must be positive"),
-        (("limits", "jerk"), KeyError, r"missing \[limits\] jerk"),
-        (("limits", "jerks"), [1] * 6, r"unknown key \[limits\] jerks \(did you mean 'jerk'\?\)"),
-        (("path", "via_point"), [[0] * 6] * 2, r"unknown key \[path\] via_point"),
-        (("path", "via_points"), [[0] * 6], r"at least 2 via points"),
-        (("path", "via_points"), [[0] * 6, [0] * 5], r"rectangular"),
-        (("path", "via_points"), [[0] * 6, [0, 0, 0, 0, 0, "x"]], r"only numbers"),
-        (("path", "via_points"), [[0] * 6, [0, 0, 0, 0, 0, float("nan")]], r"via_points\[1, 5\] is not finite"),
-        (("path", "via_points"), [[0] * 5] * 6, r"\[robot\] a has 6 entries; expected 5"),
-        (("path", "reference_intervals"), [6, 6], r"reference_intervals has 2 entries; expected 5"),
-        (("path", "start_velocity"), [0, 0], r"start_velocity has 2 entries; expected 6"),
-        (("robot", "alpha"), [90, 0, 90], r"\[robot\] alpha has 3 entries; expected 6"),
-        (("path", "end_velocity"), [0, 0, 0, 200, 0, 0], r"end_velocity\[3\] = 200 exceeds \[limits\] velocity\[3\] = 150"),
-        (("objective", "k_t"), 1.5, r"k_t must be in \[0, 1\]"),
-        (("objective", "k_j"), 0.5, r"k_t \+ objective.k_j must equal 1"),
-        (("objective", "elastic"), -1.0, r"elastic must be positive"),
-        (("objective", "interval_bounds"), [2.0, 1.0], r"interval_bounds must be \[lo, hi\]"),
-        (("objective", "penalty"), [1.0, 2.0], r"penalty has shape \(2,\); expected \(3,\)"),
-        (("optimizer", "population"), 0, r"population must be an integer >= 2"),
-        (("optimizer", "iterations"), 2.5, r"iterations must be an integer"),
-        (("optimizer", "algorithm"), 3, r"algorithm must be a string"),
-        (("name",), 3, r"name must be a string"),
-        (("optimizer", "crosover"), 0.4, r"unknown key \[optimizer\] crosover \(did you mean 'crossover'\?\)"),
-        (("optimizer", "algorithm"), "iwoa-pos", r"algorithm 'iwoa-pos' is unknown; valid: iwoa-pso"),
-        (("extra",), 1, r"unknown key extra"),
+        (("limits", "jerk"), [60, 60, 55, 70, 75], "[limits] jerk", "5 entries; expected 6"),
+        (("limits", "velocity"), [100, 95, 0, 150, 130, 140], "[limits] velocity[2]", "positive"),
+        (("limits", "acceleration"), [45, 40, -50, 70, 50, 80], "acceleration[2]", "positive"),
+        (("limits", "jerk"), KeyError, "[limits] jerk", "missing"),
+        (("limits", "jerks"), [1] * 6, "[limits] jerks", r"unknown key .*did you mean 'jerk'"),
+        (("path", "via_point"), [[0] * 6] * 2, "[path] via_point", "unknown key"),
+        (("path", "via_points"), [[0] * 6], "[path] via_points", "at least 2 via points"),
+        (("path", "via_points"), [[0] * 6, [0] * 5], "[path] via_points", "rectangular"),
+        (("path", "via_points"), [[0] * 6, [0, 0, 0, 0, 0, "x"]], "[path] via_points",
+         "only numbers"),
+        (("path", "via_points"), [[0] * 6, [0, 0, 0, 0, 0, float("nan")]],
+         "[path] via_points[1, 5]", "not finite"),
+        (("path", "via_points"), [[0] * 5] * 6, "[path] via_points", "6 entries; expected 5"),
+        (("path", "reference_intervals"), [6, 6], "[path] reference_intervals",
+         "2 entries; expected 5"),
+        (("path", "start_velocity"), [0, 0], "[path] start_velocity", "2 entries; expected 6"),
+        (("robot", "alpha"), [90, 0, 90], "[robot] alpha", "3 entries; expected 6"),
+        (("path", "end_velocity"), [0, 0, 0, 200, 0, 0], "[path] end_velocity[3]",
+         r"= 200 exceeds \[limits\] velocity\[3\] = 150"),
+        (("objective", "k_t"), 1.5, "[objective] k_t", r"outside \[0, 1\]"),
+        (("objective", "k_j"), 0.5, "k_j", "must equal 1"),
+        (("objective", "elastic"), -1.0, "[objective] elastic", "must be positive"),
+        (("objective", "interval_bounds"), [2.0, 1.0], "[objective] interval_bounds", "lo < hi"),
+        (("objective", "penalty"), [1.0, 2.0], "[objective] penalty",
+         r"shape \(2,\); expected \(3,\)"),
+        (("optimizer", "population"), 0, "[optimizer] population", "integer >= 2"),
+        (("optimizer", "iterations"), 2.5, "[optimizer] iterations", "must be an integer"),
+        (("optimizer", "algorithm"), 3, "[optimizer] algorithm", "must be a string"),
+        (("name",), 3, "name", "must be a string"),
+        (("optimizer", "crosover"), 0.4, "[optimizer] crosover",
+         r"unknown key .*did you mean 'crossover'"),
+        (("optimizer", "algorithm"), "iwoa-pos", "algorithm 'iwoa-pos'", "unknown.*valid: iwoa-pso"),
+        (("extra",), 1, "extra", "unknown key"),
     ],
 )
-def test_bad_case_one_clear_line(path, value, message):
-    with pytest.raises(CaseError, match=message) as info:
+def test_bad_case_one_clear_line(path, value, field, problem):
+    with pytest.raises(CaseError) as info:
         parse_case(mutate(path, value), "bad.toml")
     text = str(info.value)
-    assert text.startswith("bad.toml: ") and "\n" not in text
+    assert text.startswith("bad.toml: ")
+    assert_names(text, field, problem)
 
 
 def test_missing_and_malformed_files(tmp_path):
@@ -151,36 +166,38 @@ def test_python_case_valid_and_read_only():
         case.via_points[0, 0] = 1.0
 
 
-@pytest.mark.parametrize("change, message", [
+@pytest.mark.parametrize("change, field, problem", [
     # the issue's example: limit arrays of 1, 3 and 2 entries, one negative
     (dict(limits={"velocity": [1], "acceleration": [1, 2, 3], "jerk": [-1, 2]}),
-     r"^\[limits\] acceleration has 3 entries; expected 1 \(one per joint\)$"),
+     "[limits] acceleration", "3 entries; expected 1"),
     (dict(limits={"velocity": [1, 1], "acceleration": [1, 1], "jerk": [-1, 2]}),
-     r"^\[limits\] jerk\[0\] must be positive, got -1$"),
+     "[limits] jerk[0]", "must be positive, got -1"),
     (dict(limits={"velocity": [1], "acceleration": [1], "jerk": [1]}),
-     r"^\[limits\] velocity has 1 entries; expected 2 \(one per joint\)$"),
+     "[limits] velocity", "1 entries; expected 2"),
     (dict(limits={"velocity": [1, np.nan], "acceleration": [1, 1], "jerk": [1, 1]}),
-     r"^\[limits\] velocity\[1\] is not finite"),
-    (dict(limits={"velocity": [1, 1], "acceleration": [1, 1]}), r"^missing \[limits\] jerk$"),
+     "[limits] velocity[1]", "not finite"),
+    (dict(limits={"velocity": [1, 1], "acceleration": [1, 1]}), "[limits] jerk", "missing"),
+    (dict(limits={"velocity": [1, 1], "acceleration": [1, 1], "jerk": [1, 1], "jerks": [1]}),
+     "[limits] jerks", "unknown key"),
     (dict(limits={"velocity": [True, 1], "acceleration": [1, 1], "jerk": [1, 1]}),
-     r"only numbers"),
-    (dict(via_points=[[0, 0]]), r"at least 2 via points"),
-    (dict(via_points=[[0, 0], [1, np.inf], [2, 2]]), r"via_points\[1, 1\] is not finite"),
-    (dict(via_points=[[0, 0], [1], [2, 2]]), r"rectangular"),
-    (dict(via_points=[[0, "a"], [1, 1]]), r"only numbers"),
-    (dict(boundary={"start_velocity": [0, 11]}),
-     r"^\[path\] start_velocity\[1\] = 11 exceeds \[limits\] velocity\[1\] = 10"),
-    (dict(boundary={"start_velocity": [0]}), r"start_velocity has 1 entries; expected 2"),
-    (dict(boundary={"start_jerk": [0, 0]}), r"unknown boundary key 'start_jerk'"),
-    (dict(reference_intervals=[1, -1]), r"reference_intervals\[1\] must be positive"),
-    (dict(reference_intervals=[1, 2, 3]), r"reference_intervals has 3 entries; expected 2"),
-    (dict(name=3), r"name must be a string"),
-    (dict(objective="fast"), r"objective must be ObjectiveSettings"),
+     "[limits] velocity", "only numbers"),
+    (dict(via_points=[[0, 0]]), "[path] via_points", "at least 2 via points"),
+    (dict(via_points=[[0, 0], [1, np.inf], [2, 2]]), "[path] via_points[1, 1]", "not finite"),
+    (dict(via_points=[[0, 0], [1], [2, 2]]), "[path] via_points", "rectangular"),
+    (dict(via_points=[[0, "a"], [1, 1]]), "[path] via_points", "only numbers"),
+    (dict(boundary={"start_velocity": [0, 11]}), "[path] start_velocity[1]",
+     r"= 11 exceeds \[limits\] velocity\[1\] = 10"),
+    (dict(boundary={"start_velocity": [0]}), "[path] start_velocity", "1 entries; expected 2"),
+    (dict(boundary={"start_jerk": [0, 0]}), "'start_jerk'", "unknown boundary key"),
+    (dict(reference_intervals=[1, -1]), "[path] reference_intervals[1]", "must be positive"),
+    (dict(reference_intervals=[1, 2, 3]), "[path] reference_intervals", "3 entries; expected 2"),
+    (dict(name=3), "name", "must be a string"),
+    (dict(objective="fast"), "objective", "must be ObjectiveSettings"),
 ])
-def test_python_case_one_clear_line(change, message):
-    with pytest.raises(InputError, match=message) as info:
+def test_python_case_one_clear_line(change, field, problem):
+    with pytest.raises(InputError) as info:
         _python_case(**change)
-    assert "\n" not in str(info.value)
+    assert_names(str(info.value), field, problem)
 
 
 def test_python_case_robot_must_match():

@@ -62,17 +62,18 @@ def _with(path, value):
 
 
 @pytest.mark.parametrize("path,value,message", [
-    (("optimizer", "w_max"), math.nan, r"\[optimizer\] w_max = nan is not a finite number$"),
-    (("optimizer", "k"), math.nan, r"\[optimizer\] k = nan is not a finite number$"),
-    (("optimizer", "k"), math.inf, r"\[optimizer\] k = inf is not a finite number$"),
+    (("optimizer", "w_max"), math.nan, r"\[optimizer\] w_max is not finite \(nan\)$"),
+    (("optimizer", "k"), math.nan, r"\[optimizer\] k is not finite \(nan\)$"),
+    (("optimizer", "k"), math.inf, r"\[optimizer\] k is not finite \(inf\)$"),
     (("optimizer", "crossover"), 2.0, r"\[optimizer\] crossover = 2 is outside \[0, 1\]"),
     (("optimizer", "v_clamp"), -1.0, r"\[optimizer\] v_clamp = -1 is outside \[0, 1\]"),
-    (("optimizer", "c1"), 10**400, r"\[optimizer\] c1 = 1000.* is not a finite number$"),
+    (("optimizer", "c1"), 10**400, r"\[optimizer\] c1 contains a number too large to be finite$"),
     (("optimizer", "population"), 10**8,
-     r"optimizer.population = 100000000 exceeds the cap of 1000000 \(jerklib.resources"),
-    (("optimizer", "population"), 10**400, r"optimizer.population = an integer of 1329 bits exceeds"),
-    (("optimizer", "iterations"), 10**9, r"optimizer.iterations = 1000000000 exceeds the cap"),
-    (("optimizer", "algorithm"), "WOA", r"\[optimizer\] algorithm 'WOA' is unknown; valid: iwoa-pso, iwoa,"),
+     r"\[optimizer\] population = 100000000 exceeds the cap of 1000000 \(jerklib.resources"),
+    (("optimizer", "population"), 10**400,
+     r"\[optimizer\] population = an integer of 1329 bits exceeds"),
+    (("optimizer", "iterations"), 10**9, r"\[optimizer\] iterations = 1000000000 exceeds the cap"),
+    (("optimizer", "algorithm"), "WOA", r"unknown algorithm 'WOA'; valid: iwoa-pso, iwoa,"),
     (("path", "via_points"), (TABLE8 * [[1e200] + [1] * 5]).tolist(),
      r"\[path\] via_points\[0, 0\] = 1.2034e\+202 is outside \[-1e\+06, 1e\+06\] deg "
      r"\(jerklib.resources.ANGLE_MAX\)$"),
@@ -85,12 +86,13 @@ def _with(path, value):
     (("path", "reference_intervals"), [6, 6, 1e-9, 6, 6],
      r"\[path\] reference_intervals\[2\] = 1e-09 is outside \[1e-06, 1e\+06\] s"),
     (("objective", "interval_bounds"), [1e-80, 1.0],
-     r"objective.interval_bounds \[1e-80, 1.0\] must lie within \[1e-06, 1e\+06\] s "
+     r"\[objective\] interval_bounds\[0\] = 1e-80 is outside \[1e-06, 1e\+06\] s "
      r"\(jerklib.resources.INTERVAL_BOUNDS_RANGE\)$"),
-    (("objective", "interval_bounds"), [1.0, 1e7], r"objective.interval_bounds \[1.0, 10000000.0\] must lie within \[1e-06, 1e\+06\] s"),
-    (("objective", "elastic"), 1e300, r"objective.elastic must be positive and at most 1e\+12"),
-    (("objective", "penalty"), [1e300, 1, 1], r"objective.penalty must be 3 numbers"),
-    (("objective", "k_t"), 10**400, r"\[objective\] k_t must be a finite number"),
+    (("objective", "interval_bounds"), [1.0, 1e7],
+     r"\[objective\] interval_bounds\[1\] = 1e\+07 is outside \[1e-06, 1e\+06\] s"),
+    (("objective", "elastic"), 1e300, r"\[objective\] elastic = 1e\+300 is outside \[0, 1e\+12\]"),
+    (("objective", "penalty"), [1e300, 1, 1], r"\[objective\] penalty\[0\] = 1e\+300 is outside"),
+    (("objective", "k_t"), 10**400, r"\[objective\] k_t contains a number too large"),
 ])
 def test_case_numbers_out_of_range_are_one_line_case_errors(path, value, message):
     with pytest.raises(CaseError, match=r"^case: " + message) as info:
@@ -116,13 +118,13 @@ def test_case_range_ends_are_accepted():
 
 
 @pytest.mark.parametrize("field,value,message", [
-    ("seed", True, "optimizer.seed must be a non-negative integer, got True"),
-    ("seed", -1, "optimizer.seed must be a non-negative integer"),
-    ("seed", 2**64, r"optimizer.seed = 18446744073709551616 exceeds the cap of "
+    ("seed", True, r"\[optimizer\] seed must be an integer >= 0, got True"),
+    ("seed", -1, r"\[optimizer\] seed must be an integer >= 0"),
+    ("seed", 2**64, r"\[optimizer\] seed = 18446744073709551616 exceeds the cap of "
                     r"9223372036854775807 \(jerklib.resources.MAX_SEED\)"),
-    ("seed", 1.5, "optimizer.seed must be a non-negative integer"),
-    ("iterations", True, "optimizer.iterations must be an integer >= 1, got True"),
-    ("population", 4.0, "optimizer.population must be an integer >= 2"),
+    ("seed", 1.5, r"\[optimizer\] seed must be an integer >= 0"),
+    ("iterations", True, r"\[optimizer\] iterations must be an integer >= 1, got True"),
+    ("population", 4.0, r"\[optimizer\] population must be an integer >= 2"),
     ("algorithm", "WOA", "unknown algorithm 'WOA'; valid: iwoa-pso"),
     ("params", {"w_max": math.nan}, "optimizer parameter w_max = nan is not a finite number"),
     ("params", {"zzz": 1}, "optimizer parameter 'zzz' is unknown"),
@@ -134,9 +136,9 @@ def test_optimizer_settings_reject_bad_values(field, value, message):
 
 @pytest.mark.parametrize("params,message", [
     ({"zzz": 1}, "optimizer parameter 'zzz' is unknown"),
-    ({"w_max": math.nan}, "optimizer parameter w_max must be a finite number"),
+    ({"w_max": math.nan}, "optimizer parameter w_max = nan is not a finite number"),
     ({"w_max": 5.0}, r"optimizer parameter w_max = 5 is outside \[0, 1.5\] for "),
-    ({"crossover": -1}, r"optimizer parameter P_c = -1 is outside \[0, 1\]"),
+    ({"crossover": -1}, r"optimizer parameter crossover = -1 is outside \[0, 1\]"),
 ])
 def test_settings_with_checks_params(case, params, message):
     with pytest.raises(InputError, match="^" + message):
@@ -144,7 +146,7 @@ def test_settings_with_checks_params(case, params, message):
 
 
 def test_settings_with_rejects_bad_seed_and_algorithm(case):
-    with pytest.raises(InputError, match="optimizer.seed"):
+    with pytest.raises(InputError, match=r"\[optimizer\] seed"):
         settings_with(case, seed=-3)
     with pytest.raises(InputError, match="unknown algorithm 'WOA'"):
         settings_with(case, algorithm="WOA")

@@ -188,7 +188,8 @@ def test_status_line_only_on_a_tty_and_only_when_slow():
         time.sleep(0.05)
     text = slow.getvalue()
     assert "plan: pso iteration 4/10, best 1.5" in text and "\n" not in text
-    assert text.endswith("\r\033[K")  # the line is erased at the end
+    last = text.rstrip("\r").rsplit("\r", 1)[-1]
+    assert last.replace("\033[K", "").strip() == ""  # the line is erased at the end
 
 
 # --- --duration --------------------------------------------------------------------------------

@@ -111,8 +111,8 @@ def test_pareto_front_spans_from_minimum_time_upward():
 # --- hardening (issue 14) ----------------------------------------------------------------------
 
 @pytest.mark.parametrize("bad, match", [
-    ([[True] * 5], "intervals must contain only real numbers"),
-    ([["6"] * 5], "intervals must contain only real numbers"),
+    ([[True] * 5], "intervals must contain only numbers"),
+    ([["6"] * 5], "intervals must contain only numbers"),
     ([[1e-80] + [6.0] * 4], r"intervals\[0, 0\] = 1e-80 is outside"),
     (np.empty((0, 5)), "empty batch"),
 ])

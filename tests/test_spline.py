@@ -174,10 +174,10 @@ def test_sample_includes_both_ends():
         ([[0, 0], [1, 1], [2, 2]], [1], "expected \\(2,\\)"),
         ([[0, 0], [1, 1]], [0], "positive"),
         ([[0, 0], [1, 1]], [-1], "positive"),
-        ([[0, 0], [1, 1]], [np.nan], "non-finite"),
+        ([[0, 0], [1, 1]], [np.nan], r"intervals\[0\] is not finite"),
         ([[0, 0]], [], "at least 2 rows"),
-        ([[0, np.nan], [1, 1]], [1], "via_points contains non-finite"),
-        (np.zeros((2, 2, 2)), [1], "2-D"),
+        ([[0, np.nan], [1, 1]], [1], r"via_points\[0, 1\] is not finite"),
+        (np.zeros((2, 2, 2)), [1], r"via_points has shape \(2, 2, 2\)"),
     ],
 )
 def test_bad_input_raises_clear_value_error(P, h, match):
@@ -216,11 +216,13 @@ def test_dense_and_block_solvers_agree():
     for n_via in (3, 6, 10):
         P, _, bc = random_case(rng, n_via=n_via, n_joints=3)
         interp = Interpolator(P, **bc)
-        hT = rng.uniform(0.1, 10, (n_via - 1, 50))
-        v1, a1 = interp._solve_dense(hT)
-        v2, a2 = interp._solve_blocks(hT)
-        np.testing.assert_allclose(v1, v2, rtol=1e-9, atol=1e-9 * np.abs(v1).max())
-        np.testing.assert_allclose(a1, a2, rtol=1e-9, atol=1e-9 * np.abs(a1).max())
+        H = rng.uniform(0.1, 10, (200, n_via - 1))
+        blocks = interp.segment_maxima(H)  # a batch above the dense solver's size
+        for part in (slice(0, 100), slice(100, 200)):  # two batches the dense solver takes
+            dense = interp.segment_maxima(H[part])
+            for f in ("max_velocity", "max_acceleration", "max_jerk"):
+                a, b = getattr(dense, f), getattr(blocks, f)[part]
+                np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9 * np.abs(a).max())
     # both paths are exercised through the public API against scipy
     H = rng.uniform(0.5, 5, (300, 5))
     big = Interpolator(P[:6], **bc).metrics(H)
@@ -308,13 +310,13 @@ def test_intervals_of_1e_minus_80_are_rejected_not_nan():
 
 
 @pytest.mark.parametrize("h, match", [
-    ([True], "intervals must contain only real numbers, got \\[True\\]"),
-    ([1.0, False], "intervals must contain only real numbers"),
-    (["1"], "intervals must contain only real numbers, got \\['1'\\]"),
-    (np.array(["1"]), "intervals must contain only real numbers, got an array of <U1"),
-    (np.array([True]), "intervals must contain only real numbers, got an array of bool"),
-    ([1 + 0j], "intervals must contain only real numbers"),
-    ([None], "intervals must contain only real numbers"),
+    ([True], "intervals must contain only numbers, got \\[True\\]"),
+    ([1.0, False], "intervals must contain only numbers"),
+    (["1"], "intervals must contain only numbers, got \\['1'\\]"),
+    (np.array(["1"]), "intervals must contain only numbers, got an array of <U1"),
+    (np.array([True]), "intervals must contain only numbers, got an array of bool"),
+    ([1 + 0j], "intervals must contain only numbers"),
+    ([None], "intervals must contain only numbers"),
     ([[1], [1, 2]], "intervals must be a rectangular array"),
     ([10**400], "intervals contains a number too large to be finite"),
     (np.empty((0, 1)), r"intervals has shape \(0, 1\), an empty batch; expected \(B, 1\)"),
@@ -326,16 +328,16 @@ def test_intervals_must_be_real_numbers(h, match):
 
 @pytest.mark.parametrize("h", [[True], ["1"], [None], np.array([True]), [10**400]])
 def test_trajectory_intervals_must_be_real_numbers(h):
-    with pytest.raises(InputError, match="^intervals (must contain only real|contains a number)"):
+    with pytest.raises(InputError, match="^intervals (must contain only numbers|contains a number)"):
         interpolate([[0, 0], [1, 1]], h)
 
 
 @pytest.mark.parametrize("P, match", [
-    ([[0, True], [1, 1]], "via_points must contain only real numbers"),
-    ([["0", 1], [1, 1]], "via_points must contain only real numbers"),
+    ([[0, True], [1, 1]], "via_points must contain only numbers"),
+    ([["0", 1], [1, 1]], "via_points must contain only numbers"),
     ([[0, 1e200], [1, 1]], r"via_points\[0, 1\] = 1e\+200 is outside \[-1e\+06, 1e\+06\] "
                            r"\(jerklib.resources.ANGLE_MAX\)"),
-    ([[0, -np.inf], [1, 1]], r"via_points contains non-finite values \(via_points\[0, 1\] = -inf"),
+    ([[0, -np.inf], [1, 1]], r"via_points\[0, 1\] is not finite \(-inf\)"),
     (np.zeros((10_002, 1)), r"via_points rows = 10002 exceeds the cap of 10001"),
 ])
 def test_via_points_checked(P, match):
@@ -346,7 +348,7 @@ def test_via_points_checked(P, match):
 def test_boundary_values_checked():
     with pytest.raises(InputError, match=r"^start_velocity\[1\] = 1e\+10 is outside \[-1e\+09"):
         Interpolator([[0, 0], [1, 1]], start_velocity=[0, 1e10])
-    with pytest.raises(InputError, match="^end_acceleration must contain only real numbers"):
+    with pytest.raises(InputError, match="^end_acceleration must contain only numbers"):
         Interpolator([[0, 0], [1, 1]], end_acceleration=[0, True])
 
 
@@ -370,7 +372,7 @@ def test_derivative_numpy_integer_accepted():
 
 def test_times_must_be_real_numbers():
     traj = interpolate([[0], [1]], [1])
-    with pytest.raises(InputError, match="^t must contain only real numbers"):
+    with pytest.raises(InputError, match="^t must contain only numbers"):
         traj([True])
 
 
