@@ -403,7 +403,12 @@ class FreeStatesProblem:
         self.n_vars = count
         self._ix, self._iv, self._ia = ix, iv, ia
         self.var_scale = np.concatenate(scale)
-        self.bounds = list(zip(np.concatenate(lower), np.concatenate(upper), strict=True))
+        self.lower, self.upper = np.concatenate(lower), np.concatenate(upper)
+        self.bounds = list(zip(self.lower, self.upper, strict=True))
+        self.time_row = None  # time_row @ z = 1 is sum(durations) = total_time
+        if total_time is not None:
+            self.time_row = np.zeros(count)
+            self.time_row[:M] = scale_time / total_time
         # variables of each piece-joint: (tau, x0, v0, a0, x1, v1, a1), shape (M, N, 7)
         p = np.arange(M)
         self._vars = np.stack([np.broadcast_to(p[:, None], (M, N)), ix[:-1], iv[:-1], ia[:-1],
@@ -444,6 +449,10 @@ class FreeStatesProblem:
             free = idx >= 0
             z[idx[free]] = arr[free]
         return z / self.var_scale
+
+    def clipped(self, s: FreeStates) -> np.ndarray:
+        """``pack(s)`` clipped into the bounds."""
+        return np.clip(self.pack(s), self.lower, self.upper)
 
     def unpack(self, z) -> FreeStates:
         """The ``FreeStates`` of z (shape (n_vars,))."""
@@ -653,6 +662,17 @@ class LocalSolve:
     message: str
 
 
+def _constraints(problem: FreeStatesProblem, index) -> tuple[dict, list]:
+    """SLSQP's constraints: the rows ``index`` held to 1 - ``MARGIN``, and a list with the fixed
+    total time, if any (empty otherwise)."""
+    held = {"type": "ineq", "fun": lambda z: 1 - MARGIN - problem.utilization(z)[index],
+            "jac": lambda z: -problem.utilization_jacobian(z)[index]}
+    row = problem.time_row
+    eq = [] if row is None else [{"type": "eq", "fun": lambda z: np.array([row @ z - 1.0]),
+                                  "jac": lambda z: row[None]}]
+    return held, eq
+
+
 def solve(problem: FreeStatesProblem, start: FreeStates, maxiter: int = 60) -> LocalSolve:
     """SLSQP with exact gradients on ``problem`` from ``start`` (clipped into the bounds).
 
@@ -660,30 +680,20 @@ def solve(problem: FreeStatesProblem, start: FreeStates, maxiter: int = 60) -> L
     after it stops, the rows at that utilization at its point join and it restarts from there,
     until no row left out exceeds its limit (at most ``WORKING_SET_ROUNDS`` rounds).
     """
-    lo, hi = np.array(problem.bounds).T
-    z = np.clip(problem.pack(start), lo, hi)
+    z = problem.clipped(start)
     scale = COST_SCALE[problem.cost] / max(abs(problem.value(z)), 1e-300)
     rows = problem.utilization(z) >= SCREEN
-    T = problem.total_time
-    eq = []
-    if T is not None:
-        row = np.zeros(problem.n_vars)
-        row[:problem.M] = problem.scale_time / T
-        eq = [{"type": "eq", "fun": lambda z: np.array([row @ z - 1.0]),
-               "jac": lambda z: row[None]}]
     nit, res = 0, None
     for _ in range(WORKING_SET_ROUNDS):
-        index = np.flatnonzero(rows)
-        cons = eq + [{"type": "ineq", "fun": lambda z, i=index: 1 - MARGIN
-                      - problem.utilization(z)[i],
-                      "jac": lambda z, i=index: -problem.utilization_jacobian(z)[i]}]
+        held, eq = _constraints(problem, np.flatnonzero(rows))
+        cons = eq + [held]
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             res = scipy_minimize(lambda z: scale * problem.value(z), z,
                                  jac=lambda z: scale * problem.gradient(z), method="SLSQP",
                                  bounds=problem.bounds, constraints=cons,
                                  options={"maxiter": maxiter, "ftol": FTOL})
-        z = np.clip(res.x, lo, hi)
+        z = np.clip(res.x, problem.lower, problem.upper)
         nit += int(res.nit)
         util = problem.utilization(z)
         if not (~rows & (util > 1 + VIOLATION_TOL)).any():
@@ -709,8 +719,7 @@ def project(problem: FreeStatesProblem, states: FreeStates, maxiter: int = PROJE
     """
     if method not in ("auto", "slsqp"):
         raise InputError(f"project method must be 'auto' or 'slsqp', not {method!r}")
-    lo, hi = np.array(problem.bounds).T
-    z0 = np.clip(problem.pack(states), lo, hi)
+    z0 = problem.clipped(states)
     index = np.flatnonzero(problem.utilization(z0) >= SCREEN)
     fast_ok = False
     if method == "auto":
@@ -719,19 +728,13 @@ def project(problem: FreeStatesProblem, states: FreeStates, maxiter: int = PROJE
         fast_ok = problem.utilization(problem.pack(fast))[index].max() <= 1 + VIOLATION_TOL
         if fast_ok and f_fast <= f0 + PROJECT_COST_TOL * abs(f0):
             return fast
-    cons = [{"type": "ineq", "fun": lambda z: 1 - MARGIN - problem.utilization(z)[index],
-             "jac": lambda z: -problem.utilization_jacobian(z)[index]}]
-    if problem.total_time is not None:
-        row = np.zeros(problem.n_vars)
-        row[:problem.M] = problem.scale_time / problem.total_time
-        cons.append({"type": "eq", "fun": lambda z: np.array([row @ z - 1.0]),
-                     "jac": lambda z: row[None]})
+    held, eq = _constraints(problem, index)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         res = scipy_minimize(lambda z: 0.5 * np.sum((z - z0) ** 2), z0, jac=lambda z: z - z0,
-                             method="SLSQP", bounds=problem.bounds, constraints=cons,
+                             method="SLSQP", bounds=problem.bounds, constraints=[held, *eq],
                              options={"maxiter": maxiter, "ftol": 1e-12})
-    z = np.clip(res.x, lo, hi)
+    z = np.clip(res.x, problem.lower, problem.upper)
     slow_ok = problem.utilization(z)[index].max() <= 1 + VIOLATION_TOL
     if fast_ok and (not slow_ok or f_fast <= problem.value(z)):
         return fast
@@ -746,14 +749,10 @@ def newton_project(problem: FreeStatesProblem, states: FreeStates, index=None,
     until every row of ``index`` is at most 1 - ``MARGIN`` / 2, or for ``maxiter`` steps. Not
     the nearest such point (``project`` checks its cost), but a few ms where SLSQP takes
     tenths of a second; on 10 small cases it took 3-27 steps."""
-    lo, hi = np.array(problem.bounds).T
-    z = np.clip(problem.pack(states), lo, hi)
+    z = problem.clipped(states)
     index = np.arange(problem.utilization(z).size) if index is None else np.asarray(index)
     target = 1 - MARGIN
-    fixed = None
-    if problem.total_time is not None:
-        fixed = np.zeros(problem.n_vars)
-        fixed[:problem.M] = problem.scale_time / problem.total_time
+    fixed = problem.time_row
     held = np.zeros(index.size, dtype=bool)
     for _ in range(maxiter):
         u = problem.utilization(z)[index]
@@ -763,7 +762,7 @@ def newton_project(problem: FreeStatesProblem, states: FreeStates, index=None,
         A, b = problem.utilization_jacobian(z)[index[held]], target - u[held]
         if fixed is not None:
             A, b = np.vstack([A, fixed]), np.r_[b, 1.0 - fixed @ z]
-        z = np.clip(z + np.linalg.lstsq(A, b, rcond=None)[0], lo, hi)
+        z = np.clip(z + np.linalg.lstsq(A, b, rcond=None)[0], problem.lower, problem.upper)
     return problem.unpack(z)
 
 
@@ -882,8 +881,7 @@ def _run(case: Case, pieces: int, objective, cost: str, starts, total_time=None,
             fixed = None
         value = None
         if fixed is not None:
-            problem_value = problem.value(problem.pack(fixed[0]))
-            value = float(problem_value)
+            value = problem.value(problem.pack(fixed[0]))
             if best is None or value < best[0]:
                 best = (value, fixed)
         u0 = float(problem.utilization(problem.pack(s)).max())
@@ -906,9 +904,10 @@ def _run(case: Case, pieces: int, objective, cost: str, starts, total_time=None,
                             wall_time_s=time.perf_counter() - t0, requested_duration=total_time)
 
 
-def _default_starts(case: Case, pieces: int, objective, total_time=None):
+def _default_starts(case: Case, pieces: int, objective, total_time=None, reference=False):
     """The C4 spline's timing near the limits (``stretched_per_segment`` of the reference
-    timing, else of uniform intervals), or scaled to ``total_time``."""
+    timing, else of uniform intervals), or scaled to ``total_time``; with ``reference``, also
+    the reference timing itself."""
     from jerklib.constrained import stretched_per_segment
 
     lo, hi = (objective or case.objective).interval_bounds
@@ -916,7 +915,11 @@ def _default_starts(case: Case, pieces: int, objective, total_time=None):
     h0 = case.reference_intervals if case.reference_intervals is not None \
         else np.full(n, 0.5 * (lo + hi))
     h = stretched_per_segment(case, h0) if total_time is None else h0 * total_time / h0.sum()
-    return [("C4 spline", from_spline(case, np.clip(h, lo, hi), pieces))]
+    starts = [("C4 spline", from_spline(case, np.clip(h, lo, hi), pieces))]
+    if reference:
+        starts.append(("C4 spline, reference timing", from_spline(case, np.clip(h0, lo, hi),
+                                                                  pieces)))
+    return starts
 
 
 def _with_one_piece(case: Case, pieces: int, objective, cost: str, starts, total_time=None):
@@ -994,16 +997,8 @@ def optimum(case: Case, pieces: int = DEFAULT_PIECES, starts=None,
     near its limits and at the reference timing, and for m > 1 the one-piece optimum split."""
     pieces = _check_pieces(pieces)
     _check_case(case, pieces)
-    if not starts:
-        weights = objective or case.objective
-        lo, hi = weights.interval_bounds
-        n = case.n_intervals
-        starts = _default_starts(case, pieces, objective)
-        h = case.reference_intervals if case.reference_intervals is not None \
-            else np.full(n, 0.5 * (lo + hi))
-        starts.append(("C4 spline, reference timing", from_spline(case, np.clip(h, lo, hi),
-                                                                  pieces)))
-    starts = _with_one_piece(case, pieces, objective, "eq1", list(starts))
+    starts = list(starts or _default_starts(case, pieces, objective, reference=True))
+    starts = _with_one_piece(case, pieces, objective, "eq1", starts)
     return _run(case, pieces, objective, "eq1", starts, maxiter=MAXITER["eq1"])
 
 

@@ -189,25 +189,16 @@ def test_front_decreases(case, fastest):
     assert f.intervals.shape == (f.total_time.size, case.n_intervals)
 
 
-def test_front_chains_elsewhere_give_the_same_front(case, fastest):
-    """``submit`` runs every chain but the first elsewhere (``jerklib plan``: its second
-    process); the chains are interleaved on the grid and each falls back only on its own
-    previous point, so the front does not depend on where they run."""
-    calls = []
-
-    def submit(fn, *args):
-        calls.append(args[2])
-        out = fn(*args)
-        return lambda: out
-
-    alone = fs.pareto_front(case, fastest, 20.0, points=5)
-    there = fs.pareto_front(case, fastest, 20.0, points=5, submit=submit)
-    assert len(calls) == fs.FRONT_CHAINS - 1
+def test_front_is_two_interleaved_chains(case, fastest):
+    """The grid's points after the first form two chains (1, 3, ... and 2, 4, ...), each
+    warm-started only from its own previous point (``front_chain``)."""
+    front = fs.pareto_front(case, fastest, 20.0, points=5)
     grid = fs.front_grid(fastest.total_time, 20.0, 5)
-    np.testing.assert_array_equal(calls[0], grid[2::fs.FRONT_CHAINS])
-    np.testing.assert_array_equal(there.total_time, alone.total_time)
-    np.testing.assert_array_equal(there.mean_jerk_squared, alone.mean_jerk_squared)
-    assert there.total_time.size == grid.size  # no point left out on this case
+    chains = [fs.front_chain(case, fastest, grid[k::2]) for k in (1, 2)]
+    by_time = {r.total_time: r for chain in chains for r in chain if r is not None}
+    assert front.total_time.size == grid.size  # no point left out on this case
+    for T, J in zip(front.total_time[1:], front.mean_jerk_squared[1:], strict=True):
+        assert by_time[T].mean_jerk_squared == J
 
 
 @pytest.mark.parametrize("pieces", [0, -1, 2.5, True, "2", None, float("nan"), float("inf"),

@@ -40,26 +40,24 @@ def rate(text: str) -> float:
     return _number(text, lambda v: v > 0, "a positive number of Hz")
 
 
-def positive_int(text: str) -> int:
-    """An integer >= 1 (decimal digits only)."""
+def _integer(text: str, low: int, what: str) -> int:
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+        value = low - 1
+    if value < low:
+        raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
     return value
+
+
+def positive_int(text: str) -> int:
+    """An integer >= 1 (decimal digits only)."""
+    return _integer(text, 1, "a positive integer")
 
 
 def seed(text: str) -> int:
     """A non-negative integer seed."""
-    try:
-        value = int(text)
-    except ValueError:
-        value = -1
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}")
-    return value
+    return _integer(text, 0, "a non-negative integer")
 
 
 def names(text: str) -> tuple[str, ...]:

@@ -144,8 +144,8 @@ def test_output_folder_on_another_filesystem(tmp_path, capsys):
 
 
 def _long_case(tmp_path, via: int = 151) -> str:
-    """A 150-interval path: ``jerklib plan`` computes its minimum time and Pareto front in a
-    second process while it plans (``jerklib.baselines.in_background``), for minutes."""
+    """A path of ``via`` via points (150 intervals by default: a plan and baselines that take
+    minutes)."""
     rng = np.random.default_rng(0)
     P = np.vstack([np.zeros(6), np.cumsum(rng.normal(0, 8, (via - 1, 6)), axis=0)])
     np.savetxt(tmp_path / "path.csv", P, delimiter=",", header="q1,q2,q3,q4,q5,q6",
@@ -159,63 +159,23 @@ def _long_case(tmp_path, via: int = 151) -> str:
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=lambda s: s.name)
-def test_long_plan_interrupted_stops_its_background_worker(tmp_path, sig):
+def test_long_plan_interrupted(tmp_path, sig):
     argv = ["plan", _long_case(tmp_path), "--algorithm", "slsqp", "--out", "out"]
-    status, err = _interrupt(argv, tmp_path, sig, 4.0)  # no process left: the worker too
+    status, err = _interrupt(argv, tmp_path, sig, 4.0)
     assert status == STATUS[sig], (status, err)
     assert not (tmp_path / "out").exists()
 
 
-def _children_of(pid: int) -> list[int]:
-    out = []
-    for proc in Path("/proc").iterdir():
-        if proc.name.isdigit():
-            try:
-                if (proc / "stat").read_text().rsplit(")", 1)[1].split()[1] == str(pid):
-                    out.append(int(proc.name))
-            except OSError:
-                continue
-    return out
-
-
-def _forks_of(pid: int) -> list[int]:
-    """The children of ``pid`` that run its own command line (forks, such as its worker; not a
-    short-lived helper program that an import may start)."""
-    def cmdline(p):
-        try:
-            return (Path("/proc") / str(p) / "cmdline").read_bytes()
-        except OSError:
-            return None
-
-    own = cmdline(pid)
-    return [c for c in _children_of(pid) if own is not None and cmdline(c) == own]
-
-
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=lambda s: s.name)
-@pytest.mark.parametrize("after", [0.3, 1.0, 1.8])
-def test_short_plan_interrupted_while_its_worker_computes(tmp_path, sig, after):
-    """6 via points: the second process writes the recording and the report and computes half
-    of the free_states front while this one computes the rest; a signal ``after`` s once that
-    worker exists ends both."""
+@pytest.mark.parametrize("after", [1.0, 2.0, 3.0])
+def test_short_plan_interrupted_while_its_baselines_run(tmp_path, sig, after):
+    """6 via points, every baseline (the free_states ones included), in one process: a signal
+    ``after`` s (the plan, the baselines, the recording or the report) ends it in one line,
+    with no output folder."""
     argv = ["plan", _long_case(tmp_path, via=6), "--algorithm", "slsqp", "--out", "out"]
-    mark = uuid.uuid4().hex
-    proc = _spawn(argv, tmp_path, mark)
-    deadline = time.time() + 60
-    worker = []
-    while not worker and proc.poll() is None and time.time() < deadline:
-        time.sleep(0.02)
-        worker = _forks_of(proc.pid)
-    assert worker, "no worker process was started"
-    time.sleep(after)
-    proc.send_signal(sig)
-    _, err = proc.communicate(timeout=60)
-    deadline = time.time() + 10
-    while _marked_processes(mark) and time.time() < deadline:
-        time.sleep(0.2)
-    assert not _marked_processes(mark), "processes left running after the command ended"
-    assert "Traceback" not in err and len(err.strip().splitlines()) <= 1, err
-    assert proc.returncode in (STATUS[sig], 0), (proc.returncode, err)
-    assert not list((tmp_path / "tmp").iterdir()), "temporary files left behind"
-    check_folder(tmp_path / "out", proc.returncode)
-    if proc.returncode != 0:
+    status, err = _interrupt(argv, tmp_path, sig, after)
+    assert len(err.strip().splitlines()) <= 1, err
+    assert status in (STATUS[sig], 0), (status, err)
+    check_folder(tmp_path / "out", status)
+    if status != 0:
         assert not (tmp_path / "out").exists()
