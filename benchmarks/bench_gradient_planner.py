@@ -1,4 +1,4 @@
-"""The gradient planner on long paths (issue 10's targets): random smooth paths of 6 joints with
+"""The gradient planner on long paths: random smooth paths of 6 joints with
 the paper's limits (``bench_long_paths.random_case``, seed 0), at 6, 21, 101 and 501 via points.
 
 Per size: exact metrics per second (batch 30); the wall time of ``jerklib plan --algorithm

@@ -1,4 +1,4 @@
-"""Long paths (issue 10): exact metrics per candidate and IWOA-PSO wall time against the number
+"""Long paths: exact metrics per candidate and IWOA-PSO wall time against the number
 of via points (N = 6 joints, the paper's limits, random smooth paths, seed 0).
 
 Run: ``.venv/bin/python benchmarks/bench_long_paths.py`` (single-threaded BLAS).

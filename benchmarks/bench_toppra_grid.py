@@ -1,4 +1,4 @@
-"""TOPP-RA's duration against its grid (issue 11 item 1): the paper's case, on the plan's own
+"""TOPP-RA's duration against its grid: the paper's case, on the plan's own
 path (``toppra``) and on the unoptimized 30 s one (``toppra_unoptimized_path``), by normalized
 arc length on uniform grids of 1001 ... 20001 points, with jerklib's default (2001 points,
 cells around any excess halved), and by the spline's own time on the earlier tuned grid. Each

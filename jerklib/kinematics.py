@@ -41,8 +41,8 @@ One robot interface
 (``position_limits``, ``velocity_limits``, ``effort_limits``; None when it gives none),
 ``urdf`` (its file, or None) and, when ``has_dynamics``, inverse dynamics
 (``jerklib.dynamics``). A robot defines two primitives on checked angles, ``_frames`` and
-``_pose_jacobian``; everything else is written once here. The module functions ``fk(robot, q)``
-etc. call the methods.
+``_pose_jacobian``; everything else is written once here. The functions ``fk(robot, q)``,
+``tool_pose``, ``joint_positions`` and ``ik_path`` call the methods.
 """
 
 from __future__ import annotations
@@ -57,8 +57,8 @@ from scipy.spatial.transform import Rotation
 from jerklib.errors import InputError
 from jerklib.validation import finite_array
 
-__all__ = ["PAPER_ROBOT", "IKResult", "Robot", "SerialRobot", "UnreachablePoseError", "fk", "ik",
-           "ik_path", "ik_solve", "joint_positions", "tool_pose"]
+__all__ = ["PAPER_ROBOT", "IKResult", "Robot", "SerialRobot", "UnreachablePoseError", "fk",
+           "ik_path", "joint_positions", "tool_pose"]
 
 
 class UnreachablePoseError(InputError):
@@ -397,16 +397,6 @@ def tool_pose(robot: SerialRobot, q) -> np.ndarray:
 def joint_positions(robot: SerialRobot, q) -> np.ndarray:
     """``robot.joint_positions(q)``: frame origins (M, F, 3), mm, for ``q`` (M, N), deg."""
     return _robot(robot).joint_positions(q)
-
-
-def ik_solve(robot: SerialRobot, pose, seed, **kwargs) -> IKResult:
-    """``robot.ik_solve(pose, seed, **kwargs)`` (``SerialRobot.ik_solve``)."""
-    return _robot(robot).ik_solve(pose, seed, **kwargs)
-
-
-def ik(robot: SerialRobot, pose, seed, **kwargs) -> np.ndarray:
-    """``robot.ik(pose, seed, **kwargs)``: joint angles (N,), deg."""
-    return _robot(robot).ik(pose, seed, **kwargs)
 
 
 def ik_path(robot: SerialRobot, poses, seed, **kwargs) -> np.ndarray:

@@ -22,9 +22,7 @@ from jerklib.kinematics import (
     Robot,
     UnreachablePoseError,
     fk,
-    ik,
     ik_path,
-    ik_solve,
     joint_positions,
     tool_pose,
 )
@@ -160,7 +158,7 @@ def test_one_joint_robot():
     p = joint_positions(robot, [[0.0], [90.0], [180.0]])
     assert p.shape == (3, 2, 3)
     np.testing.assert_allclose(p[:, 1], [[100, 0, 50], [0, 100, 50], [-100, 0, 50]], atol=1e-12)
-    q = ik(robot, tool_pose(robot, [30.0]), [20.0])
+    q = robot.ik(tool_pose(robot, [30.0]), [20.0])
     np.testing.assert_allclose(q, [30.0], atol=1e-9)
 
 
@@ -239,7 +237,7 @@ def test_ik_round_trip_random():
     for qk in q:
         target = tool_pose(PAPER_ROBOT, qk)
         seed = qk + rng.normal(0.0, 8.0, 6)
-        res = ik_solve(PAPER_ROBOT, target, seed)
+        res = PAPER_ROBOT.ik_solve(target, seed)
         got = tool_pose(PAPER_ROBOT, res.q)
         assert np.linalg.norm(got[:3, 3] - target[:3, 3]) < 1e-6
         assert _rot_angle(got[:3, :3], target[:3, :3]) < 1e-9
@@ -249,7 +247,7 @@ def test_ik_round_trip_random():
 
 
 def test_ik_recovers_p5_from_nearby_seed():
-    q = ik(PAPER_ROBOT, tool_pose(PAPER_ROBOT, P5), P5 + 5.0)
+    q = PAPER_ROBOT.ik(tool_pose(PAPER_ROBOT, P5), P5 + 5.0)
     np.testing.assert_allclose(q, P5, atol=1e-7)
 
 
@@ -257,7 +255,7 @@ def test_ik_unreachable_raises_with_residual():
     pose = np.eye(4)
     pose[:3, 3] = [5000.0, 0.0, 0.0]  # reach is < 1100 mm
     with pytest.raises(UnreachablePoseError, match="position error") as info:
-        ik(PAPER_ROBOT, pose, np.zeros(6))
+        PAPER_ROBOT.ik(pose, np.zeros(6))
     err = info.value
     assert isinstance(err, JerklibError) and isinstance(err, ValueError)
     assert err.position_error > 3000.0
@@ -275,14 +273,14 @@ def test_ik_unreachable_raises_with_residual():
 )
 def test_ik_bad_pose(pose, match):
     with pytest.raises(JerklibError, match=match):
-        ik(PAPER_ROBOT, pose, np.zeros(6))
+        PAPER_ROBOT.ik(pose, np.zeros(6))
 
 
 def test_ik_bad_seed():
     with pytest.raises(JerklibError, match="seed must have shape"):
-        ik(PAPER_ROBOT, np.eye(4), np.zeros((2, 6)))
+        PAPER_ROBOT.ik(np.eye(4), np.zeros((2, 6)))
     with pytest.raises(JerklibError, match="5 joint values"):
-        ik(PAPER_ROBOT, np.eye(4), np.zeros(5))
+        PAPER_ROBOT.ik(np.eye(4), np.zeros(5))
 
 
 def test_ik_path_chains_seeds():

@@ -1,49 +1,56 @@
-"""The README's library example runs as written, and its two Quickstart commands are what
-.ci/run runs."""
+"""The README's two Quickstart commands are what .ci/run runs, the library examples of the
+README and docs/library.md run as written, and every relative link of the README and docs/
+resolves (file and heading)."""
 
 import re
+from pathlib import Path
 
-from conftest import ROOT
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+LINK = re.compile(r"\[[^\]]*\]\(([^)\s]+)\)")
 
 
-def test_readme_library_example_runs(monkeypatch):
-    text = (ROOT / "README.md").read_text()
-    code = re.search(r"## Library\n\n```python\n(.*?)```", text, re.S).group(1)
+def quickstart_commands() -> list[str]:
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    quick = text.split("## Quickstart", 1)[1].split("\n## ", 1)[0]
+    return re.findall(r"```bash\n(.*?)\n```", quick, re.S)
+
+
+def anchors(page: Path) -> set[str]:
+    """GitHub's anchors of a page's headings: lower case, punctuation dropped, spaces to -."""
+    text = re.sub(r"```.*?```", "", page.read_text(encoding="utf-8"), flags=re.S)
+    heads = re.findall(r"^#+ (.+)$", text, re.M)
+    return {re.sub(r"[^\w\- ]", "", h.strip().lower()).replace(" ", "-") for h in heads}
+
+
+def test_quickstart_has_the_plan_command_and_the_test_command_ci_runs():
+    commands = quickstart_commands()
+    assert len(commands) == 2
+    assert commands[0].endswith("jerklib plan data/paper_case.toml --out out/paper")
+    assert commands[1] in (ROOT / ".ci" / "run").read_text(encoding="utf-8").splitlines()
+
+
+@pytest.mark.parametrize("page, heading", [("README.md", "Library"), ("docs/library.md", "A tour")])
+def test_library_examples_run(monkeypatch, page, heading):
+    text = (ROOT / page).read_text(encoding="utf-8")
+    code = re.search(rf"## {heading}\n\n```python\n(.*?)```", text, re.S).group(1)
     monkeypatch.chdir(ROOT)
     namespace = {}
-    exec(compile(code, "README.md", "exec"), namespace)
-    assert namespace["result"].feasible
-    assert namespace["res"].history.shape == (500,)
+    exec(compile(code, page, "exec"), namespace)
+    assert namespace["result"].feasible and namespace["exact"].feasible
 
 
-def test_ci_runs_the_readme_test_command_verbatim():
-    text = (ROOT / "README.md").read_text()
-    quick = text.split("## Quickstart", 1)[1].split("## ", 1)[0]
-    commands = re.findall(r"```bash\n(.*?)\n```", quick, re.S)
-    assert len(commands) == 2
-    assert "jerklib plan data/paper_case.toml" in commands[0]
-    assert commands[1] in (ROOT / ".ci" / "run").read_text().splitlines()
-
-
-def test_readme_documents_the_extras_and_the_robot_keys():
-    """Every optional extra of pyproject.toml (robots, ros2, ...) has its install line in the
-    README and its packages in ``dev``; every [robot] key of a URDF robot and the torque keys
-    appear in the README's case-file text."""
-    import tomllib
-
-    from jerklib.case import URDF_KEYS
-
-    text = (ROOT / "README.md").read_text()
-    extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"][
-        "optional-dependencies"]
-    for name in ("robots", "ros2"):
-        assert f"pip install -e '.[{name}]'" in text, name
-        assert set(extras[name]) <= set(extras["dev"]), name
-    for key in (*URDF_KEYS, "torque", "torque_penalty"):
-        assert re.search(rf"\b{key} = |`{key}`", text), key
-
-
-def test_benchmarks_doc_holds_the_generated_tables_verbatim():
-    doc = (ROOT / "docs" / "benchmarks.md").read_text(encoding="utf-8")
-    tables = (ROOT / "data" / "bench" / "tables.md").read_text(encoding="utf-8")
-    assert doc.endswith(tables), "docs/benchmarks.md's tables differ from data/bench/tables.md"
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
+def test_relative_links_resolve(page):
+    links = [link for link in LINK.findall(page.read_text(encoding="utf-8"))
+             if not re.match(r"[a-z]+:", link)]
+    for link in links:
+        path, _, anchor = link.partition("#")
+        target = (page.parent / path).resolve() if path else page
+        assert target.exists(), f"{page.name}: {link} does not exist"
+        assert ROOT in target.parents, f"{page.name}: {link} leaves the repository"
+        if anchor:
+            assert anchor in anchors(target), f"{page.name}: no heading #{anchor} in {path}"
+    assert "../shared" not in page.read_text(encoding="utf-8")

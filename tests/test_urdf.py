@@ -16,7 +16,6 @@ from jerklib.kinematics import (  # noqa: E402
     PAPER_ROBOT,
     Robot,
     fk,
-    ik_solve,
     joint_positions,
     tool_pose,
 )
@@ -133,7 +132,7 @@ def test_both_robots_offer_one_interface(ur5, paper_urdf):
 
 def test_ik_round_trip(ur5):
     q = np.array([20.0, -70.0, 80.0, -100.0, -80.0, 30.0])
-    res = ik_solve(ur5, tool_pose(ur5, q), q + 4.0)
+    res = ur5.ik_solve(tool_pose(ur5, q), q + 4.0)
     np.testing.assert_allclose(res.q, q, atol=1e-6)
     assert res.position_error < 1e-6
 

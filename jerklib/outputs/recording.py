@@ -65,6 +65,7 @@ from jerklib.limits import KINDS as KINDS_LIMITED
 from jerklib.motion import Motion
 from jerklib.outputs.files import recording_file
 from jerklib.outputs.style import METHODS
+from jerklib.outputs.urdf_recording import check_meshes, log_urdf_motion, time_column
 from jerklib.validation import finite_array
 
 __all__ = ["KINDS", "Motion", "mesh_problem", "plan_motions", "record", "record_plan", "show",
@@ -202,63 +203,46 @@ def _mesh_motion(meshes, robot, motions) -> str | None:
                          f"{list(motions)}, got {str(meshes)[:60]!r}")
     else:
         name = meshes
-    mesh_problem(robot, raise_it=True)  # before anything is written
+    problem = mesh_problem(robot)  # before anything is written
+    if problem is not None:
+        raise InputError(f"meshes: {problem}")
     return name
 
 
-def mesh_problem(robot, raise_it: bool = False) -> str | None:
+def mesh_problem(robot) -> str | None:
     """Why the robot's meshes cannot be drawn (a URDF mesh that does not resolve, see
     ``jerklib.outputs.urdf_recording``), or None when they can."""
-    from jerklib.outputs.urdf_recording import check_meshes
-
     try:
         check_meshes(robot.urdf)
     except InputError as exc:
-        if raise_it:
-            raise InputError(f"meshes: {exc}") from None
         return str(exc)
     return None
 
 
-def _time_column(rr, t: np.ndarray):
-    # Round to whole nanoseconds ourselves (rerun truncates float seconds * 1e9).
-    ns = np.round(t * 1e9).astype(np.int64).astype("timedelta64[ns]")
-    return rr.TimeColumn("time", duration=ns)
-
-
-def _colors(names, colors: dict) -> dict[str, tuple[int, int, int]]:
-    """Each motion's colour: given, else its method's (a plan's motions), else a palette."""
-    out = {}
+def _colors(names, colors: dict, with_limits: bool) -> tuple[dict[str, tuple], str]:
+    """Each motion's colour (given, else its method's for a plan's motions, else a palette),
+    and the recording's one legend naming them (a text view above the plots)."""
+    rgb, parts = {}, []
     for k, name in enumerate(names):
         if name in colors:
-            out[name] = tuple(int(c) for c in colors[name])
-        elif name in _COLOR_WORDS:
-            out[name] = METHODS[name].rgb
+            rgb[name] = tuple(int(c) for c in colors[name])
         else:
-            out[name] = _PALETTE[k % len(_PALETTE)]
-    return out
-
-
-def _key(names: list[str], colors: dict, with_limits: bool) -> str:
-    """The one legend of the recording (a text view above the plots)."""
-    parts = []
-    for k, name in enumerate(names):
+            rgb[name] = METHODS[name].rgb if name in _COLOR_WORDS else _PALETTE[k % len(_PALETTE)]
         word = None if name in colors else _COLOR_WORDS.get(name)
         parts.append(f"**{word or f'colour {k + 1}'}** {name}")
     if with_limits:
         parts.append("**grey** limit (dark +, light −)")
-    return " · ".join(parts)
+    return rgb, " · ".join(parts)
 
 
 def _log(rr, rec, c: _Content) -> None:
     """Everything of the recording into ``rec`` (file or memory)."""
-    rgb = _colors(list(c.motions), c.colors)
-    rec.log("/key", rr.TextDocument(_key(list(c.motions), c.colors, bool(c.limits)),
-                                    media_type=rr.MediaType.MARKDOWN), static=True)
+    rgb, key = _colors(list(c.motions), c.colors, bool(c.limits))
+    rec.log("/key", rr.TextDocument(key, media_type=rr.MediaType.MARKDOWN), static=True)
     if c.robot is not None:
         rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     for name, motion in c.motions.items():
-        time = _time_column(rr, motion.t)
+        time = time_column(rr, motion.t)
         for kind, values in c.series[name].items():
             for j in range(motion.n_joints):
                 path = f"/{name}/joints/q{j + 1}/{kind}"
@@ -282,7 +266,7 @@ def _log(rr, rec, c: _Content) -> None:
 
 def _log_limits(rr, rec, limits: dict[str, np.ndarray], n: int, t_end: float) -> None:
     """The limits once, at ``/limits/q{j}/{kind}``, from 0 to ``t_end``."""
-    ends = _time_column(rr, np.array([0.0, t_end]) if t_end > 0 else np.array([0.0]))
+    ends = time_column(rr, np.array([0.0, t_end]) if t_end > 0 else np.array([0.0]))
     for kind, lim in limits.items():
         unit = _UNITS[kind]
         for j in range(n):
@@ -308,7 +292,7 @@ def _log_arm(rr, rec, name: str, motion: Motion, robot: SerialRobot, max_frames:
              color) -> None:
     idx = _arm_samples(motion, max_frames)
     frames = robot.fk(motion.q[idx])  # (K, F, 4, 4), mm
-    time = _time_column(rr, motion.t[idx])
+    time = time_column(rr, motion.t[idx])
     base = f"/{name}/arm"
     points = frames[:, :, :3, 3]
     dark = tuple(int(0.55 * c + 0.45 * 60) for c in color)  # the links: the colour, darker
@@ -330,8 +314,6 @@ def _log_arm(rr, rec, name: str, motion: Motion, robot: SerialRobot, max_frames:
 def _log_meshes(rr, rec, name: str, motion: Motion, robot, max_frames: int) -> None:
     """The robot's meshes at the arm's poses: URDF metres scaled to mm, the URDF's root placed
     in the base frame of the stick figure (``robot.root_in_base``)."""
-    from jerklib.outputs.urdf_recording import log_urdf_motion
-
     idx = _arm_samples(motion, max_frames)
     root = robot.root_in_base
     rec.log(f"/{name}_meshes", rr.Transform3D(translation=root[:3, 3], mat3x3=root[:3, :3]),
@@ -417,19 +399,11 @@ def _arm_view(rrb, c: _Content):
                              eye_controls=eye)
 
 
-def record(
-    path: str | os.PathLike,
-    motions: Mapping[str, Motion | Mapping],
-    robot: SerialRobot | None = None,
-    limits: Mapping[str, np.ndarray] | None = None,
-    convergence=None,
-    application_id: str = "jerklib",
-    *,
-    max_arm_frames: int = 500,
-    recording_id: str | None = None,
-    colors: Mapping[str, tuple[int, int, int]] | None = None,
-    meshes: str | bool | None = True,
-) -> Path:
+def record(path: str | os.PathLike, motions: Mapping[str, Motion | Mapping],
+           robot: SerialRobot | None = None, limits: Mapping[str, np.ndarray] | None = None,
+           convergence=None, application_id: str = "jerklib", *, max_arm_frames: int = 500,
+           recording_id: str | None = None, colors: Mapping[str, tuple] | None = None,
+           meshes: str | bool | None = True) -> Path:
     """Write motions (and optionally the arm and the convergence) to one Rerun ``.rrd`` file.
 
     Parameters
@@ -630,19 +604,11 @@ def _quiet_widget(rerun_notebook):
                 {"_esm": _widget_module(str(rerun_notebook.ESM_MOD))})
 
 
-def show(
-    shown,
-    motions: Mapping[str, Motion | Mapping],
-    robot: SerialRobot | None = None,
-    limits: Mapping[str, np.ndarray] | None = None,
-    convergence=None,
-    application_id: str = "jerklib",
-    *,
-    max_arm_frames: int = 200,
-    colors: Mapping[str, tuple[int, int, int]] | None = None,
-    meshes: str | bool | None = True,
-    recording_id: str | None = None,
-) -> str:
+def show(shown, motions: Mapping[str, Motion | Mapping], robot: SerialRobot | None = None,
+         limits: Mapping[str, np.ndarray] | None = None, convergence=None,
+         application_id: str = "jerklib", *, max_arm_frames: int = 200,
+         colors: Mapping[str, tuple] | None = None, meshes: str | bool | None = True,
+         recording_id: str | None = None) -> str:
     """Send the content of ``record`` to an inline viewer (``viewer``), logged into memory.
 
     Parameters

@@ -26,6 +26,7 @@ not resolve to an existing file is an error here, not a silent gap in the pictur
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import xml.etree.ElementTree as ET
@@ -38,10 +39,9 @@ from jerklib.errors import InputError
 from jerklib.validation import finite_array
 
 __all__ = ["MOVING_JOINT_TYPES", "UrdfEntities", "check_meshes", "log_urdf_motion",
-           "record_urdf_motion"]
+           "record_urdf_motion", "time_column"]
 
-MOVING_JOINT_TYPES = ("revolute", "continuous", "prismatic")
-"""URDF joint types that jerklib can drive (q in rad, or m for prismatic)."""
+MOVING_JOINT_TYPES = ("revolute", "continuous", "prismatic")  # q in rad, or m for prismatic
 TIMELINE = "time"
 _PACKAGE_RE = re.compile(r"^package://([^/]+)/(.+)$")
 # Rerun 0.41's UrdfTree escapes a '/' in its prefix into one path part: allow one part only.
@@ -62,6 +62,13 @@ class UrdfEntities:
     visual: str
     collision: str
     joints: tuple
+
+
+def time_column(rr, t: np.ndarray):
+    """Sample times (M,), s, as the ``time`` duration timeline of a ``send_columns`` call,
+    rounded to whole nanoseconds here (Rerun truncates float seconds * 1e9)."""
+    ns = np.round(t * 1e9).astype(np.int64).astype("timedelta64[ns]")
+    return rr.TimeColumn(TIMELINE, duration=ns)
 
 
 def _check_urdf(urdf_path) -> tuple[Path, ET.Element]:
@@ -88,22 +95,18 @@ def _package_dirs(path: Path, root: ET.Element, given) -> list[str]:
     for mesh in root.iter("mesh"):
         name = mesh.get("filename") or ""
         m = _PACKAGE_RE.match(name)
-        if m:
-            pkg, rel = m.groups()
-            found = next((d for d in dirs if (d / pkg / rel).is_file()), None)
-            if found is None:
-                found = next((a for a in path.resolve().parents if (a / pkg / rel).is_file()),
-                             None)
-                if found is not None:
-                    dirs.append(found)
-            if found is None:
+        if m is None:
+            file = Path(name.removeprefix("file://"))
+            if not (file if file.is_absolute() else path.parent / file).is_file():
+                raise InputError(f"urdf {path}: mesh {name} not found ({path.parent / file})")
+            continue
+        pkg, rel = m.groups()
+        if not any((d / pkg / rel).is_file() for d in dirs):
+            found = [a for a in path.resolve().parents if (a / pkg / rel).is_file()]
+            if not found:
                 raise InputError(f"urdf {path}: mesh {name} not found (package {pkg!r} is not "
                                  "in package_dirs nor beside an ancestor of the URDF file)")
-        else:
-            file = Path(name[len("file://"):] if name.startswith("file://") else name)
-            file = file if file.is_absolute() else path.parent / file
-            if not file.is_file():
-                raise InputError(f"urdf {path}: mesh {name} not found ({file})")
+            dirs.append(found[0])
     return list(dict.fromkeys(str(d) for d in dirs))
 
 
@@ -122,19 +125,76 @@ def check_meshes(urdf_path, package_dirs=None) -> list[str]:
     return _package_dirs(path, root, package_dirs)
 
 
-def _check_motion(t, q, n: int) -> tuple[np.ndarray, np.ndarray]:
-    t = finite_array(t, "t", ndim=1)
-    q = finite_array(q, "q", ndim=2)
+def _check_arguments(joint_names, t, q, scale, prefix) -> tuple[list, np.ndarray, np.ndarray]:
+    """``log_urdf_motion``'s joint names, samples, scale and prefix, checked."""
+    if isinstance(joint_names, str) or not isinstance(joint_names, list | tuple):
+        raise InputError(f"joint_names must be a list of strings, got "
+                         f"{type(joint_names).__name__}")
+    names = list(joint_names)
+    if not names:
+        raise InputError("joint_names is empty; give one URDF joint per jerklib joint")
+    if len(set(map(str, names))) != len(names):
+        raise InputError("joint_names names a joint twice; each URDF joint drives one jerklib "
+                         "joint")
+    t, q = finite_array(t, "t", ndim=1), finite_array(q, "q", ndim=2)
     if t.size == 0:
         raise InputError("t is empty; give at least one sample time")
-    if q.shape != (t.size, n):
-        raise InputError(f"q has shape {q.shape}; expected ({t.size}, {n}) (samples of t x "
-                         "joint_names)")
+    if q.shape != (t.size, len(names)):
+        raise InputError(f"q has shape {q.shape}; expected ({t.size}, {len(names)}) (samples "
+                         "of t x joint_names)")
     if t.size > 1 and not np.all(np.diff(t) > 0):
         i = int(np.argmin(np.diff(t) > 0))
         raise InputError(f"t must increase strictly; t[{i + 1}] = {t[i + 1]:g} s follows "
                          f"t[{i}] = {t[i]:g} s")
-    return t, q
+    if isinstance(scale, bool) or not isinstance(scale, int | float | np.integer | np.floating) \
+            or not (np.isfinite(scale) and 1e-6 <= scale <= 1e6):
+        raise InputError(f"scale must be a number in [1e-6, 1e6] (scene units per metre), "
+                         f"got {scale!r}")
+    if not isinstance(prefix, str) or not _PART_RE.match(prefix):
+        raise InputError(f"entity_path_prefix must be one entity-path part (letters, digits, "
+                         f"'_', '-', '.'), got {str(prefix)[:60]!r}")
+    return names, t, q
+
+
+@contextlib.contextmanager
+def _ros_package_path(dirs: list[str]):
+    """``ROS_PACKAGE_PATH`` with ``dirs`` first for the block (Rerun resolves meshes by it)."""
+    old = os.environ.get("ROS_PACKAGE_PATH")
+    os.environ["ROS_PACKAGE_PATH"] = os.pathsep.join(dirs + ([old] if old else []))
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop("ROS_PACKAGE_PATH", None)
+        else:
+            os.environ["ROS_PACKAGE_PATH"] = old
+
+
+def _log_model(rr, rec, path: Path, dirs: list[str], names: list, prefix: str,
+               frame_prefix: str | None):
+    """Rerun's ``UrdfTree`` of the file, its model logged into ``rec``, and the joints named
+    (each a moving joint of the URDF)."""
+    with _ros_package_path(dirs):
+        try:
+            tree = rr.urdf.UrdfTree.from_file_path(
+                path, prefix, frame_prefix=frame_prefix,
+                static_transform_entity_path=f"/{prefix}/tf_static")
+            joints = []
+            for j, name in enumerate(names):
+                joint = tree.get_joint_by_name(name) if isinstance(name, str) else None
+                if joint is None:
+                    moving = [x.name for x in tree.joints() if x.joint_type in MOVING_JOINT_TYPES]
+                    raise InputError(f"joint_names[{j}] = {str(name)[:60]!r} is not a joint of "
+                                     f"{path.name}; its moving joints: {', '.join(moving)}")
+                if joint.joint_type not in MOVING_JOINT_TYPES:
+                    raise InputError(f"joint_names[{j}] = {name!r} is a {joint.joint_type} "
+                                     f"joint; jerklib drives {', '.join(MOVING_JOINT_TYPES)} "
+                                     "joints")
+                joints.append(joint)
+            tree.log_urdf_to_recording(rec)
+        except (RuntimeError, OSError) as exc:  # Rerun's own URDF parser
+            raise InputError(f"urdf {path}: Rerun cannot load it ({str(exc)[:160]})") from None
+    return tree, joints
 
 
 def log_urdf_motion(rec, urdf_path, joint_names, t, q, *, entity_path_prefix: str = "urdf",
@@ -186,62 +246,17 @@ def log_urdf_motion(rec, urdf_path, joint_names, t, q, *, entity_path_prefix: st
 
     path, root = _check_urdf(urdf_path)
     dirs = _package_dirs(path, root, package_dirs)
-    if isinstance(joint_names, str) or not isinstance(joint_names, list | tuple):
-        raise InputError(f"joint_names must be a list of strings, got "
-                         f"{type(joint_names).__name__}")
-    names = list(joint_names)
-    if not names:
-        raise InputError("joint_names is empty; give one URDF joint per jerklib joint")
-    if len(set(map(str, names))) != len(names):
-        raise InputError("joint_names names a joint twice; each URDF joint drives one jerklib "
-                         "joint")
-    t, q = _check_motion(t, q, len(names))
-    if isinstance(scale, bool) or not isinstance(scale, int | float | np.integer | np.floating) \
-            or not (np.isfinite(scale) and 1e-6 <= scale <= 1e6):
-        raise InputError(f"scale must be a number in [1e-6, 1e6] (scene units per metre), "
-                         f"got {scale!r}")
-    if not isinstance(entity_path_prefix, str) or not _PART_RE.match(entity_path_prefix):
-        raise InputError(f"entity_path_prefix must be one entity-path part (letters, digits, "
-                         f"'_', '-', '.'), got {str(entity_path_prefix)[:60]!r}")
+    names, t, q = _check_arguments(joint_names, t, q, scale, entity_path_prefix)
+    tree, joints = _log_model(rr, rec, path, dirs, names, entity_path_prefix, frame_prefix)
     prefix = "/" + entity_path_prefix
-
-    old = os.environ.get("ROS_PACKAGE_PATH")
-    os.environ["ROS_PACKAGE_PATH"] = os.pathsep.join(dirs + ([old] if old else []))
-    try:
-        tree = rr.urdf.UrdfTree.from_file_path(
-            path, entity_path_prefix, frame_prefix=frame_prefix,
-            static_transform_entity_path=f"{prefix}/tf_static")
-        joints = []
-        for j, name in enumerate(names):
-            joint = tree.get_joint_by_name(name) if isinstance(name, str) else None
-            if joint is None:
-                moving = [x.name for x in tree.joints() if x.joint_type in MOVING_JOINT_TYPES]
-                raise InputError(f"joint_names[{j}] = {str(name)[:60]!r} is not a joint of "
-                                 f"{path.name}; its moving joints: {', '.join(moving)}")
-            if joint.joint_type not in MOVING_JOINT_TYPES:
-                raise InputError(f"joint_names[{j}] = {name!r} is a {joint.joint_type} joint; "
-                                 f"jerklib drives {', '.join(MOVING_JOINT_TYPES)} joints")
-            joints.append(joint)
-        tree.log_urdf_to_recording(rec)
-        root_frame = (frame_prefix or "") + tree.root_link().name
-    except (RuntimeError, OSError) as exc:  # Rerun's own URDF parser
-        raise InputError(f"urdf {path}: Rerun cannot load it ({str(exc)[:160]})") from None
-    finally:
-        if old is None:
-            os.environ.pop("ROS_PACKAGE_PATH", None)
-        else:
-            os.environ["ROS_PACKAGE_PATH"] = old
-
-    rec.log(f"{prefix}/root", rr.Transform3D(parent_frame=f"tf#{prefix}", child_frame=root_frame,
-                                             scale=float(scale)), static=True)
-    ns = np.round(t * 1e9).astype(np.int64).astype("timedelta64[ns]")
-    time = rr.TimeColumn(TIMELINE, duration=ns)
-    paths = []
+    rec.log(f"{prefix}/root", rr.Transform3D(
+        parent_frame=f"tf#{prefix}", child_frame=(frame_prefix or "") + tree.root_link().name,
+        scale=float(scale)), static=True)
+    time, paths = time_column(rr, t), []
     for j, joint in enumerate(joints):
-        entity = f"{prefix}/joints/{rr.escape_entity_path_part(joint.name)}"
-        rec.send_columns(entity, indexes=[time],
+        paths.append(f"{prefix}/joints/{rr.escape_entity_path_part(joint.name)}")
+        rec.send_columns(paths[-1], indexes=[time],
                          columns=joint.compute_transform_columns(q[:, j].tolist(), clamp=False))
-        paths.append(entity)
     base = f"{prefix}/{rr.escape_entity_path_part(tree.name)}"
     return UrdfEntities(robot=tree.name, root=base, visual=f"{base}/visual_geometries",
                         collision=f"{base}/collision_geometries", joints=tuple(paths))
