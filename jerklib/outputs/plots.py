@@ -129,6 +129,16 @@ def motion_samples(trajectory, points: int = MAX_POINTS) -> Motion:
     return trajectory.sample(rate)
 
 
+def via_markers(evaluations: dict) -> dict:
+    """Per motion name, its via points as ``joint_derivative_figure`` marks them: times shape
+    (n + 1,), s, and joint angles shape (n + 1, N), deg, of each ``Evaluation``."""
+    out = {}
+    for name, ev in evaluations.items():
+        knots = np.r_[0.0, np.cumsum(ev.intervals)]
+        out[name] = (knots, ev.trajectory(knots))
+    return out
+
+
 DIGITS = 6
 """Significant digits (of a trace's largest magnitude) of the values a figure redrawn per
 slider move carries (``plain``)."""

@@ -1,8 +1,6 @@
-"""The HTML report (jerklib.outputs.report): the model holds text and numbers, the template the
-markup; the page is one offline document, escapes every string and survives failed baselines."""
+"""The HTML report (jerklib.outputs.report): plain data rendered by the template; the page is
+one offline document, escapes every string and survives failed baselines."""
 
-import dataclasses
-import pickle
 import re
 from dataclasses import replace
 
@@ -14,23 +12,8 @@ from jerklib.case import parse_case
 from jerklib.evaluation import evaluate
 from jerklib.outputs.report import (
     SECTIONS,
-    Figure,
-    Heading,
-    Items,
-    KeyValues,
-    Paragraph,
-    ReportModel,
-    Section,
-    Styled,
-    Table,
     build_report,
-    draft_curves,
-    draft_report,
-    drafted_with,
-    finish_report,
-    plain_strings,
-    render,
-    report_model,
+    report_context,
     section_titles,
     write_report,
 )
@@ -91,24 +74,16 @@ def _figures(text):
     return len(re.findall(r'<div id="fig\d+"', text))
 
 
-def _model_strings(model: ReportModel):
-    yield model.title
-    yield model.source
-    for s in model.sections:
-        yield s.title
-        for b in s.blocks:
-            if isinstance(b, Paragraph | Heading):
-                yield b.text
-            elif isinstance(b, KeyValues):
-                yield from plain_strings(b.rows)
-            elif isinstance(b, Table):
-                yield from plain_strings(b.header)
-                yield from plain_strings(b.rows)
-                yield from plain_strings(b.groups)
-            elif isinstance(b, Items):
-                yield from plain_strings(b.items)
-            else:
-                assert isinstance(b, Figure), b
+def _plain(x, path="context"):
+    """(path, value) of every value in ``x`` that is not plain data."""
+    if isinstance(x, dict):
+        for k, v in x.items():
+            yield from ([(path, k)] if not isinstance(k, str) else _plain(v, f"{path}.{k}"))
+    elif isinstance(x, list | tuple):
+        for i, v in enumerate(x):
+            yield from _plain(v, f"{path}[{i}]")
+    elif not (x is None or isinstance(x, str | bool | int | float)):
+        yield path, x
 
 
 # ---------------------------------------------------------------- the paper's case
@@ -162,51 +137,39 @@ def test_paper_report_numbers(paper_run, paper_html):
     assert '<th colspan="3">jerk (deg/s³)</th>' in paper_html
 
 
-def test_model_holds_text_and_numbers_template_the_markup(paper_run):
-    model = report_model(*paper_run)
-    assert [s.key for s in model.sections] == list(SECTIONS)
-    strings = list(_model_strings(model))
-    assert len(strings) > 300
+def test_context_is_plain_data_and_the_template_the_markup(paper_run, paper_html):
+    context = report_context(*paper_run)
+    assert list(context["sections"]) == list(SECTIONS)
+    assert not list(_plain(context)), list(_plain(context))[:5]
+    figures = {k: v for k, v in context["figures"].items() if k != "drawn"}
+    assert len(figures) == 7 and all(f.lstrip().startswith("<div") for f in figures.values())
+    assert context["figures"]["drawn"] == ["toppra", "ruckig_stops"]
+    # the only markup in the context is the figures': every other string is text
+    strings = [v for p, v in _strings(context) if not p.startswith("context.figures")]
+    assert len(strings) > 100
     html_like = [s for s in strings if "<" in s or ">" in s or "&" in s]
     assert not html_like, html_like[:5]
-    figures = [b for s in model.sections for b in s.blocks if isinstance(b, Figure)]
-    assert len(figures) == 7 and all(f.html.lstrip().startswith("<div") for f in figures)
-    # Yes/no are booleans in the model, badges on the page.
-    timing = model.section("timing").blocks[1]
-    assert timing.rows[-1][1:] == (True, True, True, True)
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        model.sections = ()
-    # Numbers are already formatted: the table of Table 10 holds strings.
-    assert timing.rows[0][-1] == "5.13"
-    assert render(model) == build_report(*paper_run)
+    # numbers are the plan's own; the template formats them and maps booleans to badges
+    assert context["plan"]["total_time"] == paper_run[1].evaluation.metrics.total_time
+    assert [c["feasible"] for c in context["timing"]] == [True, True, True, True]
+    assert '<td><span class="badge ok">yes</span></td>' in paper_html
+    assert "<td>5.13</td>" in paper_html  # Table 10, formatted by the template
+    assert "K<sub>T</sub> = 0.7" in paper_html
+    assert '<th><span class="printed">paper, Table 10 (printed in the paper)</span></th>' \
+        in paper_html
+    assert '<td class="label"><span class="printed">paper Table 10 intervals</span></td>' \
+        in paper_html
 
 
-def test_render_maps_model_to_markup():
-    model = ReportModel(
-        title="t & <i>", source="", version="0",
-        sections=(Section("summary", "Summary", (
-            Paragraph("a < b"),
-            KeyValues((("ok", True), ("x", (Styled("1.5", "strong"), " s")))),
-            Table(("k", Styled("printed", "printed")), (("r", False), ("failed row", "why"),
-                                                        ("short",)),
-                  marks=(("", "over"), ("", ""), ("",))),
-            Items(((Styled("lbl", "printed"), "text"), ("", "plain"))),
-        )),),
-    )
-    text = render(model)
-    _check_document(text)
-    page = _page(text)
-    assert "<title>t &amp; &lt;i&gt;</title>" in page and "<p>a &lt; b</p>" in page
-    assert '<td><span class="badge ok">yes</span></td>' in page
-    assert '<td class="over"><span class="badge no">no</span></td>' in page
-    assert "<td><b>1.5</b> s</td>" in page
-    assert '<th><span class="printed">printed</span></th>' in page
-    assert '<td class="label span" colspan="2">short</td>' in page
-    assert '<li><b><span class="printed">lbl</span></b>: text</li>' in page
-    assert "<li>plain</li>" in page
-    assert " from <code>" not in page  # no source, no "from"
-    with pytest.raises(ValueError, match="style"):
-        Styled("x", "blink")
+def _strings(x, path="context"):
+    if isinstance(x, dict):
+        for k, v in x.items():
+            yield from _strings(v, f"{path}.{k}")
+    elif isinstance(x, list | tuple):
+        for v in x:
+            yield from _strings(v, path)
+    elif isinstance(x, str):
+        yield path, x
 
 
 def test_report_without_baselines(paper_run):
@@ -320,32 +283,7 @@ def test_report_size_reasonable(paper_html):
     assert figures < 2_500_000, f"figure data {figures / 1e6:.1f} MB"
 
 
-def test_draft_report_finished_is_the_report(paper_run, paper_html):
-    """``jerklib plan`` drafts the report with the baselines known before the free_states ones
-    (``run_baselines``' ``while_waiting``) and finishes it with all of them."""
-    case, result, before, baselines = paper_run
-    later = ("free_states_min_time",)
-    partial = Baselines(entries={k: v for k, v in baselines.entries.items() if k not in later},
-                        pareto=baselines.pareto)
-    assert draft_report(case, result, before, partial)(baselines) == paper_html
-    # the joint figures made elsewhere (jerklib plan's worker), pickled, and the page finished
-    # with them
-    assert drafted_with(partial, baselines)
-    draft = pickle.loads(pickle.dumps(draft_curves(case, result, before, partial)))
-    assert finish_report(case, result, before, baselines, draft) == paper_html
-    # a TOPP-RA entry other than the drafted one: the joint figures are drawn again
-    other = Baselines(entries={**baselines.entries,
-                               "toppra": BaselineFailure("TOPP-RA", "failed here")},
-                      pareto=baselines.pareto, free_states_pareto=baselines.free_states_pareto)
-    assert draft_report(case, result, before, partial)(other) == \
-        build_report(case, result, before, other)
-    assert draft_report(case, result, before, None)(None) == \
-        build_report(case, result, before, None)
-    assert not drafted_with(partial, other) and drafted_with(None, None)
-    assert not drafted_with(None, baselines)
-
-
-def test_write_report_writes_the_finished_page(paper_run, paper_html, tmp_path):
+def test_write_report_writes_the_page(paper_run, paper_html, tmp_path):
     case, result, before, baselines = paper_run
     path = write_report(tmp_path / "report.html", case, result, before, baselines)
     assert path.read_text(encoding="utf-8") == paper_html
