@@ -61,6 +61,7 @@ from jerklib.experiments.config import (
 )
 from jerklib.experiments.results import ExperimentResult, PairResult, attach_paper, summary
 from jerklib.experiments.statistics import experiment_statistics
+from jerklib.memory import keep_freed_memory
 
 __all__ = ["BlockResult", "Progress", "Task", "TaskStore", "bench", "run_block",
            "run_experiment", "run_pair", "run_pairs", "tasks"]
@@ -286,42 +287,39 @@ def _exit_with_parent() -> None:
     threading.Thread(target=watch, daemon=True).start()
 
 
-def _local(todo: list[Task], jobs: int) -> Iterator[tuple[Task, BlockResult]]:
-    if jobs == 1 or len(todo) <= 1:
-        yield from ((t, run_block(t)) for t in todo)
-        return
-    pool = ProcessPoolExecutor(min(jobs, len(todo)), initializer=_exit_with_parent)
-    try:
-        futures = {pool.submit(run_block, t): t for t in todo}
-        for fut in as_completed(futures):
-            yield futures[fut], fut.result()
-    except BaseException:  # interrupted: stop the running tasks too, not only the queued ones
-        for process in list((pool._processes or {}).values()):
-            process.terminate()
-        raise
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
-
-
-def _dask(todo: list[Task], client: Any) -> Iterator[tuple[Task, BlockResult]]:
-    from distributed import as_completed as dask_completed
-
-    if not todo:
-        return
-    from jerklib.memory import keep_freed_memory
-
+def _executor(client: Any, workers: int):
+    """A local process pool of `workers`, or the ``concurrent.futures`` face of `client`."""
+    if client is None:
+        return ProcessPoolExecutor(workers, initializer=_exit_with_parent)
     try:  # the allocator setting the CLI makes for itself, in every worker process
         client.run(keep_freed_memory)
     except Exception:  # noqa: BLE001 - a speed-up only; workers without it still compute
         pass
-    futures = [client.submit(run_block, t, pure=False) for t in todo]
-    owner = {f.key: t for f, t in zip(futures, todo, strict=True)}
+    return client.get_executor(pure=False)
+
+
+def _computed(todo: list[Task], jobs: int, client: Any) -> Iterator[tuple[Task, BlockResult]]:
+    """``(task, result)`` as each task finishes: in this process (one job or one task), in a
+    local process pool or on the cluster of `client`."""
+    if client is None and (jobs == 1 or len(todo) <= 1):
+        yield from ((t, run_block(t)) for t in todo)
+        return
+    if not todo:  # everything was stored
+        return
+    pool = _executor(client, min(jobs, len(todo)))
+    futures = {pool.submit(run_block, t): t for t in todo}
     try:
-        for fut in dask_completed(futures):
-            yield owner[fut.key], fut.result()
-    except BaseException:
-        client.cancel(futures)
+        for fut in as_completed(futures):
+            yield futures[fut], fut.result()
+    except BaseException:  # interrupted: stop the running tasks too, not only the queued ones
+        for process in list((getattr(pool, "_processes", None) or {}).values()):
+            process.terminate()
+        if client is not None:
+            pool.shutdown(wait=False)  # cancels the cluster's tasks
         raise
+    finally:
+        if client is None:
+            pool.shutdown(wait=True, cancel_futures=True)
 
 
 def run_pairs(config: BenchConfig, jobs: int | None = None, progress: Progress | None = None,
@@ -366,8 +364,7 @@ def run_pairs(config: BenchConfig, jobs: int | None = None, progress: Progress |
         counts.update(tasks=len(todo), stored=len(done), run=len(left))
     # expensive tasks (many variables) first, for load balancing
     left.sort(key=lambda t: -registry.get(t.function, dim=t.dim).dim)
-    stream = _dask(left, client) if client is not None else _local(left, jobs)
-    for t, r in stream:
+    for t, r in _computed(left, jobs, client):
         done[t] = r
         if store is not None:
             store.put(t, r)
