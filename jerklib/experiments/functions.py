@@ -179,21 +179,15 @@ def _f8(X):  # Schwefel 2.26
 
 
 def _f9(X):  # Rastrigin
-    return (
-        np.einsum("ij,ij->i", X, X)
-        - 10.0 * np.cos(2.0 * np.pi * X).sum(axis=1)
-        + 10.0 * X.shape[1]
-    )
+    cosines = np.cos(2.0 * np.pi * X).sum(axis=1)
+    return np.einsum("ij,ij->i", X, X) - 10.0 * cosines + 10.0 * X.shape[1]
 
 
 def _f10(X):  # Ackley
     d = X.shape[1]
-    return (
-        -20.0 * np.exp(-0.2 * np.sqrt(np.einsum("ij,ij->i", X, X) / d))
-        - np.exp(np.cos(2.0 * np.pi * X).sum(axis=1) / d)
-        + 20.0
-        + np.e
-    )
+    rms = np.sqrt(np.einsum("ij,ij->i", X, X) / d)
+    mean_cos = np.cos(2.0 * np.pi * X).sum(axis=1) / d
+    return -20.0 * np.exp(-0.2 * rms) - np.exp(mean_cos) + 20.0 + np.e
 
 
 def _f11(X):  # Griewank
@@ -223,11 +217,8 @@ def _f13(X):  # generalised penalized 2
     s3 = s3 * s3
     xl = X[:, -1]
     W = X[:, :-1] - 1.0
-    core = (
-        s3[:, 0]
-        + np.einsum("ij,ij->i", W * W, 1.0 + s3[:, 1:])
-        + (xl - 1.0) ** 2 * (1.0 + np.sin(2.0 * np.pi * xl) ** 2)
-    )
+    last = (xl - 1.0) ** 2 * (1.0 + np.sin(2.0 * np.pi * xl) ** 2)
+    core = s3[:, 0] + np.einsum("ij,ij->i", W * W, 1.0 + s3[:, 1:]) + last
     return 0.1 * core + _ufun(X, 5.0, 100.0)
 
 
@@ -272,22 +263,15 @@ def _f16(X):  # six-hump camel back
 
 def _f17(X):  # Branin
     x1, x2 = X[:, 0], X[:, 1]
-    return (
-        (x2 - x1 * x1 * 5.1 / (4.0 * np.pi**2) + 5.0 / np.pi * x1 - 6.0) ** 2
-        + 10.0 * (1.0 - 1.0 / (8.0 * np.pi)) * np.cos(x1)
-        + 10.0
-    )
+    square = (x2 - x1 * x1 * 5.1 / (4.0 * np.pi**2) + 5.0 / np.pi * x1 - 6.0) ** 2
+    return square + 10.0 * (1.0 - 1.0 / (8.0 * np.pi)) * np.cos(x1) + 10.0
 
 
 def _f18(X):  # Goldstein-Price
     x1, x2 = X[:, 0], X[:, 1]
-    a = 1.0 + (x1 + x2 + 1.0) ** 2 * (
-        19.0 - 14.0 * x1 + 3.0 * x1 * x1 - 14.0 * x2 + 6.0 * x1 * x2 + 3.0 * x2 * x2
-    )
-    b = 30.0 + (2.0 * x1 - 3.0 * x2) ** 2 * (
-        18.0 - 32.0 * x1 + 12.0 * x1 * x1 + 48.0 * x2 - 36.0 * x1 * x2 + 27.0 * x2 * x2
-    )
-    return a * b
+    pa = 19.0 - 14.0 * x1 + 3.0 * x1 * x1 - 14.0 * x2 + 6.0 * x1 * x2 + 3.0 * x2 * x2
+    pb = 18.0 - 32.0 * x1 + 12.0 * x1 * x1 + 48.0 * x2 - 36.0 * x1 * x2 + 27.0 * x2 * x2
+    return (1.0 + (x1 + x2 + 1.0) ** 2 * pa) * (30.0 + (2.0 * x1 - 3.0 * x2) ** 2 * pb)
 
 
 _HART_C = np.array([1.0, 1.2, 3.0, 3.2])
