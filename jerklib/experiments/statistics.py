@@ -76,10 +76,8 @@ def experiment_statistics(records: Sequence, paper: dict | None = None) -> dict:
             continue
         count = {"+": 0, "=": 0, "-": 0}
         for f in functions:
-            x, y = np.array(by[(ref, f)].finals), np.array(by[(a, f)].finals)
-            res = stats.ranksums(x, y)
-            p = float(res.pvalue)
-            z = float(res.statistic)
+            res = stats.ranksums(np.array(by[(ref, f)].finals), np.array(by[(a, f)].finals))
+            p, z = float(res.pvalue), float(res.statistic)
             if not math.isfinite(p):  # identical constant samples
                 p, z = 1.0, 0.0
             outcome = "=" if p >= ALPHA else ("+" if z < 0 else "-")
