@@ -54,3 +54,25 @@ def test_relative_links_resolve(page):
         if anchor:
             assert anchor in anchors(target), f"{page.name}: no heading #{anchor} in {path}"
     assert "../shared" not in page.read_text(encoding="utf-8")
+
+
+def test_case_files_page_documents_every_key_and_the_extras():
+    """Every key of the case-file schema appears in docs/case-files.md; every optional extra of
+    pyproject.toml has its install line in docs/ and its packages in ``dev``."""
+    import tomllib
+
+    from jerklib.case import KEYS
+    from jerklib.optimizers import ALGORITHMS
+
+    page = (ROOT / "docs" / "case-files.md").read_text(encoding="utf-8")
+    # the algorithms' own parameters are documented in their docstrings
+    params = set().union(*(cls.defaults for cls in ALGORITHMS.values())) - {"k"}
+    for section, keys in KEYS.items():
+        for key in set(keys) - params:
+            assert re.search(rf"\b{key} = |`{key}`|\[{key}\]", page), f"[{section}] {key}"
+    docs = "".join(p.read_text(encoding="utf-8") for p in PAGES)
+    extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"][
+        "optional-dependencies"]
+    for name in ("robots", "ros2", "cluster"):
+        assert f"pip install -e '.[{name}]'" in docs, name
+        assert set(extras[name]) <= set(extras["dev"]), name
