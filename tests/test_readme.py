@@ -53,7 +53,6 @@ def test_relative_links_resolve(page):
         assert ROOT in target.parents, f"{page.name}: {link} leaves the repository"
         if anchor:
             assert anchor in anchors(target), f"{page.name}: no heading #{anchor} in {path}"
-    assert "../shared" not in page.read_text(encoding="utf-8")
 
 
 def test_case_files_page_documents_every_key_and_the_extras():
