@@ -98,15 +98,8 @@ def spline_summary(case: Case, intervals, wall_time_s: float, method: str,
     exact ``max_{velocity,acceleration,jerk}_utilization`` (max over joints of max / limit)
     join ``details``, as the external baselines report them."""
     ev = evaluate(case, intervals)
-    m = ev.metrics
-    details = {**{f"max_{kind}_utilization": float(np.max(ev.utilization[kind]))
-                  for kind in ("velocity", "acceleration", "jerk")}, **details}
-    return BaselineSummary(
-        method=method, total_time=float(m.total_time), max_velocity=m.max_velocity,
-        max_acceleration=m.max_acceleration, max_jerk=m.max_jerk,
-        mean_jerk_squared=ev.mean_jerk_squared, feasible=ev.feasible, wall_time_s=wall_time_s,
-        intervals=ev.intervals, objective=objective, details=details,
-    )
+    return BaselineSummary.from_evaluation(ev, method, wall_time_s, objective, ev.intervals,
+                                           details=details)
 
 
 def reference_optimum(case: Case, objective: ObjectiveSettings | None = None,

@@ -17,6 +17,7 @@ from __future__ import annotations
 import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import numpy as np
 
@@ -119,6 +120,23 @@ class BaselineSummary:
         _check_finite(self.method.split(":")[0].split(",")[0],
                       {**{name: getattr(self, name) for name in names},
                        **{f"details.{key}": value for key, value in self.details.items()}})
+
+    @classmethod
+    def from_evaluation(cls, ev, method: str, wall_time_s: float, objective: float | None = None,
+                        intervals=None, motion: Motion | None = None,
+                        details: Mapping = MappingProxyType({})) -> BaselineSummary:
+        """The figures of an exact evaluation ``ev`` (``jerklib.evaluation.Evaluation``), with
+        its exact ``max_{velocity,acceleration,jerk}_utilization`` (max over joints of max /
+        limit) first in ``details``."""
+        m = ev.metrics
+        return cls(
+            method=method, total_time=float(m.total_time), max_velocity=m.max_velocity,
+            max_acceleration=m.max_acceleration, max_jerk=m.max_jerk,
+            mean_jerk_squared=ev.mean_jerk_squared, feasible=ev.feasible,
+            wall_time_s=wall_time_s, intervals=intervals, objective=objective, motion=motion,
+            details={**{f"max_{kind}_utilization": float(np.max(ev.utilization[kind]))
+                        for kind in ("velocity", "acceleration", "jerk")}, **details},
+        )
 
     def to_dict(self) -> dict:
         """JSON-ready: the common fields (``intervals`` and ``objective`` where not None), then
