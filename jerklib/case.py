@@ -58,6 +58,7 @@ from jerklib import resources
 from jerklib.errors import CaseError, InputError
 from jerklib.kinematics import Robot
 from jerklib.limits import KINDS, POSITION, TORQUE, UNITS, Limits
+from jerklib.optimizers import ALGORITHMS, get
 from jerklib.spline import Interpolator
 from jerklib.urdf import UrdfRobot
 from jerklib.validation import check_range, finite_array, show
@@ -102,6 +103,8 @@ BOUNDARY_KEYS = ("start_velocity", "start_acceleration", "end_velocity", "end_ac
 URDF_KEYS = ("urdf", "example", "tip", "base", "payload_mass", "payload_com")
 """[robot] keys of a URDF robot (``jerklib.urdf.UrdfRobot``)."""
 DH_KEYS = ("a", "alpha", "d", "offset")
+PARAMS = sorted(set(PARAM_ALIASES).union(*(cls.defaults for cls in ALGORITHMS.values())))
+"""The algorithm parameters a case or ``OptimizerSettings`` may set, case-file names."""
 OFF = "none"
 """``[limits] position = "none"`` / ``torque = "none"``: no such limit (not the URDF's)."""
 
@@ -194,29 +197,20 @@ KEYS = {
                                          *resources.INTERVAL_BOUNDS_RANGE, "s",
                                          "INTERVAL_BOUNDS_RANGE"),
                   "position_penalty": _WEIGHT, "torque_penalty": _WEIGHT},
-    "optimizer": {"algorithm": Key("string"), "family": Key("string", choices=FAMILIES),
+    "optimizer": {**{p: Key("number") for p in PARAMS},
+                  "algorithm": Key("string"), "family": Key("string", choices=FAMILIES),
                   "population": Key("integer", lo=2, source="MAX_POPULATION"),
                   "iterations": Key("integer", lo=1, source="MAX_ITERATIONS"),
                   "seed": Key("integer", lo=0, source="MAX_SEED")},
 }
-"""The case-file schema: every key of every table (``""`` the top level), with its ``Key``.
-``[optimizer]`` also takes every algorithm parameter (``_keys("optimizer")``): a number."""
-
-
-def _keys(section: str) -> dict[str, Key]:
-    """The keys of ``[section]``: ``KEYS``, plus the algorithm parameters in [optimizer]."""
-    if section != "optimizer":
-        return KEYS[section]
-    from jerklib.optimizers import ALGORITHMS
-
-    params = set(PARAM_ALIASES).union(*(cls.defaults for cls in ALGORITHMS.values()))
-    return {**{p: Key("number") for p in sorted(params)}, **KEYS[section]}
+"""The case-file schema: every key of every table (``""`` the top level), with its ``Key``;
+``[optimizer]`` takes every algorithm parameter too (``PARAMS``)."""
 
 
 def _read(table: Mapping, section: str) -> dict:
     """The entries of ``[section]`` (``""``: the top level), each checked by its ``Key``;
     ``InputError`` for the first bad one, or an unknown key with the closest valid one."""
-    keys = _keys(section)
+    keys = KEYS[section]
     out = {}
     for key, value in table.items():
         label = f"[{section}] {key}" if section else key
@@ -228,32 +222,16 @@ def _read(table: Mapping, section: str) -> dict:
     return out
 
 
-def check_algorithm(name) -> str:
-    """``name`` if it is a metaheuristic of ``jerklib.optimizers`` or in
-    ``GRADIENT_ALGORITHMS``; else ``InputError`` listing the valid names."""
-    from jerklib.optimizers import ALGORITHMS
-
-    if not isinstance(name, str):
-        raise InputError(f"[optimizer] algorithm must be a string, got {show(name)}")
-    if name in ALGORITHMS or name in GRADIENT_ALGORITHMS:
-        return name
-    raise InputError(f"unknown algorithm {show(name)}; valid: "
-                     f"{', '.join([*ALGORITHMS, *GRADIENT_ALGORITHMS])}")
-
-
 def check_params(params: Mapping, label: str = "optimizer parameter") -> dict:
     """Algorithm parameters by their stored names (``crossover`` becomes ``P_c``), each a finite
     number within the range of every algorithm that has it; ``InputError`` naming
     ``{label} {key}`` otherwise."""
-    from jerklib.optimizers import ALGORITHMS
-
     out = {}
     for key, value in params.items():
         name = PARAM_ALIASES.get(key, key)
         owners = [cls for cls in ALGORITHMS.values() if name in cls.defaults]
         if not owners:
-            known = sorted(set(PARAM_ALIASES).union(*(c.defaults for c in ALGORITHMS.values())))
-            raise InputError(f"{label} {key!r} is unknown; valid: {', '.join(known)}")
+            raise InputError(f"{label} {key!r} is unknown; valid: {', '.join(PARAMS)}")
         for cls in owners:
             out[name] = cls.check_param(name, value, f"{label} {key}")
     return out
@@ -313,8 +291,6 @@ class OptimizerSettings:
 
     def algorithm_params(self, algorithm: str | None = None) -> dict:
         """Parameters for ``algorithm`` (default: ours): Section IV.B defaults, then the user's."""
-        from jerklib.optimizers import get
-
         if (algorithm or self.algorithm) in GRADIENT_ALGORITHMS:
             return {}
         defaults = get(algorithm or self.algorithm).defaults
@@ -322,7 +298,11 @@ class OptimizerSettings:
         return {k: v for k, v in merged.items() if k in defaults}
 
     def __post_init__(self):
-        check_algorithm(self.algorithm)
+        if not isinstance(self.algorithm, str):
+            raise InputError(f"[optimizer] algorithm must be a string, got {show(self.algorithm)}")
+        if self.algorithm not in ALGORITHMS and self.algorithm not in GRADIENT_ALGORITHMS:
+            raise InputError(f"unknown algorithm {show(self.algorithm)}; valid: "
+                             f"{', '.join([*ALGORITHMS, *GRADIENT_ALGORITHMS])}")
         for name in ("family", "population", "iterations", "seed"):
             value = KEYS["optimizer"][name].check(getattr(self, name), f"[optimizer] {name}")
             object.__setattr__(self, name, value)
@@ -644,16 +624,6 @@ def _optimizer(opt: dict) -> OptimizerSettings:
     return OptimizerSettings(**settings, params=params)
 
 
-def _csv_number(text: str, label: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise CaseError(f"{label}: {text[:40]!r} is not a number") from None
-    if not math.isfinite(value):
-        raise CaseError(f"{label}: {text[:40]!r} is not finite")
-    return value
-
-
 def _existing_file(path, what: str, expected: str) -> Path:
     """``path`` as a Path; ``CaseError`` when it is missing or a folder."""
     path = Path(path)
@@ -706,9 +676,10 @@ def _csv_rows(lines, path: Path) -> list[list[float]]:
         if not line.strip():
             continue
         fields = [f.strip() for f in line.split(",")]
+        values = [_float(f) for f in fields]
         if first:
             first = False
-            if not any(_is_float(f) for f in fields):
+            if all(v is None for v in values):
                 continue  # a header of column names
         if width is None:
             width = (len(fields), number)
@@ -719,17 +690,19 @@ def _csv_rows(lines, path: Path) -> list[list[float]]:
         if len(rows) == cap:
             raise CaseError(f"{path}: more than {cap} via points "
                             "(jerklib.resources.MAX_VIA_POINTS)")
-        rows.append([_csv_number(f, f"{path}: row {number}, column {col}")
-                     for col, f in enumerate(fields, start=1)])
+        for col, (text, v) in enumerate(zip(fields, values, strict=True), start=1):
+            if v is None or not math.isfinite(v):
+                raise CaseError(f"{path}: row {number}, column {col}: {text[:40]!r} is not "
+                                f"{'a number' if v is None else 'finite'}")
+        rows.append(values)
     return rows
 
 
-def _is_float(text: str) -> bool:
+def _float(text: str) -> float | None:
     try:
-        float(text)
+        return float(text)
     except ValueError:
-        return False
-    return True
+        return None
 
 
 def load_case(path: str | Path) -> Case:

@@ -106,18 +106,9 @@ def polish_near_quadratic(coeffs, out, near, steps: int = 4):
     x = np.stack([x[0], x[1], x[1]])
     vertex = -c1 / (2 * c2)  # where the quadratic part has no real root
     x = np.where(np.isfinite(x), x, vertex)
-    c3_3, c2_2 = 3 * c3, 2 * c2
+    cubic, slope = (c0, c1, c2, c3), (c1, 2 * c2, 3 * c3)
     for _ in range(steps):
-        p = c3 * x
-        p += c2
-        p *= x
-        p += c1
-        p *= x
-        p += c0
-        dp = c3_3 * x
-        dp += c2_2
-        dp *= x
-        dp += c1
-        p /= dp  # the Newton step
+        p = horner(cubic, x)
+        p /= horner(slope, x)  # the Newton step
         np.subtract(x, p, out=x, where=np.isfinite(p))
     out[:, near] = x

@@ -134,11 +134,11 @@ class Metrics:
     total_time: np.ndarray
 
     def __getitem__(self, index) -> Metrics:
-        return Metrics(*(getattr(self, f)[index] for f in self.__dataclass_fields__))
+        return type(self)(*(getattr(self, f)[index] for f in self.__dataclass_fields__))
 
 
 @dataclass(frozen=True)
-class MetricsGradient:
+class MetricsGradient(Metrics):
     """Exact derivatives of per-segment ``Metrics`` with respect to the intervals.
 
     Each array has the shape of the figure it differentiates and one more axis, last, for the
@@ -153,15 +153,6 @@ class MetricsGradient:
     total_time : ndarray, shape (B, n)
         dT/dh_l: ones.
     """
-
-    max_velocity: np.ndarray
-    max_acceleration: np.ndarray
-    max_jerk: np.ndarray
-    jerk_squared_integral: np.ndarray
-    total_time: np.ndarray
-
-    def __getitem__(self, index) -> MetricsGradient:
-        return MetricsGradient(*(getattr(self, f)[index] for f in self.__dataclass_fields__))
 
 
 @dataclass(frozen=True, eq=False)
@@ -414,7 +405,12 @@ class Interpolator:
         return self._coefficients(self.check_intervals(intervals, per_segment=True))
 
     def _coefficients(self, h: np.ndarray) -> np.ndarray:
-        cu = self._unit_coefficients(h)
+        """``coefficients`` of validated intervals h (B, n), from those in the unit segment
+        variable u = (t - t_i) / h_i: cu (6, n, N, B), ``q(t_i + h_i u) = sum_k cu[k] u**k``."""
+        rows = self._unit_rows(h, self._node_values(h, _inverse_powers(h)), HERMITE)
+        cu = np.empty((6,) + rows.shape[1:])
+        cu[0] = self.via_points[:-1, :, None]
+        cu[1:] = rows
         scale = h.T[None, :, None, :] ** np.arange(6).reshape(6, 1, 1, 1)
         return (cu / scale).transpose(0, 3, 1, 2)
 
@@ -422,25 +418,6 @@ class Interpolator:
     # the few joints, which is several times faster for the paper's N = 6. Each step works on
     # stacked arrays (one ufunc call for several polynomials) to keep the number of numpy
     # calls per batch small: at batch 30 their fixed cost, not the arithmetic, is the time.
-
-    def _unit_coefficients(self, h: np.ndarray) -> np.ndarray:
-        """Coefficients in the unit segment variable u = (t - t_i) / h_i.
-
-        Parameters
-        ----------
-        h : ndarray, shape (B, n)
-
-        Returns
-        -------
-        cu : ndarray, shape (6, n, N, B)
-            ``q(t_i + h_i u) = sum_k cu[k] u**k``.
-        """
-        va = self._node_values(h, _inverse_powers(h))
-        rows = self._unit_rows(h, va, HERMITE)
-        cu = np.empty((6,) + rows.shape[1:])
-        cu[0] = self.via_points[:-1, :, None]
-        cu[1:] = rows
-        return cu
 
     def _unit_rows(self, h: np.ndarray, va: np.ndarray, matrix: np.ndarray) -> np.ndarray:
         """``matrix @ [dP, V0, A0, V1, A1]`` per segment, joint and candidate.
