@@ -26,7 +26,7 @@ from jerklib.cli.args import names, positive_float, positive_int
 from jerklib.cli.progress import Progress
 from jerklib.errors import InputError
 from jerklib.experiments import functions
-from jerklib.experiments.config import ALGORITHM_ORDER, MAX_TASKS, BenchConfig, validate
+from jerklib.experiments.config import ALGORITHM_ORDER, BenchConfig, validate
 from jerklib.optimizers.base import BUDGETS
 
 RESULT_PATHS = ("jerklib/optimizers", "jerklib/experiments")
@@ -42,20 +42,16 @@ def sweep_item(text: str) -> tuple[str, tuple]:
     values = [v.strip() for v in rest.split(",") if v.strip()]
     if not sep or not name or not values:
         raise argparse.ArgumentTypeError(f"expected NAME=V1,V2,..., got {text!r}")
-    if len(values) > MAX_TASKS:
-        raise argparse.ArgumentTypeError(f"{len(values):,} values; the cap is {MAX_TASKS:,}")
     return name, tuple(_value(name, v) for v in values)
 
 
 def _value(name: str, text: str):
-    try:
-        return int(text)
-    except ValueError:
-        pass
-    try:
-        return float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{name}: {text!r} is not a number") from None
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    raise argparse.ArgumentTypeError(f"{name}: {text!r} is not a number")
 
 
 def read_sweep_file(path: str) -> tuple:
@@ -203,25 +199,21 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _argv(args: argparse.Namespace) -> list[str]:
-    """A canonical command line for the record (the options that affect the results, and
-    where they ran)."""
-    out = []
-    if tuple(args.algorithms) != ALGORITHM_ORDER:
-        out += ["--algorithms", ",".join(args.algorithms)]
-    if tuple(args.functions) != functions.NAMES:
-        out += ["--functions", ",".join(args.functions)]
-    for name, default in (("runs", 20), ("iters", 500), ("pop", 30), ("seed", 0),
-                          ("dim", None), ("budget", "iterations"), ("block", None)):
-        if getattr(args, name) != default:
-            out += [f"--{name}", str(getattr(args, name))]
+    """A canonical command line for the record: the options that affect the results (those
+    not at `BenchConfig`'s defaults), and where they ran."""
+    out, default = [], BenchConfig()
+    for name in ("algorithms", "functions", "runs", "iters", "pop", "seed", "dim", "budget",
+                 "block"):
+        value, usual = getattr(args, name), getattr(default, name)
+        if isinstance(usual, tuple):
+            value, usual = ",".join(value), ",".join(usual)
+        if value != usual:
+            out += [f"--{name}", str(value)]
     for name, values in args.sweep:
         out += ["--sweep", f"{name}=" + ",".join(str(v) for v in values)]
-    if args.sweep_file is not None:
-        out += ["--sweep-file", str(args.sweep_file)]
-    if args.jobs is not None:
-        out += ["--jobs", str(args.jobs)]
-    if args.scheduler is not None:
-        out += ["--scheduler", args.scheduler]
+    for flag, value in (("--sweep-file", args.sweep_file), ("--jobs", args.jobs),
+                        ("--scheduler", args.scheduler)):
+        out += [flag, str(value)] if value is not None else []
     return out + ["--out", str(args.out)]
 
 
