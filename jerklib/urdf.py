@@ -38,7 +38,6 @@ from __future__ import annotations
 import contextlib
 import difflib
 import importlib.metadata
-import math
 import os
 import sys
 import tempfile
@@ -183,11 +182,10 @@ class UrdfRobot(SerialRobot):
         if path.stat().st_size > MAX_URDF_BYTES:
             raise InputError(f"[robot] urdf {path}: larger than {MAX_URDF_BYTES >> 20} MiB")
         tip, base = _name(self.tip, "[robot] tip"), _name(self.base, "[robot] base", True)
-        mass = self.payload_mass
-        if isinstance(mass, bool) or not isinstance(mass, int | float | np.number) \
-                or not math.isfinite(mass) or not 0 <= mass <= PAYLOAD_MASS_MAX:
+        mass = float(finite_array(self.payload_mass, "[robot] payload_mass", ndim=0))
+        if not 0 <= mass <= PAYLOAD_MASS_MAX:
             raise InputError(f"[robot] payload_mass must be a number of kg in [0, "
-                             f"{PAYLOAD_MASS_MAX:g}], got {mass!r}"[:200])
+                             f"{PAYLOAD_MASS_MAX:g}], got {mass:g}")
         com = finite_array(self.payload_com, "[robot] payload_com", ndim=1, size=3)
         if np.abs(com).max() > LENGTH_MAX:
             raise InputError(f"[robot] payload_com must lie within ±{LENGTH_MAX:g} mm")

@@ -65,7 +65,7 @@ from jerklib.limits import KINDS as KINDS_LIMITED
 from jerklib.motion import Motion
 from jerklib.outputs.files import recording_file
 from jerklib.outputs.style import METHODS
-from jerklib.outputs.urdf_recording import check_meshes, log_urdf_motion, time_column
+from jerklib.outputs.urdf_recording import check_meshes, eye_controls, log_urdf_motion, time_column
 from jerklib.validation import finite_array
 
 __all__ = ["KINDS", "Motion", "mesh_problem", "plan_motions", "record", "record_plan", "show",
@@ -245,11 +245,9 @@ def _log(rr, rec, c: _Content) -> None:
         time = time_column(rr, motion.t)
         for kind, values in c.series[name].items():
             for j in range(motion.n_joints):
-                path = f"/{name}/joints/q{j + 1}/{kind}"
-                rec.log(path, rr.SeriesLines(names=name, colors=rgb[name], widths=1.5),
-                        static=True)
-                rec.send_columns(path, indexes=[time],
-                                 columns=rr.Scalars.columns(scalars=values[:, j]))
+                _log_columns(rec, f"/{name}/joints/q{j + 1}/{kind}", time,
+                             rr.SeriesLines(names=name, colors=rgb[name], widths=1.5),
+                             rr.Scalars.columns(scalars=values[:, j]))
         if c.robot is not None:
             _log_arm(rr, rec, name, motion, c.robot, c.max_frames, rgb[name])
         if name == c.mesh:
@@ -257,11 +255,16 @@ def _log(rr, rec, c: _Content) -> None:
     if c.limits:
         _log_limits(rr, rec, c.limits, c.n, max(float(m.t[-1]) for m in c.motions.values()))
     for label, curve in c.curves.items():
-        rec.log(f"/convergence/{label}",
-                rr.SeriesLines(names=label, colors=METHODS["optimized"].rgb), static=True)
-        rec.send_columns(f"/convergence/{label}",
-                         indexes=[rr.TimeColumn("iteration", sequence=np.arange(curve.size))],
-                         columns=rr.Scalars.columns(scalars=curve))
+        _log_columns(rec, f"/convergence/{label}",
+                     rr.TimeColumn("iteration", sequence=np.arange(curve.size)),
+                     rr.SeriesLines(names=label, colors=METHODS["optimized"].rgb),
+                     rr.Scalars.columns(scalars=curve))
+
+
+def _log_columns(rec, path: str, index, style, columns) -> None:
+    """One entity: its ``style`` (static) and its ``columns`` along ``index`` (a timeline)."""
+    rec.log(path, style, static=True)
+    rec.send_columns(path, indexes=[index], columns=columns)
 
 
 def _log_limits(rr, rec, limits: dict[str, np.ndarray], n: int, t_end: float) -> None:
@@ -275,11 +278,9 @@ def _log_limits(rr, rec, limits: dict[str, np.ndarray], n: int, t_end: float) ->
                 values, names = [hi, lo], [f"max {hi:g} {unit}", f"min {lo:g} {unit}"]
             else:
                 values, names = [lim[j], -lim[j]], [f"+limit {lim[j]:g} {unit}", "\u2212limit"]
-            path = f"/limits/q{j + 1}/{kind}"
-            rec.log(path, rr.SeriesLines(names=names, colors=list(_LIMIT_COLORS), widths=1.0),
-                    static=True)
-            rec.send_columns(path, indexes=[ends], columns=rr.Scalars.columns(
-                scalars=np.tile(values, (len(ends.times), 1))))
+            _log_columns(rec, f"/limits/q{j + 1}/{kind}", ends,
+                         rr.SeriesLines(names=names, colors=list(_LIMIT_COLORS), widths=1.0),
+                         rr.Scalars.columns(scalars=np.tile(values, (len(ends.times), 1))))
 
 
 def _arm_samples(motion: Motion, max_frames: int) -> np.ndarray:
@@ -296,19 +297,16 @@ def _log_arm(rr, rec, name: str, motion: Motion, robot: SerialRobot, max_frames:
     base = f"/{name}/arm"
     points = frames[:, :, :3, 3]
     dark = tuple(int(0.55 * c + 0.45 * 60) for c in color)  # the links: the colour, darker
-    rec.log(f"{base}/links", rr.LineStrips3D.from_fields(radii=4.0, colors=dark), static=True)
-    rec.send_columns(f"{base}/links", indexes=[time],
-                     columns=rr.LineStrips3D.columns(strips=list(points)))
+    _log_columns(rec, f"{base}/links", time, rr.LineStrips3D.from_fields(radii=4.0, colors=dark),
+                 rr.LineStrips3D.columns(strips=list(points)))
     axis = 0.08 * max(robot.reach, 1.0)
     for i in range(frames.shape[1]):
-        path = f"{base}/frames/f{i}"
-        rec.log(path, rr.TransformAxes3D(axis_length=axis), static=True)
-        rec.send_columns(path, indexes=[time], columns=rr.Transform3D.columns(
-            translation=frames[:, i, :3, 3], mat3x3=frames[:, i, :3, :3]))
+        _log_columns(rec, f"{base}/frames/f{i}", time, rr.TransformAxes3D(axis_length=axis),
+                     rr.Transform3D.columns(translation=frames[:, i, :3, 3],
+                                            mat3x3=frames[:, i, :3, :3]))
     tool = points[:, -1]
-    rec.log(f"{base}/trail", rr.LineStrips3D.from_fields(radii=2.0, colors=color), static=True)
-    rec.send_columns(f"{base}/trail", indexes=[time], columns=rr.LineStrips3D.columns(
-        strips=[tool[: k + 1] for k in range(len(idx))]))
+    _log_columns(rec, f"{base}/trail", time, rr.LineStrips3D.from_fields(radii=2.0, colors=color),
+                 rr.LineStrips3D.columns(strips=[tool[: k + 1] for k in range(len(idx))]))
 
 
 def _log_meshes(rr, rec, name: str, motion: Motion, robot, max_frames: int) -> None:
@@ -389,14 +387,11 @@ def _arm_view(rrb, c: _Content):
         pts.append(c.robot.tool_pose(m.q[idx])[:, :3, 3])
     pts = np.concatenate(pts)
     lo, hi = pts.min(axis=0), pts.max(axis=0)
-    centre, size = (lo + hi) / 2, float(np.linalg.norm(hi - lo))
-    direction = np.array([1.0, -1.2, 0.8]) / np.linalg.norm([1.0, -1.2, 0.8])
-    eye = rrb.EyeControls3D(position=centre + 1.05 * max(size, 1.0) * direction,
-                            look_target=centre, eye_up=(0.0, 0.0, 1.0))
+    size = 1.05 * max(float(np.linalg.norm(hi - lo)), 1.0)
     return rrb.Spatial3DView(origin="/", contents=contents, overrides=overrides,
                              name="arm and tool path (mm), every motion"
                              + (f"; {c.mesh} with the robot's meshes" if c.mesh else ""),
-                             eye_controls=eye)
+                             eye_controls=eye_controls(rrb, (lo + hi) / 2, size))
 
 
 def record(path: str | os.PathLike, motions: Mapping[str, Motion | Mapping],

@@ -38,7 +38,7 @@ import numpy as np
 from jerklib.errors import InputError
 from jerklib.validation import finite_array
 
-__all__ = ["MOVING_JOINT_TYPES", "UrdfEntities", "check_meshes", "log_urdf_motion",
+__all__ = ["MOVING_JOINT_TYPES", "UrdfEntities", "check_meshes", "eye_controls", "log_urdf_motion",
            "record_urdf_motion", "time_column"]
 
 MOVING_JOINT_TYPES = ("revolute", "continuous", "prismatic")  # q in rad, or m for prismatic
@@ -262,8 +262,15 @@ def log_urdf_motion(rec, urdf_path, joint_names, t, q, *, entity_path_prefix: st
                         collision=f"{base}/collision_geometries", joints=tuple(paths))
 
 
+def eye_controls(rrb, centre: np.ndarray, distance: float):
+    """A 3-D camera looking at ``centre`` from the front right, above, at ``distance``; z up."""
+    direction = np.array([1.0, -1.2, 0.8]) / np.linalg.norm([1.0, -1.2, 0.8])
+    return rrb.EyeControls3D(position=centre + distance * direction, look_target=centre,
+                             eye_up=(0.0, 0.0, 1.0))
+
+
 def _eye(rrb, urdf_path, scale: float = 1.0):
-    """A camera from the front right, above, at a distance of the summed joint offsets."""
+    """``eye_controls`` at a distance of the summed joint offsets of the URDF."""
     _, root = _check_urdf(urdf_path)
     reach = 0.0
     for origin in root.iter("origin"):
@@ -273,10 +280,7 @@ def _eye(rrb, urdf_path, scale: float = 1.0):
         except ValueError:
             continue
     reach = min(max(reach / 2, 0.3), 100.0)  # visual and joint origins both count
-    centre = np.array([0.0, 0.0, 0.4 * reach])
-    direction = np.array([1.0, -1.2, 0.8]) / np.linalg.norm([1.0, -1.2, 0.8])
-    return rrb.EyeControls3D(position=scale * (centre + 1.4 * reach * direction),
-                             look_target=scale * centre, eye_up=(0.0, 0.0, 1.0))
+    return eye_controls(rrb, scale * np.array([0.0, 0.0, 0.4 * reach]), scale * 1.4 * reach)
 
 
 def record_urdf_motion(path, urdf_path, joint_names, t, q, *, application_id: str = "jerklib",
