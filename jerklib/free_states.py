@@ -377,6 +377,34 @@ class FreeStatesProblem:
             ref = case.reference_intervals
             scale_time = float(ref.mean() / m) if ref is not None else 0.5 * (lo + hi) / m
         self.scale_time = scale_time
+        self._variables(lo / m / scale_time, hi / m / scale_time)
+        self.time_row = None  # time_row @ z = 1 is sum(durations) = total_time
+        if total_time is not None:
+            self.time_row = np.zeros(self.n_vars)
+            self.time_row[:M] = scale_time / total_time
+        self._limits = case.limits.stacked()
+        self._row_limits = self._limits[[2, 2, 2, 1, 1, 0]][:, None]  # (6, 1, N), by row
+        ranges = case.limits.position
+        self._ranges = ranges
+        if ranges is not None:
+            self._centre = ranges.mean(axis=1)
+            self._half = (ranges[:, 1] - ranges[:, 0]) / 2
+        self.rows_per_piece = 6 + 2 * (ranges is not None)
+        self.n_rows = self.rows_per_piece * M * N + (M - 1) * N
+        resources.check_memory(8 * (self.n_rows + 4 * self.n_vars) * self.n_vars,
+                               f"the free_states Jacobian of {self.n_vars} variables")
+        self._jacobian_layout()
+        self._pick = np.indices((M, N))  # (2, M, N): every piece-joint, for picking candidates
+        self._z = None
+        self.nfev = 0
+
+    # --- variables ---------------------------------------------------------------------------
+
+    def _variables(self, lo: float, hi: float) -> None:
+        """The layout of z: where each free knot state is (``_ix``, ``_iv``, ``_ia``, (M + 1,
+        N), -1 where fixed), the variables' scales and bounds (the durations' within ``lo``,
+        ``hi`` in units of ``scale_time``) and each piece-joint's variables (``_vars``)."""
+        case, m, M, N, scale_time = self.case, self.pieces, self.M, self.N, self.scale_time
         P = case.via_points
         span = np.maximum(P.max(axis=0) - P.min(axis=0), 1e-6 * np.maximum(np.abs(P).max(axis=0),
                                                                           1.0))
@@ -388,8 +416,8 @@ class FreeStatesProblem:
         ix, iv, ia = (np.full((K, N), -1) for _ in range(3))
         count = M
         scale = [np.full(M, scale_time)]
-        lower = [np.full(M, lo / m / scale_time)]
-        upper = [np.full(M, hi / m / scale_time)]
+        lower = [np.full(M, lo)]
+        upper = [np.full(M, hi)]
         # states are unbounded for SLSQP (infinite bounds cost it nothing): every knot state
         # is held by a row (velocity and position rows include the piece ends, and each
         # interior knot's acceleration has a row of its own)
@@ -405,40 +433,22 @@ class FreeStatesProblem:
         self.var_scale = np.concatenate(scale)
         self.lower, self.upper = np.concatenate(lower), np.concatenate(upper)
         self.bounds = list(zip(self.lower, self.upper, strict=True))
-        self.time_row = None  # time_row @ z = 1 is sum(durations) = total_time
-        if total_time is not None:
-            self.time_row = np.zeros(count)
-            self.time_row[:M] = scale_time / total_time
         # variables of each piece-joint: (tau, x0, v0, a0, x1, v1, a1), shape (M, N, 7)
         p = np.arange(M)
         self._vars = np.stack([np.broadcast_to(p[:, None], (M, N)), ix[:-1], iv[:-1], ia[:-1],
                                ix[1:], iv[1:], ia[1:]], axis=-1)
-        self._limits = case.limits.stacked()
-        self._row_limits = self._limits[[2, 2, 2, 1, 1, 0]][:, None]  # (6, 1, N), by row
-        ranges = case.limits.position
-        self._ranges = ranges
-        if ranges is not None:
-            self._centre = ranges.mean(axis=1)
-            self._half = (ranges[:, 1] - ranges[:, 0]) / 2
-        self.rows_per_piece = 6 + 2 * (ranges is not None)
-        self.n_rows = self.rows_per_piece * M * N + (M - 1) * N
-        resources.check_memory(8 * (self.n_rows + 4 * self.n_vars) * self.n_vars,
-                               f"the free_states Jacobian of {self.n_vars} variables")
-        # where each piece row's derivatives (R, M, N, 7) and each knot row's go in the flat
-        # Jacobian (n_rows * n_vars), and the variables' scales there
-        R = self.rows_per_piece
+
+    def _jacobian_layout(self) -> None:
+        """Where each piece row's derivatives (R, M, N, 7) and each knot row's go in the flat
+        Jacobian (n_rows * n_vars), and the variables' scales there."""
+        M, N, R, count = self.M, self.N, self.rows_per_piece, self.n_vars
         cols = np.broadcast_to(self._vars, (R, M, N, 7))
         self._row_keep = (cols >= 0).reshape(-1)
         row = np.arange(R * M * N).reshape(R, M, N, 1)
         self._row_flat = (row * count + cols).reshape(-1)[self._row_keep]
         self._row_scale = self.var_scale[cols.reshape(-1)[self._row_keep]]
-        knots = ia[1:-1].ravel()
+        knots = self._ia[1:-1].ravel()
         self._knot_flat = (R * M * N + np.arange(knots.size)) * count + knots
-        self._pick = np.indices((M, N))  # (2, M, N): every piece-joint, for picking candidates
-        self._z = None
-        self.nfev = 0
-
-    # --- variables ---------------------------------------------------------------------------
 
     def pack(self, s: FreeStates) -> np.ndarray:
         """``s`` as the scaled variable vector z, shape (n_vars,)."""
