@@ -17,6 +17,7 @@ TOPP-RA and Ruckig, which leave the spline family, are in ``jerklib.baselines.ex
 
 from __future__ import annotations
 
+import numbers
 import time
 from types import SimpleNamespace
 
@@ -178,9 +179,7 @@ the limits means T is below the minimum time."""
 def check_duration(case: Case, T, objective: ObjectiveSettings | None = None) -> float:
     """``T`` as a float, or ``InputError`` in one line: not a finite positive number, or
     outside ``interval_bounds`` x n (no timing within the bounds has that total)."""
-    if isinstance(T, bool | np.bool_) or not isinstance(T, int | float | np.integer
-                                                        | np.floating) \
-            or not np.isfinite(T) or T <= 0:
+    if isinstance(T, bool) or not isinstance(T, numbers.Real) or not np.isfinite(T) or T <= 0:
         raise InputError(f"duration must be a positive finite number of seconds, got {T!r}")
     lo, hi = (objective or case.objective).interval_bounds
     n = case.n_intervals
