@@ -96,7 +96,7 @@ def test_toppra_unoptimized_path_within_limits_at_10khz(case, topp):
     assert v <= 1 + 1e-3 and a <= 1 + 1e-3
 
 
-def test_toppra_by_time_is_the_earlier_tuned_grid(case):
+def test_toppra_by_time_uses_the_end_refined_grid(case):
     res = toppra_baseline(case, parameter="time")
     d = res.to_dict()
     assert d["grid_size"] == 1039 and d["path_parameter"] == "time"

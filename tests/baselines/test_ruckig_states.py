@@ -1,4 +1,4 @@
-"""Ruckig through the via points with nonzero via-point states (issue 11): the plan's states,
+"""Ruckig through the via points with nonzero via-point states: the plan's states,
 the same scaled by the best single factor, and every state optimized for the shortest time."""
 
 import numpy as np
@@ -73,7 +73,7 @@ def test_every_variant_holds_every_limit_on_a_dense_sample(case, variants):
 def test_faster_in_order_and_exact_jerk_integrals(variants):
     T = {k: v.total_time for k, v in variants.items()}
     assert T["optimized"] <= T["scaled"] <= T["via"] < T["stops"], T
-    assert T["optimized"] < 11.1  # the issue's independent check: about 10.98 s
+    assert T["optimized"] < 11.1  # an independent search reaches about 10.98 s
     for key, s in variants.items():
         m = s.motion
         sampled = np.sum(m.dddq[:-1] ** 2 * np.diff(m.t)[:, None]) / s.total_time
@@ -114,12 +114,12 @@ def test_toppra_runs_on_the_executed_path(case):
     q = executed.motion.q  # starts and ends on the via points, along the plan's geometry
     np.testing.assert_allclose(q[0], case.via_points[0], atol=1e-9)
     np.testing.assert_allclose(q[-1], case.via_points[-1], atol=1e-9)
-    assert executed.total_time < unoptimized.total_time  # the issue measured 8.59 s vs 9.88 s
+    assert executed.total_time < unoptimized.total_time  # about 8.59 s vs 9.88 s
 
 
 def test_every_baseline_reports_its_utilization(case):
-    """Issue 11's names in baselines.json, each with total_time, feasible and the three
-    utilizations (max over joints of max / limit)."""
+    """The external and spline-family entries of baselines.json, each with total_time,
+    feasible and the three utilizations (max over joints of max / limit)."""
     from jerklib.baselines import run_baselines
     from jerklib.planning import plan
 

@@ -1,4 +1,4 @@
-"""Spline-family baselines under hostile cases (issue 14): no motion gives finite figures, an
+"""Spline-family baselines under hostile cases: no motion gives finite figures, an
 infeasible case raises ``InfeasibleError`` worded as ``plan`` words it, never a timing outside
 ``interval_bounds``."""
 
