@@ -17,7 +17,6 @@ from __future__ import annotations
 import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from types import MappingProxyType
 
 import numpy as np
 
@@ -124,7 +123,7 @@ class BaselineSummary:
     @classmethod
     def from_evaluation(cls, ev, method: str, wall_time_s: float, objective: float | None = None,
                         intervals=None, motion: Motion | None = None,
-                        details: Mapping = MappingProxyType({})) -> BaselineSummary:
+                        details: Mapping | None = None) -> BaselineSummary:
         """The figures of an exact evaluation ``ev`` (``jerklib.evaluation.Evaluation``), with
         its exact ``max_{velocity,acceleration,jerk}_utilization`` (max over joints of max /
         limit) first in ``details``."""
@@ -135,7 +134,7 @@ class BaselineSummary:
             mean_jerk_squared=ev.mean_jerk_squared, feasible=ev.feasible,
             wall_time_s=wall_time_s, intervals=intervals, objective=objective, motion=motion,
             details={**{f"max_{kind}_utilization": float(np.max(ev.utilization[kind]))
-                        for kind in ("velocity", "acceleration", "jerk")}, **details},
+                        for kind in ("velocity", "acceleration", "jerk")}, **(details or {})},
         )
 
     def to_dict(self) -> dict:
