@@ -199,16 +199,11 @@ def max_speed_30s(case: Case) -> PaperCheck:
     )
 
 
-def _jerks(case: Case):
-    return (evaluate(case, P.TABLE10_BEFORE).metrics.max_jerk,
-            evaluate(case, P.TABLE10_AFTER).metrics.max_jerk)
-
-
 def _max_jerk_check(case: Case, which: str) -> PaperCheck:
     """The printed maximum |jerk| ``which`` ("after" or "before") optimization against the
     unoptimized 30 s timing and Table 10's."""
     _require_paper_case(case)
-    j30, j10 = _jerks(case)
+    j30, j10 = (evaluate(case, h).metrics.max_jerk for h in (P.TABLE10_BEFORE, P.TABLE10_AFTER))
     printed = P.MAX_JERK_AFTER_PRINTED if which == "after" else P.MAX_JERK_BEFORE_PRINTED
     d30, d10 = printed - j30, printed - j10
     values = {"printed": printed, "unoptimized_30s": j30, "table10": j10,
@@ -240,10 +235,6 @@ def max_jerk_after(case: Case) -> PaperCheck:
 def max_jerk_before(case: Case) -> PaperCheck:
     """The printed "maximum jerk before optimization" against both timings."""
     return _max_jerk_check(case, "before")
-
-
-def _reference(case: Case, weights, reference):
-    return reference if reference is not None else reference_optimum(case, weights)
 
 
 def _best_at(case: Case, T: float, weights, front) -> tuple[float, np.ndarray, str]:
@@ -278,7 +269,7 @@ def table10_optimality(case: Case, reference=None, front=None, weights=None) -> 
     ev = evaluate(case, h)
     j10 = ev.mean_jerk_squared
     f10 = float(TimeJerkObjective(case, weights)(h[None])[0])
-    ref = _reference(case, weights, reference)
+    ref = reference if reference is not None else reference_optimum(case, weights)
     best, best_h, source = _best_at(case, T, weights, front)
     less = 100 * (1 - best / j10)
     return PaperCheck(
@@ -312,7 +303,7 @@ def iwoa_pso_result(case: Case, result=None, reference=None) -> PaperCheck:
     _require_paper_case(case)
     if result is None:
         result = plan(case)
-    ref = _reference(case, result.weights, reference)
+    ref = reference if reference is not None else reference_optimum(case, result.weights)
     m = result.evaluation.metrics
     gap = 100 * (result.objective_value - ref.objective) / abs(ref.objective)
     s = result.settings
