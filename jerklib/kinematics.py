@@ -238,7 +238,7 @@ class SerialRobot:
         """IK along tool poses (M, 4, 4), mm, each solve seeded with the previous solution (the
         first with ``seed``, deg): joint angles (M, N), deg. ``kwargs`` as ``ik_solve``'s.
         Errors name the index of the first pose not reached (``poses[k]: ...``)."""
-        arr = np.asarray(poses, dtype=float)
+        arr = finite_array(poses, "poses")
         if arr.ndim != 3 or arr.shape[1:] != (4, 4):
             raise InputError(f"poses must have shape (M, 4, 4), got shape {arr.shape}")
         out = np.empty((arr.shape[0], self.n_joints))

@@ -63,7 +63,7 @@ _SHARE = "cmeel.prefix/share/example-robot-data/robots"
 MAX_URDF_BYTES = 64 * 2**20  # the largest URDF read (one with its meshes referenced: ~100 kB)
 PAYLOAD_MASS_MAX = 1e4  # kg
 LENGTH_MAX = 1e6  # mm: the largest |payload_com| entry
-_ABSENT = 1e10  # a URDF limit at or above this (or zero, or not finite) counts as not given
+_ABSENT = 1e10  # see _absent
 _CHUNK = 1 << 18  # configurations per batched RNEA call: memory O(chunk)
 
 
@@ -342,32 +342,23 @@ def _chain(model, tip: str, base: str, path: Path) -> list[int]:
 
 
 def _limits(model, idx_q: np.ndarray, nq: np.ndarray) -> dict:
-    """The URDF's limits: position (N, 2), deg, velocity (N,), deg/s, effort (N,), N·m; each
-    None where some joint has none."""
+    """The URDF's limits, read-only: position (N, 2), deg, velocity (N,), deg/s, effort (N,),
+    N·m; each None where some joint has none (or a continuous joint, for the position)."""
     lower, upper = model.lowerPositionLimit[idx_q], model.upperPositionLimit[idx_q]
-    position = None
-    if np.all(nq == 1) and not _absent(np.r_[lower, upper]) and np.all(lower < upper):
-        position = np.degrees(np.stack([lower, upper], axis=1))
-        if np.abs(position).max() > resources.ANGLE_MAX:
-            position = None
+    position = np.degrees(np.stack([lower, upper], axis=1))
     velocity = np.degrees(np.array(model.velocityLimit, dtype=float))
     effort = np.array(model.effortLimit, dtype=float)
-    return {"position_limits": _frozen(position),
-            "velocity_limits": None if _absent(velocity) or np.any(velocity <= 0)
-            else _frozen(velocity),
-            "effort_limits": None if _absent(effort) or np.any(effort <= 0) else _frozen(effort)}
+    given = {"position_limits": (position, np.all(nq == 1) and np.all(lower < upper)
+                                 and np.abs(position).max() <= resources.ANGLE_MAX),
+             "velocity_limits": (velocity, np.all(velocity > 0)),
+             "effort_limits": (effort, np.all(effort > 0))}
+    return {key: finite_array(x, key) if ok and not _absent(x) else None
+            for key, (x, ok) in given.items()}
 
 
 def _absent(x: np.ndarray) -> bool:
+    """A limit at or above ``_ABSENT`` (or zero, or not finite) counts as not given."""
     return bool(np.any(~np.isfinite(x) | (np.abs(x) >= _ABSENT)))
-
-
-def _frozen(arr):
-    if arr is None:
-        return None
-    arr = np.array(arr, dtype=float)
-    arr.setflags(write=False)
-    return arr
 
 
 def _to_mm(T: np.ndarray) -> np.ndarray:

@@ -146,8 +146,7 @@ def _check_arguments(joint_names, t, q, scale, prefix) -> tuple[list, np.ndarray
         i = int(np.argmin(np.diff(t) > 0))
         raise InputError(f"t must increase strictly; t[{i + 1}] = {t[i + 1]:g} s follows "
                          f"t[{i}] = {t[i]:g} s")
-    if isinstance(scale, bool) or not isinstance(scale, int | float | np.integer | np.floating) \
-            or not (np.isfinite(scale) and 1e-6 <= scale <= 1e6):
+    if not 1e-6 <= float(finite_array(scale, "scale", ndim=0)) <= 1e6:
         raise InputError(f"scale must be a number in [1e-6, 1e6] (scene units per metre), "
                          f"got {scale!r}")
     if not isinstance(prefix, str) or not _PART_RE.match(prefix):
