@@ -138,9 +138,10 @@ def _(before, external, front, mo, optimum, ours, paper_checks, plots, report):
             if _b is not None:
                 _points[_key] = (_b.total_time, _b.mean_jerk_squared)
     mo.vstack([
-        plots.fronts_figure(front, external.free_front if external is not None else None,
-                            _points, title="Time against jerk (all Table 9 limits held on the fronts)",
-                            labels={"optimized": "ours: IWOA-PSO (30 × 100)"}),
+        plots.pareto_figure(front, _points,
+                            title="Time against jerk (all Table 9 limits held on the fronts)",
+                            labels={"optimized": "ours: IWOA-PSO (30 × 100)"},
+                            free_front=external.free_front if external is not None else None),
         mo.ui.table([dict(zip(report.COMPARISON_COLUMNS, _r, strict=True))
                      for _r in report.comparison_rows(ours, external)], selection=None)
         if external is not None else mo.md(""),

@@ -25,8 +25,9 @@ modules only over HTTP, so that bundle is viewed through a local web server::
 A page whose frontend cannot load (offline with CDN links, or the offline bundle opened from
 disk) shows a readable message instead of a blank page: the notebook's title, why, and the
 command that makes it viewable. The message sits inside marimo's ``#root`` element, which the
-frontend replaces when it mounts; a small inline script (``FALLBACK_SCRIPT``, no module, so it
-runs from ``file://``) fills in the command for the page's own file name.
+frontend replaces when it mounts; a small inline script (no module, so it runs from
+``file://``) fills in the command for the page's own file name
+(``templates/notebook_fallback.html.j2``).
 
 The notebooks' ``notebooks/head.html`` (marimo's ``html_head_file``, part of every exported
 page and of ``marimo run``) keeps marimo's plotly renderer from asking the CDN for MathJax, and
@@ -117,63 +118,14 @@ def localize(html_path: Path, prefix: str | None = None) -> int:
     html_path.write_text(text.replace(prefix, f"./{ASSET_DIR}"), encoding="utf-8")
     return count
 
-_FALLBACK = """<div id="{id}" style="font: 16px/1.55 system-ui, -apple-system, 'Segoe UI', \
-Roboto, sans-serif; color: #222; max-width: 46em; margin: 3em auto; padding: 0 1.2em">
-<h1 style="font-size: 1.45em; margin-bottom: 0.3em">{title}</h1>
-<p data-state="loading" style="color: #555">Loading marimo's page viewer &hellip;</p>
-<div data-state="failed" hidden>
-<p><b>This page could not load its viewer.</b> It is a jerklib notebook exported by marimo;
-its text, figures and tables are drawn by marimo's frontend (JavaScript), which {where}.</p>
-{how}
-<p style="color: #555; font-size: 0.9em">Or open the notebook itself from the repository's
-folder: <code>.venv/bin/marimo run notebooks/<span data-fill="stem">{stem}</span>.py</code>
-</p>
-</div>
-</div>"""
-_HOW_CDN = """<p>The browser could not reach <code>cdn.jsdelivr.net</code> (offline, or blocked).
-To view it without network, export the offline bundle and serve it locally:</p>
-<pre style="background: #f3f3f3; padding: 0.7em 1em; white-space: pre-wrap">\
-.venv/bin/python -m jerklib.outputs.notebooks --offline
-.venv/bin/python -m http.server -d reports 8000</pre>
-<p>then open <code>http://localhost:8000/<span data-fill="file">{file}</span></code>.</p>"""
-_HOW_OFFLINE = """<p>Browsers load that code only over HTTP, not from a file opened by \
-double-click. Serve this page's folder with any local web server:</p>
-<pre style="background: #f3f3f3; padding: 0.7em 1em; white-space: pre-wrap">\
-.venv/bin/python -m http.server -d <span data-fill="dir">reports</span> 8000</pre>
-<p>then open <code>http://localhost:8000/<span data-fill="file">{file}</span></code>
-(or export the pages without <code>--offline</code>, which load the viewer from the CDN and
-open by double-click when the browser is online).</p>"""
-FALLBACK_SCRIPT = """<script data-jerklib="fallback">
-(function () {
-  var box = document.getElementById("%s");
-  if (!box) return;
-  var file = decodeURIComponent(location.pathname.split("/").pop() || "");
-  var dir = decodeURIComponent(location.pathname.split("/").slice(0, -1).join("/"));
-  var fill = function (key, value) {
-    if (!value) return;
-    box.querySelectorAll('[data-fill="' + key + '"]').forEach(function (e) {
-      e.textContent = value; });
-  };
-  fill("file", file); fill("stem", file.replace(/\\.html$/, ""));
-  if (location.protocol === "file:") fill("dir", dir);
-  var failed = function () {
-    if (!document.getElementById("%s")) return;  // marimo mounted: nothing to do
-    box.querySelector('[data-state="loading"]').hidden = true;
-    box.querySelector('[data-state="failed"]').hidden = false;
-  };
-  window.addEventListener("error", function (e) {  // a script or stylesheet did not load
-    var t = e.target;
-    if (t && (t.tagName === "SCRIPT" || t.tagName === "LINK")) failed();
-  }, true);
-  setTimeout(failed, 8000);
-})();
-</script>"""
-
 _OPEN, _CLOSE = "<!-- jerklib: fallback -->", "<!-- /jerklib: fallback -->"
+"""The markers around the message (``templates/notebook_fallback.html.j2``), so that a page
+exported again gets its message replaced."""
 
 
 def add_fallback(html_path: Path, offline: bool) -> None:
-    """Put the readable "could not load" message into an exported page's ``#root``.
+    """Put the readable "could not load" message (``templates/notebook_fallback.html.j2``)
+    into an exported page's ``#root``.
 
     Parameters
     ----------
@@ -188,7 +140,9 @@ def add_fallback(html_path: Path, offline: bool) -> None:
     RuntimeError
         If the page has no ``<div id="root"></div>`` (another marimo version's template).
     """
-    import html as _html
+    import html
+
+    from jinja2 import Environment, PackageLoader
 
     text = html_path.read_text(encoding="utf-8")
     root = '<div id="root"></div>'
@@ -197,15 +151,12 @@ def add_fallback(html_path: Path, offline: bool) -> None:
     if root not in text:
         raise RuntimeError(f"{html_path.name}: no {root} to put the fallback message in")
     m = re.search(r"<title>(.*?)</title>", text, re.S)
-    title = _html.unescape(m.group(1)).strip() if m else html_path.stem
-    how = (_HOW_OFFLINE if offline else _HOW_CDN).format(file=_html.escape(html_path.name))
-    where = ("this page loads from the folder beside it" if offline else
-             "this page loads from the internet")
-    box = _FALLBACK.format(id=FALLBACK_ID, title=_html.escape(title), where=where, how=how,
-                           stem=_html.escape(html_path.stem))
-    script = FALLBACK_SCRIPT % (FALLBACK_ID, FALLBACK_ID)
-    text = text.replace(root, f'<div id="root">{_OPEN}{box}</div>\n{script}{_CLOSE}', 1)
-    html_path.write_text(text, encoding="utf-8")
+    env = Environment(loader=PackageLoader("jerklib.outputs", "templates"), autoescape=True,
+                      trim_blocks=True, lstrip_blocks=True)
+    message = env.get_template("notebook_fallback.html.j2").render(
+        id=FALLBACK_ID, title=html.unescape(m.group(1)).strip() if m else html_path.stem,
+        offline=offline, file=html_path.name, stem=html_path.stem)
+    html_path.write_text(text.replace(root, message, 1), encoding="utf-8")
 
 
 def offline_copy(page: Path, out: Path) -> Path:

@@ -28,17 +28,11 @@ __all__ = [
     "KIND_UNITS",
     "MAX_POINTS",
     "convergence_figure",
-    "convergence_spec",
     "decimate",
-    "fronts_figure",
-    "fronts_spec",
     "joint_derivative_figure",
-    "joint_derivative_spec",
     "motion_samples",
     "pareto_figure",
-    "pareto_spec",
     "tool_path_figure",
-    "tool_path_spec",
     "utilization_figure",
 ]
 
@@ -229,6 +223,16 @@ def _template_json() -> dict:
         return pio.templates[TEMPLATE].to_plotly_json()
 
 
+def _plain_figure(traces: list, title: str, height: int, margin: dict, **layout) -> go.Figure:
+    """A figure of plain data, not validated (a tenth of the time of a validated figure:
+    notebook 05 redraws the plan's figures per slider move), with the common template, title,
+    mode bar and legend below the plot; ``layout`` adds to or overrides them."""
+    return go.Figure(data=traces, layout={
+        "title": _title(title), "template": _template_json(), "height": height,
+        "modebar": dict(MODEBAR), "legend": dict(LEGEND_BELOW), "margin": margin, **layout},
+        _validate=False)
+
+
 def _domains(n: int, spacing: float) -> list[tuple[float, float]]:
     """``n`` equal intervals of [0, 1] with ``spacing`` between them, first to last."""
     size = (1.0 - (n - 1) * spacing) / n
@@ -268,16 +272,13 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
     Returns
     -------
     plotly.graph_objects.Figure
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``kind``, no motions, motions of different joint counts, a ``t`` and
+        ``values`` of different lengths, or ``limits`` of another shape than (N,).
     """
-    return go.Figure(**joint_derivative_spec(motions, kind, limits, title, hidden, colors, via),
-                     _validate=False)
-
-
-def joint_derivative_spec(motions: dict, kind: str, limits=None, title: str | None = None,
-                          hidden=(), colors: dict | None = None, via: dict | None = None) -> dict:
-    """``joint_derivative_figure`` as plotly's plain figure data, ``{"data": [...], "layout":
-    {...}}``, with the same parameters: what the report renders (``plotly.io.to_html`` with
-    ``validate=False``) without the copies of the data a ``Figure`` makes."""
     if kind not in KIND_UNITS:
         raise ValueError(f"kind must be one of {', '.join(KIND_UNITS)}, got {kind!r}")
     if not motions:
@@ -291,9 +292,24 @@ def joint_derivative_spec(motions: dict, kind: str, limits=None, title: str | No
         limits = np.asarray(limits, dtype=float)
         if limits.shape != (N,):
             raise ValueError(f"limits has shape {limits.shape}; expected ({N},)")
-    rows, cols = _grid(N)
-    unit = KIND_UNITS[kind]
-    height = 260 * rows + 150
+    traces, lo, hi = _joint_traces(motions, KIND_UNITS[kind], N, hidden, colors or {}, via)
+    first = dict(type="scatter", x=[None], y=[None], xaxis=_axis("x", 0), yaxis=_axis("y", 0))
+    if limits is not None:  # one legend entry for the limit lines
+        traces.append(dict(first, mode="lines", name="± limit",
+                           line=dict(color=LIMIT_COLOR, dash="dash", width=1.2)))
+    if via:
+        traces.append(dict(first, mode="markers", name="via points",
+                           marker=dict(color="#555555", size=7,
+                                       line=dict(width=1.2, color="white"))))
+    height = 260 * _grid(N)[0] + 150
+    return _plain_figure(traces, title or f"{KIND_LABELS[kind]} ({KIND_UNITS[kind]})", height,
+                         dict(l=60, r=40, t=80, b=90),
+                         **_joint_panels(kind, N, lo, hi, limits, height))
+
+
+def _joint_traces(motions: dict, unit: str, N: int, hidden, colors: dict, via):
+    """``joint_derivative_figure``'s curves and via-point markers, and the per-joint range
+    (lo, hi), shape (N,), of the visible motions."""
     lo, hi = np.full(N, np.inf), np.full(N, -np.inf)
     traces = []
     for k, (name, (t, values)) in enumerate(motions.items()):
@@ -301,61 +317,54 @@ def joint_derivative_spec(motions: dict, kind: str, limits=None, title: str | No
         values = np.asarray(values, dtype=float)
         if t.shape != (values.shape[0],):
             raise ValueError(f"motion {name!r}: t has shape {t.shape} but values {values.shape}")
-        color = (colors or {}).get(name, COLORS[k % len(COLORS)])
+        color = colors.get(name, COLORS[k % len(COLORS)])
         visible = "legendonly" if name in hidden else True
         if name not in hidden:
             lo, hi = np.minimum(lo, values.min(axis=0)), np.maximum(hi, values.max(axis=0))
+        at = dict(legendgroup=name, visible=visible)
         for j in range(N):
             tt, yy = decimate(t, values[:, j])
             traces.append(dict(
-                type="scatter", **_x(tt), y=plain(yy), mode="lines", name=name,
-                legendgroup=name,
+                type="scatter", **_x(tt), y=plain(yy), mode="lines", name=name, **at,
                 showlegend=j == 0, line=dict(color=color, width=1.8), xaxis=_axis("x", j),
-                yaxis=_axis("y", j), visible=visible,
+                yaxis=_axis("y", j),
                 hovertemplate=f"{name}<br>t = %{{x:.3f}} s<br>%{{y:.4g}} {unit}<extra></extra>",
             ))
-        if via and name in via:
-            vt, vq = (np.asarray(a, dtype=float) for a in via[name])
-            for j in range(N):
-                traces.append(dict(
-                    type="scatter", x=plain(vt), y=plain(vq[:, j]), mode="markers",
-                    name=f"{name}: via points", legendgroup=name, showlegend=False,
-                    xaxis=_axis("x", j), yaxis=_axis("y", j), visible=visible,
-                    marker=dict(color=color, size=7, symbol="circle",
-                                line=dict(width=1.2, color="white")),
-                    hovertemplate=(f"{name}: via point<br>t = %{{x:.3f}} s<br>%{{y:.4g}} {unit}"
-                                   "<extra></extra>"),
-                ))
-    if limits is not None:  # one legend entry for the limit lines
-        traces.append(dict(type="scatter", x=[None], y=[None], mode="lines",
-                           name="± limit", xaxis=_axis("x", 0), yaxis=_axis("y", 0),
-                           line=dict(color=LIMIT_COLOR, dash="dash", width=1.2)))
-    if via:
-        traces.append(dict(type="scatter", x=[None], y=[None], mode="markers", name="via points",
-                           xaxis=_axis("x", 0), yaxis=_axis("y", 0),
-                           marker=dict(color="#555555", size=7,
-                                       line=dict(width=1.2, color="white"))))
+        if not via or name not in via:
+            continue
+        vt, vq = (np.asarray(a, dtype=float) for a in via[name])
+        for j in range(N):
+            traces.append(dict(
+                type="scatter", x=plain(vt), y=plain(vq[:, j]), mode="markers",
+                name=f"{name}: via points", **at, showlegend=False,
+                xaxis=_axis("x", j), yaxis=_axis("y", j),
+                marker=dict(color=color, size=7, symbol="circle",
+                            line=dict(width=1.2, color="white")),
+                hovertemplate=(f"{name}: via point<br>t = %{{x:.3f}} s<br>%{{y:.4g}} {unit}"
+                               "<extra></extra>"),
+            ))
+    return traces, lo, hi
+
+
+def _joint_panels(kind: str, N: int, lo, hi, limits, height: int) -> dict:
+    """``joint_derivative_figure``'s layout: a grid of N panels, each titled with its joint
+    (and its peak's share of the limit) and scaled to the curves' range ``lo`` .. ``hi``."""
+    rows, cols = _grid(N)
+    unit = KIND_UNITS[kind]
     xd = _domains(cols, 0.07)
     yd = _domains(rows, min(0.14, 70 / height))[::-1]  # ~70 px between rows; row 1 on top
-    layout = dict(
-        template=_template_json(), title=_title(title or f"{KIND_LABELS[kind]} ({unit})"),
-        height=height, margin=dict(l=60, r=40, t=80, b=90), modebar=MODEBAR,
-        legend=dict(orientation="h", yref="container", y=0.0, yanchor="bottom", x=0.0,
-                    xanchor="left"),
-        shapes=[], annotations=[],
-    )
+    layout = dict(shapes=[], annotations=[])
     for j in range(N):
         r, c = divmod(j, cols)
         x_ax, y_ax = _axis("x", j), _axis("y", j)
         text = f"joint {j + 1}"
-        y_range, show_limit = None, False
+        y_range = None
         if np.isfinite(hi[j]):
             a, b = lo[j], hi[j]
             if limits is not None:
                 peak = max(abs(a), abs(b)) / limits[j]
                 text += f" · peak {100 * peak:.0f} % of ±{limits[j]:g}"
-                show_limit = peak >= SHOW_LIMIT_FROM
-                if show_limit:
+                if peak >= SHOW_LIMIT_FROM:
                     a, b = min(a, -limits[j]), max(b, limits[j])
             pad = 0.08 * (b - a) if b > a else max(1.0, abs(a)) * 0.1
             y_range = [float(a - pad), float(b + pad)]
@@ -374,7 +383,7 @@ def joint_derivative_spec(motions: dict, kind: str, limits=None, title: str | No
                                       y0=s * limits[j], y1=s * limits[j],
                                       line=dict(color=LIMIT_COLOR, dash="dash", width=1.2))
                                  for s in (1, -1)]
-    return dict(data=traces, layout=layout)
+    return layout
 
 
 def _xyz(p: np.ndarray) -> dict:
@@ -403,14 +412,6 @@ def tool_path_figure(robot: Robot, q_by_name: dict, via_points=None,
         Positions in mm; the arm (base and link origins) is drawn thin at the first motion's
         start and end configuration. The legend sits below the scene, which fills the width.
     """
-    return go.Figure(**tool_path_spec(robot, q_by_name, via_points, title, colors),
-                     _validate=False)
-
-
-def tool_path_spec(robot: Robot, q_by_name: dict, via_points=None, title: str | None = None,
-                   colors: dict | None = None) -> dict:
-    """``tool_path_figure`` as plotly's plain figure data (``joint_derivative_spec``), with the
-    same parameters."""
     if not q_by_name:
         raise ValueError("q_by_name is empty")
     traces = []
@@ -439,22 +440,18 @@ def tool_path_spec(robot: Robot, q_by_name: dict, via_points=None, title: str | 
                            text=[f"P{i}" for i in range(len(p))], textposition="top right",
                            textfont=dict(size=13),
                            marker=dict(size=5, color="black", symbol="diamond")))
-    layout = dict(  # plain data, not validated: notebook 05 rebuilds it per slider move
-        title=_title(title or "Tool path in Cartesian space (mm)"), template=_template_json(),
-        height=680, modebar=MODEBAR,
+    return _plain_figure(
+        traces, title or "Tool path in Cartesian space (mm)", 680, dict(l=10, r=40, t=50, b=10),
         scene=dict(xaxis=dict(title=dict(text="x (mm)")), yaxis=dict(title=dict(text="y (mm)")),
                    zaxis=dict(title=dict(text="z (mm)")),
                    aspectmode="data", domain=dict(x=[0, 1], y=[0.09, 0.94]),
                    camera=dict(eye=dict(x=1.75, y=1.75, z=0.95))),
-        legend=dict(orientation="h", yref="container", y=0.01, yanchor="bottom", x=0.01,
-                    xanchor="left"),
-        margin=dict(l=10, r=40, t=50, b=10),
-    )
-    return dict(data=traces, layout=layout)
+        legend=dict(LEGEND_BELOW, y=0.01, x=0.01))
 
 
 def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
-                  log_y: bool = True, labels: dict | None = None) -> go.Figure:
+                  log_y: bool = True, labels: dict | None = None,
+                  free_front=None) -> go.Figure:
     """Total time against mean squared jerk: the front and individual timings marked.
 
     Parameters
@@ -473,6 +470,9 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
         Logarithmic y axis (used only if every y value is positive).
     labels : dict of str to str, optional
         Legend names by key (default: the method's ``Style.label``).
+    free_front : jerklib.baselines.ParetoFront, optional
+        The free_states family's front, a second, dotted curve in its
+        ``style.METHODS["free_states_front"]`` colour.
 
     Returns
     -------
@@ -480,13 +480,6 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
         The exact optimum, when given, is a large open ring drawn first, so a plan on top of
         it (a filled star) stays visible.
     """
-    return go.Figure(**pareto_spec(pareto, points, title, log_y, labels), _validate=False)
-
-
-def pareto_spec(pareto, points: dict | None = None, title: str | None = None,
-                log_y: bool = True, labels: dict | None = None) -> dict:
-    """``pareto_figure`` as plotly's plain figure data (``joint_derivative_spec``), with the
-    same parameters."""
     T = np.asarray(pareto.total_time, dtype=float)
     J = np.asarray(pareto.mean_jerk_squared, dtype=float)
     if T.shape != J.shape or T.ndim != 1:
@@ -514,41 +507,20 @@ def pareto_spec(pareto, points: dict | None = None, title: str | None = None,
             marker=marker,
             hovertemplate=f"{name}<br>T = %{{x:.3f}} s<br>Σ∫q'''²/T = %{{y:.4g}}<extra></extra>",
         ))
-    positive = bool(np.all(np.asarray(ys, dtype=float) > 0))
-    layout = dict(  # plain data, not validated: a tenth of the time of the validated figure
-        title=_title(title or "Time against jerk: the Pareto front"), template=_template_json(),
-        height=560, modebar=MODEBAR,
-        xaxis=dict(title=dict(text="total time T (s)")),
-        yaxis=dict(title=dict(text="Σⱼ ∫ qⱼ'''² dt / T (deg²/s⁶)"),
-                   type="log" if log_y and positive else "linear"),
-        legend=dict(orientation="h", yref="container", y=0.0, yanchor="bottom", x=0.0,
-                    xanchor="left"),
-        margin=dict(l=70, r=40, t=50, b=140),
-    )
-    return dict(data=traces, layout=layout)
-
-
-def fronts_figure(front, free_front, points: dict, labels: dict | None = None, title=None):
-    """``plots.pareto_figure`` of the C4 spline's ``front`` with ``points``, and the
-    free_states family's ``free_front`` (a ``ParetoFront`` or None) as a second, dotted
-    curve in its ``style.METHODS["free_states_front"]`` colour."""
-    return go.Figure(**fronts_spec(front, free_front, points, labels, title), _validate=False)
-
-
-def fronts_spec(front, free_front, points: dict, labels: dict | None = None,
-                title=None) -> dict:
-    """``fronts_figure`` as plotly's plain figure data (``joint_derivative_spec``), with the
-    same parameters."""
-    spec = pareto_spec(front, points, labels=labels, title=title)
     if free_front is not None:
         st = METHODS["free_states_front"]
-        spec["data"].append(dict(
+        traces.append(dict(
             type="scatter", x=np.asarray(free_front.total_time, dtype=float).tolist(),
             y=np.asarray(free_front.mean_jerk_squared, dtype=float).tolist(),
             mode="lines+markers", name=st.label, line=dict(color=st.color, dash="dot"),
             marker=dict(size=st.size, color=st.color, symbol=st.symbol),
             hovertemplate="T = %{x:.3f} s<br>Σ∫q'''²/T = %{y:.4g}<extra>free_states</extra>"))
-    return spec
+    positive = bool(np.all(np.asarray(ys, dtype=float) > 0))
+    return _plain_figure(
+        traces, title or "Time against jerk: the Pareto front", 560, dict(l=70, r=40, t=50, b=140),
+        xaxis=dict(title=dict(text="total time T (s)")),
+        yaxis=dict(title=dict(text="Σⱼ ∫ qⱼ'''² dt / T (deg²/s⁶)"),
+                   type="log" if log_y and positive else "linear"))
 
 
 def convergence_figure(histories: dict, reference: float | None = None,
@@ -570,13 +542,6 @@ def convergence_figure(histories: dict, reference: float | None = None,
     plotly.graph_objects.Figure
         Log y axis when every value is positive.
     """
-    return go.Figure(**convergence_spec(histories, reference, title, colors), _validate=False)
-
-
-def convergence_spec(histories: dict, reference: float | None = None,
-                     title: str | None = None, colors: dict | None = None) -> dict:
-    """``convergence_figure`` as plotly's plain figure data (``joint_derivative_spec``), with
-    the same parameters."""
     traces, values = [], []
     for k, (name, h) in enumerate(histories.items()):
         h = np.asarray(h, dtype=float).ravel()
@@ -595,18 +560,10 @@ def convergence_spec(histories: dict, reference: float | None = None,
                            line=dict(color=METHODS["reference_optimum"].color, dash="dot",
                                      width=1.2)))
     allv = np.concatenate(values) if values else np.array([])
-    layout = dict(  # plain data, not validated: notebook 05 rebuilds it per slider move
-        title=_title(title or "Convergence"), template=_template_json(), height=420,
-        modebar=MODEBAR, **{_axis_key("x", 0): dict(title=dict(text="iteration"),
-                                                      anchor=_axis("y", 0)),
-                            _axis_key("y", 0): dict(
-                                title=dict(text="best objective f (Eq. 1)"), anchor=_axis("x", 0),
-                                type="log" if allv.size and np.all(allv > 0) else "linear")},
-        legend=dict(orientation="h", yref="container", y=0.0, yanchor="bottom", x=0.0,
-                    xanchor="left"),
-        margin=dict(l=70, r=40, t=50, b=90),
-    )
-    return dict(data=traces, layout=layout)
+    return _plain_figure(traces, title or "Convergence", 420, dict(l=70, r=40, t=50, b=90), **{
+        _axis_key("x", 0): dict(title=dict(text="iteration"), anchor=_axis("y", 0)),
+        _axis_key("y", 0): dict(title=dict(text="best objective f (Eq. 1)"), anchor=_axis("x", 0),
+                                type="log" if allv.size and np.all(allv > 0) else "linear")})
 
 
 def utilization_figure(utilization_by_name: dict, title: str | None = None,
@@ -807,12 +764,8 @@ def plan_figure(kind: str, case, result, before=None) -> go.Figure | None:
             case.robot, {name: m.q for name, m in samples.items()}, case.via_points,
             title="Figure 4: tool path in Cartesian space (FK of the joint trajectories, mm)",
             colors=colors)
-    via = None
-    if kind == "angle":
-        via = {}
-        for k, ev in evaluations.items():
-            knots = np.r_[0.0, np.cumsum(ev.intervals)]
-            via[names[k]] = (knots, ev.trajectory(knots))
+    via = via_markers({names[k]: ev for k, ev in evaluations.items()}) if kind == "angle" \
+        else None
     return joint_derivative_figure(
         {name: (m.t, m.of(KIND_INDEX[kind])) for name, m in samples.items()}, kind,
         case.limits.as_dict().get(kind), title=PLAN_FIGURE_TITLES[kind], colors=colors, via=via)

@@ -300,8 +300,9 @@ def _figures(case: Case, result: PlanResult, before, baselines, paper_case: bool
             title=f"{plots.KIND_LABELS['torque']} ({plots.KIND_UNITS['torque']}), inverse "
                   "dynamics")
     if baselines.front is not None:
-        figures["pareto"] = plots.fronts_figure(baselines.front, baselines.free_front,
-                                                *_pareto_points(result, before, baselines))
+        points, labels = _pareto_points(result, before, baselines)
+        figures["pareto"] = plots.pareto_figure(baselines.front, points, labels=labels,
+                                                free_front=baselines.free_front)
     if result.optimizer is not None and result.free_states is None:
         ref = baselines.get("reference_optimum")
         figures["convergence"] = plots.convergence_figure(
@@ -319,7 +320,7 @@ def _label_before(before: Evaluation) -> str:
 
 
 def _pareto_points(result: PlanResult, before, baselines: Baselines) -> tuple[dict, dict]:
-    """``fronts_figure``'s points and labels: the plan, the baselines of ``PARETO_LABELS`` and
+    """``pareto_figure``'s points and labels: the plan, the baselines of ``PARETO_LABELS`` and
     the unoptimized timing, keyed by method."""
     ev = result.evaluation
     points = {"optimized": (float(ev.metrics.total_time), ev.mean_jerk_squared)}
