@@ -15,9 +15,6 @@ from jerklib.case import parse_case
 from jerklib.errors import BaselineError, JerklibError
 from jerklib.spline import interpolate
 
-pytest.importorskip("toppra")
-pytest.importorskip("ruckig")
-
 
 @pytest.fixture(scope="module")
 def topp(case):

@@ -4,7 +4,9 @@ the same scaled by the best single factor, and every state optimized for the sho
 import numpy as np
 import pytest
 
+from jerklib.baselines import run_baselines
 from jerklib.baselines.external import (
+    _Segments,
     ruckig_baseline,
     ruckig_optimized_states,
     ruckig_scaled_states,
@@ -12,9 +14,7 @@ from jerklib.baselines.external import (
     via_point_states,
 )
 from jerklib.errors import BaselineError
-from jerklib.planning import plan_slsqp
-
-pytest.importorskip("ruckig")
+from jerklib.planning import plan, plan_slsqp
 
 
 @pytest.fixture(scope="module")
@@ -100,13 +100,16 @@ def test_search_budget_is_reported(case, plan_h):
     assert full.total_time <= short.total_time <= short.details["start_durations"][0]
 
 
-def test_toppra_runs_on_the_executed_path(case):
-    """``run_baselines``' TOPP-RA retimes the plan's own spline (and, labelled, the 30 s one)."""
-    from jerklib.baselines import run_baselines
-    from jerklib.planning import plan
-
+@pytest.fixture(scope="module")
+def planned(case):
+    """The plan of the paper's case and its baselines, as ``jerklib plan`` computes them."""
     result = plan(case)
-    b = run_baselines(case, result)
+    return result, run_baselines(case, result)
+
+
+def test_toppra_runs_on_the_executed_path(case, planned):
+    """``run_baselines``' TOPP-RA retimes the plan's own spline (and, labelled, the 30 s one)."""
+    result, b = planned
     executed, unoptimized = b.get("toppra"), b.get("toppra_unoptimized_path")
     h = result.evaluation.intervals
     assert executed.details["path"].endswith(str([float(x) for x in h]))
@@ -117,13 +120,10 @@ def test_toppra_runs_on_the_executed_path(case):
     assert executed.total_time < unoptimized.total_time  # about 8.59 s vs 9.88 s
 
 
-def test_every_baseline_reports_its_utilization(case):
+def test_every_baseline_reports_its_utilization(planned):
     """The external and spline-family entries of baselines.json, each with total_time,
     feasible and the three utilizations (max over joints of max / limit)."""
-    from jerklib.baselines import run_baselines
-    from jerklib.planning import plan
-
-    doc = run_baselines(case, plan(case)).to_dict()
+    doc = planned[1].to_dict()
     for key in ("toppra", "toppra_unoptimized_path", "ruckig_stops", "ruckig_via_states",
                 "ruckig_via_states_scaled", "ruckig_optimized_states", "min_time",
                 "reference_optimum", "paper_table10"):
@@ -136,8 +136,6 @@ def test_every_baseline_reports_its_utilization(case):
 def test_a_segment_asked_for_again_is_not_solved_again(case, plan_h):
     """The compass search asks for about a third of its segments again: each distinct one is
     solved once, with the duration a fresh solve gives, and every request is counted."""
-    from jerklib.baselines.external import _Segments
-
     V, A = via_point_states(case, plan_h)
     seg, fresh = _Segments(case), _Segments(case)
     solves = []
