@@ -31,6 +31,7 @@ derivatives of RNEA and the spline's exact coefficient gradients
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,6 +39,7 @@ import numpy as np
 from jerklib import resources
 from jerklib.errors import InputError
 from jerklib.kinematics import SerialRobot
+from jerklib.polynomials import horner
 from jerklib.spline import Interpolator, Trajectory
 from jerklib.validation import finite_array
 
@@ -49,6 +51,8 @@ GRID = 32  # grid intervals per segment of the first, sampled search
 STEPS = 24  # golden-section steps around the grid's largest sample
 _GOLD = (np.sqrt(5.0) - 1) / 2
 _RAD = np.pi / 180.0
+# d^g/ds^g s^k = _FALL[g][k - g] s^(k - g), k = g..5: falling factorials k (k - 1) .. (k - g + 1)
+_FALL = [np.array([math.perm(k, g) for k in range(g, 6)], dtype=float) for g in range(4)]
 
 
 def _check_robot(robot) -> SerialRobot:
@@ -124,14 +128,7 @@ def _states(c: np.ndarray, h: np.ndarray, u: np.ndarray) -> list[np.ndarray]:
     """
     s = (u * h[:, :, None])[..., None]  # (B, n, K, 1)
     cs = c[:, :, :, None, :]  # (6, B, n, 1, N)
-    out = []
-    for g in range(3):
-        acc = np.zeros(np.broadcast_shapes(s.shape, cs.shape[1:]))
-        for k in range(5, g - 1, -1):  # Horner on the g-th derivative
-            factor = np.prod(np.arange(k - g + 1, k + 1)) if g else 1
-            acc = acc * s + factor * cs[k]
-        out.append(acc)
-    return out
+    return [horner(_FALL[g][:, None, None, None, None] * cs[g:], s) for g in range(3)]
 
 
 def _batch_rnea(robot: SerialRobot, states: list[np.ndarray]) -> np.ndarray:
@@ -253,13 +250,11 @@ def segment_torque_gradients(robot: SerialRobot, interp: Interpolator, intervals
             dx = []
             for g in range(3):
                 k = np.arange(g, 6)
-                fall = np.array([np.prod(np.arange(kk - g + 1, kk + 1)) for kk in k])
-                w = fall * powers[i, p, k - g]  # (6 - g,)
+                w = _FALL[g] * powers[i, p, k - g]  # (6 - g,)
                 x.append(w @ c[k, i])  # (N,)
                 d = np.einsum("k,kjl->jl", w, dc[k, i])  # (N, n)
-                k1 = np.arange(g + 1, 6)  # the s = u h_i dependence: d/dh_i = u q^(g+1)
-                fall1 = np.array([np.prod(np.arange(kk - g, kk + 1)) for kk in k1])
-                d[:, i] += u[i, p] * (fall1 * powers[i, p, k1 - g - 1]) @ c[k1, i]
+                # the s = u h_i dependence: d/dh_i = u q^(g+1)
+                d[:, i] += u[i, p] * (_FALL[g + 1] * powers[i, p, k[1:] - g - 1]) @ c[k[1:], i]
                 dx.append(d)
             tau, dq, dv, da = robot.inverse_dynamics_derivatives(*(_RAD * y for y in x))
             dtau = _RAD * (dq @ dx[0] + dv @ dx[1] + da @ dx[2])  # (N, n)
