@@ -21,7 +21,7 @@ from jerklib.errors import InputError
 from jerklib.experiments import functions as registry
 from jerklib.experiments import tables
 from jerklib.experiments.config import SEEDING, BenchConfig, curve_iterations
-from jerklib.outputs.files import OutputSet, read_json
+from jerklib.outputs.files import dump_json, read_json, write_outputs
 
 __all__ = ["EXPERIMENT", "PAPER_KEYS", "ExperimentResult", "PairResult", "attach_paper",
            "summary"]
@@ -199,14 +199,11 @@ class ExperimentResult:
         """Write ``bench.json``, ``bench.csv`` and ``tables.md`` as the folder `out`'s one set.
 
         Everything is rendered before the first file is written; the three files replace the
-        folder's earlier content as a unit (``jerklib.outputs.files.OutputSet``).
+        folder's earlier content as a unit (``jerklib.outputs.files.write_outputs``).
         """
-        doc, csv_text, md = self.to_json(), self.to_csv(), self.to_markdown(paper)
-        with OutputSet(out, command=str(self.meta.get("command", ""))) as outputs:
-            outputs.write_json("bench.json", doc)
-            outputs.write_text("bench.csv", csv_text)
-            outputs.write_text("tables.md", md)
-            return outputs.commit()
+        files = {"bench.json": dump_json(self.to_json(), "bench.json"),
+                 "bench.csv": self.to_csv(), "tables.md": self.to_markdown(paper)}
+        return write_outputs(out, files, command=str(self.meta.get("command", "")))
 
     @classmethod
     def from_json(cls, doc: Mapping) -> ExperimentResult:

@@ -32,6 +32,7 @@ Choices where the paper is silent
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import os
@@ -250,8 +251,7 @@ class TaskStore:
         self.version = code_version()
 
     def path(self, task: Task) -> Path:
-        text = json.dumps([self.version, *[getattr(task, k) for k in Task.__dataclass_fields__]],
-                          default=str)
+        text = json.dumps([self.version, *dataclasses.astuple(task)], default=str)
         return self.folder / (hashlib.sha256(text.encode()).hexdigest()[:32] + ".npz")
 
     def get(self, task: Task) -> BlockResult | None:
