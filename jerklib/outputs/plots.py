@@ -123,14 +123,31 @@ def motion_samples(trajectory, points: int = MAX_POINTS) -> Motion:
     return trajectory.sample(rate)
 
 
-def via_markers(evaluations: dict) -> dict:
-    """Per motion name, its via points as ``joint_derivative_figure`` marks them: times shape
-    (n + 1,), s, and joint angles shape (n + 1, N), deg, of each ``Evaluation``."""
-    out = {}
-    for name, ev in evaluations.items():
+def plan_motions(result, before, names: dict, points: int = MAX_POINTS):
+    """The motions of a plan (``jerklib.planning.PlanResult``) and of its unoptimized timing
+    (``before``, an ``Evaluation`` or None), by legend name (``names``, by method key:
+    "optimized", "unoptimized").
+
+    Returns
+    -------
+    motions : dict of str to Motion
+        Sampled with about ``points`` samples (``motion_samples``), the unoptimized first.
+    colors : dict of str to str
+        The methods' colours (``jerklib.outputs.style.METHODS``).
+    via : dict of str to (ndarray, ndarray)
+        The via points as ``joint_derivative_figure`` marks them: times shape (n + 1,), s,
+        and joint angles shape (n + 1, N), deg.
+    """
+    timings = {"optimized": result.evaluation}
+    if before is not None:
+        timings = {"unoptimized": before, **timings}
+    motions = {names[k]: motion_samples(ev.trajectory, points) for k, ev in timings.items()}
+    colors = {names[k]: METHODS[k].color for k in timings}
+    via = {}
+    for k, ev in timings.items():
         knots = np.r_[0.0, np.cumsum(ev.intervals)]
-        out[name] = (knots, ev.trajectory(knots))
-    return out
+        via[names[k]] = (knots, ev.trajectory(knots))
+    return motions, colors, via
 
 
 DIGITS = 6
@@ -231,6 +248,14 @@ def _plain_figure(traces: list, title: str, height: int, margin: dict, **layout)
         "title": _title(title), "template": _template_json(), "height": height,
         "modebar": dict(MODEBAR), "legend": dict(LEGEND_BELOW), "margin": margin, **layout},
         _validate=False)
+
+
+def _finish(fig: go.Figure, title: str, height: int, **layout) -> go.Figure:
+    """``fig`` (a validated figure) with the common title, template, mode bar and margins,
+    ``height`` px tall; ``layout`` adds to or overrides them."""
+    fig.update_layout({"title": _title(title), "template": TEMPLATE, "modebar": MODEBAR,
+                       "height": height, "margin": dict(l=60, r=40, t=50, b=40), **layout})
+    return fig
 
 
 def _domains(n: int, spacing: float) -> list[tuple[float, float]]:
@@ -600,10 +625,8 @@ def utilization_figure(utilization_by_name: dict, title: str | None = None,
     for c in range(3):
         fig.add_hline(y=100, row=1, col=c + 1, line=dict(color="black", dash="dash", width=1))
     fig.update_yaxes(title_text="max / limit (%)", row=1, col=1)
-    fig.update_layout(title=_title(title or "Limit utilization"), template=TEMPLATE, height=420,
-                      modebar=MODEBAR, legend=LEGEND_BELOW,
-                      barmode="group", margin=dict(l=60, r=40, t=70, b=90))
-    return fig
+    return _finish(fig, title or "Limit utilization", 420, legend=LEGEND_BELOW, barmode="group",
+                   margin=dict(l=60, r=40, t=70, b=90))
 
 
 def experiment_convergence_figure(result, functions=None, title: str | None = None) -> go.Figure:
@@ -752,23 +775,17 @@ def plan_figure(kind: str, case, result, before=None) -> go.Figure | None:
             title="Convergence of this run")
     if kind == "path" and case.robot is None:
         return None
-    names = plan_labels(result, before)
-    evaluations = {"optimized": result.evaluation}
-    if before is not None:
-        evaluations = {"unoptimized": before, **evaluations}
-    samples = {names[k]: motion_samples(ev.trajectory, PANEL_POINTS)
-               for k, ev in evaluations.items()}
-    colors = {names[k]: METHODS[k].color for k in evaluations}
+    motions, colors, via = plan_motions(result, before, plan_labels(result, before),
+                                        PANEL_POINTS)
     if kind == "path":
         return tool_path_figure(
-            case.robot, {name: m.q for name, m in samples.items()}, case.via_points,
+            case.robot, {name: m.q for name, m in motions.items()}, case.via_points,
             title="Figure 4: tool path in Cartesian space (FK of the joint trajectories, mm)",
             colors=colors)
-    via = via_markers({names[k]: ev for k, ev in evaluations.items()}) if kind == "angle" \
-        else None
     return joint_derivative_figure(
-        {name: (m.t, m.of(KIND_INDEX[kind])) for name, m in samples.items()}, kind,
-        case.limits.as_dict().get(kind), title=PLAN_FIGURE_TITLES[kind], colors=colors, via=via)
+        {name: (m.t, m.of(KIND_INDEX[kind])) for name, m in motions.items()}, kind,
+        case.limits.as_dict().get(kind), title=PLAN_FIGURE_TITLES[kind], colors=colors,
+        via=via if kind == "angle" else None)
 
 
 def plan_figures(case, result, before=None) -> dict[str, go.Figure]:
@@ -816,11 +833,8 @@ def basis_figure(knots, degree: int = 5, breaks=None, title: str | None = None) 
     shapes = [dict(type="line", xref="x", x0=float(b), x1=float(b), yref="paper", y0=0, y1=1,
                    line=dict(color="#bbbbbb", width=1)) for b in np.atleast_1d(
                        breaks if breaks is not None else [])]
-    fig.update_layout(title=_title(title or f"The degree-{degree} B-spline basis"), shapes=shapes,
-                      modebar=MODEBAR,
-                      template=TEMPLATE, xaxis_title="t (s)", height=360,
-                      margin=dict(l=60, r=40, t=50, b=40))
-    return fig
+    return _finish(fig, title or f"The degree-{degree} B-spline basis", 360, shapes=shapes,
+                   xaxis_title="t (s)")
 
 
 def elastic_sweep_figure(elastic, total_time, printed: float | None = None,
@@ -840,12 +854,8 @@ def elastic_sweep_figure(elastic, total_time, printed: float | None = None,
                                name="exact optimum T"))
     if printed is not None:
         fig.add_hline(y=printed, line_dash="dot", annotation_text=f"paper: {printed:g} s")
-    fig.update_layout(xaxis_type="log", xaxis_title="∂ (elastic coefficient)",
-                      yaxis_title="T (s)", template=TEMPLATE,
-                      title=_title(title or "Optimal total time against ∂"), height=340,
-                      modebar=MODEBAR,
-                      margin=dict(l=60, r=40, t=50, b=40))
-    return fig
+    return _finish(fig, title or "Optimal total time against ∂", 340, xaxis_type="log",
+                   xaxis_title="∂ (elastic coefficient)", yaxis_title="T (s)")
 
 
 def inertia_figure(t_max: int, k: float, others=(0.1, 0.2, 0.4, 0.6, 1.0, 2.0),
@@ -876,11 +886,9 @@ def inertia_figure(t_max: int, k: float, others=(0.1, 0.2, 0.4, 0.6, 1.0, 2.0),
                              name="PSO w, Eq. (8)", line=dict(color="grey")))
     if band is not None:
         fig.add_hrect(y0=band[0], y1=band[1], fillcolor="green", opacity=0.07, line_width=0)
-    fig.update_layout(title=_title(title or "Figure 1: w(t) = exp(−(t/t_max)^k)"),
-                      modebar=MODEBAR, legend=LEGEND_BELOW,
-                      xaxis_title=f"iteration t (t_max = {t_max})", yaxis_title="w",
-                      template=TEMPLATE, height=440, margin=dict(l=60, r=40, t=50, b=130))
-    return fig
+    return _finish(fig, title or "Figure 1: w(t) = exp(−(t/t_max)^k)", 440, legend=LEGEND_BELOW,
+                   xaxis_title=f"iteration t (t_max = {t_max})", yaxis_title="w",
+                   margin=dict(l=60, r=40, t=50, b=130))
 
 
 def threshold_figure(t_max: int, title: str | None = None) -> go.Figure:
@@ -891,10 +899,8 @@ def threshold_figure(t_max: int, title: str | None = None) -> go.Figure:
     fig = go.Figure(go.Scatter(x=t, y=threshold(t, t_max), mode="lines", name="p′ (Eq. 18)"))
     fig.add_trace(go.Scatter(x=[0, t_max], y=[1, 0], mode="lines", name="linear",
                              line=dict(dash="dot", color="grey")))
-    fig.update_layout(title=_title(title or "Eq. (18): p′(t)"), xaxis_title="iteration t",
-                      modebar=MODEBAR, legend=LEGEND_BELOW,
-                      template=TEMPLATE, height=440, margin=dict(l=60, r=40, t=50, b=130))
-    return fig
+    return _finish(fig, title or "Eq. (18): p′(t)", 440, xaxis_title="iteration t",
+                   legend=LEGEND_BELOW, margin=dict(l=60, r=40, t=50, b=130))
 
 
 def crossover_figure(x, y, u: float, r: float, p_c: float, title: str | None = None) -> go.Figure:
@@ -927,14 +933,10 @@ def crossover_figure(x, y, u: float, r: float, p_c: float, title: str | None = N
                              marker=dict(size=12, symbol="x", color="red"), name="children"))
     lo = np.minimum(x, y) - 1
     hi = np.maximum(x, y) + 1
-    fig.update_layout(
-        modebar=MODEBAR,
-        title=_title(title or f"Eq. (21): u = {u:.2f} {'<' if crossed else '≥'} P_c = {p_c:.2f} "
-                     f"→ {'crossed over' if crossed else 'parents pass unchanged'}"),
-        template=TEMPLATE, height=340, xaxis=dict(range=[lo[0], hi[0]]),
-        yaxis=dict(range=[lo[1], hi[1]], scaleanchor="x"), margin=dict(l=60, r=40, t=50, b=40),
-    )
-    return fig
+    return _finish(fig, title or f"Eq. (21): u = {u:.2f} {'<' if crossed else '≥'} P_c = {p_c:.2f} "
+                   f"→ {'crossed over' if crossed else 'parents pass unchanged'}", 340,
+                   xaxis=dict(range=[lo[0], hi[0]]),
+                   yaxis=dict(range=[lo[1], hi[1]], scaleanchor="x"))
 
 
 def population_figure(function, population, best_x=None, title: str | None = None,
@@ -972,11 +974,8 @@ def population_figure(function, population, best_x=None, title: str | None = Non
     m = np.asarray(function.minimizer, dtype=float).reshape(-1, 2)
     fig.add_trace(go.Scatter(x=m[:, 0], y=m[:, 1], mode="markers", name="known minimiser",
                              marker=dict(color="orange", size=12, symbol="x")))
-    fig.update_layout(title=_title(title or f"{function.name} ({function.title})"),
-                      template=TEMPLATE, modebar=MODEBAR,
-                      height=520, margin=dict(l=60, r=40, t=50, b=40),
-                      legend=dict(orientation="h", y=-0.12))
-    return fig
+    return _finish(fig, title or f"{function.name} ({function.title})", 520,
+                   legend=dict(orientation="h", y=-0.12))
 
 
 __all__ += ["DIGITS", "FIRST_AXIS", "MODEBAR", "PANEL_POINTS", "PLAN_FIGURES",

@@ -269,20 +269,17 @@ def _figures(case: Case, result: PlanResult, before, baselines, paper_case: bool
     ``DRAWN`` whose motions they show."""
     from jerklib.outputs import plots
 
-    timings = {}  # legend name -> (method key, Evaluation)
+    names = {"optimized": f"optimized ({result.algorithm}, T = "
+                          f"{_f(result.evaluation.metrics.total_time, 2)} s)"}
     if before is not None:
-        timings[_label_before(before)] = ("unoptimized", before)
-    timings[f"optimized ({result.algorithm}, T = {_f(result.evaluation.metrics.total_time, 2)}"
-            " s)"] = ("optimized", result.evaluation)
-    motions = {n: plots.motion_samples(ev.trajectory) for n, (_, ev) in timings.items()}
-    colors = {n: METHODS[key].color for n, (key, _) in timings.items()}
+        names["unoptimized"] = _label_before(before)
+    motions, colors, via = plots.plan_motions(result, before, names)
     drawn = [k for k in DRAWN if getattr(baselines.get(k), "motion", None) is not None]
     for key in drawn:
         m = baselines.get(key).motion
         name = f"{DRAWN[key]}, T = {_f(m.duration, 2)} s"
         motions[name], colors[name] = m, METHODS[key].color
-    hidden = [n for n in motions if n not in timings]
-    via = plots.via_markers({n: ev for n, (_, ev) in timings.items()})
+    hidden = [n for n in motions if n not in names.values()]
     figures = {}
     for kind in PAPER_FIGURES:
         figures[kind] = plots.joint_derivative_figure(

@@ -5,9 +5,8 @@ the Rerun recording.
 (``jerklib.baselines``: ``reference_optimum``, ``min_time``, ``toppra``, ``ruckig_stops``,
 ``paper_table10``, the other TOPP-RA and Ruckig variants, ``free_states_min_time``) plus
 ``free_states_front`` (that family's Pareto front), ``unoptimized`` (the case's reference
-timing), ``optimized`` (our plan) and ``front`` (the Pareto front). ``style(key)`` looks one
-up. Colours are CSS hex strings (``Style.rgb`` gives the 0-255 triple Rerun takes); symbols
-are plotly marker names.
+timing), ``optimized`` (our plan) and ``front`` (the Pareto front). Colours are CSS hex
+strings (``Style.rgb`` gives the 0-255 triple Rerun takes); symbols are plotly marker names.
 
 Where two methods can land on the same point (our plan and the exact optimum of Eq. (1) differ
 by well under 1 % in T), one is a large open ring and the other a filled star drawn inside it,
@@ -18,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["LIMIT", "METHODS", "Style", "style"]
+__all__ = ["LIMIT", "METHODS", "Style"]
 
 
 @dataclass(frozen=True)
@@ -84,10 +83,3 @@ METHODS: dict[str, Style] = {
 LIMIT = Style("limit", "#7f7f7f", "line-ew")
 """Limit lines: grey, dashed in plotly."""
 
-
-def style(key: str) -> Style:
-    """The style of method ``key``; KeyError naming the known keys otherwise."""
-    try:
-        return METHODS[key]
-    except KeyError:
-        raise KeyError(f"no style for {key!r}; known: {', '.join(METHODS)}") from None
