@@ -20,9 +20,11 @@ gradients (``jerklib.planning.plan_free_states``); result.json then has ``"famil
 sampled from the pieces. The metaheuristics, ``--polish``, ``--pop`` and ``--iters`` optimise
 the C4 spline only and are refused with it.
 The baselines are computed after the plan, in the same process.
-On a terminal, a run longer than two seconds shows one status line on stderr (nothing
-otherwise). A baseline that fails is recorded in baselines.json with its error
-(and named on stderr); the plan's own files are written all the same.
+On a terminal, one status line on stderr names the current stage (from the start when the
+baselines are computed, which take seconds; otherwise once two seconds have passed), erased at
+the end; nothing is written there otherwise. A baseline that fails is recorded in
+baselines.json with its error (and named on stderr); the plan's own files are written all the
+same.
 """
 
 from __future__ import annotations
@@ -138,7 +140,7 @@ def run(args) -> int:
                          iterations=args.iters, k_t=args.kt, elastic=args.elastic,
                          family=args.family)
     with OutputSet(args.out, command=args.command_line) as outputs, \
-            Status("jerklib plan") as status:
+            Status("jerklib plan", delay=2.0 if args.no_baselines else 0.0) as status:
         result = _plan(case, family, args, status)
         sample_count(result.evaluation.metrics.total_time, args.rate)
         before = evaluate(case, case.reference_intervals) \

@@ -3,7 +3,9 @@ for ``jerklib plan``, both shown on a terminal only."""
 
 from __future__ import annotations
 
+import math
 import sys
+import time
 
 from tqdm import tqdm
 
@@ -43,27 +45,27 @@ class Progress:
 class Status:
     """One status line, ``label: <stage> [elapsed]``, on a terminal ``stream`` (default
     stderr): nothing for the first ``delay`` seconds (quick runs print nothing), then redrawn at
-    each ``update``; nothing ever on a stream that is not a terminal. Erased at ``close()``;
-    a context manager. ``interval``: tqdm's ``mininterval``, s."""
+    each ``update`` (the optimizer's iterations at most every ``interval`` seconds); nothing
+    ever on a stream that is not a terminal. Erased at ``close()``; a context manager."""
 
     def __init__(self, label: str, stream=None, delay: float = 2.0, interval: float = 0.25):
         stream = stream if stream is not None else sys.stderr
-        self.label, self.delay = label, delay
-        self.bar = tqdm(desc=label, file=stream, delay=delay, mininterval=interval,
+        self.label, self.interval, self._last = label, interval, -math.inf
+        self.bar = tqdm(desc=label, file=stream, delay=delay, mininterval=0,
                         bar_format="{desc} [{elapsed}]", leave=False,
                         disable=not _is_tty(stream))
 
     def update(self, text: str) -> None:
         """The current stage, e.g. ``"baselines"``."""
-        if not self.bar.disable:
-            self.bar.set_description_str(f"{self.label}: {text}", refresh=False)
-            if self.bar.format_dict["elapsed"] >= self.delay:
-                self.bar.refresh()
+        self.bar.set_description_str(f"{self.label}: {text}", refresh=False)
+        self.bar.update(0)  # redraws (once ``delay`` has passed)
 
     def optimizer_callback(self, algorithm: str, iterations: int):
         """A ``callback(iteration, best)`` for ``jerklib.optimizers.minimize``."""
         def callback(iteration: int, best: float) -> None:
-            self.update(f"{algorithm} iteration {iteration}/{iterations}, best {best:.6g}")
+            if time.monotonic() - self._last >= self.interval:  # at most every interval s
+                self._last = time.monotonic()
+                self.update(f"{algorithm} iteration {iteration}/{iterations}, best {best:.6g}")
         return callback
 
     def close(self) -> None:
