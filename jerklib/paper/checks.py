@@ -60,8 +60,9 @@ from __future__ import annotations
 import csv
 import json
 import math
+from collections import Counter
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
@@ -145,10 +146,8 @@ class PaperCheck:
         object.__setattr__(self, "values", _json(self.values))
 
     def to_dict(self) -> dict:
-        """JSON-ready."""
-        return {"key": self.key, "title": self.title, "printed": self.printed,
-                "computed": self.computed, "verdict": self.verdict, "note": self.note,
-                "values": self.values}
+        """JSON-ready: the attributes by name."""
+        return asdict(self)
 
 
 def _fmt(a, d: int = 3) -> str:
@@ -539,13 +538,8 @@ def tables_flagged(path=None) -> PaperCheck:
         rows = list(csv.DictReader(fh))
     flagged = [r for r in rows if r["flag"]]
     doubt = {"extraction", "suspect"}
-    by_flag: dict[str, int] = {}
-    by_algorithm: dict[str, int] = {}
-    for r in flagged:
-        for kind in r["flag"].split(";"):  # a cell may carry several flags
-            by_flag[kind] = by_flag.get(kind, 0) + 1
-        if r["flag"] not in doubt:
-            by_algorithm[r["algorithm"]] = by_algorithm.get(r["algorithm"], 0) + 1
+    by_flag = Counter(kind for r in flagged for kind in r["flag"].split(";"))  # flags "a;b"
+    by_algorithm = Counter(r["algorithm"] for r in flagged if r["flag"] not in doubt)
     impossible = sum(by_algorithm.values())
     cells = [{k: r[k] for k in ("function", "statistic", "algorithm", "printed", "flag", "note")}
              for r in flagged]
