@@ -418,8 +418,8 @@ def eq4_rows(case: Case) -> PaperCheck:
     """Eq. (4)'s rows against the uniform quintic basis element."""
     _require_paper_case(case)
     rows = uniform.eq4_rows()
-    vel = rows["velocity"]
-    scale = float(abs(vel[0]))
+    scale = float(abs(rows["velocity"][0]))
+    gap_printed, gap_derived = _uniform_gap(case, P.EQ4_ROWS_PRINTED), _uniform_gap(case)
     derived = {k: np.round(v / abs(v[0])).astype(int) for k, v in rows.items()}
     printed = {k: v.astype(int) for k, v in P.EQ4_ROWS_PRINTED.items()}
     return PaperCheck(
@@ -428,12 +428,10 @@ def eq4_rows(case: Case) -> PaperCheck:
         computed=f"{derived['velocity'].tolist()} (up to the factor {scale:g})",
         verdict="erratum",
         values={"printed": printed, "derived": derived, "velocity_factor": scale,
-                "gap_printed_rows_deg": _uniform_gap(case, P.EQ4_ROWS_PRINTED),
-                "gap_derived_rows_deg": _uniform_gap(case)},
+                "gap_printed_rows_deg": gap_printed, "gap_derived_rows_deg": gap_derived},
         note="A derivative row of a symmetric basis is antisymmetric: the printed velocity row "
-             "has lost its signs. Solved with it the spline is "
-             f"{_uniform_gap(case, P.EQ4_ROWS_PRINTED):.1f}° off; with the derived rows "
-             f"{_uniform_gap(case):.1e}°.",
+             f"has lost its signs. Solved with it the spline is {gap_printed:.1f}° off; with the "
+             f"derived rows {gap_derived:.1e}°.",
     )
 
 
@@ -444,6 +442,7 @@ def eq5_matrix(case: Case) -> PaperCheck:
     Mp = P.EQ5_MATRIX_PRINTED
     cells = [(int(r), int(c)) for r, c in np.argwhere(~np.isclose(M, Mp))]
     text = "; ".join(f"({r + 1},{c + 1}): {M[r, c]:g}" for r, c in cells)
+    gap_printed, gap_derived = _uniform_gap(case, matrix=Mp), _uniform_gap(case)
     return PaperCheck(
         key="eq5_matrix", title="Eq. (5): segment matrix and prefactor",
         printed="; ".join(f"({r + 1},{c + 1}): {Mp[r, c]:g}" for r, c in cells)
@@ -454,13 +453,11 @@ def eq5_matrix(case: Case) -> PaperCheck:
                 [[r + 1, c + 1] for r, c in cells],
                 "rounding_residue": float(np.max(np.abs(M - np.round(M)))),
                 "printed_row_sums": Mp.sum(axis=1), "derived_row_sums": np.round(M).sum(axis=1),
-                "gap_printed_matrix_deg": _uniform_gap(case, matrix=Mp),
-                "gap_derived_matrix_deg": _uniform_gap(case),
+                "gap_printed_matrix_deg": gap_printed, "gap_derived_matrix_deg": gap_derived,
                 "prefactor_printed": "1/120!", "prefactor": "1/120"},
         note="The printed row 2 does not sum to zero, as the derivative of a partition of unity "
-             "must; with it the curve is "
-             f"{_uniform_gap(case, matrix=Mp):.1f}° off. With 1/120! every angle would be about "
-             "1e-197 of its value.",
+             f"must; with it the curve is {gap_printed:.1f}° off. With 1/120! every angle would "
+             "be about 1e-197 of its value.",
     )
 
 
