@@ -330,7 +330,8 @@ def time_bounds(case: Case, baselines=None) -> PaperCheck:
     ``baselines`` (``jerklib.baselines.Baselines``) is used when given; otherwise the three
     are computed (≈ 2 s).
     """
-    from jerklib.baselines.external import ruckig_baseline, toppra_baseline
+    from jerklib.baselines.external import ruckig_baseline, toppra_baseline  # toppra: slow import
+
     _require_paper_case(case)
     compute = {"min_time": lambda: min_time(case),
                "toppra_unoptimized_path": lambda: toppra_baseline(case),
