@@ -89,31 +89,16 @@ FILTERS = {"f": _f, "g": _g, "short": _short, "num": lambda x: f"{float(x):g}"}
 """The template's number formats: ``x|f(3)`` decimals, ``x|g(4)`` significant digits,
 ``x|short`` four significant digits with a short exponent, ``x|num`` Python's ``:g``."""
 
-BASELINE_LABELS = {
-    "reference_optimum": ("exact optimum of Eq. (1)",
-                          "multi-start SLSQP, exact maxima as constraints"),
-    "min_time": ("minimum time, this spline family", "SLSQP: min Σtᵢ, every limit held"),
-    "toppra": ("TOPP-RA", "time-optimal on the plan's own path, v and a limits only"),
-    "toppra_unoptimized_path": ("TOPP-RA, unoptimized path",
-                                "time-optimal on the case's reference spline's path, v and a "
-                                "limits only"),
-    "ruckig_stops": ("Ruckig", "jerk-limited, stops at every via point"),
-    "ruckig_via_states": ("Ruckig, plan's via-point states",
-                          "jerk-limited through the via points with the plan's velocities and "
-                          "accelerations there"),
-    "ruckig_via_states_scaled": ("Ruckig, scaled via-point states",
-                                 "the same states times the one factor that gives the shortest "
-                                 "time"),
-    "ruckig_optimized_states": ("Ruckig, optimized via-point states",
-                                "every via-point velocity and acceleration searched for the "
-                                "shortest time"),
-    "free_states_min_time": ("minimum time, free_states family",
-                             "SLSQP: min T with the via-point velocities and accelerations "
-                             "free, every limit held"),
-    "paper_table10": ("paper Table 10 intervals", "the printed intervals, evaluated by jerklib"),
-}
-"""Baseline key -> (row label, how it is computed when the summary gives no method), in the
-baselines table's order; ``paper_table10``'s label is printed in the paper."""
+BASELINE_LABELS = {"reference_optimum": "exact optimum of Eq. (1)",
+                   "min_time": "minimum time, this spline family", "toppra": "TOPP-RA",
+                   "toppra_unoptimized_path": "TOPP-RA, unoptimized path",
+                   "ruckig_stops": "Ruckig", "ruckig_via_states": "Ruckig, plan's via-point states",
+                   "ruckig_via_states_scaled": "Ruckig, scaled via-point states",
+                   "ruckig_optimized_states": "Ruckig, optimized via-point states",
+                   "free_states_min_time": "minimum time, free_states family",
+                   "paper_table10": "paper Table 10 intervals"}
+"""Baseline key -> its row in the baselines table, in the table's order; ``paper_table10``'s
+label is printed in the paper."""
 
 PARETO_LABELS = {"reference_optimum": "exact optimum of Eq. (1)", "min_time": "minimum time",
                  "paper_table10": "paper Table 10 intervals (evaluated)", "ruckig_stops": "Ruckig",
@@ -188,18 +173,17 @@ def _baseline_rows(case: Case, result: PlanResult, before, baselines: Baselines)
         rows.append(row("unoptimized (case reference)", "the case's reference_intervals",
                         before.metrics.total_time, before.metrics.max_jerk,
                         before.mean_jerk_squared, before.feasible, None))
-    for key, (label, how) in BASELINE_LABELS.items():
+    for key, label in BASELINE_LABELS.items():
         s = baselines.get(key)
-        if s is not None:
-            prefix = label.lower() + ": "  # a method that repeats the label: the rest only
-            method = s.method[len(prefix):] if s.method.lower().startswith(prefix) else s.method
-            rows.append(row(label, method or how, s.total_time, s.max_jerk,
-                            s.mean_jerk_squared, s.feasible, s.wall_time_s))
+        if s is not None:  # a method that repeats the label ("label: how"): how only
+            how = s.method.removeprefix(f"{label}: ")
+            rows.append(row(label, how, s.total_time, s.max_jerk, s.mean_jerk_squared,
+                            s.feasible, s.wall_time_s))
     failed = [(k, e) for k, e in baselines.entries.items() if isinstance(e, BaselineFailure)]
     if isinstance(baselines.pareto, BaselineFailure):
         failed.append(("pareto_front", baselines.pareto))
     for key, e in failed:
-        label = BASELINE_LABELS.get(key, ("Pareto front",))[0]
+        label = BASELINE_LABELS.get(key, "Pareto front")
         rows.append({"label": label, "failed": _failed(e), "how": f"{e.method}; {_failed(e)}"})
     return rows
 
