@@ -105,6 +105,8 @@ URDF_KEYS = ("urdf", "example", "tip", "base", "payload_mass", "payload_com")
 DH_KEYS = ("a", "alpha", "d", "offset")
 PARAMS = sorted(set(PARAM_ALIASES).union(*(cls.defaults for cls in ALGORITHMS.values())))
 """The algorithm parameters a case or ``OptimizerSettings`` may set, case-file names."""
+OPTIMIZER_SETTINGS = ("algorithm", "family", "population", "iterations", "seed")
+"""The [optimizer] keys that are not algorithm parameters."""
 OFF = "none"
 """``[limits] position = "none"`` / ``torque = "none"``: no such limit (not the URDF's)."""
 
@@ -303,7 +305,7 @@ class OptimizerSettings:
         if self.algorithm not in ALGORITHMS and self.algorithm not in GRADIENT_ALGORITHMS:
             raise InputError(f"unknown algorithm {show(self.algorithm)}; valid: "
                              f"{', '.join([*ALGORITHMS, *GRADIENT_ALGORITHMS])}")
-        for name in ("family", "population", "iterations", "seed"):
+        for name in OPTIMIZER_SETTINGS[1:]:
             value = KEYS["optimizer"][name].check(getattr(self, name), f"[optimizer] {name}")
             object.__setattr__(self, name, value)
         if self.family == "free_states" and self.algorithm not in GRADIENT_ALGORITHMS:
@@ -617,7 +619,7 @@ def _objective(obj: dict) -> ObjectiveSettings:
 
 def _optimizer(opt: dict) -> OptimizerSettings:
     """A checked [optimizer] table: its settings, and the rest as algorithm parameters."""
-    settings = {k: v for k, v in opt.items() if k in KEYS["optimizer"]}
+    settings = {k: v for k, v in opt.items() if k in OPTIMIZER_SETTINGS}
     if settings.get("family") == "free_states":
         settings.setdefault("algorithm", GRADIENT_ALGORITHMS[0])
     params = check_params({k: v for k, v in opt.items() if k not in settings}, "[optimizer]")

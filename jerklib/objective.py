@@ -12,7 +12,7 @@ without position limits the objective is evaluated exactly as before. Likewise w
 ``[limits] torque`` (a URDF robot): + a5 * sum_j max(0, max |tau_j| - torque_j), N·m, with the
 torque maxima of ``jerklib.dynamics`` (``[objective] torque_penalty`` = a5, default 1000).
 
-Choices where the paper is silent (see ../shared/paper-notes.md, Section II.A):
+Choices where the paper is silent (its Section II.A defines the terms but not these values):
 
 - ``elastic`` (the paper's ∂, "elastic coefficient") is not given. With K_T = 0.7, K_J = 0.3,
   elastic = 0.3 gives the exact constrained optimum T ≈ 19.89 s, the closest round value to the
@@ -104,8 +104,3 @@ class TimeJerkObjective:
 
     def __call__(self, intervals) -> np.ndarray:
         return self.terms(intervals).total
-
-    def smooth(self, intervals) -> np.ndarray:
-        """Time and jerk terms only (no penalty), shape (B,): the constrained problem's cost."""
-        t = self.terms(intervals)
-        return t.time + t.jerk

@@ -438,16 +438,12 @@ def plan(case: Case, callback=None, polish: bool = False) -> PlanResult:
     metaheuristic's result and keeps the better of the two (``PlanResult.polish``).
     """
     settings = case.optimizer
-    if settings.family == "free_states":
-        if polish:
-            raise InputError("polish refines a metaheuristic's result; family 'free_states' is "
-                             "already solved by the local solver")
-        return plan_free_states(case)
-    if settings.algorithm in GRADIENT_ALGORITHMS:
-        if polish:
-            raise InputError("polish refines a metaheuristic's result; algorithm 'slsqp' is "
-                             "already the local solver")
-        return plan_slsqp(case)
+    local = settings.family == "free_states" or settings.algorithm in GRADIENT_ALGORITHMS
+    if local and polish:
+        raise InputError(f"polish refines a metaheuristic's result; family {settings.family!r} "
+                         f"with algorithm {settings.algorithm!r} is already the local solver")
+    if local:
+        return plan_free_states(case) if settings.family == "free_states" else plan_slsqp(case)
     params = settings.algorithm_params()
     obj = TimeJerkObjective(case)
     t0 = time.perf_counter()

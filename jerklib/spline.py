@@ -187,17 +187,6 @@ class BandGradients:
     coefficients: np.ndarray
     coefficient_gradients: np.ndarray
 
-    def dense(self, lanes: np.ndarray) -> np.ndarray:
-        """``lanes`` of shape (n, K, W) (K rows per segment) as a dense (n K, n) Jacobian."""
-        n, K, W = lanes.shape
-        out = np.zeros((n, K, n))
-        seg = np.broadcast_to(np.arange(n)[:, None, None], lanes.shape)
-        row = np.broadcast_to(np.arange(K)[None, :, None], lanes.shape)
-        col = np.broadcast_to(self.columns[:, None, :], lanes.shape)
-        keep = np.broadcast_to(self.valid[:, None, :], lanes.shape)
-        out[seg[keep], row[keep], col[keep]] = lanes[keep]
-        return out.reshape(n * K, n)
-
 
 @dataclass(frozen=True, eq=False)
 class Trajectory:

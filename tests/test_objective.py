@@ -37,7 +37,7 @@ def test_k_t_plus_k_j_must_be_one():
 
 
 def test_reference_optimum_matches_paper_notes(reference):
-    # paper-notes: T ~ 19.89 s, intervals ~ 4.63, 4.94, 1.67, 2.62, 6.03, f ~ 97.47
+    # the exact constrained optimum: T ~ 19.89 s, intervals ~ 4.63, 4.94, 1.67, 2.62, 6.03, f ~ 97.47
     assert reference.total_time == pytest.approx(19.89, abs=0.01)
     np.testing.assert_allclose(reference.intervals, [4.63, 4.94, 1.67, 2.62, 6.03], atol=0.01)
     assert reference.objective == pytest.approx(97.47, abs=0.01)
@@ -48,7 +48,7 @@ def test_min_time_matches_paper_notes(case):
     mt = min_time(case)
     assert mt.total_time == pytest.approx(13.52, abs=0.01)
     assert mt.feasible
-    # Jerk of joints 4 and 6 at their limits (paper-notes).
+    # Jerk of joints 4 and 6 at their limits at that optimum.
     util = np.array(mt.max_jerk) / case.limits.jerk
     assert util[3] == pytest.approx(1, abs=1e-6) and util[5] == pytest.approx(1, abs=1e-6)
 

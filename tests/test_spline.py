@@ -125,7 +125,7 @@ def test_jerk_integral_matches_quadrature():
 def test_paper_max_speeds_uniform_six_seconds(table8):
     m = metrics(table8, [6.0] * 5)
     paper = [8.05, 14.21, 9.60, 41.07, 13.26, 21.34]
-    # Joint 6 prints 21.34; the exact value is 21.351 (paper-notes): 0.011 off.
+    # Joint 6 prints 21.34; the exact value is 21.351: 0.011 off.
     np.testing.assert_allclose(m.max_velocity[:5], paper[:5], atol=0.01)
     assert abs(m.max_velocity[5] - paper[5]) < 0.012
     np.testing.assert_allclose(
