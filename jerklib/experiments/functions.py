@@ -197,24 +197,21 @@ def _f11(X):  # Griewank
 
 def _ufun(X, a, k):
     """Penalty sum_i u(x_i, a, k, 4) = k (|x_i| - a)^4 outside [-a, a], per row."""
-    e = np.maximum(np.abs(X) - a, 0.0)
-    e = e * e
+    e = np.maximum(np.abs(X) - a, 0.0) ** 2
     return k * np.einsum("ij,ij->i", e, e)
 
 
 def _f12(X):  # generalised penalized 1
     d = X.shape[1]
     Y1 = (X + 1.0) / 4.0  # y - 1
-    s = np.sin(np.pi * (1.0 + Y1))
-    s = s * s
+    s = np.sin(np.pi * (1.0 + Y1)) ** 2
     Y2 = Y1 * Y1
     core = 10.0 * s[:, 0] + np.einsum("ij,ij->i", Y2[:, :-1], 1.0 + 10.0 * s[:, 1:]) + Y2[:, -1]
     return np.pi / d * core + _ufun(X, 10.0, 100.0)
 
 
 def _f13(X):  # generalised penalized 2
-    s3 = np.sin(3.0 * np.pi * X)
-    s3 = s3 * s3
+    s3 = np.sin(3.0 * np.pi * X) ** 2
     xl = X[:, -1]
     W = X[:, :-1] - 1.0
     last = (xl - 1.0) ** 2 * (1.0 + np.sin(2.0 * np.pi * xl) ** 2)
@@ -235,10 +232,8 @@ _J25 = np.arange(1.0, 26.0)
 
 
 def _f14(X):  # Shekel's foxholes
-    D0 = X[:, 0:1] - _FOXHOLES[0]  # (m, 25)
-    D1 = X[:, 1:2] - _FOXHOLES[1]
-    D0 = D0 * D0
-    D1 = D1 * D1
+    D0 = (X[:, 0:1] - _FOXHOLES[0]) ** 2  # (m, 25)
+    D1 = (X[:, 1:2] - _FOXHOLES[1]) ** 2
     s = D0 * D0 * D0 + D1 * D1 * D1
     return 1.0 / (1.0 / 500.0 + (1.0 / (_J25 + s)).sum(axis=1))
 
