@@ -187,16 +187,13 @@ def joint_trajectory(traj: Trajectory, rate: float, names) -> JointTrajectoryMes
 
 
 def _float(x: float) -> str:
-    """The shortest text of ``x`` that YAML 1.1 (PyYAML) and 1.2 both read as this double."""
-    text = repr(float(x))
-    if "e" in text:
-        mantissa, exponent = text.split("e")
-        if "." not in mantissa:
-            mantissa += ".0"
-        if exponent[0] not in "+-":
-            exponent = "+" + exponent
-        text = f"{mantissa}e{exponent}"
-    return text
+    """The shortest text of ``x`` that YAML 1.1 (PyYAML) and 1.2 both read as this double:
+    ``repr`` (its exponent always signed), with ``.0`` in a mantissa without a point (YAML 1.1
+    reads ``1e-05`` as a string)."""
+    mantissa, e, exponent = repr(float(x)).partition("e")
+    if e and "." not in mantissa:
+        mantissa += ".0"
+    return mantissa + e + exponent
 
 
 def _row(values) -> str:
