@@ -24,8 +24,6 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 
-import numpy as np
-
 from jerklib.baselines.summary import (
     BaselineFailure,
     BaselineSummary,
@@ -122,19 +120,11 @@ def free_states_summary(case: Case, r, method: str) -> BaselineSummary:
     ``intervals`` None (its timing is not a C4 spline's), the pieces and states in
     ``details``, the motion sampled at 1 kHz."""
     ev = r.evaluation
-    m = ev.metrics
-    details = {**{f"max_{kind}_utilization": float(np.max(ev.utilization[kind]))
-                  for kind in ("velocity", "acceleration", "jerk")},
-               "intervals_between_via_points": ev.intervals.tolist(),
+    details = {"intervals_between_via_points": ev.intervals.tolist(),
                "via_velocities": r.states.via_velocities.tolist(),
-               "via_accelerations": r.states.via_accelerations.tolist(),
-               **r.to_dict()}
-    return BaselineSummary(
-        method=method, total_time=float(m.total_time), max_velocity=m.max_velocity,
-        max_acceleration=m.max_acceleration, max_jerk=m.max_jerk,
-        mean_jerk_squared=ev.mean_jerk_squared, feasible=ev.feasible,
-        wall_time_s=r.wall_time_s, objective=r.objective, details=details,
-        motion=ev.trajectory.sample(1000.0))
+               "via_accelerations": r.states.via_accelerations.tolist(), **r.to_dict()}
+    return BaselineSummary.from_evaluation(ev, method, r.wall_time_s, objective=r.objective,
+                                           motion=ev.trajectory.sample(1000.0), details=details)
 
 
 def _attempt(method: str, compute: Callable):
