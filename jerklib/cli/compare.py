@@ -26,11 +26,10 @@ def add_arguments(p) -> None:
 def run(args) -> int:
     case = load_case(args.case)
     result = compare(case, runs=args.runs, algorithms=args.algorithms)
-    records = [r.to_dict() for r in result.records]
     buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=COLUMNS, extrasaction="ignore", lineterminator="\n")
     writer.writeheader()
-    writer.writerows(records)
+    writer.writerows(r.to_dict() for r in result.records)
     write_outputs(args.out, {"compare.json": dump_json(result.to_dict()),
                              "compare.csv": buf.getvalue()})
     ref = result.reference_optimum.objective

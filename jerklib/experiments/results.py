@@ -125,8 +125,7 @@ def attach_paper(records: Sequence[PairResult], paper: dict) -> tuple[PairResult
 def _paper_cells(r: PairResult, paper: dict) -> dict:
     if r.variant or (r.dim and r.dim != registry.get(r.function).dim):
         return {}  # the paper ran its own settings only
-    m = paper.get((r.function, "mean", r.algorithm))
-    s = paper.get((r.function, "std", r.algorithm))
+    m, s = (paper.get((r.function, stat, r.algorithm)) for stat in ("mean", "std"))
     if m is None or s is None:
         return {}
     return {
