@@ -46,7 +46,7 @@ def _(mo):
     The manipulator passes through $n+1$ via points (Table 8). The decision variables are the
     $n = 5$ **time intervals** $t_i$ between consecutive via points; the joint trajectories are the
     quintic B-spline through the via points at the cumulative times (notebook 02). The paper's
-    objective, as read here (see `paper-notes.md`, Section II.A):
+    objective, as jerklib reads it (angles in degrees, times in seconds, $N = 6$ joints):
 
     $$
     \min f = K_T\,N\sum_{i=1}^{n} t_i

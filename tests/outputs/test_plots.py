@@ -113,6 +113,9 @@ def test_other_figures(case, timings):
                                           table10.mean_jerk_squared)})
     assert fig.layout.yaxis.type == "log" and len(fig.data) == 2
     np.testing.assert_array_equal(fig.data[0].x, front.total_time)
+    fig = pareto_figure(front, {"optimized": (19.0, 150.0)}, free_front=front)
+    assert [tr.name for tr in fig.data][-1] == "free_states Pareto front (all limits held)"
+    assert fig.data[-1].line.dash == "dot" and len(fig.data) == 3
     fig = convergence_figure({"a": [120.0, 100.0, 98.0]}, reference=97.0)
     assert fig.layout.yaxis2.type == "log"
     assert convergence_figure({"a": [-1.0, -2.0]}).layout.yaxis2.type == "linear"
