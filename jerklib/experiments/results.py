@@ -165,16 +165,10 @@ class ExperimentResult:
 
     def to_json(self) -> dict:
         """The ``bench.json`` document (non-finite numbers as ``None``)."""
-        return _clean({
-            "experiment": EXPERIMENT,
-            "config": dataclasses.asdict(self.config),
-            "seeding": SEEDING,
-            "std_ddof": 1,
-            "curve_iters": self.curve_iters,
-            "meta": self.meta,
-            "records": [r.to_json() for r in self.records],
-            "statistics": self.statistics,
-        })
+        return _clean({"experiment": EXPERIMENT, "config": dataclasses.asdict(self.config),
+                       "seeding": SEEDING, "std_ddof": 1, "curve_iters": self.curve_iters,
+                       "meta": self.meta, "records": [r.to_json() for r in self.records],
+                       "statistics": self.statistics})
 
     def to_csv(self) -> str:
         """The ``bench.csv`` text (``jerklib.experiments.tables.to_csv``)."""
