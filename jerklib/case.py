@@ -493,6 +493,10 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
         name = top.get("name", "")
         robot = _robot(_read(top["robot"], "robot"), name, folder) if "robot" in top else None
         P = _via_points(path, robot, folder)
+        if robot is not None and robot.n_joints != P.shape[1]:
+            names = ", ".join(getattr(robot, "joint_names", None) or ())
+            raise InputError(f"[robot] has {robot.n_joints} joints{f' ({names})' * bool(names)}"
+                             f" but [path] via_points has {P.shape[1]} columns"[:300])
         limits, defaults = _limits(lim, robot)
         objective = _objective(_read(top.get("objective", {}), "objective"))
         optimizer = _optimizer(_read(top.get("optimizer", {}), "optimizer"))

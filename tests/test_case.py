@@ -77,7 +77,7 @@ def assert_names(text: str, field: str, problem: str) -> None:
          "only numbers"),
         (("path", "via_points"), [[0] * 6, [0, 0, 0, 0, 0, float("nan")]],
          "[path] via_points[1, 5]", "not finite"),
-        (("path", "via_points"), [[0] * 5] * 6, "[path] via_points", "6 entries; expected 5"),
+        (("path", "via_points"), [[0] * 5] * 6, "[robot]", "6 joints.*via_points has 5 columns"),
         (("path", "reference_intervals"), [6, 6], "[path] reference_intervals",
          "2 entries; expected 5"),
         (("path", "start_velocity"), [0, 0], "[path] start_velocity", "2 entries; expected 6"),
