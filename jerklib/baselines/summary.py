@@ -22,6 +22,7 @@ import numpy as np
 
 from jerklib.errors import BaselineError
 from jerklib.motion import Motion
+from jerklib.validation import show
 
 __all__ = ["GAP_UNDEFINED", "BaselineFailure", "BaselineSummary", "ParetoFront", "mean_over",
            "relative_gap"]
@@ -65,7 +66,7 @@ def _check_finite(label: str, values: Mapping) -> None:
         try:
             json.dumps(value, allow_nan=False, default=_floats)
         except ValueError:
-            raise BaselineError(f"{label}: {name} is not finite ({str(value)[:60]})") from None
+            raise BaselineError(f"{label}: {name} is not finite ({show(value)})") from None
 
 
 @dataclass(frozen=True, eq=False)
