@@ -622,9 +622,7 @@ class Interpolator:
         m = h.size - 1
         if m < 2:
             return h.size, None
-        eye = np.eye(2 * m)
-        v, a = _banded_solve(h, eye[0::2], eye[1::2])
-        K3 = np.stack([v[..., 0], a[..., 0]], axis=1).reshape(m, 2, m, 2)  # K^-1 by node pair
+        K3 = _inverse_by_node(h)
         nodes = np.abs(K3).max(axis=(1, 3))  # (m, m)
         above = nodes > rtol * nodes.max()
         idx = np.arange(m)
@@ -773,11 +771,7 @@ class Interpolator:
             return out
         GL, GR = self._residual_gradients(h, va)
         if B == 1:  # K^-1 once (2m right-hand sides, shared by the joints), then products
-            eye = np.eye(2 * m)
-            v, a = _banded_solve(h[0], eye[0::2], eye[1::2])
-            K_inv = np.empty((2 * m, 2 * m))
-            K_inv[0::2], K_inv[1::2] = v[..., 0], a[..., 0]
-            K3 = K_inv.reshape(2 * m, m, 2)  # columns grouped by node
+            K3 = _inverse_by_node(h[0]).reshape(2 * m, m, 2)  # rows (v, a) of each node
             dx = np.zeros((2 * m, N, n))
             dx[:, :, :m] -= _einsum("rip,ipj->rji", K3, GL[..., 0])
             dx[:, :, 1:] -= _einsum("rip,ipj->rji", K3, GR[..., 0])
@@ -1097,12 +1091,7 @@ def _block_tridiagonal_solve(hT: np.ndarray, rj: np.ndarray, rs: np.ndarray):
     m = hT.shape[0] - 1
     if hT.shape[1] == 1:
         return _banded_solve(hT[:, 0], rj[..., 0], rs[..., 0])
-    iL, iR = 1 / hT[:-1], 1 / hT[1:]
-    iL2, iR2 = iL * iL, iR * iR
-    iL3, iR3 = iL2 * iL, iR2 * iR
-    Lb = (-24 * iL2, -3 * iL, -168 * iL3, -24 * iL2)
-    Db = (36 * (iR2 - iL2), 9 * (iL + iR), -192 * (iL3 + iR3), 36 * (iL2 - iR2))
-    Ub = (24 * iR2, -3 * iR, -168 * iR3, 24 * iR2)
+    Lb, Db, Ub = _interior_blocks(hT)
     inv, r = [], []
     for i in range(m):
         d = [x[i] for x in Db]
@@ -1133,6 +1122,26 @@ def _block_tridiagonal_solve(hT: np.ndarray, rj: np.ndarray, rs: np.ndarray):
     return v, a
 
 
+def _interior_blocks(h: np.ndarray):
+    """The 2x2 blocks L_i, D_i, U_i of the interior system at each interior node i (by the
+    (v, a) of nodes i - 1, i, i + 1), for intervals h (n, ...): each 4 arrays (m, ...), the
+    jerk row's v and a entries, then the snap row's."""
+    iL, iR = 1 / h[:-1], 1 / h[1:]
+    iL2, iR2 = iL * iL, iR * iR
+    iL3, iR3 = iL2 * iL, iR2 * iR
+    return ((-24 * iL2, -3 * iL, -168 * iL3, -24 * iL2),
+            (36 * (iR2 - iL2), 9 * (iL + iR), -192 * (iL3 + iR3), 36 * (iL2 - iR2)),
+            (24 * iR2, -3 * iR, -168 * iR3, 24 * iR2))
+
+
+def _inverse_by_node(h: np.ndarray) -> np.ndarray:
+    """K^-1 of one timing's interior system (h of shape (n,)) by node pair, (m, 2, m, 2)."""
+    m = h.size - 1
+    eye = np.eye(2 * m)
+    v, a = _banded_solve(h, eye[0::2], eye[1::2])
+    return np.stack([v[..., 0], a[..., 0]], axis=1).reshape(m, 2, m, 2)
+
+
 def _banded_solve(h: np.ndarray, rj: np.ndarray, rs: np.ndarray):
     """The interior system K(h) x = (rj, rs) of one timing by LAPACK's banded LU (gbsv).
 
@@ -1141,17 +1150,13 @@ def _banded_solve(h: np.ndarray, rj: np.ndarray, rs: np.ndarray):
     (m, K, 1) (the batch axis of ``_solve_blocks``).
     """
     m = h.size - 1
-    iL, iR = 1 / h[:-1], 1 / h[1:]
-    iL2, iR2 = iL * iL, iR * iR
-    iL3, iR3 = iL2 * iL, iR2 * iR
+    L, D, U = _interior_blocks(h)
     ab = np.zeros((7, 2 * m))  # ab[3 + row - col, col] = K[row, col]
     j, s_ = 2 * np.arange(m), 2 * np.arange(m) + 1  # the jerk and snap rows of node i
-    ab[3, j], ab[2, j + 1] = 36 * (iR2 - iL2), 9 * (iL + iR)
-    ab[4, j], ab[3, s_] = -192 * (iL3 + iR3), 36 * (iL2 - iR2)
-    ab[5, j[1:] - 2], ab[4, j[1:] - 1] = -24 * iL2[1:], -3 * iL[1:]
-    ab[6, j[1:] - 2], ab[5, j[1:] - 1] = -168 * iL3[1:], -24 * iL2[1:]
-    ab[1, j[:-1] + 2], ab[0, j[:-1] + 3] = 24 * iR2[:-1], -3 * iR[:-1]
-    ab[2, j[:-1] + 2], ab[1, j[:-1] + 3] = -168 * iR3[:-1], 24 * iR2[:-1]
+    ab[3, j], ab[2, j + 1], ab[4, j], ab[3, s_] = D
+    ab[5, j[1:] - 2], ab[4, j[1:] - 1], ab[6, j[1:] - 2], ab[5, j[1:] - 1] = (x[1:] for x in L)
+    ab[1, j[:-1] + 2], ab[0, j[:-1] + 3], ab[2, j[:-1] + 2], ab[1, j[:-1] + 3] = \
+        (x[:-1] for x in U)
     b = np.empty((2 * m,) + rj.shape[1:])
     b[0::2], b[1::2] = rj, rs
     x = solve_banded((3, 3), ab, b, overwrite_ab=True, overwrite_b=True, check_finite=False)
