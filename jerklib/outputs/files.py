@@ -115,7 +115,7 @@ def _now() -> str:
 
 
 class OutputSet:
-    """Stage a run's files, then make them the output folder's whole content in one step.
+    """Stage a run's files, then rename the staged folder into place as the output folder.
 
     Use as a context manager::
 
