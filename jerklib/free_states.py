@@ -64,6 +64,7 @@ from jerklib.motion import Motion
 from jerklib.polynomials import cubic_roots_unit, horner, quadratic_roots
 from jerklib.positions import extremum_candidates, trajectory_position_extrema
 from jerklib.spline import HERMITE, Metrics, Trajectory
+from jerklib.validation import finite_array
 
 __all__ = ["COSTS", "DEFAULT_PIECES", "FreeStates", "FreeStatesFront",
            "FreeStatesProblem", "FreeStatesResult", "MAX_PIECES", "evaluate_states",
@@ -309,12 +310,11 @@ def from_states(case: Case, durations, velocities, accelerations,
     (sampled, linear interpolation between samples) when given, else from the quintic Hermite
     interpolant of each interval's end states."""
     pieces = _check_pieces(pieces)
-    d = np.asarray(durations, dtype=float)
-    Vv, Av = (np.asarray(a, dtype=float) for a in (velocities, accelerations))
+    d = finite_array(durations, "start states' durations", positive=True)
+    Vv, Av = (finite_array(a, f"start states' {name}")
+              for a, name in ((velocities, "velocities"), (accelerations, "accelerations")))
     n, N = case.n_intervals, case.n_joints
-    if d.shape != (n,) or Vv.shape != (n + 1, N) or Av.shape != (n + 1, N) \
-            or not (np.all(np.isfinite(d)) and np.all(d > 0)
-                    and np.all(np.isfinite(Vv)) and np.all(np.isfinite(Av))):
+    if d.shape != (n,) or Vv.shape != (n + 1, N) or Av.shape != (n + 1, N):
         raise InputError(f"start states must be {n} positive durations and ({n + 1}, {N}) finite "
                          "velocities and accelerations")
     tau = np.repeat(d / pieces, pieces)
