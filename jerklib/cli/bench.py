@@ -63,10 +63,8 @@ def read_sweep_file(path: str) -> tuple:
         raise InputError(f"--sweep-file {path}: no such file") from None
     except IsADirectoryError:
         raise InputError(f"--sweep-file {path}: is a folder, expected a TOML file") from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError, RecursionError) as exc:  # deep nesting
         raise InputError(f"--sweep-file {path}: not valid TOML ({str(exc)[:120]})") from None
-    except RecursionError:
-        raise InputError(f"--sweep-file {path}: nested too deeply") from None
     table = doc.get("sweep")
     extra = sorted(set(doc) - {"sweep"})
     if not isinstance(table, dict) or extra:
