@@ -182,7 +182,7 @@ def run(args: argparse.Namespace) -> int:
     folder = task_folder(args)
     if folder.exists() and not folder.is_dir():
         raise InputError(f"--tasks {folder}: is a file, expected a folder")
-    command = "jerklib bench " + " ".join(shlex.quote(a) for a in _argv(args))
+    command = "jerklib bench " + shlex.join(_argv(args))
     client = connect(args.scheduler, args.scheduler_timeout) \
         if args.scheduler is not None else None
     try:
