@@ -216,13 +216,6 @@ class PlanResult:
         )
 
     def to_dict(self) -> dict:
-        out = self._to_dict()
-        if self.free_states is not None:  # the pieces and knot states of that family
-            out["family"] = "free_states"
-            out["free_states"] = self.free_states.to_dict()
-        return out
-
-    def _to_dict(self) -> dict:
         out = self.evaluation.to_dict()
         out["feasible"] = self.feasible
         w = self.weights
@@ -239,14 +232,22 @@ class PlanResult:
             out.update({"algorithm": self.algorithm,
                         "requested_duration": self.requested_duration,
                         "wall_time_s": self.wall_time_s, "repair_scale": self.repair_scale})
-            return out
+        else:
+            out.update(self._search())
+        if self.free_states is not None:  # the pieces and knot states of that family
+            out["family"] = "free_states"
+            out["free_states"] = self.free_states.to_dict()
+        return out
+
+    def _search(self) -> dict:
+        """The optimizer's part of ``to_dict``."""
         search = {"population": self.settings.population,
                   "iterations": self.settings.iterations}
         if self.optimizer.algorithm == SLSQP:  # no population; iterations are SLSQP's own
             search = {"starts": self.optimizer.params["starts"],
                       "converged": self.optimizer.params["converged"],
                       "iterations": int(self.optimizer.nit)}
-        out.update({
+        return {
             "algorithm": self.settings.algorithm,
             "algorithm_params": self.params,
             "seed": self.settings.seed,
@@ -257,10 +258,8 @@ class PlanResult:
                                "objective": float(self.optimizer.fun)},
             "repair_scale": self.repair_scale,
             "convergence": self.optimizer.history.tolist(),
-        })
-        if self.polish is not None:
-            out["polish"] = self.polish
-        return out
+            **({} if self.polish is None else {"polish": self.polish}),
+        }
 
 
 def _position_message(ev: Evaluation, case: Case, weights: ObjectiveSettings, j: int) -> str:

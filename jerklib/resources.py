@@ -31,7 +31,8 @@ Ranges
 ANGLE_MAX = 1e6
     deg: the largest |value| of a via point (``jerklib.spline`` and ``jerklib.case``).
 LIMIT_RANGE = [1e-9, 1e9]
-    deg/s, deg/s², deg/s³: every limit (``jerklib.case``; boundary values lie within them).
+    deg/s, deg/s², deg/s³ (and N·m): every limit (``jerklib.limits``; boundary values lie
+    within them).
 INTERVAL_RANGE = [1e-6, 1e20] s and INTERVAL_RATIO_MAX = 1e13
     Every interval the spline evaluates, and the largest ratio of the longest to the shortest
     interval of one timing (``jerklib.spline``).
