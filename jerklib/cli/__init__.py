@@ -15,7 +15,7 @@ import signal
 import sys
 
 import jerklib
-from jerklib.errors import InfeasibleError, InputError, JerklibError
+from jerklib.errors import InfeasibleError, JerklibError
 from jerklib.memory import keep_freed_memory
 
 COMMANDS = {
@@ -58,10 +58,6 @@ class Terminated(BaseException):
     """SIGTERM, raised in the main thread so that every cleanup runs."""
 
 
-class _Signalled(BaseException):
-    """An exception that a signal caused (see ``main``)."""
-
-
 _SIGNALS: list[int] = []  # signals received during this command, newest last
 
 
@@ -75,6 +71,38 @@ def _interrupt(signum, frame):
     raise KeyboardInterrupt()
 
 
+FAILURES = (  # (exception types, the stderr line after "jerklib CMD: ", EXIT_STATUS key)
+    (InfeasibleError, "infeasible: {exc}", "infeasible"),
+    ((argparse.ArgumentTypeError, JerklibError, ValueError), "error: {exc}", "bad input"),
+    (BrokenPipeError, None, "done"),  # stdout closed by the reader: the files are written
+    (MemoryError, "error: out of memory", "environment"),
+    (OSError, "error: {os_error}", "environment"),
+)
+"""How a command's exception ends it: the first row that matches applies."""
+
+
+def _failure(prefix: str, exc: BaseException) -> int:
+    """Say on stderr how ``exc`` ended the command (``prefix: line``) and return its exit
+    status; re-raise ``exc`` where it is neither a signal nor in ``FAILURES``. A signal raised
+    inside a C extension's import or callback can come out as another exception (an
+    ImportError "initialization failed"): it is still that signal."""
+    if isinstance(exc, Terminated | KeyboardInterrupt) or _SIGNALS:
+        term = isinstance(exc, Terminated) or (not isinstance(exc, KeyboardInterrupt)
+                                               and _SIGNALS[-1] == signal.SIGTERM)
+        line, key = ("terminated", "terminated") if term else ("interrupted", "interrupted")
+    else:
+        line, key = next(((line, key) for types, line, key in FAILURES
+                          if isinstance(exc, types)), (None, None))
+        if key is None:
+            raise exc
+        where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
+        os_error = f"{getattr(exc, 'strerror', None) or exc}{where}"
+        line = line and line.format(exc=exc, os_error=os_error)
+    if line:
+        print(f"{prefix}: {line}", file=sys.stderr)
+    return EXIT_STATUS[key]
+
+
 def main(argv: list[str] | None = None) -> int:
     _SIGNALS.clear()
     previous = signal.signal(signal.SIGTERM, _terminate)
@@ -83,22 +111,8 @@ def main(argv: list[str] | None = None) -> int:
         signal.signal(signal.SIGINT, _interrupt)
     try:
         return _main(argv)
-    except KeyboardInterrupt:  # before or after the command's own handling
-        print("jerklib: interrupted", file=sys.stderr)
-        return EXIT_STATUS["interrupted"]
-    except Terminated:
-        print("jerklib: terminated", file=sys.stderr)
-        return EXIT_STATUS["terminated"]
-    except BaseException:
-        # A signal raised inside a C extension's import or callback can come out as another
-        # exception (an ImportError "initialization failed"): it is still that signal.
-        if not _SIGNALS:
-            raise
-        if _SIGNALS[-1] == signal.SIGTERM:
-            print("jerklib: terminated", file=sys.stderr)
-            return EXIT_STATUS["terminated"]
-        print("jerklib: interrupted", file=sys.stderr)
-        return EXIT_STATUS["interrupted"]
+    except BaseException as exc:  # before or after the command's own handling
+        return _failure("jerklib", exc)
     finally:
         signal.signal(signal.SIGTERM, previous)
         signal.signal(signal.SIGINT, previous_int)
@@ -122,39 +136,11 @@ def _main(argv: list[str] | None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse: usage errors (2) and --help / --version (0)
         return int(exc.code or 0)
-    prefix = f"jerklib {args.command}"
     args.command_line = shlex.join(["jerklib", *(sys.argv[1:] if argv is None else argv)])
     try:
-        try:
-            return int(args._run(args) or 0)
-        except Exception:
-            if _SIGNALS:  # a signal that surfaced as another exception: main() reports it
-                raise _Signalled() from None
-            raise
-    except argparse.ArgumentTypeError as exc:
-        print(f"{prefix}: error: {exc}", file=sys.stderr)
-        return EXIT_STATUS["bad input"]
-    except InfeasibleError as exc:
-        print(f"{prefix}: infeasible: {exc}", file=sys.stderr)
-        return EXIT_STATUS["infeasible"]
-    except (InputError, JerklibError, ValueError) as exc:
-        print(f"{prefix}: error: {exc}", file=sys.stderr)
-        return EXIT_STATUS["bad input"]
-    except KeyboardInterrupt:
-        print(f"{prefix}: interrupted", file=sys.stderr)
-        return EXIT_STATUS["interrupted"]
-    except Terminated:
-        print(f"{prefix}: terminated", file=sys.stderr)
-        return EXIT_STATUS["terminated"]
-    except BrokenPipeError:  # stdout closed by the reader: the files are written already
-        return EXIT_STATUS["done"]
-    except MemoryError:
-        print(f"{prefix}: error: out of memory", file=sys.stderr)
-        return EXIT_STATUS["environment"]
-    except OSError as exc:
-        where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
-        print(f"{prefix}: error: {exc.strerror or exc}{where}", file=sys.stderr)
-        return EXIT_STATUS["environment"]
+        return int(args._run(args) or 0)
+    except BaseException as exc:
+        return _failure(f"jerklib {args.command}", exc)
 
 
 if __name__ == "__main__":
