@@ -7,7 +7,7 @@ once) and calls the objective once per iteration with the whole population.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable
 
 from jerklib.errors import InputError
 from jerklib.optimizers.base import OptimizeResult, SeedLike, Strategy, run
@@ -20,13 +20,7 @@ from jerklib.optimizers.pso import PSO
 from jerklib.optimizers.woa import WOA
 
 ALGORITHMS: dict[str, type[Strategy]] = {
-    "iwoa-pso": IWOAPSO,
-    "iwoa": IWOA,
-    "woa": WOA,
-    "pso": PSO,
-    "gwo": GWO,
-    "mpa": MPA,
-    "hho": HHO,
+    cls.name: cls for cls in (IWOAPSO, IWOA, WOA, PSO, GWO, MPA, HHO)
 }
 
 __all__ = ["ALGORITHMS", "OptimizeResult", "Strategy", "get", "minimize", "minimize_runs"]
@@ -79,17 +73,12 @@ def minimize(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop: int 
     OptimizeResult
         ``x`` (dim,), ``fun``, ``history`` (iters,), ``nfev``, ``algorithm``, ``seed``, ``nit``.
     """
-    cls = get(algorithm)
-    if not callable(fun):
-        raise InputError(f"fun must be callable, got {type(fun).__name__}")
-    if callback is not None and not callable(callback):
-        raise InputError(f"callback must be callable, got {type(callback).__name__}")
-    strategy = cls(lower, upper, pop=pop, iters=iters, seed=seed, **params)
+    strategy = get(algorithm)(lower, upper, pop=pop, iters=iters, seed=seed, **params)
     return run(strategy, fun, callback).result()
 
 
 def minimize_runs(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop: int = 30,
-                  iters: int = 500, seeds: Sequence[SeedLike] = tuple(range(20)),
+                  iters: int = 500, seeds: Iterable[SeedLike] = tuple(range(20)),
                   **params) -> list[OptimizeResult]:
     """R independent runs advanced together, one objective call per iteration for all of them.
 
@@ -104,7 +93,7 @@ def minimize_runs(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop:
         whose runs evaluate one point at a time when any of them is in a rapid dive.
     lower, upper, algorithm, pop, iters, **params
         As in `minimize`.
-    seeds : sequence of int, SeedSequence or Generator
+    seeds : iterable of int, SeedSequence or Generator
         One seed per run (default: 0 .. 19, the paper's 20 runs).
 
     Returns
@@ -112,13 +101,5 @@ def minimize_runs(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop:
     list of OptimizeResult
         One per seed, in order.
     """
-    cls = get(algorithm)
-    if not callable(fun):
-        raise InputError(f"fun must be callable, got {type(fun).__name__}")
-    if isinstance(seeds, int | str | bytes) or not isinstance(seeds, Sequence | range):
-        seeds = list(seeds) if hasattr(seeds, "__iter__") and not isinstance(
-            seeds, str | bytes) else None
-        if seeds is None:
-            raise InputError("seeds must be a sequence of seeds, one per run")
-    strategy = cls(lower, upper, pop=pop, iters=iters, seeds=seeds, **params)
+    strategy = get(algorithm)(lower, upper, pop=pop, iters=iters, seeds=seeds, **params)
     return run(strategy, fun).results()

@@ -35,7 +35,7 @@ so its asks hold (R, m, dim) points with m = pop or 1 and its evaluations per ru
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -43,6 +43,7 @@ import numpy as np
 
 from jerklib import resources
 from jerklib.errors import InputError
+from jerklib.validation import finite_array, show
 
 SeedLike = int | np.random.SeedSequence | np.random.Generator | None
 
@@ -70,6 +71,10 @@ class OptimizeResult:
         The seed the run was started from, as given.
     nit : int
         Number of iterations done.
+    params : dict
+        The algorithm parameters of the run, defaults included.
+    budget : str
+        What ``iters`` counted (`BUDGETS`).
     """
 
     x: np.ndarray
@@ -88,17 +93,11 @@ BUDGETS = ("iterations", "evaluations")
 
 
 def _as_bounds(lower, upper) -> tuple[np.ndarray, np.ndarray]:
-    lo = np.atleast_1d(np.asarray(lower, dtype=float))
-    hi = np.atleast_1d(np.asarray(upper, dtype=float))
-    if lo.ndim != 1 or hi.ndim != 1 or lo.shape != hi.shape:
-        raise InputError(
-            f"lower has shape {np.shape(lower)} and upper has shape {np.shape(upper)}; "
-            "expected two 1-D arrays of the same length"
-        )
-    if lo.size == 0:
-        raise InputError("lower and upper are empty; expected at least one variable")
-    if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
-        raise InputError("lower and upper must be finite")
+    lo = np.atleast_1d(finite_array(lower, "lower"))
+    hi = np.atleast_1d(finite_array(upper, "upper"))
+    if lo.ndim != 1 or lo.shape != hi.shape or lo.size == 0:
+        raise InputError(f"lower has shape {np.shape(lower)} and upper has shape "
+                         f"{np.shape(upper)}; expected two 1-D arrays of the same length >= 1")
     bad = np.flatnonzero(lo >= hi)
     if bad.size:
         i = int(bad[0])
@@ -108,20 +107,12 @@ def _as_bounds(lower, upper) -> tuple[np.ndarray, np.ndarray]:
     return lo, hi
 
 
-def _show(value) -> str:
-    """``repr(value)``, shortened to one readable line for a message."""
-    text = repr(value)
-    return text if len(text) <= 40 else text[:37] + "..."
-
-
-def _check_int(name: str, value, minimum: int, why: str = "", cap: str | None = None) -> int:
+def _check_int(name: str, value, minimum: int, why: str, cap: str) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
-        raise InputError(f"{name} must be an integer, got {_show(value)}")
+        raise InputError(f"{name} must be an integer, got {show(value, 40)}")
     if value < minimum:
         raise InputError(f"{name} = {value} is too small; expected {name} >= {minimum}{why}")
-    if cap is not None:
-        resources.check_count(name, int(value), cap)
-    return int(value)
+    return resources.check_count(name, int(value), cap)
 
 
 def check_seed(seed, name: str = "seed") -> SeedLike:
@@ -136,9 +127,21 @@ def check_seed(seed, name: str = "seed") -> SeedLike:
             or not 0 <= seed <= resources.MAX_SEED:
         raise InputError(
             f"{name} must be an integer in [0, 2**63 - 1], a numpy SeedSequence or Generator, "
-            f"or None; got {_show(seed)}"
+            f"or None; got {show(seed, 40)}"
         )
     return int(seed)
+
+
+def _check_seeds(seeds) -> list[SeedLike]:
+    if isinstance(seeds, str | bytes) or not isinstance(seeds, Iterable):
+        raise InputError(f"seeds must be a sequence of seeds, one per run; got "
+                         f"{type(seeds).__name__}")
+    if not hasattr(seeds, "__len__"):  # a range(10**8) is counted before it is listed
+        seeds = list(seeds)
+    resources.check_count("runs (len(seeds))", len(seeds), "MAX_RUNS")
+    if not len(seeds):
+        raise InputError("seeds is empty; expected at least one seed")
+    return [check_seed(s, f"seeds[{i}]") for i, s in enumerate(seeds)]
 
 
 class Strategy:
@@ -154,7 +157,7 @@ class Strategy:
         Number of iterations (the schedules run over ``t = 0 .. iters-1``).
     seed : int, SeedSequence, Generator or None
         Seed of a single run (ignored when `seeds` is given).
-    seeds : sequence of seeds, optional
+    seeds : iterable of seeds, optional
         Seeds of ``R = len(seeds)`` independent runs advanced together; then `ask` returns
         shape ``(R, pop, dim)``, `tell` takes ``(R, pop)``, `best_x` is ``(R, dim)``.
     budget : {"iterations", "evaluations"}
@@ -163,7 +166,7 @@ class Strategy:
         algorithm (only MPA, two evaluations per iteration, differs: ``iters / 2`` iterations).
     **params
         Algorithm parameters; the valid names and defaults are in the subclass's `defaults`,
-        their ranges in `ranges` (every value a finite real number within its range).
+        their ranges in `ranges` and `choices` (`check_param`).
 
     Raises
     ------
@@ -173,17 +176,20 @@ class Strategy:
         (`check_seed`; at most ``MAX_RUNS`` of them), and the estimated memory of the runs
         (``jerklib.resources.check_memory``), all checked before anything is allocated.
 
-    Subclasses set `name`, `defaults`, optionally `min_pop`, and implement `_setup` (state from
-    the evaluated initial population), `_propose` (the update rule) and `_accept` (state after an
-    evaluation).
+    Subclasses set `name`, `defaults`, optionally `min_pop`, `even_pop`, `ranges`, `choices`,
+    and implement `_setup` (state from the evaluated initial population), `_propose` (the
+    update rule) and `_accept` (state after an evaluation).
     """
 
     name: ClassVar[str] = ""
     defaults: ClassVar[dict[str, float]] = {}
     ranges: ClassVar[dict[str, tuple[float, float, bool]]] = {}
     """Valid values of each parameter: ``(lo, hi, lo_included)``, hi always included."""
+    choices: ClassVar[dict[str, tuple[float, ...]]] = {}
+    """Parameters that take one of a few values (``w_ref``: 0 or 1)."""
     min_pop: ClassVar[int] = 2
-    pop_rule: ClassVar[str] = ""
+    even_pop: ClassVar[bool] = False
+    """pop must be even (IWOA-PSO's two equal subpopulations)."""
     steps_per_iteration: ClassVar[int] = 1
     """Evaluations of the population per iteration of the reference code (MPA.m: 2)."""
 
@@ -191,86 +197,71 @@ class Strategy:
     def check_param(cls, name: str, value, label: str | None = None) -> float:
         """``value`` as a float if it is a valid value of parameter ``name``, else
         ``InputError`` naming ``label`` (default ``name``): a finite real number (not a bool)
-        within ``ranges[name]``."""
+        within ``ranges[name]`` and one of ``choices[name]``."""
         label = label or name
         if isinstance(value, bool) or not isinstance(value, int | float | np.integer
                                                      | np.floating):
-            raise InputError(f"{label} must be a number, got {_show(value)}")
+            raise InputError(f"{label} must be a number, got {show(value, 40)}")
         try:
             v = float(value)
         except OverflowError:
             v = math.inf
         if not math.isfinite(v):
-            raise InputError(f"{label} = {_show(value)} is not a finite number")
-        if name in cls.ranges:
-            lo, hi, closed = cls.ranges[name]
-            if not ((lo <= v if closed else lo < v) and v <= hi):
-                raise InputError(f"{label} = {v:g} is outside {'[' if closed else '('}{lo:g}, "
-                                 f"{hi:g}] for {cls.name}")
+            raise InputError(f"{label} = {show(value, 40)} is not a finite number")
+        lo, hi, closed = cls.ranges.get(name, (-math.inf, math.inf, True))
+        if not ((lo <= v if closed else lo < v) and v <= hi):
+            raise InputError(f"{label} = {v:g} is outside {'[' if closed else '('}{lo:g}, "
+                             f"{hi:g}] for {cls.name}")
+        if v not in cls.choices.get(name, (v,)):
+            raise InputError(f"{label} = {v:g} must be "
+                             f"{' or '.join(f'{c:g}' for c in cls.choices[name])} for {cls.name}")
         return v
 
     def __init__(self, lower, upper, pop: int = 30, iters: int = 500, seed: SeedLike = 0, *,
-                 seeds: Sequence[SeedLike] | None = None, budget: str = "iterations",
+                 seeds: Iterable[SeedLike] | None = None, budget: str = "iterations",
                  **params):
         self.lower, self.upper = _as_bounds(lower, upper)
         self.dim = self.lower.size
-        self.pop = _check_int("pop", pop, max(2, self.min_pop),
-                              f" for {self.name}{self.pop_rule}", cap="MAX_POPULATION")
-        self.iters = _check_int("iters", iters, 1, cap="MAX_ITERATIONS")
+        why = f" for {self.name}" + (" (an even number: two equal subpopulations)"
+                                     if self.even_pop else "")
+        self.pop = _check_int("pop", pop, self.min_pop, why, "MAX_POPULATION")
+        if self.even_pop and self.pop % 2:
+            raise InputError(f"pop = {self.pop} is odd; {self.name} needs an even pop >= "
+                             f"{self.min_pop} (two equal subpopulations)")
+        self.iters = _check_int("iters", iters, 1, "", "MAX_ITERATIONS")
         if not isinstance(budget, str) or budget not in BUDGETS:
-            raise InputError(f"budget = {_show(budget)}; valid: {', '.join(BUDGETS)}")
+            raise InputError(f"budget = {show(budget, 40)}; valid: {', '.join(BUDGETS)}")
         self.budget = budget
-        per = self.steps_per_iteration if budget == "iterations" else 1
-        self._per_entry = per  # steps per history entry
-        self.steps = self.iters * per
+        self._per_entry = self.steps_per_iteration if budget == "iterations" else 1
+        self.steps = self.iters * self._per_entry
         """Number of evaluated steps after the initial population."""
-        self._check_pop()
         unknown = sorted(set(params) - set(self.defaults))
         if unknown:
-            valid = ", ".join(self.defaults) or "(none)"
-            raise InputError(
-                f"unknown parameter(s) {', '.join(unknown)} for {self.name}; valid: {valid}"
-            )
-        self.params = dict(self.defaults)
-        for k, v in params.items():
-            self.params[k] = self.check_param(k, v)
+            raise InputError(f"unknown parameter(s) {', '.join(unknown)} for {self.name}; "
+                             f"valid: {', '.join(self.defaults) or '(none)'}")
+        self.params = {**self.defaults, **{k: self.check_param(k, v) for k, v in params.items()}}
         for k, v in self.params.items():
             setattr(self, k, v)
-        self._check_params()
         self.batched = seeds is not None
-        if self.batched:
-            if isinstance(seeds, str | bytes) or not hasattr(seeds, "__len__"):
-                raise InputError(f"seeds must be a sequence of seeds, one per run; got "
-                                 f"{type(seeds).__name__}")
-            resources.check_count("runs (len(seeds))", len(seeds), "MAX_RUNS")
-            seeds = [check_seed(s, f"seeds[{i}]") for i, s in enumerate(seeds)]
-            if not seeds:
-                raise InputError("seeds is empty; expected at least one seed")
-            self.seeds = seeds
-        else:
-            self.seeds = [check_seed(seed)]
+        self.seeds = _check_seeds(seeds) if self.batched else [check_seed(seed)]
+        self.runs = len(self.seeds)
         resources.check_memory(
-            resources.optimizer_bytes(len(self.seeds), self.pop, self.dim, self.steps),
-            f"{len(self.seeds)} run(s) of pop = {self.pop} x {self.dim} variables over "
+            resources.optimizer_bytes(self.runs, self.pop, self.dim, self.steps),
+            f"{self.runs} run(s) of pop = {self.pop} x {self.dim} variables over "
             f"iters = {self.iters}")
         self._rngs = [np.random.default_rng(s) for s in self.seeds]
-        self.runs = len(self._rngs)
-        self.nit = 0
+        self._rows = np.arange(self.runs)
         self._step = 0
         self._X: np.ndarray | None = None  # (R, pop, dim) current population
         self._F: np.ndarray | None = None  # (R, pop) its objective values
         self._asked: np.ndarray | None = None
         self._best_x = np.full((self.runs, self.dim), np.nan)
         self._best_f = np.full(self.runs, np.inf)
-        self._history: list[np.ndarray] = []
+        self._hist = np.full((self.runs, self.iters), np.nan)  # best-so-far per entry
+        self._nhist = np.zeros(self.runs, dtype=int)  # entries of each run's history
+        self._nfev = np.zeros(self.runs, dtype=int)
 
     # -- hooks -------------------------------------------------------------------------------
-    def _check_pop(self) -> None:
-        """Raise if `pop` does not suit the algorithm (beyond `min_pop`)."""
-
-    def _check_params(self) -> None:
-        """Raise if a parameter value is out of range."""
-
     def _setup(self, X: np.ndarray, F: np.ndarray) -> None:
         """Initialise the algorithm state from the evaluated initial population (R, pop, dim)."""
 
@@ -284,18 +275,12 @@ class Strategy:
         self._X, self._F = X, F
 
     # -- random numbers, one Generator per run --------------------------------------------------
-    def _random(self, *shape: int) -> np.ndarray:
-        """Uniform [0, 1) numbers, shape (R, *shape), drawn run by run."""
+    def _random(self, *shape: int, kind: str = "random") -> np.ndarray:
+        """Uniform [0, 1) numbers (``kind="standard_normal"``: standard normal), shape
+        (R, *shape), drawn run by run."""
         out = np.empty((self.runs, *shape))
         for g, o in zip(self._rngs, out, strict=True):
-            g.random(out=o)  # same numbers as g.random(shape)
-        return out
-
-    def _normal(self, *shape: int) -> np.ndarray:
-        """Standard normal numbers, shape (R, *shape), drawn run by run."""
-        out = np.empty((self.runs, *shape))
-        for g, o in zip(self._rngs, out, strict=True):
-            g.standard_normal(out=o)
+            getattr(g, kind)(out=o)  # same numbers as g.random(shape)
         return out
 
     def _integers(self, high: int, *shape: int) -> np.ndarray:
@@ -308,6 +293,11 @@ class Strategy:
         """True once all `steps` have been told."""
         return self._step >= self.steps
 
+    @property
+    def nit(self) -> int:
+        """Iterations done (entries in the history), the fewest of any run."""
+        return int(self._nhist.min())
+
     def ask(self) -> np.ndarray:
         """Points to evaluate next.
 
@@ -317,19 +307,22 @@ class Strategy:
             The initial population at the first call, then one iteration's candidates (HHO:
             (m, dim) or (R, m, dim), m <= pop; see `jerklib.optimizers.hho`). Asking again
             before `tell` returns the same points.
+
+        Raises
+        ------
+        InputError
+            When the run has finished.
         """
         if self._asked is None:
             if self._X is None:
                 u = self._random(self.pop, self.dim)
                 X = self.lower + u * (self.upper - self.lower)
+            elif self.done:
+                raise InputError(f"{self.name} has finished its iters = {self.iters} iterations")
             else:
-                if self.done:
-                    raise InputError(
-                        f"{self.name} has finished its iters = {self.iters} iterations"
-                    )
                 X = self._clip(self._propose(self._step))
             self._asked = X
-        return self._asked[0] if not self.batched else self._asked
+        return self._view(self._asked)
 
     def tell(self, fitness) -> None:
         """Report the objective values of the points from the last `ask`.
@@ -349,35 +342,38 @@ class Strategy:
             raise InputError(
                 f"fitness has shape {F.shape}; expected {want} (one value per asked point)"
             )
-        F = F.reshape(shape)
-        F = np.where(np.isfinite(F), F, np.inf)
+        F = np.where(np.isfinite(F), F, np.inf).reshape(shape)
         X, self._asked = self._asked, None
         if self._X is None:
-            rows = np.arange(self.runs)
-            i = np.argmin(F, axis=1)
-            self._best_x, self._best_f = X[rows, i].copy(), F[rows, i]
+            self._improve(X, F)
             self._X, self._F = X, F
+            self._nfev += self.pop
             self._setup(X, F)
-            return
-        self._told(X, F)
+        else:
+            self._told(X, F)
 
     def _improve(self, X: np.ndarray, F: np.ndarray) -> None:
-        """Best-so-far update from evaluated points X (R, m, dim), F (R, m)."""
-        rows = np.arange(self.runs)
+        """Best-so-far update from evaluated points X (R, m, dim), F (R, m); the first
+        update takes the best point even when every value is inf."""
         i = np.argmin(F, axis=1)
-        f = F[rows, i]
-        better = f < self._best_f
+        f = F[self._rows, i]
+        better = (f < self._best_f) | np.isnan(self._best_x[:, 0])
         self._best_f = np.where(better, f, self._best_f)
-        self._best_x = np.where(better[:, None], X[rows, i], self._best_x)
+        self._best_x = np.where(better[:, None], X[self._rows, i], self._best_x)
+
+    def _record(self, runs: np.ndarray, values: np.ndarray | None = None) -> None:
+        """Append `values` (default: the best so far) to the histories of `runs`."""
+        self._hist[runs, self._nhist[runs]] = self._best_f[runs] if values is None else values
+        self._nhist[runs] += 1
 
     def _told(self, X: np.ndarray, F: np.ndarray) -> None:
         """Bookkeeping after an evaluated step: best so far, `_accept`, history."""
         self._improve(X, F)
         self._accept(X, F)
         self._step += 1
+        self._nfev += self.pop
         if self._step % self._per_entry == 0:
-            self.nit += 1
-            self._history.append(self._best_f.copy())
+            self._record(self._rows)
 
     def _clip(self, X: np.ndarray) -> np.ndarray:
         X = np.clip(X, self.lower, self.upper)
@@ -388,9 +384,7 @@ class Strategy:
 
     # -- read-outs ---------------------------------------------------------------------------
     def _view(self, a: np.ndarray | None) -> np.ndarray | None:
-        if a is None:
-            return None
-        return a if self.batched else a[0]
+        return a if a is None or self.batched else a[0]
 
     @property
     def best_x(self) -> np.ndarray:
@@ -414,16 +408,12 @@ class Strategy:
 
     def results(self) -> list[OptimizeResult]:
         """One `OptimizeResult` per run."""
-        hist = (np.array(self._history).T if self._history
-                else np.empty((self.runs, 0)))
-        nfev = self.pop * (self._step + 1) if self._X is not None else 0
-        return [
-            OptimizeResult(x=self._best_x[r].copy(), fun=float(self._best_f[r]),
-                           history=hist[r].copy(), nfev=nfev, algorithm=self.name,
-                           seed=self.seeds[r], nit=self.nit, params=dict(self.params),
-                           budget=self.budget)
-            for r in range(self.runs)
-        ]
+        return [OptimizeResult(x=self._best_x[r].copy(), fun=float(self._best_f[r]),
+                               history=self._hist[r, :self._nhist[r]].copy(),
+                               nfev=int(self._nfev[r]), algorithm=self.name, seed=self.seeds[r],
+                               nit=int(self._nhist[r]), params=dict(self.params),
+                               budget=self.budget)
+                for r in range(self.runs)]
 
     def result(self) -> OptimizeResult:
         """The `OptimizeResult` of a single run."""
@@ -432,41 +422,15 @@ class Strategy:
         return self.results()[0]
 
 
-def levy(rng_normal: np.ndarray, beta: float = 1.5) -> np.ndarray:
-    """Mantegna's Levy-stable steps from two standard-normal arrays.
+def levy(u: np.ndarray, v: np.ndarray, beta: float = 1.5) -> np.ndarray:
+    """Mantegna's Levy-stable steps ``sigma * u / |v| ** (1 / beta)``, shape of `u` and `v`.
 
-    Parameters
-    ----------
-    rng_normal : ndarray, shape (..., 2, m, n)
-        Standard-normal numbers; ``[..., 0, :, :]`` gives u, ``[..., 1, :, :]`` gives v.
-    beta : float
-        Stability index (1.5 in HHO and MPA).
-
-    Returns
-    -------
-    ndarray, shape (..., m, n)
-        ``sigma * u / |v| ** (1 / beta)``, with Mantegna's sigma.
+    `u` and `v` are standard-normal numbers of one shape; `beta` is the stability index (1.5
+    in HHO and MPA); sigma is Mantegna's.
     """
     sigma = (math.gamma(1 + beta) * math.sin(math.pi * beta / 2)
              / (math.gamma((1 + beta) / 2) * beta * 2 ** ((beta - 1) / 2))) ** (1 / beta)
-    u = rng_normal[..., 0, :, :] * sigma
-    v = rng_normal[..., 1, :, :]
-    return u / np.abs(v) ** (1 / beta)
-
-
-def _check_fun(fun) -> None:
-    if not callable(fun):
-        raise InputError(f"fun must be callable, got {type(fun).__name__}")
-
-
-def _evaluate(fun: Callable, X: np.ndarray) -> np.ndarray:
-    F = np.asarray(fun(X), dtype=float)
-    if F.shape != (X.shape[0],):
-        raise InputError(
-            f"fun returned shape {F.shape} for a population of shape {X.shape}; "
-            f"expected ({X.shape[0]},)"
-        )
-    return F
+    return u * sigma / np.abs(v) ** (1 / beta)
 
 
 def run(strategy: Strategy, fun: Callable, callback: Callable | None = None) -> Strategy:
@@ -474,15 +438,25 @@ def run(strategy: Strategy, fun: Callable, callback: Callable | None = None) -> 
 
     A batch of runs is evaluated in one call per ask with all rows stacked, shape (R * m, dim)
     (m = pop, or 1 for HHO's single points). ``callback(nit, best_f)``, when given, is called
-    once after each completed iteration.
+    once after each completed iteration (and after the initial population, ``nit = 0``).
+
+    Raises
+    ------
+    InputError
+        `fun` or `callback` not callable, or `fun` returning a shape other than (m,).
     """
-    _check_fun(fun)
+    if not callable(fun):
+        raise InputError(f"fun must be callable, got {type(fun).__name__}")
     if callback is not None and not callable(callback):
         raise InputError(f"callback must be callable, got {type(callback).__name__}")
     last = None
     while True:
         X = strategy.ask()
-        F = _evaluate(fun, X.reshape(-1, strategy.dim))
+        rows = X.reshape(-1, strategy.dim)
+        F = np.asarray(fun(rows), dtype=float)
+        if F.shape != rows.shape[:1]:
+            raise InputError(f"fun returned shape {F.shape} for a population of shape "
+                             f"{rows.shape}; expected {rows.shape[:1]}")
         strategy.tell(F.reshape(X.shape[:-1]))
         if callback is not None and strategy.nit != last:
             last = strategy.nit

@@ -64,12 +64,11 @@ def update_leaders(LF: np.ndarray, LX: np.ndarray, F: np.ndarray, X: np.ndarray)
         and below the delta before it; each score only falls, so the last wolf that took a role
         holds it.
     """
-    inf = np.inf
     alpha = _running_min(LF[:, 0], F)
     above_a = F > alpha
-    beta = _running_min(LF[:, 1], np.where(above_a, F, inf))
+    beta = _running_min(LF[:, 1], np.where(above_a, F, np.inf))
     above_ab = above_a & (F > beta)
-    delta = _running_min(LF[:, 2], np.where(above_ab, F, inf))
+    delta = _running_min(LF[:, 2], np.where(above_ab, F, np.inf))
     roles = (F < alpha, above_a & (F < beta), above_ab & (F < delta))
     LF, LX = LF.copy(), LX.copy()
     rows = np.arange(F.shape[0])
@@ -90,18 +89,16 @@ class GWO(Strategy):
     def _setup(self, X, F):
         self._LF = np.full((self.runs, 3), np.inf)  # GWO.m: scores inf, positions zeros
         self._LX = np.zeros((self.runs, 3, self.dim))
-        self._LF, self._LX = update_leaders(self._LF, self._LX, F, X)
+        self._accept(X, F)
 
     def _propose(self, t):
         a = 2 - t * (2 / self.iters)  # GWO.m: a = 2 - l*((2)/Max_iter)
         r = self._random(self.pop, self.dim, 3, 2)  # (r1, r2) per component and leader
         r = np.moveaxis(r, (3, 4), (0, 1))  # (3, 2, R, pop, dim) view: one leader at a time
-        total = None
-        for k in range(3):  # alpha, beta, delta: X_k = L - A |C L - X|, summed as GWO.m
-            L = self._LX[:, k, None, :]
-            Xk = L - (2 * a * r[k, 0] - a) * np.abs(2 * r[k, 1] * L - self._X)
-            total = Xk if total is None else total + Xk
-        return total / 3
+        L = self._LX[:, :, None, :]
+        X1, X2, X3 = (L[:, k] - (2 * a * r[k, 0] - a) * np.abs(2 * r[k, 1] * L[:, k] - self._X)
+                      for k in range(3))  # X_k = L_k - A_k |C_k L_k - X| for alpha, beta, delta
+        return (X1 + X2 + X3) / 3
 
     def _accept(self, X, F):
         self._X, self._F = X, F

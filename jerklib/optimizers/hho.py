@@ -45,19 +45,12 @@ clipped (``HHO.m`` evaluates them unclipped); the last iteration's moves are eva
 
 from __future__ import annotations
 
-import dataclasses
-import math
-
 import numpy as np
 
-from jerklib.optimizers.base import Strategy
+from jerklib.optimizers.base import Strategy, levy
 
 _EVAL, _MOVE, _Y, _Z, _DONE = range(5)  # phase of a run
 _NEAR, _FAR, _BESIEGE, _SOFT_DIVE, _HARD_DIVE = range(5)  # kind of move (explorations first)
-_BETA = 1.5
-_SIGMA = (math.gamma(1 + _BETA) * math.sin(math.pi * _BETA / 2)
-          / (math.gamma((1 + _BETA) / 2) * _BETA * 2 ** ((_BETA - 1) / 2))) ** (1 / _BETA)
-"""Mantegna's sigma of ``HHO.m``'s ``Levy``."""
 
 
 class HHO(Strategy):
@@ -79,14 +72,9 @@ class HHO(Strategy):
         self._scan_rabbit(np.arange(R), X, F)
         self._phase = np.full(R, _MOVE)
         self._i = np.zeros(R, dtype=int)
-        self._t = np.zeros(R, dtype=int)  # iterations (move rounds) done
-        self._nfev = np.full(R, m)
-        self._hist = np.full((R, self.iters), np.nan)
-        self._nhist = np.zeros(R, dtype=int)
         self._cap = m * (self.iters + 1)  # budget="evaluations"
         self._next = np.zeros((R, d))  # the point of a run not in the evaluation loop
         self._z = np.zeros((R, d))  # the pending Z of a diving hawk
-        self._rows = np.arange(R)
         # the iteration's draws of each run, and what follows from them
         self._u = np.zeros((R, m, 8))  # E0, q, r, J, r1, r2, r3, r4 of each hawk
         self._E, self._J = np.zeros((R, m)), np.zeros((R, m))
@@ -122,11 +110,11 @@ class HHO(Strategy):
             g.random(out=S[k])
             g.standard_normal(out=nrm[k])
             self._idx[r] = g.integers(0, m, m)
-        self._step_z[runs] = S * (_SIGMA * nrm[:, :, 0] / np.abs(nrm[:, :, 1]) ** (1 / _BETA))
+        self._step_z[runs] = S * levy(nrm[:, :, 0], nrm[:, :, 1])  # HHO.m's Levy(dim)
         if self.budget == "evaluations":
             s = (self._nfev[runs] - m) / (self._cap - m)
-        else:
-            s = self._t[runs] / self.iters
+        else:  # iterations done: one history entry each
+            s = self._nhist[runs] / self.iters
         u = self._u[runs]
         E = (2 * (1 - s))[:, None] * (2 * u[..., 0] - 1)
         aE, q, r, J = np.abs(E), u[..., 1], u[..., 2], 2 * (1 - u[..., 3])
@@ -238,19 +226,16 @@ class HHO(Strategy):
             self._i = i + (ev | (dive & ~failed))
             looped = ev & (self._i == self.pop)
         looped = np.flatnonzero(looped & ev)  # an iteration is complete
-        self._t[looped] += 1
         if self.budget == "iterations":
-            self._hist[looped, self._t[looped] - 1] = self._best_f[looped]
-            self._nhist[looped] += 1
-            over = looped[self._t[looped] == self.iters]
+            self._record(looped)
+            over = looped[self._nhist[looped] == self.iters]
         else:  # an entry after every pop evaluations
             thr = self.pop * (self._nhist + 2)
             hit = np.flatnonzero(live & (n0 < thr) & (self._nfev >= thr))
             if hit.size:
                 first = np.minimum.accumulate(F[hit], axis=1)[np.arange(hit.size),
                                                              thr[hit] - n0[hit] - 1]
-                self._hist[hit, self._nhist[hit]] = np.minimum(best_before[hit], first)
-                self._nhist[hit] += 1
+                self._record(hit, np.minimum(best_before[hit], first))
             over = np.flatnonzero(live & (self._nfev >= self._cap))
         if over.size:
             self._phase[over] = _DONE
@@ -258,18 +243,8 @@ class HHO(Strategy):
             self._next[over] = self._best_x[over]
         self._begin_moves(looped[self._phase[looped] != _DONE])
         self._advance()
-        self._step += 1
-        self.nit = int(self._nhist.min())
 
     @property
     def done(self) -> bool:
         """True once every run has finished."""
         return self._X is not None and bool(np.all(self._phase == _DONE))
-
-    def results(self):
-        out = super().results()
-        if self._X is None:
-            return out
-        return [dataclasses.replace(res, history=self._hist[r, :self._nhist[r]].copy(),
-                                    nfev=int(self._nfev[r]), nit=int(self._nhist[r]))
-                for r, res in enumerate(out)]

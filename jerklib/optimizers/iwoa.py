@@ -44,7 +44,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from jerklib.errors import InputError
 from jerklib.optimizers.woa import WOA
 
 
@@ -86,21 +85,9 @@ class IWOA(WOA):
         "b": 1.0,  # Eq. (20) logarithmic-spiral constant
         "w_ref": 0.0,  # 0: w scales the steps (Eq. 20 as printed); 1: w X_ref (see docstring)
     }
+    ranges = {"k": (0, 100, False), "b": (0, 10, True)}
+    choices = {"w_ref": (0.0, 1.0)}
 
-    ranges = {"k": (0, 100, False), "b": (0, 10, True)}  # w_ref: 0 or 1, check_w_ref
-
-    def _check_params(self):
-        check_w_ref(self.w_ref)
-
-    def _propose(self, t):
-        return self._move(t, self._X, float(threshold(t, self.iters)),
-                          float(inertia(t, self.iters, self.k)), bool(self.w_ref))
-
-
-def check_w_ref(w_ref: float) -> None:
-    """Raise unless `w_ref` is 0 (Eq. (20) as printed) or 1 (w multiplies X_ref)."""
-    if w_ref not in (0.0, 1.0):
-        raise InputError(
-            f"w_ref = {w_ref:g} must be 0 (Eq. (20) as printed: w scales the step) or 1 "
-            "(w multiplies the reference whale's position)"
-        )
+    def _rule(self, t):
+        return (float(threshold(t, self.iters)), float(inertia(t, self.iters, self.k)),
+                bool(self.w_ref))

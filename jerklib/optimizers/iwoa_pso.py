@@ -66,10 +66,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from jerklib.errors import InputError
-from jerklib.optimizers import iwoa, pso
-from jerklib.optimizers.base import Strategy
-from jerklib.optimizers.woa import whale_step
+from jerklib.optimizers import pso
+from jerklib.optimizers.iwoa import IWOA
 
 
 def crossover(x, y, u, r, p_c):
@@ -95,12 +93,12 @@ def crossover(x, y, u, r, p_c):
             np.where(go, r * x + (1 - r) * y, y))
 
 
-class IWOAPSO(Strategy):
+class IWOAPSO(IWOA):
     """Hybrid IWOA-PSO with crossover (Section III.D); see the module docstring."""
 
     name = "iwoa-pso"
     min_pop = 4
-    pop_rule = " (an even number: two equal subpopulations)"
+    even_pop = True
     defaults = {
         "k": 0.4,  # Eq. (19) adjustment coefficient
         "b": 1.0,  # Eq. (20) logarithmic-spiral constant
@@ -112,43 +110,25 @@ class IWOAPSO(Strategy):
         "v_clamp": 0.03,  # PSO |v| <= v_clamp * (upper - lower); 0 = no clamp
         "w_ref": 0.0,  # 0: Eq. (20) as printed; 1: w X_ref (see jerklib.optimizers.iwoa)
     }
-
-    def _check_pop(self):
-        if self.pop % 2:
-            raise InputError(
-                f"pop = {self.pop} is odd; iwoa-pso needs an even pop >= 4 "
-                "(two equal subpopulations)"
-            )
-
-    ranges = {**iwoa.IWOA.ranges, **{k: v for k, v in pso.PSO.ranges.items() if k != "v_max"},
+    ranges = {**IWOA.ranges, **{k: v for k, v in pso.PSO.ranges.items() if k != "v_max"},
               "P_c": (0, 1, True)}
-
-    def _check_params(self):
-        iwoa.check_w_ref(self.w_ref)
 
     def _setup(self, X, F):
         self._half = self.pop // 2
         self._h = self._half // 2
-        s2 = slice(self._half, None)
-        self._V = np.zeros_like(X[:, s2])
-        self._P, self._PF = X[:, s2].copy(), F[:, s2].copy()
-        self._vmax = self.v_clamp * (self.upper - self.lower) if self.v_clamp > 0 else None
+        self._V = np.zeros_like(X[:, self._half:])
+        self._P, self._PF = X[:, self._half:].copy(), F[:, self._half:].copy()
+        self._vmax = pso.velocity_limit(self.lower, self.upper, 0, self.v_clamp)
 
     def _propose(self, t):
         m, h, T = self._half, self._h, self.iters
-        r_w = self._random(m, 4)
-        idx = self._integers(m, m, self.dim)
-        r_p = self._random(2, m, self.dim)
-        r_x = self._random(h, 2)
         X, F = self._X, self._F
-        # S1: IWOA, Eq. (20)
-        X1 = whale_step(X[:, :m], self._best_x, 2 - 2 * t / T, -1 - t / T, r_w, idx,
-                        float(iwoa.threshold(t, T)), float(iwoa.inertia(t, T, self.k)), self.b,
-                        bool(self.w_ref))
-        # S2: PSO, Eqs. (6)-(8)
-        X2, self._V = pso.velocity_step(X[:, m:], self._V, self._P, self._best_x,
+        X1 = self._whales(t, X[:, :m])  # S1: IWOA, Eq. (20)
+        r_p = self._random(2, m, self.dim)
+        X2, self._V = pso.velocity_step(X[:, m:], self._V, self._P, self._best_x,  # S2: PSO
                                         pso.inertia(t, T, self.w_max, self.w_min), self.c1,
                                         self.c2, r_p[:, 0], r_p[:, 1], self._vmax)
+        r_x = self._random(h, 2)
         Xn = np.concatenate([X1, X2], axis=1)
         if h:
             # S3: better halves of S1 and S2 by last evaluated fitness, paired by rank in S3
@@ -166,7 +146,5 @@ class IWOAPSO(Strategy):
 
     def _accept(self, X, F):
         self._X, self._F = X, F
-        m = self._half
-        better = F[:, m:] < self._PF
-        self._P = np.where(better[..., None], X[:, m:], self._P)
-        self._PF = np.where(better, F[:, m:], self._PF)
+        self._P, self._PF = pso.personal_best(self._P, self._PF, X[:, self._half:],
+                                              F[:, self._half:])

@@ -69,8 +69,8 @@ class MPA(Strategy):
         return out
 
     def _predator_move(self, X, it, T, CF):
-        nrm = self._normal(3, self.pop, self.dim)  # Levy u, Levy v, RB
-        RL = 0.05 * levy(nrm[:, :2])
+        nrm = self._random(3, self.pop, self.dim, kind="standard_normal")  # Levy u, Levy v, RB
+        RL = 0.05 * levy(nrm[:, 0], nrm[:, 1])
         RB = nrm[:, 2]
         Rn = self._random(self.pop, self.dim)
         E = self._best_x[:, None, :]

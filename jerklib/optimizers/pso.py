@@ -77,6 +77,13 @@ def velocity_limit(lower, upper, v_max: float, v_clamp: float):
     return None
 
 
+def personal_best(P, PF, X, F):
+    """Personal bests ``P`` (R, m, dim), ``PF`` (R, m) after the evaluation ``F`` of ``X``
+    (strict improvements replace them)."""
+    better = F < PF
+    return np.where(better[..., None], X, P), np.where(better, F, PF)
+
+
 class PSO(Strategy):
     """Particle swarm optimization (Eqs. 6-8); see the module docstring for the choices."""
 
@@ -107,6 +114,4 @@ class PSO(Strategy):
 
     def _accept(self, X, F):
         self._X, self._F = X, F
-        better = F < self._PF
-        self._P = np.where(better[..., None], X, self._P)
-        self._PF = np.where(better, F, self._PF)
+        self._P, self._PF = personal_best(self._P, self._PF, X, F)

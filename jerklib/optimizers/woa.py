@@ -81,14 +81,18 @@ class WOA(Strategy):
     defaults = {"b": 1.0}  # Eq. (14) logarithmic-spiral constant
     ranges = {"b": (0, 10, True)}
 
-    def _draws(self, m):
-        return self._random(m, 4), self._integers(m, m, self.dim)
+    def _rule(self, t: int) -> tuple[float, float, bool]:
+        """``threshold``, ``w`` and ``w_ref`` of `whale_step` at iteration `t`."""
+        return 0.5, 1.0, False
 
-    def _move(self, t, X, threshold, w, w_ref=False):
-        r, idx = self._draws(X.shape[1])
-        a = 2 - 2 * t / self.iters
-        a2 = -1 - t / self.iters
+    def _whales(self, t: int, X: np.ndarray) -> np.ndarray:
+        """Iteration `t`'s move of the whales X (R, m, dim); draws r (R, m, 4), then X_rand's
+        indices (R, m, dim)."""
+        m = X.shape[1]
+        r, idx = self._random(m, 4), self._integers(m, m, self.dim)
+        a, a2 = 2 - 2 * t / self.iters, -1 - t / self.iters
+        threshold, w, w_ref = self._rule(t)
         return whale_step(X, self._best_x, a, a2, r, idx, threshold, w, self.b, w_ref)
 
     def _propose(self, t):
-        return self._move(t, self._X, 0.5, 1.0)
+        return self._whales(t, self._X)
