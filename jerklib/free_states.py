@@ -723,8 +723,8 @@ def project(problem: FreeStatesProblem, states: FreeStates, maxiter: int = PROJE
     ``method="auto"``: first ``newton_project`` (a few ms); where that point's cost is more
     than ``PROJECT_COST_TOL`` above the cost at ``states``, also the nearest such point by
     SLSQP from ``states`` (``maxiter`` iterations, about 0.2 s on the paper's case), and the
-    cheaper of the two that meets every row. ``"slsqp"``: the SLSQP point only (what this did
-    before ``newton_project``; ``benchmarks/bench_free_states_projection.py`` compares them).
+    cheaper of the two that meets every row. ``"slsqp"``: the SLSQP point only
+    (``benchmarks/bench_free_states_projection.py`` compares the two).
     The rows below ``SCREEN`` stay out (they are checked exactly afterwards).
     """
     if method not in ("auto", "slsqp"):
