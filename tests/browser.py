@@ -10,10 +10,14 @@ leaves the machine.
 from __future__ import annotations
 
 import base64
+import contextlib
 import json
+import os
 import re
 import shutil
+import socket
 import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -26,6 +30,8 @@ FLAGS = [
 ]
 LOCAL_SCHEMES = ("file", "data", "blob", "about", "chrome", "devtools", "chrome-extension")
 LOCAL_HOSTS = ("127.0.0.1", "localhost", "[::1]", "::1")
+OFFLINE = "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1, EXCLUDE localhost"
+"""The flag that keeps a browser offline: no host name but this machine's resolves."""
 
 
 def chromium() -> str | None:
@@ -34,6 +40,36 @@ def chromium() -> str | None:
         if path:
             return path
     return None
+
+
+@contextlib.contextmanager
+def marimo_run(notebook: Path, timeout: float = 60):
+    """``marimo run`` of ``notebook`` (headless, no token) on a free port of this machine, from
+    its repository's folder: yields the app's URL once the port accepts connections (or after
+    ``timeout`` s) and stops the server on exit."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    server = subprocess.Popen(
+        [sys.executable, "-m", "marimo", "run", str(notebook), "--headless", "--host",
+         "127.0.0.1", "--port", str(port), "--no-token"],
+        cwd=Path(notebook).resolve().parents[1], stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL, env={**os.environ, "MARIMO_SERVER_SKIP_UPDATE_CHECK": "1"})
+    try:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            try:
+                socket.create_connection(("127.0.0.1", port), timeout=1).close()
+                break
+            except OSError:
+                time.sleep(0.3)
+        yield f"http://127.0.0.1:{port}/"
+    finally:
+        server.terminate()
+        try:
+            server.wait(15)
+        except subprocess.TimeoutExpired:
+            server.kill()
 
 
 def is_local(url: str) -> bool:

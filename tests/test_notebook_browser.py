@@ -39,7 +39,6 @@ import functools
 import http.server
 import io
 import os
-import socket
 import subprocess
 import sys
 import threading
@@ -49,7 +48,7 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from browser import Browser, chromium, is_local  # noqa: E402
+from browser import OFFLINE, Browser, chromium, is_local, marimo_run  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.py"))
@@ -135,7 +134,6 @@ def _serve(folder: Path) -> tuple[http.server.ThreadingHTTPServer, str]:
     return server, f"http://127.0.0.1:{server.server_port}"
 
 
-OFFLINE = "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1, EXCLUDE localhost"
 """Every host name but this machine's fails to resolve at once: the browser is offline
 whatever the machine's network (only name resolution changes, not what a page may load)."""
 
@@ -297,12 +295,6 @@ def test_report_in_browser(how, report, browser):
     assert not wide, f"tables wider than a 1024 px window (section, width, room): {wide}"
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 def _not_blank(png: bytes) -> tuple[int, float]:
     """(distinct colours, fraction of pixels off the most common colour) of a screenshot."""
     from PIL import Image
@@ -336,66 +328,49 @@ def _difference(a: bytes, b: bytes) -> float:
 def test_05_inline_rerun_viewer_under_marimo_run(browser):
     """Notebook 05 under ``marimo run``: the Rerun viewer draws inside the page from assets
     served on this machine, and shows the new plan's recording when a slider moves."""
-    port = _free_port()
-    server = subprocess.Popen(
-        [sys.executable, "-m", "marimo", "run", str(ROOT / "notebooks" / "05_case_study.py"),
-         "--headless", "--host", "127.0.0.1", "--port", str(port), "--no-token"],
-        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-        env={**os.environ, "MARIMO_SERVER_SKIP_UPDATE_CHECK": "1"})
     page = None
-    try:
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline:
-            try:
-                socket.create_connection(("127.0.0.1", port), timeout=1).close()
-                break
-            except OSError:
-                time.sleep(0.3)
-        page = browser.open(f"http://127.0.0.1:{port}/", 1280, 1000)
-        box = page.wait_for(CANVAS_JS, timeout=90)
-        assert box, "the Rerun viewer's canvas did not appear in notebook 05"
-        page.evaluate(SCROLL_TO_CANVAS_JS)
-        shot, spread = b"", (0, 0.0)
-        deadline = time.monotonic() + 90
-        while time.monotonic() < deadline:  # the wasm loads, then the recording is drawn
-            time.sleep(3)
-            box = page.evaluate(CANVAS_JS)
-            shot = page.screenshot(ARTIFACTS / "05_rerun_viewer.png", clip=box)
-            spread = _not_blank(shot)
-            if spread[0] > 40 and spread[1] > 0.15 and _colour_share(shot, OURS) > 0.001 and \
-                    page.evaluate("document.body.innerText.includes('Loading Rerun')") is False:
-                break
-        time.sleep(2)  # let the plots settle for the screenshot
-        shot = page.screenshot(ARTIFACTS / "05_rerun_viewer.png", clip=page.evaluate(CANVAS_JS))
-        spread = _not_blank(shot)
-        # a new plan (K_T 0.7 -> 0.8) reaches the viewer: its picture changes
-        page.call("Page.bringToFront")
-        assert page.evaluate(FOCUS_SLIDER_JS)
-        for _ in range(2):
-            for kind in ("keyDown", "keyUp"):
-                page.call("Input.dispatchKeyEvent", {"type": kind, "key": "ArrowRight",
-                                                     "code": "ArrowRight",
-                                                     "windowsVirtualKeyCode": 39})
-        # changed, and drawn again in full (the first changed frame can be the viewer still
-        # loading the new recording: empty plots, no curve in our colour)
-        changed, after, deadline = 0.0, b"", time.monotonic() + 40
-        while time.monotonic() < deadline and (
-                changed < 0.005 or _colour_share(after, OURS) <= 0.001):
-            time.sleep(2)
-            page.evaluate(SCROLL_TO_CANVAS_JS)
-            after = page.screenshot(ARTIFACTS / "05_rerun_viewer_next_plan.png",
-                                    clip=page.evaluate(CANVAS_JS))
-            changed = _difference(shot, after)
-        remote = [u for u in page.requests() if not is_local(u)]
-        errors = page.errors(ALLOWED_OFFLINE_ERRORS)
-    finally:
-        if page is not None:
-            page.close()
-        server.terminate()
+    with marimo_run(ROOT / "notebooks" / "05_case_study.py") as url:
         try:
-            server.wait(15)
-        except subprocess.TimeoutExpired:
-            server.kill()
+            page = browser.open(url, 1280, 1000)
+            box = page.wait_for(CANVAS_JS, timeout=90)
+            assert box, "the Rerun viewer's canvas did not appear in notebook 05"
+            page.evaluate(SCROLL_TO_CANVAS_JS)
+            shot, spread = b"", (0, 0.0)
+            deadline = time.monotonic() + 90
+            while time.monotonic() < deadline:  # the wasm loads, then the recording is drawn
+                time.sleep(3)
+                box = page.evaluate(CANVAS_JS)
+                shot = page.screenshot(ARTIFACTS / "05_rerun_viewer.png", clip=box)
+                spread = _not_blank(shot)
+                if spread[0] > 40 and spread[1] > 0.15 and _colour_share(shot, OURS) > 0.001 and \
+                        page.evaluate("document.body.innerText.includes('Loading Rerun')") is False:
+                    break
+            time.sleep(2)  # let the plots settle for the screenshot
+            shot = page.screenshot(ARTIFACTS / "05_rerun_viewer.png", clip=page.evaluate(CANVAS_JS))
+            spread = _not_blank(shot)
+            # a new plan (K_T 0.7 -> 0.8) reaches the viewer: its picture changes
+            page.call("Page.bringToFront")
+            assert page.evaluate(FOCUS_SLIDER_JS)
+            for _ in range(2):
+                for kind in ("keyDown", "keyUp"):
+                    page.call("Input.dispatchKeyEvent", {"type": kind, "key": "ArrowRight",
+                                                         "code": "ArrowRight",
+                                                         "windowsVirtualKeyCode": 39})
+            # changed, and drawn again in full (the first changed frame can be the viewer still
+            # loading the new recording: empty plots, no curve in our colour)
+            changed, after, deadline = 0.0, b"", time.monotonic() + 40
+            while time.monotonic() < deadline and (
+                    changed < 0.005 or _colour_share(after, OURS) <= 0.001):
+                time.sleep(2)
+                page.evaluate(SCROLL_TO_CANVAS_JS)
+                after = page.screenshot(ARTIFACTS / "05_rerun_viewer_next_plan.png",
+                                        clip=page.evaluate(CANVAS_JS))
+                changed = _difference(shot, after)
+            remote = [u for u in page.requests() if not is_local(u)]
+            errors = page.errors(ALLOWED_OFFLINE_ERRORS)
+        finally:
+            if page is not None:
+                page.close()
     assert spread[0] > 40 and spread[1] > 0.15, f"the viewer's canvas looks blank: {spread}"
     # a recording, not Rerun's welcome screen: the optimized motion's curves in its colour
     assert _colour_share(shot, OURS) > 0.001, "the viewer shows no plan (no curve in red)"
