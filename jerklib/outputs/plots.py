@@ -22,19 +22,14 @@ from jerklib.kinematics import Robot, joint_positions, tool_pose
 from jerklib.motion import Motion
 from jerklib.outputs.style import LIMIT, METHODS
 
-__all__ = [
-    "KIND_INDEX",
-    "KIND_LABELS",
-    "KIND_UNITS",
-    "MAX_POINTS",
-    "convergence_figure",
-    "decimate",
-    "joint_derivative_figure",
-    "motion_samples",
-    "pareto_figure",
-    "tool_path_figure",
-    "utilization_figure",
-]
+__all__ = ["DIGITS", "FIRST_AXIS", "GL_CONFIG", "JOINT_TABS", "KIND_INDEX", "KIND_LABELS",
+           "KIND_UNITS", "MAX_POINTS", "MODEBAR", "PANEL_POINTS", "PLAN_FIGURES",
+           "PLAN_FIGURE_TITLES", "basis_figure", "convergence_figure", "crossover_figure",
+           "decimate", "elastic_sweep_figure", "experiment_convergence_figure",
+           "inertia_figure", "joint_derivative_figure", "motion_samples", "pareto_figure",
+           "plain", "plan_figure", "plan_figures", "plan_labels", "plan_motions",
+           "population_figure", "threshold_figure", "tool_path_figure", "use_renderer_config",
+           "utilization_figure"]
 
 MAX_POINTS = 600  # per trace
 PANEL_POINTS = 320
@@ -56,10 +51,10 @@ fraction of the limit; below it the panel is scaled to the curves and its title 
 limit and the peak's share of it."""
 
 
-def _title(text: str, size: int = 15) -> dict:
+def _title(text: str) -> dict:
     """A left-aligned title, clear of plotly's mode bar (drawn vertical, at the right edge)."""
     return dict(text=text, x=0.01, xanchor="left", y=0.985, yanchor="top", yref="container",
-                font=dict(size=size))
+                font=dict(size=15))
 
 
 MODEBAR = dict(orientation="v")
@@ -977,8 +972,3 @@ def population_figure(function, population, best_x=None, title: str | None = Non
     return _finish(fig, title or f"{function.name} ({function.title})", 520,
                    legend=dict(orientation="h", y=-0.12))
 
-
-__all__ += ["DIGITS", "FIRST_AXIS", "MODEBAR", "PANEL_POINTS", "PLAN_FIGURES",
-            "PLAN_FIGURE_TITLES", "basis_figure", "crossover_figure", "elastic_sweep_figure",
-            "inertia_figure", "plain", "plan_figure", "plan_figures", "plan_labels",
-            "population_figure", "threshold_figure", "use_renderer_config"]
