@@ -287,3 +287,25 @@ def test_write_report_writes_the_page(paper_run, paper_html, tmp_path):
     case, result, before, baselines = paper_run
     path = write_report(tmp_path / "report.html", case, result, before, baselines)
     assert path.read_text(encoding="utf-8") == paper_html
+
+
+@pytest.mark.parametrize("how", ["duration", "free_states", "slsqp", "polish"])
+def test_report_of_each_kind_of_plan(how):
+    """The summary and convergence sections of each kind of plan, without baselines."""
+    from jerklib.baselines.spline_family import plan_duration
+
+    case = _small_case()
+    result = {"duration": lambda: plan_duration(case, 6.0),
+              "free_states": lambda: plan(settings_with(case, family="free_states")),
+              "slsqp": lambda: plan(settings_with(case, algorithm="slsqp")),
+              "polish": lambda: plan(case, polish=True)}[how]()
+    text = build_report(case, result, None, None)
+    _check_document(text)
+    expected = {"duration": ("requested duration", "No metaheuristic ran"),
+                "free_states": ("trajectory family", "The free_states family is solved by"),
+                "slsqp": ("starts × iterations", "per SLSQP iterate"),
+                "polish": ("<td>polish</td>", "per iteration")}[how]
+    words = " ".join(text.split())
+    for needle in expected:
+        assert needle in words, needle
+    assert _figures(text) == (4 if how in ("duration", "free_states") else 5)
