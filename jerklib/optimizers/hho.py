@@ -77,9 +77,9 @@ class HHO(Strategy):
         self._z = np.zeros((R, d))  # the pending Z of a diving hawk
         # the iteration's draws of each run, and what follows from them
         self._u = np.zeros((R, m, 8))  # E0, q, r, J, r1, r2, r3, r4 of each hawk
-        self._E, self._J = np.zeros((R, m)), np.zeros((R, m))
+        self._E = np.zeros((R, m))
         self._kind = np.zeros((R, m), dtype=np.int8)
-        self._nxt = np.zeros((R, m + 1), dtype=int)  # first hawk >= i that is not besieging
+        self._nxt = np.full((R, m + 1), m)  # first hawk >= i that is not besieging
         self._idx = np.zeros((R, m), dtype=int)  # X_rand's hawk
         self._fixed = np.zeros((R, m, d))  # the part of each move that needs no other hawk
         self._step_z = np.zeros((R, m, d))  # Z - Y = S * Levy
@@ -118,13 +118,12 @@ class HHO(Strategy):
         u = self._u[runs]
         E = (2 * (1 - s))[:, None] * (2 * u[..., 0] - 1)
         aE, q, r, J = np.abs(E), u[..., 1], u[..., 2], 2 * (1 - u[..., 3])
-        self._E[runs], self._J[runs] = E, J
+        self._E[runs] = E
         kind = np.where(aE >= 1, np.where(q < 0.5, _NEAR, _FAR),
                         np.where(r >= 0.5, _BESIEGE, np.where(aE < 0.5, _HARD_DIVE, _SOFT_DIVE)))
         self._kind[runs] = kind
         special = np.where(kind != _BESIEGE, np.arange(m), m)
         self._nxt[runs, :m] = np.minimum.accumulate(special[:, ::-1], axis=1)[:, ::-1]
-        self._nxt[runs, m] = m
         X, rab = self._X[runs], self._rab_x[runs][:, None, :]
         E, J, kind = E[..., None], J[..., None], kind[..., None]
         jump = E * np.abs(J * rab - X)
@@ -163,7 +162,7 @@ class HHO(Strategy):
         uses_mean = np.any((kind == _FAR) | (kind == _HARD_DIVE))
         mean = self._X[runs].mean(axis=1) if uses_mean else rab
         x_rand = self._X[runs, self._idx[runs, i]]
-        r1, E, J = self._u[runs, i, 4:5], self._E[runs, i, None], self._J[runs, i, None]
+        r1, E, J = self._u[runs, i, 4:5], self._E[runs, i, None], 2 * (1 - self._u[runs, i, 3:4])
         new = np.where(kind == _NEAR, x_rand - r1 * np.abs(x_rand - fixed),
                        np.where(kind == _FAR, (rab - mean) - fixed,
                                 np.where(kind == _HARD_DIVE,
@@ -183,12 +182,8 @@ class HHO(Strategy):
         ready = np.where(phase == _EVAL, self.pop - i, 1)
         if self.budget == "evaluations":
             ready = np.minimum(ready, self._cap - self._nfev)
-        m = int(ready[phase != _DONE].min())
-        if m > 1:  # every live run is in its evaluation loop
-            out = self._X[self._rows[:, None], np.minimum(i[:, None] + np.arange(m),
-                                                          self.pop - 1)]
-        else:
-            out = self._X[self._rows, i][:, None]
+        m = int(ready[phase != _DONE].min())  # m > 1: every live run is in its evaluation loop
+        out = self._X[self._rows[:, None], i[:, None] + np.arange(m)]
         other = phase != _EVAL  # a dive point, or a finished run's (neither counted nor used)
         out[other] = self._next[other, None]
         return out
@@ -202,30 +197,22 @@ class HHO(Strategy):
         n0 = self._nfev.copy()
         self._nfev += m * live
         ev = phase == _EVAL
-        if m > 1:
-            e = np.flatnonzero(ev)
-            cols = i[e, None] + np.arange(m)
-            self._X[e[:, None], cols] = X[e]
-            self._F[e[:, None], cols] = F[e]
-            self._scan_rabbit(e, X[e], F[e])
-            looped = self._i == self.pop - m  # i is updated below
-            self._i = np.where(ev, i + m, i)
-        else:
+        e = np.flatnonzero(ev)  # the evaluation loop, with its rabbit update
+        cols = i[e, None] + np.arange(m)
+        self._X[e[:, None], cols] = X[e]
+        self._F[e[:, None], cols] = F[e]
+        self._scan_rabbit(e, X[e], F[e])
+        self._i = np.where(ev, i + m, i)
+        if m == 1:  # and the dive points
             x, f = X[:, 0], F[:, 0]
             dive = (phase == _Y) | (phase == _Z)
             kept = dive & (f < self._F[rows, i])  # improved move? (fobj(X(i,:)) of HHO.m)
-            put = ev | kept
-            self._X[rows[put], i[put]] = x[put]
-            self._F[rows[ev], i[ev]] = f[ev]
-            up = ev & (f < self._rab_f)  # the evaluation loop's rabbit update
-            self._rab_f = np.where(up, f, self._rab_f)
-            self._rab_x[up] = x[up]
+            self._X[rows[kept], i[kept]] = x[kept]
             failed = (phase == _Y) & ~kept
             self._next[failed] = self._z[failed]
             self._phase = np.where(failed, _Z, np.where(dive, _MOVE, phase))
-            self._i = i + (ev | (dive & ~failed))
-            looped = ev & (self._i == self.pop)
-        looped = np.flatnonzero(looped & ev)  # an iteration is complete
+            self._i += dive & ~failed
+        looped = np.flatnonzero(ev & (self._i == self.pop))  # an iteration is complete
         if self.budget == "iterations":
             self._record(looped)
             over = looped[self._nhist[looped] == self.iters]
@@ -237,10 +224,9 @@ class HHO(Strategy):
                                                              thr[hit] - n0[hit] - 1]
                 self._record(hit, np.minimum(best_before[hit], first))
             over = np.flatnonzero(live & (self._nfev >= self._cap))
-        if over.size:
-            self._phase[over] = _DONE
-            self._i[over] = 0
-            self._next[over] = self._best_x[over]
+        self._phase[over] = _DONE
+        self._i[over] = 0
+        self._next[over] = self._best_x[over]
         self._begin_moves(looped[self._phase[looped] != _DONE])
         self._advance()
 
