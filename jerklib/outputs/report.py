@@ -97,8 +97,8 @@ BASELINE_LABELS = {"reference_optimum": "exact optimum of Eq. (1)",
                    "ruckig_optimized_states": "Ruckig, optimized via-point states",
                    "free_states_min_time": "minimum time, free_states family",
                    "paper_table10": "paper Table 10 intervals"}
-"""Baseline key -> its row in the baselines table, in the table's order; ``paper_table10``'s
-label is printed in the paper."""
+"""Baseline key -> its row's label in the baselines table, in the table's order (the row of
+``paper_table10``, the paper's printed intervals, is marked ``printed``)."""
 
 PARETO_LABELS = {"reference_optimum": "exact optimum of Eq. (1)", "min_time": "minimum time",
                  "paper_table10": "paper Table 10 intervals (evaluated)", "ruckig_stops": "Ruckig",
@@ -158,8 +158,9 @@ def comparison_rows(result: PlanResult, baselines: Baselines) -> list[tuple[str,
 def _baseline_rows(case: Case, result: PlanResult, before, baselines: Baselines) -> list[dict]:
     """The baselines table: the plan, the unoptimized timing, every baseline of
     ``BASELINE_LABELS`` it holds, then the failed ones (with ``failed``, the reason)."""
-    def row(label, how, total_time, max_jerk, mean_jerk_squared, feasible, wall_time_s):
-        return {"label": label, "how": how, "total_time": total_time,
+    def row(label, how, total_time, max_jerk, mean_jerk_squared, feasible, wall_time_s,
+            printed=False):
+        return {"label": label, "printed": printed, "how": how, "total_time": total_time,
                 "max_jerk": [float(x) for x in max_jerk], "mean_jerk_squared": mean_jerk_squared,
                 "over": [bool(x > lim * (1 + 1e-9)) for x, lim in zip(max_jerk, case.limits.jerk,
                                                                          strict=True)],
@@ -178,13 +179,14 @@ def _baseline_rows(case: Case, result: PlanResult, before, baselines: Baselines)
         if s is not None:  # a method that repeats the label ("label: how"): how only
             how = s.method.removeprefix(f"{label}: ")
             rows.append(row(label, how, s.total_time, s.max_jerk, s.mean_jerk_squared,
-                            s.feasible, s.wall_time_s))
+                            s.feasible, s.wall_time_s, printed=key == "paper_table10"))
     failed = [(k, e) for k, e in baselines.entries.items() if isinstance(e, BaselineFailure)]
     if isinstance(baselines.pareto, BaselineFailure):
         failed.append(("pareto_front", baselines.pareto))
     for key, e in failed:
         label = BASELINE_LABELS.get(key, "Pareto front")
-        rows.append({"label": label, "failed": _failed(e), "how": f"{e.method}; {_failed(e)}"})
+        rows.append({"label": label, "printed": key == "paper_table10", "failed": _failed(e),
+                     "how": f"{e.method}; {_failed(e)}"})
     return rows
 
 
