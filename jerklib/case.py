@@ -57,11 +57,11 @@ import numpy as np
 from jerklib import resources
 from jerklib.errors import CaseError, InputError
 from jerklib.kinematics import Robot
-from jerklib.limits import KINDS, POSITION, TORQUE, Limits
+from jerklib.limits import KINDS, POSITION, TORQUE, UNITS, Limits
 from jerklib.optimizers import ALGORITHMS, get
 from jerklib.spline import Interpolator
 from jerklib.urdf import UrdfRobot
-from jerklib.validation import finite_array, show
+from jerklib.validation import check_range, finite_array, show
 
 __all__ = ["EXAMPLES", "FAMILIES", "KEYS", "Case", "Key", "Limits", "ObjectiveSettings",
            "OptimizerSettings", "example_case", "load_case", "parse_case", "read_via_points_csv"]
@@ -410,8 +410,9 @@ class Case:
 
 
 def _case_limits(limits, P: np.ndarray, robot) -> Limits:
-    """``Case.limits`` as ``Limits`` for the via points ``P``: N joints, torque limits only with
-    dynamics, every via point within the position limits."""
+    """``Case.limits`` as ``Limits`` for the via points ``P``: N joints, every limit within
+    ``resources.LIMIT_RANGE``, torque limits only with dynamics, every via point within the
+    position limits."""
     if isinstance(limits, Mapping):
         given = _read(limits, "limits")
         missing = [k for k in KINDS if k not in given]
@@ -424,6 +425,10 @@ def _case_limits(limits, P: np.ndarray, robot) -> Limits:
     if limits.n_joints != N:
         raise InputError(f"[limits] velocity has {limits.n_joints} entries; expected {N} "
                          "(one per column of [path] via_points)")
+    for kind in (*KINDS, TORQUE):
+        if getattr(limits, kind) is not None:
+            check_range(getattr(limits, kind), f"[limits] {kind}", *resources.LIMIT_RANGE,
+                        UNITS[kind], "LIMIT_RANGE")
     if limits.torque is not None and not getattr(robot, "has_dynamics", False):
         raise InputError("[limits] torque needs a [robot] with dynamics: urdf or example (a DH "
                          "table has no masses)")

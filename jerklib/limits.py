@@ -40,14 +40,13 @@ class Limits:
     Parameters
     ----------
     velocity, acceleration, jerk : array_like, shape (N,)
-        Positive finite numbers, deg/s, deg/s², deg/s³, within ``resources.LIMIT_RANGE``.
-        Stored as read-only float arrays.
+        Positive finite numbers, deg/s, deg/s², deg/s³. Stored as read-only float arrays
+        (``Case`` also holds them within ``resources.LIMIT_RANGE``).
     position : array_like, shape (N, 2), optional
         ``[min, max]`` per joint, deg: finite, min < max, within ±``resources.ANGLE_MAX``.
         None (the default): no position limits.
     torque : array_like, shape (N,), optional
-        |tau_j| <= torque_j, N·m, positive finite, within ``resources.LIMIT_RANGE``
-        (``jerklib.dynamics``); None: no limit.
+        |tau_j| <= torque_j, N·m, positive finite (``jerklib.dynamics``); None: no limit.
 
     Raises
     ------
@@ -65,17 +64,14 @@ class Limits:
     def __post_init__(self):
         n = None
         for kind in KINDS:
-            arr = finite_array(getattr(self, kind), f"[limits] {kind}", 1, n, positive=True,
-                               within=resources.LIMIT_RANGE, unit=UNITS[kind],
-                               source="LIMIT_RANGE")
+            arr = finite_array(getattr(self, kind), f"[limits] {kind}", 1, n, positive=True)
             n = arr.size
             object.__setattr__(self, kind, arr)
         if self.position is not None:
             object.__setattr__(self, "position", _position_ranges(self.position, n))
         if self.torque is not None:
-            object.__setattr__(self, "torque", finite_array(
-                self.torque, f"[limits] {TORQUE}", 1, n, positive=True,
-                within=resources.LIMIT_RANGE, unit=UNITS[TORQUE], source="LIMIT_RANGE"))
+            object.__setattr__(self, "torque", finite_array(self.torque, f"[limits] {TORQUE}", 1,
+                                                            n, positive=True))
 
     @property
     def n_joints(self) -> int:

@@ -31,7 +31,7 @@ Ranges
 ANGLE_MAX = 1e6
     deg: the largest |value| of a via point (``jerklib.spline`` and ``jerklib.case``).
 LIMIT_RANGE = [1e-9, 1e9]
-    deg/s, deg/s², deg/s³ (and N·m): every limit (``jerklib.limits``; boundary values lie
+    deg/s, deg/s², deg/s³ (and N·m): every limit of a case (``jerklib.case``; boundary values lie
     within them).
 INTERVAL_RANGE = [1e-6, 1e20] s and INTERVAL_RATIO_MAX = 1e13
     Every interval the spline evaluates, and the largest ratio of the longest to the shortest
