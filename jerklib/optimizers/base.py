@@ -222,9 +222,7 @@ class Strategy:
                  **params):
         self.lower, self.upper = _as_bounds(lower, upper)
         self.dim = self.lower.size
-        why = f" for {self.name}" + (" (an even number: two equal subpopulations)"
-                                     if self.even_pop else "")
-        self.pop = _check_int("pop", pop, self.min_pop, why, "MAX_POPULATION")
+        self.pop = _check_int("pop", pop, self.min_pop, f" for {self.name}", "MAX_POPULATION")
         if self.even_pop and self.pop % 2:
             raise InputError(f"pop = {self.pop} is odd; {self.name} needs an even pop >= "
                              f"{self.min_pop} (two equal subpopulations)")
@@ -275,17 +273,19 @@ class Strategy:
         self._X, self._F = X, F
 
     # -- random numbers, one Generator per run --------------------------------------------------
-    def _random(self, *shape: int, kind: str = "random") -> np.ndarray:
+    def _random(self, *shape: int, kind: str = "random", runs=None) -> np.ndarray:
         """Uniform [0, 1) numbers (``kind="standard_normal"``: standard normal), shape
-        (R, *shape), drawn run by run."""
-        out = np.empty((self.runs, *shape))
-        for g, o in zip(self._rngs, out, strict=True):
+        (R, *shape), drawn run by run (only the runs `runs`, when given)."""
+        rngs = self._rngs if runs is None else [self._rngs[r] for r in runs]
+        out = np.empty((len(rngs), *shape))
+        for g, o in zip(rngs, out, strict=True):
             getattr(g, kind)(out=o)  # same numbers as g.random(shape)
         return out
 
-    def _integers(self, high: int, *shape: int) -> np.ndarray:
-        """Integers in [0, high), shape (R, *shape), drawn run by run."""
-        return np.stack([g.integers(0, high, shape) for g in self._rngs])
+    def _integers(self, high: int, *shape: int, runs=None) -> np.ndarray:
+        """Integers in [0, high), shape (R, *shape), drawn run by run (or the runs `runs`)."""
+        rngs = self._rngs if runs is None else [self._rngs[r] for r in runs]
+        return np.stack([g.integers(0, high, shape) for g in rngs])
 
     # -- ask / tell --------------------------------------------------------------------------
     @property

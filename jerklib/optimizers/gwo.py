@@ -30,12 +30,6 @@ import numpy as np
 from jerklib.optimizers.base import Strategy
 
 
-def _last(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Whether each row of `mask` (R, m) has a True, and the index of its last True."""
-    m = mask.shape[1]
-    return mask.any(axis=1), m - 1 - np.argmax(mask[:, ::-1], axis=1)
-
-
 def _running_min(start: np.ndarray, values: np.ndarray) -> np.ndarray:
     """``min(start, values[:, :i])`` for i = 0 .. m-1: the value before each wolf, (R, m)."""
     both = np.concatenate([start[:, None], values], axis=1)
@@ -72,8 +66,8 @@ def update_leaders(LF: np.ndarray, LX: np.ndarray, F: np.ndarray, X: np.ndarray)
     roles = (F < alpha, above_a & (F < beta), above_ab & (F < delta))
     LF, LX = LF.copy(), LX.copy()
     rows = np.arange(F.shape[0])
-    for k, took in enumerate(roles):
-        hit, i = _last(took)
+    for k, took in enumerate(roles):  # the last wolf that took role k
+        hit, i = took.any(axis=1), F.shape[1] - 1 - np.argmax(took[:, ::-1], axis=1)
         LF[:, k] = np.where(hit, F[rows, i], LF[:, k])
         LX[:, k] = np.where(hit[:, None], X[rows, i], LX[:, k])
     return LF, LX

@@ -103,13 +103,10 @@ class HHO(Strategy):
         if runs.size == 0:
             return
         m, d = self.pop, self.dim
-        S, nrm = np.empty((runs.size, m, d)), np.empty((runs.size, m, 2, d))
-        for k, r in enumerate(runs):
-            g = self._rngs[r]
-            g.random(out=self._u[r])
-            g.random(out=S[k])
-            g.standard_normal(out=nrm[k])
-            self._idx[r] = g.integers(0, m, m)
+        self._u[runs] = self._random(m, 8, runs=runs)  # each run draws u, S, the normals, idx
+        S = self._random(m, d, runs=runs)
+        nrm = self._random(m, 2, d, kind="standard_normal", runs=runs)
+        self._idx[runs] = self._integers(m, m, runs=runs)
         self._step_z[runs] = S * levy(nrm[:, :, 0], nrm[:, :, 1])  # HHO.m's Levy(dim)
         if self.budget == "evaluations":
             s = (self._nfev[runs] - m) / (self._cap - m)

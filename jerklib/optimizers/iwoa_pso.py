@@ -115,13 +115,13 @@ class IWOAPSO(IWOA):
 
     def _setup(self, X, F):
         self._half = self.pop // 2
-        self._h = self._half // 2
         self._V = np.zeros_like(X[:, self._half:])
         self._P, self._PF = X[:, self._half:].copy(), F[:, self._half:].copy()
         self._vmax = pso.velocity_limit(self.lower, self.upper, 0, self.v_clamp)
 
     def _propose(self, t):
-        m, h, T = self._half, self._h, self.iters
+        m, T = self._half, self.iters
+        h = m // 2  # pairs in S3, >= 1
         X, F = self._X, self._F
         X1 = self._whales(t, X[:, :m])  # S1: IWOA, Eq. (20)
         r_p = self._random(2, m, self.dim)
@@ -130,18 +130,16 @@ class IWOAPSO(IWOA):
                                         self.c2, r_p[:, 0], r_p[:, 1], self._vmax)
         r_x = self._random(h, 2)
         Xn = np.concatenate([X1, X2], axis=1)
-        if h:
-            # S3: better halves of S1 and S2 by last evaluated fitness, paired by rank in S3
-            S = np.concatenate([np.argsort(F[:, :m], axis=1, kind="stable")[:, :h],
-                                np.argsort(F[:, m:], axis=1, kind="stable")[:, :h] + m], axis=1)
-            S = np.take_along_axis(
-                S, np.argsort(np.take_along_axis(F, S, axis=1), axis=1, kind="stable"), axis=1)
-            ia, ib = S[:, 0::2, None], S[:, 1::2, None]
-            x, y = crossover(np.take_along_axis(Xn, ia, axis=1),
-                             np.take_along_axis(Xn, ib, axis=1), r_x[..., 0], r_x[..., 1],
-                             self.P_c)
-            np.put_along_axis(Xn, ia, x, axis=1)
-            np.put_along_axis(Xn, ib, y, axis=1)
+        # S3: better halves of S1 and S2 by last evaluated fitness, paired by rank in S3
+        S = np.concatenate([np.argsort(F[:, :m], axis=1, kind="stable")[:, :h],
+                            np.argsort(F[:, m:], axis=1, kind="stable")[:, :h] + m], axis=1)
+        S = np.take_along_axis(
+            S, np.argsort(np.take_along_axis(F, S, axis=1), axis=1, kind="stable"), axis=1)
+        ia, ib = S[:, 0::2, None], S[:, 1::2, None]
+        x, y = crossover(np.take_along_axis(Xn, ia, axis=1), np.take_along_axis(Xn, ib, axis=1),
+                         r_x[..., 0], r_x[..., 1], self.P_c)
+        np.put_along_axis(Xn, ia, x, axis=1)
+        np.put_along_axis(Xn, ib, y, axis=1)
         return Xn
 
     def _accept(self, X, F):
