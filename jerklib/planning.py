@@ -361,20 +361,15 @@ def plan_slsqp(case: Case, objective: ObjectiveSettings | None = None,
     t0 = time.perf_counter()
     problem = constrained.ConstrainedProblem(case, weights, cost="eq1")
     eq1 = TimeJerkObjective(case, weights)
-    history: list[float] = []
-    results = []
-    for x0 in constrained.starts(case, weights, count, np.random.default_rng(seed)):
-        r = constrained.solve(problem, x0)
-        results.append(r)
-        best = history[-1] if history else np.inf
-        for f in (eq1(r.iterates) if len(r.iterates) else ()):
-            best = min(best, float(f))
-            history.append(best)
+    results = [constrained.solve(problem, x0)
+               for x0 in constrained.starts(case, weights, count, np.random.default_rng(seed))]
+    values = [eq1(r.iterates) for r in results if len(r.iterates)]  # Eq. (1) of each iterate
+    history = np.minimum.accumulate(np.concatenate(values)) if values else np.array([])
     feasible = [r for r in results if r.feasible]
     best = min(feasible, key=lambda r: r.fun) if feasible \
         else min(results, key=lambda r: r.max_utilization)
     res = OptimizeResult(x=best.x.copy(), fun=float(eq1(best.x[None])[0]),
-                         history=np.asarray(history), nfev=problem.nfev, algorithm=SLSQP,
+                         history=history, nfev=problem.nfev, algorithm=SLSQP,
                          seed=seed, nit=sum(r.nit for r in results),
                          params={"starts": count,
                                  "converged": sum(r.success for r in results)})
