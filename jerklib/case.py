@@ -535,12 +535,7 @@ def _robot(rob: dict, name: str, folder: Path) -> Robot | UrdfRobot:
     for key in ("a", "alpha", "d"):
         if key not in rob:
             raise InputError(f"missing [robot] {key}")
-    cols = {k: rob[k] for k in dh}
-    for key, col in cols.items():
-        if col.size != cols["a"].size:
-            raise InputError(f"[robot] {key} has {col.size} entries; expected "
-                             f"{cols['a'].size} (one per joint, as [robot] a)")
-    return Robot(name=rob.get("name", name), **cols)
+    return Robot(name=rob.get("name", name), **{k: rob[k] for k in dh})
 
 
 def _via_points(path: dict, robot, folder: Path):

@@ -81,7 +81,7 @@ def assert_names(text: str, field: str, problem: str) -> None:
         (("path", "reference_intervals"), [6, 6], "[path] reference_intervals",
          "2 entries; expected 5"),
         (("path", "start_velocity"), [0, 0], "[path] start_velocity", "2 entries; expected 6"),
-        (("robot", "alpha"), [90, 0, 90], "[robot] alpha", "3 entries; expected 6"),
+        (("robot", "alpha"), [90, 0, 90], "robot.alpha", "3 entries but robot.a has 6"),
         (("path", "end_velocity"), [0, 0, 0, 200, 0, 0], "[path] end_velocity[3]",
          r"= 200 exceeds \[limits\] velocity\[3\] = 150"),
         (("objective", "k_t"), 1.5, "[objective] k_t", r"outside \[0, 1\]"),
