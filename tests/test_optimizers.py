@@ -169,7 +169,7 @@ def test_minimize_equals_manual_loop(algorithm):
             s.tell(camel_plus(X))
             rows += len(X)
         assert np.array_equal(res.x, s.best_x) and res.fun == s.best_f
-        assert np.array_equal(res.history, s.result().history) and res.nfev == rows
+        assert np.array_equal(res.history, s.results()[0].history) and res.nfev == rows
         return
     per = s.steps_per_iteration  # evaluations of the population per iteration
     hist = []

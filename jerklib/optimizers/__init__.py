@@ -74,7 +74,7 @@ def minimize(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop: int 
         ``x`` (dim,), ``fun``, ``history`` (iters,), ``nfev``, ``algorithm``, ``seed``, ``nit``.
     """
     strategy = get(algorithm)(lower, upper, pop=pop, iters=iters, seed=seed, **params)
-    return run(strategy, fun, callback).result()
+    return run(strategy, fun, callback).results()[0]
 
 
 def minimize_runs(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop: int = 30,

@@ -88,8 +88,7 @@ class OptimizeResult:
     budget: str = "iterations"
 
 
-BUDGETS = ("iterations", "evaluations")
-"""What ``iters`` counts: the reference code's iterations, or evaluation steps of the population."""
+BUDGETS = ("iterations", "evaluations")  # what iters counts: reference iterations, or steps
 
 
 def _as_bounds(lower, upper) -> tuple[np.ndarray, np.ndarray]:
@@ -183,15 +182,13 @@ class Strategy:
 
     name: ClassVar[str] = ""
     defaults: ClassVar[dict[str, float]] = {}
+    #: valid values of each parameter, ``(lo, hi, lo_included)``; hi is always included
     ranges: ClassVar[dict[str, tuple[float, float, bool]]] = {}
-    """Valid values of each parameter: ``(lo, hi, lo_included)``, hi always included."""
-    choices: ClassVar[dict[str, tuple[float, ...]]] = {}
-    """Parameters that take one of a few values (``w_ref``: 0 or 1)."""
+    choices: ClassVar[dict[str, tuple[float, ...]]] = {}  #: parameters with a few values
     min_pop: ClassVar[int] = 2
-    even_pop: ClassVar[bool] = False
-    """pop must be even (IWOA-PSO's two equal subpopulations)."""
+    even_pop: ClassVar[bool] = False  #: pop must be even (two equal subpopulations)
+    #: evaluations of the population per iteration of the reference code (MPA.m: 2)
     steps_per_iteration: ClassVar[int] = 1
-    """Evaluations of the population per iteration of the reference code (MPA.m: 2)."""
 
     @classmethod
     def check_param(cls, name: str, value, label: str | None = None) -> float:
@@ -231,8 +228,7 @@ class Strategy:
             raise InputError(f"budget = {show(budget, 40)}; valid: {', '.join(BUDGETS)}")
         self.budget = budget
         self._per_entry = self.steps_per_iteration if budget == "iterations" else 1
-        self.steps = self.iters * self._per_entry
-        """Number of evaluated steps after the initial population."""
+        self.steps = self.iters * self._per_entry  # evaluated steps after the initial one
         unknown = sorted(set(params) - set(self.defaults))
         if unknown:
             raise InputError(f"unknown parameter(s) {', '.join(unknown)} for {self.name}; "
@@ -414,12 +410,6 @@ class Strategy:
                                nit=int(self._nhist[r]), params=dict(self.params),
                                budget=self.budget)
                 for r in range(self.runs)]
-
-    def result(self) -> OptimizeResult:
-        """The `OptimizeResult` of a single run."""
-        if self.batched:
-            raise InputError("result() is for a single run; use results() for a batch")
-        return self.results()[0]
 
 
 def levy(u: np.ndarray, v: np.ndarray, beta: float = 1.5) -> np.ndarray:

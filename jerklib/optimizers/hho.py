@@ -186,7 +186,7 @@ class HHO(Strategy):
         return out
 
     def _told(self, X, F):
-        R, m = F.shape
+        m = F.shape[1]
         phase, i, rows = self._phase, self._i, self._rows
         live = phase != _DONE
         best_before = self._best_f

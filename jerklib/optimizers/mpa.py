@@ -85,9 +85,6 @@ class MPA(Strategy):
         return E + P * CF * (RL * (RL * E - X))  # phase 3: Levy, predator faster
 
     def _accept(self, X, F):
-        if self._step == 0:  # MPA.m's Iter == 0 block: no memory after the first move
-            self._X, self._F = X, F
-            return
-        keep = self._F < F  # marine memory
+        keep = (self._F < F) & (self._step > 0)  # marine memory, not after the first move
         self._X = np.where(keep[..., None], self._X, X)
         self._F = np.where(keep, self._F, F)
