@@ -31,9 +31,8 @@ def get(algorithm: str) -> type[Strategy]:
     try:
         return ALGORITHMS[algorithm]
     except (KeyError, TypeError):
-        raise InputError(
-            f"unknown algorithm {algorithm!r}; valid: {', '.join(ALGORITHMS)}"
-        ) from None
+        raise InputError(f"unknown algorithm {algorithm!r}; valid: {', '.join(ALGORITHMS)}") \
+            from None
 
 
 def minimize(fun: Callable, lower, upper, algorithm: str = "iwoa-pso", pop: int = 30,

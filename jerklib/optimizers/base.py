@@ -97,12 +97,10 @@ def _as_bounds(lower, upper) -> tuple[np.ndarray, np.ndarray]:
     if lo.ndim != 1 or lo.shape != hi.shape or lo.size == 0:
         raise InputError(f"lower has shape {np.shape(lower)} and upper has shape "
                          f"{np.shape(upper)}; expected two 1-D arrays of the same length >= 1")
-    bad = np.flatnonzero(lo >= hi)
-    if bad.size:
-        i = int(bad[0])
-        raise InputError(
-            f"lower[{i}] = {lo[i]:g} is not below upper[{i}] = {hi[i]:g}; expected lower < upper"
-        )
+    if np.any(lo >= hi):
+        i = int(np.argmax(lo >= hi))
+        raise InputError(f"lower[{i}] = {lo[i]:g} is not below upper[{i}] = {hi[i]:g}; "
+                         "expected lower < upper")
     return lo, hi
 
 
@@ -124,10 +122,8 @@ def check_seed(seed, name: str = "seed") -> SeedLike:
         return seed
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) \
             or not 0 <= seed <= resources.MAX_SEED:
-        raise InputError(
-            f"{name} must be an integer in [0, 2**63 - 1], a numpy SeedSequence or Generator, "
-            f"or None; got {show(seed, 40)}"
-        )
+        raise InputError(f"{name} must be an integer in [0, 2**63 - 1], a numpy SeedSequence "
+                         f"or Generator, or None; got {show(seed, 40)}")
     return int(seed)
 
 
@@ -137,9 +133,7 @@ def _check_seeds(seeds) -> list[SeedLike]:
                          f"{type(seeds).__name__}")
     if not hasattr(seeds, "__len__"):  # a range(10**8) is counted before it is listed
         seeds = list(seeds)
-    resources.check_count("runs (len(seeds))", len(seeds), "MAX_RUNS")
-    if not len(seeds):
-        raise InputError("seeds is empty; expected at least one seed")
+    _check_int("runs (len(seeds))", len(seeds), 1, "", "MAX_RUNS")
     return [check_seed(s, f"seeds[{i}]") for i, s in enumerate(seeds)]
 
 
@@ -311,8 +305,7 @@ class Strategy:
         """
         if self._asked is None:
             if self._X is None:
-                u = self._random(self.pop, self.dim)
-                X = self.lower + u * (self.upper - self.lower)
+                X = self.lower + self._random(self.pop, self.dim) * (self.upper - self.lower)
             elif self.done:
                 raise InputError(f"{self.name} has finished its iters = {self.iters} iterations")
             else:
@@ -335,9 +328,8 @@ class Strategy:
         shape = self._asked.shape[:-1]  # (R, m)
         want = shape if self.batched else shape[1:]
         if F.shape != want:
-            raise InputError(
-                f"fitness has shape {F.shape}; expected {want} (one value per asked point)"
-            )
+            raise InputError(f"fitness has shape {F.shape}; expected {want} (one value per asked "
+                             "point)")
         F = np.where(np.isfinite(F), F, np.inf).reshape(shape)
         X, self._asked = self._asked, None
         if self._X is None:

@@ -72,7 +72,8 @@ class HHO(Strategy):
         self._scan_rabbit(np.arange(R), X, F)
         self._phase = np.full(R, _MOVE)
         self._i = np.zeros(R, dtype=int)
-        self._cap = m * (self.iters + 1)  # budget="evaluations"
+        # evaluations of a run under budget="evaluations" (no cap under "iterations")
+        self._cap = m * (self.iters + 1) if self.budget == "evaluations" else np.iinfo(int).max
         self._next = np.zeros((R, d))  # the point of a run not in the evaluation loop
         self._z = np.zeros((R, d))  # the pending Z of a diving hawk
         # the iteration's draws of each run, and what follows from them
@@ -176,9 +177,7 @@ class HHO(Strategy):
     # -- ask / tell ---------------------------------------------------------------------------
     def _propose(self, step):
         phase, i = self._phase, self._i
-        ready = np.where(phase == _EVAL, self.pop - i, 1)
-        if self.budget == "evaluations":
-            ready = np.minimum(ready, self._cap - self._nfev)
+        ready = np.minimum(np.where(phase == _EVAL, self.pop - i, 1), self._cap - self._nfev)
         m = int(ready[phase != _DONE].min())  # m > 1: every live run is in its evaluation loop
         out = self._X[self._rows[:, None], i[:, None] + np.arange(m)]
         other = phase != _EVAL  # a dive point, or a finished run's (neither counted nor used)
