@@ -48,6 +48,7 @@ One robot interface
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -57,8 +58,10 @@ from scipy.spatial.transform import Rotation
 from jerklib.errors import InputError
 from jerklib.validation import finite_array
 
-__all__ = ["PAPER_ROBOT", "IKResult", "Robot", "SerialRobot", "UnreachablePoseError", "fk",
-           "ik_path", "joint_positions", "tool_pose"]
+__all__ = ["PAPER_ROBOT", "IKResult", "Robot", "SerialRobot", "UnreachablePoseError",
+           "check_joint_names", "fk", "ik_path", "joint_positions", "tool_pose"]
+
+_NAME_RE = re.compile(r"^[^\x00-\x1f\x7f]+$")
 
 
 class UnreachablePoseError(InputError):
@@ -258,6 +261,25 @@ class SerialRobot:
         rad/s, rad/s² (checked); only for a robot that ``has_dynamics``."""
         raise InputError(f"torques need a robot with dynamics ([robot] urdf or example), not "
                          f"{type(self).__name__}")
+
+
+def check_joint_names(names, n_joints: int | None, what: str = "joint_names") -> tuple[str, ...]:
+    """``names`` as a tuple of distinct non-empty strings without control characters:
+    ``n_joints`` of them, or at least one for None."""
+    count = "" if n_joints is None else f"{n_joints} "
+    if isinstance(names, str) or not isinstance(names, list | tuple):
+        raise InputError(f"{what} must be a list of {count}strings, got {type(names).__name__}")
+    if not names or n_joints is not None and len(names) != n_joints:
+        raise InputError(f"{what} has {len(names)} entries; expected {n_joints or 'at least 1'}"
+                         " (one per joint)")
+    for j, name in enumerate(names):
+        if not isinstance(name, str) or not _NAME_RE.match(name):
+            raise InputError(f"{what}[{j}] must be a non-empty string without control "
+                             f"characters, got {str(name)[:40]!r}")
+    if len(set(names)) != len(names):
+        dup = next(x for x in names if names.count(x) > 1)
+        raise InputError(f"{what} names {dup!r} twice; joint names must be distinct")
+    return tuple(names)
 
 
 def _column(name: str, value) -> tuple[float, ...]:

@@ -68,7 +68,7 @@ from jerklib.outputs.style import METHODS
 from jerklib.outputs.urdf_recording import check_meshes, eye_controls, log_urdf_motion, time_column
 from jerklib.validation import finite_array
 
-__all__ = ["KINDS", "Motion", "mesh_problem", "plan_motions", "record", "record_plan", "show",
+__all__ = ["KINDS", "Motion", "plan_motions", "record", "record_plan", "show",
            "show_plan", "viewer"]
 
 # Motion field -> entity name.
@@ -102,10 +102,7 @@ class _Content:
     colors: dict  # the caller's colours by motion name
     max_frames: int
     mesh: str | None  # the motion drawn with the robot's meshes
-
-    @property
-    def n(self) -> int:
-        return next(iter(self.motions.values())).n_joints
+    n: int  # joints
 
 
 def _check_name(name: str, what: str) -> str:
@@ -188,7 +185,7 @@ def _prepare(motions, robot, limits, convergence, max_arm_frames, colors=None,
         for name, m in checked.items():
             series[name]["torque"] = joint_torques(robot, m.q, m.dq, m.ddq)
     return _Content(checked, series, robot, lims, curves, dict(colors or {}), int(max_arm_frames),
-                    _mesh_motion(meshes, robot, checked))
+                    _mesh_motion(meshes, robot, checked), n)
 
 
 def _mesh_motion(meshes, robot, motions) -> str | None:
@@ -203,20 +200,11 @@ def _mesh_motion(meshes, robot, motions) -> str | None:
                          f"{list(motions)}, got {str(meshes)[:60]!r}")
     else:
         name = meshes
-    problem = mesh_problem(robot)  # before anything is written
-    if problem is not None:
-        raise InputError(f"meshes: {problem}")
-    return name
-
-
-def mesh_problem(robot) -> str | None:
-    """Why the robot's meshes cannot be drawn (a URDF mesh that does not resolve, see
-    ``jerklib.outputs.urdf_recording``), or None when they can."""
     try:
-        check_meshes(robot.urdf)
+        check_meshes(robot.urdf)  # before anything is written
     except InputError as exc:
-        return str(exc)
-    return None
+        raise InputError(f"meshes: {exc}") from None
+    return name
 
 
 def _colors(names, colors: dict, with_limits: bool) -> tuple[dict[str, tuple], str]:
@@ -248,10 +236,12 @@ def _log(rr, rec, c: _Content) -> None:
                 _log_columns(rec, f"/{name}/joints/q{j + 1}/{kind}", time,
                              rr.SeriesLines(names=name, colors=rgb[name], widths=1.5),
                              rr.Scalars.columns(scalars=values[:, j]))
+        idx = np.unique(np.linspace(0, motion.t.size - 1, min(motion.t.size, c.max_frames))
+                        .round().astype(int))  # the samples at which the arm is drawn
         if c.robot is not None:
-            _log_arm(rr, rec, name, motion, c.robot, c.max_frames, rgb[name])
+            _log_arm(rr, rec, name, motion.take(idx), c.robot, rgb[name])
         if name == c.mesh:
-            _log_meshes(rr, rec, name, motion, c.robot, c.max_frames)
+            _log_meshes(rr, rec, name, motion.take(idx), c.robot)
     if c.limits:
         _log_limits(rr, rec, c.limits, c.n, max(float(m.t[-1]) for m in c.motions.values()))
     for label, curve in c.curves.items():
@@ -283,17 +273,10 @@ def _log_limits(rr, rec, limits: dict[str, np.ndarray], n: int, t_end: float) ->
                          rr.Scalars.columns(scalars=np.tile(values, (len(ends.times), 1))))
 
 
-def _arm_samples(motion: Motion, max_frames: int) -> np.ndarray:
-    """Indices of the samples at which the arm is drawn (at most ``max_frames``, even)."""
-    m = motion.t.size
-    return np.unique(np.linspace(0, m - 1, min(m, max_frames)).round().astype(int))
-
-
-def _log_arm(rr, rec, name: str, motion: Motion, robot: SerialRobot, max_frames: int,
-             color) -> None:
-    idx = _arm_samples(motion, max_frames)
-    frames = robot.fk(motion.q[idx])  # (K, F, 4, 4), mm
-    time = time_column(rr, motion.t[idx])
+def _log_arm(rr, rec, name: str, poses: Motion, robot: SerialRobot, color) -> None:
+    """The stick figure at ``poses``: links, frames and the tool's trail."""
+    frames = robot.fk(poses.q)  # (K, F, 4, 4), mm
+    time = time_column(rr, poses.t)
     base = f"/{name}/arm"
     points = frames[:, :, :3, 3]
     dark = tuple(int(0.55 * c + 0.45 * 60) for c in color)  # the links: the colour, darker
@@ -306,18 +289,17 @@ def _log_arm(rr, rec, name: str, motion: Motion, robot: SerialRobot, max_frames:
                                             mat3x3=frames[:, i, :3, :3]))
     tool = points[:, -1]
     _log_columns(rec, f"{base}/trail", time, rr.LineStrips3D.from_fields(radii=2.0, colors=color),
-                 rr.LineStrips3D.columns(strips=[tool[: k + 1] for k in range(len(idx))]))
+                 rr.LineStrips3D.columns(strips=[tool[: k + 1] for k in range(len(tool))]))
 
 
-def _log_meshes(rr, rec, name: str, motion: Motion, robot, max_frames: int) -> None:
-    """The robot's meshes at the arm's poses: URDF metres scaled to mm, the URDF's root placed
-    in the base frame of the stick figure (``robot.root_in_base``)."""
-    idx = _arm_samples(motion, max_frames)
+def _log_meshes(rr, rec, name: str, poses: Motion, robot) -> None:
+    """The robot's meshes at ``poses``: URDF metres scaled to mm, the URDF's root placed in the
+    base frame of the stick figure (``robot.root_in_base``)."""
     root = robot.root_in_base
     rec.log(f"/{name}_meshes", rr.Transform3D(translation=root[:3, 3], mat3x3=root[:3, :3]),
             static=True)
-    log_urdf_motion(rec, robot.urdf, list(robot.joint_names), motion.t[idx],
-                    np.radians(motion.q[idx]), entity_path_prefix=f"{name}_meshes",
+    log_urdf_motion(rec, robot.urdf, robot.joint_names, poses.t, np.radians(poses.q),
+                    entity_path_prefix=f"{name}_meshes",
                     frame_prefix=f"{name}/", scale=1000.0)
 
 
@@ -496,9 +478,10 @@ def record_plan(path, case, result, before=None, baselines=None, rate: float = 1
     """
     robot = case.robot
     if meshes not in (None, False) and robot is not None and robot.urdf is not None:
-        problem = mesh_problem(robot)
-        if problem is not None:
-            print(f"jerklib: warning: the recording shows stick figures only ({problem})",
+        try:
+            check_meshes(robot.urdf)
+        except InputError as exc:
+            print(f"jerklib: warning: the recording shows stick figures only ({exc})",
                   file=sys.stderr)
             meshes = False
     return record(path, **_plan_arguments(case, result, before, baselines, rate),

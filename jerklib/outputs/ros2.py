@@ -26,9 +26,9 @@ result.json so that the exact trajectory can be rebuilt from the file
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
-import re
 from dataclasses import dataclass
 from importlib import resources as importlib_resources
 from pathlib import Path
@@ -37,6 +37,7 @@ import numpy as np
 
 from jerklib import resources
 from jerklib.errors import InfeasibleError, InputError, JerklibError
+from jerklib.kinematics import check_joint_names
 from jerklib.outputs.files import read_json
 from jerklib.spline import Trajectory
 
@@ -56,7 +57,6 @@ ARG_MAX_BYTES = 128 * 1024
 """Linux's limit on one command-line argument (MAX_ARG_STRLEN): a YAML file larger than this
 cannot be passed as ``"$(cat FILE)"``."""
 _POINT_BYTES = 2000  # per point, plus 100 per joint: the MCAP encoder's objects (measured)
-_NAME_RE = re.compile(r"^[^\x00-\x1f\x7f]+$")
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,29 +99,10 @@ class JointTrajectoryMessage:
 
 
 def joint_names(robot, n_joints: int) -> tuple[str, ...]:
-    """The robot's ``joint_names`` attribute (a URDF robot's), else ``joint1..jointN``."""
-    names = getattr(robot, "joint_names", None) if robot is not None else None
-    if names is None:
+    """The robot's ``joint_names`` (checked to be ``n_joints``), else ``joint1..jointN``."""
+    if robot is None:
         return tuple(f"joint{j + 1}" for j in range(n_joints))
-    return check_joint_names(names, n_joints)
-
-
-def check_joint_names(names, n_joints: int, what: str = "joint_names") -> tuple[str, ...]:
-    """``names`` as a tuple of ``n_joints`` distinct non-empty strings without control
-    characters."""
-    if isinstance(names, str) or not isinstance(names, list | tuple):
-        raise InputError(f"{what} must be a list of {n_joints} strings, got "
-                         f"{type(names).__name__}")
-    if len(names) != n_joints:
-        raise InputError(f"{what} has {len(names)} entries; expected {n_joints} (one per joint)")
-    for j, name in enumerate(names):
-        if not isinstance(name, str) or not _NAME_RE.match(name):
-            raise InputError(f"{what}[{j}] must be a non-empty string without control "
-                             f"characters, got {str(name)[:40]!r}")
-    if len(set(names)) != len(names):
-        dup = next(x for x in names if names.count(x) > 1)
-        raise InputError(f"{what} names {dup!r} twice; joint names must be distinct")
-    return tuple(names)
+    return check_joint_names(robot.joint_names, n_joints)
 
 
 def sample_times_ns(duration: float, rate: float) -> np.ndarray:
@@ -337,9 +318,9 @@ def trajectory_from_result(data: dict, where: str = "result.json"):
     if not isinstance(data["limits"], dict):
         raise InputError(f"{where}: limits must be an object")
     try:
-        Limits(**data["limits"])  # every entry checked, the torque's too
-        # the spline needs no torque limit (nor the robot it needs): see data["feasible"]
-        limits = Limits(**{k: v for k, v in data["limits"].items() if k != "torque"})
+        # every entry checked, the torque's too; the spline needs no torque limit (nor the
+        # robot it needs): see data["feasible"]
+        limits = dataclasses.replace(Limits(**data["limits"]), torque=None)
         case = Case(name=rec["name"], via_points=rec["via_points"], limits=limits,
                     boundary={k: rec[k] for k in BOUNDARY_KEYS if k in rec})
         names = check_joint_names(rec["joint_names"], case.n_joints, "case.joint_names")

@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from jerklib.errors import InputError
+from jerklib.kinematics import check_joint_names
 from jerklib.validation import finite_array
 
 __all__ = ["MOVING_JOINT_TYPES", "UrdfEntities", "check_meshes", "eye_controls", "log_urdf_motion",
@@ -86,9 +87,19 @@ def _check_urdf(urdf_path) -> tuple[Path, ET.Element]:
     return path, root
 
 
-def _package_dirs(path: Path, root: ET.Element, given) -> list[str]:
-    """The folders to put on ROS_PACKAGE_PATH; every mesh checked to exist."""
-    dirs = [Path(d) for d in (given or ())]
+def check_meshes(urdf_path, package_dirs=None) -> list[str]:
+    """Check that ``urdf_path`` is a URDF file whose every mesh resolves to an existing file
+    (``package://`` paths as in the module docstring); return the folders to put on
+    ``ROS_PACKAGE_PATH`` for them.
+
+    Raises
+    ------
+    InputError
+        One line: not a path, not a file, not valid XML, no ``<robot>`` root, a
+        ``package_dirs`` entry that is not a directory, or a mesh that does not resolve.
+    """
+    path, root = _check_urdf(urdf_path)
+    dirs = [Path(d) for d in (package_dirs or ())]
     for d in dirs:
         if not d.is_dir():
             raise InputError(f"package_dirs entry {d} is not a directory")
@@ -110,32 +121,9 @@ def _package_dirs(path: Path, root: ET.Element, given) -> list[str]:
     return list(dict.fromkeys(str(d) for d in dirs))
 
 
-def check_meshes(urdf_path, package_dirs=None) -> list[str]:
-    """Check that ``urdf_path`` is a URDF file whose every mesh resolves to an existing file
-    (``package://`` paths as in the module docstring); return the folders to put on
-    ``ROS_PACKAGE_PATH`` for them.
-
-    Raises
-    ------
-    InputError
-        One line: not a path, not a file, not valid XML, no ``<robot>`` root, a
-        ``package_dirs`` entry that is not a directory, or a mesh that does not resolve.
-    """
-    path, root = _check_urdf(urdf_path)
-    return _package_dirs(path, root, package_dirs)
-
-
-def _check_arguments(joint_names, t, q, scale, prefix) -> tuple[list, np.ndarray, np.ndarray]:
+def _check_arguments(joint_names, t, q, scale, prefix) -> tuple[tuple, np.ndarray, np.ndarray]:
     """``log_urdf_motion``'s joint names, samples, scale and prefix, checked."""
-    if isinstance(joint_names, str) or not isinstance(joint_names, list | tuple):
-        raise InputError(f"joint_names must be a list of strings, got "
-                         f"{type(joint_names).__name__}")
-    names = list(joint_names)
-    if not names:
-        raise InputError("joint_names is empty; give one URDF joint per jerklib joint")
-    if len(set(map(str, names))) != len(names):
-        raise InputError("joint_names names a joint twice; each URDF joint drives one jerklib "
-                         "joint")
+    names = check_joint_names(joint_names, None)
     t, q = finite_array(t, "t", ndim=1), finite_array(q, "q", ndim=2)
     if t.size == 0:
         raise InputError("t is empty; give at least one sample time")
@@ -169,7 +157,7 @@ def _ros_package_path(dirs: list[str]):
             os.environ["ROS_PACKAGE_PATH"] = old
 
 
-def _log_model(rr, rec, path: Path, dirs: list[str], names: list, prefix: str,
+def _log_model(rr, rec, path: Path, dirs: list[str], names: tuple, prefix: str,
                frame_prefix: str | None):
     """Rerun's ``UrdfTree`` of the file, its model logged into ``rec``, and the joints named
     (each a moving joint of the URDF)."""
@@ -180,7 +168,7 @@ def _log_model(rr, rec, path: Path, dirs: list[str], names: list, prefix: str,
                 static_transform_entity_path=f"/{prefix}/tf_static")
             joints = []
             for j, name in enumerate(names):
-                joint = tree.get_joint_by_name(name) if isinstance(name, str) else None
+                joint = tree.get_joint_by_name(name)
                 if joint is None:
                     moving = [x.name for x in tree.joints() if x.joint_type in MOVING_JOINT_TYPES]
                     raise InputError(f"joint_names[{j}] = {str(name)[:60]!r} is not a joint of "
@@ -243,8 +231,7 @@ def log_urdf_motion(rec, urdf_path, joint_names, t, q, *, entity_path_prefix: st
     """
     import rerun as rr
 
-    path, root = _check_urdf(urdf_path)
-    dirs = _package_dirs(path, root, package_dirs)
+    dirs, path = check_meshes(urdf_path, package_dirs), Path(urdf_path)
     names, t, q = _check_arguments(joint_names, t, q, scale, entity_path_prefix)
     tree, joints = _log_model(rr, rec, path, dirs, names, entity_path_prefix, frame_prefix)
     prefix = "/" + entity_path_prefix
@@ -268,20 +255,6 @@ def eye_controls(rrb, centre: np.ndarray, distance: float):
                              eye_up=(0.0, 0.0, 1.0))
 
 
-def _eye(rrb, urdf_path, scale: float = 1.0):
-    """``eye_controls`` at a distance of the summed joint offsets of the URDF."""
-    _, root = _check_urdf(urdf_path)
-    reach = 0.0
-    for origin in root.iter("origin"):
-        try:
-            reach += float(np.linalg.norm([float(x) for x in (origin.get("xyz") or "0 0 0")
-                                           .split()]))
-        except ValueError:
-            continue
-    reach = min(max(reach / 2, 0.3), 100.0)  # visual and joint origins both count
-    return eye_controls(rrb, scale * np.array([0.0, 0.0, 0.4 * reach]), scale * 1.4 * reach)
-
-
 def record_urdf_motion(path, urdf_path, joint_names, t, q, *, application_id: str = "jerklib",
                        recording_id: str | None = None, show_collision: bool = False,
                        **kwargs) -> Path:
@@ -300,12 +273,18 @@ def record_urdf_motion(path, urdf_path, joint_names, t, q, *, application_id: st
 
     from jerklib.outputs.files import recording_file
 
-    _check_urdf(urdf_path)  # before any file is created
+    _, root = _check_urdf(urdf_path)  # before any file is created
+    reach = 0.0  # the camera's distance: half the summed offsets (visual and joint origins)
+    for origin in root.iter("origin"):
+        with contextlib.suppress(ValueError):
+            reach += float(np.linalg.norm([float(x) for x in (origin.get("xyz") or "0 0 0")
+                                           .split()]))
+    reach, scale = min(max(reach / 2, 0.3), 100.0), kwargs.get("scale", 1.0)
     with recording_file(path, application_id, recording_id) as rec:
         entities = log_urdf_motion(rec, urdf_path, joint_names, t, q, **kwargs)
         overrides = {} if show_collision else {entities.collision:
                                                 rrb.EntityBehavior(visible=False)}
+        eye = eye_controls(rrb, scale * np.array([0.0, 0.0, 0.4 * reach]), scale * 1.4 * reach)
         rec.send_blueprint(rrb.Blueprint(rrb.Spatial3DView(
-            name=entities.robot, origin="/", overrides=overrides,
-            eye_controls=_eye(rrb, urdf_path, kwargs.get("scale", 1.0)))))
+            name=entities.robot, origin="/", overrides=overrides, eye_controls=eye)))
     return Path(path)
