@@ -49,9 +49,10 @@ Choices where nothing is given:
 
 from __future__ import annotations
 
+import numbers
 import time
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import minimize as scipy_minimize
@@ -66,42 +67,32 @@ from jerklib.positions import extremum_candidates, trajectory_position_extrema
 from jerklib.spline import HERMITE, Metrics, Trajectory
 from jerklib.validation import finite_array
 
-__all__ = ["COSTS", "DEFAULT_PIECES", "FreeStates", "FreeStatesFront",
-           "FreeStatesProblem", "FreeStatesResult", "MAX_PIECES", "evaluate_states",
-           "from_spline", "from_states", "front_chain", "front_grid", "hermite_coefficients",
-           "min_jerk_at", "min_time", "newton_project", "optimum", "pareto_front", "project",
-           "solve", "variable_count"]
+__all__ = ["COSTS", "DEFAULT_PIECES", "FreeStates", "FreeStatesProblem", "FreeStatesResult",
+           "MAX_PIECES", "check_duration", "evaluate_states", "from_spline", "from_states",
+           "front_chain", "front_grid", "hermite_coefficients", "min_jerk_at", "min_time",
+           "newton_project", "optimum", "pareto_front", "project", "solve", "variable_count"]
 
-DEFAULT_PIECES = 2
-"""m by default (``docs/performance.md``: the m = 1..5 table on the paper's case)."""
+DEFAULT_PIECES = 2  # m by default (docs/performance.md: m = 1..5 on the paper's case)
 MAX_PIECES = 20
+# SLSQP's subproblem is dense, O(vars^2) memory and O(vars^3) time per iteration: at this many
+# variables (about 37 intervals of 6 joints at m = 2), a few minutes per start
 MAX_VARIABLES = 1200
-"""The most decision variables a problem may have (about 37 intervals of 6 joints at m = 2):
-SLSQP's subproblem is dense, O(vars^2) memory and O(vars^3) time per iteration: about 0.5 s
-of CPU per iteration at this size with 1,500 rows, so a few minutes per start."""
-COSTS = ("eq1", "time", "jerk")
-"""As ``jerklib.constrained.COSTS``: Eq. (1)'s time and jerk terms, T, or sum_j int q'''^2 / T."""
+COSTS = ("eq1", "time", "jerk")  # Eq. (1)'s time and jerk terms, T, sum_j int q'''^2 / T
+# SLSQP iterations per start and working-set round: on the paper's case the minimum time with
+# m = 2 is within 0.2 % of a 300-iteration run's
 MAXITER = {"time": 60, "jerk": 40, "eq1": 60}
-"""SLSQP iterations per start and working-set round, by cost: on the paper's case the minimum
-time with m = 2 is within 0.2 % of a 300-iteration run (``docs/performance.md``) at a third
-of its time."""
 FTOL = 1e-10
 MARGIN = 1e-9
 VIOLATION_TOL = 1e-9
-SCREEN = 0.5
-"""Utilization from which a row joins SLSQP's working set (``solve``)."""
+SCREEN = 0.5  # utilization from which a row joins SLSQP's working set (``solve``)
 WORKING_SET_ROUNDS = 6
 PROJECT_MAXITER = 50
+# ``project`` keeps ``newton_project``'s point when its cost is at most this much (relative)
+# above the cost where it starts (benchmarks/bench_free_states_projection.py)
 PROJECT_COST_TOL = 2e-4
-"""``project`` keeps ``newton_project``'s point when its cost is at most this much (relative)
-above the cost at the point it corrects; otherwise it runs SLSQP's projection too and keeps the
-cheaper. On the paper's case and 9 random paths the minimum time ended within 2e-6 of the
-SLSQP-only projection's (lower or equal on 8), with SLSQP run on 3 of the 10
-(``benchmarks/bench_free_states_projection.py``, docs/performance.md)."""
+# the cost SLSQP sees at its start: a small one for the minimum time shortens its first steps
+# from a vertex where many limits are active (3 and 4 pieces per interval diverged without it)
 COST_SCALE = {"time": 0.1, "jerk": 1.0, "eq1": 1.0}
-"""The cost SLSQP sees is this at its start, by cost. For the minimum time a smaller value
-shortens SLSQP's first steps from a vertex where many limits are active, which kept it from
-diverging with 3 and 4 pieces per interval on the paper's case (``docs/performance.md``)."""
 _E = np.array([0, 1, 2, 1, 2])  # power of tau in w = (dP, v0 tau, a0 tau^2, v1 tau, a1 tau^2)
 _ACC_FACTORS = np.array([2.0, 6.0, 12.0, 20.0])[:, None, None]  # q'' of c2..c5: k (k - 1) c_k
 _JERK_FACTORS = np.array([6.0, 24.0, 60.0])[:, None, None]  # q''' of c3..c5: k (k - 1) (k - 2) c_k
@@ -224,10 +215,9 @@ class FreeStates:
     def stretched(self, s: float, boundary: dict) -> FreeStates:
         """Time scaled by ``s``: durations x s, velocities / s, accelerations / s²; the ends
         keep ``boundary`` (``Case.boundary``)."""
-        V, A = self.velocities / s, self.accelerations / s**2
-        V[0], V[-1] = boundary["start_velocity"], boundary["end_velocity"]
-        A[0], A[-1] = boundary["start_acceleration"], boundary["end_acceleration"]
-        return FreeStates(self.durations * s, self.positions.copy(), V, A, self.pieces)
+        return _with_boundary(boundary, FreeStates(
+            self.durations * s, self.positions.copy(), self.velocities / s,
+            self.accelerations / s**2, self.pieces))
 
     def refined(self, pieces: int) -> FreeStates:
         """The same motion with ``pieces`` per interval (a multiple of ``self.pieces``): each
@@ -276,17 +266,47 @@ def variable_count(case: Case, pieces: int = DEFAULT_PIECES) -> int:
     return M + n * (m - 1) * N + 2 * (M - 1) * N
 
 
-def _check_case(case: Case, pieces: int) -> None:
+def _checked(case: Case, pieces) -> int:
+    """``pieces`` as an int, or ``InputError`` for a case the family cannot plan: torque limits,
+    or more than ``MAX_VARIABLES`` variables."""
+    m = _check_pieces(pieces)
     if getattr(case.limits, "torque", None) is not None:
         raise InputError("free_states does not check [limits] torque (the torque needs the "
                          "robot's dynamics along the pieces): plan such a case with the C4 "
                          "spline (--family spline)")
-    vars_ = variable_count(case, pieces)
+    vars_ = variable_count(case, m)
     if vars_ > MAX_VARIABLES:
-        raise InputError(f"free_states with {pieces} pieces x {case.n_intervals} intervals x "
+        raise InputError(f"free_states with {m} pieces x {case.n_intervals} intervals x "
                          f"{case.n_joints} joints has {vars_} variables; the cap is "
                          f"{MAX_VARIABLES} (jerklib.free_states.MAX_VARIABLES): fewer pieces "
                          "or via points")
+    return m
+
+
+def check_duration(case: Case, T, objective: ObjectiveSettings | None = None) -> float:
+    """``T`` (s) as a float, or ``InputError`` in one line: not a finite positive number, or
+    outside ``interval_bounds`` x n (no timing within the bounds has that total)."""
+    if isinstance(T, bool) or not isinstance(T, numbers.Real) or not np.isfinite(T) or T <= 0:
+        raise InputError(f"duration must be a positive finite number of seconds, got {T!r}")
+    lo, hi = (objective or case.objective).interval_bounds
+    n = case.n_intervals
+    if not lo * n <= T <= hi * n:
+        raise InputError(f"duration {float(T):g} s is outside interval_bounds [{lo:g}, {hi:g}] s"
+                         f" x {n} intervals = [{lo * n:g}, {hi * n:g}] s; widen [objective] "
+                         "interval_bounds")
+    return float(T)
+
+
+def _split(case: Case, intervals: np.ndarray, pieces: int, knot_states, via_states=None):
+    """``intervals`` (n,) each split into ``pieces`` equal pieces, the knot states read by
+    ``knot_states(t)`` -> (X, V, A) at the knot times t, then the via points (and
+    ``via_states`` = (V, A), each (n + 1, N), where given) and the boundary states set."""
+    tau = np.repeat(intervals / pieces, pieces)
+    X, V, A = knot_states(np.concatenate([[0.0], np.cumsum(tau)]))
+    X[::pieces] = case.via_points
+    if via_states is not None:
+        V[::pieces], A[::pieces] = via_states
+    return _with_boundary(case.boundary, FreeStates(tau, X, V, A, pieces))
 
 
 def from_spline(case: Case, intervals, pieces: int = DEFAULT_PIECES) -> FreeStates:
@@ -295,12 +315,7 @@ def from_spline(case: Case, intervals, pieces: int = DEFAULT_PIECES) -> FreeStat
     pieces = _check_pieces(pieces)
     h = case.interpolator().check_intervals(intervals)[0]
     traj = case.interpolator().trajectory(h)
-    tau = np.repeat(h / pieces, pieces)
-    t = np.concatenate([[0.0], np.cumsum(tau)])
-    t[-1] = traj.duration
-    X, V, A = (traj(t, k) for k in range(3))
-    X[::pieces] = case.via_points
-    return _with_boundary(case, FreeStates(tau, X, V, A, pieces))
+    return _split(case, h, pieces, lambda t: [traj(t, k) for k in range(3)])
 
 
 def from_states(case: Case, durations, velocities, accelerations,
@@ -317,23 +332,22 @@ def from_states(case: Case, durations, velocities, accelerations,
     if d.shape != (n,) or Vv.shape != (n + 1, N) or Av.shape != (n + 1, N):
         raise InputError(f"start states must be {n} positive durations and ({n + 1}, {N}) finite "
                          "velocities and accelerations")
-    tau = np.repeat(d / pieces, pieces)
-    t = np.concatenate([[0.0], np.cumsum(tau)])
     if motion is not None:
-        tm = np.clip(t, motion.t[0], motion.t[-1])
-        X, V, A = (np.stack([np.interp(tm, motion.t, y[:, j]) for j in range(N)], axis=1)
-                   for y in (motion.q, motion.dq, motion.ddq))
+        def knot_states(t):
+            tm = np.clip(t, motion.t[0], motion.t[-1])
+            return [np.stack([np.interp(tm, motion.t, y[:, j]) for j in range(N)], axis=1)
+                    for y in (motion.q, motion.dq, motion.ddq)]
     else:
         coarse = Trajectory(np.concatenate([[0.0], np.cumsum(d)]),
                             hermite_coefficients(d, case.via_points, Vv, Av))
-        t[-1] = coarse.duration
-        X, V, A = (coarse(t, k) for k in range(3))
-    X[::pieces], V[::pieces], A[::pieces] = case.via_points, Vv, Av
-    return _with_boundary(case, FreeStates(tau, X, V, A, pieces))
+
+        def knot_states(t):
+            return [coarse(t, k) for k in range(3)]
+    return _split(case, d, pieces, knot_states, (Vv, Av))
 
 
-def _with_boundary(case: Case, s: FreeStates) -> FreeStates:
-    b = case.boundary
+def _with_boundary(b: dict, s: FreeStates) -> FreeStates:
+    """``s`` with the boundary states ``b`` (``Case.boundary``) at its ends, in place."""
     s.velocities[0], s.velocities[-1] = b["start_velocity"], b["end_velocity"]
     s.accelerations[0], s.accelerations[-1] = b["start_acceleration"], b["end_acceleration"]
     return s
@@ -365,8 +379,7 @@ class FreeStatesProblem:
                  total_time: float | None = None, scale_time: float | None = None):
         if cost not in COSTS:
             raise InputError(f"cost must be one of {', '.join(COSTS)}, got {cost!r}")
-        m = _check_pieces(pieces)
-        _check_case(case, m)
+        m = _checked(case, pieces)
         self.case, self.pieces, self.cost, self.total_time = case, m, cost, total_time
         self.weights = objective or case.objective
         n, N = case.n_intervals, case.n_joints
@@ -384,8 +397,7 @@ class FreeStatesProblem:
             self.time_row[:M] = scale_time / total_time
         self._limits = case.limits.stacked()
         self._row_limits = self._limits[[2, 2, 2, 1, 1, 0]][:, None]  # (6, 1, N), by row
-        ranges = case.limits.position
-        self._ranges = ranges
+        self._ranges = ranges = case.limits.position
         if ranges is not None:
             self._centre = ranges.mean(axis=1)
             self._half = (ranges[:, 1] - ranges[:, 0]) / 2
@@ -414,24 +426,20 @@ class FreeStatesProblem:
         inner = (np.arange(K) > 0) & (np.arange(K) < M)
         # index of each (knot, joint) state in z, -1 where fixed
         ix, iv, ia = (np.full((K, N), -1) for _ in range(3))
-        count = M
-        scale = [np.full(M, scale_time)]
-        lower = [np.full(M, lo)]
-        upper = [np.full(M, hi)]
-        # states are unbounded for SLSQP (infinite bounds cost it nothing): every knot state
-        # is held by a row (velocity and position rows include the piece ends, and each
-        # interior knot's acceleration has a row of its own)
+        count, scale = M, [np.full(M, scale_time)]
         for idx, mask, sc in ((ix, sub, span), (iv, inner, vmax), (ia, inner, amax)):
             k = int(mask.sum())
             idx[mask] = count + np.arange(k * N).reshape(k, N)
             count += k * N
             scale.append(np.tile(sc, k))
-            lower.append(np.full(k * N, -np.inf))
-            upper.append(np.full(k * N, np.inf))
         self.n_vars = count
         self._ix, self._iv, self._ia = ix, iv, ia
         self.var_scale = np.concatenate(scale)
-        self.lower, self.upper = np.concatenate(lower), np.concatenate(upper)
+        # states are unbounded for SLSQP (infinite bounds cost it nothing): every knot state
+        # is held by a row (velocity and position rows include the piece ends, and each
+        # interior knot's acceleration has a row of its own)
+        self.lower, self.upper = np.full(count, -np.inf), np.full(count, np.inf)
+        self.lower[:M], self.upper[:M] = lo, hi
         self.bounds = list(zip(self.lower, self.upper, strict=True))
         # variables of each piece-joint: (tau, x0, v0, a0, x1, v1, a1), shape (M, N, 7)
         p = np.arange(M)
@@ -474,8 +482,8 @@ class FreeStatesProblem:
         for idx, arr in ((self._ix, X), (self._iv, V), (self._ia, A)):
             free = idx >= 0
             arr[free] = x[idx[free]]
-        return _with_boundary(case, FreeStates(np.maximum(x[:self.M], 1e-300), X, V, A,
-                                               self.pieces))
+        return _with_boundary(case.boundary, FreeStates(np.maximum(x[:self.M], 1e-300), X, V, A,
+                                                        self.pieces))
 
     # --- evaluation --------------------------------------------------------------------------
 
@@ -662,14 +670,12 @@ class FreeStatesProblem:
 
 @dataclass(frozen=True, eq=False)
 class LocalSolve:
-    """One SLSQP run: its last point, cost, largest row utilization, report and iterations."""
+    """One SLSQP run: its last point, largest row utilization, success flag and iterations."""
 
     states: FreeStates
-    fun: float
     max_utilization: float
     success: bool
     nit: int
-    message: str
 
 
 def _constraints(problem: FreeStatesProblem, index) -> tuple[dict, list]:
@@ -709,10 +715,8 @@ def solve(problem: FreeStatesProblem, start: FreeStates, maxiter: int = 60) -> L
         if not (~rows & (util > 1 + VIOLATION_TOL)).any():
             break
         rows |= util >= SCREEN
-    util = problem.utilization(z)
-    return LocalSolve(states=problem.unpack(z), fun=problem.value(z),
-                      max_utilization=float(util.max()), success=bool(res.success),
-                      nit=nit, message=str(res.message))
+    return LocalSolve(states=problem.unpack(z), max_utilization=float(problem.utilization(z).max()),
+                      success=bool(res.success), nit=nit)
 
 
 def project(problem: FreeStatesProblem, states: FreeStates, maxiter: int = PROJECT_MAXITER,
@@ -776,11 +780,6 @@ def newton_project(problem: FreeStatesProblem, states: FreeStates, index=None,
     return problem.unpack(z)
 
 
-def _feasible(case: Case, ev: Evaluation) -> tuple[bool, dict]:
-    return feasibility(ev.metrics, case, (ev.min_position, ev.max_position)
-                       if case.limits.position is not None else None)
-
-
 def _repaired(case: Case, states: FreeStates, rounds: int = 8):
     """``states`` made exactly feasible by a uniform stretch (see the module docstring):
     ``(states, evaluation, scale)``, or None when the position limits fail (a stretch does not
@@ -788,7 +787,8 @@ def _repaired(case: Case, states: FreeStates, rounds: int = 8):
     scale = 1.0
     for _ in range(rounds):
         ev = evaluate_states(case, states)
-        ok, util = _feasible(case, ev)
+        ok, util = feasibility(ev.metrics, case, (ev.min_position, ev.max_position)
+                               if case.limits.position is not None else None)
         if ok:
             return states, ev, scale
         if "position" in util and util["position"].max() > 1 + 1e-12:
@@ -834,7 +834,6 @@ class FreeStatesResult:
     repair_scale: float
     wall_time_s: float
     requested_duration: float | None = None
-    details: dict = field(default_factory=dict)
 
     @property
     def feasible(self) -> bool:
@@ -876,7 +875,7 @@ def _run(case: Case, pieces: int, objective, cost: str, starts, total_time=None,
         raise InputError("free_states needs at least one start")
     problem = FreeStatesProblem(case, pieces, weights, cost, total_time,
                                 scale_time=starts[0][1].duration / (case.n_intervals * pieces))
-    best, report, closest = None, [], None
+    ends, tried, report = [], [], []  # (cost, repaired) and (max utilization, states)
     for label, s in starts:
         if s.pieces != problem.pieces:
             raise InputError(f"start {label!r} has {s.pieces} pieces per interval; the problem "
@@ -889,25 +888,20 @@ def _run(case: Case, pieces: int, objective, cost: str, starts, total_time=None,
         if fixed is not None and total_time is not None \
                 and abs(fixed[0].duration - total_time) > 1e-6 * total_time:
             fixed = None
-        value = None
+        value = None if fixed is None else problem.value(problem.pack(fixed[0]))
         if fixed is not None:
-            value = problem.value(problem.pack(fixed[0]))
-            if best is None or value < best[0]:
-                best = (value, fixed)
-        u0 = float(problem.utilization(problem.pack(s)).max())
-        for u, point in ((r.max_utilization, r.states), (u0, s)):
-            if closest is None or u < closest[0]:
-                closest = (u, point)
+            ends.append((value, fixed))
+        tried += [(r.max_utilization, r.states),
+                  (float(problem.utilization(problem.pack(s)).max()), s)]
         report.append({"label": label, "cost": value, "iterations": r.nit,
                        "success": r.success})
-    if best is None:
-        ev = evaluate_states(case, closest[1])
-        kind, j, u = ev.binding()
+    if not ends:
+        kind, j, u = evaluate_states(case, min(tried, key=lambda t: t[0])[1]).binding()
         what = f"of total time {total_time:.6g} s " if total_time is not None else ""
         raise InfeasibleError(
             f"free_states found no trajectory {what}within the limits: the closest exceeds the "
             f"{kind} limit of joint {j + 1} by {100 * (u - 1):.3g}%")
-    states, ev, scale = best[1]
+    states, ev, scale = min(ends, key=lambda e: e[0])[1]
     f, _ = eq1_value(case, weights, ev.metrics)
     return FreeStatesResult(states=states, evaluation=ev, cost=cost, objective=f,
                             weights=weights, starts=report, repair_scale=scale,
@@ -932,31 +926,23 @@ def _default_starts(case: Case, pieces: int, objective, total_time=None, referen
     return starts
 
 
-def _with_one_piece(case: Case, pieces: int, objective, cost: str, starts, total_time=None):
-    """``starts`` and, for m > 1, the one-piece family's optimum of the same problem split into
-    m pieces (a cheap, well-converged start: that family has a sixth of the variables)."""
-    if pieces == 1:
-        return starts
-    one = [(label, s.coarsened()) for label, s in starts]
-    try:
-        r = _run(case, 1, objective, cost, one, total_time, 200)
-    except InfeasibleError:
-        return starts
-    return [*starts, ("one-piece optimum", r.states.refined(pieces))]
-
-
-def _duration(case: Case, T, objective) -> float:
-    lo, hi = (objective or case.objective).interval_bounds
-    n = case.n_intervals
-    if isinstance(T, bool | np.bool_) or not isinstance(T, int | float | np.integer
-                                                        | np.floating) \
-            or not np.isfinite(T) or T <= 0:
-        raise InputError(f"duration must be a positive finite number of seconds, got {T!r}")
-    if not lo * n <= T <= hi * n:
-        raise InputError(f"duration {float(T):g} s is outside interval_bounds [{lo:g}, {hi:g}] s"
-                         f" x {n} intervals = [{lo * n:g}, {hi * n:g}] s; widen [objective] "
-                         "interval_bounds")
-    return float(T)
+def _optimize(case: Case, pieces, cost: str, starts, objective,
+              total_time: float | None = None) -> FreeStatesResult:
+    """``_run`` of ``cost`` from ``starts`` (default ``_default_starts``, with the reference
+    timing for Eq. (1)) and, for the jerk and Eq. (1) with m > 1, from the one-piece family's
+    optimum of the same problem split into m pieces (a cheap, well-converged start: that family
+    has a sixth of the variables)."""
+    pieces = _checked(case, pieces)
+    starts = list(starts or _default_starts(case, pieces, objective, total_time,
+                                            reference=cost == "eq1"))
+    if cost != "time" and pieces > 1:
+        one = [(label, s.coarsened()) for label, s in starts]
+        try:
+            r = _run(case, 1, objective, cost, one, total_time, 200)
+            starts.append(("one-piece optimum", r.states.refined(pieces)))
+        except InfeasibleError:
+            pass
+    return _run(case, pieces, objective, cost, starts, total_time, MAXITER[cost])
 
 
 def min_time(case: Case, pieces: int = DEFAULT_PIECES, starts=None,
@@ -964,18 +950,14 @@ def min_time(case: Case, pieces: int = DEFAULT_PIECES, starts=None,
     """The shortest total time of the family with every limit held.
 
     ``starts``: a list of ``(label, FreeStates)`` with ``pieces`` pieces per interval
-    (``from_spline``, ``from_states``); default the C4 spline near its limits. For m > 1 the
-    one-piece family's minimum time (split) is one more start.
+    (``from_spline``, ``from_states``); default the C4 spline near its limits.
 
     Raises
     ------
     InfeasibleError
         No start ends within the limits.
     """
-    pieces = _check_pieces(pieces)
-    _check_case(case, pieces)
-    starts = list(starts or _default_starts(case, pieces, objective))
-    return _run(case, pieces, objective, "time", starts, maxiter=MAXITER["time"])
+    return _optimize(case, pieces, "time", starts, objective)
 
 
 def min_jerk_at(case: Case, T: float, pieces: int = DEFAULT_PIECES, starts=None,
@@ -992,12 +974,7 @@ def min_jerk_at(case: Case, T: float, pieces: int = DEFAULT_PIECES, starts=None,
     InfeasibleError
         No start ends within the limits (``T`` below the family's minimum time).
     """
-    pieces = _check_pieces(pieces)
-    T = _duration(case, T, objective)
-    _check_case(case, pieces)
-    starts = list(starts or _default_starts(case, pieces, objective, T))
-    starts = _with_one_piece(case, pieces, objective, "jerk", starts, T)
-    return _run(case, pieces, objective, "jerk", starts, total_time=T, maxiter=MAXITER["jerk"])
+    return _optimize(case, pieces, "jerk", starts, objective, check_duration(case, T, objective))
 
 
 def optimum(case: Case, pieces: int = DEFAULT_PIECES, starts=None,
@@ -1005,38 +982,7 @@ def optimum(case: Case, pieces: int = DEFAULT_PIECES, starts=None,
     """The minimum of Eq. (1)'s time and jerk terms in the family, every limit held (the
     family's counterpart of ``jerklib.planning.plan_slsqp``). Default starts: the C4 spline
     near its limits and at the reference timing, and for m > 1 the one-piece optimum split."""
-    pieces = _check_pieces(pieces)
-    _check_case(case, pieces)
-    starts = list(starts or _default_starts(case, pieces, objective, reference=True))
-    starts = _with_one_piece(case, pieces, objective, "eq1", starts)
-    return _run(case, pieces, objective, "eq1", starts, maxiter=MAXITER["eq1"])
-
-
-@dataclass(frozen=True, eq=False)
-class FreeStatesFront:
-    """The family's time-jerk Pareto front: least sum_j int q'''^2 dt / T at each T.
-
-    Attributes
-    ----------
-    total_time, mean_jerk_squared : ndarray, shape (P,)
-        s and deg²/s⁶, T increasing.
-    intervals : ndarray, shape (P, n)
-        Via-point intervals, s.
-    pieces : int
-    wall_time_s : float
-    """
-
-    total_time: np.ndarray
-    mean_jerk_squared: np.ndarray
-    intervals: np.ndarray
-    pieces: int
-    wall_time_s: float
-
-    def to_dict(self) -> dict:
-        return {"total_time": self.total_time.tolist(),
-                "mean_jerk_squared": self.mean_jerk_squared.tolist(),
-                "intervals": self.intervals.tolist(), "pieces_per_interval": self.pieces,
-                "wall_time_s": self.wall_time_s}
+    return _optimize(case, pieces, "eq1", starts, objective)
 
 
 def front_grid(t_min: float, t_max: float, points: int = 8, extra_times=()) -> np.ndarray:
@@ -1086,10 +1032,12 @@ def front_chain(case: Case, fastest: FreeStatesResult, times, objective=None,
 
 def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: int = 8,
                  objective: ObjectiveSettings | None = None, maxiter: int = 40,
-                 extra_times=(), spline_front=None) -> FreeStatesFront:
-    """An epsilon-constraint sweep on T from ``fastest`` (a ``min_time`` result, the first
-    point) to ``t_max`` s (``front_grid``: ``points`` times spaced geometrically): at each T
-    the least mean squared jerk (sum over joints of the integral of jerk squared, over T).
+                 extra_times=(), spline_front=None) -> list:
+    """The family's time-jerk Pareto front: an epsilon-constraint sweep on T from ``fastest``
+    (a ``min_time`` result, the first point) to ``t_max`` s (``front_grid``: ``points`` times
+    spaced geometrically): at each T the least mean squared jerk (sum over joints of the
+    integral of jerk squared, over T). Returns the points as ``FreeStatesResult``, T
+    increasing.
 
     Each point is one SLSQP run of at most ``maxiter`` iterations from the one-piece family's
     own optimum at T (cheap and well converged) split into m pieces; where that run ends
@@ -1097,23 +1045,16 @@ def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: in
     its chain stretched to T instead: the grid's points after the first form two interleaved
     chains (points 1, 3, 5, ... and 2, 4, 6, ...), each warm-started from its own previous point
     (``front_chain``; the first point of each from ``fastest``). Points where neither ends
-    feasible are left out. (Run from both, the one-piece start was the better or equal at every
-    point of the paper's case and of a random 6-via-point path, at half the cost.)
-    ``extra_times`` (s) join the grid where they lie within it (e.g. another family's minimum
-    time, to compare at the same T). ``spline_front`` = ``(total_time (P,), intervals (P,
-    n))``, the C4 spline's front: its timing interpolated at each T starts the one-piece
-    problem (the C4 spline is a point of that family, so the sweep does not end above the
-    spline's front for want of a start); without it, the previous one-piece point of the chain
-    does (the first: ``_default_starts``).
+    feasible are left out. ``extra_times`` (s) join the grid where they lie within it (e.g.
+    another family's minimum time, to compare at the same T). ``spline_front`` =
+    ``(total_time (P,), intervals (P, n))``, the C4 spline's front: its timing interpolated at
+    each T starts the one-piece problem (the C4 spline is a point of that family, so the sweep
+    does not end above the spline's front for want of a start); without it, the previous
+    one-piece point of the chain does (the first: ``_default_starts``).
     """
-    t0 = time.perf_counter()
     grid = front_grid(fastest.total_time, t_max, points, extra_times)
     ends = {}
     for times in (grid[1::2], grid[2::2]):
         ends.update(zip(times, front_chain(case, fastest, times, objective, maxiter,
                                            spline_front), strict=True))
-    kept = [fastest] + [ends[t] for t in grid[1:] if ends[t] is not None]
-    return FreeStatesFront(total_time=np.array([r.total_time for r in kept]),
-                           mean_jerk_squared=np.array([r.mean_jerk_squared for r in kept]),
-                           intervals=np.array([r.states.intervals for r in kept]),
-                           pieces=fastest.states.pieces, wall_time_s=time.perf_counter() - t0)
+    return [fastest] + [ends[t] for t in grid[1:] if ends[t] is not None]

@@ -182,11 +182,11 @@ def test_optimum_beats_the_spline_family(case):
 
 
 def test_front_decreases(case, fastest):
-    f = fs.pareto_front(case, fastest, 20.0, points=4)
-    assert f.total_time[0] == fastest.total_time
-    assert np.all(np.diff(f.total_time) > 0)
-    assert np.all(np.diff(f.mean_jerk_squared) < 0)
-    assert f.intervals.shape == (f.total_time.size, case.n_intervals)
+    front = fs.pareto_front(case, fastest, 20.0, points=4)
+    assert front[0] is fastest
+    assert np.all(np.diff([r.total_time for r in front]) > 0)
+    assert np.all(np.diff([r.mean_jerk_squared for r in front]) < 0)
+    assert all(r.feasible and r.states.intervals.shape == (case.n_intervals,) for r in front)
 
 
 def test_front_is_two_interleaved_chains(case, fastest):
@@ -196,9 +196,9 @@ def test_front_is_two_interleaved_chains(case, fastest):
     grid = fs.front_grid(fastest.total_time, 20.0, 5)
     chains = [fs.front_chain(case, fastest, grid[k::2]) for k in (1, 2)]
     by_time = {r.total_time: r for chain in chains for r in chain if r is not None}
-    assert front.total_time.size == grid.size  # no point left out on this case
-    for T, J in zip(front.total_time[1:], front.mean_jerk_squared[1:], strict=True):
-        assert by_time[T].mean_jerk_squared == J
+    assert len(front) == grid.size  # no point left out on this case
+    for r in front[1:]:
+        assert by_time[r.total_time].mean_jerk_squared == r.mean_jerk_squared
 
 
 @pytest.mark.parametrize("pieces", [0, -1, 2.5, True, "2", None, float("nan"), float("inf"),

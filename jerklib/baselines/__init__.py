@@ -21,8 +21,11 @@ A baseline that fails does not stop the others or the plan: ``run_baselines`` re
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
+
+import numpy as np
 
 from jerklib.baselines.summary import (
     BaselineFailure,
@@ -38,10 +41,10 @@ __all__ = ["BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront",
            "free_states_applies", "free_states_front", "free_states_min_time",
            "free_states_summary", "run_baselines"]
 
+# the keys of ``Baselines.entries`` (and of baselines.json), in this order when present
 ORDER = ("reference_optimum", "min_time", "toppra", "toppra_unoptimized_path", "ruckig_stops",
          "ruckig_via_states", "ruckig_via_states_scaled", "ruckig_optimized_states",
          "free_states_min_time", "paper_table10")
-"""Keys of ``Baselines.entries`` (and of ``baselines.json``), in this order when present."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,23 +97,18 @@ class Baselines:
         if self.pareto is not None:
             out["pareto_front"] = self.pareto.to_dict()
         if self.free_states_pareto is not None:
-            out["free_states_pareto_front"] = {**self.free_states_pareto.to_dict(),
-                                               **self._free_front_details}
+            out["free_states_pareto_front"] = front = self.free_states_pareto.to_dict()
+            fastest = self.get("free_states_min_time")
+            if fastest is not None and self.free_front is not None:
+                front.update(pieces_per_interval=fastest.details["pieces_per_interval"],
+                             intervals_note="time between via points (the family has m pieces "
+                                            "each)")
         return out
 
-    @property
-    def _free_front_details(self) -> dict:
-        s = self.get("free_states_min_time")
-        if s is None or not isinstance(self.free_states_pareto, ParetoFront):
-            return {}
-        return {"pieces_per_interval": s.details["pieces_per_interval"],
-                "intervals_note": "time between via points (the family has m pieces each)"}
 
-
+# free_states_min_time and its front are computed only up to this many variables (the paper's
+# case: 148; about 12 intervals of 6 joints): beyond, SLSQP takes tens of seconds to minutes
 FREE_STATES_MAX_VARIABLES = 400
-"""``free_states_min_time`` and its front are computed only for cases whose free_states problem
-has at most this many variables (the paper's case: 148; about 12 intervals of 6 joints):
-SLSQP's dense subproblem makes a larger one take tens of seconds to minutes."""
 FREE_STATES_METHOD = ("free_states (free via-point states, {m} quintic pieces per interval): "
                       "minimum total time, SLSQP with exact gradients, every limit held")
 
@@ -176,15 +174,13 @@ def free_states_min_time(case: Case, objective, min_time, ruckig) -> tuple:
         if isinstance(min_time, BaselineSummary):
             starts.append(("C4 spline minimum time",
                            fs.from_spline(case, min_time.intervals, pieces)))
-        r, error = None, None
-        for start in starts or [None]:
+        for start in starts[:-1]:  # the first that ends within the limits
             try:
-                r = fs.min_time(case, pieces, None if start is None else [start], objective)
-                break
-            except InfeasibleError as exc:
-                error = exc
-        if r is None:
-            raise error
+                r = fs.min_time(case, pieces, [start], objective)
+                return free_states_summary(case, r, method), r
+            except InfeasibleError:
+                pass
+        r = fs.min_time(case, pieces, starts[-1:] or None, objective)  # None: its own start
         return free_states_summary(case, r, method), r
 
     out = _attempt(method, compute)
@@ -206,10 +202,13 @@ def free_states_front(case: Case, objective, fastest, min_time, front):
         t_min = (min_time.total_time,) if isinstance(min_time, BaselineSummary) else ()
         spline = (front.total_time, front.intervals) if isinstance(front, ParetoFront) \
             else None
-        f = fs.pareto_front(case, fastest, t_max, objective=objective, extra_times=t_min,
-                            spline_front=spline)
-        return ParetoFront(total_time=f.total_time, mean_jerk_squared=f.mean_jerk_squared,
-                           intervals=f.intervals, wall_time_s=f.wall_time_s)
+        t0 = time.perf_counter()
+        points = fs.pareto_front(case, fastest, t_max, objective=objective, extra_times=t_min,
+                                 spline_front=spline)
+        return ParetoFront(total_time=np.array([r.total_time for r in points]),
+                           mean_jerk_squared=np.array([r.mean_jerk_squared for r in points]),
+                           intervals=np.array([r.states.intervals for r in points]),
+                           wall_time_s=time.perf_counter() - t0)
 
     return _attempt("free_states Pareto front", compute)
 
@@ -249,11 +248,7 @@ def _ruckig(case: Case, h, states: str, min_time) -> dict:
         starts = [ex.via_point_states(case, h)]
         scaled = out["ruckig_via_states_scaled"]
         if isinstance(scaled, BaselineSummary):
-            c = scaled.details["state_scale"]
-            V, A = ex.via_point_states(case, h)
-            V[1:-1] *= c
-            A[1:-1] *= c
-            starts.append((V, A))
+            starts.append(ex.scaled_states(starts[0], scaled.details["state_scale"]))
         if isinstance(min_time, BaselineSummary):
             starts.append(ex.via_point_states(case, min_time.intervals))
         return ex.ruckig_optimized_states(case, starts)

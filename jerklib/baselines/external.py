@@ -62,7 +62,7 @@ from jerklib.motion import Motion
 from jerklib.spline import Trajectory, interpolate
 
 __all__ = ["ruckig_baseline", "ruckig_optimized_states", "ruckig_scaled_states",
-           "ruckig_via_states", "toppra_baseline", "via_point_states"]
+           "ruckig_via_states", "scaled_states", "toppra_baseline", "via_point_states"]
 
 DEFAULT_RATE = 1000.0  # Hz, output sampling
 DEFAULT_GRID_POINTS = 1001  # TOPP-RA grid points by time (plus end refinement)
@@ -655,7 +655,7 @@ def via_point_states(case, intervals) -> tuple[np.ndarray, np.ndarray]:
     return traj(traj.breaks, 1), traj(traj.breaks, 2)
 
 
-def _scaled(states, scale: float) -> tuple[np.ndarray, np.ndarray]:
+def scaled_states(states, scale: float) -> tuple[np.ndarray, np.ndarray]:
     """Copies of the via-point states ``(V, A)`` with their interior rows times ``scale``."""
     V, A = (x.copy() for x in states)
     V[1:-1] *= scale
@@ -678,7 +678,7 @@ def ruckig_via_states(case, intervals, scale: float = 1.0, rate: float = DEFAULT
         Ruckig refuses a segment (a state it cannot reach within the limits) or needs a brake
         pre-profile (a scaled state beyond the limits).
     """
-    V, A = _scaled(via_point_states(case, intervals), scale)
+    V, A = scaled_states(via_point_states(case, intervals), scale)
     label = method or _ruckig(f" through the via points with the plan's via-point states x "
                               f"{scale:g}")
     out = _ruckig_through(case, V, A, rate, tolerance, label)
@@ -705,7 +705,7 @@ def ruckig_scaled_states(case, intervals, scales=None, rate: float = DEFAULT_RAT
     seg, states = _Segments(case), via_point_states(case, intervals)
 
     def total(c: float) -> float:
-        return float(seg.durations(*_scaled(states, c)).sum())
+        return float(seg.durations(*scaled_states(states, c)).sum())
 
     grid = np.linspace(0.0, 4.0, 81) if scales is None else np.asarray(scales, dtype=float)
     values = np.array([total(c) for c in grid])

@@ -17,7 +17,6 @@ TOPP-RA and Ruckig, which leave the spline family, are in ``jerklib.baselines.ex
 
 from __future__ import annotations
 
-import numbers
 import time
 from types import SimpleNamespace
 
@@ -27,8 +26,9 @@ from jerklib import constrained
 from jerklib.baselines.summary import BaselineSummary, ParetoFront
 from jerklib.case import Case, ObjectiveSettings
 from jerklib.constrained import ConstrainedProblem, solve
-from jerklib.errors import InfeasibleError, InputError
+from jerklib.errors import InfeasibleError
 from jerklib.evaluation import evaluate
+from jerklib.free_states import check_duration
 from jerklib.objective import TimeJerkObjective
 from jerklib.planning import PlanResult, make_feasible, plan_slsqp
 
@@ -170,37 +170,21 @@ def _min_jerk_point(case: Case, weights: ObjectiveSettings, T: float, candidates
                           lambda h: float(problem.value(h)))[0]
 
 
+# ``plan_duration``'s timing sums to the requested T within this relative tolerance (in practice
+# a few ulps); one that must be stretched further to meet the limits means T is below the
+# minimum time
 DURATION_RTOL = 1e-9
-"""``plan_duration`` returns a timing whose total is the requested T within this relative
-tolerance (in practice to a few ulps); a solution that must be stretched further to meet
-the limits means T is below the minimum time."""
 
 
-def check_duration(case: Case, T, objective: ObjectiveSettings | None = None) -> float:
-    """``T`` as a float, or ``InputError`` in one line: not a finite positive number, or
-    outside ``interval_bounds`` x n (no timing within the bounds has that total)."""
-    if isinstance(T, bool) or not isinstance(T, numbers.Real) or not np.isfinite(T) or T <= 0:
-        raise InputError(f"duration must be a positive finite number of seconds, got {T!r}")
-    lo, hi = (objective or case.objective).interval_bounds
-    n = case.n_intervals
-    if not lo * n <= T <= hi * n:
-        raise InputError(
-            f"duration {float(T):g} s is outside interval_bounds [{lo:g}, {hi:g}] s x {n} "
-            f"intervals = [{lo * n:g}, {hi * n:g}] s; widen [objective] interval_bounds"
-        )
-    return float(T)
-
-
-def plan_duration(case: Case, T: float, objective: ObjectiveSettings | None = None,
-                  x0=None) -> PlanResult:
+def plan_duration(case: Case, T: float,
+                  objective: ObjectiveSettings | None = None) -> PlanResult:
     """The minimum-jerk timing with total time ``T``: the Pareto front's point at ``T``.
 
     Minimizes sum_j integral q_j'''^2 dt / T subject to sum(t_i) = T, every limit and
-    ``interval_bounds``, by SLSQP from uniform intervals (and first from ``x0`` scaled to
-    ``T``, when given). The timing returned sums to ``T`` (within ``DURATION_RTOL``) and meets
-    every limit under the exact check; when ``T`` is below the minimum time, the result is
-    marked infeasible (``feasible`` False) and holds the timing of total ``T`` closest to
-    feasible, whose binding limit ``infeasibility_message`` names.
+    ``interval_bounds``, by SLSQP from uniform intervals. The timing returned sums to ``T``
+    (within ``DURATION_RTOL``) and meets every limit under the exact check; when ``T`` is below
+    the minimum time, the result is marked infeasible (``feasible`` False) and holds the timing
+    of total ``T`` closest to feasible, whose binding limit ``infeasibility_message`` names.
 
     Returns
     -------
@@ -218,14 +202,8 @@ def plan_duration(case: Case, T: float, objective: ObjectiveSettings | None = No
     T = check_duration(case, T, obj.weights)
     lo, hi = obj.weights.interval_bounds
     n = case.n_intervals
-    candidates = [np.full(n, T / n)]
-    if x0 is not None:
-        x0 = np.asarray(x0, dtype=float)
-        if x0.shape != (n,) or not np.all(np.isfinite(x0)) or not np.all(x0 > 0):
-            raise InputError(f"x0 must be {n} positive finite intervals, got shape {x0.shape}")
-        candidates.insert(0, x0 * T / x0.sum())
     tried: list = []
-    best = _min_jerk_point(case, obj.weights, T, candidates, tried)
+    best = _min_jerk_point(case, obj.weights, T, [np.full(n, T / n)], tried)
     h, scale = None, 1.0
     if best is not None:
         hb = best[1]
@@ -249,8 +227,8 @@ def plan_duration(case: Case, T: float, objective: ObjectiveSettings | None = No
     )
 
 
-def min_jerk_at(case: Case, T: float, objective: ObjectiveSettings | None = None,
-                x0=None) -> BaselineSummary:
+def min_jerk_at(case: Case, T: float,
+                objective: ObjectiveSettings | None = None) -> BaselineSummary:
     """The Pareto front's point at total time ``T`` as a summary (see ``plan_duration``).
 
     Raises
@@ -260,7 +238,7 @@ def min_jerk_at(case: Case, T: float, objective: ObjectiveSettings | None = None
     InfeasibleError
         ``T`` is below the minimum time; the message names the binding limit.
     """
-    r = plan_duration(case, T, objective, x0)
+    r = plan_duration(case, T, objective)
     if not r.feasible:
         raise InfeasibleError(r.infeasibility_message())
     return spline_summary(case, r.evaluation.intervals, r.wall_time_s, METHODS["min_jerk_at"],
