@@ -89,7 +89,7 @@ def _failure(prefix: str, exc: BaseException) -> int:
     if isinstance(exc, Terminated | KeyboardInterrupt) or _SIGNALS:
         term = isinstance(exc, Terminated) or (not isinstance(exc, KeyboardInterrupt)
                                                and _SIGNALS[-1] == signal.SIGTERM)
-        line, key = ("terminated", "terminated") if term else ("interrupted", "interrupted")
+        line = key = "terminated" if term else "interrupted"
     else:
         line, key = next(((line, key) for types, line, key in FAILURES
                           if isinstance(exc, types)), (None, None))
@@ -116,17 +116,10 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         signal.signal(signal.SIGTERM, previous)
         signal.signal(signal.SIGINT, previous_int)
-        _quiet_stdout_if_closed()
-
-
-def _quiet_stdout_if_closed() -> None:
-    """After a closed pipe on stdout, point it at /dev/null so the interpreter's own flush at
-    exit does not print a BrokenPipeError."""
-    try:
-        sys.stdout.flush()
-    except (BrokenPipeError, ValueError):
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
+        try:  # after a closed pipe on stdout, /dev/null: no BrokenPipeError at the exit's flush
+            sys.stdout.flush()
+        except (BrokenPipeError, ValueError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
 
 
 def _main(argv: list[str] | None) -> int:

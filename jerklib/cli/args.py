@@ -15,49 +15,40 @@ __all__ = ["add_case_argument", "case_from_args", "names", "positive_float", "po
            "rate", "seed", "unit_float"]
 
 
-def _number(text: str, ok, what: str) -> float:
+def _parsed(text: str, kind: type, ok, what: str):
+    """``kind(text)`` when it is finite and ``ok``; else the one-line ``must be {what}``."""
     try:
-        value = float(text)
+        value = kind(text)
     except ValueError:
         value = math.nan
-    if not (math.isfinite(value) and ok(value)):
+    if not (-math.inf < value < math.inf and ok(value)):  # NaN fails; a huge int is exact
         raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
     return value
 
 
 def unit_float(text: str) -> float:
     """A number in [0, 1]."""
-    return _number(text, lambda v: 0 <= v <= 1, "a number in [0, 1]")
+    return _parsed(text, float, lambda v: 0 <= v <= 1, "a number in [0, 1]")
 
 
 def positive_float(text: str) -> float:
     """A positive finite number."""
-    return _number(text, lambda v: v > 0, "a positive number")
+    return _parsed(text, float, lambda v: v > 0, "a positive number")
 
 
 def rate(text: str) -> float:
     """A sampling rate, Hz."""
-    return _number(text, lambda v: v > 0, "a positive number of Hz")
-
-
-def _integer(text: str, low: int, what: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        value = low - 1
-    if value < low:
-        raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
-    return value
+    return _parsed(text, float, lambda v: v > 0, "a positive number of Hz")
 
 
 def positive_int(text: str) -> int:
     """An integer >= 1 (decimal digits only)."""
-    return _integer(text, 1, "a positive integer")
+    return _parsed(text, int, lambda v: v >= 1, "a positive integer")
 
 
 def seed(text: str) -> int:
     """A non-negative integer seed."""
-    return _integer(text, 0, "a non-negative integer")
+    return _parsed(text, int, lambda v: v >= 0, "a non-negative integer")
 
 
 def names(text: str) -> tuple[str, ...]:

@@ -16,7 +16,6 @@ from __future__ import annotations
 import argparse
 import gc
 import logging
-import math
 import shlex
 import subprocess
 import tomllib
@@ -104,7 +103,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--block", type=positive_int, default=None,
                         help="runs per task (default: all runs of a pair in one task); results "
                              "do not depend on it")
-    parser.add_argument("--jobs", type=int, default=None,
+    parser.add_argument("--jobs", type=positive_int, default=None,
                         help="worker processes (default: os.cpu_count()); results do not "
                              "depend on it")
     parser.add_argument("--scheduler", metavar="ADDRESS",
@@ -119,21 +118,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="output folder for bench.json, bench.csv, tables.md")
 
 
-def config_from_args(args: argparse.Namespace) -> BenchConfig:
-    """The `BenchConfig` of the command line (validated)."""
-    sweep = tuple(args.sweep)
-    if args.sweep_file is not None:
-        sweep += read_sweep_file(args.sweep_file)
-    config = BenchConfig(algorithms=tuple(args.algorithms), functions=tuple(args.functions),
-                         runs=args.runs, iters=args.iters, pop=args.pop, seed=args.seed,
-                         dim=args.dim, budget=args.budget, sweep=sweep, block=args.block)
-    validate(config)
-    return config
-
-
 def connect(address: str, timeout: float):
     """A ``distributed.Client`` of the scheduler at `address`, or one-line `InputError`."""
-    if not isinstance(address, str) or not address.strip():
+    if not address.strip():
         raise InputError("--scheduler needs an address such as tcp://127.0.0.1:8786")
     try:
         from distributed import Client
@@ -157,29 +144,26 @@ def connect(address: str, timeout: float):
                      f"({text})")
 
 
-def task_folder(args: argparse.Namespace) -> Path:
-    """``--tasks``, or ``.NAME.bench-tasks`` beside the output folder ``NAME``."""
-    if args.tasks:
-        return Path(args.tasks)
-    out = Path(args.out).resolve()
-    return out.parent / f".{out.name}.bench-tasks"
-
-
 def run(args: argparse.Namespace) -> int:
     """Run the experiment; input errors raise ``InputError`` (exit status 2)."""
     from jerklib.experiments.runner import TaskStore, bench, tasks  # scipy.stats: 0.25 s
     from jerklib.outputs.files import check_output_folder
 
-    if args.jobs is not None and args.jobs < 1:
-        raise InputError(f"--jobs {args.jobs}; expected --jobs >= 1")
     if args.jobs is not None and args.scheduler is not None:
         raise InputError("--jobs and --scheduler exclude each other (the cluster has workers)")
-    if not math.isfinite(args.scheduler_timeout) or args.scheduler_timeout > 3600:
+    if args.scheduler_timeout > 3600:
         raise InputError(f"--scheduler-timeout {args.scheduler_timeout:g}; expected at most "
                          "3600 s")
-    config = config_from_args(args)
+    sweep = tuple(args.sweep)
+    if args.sweep_file is not None:
+        sweep += read_sweep_file(args.sweep_file)
+    config = BenchConfig(algorithms=tuple(args.algorithms), functions=tuple(args.functions),
+                         runs=args.runs, iters=args.iters, pop=args.pop, seed=args.seed,
+                         dim=args.dim, budget=args.budget, sweep=sweep, block=args.block)
+    validate(config)
     check_output_folder(args.out)
-    folder = task_folder(args)
+    out = Path(args.out).resolve()
+    folder = Path(args.tasks) if args.tasks else out.parent / f".{out.name}.bench-tasks"
     if folder.exists() and not folder.is_dir():
         raise InputError(f"--tasks {folder}: is a file, expected a folder")
     command = "jerklib bench " + shlex.join(_argv(args))

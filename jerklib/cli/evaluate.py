@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from argparse import ArgumentTypeError
 
 from jerklib.cli import args as types
 from jerklib.errors import InputError
@@ -12,28 +13,24 @@ from jerklib.outputs.ros2 import case_record
 from jerklib.planning import percent
 
 
-def parse_intervals(text: str, n: int) -> list[float]:
-    """Parse ``--intervals`` ("6,6,6,6,6"): n positive finite numbers of seconds."""
+def intervals(text: str) -> list[float]:
+    """``--intervals`` ("6,6,6,6,6"): positive finite numbers of seconds."""
     try:
         values = [float(x) for x in text.split(",")]
     except ValueError:
-        raise InputError(
-            f"--intervals must be comma-separated numbers of seconds, got {text!r}"
-        ) from None
-    if len(values) != n:
-        raise InputError(f"--intervals has {len(values)} entries; the case has {n} intervals")
+        raise ArgumentTypeError(f"must be comma-separated numbers of seconds, got {text!r}") \
+            from None
     for i, v in enumerate(values):
-        if not math.isfinite(v) or v <= 0:
-            raise InputError(f"--intervals entry {i + 1} must be a positive number, got {v}")
+        if not (0 < v < math.inf):
+            raise ArgumentTypeError(f"entry {i + 1} must be a positive number, got {v}")
     return values
 
 
 def add_arguments(p) -> None:
     types.add_case_argument(p)
-    p.add_argument(
-        "--intervals",
-        help="comma-separated interval times in s (default: the case's reference_intervals)",
-    )
+    p.add_argument("--intervals", type=intervals,
+                   help="comma-separated interval times in s (default: the case's "
+                        "reference_intervals)")
     p.add_argument("--rate", type=types.rate, default=100.0,
                    help="sampling rate of trajectory.csv in Hz (default 100)")
     p.add_argument("--out", required=True, help="output folder")
@@ -41,15 +38,13 @@ def add_arguments(p) -> None:
 
 def run(args) -> int:
     case = types.case_from_args(args)
-    if args.intervals is None:
-        if case.reference_intervals is None:
-            raise InputError(
-                "--intervals is required: the case has no [path] reference_intervals"
-            )
-        intervals = case.reference_intervals.tolist()
-    else:
-        intervals = parse_intervals(args.intervals, case.n_intervals)
-    ev = evaluate(case, intervals)
+    if args.intervals is None and case.reference_intervals is None:
+        raise InputError("--intervals is required: the case has no [path] reference_intervals")
+    given = args.intervals or case.reference_intervals.tolist()
+    if len(given) != case.n_intervals:
+        raise InputError(f"--intervals has {len(given)} entries; the case has "
+                         f"{case.n_intervals} intervals")
+    ev = evaluate(case, given)
     result = ev.to_dict()
     with OutputSet(args.out, command=args.command_line) as outputs:
         outputs.write_json("result.json", {**result, "case": case_record(case),

@@ -19,14 +19,23 @@ written all the same).
 
 from __future__ import annotations
 
+import re
 import sys
+from argparse import ArgumentTypeError
 
 from jerklib.cli import args as types
-from jerklib.errors import InputError
 from jerklib.outputs import ros2
 from jerklib.outputs.files import OutputSet
 
 FORMATS = ("ros2",)
+
+
+def topic(text: str) -> str:
+    """A ROS 2 topic name: '/' then letters, digits, '_' and '/' (no '//', no trailing '/')."""
+    if not re.fullmatch(r"/[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*", text):
+        raise ArgumentTypeError(f"must be an absolute ROS 2 topic name such as {ros2.TOPIC}, "
+                                f"got {text[:60]!r}")
+    return text
 
 
 def add_arguments(p) -> None:
@@ -38,23 +47,12 @@ def add_arguments(p) -> None:
     p.add_argument("--rate", type=types.rate, default=100.0,
                    help="sampling rate of the trajectory points, Hz (default 100); the last "
                         "point is at T")
-    p.add_argument("--topic", default=ros2.TOPIC,
+    p.add_argument("--topic", type=topic, default=ros2.TOPIC,
                    help=f"topic of the message in the MCAP file (default {ros2.TOPIC})")
     p.add_argument("--out", help="output folder (default: RESULT_DIR/ros2)")
 
 
-def _check_topic(topic: str) -> str:
-    """A ROS 2 topic name: '/' then letters, digits, '_' and '/' (no '//', no trailing '/')."""
-    import re
-
-    if not re.fullmatch(r"/[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*", topic or ""):
-        raise InputError(f"--topic must be an absolute ROS 2 topic name such as "
-                         f"{ros2.TOPIC}, got {topic[:60]!r}")
-    return topic
-
-
 def run(args) -> int:
-    topic = _check_topic(args.topic)
     out = args.out if args.out is not None else f"{args.result_dir.rstrip('/')}/ros2"
     data = ros2.read_result(args.result_dir)
     traj, names = ros2.trajectory_from_result(data, f"{args.result_dir}/result.json")
@@ -65,7 +63,7 @@ def run(args) -> int:
             with open(outputs.path(name), "w", encoding="utf-8", newline="\n") as fh:
                 ros2.write_message_yaml(fh, msg, goal=goal)
             sizes[name] = outputs.path(name).stat().st_size
-        ros2.write_mcap(outputs.path("trajectory.mcap"), msg, topic)
+        ros2.write_mcap(outputs.path("trajectory.mcap"), msg, args.topic)
         files = outputs.files
         outputs.commit()
     print(f"{msg.n_points} points of {len(names)} joints ({', '.join(names)}) over "

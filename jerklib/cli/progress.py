@@ -22,10 +22,10 @@ class Progress:
 
     def __init__(self, total: int, stream=None, label: str = "bench"):
         self.stream = stream if stream is not None else sys.stderr
-        self.label = label
+        self.label, self.total, self.done = label, total, 0
+        self.start = time.perf_counter()  # a disabled bar (not a terminal) counts no time
         self.bar = tqdm(total=total, desc=label, file=self.stream, unit="pair",
                         disable=not _is_tty(self.stream), leave=False)
-        self.total, self.done = total, 0
 
     def step(self, what: str = "") -> None:
         """One more step done; ``what`` is shown beside the bar."""
@@ -35,7 +35,7 @@ class Progress:
 
     def close(self) -> float:
         """Remove the bar, write ``label: done/total pairs in S s``; returns S."""
-        elapsed = self.bar.format_dict["elapsed"]
+        elapsed = time.perf_counter() - self.start
         self.bar.close()
         self.stream.write(f"{self.label}: {self.done}/{self.total} pairs in {elapsed:.1f} s\n")
         self.stream.flush()

@@ -31,8 +31,8 @@ from jerklib.optimizers.base import BUDGETS
 
 __all__ = [
     "ALGORITHM_ORDER", "CURVE_POINTS", "MAX_DIM", "MAX_TASKS", "SEEDING", "BenchConfig",
-    "algorithm_index", "check_int", "check_names", "curve_iterations", "function_dim",
-    "function_index", "noise_seeds", "pair_bytes", "run_seeds", "validate", "variants",
+    "check_int", "check_names", "curve_iterations", "pair_bytes", "run_seeds", "validate",
+    "variants",
 ]
 
 ALGORITHM_ORDER = ("iwoa-pso", "iwoa", "woa", "pso", "gwo", "mpa", "hho")
@@ -134,7 +134,7 @@ def check_int(name: str, value, low: int, hint: str = "") -> int:
 
 def _largest(config: BenchConfig) -> tuple[int, int]:
     """The most variables of a selected function and the largest population of `config`."""
-    return (max(function_dim(config, f) for f in config.functions),
+    return (max(registry.get(f, dim=config.dim).dim for f in config.functions),
             max([config.pop, *dict(config.sweep).get("pop", ())]))
 
 
@@ -205,11 +205,6 @@ def variants(config: BenchConfig, algorithm: str) -> list[dict]:
     return list({tuple(c): dict(c) for c in combos}.values())
 
 
-def function_dim(config: BenchConfig, function: str) -> int:
-    """The number of variables `function` has in `config` (``dim`` for F1-F13)."""
-    return registry.get(function, dim=config.dim).dim
-
-
 def pair_bytes(config: BenchConfig) -> int:
     """Estimated memory of one task of `config`, bytes: the runs' state and history
     (``jerklib.resources.optimizer_bytes``) plus the stacked (runs, iters) history and its copy
@@ -219,33 +214,15 @@ def pair_bytes(config: BenchConfig) -> int:
     return resources.optimizer_bytes(runs, pop, dim, 2 * config.iters) + 16 * runs * config.iters
 
 
-def algorithm_index(name: str) -> int:
-    """Seed index of an algorithm: its position in `ALGORITHM_ORDER` (extras follow)."""
-    if name in ALGORITHM_ORDER:
-        return ALGORITHM_ORDER.index(name)
-    extras = [a for a in ALGORITHMS if a not in ALGORITHM_ORDER]
-    return len(ALGORITHM_ORDER) + extras.index(name)
-
-
-def function_index(name: str) -> int:
-    """Seed index of a benchmark function: its number (F7 -> 7)."""
-    return registry.NAMES.index(name) + 1
-
-
-def run_seeds(seed: int, algorithm: str, function: str,
-              runs: int | Sequence[int]) -> list[np.random.SeedSequence]:
-    """The per-run seeds ``SeedSequence([seed, a, k, r])`` for r in `runs` (an int: 0 .. runs-1)."""
-    a, k = algorithm_index(algorithm), function_index(function)
-    rs = range(runs) if isinstance(runs, int) else runs
-    return [np.random.SeedSequence([seed, a, k, r]) for r in rs]
-
-
-def noise_seeds(seed: int, algorithm: str, function: str,
-                runs: Sequence[int]) -> list[np.random.SeedSequence]:
-    """The seeds of F7's noise generators of the given runs,
-    ``SeedSequence([seed, a, k, r], spawn_key=(7,))``."""
-    a, k = algorithm_index(algorithm), function_index(function)
-    return [np.random.SeedSequence([seed, a, k, r], spawn_key=(7,)) for r in runs]
+def run_seeds(seed: int, algorithm: str, function: str, runs: Sequence[int],
+              spawn_key: tuple = ()) -> list[np.random.SeedSequence]:
+    """The seeds ``SeedSequence([seed, a, k, r], spawn_key)`` of the given runs: ``a`` the
+    algorithm's index in `ALGORITHM_ORDER` (the other registered algorithms follow), ``k`` the
+    function's number (F7 -> 7); F7's noise uses ``spawn_key = (7,)``."""
+    extras = [name for name in ALGORITHMS if name not in ALGORITHM_ORDER]
+    a = [*ALGORITHM_ORDER, *extras].index(algorithm)
+    k = registry.NAMES.index(function) + 1
+    return [np.random.SeedSequence([seed, a, k, r], spawn_key=spawn_key) for r in runs]
 
 
 def curve_iterations(iters: int, points: int = CURVE_POINTS) -> list[int]:

@@ -42,7 +42,7 @@ from collections.abc import Iterator, Mapping
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 import scipy
@@ -54,7 +54,6 @@ from jerklib.experiments.config import (
     BenchConfig,
     check_int,
     curve_iterations,
-    noise_seeds,
     pair_bytes,
     run_seeds,
     validate,
@@ -64,14 +63,8 @@ from jerklib.experiments.results import ExperimentResult, PairResult, attach_pap
 from jerklib.experiments.statistics import experiment_statistics
 from jerklib.memory import keep_freed_memory
 
-__all__ = ["BlockResult", "Progress", "Task", "TaskStore", "bench", "run_block",
+__all__ = ["BlockResult", "Task", "TaskStore", "bench", "run_block",
            "run_experiment", "run_pair", "run_pairs", "tasks"]
-
-
-class Progress(Protocol):
-    """What `run_experiment` reports to: ``step(what)`` after each finished task."""
-
-    def step(self, what: str = "") -> None: ...
 
 
 @dataclass(frozen=True)
@@ -146,8 +139,8 @@ def _objective(task: Task):
     f = registry.get(task.function, dim=task.dim)
     if not f.noisy:
         return f
-    gens = [np.random.default_rng(s) for s in
-            noise_seeds(task.seed, task.algorithm, task.function, range(task.first, task.last))]
+    gens = [np.random.default_rng(s) for s in run_seeds(task.seed, task.algorithm, task.function,
+                                                        range(task.first, task.last), (7,))]
     def noisy(X):  # rows of run r are r * m .. (r + 1) * m - 1 (minimize_runs; HHO: m varies)
         m = len(X) // len(gens)
         return f.noiseless(X) + np.concatenate([g.random(m) for g in gens])
@@ -322,7 +315,7 @@ def _computed(todo: list[Task], jobs: int, client: Any) -> Iterator[tuple[Task, 
             pool.shutdown(wait=True, cancel_futures=True)
 
 
-def run_pairs(config: BenchConfig, jobs: int | None = None, progress: Progress | None = None,
+def run_pairs(config: BenchConfig, jobs: int | None = None, progress=None,
               client: Any = None, store: TaskStore | None = None,
               counts: dict | None = None) -> tuple[PairResult, ...]:
     """Run every task of `config` and join the blocks into one record per pair.
@@ -333,8 +326,8 @@ def run_pairs(config: BenchConfig, jobs: int | None = None, progress: Progress |
     jobs : int, optional
         Local worker processes (default ``os.cpu_count()``); 1 runs in this process. Ignored
         with `client`. The results do not depend on it.
-    progress : Progress, optional
-        Told about each finished task (stored ones first).
+    progress : object with ``step(what: str)``, optional
+        Told about each finished task (stored ones first), e.g. ``jerklib.cli.progress.Progress``.
     client : distributed.Client, optional
         Run the tasks on this ``dask.distributed`` cluster instead (its workers need jerklib).
     store : TaskStore, optional
@@ -387,7 +380,7 @@ def _describe_client(client: Any) -> str:
 
 
 def run_experiment(config: BenchConfig, jobs: int | None = None,
-                   progress: Progress | None = None, paper: dict | None = None,
+                   progress=None, paper: dict | None = None,
                    meta: Mapping | None = None, client: Any = None,
                    store: TaskStore | None = None) -> ExperimentResult:
     """Run every pair of `config`, beside the paper's cells, with the statistics.
@@ -427,11 +420,11 @@ def run_experiment(config: BenchConfig, jobs: int | None = None,
 
 
 def bench(config: BenchConfig, out: str | os.PathLike, jobs: int | None = None,
-          progress: Progress | None = None, meta: Mapping | None = None, client: Any = None,
+          progress=None, meta: Mapping | None = None, client: Any = None,
           store: TaskStore | None = None) -> ExperimentResult:
     """Run the experiment and write ``bench.json``, ``bench.csv`` and ``tables.md`` to `out`.
 
-    The configuration and `out` are checked first; nothing is written before every result is
+    `out` and the configuration are checked first; nothing is written before every result is
     computed and rendered; the files replace the folder's content as one set
     (``ExperimentResult.write``).
 
@@ -441,7 +434,6 @@ def bench(config: BenchConfig, out: str | os.PathLike, jobs: int | None = None,
     """
     from jerklib.outputs.files import check_output_folder
 
-    validate(config)
     check_output_folder(out)
     paper = tables.load_paper_tables()
     result = run_experiment(config, jobs=jobs, progress=progress, paper=paper, meta=meta,

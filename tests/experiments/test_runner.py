@@ -148,7 +148,7 @@ def test_run_experiment_result():
         (["--functions", "F1,F1"], "functions lists F1 more than once"),
         (["--functions", ","], "functions is empty"),
         (["--runs", "1"], "runs = 1"),
-        (["--jobs", "0"], "--jobs 0"),
+        (["--jobs", "0"], "argument --jobs: must be a positive integer"),
     ],
 )
 def test_bad_input_exit_2_and_no_files(tmp_path, capsys, args, message):
