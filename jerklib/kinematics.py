@@ -399,29 +399,22 @@ def _check_pose(pose, name: str = "pose") -> np.ndarray:
     return arr
 
 
-def _robot(robot) -> SerialRobot:
-    if not isinstance(robot, SerialRobot):
-        raise InputError("robot must be a jerklib.kinematics.Robot or jerklib.urdf.UrdfRobot, "
-                         f"got {type(robot).__name__}")
-    return robot
-
-
 def fk(robot: SerialRobot, q) -> np.ndarray:
     """``robot.fk(q)`` (``SerialRobot.fk``): frames (M, F, 4, 4), mm, for ``q`` (M, N), deg."""
-    return _robot(robot).fk(q)
+    return robot.fk(q)
 
 
 def tool_pose(robot: SerialRobot, q) -> np.ndarray:
     """``robot.tool_pose(q)``: the tool pose (M, 4, 4), mm, for ``q`` (M, N), deg."""
-    return _robot(robot).tool_pose(q)
+    return robot.tool_pose(q)
 
 
 def joint_positions(robot: SerialRobot, q) -> np.ndarray:
     """``robot.joint_positions(q)``: frame origins (M, F, 3), mm, for ``q`` (M, N), deg."""
-    return _robot(robot).joint_positions(q)
+    return robot.joint_positions(q)
 
 
 def ik_path(robot: SerialRobot, poses, seed, **kwargs) -> np.ndarray:
     """``robot.ik_path(poses, seed, **kwargs)``: the paper's Cartesian-to-joint step (tool
     poses (M, 4, 4), mm, to joint angles (M, N), deg)."""
-    return _robot(robot).ik_path(poses, seed, **kwargs)
+    return robot.ik_path(poses, seed, **kwargs)

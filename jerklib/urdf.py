@@ -63,7 +63,7 @@ _SHARE = "cmeel.prefix/share/example-robot-data/robots"
 MAX_URDF_BYTES = 64 * 2**20  # the largest URDF read (one with its meshes referenced: ~100 kB)
 PAYLOAD_MASS_MAX = 1e4  # kg
 LENGTH_MAX = 1e6  # mm: the largest |payload_com| entry
-_ABSENT = 1e10  # see _absent
+_ABSENT = 1e10  # a URDF limit this large (or not finite) stands for no limit
 _CHUNK = 1 << 18  # configurations per batched RNEA call: memory O(chunk)
 
 
@@ -352,13 +352,8 @@ def _limits(model, idx_q: np.ndarray, nq: np.ndarray) -> dict:
                                  and np.abs(position).max() <= resources.ANGLE_MAX),
              "velocity_limits": (velocity, np.all(velocity > 0)),
              "effort_limits": (effort, np.all(effort > 0))}
-    return {key: finite_array(x, key) if ok and not _absent(x) else None
+    return {key: finite_array(x, key) if ok and np.all(np.abs(x) < _ABSENT) else None
             for key, (x, ok) in given.items()}
-
-
-def _absent(x: np.ndarray) -> bool:
-    """A limit at or above ``_ABSENT`` (or zero, or not finite) counts as not given."""
-    return bool(np.any(~np.isfinite(x) | (np.abs(x) >= _ABSENT)))
 
 
 def _to_mm(T: np.ndarray) -> np.ndarray:

@@ -217,8 +217,6 @@ def test_robot_is_immutable_data():
     hash(r)
     with pytest.raises(dataclasses.FrozenInstanceError):
         r.a = (0.0, 0.0)
-    with pytest.raises(JerklibError, match="robot must be"):
-        fk("not a robot", [0.0])
 
 
 # ---------------------------------------------------------------- inverse kinematics

@@ -113,13 +113,11 @@ def _check_name(name: str, what: str) -> str:
 
 
 def _check_motion(name: str, motion) -> Motion:
-    if isinstance(motion, Motion):
-        return motion
-    if not isinstance(motion, Mapping):
+    if not isinstance(motion, Motion | Mapping):
         raise InputError(f"motions[{name!r}] must be a Motion or a mapping, got "
                          f"{type(motion).__name__}")
     try:
-        return Motion.from_mapping(motion)
+        return motion if isinstance(motion, Motion) else Motion.from_mapping(motion)
     except InputError as exc:
         raise InputError(f"motions[{name!r}]: {exc}") from None
 
@@ -212,11 +210,11 @@ def _colors(names, colors: dict, with_limits: bool) -> tuple[dict[str, tuple], s
     and the recording's one legend naming them (a text view above the plots)."""
     rgb, parts = {}, []
     for k, name in enumerate(names):
+        word = None if name in colors else _COLOR_WORDS.get(name)
         if name in colors:
             rgb[name] = tuple(int(c) for c in colors[name])
         else:
-            rgb[name] = METHODS[name].rgb if name in _COLOR_WORDS else _PALETTE[k % len(_PALETTE)]
-        word = None if name in colors else _COLOR_WORDS.get(name)
+            rgb[name] = METHODS[name].rgb if word else _PALETTE[k % len(_PALETTE)]
         parts.append(f"**{word or f'colour {k + 1}'}** {name}")
     if with_limits:
         parts.append("**grey** limit (dark +, light −)")

@@ -42,9 +42,8 @@ from jerklib.outputs.files import read_json
 from jerklib.spline import Trajectory
 
 __all__ = ["ARG_MAX_BYTES", "MAX_POINTS", "MESSAGE_TYPE", "TOPIC", "JointTrajectoryMessage",
-           "case_record", "joint_names", "joint_trajectory", "message_definition",
-           "message_yaml", "read_result", "trajectory_from_result", "write_mcap",
-           "write_message_yaml"]
+           "case_record", "joint_names", "joint_trajectory", "message_yaml", "read_result",
+           "trajectory_from_result", "write_mcap", "write_message_yaml"]
 
 MESSAGE_TYPE = "trajectory_msgs/msg/JointTrajectory"
 TOPIC = "/joint_trajectory"
@@ -217,15 +216,6 @@ def message_yaml(msg: JointTrajectoryMessage) -> str:
     return "\n".join(_message_lines(msg, "")) + "\n"
 
 
-def message_definition() -> str:
-    """``trajectory_msgs/msg/JointTrajectory`` and its dependencies (std_msgs/Header,
-    builtin_interfaces/Time and Duration, trajectory_msgs/JointTrajectoryPoint) in ROS 2's
-    concatenated message-definition format, as MCAP's ``ros2msg`` schema encoding wants."""
-    ref = importlib_resources.files("jerklib.outputs").joinpath(
-        "ros2_msgs/trajectory_msgs__msg__JointTrajectory.msg")
-    return ref.read_text(encoding="utf-8")
-
-
 def write_mcap(path, msg: JointTrajectoryMessage, topic: str = TOPIC) -> None:
     """Write ``msg`` as the one message of an MCAP file (profile ros2, CDR, zstd chunks) on
     ``topic``, logged and published at time 0.
@@ -242,7 +232,10 @@ def write_mcap(path, msg: JointTrajectoryMessage, topic: str = TOPIC) -> None:
                            "pip install 'jerklib[ros2]'") from None
     with open(path, "wb") as fh:
         writer = Writer(fh)
-        schema = writer.register_msgdef(MESSAGE_TYPE, message_definition())
+        # JointTrajectory and its dependencies in ROS 2's concatenated message-definition format
+        definition = importlib_resources.files("jerklib.outputs").joinpath(
+            "ros2_msgs/trajectory_msgs__msg__JointTrajectory.msg").read_text(encoding="utf-8")
+        schema = writer.register_msgdef(MESSAGE_TYPE, definition)
         writer.write_message(topic, schema, msg.as_dict(), log_time=0, publish_time=0)
         writer.finish()
 
