@@ -352,9 +352,9 @@ def test_iwoa_pso_children_return_to_parent_slots():
     lo, hi = -5 * np.ones(4), 5 * np.ones(4)
     pop, h = 12, 3
     s0, s1 = (ALGORITHMS["iwoa-pso"](lo, hi, pop=pop, iters=5, seed=4, P_c=pc) for pc in (0, 1))
+    F = sphere(s0.ask())  # the same initial population in both
     for s in (s0, s1):
         s.tell(sphere(s.ask()))
-    F = s0.fitness
     S3 = np.concatenate([np.argsort(F[:6])[:h], np.argsort(F[6:])[:h] + 6])
     S3 = S3[np.argsort(F[S3])]  # paired by rank: (1st, 2nd), (3rd, 4th), ...
     X0, X1 = s0.ask(), s1.ask()

@@ -35,6 +35,7 @@ so its asks hold (R, m, dim) points with m = pop or 1 and its evaluations per ru
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
@@ -190,8 +191,7 @@ class Strategy:
         ``InputError`` naming ``label`` (default ``name``): a finite real number (not a bool)
         within ``ranges[name]`` and one of ``choices[name]``."""
         label = label or name
-        if isinstance(value, bool) or not isinstance(value, int | float | np.integer
-                                                     | np.floating):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
             raise InputError(f"{label} must be a number, got {show(value, 40)}")
         try:
             v = float(value)
@@ -389,11 +389,6 @@ class Strategy:
         """Current population, shape (pop, dim) or (R, pop, dim); None before the first `tell`."""
         return self._view(self._X)
 
-    @property
-    def fitness(self) -> np.ndarray | None:
-        """Objective values of `population`, shape (pop,) or (R, pop)."""
-        return self._view(self._F)
-
     def results(self) -> list[OptimizeResult]:
         """One `OptimizeResult` per run."""
         return [OptimizeResult(x=self._best_x[r].copy(), fun=float(self._best_f[r]),
@@ -432,7 +427,7 @@ def run(strategy: Strategy, fun: Callable, callback: Callable | None = None) -> 
     if callback is not None and not callable(callback):
         raise InputError(f"callback must be callable, got {type(callback).__name__}")
     last = None
-    while True:
+    while not strategy.done:
         X = strategy.ask()
         rows = X.reshape(-1, strategy.dim)
         F = np.asarray(fun(rows), dtype=float)
@@ -443,5 +438,4 @@ def run(strategy: Strategy, fun: Callable, callback: Callable | None = None) -> 
         if callback is not None and strategy.nit != last:
             last = strategy.nit
             callback(strategy.nit, strategy.best_f)
-        if strategy.done:
-            return strategy
+    return strategy

@@ -81,9 +81,8 @@ class GWO(Strategy):
     defaults = {}
 
     def _setup(self, X, F):
-        self._LF = np.full((self.runs, 3), np.inf)  # GWO.m: scores inf, positions zeros
-        self._LX = np.zeros((self.runs, 3, self.dim))
-        self._accept(X, F)
+        self._LF, self._LX = update_leaders(  # GWO.m: scores inf, positions zeros
+            np.full((self.runs, 3), np.inf), np.zeros((self.runs, 3, self.dim)), F, X)
 
     def _propose(self, t):
         a = 2 - t * (2 / self.iters)  # GWO.m: a = 2 - l*((2)/Max_iter)

@@ -65,12 +65,10 @@ def whale_step(X, leader, a, a2, r, idx, threshold=0.5, w=1.0, b=1.0, w_ref=Fals
     L = leader[:, None, :]
     Xr = np.take_along_axis(X, idx, axis=1)
     target = np.where(np.abs(A) >= 1, Xr, L)  # random search or encircling
-    if w_ref:  # w X_ref - A D and D' e^{bl} cos(2 pi l) + w X*
-        shrink = w * target - A * np.abs(C * target - X)
-        spiral = np.abs(L - X) * np.exp(b * l) * np.cos(2 * np.pi * l) + w * L
-    else:  # Eq. (20): X_ref - w A D and w D' e^{bl} cos(2 pi l) + X*
-        shrink = target - w * A * np.abs(C * target - X)
-        spiral = w * np.abs(L - X) * np.exp(b * l) * np.cos(2 * np.pi * l) + L
+    # Eq. (20): X_ref - w A D and w D' e^{bl} cos(2 pi l) + X*; w_ref: w on X_ref and X*
+    w_pos, w_step = (w, 1.0) if w_ref else (1.0, w)
+    shrink = w_pos * target - w_step * A * np.abs(C * target - X)
+    spiral = w_step * np.abs(L - X) * np.exp(b * l) * np.cos(2 * np.pi * l) + w_pos * L
     return np.where(p < threshold, shrink, spiral)
 
 
