@@ -228,8 +228,7 @@ class Strategy:
             raise InputError(f"unknown parameter(s) {', '.join(unknown)} for {self.name}; "
                              f"valid: {', '.join(self.defaults) or '(none)'}")
         self.params = {**self.defaults, **{k: self.check_param(k, v) for k, v in params.items()}}
-        for k, v in self.params.items():
-            setattr(self, k, v)
+        self.__dict__.update(self.params)  # self.k, self.b, ...
         self.batched = seeds is not None
         self.seeds = _check_seeds(seeds) if self.batched else [check_seed(seed)]
         self.runs = len(self.seeds)

@@ -86,8 +86,8 @@ class GWO(Strategy):
 
     def _propose(self, t):
         a = 2 - t * (2 / self.iters)  # GWO.m: a = 2 - l*((2)/Max_iter)
-        r = self._random(self.pop, self.dim, 3, 2)  # (r1, r2) per component and leader
-        r = np.moveaxis(r, (3, 4), (0, 1))  # (3, 2, R, pop, dim) view: one leader at a time
+        # (r1, r2) per component and leader, drawn in GWO.m's order; viewed (3, 2, R, pop, dim)
+        r = np.moveaxis(self._random(self.pop, self.dim, 3, 2), (3, 4), (0, 1))
         L = self._LX[:, :, None, :]
         X1, X2, X3 = (L[:, k] - (2 * a * r[k, 0] - a) * np.abs(2 * r[k, 1] * L[:, k] - self._X)
                       for k in range(3))  # X_k = L_k - A_k |C_k L_k - X| for alpha, beta, delta
