@@ -39,7 +39,7 @@ from jerklib import resources
 from jerklib.errors import InfeasibleError, InputError, JerklibError
 from jerklib.kinematics import check_joint_names
 from jerklib.outputs.files import read_json
-from jerklib.spline import Trajectory
+from jerklib.spline import Trajectory, sample_times
 
 __all__ = ["ARG_MAX_BYTES", "MAX_POINTS", "MESSAGE_TYPE", "TOPIC", "JointTrajectoryMessage",
            "case_record", "joint_names", "joint_trajectory", "message_yaml", "read_result",
@@ -127,12 +127,7 @@ def sample_times_ns(duration: float, rate: float) -> np.ndarray:
         raise InputError(f"rate {rate:g} Hz over T = {duration:.6g} s gives {points:.3g} "
                          f"points; the cap is {MAX_POINTS:.0e} for one message "
                          "(jerklib.outputs.ros2.MAX_POINTS): lower the rate")
-    count = points - 2
-    t = np.arange(count + 1) / rate
-    if duration - t[-1] > 1e-9:
-        t = np.append(t, duration)
-    t[-1] = min(t[-1], duration)
-    ns = np.rint(t * 1e9).astype(np.int64)
+    ns = np.rint(next(sample_times(duration, rate)) * 1e9).astype(np.int64)
     ns[-1] = min(ns[-1], int(math.floor(duration * 1e9)))  # never past T
     keep = np.concatenate([np.diff(ns) > 0, [True]])  # a point within 1 ns of T: T wins
     return ns[keep]
