@@ -26,6 +26,14 @@ def intervals(text: str) -> list[float]:
     return values
 
 
+def write_result(outputs: OutputSet, case, result: dict, trajectory, rate: float) -> None:
+    """``result.json`` (`result` with the case and the run id) and ``trajectory.csv``."""
+    outputs.write_json("result.json", {**result, "case": case_record(case),
+                                       "run_id": outputs.run_id})
+    with open(outputs.path("trajectory.csv"), "w", encoding="utf-8", newline="") as fh:
+        write_trajectory_csv(fh, case, trajectory, rate)
+
+
 def add_arguments(p) -> None:
     types.add_case_argument(p)
     p.add_argument("--intervals", type=intervals,
@@ -47,10 +55,7 @@ def run(args) -> int:
     ev = evaluate(case, given)
     result = ev.to_dict()
     with OutputSet(args.out, command=args.command_line) as outputs:
-        outputs.write_json("result.json", {**result, "case": case_record(case),
-                                           "run_id": outputs.run_id})
-        with open(outputs.path("trajectory.csv"), "w", encoding="utf-8", newline="") as fh:
-            write_trajectory_csv(fh, case, ev.trajectory, args.rate)
+        write_result(outputs, case, result, ev.trajectory, args.rate)
         outputs.commit()
     status = "feasible" if ev.feasible else "INFEASIBLE"
     kind, j, u = ev.binding()

@@ -36,11 +36,11 @@ from pathlib import Path
 
 from jerklib.case import GRADIENT_ALGORITHMS
 from jerklib.cli import args as types
+from jerklib.cli.evaluate import write_result
 from jerklib.cli.progress import Status
 from jerklib.errors import InfeasibleError, InputError
-from jerklib.evaluation import evaluate, sample_count, write_trajectory_csv
+from jerklib.evaluation import evaluate, sample_count
 from jerklib.outputs.files import OutputSet
-from jerklib.outputs.ros2 import case_record
 from jerklib.planning import plan, settings_with
 
 CONFLICTS = (  # (what is asked, flags that have no effect then, the message)
@@ -145,10 +145,7 @@ def run(args) -> int:
         sample_count(result.evaluation.metrics.total_time, args.rate)
         before = evaluate(case, case.reference_intervals) \
             if case.reference_intervals is not None else None
-        outputs.write_json("result.json", {**result.to_dict(), "case": case_record(case),
-                                           "run_id": outputs.run_id})
-        with open(outputs.path("trajectory.csv"), "w", encoding="utf-8", newline="") as fh:
-            write_trajectory_csv(fh, case, result.evaluation.trajectory, args.rate)
+        write_result(outputs, case, result.to_dict(), result.evaluation.trajectory, args.rate)
         if not result.feasible:
             outputs.commit()
             raise InfeasibleError(f"{result.infeasibility_message()}; wrote {args.out}/result.json")

@@ -112,12 +112,16 @@ def check_names(field: str, values: Sequence[str], valid: Sequence[str]) -> None
         raise InputError(f"{field} must be a sequence of names, got the string {values!r}")
     values = list(values)
     bad = [str(v) for v in values if v not in valid]
-    twice = list(dict.fromkeys(v for v in values if values.count(v) > 1))
     if not values or bad:
         problem = f"has unknown name(s) {', '.join(bad)}" if values else "is empty"
         raise InputError(f"{field} {problem}; valid: {', '.join(valid)}")
+    _refuse_repeats(field, values)
+
+
+def _refuse_repeats(field: str, names: list) -> None:
+    twice = list(dict.fromkeys(n for n in names if names.count(n) > 1))
     if twice:
-        raise InputError(f"{field} lists {', '.join(twice)} more than once")
+        raise InputError(f"{field} lists {', '.join(map(str, twice))} more than once")
 
 
 def _is_int(value, low: int) -> bool:
@@ -172,10 +176,7 @@ def validate(config: BenchConfig) -> None:
 def _check_sweep(config: BenchConfig) -> None:
     if not isinstance(config.sweep, tuple):
         raise InputError(f"sweep must be a tuple of (name, values) pairs, got {config.sweep!r}")
-    names = [n for n, _ in config.sweep]
-    twice = sorted({n for n in names if names.count(n) > 1})
-    if twice:
-        raise InputError(f"sweep lists {', '.join(twice)} more than once")
+    _refuse_repeats("sweep", [n for n, _ in config.sweep])
     for name, values in config.sweep:
         label = f"sweep {name}"
         if not isinstance(values, tuple) or not values:
@@ -189,9 +190,9 @@ def _check_sweep(config: BenchConfig) -> None:
             raise InputError(f"{label}: no selected algorithm has a parameter {name!r}; valid: "
                              f"pop, {', '.join(valid)}")
         for v in values:
-            if name == "pop" and not _is_int(v, 2):
-                raise InputError(f"{label} value {v!r}; expected integers pop >= 2")
             if name == "pop":
+                if not _is_int(v, 2):
+                    raise InputError(f"{label} value {v!r}; expected integers pop >= 2")
                 resources.check_count(label, int(v), "MAX_POPULATION")
             for a in owners:
                 ALGORITHMS[a].check_param(name, v, label)

@@ -32,6 +32,7 @@ Choices where the paper is silent
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import json
@@ -280,17 +281,6 @@ def _exit_with_parent() -> None:
     threading.Thread(target=watch, daemon=True).start()
 
 
-def _executor(client: Any, workers: int):
-    """A local process pool of `workers`, or the ``concurrent.futures`` face of `client`."""
-    if client is None:
-        return ProcessPoolExecutor(workers, initializer=_exit_with_parent)
-    try:  # the allocator setting the CLI makes for itself, in every worker process
-        client.run(keep_freed_memory)
-    except Exception:  # noqa: BLE001 - a speed-up only; workers without it still compute
-        pass
-    return client.get_executor(pure=False)
-
-
 def _computed(todo: list[Task], jobs: int, client: Any) -> Iterator[tuple[Task, BlockResult]]:
     """``(task, result)`` as each task finishes: in this process (one job or one task), in a
     local process pool or on the cluster of `client`."""
@@ -299,7 +289,12 @@ def _computed(todo: list[Task], jobs: int, client: Any) -> Iterator[tuple[Task, 
         return
     if not todo:  # everything was stored
         return
-    pool = _executor(client, min(jobs, len(todo)))
+    if client is None:
+        pool = ProcessPoolExecutor(min(jobs, len(todo)), initializer=_exit_with_parent)
+    else:
+        with contextlib.suppress(Exception):  # the CLI's allocator setting: a speed-up only
+            client.run(keep_freed_memory)
+        pool = client.get_executor(pure=False)
     futures = {pool.submit(run_block, t): t for t in todo}
     try:
         for fut in as_completed(futures):
@@ -379,9 +374,8 @@ def _describe_client(client: Any) -> str:
     return f"dask.distributed scheduler {client.scheduler.address} ({n} workers)"
 
 
-def run_experiment(config: BenchConfig, jobs: int | None = None,
-                   progress=None, paper: dict | None = None,
-                   meta: Mapping | None = None, client: Any = None,
+def run_experiment(config: BenchConfig, jobs: int | None = None, progress=None,
+                   paper: dict | None = None, meta: Mapping | None = None, client: Any = None,
                    store: TaskStore | None = None) -> ExperimentResult:
     """Run every pair of `config`, beside the paper's cells, with the statistics.
 
@@ -390,12 +384,11 @@ def run_experiment(config: BenchConfig, jobs: int | None = None,
     config : BenchConfig
     jobs : int, optional
         Worker processes (default ``os.cpu_count()``); the results do not depend on it.
-    progress : Progress, optional
     paper : dict, optional
         The paper's tables (default ``tables.load_paper_tables()``).
     meta : mapping, optional
         Added to the result's ``meta`` (e.g. the command line, the code's commit).
-    client, store
+    progress, client, store
         See `run_pairs`.
 
     Returns
@@ -419,8 +412,8 @@ def run_experiment(config: BenchConfig, jobs: int | None = None,
                             meta={**info, **(meta or {})})
 
 
-def bench(config: BenchConfig, out: str | os.PathLike, jobs: int | None = None,
-          progress=None, meta: Mapping | None = None, client: Any = None,
+def bench(config: BenchConfig, out: str | os.PathLike, jobs: int | None = None, progress=None,
+          meta: Mapping | None = None, client: Any = None,
           store: TaskStore | None = None) -> ExperimentResult:
     """Run the experiment and write ``bench.json``, ``bench.csv`` and ``tables.md`` to `out`.
 

@@ -34,7 +34,7 @@ The checks (all need the paper's case, ``jerklib.case.example_case("paper")`` or
 ``eq5_matrix``           Eq. (5)'s entry (2,2) has lost its sign; prefactor 1/120 (printed 1/120!).
 ``eq19_inertia()``       "k = 0.4 keeps w in [0.4, 0.9]": w runs from 1 to e⁻¹.
 ``elastic_sweep``        the exact optimum's T for several elastic coefficients ∂ (not given).
-``table2_corrections()`` Table 2's typos and extraction damage (``TABLE2_CORRECTIONS``).
+``table2_corrections()`` Table 2's typos and extraction damage (``jerklib.paper.TABLE2_CORRECTIONS``).
 ``tables_flagged()``     the impossible cells of Tables 4-6 (``jerklib/paper/paper_tables.csv``).
 ======================  ======================================================================
 
@@ -79,13 +79,11 @@ from jerklib.paper import TABLES_FILE
 from jerklib.paper import printed as P
 from jerklib.planning import plan
 
-__all__ = ["CHECKS", "TABLE2_CORRECTIONS", "VERDICTS", "PaperCheck", "all_checks",
+__all__ = ["CHECKS", "VERDICTS", "PaperCheck", "all_checks",
            "elastic_sweep", "eq4_rows", "eq5_matrix", "eq19_inertia", "eq22_position",
            "eq22_rotation", "iwoa_pso_result", "max_jerk_after", "max_jerk_before",
            "max_speed_30s", "table2_corrections", "table10_optimality", "table10_total",
            "tables_flagged", "time_bounds", "to_markdown"]
-
-TABLE2_CORRECTIONS = P.TABLE2_CORRECTIONS
 
 VERDICTS = {
     "agrees": "jerklib reproduces the printed number",
@@ -333,11 +331,10 @@ def time_bounds(case: Case, baselines=None) -> PaperCheck:
     from jerklib.baselines.external import ruckig_baseline, toppra_baseline  # toppra: slow import
 
     _require_paper_case(case)
-    compute = {"min_time": lambda: min_time(case),
-               "toppra_unoptimized_path": lambda: toppra_baseline(case),
-               "ruckig_stops": lambda: ruckig_baseline(case)}
-    given = {k: baselines.get(k) if baselines is not None else None for k in compute}
-    mt, tp, rk = (given[k] or compute[k]() for k in compute)
+    given = baselines.get if baselines is not None else lambda key: None
+    mt = given("min_time") or min_time(case)
+    tp = given("toppra_unoptimized_path") or toppra_baseline(case)
+    rk = given("ruckig_stops") or ruckig_baseline(case)
     jerk_fd = float(np.max(tp.max_jerk))
     return PaperCheck(
         key="time_bounds", title="Time bounds of the paper's path (s)",
@@ -518,13 +515,14 @@ def elastic_sweep(case: Case, elastic: Iterable[float] = ELASTIC_SWEEP,
 
 def table2_corrections() -> PaperCheck:
     """Table 2's typos and extraction damage, where jerklib follows the reference code."""
-    names = [name for name, _ in TABLE2_CORRECTIONS]
+    corrections = P.TABLE2_CORRECTIONS
+    names = [name for name, _ in corrections]
     return PaperCheck(
         key="table2_corrections", title="Table 2: the benchmark functions' definitions",
         printed="Table 2", computed=f"{len(names)} corrections after Mirjalili's reference "
                                     f"code: {', '.join(names)}",
         verdict="erratum",
-        values={"corrections": [{"function": n, "correction": c} for n, c in TABLE2_CORRECTIONS]},
+        values={"corrections": [{"function": n, "correction": c} for n, c in corrections]},
         note="jerklib follows the reference code (Get_Functions_details.m), whose numbers "
              "Tables 4-6 follow.",
     )

@@ -147,7 +147,7 @@ def test_table2_corrections():
     names = [x["function"] for x in c.values["corrections"]]
     for name in ("F5", "F6", "F8", "F12, F13", "F14", "F17", "F19", "F21-F23"):
         assert name in names
-    assert checks.TABLE2_CORRECTIONS is paper.TABLE2_CORRECTIONS
+    assert names == [name for name, _ in paper.TABLE2_CORRECTIONS]
 
 
 def test_tables_flagged():
