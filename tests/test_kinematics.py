@@ -26,18 +26,9 @@ from jerklib.kinematics import (
     joint_positions,
     tool_pose,
 )
+from jerklib.paper.printed import EQ22_PRINTED, TABLE8
 
-P5 = np.array([29.13, 38.64, -30.00, 85.31, -61.55, 80.48])  # Table 8, degrees
-
-# Eq. (22) as printed (metres), with "01825" read as 0.1825.
-EQ22_PRINTED = np.array(
-    [
-        [-0.7468, -0.5107, -0.4261, 0.3275],
-        [-0.5983, 0.2306, 0.7657, 0.1825],
-        [-0.2905, 0.8268, -0.4818, 0.0139],
-        [0.0, 0.0, 0.0, 1.0],
-    ]
-)
+P5 = TABLE8[5]  # the last via point (P0..P5), degrees
 EQ22_ROT = EQ22_PRINTED[:3, :3].copy()
 EQ22_ROT[1, 1] = 0.2360  # typo fix: printed 0.2306
 

@@ -2,17 +2,14 @@
 
 from __future__ import annotations
 
-import shutil
-import subprocess
-import sys
 from collections import Counter
-from pathlib import Path
 
 import numpy as np
 import pyarrow as pa
 import pytest
 
 rr = pytest.importorskip("rerun")
+from helpers import verify_rrd  # noqa: E402
 
 from jerklib.errors import JerklibError  # noqa: E402
 from jerklib.kinematics import Robot, fk  # noqa: E402
@@ -41,11 +38,6 @@ def _motion(scale: float) -> Motion:
 
 MOTIONS = {"paper": _motion(20.0), "optimized": _motion(10.0)}
 CONVERGENCE = np.geomspace(100.0, 1.0, 12)
-
-
-def _rerun_binary() -> str | None:
-    local = Path(sys.executable).with_name("rerun")
-    return str(local) if local.exists() else shutil.which("rerun")
 
 
 def _chunks(path):
@@ -89,14 +81,7 @@ def test_file_written_without_leftovers(rrd):
 
 
 def test_rrd_verify_cli(rrd):
-    exe = _rerun_binary()
-    if exe is None:
-        pytest.skip("the rerun command-line binary is not installed")
-    proc = subprocess.run(
-        [exe, "rrd", "verify", str(rrd)], capture_output=True, text=True, timeout=120
-    )
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    assert "verified without error" in proc.stdout + proc.stderr
+    verify_rrd(rrd)
 
 
 def test_entity_paths_and_sample_counts(rrd):

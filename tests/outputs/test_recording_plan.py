@@ -1,13 +1,10 @@
 """The recording of ``jerklib plan``: three motion trees, the arm, the limits, the convergence."""
 
-import shutil
-import subprocess
-import sys
 from collections import Counter
-from pathlib import Path
 
 import pytest
 import rerun as rr
+from helpers import verify_rrd
 
 from jerklib.baselines import Baselines
 from jerklib.baselines.external import toppra_baseline
@@ -60,10 +57,4 @@ def test_plan_recording_entities_and_counts(recorded):
 
 
 def test_plan_recording_verifies(recorded):
-    exe = Path(sys.executable).with_name("rerun")
-    exe = str(exe) if exe.exists() else shutil.which("rerun")
-    if exe is None:
-        pytest.skip("the rerun command-line binary is not installed")
-    proc = subprocess.run([exe, "rrd", "verify", str(recorded[0])], capture_output=True,
-                          text=True, timeout=120)
-    assert proc.returncode == 0, proc.stdout + proc.stderr
+    verify_rrd(recorded[0])

@@ -3,9 +3,6 @@ with the robot's own meshes beside the stick figures. The .rrd verifies with the
 every link's visual mesh, and the logged transforms (base placement, scale to mm, URDF joints)
 composed put tool0 where the stick figure's last frame is."""
 
-import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +11,7 @@ from scipy.spatial.transform import Rotation
 
 rr = pytest.importorskip("rerun")
 pytest.importorskip("pinocchio")
+from helpers import rrd_batches, verify_rrd  # noqa: E402
 
 from jerklib.case import load_case  # noqa: E402
 from jerklib.errors import InputError  # noqa: E402
@@ -36,13 +34,6 @@ def recorded(tmp_path_factory):
     path = record_plan(tmp_path_factory.mktemp("ur5") / "recording.rrd", case, result,
                        rate=RATE)
     return path, case, result
-
-
-def _chunks(path):
-    out = {}
-    for c in rr.chunk.RrdReader(path).stream():
-        out.setdefault(c.entity_path, []).append(c.to_record_batch())
-    return out
 
 
 def _T(translation, quaternion=None, mat3x3=None, scale=None) -> np.ndarray:
@@ -99,7 +90,7 @@ def _stick_tool(chunks, n: int) -> np.ndarray:
 
 def test_plan_recording_has_the_meshes_and_verifies(recorded):
     path = recorded[0]
-    chunks = _chunks(path)
+    chunks = rrd_batches(path)
     for link in LINKS:
         blobs = [b for b in chunks[f"/optimized_meshes/ur5/visual_geometries/{link}/visual_0"]
                  if "Asset3D:blob" in b.schema.names]
@@ -107,18 +98,12 @@ def test_plan_recording_has_the_meshes_and_verifies(recorded):
             > 10_000, link
     assert "/optimized/arm/links" in chunks  # the stick figure stays
     assert not any("unoptimized_meshes" in p for p in chunks)  # one robot with meshes
-    exe = Path(sys.executable).with_name("rerun")
-    exe = str(exe) if exe.exists() else shutil.which("rerun")
-    if exe is None:
-        pytest.skip("the rerun command-line binary is not installed")
-    proc = subprocess.run([exe, "rrd", "verify", str(path)], capture_output=True, text=True,
-                          timeout=120)
-    assert proc.returncode == 0, proc.stdout + proc.stderr
+    verify_rrd(path)
 
 
 def test_meshes_move_with_the_stick_figure(recorded):
     path, case, result = recorded
-    chunks = _chunks(path)
+    chunks = rrd_batches(path)
     tools = _stick_tool(chunks, case.robot.n_joints)
     joint, = chunks["/optimized_meshes/joints/elbow_joint"]
     assert joint.num_rows == tools.shape[0] > 50
@@ -140,7 +125,7 @@ def test_a_base_frame_places_the_meshes(tmp_path):
     robot = UrdfRobot.example("ur5", base="shoulder_link")
     path = record(tmp_path / "r.rrd", {"optimized": _motion(robot.n_joints)}, robot=robot,
                   max_arm_frames=4, recording_id="t")
-    chunks = _chunks(path)
+    chunks = rrd_batches(path)
     tools = _stick_tool(chunks, robot.n_joints)
     assert tools.shape[0] == 4
     for k in range(4):
@@ -152,9 +137,9 @@ def test_meshes_option_and_missing_meshes(tmp_path, capsys):
     robot = UrdfRobot.example("ur5")
     motions = {"a": _motion(6), "b": _motion(6)}
     path = record(tmp_path / "b.rrd", motions, robot=robot, meshes="b", max_arm_frames=3)
-    assert any(p.startswith("/b_meshes/") for p in _chunks(path))
+    assert any(p.startswith("/b_meshes/") for p in rrd_batches(path))
     path = record(tmp_path / "none.rrd", motions, robot=robot, meshes=False, max_arm_frames=3)
-    assert not any("_meshes" in p for p in _chunks(path))
+    assert not any("_meshes" in p for p in rrd_batches(path))
     for bad in ("c", 3, 1.5):
         with pytest.raises(InputError, match="meshes must be"):
             record(tmp_path / "x.rrd", motions, robot=robot, meshes=bad)
@@ -175,6 +160,6 @@ def test_meshes_option_and_missing_meshes(tmp_path, capsys):
     traj = SimpleNamespace(sample=lambda rate: _motion(6))
     result = SimpleNamespace(evaluation=SimpleNamespace(trajectory=traj), optimizer=None)
     path = record_plan(tmp_path / "plan.rrd", case, result)
-    assert not any("_meshes" in p for p in _chunks(path))
+    assert not any("_meshes" in p for p in rrd_batches(path))
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("jerklib: warning: the recording shows stick")

@@ -3,9 +3,6 @@
 along the chain, put tool0 where a forward kinematics written here from the URDF's XML puts it
 (and pinocchio's, when installed)."""
 
-import shutil
-import subprocess
-import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -16,6 +13,8 @@ from scipy.spatial.transform import Rotation
 from jerklib.errors import InputError
 
 rr = pytest.importorskip("rerun")
+from helpers import rrd_batches, verify_rrd  # noqa: E402
+
 from jerklib.outputs.urdf_recording import (  # noqa: E402
     check_meshes,
     log_urdf_motion,
@@ -53,13 +52,6 @@ def recorded(tmp_path_factory):
     return path, t, q
 
 
-def _chunks(path):
-    out = {}
-    for c in rr.chunk.RrdReader(path).stream():
-        out.setdefault(c.entity_path, []).append(c.to_record_batch())
-    return out
-
-
 def _transform(translation, quaternion_xyzw) -> np.ndarray:
     T = np.eye(4)
     T[:3, :3] = Rotation.from_quat(quaternion_xyzw).as_matrix()
@@ -88,16 +80,11 @@ def _xml_fk(urdf: Path, q: np.ndarray, tip: str = "tool0") -> np.ndarray:
 
 
 def test_rrd_verifies(recorded):
-    exe = Path(sys.executable).with_name("rerun")
-    exe = str(exe) if exe.exists() else shutil.which("rerun")
-    if exe is None:
-        pytest.skip("the rerun command-line binary is not installed")
-    subprocess.run([exe, "rrd", "verify", str(recorded[0])], check=True, capture_output=True,
-                   timeout=120)
+    verify_rrd(recorded[0])
 
 
 def test_every_link_has_its_mesh(recorded):
-    chunks = _chunks(recorded[0])
+    chunks = rrd_batches(recorded[0])
     links = ["base_link", "shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link",
              "wrist_2_link", "wrist_3_link"]
     for link in links:
@@ -110,7 +97,7 @@ def test_every_link_has_its_mesh(recorded):
 
 def test_logged_transforms_move_the_tool_as_the_urdf_says(recorded):
     path, t, q = recorded
-    chunks = _chunks(path)
+    chunks = rrd_batches(path)
     static = {}
     for b in chunks["/urdf/tf_static"]:
         for child, parent, tr, qu in zip(*(b.column(f"Transform3D:{k}").to_pylist() for k in
@@ -215,7 +202,7 @@ def test_prefix_frames_and_scale(tmp_path):
                         frame_prefix="optimized/", scale=1000.0)
     rec.flush()
     rec.disconnect()
-    chunks = _chunks(tmp_path / "x.rrd")
+    chunks = rrd_batches(tmp_path / "x.rrd")
     assert e.root == "/optimized_urdf/ur5" and e.joints[2] == "/optimized_urdf/joints/elbow_joint"
     assert f"{e.visual}/forearm_link/visual_0" in chunks and e.collision + \
         "/mesh/forearm_link/collision_0" in chunks
