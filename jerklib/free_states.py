@@ -178,10 +178,6 @@ class FreeStates:
     pieces: int
 
     @property
-    def n_intervals(self) -> int:
-        return self.durations.size // self.pieces
-
-    @property
     def knot_times(self) -> np.ndarray:
         """Shape (M + 1,), s, from 0."""
         return np.concatenate([[0.0], np.cumsum(self.durations)])
@@ -229,7 +225,6 @@ class FreeStates:
         traj = self.trajectory
         tau = np.repeat(self.durations / k, k)
         t = np.concatenate([[0.0], np.cumsum(tau)])
-        t[::k] = self.knot_times
         X, V, A = (traj(t, d) for d in range(3))
         X[::k], V[::k], A[::k] = self.positions, self.velocities, self.accelerations
         return FreeStates(tau, X, V, A, pieces)
@@ -382,8 +377,7 @@ class FreeStatesProblem:
         m = _checked(case, pieces)
         self.case, self.pieces, self.cost, self.total_time = case, m, cost, total_time
         self.weights = objective or case.objective
-        n, N = case.n_intervals, case.n_joints
-        M = n * m
+        M, N = case.n_intervals * m, case.n_joints
         self.M, self.N = M, N
         lo, hi = self.weights.interval_bounds
         if scale_time is None:
@@ -408,7 +402,6 @@ class FreeStatesProblem:
         self._jacobian_layout()
         self._pick = np.indices((M, N))  # (2, M, N): every piece-joint, for picking candidates
         self._z = None
-        self.nfev = 0
 
     # --- variables ---------------------------------------------------------------------------
 
@@ -543,14 +536,12 @@ class FreeStatesProblem:
             f = w_.k_t * self.N * T + a * S / T
             df = w_.k_t * self.N * gT + a * (gS / T - S / T**2 * gT)
         self._z = np.array(z, dtype=float)
-        self.states, self.S, self.T = s, S, T
         self.f, self.df = float(f), df * self.var_scale
         # interior knot accelerations: |a_k| / limit, d/dz = sign(a_k) (z = a / a_max)
         a_in = A[1:-1]
         knot = np.abs(a_in) / self._limits[1]
         self.util = np.concatenate([util.reshape(-1), knot.ravel()])
         self.dutil = self._jacobian(dutil, np.sign(a_in).ravel())
-        self.nfev += 1
 
     def _points(self, cu):
         """Every piece-joint's candidate unit points, (C, M, N) in the order of ``_ORDERS``
@@ -678,15 +669,18 @@ class LocalSolve:
     nit: int
 
 
-def _constraints(problem: FreeStatesProblem, index) -> tuple[dict, list]:
-    """SLSQP's constraints: the rows ``index`` held to 1 - ``MARGIN``, and a list with the fixed
-    total time, if any (empty otherwise)."""
+def _slsqp(problem: FreeStatesProblem, fun, jac, z, index, maxiter: int, ftol: float):
+    """scipy's SLSQP (its warnings silenced) minimizing ``fun`` from ``z`` within the bounds,
+    the rows ``index`` held to 1 - ``MARGIN`` and the total time, when fixed: its result."""
     held = {"type": "ineq", "fun": lambda z: 1 - MARGIN - problem.utilization(z)[index],
             "jac": lambda z: -problem.utilization_jacobian(z)[index]}
     row = problem.time_row
     eq = [] if row is None else [{"type": "eq", "fun": lambda z: np.array([row @ z - 1.0]),
                                   "jac": lambda z: row[None]}]
-    return held, eq
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return scipy_minimize(fun, z, jac=jac, method="SLSQP", bounds=problem.bounds,
+                              constraints=[*eq, held], options={"maxiter": maxiter, "ftol": ftol})
 
 
 def solve(problem: FreeStatesProblem, start: FreeStates, maxiter: int = 60) -> LocalSolve:
@@ -701,22 +695,16 @@ def solve(problem: FreeStatesProblem, start: FreeStates, maxiter: int = 60) -> L
     rows = problem.utilization(z) >= SCREEN
     nit, res = 0, None
     for _ in range(WORKING_SET_ROUNDS):
-        held, eq = _constraints(problem, np.flatnonzero(rows))
-        cons = eq + [held]
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            res = scipy_minimize(lambda z: scale * problem.value(z), z,
-                                 jac=lambda z: scale * problem.gradient(z), method="SLSQP",
-                                 bounds=problem.bounds, constraints=cons,
-                                 options={"maxiter": maxiter, "ftol": FTOL})
+        res = _slsqp(problem, lambda z: scale * problem.value(z),
+                     lambda z: scale * problem.gradient(z), z, np.flatnonzero(rows), maxiter, FTOL)
         z = np.clip(res.x, problem.lower, problem.upper)
         nit += int(res.nit)
         util = problem.utilization(z)
         if not (~rows & (util > 1 + VIOLATION_TOL)).any():
             break
         rows |= util >= SCREEN
-    return LocalSolve(states=problem.unpack(z), max_utilization=float(problem.utilization(z).max()),
-                      success=bool(res.success), nit=nit)
+    return LocalSolve(states=problem.unpack(z), success=bool(res.success), nit=nit,
+                      max_utilization=float(problem.utilization(z).max()))
 
 
 def project(problem: FreeStatesProblem, states: FreeStates, maxiter: int = PROJECT_MAXITER,
@@ -742,12 +730,8 @@ def project(problem: FreeStatesProblem, states: FreeStates, maxiter: int = PROJE
         fast_ok = problem.utilization(problem.pack(fast))[index].max() <= 1 + VIOLATION_TOL
         if fast_ok and f_fast <= f0 + PROJECT_COST_TOL * abs(f0):
             return fast
-    held, eq = _constraints(problem, index)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        res = scipy_minimize(lambda z: 0.5 * np.sum((z - z0) ** 2), z0, jac=lambda z: z - z0,
-                             method="SLSQP", bounds=problem.bounds, constraints=[held, *eq],
-                             options={"maxiter": maxiter, "ftol": 1e-12})
+    res = _slsqp(problem, lambda z: 0.5 * np.sum((z - z0) ** 2), lambda z: z - z0, z0, index,
+                 maxiter, 1e-12)
     z = np.clip(res.x, problem.lower, problem.upper)
     slow_ok = problem.utilization(z)[index].max() <= 1 + VIOLATION_TOL
     if fast_ok and (not slow_ok or f_fast <= problem.value(z)):

@@ -38,8 +38,7 @@ from jerklib.errors import InfeasibleError
 from jerklib.planning import PlanResult
 
 __all__ = ["BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront",
-           "free_states_applies", "free_states_front", "free_states_min_time",
-           "free_states_summary", "run_baselines"]
+           "free_states_applies", "free_states_front", "free_states_min_time", "run_baselines"]
 
 # the keys of ``Baselines.entries`` (and of baselines.json), in this order when present
 ORDER = ("reference_optimum", "min_time", "toppra", "toppra_unoptimized_path", "ruckig_stops",
@@ -113,18 +112,6 @@ FREE_STATES_METHOD = ("free_states (free via-point states, {m} quintic pieces pe
                       "minimum total time, SLSQP with exact gradients, every limit held")
 
 
-def free_states_summary(case: Case, r, method: str) -> BaselineSummary:
-    """A ``jerklib.free_states.FreeStatesResult`` as a ``BaselineSummary``: the exact figures,
-    ``intervals`` None (its timing is not a C4 spline's), the pieces and states in
-    ``details``, the motion sampled at 1 kHz."""
-    ev = r.evaluation
-    details = {"intervals_between_via_points": ev.intervals.tolist(),
-               "via_velocities": r.states.via_velocities.tolist(),
-               "via_accelerations": r.states.via_accelerations.tolist(), **r.to_dict()}
-    return BaselineSummary.from_evaluation(ev, method, r.wall_time_s, objective=r.objective,
-                                           motion=ev.trajectory.sample(1000.0), details=details)
-
-
 def _attempt(method: str, compute: Callable):
     try:
         return compute()
@@ -155,7 +142,9 @@ def free_states_min_time(case: Case, objective, min_time, ruckig) -> tuple:
     ``min_time`` and ``ruckig`` are ``run_baselines``' entries ``min_time`` and
     ``ruckig_optimized_states``: it starts from Ruckig's optimized states (the closer start on
     the paper's case) and from the C4 spline's minimum time only when that start is missing or
-    ends infeasible (half the cost of running both: docs/performance.md).
+    ends infeasible (half the cost of running both: docs/performance.md). The summary has the
+    exact figures, ``intervals`` None (its timing is not a C4 spline's), the pieces and states
+    in ``details``, the motion sampled at 1 kHz.
     """
     from jerklib import free_states as fs
 
@@ -177,11 +166,18 @@ def free_states_min_time(case: Case, objective, min_time, ruckig) -> tuple:
         for start in starts[:-1]:  # the first that ends within the limits
             try:
                 r = fs.min_time(case, pieces, [start], objective)
-                return free_states_summary(case, r, method), r
+                break
             except InfeasibleError:
                 pass
-        r = fs.min_time(case, pieces, starts[-1:] or None, objective)  # None: its own start
-        return free_states_summary(case, r, method), r
+        else:
+            r = fs.min_time(case, pieces, starts[-1:] or None, objective)  # None: its own start
+        ev = r.evaluation
+        details = {"intervals_between_via_points": ev.intervals.tolist(),
+                   "via_velocities": r.states.via_velocities.tolist(),
+                   "via_accelerations": r.states.via_accelerations.tolist(), **r.to_dict()}
+        return BaselineSummary.from_evaluation(ev, method, r.wall_time_s, objective=r.objective,
+                                               motion=ev.trajectory.sample(1000.0),
+                                               details=details), r
 
     out = _attempt(method, compute)
     return (out, None) if isinstance(out, BaselineFailure) else out
@@ -194,11 +190,10 @@ def free_states_front(case: Case, objective, fastest, min_time, front):
     time (``min_time``, an entry) among its points and the C4 spline's front (``front``) as
     starts."""
     from jerklib import free_states as fs
+    from jerklib.baselines.spline_family import front_end
 
     def compute():
-        t_max = float(case.reference_intervals.sum()) \
-            if case.reference_intervals is not None else 30.0
-        t_max = max(t_max, 2 * fastest.total_time)
+        t_max = front_end(case, fastest.total_time)
         t_min = (min_time.total_time,) if isinstance(min_time, BaselineSummary) else ()
         spline = (front.total_time, front.intervals) if isinstance(front, ParetoFront) \
             else None

@@ -66,28 +66,22 @@ __all__ = ["ruckig_baseline", "ruckig_optimized_states", "ruckig_scaled_states",
 
 DEFAULT_RATE = 1000.0  # Hz, output sampling
 DEFAULT_GRID_POINTS = 1001  # TOPP-RA grid points by time (plus end refinement)
+# uniform TOPP-RA grid points by arc length: within 0.06 % of the duration at 20,001 points on
+# the paper's case (benchmarks/bench_toppra_grid.py)
 ARC_LENGTH_GRID_POINTS = 2001
-"""Uniform TOPP-RA grid points by arc length: on the paper's case within 0.06 % of the
-duration at 20,001 points (``benchmarks/bench_toppra_grid.py``)."""
 PATH_PARAMETERS = ("arc_length", "time")
+# the most times ``_retime`` halves the grid cells where the retiming exceeds a limit (the
+# limits hold only at grid points; the path's curvature in σ grows without bound at a rest end)
 MAX_GRID_REFINEMENTS = 16
-"""With the default arc-length grid, the cells inside which the retiming exceeds a velocity
-or acceleration limit by more than ``tolerance`` (checked at ``CELL_CHECKS`` points per cell,
-then on the output at ``check_rate``) are halved with their neighbours, and toppra runs again,
-up to this many times: the limits hold only at grid points, and the path's curvature in σ
-grows without bound at a rest end and where the joint-space speed is low and the path turns."""
-CELL_CHECKS = 8
-"""Points inside each grid cell at which the grid refinement checks the limits."""
+CELL_CHECKS = 8  # points inside each grid cell at which that refinement checks the limits
 END_REFINEMENT = (20, 1e-3, 1 / 30)  # points per end; nearest, farthest distance (x path length)
 DEFAULT_JERK_STEP = 1.5e-3  # s, finite-difference step for TOPP-RA's jerk
+# Ruckig calls ``ruckig_optimized_states`` may spend over all its starts (about 1 s; the paper's
+# case converges in under 20,000)
 MAX_RUCKIG_CALLS = 50_000
-"""``ruckig_optimized_states`` stops its search after this many Ruckig calls over all starts
-(about 1 s; the paper's case converges in under 20,000, a 20-interval path needs more and is
-reported ``converged`` False)."""
+# every start is searched down to this step (in units of the limits), only the best one on to
+# ``min_step``: half the Ruckig calls, the same best start on the paper's case
 SCREEN_STEP = 1 / 64
-"""Every start is searched down to this step (in units of the limits); only the best one goes
-on to ``min_step`` (on the paper's case and random 6-via-point paths the best start at this
-step is the best at 1e-5, and the screening halves the Ruckig calls)."""
 
 
 def _positive(name: str, value, unit: str) -> None:
@@ -102,21 +96,18 @@ def _sample_times(duration: float, rate: float, extra=()) -> np.ndarray:
     return np.unique(np.clip(t, 0.0, duration))
 
 
-def _limit_check(limits, dq, ddq, dddq, tolerance: float) -> dict:
-    """Max utilization per kind (max over samples and joints of |x| / limit) and pass flags."""
-    out = {}
-    for name, x in zip(KINDS, (dq, ddq, dddq), strict=True):
-        util = float(np.max(np.abs(x) / getattr(limits, name)))
-        out[f"max_{name}_utilization"] = util
-        out[f"{name}_within_limits"] = bool(util <= 1 + tolerance)
-    return out
-
-
-def _summary(method: str, motion: Motion, maxima, jerk_squared: float, checks: dict,
+def _summary(case, method: str, motion: Motion, jerk: np.ndarray, maxima, jerk_squared: float,
              wall: float, details: dict) -> BaselineSummary:
     """An external baseline's summary, its total time the motion's last sample time:
-    ``maxima`` of |q'|, |q''|, |q'''| (each (N,)), ``jerk_squared`` = Σⱼ∫qⱼ'''²dt, ``checks``
-    from ``_limit_check`` (they decide ``feasible``)."""
+    ``maxima`` of |q'|, |q''|, |q'''| (each (N,)), ``jerk_squared`` = Σⱼ∫qⱼ'''²dt. The limits
+    are checked on the sample (``motion.dq``, ``motion.ddq`` and ``jerk``, each (M, N)) within
+    ``details["tolerance"]``: ``max_*_utilization`` (max over samples and joints of |x| /
+    limit) and ``*_within_limits`` join ``details`` and decide ``feasible``."""
+    checks = {}
+    for name, x in zip(KINDS, (motion.dq, motion.ddq, jerk), strict=True):
+        util = float(np.max(np.abs(x) / getattr(case.limits, name)))
+        checks[f"max_{name}_utilization"] = util
+        checks[f"{name}_within_limits"] = bool(util <= 1 + details["tolerance"])
     total = float(motion.t[-1])
     return BaselineSummary(
         method=method, total_time=total, max_velocity=maxima[0], max_acceleration=maxima[1],
@@ -180,7 +171,6 @@ class _ArcLengthPath(_ExactPath):
 
     def __init__(self, trajectory: Trajectory, cells: int = 64):
         super().__init__(trajectory)
-        self._T = trajectory.duration
         self._t = edges = _cell_times(trajectory, cells)
         self._x, self._w = np.polynomial.legendre.leggauss(self.GAUSS_NODES)
         self._s = np.concatenate([[0.0], np.cumsum(self._integral(edges[:-1], edges[1:]))])
@@ -226,7 +216,7 @@ class _ArcLengthPath(_ExactPath):
             bad = ~((new >= lo[todo]) & (new <= hi[todo]))  # NaN / inf too
             new = np.where(bad, (lo[todo] + hi[todo]) / 2, new)
             t[todo] = new
-            todo = todo[np.abs(new - tt) > 1e-13 * self._T]
+            todo = todo[np.abs(new - tt) > 1e-13 * self._end]
             if not todo.size:
                 break
         return t
@@ -242,10 +232,10 @@ class _ArcLengthPath(_ExactPath):
         if order == 0:
             out = self._pp[0](t)
         else:
-            eps = 1e-9 * self._T
+            eps = 1e-9 * self._end
             rest = self._r[[0, -1]] <= 1e-12 * self._r.max()  # q' = 0 at the start, the end
-            at_rest = ((t < eps) & rest[0]) | ((t > self._T - eps) & rest[1])
-            t = np.clip(t, eps, self._T - eps)
+            at_rest = ((t < eps) & rest[0]) | ((t > self._end - eps) & rest[1])
+            t = np.clip(t, eps, self._end - eps)
             d1, d2, d3 = (self._pp[k](t) for k in (1, 2, 3))
             r = np.linalg.norm(d1, axis=-1, keepdims=True)
             u = d1 / r
@@ -537,9 +527,8 @@ def _toppra_summary(case, path, r: _Retiming, t, samples, jerk_step: float, wall
     by = "by the spline's time" if details["path_parameter"] == "time" else "by arc length"
     method = f"TOPP-RA (toppra {version('toppra')}, seidel, ParametrizeConstAccel, {by})"
     maxima = [np.max(np.abs(x), axis=0) for x in (dq, ddq, jerk_fd)]
-    checks = _limit_check(case.limits, dq, ddq, jerk_fd, details["tolerance"])
-    return _summary(method, Motion(t, q, dq, ddq, np.gradient(ddq, t, axis=0)), maxima,
-                    float(np.sum(jerk_fd**2) * step), checks, wall, details)
+    return _summary(case, method, Motion(t, q, dq, ddq, np.gradient(ddq, t, axis=0)), jerk_fd,
+                    maxima, float(np.sum(jerk_fd**2) * step), wall, details)
 
 
 # --- Ruckig --------------------------------------------------------------------------------
@@ -906,5 +895,5 @@ def _ruckig_through(case, V, A, rate: float, tolerance: float, method: str) -> B
         "jerk_squared_integral_note": "exact: sum over phases of duration * jerk**2",
         "sample_rate": rate,
     }
-    checks = _limit_check(case.limits, motion.dq, motion.ddq, motion.dddq, tolerance)
-    return _summary(method, motion, maxima, float(np.sum(jerk_sq)), checks, wall, details)
+    return _summary(case, method, motion, motion.dddq, maxima, float(np.sum(jerk_sq)), wall,
+                    details)

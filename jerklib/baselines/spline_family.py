@@ -32,7 +32,7 @@ from jerklib.free_states import check_duration
 from jerklib.objective import TimeJerkObjective
 from jerklib.planning import PlanResult, make_feasible, plan_slsqp
 
-__all__ = ["METHODS", "check_duration", "min_jerk_at", "min_time", "pareto_front",
+__all__ = ["METHODS", "check_duration", "front_end", "min_jerk_at", "min_time", "pareto_front",
            "plan_duration", "reference_optimum", "spline_summary"]
 
 METHODS = {
@@ -245,6 +245,13 @@ def min_jerk_at(case: Case, T: float,
                           objective=r.objective_value, requested_duration=r.requested_duration)
 
 
+def front_end(case: Case, t_min: float) -> float:
+    """A front's far end by default, s: the reference timing's total (30 s without one), at
+    least twice the minimum time ``t_min``."""
+    ref = case.reference_intervals
+    return max(float(ref.sum()) if ref is not None else 30.0, 2 * t_min)
+
+
 def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
                  objective: ObjectiveSettings | None = None, t_min: float | None = None,
                  start=None) -> ParetoFront:
@@ -277,11 +284,7 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
     if t_min is None:  # callers that have min_time(case, objective) pass it
         fastest = min_time(case, objective)
         t_min, start = fastest.total_time, fastest.intervals
-    if t_max is None:
-        t_max = float(case.reference_intervals.sum()) if case.reference_intervals is not None \
-            else 30.0
-        t_max = max(t_max, 2 * t_min)
-    t_max = max(min(t_max, hi * n), t_min)
+    t_max = max(min(front_end(case, t_min) if t_max is None else t_max, hi * n), t_min)
     T_grid = np.linspace(t_min, t_max, points)
     out_T, out_J, out_h, tried = [], [], [], [np.full(n, hi)]
     prev = None if start is None else np.asarray(start, dtype=float)

@@ -24,25 +24,22 @@ from jerklib.errors import BaselineError
 from jerklib.motion import Motion
 from jerklib.validation import show
 
-__all__ = ["GAP_UNDEFINED", "BaselineFailure", "BaselineSummary", "ParetoFront", "mean_over",
-           "relative_gap"]
-
-GAP_UNDEFINED = ("the exact optimum's objective is 0, so a gap relative to it is undefined "
-                 "(the values differ by {diff:.6g})")
+__all__ = ["BaselineFailure", "BaselineSummary", "ParetoFront", "mean_over", "relative_gap"]
 
 
 def relative_gap(value: float, optimum: float) -> tuple[float | None, str | None]:
     """``(100 (value - optimum) / |optimum|, None)`` in percent, or ``(None, reason)``.
 
     When ``optimum`` is 0 the relative gap is 0 if ``value`` equals it (the plan is optimal)
-    and undefined otherwise: ``(None, GAP_UNDEFINED...)``. Never NaN.
+    and undefined otherwise: ``(None, reason)``. Never NaN.
     """
     value, optimum = float(value), float(optimum)
     if optimum != 0:
         return 100 * (value - optimum) / abs(optimum), None
     if value == optimum:
         return 0.0, None
-    return None, GAP_UNDEFINED.format(diff=value - optimum)
+    return None, ("the exact optimum's objective is 0, so a gap relative to it is undefined (the "
+                  f"values differ by {value - optimum:.6g})")
 
 
 def mean_over(total: float, duration: float) -> float:
@@ -158,12 +155,12 @@ class BaselineSummary:
 
 @dataclass(frozen=True)
 class BaselineFailure:
-    """A baseline whose solver failed: what was tried and the one-line reason."""
+    """A baseline whose solver failed, or that was not attempted (``skipped``, e.g. too large a
+    problem): what was tried and the one-line reason."""
 
     method: str
     error: str
     skipped: bool = False
-    """True for a baseline not attempted (``error`` says why), e.g. too large a problem."""
 
     def to_dict(self) -> dict:
         return {"method": self.method, "error": self.error,
@@ -193,13 +190,6 @@ class ParetoFront:
     def __post_init__(self):
         _check_finite("Pareto front", {name: getattr(self, name) for name in
                                        ("total_time", "mean_jerk_squared", "intervals")})
-
-    def at(self, T: float) -> float:
-        """Linear interpolation of the front at total time ``T`` (NaN outside its range)."""
-        t, j = self.total_time, self.mean_jerk_squared
-        if not t[0] <= T <= t[-1]:
-            return float("nan")
-        return float(np.interp(T, t, j))
 
     def to_dict(self) -> dict:
         return {"total_time": _floats(self.total_time),
