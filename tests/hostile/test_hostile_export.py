@@ -30,6 +30,15 @@ def good(tmp_path_factory):
     return json.loads((res / "result.json").read_text())
 
 
+@pytest.fixture
+def res(tmp_path, good):
+    """A folder holding the good result.json."""
+    folder = tmp_path / "res"
+    folder.mkdir()
+    (folder / "result.json").write_text(json.dumps(good))
+    return folder
+
+
 def _consistent(data: dict, intervals) -> dict:
     """``data`` with other intervals and the total_time and max_velocity they give."""
     traj = example_case().interpolator().trajectory(intervals)
@@ -137,10 +146,7 @@ def test_hostile_result(tmp_path, capsys, good, rid, result, flags, status, mess
     run(Hostile(rid, argv, expect=status, message=message, files=files), tmp_path, capsys)
 
 
-def test_no_format(tmp_path, capsys, good):
-    res = tmp_path / "res"
-    res.mkdir()
-    (res / "result.json").write_text(json.dumps(good))
+def test_no_format(tmp_path, capsys, res):
     run(Hostile("no-format", ("export", str(res), "--out", "{out}"),
                 message="--format"), tmp_path, capsys)
 
@@ -162,10 +168,7 @@ def test_hostile_result_folder(tmp_path, capsys, where, message):
 
 @pytest.mark.parametrize("kind, message", [("file", "is not a directory"),
                                            ("foreign", "did not write")])
-def test_hostile_out(tmp_path, capsys, good, kind, message):
-    res = tmp_path / "res"
-    res.mkdir()
-    (res / "result.json").write_text(json.dumps(good))
+def test_hostile_out(tmp_path, capsys, res, kind, message):
     out = tmp_path / "out"
     if kind == "file":
         out.write_text("keep me")
@@ -184,24 +187,18 @@ def test_hostile_out(tmp_path, capsys, good, kind, message):
     assert not [p for p in tmp_path.iterdir() if ".staging-" in p.name]
 
 
-def test_missing_extra_is_one_line(tmp_path, capsys, good, monkeypatch):
+def test_missing_extra_is_one_line(tmp_path, capsys, res, monkeypatch):
     """Without mcap-ros2-support: one line naming the extra, and no files at all."""
-    res = tmp_path / "res"
-    res.mkdir()
-    (res / "result.json").write_text(json.dumps(good))
     monkeypatch.setitem(sys.modules, "mcap_ros2.writer", None)  # import fails
     run(Hostile("no-mcap", ("export", str(res), "--format", "ros2", "--out", "{out}"),
                 message="pip install 'jerklib[ros2]'"), tmp_path, capsys)
 
 
 @pytest.mark.parametrize("delay", [0.5, 1.5])
-def test_export_interrupted(tmp_path, good, delay):
+def test_export_interrupted(tmp_path, res, delay):
     """SIGINT while writing a large export: 130 (or 0 if it finished), the previous set kept."""
     from jerklib.cli import main
 
-    res = tmp_path / "res"
-    res.mkdir()
-    (res / "result.json").write_text(json.dumps(good))
     out = tmp_path / "out"
     assert main(["export", str(res), "--format", "ros2", "--rate", "1", "--out", str(out)]) == 0
     previous = snapshot(out)

@@ -26,13 +26,12 @@ NAMES = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_jo
 
 
 def _ur5() -> Path:
-    import sysconfig
+    from jerklib.urdf import EXAMPLE_ROBOTS, example_robots_dir
 
-    path = (Path(sysconfig.get_path("purelib")) / "cmeel.prefix" / "share" / "example-robot-data"
-            / "robots" / "ur_description" / "urdf" / "ur5_robot.urdf")
-    if not path.is_file():
+    try:
+        return example_robots_dir() / EXAMPLE_ROBOTS["ur5"][0]
+    except InputError:
         pytest.skip("example-robot-data is not installed")
-    return path
 
 
 def _motion(m: int = 41):
