@@ -6,9 +6,7 @@ the transcription's ``clip_dives``: jerklib clips the dive points Y and Z, ``HHO
 WOA.m updates whales one after the other (a later whale sees the new position of an earlier
 one), which the vectorized update does not, so it is compared in distribution: 20 seeds each,
 Mann-Whitney rank-sum on the final values of F1, F9, F10, F12, F21, for all five algorithms
-(HHO against the literal, unclipped transcription). Against jerklib's earlier MPA (250 MPA.m iterations), PSO (clamp 0.03 of the range)
-and GWO (true top three as leaders) these tests fail (``oracles_against_old.py`` reruns them
-and prints the p-values; they are in docs/benchmarks.md).
+(HHO against the literal, unclipped transcription).
 """
 
 import numpy as np

@@ -33,7 +33,7 @@ def sphere_runs():
 
 @pytest.mark.parametrize("algorithm,tol", [
     ("woa", 1e-20), ("iwoa", 1e-20), ("gwo", 1e-20), ("hho", 1e-20),
-    # Not the issue's 1e-20: S1 is an IWOA of 15 whales (alone ~1e-20 at best) and crossing
+    # Not 1e-20: S1 is an IWOA of 15 whales (alone ~1e-20 at best) and crossing
     # it with the PSO half (alone ~1e-2) costs ~4 orders; seeds 0..9 end at 8e-15 at worst.
     # Eq. (20) as printed, no bug: see the iwoa_pso docstring, and test_w_ref_reading.
     ("iwoa-pso", 1e-13),
@@ -261,6 +261,9 @@ def test_public_api_and_strategy_view():
 @pytest.mark.parametrize("kwargs,match", [
     (dict(lower=[0, 1], upper=[1, 1]), r"lower\[1\]"),
     (dict(lower=[0, 0], upper=[1, 1, 1]), "shape"),
+    (dict(lower=[], upper=[]), "upper has shape"),
+    (dict(lower=[0, np.nan]), r"lower\[1\] is not finite"),
+    (dict(upper=["1", 1]), "upper must contain only numbers"),
     (dict(pop=1), "pop"),
     (dict(iters=0), "iters"),
     (dict(algorithm="iwoa-pso", pop=7), "even pop >= 4"),
@@ -397,7 +400,7 @@ def test_w_ref_reading():
     assert min(shifted) > 1e-3
 
 
-# --- hardening (issue 14): every parameter, seed and size checked where it enters -----------
+# --- every parameter, seed and size checked where it enters ---------------------------------
 
 @pytest.mark.parametrize("algorithm,param", [
     (a, p) for a in NAMES for p in ALGORITHMS[a].defaults])
@@ -409,13 +412,34 @@ def test_non_finite_parameters_are_rejected(algorithm, param, value):
 
 @pytest.mark.parametrize("algorithm,param,value", [
     ("pso", "w_max", 2.0), ("pso", "w_min", -0.1), ("pso", "c1", 5), ("pso", "c2", -1),
-    ("pso", "v_clamp", -0.5), ("pso", "v_clamp", 3), ("pso", "v_max", -6), ("iwoa", "k", 0), ("iwoa", "k", 1e9),
+    ("pso", "v_clamp", -0.5), ("pso", "v_clamp", 3), ("pso", "v_max", -6), ("iwoa", "k", 0),
+    ("iwoa", "k", 1e9),
     ("woa", "b", -1), ("iwoa-pso", "P_c", 1.5), ("iwoa-pso", "k", -0.4), ("mpa", "FADs", 2),
     ("mpa", "P", -1),
 ])
 def test_parameters_out_of_range_are_rejected(algorithm, param, value):
     with pytest.raises(InputError, match=rf"^{param} = .* is outside [\[(].*\] for {algorithm}$"):
         ALGORITHMS[algorithm]([0, 0], [1, 1], pop=4, iters=2, **{param: value})
+
+
+@pytest.mark.parametrize("algorithm", ["iwoa", "iwoa-pso"])
+def test_w_ref_is_checked_where_it_enters(algorithm):
+    # the case file and the bench sweep check parameters with check_param alone
+    cls = ALGORITHMS[algorithm]
+    with pytest.raises(InputError, match=rf"^\[optimizer\] w_ref = 0.5 must be 0 or 1 for "
+                                         rf"{algorithm}$"):
+        cls.check_param("w_ref", 0.5, "[optimizer] w_ref")
+    assert cls.check_param("w_ref", 1) == 1.0
+
+
+def test_seeds_any_iterable_but_not_empty():
+    runs = minimize_runs(sphere, [0, 0], [1, 1], "woa", pop=4, iters=2, seeds=iter([3, 4]))
+    assert [r.seed for r in runs] == [3, 4]
+    assert runs[1].fun == minimize(sphere, [0, 0], [1, 1], "woa", pop=4, iters=2, seed=4).fun
+    for bad, match in (([], r"len\(seeds\)\) = 0 is too small"), (5, "seeds must be a sequence"),
+                       ("01", "seeds must be a sequence")):
+        with pytest.raises(InputError, match=match):
+            minimize_runs(sphere, [0, 0], [1, 1], "woa", pop=4, iters=2, seeds=bad)
 
 
 @pytest.mark.parametrize("value", [True, "0.5", None, [0.5]])

@@ -16,9 +16,9 @@ written:
 - Positions leaving the box are clipped to it before they are evaluated.
 
 Departures: ``GWO.m``'s last position update is never evaluated; here it is (one more population
-evaluation, as for every algorithm's last move). Before, jerklib took the three best distinct
-evaluations as alpha, beta, delta (the old alpha demoted to beta), the paper's wording; that
-converged faster (F1 6e-31 against ``GWO.m``'s 9e-28) and lost F21 (-9.77 against -10.15).
+evaluation, as for every algorithm's last move). The paper's wording, the three best distinct
+evaluations as alpha, beta, delta (alpha demoted to beta), is not followed: it converges faster
+(F1 6e-31 against ``GWO.m``'s 9e-28) and loses F21 (-9.77 against -10.15).
 With identical draws a run equals a loop-per-wolf transcription of ``GWO.m`` bit for bit
 (``tests/test_optimizer_oracles.py``).
 """

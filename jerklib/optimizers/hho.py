@@ -37,7 +37,7 @@ start; the history then holds the best-so-far after every pop evaluations.
 
 Cost: a batch of runs takes about as many asks as one run has evaluations (pop 30, 500
 iterations: about 23 000 asks of one point per run, against 1001 asks of the whole population
-when the hawks moved together), so HHO is several times slower than the other optimizers.
+for an algorithm that moves it at once), so HHO is several times slower than the others.
 
 Departures from ``HHO.m``: Y and Z are clipped to the box before they are evaluated and kept
 clipped (``HHO.m`` evaluates them unclipped); the last iteration's moves are evaluated.

@@ -1,7 +1,9 @@
 """Improved whale optimization algorithm (IWOA), the paper's Eqs. (18)-(20).
 
-Source: Section III.C of the paper; everything not stated there is as in `jerklib.optimizers.woa`
-(Mirjalili's ``WOA.m``: per-whale r1, r2, p, l; b = 1; l in [a2, 1]; X_rand per dimension).
+Source: Section III.C of the paper, "Serial Manipulator Time-Jerk Optimal Trajectory Planning
+Based on Hybrid IWOA-PSO Algorithm" (IEEE Access); everything not stated there is as in
+`jerklib.optimizers.woa` (Mirjalili's ``WOA.m``: per-whale r1, r2, p, l; b = 1; l in [a2, 1];
+X_rand per dimension).
 Choices:
 
 - Eq. (18), adaptive threshold: p' = 1 - log10(1 + 9 t / t_max), falling from 1 to 0 (not

@@ -1,7 +1,8 @@
 """Hybrid IWOA-PSO, the paper's Section III.D and Eq. (21).
 
-Source: Section III.D of the paper and Table 3 (k = 0.4, c1 = c2 = 2, P_c = 0.3; the PSO part
-uses Eq. (8) with w_max = 0.9, w_min = 0.4). The IWOA moves are those of
+Source: Section III.D of the paper, "Serial Manipulator Time-Jerk Optimal Trajectory Planning
+Based on Hybrid IWOA-PSO Algorithm" (IEEE Access), and its Table 3 (k = 0.4, c1 = c2 = 2,
+P_c = 0.3; the PSO part uses Eq. (8) with w_max = 0.9, w_min = 0.4). The IWOA moves are those of
 `jerklib.optimizers.iwoa`, the PSO moves those of `jerklib.optimizers.pso` (with a relative
 velocity clamp, see below).
 Choices where the paper is ambiguous:
@@ -27,7 +28,7 @@ Choices where the paper is ambiguous:
   an S2 slot updates that slot's personal best when it is better); velocities stay with slots.
 - Note: Table 3 gives P_c = 0.3 (benchmarks); Section IV.B uses 0.4 for the trajectory case.
 - PSO half's velocity clamp: relative, ``v_clamp = 0.03`` of the range (|v| <= 0.03 (ub - lb)),
-  not the absolute Vmax = 6 of ``PSO.m`` that `jerklib.optimizers.pso` now uses. The paper
+  not the absolute Vmax = 6 of ``PSO.m`` that `jerklib.optimizers.pso` uses. The paper
   gives no clamp (Table 3 lists none) and no code; on the 200-wide boxes of F1-F4 and F6 the
   two are the same, and a relative clamp means the same thing on every box, including the
   trajectory problem, whose variables are interval times in seconds (an absolute 6 s step

@@ -10,7 +10,7 @@ FADs = 0.2, P = 0.5 (Table 3). Followed as written:
   is one ask/tell step, in the same order, so ``iters = 500`` is 500 ``MPA.m`` iterations and
   ``pop * (2 * 500 + 1)`` evaluations. ``budget="evaluations"`` cuts the run to ``iters`` steps
   (``iters / 2`` ``MPA.m`` iterations, the schedules with ``Max_iter = iters / 2``), the budget
-  of the other algorithms; that was jerklib's only behaviour before.
+  of the other algorithms.
 - Phases as coded: phase 1 while Iter < Max_iter/3, phase 2 while Max_iter/3 < Iter <
   2 Max_iter/3 (prey i > pop/2, 1-based, Brownian; the others Levy), else phase 3;
   CF = (1 - Iter/Max_iter) ** (2 Iter/Max_iter); RL = 0.05 levy(pop, dim, 1.5) (Mantegna),

@@ -8,9 +8,9 @@ Source: Section III.A of the paper, Eqs. (6)-(8); the parameters and the loop of
 - Velocity clamp: each component to +-Vmax with the absolute ``Vmax = 6`` of both reference
   codes (``v_max = 6``), whatever the box. On the 200-wide boxes (F1-F4, F6) that is 0.03 of
   the range; on F9's [-5.12, 5.12] or F21's [0, 10] it clamps nothing a particle can use.
-  ``v_clamp > 0`` replaces it by the relative clamp +-v_clamp (ub - lb) (jerklib's default
-  before, 0.03, and still the hybrid's: see `jerklib.optimizers.iwoa_pso`); ``v_max = 0`` and
-  ``v_clamp = 0`` turn clamping off.
+  ``v_clamp > 0`` replaces it by the relative clamp +-v_clamp (ub - lb) (0.03 is the hybrid's
+  default: see `jerklib.optimizers.iwoa_pso`); ``v_max = 0`` and ``v_clamp = 0`` turn clamping
+  off.
 - r1, r2 drawn per particle and per dimension, in the order of the reference loops (r1 then r2
   for component (i, j), rows in turn); velocities start at zero; v = w v + c1 r1 (p - x)
   + c2 r2 (g - x) (Eq. (6) misprints the cognitive term as c1 r1 (p_ij - x_ij^{t+1})).
