@@ -47,6 +47,7 @@ One robot interface
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 from dataclasses import dataclass, field
@@ -199,22 +200,18 @@ class SerialRobot:
             raise InputError(f"seed must have shape ({self.n_joints},), got {np.shape(seed)}")
         p_t, r_t = target[:3, 3], target[:3, :3]
         scale = max(self.reach, 1.0)  # mm per rad for the orientation residual
-        cache: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 
-        def pose_jacobian(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            key = x.tobytes()
-            if key not in cache:
-                cache.clear()
-                cache[key] = self._pose_jacobian(x)
-            return cache[key]
+        @functools.lru_cache(maxsize=1)  # the solver asks for f(x) and J(x) at the same x
+        def pose_jacobian(key: bytes) -> tuple[np.ndarray, np.ndarray]:
+            return self._pose_jacobian(np.frombuffer(key))
 
         def residual(x: np.ndarray) -> np.ndarray:
-            f = pose_jacobian(x)[0]
+            f = pose_jacobian(x.tobytes())[0]
             rot = Rotation.from_matrix(f[:3, :3] @ r_t.T).as_rotvec()
             return np.concatenate([f[:3, 3] - p_t, scale * rot])
 
         def jacobian(x: np.ndarray) -> np.ndarray:
-            J = pose_jacobian(x)[1]
+            J = pose_jacobian(x.tobytes())[1]
             return np.concatenate([J[:3], scale * J[3:]])
 
         x0 = np.radians(q0[0])
