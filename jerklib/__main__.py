@@ -6,6 +6,7 @@ returned, both signals are ignored and the process ends with the command's exit 
 (``os._exit`` after flushing), without the interpreter's teardown.
 """
 
+import contextlib
 import os
 import signal
 import sys
@@ -23,7 +24,6 @@ def main() -> int:
     for name in BLAS_THREADS:  # before numpy loads its BLAS
         os.environ.setdefault(name, "1")
     signal.signal(signal.SIGTERM, terminated)
-    status = 1
     try:
         from jerklib.cli import main as cli_main
 
@@ -40,10 +40,8 @@ def main() -> int:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
         for stream in (sys.stdout, sys.stderr):
-            try:
+            with contextlib.suppress(OSError, ValueError):
                 stream.flush()
-            except (OSError, ValueError):
-                pass
     os._exit(status)
 
 

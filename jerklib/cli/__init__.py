@@ -61,14 +61,9 @@ class Terminated(BaseException):
 _SIGNALS: list[int] = []  # signals received during this command, newest last
 
 
-def _terminate(signum, frame):
+def _raise(signum, frame):
     _SIGNALS.append(signum)
-    raise Terminated()
-
-
-def _interrupt(signum, frame):
-    _SIGNALS.append(signum)
-    raise KeyboardInterrupt()
+    raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
 
 
 FAILURES = (  # (exception types, the stderr line after "jerklib CMD: ", EXIT_STATUS key)
@@ -105,10 +100,10 @@ def _failure(prefix: str, exc: BaseException) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     _SIGNALS.clear()
-    previous = signal.signal(signal.SIGTERM, _terminate)
+    previous = signal.signal(signal.SIGTERM, _raise)
     previous_int = signal.getsignal(signal.SIGINT)
     if previous_int is signal.default_int_handler:  # not when SIGINT is ignored (nohup, &)
-        signal.signal(signal.SIGINT, _interrupt)
+        signal.signal(signal.SIGINT, _raise)
     try:
         return _main(argv)
     except BaseException as exc:  # before or after the command's own handling

@@ -30,7 +30,6 @@ from jerklib.optimizers.base import BUDGETS
 
 RESULT_PATHS = ("jerklib/optimizers", "jerklib/experiments")
 """The code the results depend on: local changes there mark the commit ``-dirty``."""
-SCHEDULER_TIMEOUT_S = 10.0
 
 
 def sweep_item(text: str) -> tuple[str, tuple]:
@@ -109,7 +108,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="run the tasks on this dask.distributed scheduler "
                              "(tcp://host:port) instead of local processes")
-    parser.add_argument("--scheduler-timeout", type=positive_float, default=SCHEDULER_TIMEOUT_S,
+    parser.add_argument("--scheduler-timeout", type=positive_float, default=10.0,
                         metavar="SECONDS", help="give up connecting after this long (10)")
     parser.add_argument("--tasks", metavar="DIR",
                         help="folder of finished tasks, reused by a rerun (default: "

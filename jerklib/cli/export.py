@@ -27,8 +27,6 @@ from jerklib.cli import args as types
 from jerklib.outputs import ros2
 from jerklib.outputs.files import OutputSet
 
-FORMATS = ("ros2",)
-
 
 def topic(text: str) -> str:
     """A ROS 2 topic name: '/' then letters, digits, '_' and '/' (no '//', no trailing '/')."""
@@ -41,7 +39,7 @@ def topic(text: str) -> str:
 def add_arguments(p) -> None:
     p.add_argument("result_dir", metavar="RESULT_DIR",
                    help="output folder of jerklib plan (or evaluate) holding result.json")
-    p.add_argument("--format", required=True, choices=FORMATS,
+    p.add_argument("--format", required=True, choices=("ros2",),
                    help="ros2: trajectory_msgs/msg/JointTrajectory as YAML (message and "
                         "FollowJointTrajectory goal) and MCAP")
     p.add_argument("--rate", type=types.rate, default=100.0,

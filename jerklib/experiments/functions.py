@@ -377,14 +377,6 @@ SCALABLE: tuple[str, ...] = NAMES[:13]
 """F1-F13: defined for any dimension (30 in the paper); F14-F23 have a fixed one."""
 
 
-def _with_dim(spec: BenchmarkFunction, dim: int) -> BenchmarkFunction:
-    """`spec` (one of `SCALABLE`) in `dim` variables: the same box per variable and minimiser
-    per variable; F8's optimum scales with the dimension (-418.98... per variable)."""
-    optimum = spec.optimum / spec.dim * dim if spec.name == "F8" else spec.optimum
-    return _spec(spec.name, spec.title, spec._f, dim, spec.lower[0], spec.upper[0], optimum,
-                 spec.minimizer[0], spec.source)
-
-
 def get(name: str, rng: np.random.Generator | None = None,
         dim: int | None = None) -> BenchmarkFunction:
     """Look up a benchmark function by name.
@@ -416,8 +408,10 @@ def get(name: str, rng: np.random.Generator | None = None,
         raise InputError(
             f"unknown benchmark function {name!r}; valid: {', '.join(NAMES)}"
         ) from None
-    if dim is not None and name in SCALABLE and dim != spec.dim:
-        spec = _with_dim(spec, dim)
+    if dim is not None and name in SCALABLE and dim != spec.dim:  # the same box per variable
+        optimum = spec.optimum / spec.dim * dim if name == "F8" else spec.optimum  # -418.98 D
+        spec = _spec(name, spec.title, spec._f, dim, spec.lower[0], spec.upper[0], optimum,
+                     spec.minimizer[0], spec.source)
     if spec.noisy:
         return dataclasses.replace(spec, rng=rng if rng is not None else np.random.default_rng(0))
     return spec

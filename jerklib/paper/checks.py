@@ -34,7 +34,7 @@ The checks (all need the paper's case, ``jerklib.case.example_case("paper")`` or
 ``eq5_matrix``           Eq. (5)'s entry (2,2) has lost its sign; prefactor 1/120 (printed 1/120!).
 ``eq19_inertia()``       "k = 0.4 keeps w in [0.4, 0.9]": w runs from 1 to e⁻¹.
 ``elastic_sweep``        the exact optimum's T for several elastic coefficients ∂ (not given).
-``table2_corrections()`` Table 2's typos and extraction damage (``jerklib.paper.TABLE2_CORRECTIONS``).
+``table2_corrections()`` Table 2's typos and extraction damage (``paper.TABLE2_CORRECTIONS``).
 ``tables_flagged()``     the impossible cells of Tables 4-6 (``jerklib/paper/paper_tables.csv``).
 ======================  ======================================================================
 
@@ -103,11 +103,6 @@ ELASTIC_SWEEP = (0.1, 0.2, 0.3, 0.5, 1.0)
 """Elastic coefficients of ``elastic_sweep`` by default."""
 
 
-def _json(x):
-    """``x`` with numpy scalars and arrays turned into floats, ints, bools and lists."""
-    return json.loads(json.dumps(x, default=lambda v: v.tolist()))
-
-
 @dataclass(frozen=True)
 class PaperCheck:
     """One check of the paper's numbers.
@@ -141,7 +136,9 @@ class PaperCheck:
     def __post_init__(self):
         if self.verdict not in VERDICTS:
             raise ValueError(f"verdict must be one of {list(VERDICTS)}, got {self.verdict!r}")
-        object.__setattr__(self, "values", _json(self.values))
+        # numpy scalars and arrays as floats, ints, bools and lists
+        object.__setattr__(self, "values",
+                           json.loads(json.dumps(self.values, default=lambda v: v.tolist())))
 
     def to_dict(self) -> dict:
         """JSON-ready: the attributes by name."""
