@@ -148,7 +148,7 @@ def test_report_and_recording_show_torques(ur5_case, tmp_path):
     result = plan(settings_with(ur5_case, algorithm="pso", population=4, iterations=2))
     html = build_report(ur5_case, result, None, None)
     assert "Joint torques (inverse dynamics)" in html and "URDF (pinocchio)" in html
-    m = recording.plan_motions(ur5_case, result, rate=20.0)["optimized"]
+    m = recording.plan_motions(result, rate=20.0)["optimized"]
     path = recording.record_plan(tmp_path / "r.rrd", ur5_case, result, rate=20.0)
     tau = dynamics.joint_torques(ur5_case.robot, m.q, m.dq, m.ddq)
     for j in (1, 6):  # the torques logged, joint by joint, as computed by jerklib.dynamics

@@ -434,7 +434,7 @@ def record(path: str | os.PathLike, motions: Mapping[str, Motion | Mapping],
     return Path(path)
 
 
-def plan_motions(case, result, before=None, baselines=None, rate: float = 100.0) -> dict:
+def plan_motions(result, before=None, baselines=None, rate: float = 100.0) -> dict:
     """The motions a plan's recording shows: ``unoptimized`` (with ``before``), ``optimized``
     and ``toppra`` (with the baselines' TOPP-RA), sampled at ``rate`` Hz."""
     motions = {}
@@ -449,7 +449,7 @@ def plan_motions(case, result, before=None, baselines=None, rate: float = 100.0)
 
 def _plan_arguments(case, result, before, baselines, rate: float) -> dict:
     """``record``'s motions, robot, limits and convergence for a plan."""
-    return dict(motions=plan_motions(case, result, before, baselines, rate), robot=case.robot,
+    return dict(motions=plan_motions(result, before, baselines, rate), robot=case.robot,
                 limits=case.limits.as_dict(),
                 convergence=None if result.optimizer is None else result.optimizer.history)
 
