@@ -30,6 +30,11 @@ def _round_sig(x: float, digits: int = 10) -> float:
     return round(x, digits - 1 - int(math.floor(math.log10(abs(x)))))
 
 
+def _rounded(table: dict, algorithms: Sequence[str], functions: Sequence[str]) -> np.ndarray:
+    """``table[a][f]`` to 10 significant digits, shape (functions, algorithms)."""
+    return np.array([[_round_sig(table[a][f]) for a in algorithms] for f in functions])
+
+
 def mean_ranks(table: dict[str, dict[str, float]], algorithms: Sequence[str],
                functions: Sequence[str]) -> dict[str, float]:
     """Mean Friedman rank of each algorithm over `functions` (rank 1 = smallest mean).
@@ -45,8 +50,7 @@ def mean_ranks(table: dict[str, dict[str, float]], algorithms: Sequence[str],
     dict
         ``algorithm -> mean rank``, in the order of `algorithms`.
     """
-    M = np.array([[_round_sig(table[a][f]) for a in algorithms] for f in functions])
-    R = stats.rankdata(M, axis=1)  # (functions, algorithms)
+    R = stats.rankdata(_rounded(table, algorithms, functions), axis=1)
     return {a: float(r) for a, r in zip(algorithms, R.mean(axis=0), strict=True)}
 
 
@@ -88,8 +92,7 @@ def experiment_statistics(records: Sequence, paper: dict | None = None) -> dict:
     means = {a: {f: by[(a, f)].mean for f in functions} for a in algorithms}
     fried: dict = {"functions": functions, "mean_ranks": mean_ranks(means, algorithms, functions)}
     if len(algorithms) >= 3 and len(functions) >= 2:
-        M = np.array([[_round_sig(means[a][f]) for f in functions] for a in algorithms])
-        res = stats.friedmanchisquare(*M)
+        res = stats.friedmanchisquare(*_rounded(means, algorithms, functions).T)
         fried["statistic"] = float(res.statistic) if math.isfinite(res.statistic) else None
         fried["p_value"] = float(res.pvalue) if math.isfinite(res.pvalue) else None
     else:

@@ -207,8 +207,10 @@ def test_progress_final_line_when_not_a_tty():
     p = Progress(3, stream=buf)
     for _ in range(3):
         p.step("x")
-    p.close()
-    assert buf.getvalue().count("\n") == 1 and "3/3 pairs" in buf.getvalue()
+    time.sleep(0.2)
+    elapsed = p.close()
+    assert buf.getvalue().count("\n") == 1 and "3/3 pairs in" in buf.getvalue()
+    assert elapsed >= 0.2 and f"in {elapsed:.1f} s" in buf.getvalue()  # timed off a terminal too
 
 
 @pytest.mark.parametrize("args, message", [
