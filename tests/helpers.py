@@ -1,11 +1,14 @@
-"""Helpers shared by the tests: Rerun recordings read back and verified by the rerun CLI."""
+"""Helpers shared by the tests: Rerun recordings read back (their transforms composed) and
+verified by the rerun CLI."""
 
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 
 def verify_rrd(path) -> None:
@@ -28,3 +31,47 @@ def rrd_batches(path) -> dict:
     for c in rr.chunk.RrdReader(path).stream():
         out.setdefault(c.entity_path, []).append(c.to_record_batch())
     return out
+
+
+def transform_column(batch, name: str) -> list:
+    """The ``Transform3D:{name}`` column of a record batch (None per row when absent)."""
+    key = f"Transform3D:{name}"
+    return batch.column(key).to_pylist() if key in batch.schema.names else [None] * batch.num_rows
+
+
+def matrix(translation=None, quaternion=None, mat3x3=None, scale=None) -> np.ndarray:
+    """A Transform3D row's fields as a 4x4 matrix (Rerun stores ``mat3x3`` column-major)."""
+    T = np.eye(4)
+    if quaternion is not None:
+        T[:3, :3] = Rotation.from_quat(quaternion).as_matrix()
+    if mat3x3 is not None:
+        T[:3, :3] = np.reshape(mat3x3, (3, 3)).T
+    if scale is not None:
+        T[:3, :3] = T[:3, :3] @ np.diag(scale)
+    if translation is not None:
+        T[:3, 3] = translation
+    return T
+
+
+def urdf_frames(batches: dict, prefix: str, k: int) -> dict:
+    """Child frame -> (parent frame, 4x4) of a URDF logged under ``/{prefix}``
+    (``jerklib.outputs.urdf_recording``): its static transforms and its joints at row ``k``."""
+    rows = [(b, None) for b in batches[f"/{prefix}/tf_static"]]
+    rows += [(b, k) for p in batches if p.startswith(f"/{prefix}/joints/") for b in batches[p]]
+    edges = {}
+    for b, row in rows:
+        cols = [transform_column(b, key) for key in ("child_frame", "parent_frame", "translation",
+                                                     "quaternion")]
+        picked = zip(*cols, strict=True) if row is None else [[c[row] for c in cols]]
+        for child, parent, tr, qu in picked:
+            edges[child[0]] = (parent[0], matrix(tr[0], qu[0] if qu else None))
+    return edges
+
+
+def compose(edges: dict, frame: str) -> tuple[np.ndarray, str]:
+    """The pose of ``frame`` in the top frame of its chain in ``edges``, and that frame."""
+    T = np.eye(4)
+    while frame in edges:
+        frame, step = edges[frame]
+        T = step @ T
+    return T, frame

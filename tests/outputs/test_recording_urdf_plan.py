@@ -7,11 +7,17 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
 
 rr = pytest.importorskip("rerun")
 pytest.importorskip("pinocchio")
-from helpers import rrd_batches, verify_rrd  # noqa: E402
+from helpers import (  # noqa: E402
+    compose,
+    matrix,
+    rrd_batches,
+    transform_column,
+    urdf_frames,
+    verify_rrd,
+)
 
 from jerklib.case import load_case  # noqa: E402
 from jerklib.errors import InputError  # noqa: E402
@@ -36,56 +42,26 @@ def recorded(tmp_path_factory):
     return path, case, result
 
 
-def _T(translation, quaternion=None, mat3x3=None, scale=None) -> np.ndarray:
-    T = np.eye(4)
-    if quaternion is not None:
-        T[:3, :3] = Rotation.from_quat(quaternion).as_matrix()
-    if mat3x3 is not None:
-        T[:3, :3] = np.reshape(mat3x3, (3, 3)).T  # Rerun stores 3x3 column-major
-    if scale is not None:
-        T[:3, :3] = T[:3, :3] @ np.diag(scale)
-    T[:3, 3] = translation if translation is not None else 0.0
-    return T
-
-
-def _col(batch, name):
-    return batch.column(f"Transform3D:{name}").to_pylist() if f"Transform3D:{name}" in \
-        batch.schema.names else [None] * batch.num_rows
-
-
 def _tool_from_meshes(chunks, prefix: str, k: int) -> np.ndarray:
     """tool0 in the scene (mm) at arm pose k: /{prefix} placement, root scale, tf_static,
     joint rows."""
-    edges = {}
-    for b in chunks[f"/{prefix}/tf_static"]:
-        for child, parent, tr, qu in zip(_col(b, "child_frame"), _col(b, "parent_frame"),
-                                         _col(b, "translation"), _col(b, "quaternion"),
-                                         strict=True):
-            edges[child[0]] = (parent[0], _T(tr[0], qu[0] if qu else None))
-    for name in [p for p in chunks if p.startswith(f"/{prefix}/joints/")]:
-        b, = chunks[name]
-        child, parent, tr, qu = (_col(b, key)[k] for key in ("child_frame", "parent_frame",
-                                                             "translation", "quaternion"))
-        edges[child[0]] = (parent[0], _T(tr[0], qu[0]))
+    edges = urdf_frames(chunks, prefix, k)
     root, = chunks[f"/{prefix}/root"]
-    top = _col(root, "parent_frame")[0][0]
-    edges[_col(root, "child_frame")[0][0]] = (top, _T(None, scale=_col(root, "scale")[0][0]))
-    T, frame = np.eye(4), "optimized/tool0"
-    while frame in edges:
-        parent, step = edges[frame]
-        T = step @ T
-        frame = parent
-    assert frame == f"tf#/{prefix}"
+    edges[transform_column(root, "child_frame")[0][0]] = (
+        transform_column(root, "parent_frame")[0][0],
+        matrix(scale=transform_column(root, "scale")[0][0]))
+    T, top = compose(edges, "optimized/tool0")
+    assert top == f"tf#/{prefix}"
     placement, = chunks[f"/{prefix}"]
-    return (_T(_col(placement, "translation")[0][0],
-               mat3x3=_col(placement, "mat3x3")[0][0]) @ T)[:3, 3]
+    return (matrix(transform_column(placement, "translation")[0][0],
+                   mat3x3=transform_column(placement, "mat3x3")[0][0]) @ T)[:3, 3]
 
 
 def _stick_tool(chunks, n: int) -> np.ndarray:
     """The stick figure's tool positions (K, 3), mm (its last frame, f{N+1} for a URDF arm)."""
     stick, = [b for b in chunks[f"/optimized/arm/frames/f{n + 1}"]
               if "Transform3D:translation" in b.schema.names]
-    return np.array([tr[0] for tr in _col(stick, "translation")])
+    return np.array([tr[0] for tr in transform_column(stick, "translation")])
 
 
 def test_plan_recording_has_the_meshes_and_verifies(recorded):

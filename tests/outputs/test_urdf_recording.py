@@ -13,7 +13,7 @@ from scipy.spatial.transform import Rotation
 from jerklib.errors import InputError
 
 rr = pytest.importorskip("rerun")
-from helpers import rrd_batches, verify_rrd  # noqa: E402
+from helpers import compose, matrix, rrd_batches, urdf_frames, verify_rrd  # noqa: E402
 
 from jerklib.outputs.urdf_recording import (  # noqa: E402
     check_meshes,
@@ -51,13 +51,6 @@ def recorded(tmp_path_factory):
     return path, t, q
 
 
-def _transform(translation, quaternion_xyzw) -> np.ndarray:
-    T = np.eye(4)
-    T[:3, :3] = Rotation.from_quat(quaternion_xyzw).as_matrix()
-    T[:3, 3] = translation
-    return T
-
-
 def _xml_fk(urdf: Path, q: np.ndarray, tip: str = "tool0") -> np.ndarray:
     """tool0's pose from the URDF text: origin (xyz, rpy) then the rotation about the axis."""
     joints = {j.find("child").get("link"): j for j in ET.parse(urdf).getroot().findall("joint")}
@@ -70,10 +63,10 @@ def _xml_fk(urdf: Path, q: np.ndarray, tip: str = "tool0") -> np.ndarray:
         o = j.find("origin")
         xyz = [float(v) for v in (o.get("xyz", "0 0 0") if o is not None else "0 0 0").split()]
         rpy = [float(v) for v in (o.get("rpy", "0 0 0") if o is not None else "0 0 0").split()]
-        T = T @ _transform(xyz, Rotation.from_euler("xyz", rpy).as_quat())
+        T = T @ matrix(xyz, Rotation.from_euler("xyz", rpy).as_quat())
         if j.get("type") in ("revolute", "continuous"):
             axis = np.array([float(v) for v in j.find("axis").get("xyz").split()])
-            T = T @ _transform([0, 0, 0], Rotation.from_rotvec(axis * q[NAMES.index(
+            T = T @ matrix([0, 0, 0], Rotation.from_rotvec(axis * q[NAMES.index(
                 j.get("name"))]).as_quat())
     return T
 
@@ -97,30 +90,15 @@ def test_every_link_has_its_mesh(recorded):
 def test_logged_transforms_move_the_tool_as_the_urdf_says(recorded):
     path, t, q = recorded
     chunks = rrd_batches(path)
-    static = {}
-    for b in chunks["/urdf/tf_static"]:
-        for child, parent, tr, qu in zip(*(b.column(f"Transform3D:{k}").to_pylist() for k in
-                                           ("child_frame", "parent_frame", "translation",
-                                            "quaternion")), strict=True):
-            static[child[0]] = (parent[0], _transform(tr[0], qu[0]))
-    moving = {}
     for name in NAMES:
         b, = chunks[f"/urdf/joints/{name}"]
         assert b.num_rows == t.size
         times = np.array(b.column("time").cast("int64").to_pylist())
         np.testing.assert_array_equal(times, np.round(t * 1e9).astype(np.int64))
-        child = b.column("Transform3D:child_frame").to_pylist()[0][0]
-        moving[child] = [_transform(tr[0], qu[0]) for tr, qu in zip(
-            b.column("Transform3D:translation").to_pylist(),
-            b.column("Transform3D:quaternion").to_pylist(), strict=True)]
     urdf = _ur5()
     for k in (0, 13, t.size - 1):
-        T, frame = np.eye(4), "tool0"
-        while frame in static:
-            parent, fixed = static[frame]
-            T = (moving[frame][k] if frame in moving else fixed) @ T
-            frame = parent
-        assert frame == "world"
+        T, top = compose(urdf_frames(chunks, "urdf", k), "tool0")
+        assert top == "world"
         expected = _xml_fk(urdf, q[k])
         np.testing.assert_allclose(T[:3, 3], expected[:3, 3], atol=2e-6)  # float32 in Rerun
         np.testing.assert_allclose(T[:3, :3], expected[:3, :3], atol=2e-6)
