@@ -56,7 +56,7 @@ import numpy as np
 
 from jerklib import resources
 from jerklib.errors import CaseError, InputError
-from jerklib.kinematics import Robot
+from jerklib.kinematics import Robot, SerialRobot, UnreachablePoseError
 from jerklib.limits import KINDS, POSITION, TORQUE, UNITS, Limits
 from jerklib.optimizers import ALGORITHMS, get
 from jerklib.spline import Interpolator
@@ -349,7 +349,7 @@ class Case:
     via_points: np.ndarray
     boundary: dict
     limits: Limits
-    robot: Robot | UrdfRobot | None = None
+    robot: SerialRobot | None = None
     reference_intervals: np.ndarray | None = None
     objective: ObjectiveSettings = field(default_factory=ObjectiveSettings)
     optimizer: OptimizerSettings = field(default_factory=OptimizerSettings)
@@ -367,7 +367,7 @@ class Case:
         limits = _case_limits(self.limits, P, self.robot)
         boundary = _boundary(self.boundary, limits)
         if self.robot is not None:
-            if not isinstance(self.robot, Robot | UrdfRobot):
+            if not isinstance(self.robot, SerialRobot):
                 raise InputError("robot must be a jerklib Robot or UrdfRobot, got "
                                  f"{type(self.robot).__name__}")
             if self.robot.n_joints != N:
@@ -429,7 +429,7 @@ def _case_limits(limits, P: np.ndarray, robot) -> Limits:
         if getattr(limits, kind) is not None:
             check_range(getattr(limits, kind), f"[limits] {kind}", *resources.LIMIT_RANGE,
                         UNITS[kind], "LIMIT_RANGE")
-    if limits.torque is not None and not getattr(robot, "has_dynamics", False):
+    if limits.torque is not None and not (robot is not None and robot.has_dynamics):
         raise InputError("[limits] torque needs a [robot] with dynamics: urdf or example (a DH "
                          "table has no masses)")
     if limits.position is not None:
@@ -494,8 +494,7 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
         robot = _robot(_read(top["robot"], "robot"), name, folder) if "robot" in top else None
         P = _via_points(path, robot, folder)
         if robot is not None and robot.n_joints != P.shape[1]:
-            names = ", ".join(getattr(robot, "joint_names", None) or ())
-            raise InputError(f"[robot] has {robot.n_joints} joints{f' ({names})' * bool(names)}"
+            raise InputError(f"[robot] has {robot.n_joints} joints ({', '.join(robot.joint_names)})"
                              f" but [path] via_points has {P.shape[1]} columns"[:300])
         limits, defaults = _limits(lim, robot)
         objective = _objective(_read(top.get("objective", {}), "objective"))
@@ -511,7 +510,7 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
             raise InputError(f"{exc}{note}") from None
 
 
-def _robot(rob: dict, name: str, folder: Path) -> Robot | UrdfRobot:
+def _robot(rob: dict, name: str, folder: Path) -> SerialRobot:
     """The robot of a checked [robot] table: a URDF (``urdf``, relative to ``folder``, or
     ``example``) or a DH table."""
     urdf = [k for k in ("urdf", "example") if k in rob]
@@ -559,8 +558,6 @@ def _via_points_from_poses(path: dict, robot) -> np.ndarray:
     IV.B step), seeded from ik_seed."""
     from scipy.spatial.transform import Rotation
 
-    from jerklib.kinematics import UnreachablePoseError, ik_path
-
     if robot is None:
         raise InputError("[path] tool_poses needs a [robot] table for inverse kinematics")
     poses = path["tool_poses"]
@@ -575,7 +572,7 @@ def _via_points_from_poses(path: dict, robot) -> np.ndarray:
     T[:, :3, :3] = Rotation.from_euler("xyz", poses[:, 3:], degrees=True).as_matrix()
     T[:, :3, 3] = poses[:, :3]
     try:
-        return ik_path(robot, T, seed)
+        return robot.ik_path(T, seed)
     except UnreachablePoseError as exc:
         raise InputError(f"[path] tool_poses: {exc}") from None
 
@@ -583,9 +580,8 @@ def _via_points_from_poses(path: dict, robot) -> np.ndarray:
 def _limits(lim: dict, robot) -> tuple[dict, list[str]]:
     """The ``Limits`` arguments of a checked [limits] table, with a URDF robot's limits where
     it sets none; and the kinds taken from the URDF."""
-    model = {"velocity": getattr(robot, "velocity_limits", None),
-             POSITION: getattr(robot, "position_limits", None),
-             TORQUE: getattr(robot, "effort_limits", None)}
+    model = {} if robot is None else {"velocity": robot.velocity_limits,
+                                      POSITION: robot.position_limits, TORQUE: robot.effort_limits}
     limits, defaults = {}, []
     for key in (*KINDS, POSITION, TORQUE):
         if key in lim:
@@ -596,7 +592,7 @@ def _limits(lim: dict, robot) -> tuple[dict, list[str]]:
             defaults.append(key)
         elif key in KINDS:
             hint = ""
-            if isinstance(robot, UrdfRobot):
+            if robot is not None and robot.urdf is not None:
                 hint = (" (the URDF gives none for some joint)" if key == "velocity" else
                         " (a URDF has no acceleration or jerk limits; give them in deg/s² and "
                         "deg/s³)")

@@ -24,13 +24,12 @@ import numpy as np
 from jerklib import resources
 from jerklib.case import Case
 from jerklib.errors import InputError
-from jerklib.kinematics import tool_pose
 from jerklib.limits import KINDS, POSITION, TORQUE
 from jerklib.positions import trajectory_position_extrema
 from jerklib.spline import Metrics, Trajectory, sample_times
 
-__all__ = ["Evaluation", "evaluate", "feasibility", "has_dynamics", "position_utilization",
-           "sample_count", "torques_of", "write_trajectory_csv"]
+__all__ = ["Evaluation", "evaluate", "feasibility", "position_utilization", "sample_count",
+           "torques_of", "write_trajectory_csv"]
 
 FEASIBILITY_RTOL = 1e-12  # rounding allowance of the exact check (relative to the limit)
 
@@ -53,11 +52,6 @@ def position_utilization(q_min, q_max, ranges) -> np.ndarray:
     lo, hi = np.asarray(ranges, dtype=float).T
     c, r = (lo + hi) / 2, (hi - lo) / 2
     return np.maximum(np.asarray(q_max) - c, c - np.asarray(q_min)) / r
-
-
-def has_dynamics(case: Case) -> bool:
-    """Whether the case's robot gives joint torques (a URDF robot)."""
-    return bool(getattr(case.robot, "has_dynamics", False))
 
 
 def torques_of(case: Case, interp, X) -> np.ndarray | None:
@@ -176,7 +170,7 @@ def evaluate(case: Case, intervals) -> Evaluation:
     traj = interp.trajectory(h)
     q_min, q_max = trajectory_position_extrema(traj, case.via_points)
     tau = None
-    if has_dynamics(case):
+    if case.robot is not None and case.robot.has_dynamics:
         from jerklib.dynamics import torque_maxima
 
         tau = torque_maxima(case.robot, interp, h[None])[0]
@@ -215,7 +209,7 @@ def write_trajectory_csv(fh, case: Case, traj: Trajectory, rate: float) -> int:
     names = ["t"] + [f"{p}q{j + 1}" for p in ("", "d", "dd", "ddd") for j in range(N)]
     if case.robot is not None:
         names += ["x", "y", "z"]
-    dynamics = has_dynamics(case)
+    dynamics = case.robot is not None and case.robot.has_dynamics
     if dynamics:
         from jerklib.dynamics import joint_torques
 
@@ -226,7 +220,7 @@ def write_trajectory_csv(fh, case: Case, traj: Trajectory, rate: float) -> int:
         d = [pp(t, nu=k) for k in range(4)]
         columns = [t[:, None], *d]
         if case.robot is not None:
-            columns.append(tool_pose(case.robot, d[0])[:, :3, 3])
+            columns.append(case.robot.tool_pose(d[0])[:, :3, 3])
         if dynamics:
             columns.append(joint_torques(case.robot, *d[:3]))
         np.savetxt(fh, np.hstack(columns), delimiter=",", fmt="%.10g")

@@ -5,7 +5,7 @@ from hypothesis import strategies as st
 from scipy.interpolate import make_interp_spline
 
 from jerklib.errors import InputError, JerklibError
-from jerklib.spline import Interpolator, interpolate, metrics
+from jerklib.spline import Interpolator, Metrics, interpolate, metrics
 
 
 def scipy_reference(P, h, bc):
@@ -376,13 +376,12 @@ def test_times_must_be_real_numbers():
         traj([True])
 
 
-def test_many_via_points_use_the_linear_path_and_agree_with_scipy():
-    """1000 via points needed 119 GiB in the dense interior map; the block elimination is O(n)."""
+def test_many_via_points_agree_with_scipy():
+    """1000 via points (a dense interior map would need 119 GiB): built and evaluated in O(n)."""
     rng = np.random.default_rng(3)
     P = rng.uniform(-100, 100, (1001, 3))
     h = rng.uniform(0.5, 2, 1000)
     interp = Interpolator(P)
-    assert interp._dense_map is None
     traj = interp.trajectory(h)
     z = np.zeros(3)
     ref = make_interp_spline(traj.breaks, P, k=5, bc_type=([(1, z), (2, z)], [(1, z), (2, z)]))
@@ -393,9 +392,21 @@ def test_many_via_points_use_the_linear_path_and_agree_with_scipy():
     np.testing.assert_allclose(interp.metrics(h).max_jerk, traj.metrics().max_jerk, rtol=1e-9)
 
 
-def test_small_cases_keep_the_dense_path():
-    interp = Interpolator(np.zeros((6, 6)))  # the paper's shape: bit-identical results
-    assert interp._dense_map is not None
+def test_small_and_large_batches_agree():
+    """A small batch (the interior systems solved densely by LAPACK) and a large one (block
+    elimination over the batch) give the same figures, and so does one timing alone."""
+    rng = np.random.default_rng(5)
+    P = rng.uniform(-100, 100, (6, 6))
+    H = rng.uniform(0.5, 5, (300, 5))
+    interp = Interpolator(P, start_velocity=rng.uniform(-5, 5, 6))
+    large, small = interp.metrics(H), interp.metrics(H[:100])
+    for name in Metrics.__dataclass_fields__:
+        np.testing.assert_allclose(getattr(small, name), getattr(large, name)[:100], rtol=1e-11)
+    for k in (0, 99, 299):
+        one = interp.trajectory(H[k]).metrics()
+        np.testing.assert_allclose(one.max_jerk, large.max_jerk[k], rtol=1e-11)
+        np.testing.assert_allclose(one.jerk_squared_integral, large.jerk_squared_integral[k],
+                                   rtol=1e-11)
 
 
 def test_huge_batches_and_sampling_are_refused_before_allocating():
