@@ -60,7 +60,7 @@ from scipy.optimize import minimize as scipy_minimize
 from jerklib import resources
 from jerklib.case import Case, ObjectiveSettings
 from jerklib.errors import InfeasibleError, InputError
-from jerklib.evaluation import Evaluation, feasibility
+from jerklib.evaluation import Evaluation
 from jerklib.motion import Motion
 from jerklib.polynomials import cubic_roots_unit, horner, quadratic_roots
 from jerklib.positions import extremum_candidates, trajectory_position_extrema
@@ -771,10 +771,9 @@ def _repaired(case: Case, states: FreeStates, rounds: int = 8):
     scale = 1.0
     for _ in range(rounds):
         ev = evaluate_states(case, states)
-        ok, util = feasibility(ev.metrics, case, (ev.min_position, ev.max_position)
-                               if case.limits.position is not None else None)
-        if ok:
+        if ev.feasible:
             return states, ev, scale
+        util = ev.utilization
         if "position" in util and util["position"].max() > 1 + 1e-12:
             return None
         s = max(util["velocity"].max(), util["acceleration"].max() ** 0.5,
@@ -855,8 +854,6 @@ def _run(case: Case, pieces: int, objective, cost: str, starts, total_time=None,
     """Multi-start: SLSQP from each ``(label, FreeStates)`` start, repaired, best cost wins."""
     t0 = time.perf_counter()
     weights = objective or case.objective
-    if not starts:
-        raise InputError("free_states needs at least one start")
     problem = FreeStatesProblem(case, pieces, weights, cost, total_time,
                                 scale_time=starts[0][1].duration / (case.n_intervals * pieces))
     ends, tried, report = [], [], []  # (cost, repaired) and (max utilization, states)
@@ -1000,17 +997,15 @@ def front_chain(case: Case, fastest: FreeStatesResult, times, objective=None,
                 starts.insert(0, ("one-piece optimum", coarse.refined(pieces)))
             except InfeasibleError:
                 coarse = None
-        r = None
         for start in starts:  # the first that ends within the limits
             try:
                 r = _run(case, pieces, objective, "jerk", [start], total_time=float(Tk),
                          maxiter=maxiter)
+                prev = r.states
                 break
             except InfeasibleError:
-                continue
+                r = None
         out.append(r)
-        if r is not None:
-            prev = r.states
     return out
 
 

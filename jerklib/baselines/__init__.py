@@ -210,16 +210,12 @@ def free_states_front(case: Case, objective, fastest, min_time, front):
 
 def _reference(case: Case, result: PlanResult) -> BaselineSummary:
     """``reference_optimum`` with the plan's gap to it in ``details``."""
-    from jerklib.baselines.spline_family import METHODS, reference_optimum, spline_summary
+    from jerklib.baselines.spline_family import reference_optimum, reference_summary
 
     if result.algorithm == "slsqp" and result.settings.seed == 0 and result.feasible \
             and result.free_states is None:
         # the plan is reference_optimum(case, weights) itself: same solver and starts
-        ref = spline_summary(case, result.evaluation.intervals, result.wall_time_s,
-                             METHODS["reference_optimum"], objective=result.objective_value,
-                             starts=result.optimizer.params["starts"],
-                             converged=result.optimizer.params["converged"],
-                             iterations=int(result.optimizer.nit), same_as_plan=True)
+        ref = reference_summary(case, result, same_as_plan=True)
     else:
         ref = reference_optimum(case, result.weights)
     gap, note = relative_gap(result.objective_value, ref.objective)

@@ -400,34 +400,27 @@ def _toppra_path(case, intervals, parameter: str, grid_points):
 def _retime(case, path, grid, refine: bool, tolerance: float, rate: float):
     """TOPP-RA on ``grid``; with ``refine``, halve the cells (and their neighbours) where the
     retiming exceeds a limit, inside a cell or on the output sampled at ``rate``, and solve
-    again, up to ``MAX_GRID_REFINEMENTS`` times.
-
-    Returns
-    -------
-    (_Retiming, refinements, t (M,), samples (4, M, N) of ``_Retiming.at``)
-    """
+    again, up to ``MAX_GRID_REFINEMENTS`` times: ``(_Retiming, refinements)``."""
     import toppra  # here, not at the top: it imports matplotlib.pyplot
 
     limits = case.limits
     constraints = [toppra.constraint.JointVelocityConstraint(limits.velocity),
                    toppra.constraint.JointAccelerationConstraint(limits.acceleration)]
-    refinements = 0
-    while True:
+    for refinements in range(MAX_GRID_REFINEMENTS + 1):
         r = _Retiming.solve(toppra, constraints, path, grid)
-        more = refine and refinements < MAX_GRID_REFINEMENTS
-        cells = r.cells_over(path, limits, tolerance) if more else []
+        if not refine or refinements == MAX_GRID_REFINEMENTS:
+            break
+        cells = r.cells_over(path, limits, tolerance)
         if not len(cells):
             t = _sample_times(r.duration, rate)
-            samples = r.at(path, t)
-            if more:
-                over = _utilization(limits, samples[1], samples[2]) > 1 + tolerance
-                cells = np.unique(np.searchsorted(r.t_grid, t[over], side="right") - 1)
+            _, dq, ddq, _ = r.at(path, t)
+            over = _utilization(limits, dq, ddq) > 1 + tolerance
+            cells = np.unique(np.searchsorted(r.t_grid, t[over], side="right") - 1)
             if not len(cells):
-                return r, refinements, t, samples
-        refinements += 1
-        cells = np.unique(np.clip(np.asarray(cells)[:, None] + np.arange(-1, 2), 0,
-                                  grid.size - 2))
+                break
+        cells = np.unique(np.clip(cells[:, None] + np.arange(-1, 2), 0, grid.size - 2))
         grid = np.unique(np.concatenate([grid, (grid[cells] + grid[cells + 1]) / 2]))
+    return r, refinements
 
 
 def toppra_baseline(
@@ -491,22 +484,19 @@ def toppra_baseline(
         _positive("check_rate", check_rate, "Hz")
     path, grid, refine, details = _toppra_path(case, intervals, parameter, grid_points)
     start = time.perf_counter()
-    r, refinements, t, samples = _retime(case, path, grid, refine, tolerance,
-                                         check_rate or rate)
+    r, refinements = _retime(case, path, grid, refine, tolerance, check_rate or rate)
     wall = time.perf_counter() - start
-    if check_rate is not None and check_rate != rate:
-        t = _sample_times(r.duration, rate)
-        samples = r.at(path, t)
     details.update(grid_size=int(len(r.grid)), grid_refinements=refinements,
                    tolerance=tolerance, sample_rate=rate)
-    return _toppra_summary(case, path, r, t, samples, jerk_step, wall, details)
+    return _toppra_summary(case, path, r, jerk_step, wall, details)
 
 
-def _toppra_summary(case, path, r: _Retiming, t, samples, jerk_step: float, wall: float,
+def _toppra_summary(case, path, r: _Retiming, jerk_step: float, wall: float,
                     details: dict) -> BaselineSummary:
-    """``toppra_baseline``'s summary of the retiming ``r`` sampled at ``t`` (``samples`` from
-    ``_Retiming.at``), with its jerk figures added to ``details``."""
-    q, dq, ddq, jerk_smooth = samples
+    """``toppra_baseline``'s summary of the retiming ``r`` sampled at ``details["sample_rate"]``,
+    with its jerk figures added to ``details``."""
+    t = _sample_times(r.duration, details["sample_rate"])
+    q, dq, ddq, jerk_smooth = r.at(path, t)
     # finite-difference jerk at jerk_step: forward differences on a uniform grid
     t_fd = np.linspace(0.0, r.duration, max(int(np.ceil(r.duration / jerk_step)), 1) + 1)
     step = t_fd[1] - t_fd[0]

@@ -33,7 +33,7 @@ from jerklib.objective import TimeJerkObjective
 from jerklib.planning import PlanResult, make_feasible, plan_slsqp
 
 __all__ = ["METHODS", "check_duration", "front_end", "min_jerk_at", "min_time", "pareto_front",
-           "plan_duration", "reference_optimum", "spline_summary"]
+           "plan_duration", "reference_optimum", "reference_summary", "spline_summary"]
 
 METHODS = {
     "reference_optimum": "exact optimum of Eq. (1): multi-start SLSQP, exact gradients, exact "
@@ -118,14 +118,19 @@ def reference_optimum(case: Case, objective: ObjectiveSettings | None = None,
     InfeasibleError
         No start ends feasible within ``interval_bounds``; the message names the binding limit.
     """
-    r = plan_slsqp(case, objective, starts=starts, seed=seed)
+    return reference_summary(case, plan_slsqp(case, objective, starts=starts, seed=seed))
+
+
+def reference_summary(case: Case, r: PlanResult, **details) -> BaselineSummary:
+    """An SLSQP plan (``plan_slsqp``) as ``reference_optimum``'s summary, ``details`` last
+    (``InfeasibleError`` for a plan that is not feasible)."""
     if not r.feasible:
         raise InfeasibleError(r.infeasibility_message())
-    info = r.optimizer.params
     return spline_summary(case, r.evaluation.intervals, r.wall_time_s,
                           METHODS["reference_optimum"], objective=r.objective_value,
-                          starts=info["starts"], converged=info["converged"],
-                          iterations=int(r.optimizer.nit))
+                          starts=r.optimizer.params["starts"],
+                          converged=r.optimizer.params["converged"],
+                          iterations=int(r.optimizer.nit), **details)
 
 
 def min_time(case: Case, objective: ObjectiveSettings | None = None,
