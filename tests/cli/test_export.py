@@ -12,6 +12,7 @@ import yaml
 
 from jerklib.case import example_case
 from jerklib.cli import main
+from jerklib.kinematics import check_joint_names
 from jerklib.outputs import ros2
 from jerklib.spline import Interpolator
 
@@ -169,9 +170,12 @@ def test_joint_names_from_the_robot():
     with pytest.raises(ValueError, match="2 entries; expected 3"):
         ros2.joint_names(urdf_like, 3)
     with pytest.raises(ValueError, match="twice"):
-        ros2.check_joint_names(["a", "a"], 2)
+        check_joint_names(["a", "a"], 2)
     with pytest.raises(ValueError, match=r"joint_names\[1\]"):
-        ros2.check_joint_names(["a", "b\nc"], 2)
+        check_joint_names(["a", "b\nc"], 2)
+    assert check_joint_names(["a", "b", "c"], None) == ("a", "b", "c")  # any number
+    with pytest.raises(ValueError, match="0 entries; expected at least 1"):
+        check_joint_names([], None)
 
 
 def test_joint_names_of_the_record_reach_the_message(evaluated, tmp_path):
