@@ -14,13 +14,13 @@ import os
 from collections.abc import Sequence
 
 from jerklib.experiments import functions as registry
+from jerklib.experiments.config import ALGORITHM_ORDER
 from jerklib.outputs.markdown import header, row
 from jerklib.paper import TABLES_FILE
 
 __all__ = ["CSV_FIELDS", "LABELS", "TABLES", "load_paper_tables", "to_csv", "to_markdown"]
 
-LABELS = {"iwoa-pso": "IWOA-PSO", "iwoa": "IWOA", "woa": "WOA", "pso": "PSO", "gwo": "GWO",
-          "mpa": "MPA", "hho": "HHO"}
+LABELS = {name: name.upper() for name in ALGORITHM_ORDER}
 """The algorithms' names as printed in the paper."""
 TABLES = (
     ("Table 4", "unimodal functions", registry.NAMES[0:7]),
