@@ -57,7 +57,6 @@ of a case together take about 3 s without precomputed inputs.
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 from collections import Counter
@@ -71,6 +70,7 @@ from jerklib.baselines.spline_family import min_time, pareto_front, reference_op
 from jerklib.case import Case
 from jerklib.errors import InputError
 from jerklib.evaluation import evaluate
+from jerklib.experiments.tables import load_paper_tables
 from jerklib.kinematics import tool_pose
 from jerklib.objective import TimeJerkObjective
 from jerklib.optimizers.iwoa import inertia
@@ -525,17 +525,16 @@ def table2_corrections() -> PaperCheck:
     )
 
 
-def tables_flagged(path=None) -> PaperCheck:
+def tables_flagged(path=TABLES_FILE) -> PaperCheck:
     """The flagged cells of Tables 4-6 (``jerklib.paper.TABLES_FILE`` by default)."""
-    with open(path or TABLES_FILE, newline="", encoding="utf-8") as fh:
-        rows = list(csv.DictReader(fh))
-    flagged = [r for r in rows if r["flag"]]
+    rows = load_paper_tables(path)
+    flagged = [{"function": f, "statistic": stat, "algorithm": a,
+                **{k: cell[k] for k in ("printed", "flag", "note")}}
+               for (f, stat, a), cell in rows.items() if cell["flag"]]
     doubt = {"extraction", "suspect"}
     by_flag = Counter(kind for r in flagged for kind in r["flag"].split(";"))  # flags "a;b"
     by_algorithm = Counter(r["algorithm"] for r in flagged if r["flag"] not in doubt)
     impossible = sum(by_algorithm.values())
-    cells = [{k: r[k] for k in ("function", "statistic", "algorithm", "printed", "flag", "note")}
-             for r in flagged]
     return PaperCheck(
         key="tables_flagged", title="Tables 4-6: cells that cannot be right",
         printed=f"{len(rows)} cells",
@@ -544,7 +543,7 @@ def tables_flagged(path=None) -> PaperCheck:
         verdict="inconsistent",
         values={"cells_total": len(rows), "flagged": len(flagged), "impossible": impossible,
                 "by_flag": by_flag, "impossible_by_algorithm": dict(sorted(by_algorithm.items())),
-                "cells": cells},
+                "cells": flagged},
         note=f"{impossible} cells are impossible (a mean below the known minimum, a negative or "
              "too large standard deviation), in every column, IWOA-PSO's included; "
              "'extraction' and 'suspect' cells are damage or doubt.",
