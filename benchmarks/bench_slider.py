@@ -32,19 +32,15 @@ when it opens).
 from __future__ import annotations
 
 import argparse
-import os
-import socket
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
-from browser import Browser, chromium  # noqa: E402
+from browser import OFFLINE, Browser, chromium, marimo_run  # noqa: E402
 
-OFFLINE = "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1, EXCLUDE localhost"
 # Every shadow root the page makes is kept in ``__roots`` (installed before the page's own
 # scripts), so the plotly figures (inside marimo's shadow roots) are found each animation frame
 # without walking the whole page: a figure that marimo mounts anew (a tab's, a re-rendered
@@ -110,12 +106,6 @@ TAB_JS = """(label) => new Promise(resolve => {
   requestAnimationFrame(tick); })""".replace("PLOTS", PLOTS_JS)
 
 
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 def measure(notebook: Path, moves: int, settle: float = 5.0,
             figures: int | None = None, tabs=()) -> tuple[int, list[list[float]], dict]:
     """The number of figures shown; per move after the first, the drawing times (ms after
@@ -126,62 +116,43 @@ def measure(notebook: Path, moves: int, settle: float = 5.0,
     exe = chromium()
     if exe is None:
         raise SystemExit("bench_slider: chromium is not installed (apt-get install -y chromium)")
-    port = free_port()
-    server = subprocess.Popen(
-        [sys.executable, "-m", "marimo", "run", str(notebook), "--headless", "--host",
-         "127.0.0.1", "--port", str(port), "--no-token"],
-        cwd=notebook.resolve().parents[1], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-        env={**os.environ, "MARIMO_SERVER_SKIP_UPDATE_CHECK": "1"})
-    browser = None
-    out = []
-    try:
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline:
-            try:
-                socket.create_connection(("127.0.0.1", port), timeout=1).close()
-                break
-            except OSError:
-                time.sleep(0.3)
+    out, opened = [], {}
+    with marimo_run(notebook) as url:
         browser = Browser(exe, extra_flags=[OFFLINE])
-        page = browser.open("about:blank", 1280, 1000)
-        page.call("Page.addScriptToEvaluateOnNewDocument", {"source": ROOTS_JS})
-        page.call("Page.navigate", {"url": f"http://127.0.0.1:{port}/"})
-        page.call("Page.bringToFront")  # key events go to the focused page
-        if not page.wait_for(f"{PLOTS_JS}().length >= {figures or 1}", timeout=120):
-            raise SystemExit(f"bench_slider: fewer than {figures or 1} plotly figures appeared")
-        page.wait_for(VIEWER_DRAWN_JS, timeout=90)
-        time.sleep(settle)
-        shown = page.evaluate(f"{PLOTS_JS}().length")
-        figures = figures or shown
-        page.evaluate(WATCH_JS)
-        for k in range(moves):
-            if not page.evaluate(FOCUS_SLIDER_JS):
-                raise SystemExit("bench_slider: no slider found")
-            page.call("Runtime.evaluate",
-                      {"expression": f"window.__res = window.__watch(10000, {figures})"})
-            key, code = ("ArrowRight", 39) if k % 2 == 0 else ("ArrowLeft", 37)
-            for kind in ("keyDown", "keyUp"):
-                page.call("Input.dispatchKeyEvent", {"type": kind, "key": key, "code": key,
-                                                     "windowsVirtualKeyCode": code})
-            res = page.evaluate("window.__res", timeout=60)
-            if k > 0 and res["changed"] < figures:
-                raise SystemExit(f"bench_slider: move {k}: only {res['changed']} of "
-                                 f"{figures} figures redrawn in 10 s ({res})")
-            out.append(res["times"])
-            time.sleep(1.5)
-        opened = {}
-        for label in tabs:
-            opened[label] = page.evaluate(f"({TAB_JS})({label!r})", timeout=60)
-            time.sleep(1.5)
-        page.close()
-    finally:
-        if browser is not None:
-            browser.close()
-        server.terminate()
         try:
-            server.wait(15)
-        except subprocess.TimeoutExpired:
-            server.kill()
+            page = browser.open("about:blank", 1280, 1000)
+            page.call("Page.addScriptToEvaluateOnNewDocument", {"source": ROOTS_JS})
+            page.call("Page.navigate", {"url": url})
+            page.call("Page.bringToFront")  # key events go to the focused page
+            if not page.wait_for(f"{PLOTS_JS}().length >= {figures or 1}", timeout=120):
+                raise SystemExit(f"bench_slider: fewer than {figures or 1} plotly figures "
+                                 "appeared")
+            page.wait_for(VIEWER_DRAWN_JS, timeout=90)
+            time.sleep(settle)
+            shown = page.evaluate(f"{PLOTS_JS}().length")
+            figures = figures or shown
+            page.evaluate(WATCH_JS)
+            for k in range(moves):
+                if not page.evaluate(FOCUS_SLIDER_JS):
+                    raise SystemExit("bench_slider: no slider found")
+                page.call("Runtime.evaluate",
+                          {"expression": f"window.__res = window.__watch(10000, {figures})"})
+                key, code = ("ArrowRight", 39) if k % 2 == 0 else ("ArrowLeft", 37)
+                for kind in ("keyDown", "keyUp"):
+                    page.call("Input.dispatchKeyEvent", {"type": kind, "key": key, "code": key,
+                                                         "windowsVirtualKeyCode": code})
+                res = page.evaluate("window.__res", timeout=60)
+                if k > 0 and res["changed"] < figures:
+                    raise SystemExit(f"bench_slider: move {k}: only {res['changed']} of "
+                                     f"{figures} figures redrawn in 10 s ({res})")
+                out.append(res["times"])
+                time.sleep(1.5)
+            for label in tabs:
+                opened[label] = page.evaluate(f"({TAB_JS})({label!r})", timeout=60)
+                time.sleep(1.5)
+            page.close()
+        finally:
+            browser.close()
     return shown, out[1:], opened
 
 
