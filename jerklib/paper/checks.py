@@ -572,18 +572,13 @@ def all_checks(case: Case, *, reference=None, front=None, result=None,
         ``run_baselines(case, result)``; its min_time, TOPP-RA and Ruckig are reused.
     """
     _require_paper_case(case)
-    reference_plan = None  # the exact optimum under the plan's weights
-    if baselines is not None:
-        reference_plan = baselines.get("reference_optimum")  # run_baselines: the plan's weights
-        front = front or baselines.front
-        if reference is None and (result is None or result.weights == case.objective):
-            reference = reference_plan
-    if result is None:
-        result = plan(case)
-    if reference is None:
-        reference = reference_optimum(case)
-    if reference_plan is None and result.weights == case.objective:
-        reference_plan = reference
+    result = result or plan(case)
+    same = result.weights == case.objective
+    # the exact optimum under the plan's weights (run_baselines computes it so)
+    reference_plan = baselines.get("reference_optimum") if baselines is not None else None
+    front = front or (baselines.front if baselines is not None else None)
+    reference = reference or (reference_plan if same else None) or reference_optimum(case)
+    reference_plan = reference_plan or (reference if same else None)
     known = {case.objective.elastic: reference}
     return [
         table10_total(),
