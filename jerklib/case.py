@@ -300,14 +300,12 @@ class OptimizerSettings:
         return {k: v for k, v in merged.items() if k in defaults}
 
     def __post_init__(self):
-        if not isinstance(self.algorithm, str):
-            raise InputError(f"[optimizer] algorithm must be a string, got {show(self.algorithm)}")
+        for name in OPTIMIZER_SETTINGS:
+            value = KEYS["optimizer"][name].check(getattr(self, name), f"[optimizer] {name}")
+            object.__setattr__(self, name, value)
         if self.algorithm not in ALGORITHMS and self.algorithm not in GRADIENT_ALGORITHMS:
             raise InputError(f"unknown algorithm {show(self.algorithm)}; valid: "
                              f"{', '.join([*ALGORITHMS, *GRADIENT_ALGORITHMS])}")
-        for name in OPTIMIZER_SETTINGS[1:]:
-            value = KEYS["optimizer"][name].check(getattr(self, name), f"[optimizer] {name}")
-            object.__setattr__(self, name, value)
         if self.family == "free_states" and self.algorithm not in GRADIENT_ALGORITHMS:
             raise InputError(FAMILY_ALGORITHM.format(algorithm=self.algorithm))
         if not isinstance(self.params, Mapping):
@@ -364,15 +362,17 @@ class Case:
         if N < 1:
             raise InputError("[path] via_points rows are empty")
         resources.check_count("[path] via_points rows", n1, "MAX_VIA_POINTS")
-        limits = _case_limits(self.limits, P, self.robot)
+        robot = self.robot
+        if robot is not None:
+            if not isinstance(robot, SerialRobot):
+                raise InputError(f"robot must be a jerklib Robot or UrdfRobot, got "
+                                 f"{type(robot).__name__}")
+            if robot.n_joints != N:
+                raise InputError(f"[robot] has {robot.n_joints} joints ("
+                                 f"{', '.join(robot.joint_names)}"[:200] + f") but [path] "
+                                 f"via_points has {N} columns")
+        limits = _case_limits(self.limits, P, robot)
         boundary = _boundary(self.boundary, limits)
-        if self.robot is not None:
-            if not isinstance(self.robot, SerialRobot):
-                raise InputError("robot must be a jerklib Robot or UrdfRobot, got "
-                                 f"{type(self.robot).__name__}")
-            if self.robot.n_joints != N:
-                raise InputError(f"[robot] has {self.robot.n_joints} joints; expected {N} "
-                                 "(one per column of [path] via_points)")
         ref = self.reference_intervals
         if ref is not None:
             ref = KEYS["path"]["reference_intervals"].check(ref, "[path] reference_intervals")
@@ -493,14 +493,11 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
         name = top.get("name", "")
         robot = _robot(_read(top["robot"], "robot"), name, folder) if "robot" in top else None
         P = _via_points(path, robot, folder)
-        if robot is not None and robot.n_joints != P.shape[1]:
-            raise InputError(f"[robot] has {robot.n_joints} joints ({', '.join(robot.joint_names)})"
-                             f" but [path] via_points has {P.shape[1]} columns"[:300])
         limits, defaults = _limits(lim, robot)
         objective = _objective(_read(top.get("objective", {}), "objective"))
         optimizer = _optimizer(_read(top.get("optimizer", {}), "optimizer"))
         try:
-            return Case(name=name, via_points=P, limits=Limits(**limits), robot=robot,
+            return Case(name=name, via_points=P, limits=limits, robot=robot,
                         boundary={k: path[k] for k in BOUNDARY_KEYS if k in path},
                         reference_intervals=path.get("reference_intervals"),
                         objective=objective, optimizer=optimizer, source=where)

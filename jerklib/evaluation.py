@@ -27,6 +27,7 @@ from jerklib.errors import InputError
 from jerklib.limits import KINDS, POSITION, TORQUE
 from jerklib.positions import trajectory_position_extrema
 from jerklib.spline import Metrics, Trajectory, sample_times
+from jerklib.validation import positive_number
 
 __all__ = ["Evaluation", "evaluate", "feasibility", "position_utilization", "sample_count",
            "torques_of", "write_trajectory_csv"]
@@ -109,11 +110,8 @@ class Evaluation:
 
     @property
     def feasible(self) -> bool:
-        return bool(feasibility(self.metrics, self.case, self._positions, self.max_torque)[0])
-
-    @property
-    def _positions(self) -> tuple[np.ndarray, np.ndarray]:
-        return self.min_position, self.max_position
+        return bool(feasibility(self.metrics, self.case, (self.min_position, self.max_position),
+                                self.max_torque)[0])
 
     @property
     def position_swing(self) -> np.ndarray:
@@ -133,7 +131,8 @@ class Evaluation:
     def utilization(self) -> dict[str, np.ndarray]:
         """Per kind, shape (N,): max / limit; ``position`` too with position limits (see the
         module docstring)."""
-        return feasibility(self.metrics, self.case, self._positions, self.max_torque)[1]
+        return feasibility(self.metrics, self.case, (self.min_position, self.max_position),
+                           self.max_torque)[1]
 
     def binding(self) -> tuple[str, int, float]:
         """The most-utilized limit: (kind, joint index from 0, utilization); kind may be
@@ -184,9 +183,7 @@ CSV_CHUNK = 20_000  # rows per chunk: memory stays O(CSV_CHUNK × N) whatever th
 def sample_count(duration: float, rate: float, what: str = "rate") -> int:
     """Number of samples at ``rate`` Hz over ``duration`` s, both ends included; refused above
     ``jerklib.resources.MAX_SAMPLES`` with a message naming ``what``."""
-    if not (np.isfinite(rate) and rate > 0):
-        raise InputError(f"{what} must be a positive number of Hz, got {rate!r}")
-    rows = np.floor(duration * rate + 1e-9) + 2
+    rows = np.floor(duration * positive_number(rate, what, "Hz") + 1e-9) + 2
     if not np.isfinite(rows) or rows > resources.MAX_SAMPLES:
         raise InputError(
             f"{what} {rate:g} Hz over T = {duration:.4g} s gives {rows:.3g} samples; the cap is "

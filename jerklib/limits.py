@@ -90,12 +90,8 @@ class Limits:
     def as_dict(self) -> dict[str, list]:
         """velocity, acceleration, jerk (N numbers each), position (N pairs) and torque (N
         numbers) when given."""
-        out = {k: getattr(self, k).tolist() for k in KINDS}
-        if self.position is not None:
-            out[POSITION] = self.position.tolist()
-        if self.torque is not None:
-            out[TORQUE] = self.torque.tolist()
-        return out
+        return {k: getattr(self, k).tolist() for k in (*KINDS, POSITION, TORQUE)
+                if getattr(self, k) is not None}
 
 
 def _position_ranges(value, n: int) -> np.ndarray:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from jerklib.errors import InputError
-from jerklib.validation import finite_array
+from jerklib.validation import finite_array, positive_number
 
 __all__ = ["DERIVATIVES", "Motion"]
 
@@ -81,8 +81,6 @@ class Motion:
             raise InputError(f"motion is missing the key(s) {', '.join(missing)}")
         return cls(**{k: data[k] for k in ("t", *DERIVATIVES)})
 
-
-
     @property
     def duration(self) -> float:
         """Last sample time minus the first, s."""
@@ -105,8 +103,7 @@ class Motion:
 
     def resampled(self, rate: float) -> Motion:
         """Every k-th sample so that the spacing is about 1 / ``rate`` s; the last kept."""
-        if not (np.isfinite(rate) and rate > 0):
-            raise InputError(f"rate must be a positive number of Hz, got {rate!r}")
+        rate = positive_number(rate, "rate", "Hz")
         if self.t.size < 2:
             return self
         step = max(1, int(round(1 / (rate * np.median(np.diff(self.t))))))

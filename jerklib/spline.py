@@ -42,7 +42,7 @@ from jerklib import resources
 from jerklib.errors import InputError
 from jerklib.motion import Motion
 from jerklib.polynomials import cubic_roots_unit, horner, quadratic_roots
-from jerklib.validation import check_range, finite_array, show
+from jerklib.validation import check_range, finite_array, positive_number, show
 
 __all__ = ["HERMITE", "Interpolator", "Metrics", "MetricsGradient", "Trajectory", "interpolate",
            "metrics", "own_lane", "sample_times"]
@@ -255,11 +255,7 @@ class Trajectory:
         Motion
             ``t`` shape (M,); ``q``, ``dq``, ``ddq``, ``dddq`` shape (M, N).
         """
-        if isinstance(rate, bool | np.bool_) or not isinstance(rate, int | float | np.integer
-                                                                 | np.floating) \
-                or not np.isfinite(rate) or rate <= 0:
-            raise InputError(f"rate must be a positive number of Hz, got {show(rate)}")
-        samples = self.duration * float(rate) + 2
+        samples = self.duration * positive_number(rate, "rate", "Hz") + 2
         # t and four (M, N) derivatives, PPoly's temporaries and Motion's validated copies
         resources.check_memory(
             samples * (2 + 9 * self.n_joints) * 8,
@@ -448,7 +444,9 @@ class Interpolator:
             if B <= _DENSE_BELOW and self._dense_map is not None:
                 va[:, 1:n] = self._solve_dense_powers(pw)
             else:
-                va[0, 1:n], va[1, 1:n] = self._solve_blocks(h.T)
+                hT = h.T
+                va[0, 1:n], va[1, 1:n] = _block_tridiagonal_solve(hT, *self._rhs(1 / hT[:-1],
+                                                                                 1 / hT[1:]))
         return va
 
     def _dense_system_map(self) -> np.ndarray:
@@ -511,12 +509,6 @@ class Interpolator:
             rj[-1] -= 24 * iR2[-1] * vn - 3 * iR[-1] * an
             rs[-1] -= -168 * iR2[-1] * iR[-1] * vn + 24 * iR2[-1] * an
         return rj, rs
-
-    def _solve_blocks(self, hT: np.ndarray):
-        """Interior velocities and accelerations, each (n - 1, N, B), by block elimination
-        vectorized over the batch (``_block_tridiagonal_solve``; one candidate: LAPACK's banded
-        solver)."""
-        return _block_tridiagonal_solve(hT, *self._rhs(1 / hT[:-1], 1 / hT[1:]))
 
     def trajectory(self, intervals) -> Trajectory:
         """The trajectory for one interval vector of shape (n,)."""
@@ -1085,8 +1077,8 @@ def _polish_interior(f: np.ndarray, df: np.ndarray, u: np.ndarray) -> np.ndarray
 def _block_tridiagonal_solve(hT: np.ndarray, rj: np.ndarray, rs: np.ndarray):
     """Solve the interior system K(h) x = (rj, rs) for any right-hand sides.
 
-    ``Interpolator._solve_blocks``' elimination with right-hand sides given: hT (n, B), rj and
-    rs (m, K, B) for the jerk and snap rows; returns v and a, each (m, K, B).
+    Block elimination vectorized over the batch (one candidate: LAPACK's banded solver):
+    hT (n, B), rj and rs (m, K, B) for the jerk and snap rows; returns v and a, each (m, K, B).
     """
     m = hT.shape[0] - 1
     if hT.shape[1] == 1:
@@ -1145,9 +1137,9 @@ def _inverse_by_node(h: np.ndarray) -> np.ndarray:
 def _banded_solve(h: np.ndarray, rj: np.ndarray, rs: np.ndarray):
     """The interior system K(h) x = (rj, rs) of one timing by LAPACK's banded LU (gbsv).
 
-    Unknowns ordered (v_1, a_1, v_2, a_2, ...): the 2x2 blocks of ``_solve_blocks`` make a band
+    Unknowns ordered (v_1, a_1, v_2, a_2, ...): the 2x2 blocks of ``_interior_blocks`` make a band
     of 3 sub- and 3 super-diagonals. h (n,), rj and rs (m, K); returns v and a, each
-    (m, K, 1) (the batch axis of ``_solve_blocks``).
+    (m, K, 1) (the batch axis of ``_block_tridiagonal_solve``).
     """
     m = h.size - 1
     L, D, U = _interior_blocks(h)

@@ -10,7 +10,7 @@ import numpy as np
 
 from jerklib.errors import InputError
 
-__all__ = ["check_range", "finite_array", "show"]
+__all__ = ["check_range", "finite_array", "positive_number", "show"]
 
 _NOT_NUMBERS = (bool, np.bool_, str, bytes, complex, np.complexfloating, type(None))
 
@@ -19,6 +19,17 @@ def show(value, width: int = 60) -> str:
     """``repr(value)`` shortened to a readable part of a one-line message."""
     text = repr(value)
     return text if len(text) <= width else text[: width - 3] + "..."
+
+
+def positive_number(value, name: str, unit: str = "") -> float:
+    """``value`` as a float, a finite number > 0 (not a bool or string); else ``InputError``
+    "{name} must be a positive number of {unit}, got ..."."""
+    number = int | float | np.integer | np.floating
+    if isinstance(value, bool | np.bool_) or not isinstance(value, number) \
+            or not (np.isfinite(value) and value > 0):
+        raise InputError(f"{name} must be a positive number{f' of {unit}' * bool(unit)}, got "
+                         f"{show(value)}")
+    return float(value)
 
 
 def finite_array(value, name: str, ndim: int | None = None, size: int | None = None,

@@ -204,7 +204,8 @@ def test_python_case_robot_must_match():
     from jerklib.kinematics import Robot
 
     robot = Robot(a=[0, 0, 0], alpha=[0, 0, 0], d=[0, 0, 0])
-    with pytest.raises(InputError, match=r"\[robot\] has 3 joints; expected 2"):
+    with pytest.raises(InputError, match=r"\[robot\] has 3 joints \(joint1, joint2, joint3\) "
+                                         r"but \[path\] via_points has 2 columns"):
         _python_case(robot=robot)
 
 
