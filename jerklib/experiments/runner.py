@@ -35,6 +35,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import hashlib
+import itertools
 import json
 import os
 import threading
@@ -174,14 +175,14 @@ def run_block(task: Task) -> BlockResult:
                        wall_s=wall)
 
 
-def _join(task: Task, blocks: list[BlockResult], dim: int) -> PairResult:
+def _join(task: Task, blocks: list[BlockResult]) -> PairResult:
     finals = np.concatenate([b.finals for b in blocks])
     curves = np.concatenate([b.curves for b in blocks])
     return PairResult(
         algorithm=task.algorithm, function=task.function, **summary(finals),
         finals=tuple(finals.tolist()), curve=tuple(curves.mean(axis=0).tolist()),
         nfev=blocks[0].nfev, wall_s=float(sum(b.wall_s for b in blocks)),
-        variant=dict(task.variant), dim=dim,
+        variant=dict(task.variant), dim=registry.get(task.function, dim=task.dim).dim,
     )
 
 
@@ -204,7 +205,7 @@ def run_pair(algorithm: str, function: str, runs: int = 20, iters: int = 500, po
         Without the paper's cells (`attach_paper`).
     """
     task = Task(algorithm, function, (), 0, runs, iters, pop, seed, dim, budget)
-    return _join(task, [run_block(task)], registry.get(function, dim=dim).dim)
+    return _join(task, [run_block(task)])
 
 
 def tasks(config: BenchConfig) -> list[Task]:
@@ -358,12 +359,8 @@ def run_pairs(config: BenchConfig, jobs: int | None = None, progress=None,
             store.put(t, r)
         if progress:
             progress.step(t.describe())
-    blocks: dict[tuple, list[Task]] = {}
-    for t in todo:
-        blocks.setdefault(t.pair, []).append(t)
-    return tuple(_join(ts[0], [done[t] for t in ts],
-                       registry.get(ts[0].function, dim=config.dim).dim)
-                 for ts in blocks.values())
+    pairs = [list(ts) for _, ts in itertools.groupby(todo, key=lambda t: t.pair)]  # in a row
+    return tuple(_join(ts[0], [done[t] for t in ts]) for ts in pairs)
 
 
 def _describe_client(client: Any) -> str:
