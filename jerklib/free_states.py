@@ -151,10 +151,8 @@ def hermite_coefficients(durations, positions, velocities, accelerations) -> np.
     w = np.stack([X[1:] - X[:-1], V[:-1] * tau, A[:-1] * tau**2, V[1:] * tau,
                   A[1:] * tau**2])  # (5, M, N)
     cu = np.einsum("kr,rpj->kpj", HERMITE, w)  # c1..c5 in u
-    c = np.empty((tau.shape[0], 6, X.shape[1]))
-    c[:, 0] = X[:-1]
-    c[:, 1:] = (cu / tau[None] ** np.arange(1, 6)[:, None, None]).transpose(1, 0, 2)
-    return c
+    c = (cu / tau[None] ** np.arange(1, 6)[:, None, None]).transpose(1, 0, 2)
+    return np.concatenate([X[:-1, None], c], axis=1)
 
 
 @dataclass(frozen=True, eq=False)

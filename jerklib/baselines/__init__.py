@@ -80,36 +80,31 @@ class Baselines:
             else None
 
     @property
+    def _by_key(self) -> dict:
+        """The entries, then the fronts that are not None, under their baselines.json keys."""
+        fronts = {"pareto_front": self.pareto, "free_states_pareto_front": self.free_states_pareto}
+        return {**self.entries, **{k: v for k, v in fronts.items() if v is not None}}
+
+    @property
     def failures(self) -> dict[str, str]:
         """``{key: reason}`` of the baselines that failed (not of those skipped)."""
-        out = {k: v.error for k, v in self.entries.items()
-               if isinstance(v, BaselineFailure) and not v.skipped}
-        if isinstance(self.pareto, BaselineFailure):
-            out["pareto_front"] = self.pareto.error
-        if isinstance(self.free_states_pareto, BaselineFailure):
-            out["free_states_pareto_front"] = self.free_states_pareto.error
-        return out
+        return {k: v.error for k, v in self._by_key.items()
+                if isinstance(v, BaselineFailure) and not v.skipped}
 
     def to_dict(self) -> dict:
         """The ``baselines.json`` document."""
-        out = {k: v.to_dict() for k, v in self.entries.items()}
-        if self.pareto is not None:
-            out["pareto_front"] = self.pareto.to_dict()
-        if self.free_states_pareto is not None:
-            out["free_states_pareto_front"] = front = self.free_states_pareto.to_dict()
-            fastest = self.get("free_states_min_time")
-            if fastest is not None and self.free_front is not None:
-                front.update(pieces_per_interval=fastest.details["pieces_per_interval"],
-                             intervals_note="time between via points (the family has m pieces "
-                                            "each)")
+        out = {k: v.to_dict() for k, v in self._by_key.items()}
+        fastest = self.get("free_states_min_time")
+        if fastest is not None and self.free_front is not None:
+            out["free_states_pareto_front"].update(
+                pieces_per_interval=fastest.details["pieces_per_interval"],
+                intervals_note="time between via points (the family has m pieces each)")
         return out
 
 
 # free_states_min_time and its front are computed only up to this many variables (the paper's
 # case: 148; about 12 intervals of 6 joints): beyond, SLSQP takes tens of seconds to minutes
 FREE_STATES_MAX_VARIABLES = 400
-FREE_STATES_METHOD = ("free_states (free via-point states, {m} quintic pieces per interval): "
-                      "minimum total time, SLSQP with exact gradients, every limit held")
 
 
 def _attempt(method: str, compute: Callable):
@@ -149,7 +144,8 @@ def free_states_min_time(case: Case, objective, min_time, ruckig) -> tuple:
     from jerklib import free_states as fs
 
     pieces = fs.DEFAULT_PIECES
-    method = FREE_STATES_METHOD.format(m=pieces)
+    method = (f"free_states (free via-point states, {pieces} quintic pieces per interval): "
+              "minimum total time, SLSQP with exact gradients, every limit held")
     skipped = free_states_applies(case)
     if skipped is not None:
         return BaselineFailure(method, skipped, skipped=True), None

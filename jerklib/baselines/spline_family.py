@@ -290,10 +290,9 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
         fastest = min_time(case, objective)
         t_min, start = fastest.total_time, fastest.intervals
     t_max = max(min(front_end(case, t_min) if t_max is None else t_max, hi * n), t_min)
-    T_grid = np.linspace(t_min, t_max, points)
-    out_T, out_J, out_h, tried = [], [], [], [np.full(n, hi)]
+    front, tried = [], [np.full(n, hi)]  # front: (T, J, timing) of each point kept
     prev = None if start is None else np.asarray(start, dtype=float)
-    for k, Tk in enumerate(T_grid):
+    for k, Tk in enumerate(np.linspace(t_min, t_max, points)):
         best = None
         if k == 0 and prev is not None and abs(prev.sum() - Tk) <= DURATION_RTOL * Tk:
             # at the minimum time the minimum-time timing is the feasible point (SLSQP, started
@@ -309,10 +308,9 @@ def pareto_front(case: Case, points: int = 25, t_max: float | None = None,
         if best is None:
             continue
         J, prev, _ = best
-        out_T.append(float(prev.sum()))
-        out_J.append(J)
-        out_h.append(prev.tolist())
-    if not out_T:
+        front.append((float(prev.sum()), J, prev))
+    if not front:
         raise _infeasible(case, obj.weights, tried)
-    return ParetoFront(total_time=np.array(out_T), mean_jerk_squared=np.array(out_J),
-                       intervals=np.array(out_h), wall_time_s=time.perf_counter() - t0)
+    T, J, h = (np.array(x) for x in zip(*front, strict=True))
+    return ParetoFront(total_time=T, mean_jerk_squared=J, intervals=h,
+                       wall_time_s=time.perf_counter() - t0)

@@ -11,6 +11,7 @@ from jerklib.baselines.external import (
     ruckig_optimized_states,
     ruckig_scaled_states,
     ruckig_via_states,
+    scaled_states,
     via_point_states,
 )
 from jerklib.errors import BaselineError
@@ -26,11 +27,9 @@ def plan_h(case):
 def variants(case, plan_h):
     via = ruckig_via_states(case, plan_h)
     scaled = ruckig_scaled_states(case, plan_h)
-    c = scaled.details["state_scale"]
-    V, A = via_point_states(case, plan_h)
-    V[1:-1] *= c
-    A[1:-1] *= c
-    optimized = ruckig_optimized_states(case, [(V, A), via_point_states(case, plan_h)])
+    states = via_point_states(case, plan_h)
+    optimized = ruckig_optimized_states(
+        case, [scaled_states(states, scaled.details["state_scale"]), states])
     return {"stops": ruckig_baseline(case), "via": via, "scaled": scaled,
             "optimized": optimized}
 
