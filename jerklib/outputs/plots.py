@@ -19,17 +19,14 @@ import numpy as np
 import plotly.graph_objects as go
 
 from jerklib.kinematics import Robot, joint_positions, tool_pose
-from jerklib.motion import Motion
 from jerklib.outputs.style import LIMIT, METHODS
 
-__all__ = ["DIGITS", "FIRST_AXIS", "GL_CONFIG", "JOINT_TABS", "KIND_INDEX", "KIND_LABELS",
-           "KIND_UNITS", "MAX_POINTS", "MODEBAR", "PANEL_POINTS", "PLAN_FIGURES",
-           "PLAN_FIGURE_TITLES", "basis_figure", "convergence_figure", "crossover_figure",
-           "decimate", "elastic_sweep_figure", "experiment_convergence_figure",
-           "inertia_figure", "joint_derivative_figure", "motion_samples", "pareto_figure",
-           "plain", "plan_figure", "plan_figures", "plan_labels", "plan_motions",
-           "population_figure", "threshold_figure", "tool_path_figure", "use_renderer_config",
-           "utilization_figure"]
+__all__ = ["FIRST_AXIS", "GL_CONFIG", "JOINT_TABS", "KIND_INDEX", "KIND_LABELS", "KIND_UNITS",
+           "MAX_POINTS", "PANEL_POINTS", "PLAN_FIGURES", "basis_figure", "convergence_figure",
+           "crossover_figure", "decimate", "elastic_sweep_figure",
+           "experiment_convergence_figure", "inertia_figure", "joint_derivative_figure",
+           "pareto_figure", "plain", "plan_figure", "plan_motions", "population_figure",
+           "threshold_figure", "tool_path_figure", "use_renderer_config", "utilization_figure"]
 
 MAX_POINTS = 600  # per trace
 PANEL_POINTS = 320
@@ -90,32 +87,19 @@ def decimate(t, y, max_points: int = MAX_POINTS) -> tuple[np.ndarray, np.ndarray
     m = t.size
     if m <= max_points:
         return t, y
-    buckets = (max_points - 2) // 2
-    edges = np.linspace(1, m - 1, buckets + 1).astype(int)
-    if not np.isfinite(y).all():  # argmin/argmax's NaN rules, bucket by bucket
-        keep = [0, m - 1]
-        for lo, hi in zip(edges[:-1], edges[1:], strict=True):
-            if hi > lo:
-                seg = y[lo:hi]
-                keep += [lo + int(np.argmin(seg)), lo + int(np.argmax(seg))]
-        idx = np.unique(keep)
-        return t[idx], y[idx]
+    edges = np.linspace(1, m - 1, (max_points - 2) // 2 + 1).astype(int)
     starts = np.unique(edges[:-1][edges[1:] > edges[:-1]])  # the non-empty buckets
     inner = y[1:m - 1]
     bucket = np.repeat(np.arange(starts.size), np.diff(np.r_[starts, m - 1]))
     keep = [[0, m - 1]]
-    for reduce in (np.minimum, np.maximum):  # each bucket's first minimum and first maximum
-        at = np.flatnonzero(inner == reduce.reduceat(inner, starts - 1)[bucket])
+    # each bucket's first minimum and first maximum; in a bucket with a NaN, its first NaN
+    # (as argmin and argmax)
+    for reduce in (np.minimum, np.maximum):
+        extreme = reduce.reduceat(inner, starts - 1)[bucket]
+        at = np.flatnonzero((inner == extreme) | (np.isnan(inner) & np.isnan(extreme)))
         keep.append(1 + at[np.searchsorted(bucket[at], np.arange(starts.size))])
     idx = np.unique(np.concatenate(keep))
     return t[idx], y[idx]
-
-
-def motion_samples(trajectory, points: int = MAX_POINTS) -> Motion:
-    """Sample a ``jerklib.spline.Trajectory`` uniformly with about ``points`` samples
-    (M <= ``points`` + 1)."""
-    rate = (points - 1) / trajectory.duration
-    return trajectory.sample(rate)
 
 
 def plan_motions(result, before, names: dict, points: int = MAX_POINTS):
@@ -126,7 +110,7 @@ def plan_motions(result, before, names: dict, points: int = MAX_POINTS):
     Returns
     -------
     motions : dict of str to Motion
-        Sampled with about ``points`` samples (``motion_samples``), the unoptimized first.
+        Sampled uniformly, M <= ``points`` + 1 samples, the unoptimized first.
     colors : dict of str to str
         The methods' colours (``jerklib.outputs.style.METHODS``).
     via : dict of str to (ndarray, ndarray)
@@ -136,7 +120,8 @@ def plan_motions(result, before, names: dict, points: int = MAX_POINTS):
     timings = {"optimized": result.evaluation}
     if before is not None:
         timings = {"unoptimized": before, **timings}
-    motions = {names[k]: motion_samples(ev.trajectory, points) for k, ev in timings.items()}
+    motions = {names[k]: ev.trajectory.sample((points - 1) / ev.trajectory.duration)
+               for k, ev in timings.items()}
     colors = {names[k]: METHODS[k].color for k in timings}
     via = {}
     for k, ev in timings.items():
@@ -145,12 +130,7 @@ def plan_motions(result, before, names: dict, points: int = MAX_POINTS):
     return motions, colors, via
 
 
-DIGITS = 6
-"""Significant digits (of a trace's largest magnitude) of the values a figure redrawn per
-slider move carries (``plain``)."""
-
-
-def plain(values, digits: int = DIGITS) -> list:
+def plain(values, digits: int = 6) -> list:
     """A trace's values as a plain list of floats, rounded to ``digits`` significant digits of
     the largest finite magnitude among them (non-finite values kept: plotly's JSON makes them
     null).
@@ -202,14 +182,10 @@ its own. Without them each update is drawn once, with its own axes (the second
 ``Plotly.react`` marimo makes then finds nothing changed)."""
 
 
-def _axis(letter: str, j: int) -> str:
-    """Name of subplot ``j``'s (from 0) x or y axis, from ``FIRST_AXIS``: "x2", "x3", ..."""
-    return f"{letter}{j + FIRST_AXIS}"
-
-
-def _axis_key(letter: str, j: int) -> str:
-    """The layout key of subplot ``j``'s x or y axis: "xaxis2", ..."""
-    return f"{letter}axis{j + FIRST_AXIS}"
+def _on(j: int) -> dict:
+    """A trace's ``xaxis`` and ``yaxis``: subplot ``j``'s (from 0), numbered from
+    ``FIRST_AXIS`` ("x2", "y2"); their layout keys are "xaxis2", "yaxis2"."""
+    return dict(xaxis=f"x{j + FIRST_AXIS}", yaxis=f"y{j + FIRST_AXIS}")
 
 
 def _grid(n: int) -> tuple[int, int]:
@@ -217,22 +193,12 @@ def _grid(n: int) -> tuple[int, int]:
     return math.ceil(n / cols), cols
 
 
-@functools.lru_cache(maxsize=1)
+@functools.cache
 def _template_json() -> dict:
-    """``TEMPLATE`` as a plain dict, read once (figures built without validation): the JSON
-    file plotly.io's template registry loads it from (``plotly/package_data/templates``),
-    without building the registry's validated ``Template`` (0.06 s); from the registry where
-    that file is not found."""
-    import importlib.resources
-    import json
+    """``TEMPLATE`` as a plain dict, for the figures built without validation."""
+    import plotly.io as pio
 
-    try:
-        source = importlib.resources.files("plotly") / "package_data" / "templates"
-        return json.loads((source / f"{TEMPLATE}.json").read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        import plotly.io as pio
-
-        return pio.templates[TEMPLATE].to_plotly_json()
+    return pio.templates[TEMPLATE].to_plotly_json()
 
 
 def _plain_figure(traces: list, title: str, height: int, margin: dict, **layout) -> go.Figure:
@@ -313,7 +279,7 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
         if limits.shape != (N,):
             raise ValueError(f"limits has shape {limits.shape}; expected ({N},)")
     traces, lo, hi = _joint_traces(motions, KIND_UNITS[kind], N, hidden, colors or {}, via)
-    first = dict(type="scatter", x=[None], y=[None], xaxis=_axis("x", 0), yaxis=_axis("y", 0))
+    first = dict(type="scatter", x=[None], y=[None], **_on(0))
     if limits is not None:  # one legend entry for the limit lines
         traces.append(dict(first, mode="lines", name="± limit",
                            line=dict(color=LIMIT_COLOR, dash="dash", width=1.2)))
@@ -346,8 +312,7 @@ def _joint_traces(motions: dict, unit: str, N: int, hidden, colors: dict, via):
             tt, yy = decimate(t, values[:, j])
             traces.append(dict(
                 type="scatter", **_x(tt), y=plain(yy), mode="lines", name=name, **at,
-                showlegend=j == 0, line=dict(color=color, width=1.8), xaxis=_axis("x", j),
-                yaxis=_axis("y", j),
+                showlegend=j == 0, line=dict(color=color, width=1.8), **_on(j),
                 hovertemplate=f"{name}<br>t = %{{x:.3f}} s<br>%{{y:.4g}} {unit}<extra></extra>",
             ))
         if not via or name not in via:
@@ -356,8 +321,7 @@ def _joint_traces(motions: dict, unit: str, N: int, hidden, colors: dict, via):
         for j in range(N):
             traces.append(dict(
                 type="scatter", x=plain(vt), y=plain(vq[:, j]), mode="markers",
-                name=f"{name}: via points", **at, showlegend=False,
-                xaxis=_axis("x", j), yaxis=_axis("y", j),
+                name=f"{name}: via points", **at, showlegend=False, **_on(j),
                 marker=dict(color=color, size=7, symbol="circle",
                             line=dict(width=1.2, color="white")),
                 hovertemplate=(f"{name}: via point<br>t = %{{x:.3f}} s<br>%{{y:.4g}} {unit}"
@@ -376,7 +340,7 @@ def _joint_panels(kind: str, N: int, lo, hi, limits, height: int) -> dict:
     layout = dict(shapes=[], annotations=[])
     for j in range(N):
         r, c = divmod(j, cols)
-        x_ax, y_ax = _axis("x", j), _axis("y", j)
+        n = j + FIRST_AXIS
         text = f"joint {j + 1}"
         y_range = None
         if np.isfinite(hi[j]):
@@ -388,18 +352,18 @@ def _joint_panels(kind: str, N: int, lo, hi, limits, height: int) -> dict:
                     a, b = min(a, -limits[j]), max(b, limits[j])
             pad = 0.08 * (b - a) if b > a else max(1.0, abs(a)) * 0.1
             y_range = [float(a - pad), float(b + pad)]
-        layout[_axis_key("x", j)] = dict(
-            domain=list(xd[c]), anchor=y_ax, ticklabeloverflow="allow",
+        layout[f"xaxis{n}"] = dict(
+            domain=list(xd[c]), anchor=f"y{n}", ticklabeloverflow="allow",
             **({"title": dict(text="t (s)")} if j + cols >= N else {}))
-        layout[_axis_key("y", j)] = dict(
-            domain=list(yd[r]), anchor=x_ax, ticklabeloverflow="allow",
+        layout[f"yaxis{n}"] = dict(
+            domain=list(yd[r]), anchor=f"x{n}", ticklabeloverflow="allow",
             title=dict(text=f"{kind} ({unit})", standoff=2),
             **({"range": y_range} if y_range is not None else {}))
         layout["annotations"].append(dict(
             text=text, x=(xd[c][0] + xd[c][1]) / 2, y=yd[r][1], xref="paper", yref="paper",
             xanchor="center", yanchor="bottom", showarrow=False, font=dict(size=12)))
         if limits is not None:
-            layout["shapes"] += [dict(type="line", xref=f"{x_ax} domain", x0=0, x1=1, yref=y_ax,
+            layout["shapes"] += [dict(type="line", xref=f"x{n} domain", x0=0, x1=1, yref=f"y{n}",
                                       y0=s * limits[j], y1=s * limits[j],
                                       line=dict(color=LIMIT_COLOR, dash="dash", width=1.2))
                                  for s in (1, -1)]
@@ -504,12 +468,16 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
     J = np.asarray(pareto.mean_jerk_squared, dtype=float)
     if T.shape != J.shape or T.ndim != 1:
         raise ValueError(f"pareto total_time and mean_jerk_squared differ: {T.shape}, {J.shape}")
-    front = METHODS["front"]
-    traces = [dict(
-        type="scatter", x=T.tolist(), y=J.tolist(), mode="lines+markers", name=front.label,
-        line=dict(color=front.color), marker=dict(size=front.size, color=front.color),
-        hovertemplate="T = %{x:.3f} s<br>Σ∫q'''²/T = %{y:.4g}<extra>front</extra>",
-    )]
+
+    def curve(front, style, group, line=None, marker=None):  # a front: T against J
+        return dict(
+            type="scatter", x=np.asarray(front.total_time, dtype=float).tolist(),
+            y=np.asarray(front.mean_jerk_squared, dtype=float).tolist(), mode="lines+markers",
+            name=style.label, line=dict(color=style.color, **(line or {})),
+            marker=dict(size=style.size, color=style.color, **(marker or {})),
+            hovertemplate=f"T = %{{x:.3f}} s<br>Σ∫q'''²/T = %{{y:.4g}}<extra>{group}</extra>")
+
+    traces = [curve(pareto, METHODS["front"], "front")]
     symbols = ("hexagon", "triangle-up", "cross", "pentagon", "triangle-down", "star-square")
     ys = list(J)
     items = sorted((points or {}).items(), key=lambda kv: kv[0] != "reference_optimum")
@@ -529,12 +497,8 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
         ))
     if free_front is not None:
         st = METHODS["free_states_front"]
-        traces.append(dict(
-            type="scatter", x=np.asarray(free_front.total_time, dtype=float).tolist(),
-            y=np.asarray(free_front.mean_jerk_squared, dtype=float).tolist(),
-            mode="lines+markers", name=st.label, line=dict(color=st.color, dash="dot"),
-            marker=dict(size=st.size, color=st.color, symbol=st.symbol),
-            hovertemplate="T = %{x:.3f} s<br>Σ∫q'''²/T = %{y:.4g}<extra>free_states</extra>"))
+        traces.append(curve(free_front, st, "free_states", line={"dash": "dot"},
+                            marker={"symbol": st.symbol}))
     positive = bool(np.all(np.asarray(ys, dtype=float) > 0))
     return _plain_figure(
         traces, title or "Time against jerk: the Pareto front", 560, dict(l=70, r=40, t=50, b=140),
@@ -569,20 +533,19 @@ def convergence_figure(histories: dict, reference: float | None = None,
         color = (colors or {}).get(name, METHODS["optimized"].color if k == 0 else
                                    COLORS[k % len(COLORS)])
         traces.append(dict(type="scatter", x0=1, dx=1, y=plain(h), mode="lines", name=name,
-                           xaxis=_axis("x", 0), yaxis=_axis("y", 0),
-                           line=dict(color=color, width=2)))
+                           **_on(0), line=dict(color=color, width=2)))
     if reference is not None:  # a trace, not add_hline: shapes take log10 units on log axes
         values.append(np.array([reference]))
         n = max((np.size(h) for h in histories.values()), default=1)
         traces.append(dict(type="scatter", x=[1, n], y=[reference, reference], mode="lines",
-                           name=f"exact optimum {reference:.6g}", xaxis=_axis("x", 0),
-                           yaxis=_axis("y", 0),
+                           name=f"exact optimum {reference:.6g}", **_on(0),
                            line=dict(color=METHODS["reference_optimum"].color, dash="dot",
                                      width=1.2)))
     allv = np.concatenate(values) if values else np.array([])
     return _plain_figure(traces, title or "Convergence", 420, dict(l=70, r=40, t=50, b=90), **{
-        _axis_key("x", 0): dict(title=dict(text="iteration"), anchor=_axis("y", 0)),
-        _axis_key("y", 0): dict(title=dict(text="best objective f (Eq. 1)"), anchor=_axis("x", 0),
+        f"xaxis{FIRST_AXIS}": dict(title=dict(text="iteration"), anchor=f"y{FIRST_AXIS}"),
+        f"yaxis{FIRST_AXIS}": dict(title=dict(text="best objective f (Eq. 1)"),
+                                   anchor=f"x{FIRST_AXIS}",
                                 type="log" if allv.size and np.all(allv > 0) else "linear")})
 
 
@@ -678,9 +641,9 @@ PLAN_FIGURE_TITLES = {
 }
 
 
-def plan_labels(result, before=None) -> dict[str, str]:
-    """Legend names of a plan's motions, by method key: ``{"unoptimized": ..., "optimized":
-    ...}`` (with their total times), as the figures, the report and the notebooks name them."""
+def _plan_labels(result, before=None) -> dict[str, str]:
+    """``plan_figure``'s legend names of a plan's motions (with their total times), by method
+    key: ``{"unoptimized": ..., "optimized": ...}``."""
     out = {}
     if before is not None:
         out["unoptimized"] = f"unoptimized (T = {before.metrics.total_time:.2f} s)"
@@ -766,11 +729,11 @@ def plan_figure(kind: str, case, result, before=None) -> go.Figure | None:
         if result.optimizer is None:
             return None
         return convergence_figure(
-            {f"{plan_labels(result)['optimized']}: best so far": result.optimizer.history},
+            {f"{_plan_labels(result)['optimized']}: best so far": result.optimizer.history},
             title="Convergence of this run")
     if kind == "path" and case.robot is None:
         return None
-    motions, colors, via = plan_motions(result, before, plan_labels(result, before),
+    motions, colors, via = plan_motions(result, before, _plan_labels(result, before),
                                         PANEL_POINTS)
     if kind == "path":
         return tool_path_figure(
@@ -781,19 +744,6 @@ def plan_figure(kind: str, case, result, before=None) -> go.Figure | None:
         {name: (m.t, m.of(KIND_INDEX[kind])) for name, m in motions.items()}, kind,
         case.limits.as_dict().get(kind), title=PLAN_FIGURE_TITLES[kind], colors=colors,
         via=via if kind == "angle" else None)
-
-
-def plan_figures(case, result, before=None) -> dict[str, go.Figure]:
-    """Every figure of one plan (``plan_figure`` of each of ``PLAN_FIGURES``).
-
-    Returns
-    -------
-    dict of str to plotly.graph_objects.Figure
-        By kind, in ``PLAN_FIGURES`` order; ``path`` and ``convergence`` only when
-        ``plan_figure`` gives them.
-    """
-    figures = {k: plan_figure(k, case, result, before) for k in PLAN_FIGURES}
-    return {k: f for k, f in figures.items() if f is not None}
 
 
 def basis_figure(knots, degree: int = 5, breaks=None, title: str | None = None) -> go.Figure:

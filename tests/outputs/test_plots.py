@@ -18,7 +18,6 @@ from jerklib.outputs.plots import (
     convergence_figure,
     decimate,
     joint_derivative_figure,
-    motion_samples,
     pareto_figure,
     tool_path_figure,
     utilization_figure,
@@ -75,11 +74,19 @@ def test_decimate_keeps_each_bucket_s_first_minimum_and_maximum(m, max_points, l
     np.testing.assert_array_equal(got[1], want[1])
 
 
-def test_motion_samples(timings):
+def test_plan_motions_are_uniform_samples_named_by_method(case, timings):
+    from jerklib.outputs.plots import plan_motions
+    from jerklib.planning import plan, settings_with
+
     before, _ = timings
-    m = motion_samples(before.trajectory)
+    result = plan(settings_with(case, iterations=5))
+    names = {"unoptimized": "before", "optimized": "after"}
+    motions, colors, via = plan_motions(result, before, names)
+    assert list(motions) == ["before", "after"] == list(colors) == list(via)
+    m = motions["before"]
     assert isinstance(m, Motion) and m.t.size <= MAX_POINTS + 1
     assert m.t[0] == 0 and np.isclose(m.t[-1], 30.0) and m.derivatives.shape == (4, m.t.size, 6)
+    np.testing.assert_allclose(via["before"][1], case.via_points, atol=1e-9)
 
 
 def test_joint_derivative_figure(case, timings):
@@ -129,28 +136,26 @@ def test_numerical_core_does_not_import_plotly():
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
-def test_plan_figure_is_each_of_plan_figures(case, timings):
-    """Notebook 05 builds each figure in its own cell with ``plan_figure``; together they are
-    ``plan_figures``. The curves are the motions sampled for display (uniform: sent as x0, dx),
+def test_plan_figure_draws_the_sampled_motions(case, timings):
+    """Notebook 05 builds each figure of ``PLAN_FIGURES`` in its own cell with
+    ``plan_figure``. The curves are the motions sampled for display (uniform: sent as x0, dx),
     at most PANEL_POINTS per curve, and they are the sampled motion itself."""
     import dataclasses
 
-    from jerklib.outputs.plots import PANEL_POINTS, PLAN_FIGURES, plan_figure, plan_figures
+    from jerklib.outputs.plots import PANEL_POINTS, PLAN_FIGURES, plan_figure
     from jerklib.planning import plan, settings_with
 
     before, _ = timings
     result = plan(settings_with(case, iterations=20))
-    figures = plan_figures(case, result, before)
-    assert list(figures) == list(PLAN_FIGURES)
-    for kind in PLAN_FIGURES:
-        one = plan_figure(kind, case, result, before)
-        assert one.to_plotly_json() == figures[kind].to_plotly_json(), kind
+    figures = {kind: plan_figure(kind, case, result, before) for kind in PLAN_FIGURES}
+    assert all(figures.values())
     curves = [tr for tr in figures["jerk"].data if tr.mode == "lines" and tr.y is not None
               and len(tr.y) > 1]
     assert len(curves) == 2 * 6
     assert all(len(tr.y) <= PANEL_POINTS and tr.x is None for tr in curves)
     ours = curves[6]  # the optimized motion's joint 1, after the unoptimized motion's six
-    m = motion_samples(result.evaluation.trajectory, PANEL_POINTS)
+    trajectory = result.evaluation.trajectory
+    m = trajectory.sample((PANEL_POINTS - 1) / trajectory.duration)
     t = ours.x0 + ours.dx * np.arange(len(ours.y))
     np.testing.assert_allclose(t, m.t, rtol=0, atol=1e-9 * m.t[-1])
     y = m.dddq[:, 0]
@@ -231,13 +236,3 @@ def test_use_renderer_config_sets_and_restores():
             use_renderer_config(None)
     finally:
         pio.renderers.default = default
-
-
-def test_template_read_from_plotly_s_file_is_its_registry_s():
-    """The figures' template is read from the JSON file plotly.io's registry loads it from,
-    without the registry's validated Template: the same dict."""
-    import plotly.io as pio
-
-    from jerklib.outputs.plots import TEMPLATE, _template_json
-
-    assert _template_json() == pio.templates[TEMPLATE].to_plotly_json()
