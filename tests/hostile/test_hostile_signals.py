@@ -18,6 +18,7 @@ import pytest
 from harness import RUN_FILE, check_folder, snapshot
 
 STATUS = {signal.SIGINT: 130, signal.SIGTERM: 143}
+QUICK_PLAN = ["plan", "--example", "paper", "--iters", "5", "--no-baselines", "--out"]
 
 
 def _spawn(argv, tmp_path, mark):
@@ -66,8 +67,7 @@ def test_plan_interrupted(tmp_path, sig, delay):
     from jerklib.cli import main
 
     out = tmp_path / "out"
-    assert main(["plan", "--example", "paper", "--iters", "5", "--no-baselines", "--out",
-                 str(out)]) == 0
+    assert main([*QUICK_PLAN, str(out)]) == 0
     previous = snapshot(out)
     status, err = _interrupt(["plan", "--example", "paper", "--out", "out"], tmp_path, sig, delay)
     assert status in (STATUS[sig], 0), (status, err)
@@ -93,8 +93,7 @@ def test_disk_full_keeps_the_previous_set(tmp_path, monkeypatch, capsys):
     from jerklib.outputs import files
 
     out = tmp_path / "out"
-    assert main(["plan", "--example", "paper", "--iters", "5", "--no-baselines", "--out",
-                 str(out)]) == 0
+    assert main([*QUICK_PLAN, str(out)]) == 0
     previous = snapshot(out)
     real = files.OutputSet.write_text
 
@@ -105,8 +104,7 @@ def test_disk_full_keeps_the_previous_set(tmp_path, monkeypatch, capsys):
 
     monkeypatch.setattr(files.OutputSet, "write_text", full)
     capsys.readouterr()
-    status = main(["plan", "--example", "paper", "--iters", "5", "--no-baselines", "--out",
-                   str(out)])
+    status = main([*QUICK_PLAN, str(out)])
     err = capsys.readouterr().err
     assert status == 4 and "No space left on device" in err and err.count("\n") == 1
     assert snapshot(out) == previous
@@ -134,8 +132,7 @@ def test_output_folder_on_another_filesystem(tmp_path, capsys):
     try:
         out = shm / "out"
         for _ in range(2):  # a first set, then a second one swapped in on that filesystem
-            assert main(["plan", "--example", "paper", "--iters", "5", "--no-baselines",
-                         "--out", str(out)]) == 0
+            assert main([*QUICK_PLAN, str(out)]) == 0
         check_folder(out, 0)
     finally:
         import shutil
