@@ -305,10 +305,9 @@ def _split(case: Case, intervals: np.ndarray, pieces: int, knot_states, via_stat
 def from_spline(case: Case, intervals, pieces: int = DEFAULT_PIECES) -> FreeStates:
     """The case's C4 spline at ``intervals`` (shape (n,), s) as a ``FreeStates`` start: its
     via-point states, and sub-knots at equal fractions of each interval sampled from it."""
-    pieces = _check_pieces(pieces)
-    h = case.interpolator().check_intervals(intervals)[0]
-    traj = case.interpolator().trajectory(h)
-    return _split(case, h, pieces, lambda t: [traj(t, k) for k in range(3)])
+    traj = case.interpolator().trajectory(intervals)  # checks the intervals
+    return _split(case, np.asarray(intervals, dtype=float), _check_pieces(pieces),
+                  lambda t: [traj(t, k) for k in range(3)])
 
 
 def from_states(case: Case, durations, velocities, accelerations,

@@ -6,10 +6,10 @@ import dataclasses
 import json
 import re
 import tomllib
+from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import PAPER_CASE
 
 from jerklib.baselines import run_baselines
 from jerklib.baselines.spline_family import min_time, pareto_front, reference_optimum
@@ -23,6 +23,8 @@ INFEASIBLE = re.compile(
     r"\(T = [0-9.e+]+ s\) exceeds the (velocity|acceleration|jerk) limit of joint \d by "
     r"[0-9.e+]+% \([0-9.e+]+ > [0-9.e+-]+ deg/s[²³]?\); widen \[objective\] interval_bounds or "
     r"relax the limits$")
+
+PAPER_CASE = Path(__file__).resolve().parents[2] / "data" / "paper_case.toml"
 
 
 def paper_dict():
