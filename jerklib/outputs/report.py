@@ -23,7 +23,6 @@ the baselines' error messages included, is escaped by the template.
 from __future__ import annotations
 
 import functools
-from pathlib import Path
 
 import numpy as np
 
@@ -39,8 +38,7 @@ from jerklib.outputs.style import METHODS
 from jerklib.planning import PlanResult
 
 __all__ = ["ACTIVE_RTOL", "COMPARISON_COLUMNS", "FILTERS", "PARETO_LABELS", "SECTIONS",
-           "build_report", "comparison_rows", "report_context", "section_titles",
-           "write_report"]
+           "build_report", "comparison_rows", "report_context", "section_titles"]
 
 SECTIONS = {
     "summary": "Summary",
@@ -121,6 +119,14 @@ COMPARISON_COLUMNS = ("method", "T (s)", "max jerk utilization", "Σ∫q'''²dt 
                       "active limits")
 
 
+def _failures(baselines: Baselines) -> dict[str, BaselineFailure]:
+    """The baselines that failed or were skipped, by key (the Pareto front's: ``pareto_front``)."""
+    out = {k: e for k, e in baselines.entries.items() if isinstance(e, BaselineFailure)}
+    if isinstance(baselines.pareto, BaselineFailure):
+        out["pareto_front"] = baselines.pareto
+    return out
+
+
 def _failed(entry: BaselineFailure) -> str:
     return f"not computed: {entry.error}" if entry.skipped else f"failed: {entry.error}"
 
@@ -180,10 +186,7 @@ def _baseline_rows(case: Case, result: PlanResult, before, baselines: Baselines)
             how = s.method.removeprefix(f"{label}: ")
             rows.append(row(label, how, s.total_time, s.max_jerk, s.mean_jerk_squared,
                             s.feasible, s.wall_time_s, printed=key == "paper_table10"))
-    failed = [(k, e) for k, e in baselines.entries.items() if isinstance(e, BaselineFailure)]
-    if isinstance(baselines.pareto, BaselineFailure):
-        failed.append(("pareto_front", baselines.pareto))
-    for key, e in failed:
+    for key, e in _failures(baselines).items():
         label = BASELINE_LABELS.get(key, "Pareto front")
         rows.append({"label": label, "printed": key == "paper_table10", "failed": _failed(e),
                      "how": f"{e.method}; {_failed(e)}"})
@@ -391,10 +394,6 @@ def report_context(case: Case, result: PlanResult, before: Evaluation | None,
         from jerklib.dynamics import GRID, STEPS
 
         torque_search = {"grid": GRID, "steps": STEPS}
-    failures = {k: _failed(e) for k, e in computed.entries.items()
-                if isinstance(e, BaselineFailure)}
-    if isinstance(computed.pareto, BaselineFailure):
-        failures["pareto_front"] = _failed(computed.pareto)
     return {
         "title": f"jerklib plan: {case.name or 'case'}", "source": str(case.source or ""),
         "version": jerklib.__version__, "sections": sections, "case": _case(case),
@@ -403,7 +402,8 @@ def report_context(case: Case, result: PlanResult, before: Evaluation | None,
                  "params": dict(sorted(result.params.items()))},
         "before": None if before is None else before.to_dict(),
         "timing": _timing_columns(case, result, before, computed, checks),
-        "no_baselines": baselines is None, "failures": failures,
+        "no_baselines": baselines is None,
+        "failures": {k: _failed(e) for k, e in _failures(computed).items()},
         "baselines": {k: e.to_dict() for k, e in computed.entries.items()
                       if isinstance(e, BaselineSummary)},
         "baseline_rows": _baseline_rows(case, result, before, computed),
@@ -437,11 +437,3 @@ def build_report(case: Case, result: PlanResult, before: Evaluation | None,
 
     return _environment().get_template("report.html.j2").render(
         **report_context(case, result, before, baselines), plotlyjs=get_plotlyjs())
-
-
-def write_report(path, case: Case, result: PlanResult, before: Evaluation | None,
-                 baselines: Baselines | None) -> Path:
-    """``build_report``'s page written to ``path`` (UTF-8); returns the path."""
-    path = Path(path)
-    path.write_text(build_report(case, result, before, baselines), encoding="utf-8")
-    return path

@@ -15,7 +15,6 @@ from jerklib.outputs.report import (
     build_report,
     report_context,
     section_titles,
-    write_report,
 )
 from jerklib.paper import checks
 from jerklib.planning import plan, settings_with
@@ -281,12 +280,6 @@ def test_hostile_name_and_source_are_escaped(small_run):
 def test_report_size_reasonable(paper_html):
     figures = len(paper_html) - len(_plotlyjs())
     assert figures < 2_500_000, f"figure data {figures / 1e6:.1f} MB"
-
-
-def test_write_report_writes_the_page(paper_run, paper_html, tmp_path):
-    case, result, before, baselines = paper_run
-    path = write_report(tmp_path / "report.html", case, result, before, baselines)
-    assert path.read_text(encoding="utf-8") == paper_html
 
 
 @pytest.mark.parametrize("how", ["duration", "free_states", "slsqp", "polish"])
