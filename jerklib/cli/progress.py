@@ -18,7 +18,7 @@ def _is_tty(stream) -> bool:
 
 class Progress:
     """A progress bar of ``total`` steps on ``stream`` (default stderr); off a terminal, only
-    ``close()``'s final line. Satisfies ``jerklib.experiments.runner.Progress``."""
+    ``close()``'s final line. What ``jerklib.experiments.runner.run_pairs`` reports to."""
 
     def __init__(self, total: int, stream=None, label: str = "bench"):
         self.stream = stream if stream is not None else sys.stderr
