@@ -327,8 +327,9 @@ class Case:
         missing entries are zero. Each within the matching limit.
     limits : Limits
         (or a mapping with keys velocity, acceleration, jerk), N entries each.
-    robot : Robot, UrdfRobot or None
-        With N joints; ``[limits] torque`` needs a ``UrdfRobot`` (a robot with dynamics).
+    robot : SerialRobot or None
+        A DH ``Robot`` or a ``UrdfRobot`` with N joints; ``[limits] torque`` needs one whose
+        ``has_dynamics`` is True.
     reference_intervals : ndarray, shape (n,), or None
         The unoptimized timing, s, positive (the paper: 6 s each).
     objective : ObjectiveSettings
@@ -365,7 +366,7 @@ class Case:
         robot = self.robot
         if robot is not None:
             if not isinstance(robot, SerialRobot):
-                raise InputError(f"robot must be a jerklib Robot or UrdfRobot, got "
+                raise InputError("robot must be a jerklib Robot or UrdfRobot, got "
                                  f"{type(robot).__name__}")
             if robot.n_joints != N:
                 raise InputError(f"[robot] has {robot.n_joints} joints ("

@@ -32,6 +32,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from jerklib import constrained
 from jerklib.case import (
     DEFAULT_ALGORITHM,
     GRADIENT_ALGORITHMS,
@@ -45,15 +46,13 @@ from jerklib.evaluation import FEASIBILITY_RTOL, Evaluation, evaluate, feasibili
 from jerklib.limits import POSITION, TORQUE, UNITS
 from jerklib.objective import TimeJerkObjective
 from jerklib.optimizers import OptimizeResult, minimize
+from jerklib.positions import position_extrema
 
 __all__ = ["PlanResult", "make_feasible", "percent", "plan", "plan_free_states", "plan_slsqp",
            "settings_with"]
 
 SLSQP = "slsqp"
 MAX_STARTS = 1000  # plan_slsqp's starts: each is a full SLSQP solve
-
-
-
 MAX_STRETCH_INTERVAL = 1e6
 """s: ``make_feasible`` stops stretching when an interval would exceed this."""
 
@@ -79,8 +78,6 @@ def make_feasible(case: Case, intervals, max_rounds: int = 60,
         (boundary velocities or accelerations that no slower timing can meet), or at once
         when a joint leaves ``[limits] position`` (stretching does not move its extrema).
     """
-    from jerklib.positions import position_extrema
-
     h = np.asarray(intervals, dtype=float).copy()
     interp = case.interpolator()
     scale = 1.0
@@ -350,8 +347,6 @@ def plan_slsqp(case: Case, objective: ObjectiveSettings | None = None,
     PlanResult
         ``optimizer.algorithm`` "slsqp"; see ``PlanResult``.
     """
-    from jerklib import constrained
-
     weights = objective or case.objective
     if starts is not None and (isinstance(starts, bool) or not isinstance(starts, int | np.integer)
                                or not 1 <= starts <= MAX_STARTS):
@@ -455,8 +450,6 @@ def plan(case: Case, callback=None, polish: bool = False) -> PlanResult:
 
 def _polished(case: Case, before: PlanResult, t0: float) -> PlanResult:
     """``before`` polished by SLSQP with exact gradients (``plan(polish=True)``)."""
-    from jerklib import constrained
-
     problem = constrained.ConstrainedProblem(case, before.weights, cost="eq1")
     r = constrained.solve(problem, before.evaluation.intervals)
     after = _result(case, before.weights, before.optimizer, before.params, 0.0, h=r.x)

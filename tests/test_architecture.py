@@ -81,3 +81,17 @@ def test_no_module_imports_another_modules_private_names(path):
             private = [a.name for a in node.names
                        if a.name.startswith("_") and not a.name.startswith("__")]
             assert not private, f"{path.name} imports {node.module}.{private[0]}"
+
+
+ROBOT_TYPES = ("Robot", "UrdfRobot")
+
+
+@pytest.mark.parametrize("path", ALL_MODULES, ids=lambda p: p.relative_to(PACKAGE).as_posix())
+def test_one_robot_interface(path):
+    """Every robot is a ``kinematics.SerialRobot`` with the same methods and attributes: no
+    module branches on which kind of robot it has (``isinstance(r, UrdfRobot)``)."""
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Call) and getattr(node.func, "id", "") == "isinstance" \
+                and len(node.args) == 2:
+            names = {getattr(n, "id", getattr(n, "attr", "")) for n in ast.walk(node.args[1])}
+            assert not names & set(ROBOT_TYPES), f"{path.name}:{node.lineno} branches on a robot type"
