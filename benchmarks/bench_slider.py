@@ -39,7 +39,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
-from browser import OFFLINE, Browser, chromium, marimo_run  # noqa: E402
+from browser import DEEP_JS, FOCUS_SLIDER_JS, OFFLINE, Browser, chromium, marimo_run  # noqa: E402
 
 # Every shadow root the page makes is kept in ``__roots`` (installed before the page's own
 # scripts), so the plotly figures (inside marimo's shadow roots) are found each animation frame
@@ -75,15 +75,8 @@ WATCH_JS = """window.__watch = (timeout, expected) => new Promise(resolve => {
                                                  times});
     else requestAnimationFrame(tick); };
   requestAnimationFrame(tick); });""".replace("PLOTS", PLOTS_JS)
-FOCUS_SLIDER_JS = """(() => { let found = null;
-  const walk = (root) => { root.querySelectorAll('[role=slider]').forEach(s => {
-      if (!found) found = s; });
-    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); }); };
-  walk(document); if (found) { found.scrollIntoView(); found.focus(); } return !!found; })()"""
-VIEWER_DRAWN_JS = """(() => { let c = null;
-  const walk = (root) => { root.querySelectorAll('.rerun_notebook canvas').forEach(x => c = x);
-    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); }); };
-  walk(document); return !!c && !document.body.innerText.includes('Loading Rerun'); })()"""
+VIEWER_DRAWN_JS = f"""({DEEP_JS}('.rerun_notebook canvas').length > 0
+  && !document.body.innerText.includes('Loading Rerun'))"""
 
 
 # opens the tab labelled ``label`` (a click on it) and resolves with the time (ms) from the

@@ -32,6 +32,15 @@ LOCAL_SCHEMES = ("file", "data", "blob", "about", "chrome", "devtools", "chrome-
 LOCAL_HOSTS = ("127.0.0.1", "localhost", "[::1]", "::1")
 OFFLINE = "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1, EXCLUDE localhost"
 """The flag that keeps a browser offline: no host name but this machine's resolves."""
+DEEP_JS = """((selector) => { const out = [];
+  const walk = (root) => { out.push(...root.querySelectorAll(selector));
+    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); }); };
+  walk(document); return out; })"""
+"""A JavaScript function: the elements matching a selector in the page and in every shadow root
+in it (marimo draws its cells' outputs in shadow roots), in document order."""
+FOCUS_SLIDER_JS = f"""(() => {{ const s = {DEEP_JS}('[role=slider]')[0];
+  if (s) {{ s.scrollIntoView(); s.focus(); }} return !!s; }})()"""
+"""Focuses the page's first slider (its arrow keys then move it); true if there is one."""
 
 
 def chromium() -> str | None:
@@ -117,13 +126,6 @@ class Browser:
                     raise RuntimeError(f"{method}: {reply['error']}")
                 return reply["result"]
             self.events.setdefault(reply.get("sessionId"), []).append(reply)
-
-    def pump(self, seconds: float) -> None:
-        """Collect events for ``seconds`` (a harmless call keeps the socket read)."""
-        deadline = time.monotonic() + seconds
-        while time.monotonic() < deadline:
-            time.sleep(min(0.2, max(0.0, deadline - time.monotonic())))
-            self.call("Browser.getVersion")
 
     def open(self, url: str, width: int = 1280, height: int = 1400) -> Page:
         target = self.call("Target.createTarget", {"url": "about:blank"})["targetId"]

@@ -48,7 +48,15 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from browser import OFFLINE, Browser, chromium, is_local, marimo_run  # noqa: E402
+from browser import (  # noqa: E402
+    DEEP_JS,
+    FOCUS_SLIDER_JS,
+    OFFLINE,
+    Browser,
+    chromium,
+    is_local,
+    marimo_run,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.py"))
@@ -64,15 +72,9 @@ MIN_FIGURES = {
     "05_case_study": 4,
     "06_beyond_the_paper": 1,
 }
-COUNT_JS = """(() => {
-  const out = {svg: 0, plots: 0, errors: 0, cells: 0};
-  const walk = (root) => {
-    out.svg += root.querySelectorAll('svg.main-svg').length;
-    out.plots += root.querySelectorAll('.js-plotly-plot').length;
-    out.errors += root.querySelectorAll('.marimo-cell.has-error, marimo-error').length;
-    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); });
-  };
-  walk(document);
+COUNT_JS = """(() => { const n = (selector) => DEEP(selector).length;
+  const out = {svg: n('svg.main-svg'), plots: n('.js-plotly-plot'),
+               errors: n('.marimo-cell.has-error, marimo-error')};
   out.cells = document.querySelectorAll('[data-cell-id]').length;
   const text = document.body.innerText;
   out.stopped = text.includes('ancestor-stopped') ? 1 : 0;
@@ -84,34 +86,23 @@ COUNT_JS = """(() => {
   out.faint_code = shown.filter(e => +getComputedStyle(e).opacity < 0.9).length;
   out.legible_code = shown.length - out.faint_code;
   return out;
-})()"""
+})()""".replace("DEEP", DEEP_JS)
 FAILED_JS = """(() => { const f = document.querySelector('#jerklib-fallback [data-state=failed]');
   return f && !f.hidden ? document.getElementById('jerklib-fallback').innerText : null; })()"""
 HEIGHT_JS = """Math.max(...[...document.querySelectorAll('*')].map(e => e.scrollHeight))"""
 # the bounding box (page coordinates) of the plotly figure whose title starts with the text
-FIGURE_BOX_JS = """((title) => { let box = null;
-  const walk = (root) => { root.querySelectorAll('.js-plotly-plot').forEach(p => {
-      const t = p.querySelector('.gtitle'); if (!box && t && t.textContent.startsWith(title)) {
-        const r = p.getBoundingClientRect();
-        box = {x: r.x + scrollX, y: r.y + scrollY, width: r.width, height: r.height}; } });
-    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); }); };
-  walk(document); return box; })"""
-CANVAS_JS = """(() => { let box = null;
-  const walk = (root) => { root.querySelectorAll('.rerun_notebook canvas').forEach(c => {
-      const r = c.getBoundingClientRect();
-      if (r.width > 300) box = {x: r.x, y: r.y, width: r.width, height: r.height}; });
-    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); }); };
-  walk(document); return box; })()"""
-SCROLL_TO_CANVAS_JS = """(() => { const walk = (root) => {
-    for (const c of root.querySelectorAll('.rerun_notebook canvas')) { c.scrollIntoView(); return true; }
-    for (const e of root.querySelectorAll('*')) { if (e.shadowRoot && walk(e.shadowRoot)) return true; }
-    return false; }; return walk(document); })()"""
-
-FOCUS_SLIDER_JS = """(() => { let found = null;
-  const walk = (root) => { root.querySelectorAll('[role=slider]').forEach(s => {
-      if (!found) found = s; });
-    root.querySelectorAll('*').forEach(e => { if (e.shadowRoot) walk(e.shadowRoot); }); };
-  walk(document); if (found) { found.scrollIntoView(); found.focus(); } return !!found; })()"""
+FIGURE_BOX_JS = """((title) => { const p = DEEP('.js-plotly-plot').find(p => {
+    const t = p.querySelector('.gtitle'); return t && t.textContent.startsWith(title); });
+  if (!p) return null; const r = p.getBoundingClientRect();
+  return {x: r.x + scrollX, y: r.y + scrollY, width: r.width, height: r.height}; })""".replace(
+    "DEEP", DEEP_JS)
+# the box of the Rerun viewer's (last, wide) canvas
+CANVAS_JS = """(() => { const c = DEEP('.rerun_notebook canvas')
+    .filter(c => c.getBoundingClientRect().width > 300).pop();
+  if (!c) return null; const r = c.getBoundingClientRect();
+  return {x: r.x, y: r.y, width: r.width, height: r.height}; })()""".replace("DEEP", DEEP_JS)
+SCROLL_TO_CANVAS_JS = f"""(() => {{ const c = {DEEP_JS}('.rerun_notebook canvas')[0];
+  if (c) c.scrollIntoView(); return !!c; }})()"""
 
 CHROMIUM = chromium()
 if CHROMIUM is None:
@@ -132,10 +123,6 @@ def _serve(folder: Path) -> tuple[http.server.ThreadingHTTPServer, str]:
                                              functools.partial(_Quiet, directory=str(folder)))
     threading.Thread(target=server.serve_forever, daemon=True).start()
     return server, f"http://127.0.0.1:{server.server_port}"
-
-
-"""Every host name but this machine's fails to resolve at once: the browser is offline
-whatever the machine's network (only name resolution changes, not what a page may load)."""
 
 
 @pytest.fixture(scope="module")
