@@ -88,12 +88,6 @@ def notebooks(selection: list[str] | None = None, folder: Path = NOTEBOOKS_DIR) 
     return out
 
 
-def cdn_prefix() -> str:
-    from marimo._templates import get_default_asset_url
-
-    return get_default_asset_url()
-
-
 def copy_assets(out: Path) -> Path:
     """Copy marimo's bundled frontend (``marimo/_static``) to ``out/_marimo`` once."""
     import marimo
@@ -110,13 +104,13 @@ def copy_assets(out: Path) -> Path:
     return dst
 
 
-def localize(html_path: Path, prefix: str | None = None) -> int:
-    """Point an exported page at ``./_marimo`` instead of the CDN; returns the links replaced."""
-    prefix = prefix or cdn_prefix()
+def localize(html_path: Path) -> None:
+    """Point an exported page at ``./_marimo`` instead of marimo's CDN."""
+    from marimo._templates import get_default_asset_url
+
     text = html_path.read_text(encoding="utf-8")
-    count = text.count(prefix)
-    html_path.write_text(text.replace(prefix, f"./{ASSET_DIR}"), encoding="utf-8")
-    return count
+    html_path.write_text(text.replace(get_default_asset_url(), f"./{ASSET_DIR}"),
+                         encoding="utf-8")
 
 _OPEN, _CLOSE = "<!-- jerklib: fallback -->", "<!-- /jerklib: fallback -->"
 """The markers around the message (``templates/notebook_fallback.html.j2``), so that a page

@@ -573,10 +573,10 @@ def utilization_figure(utilization_by_name: dict, title: str | None = None,
 
     fig = make_subplots(rows=1, cols=3, subplot_titles=kinds, shared_yaxes=True)
     for k, (name, util) in enumerate(utilization_by_name.items()):
+        label = (labels or {}).get(name, METHODS[name].label if name in METHODS else name)
+        color = METHODS[name].color if name in METHODS else COLORS[k % len(COLORS)]
         for c, kind in enumerate(kinds):
             u = 100 * np.asarray(util[kind], dtype=float)
-            label = (labels or {}).get(name, METHODS[name].label if name in METHODS else name)
-            color = METHODS[name].color if name in METHODS else COLORS[k % len(COLORS)]
             fig.add_trace(go.Bar(x=[f"J{j + 1}" for j in range(u.size)], y=u, name=label,
                                  legendgroup=name, showlegend=c == 0,
                                  marker_color=color), row=1, col=c + 1)
@@ -639,17 +639,6 @@ PLAN_FIGURE_TITLES = {
     "acceleration": "Figure 11: joint accelerations after optimization (°/s²)",
     "jerk": "Figure 12: joint jerks after optimization (°/s³)",
 }
-
-
-def _plan_labels(result, before=None) -> dict[str, str]:
-    """``plan_figure``'s legend names of a plan's motions (with their total times), by method
-    key: ``{"unoptimized": ..., "optimized": ...}``."""
-    out = {}
-    if before is not None:
-        out["unoptimized"] = f"unoptimized (T = {before.metrics.total_time:.2f} s)"
-    T = result.evaluation.metrics.total_time
-    out["optimized"] = f"ours: {result.settings.algorithm.upper()} (T = {T:.2f} s)"
-    return out
 
 
 PLAN_FIGURES = ("path", "angle", "velocity", "acceleration", "jerk", "convergence")
@@ -725,16 +714,18 @@ def plan_figure(kind: str, case, result, before=None) -> go.Figure | None:
     """
     if kind not in PLAN_FIGURES:
         raise ValueError(f"kind must be one of {', '.join(PLAN_FIGURES)}, got {kind!r}")
+    T = result.evaluation.metrics.total_time
+    names = {"optimized": f"ours: {result.settings.algorithm.upper()} (T = {T:.2f} s)"}
     if kind == "convergence":
         if result.optimizer is None:
             return None
-        return convergence_figure(
-            {f"{_plan_labels(result)['optimized']}: best so far": result.optimizer.history},
-            title="Convergence of this run")
+        return convergence_figure({f"{names['optimized']}: best so far": result.optimizer.history},
+                                  title="Convergence of this run")
     if kind == "path" and case.robot is None:
         return None
-    motions, colors, via = plan_motions(result, before, _plan_labels(result, before),
-                                        PANEL_POINTS)
+    if before is not None:
+        names["unoptimized"] = f"unoptimized (T = {before.metrics.total_time:.2f} s)"
+    motions, colors, via = plan_motions(result, before, names, PANEL_POINTS)
     if kind == "path":
         return tool_path_figure(
             case.robot, {name: m.q for name, m in motions.items()}, case.via_points,
