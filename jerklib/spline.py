@@ -55,15 +55,6 @@ _DENSE_MAP_BYTES = 8 << 20  # ... and the dense system map (``_dense_system_map`
 BOUNDARY_MAX = 1e9  # |start/end velocity and acceleration|: the largest limit accepted
 
 
-# Entries of the jerk (first 6) and snap (last 6) rows of the interior system, in the order
-# (v, a) of nodes i-1, i, i+1, as combinations of [1/hL, 1/hR, 1/hL^2, 1/hR^2, 1/hL^3, 1/hR^3].
-_BLOCK_COEFFS = np.array([
-    [0, 0, -24, 0, 0, 0], [-3, 0, 0, 0, 0, 0], [0, 0, -36, 36, 0, 0],
-    [9, 9, 0, 0, 0, 0], [0, 0, 0, 24, 0, 0], [0, -3, 0, 0, 0, 0],
-    [0, 0, 0, 0, -168, 0], [0, 0, -24, 0, 0, 0], [0, 0, 0, 0, -192, -192],
-    [0, 0, 36, -36, 0, 0], [0, 0, 0, 0, 0, -168], [0, 0, 0, 24, 0, 0],
-], dtype=float)
-
 BAND_RTOL = 1e-17
 """``Interpolator.segment_maxima_band_gradients``: derivatives below this, relative to the
 largest of their kind, are dropped (under one ulp)."""
@@ -102,15 +93,6 @@ def _derivative_rows() -> np.ndarray:
 
 _DERIV = _derivative_rows()
 _DERIV_HERMITE = _DERIV @ HERMITE
-
-
-def _dense_index(m: int):
-    """Row and column indices of the 12 entries per interior node in the (2m, 2(m+2)) matrix
-    whose columns are (v, a) of nodes 0..m+1; shape (12, m) each."""
-    node = np.arange(m)
-    rows = np.concatenate([np.repeat(2 * node[None], 6, 0), np.repeat(2 * node[None] + 1, 6, 0)])
-    cols = np.tile(np.arange(6)[:, None] + 2 * node[None], (2, 1))
-    return rows, cols
 
 
 @dataclass(frozen=True)
@@ -444,45 +426,39 @@ class Interpolator:
             if B <= _DENSE_BELOW and self._dense_map is not None:
                 va[:, 1:n] = self._solve_dense_powers(pw)
             else:
-                hT = h.T
-                va[0, 1:n], va[1, 1:n] = _block_tridiagonal_solve(hT, *self._rhs(1 / hT[:-1],
-                                                                                 1 / hT[1:]))
+                i1 = 1 / h.T
+                i2 = i1 * i1
+                rhs = self._rhs(i1, i2, i2 * i1, i2 * i2)
+                va[0, 1:n], va[1, 1:n] = _block_tridiagonal_solve(h.T, *rhs)
         return va
 
     def _dense_system_map(self) -> np.ndarray:
         """Constant map from h^-1 .. h^-4 to the dense interior system, shape (4n, 4m^2 + 2mN).
 
-        At interior node i, jerk and snap continuity between the left segment (length hL) and
-        the right one (hR) give, with x_i = (v_i, a_i), the block-tridiagonal system
-        L_i x_{i-1} + D_i x_i + U_i x_{i+1} = r_i (2x2 blocks, shared by all joints). Every
-        matrix entry and right-hand side is linear in the inverse powers of the intervals, so
-        ``p @ map`` with ``p[b, k n + i] = h[b, i] ** -(k + 1)`` gives the (2m, 2m) matrix
-        (first 4m^2 columns) and the (2m, N) right-hand sides (the rest), boundary terms of
-        the first and last rows included.
+        Every entry of the interior system (``_interior_blocks``, ``_rhs``) is linear in the
+        inverse powers of the intervals, so ``p @ map`` with ``p[b, k n + i] = h[b, i] ** -(k +
+        1)`` gives the (2m, 2m) matrix (first 4m^2 columns; rows the jerk and snap rows of each
+        interior node, columns its (v, a)) and the (2m, N) right-hand sides (the rest), boundary
+        terms included. Row p of the map is the system at the p-th unit vector of powers.
         """
         n, N = self.n_intervals, self.n_joints
         m = n - 1
-        out = np.zeros((4 * n, 4 * m * m + 2 * m * N))
-        K = out[:, : 4 * m * m].reshape(4 * n, 2 * m, 2 * m)
-        R = out[:, 4 * m * m :].reshape(4 * n, 2 * m, N)
-        known = {0: self.start_velocity, 1: self.start_acceleration,
-                 2 * m + 2: self.end_velocity, 2 * m + 3: self.end_acceleration}
-        rows, cols = _dense_index(m)  # columns: (v, a) of nodes 0 .. m + 1
-        for i in range(m):  # segments i (left) and i + 1 (right)
-            power = [i, i + 1, n + i, n + i + 1, 2 * n + i, 2 * n + i + 1]  # _BLOCK_COEFFS order
-            for e in range(12):
-                row, col = rows[e, i], cols[e, i]
-                for p, coef in zip(power, _BLOCK_COEFFS[e], strict=True):
-                    if col in known:
-                        R[p, row] -= coef * known[col]
-                    else:
-                        K[p, row, col - 2] += coef
-            dL, dR = self._dP[i], self._dP[i + 1]
-            R[2 * n + i, 2 * i] -= 60 * dL  # jerk row: -60 (dL / hL^3 - dR / hR^3)
-            R[2 * n + i + 1, 2 * i] += 60 * dR
-            R[3 * n + i, 2 * i + 1] -= 360 * dL  # snap row: -360 (dL / hL^4 + dR / hR^4)
-            R[3 * n + i + 1, 2 * i + 1] -= 360 * dR
-        return out
+        powers = np.eye(4 * n).reshape(4 * n, 4, n).transpose(1, 2, 0)  # (4, n, 4n)
+        blocks = _blocks(*powers[:3])  # L, D, U: each 4 arrays (m, 4n)
+        K = np.zeros((2 * m, 2 * m, 4 * n))
+        for off, block in zip((-1, 0, 1), blocks, strict=True):
+            i = np.arange(max(0, -off), m - max(0, off))  # nodes with that neighbour inside
+            for e, (r, c) in enumerate(((0, 0), (0, 1), (1, 0), (1, 1))):
+                K[2 * i + r, 2 * (i + off) + c] = block[e][i]
+        rj, rs = self._rhs(*powers, ends=False)
+        for row, block, v, a in ((0, blocks[0], self.start_velocity, self.start_acceleration),
+                                 (-1, blocks[2], self.end_velocity, self.end_acceleration)):
+            rj[row] -= block[0][row] * v[:, None] + block[1][row] * a[:, None]
+            rs[row] -= block[2][row] * v[:, None] + block[3][row] * a[:, None]
+        R = np.empty((2 * m, N, 4 * n))
+        R[0::2], R[1::2] = rj, rs
+        system = np.concatenate([K.reshape(-1, 4 * n), R.reshape(-1, 4 * n)])
+        return np.ascontiguousarray(system.T) + 0.0  # + 0.0: no negative zeros
 
     def _solve_dense_powers(self, pw: np.ndarray) -> np.ndarray:
         """Interior (v, a) from the dense system; pw (B, 5, n) -> shape (2, n - 1, N, B)."""
@@ -494,20 +470,21 @@ class Interpolator:
         x = np.linalg.solve(K, rhs)  # (B, 2m, N), rows (v, a) of nodes 1 .. m
         return x.reshape(B, m, 2, N).transpose(2, 1, 3, 0)
 
-    def _rhs(self, iL, iR):
-        """Right-hand sides of the jerk and snap rows, each (m, N, B), boundary terms included."""
-        iL2, iR2 = iL * iL, iR * iR
+    def _rhs(self, i1, i2, i3, i4, ends: bool = True):
+        """Right-hand sides of the jerk and snap rows, each (m, N, B), from h^-1 .. h^-4 of the
+        intervals, each (n, B); with ``ends``, the terms of the known end velocities and
+        accelerations (the first row's L-block, the last row's U-block) where they are not 0."""
         dL, dR = self._dP[:-1, :, None], self._dP[1:, :, None]  # (m, N, 1)
-        rj = -60 * (dL * (iL2 * iL)[:, None] - dR * (iR2 * iR)[:, None])
-        rs = -360 * (dL * (iL2 * iL2)[:, None] + dR * (iR2 * iR2)[:, None])
+        rj = -60 * (dL * i3[:-1, None] - dR * i3[1:, None])
+        rs = -360 * (dL * i4[:-1, None] + dR * i4[1:, None])
         v0, a0 = self.start_velocity[:, None], self.start_acceleration[:, None]
         vn, an = self.end_velocity[:, None], self.end_acceleration[:, None]
-        if self._nonzero_start:  # L-blocks of the first row times the known v_0, a_0
-            rj[0] -= -24 * iL2[0] * v0 - 3 * iL[0] * a0
-            rs[0] -= -168 * iL2[0] * iL[0] * v0 - 24 * iL2[0] * a0
-        if self._nonzero_end:  # U-blocks of the last row times the known v_n, a_n
-            rj[-1] -= 24 * iR2[-1] * vn - 3 * iR[-1] * an
-            rs[-1] -= -168 * iR2[-1] * iR[-1] * vn + 24 * iR2[-1] * an
+        if ends and self._nonzero_start:
+            rj[0] -= -24 * i2[0] * v0 - 3 * i1[0] * a0
+            rs[0] -= -168 * i2[0] * i1[0] * v0 - 24 * i2[0] * a0
+        if ends and self._nonzero_end:
+            rj[-1] -= 24 * i2[-1] * vn - 3 * i1[-1] * an
+            rs[-1] -= -168 * i2[-1] * i1[-1] * vn + 24 * i2[-1] * an
         return rj, rs
 
     def trajectory(self, intervals) -> Trajectory:
@@ -1118,9 +1095,14 @@ def _interior_blocks(h: np.ndarray):
     """The 2x2 blocks L_i, D_i, U_i of the interior system at each interior node i (by the
     (v, a) of nodes i - 1, i, i + 1), for intervals h (n, ...): each 4 arrays (m, ...), the
     jerk row's v and a entries, then the snap row's."""
-    iL, iR = 1 / h[:-1], 1 / h[1:]
-    iL2, iR2 = iL * iL, iR * iR
-    iL3, iR3 = iL2 * iL, iR2 * iR
+    i1 = 1 / h
+    i2 = i1 * i1
+    return _blocks(i1, i2, i2 * i1)
+
+
+def _blocks(i1, i2, i3):
+    """``_interior_blocks`` from h^-1, h^-2, h^-3, each (n, ...)."""
+    iL, iR, iL2, iR2, iL3, iR3 = i1[:-1], i1[1:], i2[:-1], i2[1:], i3[:-1], i3[1:]
     return ((-24 * iL2, -3 * iL, -168 * iL3, -24 * iL2),
             (36 * (iR2 - iL2), 9 * (iL + iR), -192 * (iL3 + iR3), 36 * (iL2 - iR2)),
             (24 * iR2, -3 * iR, -168 * iR3, 24 * iR2))
