@@ -165,9 +165,9 @@ def offline_copy(page: Path, out: Path) -> Path:
     return target
 
 
-def export_one(nb: Path, out: Path, offline: bool = False) -> tuple[Path, float]:
+def export_one(nb: Path, out: Path) -> tuple[Path, float]:
     """Run ``marimo export html`` on one notebook (from its repository's folder) and add the
-    fallback message; with ``offline`` the page points at ``./_marimo``. Raises
+    fallback message: the CDN-linked page ``out/NN_name.html`` and the seconds it took. Raises
     ``RuntimeError`` on failure."""
     target = out / f"{nb.stem}.html"
     t0 = time.perf_counter()
@@ -183,9 +183,7 @@ def export_one(nb: Path, out: Path, offline: bool = False) -> tuple[Path, float]
             f"marimo export html {nb.name} failed (exit {proc.returncode}):\n"
             f"{proc.stdout}\n{proc.stderr}"
         )
-    if offline:
-        localize(target)
-    add_fallback(target, offline)
+    add_fallback(target, offline=False)
     return target, wall
 
 
@@ -209,16 +207,16 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     out = (args.out or Path(args.notebooks).resolve().parent / "reports").resolve()
     out.mkdir(parents=True, exist_ok=True)
-    if args.offline:
-        copy_assets(out)
     failed = 0
     for nb in selected:
         try:
-            target, wall = export_one(nb, out, offline=args.offline)
+            target, wall = export_one(nb, out)
         except RuntimeError as exc:
             failed += 1
             print(f"FAILED {nb.name}\n{exc}", file=sys.stderr)
             continue
+        if args.offline:
+            offline_copy(target, out)
         print(f"{target.relative_to(out.parent) if out.parent in target.parents else target}"
               f"  ({wall:.1f} s)")
     if failed:

@@ -73,15 +73,15 @@ def _figures(text):
     return len(re.findall(r'<div id="fig\d+"', text))
 
 
-def _plain(x, path="context"):
-    """(path, value) of every value in ``x`` that is not plain data."""
+def _leaves(x, path="context"):
+    """(path, value) of every leaf of ``x``; a dict key that is not a string is a leaf too."""
     if isinstance(x, dict):
         for k, v in x.items():
-            yield from ([(path, k)] if not isinstance(k, str) else _plain(v, f"{path}.{k}"))
+            yield from _leaves(v, f"{path}.{k}") if isinstance(k, str) else [(path, k)]
     elif isinstance(x, list | tuple):
         for i, v in enumerate(x):
-            yield from _plain(v, f"{path}[{i}]")
-    elif not (x is None or isinstance(x, str | bool | int | float)):
+            yield from _leaves(v, f"{path}[{i}]")
+    else:
         yield path, x
 
 
@@ -139,12 +139,15 @@ def test_paper_report_numbers(paper_run, paper_html):
 def test_context_is_plain_data_and_the_template_the_markup(paper_run, paper_html):
     context = report_context(*paper_run)
     assert list(context["sections"]) == list(SECTIONS)
-    assert not list(_plain(context)), list(_plain(context))[:5]
+    leaves = list(_leaves(context))
+    not_plain = [(p, v) for p, v in leaves
+                 if not (v is None or isinstance(v, str | bool | int | float))]
+    assert not not_plain, not_plain[:5]
     figures = {k: v for k, v in context["figures"].items() if k != "drawn"}
     assert len(figures) == 7 and all(f.lstrip().startswith("<div") for f in figures.values())
     assert context["figures"]["drawn"] == ["toppra", "ruckig_stops"]
     # the only markup in the context is the figures': every other string is text
-    strings = [v for p, v in _strings(context) if not p.startswith("context.figures")]
+    strings = [v for p, v in leaves if isinstance(v, str) and not p.startswith("context.figures")]
     assert len(strings) > 100
     html_like = [s for s in strings if "<" in s or ">" in s or "&" in s]
     assert not html_like, html_like[:5]
@@ -158,17 +161,6 @@ def test_context_is_plain_data_and_the_template_the_markup(paper_run, paper_html
         in paper_html
     assert '<td class="label"><span class="printed">paper Table 10 intervals</span></td>' \
         in paper_html
-
-
-def _strings(x, path="context"):
-    if isinstance(x, dict):
-        for k, v in x.items():
-            yield from _strings(v, f"{path}.{k}")
-    elif isinstance(x, list | tuple):
-        for v in x:
-            yield from _strings(v, path)
-    elif isinstance(x, str):
-        yield path, x
 
 
 def test_report_without_baselines(paper_run):
