@@ -600,14 +600,11 @@ def _limits(lim: dict, robot) -> tuple[dict, list[str]]:
 
 def _objective(obj: dict) -> ObjectiveSettings:
     """A checked [objective] table; K_J = 1 - K_T when only one of them is given."""
-    k_t, k_j = obj.get("k_t"), obj.get("k_j")
-    if k_t is None and k_j is None:
-        k_t, k_j = DEFAULT_K_T, 1 - DEFAULT_K_T
-    elif k_t is None:
-        k_t = 1 - k_j
-    elif k_j is None:
-        k_j = 1 - k_t
-    return ObjectiveSettings(**{**obj, "k_t": k_t, "k_j": k_j})
+    if "k_t" in obj and "k_j" not in obj:
+        obj = {**obj, "k_j": 1 - obj["k_t"]}
+    elif "k_j" in obj and "k_t" not in obj:
+        obj = {**obj, "k_t": 1 - obj["k_j"]}
+    return ObjectiveSettings(**obj)
 
 
 def _optimizer(opt: dict) -> OptimizerSettings:
