@@ -893,9 +893,8 @@ def _default_starts(case: Case, pieces: int, objective, total_time=None, referen
     from jerklib.constrained import stretched_per_segment
 
     lo, hi = (objective or case.objective).interval_bounds
-    n = case.n_intervals
     h0 = case.reference_intervals if case.reference_intervals is not None \
-        else np.full(n, 0.5 * (lo + hi))
+        else np.full(case.n_intervals, 0.5 * (lo + hi))
     h = stretched_per_segment(case, h0) if total_time is None else h0 * total_time / h0.sum()
     starts = [("C4 spline", from_spline(case, np.clip(h, lo, hi), pieces))]
     if reference:

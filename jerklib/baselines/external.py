@@ -260,10 +260,7 @@ def _stops_inside(trajectory: Trajectory, cells: int = 64) -> bool:
     """Whether the joint-space velocity vanishes inside the path (every joint at rest at
     once), seen on ``cells`` points per segment: one joint that reverses, or a speed below
     1e-9 of the largest."""
-    t = _cell_times(trajectory, cells)[1:-1]
-    if not t.size:
-        return False
-    v = trajectory.ppoly.derivative(1)(t)  # (M, N)
+    v = trajectory.ppoly.derivative(1)(_cell_times(trajectory, cells)[1:-1])  # (M, N)
     speed = np.linalg.norm(v, axis=1)
     if np.any(speed <= 1e-9 * speed.max()):
         return True
@@ -423,16 +420,10 @@ def _retime(case, path, grid, refine: bool, tolerance: float, rate: float):
     return r, refinements
 
 
-def toppra_baseline(
-    case,
-    intervals=None,
-    grid_points=None,
-    rate: float = DEFAULT_RATE,
-    jerk_step: float = DEFAULT_JERK_STEP,
-    tolerance: float = 1e-3,
-    parameter: str = "arc_length",
-    check_rate: float | None = None,
-) -> BaselineSummary:
+def toppra_baseline(case, intervals=None, grid_points=None, rate: float = DEFAULT_RATE,
+                    jerk_step: float = DEFAULT_JERK_STEP, tolerance: float = 1e-3,
+                    parameter: str = "arc_length",
+                    check_rate: float | None = None) -> BaselineSummary:
     """Time-optimal retiming of the case's spline path by TOPP-RA (no jerk constraint).
 
     Parameters

@@ -109,8 +109,6 @@ class BaselineSummary:
     details: Mapping = field(default_factory=dict)
     motion: Motion | None = field(default=None, repr=False)
 
-    error = None  # a summary always has its figures; see BaselineFailure
-
     def __post_init__(self):
         names = ("total_time", "max_velocity", "max_acceleration", "max_jerk",
                  "mean_jerk_squared", "intervals", "objective")
