@@ -251,18 +251,17 @@ def _(baselines, mo, np, result):
                "ruckig_stops": "Ruckig (stops at each via point)",
                "paper_table10": "paper's Table 10 timing"}
 
-    def _row(label, b):
-        return {"timing": label, "T (s)": round(float(b.total_time), 3),
-                "max |jerk| (°/s³)": np.round(b.max_jerk, 2).tolist(),
-                "Σ∫q‴²dt/T": round(float(b.mean_jerk_squared), 2), "feasible": bool(b.feasible)}
+    def _row(label, total_time, max_jerk, mean_jerk_squared, feasible):
+        return {"timing": label, "T (s)": round(float(total_time), 3),
+                "max |jerk| (°/s³)": np.round(max_jerk, 2).tolist(),
+                "Σ∫q‴²dt/T": round(float(mean_jerk_squared), 2), "feasible": bool(feasible)}
 
     def _table():
         ev = result.evaluation
-        rows = [{"timing": "IWOA-PSO (this plan)", "T (s)": round(float(ev.metrics.total_time), 3),
-                 "max |jerk| (°/s³)": np.round(ev.metrics.max_jerk, 2).tolist(),
-                 "Σ∫q‴²dt/T": round(ev.mean_jerk_squared, 2), "feasible": result.feasible}]
-        rows += [_row(label, baselines.get(key)) for key, label in _LABELS.items()
-                 if baselines.get(key) is not None]
+        rows = [_row("IWOA-PSO (this plan)", ev.metrics.total_time, ev.metrics.max_jerk,
+                     ev.mean_jerk_squared, result.feasible)]
+        rows += [_row(label, b.total_time, b.max_jerk, b.mean_jerk_squared, b.feasible)
+                 for key, label in _LABELS.items() if (b := baselines.get(key)) is not None]
         ref = baselines.get("reference_optimum")
         text = (f"IWOA-PSO is {ref.details['gap_percent']:.3f}% above the exact optimum of "
                 "Eq. (1)." if ref is not None else "")

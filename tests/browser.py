@@ -139,14 +139,10 @@ class Browser:
         return page
 
     def close(self) -> None:
-        try:
+        with contextlib.suppress(Exception):  # the browser may close the socket first
             self.call("Browser.close", timeout=10)
-        except Exception:  # noqa: BLE001 - the browser may close the socket first
-            pass
-        try:
+        with contextlib.suppress(Exception):
             self.ws.close()
-        except Exception:  # noqa: BLE001
-            pass
         self.proc.kill()
         self.proc.wait(10)
         shutil.rmtree(self.profile, ignore_errors=True)
@@ -214,7 +210,5 @@ class Page:
         return [m for m in out if not any(a in m for a in allowed)]
 
     def close(self) -> None:
-        try:
+        with contextlib.suppress(Exception):  # the page may be gone with its browser
             self.browser.call("Target.closeTarget", {"targetId": self.target}, timeout=10)
-        except Exception:  # noqa: BLE001
-            pass

@@ -319,21 +319,23 @@ def test_05_inline_rerun_viewer_under_marimo_run(browser):
     with marimo_run(ROOT / "notebooks" / "05_case_study.py") as url:
         try:
             page = browser.open(url, 1280, 1000)
-            box = page.wait_for(CANVAS_JS, timeout=90)
-            assert box, "the Rerun viewer's canvas did not appear in notebook 05"
-            page.evaluate(SCROLL_TO_CANVAS_JS)
-            shot, spread = b"", (0, 0.0)
+            assert page.wait_for(CANVAS_JS, timeout=90), \
+                "the Rerun viewer's canvas did not appear in notebook 05"
+
+            def viewer(name: str) -> bytes:  # a screenshot of the viewer's canvas
+                page.evaluate(SCROLL_TO_CANVAS_JS)
+                return page.screenshot(ARTIFACTS / name, clip=page.evaluate(CANVAS_JS))
+
             deadline = time.monotonic() + 90
             while time.monotonic() < deadline:  # the wasm loads, then the recording is drawn
                 time.sleep(3)
-                box = page.evaluate(CANVAS_JS)
-                shot = page.screenshot(ARTIFACTS / "05_rerun_viewer.png", clip=box)
+                shot = viewer("05_rerun_viewer.png")
                 spread = _not_blank(shot)
                 if spread[0] > 40 and spread[1] > 0.15 and _colour_share(shot, OURS) > 0.001 and \
                         page.evaluate("document.body.innerText.includes('Loading Rerun')") is False:
                     break
             time.sleep(2)  # let the plots settle for the screenshot
-            shot = page.screenshot(ARTIFACTS / "05_rerun_viewer.png", clip=page.evaluate(CANVAS_JS))
+            shot = viewer("05_rerun_viewer.png")
             spread = _not_blank(shot)
             # a new plan (K_T 0.7 -> 0.8) reaches the viewer: its picture changes
             page.call("Page.bringToFront")
@@ -349,9 +351,7 @@ def test_05_inline_rerun_viewer_under_marimo_run(browser):
             while time.monotonic() < deadline and (
                     changed < 0.005 or _colour_share(after, OURS) <= 0.001):
                 time.sleep(2)
-                page.evaluate(SCROLL_TO_CANVAS_JS)
-                after = page.screenshot(ARTIFACTS / "05_rerun_viewer_next_plan.png",
-                                        clip=page.evaluate(CANVAS_JS))
+                after = viewer("05_rerun_viewer_next_plan.png")
                 changed = _difference(shot, after)
             remote = [u for u in page.requests() if not is_local(u)]
             errors = page.errors(ALLOWED_OFFLINE_ERRORS)

@@ -19,7 +19,8 @@ import numpy as np
 import plotly.graph_objects as go
 
 from jerklib.kinematics import Robot, joint_positions, tool_pose
-from jerklib.outputs.style import LIMIT, METHODS
+from jerklib.limits import LABELS, UNITS
+from jerklib.outputs.style import LIMIT, METHODS, Style
 
 __all__ = ["FIRST_AXIS", "GL_CONFIG", "JOINT_TABS", "KIND_INDEX", "KIND_LABELS", "KIND_UNITS",
            "MAX_POINTS", "PANEL_POINTS", "PLAN_FIGURES", "basis_figure", "convergence_figure",
@@ -33,11 +34,8 @@ PANEL_POINTS = 320
 """Samples per curve in a plan's joint panels (notebook 05, the report): a panel is about 300
 px wide, so more points than this draw nothing new and only slow the redraw."""
 KIND_INDEX = {"angle": 0, "velocity": 1, "acceleration": 2, "jerk": 3}
-KIND_UNITS = {"angle": "deg", "velocity": "deg/s", "acceleration": "deg/s²", "jerk": "deg/s³",
-              "torque": "N·m"}
-KIND_LABELS = {"angle": "Joint angle", "velocity": "Joint velocity",
-               "acceleration": "Joint acceleration", "jerk": "Joint jerk",
-               "torque": "Joint torque"}  # torque: a URDF robot's (jerklib.dynamics)
+KIND_UNITS = {LABELS[k]: unit for k, unit in UNITS.items()}  # "angle": "deg", ..., "torque"
+KIND_LABELS = {kind: f"Joint {kind}" for kind in KIND_UNITS}
 COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2",
           "#7f7f7f", "#bcbd22", "#17becf")
 LIMIT_COLOR = LIMIT.color
@@ -120,13 +118,10 @@ def plan_motions(result, before, names: dict, points: int = MAX_POINTS):
     timings = {"optimized": result.evaluation}
     if before is not None:
         timings = {"unoptimized": before, **timings}
-    motions = {names[k]: ev.trajectory.sample((points - 1) / ev.trajectory.duration)
-               for k, ev in timings.items()}
+    trajectories = {names[k]: ev.trajectory for k, ev in timings.items()}
+    motions = {name: tr.sample((points - 1) / tr.duration) for name, tr in trajectories.items()}
     colors = {names[k]: METHODS[k].color for k in timings}
-    via = {}
-    for k, ev in timings.items():
-        knots = np.r_[0.0, np.cumsum(ev.intervals)]
-        via[names[k]] = (knots, ev.trajectory(knots))
+    via = {name: (tr.breaks, tr(tr.breaks)) for name, tr in trajectories.items()}
     return motions, colors, via
 
 
@@ -483,16 +478,11 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
     items = sorted((points or {}).items(), key=lambda kv: kv[0] != "reference_optimum")
     for k, (key, (t, j)) in enumerate(items):
         ys.append(j)
-        if key in METHODS:
-            st = METHODS[key]
-            name, marker = (labels or {}).get(key, st.label), st.marker()
-        else:
-            name = (labels or {}).get(key, key)
-            marker = dict(size=12, symbol=symbols[k % len(symbols)],
-                          color=COLORS[k % len(COLORS)], line=dict(width=1, color="#222222"))
+        st = METHODS.get(key) or Style(key, COLORS[k % len(COLORS)], symbols[k % len(symbols)])
+        name = (labels or {}).get(key, st.label)
         traces.append(dict(
             type="scatter", x=[float(t)], y=[float(j)], mode="markers", name=name,
-            marker=marker,
+            marker=st.marker(),
             hovertemplate=f"{name}<br>T = %{{x:.3f}} s<br>Σ∫q'''²/T = %{{y:.4g}}<extra></extra>",
         ))
     if free_front is not None:
