@@ -450,7 +450,7 @@ class Interpolator:
             i = np.arange(max(0, -off), m - max(0, off))  # nodes with that neighbour inside
             for e, (r, c) in enumerate(((0, 0), (0, 1), (1, 0), (1, 1))):
                 K[2 * i + r, 2 * (i + off) + c] = block[e][i]
-        rj, rs = self._rhs(*powers, ends=False)
+        rj, rs = self._rhs(*powers, ends=False)  # and the known end states times their blocks:
         for row, block, v, a in ((0, blocks[0], self.start_velocity, self.start_acceleration),
                                  (-1, blocks[2], self.end_velocity, self.end_acceleration)):
             rj[row] -= block[0][row] * v[:, None] + block[1][row] * a[:, None]
