@@ -656,16 +656,6 @@ class FreeStatesProblem:
 # --- solving -----------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True, eq=False)
-class LocalSolve:
-    """One SLSQP run: its last point, largest row utilization, success flag and iterations."""
-
-    states: FreeStates
-    max_utilization: float
-    success: bool
-    nit: int
-
-
 def _slsqp(problem: FreeStatesProblem, fun, jac, z, index, maxiter: int, ftol: float):
     """scipy's SLSQP (its warnings silenced) minimizing ``fun`` from ``z`` within the bounds,
     the rows ``index`` held to 1 - ``MARGIN`` and the total time, when fixed: its result."""
@@ -680,8 +670,11 @@ def _slsqp(problem: FreeStatesProblem, fun, jac, z, index, maxiter: int, ftol: f
                               constraints=[*eq, held], options={"maxiter": maxiter, "ftol": ftol})
 
 
-def solve(problem: FreeStatesProblem, start: FreeStates, maxiter: int = 60) -> LocalSolve:
-    """SLSQP with exact gradients on ``problem`` from ``start`` (clipped into the bounds).
+def solve(problem: FreeStatesProblem, start: FreeStates,
+          maxiter: int = 60) -> tuple[FreeStates, float, int, bool]:
+    """SLSQP with exact gradients on ``problem`` from ``start`` (clipped into the bounds):
+    ``(states, max_utilization, iterations, success)``, its last point, the largest row
+    utilization there, its iterations over every round and the last round's success flag.
 
     SLSQP sees a working set of rows: those at ``SCREEN`` utilization or more at the start;
     after it stops, the rows at that utilization at its point join and it restarts from there,
@@ -700,8 +693,7 @@ def solve(problem: FreeStatesProblem, start: FreeStates, maxiter: int = 60) -> L
         if not (~rows & (util > 1 + VIOLATION_TOL)).any():
             break
         rows |= util >= SCREEN
-    return LocalSolve(states=problem.unpack(z), success=bool(res.success), nit=nit,
-                      max_utilization=float(problem.utilization(z).max()))
+    return problem.unpack(z), float(util.max()), nit, bool(res.success)
 
 
 def project(problem: FreeStatesProblem, states: FreeStates, maxiter: int = PROJECT_MAXITER,
@@ -860,19 +852,16 @@ def _run(case: Case, pieces: int, objective, cost: str, starts, total_time=None,
                              f"has {problem.pieces}")
         if total_time is not None:
             s = s.stretched(total_time / s.duration, case.boundary)
-        r = solve(problem, s, maxiter)
-        end = r.states if r.max_utilization <= 1 + VIOLATION_TOL else project(problem, r.states)
-        fixed = _repaired(case, end)
+        point, u, nit, success = solve(problem, s, maxiter)
+        fixed = _repaired(case, point if u <= 1 + VIOLATION_TOL else project(problem, point))
         if fixed is not None and total_time is not None \
                 and abs(fixed[0].duration - total_time) > 1e-6 * total_time:
             fixed = None
         value = None if fixed is None else problem.value(problem.pack(fixed[0]))
         if fixed is not None:
             ends.append((value, fixed))
-        tried += [(r.max_utilization, r.states),
-                  (float(problem.utilization(problem.pack(s)).max()), s)]
-        report.append({"label": label, "cost": value, "iterations": r.nit,
-                       "success": r.success})
+        tried += [(u, point), (float(problem.utilization(problem.pack(s)).max()), s)]
+        report.append({"label": label, "cost": value, "iterations": nit, "success": success})
     if not ends:
         kind, j, u = evaluate_states(case, min(tried, key=lambda t: t[0])[1]).binding()
         what = f"of total time {total_time:.6g} s " if total_time is not None else ""
