@@ -61,7 +61,6 @@ from browser import (  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.py"))
 ARTIFACTS = ROOT / "tests" / "artifacts" / "browser"
-ALLOWED_OFFLINE_ERRORS = ()
 OURS = (214, 39, 40)  # the optimized motion's colour (jerklib.outputs.style.METHODS)
 # how many plotly figures each exported page must show (at least)
 MIN_FIGURES = {
@@ -229,7 +228,7 @@ def test_offline_bundle_over_http_draws_every_figure(notebook: Path, exported, b
             _figure_shot(page, "Figure 4", ARTIFACTS / "05_figure4.png")
         if notebook.stem == "06_beyond_the_paper":
             _figure_shot(page, "Time against jerk", ARTIFACTS / "06_pareto.png")
-        errors = page.errors(ALLOWED_OFFLINE_ERRORS)
+        errors = page.errors()
         remote = [u for u in page.requests() if not is_local(u)]
     finally:
         page.close()
@@ -293,12 +292,11 @@ def _not_blank(png: bytes) -> tuple[int, float]:
 
 def _colour_share(png: bytes, rgb: tuple[int, int, int], tolerance: int = 40) -> float:
     """The fraction of a screenshot's pixels within ``tolerance`` of the colour ``rgb``."""
+    import numpy as np
     from PIL import Image
 
-    image = Image.open(io.BytesIO(png)).convert("RGB")
-    near = sum(n for n, c in image.getcolors(image.size[0] * image.size[1])
-               if max(abs(a - b) for a, b in zip(c, rgb, strict=True)) <= tolerance)
-    return near / (image.size[0] * image.size[1])
+    pixels = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=int)
+    return float(np.mean(np.abs(pixels - rgb).max(axis=2) <= tolerance))
 
 
 def _difference(a: bytes, b: bytes) -> float:
@@ -354,7 +352,7 @@ def test_05_inline_rerun_viewer_under_marimo_run(browser):
                 after = viewer("05_rerun_viewer_next_plan.png")
                 changed = _difference(shot, after)
             remote = [u for u in page.requests() if not is_local(u)]
-            errors = page.errors(ALLOWED_OFFLINE_ERRORS)
+            errors = page.errors()
         finally:
             if page is not None:
                 page.close()

@@ -44,17 +44,14 @@ class Style:
     @property
     def rgb(self) -> tuple[int, int, int]:
         """The colour as (r, g, b), 0-255."""
-        h = self.color.lstrip("#")
-        return int(h[0:2], 16), int(h[2:4], 16), int(h[4:6], 16)
+        return tuple(bytes.fromhex(self.color.lstrip("#")))
 
     def marker(self) -> dict:
         """plotly ``marker`` settings: filled symbols get a thin dark edge, open ones a thick
         line of their colour."""
-        if self.symbol.endswith("-open"):
-            return dict(symbol=self.symbol, size=self.size, color=self.color,
-                        line=dict(width=2.5, color=self.color))
-        return dict(symbol=self.symbol, size=self.size, color=self.color,
-                    line=dict(width=1, color="#222222"))
+        edge = (dict(width=2.5, color=self.color) if self.symbol.endswith("-open")
+                else dict(width=1, color="#222222"))
+        return dict(symbol=self.symbol, size=self.size, color=self.color, line=edge)
 
 
 METHODS: dict[str, Style] = {
