@@ -39,6 +39,7 @@ from scipy.optimize import minimize as scipy_minimize
 
 from jerklib import resources
 from jerklib.case import Case, ObjectiveSettings
+from jerklib.dynamics import segment_torque_gradients
 from jerklib.errors import InputError
 from jerklib.positions import segment_position_extrema_gradients
 
@@ -183,8 +184,6 @@ class ConstrainedProblem:
                      ((self._centre - q_min) / self._half).ravel()]
             lanes += [d_max / self._half[:, None], -d_min / self._half[:, None]]
         if self.case.limits.torque is not None:  # torque rows: a separate block, last
-            from jerklib.dynamics import segment_torque_gradients
-
             tau, dtau = segment_torque_gradients(self.case.robot, self.interpolator, h)
             util.append((tau / self.case.limits.torque).ravel())
             dtau = dtau.reshape(h.size, N, h.size) / self.case.limits.torque[:, None]

@@ -23,6 +23,7 @@ import numpy as np
 
 from jerklib import resources
 from jerklib.case import Case
+from jerklib.dynamics import joint_torques, torque_maxima
 from jerklib.errors import InputError
 from jerklib.limits import KINDS, POSITION, TORQUE
 from jerklib.positions import trajectory_position_extrema
@@ -60,8 +61,6 @@ def torques_of(case: Case, interp, X) -> np.ndarray | None:
     None (``jerklib.dynamics.torque_maxima``)."""
     if case.limits.torque is None:
         return None
-    from jerklib.dynamics import torque_maxima
-
     return torque_maxima(case.robot, interp, np.atleast_2d(X))
 
 
@@ -170,8 +169,6 @@ def evaluate(case: Case, intervals) -> Evaluation:
     q_min, q_max = trajectory_position_extrema(traj, case.via_points)
     tau = None
     if case.robot is not None and case.robot.has_dynamics:
-        from jerklib.dynamics import torque_maxima
-
         tau = torque_maxima(case.robot, interp, h[None])[0]
     return Evaluation(case=case, intervals=h, trajectory=traj, metrics=traj.metrics(),
                       min_position=q_min, max_position=q_max, max_torque=tau)
@@ -208,8 +205,6 @@ def write_trajectory_csv(fh, case: Case, traj: Trajectory, rate: float) -> int:
         names += ["x", "y", "z"]
     dynamics = case.robot is not None and case.robot.has_dynamics
     if dynamics:
-        from jerklib.dynamics import joint_torques
-
         names += [f"tau{j + 1}" for j in range(N)]
     fh.write(",".join(names) + "\n")
     pp, rows = traj.ppoly, 0

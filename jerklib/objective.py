@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from jerklib.case import Case, ObjectiveSettings
+from jerklib.dynamics import torque_maxima
 from jerklib.positions import position_extrema
 from jerklib.spline import Metrics
 
@@ -96,8 +97,6 @@ class TimeJerkObjective:
             penalty = penalty + w.position_penalty * beyond.sum(axis=1)
         torque = self.case.limits.torque
         if torque is not None:
-            from jerklib.dynamics import torque_maxima
-
             tau = torque_maxima(self.case.robot, self.interpolator, X)  # (B, N)
             penalty = penalty + w.torque_penalty * np.maximum(tau - torque, 0.0).sum(axis=1)
         return ObjectiveTerms(time=time, jerk=jerk, penalty=penalty, metrics=m)

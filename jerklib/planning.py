@@ -41,6 +41,7 @@ from jerklib.case import (
     OptimizerSettings,
     check_params,
 )
+from jerklib.dynamics import GRID, joint_torques, segment_torque_maxima
 from jerklib.errors import InfeasibleError, InputError
 from jerklib.evaluation import FEASIBILITY_RTOL, Evaluation, evaluate, feasibility, torques_of
 from jerklib.limits import POSITION, TORQUE, UNITS
@@ -112,8 +113,6 @@ def _torque_stretch(case: Case, interp, h: np.ndarray) -> float:
     """The stretch s with |g| + |tau - g| / s² <= limit at every grid sample of the torque
     (``jerklib.dynamics.GRID`` per segment) and at each segment's maximizing point;
     ``InfeasibleError`` when gravity alone exceeds a limit there."""
-    from jerklib.dynamics import GRID, joint_torques, segment_torque_maxima
-
     traj = interp.trajectory(h)
     u = segment_torque_maxima(case.robot, interp, h).u[0]  # (n, N): the refined arg-maxima
     t = np.unique(np.concatenate([np.linspace(a, b, GRID + 1)
