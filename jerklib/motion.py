@@ -53,18 +53,14 @@ class Motion:
             k = int(np.flatnonzero(np.diff(t) <= 0)[0])
             raise InputError(f"motion.t must increase strictly: t[{k + 1}] <= t[{k}]")
         object.__setattr__(self, "t", t)
-        n = None
-        for key in DERIVATIVES:
+        for key in DERIVATIVES:  # q first: the others are checked against it
             arr = finite_array(getattr(self, key), f"motion.{key}", ndim=2)
             if arr.shape[0] != t.size:
-                raise InputError(
-                    f"motion.{key} has {arr.shape[0]} rows but motion.t has {t.size}"
-                )
-            if n is None:
-                n = arr.shape[1]
-                if n == 0:
-                    raise InputError("motion.q has 0 columns; a motion needs at least 1 joint")
-            elif arr.shape[1] != n:
+                raise InputError(f"motion.{key} has {arr.shape[0]} rows but motion.t has {t.size}")
+            n = arr.shape[1] if key == "q" else self.q.shape[1]
+            if n == 0:
+                raise InputError("motion.q has 0 columns; a motion needs at least 1 joint")
+            if arr.shape[1] != n:
                 raise InputError(f"motion.{key} has {arr.shape[1]} columns but motion.q has {n}")
             object.__setattr__(self, key, arr)
 
