@@ -186,16 +186,25 @@ class PlanResult:
             else self.DURATION_ALGORITHM
 
     def infeasibility_message(self) -> str:
-        kind, j, u = self.evaluation.binding()
-        util = self.evaluation.utilization
+        ev, m = self.evaluation, self.evaluation.metrics
+        lo, hi = self.weights.interval_bounds
+        kind, j, u = ev.binding()
+        util = ev.utilization
         if POSITION in util and util[POSITION].max() > 1 + FEASIBILITY_RTOL:
             kind, j = POSITION, int(np.argmax(util[POSITION]))  # stretching cannot repair it
         if kind == POSITION:
-            return _position_message(self.evaluation, self.case, self.weights, j)
-        m = self.evaluation.metrics
-        value = self.evaluation.max_torque[j] if kind == TORQUE else getattr(m, f"max_{kind}")[j]
+            p_lo, p_hi = self.case.limits.position[j]
+            q = ev.max_position[j] if ev.max_position[j] - p_hi >= p_lo - ev.min_position[j] \
+                else ev.min_position[j]
+            return (
+                f"the position limit of joint {j + 1} cannot be met within interval_bounds "
+                f"[{lo:g}, {hi:g}] s: the best found (T = {m.total_time:.4g} s) reaches q = "
+                f"{q:.4g} {UNITS[POSITION]}, outside [limits] position [{p_lo:g}, {p_hi:g}], and "
+                "a uniform stretch does not move it; widen [limits] position or add via points "
+                "that hold the joint back"
+            )
+        value = ev.max_torque[j] if kind == TORQUE else getattr(m, f"max_{kind}")[j]
         limit = self.case.limits.torque[j] if kind == TORQUE else self.case.limits.of(kind)[j]
-        lo, hi = self.weights.interval_bounds
         T = getattr(self, "requested_duration", None)  # also read from a plain view
         if T is not None:
             return (
@@ -256,21 +265,6 @@ class PlanResult:
             "convergence": self.optimizer.history.tolist(),
             **({} if self.polish is None else {"polish": self.polish}),
         }
-
-
-def _position_message(ev: Evaluation, case: Case, weights: ObjectiveSettings, j: int) -> str:
-    """``PlanResult.infeasibility_message`` for the position limit of joint ``j``."""
-    lo, hi = case.limits.position[j]
-    q = ev.max_position[j] if ev.max_position[j] - hi >= lo - ev.min_position[j] \
-        else ev.min_position[j]
-    b_lo, b_hi = weights.interval_bounds
-    return (
-        f"the position limit of joint {j + 1} cannot be met within interval_bounds "
-        f"[{b_lo:g}, {b_hi:g}] s: the best found (T = {ev.metrics.total_time:.4g} s) reaches "
-        f"q = {q:.4g} {UNITS[POSITION]}, outside [limits] position [{lo:g}, {hi:g}], and a "
-        "uniform stretch does not move it; widen [limits] position or add via points that "
-        "hold the joint back"
-    )
 
 
 def percent(x: float) -> str:
