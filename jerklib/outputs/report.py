@@ -283,8 +283,7 @@ def _figures(case: Case, result: PlanResult, before, baselines, paper_case: bool
         figures["torque"] = plots.joint_derivative_figure(
             {n: (m.t, joint_torques(case.robot, m.q, m.dq, m.ddq)) for n, m in motions.items()},
             "torque", limits=case.limits.torque, hidden=hidden, colors=colors,
-            title=f"{plots.KIND_LABELS['torque']} ({plots.KIND_UNITS['torque']}), inverse "
-                  "dynamics")
+            title="Joint torque (N·m), inverse dynamics")
     if baselines.front is not None:
         points, labels = _pareto_points(result, before, baselines)
         figures["pareto"] = plots.pareto_figure(baselines.front, points, labels=labels,
