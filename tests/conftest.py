@@ -1,20 +1,17 @@
 import signal
-from pathlib import Path
 
 import pytest
+from helpers import PAPER_CASE, TABLE8
+from hypothesis import settings
 
-from jerklib import paper
+settings.register_profile("reproducible", derandomize=True)  # the same examples on every run
+settings.load_profile("reproducible")
 
 if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
     # pytest started with Ctrl-C ignored (in the background of a shell without job control,
     # under nohup): the commands the signal tests spawn would inherit that and never see the
     # SIGINT they are sent. Handled here, the signal is back at its default in every child.
     signal.signal(signal.SIGINT, signal.default_int_handler)
-
-ROOT = Path(__file__).resolve().parents[1]
-PAPER_CASE = ROOT / "data" / "paper_case.toml"
-
-TABLE8 = paper.TABLE8  # Table 8 of the paper: via points P0..P5 (degrees), six joints
 
 
 @pytest.fixture

@@ -1,14 +1,27 @@
-"""Helpers shared by the tests: Rerun recordings read back (their transforms composed) and
-verified by the rerun CLI."""
+"""Helpers shared by the tests: the paper's case as a file, a table and a dict; Rerun recordings
+read back (their transforms composed) and verified by the rerun CLI."""
 
 import shutil
 import subprocess
 import sys
+import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
+
+from jerklib import paper
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER_CASE = ROOT / "data" / "paper_case.toml"
+TABLE8 = paper.TABLE8  # Table 8 of the paper: via points P0..P5 (degrees), six joints
+
+
+def paper_dict() -> dict:
+    """The paper's case file as parsed TOML (a new dict each call)."""
+    with PAPER_CASE.open("rb") as fh:
+        return tomllib.load(fh)
 
 
 def verify_rrd(path) -> None:

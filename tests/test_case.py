@@ -1,18 +1,12 @@
 import re
-import tomllib
 
 import numpy as np
 import pytest
-from conftest import PAPER_CASE, TABLE8
+from helpers import PAPER_CASE, TABLE8, paper_dict
 
 from jerklib.case import load_case, parse_case
 from jerklib.errors import CaseError, InputError
 from jerklib.limits import Limits
-
-
-def paper_dict():
-    with PAPER_CASE.open("rb") as fh:
-        return tomllib.load(fh)
 
 
 def test_paper_case_loads_with_section_iv_b_settings():

@@ -3,10 +3,9 @@ request fails where it enters, with one ``InputError`` line naming the field, be
 large is allocated."""
 
 import math
-import tomllib
 
 import pytest
-from conftest import PAPER_CASE, TABLE8
+from helpers import TABLE8, paper_dict
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -45,10 +44,6 @@ def test_optimizer_bytes_grows_with_every_factor():
 
 
 # --- case files: every number finite and in its documented range ---------------------------
-
-def paper_dict():
-    with PAPER_CASE.open("rb") as fh:
-        return tomllib.load(fh)
 
 
 def _with(path, value):

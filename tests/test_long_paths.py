@@ -7,7 +7,7 @@ import tomllib
 
 import numpy as np
 import pytest
-from conftest import PAPER_CASE
+from helpers import PAPER_CASE
 
 from jerklib import resources
 from jerklib.baselines.spline_family import min_jerk_at, pareto_front, plan_duration

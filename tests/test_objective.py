@@ -2,7 +2,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from conftest import TABLE8
+from helpers import TABLE8
 
 from jerklib.baselines.spline_family import min_time, reference_optimum
 from jerklib.case import ObjectiveSettings

@@ -2,7 +2,7 @@ import json
 
 import numpy as np
 import pytest
-from conftest import PAPER_CASE
+from helpers import PAPER_CASE
 
 from jerklib.case import parse_case
 from jerklib.cli import main

@@ -5,7 +5,7 @@ import json
 
 import numpy as np
 import pytest
-from conftest import PAPER_CASE
+from helpers import PAPER_CASE
 from hypothesis import given, settings
 from hypothesis import strategies as st
 

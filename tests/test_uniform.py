@@ -1,5 +1,5 @@
 import numpy as np
-from conftest import TABLE8
+from helpers import TABLE8
 
 from jerklib import paper
 from jerklib.spline import interpolate

@@ -5,11 +5,10 @@ infeasible case raises ``InfeasibleError`` worded as ``plan`` words it, never a 
 import dataclasses
 import json
 import re
-import tomllib
-from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import paper_dict
 
 from jerklib.baselines import run_baselines
 from jerklib.baselines.spline_family import min_time, pareto_front, reference_optimum
@@ -23,14 +22,6 @@ INFEASIBLE = re.compile(
     r"\(T = [0-9.e+]+ s\) exceeds the (velocity|acceleration|jerk) limit of joint \d by "
     r"[0-9.e+]+% \([0-9.e+]+ > [0-9.e+-]+ deg/s[²³]?\); widen \[objective\] interval_bounds or "
     r"relax the limits$")
-
-PAPER_CASE = Path(__file__).resolve().parents[2] / "data" / "paper_case.toml"
-
-
-def paper_dict():
-    with PAPER_CASE.open("rb") as fh:
-        return tomllib.load(fh)
-
 
 def still_case(k_t=0.7):
     """The paper's case with every via point at P0: no motion at all."""

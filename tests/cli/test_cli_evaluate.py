@@ -5,7 +5,7 @@ import sys
 
 import numpy as np
 import pytest
-from conftest import PAPER_CASE
+from helpers import PAPER_CASE
 
 from jerklib.cli import main
 

@@ -6,7 +6,7 @@ import dataclasses
 import json
 
 import pytest
-from conftest import PAPER_CASE
+from helpers import PAPER_CASE
 
 from jerklib.cli import main
 from jerklib.errors import InputError

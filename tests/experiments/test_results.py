@@ -7,7 +7,7 @@ import json
 import math
 
 import pytest
-from conftest import ROOT
+from helpers import ROOT
 
 from jerklib.errors import InputError
 from jerklib.experiments import runner

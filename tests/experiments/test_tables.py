@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
-from conftest import ROOT
+from helpers import ROOT
 
 from jerklib.experiments import functions, tables
 from jerklib.experiments.config import ALGORITHM_ORDER

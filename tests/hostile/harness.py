@@ -19,11 +19,10 @@ from __future__ import annotations
 
 import json
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from jerklib.paper import CASE_FILE
+from helpers import paper_dict
 
 RUN_FILE = ".jerklib-run.json"
 DELETE = object()
@@ -68,11 +67,6 @@ def to_toml(data: dict) -> str:
             lines.append(f"[{json.dumps(key)}]")
             lines += [f"{json.dumps(k)} = {toml_value(v)}" for k, v in table.items()]
     return "\n".join(lines) + "\n"
-
-
-def paper_dict() -> dict:
-    with CASE_FILE.open("rb") as fh:
-        return tomllib.load(fh)
 
 
 def mutated(changes: dict, data: dict | None = None) -> dict:
