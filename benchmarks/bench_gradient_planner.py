@@ -24,7 +24,7 @@ import numpy as np  # noqa: E402
 from bench_long_paths import metrics_seconds, random_case  # noqa: E402
 
 import jerklib  # noqa: E402
-from jerklib import constrained  # noqa: E402
+from jerklib import gradient_planner  # noqa: E402
 from jerklib.cli import main as cli  # noqa: E402
 from jerklib.memory import keep_freed_memory  # noqa: E402
 from jerklib.outputs import markdown  # noqa: E402
@@ -44,13 +44,13 @@ def write_case(case: jerklib.Case, folder: Path) -> Path:
 
 
 def two_start_gap(case) -> tuple[float, float]:
-    problem = constrained.ConstrainedProblem(case)
+    problem = gradient_planner.ConstrainedProblem(case)
     n = case.n_intervals
     lo, hi = case.objective.interval_bounds
     x0s = [np.full(n, 0.5 * (lo + hi)),
            np.random.default_rng(1).uniform(lo + 0.1 * (hi - lo), hi, n)]
     t0 = time.perf_counter()
-    f = [constrained.solve(problem, x).fun for x in x0s]
+    f = [gradient_planner.solve(problem, x).fun for x in x0s]
     return abs(f[0] - f[1]) / min(f), time.perf_counter() - t0
 
 

@@ -34,12 +34,12 @@ Loading validates everything and raises ``CaseError`` (a ``ValueError``) whose o
 names the file, the key and the problem. Unknown keys are errors, with a suggestion for
 misspellings.
 
-Ranges (``jerklib.resources``), which keep every figure of the exact evaluation finite:
+Ranges (``jerklib.input_caps``), which keep every figure of the exact evaluation finite:
 via points |angle| <= 1e6 deg and at most 10,001 of them; limits in [1e-9, 1e9] (deg/s,
 deg/s², deg/s³), boundary values within the limits; reference intervals and both
 ``interval_bounds`` in [1e-6, 1e6] s; ``elastic`` in (0, 1e12], penalties in [0, 1e12];
 population, iterations and seed as in ``OptimizerSettings``, and the optimizer's estimated
-memory within ``jerklib.resources.MEMORY_CAP``.
+memory within ``jerklib.input_caps.MEMORY_CAP``.
 """
 
 from __future__ import annotations
@@ -54,7 +54,7 @@ from pathlib import Path
 
 import numpy as np
 
-from jerklib import resources
+from jerklib import input_caps
 from jerklib.errors import CaseError, InputError
 from jerklib.kinematics import Robot, SerialRobot, UnreachablePoseError
 from jerklib.limits import KINDS, POSITION, TORQUE, UNITS, Limits
@@ -118,7 +118,7 @@ class Key:
     ``kind`` is "table", "string", "file" (a non-blank file name), "integer", "number" or
     "array". An array has ``shape`` (-1: any length; the joint and interval counts are matched
     by ``Case``), described by ``what`` in messages. Numbers lie in [``lo``, ``hi``] ``unit``
-    (and > 0 when ``positive``), a range set by the ``jerklib.resources`` constant ``source``
+    (and > 0 when ``positive``), a range set by the ``jerklib.input_caps`` constant ``source``
     (for an integer: its cap). A string is one of ``choices`` when given; ``off`` accepts the
     string "none" too (no such limit).
     """
@@ -155,7 +155,7 @@ class Key:
             if isinstance(value, bool) or not isinstance(value, int | np.integer) \
                     or value < self.lo:
                 raise InputError(f"{label} must be an integer >= {self.lo:g}, got {show(value)}")
-            return resources.check_count(label, int(value), self.source)
+            return input_caps.check_count(label, int(value), self.source)
         if self.kind == "number" and (isinstance(value, bool) or not isinstance(
                 value, int | float | np.integer | np.floating)):
             raise InputError(f"{label} must be a number, got {show(value)}")
@@ -181,14 +181,14 @@ KEYS = {
               "payload_mass": Key("number", unit="kg"),
               "payload_com": Key("array", (3,), "(3,): x, y, z (mm)", unit="mm")},
     "path": {"via_points": Key("array", (-1, -1), "rows of angles (deg), one per via point",
-                               -resources.ANGLE_MAX, resources.ANGLE_MAX, "deg", "ANGLE_MAX"),
+                               -input_caps.ANGLE_MAX, input_caps.ANGLE_MAX, "deg", "ANGLE_MAX"),
              "via_points_file": Key("file"),
              "tool_poses": Key("array", (-1, 6), "rows of 6 numbers (x, y, z mm; rx, ry, rz "
                                                 "deg)"),
              "ik_seed": _ANGLES,
              **{k: Key("array", (-1,), "one value per joint") for k in BOUNDARY_KEYS},
              "reference_intervals": Key("array", (-1,), "one interval per segment (s)",
-                                        *resources.INTERVAL_BOUNDS_RANGE, "s",
+                                        *input_caps.INTERVAL_BOUNDS_RANGE, "s",
                                         "INTERVAL_BOUNDS_RANGE", positive=True)},
     "limits": {**{k: Key("array") for k in KINDS},
                POSITION: Key("array", off=True), TORQUE: Key("array", off=True)},
@@ -196,7 +196,7 @@ KEYS = {
                   "elastic": Key("number", lo=0, hi=WEIGHT_MAX, positive=True),
                   "penalty": Key("array", (3,), "(3,): [a1, a2, a3]", 0, WEIGHT_MAX),
                   "interval_bounds": Key("array", (2,), "(2,): [lo, hi] (s)",
-                                         *resources.INTERVAL_BOUNDS_RANGE, "s",
+                                         *input_caps.INTERVAL_BOUNDS_RANGE, "s",
                                          "INTERVAL_BOUNDS_RANGE"),
                   "position_penalty": _WEIGHT, "torque_penalty": _WEIGHT},
     "optimizer": {**{p: Key("number") for p in PARAMS},
@@ -362,7 +362,7 @@ class Case:
             raise InputError(f"[path] via_points needs at least 2 via points, got {n1}")
         if N < 1:
             raise InputError("[path] via_points rows are empty")
-        resources.check_count("[path] via_points rows", n1, "MAX_VIA_POINTS")
+        input_caps.check_count("[path] via_points rows", n1, "MAX_VIA_POINTS")
         robot = self.robot
         if robot is not None:
             if not isinstance(robot, SerialRobot):
@@ -385,8 +385,8 @@ class Case:
                 raise InputError(f"{key} must be {cls.__name__}, got "
                                  f"{type(getattr(self, key)).__name__}")
         opt = self.optimizer
-        resources.check_memory(
-            resources.optimizer_bytes(1, opt.population, n1 - 1, opt.iterations),
+        input_caps.check_memory(
+            input_caps.optimizer_bytes(1, opt.population, n1 - 1, opt.iterations),
             f"[optimizer] population = {opt.population} x {n1 - 1} intervals over iterations = "
             f"{opt.iterations}")
         for key, value in (("via_points", P), ("limits", limits), ("boundary", boundary),
@@ -412,7 +412,7 @@ class Case:
 
 def _case_limits(limits, P: np.ndarray, robot) -> Limits:
     """``Case.limits`` as ``Limits`` for the via points ``P``: N joints, every limit within
-    ``resources.LIMIT_RANGE``, torque limits only with dynamics, every via point within the
+    ``input_caps.LIMIT_RANGE``, torque limits only with dynamics, every via point within the
     position limits."""
     if isinstance(limits, Mapping):
         given = _read(limits, "limits")
@@ -428,7 +428,7 @@ def _case_limits(limits, P: np.ndarray, robot) -> Limits:
                          "(one per column of [path] via_points)")
     for kind in (*KINDS, TORQUE):
         if getattr(limits, kind) is not None:
-            check_range(getattr(limits, kind), f"[limits] {kind}", *resources.LIMIT_RANGE,
+            check_range(getattr(limits, kind), f"[limits] {kind}", *input_caps.LIMIT_RANGE,
                         UNITS[kind], "LIMIT_RANGE")
     if limits.torque is not None and not (robot is not None and robot.has_dynamics):
         raise InputError("[limits] torque needs a [robot] with dynamics: urdf or example (a DH "
@@ -644,7 +644,7 @@ def read_via_points_csv(path: str | Path) -> np.ndarray:
     CaseError
         One line naming the file and, for content, the row and column: a missing file, a
         folder, a file that is not UTF-8 text, no data rows, a field that is not a finite
-        number, rows of unequal length, more than ``jerklib.resources.MAX_VIA_POINTS`` rows.
+        number, rows of unequal length, more than ``jerklib.input_caps.MAX_VIA_POINTS`` rows.
     """
     path = _existing_file(path, "via points file", "a .csv file of via points")
     try:
@@ -662,7 +662,7 @@ def read_via_points_csv(path: str | Path) -> np.ndarray:
 
 def _csv_rows(lines, path: Path) -> list[list[float]]:
     """The numeric rows of ``read_via_points_csv``, read line by line (at most the cap)."""
-    cap = resources.MAX_VIA_POINTS
+    cap = input_caps.MAX_VIA_POINTS
     rows, width, first = [], None, True
     for number, line in enumerate(lines, start=1):
         if not line.strip():
@@ -681,7 +681,7 @@ def _csv_rows(lines, path: Path) -> list[list[float]]:
                             f"row {width[1]})")
         if len(rows) == cap:
             raise CaseError(f"{path}: more than {cap} via points "
-                            "(jerklib.resources.MAX_VIA_POINTS)")
+                            "(jerklib.input_caps.MAX_VIA_POINTS)")
         for col, (text, v) in enumerate(zip(fields, values, strict=True), start=1):
             if v is None or not math.isfinite(v):
                 raise CaseError(f"{path}: row {number}, column {col}: {text[:40]!r} is not "

@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from jerklib import resources
+from jerklib import input_caps
 from jerklib.errors import InputError
 from jerklib.kinematics import SerialRobot
 from jerklib.polynomials import horner
@@ -83,7 +83,7 @@ def joint_torques(robot: SerialRobot, q, dq, ddq) -> np.ndarray:
         if x.shape != shape:
             raise InputError(f"{name} has shape {x.shape}; expected {shape} ({robot.n_joints} "
                              "joints)")
-    resources.check_memory(8 * 8 * shape[0] * shape[1], f"torques of {shape[0]} samples")
+    input_caps.check_memory(8 * 8 * shape[0] * shape[1], f"torques of {shape[0]} samples")
     return robot.inverse_dynamics(*(_RAD * x for x in arrays))
 
 
@@ -169,7 +169,7 @@ def segment_torque_maxima(robot: SerialRobot, interp: Interpolator, intervals,
     h = interp.check_intervals(intervals)  # (B, n)
     B, n = h.shape
     N = robot.n_joints
-    resources.check_memory(8 * 12 * B * n * (grid + 1 + N) * N,
+    input_caps.check_memory(8 * 12 * B * n * (grid + 1 + N) * N,
                            f"torques on a grid of {grid + 1} points x {n} segments x {B} timings")
     c = interp.coefficients(h)  # (6, B, n, N)
     u = np.broadcast_to(np.linspace(0.0, 1.0, grid + 1), (B, n, grid + 1))

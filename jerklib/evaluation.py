@@ -21,12 +21,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from jerklib import resources
+from jerklib import input_caps
 from jerklib.case import Case
 from jerklib.dynamics import joint_torques, torque_maxima
 from jerklib.errors import InputError
 from jerklib.limits import KINDS, POSITION, TORQUE
-from jerklib.positions import trajectory_position_extrema
+from jerklib.position_extrema import trajectory_position_extrema
 from jerklib.spline import Metrics, Trajectory, sample_times
 from jerklib.validation import positive_number
 
@@ -68,8 +68,8 @@ def feasibility(m: Metrics, case: Case, positions=None,
                 torques=None) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """Exact limits check of a batch: ``(feasible (B,), utilization {kind: (B, N)})``.
 
-    ``positions`` = ``(q_min, q_max)``, each shape (B, N) (``jerklib.positions``), is required
-    when the case has ``[limits] position``; ``utilization`` then has a ``position`` entry.
+    ``positions`` = ``(q_min, q_max)``, each shape (B, N) (``jerklib.position_extrema``), is
+    required when the case has ``[limits] position``; ``utilization`` then has a ``position`` entry.
     ``torques`` = max |tau_j|, shape (B, N), N·m (``torques_of``), is required when the case
     has ``[limits] torque``; ``utilization`` then has a ``torque`` entry.
     """
@@ -78,7 +78,7 @@ def feasibility(m: Metrics, case: Case, positions=None,
     if case.limits.position is not None:
         if positions is None:
             raise InputError("the case has [limits] position: pass positions = (q_min, q_max) "
-                             "from jerklib.positions.position_extrema")
+                             "from jerklib.position_extrema.position_extrema")
         util[POSITION] = position_utilization(*positions, case.limits.position)
         worst = np.maximum(worst, util[POSITION])
     if case.limits.torque is not None:
@@ -95,7 +95,7 @@ class Evaluation:
     """One timing of a case, evaluated exactly.
 
     ``min_position`` and ``max_position`` (shape (N,), deg) are the exact extrema of each
-    joint's q over the trajectory (``jerklib.positions``). ``max_torque`` (shape (N,), N·m)
+    joint's q over the trajectory (``jerklib.position_extrema``). ``max_torque`` (shape (N,), N·m)
     is max |tau_j| when the robot has dynamics (``jerklib.dynamics``), else None.
     """
 
@@ -179,12 +179,12 @@ CSV_CHUNK = 20_000  # rows per chunk: memory stays O(CSV_CHUNK × N) whatever th
 
 def sample_count(duration: float, rate: float, what: str = "rate") -> int:
     """Number of samples at ``rate`` Hz over ``duration`` s, both ends included; refused above
-    ``jerklib.resources.MAX_SAMPLES`` with a message naming ``what``."""
+    ``jerklib.input_caps.MAX_SAMPLES`` with a message naming ``what``."""
     rows = np.floor(duration * positive_number(rate, what, "Hz") + 1e-9) + 2
-    if not np.isfinite(rows) or rows > resources.MAX_SAMPLES:
+    if not np.isfinite(rows) or rows > input_caps.MAX_SAMPLES:
         raise InputError(
             f"{what} {rate:g} Hz over T = {duration:.4g} s gives {rows:.3g} samples; the cap is "
-            f"{resources.MAX_SAMPLES:.0e} (jerklib.resources.MAX_SAMPLES): lower the {what}"
+            f"{input_caps.MAX_SAMPLES:.0e} (jerklib.input_caps.MAX_SAMPLES): lower the {what}"
         )
     return int(rows)
 
@@ -195,7 +195,7 @@ def write_trajectory_csv(fh, case: Case, traj: Trajectory, rate: float) -> int:
     Columns: t, q1..qN, dq1..dqN, ddq1..ddqN, dddq1..dddqN (deg, deg/s, deg/s², deg/s³), then
     x, y, z (tool position, mm) when the case has a robot, then tau1..tauN (joint torques, N·m,
     ``jerklib.dynamics``) when the robot has dynamics. Written in chunks, so memory does
-    not grow with the length; at most ``jerklib.resources.MAX_SAMPLES`` rows. Returns the
+    not grow with the length; at most ``jerklib.input_caps.MAX_SAMPLES`` rows. Returns the
     number of rows.
     """
     sample_count(traj.duration, rate)

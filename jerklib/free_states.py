@@ -13,7 +13,7 @@ checked exactly on the polynomials: on each piece |q'''| is a quadratic (rows at
 at its vertex), |q''| a cubic (rows at the two roots of the jerk quadratic, and one per
 interior knot), |q'| a quartic (one row: its maximum over the ends and the real roots
 of the acceleration cubic) and, with ``[limits] position``, q a quintic (its extrema at the real
-roots of q', ``jerklib.positions``). Every row is ``1 - utilization >= 0``. The Hermite
+roots of q', ``jerklib.position_extrema``). Every row is ``1 - utilization >= 0``. The Hermite
 coefficients are linear in the states and polynomial in the duration (in the unit variable
 u = t / tau), so every row's gradient is exact: the partial derivative at its point u, a piece
 end or a stationary point (the envelope theorem), plus, for an acceleration row whose jerk roots
@@ -57,13 +57,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize as scipy_minimize
 
-from jerklib import resources
+from jerklib import input_caps
 from jerklib.case import Case, ObjectiveSettings
 from jerklib.errors import InfeasibleError, InputError
 from jerklib.evaluation import Evaluation
 from jerklib.motion import Motion
 from jerklib.polynomials import cubic_roots_unit, horner, quadratic_roots
-from jerklib.positions import extremum_candidates, trajectory_position_extrema
+from jerklib.position_extrema import extremum_candidates, trajectory_position_extrema
 from jerklib.spline import HERMITE, Metrics, Trajectory
 from jerklib.validation import finite_array
 
@@ -243,7 +243,7 @@ class FreeStates:
 
 def evaluate_states(case: Case, states: FreeStates) -> Evaluation:
     """The exact ``Evaluation`` of a ``FreeStates`` trajectory: maxima and jerk integral by
-    ``Trajectory.metrics``, position extrema by ``jerklib.positions``; ``intervals`` are the
+    ``Trajectory.metrics``, position extrema by ``jerklib.position_extrema``; ``intervals`` are the
     via-point intervals (n,)."""
     traj = states.trajectory
     q_min, q_max = trajectory_position_extrema(traj, states.positions)
@@ -394,7 +394,7 @@ class FreeStatesProblem:
             self._half = (ranges[:, 1] - ranges[:, 0]) / 2
         self.rows_per_piece = 6 + 2 * (ranges is not None)
         self.n_rows = self.rows_per_piece * M * N + (M - 1) * N
-        resources.check_memory(8 * (self.n_rows + 4 * self.n_vars) * self.n_vars,
+        input_caps.check_memory(8 * (self.n_rows + 4 * self.n_vars) * self.n_vars,
                                f"the free_states Jacobian of {self.n_vars} variables")
         self._jacobian_layout()
         self._pick = np.indices((M, N))  # (2, M, N): every piece-joint, for picking candidates
@@ -879,7 +879,7 @@ def _default_starts(case: Case, pieces: int, objective, total_time=None, referen
     """The C4 spline's timing near the limits (``stretched_per_segment`` of the reference
     timing, else of uniform intervals), or scaled to ``total_time``; with ``reference``, also
     the reference timing itself."""
-    from jerklib.constrained import stretched_per_segment
+    from jerklib.gradient_planner import stretched_per_segment
 
     lo, hi = (objective or case.objective).interval_bounds
     h0 = case.reference_intervals if case.reference_intervals is not None \

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from jerklib import resources
+from jerklib import input_caps
 from jerklib.errors import InputError
 from jerklib.validation import finite_array
 
@@ -41,9 +41,9 @@ class Limits:
     ----------
     velocity, acceleration, jerk : array_like, shape (N,)
         Positive finite numbers, deg/s, deg/s², deg/s³. Stored as read-only float arrays
-        (``Case`` also holds them within ``resources.LIMIT_RANGE``).
+        (``Case`` also holds them within ``input_caps.LIMIT_RANGE``).
     position : array_like, shape (N, 2), optional
-        ``[min, max]`` per joint, deg: finite, min < max, within ±``resources.ANGLE_MAX``.
+        ``[min, max]`` per joint, deg: finite, min < max, within ±``input_caps.ANGLE_MAX``.
         None (the default): no position limits.
     torque : array_like, shape (N,), optional
         |tau_j| <= torque_j, N·m, positive finite (``jerklib.dynamics``); None: no limit.
@@ -97,7 +97,7 @@ class Limits:
 def _position_ranges(value, n: int) -> np.ndarray:
     """``[limits] position`` as a read-only (n, 2) array of ranges min < max within ANGLE_MAX."""
     name = f"[limits] {POSITION}"
-    amax = resources.ANGLE_MAX
+    amax = input_caps.ANGLE_MAX
     arr = finite_array(value, name, within=(-amax, amax), unit="deg", source="ANGLE_MAX")
     if arr.shape != (n, 2):
         raise InputError(f"{name} has shape {arr.shape}; expected ({n}, 2), one [min, max] "

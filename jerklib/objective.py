@@ -7,8 +7,8 @@ with N the number of joints, T = sum_i t_i, and V_c, A_c, J_c the amounts by whi
 maxima of |q'|, |q''|, |q'''| exceed the limits (0 when within). Units are the case's: degrees
 and seconds, so the jerk term is in deg^2/s^6 and the time term in s. The last term is ours,
 only for a case with ``[limits] position``: Q_c,j = max(0, q_max,j - hi_j) + max(0, lo_j -
-q_min,j), the degrees by which the exact extrema of q (``jerklib.positions``) leave the range;
-without position limits the objective is evaluated exactly as before. Likewise with
+q_min,j), the degrees by which the exact extrema of q (``jerklib.position_extrema``) leave the
+range; without position limits the objective is evaluated exactly as before. Likewise with
 ``[limits] torque`` (a URDF robot): + a5 * sum_j max(0, max |tau_j| - torque_j), N·m, with the
 torque maxima of ``jerklib.dynamics`` (``[objective] torque_penalty`` = a5, default 1000).
 
@@ -33,7 +33,7 @@ import numpy as np
 
 from jerklib.case import Case, ObjectiveSettings
 from jerklib.dynamics import torque_maxima
-from jerklib.positions import position_extrema
+from jerklib.position_extrema import position_extrema
 from jerklib.spline import Metrics
 
 __all__ = ["ObjectiveTerms", "TimeJerkObjective"]
@@ -77,7 +77,7 @@ class TimeJerkObjective:
         """Evaluate each term of Eq. (1) for ``intervals`` of shape (B, n) (or (n,)).
 
         The intervals are checked as ``Interpolator.check_intervals`` checks them (real
-        numbers in ``jerklib.resources.INTERVAL_RANGE``; ``InputError`` naming ``intervals``),
+        numbers in ``jerklib.input_caps.INTERVAL_RANGE``; ``InputError`` naming ``intervals``),
         so every term is finite.
         """
         X = self.interpolator.check_intervals(intervals)

@@ -3,7 +3,7 @@
 ``plan`` runs the chosen metaheuristic (``jerklib.minimize``) on ``TimeJerkObjective`` within
 the interval bounds, or, for ``algorithm = "slsqp"``, multi-start SLSQP with exact gradients on
 the constrained problem (``plan_slsqp``: Eq. (1)'s time and jerk terms, the limits as
-constraints, ``jerklib.constrained``). ``plan(case, polish=True)`` then polishes the
+constraints, ``jerklib.gradient_planner``). ``plan(case, polish=True)`` then polishes the
 metaheuristic's best point by the same local solver and reports both (``PlanResult.polish``).
 It guarantees the returned trajectory satisfies every limit under the exact
 check: if the best point found exceeds a limit (a penalty trade-off, or an unconverged run),
@@ -32,7 +32,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from jerklib import constrained
+from jerklib import gradient_planner
 from jerklib.case import (
     DEFAULT_ALGORITHM,
     GRADIENT_ALGORITHMS,
@@ -47,7 +47,7 @@ from jerklib.evaluation import FEASIBILITY_RTOL, Evaluation, evaluate, feasibili
 from jerklib.limits import POSITION, TORQUE, UNITS
 from jerklib.objective import TimeJerkObjective
 from jerklib.optimizers import OptimizeResult, minimize
-from jerklib.positions import position_extrema
+from jerklib.position_extrema import position_extrema
 
 __all__ = ["PlanResult", "make_feasible", "percent", "plan", "plan_free_states", "plan_slsqp",
            "settings_with"]
@@ -327,8 +327,8 @@ def plan_slsqp(case: Case, objective: ObjectiveSettings | None = None,
     """The constrained optimum of Eq. (1) by multi-start SLSQP with exact gradients.
 
     Minimizes Eq. (1)'s time and jerk terms subject to every limit (per segment, joint and
-    kind, and ``[limits] position``) and ``interval_bounds`` (``jerklib.constrained``), from
-    ``starts`` points (default ``jerklib.constrained.default_starts(n)``: the case's
+    kind, and ``[limits] position``) and ``interval_bounds`` (``jerklib.gradient_planner``), from
+    ``starts`` points (default ``jerklib.gradient_planner.default_starts(n)``: the case's
     reference timing when it has one, uniform intervals, then uniform random draws seeded by
     ``seed``, default the case's ``[optimizer] seed``). The best feasible end point wins; it is
     made exactly feasible by ``make_feasible`` (a stretch of about 1e-9 at most). When no
@@ -344,13 +344,13 @@ def plan_slsqp(case: Case, objective: ObjectiveSettings | None = None,
     if starts is not None and (isinstance(starts, bool) or not isinstance(starts, int | np.integer)
                                or not 1 <= starts <= MAX_STARTS):
         raise InputError(f"starts must be an integer in [1, {MAX_STARTS}], got {starts!r}")
-    count = starts or constrained.default_starts(case.n_intervals)
+    count = starts or gradient_planner.default_starts(case.n_intervals)
     seed = case.optimizer.seed if seed is None else seed
     t0 = time.perf_counter()
-    problem = constrained.ConstrainedProblem(case, weights, cost="eq1")
+    problem = gradient_planner.ConstrainedProblem(case, weights, cost="eq1")
     eq1 = TimeJerkObjective(case, weights)
-    results = [constrained.solve(problem, x0)
-               for x0 in constrained.starts(case, weights, count, np.random.default_rng(seed))]
+    results = [gradient_planner.solve(problem, x0)
+               for x0 in gradient_planner.starts(case, weights, count, np.random.default_rng(seed))]
     values = [eq1(r.iterates) for r in results if len(r.iterates)]  # Eq. (1) of each iterate
     history = np.minimum.accumulate(np.concatenate(values)) if values else np.array([])
     feasible = [r for r in results if r.feasible]
@@ -443,8 +443,8 @@ def plan(case: Case, callback=None, polish: bool = False) -> PlanResult:
 
 def _polished(case: Case, before: PlanResult, t0: float) -> PlanResult:
     """``before`` polished by SLSQP with exact gradients (``plan(polish=True)``)."""
-    problem = constrained.ConstrainedProblem(case, before.weights, cost="eq1")
-    r = constrained.solve(problem, before.evaluation.intervals)
+    problem = gradient_planner.ConstrainedProblem(case, before.weights, cost="eq1")
+    r = gradient_planner.solve(problem, before.evaluation.intervals)
     after = _result(case, before.weights, before.optimizer, before.params, 0.0, h=r.x)
     improved = after.feasible and (not before.feasible
                                    or after.objective_value < before.objective_value)

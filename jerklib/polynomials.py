@@ -1,7 +1,7 @@
 """Real roots and values of low-degree polynomials, batched over any trailing axes.
 
 The root finders give the candidate points of the spline's and the free_states family's
-segment maxima (``jerklib.spline``, ``jerklib.positions``, ``jerklib.free_states``): every
+segment maxima (``jerklib.spline``, ``jerklib.position_extrema``, ``jerklib.free_states``): every
 function works on coefficient arrays of shape (degree + 1, ...), ascending, and writes or
 returns arrays of shape (roots, ...). Call them with floating-point warnings off: a missing
 root is NaN or inf, never an error.

@@ -18,14 +18,14 @@ segment is a closed-form polynomial integral.
 
 Units are those of the inputs: degrees and seconds in jerklib's case files.
 
-Valid input (``jerklib.resources``), within which every result is finite and no floating-point
+Valid input (``jerklib.input_caps``), within which every result is finite and no floating-point
 warning is raised: via points with |value| <= 1e6 and at most 10,001 rows, boundary values
 with |value| <= 1e9, intervals in [1e-6, 1e20] s (``INTERVAL_RANGE``; up to 1e20 so that a
 timing stretched to meet limits of 1e-9 stays valid) whose longest is at most 1e13 times the
 shortest (``INTERVAL_RATIO_MAX``). Numbers only: booleans, strings and
 complex values are rejected, not converted. Outside these, ``InputError`` names the argument
 and the first offending entry. Large batches are evaluated in chunks whose memory is bounded;
-a request whose estimated memory exceeds ``jerklib.resources.MEMORY_CAP`` is refused before
+a request whose estimated memory exceeds ``jerklib.input_caps.MEMORY_CAP`` is refused before
 anything is allocated.
 """
 
@@ -38,7 +38,7 @@ import numpy as np
 from scipy.interpolate import PPoly
 from scipy.linalg import solve_banded
 
-from jerklib import resources
+from jerklib import input_caps
 from jerklib.errors import InputError
 from jerklib.motion import Motion
 from jerklib.polynomials import cubic_roots_unit, horner, quadratic_roots
@@ -225,7 +225,7 @@ class Trajectory:
         if isinstance(derivative, bool | np.bool_) or not isinstance(derivative, int | np.integer) \
                 or not 0 <= derivative <= 5:
             raise InputError(f"derivative must be an integer from 0 to 5, got {show(derivative)}")
-        resources.check_memory(4.0 * t.size * self.n_joints * 8,
+        input_caps.check_memory(4.0 * t.size * self.n_joints * 8,
                                f"t of {t.size} times x {self.n_joints} joints")
         return self.ppoly(np.clip(t, self.breaks[0], self.breaks[-1]), nu=derivative)
 
@@ -239,7 +239,7 @@ class Trajectory:
         """
         samples = self.duration * positive_number(rate, "rate", "Hz") + 2
         # t and four (M, N) derivatives, PPoly's temporaries and Motion's validated copies
-        resources.check_memory(
+        input_caps.check_memory(
             samples * (2 + 9 * self.n_joints) * 8,
             f"sampling T = {self.duration:.6g} s at rate = {rate:g} Hz ({samples:.3g} samples "
             f"x {self.n_joints} joints)")
@@ -267,8 +267,8 @@ class Interpolator:
     Parameters
     ----------
     via_points : array_like, shape (n + 1, N)
-        Joint positions at the via points (2 <= n + 1 <= ``resources.MAX_VIA_POINTS`` rows,
-        N >= 1 joints), |value| <= ``resources.ANGLE_MAX`` (1e6).
+        Joint positions at the via points (2 <= n + 1 <= ``input_caps.MAX_VIA_POINTS`` rows,
+        N >= 1 joints), |value| <= ``input_caps.ANGLE_MAX`` (1e6).
     start_velocity, start_acceleration, end_velocity, end_acceleration : array_like, shape (N,)
         Boundary conditions, |value| <= ``BOUNDARY_MAX`` (1e9); default 0.
 
@@ -280,13 +280,13 @@ class Interpolator:
 
     def __init__(self, via_points, start_velocity=None, start_acceleration=None,
                  end_velocity=None, end_acceleration=None):
-        amax = resources.ANGLE_MAX
+        amax = input_caps.ANGLE_MAX
         P = finite_array(via_points, "via_points", within=(-amax, amax), source="ANGLE_MAX")
         P = P[:, None] if P.ndim == 1 else P
         if P.ndim != 2 or P.shape[0] < 2 or P.shape[1] < 1:
             raise InputError(f"via_points has shape {P.shape}; expected (n + 1, N) with at least "
                              "2 rows and 1 joint column")
-        resources.check_count("via_points rows", P.shape[0], "MAX_VIA_POINTS")
+        input_caps.check_count("via_points rows", P.shape[0], "MAX_VIA_POINTS")
         self.via_points = P
         N = P.shape[1]
         for name, value in (("start_velocity", start_velocity),
@@ -312,7 +312,7 @@ class Interpolator:
         # working memory of one candidate in _evaluate (float64 arrays of n x N and n entries)
         self._candidate_bytes = 8 * (96 * n * N + 40 * n)
         self._chunk = max(1, min(_CHUNK, _CHUNK_BYTES // self._candidate_bytes))
-        resources.check_memory(self._candidate_bytes,
+        input_caps.check_memory(self._candidate_bytes,
                                f"via_points of shape {P.shape} (one interval vector)")
 
     @property
@@ -326,10 +326,10 @@ class Interpolator:
     def check_intervals(self, intervals, per_segment: bool = False) -> np.ndarray:
         """Validate intervals of shape (n,) or (B, n); return them as float (B, n).
 
-        Every entry a real number (not a bool or string) in ``resources.INTERVAL_RANGE``
-        ([1e-6, 1e20] s), each row's longest at most ``resources.INTERVAL_RATIO_MAX`` (1e13)
+        Every entry a real number (not a bool or string) in ``input_caps.INTERVAL_RANGE``
+        ([1e-6, 1e20] s), each row's longest at most ``input_caps.INTERVAL_RATIO_MAX`` (1e13)
         times its shortest, B >= 1, and the batch's estimated memory within
-        ``resources.MEMORY_CAP`` (checked first: that of ``metrics``, or with ``per_segment``
+        ``input_caps.MEMORY_CAP`` (checked first: that of ``metrics``, or with ``per_segment``
         that of ``segment_maxima`` and ``coefficients``); else ``InputError`` naming
         ``intervals`` and the first bad entry.
         """
@@ -344,17 +344,17 @@ class Interpolator:
             raise InputError(f"intervals has shape {h.shape}, an empty batch; expected (B, {n}) "
                              "with B >= 1")
         self._check_batch_memory(h.shape if h.ndim == 2 else (1, n), per_segment)
-        check_range(h, "intervals", *resources.INTERVAL_RANGE, "s", "INTERVAL_RANGE")
+        check_range(h, "intervals", *input_caps.INTERVAL_RANGE, "s", "INTERVAL_RANGE")
         h = h if h.ndim == 2 else h[None]
         if n > 1:
             ratio = h.max(axis=1) / h.min(axis=1)
-            if (ratio > resources.INTERVAL_RATIO_MAX).any():
-                b = int(np.argmax(ratio > resources.INTERVAL_RATIO_MAX))
+            if (ratio > input_caps.INTERVAL_RATIO_MAX).any():
+                b = int(np.argmax(ratio > input_caps.INTERVAL_RATIO_MAX))
                 row = "intervals" if np.ndim(intervals) == 1 else f"intervals[{b}]"
                 raise InputError(
                     f"{row} spans {h[b].min():g} to {h[b].max():g} s, a ratio of "
-                    f"{ratio[b]:.3g}; at most {resources.INTERVAL_RATIO_MAX:g} "
-                    "(jerklib.resources.INTERVAL_RATIO_MAX)")
+                    f"{ratio[b]:.3g}; at most {input_caps.INTERVAL_RATIO_MAX:g} "
+                    "(jerklib.input_caps.INTERVAL_RATIO_MAX)")
         return h
 
     def coefficients(self, intervals) -> np.ndarray:
@@ -674,7 +674,7 @@ class Interpolator:
         B, n = shape
         # dc, the Hermite inputs' derivatives, three maxima gradients and their temporaries
         nbytes = 8 * B * (40 * n * n * self.n_joints + 64 * n * self.n_joints)
-        resources.check_memory(nbytes, f"gradients for intervals of shape {shape} with "
+        input_caps.check_memory(nbytes, f"gradients for intervals of shape {shape} with "
                                        f"{self.n_joints} joints")
 
     def _coefficient_gradients(self, h: np.ndarray, columns=None, valid=None, K3=None):
@@ -814,7 +814,7 @@ class Interpolator:
             nbytes = B * (3 * n * N * 8 + self._candidate_bytes)
         else:  # (B, N) results, twice while the chunks are joined, and one chunk's temporaries
             nbytes = 2 * B * (4 * N + 1) * 8 + min(B, self._chunk) * self._candidate_bytes
-        resources.check_memory(nbytes + checks, f"intervals of shape {shape} with {N} joints")
+        input_caps.check_memory(nbytes + checks, f"intervals of shape {shape} with {N} joints")
 
     def _evaluate(self, h: np.ndarray, per_segment: bool = False) -> Metrics:
         """Metrics of validated intervals h, shape (B, n)."""

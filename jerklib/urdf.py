@@ -46,7 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
-from jerklib import resources
+from jerklib import input_caps
 from jerklib.errors import InputError
 from jerklib.kinematics import SerialRobot
 from jerklib.validation import finite_array
@@ -349,7 +349,7 @@ def _limits(model, idx_q: np.ndarray, nq: np.ndarray) -> dict:
     velocity = np.degrees(np.array(model.velocityLimit, dtype=float))
     effort = np.array(model.effortLimit, dtype=float)
     given = {"position_limits": (position, np.all(nq == 1) and np.all(lower < upper)
-                                 and np.abs(position).max() <= resources.ANGLE_MAX),
+                                 and np.abs(position).max() <= input_caps.ANGLE_MAX),
              "velocity_limits": (velocity, np.all(velocity > 0)),
              "effort_limits": (effort, np.all(effort > 0))}
     return {key: finite_array(x, key) if ok and np.all(np.abs(x) < _ABSENT) else None

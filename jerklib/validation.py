@@ -51,7 +51,7 @@ def finite_array(value, name: str, ndim: int | None = None, size: int | None = N
     positive : bool
         Require every entry > 0.
     within : (lo, hi), optional
-        Require lo <= entry <= hi (``check_range``, with ``unit`` and the ``jerklib.resources``
+        Require lo <= entry <= hi (``check_range``, with ``unit`` and the ``jerklib.input_caps``
         constant ``source`` named in the message).
     finite : bool
         Reject NaN and infinities (False: the caller's own range check does).
@@ -89,7 +89,7 @@ def check_range(arr: np.ndarray, name: str, lo: float, hi: float, unit: str = ""
                 source: str = "") -> None:
     """Raise ``InputError`` naming the first entry of ``arr`` outside [lo, hi] (NaN included):
     ``{name}[i] is not finite``, ``... must be positive`` (when lo > 0 >= the entry), else
-    ``{name}[i] = v is outside [lo, hi] unit (jerklib.resources.{source})``."""
+    ``{name}[i] = v is outside [lo, hi] unit (jerklib.input_caps.{source})``."""
     bad = ~((arr >= lo) & (arr <= hi))
     if not bad.any():
         return
@@ -99,7 +99,7 @@ def check_range(arr: np.ndarray, name: str, lo: float, hi: float, unit: str = ""
         raise InputError(f"{label} is not finite ({v})")
     if lo > 0 >= v:
         raise InputError(f"{label} must be positive, got {v:g}")
-    where = f" (jerklib.resources.{source})" if source else ""
+    where = f" (jerklib.input_caps.{source})" if source else ""
     raise InputError(f"{label} = {v:g} is outside [{lo:g}, {hi:g}]{' ' * bool(unit)}{unit}{where}")
 
 

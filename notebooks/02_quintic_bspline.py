@@ -14,13 +14,13 @@ def _():
     import numpy as np
     from scipy.interpolate import make_interp_spline
 
-    from jerklib import paper, uniform
+    from jerklib import paper, uniform_knots
     from jerklib.case import load_case
     from jerklib.evaluation import evaluate
     from jerklib.outputs import plots
     from jerklib.paper import checks
 
-    return checks, evaluate, load_case, make_interp_spline, mo, np, paper, plots, uniform
+    return checks, evaluate, load_case, make_interp_spline, mo, np, paper, plots, uniform_knots
 
 
 @app.cell(hide_code=True)
@@ -135,12 +135,13 @@ def _(mo):
 
 
 @app.cell
-def _(case, checks, uniform):
-    # Eq. (4) and Eq. (5) as printed against the uniform quintic basis element (jerklib.uniform),
+def _(case, checks, uniform_knots):
+    # Eq. (4) and Eq. (5) as printed against the uniform quintic basis element
+    # (jerklib.uniform_knots),
     # each solved and evaluated on the 6 s case (jerklib.paper.checks)
     eq4 = checks.eq4_rows(case)
     eq5 = checks.eq5_matrix(case)
-    V4 = uniform.control_points(case.via_points, 6.0)
+    V4 = uniform_knots.control_points(case.via_points, 6.0)
     return V4, eq4, eq5
 
 

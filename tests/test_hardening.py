@@ -9,38 +9,38 @@ from helpers import TABLE8, paper_dict
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from jerklib import resources
+from jerklib import input_caps
 from jerklib.case import OptimizerSettings, parse_case
 from jerklib.errors import CaseError, InputError
 from jerklib.planning import settings_with
 
-# --- jerklib.resources -----------------------------------------------------------------------
+# --- jerklib.input_caps -----------------------------------------------------------------------
 
 
 def test_check_memory_names_what_and_the_cap():
-    resources.check_memory(resources.MEMORY_CAP, "fits")
+    input_caps.check_memory(input_caps.MEMORY_CAP, "fits")
     with pytest.raises(InputError, match=r"^population = 1e8 needs about 8 GiB; the cap is 4 GiB "
-                                         r"\(jerklib.resources.MEMORY_CAP\)$"):
-        resources.check_memory(8 * resources.GiB, "population = 1e8")
+                                         r"\(jerklib.input_caps.MEMORY_CAP\)$"):
+        input_caps.check_memory(8 * input_caps.GiB, "population = 1e8")
 
 
 def test_check_memory_reads_the_cap_at_call_time(monkeypatch):
-    monkeypatch.setattr(resources, "MEMORY_CAP", 16 * resources.GiB)
-    resources.check_memory(8 * resources.GiB, "fits now")
+    monkeypatch.setattr(input_caps, "MEMORY_CAP", 16 * input_caps.GiB)
+    input_caps.check_memory(8 * input_caps.GiB, "fits now")
 
 
 def test_check_count_names_the_constant():
-    assert resources.check_count("runs", resources.MAX_RUNS, "MAX_RUNS") == resources.MAX_RUNS
+    assert input_caps.check_count("runs", input_caps.MAX_RUNS, "MAX_RUNS") == input_caps.MAX_RUNS
     with pytest.raises(InputError, match=r"^runs = 100000000 exceeds the cap of 10000 "
-                                         r"\(jerklib.resources.MAX_RUNS\)$"):
-        resources.check_count("runs", 100_000_000, "MAX_RUNS")
+                                         r"\(jerklib.input_caps.MAX_RUNS\)$"):
+        input_caps.check_count("runs", 100_000_000, "MAX_RUNS")
 
 
 def test_optimizer_bytes_grows_with_every_factor():
-    base = resources.optimizer_bytes(1, 30, 5, 100)
+    base = input_caps.optimizer_bytes(1, 30, 5, 100)
     for args in [(2, 30, 5, 100), (1, 60, 5, 100), (1, 30, 10, 100), (1, 30, 5, 200)]:
-        assert resources.optimizer_bytes(*args) > base
-    assert resources.optimizer_bytes(1, 10**8, 5, 100) > resources.MEMORY_CAP
+        assert input_caps.optimizer_bytes(*args) > base
+    assert input_caps.optimizer_bytes(1, 10**8, 5, 100) > input_caps.MEMORY_CAP
 
 
 # --- case files: every number finite and in its documented range ---------------------------
@@ -64,25 +64,25 @@ def _with(path, value):
     (("optimizer", "v_clamp"), -1.0, r"\[optimizer\] v_clamp = -1 is outside \[0, 1\]"),
     (("optimizer", "c1"), 10**400, r"\[optimizer\] c1 contains a number too large to be finite$"),
     (("optimizer", "population"), 10**8,
-     r"\[optimizer\] population = 100000000 exceeds the cap of 1000000 \(jerklib.resources"),
+     r"\[optimizer\] population = 100000000 exceeds the cap of 1000000 \(jerklib.input_caps"),
     (("optimizer", "population"), 10**400,
      r"\[optimizer\] population = an integer of 1329 bits exceeds"),
     (("optimizer", "iterations"), 10**9, r"\[optimizer\] iterations = 1000000000 exceeds the cap"),
     (("optimizer", "algorithm"), "WOA", r"unknown algorithm 'WOA'; valid: iwoa-pso, iwoa,"),
     (("path", "via_points"), (TABLE8 * [[1e200] + [1] * 5]).tolist(),
      r"\[path\] via_points\[0, 0\] = 1.2034e\+202 is outside \[-1e\+06, 1e\+06\] deg "
-     r"\(jerklib.resources.ANGLE_MAX\)$"),
+     r"\(jerklib.input_caps.ANGLE_MAX\)$"),
     (("path", "via_points"), [[10**400] * 6] + TABLE8[1:].tolist(),
      r"\[path\] via_points contains a number too large to be finite$"),
     (("limits", "jerk"), [60, 60, 1e-12, 70, 75, 60],
      r"\[limits\] jerk\[2\] = 1e-12 is outside \[1e-09, 1e\+09\] deg/s³ "
-     r"\(jerklib.resources.LIMIT_RANGE\)$"),
+     r"\(jerklib.input_caps.LIMIT_RANGE\)$"),
     (("limits", "velocity"), [1e10] * 6, r"\[limits\] velocity\[0\] = 1e\+10 is outside"),
     (("path", "reference_intervals"), [6, 6, 1e-9, 6, 6],
      r"\[path\] reference_intervals\[2\] = 1e-09 is outside \[1e-06, 1e\+06\] s"),
     (("objective", "interval_bounds"), [1e-80, 1.0],
      r"\[objective\] interval_bounds\[0\] = 1e-80 is outside \[1e-06, 1e\+06\] s "
-     r"\(jerklib.resources.INTERVAL_BOUNDS_RANGE\)$"),
+     r"\(jerklib.input_caps.INTERVAL_BOUNDS_RANGE\)$"),
     (("objective", "interval_bounds"), [1.0, 1e7],
      r"\[objective\] interval_bounds\[1\] = 1e\+07 is outside \[1e-06, 1e\+06\] s"),
     (("objective", "elastic"), 1e300, r"\[objective\] elastic = 1e\+300 is outside \[0, 1e\+12\]"),
@@ -116,7 +116,7 @@ def test_case_range_ends_are_accepted():
     ("seed", True, r"\[optimizer\] seed must be an integer >= 0, got True"),
     ("seed", -1, r"\[optimizer\] seed must be an integer >= 0"),
     ("seed", 2**64, r"\[optimizer\] seed = 18446744073709551616 exceeds the cap of "
-                    r"9223372036854775807 \(jerklib.resources.MAX_SEED\)"),
+                    r"9223372036854775807 \(jerklib.input_caps.MAX_SEED\)"),
     ("seed", 1.5, r"\[optimizer\] seed must be an integer >= 0"),
     ("iterations", True, r"\[optimizer\] iterations must be an integer >= 1, got True"),
     ("population", 4.0, r"\[optimizer\] population must be an integer >= 2"),

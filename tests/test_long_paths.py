@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from helpers import PAPER_CASE
 
-from jerklib import resources
+from jerklib import input_caps
 from jerklib.baselines.spline_family import min_jerk_at, pareto_front, plan_duration
 from jerklib.case import load_case, parse_case, read_via_points_csv
 from jerklib.cli import main
@@ -95,10 +95,10 @@ def test_csv_missing_folder_and_too_many_rows(tmp_path, monkeypatch):
         read_via_points_csv(tmp_path / "nope.csv")
     with pytest.raises(CaseError, match="is a directory"):
         read_via_points_csv(tmp_path)
-    monkeypatch.setattr(resources, "MAX_VIA_POINTS", 5)
+    monkeypatch.setattr(input_caps, "MAX_VIA_POINTS", 5)
     path = tmp_path / "long.csv"
     path.write_text("1,2\n" * 6)
-    with pytest.raises(CaseError, match=r"more than 5 via points \(jerklib.resources"):
+    with pytest.raises(CaseError, match=r"more than 5 via points \(jerklib.input_caps"):
         read_via_points_csv(path)
     path.write_text("1,2\n" * 5)
     assert read_via_points_csv(path).shape == (5, 2)

@@ -470,11 +470,11 @@ def test_good_seed_kinds_are_accepted():
 
 
 @pytest.mark.parametrize("kwargs,match", [
-    (dict(pop=10**8), r"^pop = 100000000 exceeds the cap of 1000000 \(jerklib.resources"),
+    (dict(pop=10**8), r"^pop = 100000000 exceeds the cap of 1000000 \(jerklib.input_caps"),
     (dict(iters=10**12), r"^iters = 1000000000000 exceeds the cap"),
     (dict(pop=10**6, lower=-np.ones(60), upper=np.ones(60), iters=5),
      r"^1 run\(s\) of pop = 1000000 x 60 variables over iters = 5 needs about 7.15 GiB; the "
-     r"cap is 4 GiB \(jerklib.resources.MEMORY_CAP\)$"),
+     r"cap is 4 GiB \(jerklib.input_caps.MEMORY_CAP\)$"),
     (dict(iters=9_000_000, seeds=range(100)), r"needs about .* GiB; the cap is"),
     (dict(seeds=range(10**8)), r"^runs \(len\(seeds\)\) = 100000000 exceeds the cap"),
 ])

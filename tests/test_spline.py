@@ -298,12 +298,12 @@ def test_valid_extremes_give_finite_metrics_without_warnings(
 
 def test_intervals_of_1e_minus_80_are_rejected_not_nan():
     with pytest.raises(InputError, match=r"^intervals\[1\] = 1e-80 is outside \[1e-06, 1e\+20\] "
-                                         r"s \(jerklib.resources.INTERVAL_RANGE\)$"):
+                                         r"s \(jerklib.input_caps.INTERVAL_RANGE\)$"):
         metrics([[0, 0], [1, 2], [3, 1]], [1.0, 1e-80])
     with pytest.raises(InputError, match=r"^intervals\[0, 0\] = 1e\+300 is outside"):
         metrics([[0, 0], [1, 2]], [[1e300]])
     with pytest.raises(InputError, match=r"^intervals spans 1e-06 to 1e\+10 s, a ratio of 1e\+16;"
-                                         r" at most 1e\+13 \(jerklib.resources.INTERVAL_RATIO_MAX"):
+                                         r" at most 1e\+13 \(jerklib.input_caps.INTERVAL_RATIO_MAX"):
         metrics([[0], [1], [2]], [1e-6, 1e10])
     with pytest.raises(InputError, match=r"^intervals\[1\] spans"):
         metrics([[0], [1], [2]], [[1, 1], [1e-6, 1e10]])
@@ -336,7 +336,7 @@ def test_trajectory_intervals_must_be_real_numbers(h):
     ([[0, True], [1, 1]], "via_points must contain only numbers"),
     ([["0", 1], [1, 1]], "via_points must contain only numbers"),
     ([[0, 1e200], [1, 1]], r"via_points\[0, 1\] = 1e\+200 is outside \[-1e\+06, 1e\+06\] "
-                           r"\(jerklib.resources.ANGLE_MAX\)"),
+                           r"\(jerklib.input_caps.ANGLE_MAX\)"),
     ([[0, -np.inf], [1, 1]], r"via_points\[0, 1\] is not finite \(-inf\)"),
     (np.zeros((10_002, 1)), r"via_points rows = 10002 exceeds the cap of 10001"),
 ])

@@ -1,5 +1,5 @@
 """Deterministic baselines inside the spline family: the exact optimum of Eq. (1), the minimum
-time, and the time-jerk Pareto front (SLSQP with exact gradients, ``jerklib.constrained``).
+time, and the time-jerk Pareto front (SLSQP with exact gradients, ``jerklib.gradient_planner``).
 
 The objective of Eq. (1) is smooth in the intervals away from switches of the arg-max, and the
 problem has only n variables, so a gradient method with the exact per-segment maxima (and
@@ -22,13 +22,13 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from jerklib import constrained
+from jerklib import gradient_planner
 from jerklib.baselines.summary import BaselineSummary, ParetoFront
 from jerklib.case import Case, ObjectiveSettings
-from jerklib.constrained import ConstrainedProblem, solve
 from jerklib.errors import InfeasibleError
 from jerklib.evaluation import evaluate
 from jerklib.free_states import check_duration
+from jerklib.gradient_planner import ConstrainedProblem, solve
 from jerklib.objective import TimeJerkObjective
 from jerklib.planning import PlanResult, make_feasible, plan_slsqp
 
@@ -108,7 +108,7 @@ def reference_optimum(case: Case, objective: ObjectiveSettings | None = None,
     """The exact constrained optimum of Eq. (1): multi-start SLSQP with exact gradients
     (``jerklib.planning.plan_slsqp``), then ``make_feasible``.
 
-    ``starts`` defaults to ``jerklib.constrained.default_starts(n)``. Returns a
+    ``starts`` defaults to ``jerklib.gradient_planner.default_starts(n)``. Returns a
     ``BaselineSummary`` with ``objective`` (Eq. (1) value, penalty 0) and ``details``
     ``starts``, ``converged`` (how many starts SLSQP reported successful) and ``iterations``.
     Its intervals lie within ``interval_bounds``.
@@ -138,15 +138,15 @@ def min_time(case: Case, objective: ObjectiveSettings | None = None,
     """The shortest total time with every limit held, within this spline family and
     ``interval_bounds`` (``InfeasibleError`` as in ``reference_optimum`` when no start ends
     feasible there). Each start is first brought near the limits segment by segment
-    (``jerklib.constrained.stretched_per_segment``)."""
+    (``jerklib.gradient_planner.stretched_per_segment``)."""
     t0 = time.perf_counter()
     weights = objective or case.objective
     lo, hi = weights.interval_bounds
     problem = ConstrainedProblem(case, weights, cost="time")
-    count = starts or constrained.default_starts(case.n_intervals)
+    count = starts or gradient_planner.default_starts(case.n_intervals)
     tried = [np.full(case.n_intervals, hi)]
-    starts = (constrained.stretched_per_segment(case, x0) for x0 in
-              constrained.starts(case, weights, count, np.random.default_rng(seed)))
+    starts = (gradient_planner.stretched_per_segment(case, x0) for x0 in
+              gradient_planner.starts(case, weights, count, np.random.default_rng(seed)))
     best, iterations = _best_solution(case, problem, starts, hi, tried, np.sum)
     if best is None:
         raise _infeasible(case, weights, tried)

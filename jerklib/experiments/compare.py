@@ -8,8 +8,8 @@ repair that ``jerklib plan`` applies.
 
 Gaps are relative to the exact optimum (``jerklib.baselines.summary.relative_gap``): when its
 objective is 0 they are ``None`` unless every run reaches it exactly, with the reason in
-``gap_note``, never NaN. ``runs`` is at most ``jerklib.resources.MAX_RUNS``, and the memory of
-runs x population x intervals is estimated (``jerklib.resources.check_memory``) before the
+``gap_note``, never NaN. ``runs`` is at most ``jerklib.input_caps.MAX_RUNS``, and the memory of
+runs x population x intervals is estimated (``jerklib.input_caps.check_memory``) before the
 exact optimum or any run is computed. A case whose limits cannot be met within
 ``interval_bounds`` raises ``InfeasibleError`` from the exact optimum, as ``plan`` reports it
 (``jerklib compare`` exits 3).
@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from jerklib import resources
+from jerklib import input_caps
 from jerklib.baselines.spline_family import reference_optimum
 from jerklib.baselines.summary import BaselineSummary, relative_gap
 from jerklib.case import Case
@@ -33,7 +33,7 @@ from jerklib.experiments.config import check_int, check_names
 from jerklib.experiments.results import summary
 from jerklib.objective import TimeJerkObjective
 from jerklib.optimizers import ALGORITHMS, minimize_runs
-from jerklib.positions import position_extrema
+from jerklib.position_extrema import position_extrema
 
 __all__ = ["CompareRecord", "CompareResult", "compare"]
 
@@ -134,7 +134,7 @@ def compare(case: Case, runs: int = 20, algorithms: Sequence[str] | None = None,
     ----------
     case : Case
     runs : int
-        Seeds per algorithm, 1 to ``jerklib.resources.MAX_RUNS``.
+        Seeds per algorithm, 1 to ``jerklib.input_caps.MAX_RUNS``.
     algorithms : sequence of str, optional
         Distinct exact names from ``jerklib.optimizers.ALGORITHMS`` (default: all of them).
     reference : BaselineSummary, optional
@@ -147,17 +147,17 @@ def compare(case: Case, runs: int = 20, algorithms: Sequence[str] | None = None,
     Raises
     ------
     InputError
-        Bad ``runs`` or ``algorithms``, or more memory than ``jerklib.resources.MEMORY_CAP``.
+        Bad ``runs`` or ``algorithms``, or more memory than ``jerklib.input_caps.MEMORY_CAP``.
     InfeasibleError
         The limits cannot be met within ``interval_bounds`` (from the exact optimum).
     """
-    runs = resources.check_count("runs", check_int("runs", runs, 1), "MAX_RUNS")
+    runs = input_caps.check_count("runs", check_int("runs", runs, 1), "MAX_RUNS")
     names = list(ALGORITHMS) if algorithms is None else algorithms
     check_names("algorithms", names, list(ALGORITHMS))
     opt = case.optimizer
     n, N, rows = case.n_intervals, case.n_joints, runs * opt.population
-    resources.check_memory(  # the runs' state, and one iteration's candidates and metrics
-        resources.optimizer_bytes(runs, opt.population, n, opt.iterations)
+    input_caps.check_memory(  # the runs' state, and one iteration's candidates and metrics
+        input_caps.optimizer_bytes(runs, opt.population, n, opt.iterations)
         + rows * (n + 4 * N + 1) * 8 * 2,
         f"runs = {runs} x population = {opt.population} x {n} intervals over iterations = "
         f"{opt.iterations}")

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from jerklib import resources
+from jerklib import input_caps
 from jerklib.errors import InputError
 from jerklib.experiments import functions as registry
 from jerklib.optimizers import ALGORITHMS
@@ -144,13 +144,13 @@ def _largest(config: BenchConfig) -> tuple[int, int]:
 
 def validate(config: BenchConfig) -> None:
     """Raise `InputError` (one line, naming the field) for a bad configuration: names, sizes
-    within the caps of ``jerklib.resources`` and the memory of one pair (`pair_bytes`)."""
+    within the caps of ``jerklib.input_caps`` and the memory of one pair (`pair_bytes`)."""
     check_names("algorithms", config.algorithms, list(ALGORITHMS))
     check_names("functions", config.functions, registry.NAMES)
     for name, low, hint, cap in (("runs", 2, " (for a standard deviation)", "MAX_RUNS"),
                                  ("iters", 1, "", "MAX_ITERATIONS"),
                                  ("pop", 2, "", "MAX_POPULATION"), ("seed", 0, "", "MAX_SEED")):
-        resources.check_count(name, check_int(name, getattr(config, name), low, hint), cap)
+        input_caps.check_count(name, check_int(name, getattr(config, name), low, hint), cap)
     if config.dim is not None and check_int("dim", config.dim, 2, " (or none: 30)") > MAX_DIM:
         d = int(config.dim)
         shown = str(d) if d < 10**30 else f"an integer of {d.bit_length()} bits"
@@ -169,7 +169,7 @@ def validate(config: BenchConfig) -> None:
         raise InputError(f"{tasks:,} tasks exceed the cap of {MAX_TASKS:,} "
                          "(jerklib.experiments.config.MAX_TASKS)")
     dim, pop = _largest(config)
-    resources.check_memory(pair_bytes(config), f"runs = {config.run_block} x pop = {pop} x "
+    input_caps.check_memory(pair_bytes(config), f"runs = {config.run_block} x pop = {pop} x "
                                                f"{dim} variables over iters = {config.iters}")
 
 
@@ -193,7 +193,7 @@ def _check_sweep(config: BenchConfig) -> None:
             if name == "pop":
                 if not _is_int(v, 2):
                     raise InputError(f"{label} value {v!r}; expected integers pop >= 2")
-                resources.check_count(label, int(v), "MAX_POPULATION")
+                input_caps.check_count(label, int(v), "MAX_POPULATION")
             for a in owners:
                 ALGORITHMS[a].check_param(name, v, label)
 
@@ -208,11 +208,11 @@ def variants(config: BenchConfig, algorithm: str) -> list[dict]:
 
 def pair_bytes(config: BenchConfig) -> int:
     """Estimated memory of one task of `config`, bytes: the runs' state and history
-    (``jerklib.resources.optimizer_bytes``) plus the stacked (runs, iters) history and its copy
+    (``jerklib.input_caps.optimizer_bytes``) plus the stacked (runs, iters) history and its copy
     sent back from a worker."""
     dim, pop = _largest(config)
     runs = config.run_block
-    return resources.optimizer_bytes(runs, pop, dim, 2 * config.iters) + 16 * runs * config.iters
+    return input_caps.optimizer_bytes(runs, pop, dim, 2 * config.iters) + 16 * runs * config.iters
 
 
 def run_seeds(seed: int, algorithm: str, function: str, runs: Sequence[int],

@@ -49,7 +49,7 @@ from typing import Any
 import numpy as np
 import scipy
 
-from jerklib import resources
+from jerklib import input_caps
 from jerklib.experiments import functions as registry
 from jerklib.experiments import tables
 from jerklib.experiments.config import (
@@ -340,7 +340,7 @@ def run_pairs(config: BenchConfig, jobs: int | None = None, progress=None,
     jobs = check_int("jobs", (os.cpu_count() or 1) if jobs is None else jobs, 1)
     todo = tasks(config)
     workers = 1 if jobs == 1 or client is not None else min(jobs, len(todo))
-    resources.check_memory(workers * pair_bytes(config),
+    input_caps.check_memory(workers * pair_bytes(config),
                            f"jobs = {workers} pairs at once, each of runs = {config.run_block} "
                            f"x pop = {config.pop} over iters = {config.iters}")
     stored = ((t, store.get(t)) for t in todo) if store is not None else ()

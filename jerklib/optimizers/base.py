@@ -42,7 +42,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from jerklib import resources
+from jerklib import input_caps
 from jerklib.errors import InputError
 from jerklib.validation import finite_array, show
 
@@ -110,19 +110,19 @@ def _check_int(name: str, value, minimum: int, why: str, cap: str) -> int:
         raise InputError(f"{name} must be an integer, got {show(value, 40)}")
     if value < minimum:
         raise InputError(f"{name} = {value} is too small; expected {name} >= {minimum}{why}")
-    return resources.check_count(name, int(value), cap)
+    return input_caps.check_count(name, int(value), cap)
 
 
 def check_seed(seed, name: str = "seed") -> SeedLike:
     """``seed`` if it is a valid seed of one run, else ``InputError`` naming ``name``.
 
-    Valid: an integer in [0, ``jerklib.resources.MAX_SEED``] (not a bool), a
+    Valid: an integer in [0, ``jerklib.input_caps.MAX_SEED``] (not a bool), a
     ``numpy.random.SeedSequence``, a ``numpy.random.Generator``, or None (fresh entropy).
     """
     if seed is None or isinstance(seed, np.random.SeedSequence | np.random.Generator):
         return seed
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) \
-            or not 0 <= seed <= resources.MAX_SEED:
+            or not 0 <= seed <= input_caps.MAX_SEED:
         raise InputError(f"{name} must be an integer in [0, 2**63 - 1], a numpy SeedSequence "
                          f"or Generator, or None; got {show(seed, 40)}")
     return int(seed)
@@ -166,9 +166,9 @@ class Strategy:
     ------
     InputError
         One line naming the argument: bounds, ``pop`` and ``iters`` (integers, at most
-        ``jerklib.resources.MAX_POPULATION`` and ``MAX_ITERATIONS``), parameters, seeds
+        ``jerklib.input_caps.MAX_POPULATION`` and ``MAX_ITERATIONS``), parameters, seeds
         (`check_seed`; at most ``MAX_RUNS`` of them), and the estimated memory of the runs
-        (``jerklib.resources.check_memory``), all checked before anything is allocated.
+        (``jerklib.input_caps.check_memory``), all checked before anything is allocated.
 
     Subclasses set `name`, `defaults`, optionally `min_pop`, `even_pop`, `ranges`, `choices`,
     and implement `_setup` (state from the evaluated initial population), `_propose` (the
@@ -232,8 +232,8 @@ class Strategy:
         self.batched = seeds is not None
         self.seeds = _check_seeds(seeds) if self.batched else [check_seed(seed)]
         self.runs = len(self.seeds)
-        resources.check_memory(
-            resources.optimizer_bytes(self.runs, self.pop, self.dim, self.steps),
+        input_caps.check_memory(
+            input_caps.optimizer_bytes(self.runs, self.pop, self.dim, self.steps),
             f"{self.runs} run(s) of pop = {self.pop} x {self.dim} variables over "
             f"iters = {self.iters}")
         self._rngs = [np.random.default_rng(s) for s in self.seeds]

@@ -35,7 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
-from jerklib import resources
+from jerklib import input_caps
 from jerklib.errors import InfeasibleError, InputError, JerklibError
 from jerklib.kinematics import check_joint_names
 from jerklib.outputs.files import read_json
@@ -48,7 +48,7 @@ __all__ = ["ARG_MAX_BYTES", "MAX_POINTS", "MESSAGE_TYPE", "TOPIC", "JointTraject
 MESSAGE_TYPE = "trajectory_msgs/msg/JointTrajectory"
 TOPIC = "/joint_trajectory"
 MAX_POINTS = 1_000_000
-"""The most points of one exported message (read at call time, like ``jerklib.resources``):
+"""The most points of one exported message (read at call time, like ``jerklib.input_caps``):
 the MCAP encoder holds every point as Python objects, about 2.5 KB each for 6 joints."""
 MAX_DURATION_S = 2**31 - 1
 """``builtin_interfaces/Duration.sec`` is an int32."""
@@ -153,7 +153,7 @@ def joint_trajectory(traj: Trajectory, rate: float, names) -> JointTrajectoryMes
     """
     names = check_joint_names(list(names), traj.n_joints)
     ns = sample_times_ns(traj.duration, rate)
-    resources.check_memory(ns.size * (_POINT_BYTES + 100 * traj.n_joints),
+    input_caps.check_memory(ns.size * (_POINT_BYTES + 100 * traj.n_joints),
                            f"{ns.size} points x {traj.n_joints} joints")
     t = ns / 1e9
     q, dq, ddq = (np.deg2rad(traj(t, k)) for k in range(3))

@@ -65,7 +65,7 @@ from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
-from jerklib import uniform
+from jerklib import uniform_knots
 from jerklib.baselines.spline_family import min_time, pareto_front, reference_optimum
 from jerklib.case import Case
 from jerklib.errors import InputError
@@ -403,8 +403,8 @@ _H_UNIFORM = 6.0
 def _uniform_gap(case: Case, rows=None, matrix=None) -> float:
     """Largest |q| difference (deg) between Eq. (4)/(5) with the given rows / matrix and
     jerklib's spline, 6 s intervals."""
-    V = uniform.control_points(case.via_points, _H_UNIFORM, rows)
-    t, q = uniform.evaluate_segments(V, _H_UNIFORM, _U_GRID, matrix)
+    V = uniform_knots.control_points(case.via_points, _H_UNIFORM, rows)
+    t, q = uniform_knots.evaluate_segments(V, _H_UNIFORM, _U_GRID, matrix)
     traj = evaluate(case, np.full(case.n_intervals, _H_UNIFORM)).trajectory
     return float(np.max(np.abs(q - traj(t))))
 
@@ -412,7 +412,7 @@ def _uniform_gap(case: Case, rows=None, matrix=None) -> float:
 def eq4_rows(case: Case) -> PaperCheck:
     """Eq. (4)'s rows against the uniform quintic basis element."""
     _require_paper_case(case)
-    rows = uniform.eq4_rows()
+    rows = uniform_knots.eq4_rows()
     scale = float(abs(rows["velocity"][0]))
     gap_printed, gap_derived = _uniform_gap(case, P.EQ4_ROWS_PRINTED), _uniform_gap(case)
     derived = {k: np.round(v / abs(v[0])).astype(int) for k, v in rows.items()}
@@ -433,7 +433,7 @@ def eq4_rows(case: Case) -> PaperCheck:
 def eq5_matrix(case: Case) -> PaperCheck:
     """Eq. (5)'s matrix against the uniform quintic basis element; its prefactor."""
     _require_paper_case(case)
-    M = uniform.eq5_matrix()
+    M = uniform_knots.eq5_matrix()
     Mp = P.EQ5_MATRIX_PRINTED
     cells = [(int(r), int(c)) for r, c in np.argwhere(~np.isclose(M, Mp))]
     text = "; ".join(f"({r + 1},{c + 1}): {M[r, c]:g}" for r, c in cells)

@@ -35,7 +35,7 @@ EQ22_PRINTED = np.array(
 )
 
 # Eq. (5)'s matrix as printed (rows: powers of u; columns: V_{i-2}..V_{i+3}), prefactor printed
-# 1/120! (a typo for 1/120); and Eq. (4)'s rows as printed. See jerklib.uniform.
+# 1/120! (a typo for 1/120); and Eq. (4)'s rows as printed. See jerklib.uniform_knots.
 EQ5_MATRIX_PRINTED = np.array(
     [
         [1, 26, 66, 26, 1, 0],

@@ -80,7 +80,7 @@ def test_zero_reference_objective_gives_no_gap_and_a_reason(case, reference):
 
 
 @pytest.mark.parametrize("runs, message", [
-    (100_000_000, r"^runs = 100000000 exceeds the cap of 10000 \(jerklib.resources.MAX_RUNS\)$"),
+    (100_000_000, r"^runs = 100000000 exceeds the cap of 10000 \(jerklib.input_caps.MAX_RUNS\)$"),
     (10_001, r"^runs = 10001 exceeds the cap of 10000"),
 ])
 def test_runs_capped_before_anything_is_computed(case, monkeypatch, runs, message):

@@ -214,7 +214,7 @@ def test_progress_final_line_when_not_a_tty():
 
 
 @pytest.mark.parametrize("args, message", [
-    (["--pop", "100000000"], r"pop = 100000000 exceeds the cap of 1000000 (jerklib.resources"),
+    (["--pop", "100000000"], r"pop = 100000000 exceeds the cap of 1000000 (jerklib.input_caps"),
     (["--runs", "1000000000"], r"runs = 1000000000 exceeds the cap of 10000 "),
     (["--iters", "1000000000000"], r"iters = 1000000000000 exceeds the cap of 10000000"),
     (["--runs", "10000", "--pop", "10000", "--functions", "F1"],
@@ -235,11 +235,11 @@ def test_bench_extremes_refused_in_one_line(tmp_path, capsys, args, message):
 
 
 def test_parallel_pairs_memory_is_estimated(monkeypatch):
-    from jerklib import resources
+    from jerklib import input_caps
 
     config = BenchConfig(functions=("F1", "F2"), runs=2, iters=5, pop=4)
     one = runner.pair_bytes(config)
-    monkeypatch.setattr(resources, "MEMORY_CAP", int(1.5 * one))
+    monkeypatch.setattr(input_caps, "MEMORY_CAP", int(1.5 * one))
     runner.validate(config)  # one pair fits
     with pytest.raises(InputError, match=r"^jobs = 2 pairs at once"):
         runner.run_pairs(config, jobs=2)

@@ -33,7 +33,7 @@ CASES = [
             message="dim = an integer of 1326 bits exceeds the cap of 1,000,000"),
     Hostile("dim-memory", ("bench", "--algorithms", "woa", "--functions", "F1", "--runs", "20",
                            "--pop", "100000", "--dim", "1000000", "--out", "{out}"),
-            message="the cap is 4 GiB (jerklib.resources.MEMORY_CAP)"),
+            message="the cap is 4 GiB (jerklib.input_caps.MEMORY_CAP)"),
     # --budget
     *[Hostile(f"budget-{v or 'empty'}", ("bench", *FAST, "--budget", v, "--out", "{out}"),
               message="argument --budget: invalid choice")

@@ -16,7 +16,7 @@ from jerklib.evaluation import evaluate, position_utilization
 from jerklib.limits import Limits
 from jerklib.objective import TimeJerkObjective
 from jerklib.planning import make_feasible, plan
-from jerklib.positions import position_extrema, trajectory_position_extrema
+from jerklib.position_extrema import position_extrema, trajectory_position_extrema
 from jerklib.spline import Interpolator
 
 

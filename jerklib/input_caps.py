@@ -3,7 +3,7 @@
 Every large allocation is estimated first and refused, with one line naming the parameter,
 when it would exceed a cap; nothing is allocated before the check. The caps are module
 constants, read at call time, so a program that needs more may raise them first
-(``jerklib.resources.MEMORY_CAP = 16 * GiB``).
+(``jerklib.input_caps.MEMORY_CAP = 16 * GiB``).
 
 Caps
 ----
@@ -11,7 +11,7 @@ MEMORY_CAP = 4 GiB
     The most memory one estimated allocation may need: an optimizer's state and history
     (runs x population x variables, runs x iterations), a batch of exact metrics, samples of a
     trajectory. ``check_memory(nbytes, what)`` raises ``InputError`` "X needs about N GiB; the
-    cap is M GiB (jerklib.resources.MEMORY_CAP)".
+    cap is M GiB (jerklib.input_caps.MEMORY_CAP)".
 MAX_POPULATION = 1,000,000
     Agents per run (``pop``, ``[optimizer] population``, ``bench --pop``).
 MAX_RUNS = 10,000
@@ -99,24 +99,24 @@ def check_memory(nbytes: float, what: str) -> None:
     Raises
     ------
     InputError
-        ``{what} needs about {N} GiB; the cap is {M} GiB (jerklib.resources.MEMORY_CAP)``.
+        ``{what} needs about {N} GiB; the cap is {M} GiB (jerklib.input_caps.MEMORY_CAP)``.
     """
     if nbytes > MEMORY_CAP:
         raise InputError(f"{what} needs about {nbytes / GiB:.3g} GiB; the cap is "
-                         f"{MEMORY_CAP / GiB:g} GiB (jerklib.resources.MEMORY_CAP)")
+                         f"{MEMORY_CAP / GiB:g} GiB (jerklib.input_caps.MEMORY_CAP)")
 
 
 def check_count(name: str, value: int, cap: str) -> int:
     """Raise ``InputError`` if the integer ``value`` of ``name`` exceeds the cap named ``cap``.
 
     ``cap`` is the name of one of this module's constants (``"MAX_RUNS"``); the message names
-    both: ``runs = 100000000 exceeds the cap of 10000 (jerklib.resources.MAX_RUNS)``.
+    both: ``runs = 100000000 exceeds the cap of 10000 (jerklib.input_caps.MAX_RUNS)``.
     """
     limit = globals()[cap]
     if value > limit:
         shown = str(value) if int(value).bit_length() <= 128 else \
             f"an integer of {int(value).bit_length()} bits"
-        raise InputError(f"{name} = {shown} exceeds the cap of {limit} (jerklib.resources.{cap})")
+        raise InputError(f"{name} = {shown} exceeds the cap of {limit} (jerklib.input_caps.{cap})")
     return value
 
 

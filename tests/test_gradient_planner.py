@@ -1,4 +1,4 @@
-"""The gradient planner: ``jerklib.constrained`` (exact gradients and Jacobians, SLSQP with a
+"""The gradient planner: ``jerklib.gradient_planner`` (exact gradients and Jacobians, SLSQP with a
 working set) and ``plan_slsqp`` / ``plan(polish=True)``."""
 
 import time
@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from scipy.optimize import minimize as scipy_minimize
 
 import jerklib
-from jerklib import constrained
+from jerklib import gradient_planner
 from jerklib.baselines.spline_family import min_time
 from jerklib.case import Case
 from jerklib.evaluation import evaluate
@@ -51,16 +51,16 @@ def _central(fun, x, rel=1e-6):
 
 @settings(max_examples=25, deadline=None)
 @given(seed=st.integers(0, 10**6), via=st.integers(3, 9), joints=st.integers(1, 4),
-       cost=st.sampled_from(constrained.COSTS), position=st.booleans())
+       cost=st.sampled_from(gradient_planner.COSTS), position=st.booleans())
 def test_gradients_and_jacobians_match_finite_differences(seed, via, joints, cost, position):
     case = random_case(via, joints, seed, position)
-    problem = constrained.ConstrainedProblem(case, cost=cost)
+    problem = gradient_planner.ConstrainedProblem(case, cost=cost)
     x = np.random.default_rng(seed).uniform(0.5, 4.0, via - 1)
     g = problem.gradient(x)
-    c, f, b = _central(lambda y: constrained.ConstrainedProblem(case, cost=cost).value(y), x)
+    c, f, b = _central(lambda y: gradient_planner.ConstrainedProblem(case, cost=cost).value(y), x)
     np.testing.assert_allclose(g, c[0], rtol=1e-5, atol=1e-7 * np.abs(g).max())
     J = problem.utilization_jacobian(x)
-    c, f, b = _central(lambda y: constrained.ConstrainedProblem(case, cost=cost)
+    c, f, b = _central(lambda y: gradient_planner.ConstrainedProblem(case, cost=cost)
                        .utilization(y), x)
     smooth = np.abs(f - b) <= 1e-4 * (np.abs(c) + 1e-3)  # no arg-max switch within the step
     assert smooth.mean() > 0.9
@@ -70,7 +70,7 @@ def test_gradients_and_jacobians_match_finite_differences(seed, via, joints, cos
 def _independent_optimum(case):
     """Eq. (1) without penalty, minimized by SLSQP with scipy's own finite differences and the
     overall maxima (``Interpolator.metrics``) as constraints: an oracle sharing no gradient
-    code with ``jerklib.constrained``."""
+    code with ``jerklib.gradient_planner``."""
     interp = case.interpolator()
     w = case.objective
     lim = case.limits.stacked()
@@ -159,21 +159,21 @@ def test_polish_and_slsqp_refuse_each_other(case):
 
 def test_working_set_gives_the_answer_of_all_rows(monkeypatch):
     case = random_case(41, seed=2)
-    problem = constrained.ConstrainedProblem(case)
-    assert problem.n_rows > constrained.ALL_ROWS
+    problem = gradient_planner.ConstrainedProblem(case)
+    assert problem.n_rows > gradient_planner.ALL_ROWS
     x0 = np.full(case.n_intervals, 2.0)
-    a = constrained.solve(problem, x0)
-    monkeypatch.setattr(constrained, "ALL_ROWS", 10**9)
-    b = constrained.solve(constrained.ConstrainedProblem(case), x0)
+    a = gradient_planner.solve(problem, x0)
+    monkeypatch.setattr(gradient_planner, "ALL_ROWS", 10**9)
+    b = gradient_planner.solve(gradient_planner.ConstrainedProblem(case), x0)
     assert a.feasible and b.feasible
     assert abs(a.fun - b.fun) <= 1e-6 * b.fun
 
 
 def test_two_starts_agree_on_a_21_via_point_path():
     case = random_case(21, seed=1)
-    problem = constrained.ConstrainedProblem(case)
-    x0s = constrained.starts(case, None, 3, np.random.default_rng(5))[1:]
-    f = [constrained.solve(problem, x).fun for x in x0s]
+    problem = gradient_planner.ConstrainedProblem(case)
+    x0s = gradient_planner.starts(case, None, 3, np.random.default_rng(5))[1:]
+    f = [gradient_planner.solve(problem, x).fun for x in x0s]
     assert abs(f[0] - f[1]) <= 1e-6 * min(f)
 
 
@@ -214,10 +214,10 @@ def test_band_jacobians_equal_the_dense_ones(monkeypatch):
     rows included."""
     case = random_case(130, seed=3, position=True)
     x = np.random.default_rng(2).uniform(0.3, 3.0, case.n_intervals)
-    monkeypatch.setattr(constrained, "BAND_INTERVALS", 10**9)
-    dense = constrained.ConstrainedProblem(case)
-    monkeypatch.setattr(constrained, "BAND_INTERVALS", 1)
-    band = constrained.ConstrainedProblem(case)
+    monkeypatch.setattr(gradient_planner, "BAND_INTERVALS", 10**9)
+    dense = gradient_planner.ConstrainedProblem(case)
+    monkeypatch.setattr(gradient_planner, "BAND_INTERVALS", 1)
+    band = gradient_planner.ConstrainedProblem(case)
     lanes = case.interpolator().segment_maxima_band_gradients(x).columns.shape[1]
     assert lanes < case.n_intervals  # a real band, not every interval
     np.testing.assert_array_equal(band.utilization(x), dense.utilization(x))

@@ -6,7 +6,7 @@ acceleration conditions at both ends) and evaluated per segment by a constant 6 
 (Eq. 5). This module builds both from scipy's uniform quintic basis element, so they can be
 checked against the printed versions (``jerklib.paper.EQ4_ROWS_PRINTED``,
 ``jerklib.paper.EQ5_MATRIX_PRINTED``) and against the general construction. Findings
-(tests/test_uniform.py):
+(tests/test_uniform_knots.py):
 
 - Eq. (5)'s prefactor is 1/120, not the printed 1/120!; its entry (2, 2) (1-based) is -50, not 50.
 - Eq. (4)'s velocity row is [-1, -10, 0, 10, 1], not the printed [1, 10, 0, -10, 1].

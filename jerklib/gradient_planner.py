@@ -8,7 +8,7 @@ Eq. (1) without its penalty term, with the limits as constraints instead:
 
 with ``cost`` one of ``COSTS``: Eq. (1)'s time and jerk terms, the total time T, or the mean
 squared jerk sum_j integral q_j'''^2 dt / T. Gradients and constraint Jacobians are exact
-(``Interpolator.segment_maxima_gradients``, ``jerklib.positions``); scipy's SLSQP solves it.
+(``Interpolator.segment_maxima_gradients``, ``jerklib.position_extrema``); scipy's SLSQP solves it.
 Constraints are per segment, joint and kind, written as ``1 - utilization >= 0``, so every row is
 scaled alike.
 
@@ -37,11 +37,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize as scipy_minimize
 
-from jerklib import resources
+from jerklib import input_caps
 from jerklib.case import Case, ObjectiveSettings
 from jerklib.dynamics import segment_torque_gradients
 from jerklib.errors import InputError
-from jerklib.positions import segment_position_extrema_gradients
+from jerklib.position_extrema import segment_position_extrema_gradients
 
 __all__ = ["COSTS", "ConstrainedProblem", "LocalResult", "default_starts", "solve", "starts",
            "stretched_per_segment"]
@@ -141,7 +141,7 @@ class ConstrainedProblem:
         n, N = case.n_intervals, case.n_joints
         self.n_rows = (3 + 2 * (ranges is not None)) * n * N
         self.n_rows += n * N * (case.limits.torque is not None)  # torque rows
-        resources.check_memory(8 * 2 * self.n_rows * n, f"the constraint Jacobian of {n} "
+        input_caps.check_memory(8 * 2 * self.n_rows * n, f"the constraint Jacobian of {n} "
                                                         f"intervals and {N} joints")
         self._x = None
         self.nfev = 0
@@ -149,7 +149,7 @@ class ConstrainedProblem:
     def _evaluate(self, x: np.ndarray) -> None:
         if self._x is not None and np.array_equal(x, self._x):
             return
-        h = np.clip(np.asarray(x, dtype=float), *resources.INTERVAL_RANGE)
+        h = np.clip(np.asarray(x, dtype=float), *input_caps.INTERVAL_RANGE)
         N = self.case.n_joints
         band = None
         if h.size >= BAND_INTERVALS:

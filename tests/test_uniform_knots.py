@@ -3,7 +3,7 @@ from helpers import TABLE8
 
 from jerklib import paper
 from jerklib.spline import interpolate
-from jerklib.uniform import control_points, eq4_rows, eq5_matrix, evaluate_segments
+from jerklib.uniform_knots import control_points, eq4_rows, eq5_matrix, evaluate_segments
 
 
 def test_eq5_matrix_is_the_printed_one_but_for_one_sign():
