@@ -44,8 +44,7 @@ from jerklib.spline import Interpolator, Trajectory
 from jerklib.validation import finite_array
 
 __all__ = ["GRID", "STEPS", "TorqueMaxima", "joint_torques", "sampled_torques",
-           "segment_torque_gradients", "segment_torque_maxima", "torque_maxima",
-           "trajectory_torques"]
+           "segment_torque_gradients", "segment_torque_maxima", "torque_maxima"]
 
 GRID = 32  # grid intervals per segment of the first, sampled search
 STEPS = 24  # golden-section steps around the grid's largest sample
@@ -55,19 +54,13 @@ _RAD = np.pi / 180.0
 _FALL = [np.array([math.perm(k, g) for k in range(g, 6)], dtype=float) for g in range(4)]
 
 
-def _check_robot(robot) -> SerialRobot:
-    if not getattr(robot, "has_dynamics", False):
-        raise InputError("torques need a robot with dynamics (jerklib.urdf.UrdfRobot: [robot] "
-                         f"urdf or example), got {type(robot).__name__}")
-    return robot
-
-
 def joint_torques(robot: SerialRobot, q, dq, ddq) -> np.ndarray:
     """Inverse dynamics (RNEA) at each sample.
 
     Parameters
     ----------
     robot : SerialRobot
+        One that ``has_dynamics`` (another raises ``InputError``).
     q, dq, ddq : array_like, shape (M, N)
         Joint angles (deg), velocities (deg/s) and accelerations (deg/s²).
 
@@ -76,7 +69,6 @@ def joint_torques(robot: SerialRobot, q, dq, ddq) -> np.ndarray:
     tau : ndarray, shape (M, N)
         Joint torques, N·m.
     """
-    robot = _check_robot(robot)
     arrays = [finite_array(x, name, ndim=2) for x, name in ((q, "q"), (dq, "dq"), (ddq, "ddq"))]
     shape = (arrays[0].shape[0], robot.n_joints)
     for x, name in zip(arrays, ("q", "dq", "ddq"), strict=True):
@@ -85,11 +77,6 @@ def joint_torques(robot: SerialRobot, q, dq, ddq) -> np.ndarray:
                              "joints)")
     input_caps.check_memory(8 * 8 * shape[0] * shape[1], f"torques of {shape[0]} samples")
     return robot.inverse_dynamics(*(_RAD * x for x in arrays))
-
-
-def trajectory_torques(robot: SerialRobot, traj: Trajectory, t) -> np.ndarray:
-    """``joint_torques`` along ``traj`` at times ``t`` (shape (M,), s): shape (M, N), N·m."""
-    return joint_torques(robot, *(traj(t, k) for k in range(3)))
 
 
 def sampled_torques(robot: SerialRobot, traj: Trajectory,
@@ -115,11 +102,6 @@ class TorqueMaxima:
     values: np.ndarray
     u: np.ndarray
 
-    @property
-    def overall(self) -> np.ndarray:
-        """max over segments, shape (B, N)."""
-        return self.values.max(axis=1)
-
 
 def _states(c: np.ndarray, h: np.ndarray, u: np.ndarray) -> list[np.ndarray]:
     """q, q', q'' (deg, deg/s, deg/s²) at unit points ``u`` (B, n, K) of every segment.
@@ -144,7 +126,8 @@ def segment_torque_maxima(robot: SerialRobot, interp: Interpolator, intervals,
     Parameters
     ----------
     robot : SerialRobot
-        With ``interp.n_joints`` joints.
+        With ``interp.n_joints`` joints, one that ``has_dynamics`` (another raises
+        ``InputError``).
     interp : Interpolator
     intervals : array_like, shape (B, n) or (n,)
         s; checked as ``Interpolator.check_intervals`` does.
@@ -158,7 +141,6 @@ def segment_torque_maxima(robot: SerialRobot, interp: Interpolator, intervals,
     TorqueMaxima
         Arrays of shape (B, n, N) (the B axis kept for 1-D input too).
     """
-    robot = _check_robot(robot)
     if robot.n_joints != interp.n_joints:
         raise InputError(f"robot has {robot.n_joints} joints but the via points have "
                          f"{interp.n_joints}")
@@ -208,13 +190,12 @@ def segment_torque_maxima(robot: SerialRobot, interp: Interpolator, intervals,
 def torque_maxima(robot: SerialRobot, interp: Interpolator, intervals, **kwargs) -> np.ndarray:
     """max over the trajectory of |tau_j|, N·m: shape (B, N), or (N,) for 1-D ``intervals``
     (``segment_torque_maxima``; ``kwargs`` are its ``grid`` and ``steps``)."""
-    out = segment_torque_maxima(robot, interp, intervals, **kwargs).overall
+    out = segment_torque_maxima(robot, interp, intervals, **kwargs).values.max(axis=1)
     return out[0] if np.ndim(intervals) == 1 else out
 
 
-def segment_torque_gradients(robot: SerialRobot, interp: Interpolator, intervals,
-                             maxima: TorqueMaxima | None = None
-                             ) -> tuple[np.ndarray, np.ndarray]:
+def segment_torque_gradients(robot: SerialRobot, interp: Interpolator,
+                             intervals) -> tuple[np.ndarray, np.ndarray]:
     """Segment torque maxima of one timing and their derivatives by the intervals.
 
     Parameters
@@ -222,8 +203,6 @@ def segment_torque_gradients(robot: SerialRobot, interp: Interpolator, intervals
     robot : SerialRobot
     interp : Interpolator
     intervals : array_like, shape (n,)
-    maxima : TorqueMaxima, optional
-        ``segment_torque_maxima`` of these intervals, if already computed.
 
     Returns
     -------
@@ -233,12 +212,9 @@ def segment_torque_gradients(robot: SerialRobot, interp: Interpolator, intervals
         ``[i, j, l]`` = d values[i, j] / d h_l, N·m/s (at the maximizing u held fixed; one
         sided where the maximum switches between points or signs).
     """
-    robot = _check_robot(robot)
     h = interp.check_intervals(np.asarray(intervals, dtype=float)[None])[0]
     n, N = h.size, robot.n_joints
-    if maxima is None:
-        maxima = segment_torque_maxima(robot, interp, h)
-    u = maxima.u[0]  # (n, N): one point per segment and joint
+    u = segment_torque_maxima(robot, interp, h).u[0]  # (n, N): one point per segment and joint
     c, dc = interp.coefficient_gradients(h)  # (6, n, N), (6, n, N, n)
     s = u * h[:, None]  # (n, N points)
     powers = s[..., None] ** np.arange(6)  # (n, P, 6)

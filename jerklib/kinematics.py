@@ -41,8 +41,8 @@ One robot interface
 (``position_limits``, ``velocity_limits``, ``effort_limits``; None when it gives none),
 ``urdf`` (its file, or None) and, when ``has_dynamics``, inverse dynamics
 (``jerklib.dynamics``). A robot defines two primitives on checked angles, ``_frames`` and
-``_pose_jacobian``; everything else is written once here. The functions ``fk(robot, q)``,
-``tool_pose``, ``joint_positions`` and ``ik_path`` call the methods.
+``_pose_jacobian``; everything else is written once here. The functions
+``tool_pose(robot, q)`` and ``joint_positions(robot, q)`` call the methods.
 """
 
 from __future__ import annotations
@@ -60,7 +60,7 @@ from jerklib.errors import InputError
 from jerklib.validation import finite_array
 
 __all__ = ["PAPER_ROBOT", "IKResult", "Robot", "SerialRobot", "UnreachablePoseError",
-           "check_joint_names", "fk", "ik_path", "joint_positions", "tool_pose"]
+           "check_joint_names", "joint_positions", "tool_pose"]
 
 _NAME_RE = re.compile(r"^[^\x00-\x1f\x7f]+$")
 
@@ -396,11 +396,6 @@ def _check_pose(pose, name: str = "pose") -> np.ndarray:
     return arr
 
 
-def fk(robot: SerialRobot, q) -> np.ndarray:
-    """``robot.fk(q)`` (``SerialRobot.fk``): frames (M, F, 4, 4), mm, for ``q`` (M, N), deg."""
-    return robot.fk(q)
-
-
 def tool_pose(robot: SerialRobot, q) -> np.ndarray:
     """``robot.tool_pose(q)``: the tool pose (M, 4, 4), mm, for ``q`` (M, N), deg."""
     return robot.tool_pose(q)
@@ -410,8 +405,3 @@ def joint_positions(robot: SerialRobot, q) -> np.ndarray:
     """``robot.joint_positions(q)``: frame origins (M, F, 3), mm, for ``q`` (M, N), deg."""
     return robot.joint_positions(q)
 
-
-def ik_path(robot: SerialRobot, poses, seed, **kwargs) -> np.ndarray:
-    """``robot.ik_path(poses, seed, **kwargs)``: the paper's Cartesian-to-joint step (tool
-    poses (M, 4, 4), mm, to joint angles (M, N), deg)."""
-    return robot.ik_path(poses, seed, **kwargs)

@@ -21,8 +21,6 @@ from jerklib.kinematics import (
     PAPER_ROBOT,
     Robot,
     UnreachablePoseError,
-    fk,
-    ik_path,
     joint_positions,
     tool_pose,
 )
@@ -108,14 +106,14 @@ def test_fk_matches_plain_loop_random_robot(seed):
         offset=rng.uniform(-90, 90, n),
     )
     q = rng.uniform(-180, 180, (20, n))
-    frames = fk(robot, q)
+    frames = robot.fk(q)
     for k in range(q.shape[0]):
         np.testing.assert_allclose(frames[k], _fk_loop(robot, q[k]), atol=1e-9, rtol=0)
 
 
 def test_fk_matches_plain_loop_paper_robot():
     q = np.random.default_rng(3).uniform(-180, 180, (10, 6))
-    frames = fk(PAPER_ROBOT, q)
+    frames = PAPER_ROBOT.fk(q)
     for k in range(10):
         np.testing.assert_allclose(frames[k], _fk_loop(PAPER_ROBOT, q[k]), atol=1e-9, rtol=0)
 
@@ -133,15 +131,15 @@ def test_fk_zero_configuration_by_hand():
 
 def test_shapes_batch_and_single():
     q = np.random.default_rng(4).uniform(-90, 90, (7, 6))
-    assert fk(PAPER_ROBOT, q).shape == (7, 7, 4, 4)
+    assert PAPER_ROBOT.fk(q).shape == (7, 7, 4, 4)
     assert tool_pose(PAPER_ROBOT, q).shape == (7, 4, 4)
     assert joint_positions(PAPER_ROBOT, q).shape == (7, 7, 3)
-    assert fk(PAPER_ROBOT, q[0]).shape == (7, 4, 4)
+    assert PAPER_ROBOT.fk(q[0]).shape == (7, 4, 4)
     assert tool_pose(PAPER_ROBOT, q[0]).shape == (4, 4)
     assert joint_positions(PAPER_ROBOT, q[0]).shape == (7, 3)
-    np.testing.assert_array_equal(fk(PAPER_ROBOT, q[0]), fk(PAPER_ROBOT, q[:1])[0])
-    np.testing.assert_array_equal(fk(PAPER_ROBOT, q)[:, 0], np.broadcast_to(np.eye(4), (7, 4, 4)))
-    assert fk(PAPER_ROBOT, np.zeros((0, 6))).shape == (0, 7, 4, 4)
+    np.testing.assert_array_equal(PAPER_ROBOT.fk(q[0]), PAPER_ROBOT.fk(q[:1])[0])
+    np.testing.assert_array_equal(PAPER_ROBOT.fk(q)[:, 0], np.broadcast_to(np.eye(4), (7, 4, 4)))
+    assert PAPER_ROBOT.fk(np.zeros((0, 6))).shape == (0, 7, 4, 4)
 
 
 def test_one_joint_robot():
@@ -160,9 +158,9 @@ def test_offset_shifts_joint_angle():
 
 def test_integer_input_equals_float():
     qi = np.array([[30, -45, 10, 0, 90, -120]])
-    np.testing.assert_array_equal(fk(PAPER_ROBOT, qi), fk(PAPER_ROBOT, qi.astype(float)))
-    as_list = fk(PAPER_ROBOT, [30, -45, 10, 0, 90, -120])
-    np.testing.assert_array_equal(as_list, fk(PAPER_ROBOT, qi)[0])
+    np.testing.assert_array_equal(PAPER_ROBOT.fk(qi), PAPER_ROBOT.fk(qi.astype(float)))
+    as_list = PAPER_ROBOT.fk([30, -45, 10, 0, 90, -120])
+    np.testing.assert_array_equal(as_list, PAPER_ROBOT.fk(qi)[0])
 
 
 @pytest.mark.parametrize(
@@ -179,7 +177,7 @@ def test_integer_input_equals_float():
 )
 def test_bad_q_raises_clear_value_error(q, match):
     with pytest.raises(JerklibError, match=match):
-        fk(PAPER_ROBOT, q)
+        PAPER_ROBOT.fk(q)
     assert issubclass(InputError, ValueError) and issubclass(InputError, JerklibError)
 
 
@@ -276,7 +274,7 @@ def test_ik_path_chains_seeds():
     s = np.linspace(0.0, 1.0, 30)[:, None]
     q_path = (1 - s) * P5 + s * (P5 + [20, -15, 10, 30, 20, -25])
     poses = tool_pose(PAPER_ROBOT, q_path)
-    q = ik_path(PAPER_ROBOT, poses, q_path[0] + 3.0)
+    q = PAPER_ROBOT.ik_path(poses, q_path[0] + 3.0)
     assert q.shape == (30, 6)
     np.testing.assert_allclose(q, q_path, atol=1e-6)
 
@@ -285,6 +283,6 @@ def test_ik_path_names_failing_index():
     poses = tool_pose(PAPER_ROBOT, np.tile(P5, (3, 1)))
     poses[2, :3, 3] = [0.0, 0.0, 5000.0]
     with pytest.raises(UnreachablePoseError, match=r"poses\[2\]"):
-        ik_path(PAPER_ROBOT, poses, P5)
+        PAPER_ROBOT.ik_path(poses, P5)
     with pytest.raises(JerklibError, match=r"shape \(M, 4, 4\)"):
-        ik_path(PAPER_ROBOT, np.eye(4), P5)
+        PAPER_ROBOT.ik_path(np.eye(4), P5)

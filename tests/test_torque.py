@@ -33,6 +33,11 @@ def _pendulum(tmp_path, **kwargs):
     return UrdfRobot(str(write(tmp_path, "p.urdf", pendulum_urdf(2.0, 0.5))), tip="tip", **kwargs)
 
 
+def _torques(robot, traj, t):
+    """``dynamics.joint_torques`` along ``traj`` at times ``t``."""
+    return dynamics.joint_torques(robot, *(traj(t, k) for k in range(3)))
+
+
 def test_rnea_matches_the_pendulum_equation(tmp_path):
     robot = _pendulum(tmp_path)
     interp = Interpolator(np.array([[-30.0], [80.0], [10.0]]))
@@ -41,15 +46,15 @@ def test_rnea_matches_the_pendulum_equation(tmp_path):
     q, dq, ddq = (np.radians(traj(t, k)[:, 0]) for k in range(3))
     m, l = 2.0, 0.5
     expected = m * l**2 * ddq + m * G * l * np.cos(q)
-    np.testing.assert_allclose(dynamics.trajectory_torques(robot, traj, t)[:, 0], expected,
+    np.testing.assert_allclose(_torques(robot, traj, t)[:, 0], expected,
                                rtol=1e-12, atol=1e-9)
     # a point payload at the tip: the same pendulum with M more at l
     loaded = _pendulum(tmp_path, payload_mass=1.5)
-    np.testing.assert_allclose(dynamics.trajectory_torques(loaded, traj, t)[:, 0],
+    np.testing.assert_allclose(_torques(loaded, traj, t)[:, 0],
                                (m + 1.5) * (l**2 * ddq + G * l * np.cos(q)), atol=1e-9)
     # and one 100 mm further out along y of the tip frame
     far = _pendulum(tmp_path, payload_mass=1.5, payload_com=(0.0, 100.0, 0.0))
-    np.testing.assert_allclose(dynamics.trajectory_torques(far, traj, t)[:, 0],
+    np.testing.assert_allclose(_torques(far, traj, t)[:, 0],
                                expected + 1.5 * (0.6**2 * ddq + G * 0.6 * np.cos(q)), atol=1e-9)
 
 
@@ -122,7 +127,7 @@ def test_penalty_utilization_and_csv(ur5_case):
     header = lines[0].split(",")
     assert header[-6:] == [f"tau{j}" for j in range(1, 7)]
     rows = np.loadtxt(lines[1:], delimiter=",")
-    tau = dynamics.trajectory_torques(ur5_case.robot, ev.trajectory, rows[:, 0])
+    tau = _torques(ur5_case.robot, ev.trajectory, rows[:, 0])
     np.testing.assert_allclose(rows[:, -6:], tau, rtol=1e-8, atol=1e-8)
 
 

@@ -15,7 +15,6 @@ from jerklib.errors import CaseError, InputError  # noqa: E402
 from jerklib.kinematics import (  # noqa: E402
     PAPER_ROBOT,
     Robot,
-    fk,
     joint_positions,
     tool_pose,
 )
@@ -43,7 +42,7 @@ def test_fk_agrees_with_pinocchio_forward_kinematics(name):
     full = pin.buildModelFromUrdf(robot.urdf)  # the whole model, nothing locked
     data = full.createData()
     q = RNG.uniform(-170, 170, (20, robot.n_joints))
-    frames = fk(robot, q)
+    frames = robot.fk(q)
     assert frames.shape == (20, robot.n_joints + 2, 4, 4)
     tip = full.getFrameId(robot.tip)
     for k in range(len(q)):
@@ -140,7 +139,7 @@ def test_ik_round_trip(ur5):
 def test_pickle_rebuilds_the_model(ur5):
     copy = pickle.loads(pickle.dumps(ur5))
     q = RNG.uniform(-90, 90, (3, 6))
-    np.testing.assert_array_equal(fk(copy, q), fk(ur5, q))
+    np.testing.assert_array_equal(copy.fk(q), ur5.fk(q))
 
 
 def test_example_folder_is_the_package_share():

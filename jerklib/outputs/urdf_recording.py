@@ -32,6 +32,7 @@ import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
+from unittest import mock
 
 import numpy as np
 
@@ -134,34 +135,20 @@ def _check_arguments(joint_names, t, q, scale, prefix) -> tuple[tuple, np.ndarra
         i = int(np.argmin(np.diff(t) > 0))
         raise InputError(f"t must increase strictly; t[{i + 1}] = {t[i + 1]:g} s follows "
                          f"t[{i}] = {t[i]:g} s")
-    if not 1e-6 <= float(finite_array(scale, "scale", ndim=0)) <= 1e6:
-        raise InputError(f"scale must be a number in [1e-6, 1e6] (scene units per metre), "
-                         f"got {scale!r}")
+    finite_array(scale, "scale", ndim=0, within=(1e-6, 1e6), unit="scene units per metre")
     if not isinstance(prefix, str) or not _PART_RE.match(prefix):
         raise InputError(f"entity_path_prefix must be one entity-path part (letters, digits, "
                          f"'_', '-', '.'), got {str(prefix)[:60]!r}")
     return names, t, q
 
 
-@contextlib.contextmanager
-def _ros_package_path(dirs: list[str]):
-    """``ROS_PACKAGE_PATH`` with ``dirs`` first for the block (Rerun resolves meshes by it)."""
-    old = os.environ.get("ROS_PACKAGE_PATH")
-    os.environ["ROS_PACKAGE_PATH"] = os.pathsep.join(dirs + ([old] if old else []))
-    try:
-        yield
-    finally:
-        if old is None:
-            os.environ.pop("ROS_PACKAGE_PATH", None)
-        else:
-            os.environ["ROS_PACKAGE_PATH"] = old
-
-
 def _log_model(rr, rec, path: Path, dirs: list[str], names: tuple, prefix: str,
                frame_prefix: str | None):
     """Rerun's ``UrdfTree`` of the file, its model logged into ``rec``, and the joints named
-    (each a moving joint of the URDF)."""
-    with _ros_package_path(dirs):
+    (each a moving joint of the URDF). Rerun resolves meshes by ``ROS_PACKAGE_PATH``: ``dirs``
+    go first on it for the call (``patch.dict`` restores the environment)."""
+    old = [os.environ["ROS_PACKAGE_PATH"]] if os.environ.get("ROS_PACKAGE_PATH") else []
+    with mock.patch.dict(os.environ, ROS_PACKAGE_PATH=os.pathsep.join(dirs + old)):
         try:
             tree = rr.urdf.UrdfTree.from_file_path(
                 path, prefix, frame_prefix=frame_prefix,
@@ -256,13 +243,12 @@ def eye_controls(rrb, centre: np.ndarray, distance: float):
 
 
 def record_urdf_motion(path, urdf_path, joint_names, t, q, *, application_id: str = "jerklib",
-                       recording_id: str | None = None, show_collision: bool = False,
-                       **kwargs) -> Path:
+                       recording_id: str | None = None, **kwargs) -> Path:
     """``log_urdf_motion`` into an ``.rrd`` file of its own, with a 3-D view blueprint.
 
     The file is written to a temporary sibling and renamed when complete (no partial file on
     failure); Rerun's strict mode is on for the call. The blueprint hides the collision
-    geometry unless ``show_collision``. ``kwargs`` go to ``log_urdf_motion``.
+    geometry. ``kwargs`` go to ``log_urdf_motion``.
 
     Returns
     -------
@@ -282,9 +268,8 @@ def record_urdf_motion(path, urdf_path, joint_names, t, q, *, application_id: st
     reach, scale = min(max(reach / 2, 0.3), 100.0), kwargs.get("scale", 1.0)
     with recording_file(path, application_id, recording_id) as rec:
         entities = log_urdf_motion(rec, urdf_path, joint_names, t, q, **kwargs)
-        overrides = {} if show_collision else {entities.collision:
-                                                rrb.EntityBehavior(visible=False)}
+        hidden = {entities.collision: rrb.EntityBehavior(visible=False)}
         eye = eye_controls(rrb, scale * np.array([0.0, 0.0, 0.4 * reach]), scale * 1.4 * reach)
         rec.send_blueprint(rrb.Blueprint(rrb.Spatial3DView(
-            name=entities.robot, origin="/", overrides=overrides, eye_controls=eye)))
+            name=entities.robot, origin="/", overrides=hidden, eye_controls=eye)))
     return Path(path)

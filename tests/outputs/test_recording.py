@@ -12,7 +12,7 @@ rr = pytest.importorskip("rerun")
 from helpers import verify_rrd  # noqa: E402
 
 from jerklib.errors import JerklibError  # noqa: E402
-from jerklib.kinematics import Robot, fk  # noqa: E402
+from jerklib.kinematics import Robot  # noqa: E402
 from jerklib.motion import Motion  # noqa: E402
 from jerklib.outputs import recording  # noqa: E402
 from jerklib.outputs.recording import KINDS, record  # noqa: E402
@@ -143,7 +143,7 @@ def test_arm_matches_fk_and_trail_grows(rrd):
     _, chunks = _chunks(rrd)
     motion = MOTIONS["paper"]
     idx = np.unique(np.linspace(0, M - 1, 20).round().astype(int))
-    frames = fk(ROBOT, motion.q[idx])
+    frames = ROBOT.fk(motion.q[idx])
     _, links = _column(chunks, "/paper/arm/links", "LineStrips3D:strips")
     np.testing.assert_allclose(np.array([s[0] for s in links]), frames[:, :, :3, 3], atol=1e-3)
     _, trans = _column(chunks, "/paper/arm/frames/f3", "Transform3D:translation")
