@@ -35,18 +35,16 @@ __all__ = [
     "variants",
 ]
 
+# the paper's seven algorithms, in the column order of Tables 4-6 (also the seed index)
 ALGORITHM_ORDER = ("iwoa-pso", "iwoa", "woa", "pso", "gwo", "mpa", "hho")
-"""The paper's seven algorithms, in the column order of Tables 4-6 (also the seed index)."""
 CURVE_POINTS = 60
+# the seeding contract as written into bench.json
 SEEDING = ("run r of algorithm a on function Fk: SeedSequence([seed, a, k, r]), a = index in "
            + ", ".join(ALGORITHM_ORDER) + " (0-based), k = 1..23; F7 noise of run r: "
            "SeedSequence([seed, a, k, r], spawn_key=(7,)); the same for every dimension and "
            "sweep variant")
-"""The seeding contract as written into ``bench.json``."""
-MAX_DIM = 1_000_000
-"""Largest ``dim`` accepted (memory is checked as well)."""
-MAX_TASKS = 1_000_000
-"""Largest number of (variant, algorithm, function, run-block) tasks in one experiment."""
+MAX_DIM = 1_000_000  # largest dim accepted (memory is checked as well)
+MAX_TASKS = 1_000_000  # most (variant, algorithm, function, run-block) tasks of one experiment
 
 
 @dataclass(frozen=True)

@@ -222,12 +222,8 @@ def _f13(X):  # generalised penalized 2
 # ---------------------------------------------------------------------------------------------
 # F14-F23: fixed dimension
 
-_FOXHOLES = np.array(
-    [
-        [-32.0, -16.0, 0.0, 16.0, 32.0] * 5,
-        [v for v in (-32.0, -16.0, 0.0, 16.0, 32.0) for _ in range(5)],
-    ]
-)  # shape (2, 25)
+_FOXHOLE_AXIS = np.array([-32.0, -16.0, 0.0, 16.0, 32.0])
+_FOXHOLES = np.array([np.tile(_FOXHOLE_AXIS, 5), np.repeat(_FOXHOLE_AXIS, 5)])  # shape (2, 25)
 _J25 = np.arange(1.0, 26.0)
 
 
@@ -324,13 +320,11 @@ def _spec(name, title, f, dim, lower, upper, optimum, minimizer, source=_DS):
     """A registry entry; the kind follows from the number (F1-F7, F8-F13, F14-F23)."""
     k = int(name[1:])
     kind = KINDS[0] if k <= 7 else KINDS[1] if k <= 13 else KINDS[2]
-    arrays = [np.broadcast_to(np.asarray(v, dtype=float), (dim,)).copy()
-              for v in (lower, upper, minimizer)]
-    for v in arrays:
-        v.setflags(write=False)
-    return BenchmarkFunction(name=name, title=title, kind=kind, dim=dim, lower=arrays[0],
-                             upper=arrays[1], optimum=float(optimum), minimizer=arrays[2], _f=f,
-                             source=source, noisy=name == "F7")
+    lower, upper, minimizer = (np.broadcast_to(np.asarray(v, dtype=float), (dim,))  # read-only
+                               for v in (lower, upper, minimizer))
+    return BenchmarkFunction(name=name, title=title, kind=kind, dim=dim, lower=lower, upper=upper,
+                             optimum=float(optimum), minimizer=minimizer, _f=f, source=source,
+                             noisy=name == "F7")
 
 
 _SPECS: dict[str, BenchmarkFunction] = {s.name: s for s in (
@@ -371,10 +365,8 @@ _SPECS: dict[str, BenchmarkFunction] = {s.name: s for s in (
           [4.000746530253313, 4.000592936779709, 3.9996633957714787, 3.9995097993299975]),
 )}
 
-NAMES: tuple[str, ...] = tuple(f"F{i}" for i in range(1, 24))
-assert tuple(_SPECS) == NAMES
-SCALABLE: tuple[str, ...] = NAMES[:13]
-"""F1-F13: defined for any dimension (30 in the paper); F14-F23 have a fixed one."""
+NAMES: tuple[str, ...] = tuple(_SPECS)  # "F1" .. "F23"
+SCALABLE: tuple[str, ...] = NAMES[:13]  # any dimension (30 in the paper); F14-F23 fixed
 
 
 def get(name: str, rng: np.random.Generator | None = None,
@@ -402,12 +394,9 @@ def get(name: str, rng: np.random.Generator | None = None,
     InputError
         For an unknown name (the message lists the valid ones).
     """
-    try:
-        spec = _SPECS[name]
-    except (KeyError, TypeError):
-        raise InputError(
-            f"unknown benchmark function {name!r}; valid: {', '.join(NAMES)}"
-        ) from None
+    if not isinstance(name, str) or name not in _SPECS:
+        raise InputError(f"unknown benchmark function {name!r}; valid: {', '.join(NAMES)}")
+    spec = _SPECS[name]
     if dim is not None and name in SCALABLE and dim != spec.dim:  # the same box per variable
         optimum = spec.optimum / spec.dim * dim if name == "F8" else spec.optimum  # -418.98 D
         spec = _spec(name, spec.title, spec._f, dim, spec.lower[0], spec.upper[0], optimum,

@@ -27,8 +27,8 @@ __all__ = ["EXPERIMENT", "PAPER_KEYS", "ExperimentResult", "PairResult", "attach
            "summary"]
 
 EXPERIMENT = "Experiment 1 (Section IV.A, Tables 4-6)"
+# the paper's columns of a record (PairResult.paper), flattened into bench.json
 PAPER_KEYS = ("paper_mean", "paper_std", "paper_mean_printed", "paper_std_printed", "paper_flag")
-"""The paper's columns of a record (`PairResult.paper`), flattened into ``bench.json``."""
 
 
 def summary(values) -> dict:

@@ -65,8 +65,8 @@ from jerklib.experiments.results import ExperimentResult, PairResult, attach_pap
 from jerklib.experiments.statistics import experiment_statistics
 from jerklib.memory import keep_freed_memory
 
-__all__ = ["BlockResult", "Task", "TaskStore", "bench", "run_block",
-           "run_experiment", "run_pair", "run_pairs", "tasks"]
+__all__ = ["BlockResult", "Task", "TaskStore", "bench", "run_block", "run_experiment",
+           "run_pairs", "tasks"]
 
 
 @dataclass(frozen=True)
@@ -98,16 +98,6 @@ class Task:
     seed: int
     dim: int | None
     budget: str
-
-    @property
-    def params(self) -> dict:
-        """The algorithm parameters of the variant (``pop`` excluded)."""
-        return {k: v for k, v in self.variant if k != "pop"}
-
-    @property
-    def pair(self) -> tuple:
-        """What the block belongs to: ``(variant, algorithm, function)``."""
-        return (self.variant, self.algorithm, self.function)
 
     def describe(self) -> str:
         extra = "".join(f" {k}={v:g}" for k, v in self.variant)
@@ -166,7 +156,7 @@ def run_block(task: Task) -> BlockResult:
                             iters=task.iters, budget=task.budget,
                             seeds=run_seeds(task.seed, task.algorithm, task.function,
                                             range(task.first, task.last)),
-                            **task.params)
+                            **{k: v for k, v in task.variant if k != "pop"})
     wall = time.perf_counter() - t0
     finals = np.array([r.fun for r in results], dtype=float)
     history = np.stack([np.asarray(r.history, dtype=float) for r in results])  # (B, iters)
@@ -184,28 +174,6 @@ def _join(task: Task, blocks: list[BlockResult]) -> PairResult:
         nfev=blocks[0].nfev, wall_s=float(sum(b.wall_s for b in blocks)),
         variant=dict(task.variant), dim=registry.get(task.function, dim=task.dim).dim,
     )
-
-
-def run_pair(algorithm: str, function: str, runs: int = 20, iters: int = 500, pop: int = 30,
-             seed: int = 0, dim: int | None = None, budget: str = "iterations") -> PairResult:
-    """Run one algorithm on one function `runs` times (one task, vectorised over the runs).
-
-    Parameters
-    ----------
-    algorithm : str
-        Registry name.
-    function : str
-        ``"F1"`` .. ``"F23"``.
-    runs, iters, pop, seed, dim, budget
-        See `BenchConfig`.
-
-    Returns
-    -------
-    PairResult
-        Without the paper's cells (`attach_paper`).
-    """
-    task = Task(algorithm, function, (), 0, runs, iters, pop, seed, dim, budget)
-    return _join(task, [run_block(task)])
 
 
 def tasks(config: BenchConfig) -> list[Task]:
@@ -359,7 +327,8 @@ def run_pairs(config: BenchConfig, jobs: int | None = None, progress=None,
             store.put(t, r)
         if progress:
             progress.step(t.describe())
-    pairs = [list(ts) for _, ts in itertools.groupby(todo, key=lambda t: t.pair)]  # in a row
+    pairs = [list(ts) for _, ts in  # a pair's blocks are in a row
+             itertools.groupby(todo, key=lambda t: (t.variant, t.algorithm, t.function))]
     return tuple(_join(ts[0], [done[t] for t in ts]) for ts in pairs)
 
 

@@ -24,15 +24,9 @@ REFERENCE = "iwoa-pso"
 ALPHA = 0.05
 
 
-def _round_sig(x: float, digits: int = 10) -> float:
-    if x == 0 or not math.isfinite(x):
-        return x
-    return round(x, digits - 1 - int(math.floor(math.log10(abs(x)))))
-
-
 def _rounded(table: dict, algorithms: Sequence[str], functions: Sequence[str]) -> np.ndarray:
     """``table[a][f]`` to 10 significant digits, shape (functions, algorithms)."""
-    return np.array([[_round_sig(table[a][f]) for a in algorithms] for f in functions])
+    return np.array([[float(f"{table[a][f]:.10g}") for a in algorithms] for f in functions])
 
 
 def mean_ranks(table: dict[str, dict[str, float]], algorithms: Sequence[str],

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import csv
 import io
-import math
 import os
 from collections.abc import Sequence
 
@@ -20,8 +19,7 @@ from jerklib.paper import TABLES_FILE
 
 __all__ = ["CSV_FIELDS", "LABELS", "TABLES", "load_paper_tables", "to_csv", "to_markdown"]
 
-LABELS = {name: name.upper() for name in ALGORITHM_ORDER}
-"""The algorithms' names as printed in the paper."""
+LABELS = {name: name.upper() for name in ALGORITHM_ORDER}  # the names as the paper prints them
 TABLES = (
     ("Table 4", "unimodal functions", registry.NAMES[0:7]),
     ("Table 5", "multimodal functions", registry.NAMES[7:13]),
@@ -41,13 +39,10 @@ def load_paper_tables(path: str | os.PathLike = TABLES_FILE) -> dict[tuple[str, 
         ``(function, statistic, algorithm) -> {"value": float, "printed": str, "flag": str,
         "note": str}`` with statistic ``"mean"`` or ``"std"``.
     """
-    table = {}
     with open(path, newline="", encoding="utf-8") as fh:
-        for r in csv.DictReader(fh):
-            table[(r["function"], r["statistic"], r["algorithm"])] = {
+        return {(r["function"], r["statistic"], r["algorithm"]): {
                 "value": float(r["value"]), "printed": r["printed"], "flag": r["flag"],
-                "note": r["note"]}
-    return table
+                "note": r["note"]} for r in csv.DictReader(fh)}
 
 
 def to_csv(records: Sequence, stats_: dict) -> str:
@@ -77,12 +72,8 @@ def _label(algorithm: str) -> str:
     return LABELS.get(algorithm, algorithm)
 
 
-def _fmt(x: float | None, function: str) -> str:
-    if x is None or not math.isfinite(x):
-        return str(x)
-    if function in registry.NAMES[13:]:
-        return f"{x:.7g}"
-    return f"{x:.3e}"
+def _fmt(x: float, function: str) -> str:
+    return f"{x:.7g}" if function in registry.NAMES[13:] else f"{x:.3e}"  # nan, inf as such
 
 
 def to_markdown(config, records: Sequence, stats_: dict, paper: dict, command: str = "") -> str:

@@ -5,8 +5,7 @@ from pathlib import Path as _Path
 from jerklib.paper.printed import *  # noqa: F403
 from jerklib.paper.printed import __all__  # noqa: F401
 
+# the paper's case (Tables 7-9, Section IV.B), shipped with the package; the repository's
+# data/paper_case.toml is the same file, the one users copy and edit
 CASE_FILE = _Path(__file__).parent.parent / "examples" / "paper.toml"
-"""The paper's case (Tables 7-9, Section IV.B), shipped with the package; the repository's
-``data/paper_case.toml`` is the same file, the one users copy and edit."""
-TABLES_FILE = _Path(__file__).with_name("paper_tables.csv")
-"""Tables 4-6 as printed, impossible cells flagged."""
+TABLES_FILE = _Path(__file__).with_name("paper_tables.csv")  # Tables 4-6, impossible cells flagged

@@ -96,11 +96,8 @@ VERDICTS = {
 CHECKS = ("table10_total", "max_speed_30s", "max_jerk_after", "max_jerk_before",
           "table10_optimality", "iwoa_pso_result", "time_bounds", "eq22_position",
           "eq22_rotation", "eq4_rows", "eq5_matrix", "eq19_inertia", "elastic_sweep",
-          "table2_corrections", "tables_flagged")
-"""Keys of the checks, in the order ``all_checks`` returns them."""
-
-ELASTIC_SWEEP = (0.1, 0.2, 0.3, 0.5, 1.0)
-"""Elastic coefficients of ``elastic_sweep`` by default."""
+          "table2_corrections", "tables_flagged")  # in the order all_checks returns them
+ELASTIC_SWEEP = (0.1, 0.2, 0.3, 0.5, 1.0)  # elastic_sweep's coefficients by default
 
 
 @dataclass(frozen=True)

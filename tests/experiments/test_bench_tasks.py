@@ -108,7 +108,7 @@ def test_sweep_variants_and_common_seeds(tmp_path):
                       ("iwoa", {"pop": 8, "k": 0.2}), ("iwoa", {"pop": 8, "k": 0.6}),
                       ("woa", {"pop": 6}), ("woa", {"pop": 8})]
     assert "iwoa pop=8 k=0.6" in (out / "tables.md").read_text()
-    plain = runner.run_pair("woa", "F1", runs=2, iters=6, pop=8)
+    plain = runner.run_pairs(BenchConfig(("woa",), ("F1",), runs=2, iters=6, pop=8), jobs=1)[0]
     assert list(plain.finals) == recs[-1]["finals"]  # same seeds whatever the variant
     assert variants(BenchConfig(algorithms=("gwo",), sweep=(("k", (0.1, 0.2)),)), "gwo") == [{}]
 

@@ -57,7 +57,7 @@ def test_pair_result_is_frozen(cached):
 
 
 def test_attach_paper_returns_new_objects():
-    r = runner.run_pair("pso", "F21", runs=2, iters=3, pop=5)
+    r = runner.run_pairs(BenchConfig(("pso",), ("F21",), runs=2, iters=3, pop=5), jobs=1)[0]
     assert r.paper == {}
     (with_paper,) = attach_paper([r], load_paper_tables())
     assert r.paper == {} and with_paper is not r

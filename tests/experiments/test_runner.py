@@ -120,7 +120,8 @@ def test_run_seed_contract():
     """Run r of a pair equals a lone run seeded with SeedSequence([seed, a, k, r])."""
     from jerklib.optimizers import minimize
 
-    res = runner.run_pair("pso", "F16", runs=3, iters=15, pop=8, seed=11)
+    res = runner.run_pairs(BenchConfig(("pso",), ("F16",), runs=3, iters=15, pop=8, seed=11),
+                           jobs=1)[0]
     f = functions.get("F16")
     for r in range(3):
         lone = minimize(f, f.lower, f.upper, algorithm="pso", pop=8, iters=15,
