@@ -55,6 +55,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.polynomial.polynomial import polyder
 from scipy.optimize import minimize as scipy_minimize
 
 from jerklib import input_caps
@@ -106,19 +107,8 @@ _EXPONENTS = np.concatenate([np.broadcast_to(_E - g, (k.stop - k.start, 5))
                              for g, k in _ORDERS])[:, None, None]  # (16, 1, 1, 5)
 
 
-def _derivative_basis(g: int) -> np.ndarray:
-    """(6 - g, 5): ascending u-coefficients of d^g/du^g of the unit Hermite basis (c1..c5 part).
-
-    Column r is the basis polynomial of w_r; row k is the coefficient of u^k (k = 0..5-g).
-    """
-    out = np.zeros((6 - g, 5))
-    for k in range(1, 6):  # c_k u^k -> k!/(k-g)! c_k u^(k-g)
-        if k >= g:
-            out[k - g] += np.prod(np.arange(k - g + 1, k + 1)) * HERMITE[k - 1]
-    return out
-
-
-_BASIS = [_derivative_basis(g) for g in range(4)]
+# (6 - g, 5): ascending u-coefficients of d^g/du^g of the unit Hermite basis, column r that of w_r
+_BASIS = [polyder(np.vstack([np.zeros(5), HERMITE]), g) for g in range(4)]
 _GRAM = _BASIS[3].T @ (1 / (np.arange(3)[:, None] + np.arange(3) + 1)) @ _BASIS[3]  # (5, 5)
 _GRAM_EXPONENTS = _E[:, None] + _E[None] - 5  # tau's power in each term of the jerk energy
 
@@ -373,89 +363,81 @@ class FreeStatesProblem:
             raise InputError(f"cost must be one of {', '.join(COSTS)}, got {cost!r}")
         m = _checked(case, pieces)
         self.case, self.pieces, self.cost, self.total_time = case, m, cost, total_time
-        self.weights = objective or case.objective
+        weights = objective or case.objective
         M, N = case.n_intervals * m, case.n_joints
         self.M, self.N = M, N
-        lo, hi = self.weights.interval_bounds
+        lo, hi = weights.interval_bounds
         if scale_time is None:
             ref = case.reference_intervals
             scale_time = float(ref.mean() / m) if ref is not None else 0.5 * (lo + hi) / m
         self.scale_time = scale_time
-        self._variables(lo / m / scale_time, hi / m / scale_time)
-        self.time_row = None  # time_row @ z = 1 is sum(durations) = total_time
-        if total_time is not None:
-            self.time_row = np.zeros(self.n_vars)
-            self.time_row[:M] = scale_time / total_time
+        # the cost is k_T T + k_S S / T, S the jerk energy
+        self._cost_weights = {"time": (1.0, 0.0), "jerk": (0.0, 1.0),
+                              "eq1": (weights.k_t * N, weights.elastic * weights.k_j)}[cost]
         self._limits = case.limits.stacked()
         self._row_limits = self._limits[[2, 2, 2, 1, 1, 0]][:, None]  # (6, 1, N), by row
-        self._ranges = ranges = case.limits.position
-        if ranges is not None:
-            self._centre = ranges.mean(axis=1)
-            self._half = (ranges[:, 1] - ranges[:, 0]) / 2
-        self.rows_per_piece = 6 + 2 * (ranges is not None)
+        self._ranges = case.limits.position
+        self.rows_per_piece = 6 + 2 * (self._ranges is not None)
         self.n_rows = self.rows_per_piece * M * N + (M - 1) * N
+        self._layout(lo / m / scale_time, hi / m / scale_time)
         input_caps.check_memory(8 * (self.n_rows + 4 * self.n_vars) * self.n_vars,
                                f"the free_states Jacobian of {self.n_vars} variables")
-        self._jacobian_layout()
+        self._dT = np.zeros(self.n_vars)  # d total_time / d x, x the unscaled variables
+        self._dT[:M] = 1.0
+        # time_row @ z = 1 is sum(durations) = total_time
+        self.time_row = None if total_time is None else self._dT * (scale_time / total_time)
         self._pick = np.indices((M, N))  # (2, M, N): every piece-joint, for picking candidates
         self._z = None
 
     # --- variables ---------------------------------------------------------------------------
 
-    def _variables(self, lo: float, hi: float) -> None:
-        """The layout of z: where each free knot state is (``_ix``, ``_iv``, ``_ia``, (M + 1,
-        N), -1 where fixed), the variables' scales and bounds (the durations' within ``lo``,
-        ``hi`` in units of ``scale_time``) and each piece-joint's variables (``_vars``)."""
-        case, m, M, N, scale_time = self.case, self.pieces, self.M, self.N, self.scale_time
+    def _layout(self, lo: float, hi: float) -> None:
+        """The layout of z: where each free knot state is (``_state_index``, the states of
+        ``_state_mask`` (3, M + 1, N), x, v, a by knot), the variables' scales and bounds (the
+        durations' within ``lo``, ``hi`` in units of ``scale_time``), each piece-joint's
+        variables (``_vars``, (M, N, 7), -1 where fixed) and where each piece row's derivatives
+        (R, M, N, 7) and each knot row's go in the flat Jacobian (n_rows * n_vars)."""
+        case, m, M, N, R = self.case, self.pieces, self.M, self.N, self.rows_per_piece
         P = case.via_points
         span = np.maximum(P.max(axis=0) - P.min(axis=0), 1e-6 * np.maximum(np.abs(P).max(axis=0),
                                                                           1.0))
-        vmax, amax = case.limits.velocity, case.limits.acceleration
-        K = M + 1
-        sub = np.arange(K) % m != 0
-        inner = (np.arange(K) > 0) & (np.arange(K) < M)
-        # index of each (knot, joint) state in z, -1 where fixed
-        ix, iv, ia = (np.full((K, N), -1) for _ in range(3))
-        count, scale = M, [np.full(M, scale_time)]
-        for idx, mask, sc in ((ix, sub, span), (iv, inner, vmax), (ia, inner, amax)):
+        knot = np.arange(M + 1)
+        inner = (knot > 0) & (knot < M)
+        index = np.full((3, M + 1, N), -1)  # of each (state, knot, joint) in z, -1 where fixed
+        count, scale = M, [np.full(M, self.scale_time)]
+        for idx, mask, sc in zip(index, (knot % m != 0, inner, inner),
+                                 (span, case.limits.velocity, case.limits.acceleration),
+                                 strict=True):
             k = int(mask.sum())
             idx[mask] = count + np.arange(k * N).reshape(k, N)
             count += k * N
             scale.append(np.tile(sc, k))
-        self.n_vars = count
-        self._ix, self._iv, self._ia = ix, iv, ia
-        self.var_scale = np.concatenate(scale)
+        self.n_vars, self.var_scale = count, np.concatenate(scale)
+        self._state_mask = index >= 0
+        self._state_index = index[self._state_mask]
         # states are unbounded for SLSQP (infinite bounds cost it nothing): every knot state
         # is held by a row (velocity and position rows include the piece ends, and each
         # interior knot's acceleration has a row of its own)
         self.lower, self.upper = np.full(count, -np.inf), np.full(count, np.inf)
         self.lower[:M], self.upper[:M] = lo, hi
         self.bounds = list(zip(self.lower, self.upper, strict=True))
-        # variables of each piece-joint: (tau, x0, v0, a0, x1, v1, a1), shape (M, N, 7)
-        p = np.arange(M)
-        self._vars = np.stack([np.broadcast_to(p[:, None], (M, N)), ix[:-1], iv[:-1], ia[:-1],
-                               ix[1:], iv[1:], ia[1:]], axis=-1)
-
-    def _jacobian_layout(self) -> None:
-        """Where each piece row's derivatives (R, M, N, 7) and each knot row's go in the flat
-        Jacobian (n_rows * n_vars), and the variables' scales there."""
-        M, N, R, count = self.M, self.N, self.rows_per_piece, self.n_vars
+        # variables of each piece-joint: (tau, x0, v0, a0, x1, v1, a1)
+        self._vars = np.stack([np.broadcast_to(np.arange(M)[:, None], (M, N)), *index[:, :-1],
+                               *index[:, 1:]], axis=-1)
+        self._free = self._vars >= 0
         cols = np.broadcast_to(self._vars, (R, M, N, 7))
-        self._row_keep = (cols >= 0).reshape(-1)
+        self._row_keep = np.broadcast_to(self._free, cols.shape).reshape(-1)
         row = np.arange(R * M * N).reshape(R, M, N, 1)
         self._row_flat = (row * count + cols).reshape(-1)[self._row_keep]
         self._row_scale = self.var_scale[cols.reshape(-1)[self._row_keep]]
-        knots = self._ia[1:-1].ravel()
-        self._knot_flat = (R * M * N + np.arange(knots.size)) * count + knots
+        self._knot_flat = (R * M * N + np.arange((M - 1) * N)) * count + index[2, 1:-1].ravel()
 
     def pack(self, s: FreeStates) -> np.ndarray:
         """``s`` as the scaled variable vector z, shape (n_vars,)."""
         z = np.empty(self.n_vars)
         z[:self.M] = s.durations
-        for idx, arr in ((self._ix, s.positions), (self._iv, s.velocities),
-                         (self._ia, s.accelerations)):
-            free = idx >= 0
-            z[idx[free]] = arr[free]
+        z[self._state_index] = np.stack([s.positions, s.velocities,
+                                         s.accelerations])[self._state_mask]
         return z / self.var_scale
 
     def clipped(self, s: FreeStates) -> np.ndarray:
@@ -465,15 +447,11 @@ class FreeStatesProblem:
     def unpack(self, z) -> FreeStates:
         """The ``FreeStates`` of z (shape (n_vars,))."""
         x = np.asarray(z, dtype=float) * self.var_scale
-        case, K, N = self.case, self.M + 1, self.N
-        X = np.empty((K, N))
-        X[::self.pieces] = case.via_points
-        V, A = np.zeros((K, N)), np.zeros((K, N))
-        for idx, arr in ((self._ix, X), (self._iv, V), (self._ia, A)):
-            free = idx >= 0
-            arr[free] = x[idx[free]]
-        return _with_boundary(case.boundary, FreeStates(np.maximum(x[:self.M], 1e-300), X, V, A,
-                                                        self.pieces))
+        states = np.zeros((3, self.M + 1, self.N))  # positions, velocities, accelerations
+        states[0, ::self.pieces] = self.case.via_points
+        states[self._state_mask] = x[self._state_index]
+        return _with_boundary(self.case.boundary, FreeStates(np.maximum(x[:self.M], 1e-300),
+                                                             *states, self.pieces))
 
     # --- evaluation --------------------------------------------------------------------------
 
@@ -504,41 +482,32 @@ class FreeStatesProblem:
             d[_POSITION, ..., 1] += 1.0
             top = (np.argmax(f[_POSITION], axis=0) + _POSITION.start, *self._pick)
             bot = (np.argmin(f[_POSITION], axis=0) + _POSITION.start, *self._pick)
-            c, r = self._centre, self._half
+            c, r = self._ranges.mean(axis=1), (self._ranges[:, 1] - self._ranges[:, 0]) / 2
             util = np.concatenate([util, ((f[top] - c) / r)[None], ((c - f[bot]) / r)[None]])
             dutil = np.concatenate([dutil, (d[top] / r[:, None])[None],
                                     (-d[bot] / r[:, None])[None]])
-        # jerk energy S = sum tau^-5 w^T G w, and its derivatives
-        ew = _GRAM_EXPONENTS
-        Gt = _GRAM * tau[..., None, None] ** ew  # (M, 1, 5, 5)
+        # jerk energy S = sum tau^-5 w^T G w, and its derivatives by each piece's variables
+        Gt = _GRAM * tau[..., None, None] ** _GRAM_EXPONENTS  # (M, 1, 5, 5)
         svt = sv.transpose(1, 2, 0)  # (M, N, 5)
         Gb = np.broadcast_to(Gt, svt.shape[:2] + (5, 5))
-        S_pj = np.einsum("pjr,pjrc,pjc->pj", svt, Gb, svt)
+        S = float(np.einsum("pjr,pjrc,pjc->pj", svt, Gb, svt).sum())
         dS = 2 * np.einsum("pjrc,pjc->pjr", Gb, svt)[..., _BY_STATE]  # (M, N, 7)
-        dS[..., 0] = np.einsum("pjr,prc,pjc->pj", svt, (Gt * ew / tau[..., None, None])[:, 0],
-                               svt)
+        dS[..., 0] = np.einsum("pjr,prc,pjc->pj", svt,
+                               (Gt * _GRAM_EXPONENTS / tau[..., None, None])[:, 0], svt)
         np.negative(dS[..., 1], out=dS[..., 1])
-        S = float(S_pj.sum())
-        gS = self._scatter_vector(dS)
-        T = s.duration
-        gT = np.zeros(self.n_vars)
-        gT[:self.M] = 1.0
-        if self.cost == "time":
-            f, df = T, gT
-        elif self.cost == "jerk":
-            f, df = S / T, gS / T - S / T**2 * gT
-        else:
-            w_ = self.weights
-            a = w_.elastic * w_.k_j
-            f = w_.k_t * self.N * T + a * S / T
-            df = w_.k_t * self.N * gT + a * (gS / T - S / T**2 * gT)
-        self._z = np.array(z, dtype=float)
-        self.f, self.df = float(f), df * self.var_scale
+        gS = np.zeros(self.n_vars)
+        np.add.at(gS, self._vars[self._free], dS[self._free])
+        T, (k_T, k_S) = s.duration, self._cost_weights
+        self.f = float(k_T * T + k_S * S / T)
+        self.df = (k_T * self._dT + k_S * (gS / T - S / T**2 * self._dT)) * self.var_scale
         # interior knot accelerations: |a_k| / limit, d/dz = sign(a_k) (z = a / a_max)
         a_in = A[1:-1]
-        knot = np.abs(a_in) / self._limits[1]
-        self.util = np.concatenate([util.reshape(-1), knot.ravel()])
-        self.dutil = self._jacobian(dutil, np.sign(a_in).ravel())
+        self.util = np.concatenate([util.reshape(-1), (np.abs(a_in) / self._limits[1]).ravel()])
+        J = np.zeros(self.n_rows * self.n_vars)
+        J[self._row_flat] = dutil.reshape(-1)[self._row_keep] * self._row_scale
+        J[self._knot_flat] = np.sign(a_in).ravel()
+        self.dutil = J.reshape(self.n_rows, self.n_vars)
+        self._z = np.array(z, dtype=float)
 
     def _points(self, cu):
         """Every piece-joint's candidate unit points, (C, M, N) in the order of ``_ORDERS``
@@ -615,21 +584,6 @@ class FreeStatesProblem:
         d[..., 0] = np.einsum("cpjr,rpj->cpj", B * t ** (e - 1) * e, sv)
         np.negative(d[..., 1], out=d[..., 1])
         return f, d
-
-    def _scatter_vector(self, d) -> np.ndarray:
-        """Sum per-piece derivatives d (M, N, 7) into a gradient over the variables (unscaled)."""
-        out = np.zeros(self.n_vars)
-        keep = self._vars >= 0
-        np.add.at(out, self._vars[keep], d[keep])
-        return out
-
-    def _jacobian(self, d, knot_signs) -> np.ndarray:
-        """The dense scaled Jacobian (n_rows, n_vars) of the piece rows, from their derivatives
-        d (R, M, N, 7) by the piece's unscaled variables, and of the knot rows (their signs)."""
-        J = np.zeros(self.n_rows * self.n_vars)
-        J[self._row_flat] = d.reshape(-1)[self._row_keep] * self._row_scale
-        J[self._knot_flat] = knot_signs
-        return J.reshape(self.n_rows, self.n_vars)
 
     def value(self, z) -> float:
         self._evaluate(z)
