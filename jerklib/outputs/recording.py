@@ -1,9 +1,9 @@
 """Rerun logging of sampled joint motions, the arm in 3D and optimizer convergence.
 
-``record(path, ...)`` writes one ``.rrd`` file (Rerun SDK 0.41); ``show(viewer(), ...)`` logs
-the same content into memory and sends it to Rerun's notebook viewer (``rerun-notebook``), which
-a marimo or Jupyter cell shows inline. ``record_plan`` and ``show_plan`` do that for a plan (the
-unoptimized, optimized and TOPP-RA motions). The content, for every motion ``name``:
+``record(path, ...)`` writes one ``.rrd`` file (Rerun SDK 0.41). ``record_plan`` does that for a
+plan (the unoptimized, optimized and TOPP-RA motions); ``show_plan(viewer(), ...)`` logs the
+same content into memory and sends it to Rerun's notebook viewer (``rerun-notebook``), which a
+marimo or Jupyter cell shows inline. The content, for every motion ``name``:
 
 - ``/{name}/joints/q{j}/{kind}``: joint j's angle, velocity, acceleration and jerk
   (``kind`` = position, velocity, acceleration, jerk; degrees and seconds) as ``Scalars`` on the
@@ -68,8 +68,7 @@ from jerklib.outputs.style import METHODS
 from jerklib.outputs.urdf_recording import check_meshes, eye_controls, log_urdf_motion, time_column
 from jerklib.validation import finite_array
 
-__all__ = ["KINDS", "Motion", "plan_motions", "record", "record_plan", "show",
-           "show_plan", "viewer"]
+__all__ = ["KINDS", "Motion", "plan_motions", "record", "record_plan", "show_plan", "viewer"]
 
 # Motion field -> entity name.
 KINDS = {"q": "position", "dq": "velocity", "ddq": "acceleration", "dddq": "jerk"}
@@ -99,7 +98,6 @@ class _Content:
     robot: SerialRobot | None
     limits: dict[str, np.ndarray]
     curves: dict[str, np.ndarray]
-    colors: dict  # the caller's colours by motion name
     max_frames: int
     mesh: str | None  # the motion drawn with the robot's meshes
     n: int  # joints
@@ -133,13 +131,13 @@ def _check_limits(limits, n: int) -> dict[str, np.ndarray]:
         raise InputError(f"limits has unknown key(s) {unknown}; expected {list(_LIMIT_KEYS)}")
     out = {}
     for key, value in limits.items():
-        if key != "position":
+        if key == "position":  # [min, max] per joint
+            out[key] = finite_array(value, "limits.position", ndim=2)
+            if out[key].shape != (n, 2) or np.any(out[key][:, 0] >= out[key][:, 1]):
+                raise InputError(f"limits.position must be {n} pairs [min, max] with min < max, "
+                                 f"got shape {out[key].shape}")
+        else:
             out[key] = finite_array(value, f"limits.{key}", size=n, positive=True)
-            continue
-        out[key] = finite_array(value, "limits.position", ndim=2)  # [min, max] per joint
-        if out[key].shape != (n, 2) or np.any(out[key][:, 0] >= out[key][:, 1]):
-            raise InputError(f"limits.position must be {n} pairs [min, max] with min < max, "
-                             f"got shape {out[key].shape}")
     return out
 
 
@@ -156,8 +154,7 @@ def _check_convergence(convergence) -> dict[str, np.ndarray]:
     return out
 
 
-def _prepare(motions, robot, limits, convergence, max_arm_frames, colors=None,
-             meshes=True) -> _Content:
+def _prepare(motions, robot, limits, convergence, max_arm_frames, meshes=True) -> _Content:
     """Check ``record``'s arguments (raising ``InputError`` before anything is logged) and
     compute what is logged: each motion's quantities and, with dynamics, its torques."""
     if not isinstance(motions, Mapping) or not motions:
@@ -182,7 +179,7 @@ def _prepare(motions, robot, limits, convergence, max_arm_frames, colors=None,
 
         for name, m in checked.items():
             series[name]["torque"] = joint_torques(robot, m.q, m.dq, m.ddq)
-    return _Content(checked, series, robot, lims, curves, dict(colors or {}), int(max_arm_frames),
+    return _Content(checked, series, robot, lims, curves, int(max_arm_frames),
                     _mesh_motion(meshes, robot, checked), n)
 
 
@@ -191,13 +188,11 @@ def _mesh_motion(meshes, robot, motions) -> str | None:
     optimized motion (else the first); None without a URDF robot or for ``meshes`` False/None."""
     if robot is None or robot.urdf is None or meshes is None or meshes is False:
         return None
-    if meshes is True:
-        name = "optimized" if "optimized" in motions else next(iter(motions))
-    elif not isinstance(meshes, str) or meshes not in motions:
+    default = "optimized" if "optimized" in motions else next(iter(motions))
+    name = default if meshes is True else meshes
+    if not isinstance(name, str) or name not in motions:
         raise InputError(f"meshes must be True, False, None or one of the motions "
                          f"{list(motions)}, got {str(meshes)[:60]!r}")
-    else:
-        name = meshes
     try:
         check_meshes(robot.urdf)  # before anything is written
     except InputError as exc:
@@ -205,16 +200,13 @@ def _mesh_motion(meshes, robot, motions) -> str | None:
     return name
 
 
-def _colors(names, colors: dict, with_limits: bool) -> tuple[dict[str, tuple], str]:
-    """Each motion's colour (given, else its method's for a plan's motions, else a palette),
-    and the recording's one legend naming them (a text view above the plots)."""
+def _colors(names, with_limits: bool) -> tuple[dict[str, tuple], str]:
+    """Each motion's colour (its method's for a plan's motions, else a palette's), and the
+    recording's one legend naming them (a text view above the plots)."""
     rgb, parts = {}, []
     for k, name in enumerate(names):
-        word = None if name in colors else _COLOR_WORDS.get(name)
-        if name in colors:
-            rgb[name] = tuple(int(c) for c in colors[name])
-        else:
-            rgb[name] = METHODS[name].rgb if word else _PALETTE[k % len(_PALETTE)]
+        word = _COLOR_WORDS.get(name)
+        rgb[name] = METHODS[name].rgb if word else _PALETTE[k % len(_PALETTE)]
         parts.append(f"**{word or f'colour {k + 1}'}** {name}")
     if with_limits:
         parts.append("**grey** limit (dark +, light −)")
@@ -223,7 +215,7 @@ def _colors(names, colors: dict, with_limits: bool) -> tuple[dict[str, tuple], s
 
 def _log(rr, rec, c: _Content) -> None:
     """Everything of the recording into ``rec`` (file or memory)."""
-    rgb, key = _colors(list(c.motions), c.colors, bool(c.limits))
+    rgb, key = _colors(list(c.motions), bool(c.limits))
     rec.log("/key", rr.TextDocument(key, media_type=rr.MediaType.MARKDOWN), static=True)
     if c.robot is not None:
         rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
@@ -236,10 +228,16 @@ def _log(rr, rec, c: _Content) -> None:
                              rr.Scalars.columns(scalars=values[:, j]))
         idx = np.unique(np.linspace(0, motion.t.size - 1, min(motion.t.size, c.max_frames))
                         .round().astype(int))  # the samples at which the arm is drawn
+        poses = motion.take(idx)
         if c.robot is not None:
-            _log_arm(rr, rec, name, motion.take(idx), c.robot, rgb[name])
-        if name == c.mesh:
-            _log_meshes(rr, rec, name, motion.take(idx), c.robot)
+            _log_arm(rr, rec, name, poses, c.robot, rgb[name])
+        if name == c.mesh:  # URDF metres in mm, its root placed in the stick figure's base frame
+            root = c.robot.root_in_base
+            rec.log(f"/{name}_meshes", rr.Transform3D(translation=root[:3, 3],
+                                                      mat3x3=root[:3, :3]), static=True)
+            log_urdf_motion(rec, c.robot.urdf, c.robot.joint_names, poses.t,
+                            np.radians(poses.q), entity_path_prefix=f"{name}_meshes",
+                            frame_prefix=f"{name}/", scale=1000.0)
     if c.limits:
         _log_limits(rr, rec, c.limits, c.n, max(float(m.t[-1]) for m in c.motions.values()))
     for label, curve in c.curves.items():
@@ -288,17 +286,6 @@ def _log_arm(rr, rec, name: str, poses: Motion, robot: SerialRobot, color) -> No
     tool = points[:, -1]
     _log_columns(rec, f"{base}/trail", time, rr.LineStrips3D.from_fields(radii=2.0, colors=color),
                  rr.LineStrips3D.columns(strips=[tool[: k + 1] for k in range(len(tool))]))
-
-
-def _log_meshes(rr, rec, name: str, poses: Motion, robot) -> None:
-    """The robot's meshes at ``poses``: URDF metres scaled to mm, the URDF's root placed in the
-    base frame of the stick figure (``robot.root_in_base``)."""
-    root = robot.root_in_base
-    rec.log(f"/{name}_meshes", rr.Transform3D(translation=root[:3, 3], mat3x3=root[:3, :3]),
-            static=True)
-    log_urdf_motion(rec, robot.urdf, robot.joint_names, poses.t, np.radians(poses.q),
-                    entity_path_prefix=f"{name}_meshes",
-                    frame_prefix=f"{name}/", scale=1000.0)
 
 
 def _panel(values: list[np.ndarray], j: int, kind: str, limits: dict) -> tuple[str, list]:
@@ -377,8 +364,7 @@ def _arm_view(rrb, c: _Content):
 def record(path: str | os.PathLike, motions: Mapping[str, Motion | Mapping],
            robot: SerialRobot | None = None, limits: Mapping[str, np.ndarray] | None = None,
            convergence=None, application_id: str = "jerklib", *, max_arm_frames: int = 500,
-           recording_id: str | None = None, colors: Mapping[str, tuple] | None = None,
-           meshes: str | bool | None = True) -> Path:
+           recording_id: str | None = None, meshes: str | bool | None = True) -> Path:
     """Write motions (and optionally the arm and the convergence) to one Rerun ``.rrd`` file.
 
     Parameters
@@ -405,9 +391,6 @@ def record(path: str | os.PathLike, motions: Mapping[str, Motion | Mapping],
         At most this many arm poses (evenly spread over the samples) are drawn per motion.
     recording_id : str, optional
         Rerun recording id (random by default); fix it for reproducible files.
-    colors : mapping of str to (int, int, int), optional
-        RGB per motion name; by default a plan's motions (``unoptimized``, ``optimized``,
-        ``toppra``) take their method's colour, others a fixed palette.
     meshes : str, bool or None
         For a robot with a URDF: the motion whose arm is also drawn with the robot's meshes
         (``/{name}_meshes``, at the same ``max_arm_frames`` poses); True (default): the
@@ -427,7 +410,7 @@ def record(path: str | os.PathLike, motions: Mapping[str, Motion | Mapping],
     import rerun as rr
     import rerun.blueprint as rrb
 
-    content = _prepare(motions, robot, limits, convergence, max_arm_frames, colors, meshes)
+    content = _prepare(motions, robot, limits, convergence, max_arm_frames, meshes)
     with recording_file(path, application_id, recording_id,
                         lambda: _blueprint(rrb, content)) as rec:
         _log(rr, rec, content)
@@ -521,7 +504,7 @@ def _widget_module(esm: str) -> str:
 def viewer(height: int = 640):
     """An empty inline Rerun viewer for a notebook (rerun-notebook's anywidget).
 
-    Show it as a cell's output, then send recordings to it from other cells with ``show`` or
+    Show it as a cell's output, then send plan recordings to it from other cells with
     ``show_plan``: the viewer loads once and each new recording becomes the active one.
 
     Parameters
@@ -580,41 +563,12 @@ def _quiet_widget(rerun_notebook):
                 {"_esm": _widget_module(str(rerun_notebook.ESM_MOD))})
 
 
-def show(shown, motions: Mapping[str, Motion | Mapping], robot: SerialRobot | None = None,
-         limits: Mapping[str, np.ndarray] | None = None, convergence=None,
-         application_id: str = "jerklib", *, max_arm_frames: int = 200,
-         colors: Mapping[str, tuple] | None = None, meshes: str | bool | None = True,
-         recording_id: str | None = None) -> str:
-    """Send the content of ``record`` to an inline viewer (``viewer``), logged into memory.
-
-    Parameters
-    ----------
-    shown : rerun.notebook.Viewer
-    motions, robot, limits, convergence, application_id, max_arm_frames, colors, meshes
-        As in ``record``.
-    recording_id : str, optional
-        The new recording's id; random by default (two recordings of one id in a viewer mix
-        their data).
-
-    Returns
-    -------
-    str
-        The new recording's id; the viewer switches to it.
-
-    Raises
-    ------
-    InputError
-        On inconsistent input (before anything is sent).
-    """
-    content = _prepare(motions, robot, limits, convergence, max_arm_frames, colors, meshes)
-    return _send(shown, content, application_id, recording_id or uuid.uuid4().hex)
-
-
-def _send(shown, content: _Content, application_id: str, recording_id: str) -> str:
+def _send(shown, content: _Content, recording_id: str) -> str:
+    """Log ``content`` into memory and send it to ``shown`` as the active recording."""
     import rerun as rr
     import rerun.blueprint as rrb
 
-    rec = rr.RecordingStream(application_id, recording_id=recording_id)
+    rec = rr.RecordingStream("jerklib", recording_id=recording_id)
     memory = rec.memory_recording()
     rec.send_blueprint(_blueprint(rrb, content))
     _log(rr, rec, content)
@@ -639,7 +593,7 @@ def show_plan(shown, case, result, before=None, baselines=None, rate: float = 25
     content = _prepare(**_plan_arguments(case, result, before, baselines, rate),
                        max_arm_frames=max_arm_frames)
     recording_id = uuid.uuid4().hex
-    send = functools.partial(_send, shown, content, "jerklib", recording_id)
+    send = functools.partial(_send, shown, content, recording_id)
     widget = getattr(shown, "_viewer", None)
     if not hasattr(widget, "_jerklib_pending"):  # not from viewer(): send now
         return send()
