@@ -160,8 +160,7 @@ def _f5(X):  # Rosenbrock
 
 
 def _f6(X):  # shifted sphere, the reference code's "step" without floor
-    Y = X + 0.5
-    return np.einsum("ij,ij->i", Y, Y)
+    return _f1(X + 0.5)
 
 
 def _f7(X):  # quartic, noiseless part

@@ -170,10 +170,6 @@ class ExperimentResult:
                        "meta": self.meta, "records": [r.to_json() for r in self.records],
                        "statistics": self.statistics})
 
-    def to_csv(self) -> str:
-        """The ``bench.csv`` text (``jerklib.experiments.tables.to_csv``)."""
-        return tables.to_csv(self.records, self.statistics)
-
     def to_markdown(self, paper: dict | None = None, command: str | None = None) -> str:
         """The ``tables.md`` text (``jerklib.experiments.tables.to_markdown``).
 
@@ -195,7 +191,8 @@ class ExperimentResult:
         folder's earlier content as a unit (``jerklib.outputs.files.write_outputs``).
         """
         files = {"bench.json": dump_json(self.to_json(), "bench.json"),
-                 "bench.csv": self.to_csv(), "tables.md": self.to_markdown(paper)}
+                 "bench.csv": tables.to_csv(self.records, self.statistics),
+                 "tables.md": self.to_markdown(paper)}
         return write_outputs(out, files, command=str(self.meta.get("command", "")))
 
     @classmethod

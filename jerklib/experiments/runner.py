@@ -178,16 +178,11 @@ def _join(task: Task, blocks: list[BlockResult]) -> PairResult:
 
 def tasks(config: BenchConfig) -> list[Task]:
     """Every task of `config`, in the order variants x algorithms x functions x blocks."""
-    out = []
     B = config.run_block
-    for a in config.algorithms:
-        for v in variants(config, a):
-            for f in config.functions:
-                for first in range(0, config.runs, B):
-                    out.append(Task(a, f, tuple(v.items()), first, min(first + B, config.runs),
-                                    config.iters, int(v.get("pop", config.pop)), config.seed,
-                                    config.dim, config.budget))
-    return out
+    return [Task(a, f, tuple(v.items()), first, min(first + B, config.runs), config.iters,
+                 int(v.get("pop", config.pop)), config.seed, config.dim, config.budget)
+            for a in config.algorithms for v in variants(config, a)
+            for f in config.functions for first in range(0, config.runs, B)]
 
 
 def code_version() -> str:
@@ -219,9 +214,8 @@ class TaskStore:
 
     def get(self, task: Task) -> BlockResult | None:
         """The stored result of `task`, or None (absent, or unreadable: then it is redone)."""
-        p = self.path(task)
         try:
-            with np.load(p) as z:
+            with np.load(self.path(task)) as z:
                 return BlockResult(finals=z["finals"], curves=z["curves"],
                                    nfev=int(z["nfev"]), wall_s=float(z["wall_s"]))
         except (OSError, KeyError, ValueError):
@@ -232,8 +226,7 @@ class TaskStore:
         self.folder.mkdir(parents=True, exist_ok=True)
         p = self.path(task)
         tmp = p.with_name(f".{p.stem}.{os.getpid()}.{threading.get_ident()}.tmp.npz")
-        np.savez(tmp, finals=result.finals, curves=result.curves, nfev=result.nfev,
-                 wall_s=result.wall_s)
+        np.savez(tmp, **dataclasses.asdict(result))
         os.replace(tmp, p)
 
 
@@ -253,10 +246,8 @@ def _exit_with_parent() -> None:
 def _computed(todo: list[Task], jobs: int, client: Any) -> Iterator[tuple[Task, BlockResult]]:
     """``(task, result)`` as each task finishes: in this process (one job or one task), in a
     local process pool or on the cluster of `client`."""
-    if client is None and (jobs == 1 or len(todo) <= 1):
+    if not todo or (client is None and (jobs == 1 or len(todo) == 1)):
         yield from ((t, run_block(t)) for t in todo)
-        return
-    if not todo:  # everything was stored
         return
     if client is None:
         pool = ProcessPoolExecutor(min(jobs, len(todo)), initializer=_exit_with_parent)

@@ -75,7 +75,6 @@ from jerklib.kinematics import tool_pose
 from jerklib.objective import TimeJerkObjective
 from jerklib.optimizers.iwoa import inertia
 from jerklib.outputs.markdown import table
-from jerklib.paper import TABLES_FILE
 from jerklib.paper import printed as P
 from jerklib.planning import plan
 
@@ -292,8 +291,7 @@ def iwoa_pso_result(case: Case, result=None, reference=None) -> PaperCheck:
     result.weights)``) are computed when not given.
     """
     _require_paper_case(case)
-    if result is None:
-        result = plan(case)
+    result = result or plan(case)
     ref = reference if reference is not None else reference_optimum(case, result.weights)
     m = result.evaluation.metrics
     gap = 100 * (result.objective_value - ref.objective) / abs(ref.objective)
@@ -522,9 +520,9 @@ def table2_corrections() -> PaperCheck:
     )
 
 
-def tables_flagged(path=TABLES_FILE) -> PaperCheck:
-    """The flagged cells of Tables 4-6 (``jerklib.paper.TABLES_FILE`` by default)."""
-    rows = load_paper_tables(path)
+def tables_flagged() -> PaperCheck:
+    """The flagged cells of Tables 4-6 (``jerklib.paper.TABLES_FILE``)."""
+    rows = load_paper_tables()
     flagged = [{"function": f, "statistic": stat, "algorithm": a,
                 **{k: cell[k] for k in ("printed", "flag", "note")}}
                for (f, stat, a), cell in rows.items() if cell["flag"]]

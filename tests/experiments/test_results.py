@@ -10,7 +10,7 @@ import pytest
 from helpers import ROOT
 
 from jerklib.errors import InputError
-from jerklib.experiments import runner
+from jerklib.experiments import runner, tables
 from jerklib.experiments.config import BenchConfig
 from jerklib.experiments.results import ExperimentResult, PairResult, attach_paper
 from jerklib.experiments.tables import load_paper_tables
@@ -86,7 +86,8 @@ def test_write_then_read(tmp_path):
     result.write(tmp_path / "out")
     back = ExperimentResult.read(tmp_path / "out" / "bench.json")
     assert back.to_json() == result.to_json()
-    assert (tmp_path / "out" / "bench.csv").read_text() == back.to_csv()
+    csv_text = tables.to_csv(back.records, back.statistics)
+    assert (tmp_path / "out" / "bench.csv").read_text() == csv_text
     assert (tmp_path / "out" / "tables.md").read_text() == back.to_markdown()
 
 
