@@ -49,7 +49,6 @@ Choices where nothing is given:
 
 from __future__ import annotations
 
-import numbers
 import time
 import warnings
 from dataclasses import dataclass
@@ -66,11 +65,11 @@ from jerklib.motion import Motion
 from jerklib.polynomials import cubic_roots_unit, horner, quadratic_roots
 from jerklib.position_extrema import extremum_candidates, trajectory_position_extrema
 from jerklib.spline import HERMITE, Metrics, Trajectory
-from jerklib.validation import finite_array
+from jerklib.validation import finite_array, positive_number
 
 __all__ = ["COSTS", "DEFAULT_PIECES", "FreeStates", "FreeStatesProblem", "FreeStatesResult",
            "MAX_PIECES", "check_duration", "evaluate_states", "from_spline", "from_states",
-           "front_chain", "front_grid", "hermite_coefficients", "min_jerk_at", "min_time",
+           "front_chain", "hermite_coefficients", "min_jerk_at", "min_time",
            "newton_project", "optimum", "pareto_front", "project", "solve", "variable_count"]
 
 DEFAULT_PIECES = 2  # m by default (docs/performance.md: m = 1..5 on the paper's case)
@@ -269,23 +268,24 @@ def _checked(case: Case, pieces) -> int:
 def check_duration(case: Case, T, objective: ObjectiveSettings | None = None) -> float:
     """``T`` (s) as a float, or ``InputError`` in one line: not a finite positive number, or
     outside ``interval_bounds`` x n (no timing within the bounds has that total)."""
-    if isinstance(T, bool) or not isinstance(T, numbers.Real) or not np.isfinite(T) or T <= 0:
-        raise InputError(f"duration must be a positive finite number of seconds, got {T!r}")
+    T = positive_number(T, "duration", "seconds")
     lo, hi = (objective or case.objective).interval_bounds
     n = case.n_intervals
     if not lo * n <= T <= hi * n:
-        raise InputError(f"duration {float(T):g} s is outside interval_bounds [{lo:g}, {hi:g}] s"
+        raise InputError(f"duration {T:g} s is outside interval_bounds [{lo:g}, {hi:g}] s"
                          f" x {n} intervals = [{lo * n:g}, {hi * n:g}] s; widen [objective] "
                          "interval_bounds")
-    return float(T)
+    return T
 
 
-def _split(case: Case, intervals: np.ndarray, pieces: int, knot_states, via_states=None):
-    """``intervals`` (n,) each split into ``pieces`` equal pieces, the knot states read by
-    ``knot_states(t)`` -> (X, V, A) at the knot times t, then the via points (and
-    ``via_states`` = (V, A), each (n + 1, N), where given) and the boundary states set."""
+def _split(case: Case, intervals: np.ndarray, pieces: int, motion, via_states=None):
+    """``intervals`` (n,) each split into ``pieces`` equal pieces, the knot states read from
+    ``motion(t, k)`` (the k-th derivative at the knot times t, like ``Trajectory``), then the
+    via points (and ``via_states`` = (V, A), each (n + 1, N), where given) and the boundary
+    states set."""
     tau = np.repeat(intervals / pieces, pieces)
-    X, V, A = knot_states(np.concatenate([[0.0], np.cumsum(tau)]))
+    t = np.concatenate([[0.0], np.cumsum(tau)])
+    X, V, A = (motion(t, k) for k in range(3))
     X[::pieces] = case.via_points
     if via_states is not None:
         V[::pieces], A[::pieces] = via_states
@@ -296,8 +296,7 @@ def from_spline(case: Case, intervals, pieces: int = DEFAULT_PIECES) -> FreeStat
     """The case's C4 spline at ``intervals`` (shape (n,), s) as a ``FreeStates`` start: its
     via-point states, and sub-knots at equal fractions of each interval sampled from it."""
     traj = case.interpolator().trajectory(intervals)  # checks the intervals
-    return _split(case, np.asarray(intervals, dtype=float), _check_pieces(pieces),
-                  lambda t: [traj(t, k) for k in range(3)])
+    return _split(case, np.asarray(intervals, dtype=float), _check_pieces(pieces), traj)
 
 
 def from_states(case: Case, durations, velocities, accelerations,
@@ -315,17 +314,13 @@ def from_states(case: Case, durations, velocities, accelerations,
         raise InputError(f"start states must be {n} positive durations and ({n + 1}, {N}) finite "
                          "velocities and accelerations")
     if motion is not None:
-        def knot_states(t):
-            tm = np.clip(t, motion.t[0], motion.t[-1])
-            return [np.stack([np.interp(tm, motion.t, y[:, j]) for j in range(N)], axis=1)
-                    for y in (motion.q, motion.dq, motion.ddq)]
+        def sampled(t, k):
+            y, tm = (motion.q, motion.dq, motion.ddq)[k], np.clip(t, motion.t[0], motion.t[-1])
+            return np.stack([np.interp(tm, motion.t, y[:, j]) for j in range(N)], axis=1)
     else:
-        coarse = Trajectory(np.concatenate([[0.0], np.cumsum(d)]),
-                            hermite_coefficients(d, case.via_points, Vv, Av))
-
-        def knot_states(t):
-            return [coarse(t, k) for k in range(3)]
-    return _split(case, d, pieces, knot_states, (Vv, Av))
+        sampled = Trajectory(np.concatenate([[0.0], np.cumsum(d)]),
+                             hermite_coefficients(d, case.via_points, Vv, Av))
+    return _split(case, d, pieces, sampled, (Vv, Av))
 
 
 def _with_boundary(b: dict, s: FreeStates) -> FreeStates:
@@ -717,11 +712,9 @@ def _repaired(case: Case, states: FreeStates, rounds: int = 8):
         if ev.feasible:
             return states, ev, scale
         util = ev.utilization
-        if "position" in util and util["position"].max() > 1 + 1e-12:
-            return None
         s = max(util["velocity"].max(), util["acceleration"].max() ** 0.5,
                 util["jerk"].max() ** (1 / 3), 1.0) * (1 + 1e-12)
-        if not np.isfinite(s) or s > 1.5:
+        if util.get("position", np.zeros(1)).max() > 1 + 1e-12 or not np.isfinite(s) or s > 1.5:
             return None
         states, scale = states.stretched(s, case.boundary), scale * s
     return None
@@ -905,15 +898,6 @@ def optimum(case: Case, pieces: int = DEFAULT_PIECES, starts=None,
     return _optimize(case, pieces, "eq1", starts, objective)
 
 
-def front_grid(t_min: float, t_max: float, points: int = 8, extra_times=()) -> np.ndarray:
-    """The times of ``pareto_front``, s: ``points`` spaced geometrically from ``t_min`` to
-    ``t_max`` (denser near the minimum time, where time and jerk trade most), with
-    ``extra_times`` that lie strictly between them; increasing, unique."""
-    grid = np.geomspace(t_min, max(t_max, t_min), int(points))
-    extra = [float(t) for t in extra_times if grid[0] < t < grid[-1]]
-    return np.unique(np.concatenate([grid, extra]))
-
-
 def front_chain(case: Case, fastest: FreeStatesResult, times, objective=None,
                 maxiter: int = 40, spline_front=None) -> list:
     """One chain of ``pareto_front``: the least mean squared jerk at each T of ``times`` (s,
@@ -952,10 +936,10 @@ def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: in
                  objective: ObjectiveSettings | None = None, maxiter: int = 40,
                  extra_times=(), spline_front=None) -> list:
     """The family's time-jerk Pareto front: an epsilon-constraint sweep on T from ``fastest``
-    (a ``min_time`` result, the first point) to ``t_max`` s (``front_grid``: ``points`` times
-    spaced geometrically): at each T the least mean squared jerk (sum over joints of the
-    integral of jerk squared, over T). Returns the points as ``FreeStatesResult``, T
-    increasing.
+    (a ``min_time`` result, the first point) to ``t_max`` s (``points`` times spaced
+    geometrically, denser near the minimum time where time and jerk trade most): at each T the
+    least mean squared jerk (sum over joints of the integral of jerk squared, over T). Returns
+    the points as ``FreeStatesResult``, T increasing.
 
     Each point is one SLSQP run of at most ``maxiter`` iterations from the one-piece family's
     own optimum at T (cheap and well converged) split into m pieces; where that run ends
@@ -970,7 +954,10 @@ def pareto_front(case: Case, fastest: FreeStatesResult, t_max: float, points: in
     does not end above the spline's front for want of a start); without it, the previous
     one-piece point of the chain does (the first: ``_default_starts``).
     """
-    grid = front_grid(fastest.total_time, t_max, points, extra_times)
+    t_min = fastest.total_time
+    grid = np.geomspace(t_min, max(t_max, t_min), int(points))
+    extra = [float(t) for t in extra_times if grid[0] < t < grid[-1]]
+    grid = np.unique(np.concatenate([grid, extra]))
     ends = {}
     for times in (grid[1::2], grid[2::2]):
         ends.update(zip(times, front_chain(case, fastest, times, objective, maxiter,

@@ -193,7 +193,7 @@ def test_front_is_two_interleaved_chains(case, fastest):
     """The grid's points after the first form two chains (1, 3, ... and 2, 4, ...), each
     warm-started only from its own previous point (``front_chain``)."""
     front = fs.pareto_front(case, fastest, 20.0, points=5)
-    grid = fs.front_grid(fastest.total_time, 20.0, 5)
+    grid = np.geomspace(fastest.total_time, 20.0, 5)
     chains = [fs.front_chain(case, fastest, grid[k::2]) for k in (1, 2)]
     by_time = {r.total_time: r for chain in chains for r in chain if r is not None}
     assert len(front) == grid.size  # no point left out on this case
