@@ -49,13 +49,11 @@ from pathlib import Path
 from jerklib.errors import JerklibError
 
 __all__ = ["ASSET_DIR", "FALLBACK_ID", "NOTEBOOKS_DIR", "NotebooksNotFound", "add_fallback",
-           "copy_assets", "export_one", "localize", "main", "notebooks", "offline_copy"]
+           "copy_assets", "export_one", "main", "notebooks", "offline_copy"]
 
-NOTEBOOKS_DIR = Path(__file__).resolve().parents[2] / "notebooks"
-"""Where a checkout keeps its notebooks: ``jerklib/../notebooks``."""
+NOTEBOOKS_DIR = Path(__file__).resolve().parents[2] / "notebooks"  # a checkout's
 ASSET_DIR = "_marimo"
-FALLBACK_ID = "jerklib-fallback"
-"""The id of the message a page shows until (unless) marimo's frontend replaces it."""
+FALLBACK_ID = "jerklib-fallback"  # the message's id, shown until marimo's frontend mounts
 
 
 class NotebooksNotFound(JerklibError):
@@ -104,17 +102,8 @@ def copy_assets(out: Path) -> Path:
     return dst
 
 
-def localize(html_path: Path) -> None:
-    """Point an exported page at ``./_marimo`` instead of marimo's CDN."""
-    from marimo._templates import get_default_asset_url
-
-    text = html_path.read_text(encoding="utf-8")
-    html_path.write_text(text.replace(get_default_asset_url(), f"./{ASSET_DIR}"),
-                         encoding="utf-8")
-
+# the markers around the message, so that a page exported again gets its message replaced
 _OPEN, _CLOSE = "<!-- jerklib: fallback -->", "<!-- /jerklib: fallback -->"
-"""The markers around the message (``templates/notebook_fallback.html.j2``), so that a page
-exported again gets its message replaced."""
 
 
 def add_fallback(html_path: Path, offline: bool) -> None:
@@ -155,12 +144,14 @@ def add_fallback(html_path: Path, offline: bool) -> None:
 
 def offline_copy(page: Path, out: Path) -> Path:
     """The offline-bundle version of a CDN-linked exported page, written to ``out`` (with
-    marimo's frontend copied to ``out/_marimo``): what ``--offline`` exports."""
+    marimo's frontend copied to ``out/_marimo``, the CDN links pointed there): what
+    ``--offline`` exports."""
+    from marimo._templates import get_default_asset_url
+
     copy_assets(out)
     target = out / page.name
-    if page.resolve() != target.resolve():
-        shutil.copyfile(page, target)
-    localize(target)
+    text = page.read_text(encoding="utf-8")
+    target.write_text(text.replace(get_default_asset_url(), f"./{ASSET_DIR}"), encoding="utf-8")
     add_fallback(target, offline=True)
     return target
 

@@ -30,20 +30,15 @@ __all__ = ["FIRST_AXIS", "GL_CONFIG", "JOINT_TABS", "KIND_INDEX", "KIND_LABELS",
            "threshold_figure", "tool_path_figure", "use_renderer_config", "utilization_figure"]
 
 MAX_POINTS = 600  # per trace
-PANEL_POINTS = 320
-"""Samples per curve in a plan's joint panels (notebook 05, the report): a panel is about 300
-px wide, so more points than this draw nothing new and only slow the redraw."""
+PANEL_POINTS = 320  # per curve of plan_figure: a panel is about 300 px wide
 KIND_INDEX = {"angle": 0, "velocity": 1, "acceleration": 2, "jerk": 3}
 KIND_UNITS = {LABELS[k]: unit for k, unit in UNITS.items()}  # "angle": "deg", ..., "torque"
 KIND_LABELS = {kind: f"Joint {kind}" for kind in KIND_UNITS}
 COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2",
           "#7f7f7f", "#bcbd22", "#17becf")
-LIMIT_COLOR = LIMIT.color
 TEMPLATE = "plotly_white"
+# a joint panel's y range reaches out to the ±limit lines from this share of the limit on
 SHOW_LIMIT_FROM = 0.6
-"""A joint panel's y range reaches out to the ±limit lines when the curves use at least this
-fraction of the limit; below it the panel is scaled to the curves and its title gives the
-limit and the peak's share of it."""
 
 
 def _title(text: str) -> dict:
@@ -52,11 +47,9 @@ def _title(text: str) -> dict:
                 font=dict(size=15))
 
 
-MODEBAR = dict(orientation="v")
-"""Every figure's mode bar: vertical at the right edge, so it never covers the title."""
+MODEBAR = dict(orientation="v")  # vertical at the right edge: it never covers the title
 LEGEND_BELOW = dict(orientation="h", yref="container", y=0.0, yanchor="bottom", x=0.0,
                     xanchor="left")
-"""Legends go below the plot, clear of the mode bar and of the data."""
 
 
 def decimate(t, y, max_points: int = MAX_POINTS) -> tuple[np.ndarray, np.ndarray]:
@@ -125,8 +118,8 @@ def plan_motions(result, before, names: dict, points: int = MAX_POINTS):
     return motions, colors, via
 
 
-def plain(values, digits: int = 6) -> list:
-    """A trace's values as a plain list of floats, rounded to ``digits`` significant digits of
+def plain(values) -> list:
+    """A trace's values as a plain list of floats, rounded to 6 significant digits of
     the largest finite magnitude among them (non-finite values kept: plotly's JSON makes them
     null).
 
@@ -140,21 +133,17 @@ def plain(values, digits: int = 6) -> list:
     Parameters
     ----------
     values : array_like, shape (M,)
-    digits : int
-        At least 1.
 
     Returns
     -------
     list of float, length M
     """
-    if digits < 1:
-        raise ValueError(f"digits must be at least 1, got {digits}")
     a = np.asarray(values, dtype=float)
     if a.ndim != 1:
         raise ValueError(f"values must be 1-D, got shape {a.shape}")
     finite = np.abs(a[np.isfinite(a)])
     scale = float(finite.max()) if finite.size else 0.0
-    decimals = digits - 1 - math.floor(math.log10(scale)) if scale > 0 else digits
+    decimals = 5 - math.floor(math.log10(scale)) if scale > 0 else 6
     return np.round(a, decimals).tolist()
 
 
@@ -168,13 +157,9 @@ def _x(t: np.ndarray) -> dict:
     return dict(x=plain(t))
 
 
+# The figures notebook 05 redraws number their axes from 2: marimo's plotly component keeps
+# ``xaxis``/``yaxis`` across updates (the user's zoom), which would draw each new figure twice.
 FIRST_AXIS = 2
-"""The figures that notebook 05 redraws per slider move number their cartesian axes from 2
-(``xaxis2``, ``yaxis2``, ...), never ``xaxis``/``yaxis``: marimo's plotly component keeps a
-figure's ``xaxis`` and ``yaxis`` across updates (to keep the user's zoom), so a new figure is
-first drawn with the previous plan's axes and then, as they differ, drawn again in full with
-its own. Without them each update is drawn once, with its own axes (the second
-``Plotly.react`` marimo makes then finds nothing changed)."""
 
 
 def _on(j: int) -> dict:
@@ -277,7 +262,7 @@ def joint_derivative_figure(motions: dict, kind: str, limits=None, title: str | 
     first = dict(type="scatter", x=[None], y=[None], **_on(0))
     if limits is not None:  # one legend entry for the limit lines
         traces.append(dict(first, mode="lines", name="± limit",
-                           line=dict(color=LIMIT_COLOR, dash="dash", width=1.2)))
+                           line=dict(color=LIMIT.color, dash="dash", width=1.2)))
     if via:
         traces.append(dict(first, mode="markers", name="via points",
                            marker=dict(color="#555555", size=7,
@@ -299,10 +284,9 @@ def _joint_traces(motions: dict, unit: str, N: int, hidden, colors: dict, via):
         if t.shape != (values.shape[0],):
             raise ValueError(f"motion {name!r}: t has shape {t.shape} but values {values.shape}")
         color = colors.get(name, COLORS[k % len(COLORS)])
-        visible = "legendonly" if name in hidden else True
         if name not in hidden:
             lo, hi = np.minimum(lo, values.min(axis=0)), np.maximum(hi, values.max(axis=0))
-        at = dict(legendgroup=name, visible=visible)
+        at = dict(legendgroup=name, visible="legendonly" if name in hidden else True)
         for j in range(N):
             tt, yy = decimate(t, values[:, j])
             traces.append(dict(
@@ -329,7 +313,6 @@ def _joint_panels(kind: str, N: int, lo, hi, limits, height: int) -> dict:
     """``joint_derivative_figure``'s layout: a grid of N panels, each titled with its joint
     (and its peak's share of the limit) and scaled to the curves' range ``lo`` .. ``hi``."""
     rows, cols = _grid(N)
-    unit = KIND_UNITS[kind]
     xd = _domains(cols, 0.07)
     yd = _domains(rows, min(0.14, 70 / height))[::-1]  # ~70 px between rows; row 1 on top
     layout = dict(shapes=[], annotations=[])
@@ -337,7 +320,12 @@ def _joint_panels(kind: str, N: int, lo, hi, limits, height: int) -> dict:
         r, c = divmod(j, cols)
         n = j + FIRST_AXIS
         text = f"joint {j + 1}"
-        y_range = None
+        layout[f"xaxis{n}"] = dict(
+            domain=list(xd[c]), anchor=f"y{n}", ticklabeloverflow="allow",
+            **({"title": dict(text="t (s)")} if j + cols >= N else {}))
+        yaxis = layout[f"yaxis{n}"] = dict(
+            domain=list(yd[r]), anchor=f"x{n}", ticklabeloverflow="allow",
+            title=dict(text=f"{kind} ({KIND_UNITS[kind]})", standoff=2))
         if np.isfinite(hi[j]):
             a, b = lo[j], hi[j]
             if limits is not None:
@@ -346,21 +334,14 @@ def _joint_panels(kind: str, N: int, lo, hi, limits, height: int) -> dict:
                 if peak >= SHOW_LIMIT_FROM:
                     a, b = min(a, -limits[j]), max(b, limits[j])
             pad = 0.08 * (b - a) if b > a else max(1.0, abs(a)) * 0.1
-            y_range = [float(a - pad), float(b + pad)]
-        layout[f"xaxis{n}"] = dict(
-            domain=list(xd[c]), anchor=f"y{n}", ticklabeloverflow="allow",
-            **({"title": dict(text="t (s)")} if j + cols >= N else {}))
-        layout[f"yaxis{n}"] = dict(
-            domain=list(yd[r]), anchor=f"x{n}", ticklabeloverflow="allow",
-            title=dict(text=f"{kind} ({unit})", standoff=2),
-            **({"range": y_range} if y_range is not None else {}))
+            yaxis["range"] = [float(a - pad), float(b + pad)]
         layout["annotations"].append(dict(
             text=text, x=(xd[c][0] + xd[c][1]) / 2, y=yd[r][1], xref="paper", yref="paper",
             xanchor="center", yanchor="bottom", showarrow=False, font=dict(size=12)))
         if limits is not None:
             layout["shapes"] += [dict(type="line", xref=f"x{n} domain", x0=0, x1=1, yref=f"y{n}",
                                       y0=s * limits[j], y1=s * limits[j],
-                                      line=dict(color=LIMIT_COLOR, dash="dash", width=1.2))
+                                      line=dict(color=LIMIT.color, dash="dash", width=1.2))
                                  for s in (1, -1)]
     return layout
 
@@ -400,20 +381,17 @@ def tool_path_figure(robot: Robot, q_by_name: dict, via_points=None,
             raise ValueError(f"q of {name!r} must have shape (M, {robot.n_joints}), got {q.shape}")
         step = max(1, math.ceil(q.shape[0] / MAX_POINTS))
         idx = np.unique(np.r_[np.arange(0, q.shape[0], step), q.shape[0] - 1])
-        p = tool_pose(robot, q[idx])[:, :3, 3]
         color = (colors or {}).get(name, COLORS[k % len(COLORS)])
-        traces.append(dict(type="scatter3d", **_xyz(p), mode="lines",
-                           name=name, line=dict(color=color, width=6)))
+        traces.append(dict(type="scatter3d", **_xyz(tool_pose(robot, q[idx])[:, :3, 3]),
+                           mode="lines", name=name, line=dict(color=color, width=6)))
     first = np.asarray(next(iter(q_by_name.values())), dtype=float)
     for label, q, color in (("arm at start", first[0], "#555555"),
                             ("arm at end", first[-1], "#b0b0b0")):
-        p = joint_positions(robot, q)
-        traces.append(dict(type="scatter3d", **_xyz(p),
+        traces.append(dict(type="scatter3d", **_xyz(joint_positions(robot, q)),
                            mode="lines+markers", name=label, line=dict(color=color, width=4),
                            marker=dict(size=2.5, color=color)))
     if via_points is not None:
-        vp = np.asarray(via_points, dtype=float)
-        p = tool_pose(robot, vp)[:, :3, 3]
+        p = tool_pose(robot, np.asarray(via_points, dtype=float))[:, :3, 3]
         traces.append(dict(type="scatter3d", **_xyz(p),
                            mode="markers+text", name="via points",
                            text=[f"P{i}" for i in range(len(p))], textposition="top right",
@@ -429,8 +407,7 @@ def tool_path_figure(robot: Robot, q_by_name: dict, via_points=None,
 
 
 def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
-                  log_y: bool = True, labels: dict | None = None,
-                  free_front=None) -> go.Figure:
+                  labels: dict | None = None, free_front=None) -> go.Figure:
     """Total time against mean squared jerk: the front and individual timings marked.
 
     Parameters
@@ -445,8 +422,6 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
         ``ruckig_stops``, ``unoptimized``), which fixes each one's marker and colour; any other key
         is its own label, with a marker from a fixed cycle.
     title : str, optional
-    log_y : bool
-        Logarithmic y axis (used only if every y value is positive).
     labels : dict of str to str, optional
         Legend names by key (default: the method's ``Style.label``).
     free_front : jerklib.baselines.ParetoFront, optional
@@ -457,7 +432,7 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
     -------
     plotly.graph_objects.Figure
         The exact optimum, when given, is a large open ring drawn first, so a plan on top of
-        it (a filled star) stays visible.
+        it (a filled star) stays visible. Logarithmic y axis when every y value is positive.
     """
     T = np.asarray(pareto.total_time, dtype=float)
     J = np.asarray(pareto.mean_jerk_squared, dtype=float)
@@ -474,10 +449,8 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
 
     traces = [curve(pareto, METHODS["front"], "front")]
     symbols = ("hexagon", "triangle-up", "cross", "pentagon", "triangle-down", "star-square")
-    ys = list(J)
     items = sorted((points or {}).items(), key=lambda kv: kv[0] != "reference_optimum")
     for k, (key, (t, j)) in enumerate(items):
-        ys.append(j)
         st = METHODS.get(key) or Style(key, COLORS[k % len(COLORS)], symbols[k % len(symbols)])
         name = (labels or {}).get(key, st.label)
         traces.append(dict(
@@ -489,16 +462,16 @@ def pareto_figure(pareto, points: dict | None = None, title: str | None = None,
         st = METHODS["free_states_front"]
         traces.append(curve(free_front, st, "free_states", line={"dash": "dot"},
                             marker={"symbol": st.symbol}))
-    positive = bool(np.all(np.asarray(ys, dtype=float) > 0))
+    positive = bool(np.all(J > 0)) and all(j > 0 for _, j in (points or {}).values())
     return _plain_figure(
         traces, title or "Time against jerk: the Pareto front", 560, dict(l=70, r=40, t=50, b=140),
         xaxis=dict(title=dict(text="total time T (s)")),
         yaxis=dict(title=dict(text="Σⱼ ∫ qⱼ'''² dt / T (deg²/s⁶)"),
-                   type="log" if log_y and positive else "linear"))
+                   type="log" if positive else "linear"))
 
 
 def convergence_figure(histories: dict, reference: float | None = None,
-                       title: str | None = None, colors: dict | None = None) -> go.Figure:
+                       title: str | None = None) -> go.Figure:
     """Best objective value against iteration.
 
     Parameters
@@ -508,20 +481,18 @@ def convergence_figure(histories: dict, reference: float | None = None,
     reference : float, optional
         A horizontal line at this value (the exact optimum).
     title : str, optional
-    colors : dict of str to str, optional
-        CSS colour per run (default: the first run in our plan's colour, then a cycle).
 
     Returns
     -------
     plotly.graph_objects.Figure
-        Log y axis when every value is positive.
+        The first run in our plan's colour, the others in a cycle; log y axis when every value
+        is positive.
     """
     traces, values = [], []
     for k, (name, h) in enumerate(histories.items()):
         h = np.asarray(h, dtype=float).ravel()
         values.append(h[np.isfinite(h)])
-        color = (colors or {}).get(name, METHODS["optimized"].color if k == 0 else
-                                   COLORS[k % len(COLORS)])
+        color = METHODS["optimized"].color if k == 0 else COLORS[k % len(COLORS)]
         traces.append(dict(type="scatter", x0=1, dx=1, y=plain(h), mode="lines", name=name,
                            **_on(0), line=dict(color=color, width=2)))
     if reference is not None:  # a trace, not add_hline: shapes take log10 units on log axes
@@ -570,8 +541,7 @@ def utilization_figure(utilization_by_name: dict, title: str | None = None,
             fig.add_trace(go.Bar(x=[f"J{j + 1}" for j in range(u.size)], y=u, name=label,
                                  legendgroup=name, showlegend=c == 0,
                                  marker_color=color), row=1, col=c + 1)
-    for c in range(3):
-        fig.add_hline(y=100, row=1, col=c + 1, line=dict(color="black", dash="dash", width=1))
+    fig.add_hline(y=100, row="all", col="all", line=dict(color="black", dash="dash", width=1))
     fig.update_yaxes(title_text="max / limit (%)", row=1, col=1)
     return _finish(fig, title or "Limit utilization", 420, legend=LEGEND_BELOW, barmode="group",
                    margin=dict(l=60, r=40, t=70, b=90))
@@ -631,17 +601,12 @@ PLAN_FIGURE_TITLES = {
 }
 
 
-PLAN_FIGURES = ("path", "angle", "velocity", "acceleration", "jerk", "convergence")
-"""The figures of a plan (``plan_figure``), in notebook 05's order."""
+PLAN_FIGURES = ("path", "angle", "velocity", "acceleration", "jerk", "convergence")  # in order
 
+# The config of notebook 05's 3-D Figure 4, given through use_renderer_config (marimo's plotly
+# UI element drew it three times per plan): one canvas pixel per CSS pixel, a quarter of the
+# pixels to rasterize (software WebGL: 80-100 ms per redraw instead of 110-130 ms).
 GL_CONFIG = {"plotGlPixelRatio": 1}
-"""plotly's config for a WebGL figure that redraws per slider move (notebook 05's Figure 4):
-its 3-D scene drawn at one canvas pixel per CSS pixel, not plotly's default of two (a quarter
-of the pixels to rasterize; with software WebGL, 80-100 ms instead of 110-130 ms per redraw in
-a bare page). On a high-density screen the scene is a little less sharp. Notebook 05 gives it
-through ``use_renderer_config``, not ``mo.ui.plotly(..., config=...)``: marimo's plotly UI
-element drew Figure 4 in full three times per plan, a plain figure output once (and a second,
-unchanged ``Plotly.react`` that redraws nothing)."""
 
 
 def use_renderer_config(config: dict) -> dict:
@@ -673,9 +638,9 @@ def use_renderer_config(config: dict) -> dict:
     return previous
 
 
+# notebook 05's tab label of each joint figure, by plan_figure kind
 JOINT_TABS = {"angle": "Figure 9: angles", "velocity": "Figure 10: velocities",
               "acceleration": "Figure 11: accelerations", "jerk": "Figure 12: jerks"}
-"""The joint figures' tab labels in notebook 05 (one tab per figure), by ``plan_figure`` kind."""
 
 
 def plan_figure(kind: str, case, result, before=None) -> go.Figure | None:
@@ -785,7 +750,7 @@ def elastic_sweep_figure(elastic, total_time, printed: float | None = None,
 
 
 def inertia_figure(t_max: int, k: float, others=(0.1, 0.2, 0.4, 0.6, 1.0, 2.0),
-                   band=(0.4, 0.9), title: str | None = None) -> go.Figure:
+                   title: str | None = None) -> go.Figure:
     """Eq. (19)'s inertia weight w(t) = exp(-(t/t_max)^k) (the paper's Figure 1), PSO's Eq. (8).
 
     Parameters
@@ -794,9 +759,12 @@ def inertia_figure(t_max: int, k: float, others=(0.1, 0.2, 0.4, 0.6, 1.0, 2.0),
     k : float
         Drawn thick; ``others`` thin and dotted.
     others : sequence of float
-    band : (float, float), optional
-        Shaded: the range the paper says w stays in.
     title : str, optional
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        With the range the paper says w stays in, 0.4-0.9, shaded.
     """
     from jerklib.optimizers.iwoa import inertia
     from jerklib.optimizers.pso import inertia as pso_inertia
@@ -810,8 +778,7 @@ def inertia_figure(t_max: int, k: float, others=(0.1, 0.2, 0.4, 0.6, 1.0, 2.0),
                              line=dict(width=4, color="black")))
     fig.add_trace(go.Scatter(x=t, y=pso_inertia(t, t_max, 0.9, 0.4), mode="lines",
                              name="PSO w, Eq. (8)", line=dict(color="grey")))
-    if band is not None:
-        fig.add_hrect(y0=band[0], y1=band[1], fillcolor="green", opacity=0.07, line_width=0)
+    fig.add_hrect(y0=0.4, y1=0.9, fillcolor="green", opacity=0.07, line_width=0)
     return _finish(fig, title or "Figure 1: w(t) = exp(−(t/t_max)^k)", 440, legend=LEGEND_BELOW,
                    xaxis_title=f"iteration t (t_max = {t_max})", yaxis_title="w",
                    margin=dict(l=60, r=40, t=50, b=130))
@@ -845,8 +812,7 @@ def crossover_figure(x, y, u: float, r: float, p_c: float, title: str | None = N
     """
     from jerklib.optimizers.iwoa_pso import crossover
 
-    x = np.asarray(x, dtype=float)
-    y = np.asarray(y, dtype=float)
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     cx, cy = crossover(x[None, None], y[None, None], np.array([[u]]), np.array([[r]]), p_c)
     cx, cy = cx[0, 0], cy[0, 0]
     crossed = u < p_c
@@ -894,8 +860,7 @@ def population_figure(function, population, best_x=None, title: str | None = Non
                              marker=dict(color="white", size=8, line=dict(color="black",
                                                                           width=1))))
     if best_x is not None:
-        fig.add_trace(go.Scatter(x=[best_x[0]], y=[best_x[1]], mode="markers",
-                                 name="best so far",
+        fig.add_trace(go.Scatter(x=[best_x[0]], y=[best_x[1]], mode="markers", name="best so far",
                                  marker=dict(color="red", size=14, symbol="star")))
     m = np.asarray(function.minimizer, dtype=float).reshape(-1, 2)
     fig.add_trace(go.Scatter(x=m[:, 0], y=m[:, 1], mode="markers", name="known minimiser",

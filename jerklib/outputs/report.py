@@ -31,6 +31,7 @@ from jerklib import paper
 from jerklib.baselines import Baselines, BaselineSummary
 from jerklib.baselines.summary import BaselineFailure
 from jerklib.case import Case
+from jerklib.dynamics import GRID, STEPS, joint_torques
 from jerklib.evaluation import Evaluation
 from jerklib.limits import KINDS, UNITS
 from jerklib.objective import TimeJerkObjective
@@ -38,8 +39,9 @@ from jerklib.outputs.style import METHODS
 from jerklib.planning import PlanResult
 
 __all__ = ["ACTIVE_RTOL", "COMPARISON_COLUMNS", "FILTERS", "PARETO_LABELS", "SECTIONS",
-           "build_report", "comparison_rows", "report_context", "section_titles"]
+           "build_report", "comparison_rows", "report_context"]
 
+# section key (the page anchor) -> title, in page order
 SECTIONS = {
     "summary": "Summary",
     "inputs": "The case",
@@ -51,18 +53,9 @@ SECTIONS = {
     "convergence": "Convergence",
     "toolpath": "Tool path",
 }
-"""Section key (the page anchor) -> title, in page order (``section_titles``)."""
-
+# the paper's tables and figures of each section, named on the paper's own case only
 PAPER_REFERENCES = {"inputs": "Tables 7-9", "timing": "Table 10", "curves": "Figures 5-12",
                     "toolpath": "Figure 4"}
-"""The paper's tables and figures each section corresponds to, named on the paper's own case
-only: another case's report has no Table 7."""
-
-
-def section_titles(paper_case: bool) -> dict[str, str]:
-    """Section key -> title, with the paper's table and figure numbers when ``paper_case``."""
-    return {k: f"{t} ({PAPER_REFERENCES[k]})" if paper_case and k in PAPER_REFERENCES else t
-            for k, t in SECTIONS.items()}
 
 
 def _g(x, digits: int = 4) -> str:
@@ -83,10 +76,10 @@ def _short(x) -> str:
     return _g(x, 4).replace("e+0", "e").replace("e+", "e")
 
 
+# the template's number formats: x|f(3), x|g(4), x|short, x|num (Python's :g)
 FILTERS = {"f": _f, "g": _g, "short": _short, "num": lambda x: f"{float(x):g}"}
-"""The template's number formats: ``x|f(3)`` decimals, ``x|g(4)`` significant digits,
-``x|short`` four significant digits with a short exponent, ``x|num`` Python's ``:g``."""
 
+# baseline key -> its row's label in the baselines table, in the table's order
 BASELINE_LABELS = {"reference_optimum": "exact optimum of Eq. (1)",
                    "min_time": "minimum time, this spline family", "toppra": "TOPP-RA",
                    "toppra_unoptimized_path": "TOPP-RA, unoptimized path",
@@ -95,9 +88,7 @@ BASELINE_LABELS = {"reference_optimum": "exact optimum of Eq. (1)",
                    "ruckig_optimized_states": "Ruckig, optimized via-point states",
                    "free_states_min_time": "minimum time, free_states family",
                    "paper_table10": "paper Table 10 intervals"}
-"""Baseline key -> its row's label in the baselines table, in the table's order (the row of
-``paper_table10``, the paper's printed intervals, is marked ``printed``)."""
-
+# baseline key -> its name on the Pareto plot and in the comparison table, in their order
 PARETO_LABELS = {"reference_optimum": "exact optimum of Eq. (1)", "min_time": "minimum time",
                  "paper_table10": "paper Table 10 intervals (evaluated)", "ruckig_stops": "Ruckig",
                  "toppra": "TOPP-RA (finite-difference jerk; unbounded in truth)",
@@ -106,14 +97,9 @@ PARETO_LABELS = {"reference_optimum": "exact optimum of Eq. (1)", "min_time": "m
                  "ruckig_via_states_scaled": "Ruckig, scaled via-point states",
                  "ruckig_optimized_states": "Ruckig, optimized via-point states",
                  "free_states_min_time": "free_states minimum time"}
-"""Baseline key -> its name on the Pareto plot and in the comparison table, in their order."""
-
+# the baselines whose motions the joint figures (hidden until clicked) and the tool path draw
 DRAWN = {"toppra": "TOPP-RA", "ruckig_stops": "Ruckig (stops at via points)"}
-"""The baselines whose sampled motions the joint figures and the tool path draw (hidden in the
-joint figures' legends until clicked)."""
-
-ACTIVE_RTOL = 1e-3
-"""A limit is active when its utilization is within this of 1 (``comparison_rows``)."""
+ACTIVE_RTOL = 1e-3  # a limit is active when its utilization is within this of 1
 
 COMPARISON_COLUMNS = ("method", "T (s)", "max jerk utilization", "Σ∫q'''²dt / T (deg²/s⁶)",
                       "active limits")
@@ -278,8 +264,6 @@ def _figures(case: Case, result: PlanResult, before, baselines, paper_case: bool
             + (f", paper Figures {PAPER_FIGURES[kind]}" if paper_case else ""),
             via=via if kind == "angle" else None)
     if getattr(case.robot, "has_dynamics", False):  # a URDF robot: the joint torques too
-        from jerklib.dynamics import joint_torques
-
         figures["torque"] = plots.joint_derivative_figure(
             {n: (m.t, joint_torques(case.robot, m.q, m.dq, m.ddq)) for n, m in motions.items()},
             "torque", limits=case.limits.torque, hidden=hidden, colors=colors,
@@ -372,9 +356,10 @@ def report_context(case: Case, result: PlanResult, before: Evaluation | None,
     Returns
     -------
     dict
-        ``sections`` (key -> title: ``section_titles`` without the tool path when the case has
-        no robot), ``case`` (``_case``), ``plan`` (``result.to_dict()`` with the most-utilized
-        limit as ``binding``: kind, joint from 1, utilization), ``before``
+        ``sections`` (key -> title: ``SECTIONS``, on the paper's case with its table and
+        figure numbers, without the tool path when the case has no robot), ``case``
+        (``_case``), ``plan`` (``result.to_dict()`` with the most-utilized limit as
+        ``binding``: kind, joint from 1, utilization), ``before``
         (``Evaluation.to_dict``), ``baselines`` (key -> ``BaselineSummary.to_dict`` of those
         computed), ``failures`` (key -> reason, ``pareto_front`` included), ``pareto`` and
         ``free_front`` (``ParetoFront.to_dict`` or None), the tables' rows (``timing``,
@@ -383,16 +368,11 @@ def report_context(case: Case, result: PlanResult, before: Evaluation | None,
     """
     computed = baselines if baselines is not None else Baselines(entries={})
     checks = _paper_checks(case, result, computed)
-    sections = section_titles(checks is not None)
-    if case.robot is None:
-        del sections["toolpath"]
+    sections = {k: f"{t} ({PAPER_REFERENCES[k]})" if checks and k in PAPER_REFERENCES else t
+                for k, t in SECTIONS.items() if k != "toolpath" or case.robot is not None}
     kind, j, u = result.evaluation.binding()
-    torque_search = None
-    if result.evaluation.max_torque is not None and (before is None
-                                                     or before.max_torque is not None):
-        from jerklib.dynamics import GRID, STEPS
-
-        torque_search = {"grid": GRID, "steps": STEPS}
+    torques = result.evaluation.max_torque is not None and (before is None
+                                                            or before.max_torque is not None)
     return {
         "title": f"jerklib plan: {case.name or 'case'}", "source": str(case.source or ""),
         "version": jerklib.__version__, "sections": sections, "case": _case(case),
@@ -410,7 +390,7 @@ def report_context(case: Case, result: PlanResult, before: Evaluation | None,
         "free_front": None if computed.free_front is None else computed.free_front.to_dict(),
         "comparison": {"columns": COMPARISON_COLUMNS, "active_rtol": ACTIVE_RTOL,
                        "rows": comparison_rows(result, computed)},
-        "torque_search": torque_search, "paper": checks,
+        "torque_search": {"grid": GRID, "steps": STEPS} if torques else None, "paper": checks,
         "figures": _figures(case, result, before, computed, checks is not None),
     }
 

@@ -75,8 +75,5 @@ METHODS: dict[str, Style] = {
     "free_states_front": Style("free_states Pareto front (all limits held)", "#17becf",
                                "square", 5),
 }
-"""Method key -> style; see the module docstring."""
-
-LIMIT = Style("limit", "#7f7f7f", "line-ew")
-"""Limit lines: grey, dashed in plotly."""
+LIMIT = Style("limit", "#7f7f7f", "line-ew")  # limit lines: grey, dashed in plotly
 

@@ -172,10 +172,8 @@ def test_plain_rounds_to_significant_digits_of_the_largest():
     assert isinstance(out, list) and all(type(v) is float for v in out)
     assert out[0] == 123.457 and out[1] == -0.0 and out[3] == 0.333
     assert np.isnan(out[2])
-    assert plain([2.5e-7, 1.0e-7], digits=2) == [2.5e-7, 1.0e-7]
+    assert plain([2.5e-7, 1.234567e-7]) == [2.5e-7, 1.23457e-7]  # digits of the largest
     assert plain([0.0, 0.0]) == [0.0, 0.0] and plain([]) == []
-    with pytest.raises(ValueError, match="digits"):
-        plain([1.0], digits=0)
     with pytest.raises(ValueError, match="1-D"):
         plain(np.ones((2, 2)))
 

@@ -14,7 +14,6 @@ from jerklib.outputs.report import (
     SECTIONS,
     build_report,
     report_context,
-    section_titles,
 )
 from jerklib.paper import checks
 from jerklib.planning import plan, settings_with
@@ -34,6 +33,10 @@ def paper_run(case):
 @pytest.fixture(scope="module")
 def paper_html(paper_run):
     return build_report(*paper_run)
+
+PAPER_HEADINGS = ["Summary", "The case (Tables 7-9)", "Interval times (Table 10)",
+                  "Joint curves (Figures 5-12)", "Limit utilization", "Baselines", "Pareto front",
+                  "Convergence", "Tool path (Figure 4)"]
 
 
 def _esc(text) -> str:
@@ -91,7 +94,7 @@ def _leaves(x, path="context"):
 def test_paper_report_is_one_offline_document(paper_html):
     _check_document(paper_html)
     assert "are printed in the paper" in paper_html and "(Section IV.B of the paper)" in paper_html
-    assert _headings(paper_html) == [_esc(v) for v in section_titles(True).values()]
+    assert _headings(paper_html) == PAPER_HEADINGS
     # One figure div per joint-curve kind, plus Pareto, convergence and the tool path.
     assert _figures(paper_html) == 7
     # The only scripts are plotly.js in the head and one per figure.
@@ -170,7 +173,7 @@ def test_report_without_baselines(paper_run):
     assert "--no-baselines" in text
     assert "TOPP-RA, T =" not in text  # no baseline motions plotted
     assert "19.85" in text  # the printed Table 10 still shows for the paper case
-    assert _headings(text) == [_esc(v) for v in section_titles(True).values()]
+    assert _headings(text) == PAPER_HEADINGS
     assert _figures(text) == 6  # no Pareto front
 
 
@@ -194,7 +197,7 @@ def test_failed_baselines_are_shown_and_the_rest_renders(paper_run):
     assert broken.get("toppra") is None and set(broken.failures) == {"toppra", "pareto_front"}
     text = build_report(case, result, before, broken)
     _check_document(text)
-    assert _headings(text) == [_esc(v) for v in section_titles(True).values()]
+    assert _headings(text) == PAPER_HEADINGS
     escaped = _esc(f"failed: {reason}")
     assert f'<td class="bad span" colspan="10">{escaped}</td>' in text
     assert "<b>no</b>" not in _page(text)
@@ -243,7 +246,7 @@ def test_report_generic_case_ours_vs_reference(small_run):
     assert f"{result.evaluation.metrics.total_time:.3f} s" in text
     # another case's report names none of the paper's tables or figures
     headings = _headings(text)
-    assert headings == [_esc(v) for k, v in section_titles(False).items() if k != "toolpath"]
+    assert headings == [v for k, v in SECTIONS.items() if k != "toolpath"]
     assert not [h for h in headings if "Table" in h or "Figure" in h]
     for ref in ("Table 7", "Table 8", "Table 9", "Figures 5", "paper Figures",
                 "are printed in the paper", "Section IV.B"):
