@@ -11,14 +11,10 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["NEAR_QUADRATIC", "cubic_roots_unit", "horner", "polish_near_quadratic",
-           "quadratic_roots"]
+__all__ = ["NEAR_QUADRATIC", "cubic_roots_unit", "horner", "quadratic_roots"]
 
-
+# Below this relative size of the cubic term the closed form loses digits to cancellation
 NEAR_QUADRATIC = 1e-3
-"""Below this relative size of the cubic term the closed form loses digits to cancellation:
-there the roots start from the quadratic part's and are polished by Newton steps on the
-cubic (``polish_near_quadratic``)."""
 
 
 def horner(coeffs, x):
@@ -49,8 +45,9 @@ def quadratic_roots(c2, c1, c0, out):
 def cubic_roots_unit(coeffs, out):
     """Candidate real roots of c3 u^3 + c2 u^2 + c1 u + c0, written to out (3, ...).
 
-    Closed form (trigonometric for three real roots, Cardano for one), with the quadratic
-    formula where the cubic term is negligible. The caller clips the candidates into [0, 1]:
+    Closed form (trigonometric for three real roots, Cardano for one); where the cubic term is
+    below ``NEAR_QUADRATIC`` of the others, the quadratic part's roots (its vertex where it has
+    none) polished by four Newton steps on the cubic. The caller clips the candidates into [0, 1]:
     extra candidates are harmless, since a maximum over points of the domain is never
     overstated, and the function whose maximum is sought is stationary at these roots, so a
     root error delta changes that maximum only by O(delta^2). Call with floating-point
@@ -68,7 +65,6 @@ def cubic_roots_unit(coeffs, out):
         c2 / (3 c3): minus the inflection point, i.e. minus the vertex of the derivative.
     """
     c0, c1, c2, c3 = coeffs
-    degenerate = np.abs(c3) <= 1e-9 * np.abs(coeffs[:3]).sum(axis=0)
     inv = 1 / c3
     b3 = c2 * inv / 3
     c, d = c1 * inv, c0 * inv
@@ -83,32 +79,20 @@ def cubic_roots_unit(coeffs, out):
     sphi = np.sqrt(3 * (1 - cphi * cphi))  # sqrt(3) sin(phi), phi in [0, pi/3]
     np.multiply(cphi, 2, out=out[0])
     np.subtract(sphi, cphi, out=out[1])  # 2 cos(phi -+ 2 pi / 3)
-    np.add(sphi, cphi, out=out[2])
-    np.negative(out[2], out=out[2])
+    np.negative(sphi + cphi, out=out[2])
     out *= r
     np.copyto(out, one, where=disc > 0)
     out -= b3
-    if degenerate.any():
-        quad = quadratic_roots(c2, c1, c0, np.empty((2,) + c3.shape))
-        np.copyto(out[:2], quad, where=degenerate)
-        np.copyto(out[2], quad[0], where=degenerate)
     near = np.abs(c3) <= NEAR_QUADRATIC * np.abs(coeffs[:3]).sum(axis=0)
     if near.any():
-        polish_near_quadratic(coeffs, out, near)
+        a = coeffs[:, near]  # (4, K): the nearly quadratic cubics
+        x = quadratic_roots(a[2], a[1], a[0], np.empty((2,) + a.shape[1:]))
+        x = np.stack([x[0], x[1], x[1]])
+        x = np.where(np.isfinite(x), x, -a[1] / (2 * a[2]))
+        slope = (a[1], 2 * a[2], 3 * a[3])
+        for _ in range(4):
+            p = horner(a, x)
+            p /= horner(slope, x)  # the Newton step
+            np.subtract(x, p, out=x, where=np.isfinite(p))
+        out[:, near] = x
     return b3
-
-
-def polish_near_quadratic(coeffs, out, near, steps: int = 4):
-    """Roots of nearly quadratic cubics (``near``, a mask over ``...``): the quadratic part's
-    roots as starts, then Newton steps on the full cubic; written into ``out[:, near]``."""
-    c0, c1, c2, c3 = (c[near] for c in coeffs)
-    x = quadratic_roots(c2, c1, c0, np.empty((2,) + c3.shape))
-    x = np.stack([x[0], x[1], x[1]])
-    vertex = -c1 / (2 * c2)  # where the quadratic part has no real root
-    x = np.where(np.isfinite(x), x, vertex)
-    cubic, slope = (c0, c1, c2, c3), (c1, 2 * c2, 3 * c3)
-    for _ in range(steps):
-        p = horner(cubic, x)
-        p /= horner(slope, x)  # the Newton step
-        np.subtract(x, p, out=x, where=np.isfinite(p))
-    out[:, near] = x

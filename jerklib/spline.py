@@ -31,7 +31,7 @@ anything is allocated.
 
 from __future__ import annotations
 
-import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,10 +55,10 @@ _DENSE_MAP_BYTES = 8 << 20  # ... and the dense system map (``_dense_system_map`
 BOUNDARY_MAX = 1e9  # |start/end velocity and acceleration|: the largest limit accepted
 
 
-BAND_RTOL = 1e-17
-"""``Interpolator.segment_maxima_band_gradients``: derivatives below this, relative to the
-largest of their kind, are dropped (under one ulp)."""
+BAND_RTOL = 1e-17  # segment_maxima_band_gradients drops derivatives below this (relative)
 
+# The unit-variable quintic Hermite segment: cu[1:6] = HERMITE @ [dP, V0, A0, V1, A1], with
+# V = v h and A = a h^2 at the segment's start (u = 0) and end (u = 1), cu[0] the start position.
 HERMITE = np.array([  # (5, 5)
     [0, 1, 0, 0, 0],
     [0, 0, 0.5, 0, 0],
@@ -66,9 +66,6 @@ HERMITE = np.array([  # (5, 5)
     [-15, 8, 1.5, 7, -1],
     [6, -3, -0.5, -3, 0.5],
 ])
-"""The unit-variable quintic Hermite segment: ``cu[1:6] = HERMITE @ [dP, V0, A0, V1, A1]``,
-with V = v h and A = a h^2 at the segment's start (u = 0) and end (u = 1), and cu[0] the start
-position (``jerklib.free_states`` builds its pieces from it)."""
 
 
 def _derivative_rows() -> np.ndarray:
@@ -259,7 +256,7 @@ class Trajectory:
         va[0, n, :, 0] = self(self.breaks[-1:], 1)[0]
         va[1, n, :, 0] = self(self.breaks[-1:], 2)[0]
         h = h[None]
-        return _metrics(rows, va, h, _inverse_powers(h))[0]
+        return _metrics(rows, va, h, _inverse_powers(h.T))[0]
 
 class Interpolator:
     """Validated via points and boundary conditions; builds trajectories for interval vectors.
@@ -374,7 +371,7 @@ class Interpolator:
     def _coefficients(self, h: np.ndarray) -> np.ndarray:
         """``coefficients`` of validated intervals h (B, n), from those in the unit segment
         variable u = (t - t_i) / h_i: cu (6, n, N, B), ``q(t_i + h_i u) = sum_k cu[k] u**k``."""
-        rows = self._unit_rows(h, self._node_values(h, _inverse_powers(h)), HERMITE)
+        rows = self._unit_rows(h, self._node_values(h, _inverse_powers(h.T)), HERMITE)
         cu = np.empty((6,) + rows.shape[1:])
         cu[0] = self.via_points[:-1, :, None]
         cu[1:] = rows
@@ -417,7 +414,7 @@ class Interpolator:
 
         Small batches assemble the interior system densely and call LAPACK (fewer numpy calls);
         large batches use block elimination vectorized over the batch (less work per
-        candidate). ``pw`` is ``_inverse_powers(h)``, shape (B, 5, n).
+        candidate). ``pw`` is ``_inverse_powers(h.T)``, shape (5, n, B).
         """
         B, n = h.shape
         va = np.empty((2, n + 1, self.n_joints, B))
@@ -426,16 +423,13 @@ class Interpolator:
             if B <= _DENSE_BELOW and self._dense_map is not None:
                 va[:, 1:n] = self._solve_dense_powers(pw)
             else:
-                i1 = 1 / h.T
-                i2 = i1 * i1
-                rhs = self._rhs(i1, i2, i2 * i1, i2 * i2)
-                va[0, 1:n], va[1, 1:n] = _block_tridiagonal_solve(h.T, *rhs)
+                va[0, 1:n], va[1, 1:n] = _block_tridiagonal_solve(h.T, *self._rhs(*pw[:4]))
         return va
 
     def _dense_system_map(self) -> np.ndarray:
         """Constant map from h^-1 .. h^-4 to the dense interior system, shape (4n, 4m^2 + 2mN).
 
-        Every entry of the interior system (``_interior_blocks``, ``_rhs``) is linear in the
+        Every entry of the interior system (``_blocks``, ``_rhs``) is linear in the
         inverse powers of the intervals, so ``p @ map`` with ``p[b, k n + i] = h[b, i] ** -(k +
         1)`` gives the (2m, 2m) matrix (first 4m^2 columns; rows the jerk and snap rows of each
         interior node, columns its (v, a)) and the (2m, N) right-hand sides (the rest), boundary
@@ -461,10 +455,10 @@ class Interpolator:
         return np.ascontiguousarray(system.T) + 0.0  # + 0.0: no negative zeros
 
     def _solve_dense_powers(self, pw: np.ndarray) -> np.ndarray:
-        """Interior (v, a) from the dense system; pw (B, 5, n) -> shape (2, n - 1, N, B)."""
-        B, _, n = pw.shape
+        """Interior (v, a) from the dense system; pw (5, n, B) -> shape (2, n - 1, N, B)."""
+        _, n, B = pw.shape
         m, N = n - 1, self.n_joints
-        system = pw[:, :4].reshape(B, 4 * n) @ self._dense_map
+        system = pw[:4].transpose(2, 0, 1).reshape(B, 4 * n) @ self._dense_map
         K = system[:, : 4 * m * m].reshape(B, 2 * m, 2 * m)
         rhs = system[:, 4 * m * m :].reshape(B, 2 * m, N)
         x = np.linalg.solve(K, rhs)  # (B, 2m, N), rows (v, a) of nodes 1 .. m
@@ -595,9 +589,7 @@ class Interpolator:
         nodes = np.abs(K3).max(axis=(1, 3))  # (m, m)
         above = nodes > rtol * nodes.max()
         idx = np.arange(m)
-        right = np.where(above, idx, -1).max(axis=1) - idx  # farthest entry kept, each row
-        left = idx - np.where(above, idx, m).min(axis=1)
-        return int(max(right.max(), left.max())) + 2, K3
+        return int(np.abs(idx[:, None] - idx)[above].max(initial=-1)) + 2, K3  # farthest kept
 
     def _maxima_gradients(self, h: np.ndarray, columns: np.ndarray, valid=None, K3=None):
         """Derivatives of the segment maxima and of the jerk integrals, h (B, n).
@@ -622,29 +614,22 @@ class Interpolator:
             ustar = np.take_along_axis(u, vals.argmax(axis=0)[None], axis=0)[0]  # (B, n, N)
             ustar = _polish_interior(unit[g + 1], unit[g + 2], ustar)
             s = ustar * h[:, :, None]  # time from the segment's start
-            k = np.arange(g, 6)
-            fac = _FALLING[g]  # d^g/ds^g s^k = fac s^(k - g)
-            spow = s[..., None] ** (k - g)  # (B, n, N, 6 - g)
-            value = np.einsum("bikj,bijk->bij", c[:, :, g:], fac * spow)
-            d = np.einsum("bikjl,bijk->bijl", dc[:, :, g:], fac * spow, optimize=True)
-            if g < 5:  # + u* q^(g+1)(s*) on the segment's own interval: the point moves with it
-                k1 = np.arange(g + 1, 6)
-                nxt = np.einsum("bikj,bijk->bij", c[:, :, g + 1:],
-                                _FALLING[g + 1] * s[..., None] ** (k1 - g - 1))
-                d[:, seg, :, own] += (ustar * nxt).transpose(1, 0, 2)
+            w = _FALLING[g] * s[..., None] ** np.arange(6 - g)  # d^g/ds^g s^k, (B, n, N, 6 - g)
+            value = np.einsum("bikj,bijk->bij", c[:, :, g:], w)
+            d = np.einsum("bikjl,bijk->bijl", dc[:, :, g:], w, optimize=True)
+            # + u* q^(g+1)(s*) on the segment's own interval: the point moves with it
+            nxt = np.einsum("bikj,bijk->bij", c[:, :, g + 1:],
+                            _FALLING[g + 1] * s[..., None] ** np.arange(5 - g))
+            d[:, seg, :, own] += (ustar * nxt).transpose(1, 0, 2)
             d *= np.sign(value)[..., None]
             maxima.append(d)
         J = c[:, :, 3:] * np.array([6.0, 24.0, 60.0])[:, None]  # jerk = J0 + J1 s + J2 s^2
         dJ = dc[:, :, 3:] * np.array([6.0, 24.0, 60.0])[:, None, None]
         p = np.arange(3)
         gram = h[:, :, None, None] ** (p[:, None] + p + 1) / (p[:, None] + p + 1)  # (B, n, 3, 3)
-        lanes = 2 * _einsum("bipj,bipq,biqjl->bjil", J, gram, dJ)
-        flat = lanes.reshape(B * N, -1)  # (B N, n W), the intervals of columns.ravel()
-        cols = np.broadcast_to(columns, (B * N, *columns.shape)).reshape(B * N, -1)
-        rows = np.broadcast_to(np.arange(B * N)[:, None], cols.shape)
-        dint = np.zeros((B * N, n))
-        np.add.at(dint, (rows, cols), flat)
-        dint = dint.reshape(B, N, n)
+        lanes = 2 * np.einsum("bipj,bipq,biqjl->bjil", J, gram, dJ, optimize=True)
+        dint = np.zeros((B, N, n))
+        np.add.at(dint, (slice(None), slice(None), columns), lanes)  # lanes: (B, N, n, W)
         end_jerk = (J * h[:, :, None, None] ** p[:, None]).sum(axis=2)  # (B, n, N)
         dint += (end_jerk * end_jerk).transpose(0, 2, 1)  # Leibniz: the upper limit h_l
         return maxima, dint, c, dc
@@ -691,7 +676,7 @@ class Interpolator:
         if columns is None:
             columns = np.broadcast_to(np.arange(n), (n, n))
         width = columns.shape[1]
-        va = self._node_values(h, _inverse_powers(h))  # (2, n + 1, N, B)
+        va = self._node_values(h, _inverse_powers(h.T))  # (2, n + 1, N, B)
         dZ = np.empty((B, n, width, 4, N))  # d(v_i, a_i, v_i+1, a_i+1)/dh; dP does not move
         seg = np.arange(n)
         if K3 is not None:
@@ -742,8 +727,8 @@ class Interpolator:
         if B == 1:  # K^-1 once (2m right-hand sides, shared by the joints), then products
             K3 = _inverse_by_node(h[0]).reshape(2 * m, m, 2)  # rows (v, a) of each node
             dx = np.zeros((2 * m, N, n))
-            dx[:, :, :m] -= _einsum("rip,ipj->rji", K3, GL[..., 0])
-            dx[:, :, 1:] -= _einsum("rip,ipj->rji", K3, GR[..., 0])
+            dx[:, :, :m] -= np.einsum("rip,ipj->rji", K3, GL[..., 0], optimize=True)
+            dx[:, :, 1:] -= np.einsum("rip,ipj->rji", K3, GR[..., 0], optimize=True)
             out[0, 1:n] = dx[0::2, ..., None]
             out[1, 1:n] = dx[1::2, ..., None]
             return out
@@ -818,7 +803,7 @@ class Interpolator:
 
     def _evaluate(self, h: np.ndarray, per_segment: bool = False) -> Metrics:
         """Metrics of validated intervals h, shape (B, n)."""
-        pw = _inverse_powers(h)
+        pw = _inverse_powers(h.T)
         va = self._node_values(h, pw)
         return _metrics(self._unit_rows(h, va, _DERIV_HERMITE), va, h, pw, per_segment)
 
@@ -897,13 +882,13 @@ def own_lane(columns: np.ndarray, valid=None) -> np.ndarray:
 
 
 def _inverse_powers(h: np.ndarray) -> np.ndarray:
-    """h**-1 .. h**-5 of intervals h (B, n), shape (B, 5, n)."""
-    pw = np.empty((h.shape[0], 5, h.shape[1]))
-    np.divide(1.0, h, out=pw[:, 0])
-    np.multiply(pw[:, 0], pw[:, 0], out=pw[:, 1])
-    np.multiply(pw[:, 1], pw[:, 0], out=pw[:, 2])
-    np.multiply(pw[:, 1], pw[:, 1], out=pw[:, 3])
-    np.multiply(pw[:, 3], pw[:, 0], out=pw[:, 4])
+    """h**-1 .. h**-5 of intervals h of any shape, stacked first: shape (5, *h.shape)."""
+    pw = np.empty((5, *h.shape))
+    np.divide(1.0, h, out=pw[0])
+    np.multiply(pw[0], pw[0], out=pw[1])
+    np.multiply(pw[1], pw[0], out=pw[2])
+    np.multiply(pw[1], pw[1], out=pw[3])
+    np.multiply(pw[3], pw[0], out=pw[4])
     return pw
 
 
@@ -921,8 +906,8 @@ def _metrics(rows: np.ndarray, va: np.ndarray, h: np.ndarray, pw: np.ndarray,
     va : ndarray, shape (2, n + 1, N, B)
         Velocities and accelerations at the via points (the segment ends).
     h : ndarray, shape (B, n)
-    pw : ndarray, shape (B, 5, n)
-        ``_inverse_powers(h)``.
+    pw : ndarray, shape (5, n, B)
+        ``_inverse_powers(h.T)``.
     """
     _, n, N, B = rows.shape
     # coef[k, g, 0] multiplies u**k in velocity * h (g = 0), acceleration * h^2, jerk * h^3
@@ -942,9 +927,9 @@ def _metrics(rows: np.ndarray, va: np.ndarray, h: np.ndarray, pw: np.ndarray,
         values = horner(coef, u)  # (3, 3, n, N, B)
         np.abs(values, out=values)
         seg = values.max(axis=1)  # (3, n, N, B), in unit-variable scale
-        seg *= pw[:, :3].transpose(1, 2, 0)[:, :, None]  # to time units: h^-1, h^-2, h^-3
+        seg *= pw[:3, :, None]  # to time units: h^-1, h^-2, h^-3
         jerk_sq = rows[15:] * rows[15:]  # integral over [0, h] of jerk^2 = h^-5 sum(jerk_sq)
-        integral = (jerk_sq.sum(axis=0) * pw[:, 4].T[:, None]).sum(axis=0)
+        integral = (jerk_sq.sum(axis=0) * pw[4][:, None]).sum(axis=0)
     abs_va = np.abs(va)
     if per_segment:
         np.maximum(seg[:2], np.maximum(abs_va[:, :-1], abs_va[:, 1:]), out=seg[:2])
@@ -965,30 +950,8 @@ def _metrics(rows: np.ndarray, va: np.ndarray, h: np.ndarray, pw: np.ndarray,
 # --- exact gradients -----------------------------------------------------------------------
 
 
-@functools.lru_cache(maxsize=256)
-def _einsum_path(subscripts: str, *shapes) -> list:
-    return np.einsum_path(subscripts, *(np.broadcast_to(0.0, s) for s in shapes),
-                          optimize=True)[0]
-
-
-def _einsum(subscripts: str, *operands) -> np.ndarray:
-    """``np.einsum(subscripts, *operands, optimize=True)``, its contraction path found once per
-    subscripts and shapes (the search costs more than the contraction on small arrays)."""
-    path = _einsum_path(subscripts, *(op.shape for op in operands))
-    return np.einsum(subscripts, *operands, optimize=path)
-
-
-def _falling_factors(g: int) -> np.ndarray:
-    """k (k - 1) ... (k - g + 1) for k = g..5: the factors of d^g/ds^g s^k (read-only)."""
-    k = np.arange(g, 6)
-    out = np.ones(len(k))
-    for r in range(g):
-        out *= k - r
-    out.flags.writeable = False
-    return out
-
-
-_FALLING = [_falling_factors(g) for g in range(6)]
+# _FALLING[g]: k (k - 1) ... (k - g + 1) for k = g..5, the factors of d^g/ds^g s^k
+_FALLING = tuple(np.array([math.perm(k, g) for k in range(g, 6)], dtype=float) for g in range(6))
 
 
 def _normalized(cu: np.ndarray) -> np.ndarray:
@@ -1030,9 +993,7 @@ def _extremum_candidates(unit: dict) -> list[np.ndarray]:
                 step = u - horner(f, u) / horner(df, u)
                 np.copyto(u, step, where=np.isfinite(step))
         for u in (roots, quad, vertex[None]):
-            ends = np.zeros((2,) + u.shape[1:])
-            ends[1] = 1.0
-            u = np.concatenate([u, ends])
+            u = np.concatenate([u, np.zeros_like(u[:1]), np.ones_like(u[:1])])  # and the ends
             out.append(np.fmin(np.fmax(u, 0.0), 1.0))  # NaN (no root) becomes 0
     return out
 
@@ -1045,8 +1006,7 @@ def _polish_interior(f: np.ndarray, df: np.ndarray, u: np.ndarray) -> np.ndarray
     interior = (u > 0) & (u < 1)
     with np.errstate(all="ignore"):
         for _ in range(2):
-            step = u - (horner(f, u) if len(f) > 1 else f[0]) \
-                / (horner(df, u) if len(df) > 1 else df[0])
+            step = u - horner(f, u) / (horner(df, u) if len(df) > 1 else df[0])
             u = np.where(interior & np.isfinite(step) & (step > 0) & (step < 1), step, u)
     return u
 
@@ -1060,7 +1020,7 @@ def _block_tridiagonal_solve(hT: np.ndarray, rj: np.ndarray, rs: np.ndarray):
     m = hT.shape[0] - 1
     if hT.shape[1] == 1:
         return _banded_solve(hT[:, 0], rj[..., 0], rs[..., 0])
-    Lb, Db, Ub = _interior_blocks(hT)
+    Lb, Db, Ub = _blocks(*_inverse_powers(hT)[:3])
     inv, r = [], []
     for i in range(m):
         d = [x[i] for x in Db]
@@ -1091,17 +1051,10 @@ def _block_tridiagonal_solve(hT: np.ndarray, rj: np.ndarray, rs: np.ndarray):
     return v, a
 
 
-def _interior_blocks(h: np.ndarray):
-    """The 2x2 blocks L_i, D_i, U_i of the interior system at each interior node i (by the
-    (v, a) of nodes i - 1, i, i + 1), for intervals h (n, ...): each 4 arrays (m, ...), the
-    jerk row's v and a entries, then the snap row's."""
-    i1 = 1 / h
-    i2 = i1 * i1
-    return _blocks(i1, i2, i2 * i1)
-
-
 def _blocks(i1, i2, i3):
-    """``_interior_blocks`` from h^-1, h^-2, h^-3, each (n, ...)."""
+    """The 2x2 blocks L_i, D_i, U_i of the interior system at each interior node i (by the
+    (v, a) of nodes i - 1, i, i + 1), from h^-1, h^-2, h^-3 of the intervals, each (n, ...):
+    each 4 arrays (m, ...), the jerk row's v and a entries, then the snap row's."""
     iL, iR, iL2, iR2, iL3, iR3 = i1[:-1], i1[1:], i2[:-1], i2[1:], i3[:-1], i3[1:]
     return ((-24 * iL2, -3 * iL, -168 * iL3, -24 * iL2),
             (36 * (iR2 - iL2), 9 * (iL + iR), -192 * (iL3 + iR3), 36 * (iL2 - iR2)),
@@ -1119,12 +1072,12 @@ def _inverse_by_node(h: np.ndarray) -> np.ndarray:
 def _banded_solve(h: np.ndarray, rj: np.ndarray, rs: np.ndarray):
     """The interior system K(h) x = (rj, rs) of one timing by LAPACK's banded LU (gbsv).
 
-    Unknowns ordered (v_1, a_1, v_2, a_2, ...): the 2x2 blocks of ``_interior_blocks`` make a band
+    Unknowns ordered (v_1, a_1, v_2, a_2, ...): the 2x2 blocks of ``_blocks`` make a band
     of 3 sub- and 3 super-diagonals. h (n,), rj and rs (m, K); returns v and a, each
     (m, K, 1) (the batch axis of ``_block_tridiagonal_solve``).
     """
     m = h.size - 1
-    L, D, U = _interior_blocks(h)
+    L, D, U = _blocks(*_inverse_powers(h)[:3])
     ab = np.zeros((7, 2 * m))  # ab[3 + row - col, col] = K[row, col]
     j, s_ = 2 * np.arange(m), 2 * np.arange(m) + 1  # the jerk and snap rows of node i
     ab[3, j], ab[2, j + 1], ab[4, j], ab[3, s_] = D
