@@ -9,6 +9,7 @@ In ``bench.json`` non-finite numbers are written as ``null`` (strict JSON); read
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 import os
 from collections.abc import Mapping, Sequence
@@ -23,8 +24,7 @@ from jerklib.experiments import tables
 from jerklib.experiments.config import SEEDING, BenchConfig, curve_iterations
 from jerklib.outputs.files import dump_json, read_json, write_outputs
 
-__all__ = ["EXPERIMENT", "PAPER_KEYS", "ExperimentResult", "PairResult", "attach_paper",
-           "summary"]
+__all__ = ["EXPERIMENT", "PAPER_KEYS", "ExperimentResult", "PairResult", "attach_paper", "summary"]
 
 EXPERIMENT = "Experiment 1 (Section IV.A, Tables 4-6)"
 # the paper's columns of a record (PairResult.paper), flattened into bench.json
@@ -216,11 +216,5 @@ def _number(x) -> float:
 
 
 def _clean(obj):
-    """JSON-safe copy: tuples become lists and non-finite floats ``None``."""
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_clean(v) for v in obj]
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
+    """JSON-safe copy (string keys): tuples become lists and non-finite floats ``None``."""
+    return json.loads(json.dumps(obj), parse_constant=lambda _: None)

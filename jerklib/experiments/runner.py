@@ -323,14 +323,6 @@ def run_pairs(config: BenchConfig, jobs: int | None = None, progress=None,
     return tuple(_join(ts[0], [done[t] for t in ts]) for ts in pairs)
 
 
-def _describe_client(client: Any) -> str:
-    try:
-        n = len(client.scheduler_info().get("workers", {}))
-    except Exception:  # noqa: BLE001 - only for the record
-        n = "?"
-    return f"dask.distributed scheduler {client.scheduler.address} ({n} workers)"
-
-
 def run_experiment(config: BenchConfig, jobs: int | None = None, progress=None,
                    paper: dict | None = None, meta: Mapping | None = None, client: Any = None,
                    store: TaskStore | None = None) -> ExperimentResult:
@@ -358,8 +350,13 @@ def run_experiment(config: BenchConfig, jobs: int | None = None, progress=None,
     records = attach_paper(run_pairs(config, jobs=jobs, progress=progress, client=client,
                                      store=store, counts=counts), paper)
     wall = time.perf_counter() - t0
-    executor = _describe_client(client) if client is not None else \
-        f"local process pool ({jobs or os.cpu_count()} jobs)"
+    executor = f"local process pool ({jobs or os.cpu_count()} jobs)"
+    if client is not None:
+        try:
+            workers = len(client.scheduler_info().get("workers", {}))
+        except Exception:  # noqa: BLE001 - only for the record
+            workers = "?"
+        executor = f"dask.distributed scheduler {client.scheduler.address} ({workers} workers)"
     info = {"wall_s": round(wall, 3), "executor": executor, "jobs": jobs or os.cpu_count(),
             "tasks": counts.get("tasks"), "tasks_stored": counts.get("stored"),
             "cpu_count": os.cpu_count(), "numpy": np.__version__, "scipy": scipy.__version__}
