@@ -188,17 +188,11 @@ class OutputSet:
         return [self.out / name for name in files]
 
 
-def write_outputs(out_dir, files: dict, command: str = "") -> list[Path]:
-    """Write ``{name: text | bytes | path of a finished file}`` as one set (``OutputSet``)."""
+def write_outputs(out_dir, files: dict[str, str], command: str = "") -> list[Path]:
+    """Write ``{name: text}`` as one set (``OutputSet``); returns the written paths."""
     with OutputSet(out_dir, command) as outputs:
-        for name, content in files.items():
-            target = outputs.path(name)
-            if isinstance(content, str):
-                target.write_text(content, encoding="utf-8")
-            elif isinstance(content, bytes):
-                target.write_bytes(content)
-            else:
-                shutil.move(os.fspath(content), target)
+        for name, text in files.items():
+            outputs.write_text(name, text)
         return outputs.commit()
 
 
@@ -211,8 +205,8 @@ def recording_file(path: str | os.PathLike, application_id: str,
     block has completed and the stream is flushed and disconnected (which writes the RRD
     footer). On any exception or signal in the block the temporary file is removed and
     ``path`` is left as it was. Rerun's strict mode is on inside the block, so a logging
-    error raises instead of warning and aborts the write. ``default_blueprint`` may be a
-    function of no arguments returning the blueprint: it is then built in strict mode too.
+    error raises instead of warning and aborts the write. ``default_blueprint``, if given, is a
+    function of no arguments returning the blueprint (built in strict mode too).
     """
     import rerun as rr
 
@@ -225,9 +219,7 @@ def recording_file(path: str | os.PathLike, application_id: str,
     rr.set_strict_mode(True)
     rec = rr.RecordingStream(application_id, recording_id=recording_id)
     try:
-        if callable(default_blueprint):
-            default_blueprint = default_blueprint()
-        rec.save(tmp, default_blueprint=default_blueprint)
+        rec.save(tmp, default_blueprint=default_blueprint() if default_blueprint else None)
         yield rec
         rec.flush()
         rec.disconnect()

@@ -40,6 +40,7 @@ from jerklib.errors import InfeasibleError, InputError, JerklibError
 from jerklib.kinematics import check_joint_names
 from jerklib.outputs.files import read_json
 from jerklib.spline import Trajectory, sample_times
+from jerklib.validation import finite_array
 
 __all__ = ["ARG_MAX_BYTES", "MAX_POINTS", "MESSAGE_TYPE", "TOPIC", "JointTrajectoryMessage",
            "case_record", "joint_names", "joint_trajectory", "message_yaml", "read_result",
@@ -276,7 +277,7 @@ def trajectory_from_result(data: dict, where: str = "result.json"):
     The case is rebuilt from ``data["case"]`` (``case_record``) and ``data["limits"]`` (less a
     ``torque`` entry, which needs the robot's dynamics) and validated as a
     ``jerklib.case.Case``; the spline of ``data["intervals"]`` is checked to
-    reproduce the file's ``total_time`` and ``max_velocity``.
+    reproduce the file's ``total_time`` (s) and ``max_velocity`` (N, deg/s).
 
     Returns
     -------
@@ -315,6 +316,8 @@ def trajectory_from_result(data: dict, where: str = "result.json"):
         if not isinstance(data["intervals"], list):
             raise InputError(f"intervals must be a list of {case.n_intervals} numbers (s)")
         traj = case.interpolator().trajectory(data["intervals"])
+        T = float(finite_array(data["total_time"], "total_time", ndim=0))
+        vmax = finite_array(data["max_velocity"], "max_velocity", size=case.n_joints)
     except TypeError as exc:  # an unknown key of limits
         raise InputError(f"{where}: limits: {exc}") from None
     except InputError as exc:
@@ -323,16 +326,8 @@ def trajectory_from_result(data: dict, where: str = "result.json"):
         raise InfeasibleError(f"{where} is marked infeasible (a limit is broken); a trajectory "
                               "that breaks its limits is not exported")
     m = traj.metrics()
-    T, vmax = data["total_time"], data["max_velocity"]
-    ok = isinstance(T, int | float) and not isinstance(T, bool) \
-        and abs(m.total_time - T) <= 1e-9 * max(1.0, abs(m.total_time))
-    try:
-        vmax = np.asarray(vmax, dtype=float)
-        ok = ok and vmax.shape == m.max_velocity.shape \
-            and np.allclose(m.max_velocity, vmax, rtol=1e-9, atol=0)
-    except (TypeError, ValueError):
-        ok = False
-    if not ok:
+    if abs(m.total_time - T) > 1e-9 * max(1.0, abs(m.total_time)) \
+            or not np.allclose(m.max_velocity, vmax, rtol=1e-9, atol=0):
         raise InputError(f"{where}: intervals and case do not reproduce its total_time and "
                          "max_velocity; the file was edited or is corrupt")
     return traj, names
