@@ -48,7 +48,6 @@ from __future__ import annotations
 
 import numbers
 import time
-from dataclasses import replace
 from importlib.metadata import version
 from typing import NamedTuple
 
@@ -97,12 +96,13 @@ def _sample_times(duration: float, rate: float, extra=()) -> np.ndarray:
 
 
 def _summary(case, method: str, motion: Motion, jerk: np.ndarray, maxima, jerk_squared: float,
-             wall: float, details: dict) -> BaselineSummary:
+             wall: float, details: dict, **extra) -> BaselineSummary:
     """An external baseline's summary, its total time the motion's last sample time:
     ``maxima`` of |q'|, |q''|, |q'''| (each (N,)), ``jerk_squared`` = Σⱼ∫qⱼ'''²dt. The limits
     are checked on the sample (``motion.dq``, ``motion.ddq`` and ``jerk``, each (M, N)) within
     ``details["tolerance"]``: ``max_*_utilization`` (max over samples and joints of |x| /
-    limit) and ``*_within_limits`` join ``details`` and decide ``feasible``."""
+    limit) and ``*_within_limits`` join ``details`` and decide ``feasible``; ``extra`` comes
+    last in ``details``."""
     checks = {}
     for name, x in zip(KINDS, (motion.dq, motion.ddq, jerk), strict=True):
         util = float(np.max(np.abs(x) / getattr(case.limits, name)))
@@ -113,7 +113,7 @@ def _summary(case, method: str, motion: Motion, jerk: np.ndarray, maxima, jerk_s
         method=method, total_time=total, max_velocity=maxima[0], max_acceleration=maxima[1],
         max_jerk=maxima[2], mean_jerk_squared=mean_over(jerk_squared, total),
         feasible=all(checks[f"{kind}_within_limits"] for kind in KINDS), wall_time_s=wall,
-        details={**details, **checks}, motion=motion,
+        details={**details, **checks, **extra}, motion=motion,
     )
 
 
@@ -130,8 +130,8 @@ def _cell_times(trajectory: Trajectory, cells: int) -> np.ndarray:
 class _ExactPath:
     """Our piecewise quintic as a toppra geometric path (duck-typed AbstractGeometricPath).
 
-    The path parameter s is the spline's own time, s in [0, T]; ``path(s, order)`` returns
-    shape (N,) for scalar s and (M, N) for s of shape (M,).
+    The path parameter s is the spline's own time, s in [0, T]; ``path(s, order)`` for s of
+    shape (M,) returns shape (M, N).
     """
 
     def __init__(self, trajectory: Trajectory):
@@ -139,13 +139,10 @@ class _ExactPath:
         self._pp = [pp] + [pp.derivative(k) for k in range(1, 4)]
         self._end = trajectory.duration
         self.dof = trajectory.n_joints
-        self.waypoints = None
         self.path_interval = np.array([0.0, self._end])
 
     def __call__(self, s, order: int = 0):
-        scalar = np.ndim(s) == 0
-        out = self._pp[order](np.clip(np.atleast_1d(np.asarray(s, float)), 0.0, self._end))
-        return out[0] if scalar else out
+        return self._pp[order](np.clip(np.asarray(s, float), 0.0, self._end))
 
 
 class _ArcLengthPath(_ExactPath):
@@ -222,38 +219,29 @@ class _ArcLengthPath(_ExactPath):
         return t
 
     def __call__(self, sigma, order: int = 0):
-        scalar = np.ndim(sigma) == 0
-        sigma = np.atleast_1d(np.asarray(sigma, dtype=float))
-        if self._last is not None and np.array_equal(sigma, self._last[0]):
-            t = self._last[1]  # toppra and the output ask for several orders at the same σ
-        else:
-            t = self.time_at(sigma)
-            self._last = (sigma.copy(), t)
-        if order == 0:
-            out = self._pp[0](t)
-        else:
-            eps = 1e-9 * self._end
-            rest = self._r[[0, -1]] <= 1e-12 * self._r.max()  # q' = 0 at the start, the end
-            at_rest = ((t < eps) & rest[0]) | ((t > self._end - eps) & rest[1])
-            t = np.clip(t, eps, self._end - eps)
-            d1, d2, d3 = (self._pp[k](t) for k in (1, 2, 3))
-            r = np.linalg.norm(d1, axis=-1, keepdims=True)
-            u = d1 / r
-            L = self.length
-            if order == 1:
-                out = L * u
-            else:
-                uq2 = np.sum(u * d2, axis=-1, keepdims=True)
-                w = d2 - uq2 * u
-                if order == 2:
-                    out = L**2 * w / r**2
-                else:
-                    du = w / r
-                    dw = d3 - (np.sum(du * d2, axis=-1, keepdims=True)
-                               + np.sum(u * d3, axis=-1, keepdims=True)) * u - uq2 * du
-                    out = L**3 * (dw / r**3 - 2 * uq2 * w / r**4)
-                out = np.where(at_rest[:, None], 0.0, out)
-        return out[0] if scalar else out
+        sigma = np.asarray(sigma, dtype=float)
+        if self._last is None or not np.array_equal(sigma, self._last[0]):
+            # toppra and the output ask for several orders at the same σ
+            self._last = (sigma.copy(), self.derivatives(sigma))
+        return self._last[1][order]
+
+    def derivatives(self, sigma: np.ndarray) -> tuple:
+        """q and its first three derivatives by σ at ``sigma`` (M,), each (M, N)."""
+        t = self.time_at(sigma)
+        eps = 1e-9 * self._end
+        rest = self._r[[0, -1]] <= 1e-12 * self._r.max()  # q' = 0 at the start, the end
+        at_rest = (((t < eps) & rest[0]) | ((t > self._end - eps) & rest[1]))[:, None]
+        d1, d2, d3 = (self._pp[k](np.clip(t, eps, self._end - eps)) for k in (1, 2, 3))
+        r = np.linalg.norm(d1, axis=-1, keepdims=True)
+        u = d1 / r
+        uq2 = np.sum(u * d2, axis=-1, keepdims=True)
+        w = d2 - uq2 * u
+        du = w / r
+        dw = d3 - (np.sum(du * d2, axis=-1, keepdims=True)
+                   + np.sum(u * d3, axis=-1, keepdims=True)) * u - uq2 * du
+        L = self.length
+        return (self._pp[0](t), L * u, np.where(at_rest, 0.0, L**2 * w / r**2),
+                np.where(at_rest, 0.0, L**3 * (dw / r**3 - 2 * uq2 * w / r**4)))
 
 
 def _stops_inside(trajectory: Trajectory, cells: int = 64) -> bool:
@@ -282,7 +270,7 @@ def default_grid(path_end: float, points: int = DEFAULT_GRID_POINTS,
     InputError
         ``points`` is not an integer >= 2.
     """
-    if int(points) != points or points < 2:
+    if not isinstance(points, numbers.Integral) or points < 2:
         raise InputError(f"grid_points must be an integer >= 2, got {points!r}")
     grid = np.linspace(0.0, path_end, int(points))
     if not refine_ends:
@@ -290,17 +278,6 @@ def default_grid(path_end: float, points: int = DEFAULT_GRID_POINTS,
     count, near, far = END_REFINEMENT
     ends = np.geomspace(near * path_end, far * path_end, count)
     return np.unique(np.concatenate([grid, ends, path_end - ends]))
-
-
-def _given_grid(points, end: float) -> np.ndarray:
-    """``grid_points`` given as path positions: checked, its ends set to 0 and ``end``."""
-    grid = np.array(points, dtype=float)
-    if grid.ndim != 1 or grid.size < 2 or not np.all(np.diff(grid) > 0):
-        raise InputError("grid_points must be an int or an increasing 1-D array")
-    if abs(grid[0]) > 1e-12 or abs(grid[-1] - end) > 1e-9 * max(end, 1):
-        raise InputError(f"grid_points must run from 0 to the path parameter's end {end:g}")
-    grid[0], grid[-1] = 0.0, end
-    return grid
 
 
 def _utilization(limits, dq, ddq) -> np.ndarray:
@@ -387,11 +364,8 @@ def _toppra_path(case, intervals, parameter: str, grid_points):
         path, end, points = _ExactPath(trajectory), trajectory.duration, DEFAULT_GRID_POINTS
     else:
         path, end, points = _ArcLengthPath(trajectory), 1.0, ARC_LENGTH_GRID_POINTS
-    refine = grid_points is None and parameter != "time"
-    points = points if grid_points is None else grid_points
-    if np.ndim(points):
-        return path, _given_grid(points, end), refine, details
-    return path, default_grid(end, points, parameter == "time"), refine, details
+    grid = default_grid(end, points if grid_points is None else grid_points, parameter == "time")
+    return path, grid, grid_points is None and parameter != "time", details
 
 
 def _retime(case, path, grid, refine: bool, tolerance: float, rate: float):
@@ -434,10 +408,9 @@ def toppra_baseline(case, intervals=None, grid_points=None, rate: float = DEFAUL
     intervals : array_like, shape (n,), optional
         Timing of the spline whose geometric path is retimed (s); default
         ``case.reference_intervals``.
-    grid_points : int or array_like, shape (G,), optional
-        An int: that many uniform points (with ``parameter="time"`` plus the end refinement of
-        ``default_grid``); an array: the path positions themselves (from 0 to the parameter's
-        end, increasing). Default ``ARC_LENGTH_GRID_POINTS``, refined where the output
+    grid_points : int, optional
+        That many uniform points (with ``parameter="time"`` plus the end refinement of
+        ``default_grid``). Default ``ARC_LENGTH_GRID_POINTS``, refined where the output
         exceeds a limit by more than ``tolerance``, or, by time, ``DEFAULT_GRID_POINTS``.
     rate : float
         Output sampling rate, Hz.
@@ -634,7 +607,7 @@ def scaled_states(states, scale: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def ruckig_via_states(case, intervals, scale: float = 1.0, rate: float = DEFAULT_RATE,
-                      tolerance: float = 1e-6, method: str | None = None) -> BaselineSummary:
+                      tolerance: float = 1e-6) -> BaselineSummary:
     """Ruckig through the via points with the spline's own via-point states.
 
     Segment i runs from (P_i, c v_i, c a_i) to (P_i+1, c v_i+1, c a_i+1), time-optimal under
@@ -649,10 +622,8 @@ def ruckig_via_states(case, intervals, scale: float = 1.0, rate: float = DEFAULT
         pre-profile (a scaled state beyond the limits).
     """
     V, A = scaled_states(via_point_states(case, intervals), scale)
-    label = method or _ruckig(f" through the via points with the plan's via-point states x "
-                              f"{scale:g}")
-    out = _ruckig_through(case, V, A, rate, tolerance, label)
-    return replace(out, details={**out.details, "state_scale": float(scale)})
+    label = _ruckig(f" through the via points with the plan's via-point states x {scale:g}")
+    return _ruckig_through(case, V, A, rate, tolerance, label, state_scale=float(scale))
 
 
 def ruckig_scaled_states(case, intervals, scales=None, rate: float = DEFAULT_RATE,
@@ -688,11 +659,10 @@ def ruckig_scaled_states(case, intervals, scales=None, rate: float = DEFAULT_RAT
         r = minimize_scalar(total, bounds=(lo, hi), method="bounded", options={"xatol": 1e-6})
         if np.isfinite(r.fun) and r.fun < values[k]:
             best = float(r.x)
-    out = ruckig_via_states(case, intervals, best, rate, tolerance,
-                            method=_ruckig(f" through the via points with the plan's via-point "
-                                           f"states x c, c = {best:.4g} optimized for the "
-                                           "shortest duration"))
-    return replace(out, wall_time_s=time.perf_counter() - t0)
+    label = _ruckig(f" through the via points with the plan's via-point states x c, "
+                    f"c = {best:.4g} optimized for the shortest duration")
+    return _ruckig_through(case, *scaled_states(states, best), rate, tolerance, label, t0,
+                           state_scale=float(best))
 
 
 def _compass(seg: _Segments, X: np.ndarray, D: np.ndarray, limit: np.ndarray, h: float,
@@ -771,16 +741,13 @@ def ruckig_optimized_states(case, starts, rate: float = DEFAULT_RATE, tolerance:
     _, h, X, D = min(searches, key=lambda s: s[0])
     h = _compass(seg, X, D, limit, h, min_step, max_calls)
     V, A = X
-    out = _ruckig_through(case, V, A, rate, tolerance,
-                          _ruckig(" through the via points, every via-point velocity and "
-                                  "acceleration optimized for the shortest duration (compass "
-                                  "search, several starts)"))
-    return replace(out, wall_time_s=time.perf_counter() - t0,
-                   details={**out.details, "starts": len(starts),
-                            "start_durations": start_durations,
-                            "screened_durations": [s[0] for s in searches],
-                            "ruckig_calls": seg.calls, "converged": bool(h < min_step),
-                            "via_velocities": V.tolist(), "via_accelerations": A.tolist()})
+    label = _ruckig(" through the via points, every via-point velocity and acceleration "
+                    "optimized for the shortest duration (compass search, several starts)")
+    return _ruckig_through(case, V, A, rate, tolerance, label, t0, starts=len(starts),
+                           start_durations=start_durations,
+                           screened_durations=[s[0] for s in searches],
+                           ruckig_calls=seg.calls, converged=bool(h < min_step),
+                           via_velocities=V.tolist(), via_accelerations=A.tolist())
 
 
 class _Phases(NamedTuple):
@@ -849,9 +816,12 @@ class _Phases(NamedTuple):
                       aa + d * jj, jj)
 
 
-def _ruckig_through(case, V, A, rate: float, tolerance: float, method: str) -> BaselineSummary:
+def _ruckig_through(case, V, A, rate: float, tolerance: float, method: str,
+                    since: float | None = None, **extra) -> BaselineSummary:
     """Ruckig through the via points with the states ``V``, ``A`` (each (n + 1, N)) there:
-    the exact summary and sampled motion (see ``ruckig_baseline``)."""
+    the exact summary and sampled motion (see ``ruckig_baseline``), its wall time from
+    ``since`` (a ``time.perf_counter()``; default: from the segments' solve) and ``extra``
+    last in its ``details``."""
     _positive("rate", rate, "Hz")
     seg = _Segments(case)
     start = time.perf_counter()
@@ -860,7 +830,7 @@ def _ruckig_through(case, V, A, rate: float, tolerance: float, method: str) -> B
         traj = ruckig.Trajectory(case.n_joints)
         seg.solve(i, V[i].tolist(), A[i].tolist(), V[i + 1].tolist(), A[i + 1].tolist(), traj)
         segments.append(traj)
-    wall = time.perf_counter() - start
+    wall = time.perf_counter() - (start if since is None else since)
     durations = np.array([s.duration for s in segments])
     starts = np.concatenate([[0.0], np.cumsum(durations)])
     phases = _Phases.of(segments, durations)
@@ -877,4 +847,4 @@ def _ruckig_through(case, V, A, rate: float, tolerance: float, method: str) -> B
         "sample_rate": rate,
     }
     return _summary(case, method, motion, motion.dddq, maxima, float(np.sum(jerk_sq)), wall,
-                    details)
+                    details, **extra)

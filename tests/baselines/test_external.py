@@ -180,8 +180,8 @@ def test_toppra_failure_is_explicit(case, monkeypatch):
     "kwargs",
     [
         {"grid_points": 1},
-        {"grid_points": [0.0, 10.0, 5.0, 30.0]},
-        {"grid_points": [0.0, 10.0]},
+        {"grid_points": 100.5},
+        {"grid_points": [0.0, 10.0, 30.0]},  # path positions are not an option
         {"intervals": [6, 6]},
         {"rate": 0.0},
         {"jerk_step": -1.0},
