@@ -570,7 +570,6 @@ def experiment_convergence_figure(result, functions=None, title: str | None = No
               "gwo": "#2ca02c", "mpa": "#9467bd", "hho": "#8c564b"}
     names = list(dict.fromkeys(r.function for r in result.records)) if functions is None \
         else list(functions)
-    iters = result.curve_iters
     cols = 2
     rows = max(1, -(-len(names) // cols))
     from plotly.subplots import make_subplots
@@ -582,15 +581,14 @@ def experiment_convergence_figure(result, functions=None, title: str | None = No
             if r.function != name:
                 continue
             gap = np.maximum(np.asarray(r.curve, dtype=float) - opt, 1e-300)
-            fig.add_trace(go.Scatter(x=iters, y=gap, mode="lines", name=r.algorithm,
+            fig.add_trace(go.Scatter(x=result.curve_iters, y=gap, mode="lines", name=r.algorithm,
                                      legendgroup=r.algorithm, showlegend=k == 0,
                                      line=dict(color=colors.get(r.algorithm))),
                           row=k // cols + 1, col=k % cols + 1)
     fig.update_yaxes(type="log", exponentformat="power")
     fig.update_xaxes(type="log", title_text="iteration")
-    fig.update_layout(title=_title(title or "Mean best-so-far − known minimum"), modebar=MODEBAR,
-                      height=300 * rows + 80, margin=dict(t=70, b=40))
-    return fig
+    return fig.update_layout(title=_title(title or "Mean best-so-far − known minimum"),
+                             modebar=MODEBAR, height=300 * rows + 80, margin=dict(t=70, b=40))
 
 
 PLAN_FIGURE_TITLES = {
