@@ -11,10 +11,9 @@ import os
 import signal
 import sys
 
+# Set to 1 unless the environment sets them: jerklib's matrices are small (SLSQP's subproblems,
+# the spline's banded systems) and BLAS threads only contend (2 cores: plan 1.5-2.5x slower).
 BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
-"""Set to 1 for the command unless the environment sets them: jerklib's matrices are small
-(SLSQP's subproblems, the spline's banded systems), and BLAS threads only contend; on 2 cores
-they made ``jerklib plan`` 1.5-2.5x slower in wall time (4.4 s against 5-10 s)."""
 
 
 def main() -> int:

@@ -367,6 +367,22 @@ def test_iwoa_pso_children_return_to_parent_slots():
         np.testing.assert_allclose(X1[i] + X1[j], X0[i] + X0[j])
 
 
+def test_pso_personal_bests_are_each_particles_best_point():
+    # p_best_x, p_best_f (Eq. (6)'s p_i): per run and particle, the best point it was told about
+    s = ALGORITHMS["pso"](-5 * np.ones(2), 5 * np.ones(2), pop=6, iters=8, seeds=[0, 1])
+    assert s.p_best_x is None and s.p_best_f is None
+    best_f, best_x = np.full((2, 6), np.inf), np.zeros((2, 6, 2))
+    while not s.done:
+        X = s.ask()
+        F = np.sum(X**2, axis=-1)
+        s.tell(F)
+        b = F < best_f
+        best_f[b], best_x[b] = F[b], X[b]
+        np.testing.assert_array_equal(s.p_best_f, best_f)
+        np.testing.assert_array_equal(s.p_best_x, best_x)
+    np.testing.assert_array_equal(s.best_f, best_f.min(axis=1))
+
+
 def test_iwoa_pso_personal_bests_follow_slots():
     # after crossovers change positions, each S2 slot's personal best is still the best point
     # that slot has been evaluated at (and the leader the best point so far)
@@ -379,8 +395,8 @@ def test_iwoa_pso_personal_bests_follow_slots():
         s.tell(F)
         b = F < best_f
         best_f[b], best_x[b] = F[b], X[b]
-        np.testing.assert_array_equal(s._PF[0], best_f[4:])
-        np.testing.assert_array_equal(s._P[0], best_x[4:])
+        np.testing.assert_array_equal(s.p_best_f, best_f[4:])
+        np.testing.assert_array_equal(s.p_best_x, best_x[4:])
         assert s.best_f == best_f.min()
 
 

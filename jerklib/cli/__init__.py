@@ -26,7 +26,7 @@ COMMANDS = {
     "export": "Export a plan's trajectory (result.json) for ROS 2: JointTrajectory YAML and MCAP.",
 }
 
-EXIT_STATUS = {
+EXIT_STATUS = {  # the exit statuses of every subcommand (docs/cli.md's table)
     "done": 0,
     "bad input": 2,  # InputError, argparse usage errors, unreadable case files
     "infeasible": 3,  # InfeasibleError: result.json is written, marked infeasible
@@ -34,7 +34,6 @@ EXIT_STATUS = {
     "interrupted": 130,  # SIGINT (Ctrl-C)
     "terminated": 143,  # SIGTERM
 }
-"""The exit statuses of every subcommand (the README's table)."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -66,14 +65,15 @@ def _raise(signum, frame):
     raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
 
 
-FAILURES = (  # (exception types, the stderr line after "jerklib CMD: ", EXIT_STATUS key)
+# How a command's exception ends it, the first row that matches:
+# (exception types, the stderr line after "jerklib CMD: ", EXIT_STATUS key).
+FAILURES = (
     (InfeasibleError, "infeasible: {exc}", "infeasible"),
     ((argparse.ArgumentTypeError, JerklibError, ValueError), "error: {exc}", "bad input"),
     (BrokenPipeError, None, "done"),  # stdout closed by the reader: the files are written
     (MemoryError, "error: out of memory", "environment"),
     (OSError, "error: {os_error}", "environment"),
 )
-"""How a command's exception ends it: the first row that matches applies."""
 
 
 def _failure(prefix: str, exc: BaseException) -> int:
@@ -104,10 +104,21 @@ def main(argv: list[str] | None = None) -> int:
     previous_int = signal.getsignal(signal.SIGINT)
     if previous_int is signal.default_int_handler:  # not when SIGINT is ignored (nohup, &)
         signal.signal(signal.SIGINT, _raise)
+    prefix = "jerklib"  # "jerklib CMD" once the command is known
     try:
-        return _main(argv)
-    except BaseException as exc:  # before or after the command's own handling
-        return _failure("jerklib", exc)
+        keep_freed_memory()  # see jerklib.memory: several times faster large batches on glibc
+        try:
+            args = build_parser().parse_args(argv)
+        except SystemExit as exc:  # argparse: usage errors (2) and --help / --version (0)
+            return int(exc.code or 0)
+        args.command_line = shlex.join(["jerklib", *(sys.argv[1:] if argv is None else argv)])
+        prefix = f"jerklib {args.command}"
+        return int(args._run(args) or 0)
+    except BaseException as exc:
+        try:
+            return _failure(prefix, exc)
+        except (Terminated, KeyboardInterrupt) as signalled:  # a signal while saying why
+            return _failure(prefix, signalled)
     finally:
         signal.signal(signal.SIGTERM, previous)
         signal.signal(signal.SIGINT, previous_int)
@@ -115,20 +126,6 @@ def main(argv: list[str] | None = None) -> int:
             sys.stdout.flush()
         except (BrokenPipeError, ValueError):
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-
-
-def _main(argv: list[str] | None) -> int:
-    keep_freed_memory()  # see jerklib.memory: several times faster large batches on glibc
-    parser = build_parser()
-    try:
-        args = parser.parse_args(argv)
-    except SystemExit as exc:  # argparse: usage errors (2) and --help / --version (0)
-        return int(exc.code or 0)
-    args.command_line = shlex.join(["jerklib", *(sys.argv[1:] if argv is None else argv)])
-    try:
-        return int(args._run(args) or 0)
-    except BaseException as exc:
-        return _failure(f"jerklib {args.command}", exc)
 
 
 if __name__ == "__main__":

@@ -14,6 +14,7 @@ module adds the command line, the progress bar and the checkout's commit to the 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import gc
 import logging
 import shlex
@@ -28,8 +29,8 @@ from jerklib.experiments import functions
 from jerklib.experiments.config import ALGORITHM_ORDER, BenchConfig, validate
 from jerklib.optimizers.base import BUDGETS
 
+# the code the results depend on: local changes there mark the commit "-dirty"
 RESULT_PATHS = ("jerklib/optimizers", "jerklib/experiments")
-"""The code the results depend on: local changes there mark the commit ``-dirty``."""
 
 
 def sweep_item(text: str) -> tuple[str, tuple]:
@@ -166,16 +167,12 @@ def run(args: argparse.Namespace) -> int:
     if folder.exists() and not folder.is_dir():
         raise InputError(f"--tasks {folder}: is a file, expected a folder")
     command = "jerklib bench " + shlex.join(_argv(args))
-    client = connect(args.scheduler, args.scheduler_timeout) \
-        if args.scheduler is not None else None
-    try:
+    with connect(args.scheduler, args.scheduler_timeout) if args.scheduler is not None \
+            else contextlib.nullcontext() as client:
         progress = Progress(len(tasks(config)), label="bench")
         bench(config, args.out, jobs=args.jobs, progress=progress, client=client,
               store=TaskStore(folder), meta={"command": command, "git_commit": git_commit()})
         progress.close()
-    finally:
-        if client is not None:
-            client.close()
     return 0
 
 

@@ -56,17 +56,15 @@ def run(args) -> int:
     traj, names = ros2.trajectory_from_result(data, f"{args.result_dir}/result.json")
     msg = ros2.joint_trajectory(traj, args.rate, names)
     with OutputSet(out, command=args.command_line) as outputs:
-        sizes = {}
         for name, goal in (("trajectory.yaml", False), ("goal.yaml", True)):
             with open(outputs.path(name), "w", encoding="utf-8", newline="\n") as fh:
                 ros2.write_message_yaml(fh, msg, goal=goal)
-            sizes[name] = outputs.path(name).stat().st_size
+        big = outputs.path("goal.yaml").stat().st_size  # the larger of the two
         ros2.write_mcap(outputs.path("trajectory.mcap"), msg, args.topic)
         files = outputs.files
         outputs.commit()
     print(f"{msg.n_points} points of {len(names)} joints ({', '.join(names)}) over "
           f"T = {traj.duration:.6g} s; wrote {', '.join(files)} to {out}/")
-    big = sizes["goal.yaml"]
     if big > ros2.ARG_MAX_BYTES:
         fit = args.rate * ros2.ARG_MAX_BYTES / big
         print(f"jerklib export: note: goal.yaml is {big / 1024:.0f} KiB, over "

@@ -41,7 +41,7 @@ from jerklib.cli.progress import Status
 from jerklib.errors import InfeasibleError, InputError
 from jerklib.evaluation import evaluate, sample_count
 from jerklib.outputs.files import OutputSet
-from jerklib.planning import plan, settings_with
+from jerklib.planning import plan, plan_free_states, settings_with
 
 CONFLICTS = (  # (what is asked, flags that have no effect then, the message)
     ("free_states", ("algorithm", "pop", "iters", "polish", "seed"),
@@ -116,8 +116,6 @@ def _plan(case, family: str, args, status: Status):
     """The plan asked for: the free_states family, the minimum-jerk timing of ``--duration``,
     or the case's optimizer."""
     if family == "free_states":
-        from jerklib.planning import plan_free_states
-
         status.update("free_states: multi-start SLSQP, exact gradients")
         return plan_free_states(case, duration=args.duration)
     if args.duration is not None:

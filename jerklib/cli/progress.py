@@ -12,10 +12,6 @@ from tqdm import tqdm
 __all__ = ["Progress", "Status"]
 
 
-def _is_tty(stream) -> bool:
-    return bool(getattr(stream, "isatty", lambda: False)())
-
-
 class Progress:
     """A progress bar of ``total`` steps on ``stream`` (default stderr); off a terminal, only
     ``close()``'s final line. What ``jerklib.experiments.runner.run_pairs`` reports to."""
@@ -25,7 +21,7 @@ class Progress:
         self.label, self.total, self.done = label, total, 0
         self.start = time.perf_counter()  # a disabled bar (not a terminal) counts no time
         self.bar = tqdm(total=total, desc=label, file=self.stream, unit="pair",
-                        disable=not _is_tty(self.stream), leave=False)
+                        disable=not self.stream.isatty(), leave=False)
 
     def step(self, what: str = "") -> None:
         """One more step done; ``what`` is shown beside the bar."""
@@ -53,7 +49,7 @@ class Status:
         self.label, self.interval, self._last = label, interval, -math.inf
         self.bar = tqdm(desc=label, file=stream, delay=delay, mininterval=0,
                         bar_format="{desc} [{elapsed}]", leave=False,
-                        disable=not _is_tty(stream))
+                        disable=not stream.isatty())
 
     def update(self, text: str) -> None:
         """The current stage, e.g. ``"baselines"``."""

@@ -94,7 +94,7 @@ def crossover(x, y, u, r, p_c):
             np.where(go, r * x + (1 - r) * y, y))
 
 
-class IWOAPSO(IWOA):
+class IWOAPSO(IWOA, pso.Swarm):
     """Hybrid IWOA-PSO with crossover (Section III.D); see the module docstring."""
 
     name = "iwoa-pso"
@@ -115,13 +115,11 @@ class IWOAPSO(IWOA):
               "P_c": (0, 1, True)}
 
     def _setup(self, X, F):
-        self._half = self.pop // 2
-        self._V = np.zeros_like(X[:, self._half:])
-        self._P, self._PF = X[:, self._half:].copy(), F[:, self._half:].copy()
-        self._vmax = pso.velocity_limit(self.lower, self.upper, 0, self.v_clamp)
+        self._first = self.pop // 2  # S1: slots 0 .. pop/2 - 1; S2, the particles: the rest
+        super()._setup(X, F)
 
     def _propose(self, t):
-        m, T = self._half, self.iters
+        m, T = self._first, self.iters
         h = m // 2  # pairs in S3, >= 1
         X, F = self._X, self._F
         X1 = self._whales(t, X[:, :m])  # S1: IWOA, Eq. (20)
@@ -142,8 +140,3 @@ class IWOAPSO(IWOA):
         np.put_along_axis(Xn, ia, x, axis=1)
         np.put_along_axis(Xn, ib, y, axis=1)
         return Xn
-
-    def _accept(self, X, F):
-        self._X, self._F = X, F
-        self._P, self._PF = pso.personal_best(self._P, self._PF, X[:, self._half:],
-                                              F[:, self._half:])

@@ -77,14 +77,40 @@ def velocity_limit(lower, upper, v_max: float, v_clamp: float):
     return None
 
 
-def personal_best(P, PF, X, F):
-    """Personal bests ``P`` (R, m, dim), ``PF`` (R, m) after the evaluation ``F`` of ``X``
-    (strict improvements replace them)."""
-    better = F < PF
-    return np.where(better[..., None], X, P), np.where(better, F, PF)
+class Swarm(Strategy):
+    """The particles' state, shared by PSO and IWOA-PSO's S2: velocities and the personal bests
+    p_i of Eq. (6) of the population slots from `_first` on; `p_best_x`, `p_best_f` show them."""
+
+    _first = 0  # slot of the first particle (IWOA-PSO: pop / 2)
+    _P: np.ndarray | None = None  # (R, m, dim) personal bests p_i
+    _PF: np.ndarray | None = None  # (R, m) their objective values
+
+    def _setup(self, X, F):
+        self._V = np.zeros_like(X[:, self._first:])
+        self._P, self._PF = X[:, self._first:].copy(), F[:, self._first:].copy()
+        v_max = self.params.get("v_max", 0)  # IWOA-PSO: the relative clamp only
+        self._vmax = velocity_limit(self.lower, self.upper, v_max, self.v_clamp)
+
+    def _accept(self, X, F):
+        self._X, self._F = X, F
+        X, F = X[:, self._first:], F[:, self._first:]
+        better = F < self._PF  # strict improvements replace p_i
+        self._P = np.where(better[..., None], X, self._P)
+        self._PF = np.where(better, F, self._PF)
+
+    @property
+    def p_best_x(self) -> np.ndarray | None:
+        """Personal bests p_i, shape (m, dim) or (R, m, dim), m particles (pop in PSO, pop / 2
+        in IWOA-PSO: slots pop / 2 .. pop - 1); None before the first `tell`."""
+        return self._view(self._P)
+
+    @property
+    def p_best_f(self) -> np.ndarray | None:
+        """Objective values of `p_best_x`, shape (m,) or (R, m); None before the first `tell`."""
+        return self._view(self._PF)
 
 
-class PSO(Strategy):
+class PSO(Swarm):
     """Particle swarm optimization (Eqs. 6-8); see the module docstring for the choices."""
 
     name = "pso"
@@ -100,18 +126,9 @@ class PSO(Strategy):
     ranges = {"w_max": (0, 1.5, True), "w_min": (0, 1.5, True), "c1": (0, 4, True),
               "c2": (0, 4, True), "v_max": (0, 1e12, True), "v_clamp": (0, 1, True)}
 
-    def _setup(self, X, F):
-        self._V = np.zeros_like(X)
-        self._P, self._PF = X.copy(), F.copy()
-        self._vmax = velocity_limit(self.lower, self.upper, self.v_max, self.v_clamp)
-
     def _propose(self, t):
         r = self._random(self.pop, self.dim, 2)  # r1, r2 per component, in loop order
         w = self.w_max - t * ((self.w_max - self.w_min) / self.iters)  # Eq. (8), as PSO.py
         Xn, self._V = velocity_step(self._X, self._V, self._P, self._best_x, w, self.c1,
                                     self.c2, r[..., 0], r[..., 1], self._vmax)
         return Xn
-
-    def _accept(self, X, F):
-        self._X, self._F = X, F
-        self._P, self._PF = personal_best(self._P, self._PF, X, F)

@@ -65,7 +65,7 @@ def test_bad_case_file_exit_2_no_traceback(tmp_path):
                                                    "jerk = [60, 60, 55, 70, 75, -1]"))
     out = tmp_path / "o"
     proc = subprocess.run(
-        [sys.executable, "-m", "jerklib.cli", "evaluate", str(case), "--out", str(out)],
+        [sys.executable, "-m", "jerklib", "evaluate", str(case), "--out", str(out)],
         capture_output=True, text=True,
     )
     assert proc.returncode == 2
