@@ -32,13 +32,13 @@ __all__ = ["KNOWN_OUTPUTS", "RUN_FILE", "OutputSet", "check_output_folder", "dum
            "read_json", "recording_file", "write_outputs"]
 
 RUN_FILE = ".jerklib-run.json"
+# Every file name a jerklib command writes; a folder holding only these is jerklib's.
 KNOWN_OUTPUTS = frozenset({
     "result.json", "trajectory.csv", "baselines.json", "recording.rrd", "report.html",
     "compare.json", "compare.csv", "bench.json", "bench.csv", "tables.md", RUN_FILE,
     "trajectory.yaml", "goal.yaml", "trajectory.mcap",
     "ros2",  # jerklib export's default folder inside a plan's output folder
 })
-"""Every file name a jerklib command writes; a folder holding only these is jerklib's."""
 
 
 def _first_non_finite(data, path: str = ""):

@@ -13,9 +13,9 @@ from collections.abc import Mapping, Sequence
 
 __all__ = ["ALIGN", "header", "row", "table"]
 
+# An alignment -> the column's separator. marimo's tables right-align a column whose separator
+# says nothing (None); the notebooks give prose "left" (|:---|).
 ALIGN = {None: "---", "left": ":---", "right": "---:", "center": ":---:"}
-"""An alignment -> the column's separator. marimo's tables right-align a column whose
-separator says nothing (``None``); the notebooks give prose ``"left"`` (``|:---|``)."""
 
 
 def _cell(value) -> str:

@@ -48,14 +48,13 @@ __all__ = ["ARG_MAX_BYTES", "MAX_POINTS", "MESSAGE_TYPE", "TOPIC", "JointTraject
 
 MESSAGE_TYPE = "trajectory_msgs/msg/JointTrajectory"
 TOPIC = "/joint_trajectory"
+# The most points of one message (read at call time): the MCAP encoder holds every point as
+# Python objects, about 2.5 KB each for 6 joints.
 MAX_POINTS = 1_000_000
-"""The most points of one exported message (read at call time, like ``jerklib.input_caps``):
-the MCAP encoder holds every point as Python objects, about 2.5 KB each for 6 joints."""
-MAX_DURATION_S = 2**31 - 1
-"""``builtin_interfaces/Duration.sec`` is an int32."""
+MAX_DURATION_S = 2**31 - 1  # builtin_interfaces/Duration.sec is an int32
+# Linux's limit on one command-line argument (MAX_ARG_STRLEN): a larger YAML file cannot be
+# passed as "$(cat FILE)".
 ARG_MAX_BYTES = 128 * 1024
-"""Linux's limit on one command-line argument (MAX_ARG_STRLEN): a YAML file larger than this
-cannot be passed as ``"$(cat FILE)"``."""
 _POINT_BYTES = 2000  # per point, plus 100 per joint: the MCAP encoder's objects (measured)
 
 
