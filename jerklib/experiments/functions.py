@@ -20,9 +20,9 @@ F7 and its noise
 ----------------
 F7 (quartic with noise) is ``sum i x_i^4 + U[0, 1)``, one uniform draw per row. The noise comes
 from a ``numpy.random.Generator``: ``get("F7", rng=...)`` sets the generator the object holds
-(default ``numpy.random.default_rng(0)``, so a freshly fetched F7 is reproducible), and
-``__call__(X, rng=...)`` overrides it for one call. ``noiseless(X)`` evaluates the quartic part
-only. Every other function ignores ``rng`` and is a pure function of ``X``.
+(default ``numpy.random.default_rng(0)``, so a freshly fetched F7 is reproducible).
+``noiseless(X)`` evaluates the quartic part only. Every other function ignores ``rng`` and is
+a pure function of ``X``.
 
 Interface
 ---------
@@ -41,9 +41,7 @@ import numpy as np
 
 from jerklib.errors import InputError
 
-__all__ = ["NAMES", "KINDS", "SCALABLE", "BenchmarkFunction", "get", "all_functions"]
-
-KINDS = ("unimodal", "multimodal", "fixed-dimension")
+__all__ = ["NAMES", "SCALABLE", "BenchmarkFunction", "get", "all_functions"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -111,23 +109,20 @@ class BenchmarkFunction:
         """
         return self._evaluate(X, None)
 
-    def __call__(self, X, rng: np.random.Generator | None = None) -> np.ndarray:
-        """Evaluate the function on each row of ``X``.
+    def __call__(self, X) -> np.ndarray:
+        """Evaluate the function on each row of ``X`` (F7 adds noise from its ``rng``).
 
         Parameters
         ----------
         X : array_like, shape (m, dim) or (dim,)
             Points, one per row.
-        rng : numpy.random.Generator, optional
-            Noise generator for this call (F7 only; default: the object's ``rng``).
 
         Returns
         -------
         ndarray, shape (m,) or ()
             Function values (a 0-d array for a 1-D ``X``).
         """
-        noise = (rng if rng is not None else self.rng) if self.noisy else None
-        return self._evaluate(X, noise)
+        return self._evaluate(X, self.rng if self.noisy else None)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -318,7 +313,7 @@ _DS = "Dixon & Szegő (1978); Mirjalili & Lewis (2016) reference code"
 def _spec(name, title, f, dim, lower, upper, optimum, minimizer, source=_DS):
     """A registry entry; the kind follows from the number (F1-F7, F8-F13, F14-F23)."""
     k = int(name[1:])
-    kind = KINDS[0] if k <= 7 else KINDS[1] if k <= 13 else KINDS[2]
+    kind = "unimodal" if k <= 7 else "multimodal" if k <= 13 else "fixed-dimension"
     lower, upper, minimizer = (np.broadcast_to(np.asarray(v, dtype=float), (dim,))  # read-only
                                for v in (lower, upper, minimizer))
     return BenchmarkFunction(name=name, title=title, kind=kind, dim=dim, lower=lower, upper=upper,

@@ -69,9 +69,7 @@ def experiment_statistics(records: Sequence, paper: dict | None = None) -> dict:
     by = {(r.label, r.function): r for r in records}
     ref = REFERENCE if REFERENCE in algorithms else algorithms[0]
     rs, wins = [], {}
-    for a in algorithms:
-        if a == ref:
-            continue
+    for a in [peer for peer in algorithms if peer != ref]:
         count = {"+": 0, "=": 0, "-": 0}
         for f in functions:
             res = stats.ranksums(np.array(by[(ref, f)].finals), np.array(by[(a, f)].finals))

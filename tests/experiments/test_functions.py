@@ -310,7 +310,6 @@ def test_f7_noise_is_reproducible_and_bounded():
     d = get("F7")
     expected = c.noiseless(X) + np.random.default_rng(5).random(500)
     np.testing.assert_array_equal(c(X), expected)  # generator held by the object
-    np.testing.assert_array_equal(d(X, rng=np.random.default_rng(5)), expected)  # per call
     # at the minimiser the noisy value lies in [optimum, optimum + 1)
     v = d(np.zeros((100, 30)))
     assert np.all((v >= 0) & (v < 1))
