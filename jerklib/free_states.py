@@ -543,11 +543,9 @@ class FreeStatesProblem:
         variables, so its derivative gains (dq''/du at u_v) du_v/dtheta. Zero where u_v is
         clipped to an end. ``root``: the first acceleration candidate (M, N), u_v where the
         roots are complex; ``w`` = s_r tau^e_r and ``tpow`` = tau^e_r as in ``_evaluate``.
-        Shape (1, M, N, 7), or 0.0 where no row needs it."""
+        Shape (1, M, N, 7)."""
         c4, c5 = cu[3], cu[4]
         inside = complex_roots & (root > 0) & (root < 1)
-        if not inside.any():
-            return 0.0
         with np.errstate(all="ignore"):
             dw = (-1 / (5 * c5))[None] * HERMITE[3][:, None, None] \
                 + (c4 / (5 * c5 * c5))[None] * HERMITE[4][:, None, None]  # du_v / dw_r
@@ -734,7 +732,6 @@ class FreeStatesResult:
     objective : float
         Eq. (1)'s time and jerk terms at the result (penalty 0: every limit holds), under
         ``weights``.
-    weights : ObjectiveSettings
     starts : list of dict
         Per start: ``label``, ``cost`` (at its end; None when it ended infeasible),
         ``iterations``, ``success``.
@@ -748,15 +745,10 @@ class FreeStatesResult:
     evaluation: Evaluation
     cost: str
     objective: float
-    weights: ObjectiveSettings
     starts: list
     repair_scale: float
     wall_time_s: float
     requested_duration: float | None = None
-
-    @property
-    def feasible(self) -> bool:
-        return self.evaluation.feasible
 
     @property
     def total_time(self) -> float:
@@ -817,9 +809,9 @@ def _run(case: Case, pieces: int, objective, cost: str, starts, total_time=None,
             f"{kind} limit of joint {j + 1} by {100 * (u - 1):.3g}%")
     states, ev, scale = min(ends, key=lambda e: e[0])[1]
     f, _ = eq1_value(case, weights, ev.metrics)
-    return FreeStatesResult(states=states, evaluation=ev, cost=cost, objective=f,
-                            weights=weights, starts=report, repair_scale=scale,
-                            wall_time_s=time.perf_counter() - t0, requested_duration=total_time)
+    return FreeStatesResult(states=states, evaluation=ev, cost=cost, objective=f, starts=report,
+                            repair_scale=scale, wall_time_s=time.perf_counter() - t0,
+                            requested_duration=total_time)
 
 
 def _default_starts(case: Case, pieces: int, objective, total_time=None, reference=False):

@@ -147,7 +147,7 @@ def test_min_time_targets(case, c4_fastest, fastest):
 
     scaled = ruckig_scaled_states(case, c4_fastest.intervals)
     best = ruckig_optimized_states(case, [via_point_states(case, c4_fastest.intervals)])
-    assert fastest.feasible
+    assert fastest.evaluation.feasible
     assert fastest.total_time < scaled.total_time
     assert fastest.total_time < 1.05 * best.total_time
     assert fastest.total_time < c4_fastest.total_time
@@ -164,7 +164,7 @@ def test_min_jerk_at_the_splines_minimum_time(case, c4_fastest):
     T = c4_fastest.total_time
     r = fs.min_jerk_at(case, T, 2, starts=[("C4", fs.from_spline(case, c4_fastest.intervals,
                                                                  2))])
-    assert r.feasible
+    assert r.evaluation.feasible
     assert abs(r.total_time - T) <= 1e-6 * T
     assert r.mean_jerk_squared < 0.9 * c4_fastest.mean_jerk_squared
 
@@ -177,7 +177,7 @@ def test_optimum_beats_the_spline_family(case):
     ref = plan_slsqp(case)
     r = fs.optimum(case, 1, starts=[("C4 optimum", fs.from_spline(case,
                                                                  ref.evaluation.intervals, 1))])
-    assert r.feasible
+    assert r.evaluation.feasible
     assert r.objective <= ref.objective_value * (1 + 1e-9)
 
 
@@ -186,7 +186,8 @@ def test_front_decreases(case, fastest):
     assert front[0] is fastest
     assert np.all(np.diff([r.total_time for r in front]) > 0)
     assert np.all(np.diff([r.mean_jerk_squared for r in front]) < 0)
-    assert all(r.feasible and r.states.intervals.shape == (case.n_intervals,) for r in front)
+    assert all(r.evaluation.feasible and r.states.intervals.shape == (case.n_intervals,)
+               for r in front)
 
 
 def test_front_is_two_interleaved_chains(case, fastest):
