@@ -66,49 +66,31 @@ from jerklib.validation import check_range, finite_array, show
 __all__ = ["EXAMPLES", "FAMILIES", "KEYS", "Case", "Key", "Limits", "ObjectiveSettings",
            "OptimizerSettings", "example_case", "load_case", "parse_case", "read_via_points_csv"]
 
-EXAMPLES_DIR = Path(__file__).with_name("examples")
+# Case files shipped with the package (example_case); data/paper_case.toml is "paper".
 EXAMPLES = {"paper": "the paper's case study: Tables 7-9 and the Section IV.B settings"}
-"""Case files shipped with the package (``example_case(name)``); ``data/paper_case.toml`` in
-the repository is the same file as ``paper``, the one to copy and edit."""
 
-# Section IV.B settings, and the documented choices where the paper is silent.
+# Section IV.B settings (the defaults of ObjectiveSettings and OptimizerSettings), and the
+# documented choices where the paper is silent.
 DEFAULT_K_T = 0.7
-# Not given in the paper: with K_T = 0.7 the round value whose exact constrained optimum
-# (T = 19.89 s) is closest to the paper's T = 19.85 s.
-DEFAULT_ELASTIC = 0.3
-DEFAULT_PENALTY = (1000.0, 1000.0, 1000.0)  # a1, a2, a3; see jerklib.objective
-DEFAULT_POSITION_PENALTY = 1000.0  # a4, per degree beyond [limits] position
-DEFAULT_TORQUE_PENALTY = 1000.0  # a5, per N·m beyond [limits] torque
-DEFAULT_INTERVAL_BOUNDS = (0.1, 10.0)  # s; not given in the paper
 DEFAULT_ALGORITHM = "iwoa-pso"
-DEFAULT_POPULATION = 30
-DEFAULT_ITERATIONS = 100
 # Section IV.B: crossover probability P_c = 0.4; Eq. (19) k = 0.4. Applied where the algorithm
 # has such a parameter. ``crossover`` in a case file is the optimizer's ``P_c``.
 SECTION_IVB_PARAMS = {"P_c": 0.4, "k": 0.4}
 PARAM_ALIASES = {"crossover": "P_c"}
+# Not metaheuristics: multi-start SLSQP with exact gradients (jerklib.planning.plan_slsqp);
+# population, iterations and algorithm parameters do not apply.
 GRADIENT_ALGORITHMS = ("slsqp",)
-"""Algorithms that are not metaheuristics: ``slsqp`` is multi-start SLSQP with exact gradients
-on the constrained problem (``jerklib.planning.plan_slsqp``); population, iterations and
-algorithm parameters do not apply to it."""
+# "spline": the paper's C4 spline, only the intervals free; "free_states" (jerklib.free_states):
+# the via-point velocities and accelerations free too, SLSQP only.
 FAMILIES = ("spline", "free_states")
-"""Trajectory families a plan can use: ``spline``, the paper's C4 quintic B-spline (only the
-intervals are free; every algorithm), and ``free_states`` (``jerklib.free_states``: the
-via-point velocities and accelerations are free too; SLSQP with exact gradients only)."""
-FAMILY_ALGORITHM = ("family 'free_states' is solved by SLSQP with exact gradients (algorithm "
-                    "'slsqp'); the metaheuristics optimise the C4 spline's intervals only, got "
-                    "algorithm {algorithm!r}")
 WEIGHT_MAX = 1e12  # the largest elastic coefficient and penalty weight accepted
 BOUNDARY_KEYS = ("start_velocity", "start_acceleration", "end_velocity", "end_acceleration")
 URDF_KEYS = ("urdf", "example", "tip", "base", "payload_mass", "payload_com")
-"""[robot] keys of a URDF robot (``jerklib.urdf.UrdfRobot``)."""
 DH_KEYS = ("a", "alpha", "d", "offset")
+# The algorithm parameters a case or OptimizerSettings may set (case-file names).
 PARAMS = sorted(set(PARAM_ALIASES).union(*(cls.defaults for cls in ALGORITHMS.values())))
-"""The algorithm parameters a case or ``OptimizerSettings`` may set, case-file names."""
 OPTIMIZER_SETTINGS = ("algorithm", "family", "population", "iterations", "seed")
-"""The [optimizer] keys that are not algorithm parameters."""
-OFF = "none"
-"""``[limits] position = "none"`` / ``torque = "none"``: no such limit (not the URDF's)."""
+OFF = "none"  # [limits] position = "none" / torque = "none": no such limit (not the URDF's)
 
 
 @dataclass(frozen=True)
@@ -170,8 +152,9 @@ class Key:
         return arr
 
 
-_ANGLES = Key("array", (-1,), "one angle per joint (deg)", unit="deg")
 _WEIGHT = Key("number", lo=0, hi=WEIGHT_MAX)
+# The case-file schema: every key of every table ("" the top level); [optimizer] takes every
+# algorithm parameter too (PARAMS).
 KEYS = {
     "": {"name": Key("string"), **{t: Key("table") for t in ("robot", "path", "limits",
                                                               "objective", "optimizer")}},
@@ -185,7 +168,7 @@ KEYS = {
              "via_points_file": Key("file"),
              "tool_poses": Key("array", (-1, 6), "rows of 6 numbers (x, y, z mm; rx, ry, rz "
                                                 "deg)"),
-             "ik_seed": _ANGLES,
+             "ik_seed": Key("array", (-1,), "one angle per joint (deg)", unit="deg"),
              **{k: Key("array", (-1,), "one value per joint") for k in BOUNDARY_KEYS},
              "reference_intervals": Key("array", (-1,), "one interval per segment (s)",
                                         *input_caps.INTERVAL_BOUNDS_RANGE, "s",
@@ -205,8 +188,6 @@ KEYS = {
                   "iterations": Key("integer", lo=1, source="MAX_ITERATIONS"),
                   "seed": Key("integer", lo=0, source="MAX_SEED")},
 }
-"""The case-file schema: every key of every table (``""`` the top level), with its ``Key``;
-``[optimizer]`` takes every algorithm parameter too (``PARAMS``)."""
 
 
 def _read(table: Mapping, section: str) -> dict:
@@ -250,11 +231,13 @@ class ObjectiveSettings:
 
     k_t: float = DEFAULT_K_T
     k_j: float = 1 - DEFAULT_K_T
-    elastic: float = DEFAULT_ELASTIC
-    penalty: tuple[float, float, float] = DEFAULT_PENALTY
-    interval_bounds: tuple[float, float] = DEFAULT_INTERVAL_BOUNDS
-    position_penalty: float = DEFAULT_POSITION_PENALTY
-    torque_penalty: float = DEFAULT_TORQUE_PENALTY
+    # Not given in the paper: with K_T = 0.7 the round value whose exact constrained optimum
+    # (T = 19.89 s) is closest to the paper's T = 19.85 s.
+    elastic: float = 0.3
+    penalty: tuple[float, float, float] = (1000.0, 1000.0, 1000.0)  # a1, a2, a3
+    interval_bounds: tuple[float, float] = (0.1, 10.0)  # s; not given in the paper
+    position_penalty: float = 1000.0  # a4, per degree beyond [limits] position
+    torque_penalty: float = 1000.0  # a5, per N·m beyond [limits] torque
 
     def __post_init__(self):
         for name, key in KEYS["objective"].items():
@@ -285,8 +268,8 @@ class OptimizerSettings:
     """
 
     algorithm: str = DEFAULT_ALGORITHM
-    population: int = DEFAULT_POPULATION
-    iterations: int = DEFAULT_ITERATIONS
+    population: int = 30
+    iterations: int = 100
     seed: int = 0
     params: dict = field(default_factory=dict)
     family: str = "spline"  # FAMILIES; "free_states" needs algorithm "slsqp"
@@ -307,7 +290,9 @@ class OptimizerSettings:
             raise InputError(f"unknown algorithm {show(self.algorithm)}; valid: "
                              f"{', '.join([*ALGORITHMS, *GRADIENT_ALGORITHMS])}")
         if self.family == "free_states" and self.algorithm not in GRADIENT_ALGORITHMS:
-            raise InputError(FAMILY_ALGORITHM.format(algorithm=self.algorithm))
+            raise InputError("family 'free_states' is solved by SLSQP with exact gradients "
+                             "(algorithm 'slsqp'); the metaheuristics optimise the C4 spline's "
+                             f"intervals only, got algorithm {self.algorithm!r}")
         if not isinstance(self.params, Mapping):
             raise InputError(f"[optimizer] params must be a mapping, got {show(self.params)}")
         object.__setattr__(self, "params", check_params(self.params))
@@ -495,7 +480,12 @@ def parse_case(data: dict, where: str = "case", folder: str | Path | None = None
         robot = _robot(_read(top["robot"], "robot"), name, folder) if "robot" in top else None
         P = _via_points(path, robot, folder)
         limits, defaults = _limits(lim, robot)
-        objective = _objective(_read(top.get("objective", {}), "objective"))
+        obj = _read(top.get("objective", {}), "objective")
+        if "k_t" in obj and "k_j" not in obj:  # K_J = 1 - K_T where only one is given
+            obj["k_j"] = 1 - obj["k_t"]
+        elif "k_j" in obj and "k_t" not in obj:
+            obj["k_t"] = 1 - obj["k_j"]
+        objective = ObjectiveSettings(**obj)
         optimizer = _optimizer(_read(top.get("optimizer", {}), "optimizer"))
         try:
             return Case(name=name, via_points=P, limits=limits, robot=robot,
@@ -517,9 +507,8 @@ def _robot(rob: dict, name: str, folder: Path) -> SerialRobot:
         if len(urdf + dh) > 1:
             raise InputError(f"[robot] has both {(urdf + dh)[0]} and {(urdf + dh)[1]}; give a DH "
                              "table (a, alpha, d), a urdf file or an example, one of them")
-        kwargs = {k: rob[k] for k in ("tip", "base", "payload_mass", "name") if k in rob}
-        if "payload_com" in rob:
-            kwargs["payload_com"] = tuple(rob["payload_com"])
+        kwargs = {k: rob[k] for k in ("tip", "base", "payload_mass", "payload_com", "name")
+                  if k in rob}
         if "example" in rob:
             return UrdfRobot.example(rob["example"], **kwargs)
         if "tip" not in rob:
@@ -563,9 +552,7 @@ def _via_points_from_poses(path: dict, robot) -> np.ndarray:
         raise InputError(f"[path] tool_poses needs at least 2 poses, got {poses.shape[0]}")
     if "ik_seed" not in path:
         raise InputError(f"[path] tool_poses needs ik_seed ({robot.n_joints} angles, deg)")
-    seed = path["ik_seed"]
-    if seed.shape != (robot.n_joints,):
-        raise InputError(f"[path] ik_seed has {seed.size} entries; expected {robot.n_joints}")
+    seed = finite_array(path["ik_seed"], "[path] ik_seed", 1, robot.n_joints)
     T = np.tile(np.eye(4), (len(poses), 1, 1))
     T[:, :3, :3] = Rotation.from_euler("xyz", poses[:, 3:], degrees=True).as_matrix()
     T[:, :3, 3] = poses[:, :3]
@@ -596,15 +583,6 @@ def _limits(lim: dict, robot) -> tuple[dict, list[str]]:
                         "deg/s³)")
             raise InputError(f"missing [limits] {key}{hint}")
     return limits, defaults
-
-
-def _objective(obj: dict) -> ObjectiveSettings:
-    """A checked [objective] table; K_J = 1 - K_T when only one of them is given."""
-    if "k_t" in obj and "k_j" not in obj:
-        obj = {**obj, "k_j": 1 - obj["k_t"]}
-    elif "k_j" in obj and "k_t" not in obj:
-        obj = {**obj, "k_t": 1 - obj["k_j"]}
-    return ObjectiveSettings(**obj)
 
 
 def _optimizer(opt: dict) -> OptimizerSettings:
@@ -717,4 +695,4 @@ def example_case(name: str = "paper") -> Case:
     """A case shipped with the package, by name (see ``EXAMPLES``); works without a checkout."""
     if name not in EXAMPLES:
         raise CaseError(f"example must be one of {', '.join(EXAMPLES)}, got {name!r}")
-    return load_case(EXAMPLES_DIR / f"{name}.toml")
+    return load_case(Path(__file__).with_name("examples") / f"{name}.toml")

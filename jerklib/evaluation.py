@@ -71,20 +71,15 @@ def feasibility(m: Metrics, case: Case, positions=None,
     ``positions`` = ``(q_min, q_max)``, each shape (B, N) (``jerklib.position_extrema``), is
     required when the case has ``[limits] position``; ``utilization`` then has a ``position`` entry.
     ``torques`` = max |tau_j|, shape (B, N), N·m (``torques_of``), is required when the case
-    has ``[limits] torque``; ``utilization`` then has a ``torque`` entry.
+    has ``[limits] torque``; ``utilization`` then has a ``torque`` entry. A required argument
+    left None is a ``TypeError``.
     """
     util = {kind: getattr(m, f"max_{kind}") / case.limits.of(kind) for kind in KINDS}
     worst = np.maximum(np.maximum(util["velocity"], util["acceleration"]), util["jerk"])
     if case.limits.position is not None:
-        if positions is None:
-            raise InputError("the case has [limits] position: pass positions = (q_min, q_max) "
-                             "from jerklib.position_extrema.position_extrema")
         util[POSITION] = position_utilization(*positions, case.limits.position)
         worst = np.maximum(worst, util[POSITION])
     if case.limits.torque is not None:
-        if torques is None:
-            raise InputError("the case has [limits] torque: pass torques = max |tau| from "
-                             "jerklib.evaluation.torques_of")
         util[TORQUE] = np.asarray(torques) / case.limits.torque
         worst = np.maximum(worst, util[TORQUE])
     return worst.max(axis=-1) <= 1 + FEASIBILITY_RTOL, util

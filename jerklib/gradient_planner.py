@@ -46,27 +46,22 @@ from jerklib.position_extrema import segment_position_extrema_gradients
 __all__ = ["COSTS", "ConstrainedProblem", "LocalResult", "default_starts", "solve", "starts",
            "stretched_per_segment"]
 
+# eq1: K_T N T + elastic K_J sum_j integral q_j'''^2 dt / T (Eq. (1) without penalty);
+# time: T; jerk: sum_j integral q_j'''^2 dt / T (deg^2/s^6).
 COSTS = ("eq1", "time", "jerk")
-"""``eq1``: K_T N T + elastic K_J sum_j integral q_j'''^2 dt / T (Eq. (1) without penalty);
-``time``: T; ``jerk``: sum_j integral q_j'''^2 dt / T (deg^2/s^6)."""
 
-ALL_ROWS = 600
-"""Problems with at most this many constraint rows give SLSQP all of them."""
-SCREEN = 0.5
-"""Utilization from which a row joins the working set of a larger problem."""
+ALL_ROWS = 600  # problems with at most this many rows give SLSQP all of them
+SCREEN = 0.5  # utilization from which a row joins the working set of a larger problem
 WORKING_SET_ROUNDS = 8
+# From this many intervals on, the Jacobians come from segment_maxima_band_gradients (each
+# segment's derivatives by the intervals near it, the rest below 1e-17 relative): O(n w).
 BAND_INTERVALS = 150
-"""From this many intervals on, the Jacobians come from
-``Interpolator.segment_maxima_band_gradients`` (each segment's derivatives by the intervals
-near it, the rest below 1e-17 relative) instead of the dense ones: O(n w), not O(n^2)."""
 MAXITER = 300
 FTOL = 1e-12
-VIOLATION_TOL = 1e-9
-"""A row whose utilization exceeds 1 by more than this counts as violated."""
+VIOLATION_TOL = 1e-9  # a row whose utilization exceeds 1 by more counts as violated
+# SLSQP keeps every utilization at most 1 - MARGIN: its last point meets its constraints only
+# to its own tolerance, and a position limit cannot be repaired by stretching afterwards.
 MARGIN = 1e-9
-"""SLSQP keeps every utilization at most 1 - MARGIN, so that its last point, which meets its
-constraints only to its own tolerance, is within the limits under the exact check (a position
-limit cannot be repaired by stretching the timing afterwards)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -83,11 +78,10 @@ class LocalResult:
         The largest utilization of any row at ``x`` (1.0 at a limit).
     success : bool
         SLSQP's own report.
-    nit, nfev : int
-        SLSQP iterations and evaluations of the cost (each with its gradient and all rows).
+    nit : int
+        SLSQP iterations (all working-set rounds).
     iterates : ndarray, shape (nit, n)
-        SLSQP's iterates, in order (all working-set rounds).
-    message : str
+        SLSQP's iterates, in order.
     """
 
     x: np.ndarray
@@ -95,9 +89,7 @@ class LocalResult:
     max_utilization: float
     success: bool
     nit: int
-    nfev: int
     iterates: np.ndarray
-    message: str
 
     @property
     def feasible(self) -> bool:
@@ -139,8 +131,7 @@ class ConstrainedProblem:
             self._centre = ranges.mean(axis=1)
             self._half = (ranges[:, 1] - ranges[:, 0]) / 2
         n, N = case.n_intervals, case.n_joints
-        self.n_rows = (3 + 2 * (ranges is not None)) * n * N
-        self.n_rows += n * N * (case.limits.torque is not None)  # torque rows
+        self.n_rows = (3 + 2 * (ranges is not None) + (case.limits.torque is not None)) * n * N
         input_caps.check_memory(8 * 2 * self.n_rows * n, f"the constraint Jacobian of {n} "
                                                         f"intervals and {N} joints")
         self._x = None
@@ -172,11 +163,10 @@ class ConstrainedProblem:
             a = w.elastic * w.k_j
             f = w.k_t * N * T + a * S / T
             df = w.k_t * N + a * (dS / T - S / T**2)
-        util, lanes = [], []
-        for kind, maxima, grad in zip(range(3), (m.max_velocity, m.max_acceleration,
-                                                 m.max_jerk), maxima_gradients, strict=True):
-            util.append((maxima / self._limits[kind]).ravel())
-            lanes.append(grad / self._limits[kind][:, None])  # (n, N, W) or (n, N, n)
+        maxima = (m.max_velocity, m.max_acceleration, m.max_jerk)
+        util = [(v / lim).ravel() for v, lim in zip(maxima, self._limits, strict=True)]
+        # (n, N, W) or (n, N, n) each
+        lanes = [g / lim[:, None] for g, lim in zip(maxima_gradients, self._limits, strict=True)]
         if self.case.limits.position is not None:
             q_min, q_max, d_min, d_max = segment_position_extrema_gradients(
                 self.interpolator, h, band)
@@ -244,7 +234,7 @@ def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER) -> LocalResul
     rows = np.ones(problem.n_rows, dtype=bool) if problem.n_rows <= ALL_ROWS \
         else problem.utilization(x) >= SCREEN
     iterates: list[np.ndarray] = []
-    nit, success, message = 0, False, ""
+    nit, success = 0, False
     T = problem.total_time
     for _ in range(WORKING_SET_ROUNDS):
         s = x.copy()  # SLSQP works on y = h / s, 1 at its start
@@ -269,16 +259,14 @@ def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER) -> LocalResul
             )
         x = np.clip(res.x * s, lo, hi)
         nit += int(res.nit)
-        success, message = bool(res.success), str(res.message)
+        success = bool(res.success)
         util = problem.utilization(x)
         left_out = ~rows & (util > 1 + VIOLATION_TOL)
         if not left_out.any():
             break
         rows |= util >= SCREEN
-    util = problem.utilization(x)
     return LocalResult(x=x, fun=float(problem.value(x)), max_utilization=float(util.max()),
-                       success=success, nit=nit, nfev=problem.nfev,
-                       iterates=np.reshape(iterates, (-1, n)), message=message)
+                       success=success, nit=nit, iterates=np.reshape(iterates, (-1, n)))
 
 
 def default_starts(n_intervals: int) -> int:
@@ -290,11 +278,11 @@ def default_starts(n_intervals: int) -> int:
 
 
 def starts(case: Case, objective: ObjectiveSettings | None, count: int,
-           rng: np.random.Generator, total_time: float | None = None) -> list[np.ndarray]:
+           rng: np.random.Generator) -> list[np.ndarray]:
     """``count`` start timings, each shape (n,), within the interval bounds.
 
     The case's reference timing (when given), uniform intervals in the middle of the bounds,
-    then uniform random draws from ``rng``; scaled to ``total_time`` when given.
+    then uniform random draws from ``rng``.
     """
     lo, hi = (objective or case.objective).interval_bounds
     n = case.n_intervals
@@ -304,10 +292,7 @@ def starts(case: Case, objective: ObjectiveSettings | None, count: int,
     out.append(np.full(n, 0.5 * (lo + hi)))
     while len(out) < count:
         out.append(rng.uniform(lo + 0.1 * (hi - lo), hi, n))
-    out = out[:count]
-    if total_time is not None:
-        out = [np.clip(x * total_time / x.sum(), lo, hi) for x in out]
-    return out
+    return out[:count]
 
 
 def stretched_per_segment(case: Case, intervals, rounds: int = 10) -> np.ndarray:

@@ -76,14 +76,6 @@ INTERVAL_RATIO_MAX = 1e13  # longest / shortest interval of one timing
 
 INTERVAL_BOUNDS_RANGE = (1e-6, 1e6)  # s
 
-# Bytes per entry of an optimizer's (runs, pop, dim) state: positions, fitness, velocities,
-# personal bests, the asked points and the update's temporaries, about 16 float64 arrays.
-_STATE_BYTES = 16 * 8
-# Bytes per iteration of the best-so-far history: one (runs,) array per iteration (8 bytes a
-# run, ~120 bytes of array overhead), copied twice into the results.
-_HISTORY_BYTES_PER_RUN = 3 * 8
-_HISTORY_OVERHEAD = 120
-
 
 def check_memory(nbytes: float, what: str) -> None:
     """Raise ``InputError`` if ``nbytes`` exceeds ``MEMORY_CAP``.
@@ -126,5 +118,7 @@ def optimizer_bytes(runs: int, pop: int, dim: int, iters: int) -> int:
     The (runs, pop, dim) state and its temporaries, plus the best-so-far history of
     ``iters`` iterations. The objective's own memory is not included (the caller knows it).
     """
-    return (runs * pop * dim * _STATE_BYTES
-            + iters * (runs * _HISTORY_BYTES_PER_RUN + _HISTORY_OVERHEAD))
+    # The state: positions, fitness, velocities, personal bests, the asked points and the
+    # update's temporaries, about 16 float64 arrays. The history: one (runs,) array per
+    # iteration (8 bytes a run, ~120 bytes of array overhead), copied twice into the results.
+    return runs * pop * dim * 16 * 8 + iters * (runs * 3 * 8 + 120)

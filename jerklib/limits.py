@@ -16,16 +16,11 @@ from jerklib import input_caps
 from jerklib.errors import InputError
 from jerklib.validation import finite_array
 
-__all__ = ["KINDS", "LABELS", "ORDER", "POSITION", "TORQUE", "UNITS", "Limits"]
+__all__ = ["KINDS", "LABELS", "POSITION", "TORQUE", "UNITS", "Limits"]
 
-KINDS = ("velocity", "acceleration", "jerk")
-"""The limited quantities, in derivative order."""
-ORDER = {"velocity": 1, "acceleration": 2, "jerk": 3}
-"""Time derivative of q each kind limits."""
-POSITION = "position"
-"""The optional range limit on q itself (``Limits.position``, shape (N, 2))."""
-TORQUE = "torque"
-"""The optional limit on the joint torques (``Limits.torque``, shape (N,), N·m)."""
+KINDS = ("velocity", "acceleration", "jerk")  # the symmetric limits, in derivative order
+POSITION = "position"  # the optional range [min, max] of q itself, shape (N, 2)
+TORQUE = "torque"  # the optional limit on the joint torques, shape (N,), N·m
 UNITS = {"position": "deg", "velocity": "deg/s", "acceleration": "deg/s²", "jerk": "deg/s³",
          "torque": "N·m"}
 LABELS = {"position": "angle", "velocity": "velocity", "acceleration": "acceleration",
@@ -67,8 +62,19 @@ class Limits:
             arr = finite_array(getattr(self, kind), f"[limits] {kind}", 1, n, positive=True)
             n = arr.size
             object.__setattr__(self, kind, arr)
-        if self.position is not None:
-            object.__setattr__(self, "position", _position_ranges(self.position, n))
+        if self.position is not None:  # n ranges min < max within ANGLE_MAX
+            name, amax = f"[limits] {POSITION}", input_caps.ANGLE_MAX
+            arr = finite_array(self.position, name, within=(-amax, amax), unit="deg",
+                               source="ANGLE_MAX")
+            if arr.shape != (n, 2):
+                raise InputError(f"{name} has shape {arr.shape}; expected ({n}, 2), one [min, max] "
+                                 "pair per joint (deg)")
+            empty = np.flatnonzero(arr[:, 0] >= arr[:, 1])
+            if empty.size:
+                j = int(empty[0])
+                raise InputError(f"{name}[{j}] = [{arr[j, 0]:g}, {arr[j, 1]:g}] must have min < "
+                                 "max (deg)")
+            object.__setattr__(self, "position", arr)
         if self.torque is not None:
             object.__setattr__(self, "torque", finite_array(self.torque, f"[limits] {TORQUE}", 1,
                                                             n, positive=True))
@@ -92,19 +98,3 @@ class Limits:
         numbers) when given."""
         return {k: getattr(self, k).tolist() for k in (*KINDS, POSITION, TORQUE)
                 if getattr(self, k) is not None}
-
-
-def _position_ranges(value, n: int) -> np.ndarray:
-    """``[limits] position`` as a read-only (n, 2) array of ranges min < max within ANGLE_MAX."""
-    name = f"[limits] {POSITION}"
-    amax = input_caps.ANGLE_MAX
-    arr = finite_array(value, name, within=(-amax, amax), unit="deg", source="ANGLE_MAX")
-    if arr.shape != (n, 2):
-        raise InputError(f"{name} has shape {arr.shape}; expected ({n}, 2), one [min, max] "
-                         "pair per joint (deg)")
-    empty = np.flatnonzero(arr[:, 0] >= arr[:, 1])
-    if empty.size:
-        j = int(empty[0])
-        raise InputError(f"{name}[{j}] = [{arr[j, 0]:g}, {arr[j, 1]:g}] must have min < max "
-                         "(deg)")
-    return arr

@@ -18,9 +18,6 @@ import functools
 
 __all__ = ["keep_freed_memory"]
 
-_M_TOP_PAD = -2  # glibc malloc.h
-_M_MMAP_THRESHOLD = -3
-
 
 @functools.cache
 def keep_freed_memory(pad_bytes: int = 64 << 20) -> bool:
@@ -35,6 +32,6 @@ def keep_freed_memory(pad_bytes: int = 64 << 20) -> bool:
         return False
     mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
     mallopt.restype = ctypes.c_int
-    # Setting M_TOP_PAD turns off glibc's dynamic mmap threshold, so fix that one too: blocks
-    # below it come from the (padded) heap instead of fresh mmap calls.
-    return mallopt(_M_TOP_PAD, int(pad_bytes)) == 1 and mallopt(_M_MMAP_THRESHOLD, 32 << 20) == 1
+    # M_TOP_PAD (-2 in glibc's malloc.h); setting it turns off glibc's dynamic mmap threshold,
+    # so fix M_MMAP_THRESHOLD (-3) too: blocks below it come from the (padded) heap.
+    return mallopt(-2, int(pad_bytes)) == 1 and mallopt(-3, 32 << 20) == 1

@@ -17,9 +17,8 @@ from jerklib.validation import finite_array, positive_number
 
 __all__ = ["DERIVATIVES", "Motion"]
 
+# Field names by derivative order: angle (deg), velocity (deg/s), acceleration (deg/s²), jerk.
 DERIVATIVES = ("q", "dq", "ddq", "dddq")
-"""Field names by derivative order: angle (deg), velocity (deg/s), acceleration (deg/s²),
-jerk (deg/s³)."""
 
 
 @dataclass(frozen=True, eq=False)

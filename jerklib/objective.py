@@ -16,7 +16,7 @@ Choices where the paper is silent (its Section II.A defines the terms but not th
 
 - ``elastic`` (the paper's ∂, "elastic coefficient") is not given. With K_T = 0.7, K_J = 0.3,
   elastic = 0.3 gives the exact constrained optimum T ≈ 19.89 s, the closest round value to the
-  paper's 19.85 s; it is the default (``jerklib.case.DEFAULT_ELASTIC``).
+  paper's 19.85 s; it is the default (``ObjectiveSettings.elastic``).
 - Penalty weights default to a1 = a2 = a3 = 1000 per unit of excess (deg/s, deg/s², deg/s³),
   and a4 = 1000 per degree (``[objective] position_penalty``).
   That is an exact penalty on the paper's case: larger than the Lagrange multipliers of the

@@ -54,8 +54,7 @@ __all__ = ["PlanResult", "make_feasible", "percent", "plan", "plan_free_states",
 
 SLSQP = "slsqp"
 MAX_STARTS = 1000  # plan_slsqp's starts: each is a full SLSQP solve
-MAX_STRETCH_INTERVAL = 1e6
-"""s: ``make_feasible`` stops stretching when an interval would exceed this."""
+MAX_STRETCH_INTERVAL = 1e6  # s: make_feasible stops stretching when an interval would exceed it
 
 
 def make_feasible(case: Case, intervals, max_rounds: int = 60,
@@ -115,15 +114,12 @@ def _torque_stretch(case: Case, interp, h: np.ndarray) -> float:
     ``InfeasibleError`` when gravity alone exceeds a limit there."""
     traj = interp.trajectory(h)
     u = segment_torque_maxima(case.robot, interp, h).u[0]  # (n, N): the refined arg-maxima
-    t = np.unique(np.concatenate([np.linspace(a, b, GRID + 1)
-                                  for a, b in zip(traj.breaks[:-1], traj.breaks[1:],
-                                                  strict=True)]
-                                 + [(traj.breaks[:-1, None] + u * h[:, None]).ravel()]))
+    t = np.unique(np.concatenate([np.linspace(traj.breaks[:-1], traj.breaks[1:], GRID + 1).ravel(),
+                                  (traj.breaks[:-1, None] + u * h[:, None]).ravel()]))
     t = np.clip(t, 0.0, traj.duration)
     q, dq, ddq = (traj(t, k) for k in range(3))
-    g = np.abs(joint_torques(case.robot, q, 0 * dq, 0 * ddq))
-    d = np.abs(joint_torques(case.robot, q, dq, ddq) - joint_torques(case.robot, q, 0 * dq,
-                                                                       0 * ddq))
+    gravity = joint_torques(case.robot, q, 0 * dq, 0 * ddq)
+    g, d = np.abs(gravity), np.abs(joint_torques(case.robot, q, dq, ddq) - gravity)
     lim = case.limits.torque
     over = np.argwhere(g >= lim)
     if over.size:
@@ -168,8 +164,6 @@ class PlanResult:
     polish: dict | None = None
     free_states: object | None = None  # jerklib.free_states.FreeStatesResult (that family)
 
-    DURATION_ALGORITHM = "min-jerk-at-duration"
-
     @property
     def family(self) -> str:
         """``spline`` (the C4 spline) or ``free_states`` (``jerklib.free_states``)."""
@@ -181,9 +175,8 @@ class PlanResult:
 
     @property
     def algorithm(self) -> str:
-        """The optimizer's name, or ``DURATION_ALGORITHM`` when no optimizer ran."""
-        return self.settings.algorithm if self.optimizer is not None \
-            else self.DURATION_ALGORITHM
+        """The optimizer's name, or "min-jerk-at-duration" when no optimizer ran."""
+        return self.settings.algorithm if self.optimizer is not None else "min-jerk-at-duration"
 
     def infeasibility_message(self) -> str:
         ev, m = self.evaluation, self.evaluation.metrics
@@ -205,20 +198,16 @@ class PlanResult:
             )
         value = ev.max_torque[j] if kind == TORQUE else getattr(m, f"max_{kind}")[j]
         limit = self.case.limits.torque[j] if kind == TORQUE else self.case.limits.of(kind)[j]
+        excess = (f"the {kind} limit of joint {j + 1} by {percent(u - 1)} ({value:.4g} > "
+                  f"{limit:g} {UNITS[kind]})")
         T = getattr(self, "requested_duration", None)  # also read from a plain view
         if T is not None:
-            return (
-                f"no timing of total time {T:.6g} s meets the limits (it is below the minimum "
-                f"time): the closest found exceeds the {kind} limit of joint {j + 1} by "
-                f"{percent(u - 1)} ({value:.4g} > {limit:g} {UNITS[kind]}); ask for a longer "
-                "duration or relax the limits"
-            )
-        return (
-            f"the limits cannot be met within interval_bounds [{lo:g}, {hi:g}] s: the best "
-            f"found (T = {m.total_time:.4g} s) exceeds the {kind} limit of joint {j + 1} by "
-            f"{percent(u - 1)} ({value:.4g} > {limit:g} {UNITS[kind]}); widen "
-            f"[objective] interval_bounds or relax the limits"
-        )
+            return (f"no timing of total time {T:.6g} s meets the limits (it is below the minimum "
+                    f"time): the closest found exceeds {excess}; ask for a longer duration or "
+                    "relax the limits")
+        return (f"the limits cannot be met within interval_bounds [{lo:g}, {hi:g}] s: the best "
+                f"found (T = {m.total_time:.4g} s) exceeds {excess}; widen [objective] "
+                "interval_bounds or relax the limits")
 
     def to_dict(self) -> dict:
         out = self.evaluation.to_dict()
@@ -233,38 +222,29 @@ class PlanResult:
                            if self.case.limits.torque is not None else {})},
             "interval_bounds": list(w.interval_bounds),
         })
-        if self.optimizer is None:  # plan_duration: the timing comes from SLSQP, not a search
+        res = self.optimizer
+        if res is None:  # plan_duration: the timing comes from SLSQP, not a search
             out.update({"algorithm": self.algorithm,
                         "requested_duration": self.requested_duration,
                         "wall_time_s": self.wall_time_s, "repair_scale": self.repair_scale})
         else:
-            out.update(self._search())
+            search = {"population": self.settings.population,
+                      "iterations": self.settings.iterations}
+            if res.algorithm == SLSQP:  # no population; iterations are SLSQP's own
+                search = {"starts": res.params["starts"], "converged": res.params["converged"],
+                          "iterations": int(res.nit)}
+            out.update({
+                "algorithm": self.settings.algorithm, "algorithm_params": self.params,
+                "seed": self.settings.seed, **search, "evaluations": int(res.nfev),
+                "wall_time_s": self.wall_time_s,
+                "optimizer_best": {"intervals": res.x.tolist(), "objective": float(res.fun)},
+                "repair_scale": self.repair_scale, "convergence": res.history.tolist(),
+                **({} if self.polish is None else {"polish": self.polish}),
+            })
         if self.free_states is not None:  # the pieces and knot states of that family
             out["family"] = "free_states"
             out["free_states"] = self.free_states.to_dict()
         return out
-
-    def _search(self) -> dict:
-        """The optimizer's part of ``to_dict``."""
-        search = {"population": self.settings.population,
-                  "iterations": self.settings.iterations}
-        if self.optimizer.algorithm == SLSQP:  # no population; iterations are SLSQP's own
-            search = {"starts": self.optimizer.params["starts"],
-                      "converged": self.optimizer.params["converged"],
-                      "iterations": int(self.optimizer.nit)}
-        return {
-            "algorithm": self.settings.algorithm,
-            "algorithm_params": self.params,
-            "seed": self.settings.seed,
-            **search,
-            "evaluations": int(self.optimizer.nfev),
-            "wall_time_s": self.wall_time_s,
-            "optimizer_best": {"intervals": self.optimizer.x.tolist(),
-                               "objective": float(self.optimizer.fun)},
-            "repair_scale": self.repair_scale,
-            "convergence": self.optimizer.history.tolist(),
-            **({} if self.polish is None else {"polish": self.polish}),
-        }
 
 
 def percent(x: float) -> str:
@@ -290,8 +270,7 @@ def settings_with(case: Case, *, algorithm=None, seed=None, population=None, ite
                if v is not None}
     if params:
         changes["params"] = {**opt.params, **check_params(params)}
-    if changes:
-        opt = replace(opt, **changes)
+    opt = replace(opt, **changes)
     if k_t is not None:
         obj = obj.with_k_t(k_t)
     if elastic is not None:
@@ -436,9 +415,7 @@ def plan(case: Case, callback=None, polish: bool = False) -> PlanResult:
         raise InputError("the objective was not finite anywhere the optimizer looked (check the "
                          "case's limits and interval_bounds)")
     result = _result(case, obj.weights, res, params, time.perf_counter() - t0)
-    if not polish:
-        return result
-    return _polished(case, result, t0)
+    return _polished(case, result, t0) if polish else result
 
 
 def _polished(case: Case, before: PlanResult, t0: float) -> PlanResult:
