@@ -127,10 +127,9 @@ def segment_position_extrema_gradients(interp: Interpolator, intervals, band=Non
     hi_ = h[0][:, None]
     cu = c * hi_ ** np.arange(6).reshape(6, 1, 1)
     u = extremum_candidates(cu[:, None])[:, 0]  # (4, n, N)
-    P = interp.via_points
-    u = np.concatenate([u, np.zeros((1, *u.shape[1:])), np.ones((1, *u.shape[1:]))])
+    u = np.concatenate([u, np.zeros_like(u[:1]), np.ones_like(u[:1])])
     q = horner(cu, u)  # (6, n, N)
-    q[4], q[5] = P[:-1], P[1:]  # the ends are the via points, exactly
+    q[4], q[5] = interp.via_points[:-1], interp.via_points[1:]  # the ends, exactly
     s = u * hi_  # (6, n, N) time from the segment's start
     k = np.arange(6)
     spow = s[..., None] ** k  # (6, n, N, 6)
@@ -156,10 +155,8 @@ def _quartic_roots_real_part(d: np.ndarray) -> np.ndarray:
     scale = np.abs(flat).max(axis=0)
     zero = scale == 0
     a = flat / np.where(zero, 1.0, scale)
-    lead = a[4]
-    small = np.abs(lead) < _LEADING_MIN
-    a = a.copy()
-    a[4] = np.where(small, np.where(lead < 0, -_LEADING_MIN, _LEADING_MIN), lead)
+    # |leading coefficient| raised to at least _LEADING_MIN, its sign kept (-0.0 counts as +)
+    a[4] = np.where(a[4] < 0, np.minimum(a[4], -_LEADING_MIN), np.maximum(a[4], _LEADING_MIN))
     a[:, zero] = np.array([0.0, 0, 0, 0, 1])[:, None]  # u^4: roots at 0
     M = np.zeros((a.shape[1], 4, 4))
     M[:, 0, :] = -(a[3::-1] / a[4]).T  # first row: -a3/a4, -a2/a4, -a1/a4, -a0/a4

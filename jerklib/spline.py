@@ -246,16 +246,14 @@ class Trajectory:
 
     def metrics(self) -> Metrics:
         """Exact maxima and jerk integral of this trajectory (arrays of shape (N,))."""
-        h = np.diff(self.breaks)
+        h = self.intervals[None]  # (1, n)
         n, _, N = self.coefficients.shape
         c = self.coefficients.transpose(1, 0, 2)  # (6, n, N)
-        cu = c[1:] * (h ** np.arange(1, 6)[:, None])[:, :, None]  # (5, n, N), unit variable
+        cu = c[1:] * (h[0] ** np.arange(1, 6)[:, None])[:, :, None]  # (5, n, N), unit variable
         rows = (_DERIV @ cu.reshape(5, -1)).reshape(-1, n, N, 1)
         va = np.empty((2, n + 1, N, 1))
         va[0, :n, :, 0], va[1, :n, :, 0] = c[1], 2 * c[2]
-        va[0, n, :, 0] = self(self.breaks[-1:], 1)[0]
-        va[1, n, :, 0] = self(self.breaks[-1:], 2)[0]
-        h = h[None]
+        va[:, n, :, 0] = [self(self.breaks[-1:], d)[0] for d in (1, 2)]  # at the end
         return _metrics(rows, va, h, _inverse_powers(h.T))[0]
 
 class Interpolator:
@@ -343,15 +341,14 @@ class Interpolator:
         self._check_batch_memory(h.shape if h.ndim == 2 else (1, n), per_segment)
         check_range(h, "intervals", *input_caps.INTERVAL_RANGE, "s", "INTERVAL_RANGE")
         h = h if h.ndim == 2 else h[None]
-        if n > 1:
-            ratio = h.max(axis=1) / h.min(axis=1)
-            if (ratio > input_caps.INTERVAL_RATIO_MAX).any():
-                b = int(np.argmax(ratio > input_caps.INTERVAL_RATIO_MAX))
-                row = "intervals" if np.ndim(intervals) == 1 else f"intervals[{b}]"
-                raise InputError(
-                    f"{row} spans {h[b].min():g} to {h[b].max():g} s, a ratio of "
-                    f"{ratio[b]:.3g}; at most {input_caps.INTERVAL_RATIO_MAX:g} "
-                    "(jerklib.input_caps.INTERVAL_RATIO_MAX)")
+        ratio = h.max(axis=1) / h.min(axis=1)
+        if (ratio > input_caps.INTERVAL_RATIO_MAX).any():
+            b = int(np.argmax(ratio > input_caps.INTERVAL_RATIO_MAX))
+            row = "intervals" if np.ndim(intervals) == 1 else f"intervals[{b}]"
+            raise InputError(
+                f"{row} spans {h[b].min():g} to {h[b].max():g} s, a ratio of "
+                f"{ratio[b]:.3g}; at most {input_caps.INTERVAL_RATIO_MAX:g} "
+                "(jerklib.input_caps.INTERVAL_RATIO_MAX)")
         return h
 
     def coefficients(self, intervals) -> np.ndarray:
@@ -538,9 +535,7 @@ class Interpolator:
         B, n = h.shape
         columns = np.broadcast_to(np.arange(n), (n, n))  # every interval for every segment
         maxima, dint, _, _ = self._maxima_gradients(h, columns)
-        grad = MetricsGradient(max_velocity=maxima[0], max_acceleration=maxima[1],
-                               max_jerk=maxima[2], jerk_squared_integral=dint,
-                               total_time=np.ones((B, n)))
+        grad = MetricsGradient(*maxima, jerk_squared_integral=dint, total_time=np.ones((B, n)))
         return (values[0], grad[0]) if np.ndim(intervals) == 1 else (values, grad)
 
     def segment_maxima_band_gradients(self, intervals, rtol: float = BAND_RTOL):
@@ -565,7 +560,14 @@ class Interpolator:
         h = self.check_intervals(np.asarray(intervals, dtype=float)[None], per_segment=True)
         values = self._evaluate(h, per_segment=True)[0]
         n = h.shape[1]
-        w, K3 = self._band_width(h[0], rtol)
+        w = n  # the band's half-width in segments
+        if n > 2:
+            K3 = _inverse_by_node(h[0])  # K^-1 by node pair, (m, 2, m, 2)
+            nodes = np.abs(K3).max(axis=(1, 3))  # (m, m)
+            above = nodes > rtol * nodes.max()
+            idx = np.arange(n - 1)
+            # the farthest entry kept, + 2 for the segment's own two nodes
+            w = int(np.abs(idx[:, None] - idx)[above].max(initial=-1)) + 2
         if 2 * w + 1 < n:
             lanes = np.arange(n)[:, None] + np.arange(-w, w + 1)
             valid = (lanes >= 0) & (lanes < n)
@@ -578,18 +580,6 @@ class Interpolator:
                              jerk_squared_integral=dint[0], columns=columns, valid=valid,
                              coefficients=np.moveaxis(c[0], 1, 0),
                              coefficient_gradients=np.moveaxis(dc[0], 1, 0))
-
-    def _band_width(self, h: np.ndarray, rtol: float):
-        """Half-width in segments of the band of ``segment_maxima_band_gradients``, and K^-1 of
-        the interior system by node pair, shape (m, 2, m, 2) (None without interior nodes)."""
-        m = h.size - 1
-        if m < 2:
-            return h.size, None
-        K3 = _inverse_by_node(h)
-        nodes = np.abs(K3).max(axis=(1, 3))  # (m, m)
-        above = nodes > rtol * nodes.max()
-        idx = np.arange(m)
-        return int(np.abs(idx[:, None] - idx)[above].max(initial=-1)) + 2, K3  # farthest kept
 
     def _maxima_gradients(self, h: np.ndarray, columns: np.ndarray, valid=None, K3=None):
         """Derivatives of the segment maxima and of the jerk integrals, h (B, n).
@@ -779,15 +769,11 @@ class Interpolator:
             Arrays of shape (B, N) (or (N,) for 1-D input) and total_time (B,) (or scalar).
         """
         h = self.check_intervals(intervals)
-        single = np.ndim(intervals) == 1
-        chunk = self._chunk
-        if len(h) <= chunk:
-            out = self._evaluate(h)
-        else:  # cache-sized chunks: fewer page faults on fresh temporaries
-            parts = [self._evaluate(h[i : i + chunk]) for i in range(0, len(h), chunk)]
-            out = Metrics(*(np.concatenate([getattr(p, f) for p in parts])
-                            for f in Metrics.__dataclass_fields__))
-        return out[0] if single else out
+        step = self._chunk  # cache-sized chunks: fewer page faults on fresh temporaries
+        parts = [self._evaluate(h[i : i + step]) for i in range(0, len(h), step)]
+        out = parts[0] if len(parts) == 1 else Metrics(*(
+            np.concatenate([getattr(p, f) for p in parts]) for f in Metrics.__dataclass_fields__))
+        return out[0] if np.ndim(intervals) == 1 else out
 
     def _check_batch_memory(self, shape: tuple[int, int], per_segment: bool = False) -> None:
         """Refuse a batch of ``shape`` (B, n) whose results and working memory would exceed
@@ -981,7 +967,6 @@ def _extremum_candidates(unit: dict) -> list[np.ndarray]:
     form loses its accuracy (extra candidates are harmless, see there).
     """
     acc, jerk, snap = unit[2], unit[3], unit[4]
-    out = []
     with np.errstate(all="ignore"):
         roots = np.empty((5,) + acc.shape[1:])
         cubic_roots_unit(acc, roots[:3])
@@ -992,10 +977,10 @@ def _extremum_candidates(unit: dict) -> list[np.ndarray]:
             for _ in range(3):
                 step = u - horner(f, u) / horner(df, u)
                 np.copyto(u, step, where=np.isfinite(step))
-        for u in (roots, quad, vertex[None]):
-            u = np.concatenate([u, np.zeros_like(u[:1]), np.ones_like(u[:1])])  # and the ends
-            out.append(np.fmin(np.fmax(u, 0.0), 1.0))  # NaN (no root) becomes 0
-    return out
+        ends = np.stack([np.zeros_like(vertex), np.ones_like(vertex)])
+        # each set of roots and both ends, clipped into [0, 1] (NaN, no root, becomes 0)
+        return [np.fmin(np.fmax(np.concatenate([u, ends]), 0.0), 1.0)
+                for u in (roots, quad, vertex[None])]
 
 
 def _polish_interior(f: np.ndarray, df: np.ndarray, u: np.ndarray) -> np.ndarray:
