@@ -719,8 +719,7 @@ class Interpolator:
             dx = np.zeros((2 * m, N, n))
             dx[:, :, :m] -= np.einsum("rip,ipj->rji", K3, GL[..., 0], optimize=True)
             dx[:, :, 1:] -= np.einsum("rip,ipj->rji", K3, GR[..., 0], optimize=True)
-            out[0, 1:n] = dx[0::2, ..., None]
-            out[1, 1:n] = dx[1::2, ..., None]
+            out[:, 1:n] = dx.reshape(m, 2, N, n, 1).swapaxes(0, 1)
             return out
         G = np.zeros((m, 2, N, n, B))
         idx = np.arange(m)
@@ -728,8 +727,7 @@ class Interpolator:
         G[idx, :, :, idx + 1] = GR
         G = -G.reshape(m, 2, N * n, B)
         v, a = _block_tridiagonal_solve(h.T, G[:, 0], G[:, 1])
-        out[0, 1:n] = v.reshape(m, N, n, B)
-        out[1, 1:n] = a.reshape(m, N, n, B)
+        out[:, 1:n] = np.reshape((v, a), (2, m, N, n, B))
         return out
 
     def _residual_gradients(self, h: np.ndarray, va: np.ndarray):
