@@ -80,9 +80,8 @@ class CompareRecord:
     gap_note: str | None = None
 
     def to_dict(self) -> dict:
-        """The record of ``compare.json`` (lists for the per-run tuples)."""
+        """The record of ``compare.json``."""
         d = dataclasses.asdict(self)
-        d["final"], d["total_time"] = list(self.final), list(self.total_time)
         if self.gap_note is None:
             del d["gap_note"]
         return d

@@ -30,14 +30,13 @@ from jerklib.optimizers import ALGORITHMS
 from jerklib.optimizers.base import BUDGETS
 
 __all__ = [
-    "ALGORITHM_ORDER", "CURVE_POINTS", "MAX_DIM", "MAX_TASKS", "SEEDING", "BenchConfig",
+    "ALGORITHM_ORDER", "MAX_DIM", "MAX_TASKS", "SEEDING", "BenchConfig",
     "check_int", "check_names", "curve_iterations", "pair_bytes", "run_seeds", "validate",
     "variants",
 ]
 
 # the paper's seven algorithms, in the column order of Tables 4-6 (also the seed index)
 ALGORITHM_ORDER = ("iwoa-pso", "iwoa", "woa", "pso", "gwo", "mpa", "hho")
-CURVE_POINTS = 60
 # the seeding contract as written into bench.json
 SEEDING = ("run r of algorithm a on function Fk: SeedSequence([seed, a, k, r]), a = index in "
            + ", ".join(ALGORITHM_ORDER) + " (0-based), k = 1..23; F7 noise of run r: "
@@ -224,7 +223,7 @@ def run_seeds(seed: int, algorithm: str, function: str, runs: Sequence[int],
     return [np.random.SeedSequence([seed, a, k, r], spawn_key=spawn_key) for r in runs]
 
 
-def curve_iterations(iters: int, points: int = CURVE_POINTS) -> list[int]:
+def curve_iterations(iters: int, points: int = 60) -> list[int]:
     """Iterations (1-based) at which the mean convergence curve is kept: log-spaced, with 1 and
     ``iters``; at most `points` of them."""
     idx = np.unique(np.round(np.geomspace(1, iters, min(points, iters))).astype(int))

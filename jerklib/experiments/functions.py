@@ -36,6 +36,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 
@@ -278,12 +279,9 @@ _HART6_P = np.array(
 )
 
 
-def _hartmann(A, P):
-    def f(X):
-        D = X[:, None, :] - P[None]  # (m, 4, d)
-        return -np.einsum("ik,k->i", np.exp(-(A * D * D).sum(axis=2)), _HART_C)
-
-    return f
+def _hartmann(X, A, P):
+    D = X[:, None, :] - P[None]  # (m, 4, d)
+    return -np.einsum("ik,k->i", np.exp(-(A * D * D).sum(axis=2)), _HART_C)
 
 
 _SHEKEL_A = np.array(
@@ -293,14 +291,9 @@ _SHEKEL_A = np.array(
 _SHEKEL_C = np.array([0.1, 0.2, 0.2, 0.4, 0.4, 0.6, 0.3, 0.7, 0.5, 0.5])
 
 
-def _shekel(k):
-    A, c = _SHEKEL_A[:k], _SHEKEL_C[:k]
-
-    def f(X):
-        D = X[:, None, :] - A[None]  # (m, k, 4)
-        return -(1.0 / ((D * D).sum(axis=2) + c)).sum(axis=1)
-
-    return f
+def _shekel(X, k):
+    D = X[:, None, :] - _SHEKEL_A[None, :k]  # (m, k, 4)
+    return -(1.0 / ((D * D).sum(axis=2) + _SHEKEL_C[:k])).sum(axis=1)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -345,17 +338,17 @@ _SPECS: dict[str, BenchmarkFunction] = {s.name: s for s in (
           [0.0898420183216192, -0.7126564022959372]),
     _spec("F17", "Branin", _f17, 2, [-5, 0], [10, 15], 5.0 / (4.0 * np.pi), [np.pi, 2.275]),
     _spec("F18", "Goldstein-Price", _f18, 2, -2, 2, 3.0, [0.0, -1.0]),
-    _spec("F19", "Hartmann 3", _hartmann(_HART3_A, _HART3_P), 3, 0, 1, -3.8627821478207554,
-          [0.11461434203082951, 0.5556488507905384, 0.8525469538460251]),
-    _spec("F20", "Hartmann 6 (reference-code constants)", _hartmann(_HART6_A, _HART6_P), 6, 0,
-          1, -3.3219951715842426,
+    _spec("F19", "Hartmann 3", partial(_hartmann, A=_HART3_A, P=_HART3_P), 3, 0, 1,
+          -3.8627821478207554, [0.11461434203082951, 0.5556488507905384, 0.8525469538460251]),
+    _spec("F20", "Hartmann 6 (reference-code constants)",
+          partial(_hartmann, A=_HART6_A, P=_HART6_P), 6, 0, 1, -3.3219951715842426,
           [0.20170761825894223, 0.1467809475053053, 0.4767448548165625, 0.2753423912560093,
            0.3116518758660136, 0.6572751650906795]),
-    _spec("F21", "Shekel 5", _shekel(5), 4, 0, 10, -10.153199679058229,
+    _spec("F21", "Shekel 5", partial(_shekel, k=5), 4, 0, 10, -10.153199679058229,
           [4.000037152376549, 4.000133278657566, 4.000037151057555, 4.000133277090425]),
-    _spec("F22", "Shekel 7", _shekel(7), 4, 0, 10, -10.402940566818662,
+    _spec("F22", "Shekel 7", partial(_shekel, k=7), 4, 0, 10, -10.402940566818662,
           [4.000572914277084, 4.000689366040889, 3.9994897107938447, 3.9996061600067923]),
-    _spec("F23", "Shekel 10", _shekel(10), 4, 0, 10, -10.536409816692045,
+    _spec("F23", "Shekel 10", partial(_shekel, k=10), 4, 0, 10, -10.536409816692045,
           [4.000746530253313, 4.000592936779709, 3.9996633957714787, 3.9995097993299975]),
 )}
 

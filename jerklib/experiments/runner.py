@@ -382,8 +382,7 @@ def bench(config: BenchConfig, out: str | os.PathLike, jobs: int | None = None, 
     from jerklib.outputs.files import check_output_folder
 
     check_output_folder(out)
-    paper = tables.load_paper_tables()
-    result = run_experiment(config, jobs=jobs, progress=progress, paper=paper, meta=meta,
-                            client=client, store=store)
-    result.write(out, paper)
+    result = run_experiment(config, jobs=jobs, progress=progress, meta=meta, client=client,
+                            store=store)
+    result.write(out)
     return result

@@ -507,14 +507,13 @@ def elastic_sweep(case: Case, elastic: Iterable[float] = ELASTIC_SWEEP,
 
 def table2_corrections() -> PaperCheck:
     """Table 2's typos and extraction damage, where jerklib follows the reference code."""
-    corrections = P.TABLE2_CORRECTIONS
-    names = [name for name, _ in corrections]
+    names = [name for name, _ in P.TABLE2_CORRECTIONS]
     return PaperCheck(
         key="table2_corrections", title="Table 2: the benchmark functions' definitions",
         printed="Table 2", computed=f"{len(names)} corrections after Mirjalili's reference "
                                     f"code: {', '.join(names)}",
         verdict="erratum",
-        values={"corrections": [{"function": n, "correction": c} for n, c in corrections]},
+        values={"corrections": [{"function": n, "correction": c} for n, c in P.TABLE2_CORRECTIONS]},
         note="jerklib follows the reference code (Get_Functions_details.m), whose numbers "
              "Tables 4-6 follow.",
     )
