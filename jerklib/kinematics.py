@@ -36,7 +36,7 @@ raises ``UnreachablePoseError`` with the residual when it does not reach the tol
 One robot interface
 -------------------
 ``SerialRobot`` is what every robot offers, the DH ``Robot`` here and
-``jerklib.urdf.UrdfRobot``: ``fk``, ``tool_pose``, ``joint_positions``, ``jacobian``,
+``jerklib.urdf.UrdfRobot``: ``fk``, ``tool_pose``, ``joint_positions``,
 ``ik_solve``, ``ik``, ``ik_path``, ``joint_names``, ``reach``, the limits it gives
 (``position_limits``, ``velocity_limits``, ``effort_limits``; None when it gives none),
 ``urdf`` (its file, or None) and, when ``has_dynamics``, inverse dynamics
@@ -163,13 +163,6 @@ class SerialRobot:
         """The origins of ``fk``'s frames, to draw the arm as a line strip: shape (M, F, 3), or
         (F, 3) for 1-D ``q`` (deg), mm, base first and tool last."""
         return self.fk(q)[..., :3, 3]
-
-    def jacobian(self, q) -> np.ndarray:
-        """The tool's geometric Jacobian in the base frame: shape (M, 6, N), or (6, N) for 1-D
-        ``q`` (deg); rows the tool origin's linear velocity, mm/rad, then the angular, rad/rad."""
-        q2, single = self._angles(q)
-        J = np.stack([self._pose_jacobian(x)[1] for x in np.radians(q2)])
-        return J[0] if single else J
 
     def ik_solve(self, pose, seed, *, position_tol: float = 1e-6, orientation_tol: float = 1e-9,
                  max_nfev: int = 200) -> IKResult:
@@ -318,11 +311,9 @@ class Robot(SerialRobot):
         a = _column("a", self.a)
         if not a:
             raise InputError("robot.a is empty; a robot needs at least 1 joint")
-        object.__setattr__(self, "a", a)
-        if self.offset is None:
-            object.__setattr__(self, "offset", (0.0,) * len(a))
-        for name in ("alpha", "d", "offset"):
-            col = _column(name, getattr(self, name))
+        offset = (0.0,) * len(a) if self.offset is None else self.offset
+        for name, value in (("a", a), ("alpha", self.alpha), ("d", self.d), ("offset", offset)):
+            col = _column(name, value)
             if len(col) != len(a):
                 raise InputError(f"robot.{name} has {len(col)} entries but robot.a has {len(a)}")
             object.__setattr__(self, name, col)

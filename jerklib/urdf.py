@@ -2,7 +2,7 @@
 
 A ``UrdfRobot`` is a URDF file, the name of the tool frame (``tip``) and optionally of a base
 frame and a payload. It offers the interface of every robot (``jerklib.kinematics.SerialRobot``:
-``fk``, ``jacobian``, ``ik_solve``, ... as the DH ``Robot`` does) and inverse dynamics
+``fk``, ``ik_solve``, ``ik_path``, ... as the DH ``Robot`` does) and inverse dynamics
 (``inverse_dynamics``, used by ``jerklib.dynamics``). It holds no joint state: the pinocchio
 model built from the file is a cache of the data, every method takes the configuration.
 

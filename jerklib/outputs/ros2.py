@@ -243,11 +243,10 @@ def case_record(case) -> dict:
     ``name``, ``source``, ``joint_names`` (``joint_names(case.robot, N)``), ``via_points``
     ((n + 1) rows of N, deg) and the four boundary vectors (N each, deg/s, deg/s²).
     """
-    record = {"name": case.name, "source": case.source,
-              "joint_names": list(joint_names(case.robot, case.n_joints)),
-              "via_points": case.via_points.tolist()}
-    record.update({k: v.tolist() for k, v in case.boundary.items()})
-    return record
+    return {"name": case.name, "source": case.source,
+            "joint_names": list(joint_names(case.robot, case.n_joints)),
+            "via_points": case.via_points.tolist(),
+            **{k: v.tolist() for k, v in case.boundary.items()}}
 
 
 def read_result(result_dir) -> dict:
