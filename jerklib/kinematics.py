@@ -235,10 +235,9 @@ class SerialRobot:
         if arr.ndim != 3 or arr.shape[1:] != (4, 4):
             raise InputError(f"poses must have shape (M, 4, 4), got shape {arr.shape}")
         out = np.empty((arr.shape[0], self.n_joints))
-        current = seed
         for k, pose in enumerate(arr):
             try:
-                current = out[k] = self.ik(pose, current, **kwargs)
+                out[k] = self.ik(pose, out[k - 1] if k else seed, **kwargs)
             except UnreachablePoseError as exc:
                 raise UnreachablePoseError(f"poses[{k}]: {exc}", exc.position_error,
                                            exc.orientation_error, exc.q) from None
