@@ -373,18 +373,16 @@ def eq22_rotation(case: Case) -> PaperCheck:
     Rp = P.EQ22_PRINTED[:3, :3]
     fixed = Rp.copy()
     fixed[1, 1] = round(float(R[1, 1]), 4)
-
-    def orth(M):
-        return float(np.abs(M @ M.T - np.eye(3)).max())
-
+    # max |M Mᵀ − I| of the printed and of the corrected rotation
+    orth_p, orth_c = (float(np.abs(M @ M.T - np.eye(3)).max()) for M in (Rp, fixed))
     return PaperCheck(
         key="eq22_rotation", title="Eq. (22): rotation at P5, entry (2,2)",
         printed=f"{Rp[1, 1]:.4f}", computed=f"{R[1, 1]:.4f}", verdict="erratum",
         values={"printed": Rp, "fk": R, "entry_printed": Rp[1, 1], "entry_fk": R[1, 1],
-                "orthonormality_printed": orth(Rp), "orthonormality_corrected": orth(fixed),
+                "orthonormality_printed": orth_p, "orthonormality_corrected": orth_c,
                 "max_abs_difference_corrected": float(np.abs(fixed - R).max())},
         note=f"With {Rp[1, 1]:.4f} the printed rotation is not orthonormal (max |RRᵀ − I| = "
-             f"{orth(Rp):.4f}); with {fixed[1, 1]:.4f} it is ({orth(fixed):.4f}) and agrees with "
+             f"{orth_p:.4f}); with {fixed[1, 1]:.4f} it is ({orth_c:.4f}) and agrees with "
              f"FK to {np.abs(fixed - R).max():.4f}.",
     )
 
