@@ -51,6 +51,7 @@ from __future__ import annotations
 
 import time
 import warnings
+from contextlib import suppress
 from dataclasses import dataclass
 
 import numpy as np
@@ -202,23 +203,10 @@ class FreeStates:
             self.durations * s, self.positions.copy(), self.velocities / s,
             self.accelerations / s**2, self.pieces))
 
-    def refined(self, pieces: int) -> FreeStates:
-        """The same motion with ``pieces`` per interval (a multiple of ``self.pieces``): each
-        piece split into equal parts, its states read off the piece (exact: a quintic split is
-        the Hermite interpolant of its own states)."""
-        k = _check_pieces(pieces) // self.pieces
-        if k * self.pieces != pieces:
-            raise InputError(f"pieces {pieces} is not a multiple of {self.pieces}")
-        traj = self.trajectory
-        tau = np.repeat(self.durations / k, k)
-        t = np.concatenate([[0.0], np.cumsum(tau)])
-        X, V, A = (traj(t, d) for d in range(3))
-        X[::k], V[::k], A[::k] = self.positions, self.velocities, self.accelerations
-        return FreeStates(tau, X, V, A, pieces)
-
     def coarsened(self) -> FreeStates:
         """One piece per interval: the via-point states and the intervals only (a start for
-        the one-piece family; not the same motion when m > 1)."""
+        the one-piece family; not the same motion when m > 1; ``from_states`` of a one-piece
+        member's states splits it into m pieces, the same motion)."""
         m = self.pieces
         return FreeStates(self.intervals, self.positions[::m].copy(),
                           self.velocities[::m].copy(), self.accelerations[::m].copy(), 1)
@@ -450,9 +438,10 @@ class FreeStatesProblem:
 
     # --- evaluation --------------------------------------------------------------------------
 
-    def _evaluate(self, z) -> None:
+    def _evaluate(self, z) -> FreeStatesProblem:
+        """``self`` with ``f``, ``df``, ``util`` and ``dutil`` at z (computed once per z)."""
         if self._z is not None and np.array_equal(z, self._z):
-            return
+            return self
         s = self.unpack(z)
         tau = s.durations[:, None]  # (M, 1)
         X, V, A = s.positions, s.velocities, s.accelerations
@@ -503,6 +492,7 @@ class FreeStatesProblem:
         J[self._knot_flat] = np.sign(a_in).ravel()
         self.dutil = J.reshape(self.n_rows, self.n_vars)
         self._z = np.array(z, dtype=float)
+        return self
 
     def _points(self, cu):
         """Every piece-joint's candidate unit points, (C, M, N) in the order of ``_ORDERS``
@@ -579,25 +569,21 @@ class FreeStatesProblem:
         return f, d
 
     def value(self, z) -> float:
-        self._evaluate(z)
-        return self.f
+        return self._evaluate(z).f
 
     def gradient(self, z) -> np.ndarray:
         """d cost / dz, shape (n_vars,)."""
-        self._evaluate(z)
-        return self.df
+        return self._evaluate(z).df
 
     def utilization(self, z) -> np.ndarray:
         """Every row's utilization (1.0 at a limit), shape (n_rows,): rows by kind (jerk at
         u = 0, 1, vertex; acceleration at the two jerk roots; velocity maximum; [position
         maximum and minimum]), each (M, N) piece-major."""
-        self._evaluate(z)
-        return self.util
+        return self._evaluate(z).util
 
     def utilization_jacobian(self, z) -> np.ndarray:
         """d utilization / dz, shape (n_rows, n_vars)."""
-        self._evaluate(z)
-        return self.dutil
+        return self._evaluate(z).dutil
 
 
 # --- solving -----------------------------------------------------------------------------------
@@ -842,11 +828,10 @@ def _optimize(case: Case, pieces, cost: str, starts, objective,
                                             reference=cost == "eq1"))
     if cost != "time" and pieces > 1:
         one = [(label, s.coarsened()) for label, s in starts]
-        try:
-            r = _run(case, 1, objective, cost, one, total_time, 200)
-            starts.append(("one-piece optimum", r.states.refined(pieces)))
-        except InfeasibleError:
-            pass
+        with suppress(InfeasibleError):
+            s = _run(case, 1, objective, cost, one, total_time, 200).states
+            starts.append(("one-piece optimum", from_states(case, s.durations, s.velocities,
+                                                            s.accelerations, pieces)))
     return _run(case, pieces, objective, cost, starts, total_time, MAXITER[cost])
 
 
@@ -907,19 +892,18 @@ def front_chain(case: Case, fastest: FreeStatesResult, times, objective=None,
             else:
                 one = [("previous one-piece point", coarse)] if coarse is not None else \
                     _default_starts(case, 1, objective, float(Tk))
-            try:
+            coarse = None
+            with suppress(InfeasibleError):
                 coarse = _run(case, 1, objective, "jerk", one, total_time=float(Tk)).states
-                starts.insert(0, ("one-piece optimum", coarse.refined(pieces)))
-            except InfeasibleError:
-                coarse = None
+                starts.insert(0, ("one-piece optimum", from_states(
+                    case, coarse.durations, coarse.velocities, coarse.accelerations, pieces)))
+        r = None
         for start in starts:  # the first that ends within the limits
-            try:
+            with suppress(InfeasibleError):
                 r = _run(case, pieces, objective, "jerk", [start], total_time=float(Tk),
                          maxiter=maxiter)
                 prev = r.states
                 break
-            except InfeasibleError:
-                r = None
         out.append(r)
     return out
 

@@ -57,9 +57,11 @@ def test_c2_through_the_via_points(case, pieces):
     np.testing.assert_allclose(s.intervals, s.durations.reshape(-1, pieces).sum(1))
 
 
-def test_refined_is_the_same_motion(case):
+def test_split_is_the_same_motion(case):
+    """``from_states`` of a one-piece member's states with 3 pieces per interval."""
     s = _random_states(case, 1, np.random.default_rng(7))
-    r = s.refined(3)
+    r = fs.from_states(case, s.durations, s.velocities, s.accelerations, 3)
+    assert r.pieces == 3
     t = np.linspace(0, s.duration, 2001)
     for g in range(4):
         np.testing.assert_allclose(r.trajectory(t, g), s.trajectory(t, g), rtol=1e-8,
