@@ -49,7 +49,7 @@ def build_parser() -> argparse.ArgumentParser:
         module = importlib.import_module(f"jerklib.cli.{name}")
         p = sub.add_parser(name, help=help_text, description=help_text)
         module.add_arguments(p)
-        p.set_defaults(_run=module.run, _parser=p)
+        p.set_defaults(_run=module.run)
     return parser
 
 

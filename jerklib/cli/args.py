@@ -15,40 +15,25 @@ __all__ = ["add_case_argument", "case_from_args", "names", "positive_float", "po
            "rate", "seed", "unit_float"]
 
 
-def _parsed(text: str, kind: type, ok, what: str):
-    """``kind(text)`` when it is finite and ``ok``; else the one-line ``must be {what}``."""
-    try:
-        value = kind(text)
-    except ValueError:
-        value = math.nan
-    if not (-math.inf < value < math.inf and ok(value)):  # NaN fails; a huge int is exact
-        raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
-    return value
+def _number(kind: type, ok, what: str):
+    """An argparse type: ``kind(text)`` when it is finite and ``ok``; else the one-line
+    ``must be {what}``."""
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            value = math.nan
+        if not (-math.inf < value < math.inf and ok(value)):  # NaN fails; a huge int is exact
+            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
+        return value
+    return parse
 
 
-def unit_float(text: str) -> float:
-    """A number in [0, 1]."""
-    return _parsed(text, float, lambda v: 0 <= v <= 1, "a number in [0, 1]")
-
-
-def positive_float(text: str) -> float:
-    """A positive finite number."""
-    return _parsed(text, float, lambda v: v > 0, "a positive number")
-
-
-def rate(text: str) -> float:
-    """A sampling rate, Hz."""
-    return _parsed(text, float, lambda v: v > 0, "a positive number of Hz")
-
-
-def positive_int(text: str) -> int:
-    """An integer >= 1 (decimal digits only)."""
-    return _parsed(text, int, lambda v: v >= 1, "a positive integer")
-
-
-def seed(text: str) -> int:
-    """A non-negative integer seed."""
-    return _parsed(text, int, lambda v: v >= 0, "a non-negative integer")
+unit_float = _number(float, lambda v: 0 <= v <= 1, "a number in [0, 1]")
+positive_float = _number(float, lambda v: v > 0, "a positive number")
+rate = _number(float, lambda v: v > 0, "a positive number of Hz")  # a sampling rate
+positive_int = _number(int, lambda v: v >= 1, "a positive integer")  # decimal digits only
+seed = _number(int, lambda v: v >= 0, "a non-negative integer")
 
 
 def names(text: str) -> tuple[str, ...]:

@@ -39,7 +39,7 @@ from jerklib.cli import args as types
 from jerklib.cli.evaluate import write_result
 from jerklib.cli.progress import Status
 from jerklib.errors import InfeasibleError, InputError
-from jerklib.evaluation import evaluate, sample_count
+from jerklib.evaluation import evaluate
 from jerklib.outputs.files import OutputSet
 from jerklib.planning import plan, plan_free_states, settings_with
 
@@ -140,7 +140,6 @@ def run(args) -> int:
     with OutputSet(args.out, command=args.command_line) as outputs, \
             Status("jerklib plan", delay=2.0 if args.no_baselines else 0.0) as status:
         result = _plan(case, family, args, status)
-        sample_count(result.evaluation.metrics.total_time, args.rate)
         before = evaluate(case, case.reference_intervals) \
             if case.reference_intervals is not None else None
         write_result(outputs, case, result.to_dict(), result.evaluation.trajectory, args.rate)

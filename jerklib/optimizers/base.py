@@ -266,10 +266,7 @@ class Strategy:
         """Uniform [0, 1) numbers (``kind="standard_normal"``: standard normal), shape
         (R, *shape), drawn run by run (only the runs `runs`, when given)."""
         rngs = self._rngs if runs is None else [self._rngs[r] for r in runs]
-        out = np.empty((len(rngs), *shape))
-        for g, o in zip(rngs, out, strict=True):
-            getattr(g, kind)(out=o)  # same numbers as g.random(shape)
-        return out
+        return np.stack([getattr(g, kind)(shape) for g in rngs])
 
     def _integers(self, high: int, *shape: int, runs=None) -> np.ndarray:
         """Integers in [0, high), shape (R, *shape), drawn run by run (or the runs `runs`)."""

@@ -124,9 +124,7 @@ class IWOAPSO(IWOA, pso.Swarm):
         X, F = self._X, self._F
         X1 = self._whales(t, X[:, :m])  # S1: IWOA, Eq. (20)
         r_p = self._random(2, m, self.dim)
-        X2, self._V = pso.velocity_step(X[:, m:], self._V, self._P, self._best_x,  # S2: PSO
-                                        pso.inertia(t, T, self.w_max, self.w_min), self.c1,
-                                        self.c2, r_p[:, 0], r_p[:, 1], self._vmax)
+        X2 = self._fly(pso.inertia(t, T, self.w_max, self.w_min), r_p[:, 0], r_p[:, 1])  # S2
         r_x = self._random(h, 2)
         Xn = np.concatenate([X1, X2], axis=1)
         # S3: better halves of S1 and S2 by last evaluated fitness, paired by rank in S3

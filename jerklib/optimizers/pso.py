@@ -41,32 +41,6 @@ def inertia(t, t_max, w_max: float = 0.9, w_min: float = 0.4):
     return w_max - (w_max - w_min) * np.asarray(t, dtype=float) / t_max
 
 
-def velocity_step(X, V, P, G, w, c1, c2, r1, r2, vmax):
-    """One PSO move, Eqs. (6)-(7) with the cognitive-term misprint fixed.
-
-    Parameters
-    ----------
-    X, V, P : ndarray, shape (R, m, dim)
-        Positions, velocities, personal bests.
-    G : ndarray, shape (R, dim)
-        Swarm best.
-    w, c1, c2 : float
-        Inertia and acceleration constants.
-    r1, r2 : ndarray, shape (R, m, dim)
-        Uniform [0, 1) numbers.
-    vmax : ndarray, shape (dim,), or None
-        Velocity clamp (None: no clamp).
-
-    Returns
-    -------
-    X_new, V_new : ndarray, shape (R, m, dim)
-    """
-    V = w * V + c1 * r1 * (P - X) + c2 * r2 * (G[:, None, :] - X)
-    if vmax is not None:
-        V = np.clip(V, -vmax, vmax)
-    return X + V, V
-
-
 def velocity_limit(lower, upper, v_max: float, v_clamp: float):
     """The velocity clamp: ``v_clamp (upper - lower)`` if ``v_clamp > 0``, else ``v_max`` if
     ``v_max > 0`` (shape (dim,) either way), else None (no clamp)."""
@@ -90,6 +64,14 @@ class Swarm(Strategy):
         self._P, self._PF = X[:, self._first:].copy(), F[:, self._first:].copy()
         v_max = self.params.get("v_max", 0)  # IWOA-PSO: the relative clamp only
         self._vmax = velocity_limit(self.lower, self.upper, v_max, self.v_clamp)
+
+    def _fly(self, w: float, r1: np.ndarray, r2: np.ndarray) -> np.ndarray:
+        """The particles' move, Eqs. (6)-(7) (the cognitive term c1 r1 (p_i - x)): their new
+        positions (R, m, dim), unclipped; `r1`, `r2` are uniform numbers of that shape."""
+        X, G = self._X[:, self._first:], self._best_x[:, None, :]
+        V = w * self._V + self.c1 * r1 * (self._P - X) + self.c2 * r2 * (G - X)
+        self._V = V if self._vmax is None else np.clip(V, -self._vmax, self._vmax)
+        return X + self._V
 
     def _accept(self, X, F):
         self._X, self._F = X, F
@@ -129,6 +111,4 @@ class PSO(Swarm):
     def _propose(self, t):
         r = self._random(self.pop, self.dim, 2)  # r1, r2 per component, in loop order
         w = self.w_max - t * ((self.w_max - self.w_min) / self.iters)  # Eq. (8), as PSO.py
-        Xn, self._V = velocity_step(self._X, self._V, self._P, self._best_x, w, self.c1,
-                                    self.c2, r[..., 0], r[..., 1], self._vmax)
-        return Xn
+        return self._fly(w, r[..., 0], r[..., 1])
