@@ -219,14 +219,13 @@ def _f13(X):  # generalised penalized 2
 
 _FOXHOLE_AXIS = np.array([-32.0, -16.0, 0.0, 16.0, 32.0])
 _FOXHOLES = np.array([np.tile(_FOXHOLE_AXIS, 5), np.repeat(_FOXHOLE_AXIS, 5)])  # shape (2, 25)
-_J25 = np.arange(1.0, 26.0)
 
 
 def _f14(X):  # Shekel's foxholes
     D0 = (X[:, 0:1] - _FOXHOLES[0]) ** 2  # (m, 25)
     D1 = (X[:, 1:2] - _FOXHOLES[1]) ** 2
     s = D0 * D0 * D0 + D1 * D1 * D1
-    return 1.0 / (1.0 / 500.0 + (1.0 / (_J25 + s)).sum(axis=1))
+    return 1.0 / (1.0 / 500.0 + (1.0 / (np.arange(1.0, 26.0) + s)).sum(axis=1))
 
 
 _KOWALIK_A = np.array([0.1957, 0.1947, 0.1735, 0.16, 0.0844, 0.0627, 0.0456, 0.0342, 0.0323,

@@ -480,8 +480,7 @@ def elastic_sweep(case: Case, elastic: Iterable[float] = ELASTIC_SWEEP,
     """
     _require_paper_case(case)
     elastic = [float(e) for e in elastic]
-    known = dict(known or {})
-    optima = [known.get(e) or reference_optimum(case, replace(case.objective, elastic=e))
+    optima = [(known or {}).get(e) or reference_optimum(case, replace(case.objective, elastic=e))
               for e in elastic]
     T = [float(o.total_time) for o in optima]
     closest = elastic[int(np.argmin(np.abs(np.array(T) - P.TABLE10_TOTAL_PRINTED)))]
@@ -571,7 +570,6 @@ def all_checks(case: Case, *, reference=None, front=None, result=None,
     front = front or (baselines.front if baselines is not None else None)
     reference = reference or (reference_plan if same else None) or reference_optimum(case)
     reference_plan = reference_plan or (reference if same else None)
-    known = {case.objective.elastic: reference}
     return [
         table10_total(),
         max_speed_30s(case),
@@ -585,7 +583,7 @@ def all_checks(case: Case, *, reference=None, front=None, result=None,
         eq4_rows(case),
         eq5_matrix(case),
         eq19_inertia(),
-        elastic_sweep(case, known=known),
+        elastic_sweep(case, known={case.objective.elastic: reference}),
         table2_corrections(),
         tables_flagged(),
     ]
