@@ -164,6 +164,13 @@ class SerialRobot:
         (F, 3) for 1-D ``q`` (deg), mm, base first and tool last."""
         return self.fk(q)[..., :3, 3]
 
+    def jacobian(self, q) -> np.ndarray:
+        """The tool's geometric Jacobian in the base frame: shape (M, 6, N), or (6, N) for 1-D
+        ``q`` (deg); rows the tool origin's linear velocity, mm/rad, then the angular, rad/rad."""
+        q2, single = self._angles(q)
+        J = np.stack([self._pose_jacobian(x)[1] for x in np.radians(q2)])
+        return J[0] if single else J
+
     def ik_solve(self, pose, seed, *, position_tol: float = 1e-6, orientation_tol: float = 1e-9,
                  max_nfev: int = 200) -> IKResult:
         """Numerical inverse kinematics of one tool pose, with diagnostics.

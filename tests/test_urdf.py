@@ -93,14 +93,9 @@ def test_continuous_joints(tmp_path):
     np.testing.assert_allclose(tool_pose(robot, q), tool_pose(PAPER_ROBOT, q), atol=1e-9)
 
 
-def _jacobian(robot, q):
-    """The geometric Jacobians (M, 6, N) IK uses (``_pose_jacobian``) at angles (M, N), deg."""
-    return np.stack([robot._pose_jacobian(x)[1] for x in np.radians(q)])
-
-
 def test_jacobian_matches_finite_differences_and_dh(ur5, paper_urdf):
     q = RNG.uniform(-150, 150, (5, 6))
-    J = _jacobian(ur5, q)
+    J = ur5.jacobian(q)
     eps = 1e-6  # deg
     for k in range(len(q)):
         for j in range(6):
@@ -110,8 +105,8 @@ def test_jacobian_matches_finite_differences_and_dh(ur5, paper_urdf):
                 2 * np.radians(eps))
             np.testing.assert_allclose(J[k, :3, j], dp, atol=1e-4)
     robot = UrdfRobot(str(paper_urdf), tip="tool")
-    np.testing.assert_allclose(_jacobian(robot, q), _jacobian(PAPER_ROBOT, q), atol=1e-9)
-    assert _jacobian(robot, q[:1]).shape == (1, 6, 6)
+    np.testing.assert_allclose(robot.jacobian(q), PAPER_ROBOT.jacobian(q), atol=1e-9)
+    assert robot.jacobian(q[0]).shape == (6, 6)
 
 
 def test_both_robots_offer_one_interface(ur5, paper_urdf):
@@ -124,7 +119,7 @@ def test_both_robots_offer_one_interface(ur5, paper_urdf):
         np.testing.assert_array_equal(robot.joint_positions(q), joint_positions(robot, q))
         np.testing.assert_allclose(robot.ik(pose, q + 3.0), q, atol=1e-6)
         np.testing.assert_allclose(robot.ik_path(pose[None], q + 3.0), q[None], atol=1e-6)
-        assert _jacobian(robot, q[None]).shape == (1, 6, 6)
+        assert robot.jacobian(q).shape == (6, 6)
     assert PAPER_ROBOT.joint_names == tuple(f"joint{j}" for j in range(1, 7))
     assert PAPER_ROBOT.urdf is None and PAPER_ROBOT.position_limits is None
     assert ur5.urdf.endswith(".urdf") and ur5.position_limits.shape == (6, 2)
