@@ -27,18 +27,13 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from jerklib.baselines.summary import (
-    BaselineFailure,
-    BaselineSummary,
-    ParetoFront,
-    relative_gap,
-)
+from jerklib.baselines.summary import BaselineFailure, BaselineSummary, ParetoFront, relative_gap
 from jerklib.case import Case
 from jerklib.errors import InfeasibleError
 from jerklib.planning import PlanResult
 
-__all__ = ["BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront",
-           "free_states_applies", "free_states_front", "free_states_min_time", "run_baselines"]
+__all__ = ["BaselineFailure", "BaselineSummary", "Baselines", "ParetoFront", "free_states_front",
+           "free_states_min_time", "run_baselines"]
 
 # the keys of ``Baselines.entries`` (and of baselines.json), in this order when present
 ORDER = ("reference_optimum", "min_time", "toppra", "toppra_unoptimized_path", "ruckig_stops",
@@ -114,25 +109,11 @@ def _attempt(method: str, compute: Callable):
         return BaselineFailure(method=method, error=f"{type(exc).__name__}: {exc}".strip())
 
 
-def free_states_applies(case: Case) -> str | None:
-    """Why ``free_states_min_time`` and its front are skipped for ``case``, or None when they
-    are computed: more than ``FREE_STATES_MAX_VARIABLES`` variables, or torque limits (the
-    family has no dynamics model)."""
-    from jerklib import free_states as fs
-
-    variables = fs.variable_count(case, fs.DEFAULT_PIECES)
-    if variables > FREE_STATES_MAX_VARIABLES:
-        return (f"{variables:,} variables, above the {FREE_STATES_MAX_VARIABLES:,} of a "
-                "baseline (SLSQP's dense subproblem)")
-    if getattr(case.limits, "torque", None) is not None:
-        return "the family has no torque model, and the case has torque limits"
-    return None
-
-
 def free_states_min_time(case: Case, objective, min_time, ruckig) -> tuple:
     """``free_states_min_time``: ``(entry, result)``, the entry a summary or a
     ``BaselineFailure`` and ``result`` the ``jerklib.free_states.FreeStatesResult`` (None where
-    it failed or is skipped, ``free_states_applies``).
+    it failed or is skipped: more than ``FREE_STATES_MAX_VARIABLES`` variables, or torque limits,
+    which the family has no model for).
 
     ``min_time`` and ``ruckig`` are ``run_baselines``' entries ``min_time`` and
     ``ruckig_optimized_states``: it starts from Ruckig's optimized states (the closer start on
@@ -146,9 +127,14 @@ def free_states_min_time(case: Case, objective, min_time, ruckig) -> tuple:
     pieces = fs.DEFAULT_PIECES
     method = (f"free_states (free via-point states, {pieces} quintic pieces per interval): "
               "minimum total time, SLSQP with exact gradients, every limit held")
-    skipped = free_states_applies(case)
-    if skipped is not None:
-        return BaselineFailure(method, skipped, skipped=True), None
+    variables = fs.variable_count(case, pieces)
+    if variables > FREE_STATES_MAX_VARIABLES:
+        return BaselineFailure(method, f"{variables:,} variables, above the "
+                               f"{FREE_STATES_MAX_VARIABLES:,} of a baseline (SLSQP's dense "
+                               "subproblem)", skipped=True), None
+    if case.limits.torque is not None:
+        return BaselineFailure(method, "the family has no torque model, and the case has "
+                               "torque limits", skipped=True), None
 
     def compute() -> tuple:
         starts = []
@@ -168,12 +154,11 @@ def free_states_min_time(case: Case, objective, min_time, ruckig) -> tuple:
         else:
             r = fs.min_time(case, pieces, starts[-1:] or None, objective)  # None: its own start
         ev = r.evaluation
-        details = {"intervals_between_via_points": ev.intervals.tolist(),
-                   "via_velocities": r.states.via_velocities.tolist(),
-                   "via_accelerations": r.states.via_accelerations.tolist(), **r.to_dict()}
-        return BaselineSummary.from_evaluation(ev, method, r.wall_time_s, objective=r.objective,
-                                               motion=ev.trajectory.sample(1000.0),
-                                               details=details), r
+        return BaselineSummary.from_evaluation(
+            ev, method, r.wall_time_s, objective=r.objective, motion=ev.trajectory.sample(1000.0),
+            details={"intervals_between_via_points": ev.intervals.tolist(),
+                     "via_velocities": r.states.via_velocities.tolist(),
+                     "via_accelerations": r.states.via_accelerations.tolist(), **r.to_dict()}), r
 
     out = _attempt(method, compute)
     return (out, None) if isinstance(out, BaselineFailure) else out

@@ -46,6 +46,7 @@ Choices made here (the paper gives neither baseline):
 
 from __future__ import annotations
 
+import itertools
 import numbers
 import time
 from importlib.metadata import version
@@ -59,6 +60,7 @@ from jerklib.errors import BaselineError, InputError
 from jerklib.limits import KINDS
 from jerklib.motion import Motion
 from jerklib.spline import Trajectory, interpolate
+from jerklib.validation import positive_number
 
 __all__ = ["ruckig_baseline", "ruckig_optimized_states", "ruckig_scaled_states",
            "ruckig_via_states", "scaled_states", "toppra_baseline", "via_point_states"]
@@ -81,11 +83,6 @@ MAX_RUCKIG_CALLS = 50_000
 # every start is searched down to this step (in units of the limits), only the best one on to
 # ``min_step``: half the Ruckig calls, the same best start on the paper's case
 SCREEN_STEP = 1 / 64
-
-
-def _positive(name: str, value, unit: str) -> None:
-    if not (isinstance(value, numbers.Real) and np.isfinite(value) and value > 0):
-        raise InputError(f"{name} must be a positive number of {unit}, got {value!r}")
 
 
 def _sample_times(duration: float, rate: float, extra=()) -> np.ndarray:
@@ -135,8 +132,7 @@ class _ExactPath:
     """
 
     def __init__(self, trajectory: Trajectory):
-        pp = trajectory.ppoly
-        self._pp = [pp] + [pp.derivative(k) for k in range(1, 4)]
+        self._pp = [trajectory.ppoly.derivative(k) for k in range(4)]
         self._end = trajectory.duration
         self.dof = trajectory.n_joints
         self.path_interval = np.array([0.0, self._end])
@@ -192,8 +188,7 @@ class _ArcLengthPath(_ExactPath):
         s = np.clip(np.asarray(sigma, dtype=float), 0.0, 1.0) * self.length
         k = np.clip(np.searchsorted(self._s, s, side="right") - 1, 0, self._t.size - 2)
         lo, hi = self._t[k].copy(), self._t[k + 1].copy()
-        base = self._s[k]
-        span = self._s[k + 1] - base
+        base, span = self._s[k], self._s[k + 1] - self._s[k]
         x = np.where(span > 0, (s - base) / np.where(span > 0, span, 1.0), 0.0)
         # start: cubic Hermite of t(s) with slopes 1 / |q'| (linear in a cell at a rest end)
         m0, m1 = self._r[k] * (hi - lo), self._r[k + 1] * (hi - lo)
@@ -250,9 +245,8 @@ def _stops_inside(trajectory: Trajectory, cells: int = 64) -> bool:
     1e-9 of the largest."""
     v = trajectory.ppoly.derivative(1)(_cell_times(trajectory, cells)[1:-1])  # (M, N)
     speed = np.linalg.norm(v, axis=1)
-    if np.any(speed <= 1e-9 * speed.max()):
-        return True
-    return v.shape[1] == 1 and bool(np.any(np.diff(np.sign(v[:, 0])) != 0))
+    return bool(np.any(speed <= 1e-9 * speed.max())) or (
+        v.shape[1] == 1 and bool(np.any(np.diff(np.sign(v[:, 0])) != 0)))
 
 
 def default_grid(path_end: float, points: int = DEFAULT_GRID_POINTS,
@@ -309,10 +303,7 @@ class _Retiming(NamedTuple):
         sd = np.asarray(algorithm.problem_data.sd_vec, dtype=float).ravel()
         ds = np.diff(grid)
         t_grid = np.concatenate([[0.0], np.cumsum(2 * ds / (sd[:-1] + sd[1:]))])
-        duration = float(output.duration)
-        if abs(t_grid[-1] - duration) > 1e-9 * duration:
-            raise BaselineError("internal: the const-accel profile disagrees with toppra's output")
-        return cls(grid, t_grid, sd, 0.5 * np.diff(sd**2) / ds, duration)
+        return cls(grid, t_grid, sd, 0.5 * np.diff(sd**2) / ds, float(output.duration))
 
     def at(self, path, t) -> np.ndarray:
         """Joint q, q', q'' and the smooth-part q''' at times ``t`` (M,): shape (4, M, N)."""
@@ -396,8 +387,7 @@ def _retime(case, path, grid, refine: bool, tolerance: float, rate: float):
 
 def toppra_baseline(case, intervals=None, grid_points=None, rate: float = DEFAULT_RATE,
                     jerk_step: float = DEFAULT_JERK_STEP, tolerance: float = 1e-3,
-                    parameter: str = "arc_length",
-                    check_rate: float | None = None) -> BaselineSummary:
+                    parameter: str = "arc_length") -> BaselineSummary:
     """Time-optimal retiming of the case's spline path by TOPP-RA (no jerk constraint).
 
     Parameters
@@ -421,9 +411,6 @@ def toppra_baseline(case, intervals=None, grid_points=None, rate: float = DEFAUL
     parameter : {"arc_length", "time"}
         The path parameter toppra sees: the normalized joint-space arc length or the spline's
         own time. A path whose joint-space velocity vanishes inside is retimed by time.
-    check_rate : float, optional
-        Sampling rate (Hz) of the output check that drives the grid refinement; default
-        ``rate``.
 
     Returns
     -------
@@ -442,13 +429,11 @@ def toppra_baseline(case, intervals=None, grid_points=None, rate: float = DEFAUL
     BaselineError
         toppra fails to parametrize the path.
     """
-    _positive("rate", rate, "Hz")
-    _positive("jerk_step", jerk_step, "seconds")
-    if check_rate is not None:
-        _positive("check_rate", check_rate, "Hz")
+    positive_number(rate, "rate", "Hz")
+    positive_number(jerk_step, "jerk_step", "seconds")
     path, grid, refine, details = _toppra_path(case, intervals, parameter, grid_points)
     start = time.perf_counter()
-    r, refinements = _retime(case, path, grid, refine, tolerance, check_rate or rate)
+    r, refinements = _retime(case, path, grid, refine, tolerance, rate)
     wall = time.perf_counter() - start
     details.update(grid_size=int(len(r.grid)), grid_refinements=refinements,
                    tolerance=tolerance, sample_rate=rate)
@@ -472,8 +457,7 @@ def _toppra_summary(case, path, r: _Retiming, jerk_step: float, wall: float,
         "max_jerk and mean_jerk_squared grow like 1/jerk_fd_step",
         "max_jerk_source": "max_jerk_fd",
         "max_jerk_smooth": np.max(np.abs(jerk_smooth), axis=0).tolist(),
-        "max_acceleration_jump": np.max(np.abs(jumps), axis=0).tolist() if jumps.size
-        else [0.0] * case.n_joints,
+        "max_acceleration_jump": np.max(np.abs(jumps), axis=0, initial=0.0).tolist(),
         "jerk_fd_step": step,
         "jerk_squared_integral_over_T_smooth": mean_over(
             float(np.sum(np.trapezoid(jerk_smooth**2, t, axis=0))), r.duration),
@@ -499,9 +483,8 @@ class _Segments:
         N = case.n_joints
         self.generator = ruckig.Ruckig(N)
         self.inp = ruckig.InputParameter(N)
-        self.inp.max_velocity = case.limits.velocity.tolist()
-        self.inp.max_acceleration = case.limits.acceleration.tolist()
-        self.inp.max_jerk = case.limits.jerk.tolist()
+        for kind in KINDS:
+            setattr(self.inp, f"max_{kind}", getattr(case.limits, kind).tolist())
         self.traj = ruckig.Trajectory(N)
         self._points = np.asarray(case.via_points, dtype=float).tolist()
         self._known: dict = {}
@@ -534,18 +517,14 @@ class _Segments:
         self.calls += 1
         v0, a0, v1, a1 = v0.tolist(), a0.tolist(), v1.tolist(), a1.tolist()
         key = (i, *v0, *a0, *v1, *a1)
-        known = self._known.get(key)
-        if known is not None:
-            return known
-        try:
-            self.solve(i, v0, a0, v1, a1, self.traj)
-        except BaselineError:
-            out = np.inf
-        else:
-            braking = any(prof.brake.duration > 0 for prof in self.traj.profiles[0])
-            out = np.inf if braking else float(self.traj.duration)
-        self._known[key] = out
-        return out
+        if key not in self._known:
+            try:
+                self.solve(i, v0, a0, v1, a1, self.traj)
+                braking = any(prof.brake.duration > 0 for prof in self.traj.profiles[0])
+                self._known[key] = np.inf if braking else float(self.traj.duration)
+            except BaselineError:
+                self._known[key] = np.inf
+        return self._known[key]
 
     def durations(self, V, A) -> np.ndarray:
         """Every segment's ``duration`` for via-point states ``V``, ``A`` (each (n + 1, N))."""
@@ -600,10 +579,7 @@ def via_point_states(case, intervals) -> tuple[np.ndarray, np.ndarray]:
 
 def scaled_states(states, scale: float) -> tuple[np.ndarray, np.ndarray]:
     """Copies of the via-point states ``(V, A)`` with their interior rows times ``scale``."""
-    V, A = (x.copy() for x in states)
-    V[1:-1] *= scale
-    A[1:-1] *= scale
-    return V, A
+    return tuple(np.concatenate([x[:1], x[1:-1] * scale, x[-1:]]) for x in states)
 
 
 def ruckig_via_states(case, intervals, scale: float = 1.0, rate: float = DEFAULT_RATE,
@@ -626,13 +602,13 @@ def ruckig_via_states(case, intervals, scale: float = 1.0, rate: float = DEFAULT
     return _ruckig_through(case, V, A, rate, tolerance, label, state_scale=float(scale))
 
 
-def ruckig_scaled_states(case, intervals, scales=None, rate: float = DEFAULT_RATE,
+def ruckig_scaled_states(case, intervals, rate: float = DEFAULT_RATE,
                          tolerance: float = 1e-6) -> BaselineSummary:
     """``ruckig_via_states`` with the one scale factor c of the plan's via-point states that
     gives the shortest total duration Ruckig can reach.
 
-    c is searched on ``scales`` (default 0, 0.05, ..., 4) and refined by a bounded scalar
-    search around the best grid point; c = 0 is the stop-at-every-via-point motion.
+    c is searched on 0, 0.05, ..., 4 and refined by a bounded scalar search around the best
+    grid point; c = 0 is the stop-at-every-via-point motion.
     ``details["state_scale"]`` is the c found.
 
     Raises
@@ -648,17 +624,14 @@ def ruckig_scaled_states(case, intervals, scales=None, rate: float = DEFAULT_RAT
     def total(c: float) -> float:
         return float(seg.durations(*scaled_states(states, c)).sum())
 
-    grid = np.linspace(0.0, 4.0, 81) if scales is None else np.asarray(scales, dtype=float)
+    grid = np.linspace(0.0, 4.0, 81)
     values = np.array([total(c) for c in grid])
     if not np.isfinite(values).any():
         raise BaselineError("Ruckig reaches no scaled via-point state within the limits")
     k = int(np.argmin(values))
-    lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
-    best = grid[k]
-    if hi > lo:
-        r = minimize_scalar(total, bounds=(lo, hi), method="bounded", options={"xatol": 1e-6})
-        if np.isfinite(r.fun) and r.fun < values[k]:
-            best = float(r.x)
+    bounds = (grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)])
+    r = minimize_scalar(total, bounds=bounds, method="bounded", options={"xatol": 1e-6})
+    best = float(r.x) if np.isfinite(r.fun) and r.fun < values[k] else grid[k]
     label = _ruckig(f" through the via points with the plan's via-point states x c, "
                     f"c = {best:.4g} optimized for the shortest duration")
     return _ruckig_through(case, *scaled_states(states, best), rate, tolerance, label, t0,
@@ -674,23 +647,21 @@ def _compass(seg: _Segments, X: np.ndarray, D: np.ndarray, limit: np.ndarray, h:
     n, N = D.size, X.shape[2]
     while h >= min_step and seg.calls < stop_at:
         moved = False
-        for k in range(1, n):
-            for c in range(2):
-                for j in range(N):
-                    lim = float(limit[c, j])
-                    for sign in (1.0, -1.0):
-                        old = float(X[c, k, j])
-                        new = min(max(old + sign * h * lim, -lim), lim)
-                        if new == old:
-                            continue
-                        X[c, k, j] = new
-                        left = seg.duration(k - 1, X[0, k - 1], X[1, k - 1], X[0, k], X[1, k])
-                        right = seg.duration(k, X[0, k], X[1, k], X[0, k + 1], X[1, k + 1])
-                        if left + right < D[k - 1] + D[k] - 1e-12:
-                            D[k - 1], D[k] = left, right
-                            moved = True
-                            break
-                        X[c, k, j] = old
+        for k, c, j in itertools.product(range(1, n), range(2), range(N)):
+            lim = float(limit[c, j])
+            for sign in (1.0, -1.0):
+                old = float(X[c, k, j])
+                new = min(max(old + sign * h * lim, -lim), lim)
+                if new == old:
+                    continue
+                X[c, k, j] = new
+                left = seg.duration(k - 1, X[0, k - 1], X[1, k - 1], X[0, k], X[1, k])
+                right = seg.duration(k, X[0, k], X[1, k], X[0, k + 1], X[1, k + 1])
+                if left + right < D[k - 1] + D[k] - 1e-12:
+                    D[k - 1], D[k] = left, right
+                    moved = True
+                    break
+                X[c, k, j] = old
         if not moved:
             h /= 2
     return h
@@ -822,14 +793,12 @@ def _ruckig_through(case, V, A, rate: float, tolerance: float, method: str,
     the exact summary and sampled motion (see ``ruckig_baseline``), its wall time from
     ``since`` (a ``time.perf_counter()``; default: from the segments' solve) and ``extra``
     last in its ``details``."""
-    _positive("rate", rate, "Hz")
+    positive_number(rate, "rate", "Hz")
     seg = _Segments(case)
     start = time.perf_counter()
-    segments = []
-    for i in range(case.n_intervals):
-        traj = ruckig.Trajectory(case.n_joints)
+    segments = [ruckig.Trajectory(case.n_joints) for _ in range(case.n_intervals)]
+    for i, traj in enumerate(segments):
         seg.solve(i, V[i].tolist(), A[i].tolist(), V[i + 1].tolist(), A[i + 1].tolist(), traj)
-        segments.append(traj)
     wall = time.perf_counter() - (start if since is None else since)
     durations = np.array([s.duration for s in segments])
     starts = np.concatenate([[0.0], np.cumsum(durations)])

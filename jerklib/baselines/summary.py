@@ -139,9 +139,8 @@ class BaselineSummary:
         out = {
             "total_time": float(self.total_time),
             "intervals": None if self.intervals is None else _floats(self.intervals),
-            "max_velocity": _floats(self.max_velocity),
-            "max_acceleration": _floats(self.max_acceleration),
-            "max_jerk": _floats(self.max_jerk),
+            **{name: _floats(getattr(self, name))
+               for name in ("max_velocity", "max_acceleration", "max_jerk")},
             "mean_jerk_squared": float(self.mean_jerk_squared),
             "feasible": bool(self.feasible),
             "wall_time_s": float(self.wall_time_s),

@@ -7,6 +7,8 @@ import pytest
 
 from jerklib.baselines.external import (
     _ExactPath,
+    _retime,
+    _toppra_path,
     default_grid,
     ruckig_baseline,
     toppra_baseline,
@@ -48,11 +50,12 @@ def test_toppra_duration_on_the_paper_case(topp):
 
 def _check_10khz(case, res):
     """Max velocity and acceleration utilization of a TOPP-RA result resampled at 10 kHz."""
-    again = toppra_baseline(case, res.details["intervals"], rate=10_000,
-                            check_rate=res.details["sample_rate"])
-    assert again.total_time == res.total_time  # the same grid, resampled
-    d = again.to_dict()
-    return d["max_velocity_utilization"], d["max_acceleration_utilization"]
+    path, grid, refine, _ = _toppra_path(case, res.details["intervals"], "arc_length", None)
+    r, _ = _retime(case, path, grid, refine, res.details["tolerance"], res.details["sample_rate"])
+    assert r.duration == res.total_time and len(r.grid) == res.details["grid_size"]
+    _, dq, ddq, _ = r.at(path, np.linspace(0.0, r.duration, int(r.duration * 10_000) + 1))
+    return (np.max(np.abs(dq) / case.limits.velocity),
+            np.max(np.abs(ddq) / case.limits.acceleration))
 
 
 @pytest.fixture(scope="module")
@@ -185,8 +188,8 @@ def test_toppra_failure_is_explicit(case, monkeypatch):
         {"intervals": [6, 6]},
         {"rate": 0.0},
         {"jerk_step": -1.0},
-        {"check_rate": 0.0},
-        {"check_rate": float("nan")},
+        {"rate": float("nan")},
+        {"jerk_step": True},
     ],
 )
 def test_toppra_rejects_bad_input(case, kwargs):
