@@ -375,11 +375,12 @@ class FreeStatesProblem:
     # --- variables ---------------------------------------------------------------------------
 
     def _layout(self, lo: float, hi: float) -> None:
-        """The layout of z: where each free knot state is (``_state_index``, the states of
-        ``_state_mask`` (3, M + 1, N), x, v, a by knot), the variables' scales and bounds (the
-        durations' within ``lo``, ``hi`` in units of ``scale_time``), each piece-joint's
-        variables (``_vars``, (M, N, 7), -1 where fixed) and where each piece row's derivatives
-        (R, M, N, 7) and each knot row's go in the flat Jacobian (n_rows * n_vars)."""
+        """The layout of z: the free knot states (``_state_mask``, shape (3, M + 1, N): x, v, a
+        by knot and joint) and their places in z (``_state_index``); the variables' scales and
+        bounds (the durations' within ``lo``, ``hi`` in units of ``scale_time``); each
+        piece-joint's variables (``_vars``, (M, N, 7), -1 where fixed); and where each piece
+        row's derivatives (R, M, N, 7) and each knot row's go in the flat Jacobian
+        (n_rows * n_vars)."""
         case, m, M, N, R = self.case, self.pieces, self.M, self.N, self.rows_per_piece
         P = case.via_points
         span = np.maximum(P.max(axis=0) - P.min(axis=0), 1e-6 * np.maximum(np.abs(P).max(axis=0),
