@@ -174,13 +174,12 @@ def free_states_front(case: Case, objective, fastest, min_time, front):
     from jerklib.baselines.spline_family import front_end
 
     def compute():
-        t_max = front_end(case, fastest.total_time)
         t_min = (min_time.total_time,) if isinstance(min_time, BaselineSummary) else ()
         spline = (front.total_time, front.intervals) if isinstance(front, ParetoFront) \
             else None
         t0 = time.perf_counter()
-        points = fs.pareto_front(case, fastest, t_max, objective=objective, extra_times=t_min,
-                                 spline_front=spline)
+        points = fs.pareto_front(case, fastest, front_end(case, fastest.total_time),
+                                 objective=objective, extra_times=t_min, spline_front=spline)
         return ParetoFront(total_time=np.array([r.total_time for r in points]),
                            mean_jerk_squared=np.array([r.mean_jerk_squared for r in points]),
                            intervals=np.array([r.states.intervals for r in points]),

@@ -776,10 +776,8 @@ class _Phases(NamedTuple):
         n, N = self.jerk.shape[:2]
         seg = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, n - 1)
         tau = np.minimum(t - starts[seg], durations[seg])
-        k = np.empty((t.size, N), dtype=int)  # phase per sample and joint, right-continuous
-        for i in range(n):
-            rows = seg == i
-            k[rows] = np.sum(self.ends[i] <= tau[rows, None, None], axis=2) - 1
+        # phase per sample and joint, right-continuous
+        k = np.sum(self.ends[seg] <= tau[:, None, None], axis=2) - 1
         at = (seg[:, None], np.arange(N), np.clip(k, 0, 6))
         d = tau[:, None] - self.ends[at]
         jj, aa, vv, pp = self.jerk[at], self.a0[at], self.v0[at], self.p0[at]
