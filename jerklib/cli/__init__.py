@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import os
 import shlex
 import signal
 import sys
@@ -68,6 +67,8 @@ def _raise(signum, frame):
 # How a command's exception ends it, the first row that matches:
 # (exception types, the stderr line after "jerklib CMD: ", EXIT_STATUS key).
 FAILURES = (
+    (Terminated, "terminated", "terminated"),
+    (KeyboardInterrupt, "interrupted", "interrupted"),
     (InfeasibleError, "infeasible: {exc}", "infeasible"),
     ((argparse.ArgumentTypeError, JerklibError, ValueError), "error: {exc}", "bad input"),
     (BrokenPipeError, None, "done"),  # stdout closed by the reader: the files are written
@@ -81,20 +82,16 @@ def _failure(prefix: str, exc: BaseException) -> int:
     status; re-raise ``exc`` where it is neither a signal nor in ``FAILURES``. A signal raised
     inside a C extension's import or callback can come out as another exception (an
     ImportError "initialization failed"): it is still that signal."""
-    if isinstance(exc, Terminated | KeyboardInterrupt) or _SIGNALS:
-        term = isinstance(exc, Terminated) or (not isinstance(exc, KeyboardInterrupt)
-                                               and _SIGNALS[-1] == signal.SIGTERM)
-        line = key = "terminated" if term else "interrupted"
-    else:
-        line, key = next(((line, key) for types, line, key in FAILURES
-                          if isinstance(exc, types)), (None, None))
-        if key is None:
-            raise exc
-        where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
-        os_error = f"{getattr(exc, 'strerror', None) or exc}{where}"
-        line = line and line.format(exc=exc, os_error=os_error)
+    if _SIGNALS and not isinstance(exc, Terminated | KeyboardInterrupt):
+        exc = Terminated() if _SIGNALS[-1] == signal.SIGTERM else KeyboardInterrupt()
+    line, key = next(((line, key) for types, line, key in FAILURES
+                      if isinstance(exc, types)), (None, None))
+    if key is None:
+        raise exc
+    where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
+    os_error = f"{getattr(exc, 'strerror', None) or exc}{where}"
     if line:
-        print(f"{prefix}: {line}", file=sys.stderr)
+        print(f"{prefix}: {line.format(exc=exc, os_error=os_error)}", file=sys.stderr)
     return EXIT_STATUS[key]
 
 
@@ -119,13 +116,9 @@ def main(argv: list[str] | None = None) -> int:
             return _failure(prefix, exc)
         except (Terminated, KeyboardInterrupt) as signalled:  # a signal while saying why
             return _failure(prefix, signalled)
-    finally:
+    finally:  # the streams are flushed by jerklib.__main__, which ends the process
         signal.signal(signal.SIGTERM, previous)
         signal.signal(signal.SIGINT, previous_int)
-        try:  # after a closed pipe on stdout, /dev/null: no BrokenPipeError at the exit's flush
-            sys.stdout.flush()
-        except (BrokenPipeError, ValueError):
-            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
 
 
 if __name__ == "__main__":

@@ -38,7 +38,7 @@ def sweep_item(text: str) -> tuple[str, tuple]:
     checked against the algorithms later (`jerklib.experiments.config.validate`)."""
     name, sep, rest = text.partition("=")
     name = name.strip()
-    values = [v.strip() for v in rest.split(",") if v.strip()]
+    values = names(rest)
     if not sep or not name or not values:
         raise argparse.ArgumentTypeError(f"expected NAME=V1,V2,..., got {text!r}")
     return name, tuple(_value(name, v) for v in values)

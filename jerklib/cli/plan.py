@@ -104,9 +104,8 @@ def _refuse_conflicts(args, family: str, algorithm: str) -> None:
     asked = {"free_states": family == "free_states", "duration": args.duration is not None,
              "local solver": algorithm in GRADIENT_ALGORITHMS}
     for what, flags, message in CONFLICTS:
-        values = {f: getattr(args, f) for f in flags}
-        given = [f"--{f} {v}" if f == "algorithm" else f"--{f}" for f, v in values.items()
-                 if v is not None and v is not False
+        given = [f"--{f} {v}" if f == "algorithm" else f"--{f}" for f in flags
+                 if (v := getattr(args, f)) is not None and v is not False
                  and not (what == "free_states" and v == "slsqp")]
         if asked[what] and given:
             raise InputError(message.format(flag=given[0], algorithm=algorithm))
