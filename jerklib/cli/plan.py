@@ -57,13 +57,10 @@ CONFLICTS = (  # (what is asked, flags that have no effect then, the message)
 
 def _rerun_command() -> str:
     """The Rerun viewer beside this Python (the venv's), as a path that works from here."""
-    exe = Path(sys.executable).with_name("rerun")
+    exe = Path(sys.executable).with_name("rerun")  # POSIX venvs (Windows: rerun.exe, on PATH)
     if not exe.exists():
         return "rerun"
-    try:
-        rel = os.path.relpath(exe)
-    except ValueError:  # another drive (Windows)
-        return shlex.quote(str(exe))
+    rel = os.path.relpath(exe)
     return shlex.quote(rel if os.sep in rel else os.path.join(os.curdir, rel))  # typed as is
 
 
