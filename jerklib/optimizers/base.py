@@ -262,16 +262,12 @@ class Strategy:
         self._X, self._F = X, F
 
     # -- random numbers, one Generator per run --------------------------------------------------
-    def _random(self, *shape: int, kind: str = "random", runs=None) -> np.ndarray:
-        """Uniform [0, 1) numbers (``kind="standard_normal"``: standard normal), shape
-        (R, *shape), drawn run by run (only the runs `runs`, when given)."""
+    def _random(self, *shape: int, kind: str = "random", runs=None, **bounds) -> np.ndarray:
+        """Numbers of shape (R, *shape) drawn run by run (only the runs `runs`, when given):
+        uniform [0, 1), or ``kind="standard_normal"``, or ``kind="integers"`` in [low, high)
+        (``bounds``)."""
         rngs = self._rngs if runs is None else [self._rngs[r] for r in runs]
-        return np.stack([getattr(g, kind)(shape) for g in rngs])
-
-    def _integers(self, high: int, *shape: int, runs=None) -> np.ndarray:
-        """Integers in [0, high), shape (R, *shape), drawn run by run (or the runs `runs`)."""
-        rngs = self._rngs if runs is None else [self._rngs[r] for r in runs]
-        return np.stack([g.integers(0, high, shape) for g in rngs])
+        return np.stack([getattr(g, kind)(size=shape, **bounds) for g in rngs])
 
     # -- ask / tell --------------------------------------------------------------------------
     @property

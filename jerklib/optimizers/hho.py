@@ -107,7 +107,7 @@ class HHO(Strategy):
         self._u[runs] = self._random(m, 8, runs=runs)  # each run draws u, S, the normals, idx
         S = self._random(m, d, runs=runs)
         nrm = self._random(m, 2, d, kind="standard_normal", runs=runs)
-        self._idx[runs] = self._integers(m, m, runs=runs)
+        self._idx[runs] = self._random(m, kind="integers", low=0, high=m, runs=runs)
         self._step_z[runs] = S * levy(nrm[:, :, 0], nrm[:, :, 1])  # HHO.m's Levy(dim)
         if self.budget == "evaluations":
             s = (self._nfev[runs] - m) / (self._cap - m)

@@ -41,16 +41,6 @@ def inertia(t, t_max, w_max: float = 0.9, w_min: float = 0.4):
     return w_max - (w_max - w_min) * np.asarray(t, dtype=float) / t_max
 
 
-def velocity_limit(lower, upper, v_max: float, v_clamp: float):
-    """The velocity clamp: ``v_clamp (upper - lower)`` if ``v_clamp > 0``, else ``v_max`` if
-    ``v_max > 0`` (shape (dim,) either way), else None (no clamp)."""
-    if v_clamp > 0:
-        return v_clamp * (upper - lower)
-    if v_max > 0:
-        return np.full(np.shape(lower), float(v_max))
-    return None
-
-
 class Swarm(Strategy):
     """The particles' state, shared by PSO and IWOA-PSO's S2: velocities and the personal bests
     p_i of Eq. (6) of the population slots from `_first` on; `p_best_x`, `p_best_f` show them."""
@@ -62,8 +52,11 @@ class Swarm(Strategy):
     def _setup(self, X, F):
         self._V = np.zeros_like(X[:, self._first:])
         self._P, self._PF = X[:, self._first:].copy(), F[:, self._first:].copy()
-        v_max = self.params.get("v_max", 0)  # IWOA-PSO: the relative clamp only
-        self._vmax = velocity_limit(self.lower, self.upper, v_max, self.v_clamp)
+        self._vmax = None  # |v| <= _vmax, shape (dim,): v_clamp (ub - lb), else v_max, else none
+        if self.v_clamp > 0:
+            self._vmax = self.v_clamp * (self.upper - self.lower)
+        elif self.params.get("v_max", 0) > 0:  # IWOA-PSO has the relative clamp only
+            self._vmax = np.full(self.dim, self.params["v_max"])
 
     def _fly(self, w: float, r1: np.ndarray, r2: np.ndarray) -> np.ndarray:
         """The particles' move, Eqs. (6)-(7) (the cognitive term c1 r1 (p_i - x)): their new

@@ -87,7 +87,8 @@ class WOA(Strategy):
         """Iteration `t`'s move of the whales X (R, m, dim); draws r (R, m, 4), then X_rand's
         indices (R, m, dim)."""
         m = X.shape[1]
-        r, idx = self._random(m, 4), self._integers(m, m, self.dim)
+        r = self._random(m, 4)
+        idx = self._random(m, self.dim, kind="integers", low=0, high=m)
         a, a2 = 2 - 2 * t / self.iters, -1 - t / self.iters
         threshold, w, w_ref = self._rule(t)
         return whale_step(X, self._best_x, a, a2, r, idx, threshold, w, self.b, w_ref)
