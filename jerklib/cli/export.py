@@ -61,8 +61,7 @@ def run(args) -> int:
                 ros2.write_message_yaml(fh, msg, goal=goal)
         big = outputs.path("goal.yaml").stat().st_size  # the larger of the two
         ros2.write_mcap(outputs.path("trajectory.mcap"), msg, args.topic)
-        files = outputs.files
-        outputs.commit()
+        files = [p.name for p in outputs.commit()]
     print(f"{msg.n_points} points of {len(names)} joints ({', '.join(names)}) over "
           f"T = {traj.duration:.6g} s; wrote {', '.join(files)} to {out}/")
     if big > ros2.ARG_MAX_BYTES:

@@ -158,8 +158,7 @@ def run(args) -> int:
         record_plan(outputs.path("recording.rrd"), case, result, before, baselines, rate=args.rate)
         status.update("report")
         outputs.write_text("report.html", build_report(case, result, before, baselines))
-        files = outputs.files
-        outputs.commit()
+        files = [p.name for p in outputs.commit()]
     _summary(args, result, baselines, files)
     return 0
 

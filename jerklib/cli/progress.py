@@ -42,7 +42,7 @@ class Status:
     """One status line, ``label: <stage> [elapsed]``, on a terminal ``stream`` (default
     stderr): nothing for the first ``delay`` seconds (quick runs print nothing), then redrawn at
     each ``update`` (the optimizer's iterations at most every ``interval`` seconds); nothing
-    ever on a stream that is not a terminal. Erased at ``close()``; a context manager."""
+    ever on a stream that is not a terminal. A context manager: the line is erased at its end."""
 
     def __init__(self, label: str, stream=None, delay: float = 2.0, interval: float = 0.25):
         stream = stream if stream is not None else sys.stderr
@@ -64,11 +64,8 @@ class Status:
                 self.update(f"{algorithm} iteration {iteration}/{iterations}, best {best:.6g}")
         return callback
 
-    def close(self) -> None:
-        self.bar.close()
-
     def __enter__(self) -> Status:
         return self
 
     def __exit__(self, *exc) -> None:
-        self.close()
+        self.bar.close()
