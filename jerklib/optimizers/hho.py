@@ -200,10 +200,9 @@ class HHO(Strategy):
         self._scan_rabbit(e, X[e], F[e])
         self._i = np.where(ev, i + m, i)
         if m == 1:  # and the dive points
-            x, f = X[:, 0], F[:, 0]
             dive = (phase == _Y) | (phase == _Z)
-            kept = dive & (f < self._F[rows, i])  # improved move? (fobj(X(i,:)) of HHO.m)
-            self._X[rows[kept], i[kept]] = x[kept]
+            kept = dive & (F[:, 0] < self._F[rows, i])  # improved move? (fobj(X(i,:)) of HHO.m)
+            self._X[rows[kept], i[kept]] = X[kept, 0]
             failed = (phase == _Y) & ~kept
             self._next[failed] = self._z[failed]
             self._phase = np.where(failed, _Z, np.where(dive, _MOVE, phase))
