@@ -164,6 +164,15 @@ class PlanResult:
     polish: dict | None = None
     free_states: object | None = None  # jerklib.free_states.FreeStatesResult (that family)
 
+    @classmethod
+    def at(cls, obj: TimeJerkObjective, h: np.ndarray, **fields) -> PlanResult:
+        """The plan of the timing ``h`` (shape (n,), s) under ``obj``: its exact evaluation and
+        Eq. (1)'s terms; ``fields`` give the other attributes."""
+        t = obj.terms(h[None])
+        terms = {"time": float(t.time[0]), "jerk": float(t.jerk[0]), "penalty": float(t.penalty[0])}
+        return cls(case=obj.case, weights=obj.weights, evaluation=evaluate(obj.case, h),
+                   objective_value=float(t.total[0]), terms=terms, **fields)
+
     @property
     def family(self) -> str:
         """``spline`` (the C4 spline) or ``free_states`` (``jerklib.free_states``)."""
@@ -292,13 +301,9 @@ def _result(case: Case, weights: ObjectiveSettings, res: OptimizeResult, params:
         within = False
     if not within:
         h, scale = np.array(x, dtype=float), 1.0
-    t = obj.terms(h[None])
-    terms = {"time": float(t.time[0]), "jerk": float(t.jerk[0]), "penalty": float(t.penalty[0])}
-    return PlanResult(
-        case=case, weights=obj.weights, settings=settings or case.optimizer, params=params,
-        optimizer=res, evaluation=evaluate(case, h), objective_value=float(t.total[0]),
-        terms=terms, repair_scale=scale, within_bounds=within, wall_time_s=wall, polish=polish,
-    )
+    return PlanResult.at(obj, h, settings=settings or case.optimizer, params=params,
+                         optimizer=res, repair_scale=scale, within_bounds=within,
+                         wall_time_s=wall, polish=polish)
 
 
 def plan_slsqp(case: Case, objective: ObjectiveSettings | None = None,

@@ -15,8 +15,6 @@ the binding limit in the words of ``jerklib.planning.PlanResult.infeasibility_me
 TOPP-RA and Ruckig, which leave the spline family, are in ``jerklib.baselines.external``.
 """
 
-from __future__ import annotations
-
 import time
 from types import SimpleNamespace
 
@@ -223,13 +221,9 @@ def plan_duration(case: Case, T: float,
         ok = [x for x in scaled if _within(x, hi) and x.min() >= lo * (1 - 1e-12)]
         h = min((evaluate(case, x) for x in ok), key=lambda e: e.binding()[2]).intervals
     wall = time.perf_counter() - t0
-    t = obj.terms(h[None])
-    terms = {"time": float(t.time[0]), "jerk": float(t.jerk[0]), "penalty": float(t.penalty[0])}
-    return PlanResult(
-        case=case, weights=obj.weights, settings=case.optimizer, params={}, optimizer=None,
-        evaluation=evaluate(case, h), objective_value=float(t.total[0]), terms=terms,
-        repair_scale=scale, within_bounds=True, wall_time_s=wall, requested_duration=T,
-    )
+    return PlanResult.at(obj, h, settings=case.optimizer, params={}, optimizer=None,
+                         repair_scale=scale, within_bounds=True, wall_time_s=wall,
+                         requested_duration=T)
 
 
 def min_jerk_at(case: Case, T: float,
