@@ -29,8 +29,6 @@ derivatives of RNEA and the spline's exact coefficient gradients
 (``Interpolator.coefficient_gradients``) through q(t_i + h_i u) and its derivatives.
 """
 
-from __future__ import annotations
-
 import math
 from dataclasses import dataclass
 

@@ -15,8 +15,6 @@ points: max(0, q_max - max via point, min via point - q_min), degrees
 (``Evaluation.position_swing``); it is reported with or without position limits.
 """
 
-from __future__ import annotations
-
 from dataclasses import dataclass
 
 import numpy as np

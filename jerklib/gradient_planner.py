@@ -29,8 +29,6 @@ Choices where nothing is given:
   starts guard against a start that stalls at such a kink.
 """
 
-from __future__ import annotations
-
 import warnings
 from dataclasses import dataclass
 

@@ -50,8 +50,6 @@ floating point. The upper end is that large because a timing stretched until it 
 as small as 1e-9 (a factor of up to ~1e15) must still be evaluated.
 """
 
-from __future__ import annotations
-
 from jerklib.errors import InputError
 
 __all__ = ["ANGLE_MAX", "GiB", "INTERVAL_BOUNDS_RANGE", "INTERVAL_RANGE", "INTERVAL_RATIO_MAX",

@@ -45,8 +45,6 @@ One robot interface
 ``tool_pose(robot, q)`` and ``joint_positions(robot, q)`` call the methods.
 """
 
-from __future__ import annotations
-
 import functools
 import math
 import re

@@ -6,8 +6,6 @@ on); the optional position limits are a range [min, max] per joint; the optional
 here is the one used in every message, table and figure.
 """
 
-from __future__ import annotations
-
 from dataclasses import dataclass
 
 import numpy as np

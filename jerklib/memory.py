@@ -10,8 +10,6 @@ This is a process-wide allocator setting, so the library never makes it on impor
 ``jerklib`` command line calls ``keep_freed_memory()`` at start, and so can a user's program.
 """
 
-from __future__ import annotations
-
 import ctypes
 import ctypes.util
 import functools

@@ -25,8 +25,6 @@ Choices where the paper is silent (its Section II.A defines the terms but not th
 - Decision variables are bounded by ``interval_bounds`` = [0.1, 10] s per interval by default.
 """
 
-from __future__ import annotations
-
 from dataclasses import dataclass
 
 import numpy as np

@@ -7,8 +7,6 @@ returns arrays of shape (roots, ...). Call them with floating-point warnings off
 root is NaN or inf, never an error.
 """
 
-from __future__ import annotations
-
 import numpy as np
 
 __all__ = ["NEAR_QUADRATIC", "cubic_roots_unit", "horner", "quadratic_roots"]

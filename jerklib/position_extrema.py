@@ -18,8 +18,6 @@ Choices:
 - The segment ends are the via points themselves (exact), not the polynomial evaluated there.
 """
 
-from __future__ import annotations
-
 import numpy as np
 
 from jerklib.polynomials import horner

@@ -14,8 +14,6 @@ checked against the printed versions (``jerklib.paper.EQ4_ROWS_PRINTED``,
 Only zero boundary velocity and acceleration are covered, as in the paper.
 """
 
-from __future__ import annotations
-
 import numpy as np
 from scipy.interpolate import BSpline
 

@@ -4,8 +4,6 @@ Every message names the field as the caller knows it (``[limits] jerk``, ``motio
 first offending index, on one line.
 """
 
-from __future__ import annotations
-
 import numpy as np
 
 from jerklib.errors import InputError

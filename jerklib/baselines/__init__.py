@@ -19,8 +19,6 @@ A baseline that fails does not stop the others or the plan: ``run_baselines`` re
 ``BaselineFailure`` with the reason in its place.
 """
 
-from __future__ import annotations
-
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace

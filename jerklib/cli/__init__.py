@@ -5,8 +5,6 @@ Each subcommand lives in ``jerklib.cli.<name>`` and provides ``add_arguments(par
 ``EXIT_STATUS``; no traceback reaches the user.
 """
 
-from __future__ import annotations
-
 import argparse
 import importlib
 import shlex

@@ -4,8 +4,6 @@ argparse reports a type error as ``jerklib CMD: error: argument --flag: <message
 status 2, so the messages here need not repeat the flag.
 """
 
-from __future__ import annotations
-
 import argparse
 import math
 

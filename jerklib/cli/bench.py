@@ -11,8 +11,6 @@ module adds the command line, the progress bar and the checkout's commit to the 
 ``meta``.
 """
 
-from __future__ import annotations
-
 import argparse
 import contextlib
 import gc

@@ -1,8 +1,6 @@
 """``jerklib compare CASE.toml [--runs 20] [--algorithms a,b] --out DIR``: compare.json and
 compare.csv (one row per optimizer)."""
 
-from __future__ import annotations
-
 import csv
 import io
 

@@ -1,7 +1,5 @@
 """``jerklib evaluate CASE.toml --intervals 6,6,6,6,6 [--rate 100] --out DIR``."""
 
-from __future__ import annotations
-
 import math
 from argparse import ArgumentTypeError
 

@@ -17,8 +17,6 @@ as one command-line argument on Linux; the command then says so on stderr (the f
 written all the same).
 """
 
-from __future__ import annotations
-
 import re
 import sys
 from argparse import ArgumentTypeError

@@ -27,8 +27,6 @@ baselines.json with its error (and named on stderr); the plan's own files are wr
 same.
 """
 
-from __future__ import annotations
-
 import os
 import shlex
 import sys

@@ -15,8 +15,6 @@ exact optimum or any run is computed. A case whose limits cannot be met within
 (``jerklib compare`` exits 3).
 """
 
-from __future__ import annotations
-
 import dataclasses
 import time
 from collections.abc import Sequence

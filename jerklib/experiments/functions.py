@@ -31,8 +31,6 @@ Each function maps ``X : ndarray, shape (m, dim)`` to ``ndarray, shape (m,)``, v
 rows (a 1-D ``X`` of length ``dim`` gives a 0-d result).
 """
 
-from __future__ import annotations
-
 import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field

@@ -30,8 +30,6 @@ Choices where the paper is silent
   old result.
 """
 
-from __future__ import annotations
-
 import contextlib
 import dataclasses
 import hashlib

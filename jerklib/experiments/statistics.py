@@ -10,8 +10,6 @@
   count as ties.
 """
 
-from __future__ import annotations
-
 import math
 from collections.abc import Sequence
 

@@ -5,8 +5,6 @@ The printed tables are package data (``jerklib.paper.TABLES_FILE``, i.e.
 ``jerklib/paper/paper_tables.csv``), so `load_paper_tables` works from an installed wheel.
 """
 
-from __future__ import annotations
-
 import csv
 import io
 import os

@@ -5,8 +5,6 @@ Registry `ALGORITHMS` maps a name to its `Strategy` subclass: "iwoa-pso", "iwoa"
 once) and calls the objective once per iteration with the whole population.
 """
 
-from __future__ import annotations
-
 from collections.abc import Callable, Iterable
 
 from jerklib.errors import InputError

@@ -32,8 +32,6 @@ so its asks hold (R, m, dim) points with m = pop or 1 and its evaluations per ru
 (`jerklib.optimizers.hho`).
 """
 
-from __future__ import annotations
-
 import math
 import numbers
 from collections.abc import Callable, Iterable

@@ -23,8 +23,6 @@ With identical draws a run equals a loop-per-wolf transcription of ``GWO.m`` bit
 (``tests/test_optimizer_oracles.py``).
 """
 
-from __future__ import annotations
-
 import numpy as np
 
 from jerklib.optimizers.base import Strategy

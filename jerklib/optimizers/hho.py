@@ -43,8 +43,6 @@ Departures from ``HHO.m``: Y and Z are clipped to the box before they are evalua
 clipped (``HHO.m`` evaluates them unclipped); the last iteration's moves are evaluated.
 """
 
-from __future__ import annotations
-
 import numpy as np
 
 from jerklib.optimizers.base import Strategy, levy

@@ -42,8 +42,6 @@ The code follows Eq. (20) as printed; its surprises are properties of that equat
   default ``w_ref = 0`` is Eq. (20) as printed, and is what Experiment 1 runs.
 """
 
-from __future__ import annotations
-
 import numpy as np
 
 from jerklib.optimizers.woa import WOA

@@ -63,8 +63,6 @@ No bug was found; the surprising benchmark numbers follow from the design:
   rest of the population and replaces that slot's personal best when it is better.
 """
 
-from __future__ import annotations
-
 import numpy as np
 
 from jerklib.optimizers import pso

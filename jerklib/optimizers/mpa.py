@@ -30,8 +30,6 @@ run equals a loop-per-prey transcription of ``MPA.m`` bit for bit
 (``tests/test_optimizer_oracles.py``).
 """
 
-from __future__ import annotations
-
 import numpy as np
 
 from jerklib.optimizers.base import Strategy, levy

@@ -29,8 +29,6 @@ With identical draws a run equals a loop-per-particle transcription of ``PSO.py`
 (``tests/test_optimizer_oracles.py``).
 """
 
-from __future__ import annotations
-
 import numpy as np
 
 from jerklib.optimizers.base import Strategy

@@ -18,8 +18,6 @@ transcription of ``WOA.m`` (github.com/alimirjalili/WOA; ``tests/test_optimizer_
 the final values agree in distribution on F1, F9, F10, F12, F21 (20 seeds, rank-sum p >= 0.16).
 """
 
-from __future__ import annotations
-
 import numpy as np
 
 from jerklib.optimizers.base import Strategy

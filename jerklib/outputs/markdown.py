@@ -7,8 +7,6 @@ which changes with every slider move, as ``mo.md(table(...))``: that draws in th
 where ``mo.ui.table`` mounts a data-grid widget that first asks the kernel for its rows.
 """
 
-from __future__ import annotations
-
 from collections.abc import Mapping, Sequence
 
 __all__ = ["ALIGN", "header", "row", "table"]

@@ -35,8 +35,6 @@ shows a cell whose code is hidden (prose, controls) by its output alone instead 
 of code cut off after one line; the compute cells' code is shown in full.
 """
 
-from __future__ import annotations
-
 import argparse
 import os
 import re

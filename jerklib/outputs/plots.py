@@ -10,8 +10,6 @@ Every trace is thinned to at most ``MAX_POINTS`` points with a min/max bucket de
 plain stride would miss.
 """
 
-from __future__ import annotations
-
 import functools
 import math
 

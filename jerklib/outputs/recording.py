@@ -46,8 +46,6 @@ problem raises instead of being printed as a warning and silently dropped.
 Rerun is imported lazily: the numerical core does not depend on it.
 """
 
-from __future__ import annotations
-
 import functools
 import os
 import re

@@ -20,8 +20,6 @@ context (plotly's JSON escapes ``<``); every other string, the case's name and s
 the baselines' error messages included, is escaped by the template.
 """
 
-from __future__ import annotations
-
 import functools
 
 import numpy as np

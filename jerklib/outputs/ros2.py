@@ -24,8 +24,6 @@ result.json so that the exact trajectory can be rebuilt from the file
 (``trajectory_from_result``).
 """
 
-from __future__ import annotations
-
 import dataclasses
 import json
 import math

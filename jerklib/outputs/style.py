@@ -13,8 +13,6 @@ by well under 1 % in T), one is a large open ring and the other a filled star dr
 so both stay visible. No plotting library is imported here.
 """
 
-from __future__ import annotations
-
 from dataclasses import dataclass
 
 __all__ = ["LIMIT", "METHODS", "Style"]

@@ -24,8 +24,6 @@ folders given as ``package_dirs``, then every ancestor of the URDF file that hol
 not resolve to an existing file is an error here, not a silent gap in the picture.
 """
 
-from __future__ import annotations
-
 import contextlib
 import os
 import re

@@ -55,8 +55,6 @@ Everything else (exact evaluations, FK, the uniform matrices) takes milliseconds
 of a case together take about 3 s without precomputed inputs.
 """
 
-from __future__ import annotations
-
 import json
 import math
 from collections import Counter
