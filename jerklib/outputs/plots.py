@@ -11,6 +11,8 @@ plain stride would miss.
 """
 
 import functools
+import importlib.resources
+import json
 import math
 
 import numpy as np
@@ -173,10 +175,11 @@ def _grid(n: int) -> tuple[int, int]:
 
 @functools.cache
 def _template_json() -> dict:
-    """``TEMPLATE`` as a plain dict, for the figures built without validation."""
-    import plotly.io as pio
-
-    return pio.templates[TEMPLATE].to_plotly_json()
+    """``TEMPLATE`` as a plain dict, for the figures built without validation: read from the
+    JSON file plotly's template registry loads, without building its validated ``Template``
+    (0.06 s per process)."""
+    source = importlib.resources.files("plotly") / "package_data" / "templates"
+    return json.loads((source / f"{TEMPLATE}.json").read_text(encoding="utf-8"))
 
 
 def _plain_figure(traces: list, title: str, height: int, margin: dict, **layout) -> go.Figure:

@@ -30,7 +30,6 @@ import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
-from unittest import mock
 
 import numpy as np
 
@@ -145,6 +144,8 @@ def _log_model(rr, rec, path: Path, dirs: list[str], names: tuple, prefix: str,
     """Rerun's ``UrdfTree`` of the file, its model logged into ``rec``, and the joints named
     (each a moving joint of the URDF). Rerun resolves meshes by ``ROS_PACKAGE_PATH``: ``dirs``
     go first on it for the call (``patch.dict`` restores the environment)."""
+    from unittest import mock  # here: it imports asyncio, 20 ms that only URDF recordings need
+
     old = [os.environ["ROS_PACKAGE_PATH"]] if os.environ.get("ROS_PACKAGE_PATH") else []
     with mock.patch.dict(os.environ, ROS_PACKAGE_PATH=os.pathsep.join(dirs + old)):
         try:
