@@ -882,12 +882,13 @@ def front_chain(case: Case, fastest: FreeStatesResult, times, objective=None,
     increasing), in order; a ``FreeStatesResult``, or None where no start ends within the
     limits. The previous point is that of this chain (``fastest`` for the first)."""
     pieces = fastest.states.pieces
+    if spline_front is not None:
+        t_s, h_s = (np.asarray(a, dtype=float) for a in spline_front)
     out, prev, coarse = [], fastest.states, None
     for Tk in times:
         starts = [("previous point", prev)]
         if pieces > 1:
             if spline_front is not None:
-                t_s, h_s = (np.asarray(a, dtype=float) for a in spline_front)
                 h = np.array([np.interp(Tk, t_s, col) for col in h_s.T])
                 one = [("C4 spline front", from_spline(case, h * Tk / h.sum(), 1))]
             else:
