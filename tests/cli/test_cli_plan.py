@@ -1,13 +1,11 @@
 """End to end: ``jerklib plan`` on the paper case writes its five files with every key."""
 
 import json
-from pathlib import Path
 
 import pytest
+from helpers import PAPER_CASE
 
 from jerklib.cli import main
-
-PAPER_CASE = Path(__file__).parents[2] / "data" / "paper_case.toml"
 
 FILES = ("result.json", "trajectory.csv", "baselines.json", "recording.rrd", "report.html")
 EVALUATE_KEYS = ("intervals", "total_time", "max_velocity", "max_acceleration", "max_jerk",

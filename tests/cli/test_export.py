@@ -9,6 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 import yaml
+from helpers import ROOT
 
 from jerklib.case import example_case
 from jerklib.cli import main
@@ -235,9 +236,7 @@ def test_rerun_reads_the_mcap(evaluated, tmp_path):
 def test_a_torque_limited_urdf_plan_exports(tmp_path):
     """The UR5 case (URDF joint names, [limits] torque): plan then export, the new user's way."""
     pytest.importorskip("pinocchio")
-    from pathlib import Path
-
-    case_file = Path(__file__).resolve().parents[2] / "data" / "ur5_case.toml"
+    case_file = ROOT / "data" / "ur5_case.toml"
     res = tmp_path / "ur5"
     assert main(["plan", str(case_file), "--duration", "12", "--no-baselines", "--rate", "10",
                  "--out", str(res)]) == 0

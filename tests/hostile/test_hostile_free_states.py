@@ -1,11 +1,10 @@
 """Hostile input for the free_states family: ``--family`` and ``[optimizer] family``."""
 
-from pathlib import Path
-
 import pytest
 from harness import DELETE, Hostile, run
+from helpers import ROOT
 
-UR5 = str(Path(__file__).resolve().parents[2] / "data" / "ur5_case.toml")  # torque limits
+UR5 = str(ROOT / "data" / "ur5_case.toml")  # torque limits
 
 NAN, INF = float("nan"), float("inf")
 FREE = ("plan", "{case}", "--family", "free_states", "--no-baselines", "--out", "{out}")

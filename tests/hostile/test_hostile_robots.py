@@ -1,4 +1,4 @@
-"""Hostile input for URDF robots and torque limits (issue 12): one line per case."""
+"""Hostile input for URDF robots and torque limits: one line per case."""
 
 import sys
 import tempfile
@@ -7,11 +7,12 @@ from pathlib import Path
 
 import pytest
 from harness import DELETE, Hostile, mutated, run, to_toml
+from helpers import ROOT
 
 pytest.importorskip("pinocchio")
 
 NAN, INF = float("nan"), float("inf")
-UR5 = Path(__file__).resolve().parents[2] / "data" / "ur5_case.toml"
+UR5 = ROOT / "data" / "ur5_case.toml"
 EVAL = ("evaluate", "{case}", "--out", "{out}")
 PLAN = ("plan", "{case}", "--iters", "3", "--pop", "4", "--no-baselines", "--out", "{out}")
 _FOLDER = Path(tempfile.mkdtemp(prefix="hostile-urdf-"))
