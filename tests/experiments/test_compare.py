@@ -63,7 +63,7 @@ def test_cli_bad_algorithms(tmp_path, capsys):
     assert not out.exists()
 
 
-# --- hardening (issue 14) ----------------------------------------------------------------------
+# --- hardening ---------------------------------------------------------------------------------
 
 def test_zero_reference_objective_gives_no_gap_and_a_reason(case, reference):
     zero = dataclasses.replace(reference, objective=0.0)
@@ -127,8 +127,8 @@ def test_cli_algorithm_names_one_rule(tmp_path, capsys, command, flag, message):
 
 
 def test_cli_compare_infeasible_exits_3_like_plan(tmp_path, capsys):
-    """Jerk limits no timing within interval_bounds meets: compare's exact optimum used to
-    report intervals of 159-251 s (outside [0.1, 10]) and exit 0 while plan exited 3."""
+    """Jerk limits no timing within interval_bounds meets: compare exits 3, as plan does, rather
+    than report an exact optimum outside the bounds."""
     text = PAPER_CASE.read_text().replace("jerk = [60, 60, 55, 70, 75, 60]",
                                           "jerk = [0.01, 0.01, 0.01, 0.01, 0.01, 0.01]")
     assert text != PAPER_CASE.read_text()
