@@ -65,6 +65,7 @@ import numpy as np
 
 from jerklib import uniform_knots
 from jerklib.baselines.spline_family import min_time, pareto_front, reference_optimum
+from jerklib.baselines.summary import relative_gap
 from jerklib.case import Case
 from jerklib.errors import InputError
 from jerklib.evaluation import evaluate
@@ -292,7 +293,7 @@ def iwoa_pso_result(case: Case, result=None, reference=None) -> PaperCheck:
     result = result or plan(case)
     ref = reference if reference is not None else reference_optimum(case, result.weights)
     m = result.evaluation.metrics
-    gap = 100 * (result.objective_value - ref.objective) / abs(ref.objective)
+    gap, _ = relative_gap(result.objective_value, ref.objective)
     s = result.settings
     return PaperCheck(
         key="iwoa_pso_result",
