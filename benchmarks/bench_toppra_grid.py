@@ -1,9 +1,9 @@
-"""TOPP-RA's duration against its grid: the paper's case, on the plan's own
-path (``toppra``) and on the unoptimized 30 s one (``toppra_unoptimized_path``), by normalized
-arc length on uniform grids of 1001 ... 20001 points, with jerklib's default (2001 points,
-cells around any excess halved), and by the spline's own time on the earlier tuned grid. Each
-row: duration, its gap to the finest grid's, and the largest velocity and acceleration
-utilization of the output sampled at 10 kHz.
+"""TOPP-RA's duration against its grid: the paper's case, on the plan's own path (``toppra``)
+and on the unoptimized 30 s one (``toppra_unoptimized_path``), by normalized arc length on
+uniform grids of 1001 ... 20001 points, with jerklib's default (2001 points, cells around any
+excess halved), and by the spline's own time (``parameter="time"``, the end refined by
+``default_grid``). Each row: duration, its gap to the finest grid's, and the largest velocity
+and acceleration utilization of the output sampled at 10 kHz.
 
 Run: ``.venv/bin/python benchmarks/bench_toppra_grid.py``
 """
@@ -33,7 +33,7 @@ def main():
                     ("toppra_unoptimized_path (30 s)", case.reference_intervals)):
         rows = [row(case, h, f"arc length, {g} uniform", grid_points=g) for g in GRIDS]
         rows.append(row(case, h, "arc length, default (2001, refined)"))
-        rows.append(row(case, h, "spline time, tuned grid (earlier)", parameter="time"))
+        rows.append(row(case, h, 'spline time, tuned grid (parameter="time")', parameter="time"))
         finest = rows[len(GRIDS) - 1][1]
         print(f"\n{name}\n")
         print(markdown.header(["grid", "points", "T (s)", "T / T(20001) - 1",
