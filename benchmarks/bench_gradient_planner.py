@@ -99,11 +99,12 @@ def main():
         print(json.dumps(row), flush=True)
     print(markdown.header(["via points", "metrics, candidates/s (batch 30)",
                            "plan --algorithm slsqp with all baselines (s)", "two-start gap",
-                           "IWOA-PSO 30 × 100 + polish within 0.1 %"]))
+                           "IWOA-PSO 30 × 100 + polish within 0.1 %",
+                           "IWOA-PSO alone, median gap"]))
     for r in out:
         print(markdown.row([r["via_points"], f"{r['metrics_per_s']:,.0f}",
                             f"{r['plan_wall_s']:.1f}", f"{r['two_start_gap']:.1e}",
-                            r["polish_within_0.1%"]]))
+                            r["polish_within_0.1%"], f"{100 * r['iwoa_pso_median_gap']:.2g} %"]))
 
 
 if __name__ == "__main__":
