@@ -94,7 +94,7 @@ class CompareResult:
     case : str
         The case's name.
     reference_optimum : BaselineSummary
-        The exact optimum of Eq. (1) (``jerklib.baselines.reference_optimum``).
+        The exact optimum of Eq. (1) (``jerklib.baselines.spline_family.reference_optimum``).
     runs, population, iterations : int
     seeds : tuple of int
         The seed of each run (the same for every algorithm).
@@ -135,7 +135,8 @@ def compare(case: Case, runs: int = 20, algorithms: Sequence[str] | None = None,
     algorithms : sequence of str, optional
         Distinct exact names from ``jerklib.optimizers.ALGORITHMS`` (default: all of them).
     reference : BaselineSummary, optional
-        The exact optimum, if already computed (``jerklib.baselines.reference_optimum``).
+        The exact optimum, if already computed
+        (``jerklib.baselines.spline_family.reference_optimum``).
 
     Returns
     -------
