@@ -39,7 +39,7 @@ from jerklib.errors import InputError
 from jerklib.kinematics import SerialRobot
 from jerklib.polynomials import horner
 from jerklib.spline import Interpolator, Trajectory
-from jerklib.validation import finite_array
+from jerklib.validation import finite_array, integer_in
 
 __all__ = ["GRID", "STEPS", "TorqueMaxima", "joint_torques", "sampled_torques",
            "segment_torque_gradients", "segment_torque_maxima", "torque_maxima"]
@@ -142,10 +142,7 @@ def segment_torque_maxima(robot: SerialRobot, interp: Interpolator, intervals,
     if robot.n_joints != interp.n_joints:
         raise InputError(f"robot has {robot.n_joints} joints but the via points have "
                          f"{interp.n_joints}")
-    if isinstance(grid, bool) or not isinstance(grid, int | np.integer) or not 2 <= grid <= 10**6:
-        raise InputError(f"grid must be an integer in [2, 1e6], got {grid!r}")
-    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or not 0 <= steps <= 200:
-        raise InputError(f"steps must be an integer in [0, 200], got {steps!r}")
+    grid, steps = integer_in(grid, "grid", 2, 10**6), integer_in(steps, "steps", 0, 200)
     h = interp.check_intervals(intervals)  # (B, n)
     B, n = h.shape
     N = robot.n_joints

@@ -48,6 +48,7 @@ from jerklib.limits import POSITION, TORQUE, UNITS
 from jerklib.objective import TimeJerkObjective
 from jerklib.optimizers import OptimizeResult, minimize
 from jerklib.position_extrema import position_extrema
+from jerklib.validation import integer_in
 
 __all__ = ["PlanResult", "make_feasible", "percent", "plan", "plan_free_states", "plan_slsqp",
            "settings_with"]
@@ -325,10 +326,8 @@ def plan_slsqp(case: Case, objective: ObjectiveSettings | None = None,
         ``optimizer.algorithm`` "slsqp"; see ``PlanResult``.
     """
     weights = objective or case.objective
-    if starts is not None and (isinstance(starts, bool) or not isinstance(starts, int | np.integer)
-                               or not 1 <= starts <= MAX_STARTS):
-        raise InputError(f"starts must be an integer in [1, {MAX_STARTS}], got {starts!r}")
-    count = starts or gradient_planner.default_starts(case.n_intervals)
+    count = gradient_planner.default_starts(case.n_intervals) if starts is None else \
+        integer_in(starts, "starts", 1, MAX_STARTS)
     seed = case.optimizer.seed if seed is None else seed
     t0 = time.perf_counter()
     problem = gradient_planner.ConstrainedProblem(case, weights, cost="eq1")

@@ -8,7 +8,7 @@ import numpy as np
 
 from jerklib.errors import InputError
 
-__all__ = ["check_range", "finite_array", "positive_number", "show"]
+__all__ = ["check_range", "finite_array", "integer_in", "positive_number", "show"]
 
 _NOT_NUMBERS = (bool, np.bool_, str, bytes, complex, np.complexfloating, type(None))
 
@@ -28,6 +28,15 @@ def positive_number(value, name: str, unit: str = "") -> float:
         raise InputError(f"{name} must be a positive number{f' of {unit}' * bool(unit)}, got "
                          f"{show(value)}")
     return float(value)
+
+
+def integer_in(value, name: str, lo: int, hi: int) -> int:
+    """``value`` as an int, an integer (not a bool) with lo <= value <= hi; else ``InputError``
+    "{name} must be an integer in [lo, hi], got ..."."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) \
+            or not lo <= value <= hi:
+        raise InputError(f"{name} must be an integer in [{lo}, {hi}], got {show(value)}")
+    return int(value)
 
 
 def finite_array(value, name: str, ndim: int | None = None, size: int | None = None,
