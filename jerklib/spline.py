@@ -42,7 +42,7 @@ from jerklib import input_caps
 from jerklib.errors import InputError
 from jerklib.motion import Motion
 from jerklib.polynomials import cubic_roots_unit, horner, quadratic_roots
-from jerklib.validation import check_range, finite_array, positive_number, show
+from jerklib.validation import check_range, finite_array, integer_in, positive_number
 
 __all__ = ["HERMITE", "Interpolator", "Metrics", "MetricsGradient", "Trajectory", "interpolate",
            "metrics", "own_lane", "sample_times"]
@@ -219,9 +219,7 @@ class Trajectory:
         eps = 1e-9 * max(self.duration, 1.0)
         if t.size and (t.min() < self.breaks[0] - eps or t.max() > self.breaks[-1] + eps):
             raise InputError(f"t must lie in [0, {self.duration:g}] s")
-        if isinstance(derivative, bool | np.bool_) or not isinstance(derivative, int | np.integer) \
-                or not 0 <= derivative <= 5:
-            raise InputError(f"derivative must be an integer from 0 to 5, got {show(derivative)}")
+        derivative = integer_in(derivative, "derivative", 0, 5)
         input_caps.check_memory(4.0 * t.size * self.n_joints * 8,
                                f"t of {t.size} times x {self.n_joints} joints")
         return self.ppoly(np.clip(t, self.breaks[0], self.breaks[-1]), nu=derivative)

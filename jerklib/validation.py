@@ -32,10 +32,10 @@ def positive_number(value, name: str, unit: str = "") -> float:
 
 def integer_in(value, name: str, lo: int, hi: int) -> int:
     """``value`` as an int, an integer (not a bool) with lo <= value <= hi; else ``InputError``
-    "{name} must be an integer in [lo, hi], got ..."."""
+    "{name} must be an integer from lo to hi, got ..."."""
     if isinstance(value, bool) or not isinstance(value, int | np.integer) \
             or not lo <= value <= hi:
-        raise InputError(f"{name} must be an integer in [{lo}, {hi}], got {show(value)}")
+        raise InputError(f"{name} must be an integer from {lo} to {hi}, got {show(value)}")
     return int(value)
 
 

@@ -13,5 +13,5 @@ def test_integer_in_accepts_integers_within_the_range(value):
 
 @pytest.mark.parametrize("value", [0, 6, 2.0, True, "2", None])
 def test_integer_in_names_the_field_and_the_range(value):
-    with pytest.raises(InputError, match=r"^starts must be an integer in \[1, 5\], got "):
+    with pytest.raises(InputError, match="^starts must be an integer from 1 to 5, got "):
         integer_in(value, "starts", 1, 5)
