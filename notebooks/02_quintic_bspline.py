@@ -137,8 +137,7 @@ def _(mo):
 @app.cell
 def _(case, checks, uniform_knots):
     # Eq. (4) and Eq. (5) as printed against the uniform quintic basis element
-    # (jerklib.uniform_knots),
-    # each solved and evaluated on the 6 s case (jerklib.paper.checks)
+    # (jerklib.uniform_knots), each solved and evaluated on the 6 s case (jerklib.paper.checks)
     eq4 = checks.eq4_rows(case)
     eq5 = checks.eq5_matrix(case)
     V4 = uniform_knots.control_points(case.via_points, 6.0)
