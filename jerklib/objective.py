@@ -8,9 +8,9 @@ maxima of |q'|, |q''|, |q'''| exceed the limits (0 when within). Units are the c
 and seconds, so the jerk term is in deg^2/s^6 and the time term in s. The last term is ours,
 only for a case with ``[limits] position``: Q_c,j = max(0, q_max,j - hi_j) + max(0, lo_j -
 q_min,j), the degrees by which the exact extrema of q (``jerklib.position_extrema``) leave the
-range; without position limits the objective is evaluated exactly as before. Likewise with
-``[limits] torque`` (a URDF robot): + a5 * sum_j max(0, max |tau_j| - torque_j), N·m, with the
-torque maxima of ``jerklib.dynamics`` (``[objective] torque_penalty`` = a5, default 1000).
+range; without position limits the term is absent. Likewise with ``[limits] torque`` (a URDF
+robot): + a5 * sum_j max(0, max |tau_j| - torque_j), N·m, with the torque maxima of
+``jerklib.dynamics`` (``[objective] torque_penalty`` = a5, default 1000).
 
 Choices where the paper is silent (its Section II.A defines the terms but not these values):
 
