@@ -24,6 +24,20 @@ def paper_dict() -> dict:
         return tomllib.load(fh)
 
 
+def children(pid: int, word: bytes) -> list[int]:
+    """The live processes whose parent is ``pid`` and whose command line holds ``word`` (Linux:
+    read from /proc)."""
+    out = []
+    for proc in Path("/proc").iterdir():
+        try:
+            if proc.name.isdigit() and (proc / "stat").read_text().rsplit(")", 1)[1].split()[1] \
+                    == str(pid) and word in (proc / "cmdline").read_bytes():
+                out.append(int(proc.name))
+        except OSError:
+            continue
+    return out
+
+
 def verify_rrd(path) -> None:
     """``rerun rrd verify`` accepts the file (the test is skipped without the rerun binary)."""
     local = Path(sys.executable).with_name("rerun")

@@ -8,9 +8,9 @@ import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pytest
+from helpers import children
 
 BENCH = ["bench", "--functions", "F1,F5,F9,F10,F12,F13", "--runs", "20", "--iters", "2000",
          "--jobs", "2", "--out", "b"]
@@ -24,18 +24,6 @@ def _alive(pid: int) -> bool:
         return False
 
 
-def _python_children(pid: int) -> list[int]:
-    out = []
-    for proc in Path("/proc").iterdir():
-        try:
-            if proc.name.isdigit() and (proc / "stat").read_text().rsplit(")", 1)[1].split()[1] \
-                    == str(pid) and b"python" in (proc / "cmdline").read_bytes():
-                out.append(int(proc.name))
-        except OSError:
-            continue
-    return out
-
-
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 def test_workers_die_with_their_parent(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "jerklib", *BENCH], cwd=tmp_path,
@@ -45,7 +33,7 @@ def test_workers_die_with_their_parent(tmp_path):
         deadline = time.monotonic() + 60
         while len(pids) < 2 and proc.poll() is None and time.monotonic() < deadline:
             time.sleep(0.05)
-            pids = _python_children(proc.pid)
+            pids = children(proc.pid, b"python")
         assert len(pids) >= 2, "the pool's workers did not start"
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait(timeout=10)

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import children
 
 from jerklib.baselines import (
     ORDER,
@@ -104,13 +105,7 @@ def test_plan_computes_its_baselines_in_one_process(tmp_path, short):
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     forks = set()
     while proc.poll() is None:
-        for p in Path("/proc").iterdir():
-            try:
-                if p.name.isdigit() and (p / "stat").read_text().rsplit(")", 1)[1].split()[1] \
-                        == str(proc.pid) and b"jerklib" in (p / "cmdline").read_bytes():
-                    forks.add(int(p.name))
-            except OSError:
-                continue
+        forks.update(children(proc.pid, b"jerklib"))
         time.sleep(0.05)
     err = proc.stderr.read()
     assert proc.returncode == 0, err
