@@ -17,8 +17,8 @@ from jerklib.memory import keep_freed_memory  # noqa: E402
 from jerklib.outputs import markdown  # noqa: E402
 
 
-def random_case(via: int, paper: jerklib.Case) -> jerklib.Case:
-    rng = np.random.default_rng(0)
+def random_case(via: int, paper: jerklib.Case, seed: int = 0) -> jerklib.Case:
+    rng = np.random.default_rng(seed)
     steps = rng.normal(0, 8, (via - 1, 6))
     P = paper.via_points[0] + np.vstack([np.zeros(6), np.cumsum(steps, axis=0)])
     return jerklib.Case(name=f"{via} via points", via_points=P, boundary={},

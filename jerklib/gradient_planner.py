@@ -18,16 +18,19 @@ scaled alike.
 
 Choices where nothing is given:
 
-- A long path has 3 n N such rows (9,000 at 501 via points), most far from their limits, and
+- Eq. (1) and the mean squared jerk without a total time are first minimized within the
+  interval bounds alone (L-BFGS-B, O(n) per iteration), and SLSQP starts there; with a total
+  time it starts at ``x0``. Either way its variables are scaled by 1 / sqrt of the cost's
+  Hessian diagonal at its start, so that its quasi-Newton update begins near the true
+  curvature (501 via points: 20 SLSQP iterations, against 346 from uniform intervals scaled by
+  themselves). The minimum time (a linear cost) is scaled by ``x0``. The cost is divided by its
+  value at ``x0``, so that SLSQP's ``ftol`` is relative.
+- A long path has 3 n N rows (9,000 at 501 via points), most far from their limits, and
   SLSQP's dense subproblem grows with their number. Above ``ALL_ROWS`` rows, SLSQP sees only a
-  working set: the rows at ``SCREEN`` utilization or more at the start; after it converges,
-  the rows at that utilization there are added and it restarts from its point, until no row
-  left out is violated (at most ``WORKING_SET_ROUNDS`` rounds). The working set never changes
-  the answer's feasibility: every result is checked on all rows (``feasible``).
-- The cost is divided by its value at the start, so that SLSQP's ``ftol`` is relative, and the
-  variables by the start point (SLSQP sees y = h / h0, all ones at its start): its
-  quasi-Newton update then begins at a better-scaled curvature, which halves the iterations on
-  long paths (101 via points: 128 to 63 from uniform intervals).
+  working set: the rows at ``SCREEN`` utilization or more where it starts; after it converges,
+  the rows at that utilization there join and it restarts from its point, until no row left
+  out is violated (at most ``WORKING_SET_ROUNDS`` rounds). The working set never changes the
+  answer's feasibility: every result is checked on all rows (``feasible``).
 - Each segment's maximum is not differentiable where its arg-max switches; there the
   gradient is one-sided (see ``segment_maxima_gradients``). SLSQP copes in practice; multiple
   starts guard against a start that stalls at such a kink.
@@ -37,6 +40,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import Bounds
 from scipy.optimize import minimize as scipy_minimize
 
 from jerklib import input_caps
@@ -54,8 +58,9 @@ __all__ = ["COSTS", "ConstrainedProblem", "LocalResult", "default_starts", "solv
 COSTS = ("eq1", "time", "jerk")
 
 ALL_ROWS = 600  # problems with at most this many rows give SLSQP all of them
-SCREEN = 0.5  # utilization from which a row joins the working set of a larger problem
+SCREEN = 0.9  # utilization from which a row joins the working set of a larger problem
 WORKING_SET_ROUNDS = 8
+COLORS = 12  # intervals differenced at once: every COLORS-th
 # From this many intervals on, each segment's derivatives are kept by the intervals near it
 # only (segment_maxima_band_gradients; the rest below 1e-17 relative): O(n w); below, by all.
 BAND_INTERVALS = 150
@@ -82,9 +87,9 @@ class LocalResult:
     success : bool
         SLSQP's own report.
     nit : int
-        SLSQP iterations (all working-set rounds).
+        Iterations: L-BFGS-B's (the unconstrained step), then SLSQP's (all working-set rounds).
     iterates : ndarray, shape (nit, n)
-        SLSQP's iterates, in order.
+        The iterates, in order.
     """
 
     x: np.ndarray
@@ -215,33 +220,34 @@ class ConstrainedProblem:
 def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER) -> LocalResult:
     """SLSQP on ``problem`` from ``x0`` (shape (n,), clipped into the interval bounds).
 
-    See the module docstring for the working set of larger problems.
+    See the module docstring for the unconstrained first step and the working set.
     """
     lo, hi = problem.bounds
     n, x = problem.case.n_intervals, np.clip(np.asarray(x0, dtype=float), lo, hi)
     scale = 1.0 / max(abs(problem.value(x)), 1e-300)
+    iterates: list[np.ndarray] = []
+    s, nit, success, T = x.copy(), 0, False, problem.total_time  # SLSQP works on y = h / s
+    if problem.cost != "time":
+        if T is None:
+            x, nit = _unconstrained(problem, x, scale, iterates)
+        s = _curvature_scales(problem, x, scale)
     rows = np.ones(problem.n_rows, dtype=bool) if problem.n_rows <= ALL_ROWS \
         else problem.utilization(x) >= SCREEN
-    iterates: list[np.ndarray] = []
-    nit, success, T = 0, False, problem.total_time
+    cons = [] if T is None else [{"type": "eq", "fun": lambda y: np.array([(y @ s - T) / T]),
+                                  "jac": lambda y: (s / T)[None]}]
     for _ in range(WORKING_SET_ROUNDS):
-        s = x.copy()  # SLSQP works on y = h / s, 1 at its start
         index = np.flatnonzero(rows)
-        cons = [] if T is None else [{"type": "eq",
-                                      "fun": lambda y, s=s: np.array([(y @ s - T) / T]),
-                                      "jac": lambda y, s=s: (s / T)[None]}]
-        if index.size:
-            cons.append({"type": "ineq",
-                         "fun": lambda y, i=index, s=s: 1 - MARGIN - problem.utilization(y * s)[i],
-                         "jac": lambda y, i=index, s=s: -problem.utilization_jacobian(y * s, i)
-                         * s})
+        ineq = [{"type": "ineq",
+                 "fun": lambda y, i=index: 1 - MARGIN - problem.utilization(y * s)[i],
+                 "jac": lambda y, i=index: -problem.utilization_jacobian(y * s, i) * s}]
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             res = scipy_minimize(
-                lambda y, s=s: scale * problem.value(y * s), np.ones(n),
-                jac=lambda y, s=s: scale * s * problem.gradient(y * s),
-                method="SLSQP", bounds=list(zip(lo / s, hi / s, strict=True)), constraints=cons,
-                callback=lambda yk, s=s: iterates.append(np.clip(yk * s, lo, hi)),
+                lambda y: scale * problem.value(y * s), x / s,
+                jac=lambda y: scale * s * problem.gradient(y * s),
+                method="SLSQP", bounds=list(zip(lo / s, hi / s, strict=True)),
+                constraints=cons + ineq * bool(index.size),
+                callback=lambda yk: iterates.append(np.clip(yk * s, lo, hi)),
                 options={"maxiter": maxiter, "ftol": FTOL})
         x = np.clip(res.x * s, lo, hi)
         nit, success = nit + int(res.nit), bool(res.success)
@@ -251,6 +257,31 @@ def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER) -> LocalResul
         rows |= util >= SCREEN
     return LocalResult(x=x, fun=float(problem.value(x)), max_utilization=float(util.max()),
                        success=success, nit=nit, iterates=np.reshape(iterates, (-1, n)))
+
+
+def _unconstrained(problem: ConstrainedProblem, x, scale: float, iterates: list):
+    """The cost's minimum within the interval bounds alone: L-BFGS-B from ``x``; returns the
+    point and the iterations."""
+    lo, hi = problem.bounds
+    res = scipy_minimize(lambda h: scale * problem.value(h), x,
+                         jac=lambda h: scale * problem.gradient(h), method="L-BFGS-B",
+                         bounds=Bounds(lo, hi), callback=iterates.append,
+                         options={"maxiter": 10 * MAXITER, "ftol": 1e-15, "gtol": 1e-12})
+    return np.clip(res.x, lo, hi), int(res.nit)
+
+
+def _curvature_scales(problem: ConstrainedProblem, h, scale: float) -> np.ndarray:
+    """SLSQP's variable scales at ``h``: 1 / sqrt of the scaled cost's Hessian diagonal, by
+    central differences of the exact gradient, every ``COLORS``-th interval at once (the
+    coupling between intervals that far apart is below 1e-4 of the diagonal); ``h`` itself
+    where that is not positive."""
+    d = np.zeros_like(h)
+    for c in range(COLORS):
+        step = np.zeros_like(h)
+        step[c::COLORS] = 1e-5 * h[c::COLORS]
+        d[c::COLORS] = (problem.gradient(h + step) - problem.gradient(h - step))[c::COLORS]
+    d *= scale / (2e-5 * h)
+    return np.where(d > 0, 1 / np.sqrt(np.abs(d)), h)
 
 
 def default_starts(n_intervals: int) -> int:

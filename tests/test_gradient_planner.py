@@ -232,18 +232,63 @@ def test_slsqp_starts_must_be_a_sensible_count(case, starts):
         plan_slsqp(case, starts=starts)
 
 
-def test_101_via_points_need_no_jacobian_and_keep_the_optimum(monkeypatch):
-    """At 101 via points (1,800 rows, above ``ALL_ROWS``) no row reaches ``SCREEN``, so SLSQP
-    is given no constraint row and no Jacobian is built; the plan's objective is the one the
-    code that built every Jacobian on every evaluation found (stored, from commit c016025:
-    that code is gone, and keeping it as a reference would cost the package lines)."""
-    built, ip = [], jerklib.spline.Interpolator
+def _dense_reference(problem, x0) -> float:
+    """SLSQP on every row at once from ``x0``, scaled by ``x0`` (no unconstrained step, no
+    working set): the planner's reference."""
+    s, f0 = np.asarray(x0, dtype=float), problem.value(x0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = scipy_minimize(
+            lambda y: problem.value(y * s) / f0, np.ones(s.size),
+            jac=lambda y: problem.gradient(y * s) * s / f0, method="SLSQP",
+            bounds=[(b / s_i, B / s_i) for s_i, (b, B) in
+                    zip(s, np.broadcast_to(problem.bounds, (s.size, 2)), strict=True)],
+            constraints=[{"type": "ineq", "fun": lambda y: 1 - 1e-9 - problem.utilization(y * s),
+                          "jac": lambda y: -problem.utilization_jacobian(y * s) * s}],
+            options={"maxiter": 1000, "ftol": 1e-12})
+    assert problem.utilization(res.x * s).max() <= 1 + 1e-9
+    return float(problem.value(res.x * s))
 
-    def counted(f):
-        return lambda self, *args: built.append(args) or f(self, *args)
 
-    for name in ("segment_maxima_gradients", "segment_maxima_band_gradients"):
-        monkeypatch.setattr(ip, name, counted(getattr(ip, name)))
-    result = plan(settings_with(random_case(101), algorithm="slsqp"))
-    assert built == [] and result.feasible
-    assert result.objective_value == pytest.approx(694.4662517878061, rel=1e-9)
+def _tight(case: Case, factor: float) -> Case:
+    lim = case.limits
+    return replace(case, limits=Limits(velocity=factor * lim.velocity,
+                                       acceleration=factor * lim.acceleration,
+                                       jerk=factor * lim.jerk))
+
+
+@pytest.mark.parametrize("case_of", [
+    lambda: jerklib.example_case("paper"), lambda: random_case(6, seed=3),
+    lambda: random_case(21, seed=4), lambda: random_case(101, seed=5),
+    lambda: _tight(random_case(41, seed=6), 0.2)], ids=["paper", "6", "21", "101", "binding"])
+def test_the_planner_equals_the_dense_reference(case_of):
+    """The unconstrained step, its scaling and the working set change the route, not the
+    optimum: the same objective as SLSQP on every row, to 1e-9 relative; on a path whose
+    limits bind in many segments too."""
+    case = case_of()
+    problem = gradient_planner.ConstrainedProblem(case)
+    x0 = gradient_planner.starts(case, None, 1, np.random.default_rng(0))[-1]
+    result = gradient_planner.solve(problem, x0)
+    binding = int((problem.utilization(result.x) > 1 - 1e-6).sum())
+    if case.name.startswith("41"):
+        assert binding >= 20  # many segments at a limit
+    assert result.feasible
+    assert result.fun == pytest.approx(_dense_reference(problem, x0), rel=1e-9)
+
+
+def test_a_long_path_takes_few_slsqp_iterations(monkeypatch):
+    """At 201 via points, limits binding in many segments, the planner's SLSQP starts at the
+    unconstrained optimum, scaled by the cost's curvature there: a few dozen iterations, where
+    SLSQP scaled by its start took hundreds."""
+    case = _tight(random_case(201, seed=7), 0.5)
+    problem, nit = gradient_planner.ConstrainedProblem(case), []
+
+    def counted(*args, **kwargs):
+        res = scipy_minimize(*args, **kwargs)
+        nit.append(res.nit if kwargs["method"] == "SLSQP" else 0)
+        return res
+
+    monkeypatch.setattr(gradient_planner, "scipy_minimize", counted)
+    result = gradient_planner.solve(problem, np.full(case.n_intervals, 2.0))
+    assert result.feasible and (problem.utilization(result.x) > 1 - 1e-6).sum() >= 10
+    assert sum(nit) <= 40, nit

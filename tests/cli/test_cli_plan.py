@@ -134,7 +134,7 @@ def test_version(capsys):
     (("--family", "free_states", "--duration", "5"),
      "free_states found no trajectory of total time 5 s within the limits: the closest exceeds "
      "the jerk limit of joint 4 by 5504.7% (it is below the family's minimum time found, 10.9"),
-    (("--duration", "13"), "exceeds the jerk limit of joint 4 by 18.9% (83.25 > 70 deg/s³)"),
+    (("--duration", "13"), "exceeds the jerk limit of joint 4 by 19.7% (83.82 > 70 deg/s³)"),
 ], ids=["free_states", "spline"])
 def test_an_infeasible_plan_writes_result_json_and_no_trajectory(tmp_path, capsys, flags, why):
     """Exit 3 with result.json marked infeasible (saying why) and no trajectory.csv of the
@@ -213,3 +213,19 @@ def test_the_docs_ranking_is_what_the_current_code_prints(planned, tmp_path, cap
     pytest.importorskip("pinocchio")
     assert main(["plan", str(ROOT / "data" / "ur5_case.toml"), "--out", str(tmp_path / "u")]) == 0
     assert _ranking(tmp_path / "u" / "baselines.json", capsys) in docs
+
+
+def test_an_infeasible_exact_plan_exits_3_naming_the_binding_limit(tmp_path, capsys):
+    """No timing within the interval bounds meets the limits: the exact planner (unconstrained
+    step, working set) ends in exit 3 naming the binding limit, result.json only."""
+    from helpers import ROOT
+
+    text = (ROOT / "jerklib" / "examples" / "paper.toml").read_text(encoding="utf-8")
+    case = tmp_path / "tight.toml"
+    case.write_text(text.replace("elastic = 0.3\n", "elastic = 0.3\ninterval_bounds = [0.1, 1.5]\n"),
+                    encoding="utf-8")
+    out = tmp_path / "o"
+    assert main(["plan", str(case), "--algorithm", "slsqp", "--no-baselines", "--out", str(out)]) == 3
+    err = capsys.readouterr().err
+    assert "interval_bounds [0.1, 1.5] s" in err and "exceeds the jerk limit of joint 4 by" in err
+    assert sorted(p.name for p in out.iterdir()) == [".jerklib-run.json", "result.json"]

@@ -284,7 +284,7 @@ def test_export_checks_the_rebuilt_trajectory_against_the_limits(tmp_path, capsy
     capsys.readouterr()
     assert main(["export", str(res), "--format", "ros2", "--out", str(tmp_path / "a")]) == 3
     err = capsys.readouterr().err
-    assert "exceeds the jerk limit of joint 4 by 18.9% (83.25 > 70 deg/s³)" in err, err
+    assert "exceeds the jerk limit of joint 4 by 19.7% (83.82 > 70 deg/s³)" in err, err
     limits = json.loads((res / "result.json").read_text())["limits"]
     assert main(["plan", "--example", "paper", "--duration", "25", "--no-baselines", "--out",
                  str(res)]) == 0
