@@ -23,8 +23,9 @@ Choices where nothing is given:
   time it starts at ``x0``. Either way its variables are scaled by 1 / sqrt of the cost's
   Hessian diagonal at its start, so that its quasi-Newton update begins near the true
   curvature (501 via points: 20 SLSQP iterations, against 346 from uniform intervals scaled by
-  themselves). The minimum time (a linear cost) is scaled by ``x0``. The cost is divided by its
-  value at ``x0``, so that SLSQP's ``ftol`` is relative.
+  themselves); the minimum time, a linear cost, by Eq. (1)'s (101 via points: 130 iterations
+  against 272 scaled by ``x0``). The cost is divided by its value at ``x0``, so that SLSQP's
+  ``ftol`` is relative.
 - A long path has 3 n N rows (9,000 at 501 via points), most far from their limits, and
   SLSQP's dense subproblem grows with their number. Above ``ALL_ROWS`` rows, SLSQP sees only a
   working set: the rows at ``SCREEN`` utilization or more where it starts; after it converges,
@@ -227,7 +228,10 @@ def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER) -> LocalResul
     scale = 1.0 / max(abs(problem.value(x)), 1e-300)
     iterates: list[np.ndarray] = []
     s, nit, success, T = x.copy(), 0, False, problem.total_time  # SLSQP works on y = h / s
-    if problem.cost != "time":
+    if problem.cost == "time":  # a linear cost: Eq. (1)'s curvature in its place
+        eq1 = ConstrainedProblem(problem.case, problem.weights)
+        s = _curvature_scales(eq1, x, 1 / eq1.value(x))
+    else:
         if T is None:
             x, nit = _unconstrained(problem, x, scale, iterates)
         s = _curvature_scales(problem, x, scale)
