@@ -24,7 +24,7 @@ Choices where nothing is given:
   Hessian diagonal at its start, so that its quasi-Newton update begins near the true
   curvature (501 via points: 20 SLSQP iterations, against 346 from uniform intervals scaled by
   themselves); the minimum time, a linear cost, by Eq. (1)'s (101 via points: 130 iterations
-  against 272 scaled by ``x0``). The cost is divided by its value at ``x0``, so that SLSQP's
+  against 272 scaled by ``x0``). The cost is divided by its value where SLSQP starts, so that its
   ``ftol`` is relative.
 - A long path has 3 n N rows (9,000 at 501 via points), most far from their limits, and
   SLSQP's dense subproblem grows with their number. Above ``ALL_ROWS`` rows, SLSQP sees only a
@@ -225,16 +225,18 @@ def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER) -> LocalResul
     """
     lo, hi = problem.bounds
     n, x = problem.case.n_intervals, np.clip(np.asarray(x0, dtype=float), lo, hi)
+    iterates, nit, success, T = [], 0, False, problem.total_time
+    if problem.cost != "time" and T is None:  # first the cost's minimum within the bounds alone
+        f0 = max(abs(problem.value(x)), 1e-300)
+        res = scipy_minimize(lambda h: problem.value(h) / f0, x, method="L-BFGS-B",
+                             jac=lambda h: problem.gradient(h) / f0, bounds=Bounds(lo, hi),
+                             callback=iterates.append,
+                             options={"maxiter": 10 * MAXITER, "ftol": 1e-15, "gtol": 1e-12})
+        x, nit = np.clip(res.x, lo, hi), int(res.nit)
     scale = 1.0 / max(abs(problem.value(x)), 1e-300)
-    iterates: list[np.ndarray] = []
-    s, nit, success, T = x.copy(), 0, False, problem.total_time  # SLSQP works on y = h / s
-    if problem.cost == "time":  # a linear cost: Eq. (1)'s curvature in its place
-        eq1 = ConstrainedProblem(problem.case, problem.weights)
-        s = _curvature_scales(eq1, x, 1 / eq1.value(x))
-    else:
-        if T is None:
-            x, nit = _unconstrained(problem, x, scale, iterates)
-        s = _curvature_scales(problem, x, scale)
+    # a linear cost has no curvature of its own: Eq. (1)'s in its place
+    s = _curvature_scales(ConstrainedProblem(problem.case, problem.weights)
+                          if problem.cost == "time" else problem, x)
     rows = np.ones(problem.n_rows, dtype=bool) if problem.n_rows <= ALL_ROWS \
         else problem.utilization(x) >= SCREEN
     cons = [] if T is None else [{"type": "eq", "fun": lambda y: np.array([(y @ s - T) / T]),
@@ -263,28 +265,17 @@ def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER) -> LocalResul
                        success=success, nit=nit, iterates=np.reshape(iterates, (-1, n)))
 
 
-def _unconstrained(problem: ConstrainedProblem, x, scale: float, iterates: list):
-    """The cost's minimum within the interval bounds alone: L-BFGS-B from ``x``; returns the
-    point and the iterations."""
-    lo, hi = problem.bounds
-    res = scipy_minimize(lambda h: scale * problem.value(h), x,
-                         jac=lambda h: scale * problem.gradient(h), method="L-BFGS-B",
-                         bounds=Bounds(lo, hi), callback=iterates.append,
-                         options={"maxiter": 10 * MAXITER, "ftol": 1e-15, "gtol": 1e-12})
-    return np.clip(res.x, lo, hi), int(res.nit)
-
-
-def _curvature_scales(problem: ConstrainedProblem, h, scale: float) -> np.ndarray:
-    """SLSQP's variable scales at ``h``: 1 / sqrt of the scaled cost's Hessian diagonal, by
-    central differences of the exact gradient, every ``COLORS``-th interval at once (the
-    coupling between intervals that far apart is below 1e-4 of the diagonal); ``h`` itself
-    where that is not positive."""
+def _curvature_scales(problem: ConstrainedProblem, h) -> np.ndarray:
+    """SLSQP's variable scales at ``h``: 1 / sqrt of the Hessian diagonal of the cost divided by
+    its value there, by central differences of the exact gradient, every ``COLORS``-th interval
+    at once (the coupling between intervals that far apart is below 1e-4 of the diagonal);
+    ``h`` itself where that is not positive."""
     d = np.zeros_like(h)
     for c in range(COLORS):
         step = np.zeros_like(h)
         step[c::COLORS] = 1e-5 * h[c::COLORS]
         d[c::COLORS] = (problem.gradient(h + step) - problem.gradient(h - step))[c::COLORS]
-    d *= scale / (2e-5 * h)
+    d /= 2e-5 * h * max(abs(problem.value(h)), 1e-300)
     return np.where(d > 0, 1 / np.sqrt(np.abs(d)), h)
 
 
