@@ -17,18 +17,17 @@ the hawks one after the other, each seeing the hawks already moved (mean(X) and 
   Z = Y + S * Levy(dim) is evaluated and kept if better. ``Levy(dim)`` is ``HHO.m``'s (Mantegna,
   beta = 1.5, without the paper's 0.01). These evaluations do not update the rabbit.
 
-Ask/tell: each ask holds the next evaluations of every run in ``HHO.m``'s order: its
-iteration's evaluation loop (the whole population), or a dive's Y. The moves that need no
-evaluation are made between two asks, hawk by hawk. A single run asks for its population
-(shape (pop, dim)) and for each dive point alone ((1, dim)). A batch of runs asks for (R, m,
-dim) with ragged rows: each run sends what it has ready, a dive's Z with its Y (Z is used only
-if Y is not kept), the rest of its m rows being padding (a finished run sends none);
-`_numbers` gives each row's evaluation number in its run (-1: padding), which
-``jerklib.optimizers.base.run`` uses to evaluate only the real rows and a ``numbered``
-objective (F7's per-run noise) to give every evaluation its own draw. So run r of a batch
-equals the single run. The random numbers of an iteration are drawn per run when its moves
-start: 8 uniforms per hawk (E, q, r, J, r1..r4), S (pop, dim), the Levy normals (pop, 2, dim),
-the X_rand indices (pop,).
+Ask/tell: ``HHO.m``'s loop runs as a generator (`_iterations`) over all runs at once, hawk by
+hawk, and pauses at each evaluation: an iteration's evaluation loop (the whole population) or
+hawk i's rapid dives. A single run asks for its population (shape (pop, dim)) and for each
+dive point alone ((1, dim)). A batch of runs asks for (R, m, dim): the population, or the Y
+and Z of hawk i of the runs where it dives (Z is used only if Y is not kept), the other rows
+being padding (a finished run sends none); `_numbers` gives each row's evaluation number in
+its run (-1: padding), which ``jerklib.optimizers.base.run`` uses to evaluate only the real
+rows and a ``numbered`` objective (F7's per-run noise) to give every evaluation its own draw.
+So run r of a batch equals the single run. The random numbers of an iteration are drawn per
+run when its moves start: 8 uniforms per hawk (E, q, r, J, r1..r4), S (pop, dim), the Levy
+normals (pop, 2, dim), the X_rand indices (pop,).
 
 ``nfev`` counts what is evaluated: pop per iteration plus one or two per dive, so it differs
 between runs (22 730 to 22 936 on F1 at pop 30 and 500 iterations, seeds 0-7; ``HHO.m`` also
@@ -37,9 +36,10 @@ stops each run after exactly ``pop * (iters + 1)`` evaluations, with t/t_max in 
 the share of the evaluations after the initial population used when the iteration's moves
 start; the history then holds the best-so-far after every pop evaluations.
 
-Cost: a batch of runs takes about as many asks as its slowest run has dives, plus one per
-iteration (pop 30, 500 iterations: about 6 000 asks, against 1001 for an algorithm that moves
-the population at once), so HHO is still slower than the others.
+Cost: a batch of runs takes one ask per iteration and one per hawk that dives in some run
+(pop 30, 500 iterations, 20 runs: about 15 500 asks, against 1001 for an algorithm that moves
+the population at once), each a few dozen numpy calls on (R, dim) arrays, so HHO is still
+slower than the others.
 
 Departures from ``HHO.m``: Y and Z are clipped to the box before they are evaluated and kept
 clipped (``HHO.m`` evaluates them unclipped); the last iteration's moves are evaluated.
@@ -49,7 +49,6 @@ import numpy as np
 
 from jerklib.optimizers.base import Strategy, levy
 
-_EVAL, _MOVE, _Y, _Z, _DONE = range(5)  # phase of a run
 _NEAR, _FAR, _BESIEGE, _SOFT_DIVE, _HARD_DIVE = range(5)  # kind of move (explorations first)
 
 
@@ -58,8 +57,8 @@ class HHO(Strategy):
 
     State per run r (arrays with a leading runs axis): the working positions ``_X`` (R, pop,
     dim), where hawks moved in this iteration stay unclipped until evaluated, as in ``HHO.m``;
-    their fitness ``_F`` (R, pop) from the last evaluation loop; the rabbit; and a phase: in the
-    evaluation loop at hawk ``_i[r]``, waiting for a dive's Y or Z of hawk ``_i[r]``, or done.
+    their fitness ``_F`` (R, pop) from the last evaluation loop; the rabbit; and ``_loop``,
+    ``HHO.m``'s loop as a generator paused at its next ask (``_asking``; None once done).
     """
 
     name = "hho"
@@ -70,19 +69,16 @@ class HHO(Strategy):
         self._X, self._F = X.copy(), F.copy()
         self._rab_f, self._rab_x = np.full(R, np.inf), np.zeros((R, d))  # HHO.m's rabbit
         self._scan_rabbit(np.arange(R), X, F)
-        self._phase, self._i = np.full(R, _MOVE), np.zeros(R, dtype=int)
         # evaluations of a run under budget="evaluations" (no cap under "iterations")
         self._cap = m * (self.iters + 1) if self.budget == "evaluations" else np.iinfo(int).max
-        self._next = np.zeros((R, 2, d))  # a dive's points to evaluate: Y, Z (or Z alone)
         # the iteration's draws of each run, and what follows from them: E0, q, r, J, r1, r2,
-        # r3, r4 of each hawk; X_rand's hawk; the first hawk >= i that is not besieging; the part
-        # of each move that needs no other hawk; Z - Y = S * Levy
+        # r3, r4 of each hawk; X_rand's hawk; the part of each move that needs no other hawk;
+        # Z - Y = S * Levy
         self._u, self._idx = np.zeros((R, m, 8)), np.zeros((R, m), dtype=int)
         self._E, self._kind = np.zeros((R, m)), np.zeros((R, m), dtype=np.int8)
-        self._nxt = np.full((R, m + 1), m)
         self._fixed, self._step_z = np.zeros((R, m, d)), np.zeros((R, m, d))
-        self._begin_moves(np.arange(R))
-        self._advance()
+        self._loop = self._iterations()
+        self._asking = next(self._loop)
 
     def _scan_rabbit(self, runs, X, F):
         """``if fitness < Rabbit_Energy`` over the hawks X (n, k, dim), F (n, k) in order."""
@@ -94,15 +90,15 @@ class HHO(Strategy):
     def _begin_moves(self, runs):
         """Draw the iteration's numbers of `runs` and precompute what needs no other hawk.
 
-        `_fixed` holds, per hawk: the besiege move; a soft dive's Y; for an exploration near
-        a random hawk ``2 r2 X``; for one on a random tree ``r3 (lb + r4 (ub - lb))``."""
-        if runs.size == 0:
-            return
+        `_fixed` holds, per hawk: the besiege move; a soft dive's Y; a hard dive's J X_rabbit;
+        for an exploration near a random hawk ``2 r2 X``; for one on a random tree
+        ``r3 (lb + r4 (ub - lb))``."""
         m, d = self.pop, self.dim
-        for r in runs.tolist():  # each run draws u, S, the normals, idx; Z - Y = S * Levy(dim)
-            g = self._rngs[r]
-            self._u[r], S, N = g.random((m, 8)), g.random((m, d)), g.standard_normal((m, 2, d))
-            self._step_z[r], self._idx[r] = S * levy(N[:, 0], N[:, 1]), g.integers(0, m, m)
+        S, N = np.empty((runs.size, m, d)), np.empty((runs.size, m, 2, d))
+        for k, g in enumerate([self._rngs[r] for r in runs.tolist()]):  # u, S, normals, idx
+            self._u[runs[k]], S[k], N[k] = g.random((m, 8)), g.random((m, d)), g.standard_normal(
+                (m, 2, d))
+            self._idx[runs[k]] = g.integers(0, m, m)
         s = ((self._nfev[runs] - m) / (self._cap - m) if self.budget == "evaluations"
              else self._nhist[runs] / self.iters)  # iterations done: one history entry each
         u = self._u[runs]
@@ -111,8 +107,8 @@ class HHO(Strategy):
         self._kind[runs] = kind = np.where(
             aE >= 1, np.where(q < 0.5, _NEAR, _FAR),
             np.where(r >= 0.5, _BESIEGE, np.where(aE < 0.5, _HARD_DIVE, _SOFT_DIVE)))
-        special = np.where(kind != _BESIEGE, np.arange(m), m)
-        self._nxt[runs, :m] = np.minimum.accumulate(special[:, ::-1], axis=1)[:, ::-1]
+        rr, hh = np.nonzero(kind >= _SOFT_DIVE)  # the dives' Z - Y = S * Levy(dim)
+        self._step_z[runs[rr], hh] = S[rr, hh] * levy(N[rr, hh, 0], N[rr, hh, 1])
         X, rab = self._X[runs], self._rab_x[runs][:, None, :]
         E, J, kind = E[..., None], J[..., None], kind[..., None]
         jump = E * np.abs(J * rab - X)
@@ -121,93 +117,98 @@ class HHO(Strategy):
             kind == _NEAR, 2 * u[..., 5:6] * X,
             np.where(kind == _FAR, u[..., 6:7] * ((self.upper - self.lower) * u[..., 7:8]
                                                   + self.lower),
-                     np.where(kind == _BESIEGE, besiege, rab - jump)))
-        self._phase[runs], self._i[runs] = _MOVE, 0
+                     np.where(kind == _BESIEGE, besiege,
+                              np.where(kind == _HARD_DIVE, J * rab, rab - jump))))
 
-    def _advance(self):
-        """Move the hawks of every run in phase _MOVE, in order, up to its next dive (then
-        phase _Y) or the end of the iteration's moves (then the evaluation loop)."""
-        m, runs = self.pop, np.flatnonzero(self._phase == _MOVE)
-        while runs.size:
-            j = self._nxt[runs, (i := self._i[runs])]
-            n = j - i
-            if n.any():  # besieging hawks up to j: from their own position and the rabbit
-                rr = np.repeat(runs, n)
-                kk = np.arange(rr.size) - np.repeat(np.cumsum(n) - n - i, n)
-                self._X[rr, kk] = self._fixed[rr, kk]
-            end = j == m
-            self._i[runs[end]], self._phase[runs[end]] = 0, _EVAL
-            runs = self._special(runs[~end], j[~end]) if not end.all() else runs[:0]
+    def _iterations(self):
+        """``HHO.m``'s loop over the runs at once, hawk by hawk: yields each ask's points."""
+        m, rows, X = self.pop, self._rows, self._X
+        live = np.ones(self.runs, bool)
+        while live.any():
+            self._begin_moves(np.flatnonzero(live))
+            for i in range(m):  # hawk i of every run, seeing the hawks already moved
+                kind, new = self._kind[:, i], self._fixed[:, i]  # a soft dive's Y as it is
+                if (near := kind == _NEAR).any():
+                    x_rand = X[rows, self._idx[:, i]]
+                    new = np.where(near[:, None],
+                                   x_rand - self._u[:, i, 4:5] * np.abs(x_rand - new), new)
+                if ((far := kind == _FAR) | (hard := kind == _HARD_DIVE)).any():
+                    mean, rab = np.add.reduce(X, axis=1) / m, self._rab_x
+                    new = np.where(far[:, None], (rab - mean) - new, np.where(
+                        hard[:, None], rab - self._E[:, i, None] * np.abs(new - mean), new))
+                moved = live & (kind <= _BESIEGE)
+                X[moved, i] = new[moved]
+                if (dive := live & (kind >= _SOFT_DIVE)).any():
+                    yield from self._dive(i, dive, new)
+                    live &= self._nfev < self._cap
+            if not live.any():  # the budget ran out in the moves
+                return
+            e = np.flatnonzero(live)  # the evaluation loop (truncated: the rest inf), the rabbit
+            F = yield from self._ask(X, np.where(live, self._cap - self._nfev, 0))
+            self._count(X, F, self._ks >= 0)
+            self._F[e] = F[e]
+            self._scan_rabbit(e, X[e], F[e])
+            if self.budget == "iterations":
+                self._record(e)
+                live &= self._nhist < self.iters
+            live &= self._nfev < self._cap
 
-    def _special(self, runs, i):
-        """Hawk `i` of each of `runs`: an exploration (made now) or a dive (Y, Z pending);
-        both see the hawks already moved (mean X, X_rand). Returns the runs that explored."""
-        kind, fixed, rab = self._kind[runs, i], self._fixed[runs, i], self._rab_x[runs]
-        u, k = self._u[runs, i], kind[:, None]
-        x_rand = self._X[runs, self._idx[runs, i]]
-        new = np.where(k == _NEAR, x_rand - u[:, 4:5] * np.abs(x_rand - fixed), fixed)
-        if ((kind == _FAR) | (kind == _HARD_DIVE)).any():  # the moves that use mean X
-            mean, E = self._X[runs].mean(axis=1), self._E[runs, i, None]
-            new = np.where(k == _FAR, (rab - mean) - fixed, np.where(
-                k == _HARD_DIVE, rab - E * np.abs(2 * (1 - u[:, 3:4]) * rab - mean), new))
-        ex = kind <= _FAR
-        self._i[runs] = i + ex
-        self._X[runs[ex], i[ex]] = new[ex]
-        dv, r = ~ex, runs[~ex]
-        self._next[r, 0], self._next[r, 1] = new[dv], new[dv] + self._step_z[r, i[dv]]
-        self._phase[r] = _Y
-        return runs[ex]
+    def _dive(self, i, dive, Y):
+        """Hawk i's rapid dive in the runs `dive`: Y, and Z = Y + S Levy(dim) if Y is not
+        better than the hawk (a batch asks for both at once); the first better one is kept."""
+        P = np.empty((self.runs, 2, self.dim))  # Y and Z, clipped when asked
+        P[:, 0], P[:, 1] = Y, Y + self._step_z[:, i]
+        f, left, k = self._F[:, i], self._cap - self._nfev, 2 if self.batched else 1
+        F = np.full((self.runs, 2), np.inf)
+        F[:, :k] = yield from self._ask(P[:, :k], np.where(dive, np.minimum(left, k), 0))
+        y, used = F[:, 0] < f, self._ks >= 0
+        used[:, 1:] &= ~y[:, None]  # Z is not used once Y is kept
+        self._count(P, F, used)
+        if not self.batched and (again := dive & ~y & (left > 1)).any():  # a single run's Z
+            F[:, 1:] = yield from self._ask(P[:, 1:], again.astype(int))
+            self._count(P[:, 1:], F[:, 1:], self._ks >= 0)
+        z = dive & ~y & (F[:, 1] < f)
+        self._X[dive & y, i], self._X[z, i] = P[dive & y, 0], P[z, 1]
 
     # -- ask / tell ---------------------------------------------------------------------------
-    def _propose(self, step):
-        phase, left, M = self._phase, self._cap - self._nfev, self.pop
-        n = np.where(phase == _EVAL, np.minimum(M, left),  # rows each run sends; _DONE: none
-                     np.where(phase == _Y, 1 + (self.batched & (left > 1)), phase == _Z))
-        out, dive = self._X[:, :n.max()].copy(), phase != _EVAL
-        out[dive, :2] = self._next[dive, :out.shape[1]]  # a batch's Y with its Z
-        cols = np.arange(out.shape[1])
+    def _ask(self, P, n):
+        """Yield the first n[r] of the points P (R, k, dim) of each run r for evaluation (the
+        rest padding); P takes the points as asked (clipped). Returns their values (R, k), inf
+        on padding."""
+        cols = np.arange(min(int(n.max()), P.shape[1]))
         self._ks = np.where(cols < n[:, None], self._nfev[:, None] + cols, -1)
+        P[:, :cols.size], F = yield P[:, :cols.size]
+        out = np.full(P.shape[:2], np.inf)
+        out[:, :cols.size] = np.where(self._ks >= 0, F, np.inf)
         return out
+
+    def _count(self, X, F, used):
+        """Take the evaluations `used` (R, k) (a prefix of each row) of the points X, values F:
+        best so far, nfev and, under budget="evaluations", an entry after every pop of them."""
+        n0, before = self._nfev, self._best_f
+        F = np.where(used, F[:, :used.shape[1]], np.inf)
+        self._improve(X[:, :used.shape[1]], F)
+        self._nfev = n0 + used.sum(axis=1)
+        if self.budget == "iterations":
+            return
+        thr = self.pop * (self._nhist + 2)
+        if (c := np.flatnonzero((n0 < thr) & (self._nfev >= thr))).size:
+            first = np.minimum.accumulate(F[c], axis=1)[np.arange(c.size), thr[c] - n0[c] - 1]
+            self._record(c, np.minimum(before[c], first))
+
+    def _propose(self, step):
+        return self._asking
 
     def _numbers(self):
         return super()._numbers() if self._F is None else self._ks
 
     def _told(self, X, F):
-        phase, i, rows, M = self._phase, self._i, self._rows, F.shape[1]
-        dive, ev, n0 = (phase == _Y) | (phase == _Z), phase == _EVAL, self._nfev.copy()
-        ok = F < self._F[rows, i][:, None]  # improved move? (fobj(X(i,:)) of HHO.m)
-        used = (self._ks >= 0) & ((np.arange(M) == 0) | ~(dive & ok[:, 0])[:, None])
-        F, best_before = np.where(used, F, np.inf), self._best_f  # Z unused once Y is kept
-        self._improve(X, F)
-        u = used.sum(axis=1)
-        self._nfev += u
-        if (e := np.flatnonzero(ev)).size:  # the evaluation loop (from hawk 0), and the rabbit
-            self._X[e, :M], self._F[e, :M] = Xe, Fe = X[e], F[e]  # (a truncated loop: rest inf)
-            self._scan_rabbit(e, Xe, Fe)
-        hit = ok & used  # and the dive points: the first better one is kept
-        kept = dive & hit.any(axis=1)
-        if kept.any():
-            self._X[rows[kept], i[kept]] = X[kept, hit[kept].argmax(axis=1)]
-        failed = (phase == _Y) & ~kept & (u == 1)  # Z not yet evaluated
-        self._next[failed, 0] = self._next[failed, 1]
-        self._phase = np.where(failed, _Z, np.where(dive, _MOVE, phase))
-        self._i = np.where(ev, u, i + (dive & ~failed))
-        looped = np.flatnonzero(ev & (self._i == self.pop))  # an iteration is complete
-        if self.budget == "iterations":
-            self._record(looped)
-            over = looped[self._nhist[looped] == self.iters]
-        else:  # an entry after every pop evaluations
-            thr = self.pop * (self._nhist + 2)
-            c = np.flatnonzero((n0 < thr) & (self._nfev >= thr))
-            if c.size:
-                first = np.minimum.accumulate(F[c], axis=1)[np.arange(c.size), thr[c] - n0[c] - 1]
-                self._record(c, np.minimum(best_before[c], first))
-            over = np.flatnonzero((phase != _DONE) & (self._nfev >= self._cap))
-        self._phase[over], self._i[over] = _DONE, 0
-        self._begin_moves(looped[self._phase[looped] != _DONE])
-        self._advance()
+        try:
+            self._asking = self._loop.send((X, F))
+        except StopIteration:
+            self._asking = None
 
     @property
     def done(self) -> bool:
         """True once every run has finished."""
-        return self._X is not None and bool(np.all(self._phase == _DONE))
+        return self._X is not None and self._asking is None
