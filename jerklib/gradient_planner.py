@@ -49,7 +49,6 @@ from jerklib.case import Case, ObjectiveSettings
 from jerklib.dynamics import segment_torque_gradients
 from jerklib.errors import InputError
 from jerklib.position_extrema import segment_position_extrema_gradients
-from jerklib.spline import BAND_RTOL
 
 __all__ = ["COSTS", "ConstrainedProblem", "LocalResult", "default_starts", "solve", "starts",
            "stretched_per_segment"]
@@ -62,9 +61,6 @@ ALL_ROWS = 600  # problems with at most this many rows give SLSQP all of them
 SCREEN = 0.9  # utilization from which a row joins the working set of a larger problem
 WORKING_SET_ROUNDS = 8
 COLORS = 12  # intervals differenced at once: every COLORS-th
-# From this many intervals on, each segment's derivatives are kept by the intervals near it
-# only (segment_maxima_band_gradients; the rest below 1e-17 relative): O(n w); below, by all.
-BAND_INTERVALS = 150
 MAXITER = 300
 FTOL = 1e-12
 VIOLATION_TOL = 1e-9  # a row whose utilization exceeds 1 by more counts as violated
@@ -165,8 +161,8 @@ class ConstrainedProblem:
         """The Jacobian's lanes at the last point (``_lanes``, (rows, W)); returns the
         position and torque rows' utilizations."""
         h, N, util = self._h, self.case.n_joints, []
-        band = self.interpolator.segment_maxima_band_gradients(  # rtol 0: every interval
-            h, BAND_RTOL if h.size >= BAND_INTERVALS else 0.0)
+        # each segment's derivatives by the intervals near it (the rest below 1e-17 relative)
+        band = self.interpolator.segment_maxima_band_gradients(h)
         lanes = [g / lim[:, None] for g, lim in zip(band.maxima, self._limits, strict=True)]
         if self.case.limits.position is not None:
             q_min, q_max, d_min, d_max = segment_position_extrema_gradients(
@@ -202,8 +198,9 @@ class ConstrainedProblem:
     def utilization_jacobian(self, x, rows=None) -> np.ndarray:
         """d utilization / dh of ``rows`` (indices; default all), shape (len(rows), n).
 
-        Long paths keep each row's derivatives by the intervals near its segment only (see
-        ``BAND_INTERVALS``) and spread just the rows asked for into the dense matrix."""
+        Each row's derivatives are kept by the intervals near its segment only (a band,
+        ``segment_maxima_band_gradients``); just the rows asked for are spread into the dense
+        matrix."""
         self._evaluate(x)
         if self._lanes is None:
             self._gradients()
@@ -237,8 +234,7 @@ def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER) -> LocalResul
     # a linear cost has no curvature of its own: Eq. (1)'s in its place
     s = _curvature_scales(ConstrainedProblem(problem.case, problem.weights)
                           if problem.cost == "time" else problem, x)
-    rows = np.ones(problem.n_rows, dtype=bool) if problem.n_rows <= ALL_ROWS \
-        else problem.utilization(x) >= SCREEN
+    rows = problem.utilization(x) >= (SCREEN if problem.n_rows > ALL_ROWS else 0.0)
     cons = [] if T is None else [{"type": "eq", "fun": lambda y: np.array([(y @ s - T) / T]),
                                   "jac": lambda y: (s / T)[None]}]
     for _ in range(WORKING_SET_ROUNDS):
@@ -272,19 +268,17 @@ def _curvature_scales(problem: ConstrainedProblem, h) -> np.ndarray:
     ``h`` itself where that is not positive."""
     d = np.zeros_like(h)
     for c in range(COLORS):
-        step = np.zeros_like(h)
-        step[c::COLORS] = 1e-5 * h[c::COLORS]
+        step = np.where(np.arange(h.size) % COLORS == c, 1e-5 * h, 0.0)
         d[c::COLORS] = (problem.gradient(h + step) - problem.gradient(h - step))[c::COLORS]
     d /= 2e-5 * h * max(abs(problem.value(h)), 1e-300)
     return np.where(d > 0, 1 / np.sqrt(np.abs(d)), h)
 
 
 def default_starts(n_intervals: int) -> int:
-    """Starts of a multi-start solve by default: 4 up to 50 intervals, 2 up to
-    ``BAND_INTERVALS``, 1 beyond. A long path's solve takes minutes, and two independent starts
-    agreed to 1.4e-11 at 500 intervals and 6.5e-12 at 100 (``docs/performance.md``); pass
+    """Starts of a multi-start solve by default: 4 up to 50 intervals, 2 up to 149, 1 beyond
+    (two independent starts agree to about 1e-11 on long paths, ``docs/performance.md``); pass
     ``starts`` for more."""
-    return 4 if n_intervals <= 50 else 2 if n_intervals < BAND_INTERVALS else 1
+    return 4 if n_intervals <= 50 else 2 if n_intervals < 150 else 1
 
 
 def starts(case: Case, objective: ObjectiveSettings | None, count: int,

@@ -214,14 +214,16 @@ def test_band_jacobians_equal_the_dense_ones(monkeypatch):
     rows included."""
     case = random_case(130, seed=3, position=True)
     x = np.random.default_rng(2).uniform(0.3, 3.0, case.n_intervals)
-    monkeypatch.setattr(gradient_planner, "BAND_INTERVALS", 10**9)
-    dense = gradient_planner.ConstrainedProblem(case)
-    monkeypatch.setattr(gradient_planner, "BAND_INTERVALS", 1)
     band = gradient_planner.ConstrainedProblem(case)
+    Jb = band.utilization_jacobian(x)
     lanes = case.interpolator().segment_maxima_band_gradients(x).columns.shape[1]
     assert lanes < case.n_intervals  # a real band, not every interval
+    full = jerklib.spline.Interpolator.segment_maxima_band_gradients  # rtol 0: every interval
+    monkeypatch.setattr(jerklib.spline.Interpolator, "segment_maxima_band_gradients",
+                        lambda self, h: full(self, h, 0.0))
+    dense = gradient_planner.ConstrainedProblem(case)
+    Jd = dense.utilization_jacobian(x)
     np.testing.assert_array_equal(band.utilization(x), dense.utilization(x))
-    Jd, Jb = dense.utilization_jacobian(x), band.utilization_jacobian(x)
     np.testing.assert_allclose(Jb, Jd, rtol=0, atol=1e-11 * np.abs(Jd).max())
     np.testing.assert_allclose(band.gradient(x), dense.gradient(x), rtol=1e-11)
 

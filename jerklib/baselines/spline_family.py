@@ -72,10 +72,8 @@ def _best_solution(case: Case, problem: ConstrainedProblem, starts, hi: float, t
         h = _feasible_within(case, res.x, hi)
         if h is None:
             tried.append(res.x)
-            continue
-        value = rank(h)
-        if best is None or value < best[0]:
-            best = (value, h, res.x)
+        elif best is None or rank(h) < best[0]:  # rank twice: a sum, or a cached value
+            best = (rank(h), h, res.x)
     return best, iterations
 
 
