@@ -91,8 +91,7 @@ BUDGETS = ("iterations", "evaluations")  # what iters counts: reference iteratio
 
 
 def _as_bounds(lower, upper) -> tuple[np.ndarray, np.ndarray]:
-    lo = np.atleast_1d(finite_array(lower, "lower"))
-    hi = np.atleast_1d(finite_array(upper, "upper"))
+    lo, hi = (np.atleast_1d(finite_array(b, n)) for b, n in ((lower, "lower"), (upper, "upper")))
     if lo.ndim != 1 or lo.shape != hi.shape or lo.size == 0:
         raise InputError(f"lower has shape {np.shape(lower)} and upper has shape "
                          f"{np.shape(upper)}; expected two 1-D arrays of the same length >= 1")
@@ -238,10 +237,9 @@ class Strategy:
         self._F: np.ndarray | None = None  # (R, pop) its objective values
         self._asked: np.ndarray | None = None
         self._best_x = np.full((self.runs, self.dim), np.nan)
-        self._best_f = np.full(self.runs, np.inf)
+        self._best_f, self._nfev = np.full(self.runs, np.inf), np.zeros(self.runs, dtype=int)
         self._hist = np.full((self.runs, self.iters), np.nan)  # best-so-far per entry
         self._nhist = np.zeros(self.runs, dtype=int)  # entries of each run's history
-        self._nfev = np.zeros(self.runs, dtype=int)
 
     # -- hooks -------------------------------------------------------------------------------
     def _setup(self, X: np.ndarray, F: np.ndarray) -> None:
@@ -320,8 +318,8 @@ class Strategy:
         F = np.where(np.isfinite(F), F, np.inf).reshape(shape)
         X, self._asked = self._asked, None
         if self._X is None:
+            self._X, self._F, self._best_x = X, F, X[:, 0].copy()  # X[:, 0]: all values inf
             self._improve(X, F)
-            self._X, self._F = X, F
             self._nfev += self.pop
             self._setup(X, F)
         else:
@@ -333,13 +331,14 @@ class Strategy:
         return self._nfev[:, None] + np.arange(self._asked.shape[-2])
 
     def _improve(self, X: np.ndarray, F: np.ndarray) -> None:
-        """Best-so-far update from evaluated points X (R, m, dim), F (R, m); the first
-        update takes the best point even when every value is inf."""
-        i = np.argmin(F, axis=1)
+        """Best-so-far update from evaluated points X (R, m, dim), F (R, m). The first update
+        also takes the best point when every value is inf: `tell` sets `_best_x` to each run's
+        first initial point, argmin's pick then."""
+        i = F.argmin(axis=1)
         f = F[self._rows, i]
-        better = (f < self._best_f) | np.isnan(self._best_x[:, 0])
-        self._best_f = np.where(better, f, self._best_f)
-        self._best_x = np.where(better[:, None], X[self._rows, i], self._best_x)
+        if (better := f < self._best_f).any():
+            self._best_f = np.where(better, f, self._best_f)
+            self._best_x = np.where(better[:, None], X[self._rows, i], self._best_x)
 
     def _record(self, runs: np.ndarray, values: np.ndarray | None = None) -> None:
         """Append `values` (default: the best so far) to the histories of `runs`."""
@@ -356,7 +355,7 @@ class Strategy:
             self._record(self._rows)
 
     def _clip(self, X: np.ndarray) -> np.ndarray:
-        X = np.clip(X, self.lower, self.upper)
+        X = X.clip(self.lower, self.upper)
         if (nan := np.isnan(X)).any():  # e.g. inf - inf from a heavy-tailed step: put it mid-box
             X[nan] = np.broadcast_to(0.5 * (self.lower + self.upper), X.shape)[nan]
         return X

@@ -56,7 +56,8 @@ class HHO(Strategy):
     """Harris hawks optimization with ``HHO.m``'s sequential hawks; see the module docstring.
 
     State per run r (arrays with a leading runs axis): the working positions ``_X`` (R, pop,
-    dim), where hawks moved in this iteration stay unclipped until evaluated, as in ``HHO.m``;
+    dim; stored hawk-major, so that mean(X) adds contiguous rows, in the same order), where
+    hawks moved in this iteration stay unclipped until evaluated, as in ``HHO.m``;
     their fitness ``_F`` (R, pop) from the last evaluation loop; the rabbit; and ``_loop``,
     ``HHO.m``'s loop as a generator paused at its next ask (``_asking``; None once done).
     """
@@ -66,7 +67,7 @@ class HHO(Strategy):
 
     def _setup(self, X, F):
         R, m, d = self.runs, self.pop, self.dim
-        self._X, self._F = X.copy(), F.copy()
+        self._X, self._F = X.transpose(1, 0, 2).copy().transpose(1, 0, 2), F.copy()  # hawk-major
         self._rab_f, self._rab_x = np.full(R, np.inf), np.zeros((R, d))  # HHO.m's rabbit
         self._scan_rabbit(np.arange(R), X, F)
         # evaluations of a run under budget="evaluations" (no cap under "iterations")
@@ -96,8 +97,8 @@ class HHO(Strategy):
         m, d = self.pop, self.dim
         S, N = np.empty((runs.size, m, d)), np.empty((runs.size, m, 2, d))
         for k, g in enumerate([self._rngs[r] for r in runs.tolist()]):  # u, S, normals, idx
-            self._u[runs[k]], S[k], N[k] = g.random((m, 8)), g.random((m, d)), g.standard_normal(
-                (m, 2, d))
+            self._u[runs[k]], S[k], N[k] = g.random((m, 8)), g.random(out=S[k]), g.standard_normal(
+                out=N[k])
             self._idx[runs[k]] = g.integers(0, m, m)
         s = ((self._nfev[runs] - m) / (self._cap - m) if self.budget == "evaluations"
              else self._nhist[runs] / self.iters)  # iterations done: one history entry each
@@ -107,18 +108,21 @@ class HHO(Strategy):
         self._kind[runs] = kind = np.where(
             aE >= 1, np.where(q < 0.5, _NEAR, _FAR),
             np.where(r >= 0.5, _BESIEGE, np.where(aE < 0.5, _HARD_DIVE, _SOFT_DIVE)))
+        # per hawk: does any of `runs` explore near a random hawk, on a random tree, hard-dive
+        self._present = (kind[..., None] == [_NEAR, _FAR, _HARD_DIVE]).any(axis=0).tolist()
         rr, hh = np.nonzero(kind >= _SOFT_DIVE)  # the dives' Z - Y = S * Levy(dim)
         self._step_z[runs[rr], hh] = S[rr, hh] * levy(N[rr, hh, 0], N[rr, hh, 1])
-        X, rab = self._X[runs], self._rab_x[runs][:, None, :]
-        E, J, kind = E[..., None], J[..., None], kind[..., None]
-        jump = E * np.abs(J * rab - X)
-        besiege = np.where(aE[..., None] < 0.5, rab - E * np.abs(rab - X), (rab - X) - jump)
-        self._fixed[runs] = np.where(
-            kind == _NEAR, 2 * u[..., 5:6] * X,
-            np.where(kind == _FAR, u[..., 6:7] * ((self.upper - self.lower) * u[..., 7:8]
-                                                  + self.lower),
-                     np.where(kind == _BESIEGE, besiege,
-                              np.where(kind == _HARD_DIVE, J * rab, rab - jump))))
+        X, rab = self._X[runs], np.broadcast_to(self._rab_x[runs][:, None, :], (runs.size, m, d))
+        fixed, lb, wide = np.empty_like(X), self.lower, self.upper - self.lower
+        besiege, hard = kind == _BESIEGE, aE < 0.5  # a hard besiege: a soft dive's move, J = 1
+        J, alike = np.where(besiege & hard, 1, J), (kind == _SOFT_DIVE) | besiege & hard
+        for sel, move in ((kind == _NEAR, lambda x, b, e, j, v: 2 * v[:, 5:6] * x),
+                          (kind == _FAR, lambda x, b, e, j, v: v[:, 6:7] * (wide * v[:, 7:8] + lb)),
+                          (besiege & ~hard, lambda x, b, e, j, v: (b - x) - e * np.abs(j * b - x)),
+                          (kind == _HARD_DIVE, lambda x, b, e, j, v: j * b),
+                          (alike, lambda x, b, e, j, v: b - e * np.abs(j * b - x))):
+            fixed[sel] = move(X[sel], rab[sel], E[sel][:, None], J[sel][:, None], u[sel])
+        self._fixed[runs] = fixed
 
     def _iterations(self):
         """``HHO.m``'s loop over the runs at once, hawk by hawk: yields each ask's points."""
@@ -126,26 +130,28 @@ class HHO(Strategy):
         live = np.ones(self.runs, bool)
         while live.any():
             self._begin_moves(np.flatnonzero(live))
-            for i in range(m):  # hawk i of every run, seeing the hawks already moved
-                kind, new = self._kind[:, i], self._fixed[:, i]  # a soft dive's Y as it is
-                if (near := kind == _NEAR).any():
+            for i, (near, far, hard) in enumerate(self._present):  # hawk i of every run,
+                kind, new = self._kind[:, i, None], self._fixed[:, i]  # seeing the hawks moved
+                if near:
                     x_rand = X[rows, self._idx[:, i]]
-                    new = np.where(near[:, None],
+                    new = np.where(kind == _NEAR,
                                    x_rand - self._u[:, i, 4:5] * np.abs(x_rand - new), new)
-                if ((far := kind == _FAR) | (hard := kind == _HARD_DIVE)).any():
+                if far or hard:
                     mean, rab = np.add.reduce(X, axis=1) / m, self._rab_x
-                    new = np.where(far[:, None], (rab - mean) - new, np.where(
-                        hard[:, None], rab - self._E[:, i, None] * np.abs(new - mean), new))
-                moved = live & (kind <= _BESIEGE)
-                X[moved, i] = new[moved]
-                if (dive := live & (kind >= _SOFT_DIVE)).any():
+                if far:
+                    new = np.where(kind == _FAR, (rab - mean) - new, new)
+                if hard:
+                    new = np.where(kind == _HARD_DIVE, rab - self._E[:, i, None] * np.abs(
+                        new - mean), new)
+                np.copyto(X[:, i], new, where=live[:, None] & (kind <= _BESIEGE))
+                if (dive := live & (kind[:, 0] >= _SOFT_DIVE)).any():
                     yield from self._dive(i, dive, new)
                     live &= self._nfev < self._cap
             if not live.any():  # the budget ran out in the moves
                 return
             e = np.flatnonzero(live)  # the evaluation loop (truncated: the rest inf), the rabbit
             F = yield from self._ask(X, np.where(live, self._cap - self._nfev, 0))
-            self._count(X, F, self._ks >= 0)
+            self._count(X, F, np.add.reduce(self._ks >= 0, axis=1))
             self._F[e] = F[e]
             self._scan_rabbit(e, X[e], F[e])
             if self.budget == "iterations":
@@ -159,16 +165,15 @@ class HHO(Strategy):
         P = np.empty((self.runs, 2, self.dim))  # Y and Z, clipped when asked
         P[:, 0], P[:, 1] = Y, Y + self._step_z[:, i]
         f, left, k = self._F[:, i], self._cap - self._nfev, 2 if self.batched else 1
-        F = np.full((self.runs, 2), np.inf)
-        F[:, :k] = yield from self._ask(P[:, :k], np.where(dive, np.minimum(left, k), 0))
-        y, used = F[:, 0] < f, self._ks >= 0
-        used[:, 1:] &= ~y[:, None]  # Z is not used once Y is kept
-        self._count(P, F, used)
+        F = yield from self._ask(P, n := np.where(dive, np.minimum(left, k), 0))
+        y = F[:, 0] < f
+        F[y, 1] = np.inf  # Z is not used once Y is kept
+        self._count(P, F, n - (y & (n > 1)))
         if not self.batched and (again := dive & ~y & (left > 1)).any():  # a single run's Z
             F[:, 1:] = yield from self._ask(P[:, 1:], again.astype(int))
-            self._count(P[:, 1:], F[:, 1:], self._ks >= 0)
-        z = dive & ~y & (F[:, 1] < f)
-        self._X[dive & y, i], self._X[z, i] = P[dive & y, 0], P[z, 1]
+            self._count(P[:, 1:], F[:, 1:], again)
+        np.copyto(self._X[:, i], P[:, 0], where=y[:, None])
+        np.copyto(self._X[:, i], P[:, 1], where=F[:, 1:] < f[:, None])
 
     # -- ask / tell ---------------------------------------------------------------------------
     def _ask(self, P, n):
@@ -178,17 +183,16 @@ class HHO(Strategy):
         cols = np.arange(min(int(n.max()), P.shape[1]))
         self._ks = np.where(cols < n[:, None], self._nfev[:, None] + cols, -1)
         P[:, :cols.size], F = yield P[:, :cols.size]
-        out = np.full(P.shape[:2], np.inf)
-        out[:, :cols.size] = np.where(self._ks >= 0, F, np.inf)
-        return out
+        F, pad = np.where(self._ks >= 0, F, np.inf), P.shape[1] - cols.size
+        return np.concatenate([F, np.full((self.runs, pad), np.inf)], axis=1) if pad else F
 
     def _count(self, X, F, used):
-        """Take the evaluations `used` (R, k) (a prefix of each row) of the points X, values F:
-        best so far, nfev and, under budget="evaluations", an entry after every pop of them."""
+        """Take the first used[r] evaluations of each run r of the points X (R, k, dim), values
+        F (R, k) (inf where not used): best so far, nfev and, under budget="evaluations", an
+        entry after every pop of them."""
         n0, before = self._nfev, self._best_f
-        F = np.where(used, F[:, :used.shape[1]], np.inf)
-        self._improve(X[:, :used.shape[1]], F)
-        self._nfev = n0 + used.sum(axis=1)
+        self._improve(X, F)
+        self._nfev = n0 + used
         if self.budget == "iterations":
             return
         thr = self.pop * (self._nhist + 2)
