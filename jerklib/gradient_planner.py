@@ -271,7 +271,7 @@ def _curvature_scales(problem: ConstrainedProblem, h) -> np.ndarray:
         step = np.where(np.arange(h.size) % COLORS == c, 1e-5 * h, 0.0)
         d[c::COLORS] = (problem.gradient(h + step) - problem.gradient(h - step))[c::COLORS]
     d /= 2e-5 * h * max(abs(problem.value(h)), 1e-300)
-    return np.where(d > 0, 1 / np.sqrt(np.abs(d)), h)
+    return np.divide(1.0, np.sqrt(np.abs(d)), out=h.copy(), where=d > 0)
 
 
 def default_starts(n_intervals: int) -> int:
