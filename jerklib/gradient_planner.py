@@ -25,7 +25,9 @@ Choices where nothing is given:
   curvature (501 via points: 20 SLSQP iterations, against 346 from uniform intervals scaled by
   themselves); the minimum time, a linear cost, by Eq. (1)'s (101 via points: 130 iterations
   against 272 scaled by ``x0``). The cost is divided by its value where SLSQP starts, so that its
-  ``ftol`` is relative.
+  ``ftol`` is relative. When the route through the unconstrained minimum ends infeasible (it
+  can end far beyond limits no timing meets), SLSQP from ``x0`` itself runs too, and the end
+  nearer feasibility is returned.
 - A long path has 3 n N rows (9,000 at 501 via points), most far from their limits, and
   SLSQP's dense subproblem grows with their number. Above ``ALL_ROWS`` rows, SLSQP sees only a
   working set: the rows at ``SCREEN`` utilization or more where it starts; after it converges,
@@ -84,7 +86,8 @@ class LocalResult:
     success : bool
         SLSQP's own report.
     nit : int
-        Iterations: L-BFGS-B's (the unconstrained step), then SLSQP's (all working-set rounds).
+        Iterations: L-BFGS-B's (the unconstrained step), then SLSQP's (all working-set rounds),
+        of the route returned.
     iterates : ndarray, shape (nit, n)
         The iterates, in order.
     """
@@ -205,25 +208,28 @@ class ConstrainedProblem:
         if self._lanes is None:
             self._gradients()
         rows = np.arange(self.n_rows) if rows is None else np.asarray(rows)
-        lanes = self._lanes[rows]
         n, N = self.case.n_intervals, self.case.n_joints
         segment = (rows % (n * N)) // N
         columns, valid = self._band.columns[segment], self._band.valid[segment]  # (k, W)
         out = np.zeros((rows.size, n))
         out[np.broadcast_to(np.arange(rows.size)[:, None], valid.shape)[valid],
-            columns[valid]] = lanes[valid]
+            columns[valid]] = self._lanes[rows][valid]
         return out
 
 
-def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER) -> LocalResult:
+def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER,
+          unconstrained: bool = True) -> LocalResult:
     """SLSQP on ``problem`` from ``x0`` (shape (n,), clipped into the interval bounds).
 
-    See the module docstring for the unconstrained first step and the working set.
+    See the module docstring for the ``unconstrained`` first step (when that route ends
+    infeasible, SLSQP from ``x0`` itself runs too, and the end nearer feasibility is kept) and
+    the working set.
     """
     lo, hi = problem.bounds
     n, x = problem.case.n_intervals, np.clip(np.asarray(x0, dtype=float), lo, hi)
     iterates, nit, success, T = [], 0, False, problem.total_time
-    if problem.cost != "time" and T is None:  # first the cost's minimum within the bounds alone
+    stepped = unconstrained and problem.cost != "time" and T is None
+    if stepped:  # first the cost's minimum within the bounds alone
         f0 = max(abs(problem.value(x)), 1e-300)
         res = scipy_minimize(lambda h: problem.value(h) / f0, x, method="L-BFGS-B",
                              jac=lambda h: problem.gradient(h) / f0, bounds=Bounds(lo, hi),
@@ -257,8 +263,10 @@ def solve(problem: ConstrainedProblem, x0, maxiter: int = MAXITER) -> LocalResul
         if not (~rows & (util > 1 + VIOLATION_TOL)).any():  # no row left out is violated
             break
         rows |= util >= SCREEN
-    return LocalResult(x=x, fun=float(problem.value(x)), max_utilization=float(util.max()),
-                       success=success, nit=nit, iterates=np.reshape(iterates, (-1, n)))
+    out = LocalResult(x=x, fun=float(problem.value(x)), max_utilization=float(util.max()),
+                      success=success, nit=nit, iterates=np.reshape(iterates, (-1, n)))
+    return out if out.feasible or not stepped else min(
+        out, solve(problem, x0, maxiter, unconstrained=False), key=lambda r: r.max_utilization)
 
 
 def _curvature_scales(problem: ConstrainedProblem, h) -> np.ndarray:
@@ -289,12 +297,10 @@ def starts(case: Case, objective: ObjectiveSettings | None, count: int,
     then uniform random draws from ``rng``.
     """
     lo, hi = (objective or case.objective).interval_bounds
-    n, out = case.n_intervals, []
-    if case.reference_intervals is not None:
-        out.append(np.clip(case.reference_intervals, lo, hi))
-    out.append(np.full(n, 0.5 * (lo + hi)))
+    out = [] if case.reference_intervals is None else [np.clip(case.reference_intervals, lo, hi)]
+    out.append(np.full(case.n_intervals, 0.5 * (lo + hi)))
     while len(out) < count:
-        out.append(rng.uniform(lo + 0.1 * (hi - lo), hi, n))
+        out.append(rng.uniform(lo + 0.1 * (hi - lo), hi, case.n_intervals))
     return out[:count]
 
 

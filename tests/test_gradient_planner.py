@@ -294,3 +294,21 @@ def test_a_long_path_takes_few_slsqp_iterations(monkeypatch):
     result = gradient_planner.solve(problem, np.full(case.n_intervals, 2.0))
     assert result.feasible and (problem.utilization(result.x) > 1 - 1e-6).sum() >= 10
     assert sum(nit) <= 40, nit
+
+
+def test_an_infeasible_case_ends_near_its_limits():
+    """Position ranges that no timing meets (at best about 1.03 of the range): the route
+    through the unconstrained minimum ends far beyond them (utilization 4.3 from every start),
+    so SLSQP from the start itself runs too and the nearer end is kept; the best of four
+    starts is within 6 % of the limits, where the code before the unconstrained step reached
+    1.11."""
+    case = jerklib.example_case("paper")
+    lim = case.limits
+    ranges = np.array([[0, 200], [-40, 60], [-40, 60], [-90, 90], [-74.7, -23.9], [-60, 90]])
+    case = replace(case, limits=Limits(velocity=lim.velocity, acceleration=lim.acceleration,
+                                       jerk=lim.jerk, position=ranges))
+    problem = gradient_planner.ConstrainedProblem(case)
+    ends = [gradient_planner.solve(problem, x0)
+            for x0 in gradient_planner.starts(case, None, 4, np.random.default_rng(0))]
+    assert not any(r.feasible for r in ends)
+    assert min(r.max_utilization for r in ends) <= 1.06
