@@ -216,8 +216,9 @@ def test_the_docs_ranking_is_what_the_current_code_prints(planned, tmp_path, cap
 
 
 def test_an_infeasible_exact_plan_exits_3_naming_the_binding_limit(tmp_path, capsys):
-    """No timing within the interval bounds meets the limits: the exact planner (unconstrained
-    step, working set) ends in exit 3 naming the binding limit, result.json only."""
+    """No timing within the interval bounds meets the limits: the exact planner (its route
+    through the unconstrained minimum, then from the start itself) ends in exit 3 naming the
+    binding limit, result.json only."""
     from helpers import ROOT
 
     text = (ROOT / "jerklib" / "examples" / "paper.toml").read_text(encoding="utf-8")
