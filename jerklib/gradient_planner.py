@@ -22,12 +22,11 @@ Choices where nothing is given:
   interval bounds alone (L-BFGS-B, O(n) per iteration), and SLSQP starts there; with a total
   time it starts at ``x0``. Either way its variables are scaled by 1 / sqrt of the cost's
   Hessian diagonal at its start, so that its quasi-Newton update begins near the true
-  curvature (501 via points: 20 SLSQP iterations, against 346 from uniform intervals scaled by
-  themselves); the minimum time, a linear cost, by Eq. (1)'s (101 via points: 130 iterations
-  against 272 scaled by ``x0``). The cost is divided by its value where SLSQP starts, so that its
-  ``ftol`` is relative. When the route through the unconstrained minimum ends infeasible (it
-  can end far beyond limits no timing meets), SLSQP from ``x0`` itself runs too, and the end
-  nearer feasibility is returned.
+  curvature (501 via points: about 20 SLSQP iterations); the minimum time, a linear cost, by
+  Eq. (1)'s. The cost is divided by its value where SLSQP starts, so that its ``ftol`` is
+  relative. When the route through the unconstrained minimum ends infeasible (it can end far
+  beyond limits no timing meets), SLSQP from ``x0`` itself runs too, and the end nearer
+  feasibility is returned.
 - A long path has 3 n N rows (9,000 at 501 via points), most far from their limits, and
   SLSQP's dense subproblem grows with their number. Above ``ALL_ROWS`` rows, SLSQP sees only a
   working set: the rows at ``SCREEN`` utilization or more where it starts; after it converges,
