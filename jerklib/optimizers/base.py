@@ -3,9 +3,9 @@
 Every strategy holds its state with a leading runs axis: positions have shape ``(R, pop, dim)``.
 A single run (``seed=...``) is the case ``R = 1`` and its public arrays drop that axis; a batch of
 runs (``seeds=[...]``) keeps it. Run ``r`` draws its random numbers from its own
-``numpy.random.Generator`` (one call per run per kind of draw, then stacked), and the arithmetic
-is batched over all runs, so run ``r`` of a batch is bit-identical to a single run with
-``seed=seeds[r]``.
+``numpy.random.Generator`` (one call per run per kind of draw, into its row of the batch's
+array), and the arithmetic is batched over all runs, so run ``r`` of a batch is bit-identical to
+a single run with ``seed=seeds[r]``.
 
 The loop is::
 
@@ -255,12 +255,13 @@ class Strategy:
         self._X, self._F = X, F
 
     # -- random numbers, one Generator per run --------------------------------------------------
-    def _random(self, *shape: int, kind: str = "random", runs=None, **bounds) -> np.ndarray:
-        """Numbers of shape (R, *shape) drawn run by run (only the runs `runs`, when given):
-        uniform [0, 1), or ``kind="standard_normal"``, or ``kind="integers"`` in [low, high)
-        (``bounds``)."""
-        rngs = self._rngs if runs is None else [self._rngs[r] for r in runs]
-        return np.stack([getattr(g, kind)(size=shape, **bounds) for g in rngs])
+    def _random(self, *shape: int, kind: str = "random") -> np.ndarray:
+        """Numbers of shape (R, *shape) drawn run by run: uniform [0, 1), or
+        ``kind="standard_normal"``."""
+        out = np.empty((self.runs, *shape))
+        for g, run_out in zip(self._rngs, out, strict=True):  # in place: no stacked copy
+            getattr(g, kind)(out=run_out)
+        return out
 
     # -- ask / tell --------------------------------------------------------------------------
     @property

@@ -73,10 +73,10 @@ class HHO(Strategy):
         # evaluations of a run under budget="evaluations" (no cap under "iterations")
         self._cap = m * (self.iters + 1) if self.budget == "evaluations" else np.iinfo(int).max
         # the iteration's draws of each run, and what follows from them: E0, q, r, J, r1, r2,
-        # r3, r4 of each hawk; X_rand's hawk; the part of each move that needs no other hawk;
-        # Z - Y = S * Levy
+        # r3, r4 of each hawk; X_rand's row in X's hawk-major storage; the part of each move
+        # that needs no other hawk; Z - Y = S * Levy
         self._u, self._idx = np.zeros((R, m, 8)), np.zeros((R, m), dtype=int)
-        self._E, self._kind = np.zeros((R, m)), np.zeros((R, m), dtype=np.int8)
+        self._E, self._wide = np.zeros((R, m)), self.upper - self.lower  # wide: ub - lb
         self._fixed, self._step_z = np.zeros((R, m, d)), np.zeros((R, m, d))
         self._loop = self._iterations()
         self._asking = next(self._loop)
@@ -93,60 +93,61 @@ class HHO(Strategy):
 
         `_fixed` holds, per hawk: the besiege move; a soft dive's Y; a hard dive's J X_rabbit;
         for an exploration near a random hawk ``2 r2 X``; for one on a random tree
-        ``r3 (lb + r4 (ub - lb))``."""
+        ``r3 (lb + r4 (ub - lb))``. `_is` marks per hawk of each run (False in the other runs)
+        an exploration near a random hawk, one on a random tree, a hard dive, a move kept
+        unevaluated (no dive), a dive."""
         m, d = self.pop, self.dim
-        S, N = np.empty((runs.size, m, d)), np.empty((runs.size, m, 2, d))
-        for k, g in enumerate([self._rngs[r] for r in runs.tolist()]):  # u, S, normals, idx
-            self._u[runs[k]], S[k], N[k] = g.random((m, 8)), g.random(out=S[k]), g.standard_normal(
-                out=N[k])
-            self._idx[runs[k]] = g.integers(0, m, m)
+        US, N = np.empty((runs.size, m * (8 + d))), np.empty((runs.size, m, 2, d))
+        for k, r in enumerate(runs.tolist()):  # u then S (one call, the same numbers), N, idx
+            self._rngs[r].random(out=US[k]), self._rngs[r].standard_normal(out=N[k])
+            self._idx[r] = self._rngs[r].integers(0, m, m) * self.runs + r  # row of X_rand
+        u, S = US[:, :8 * m].reshape(-1, m, 8), US[:, 8 * m:].reshape(-1, m, d)
         s = ((self._nfev[runs] - m) / (self._cap - m) if self.budget == "evaluations"
              else self._nhist[runs] / self.iters)  # iterations done: one history entry each
-        u = self._u[runs]
-        self._E[runs] = E = (2 * (1 - s))[:, None] * (2 * u[..., 0] - 1)
+        self._u[runs], self._E[runs] = u, (E := (2 * (1 - s))[:, None] * (2 * u[..., 0] - 1))
         aE, q, r, J = np.abs(E), u[..., 1], u[..., 2], 2 * (1 - u[..., 3])
-        self._kind[runs] = kind = np.where(
-            aE >= 1, np.where(q < 0.5, _NEAR, _FAR),
-            np.where(r >= 0.5, _BESIEGE, np.where(aE < 0.5, _HARD_DIVE, _SOFT_DIVE)))
-        # per hawk: does any of `runs` explore near a random hawk, on a random tree, hard-dive
-        self._present = (kind[..., None] == [_NEAR, _FAR, _HARD_DIVE]).any(axis=0).tolist()
-        rr, hh = np.nonzero(kind >= _SOFT_DIVE)  # the dives' Z - Y = S * Levy(dim)
+        kind = np.where(aE >= 1, np.where(q < 0.5, _NEAR, _FAR),
+                        np.where(r >= 0.5, _BESIEGE, np.where(aE < 0.5, _HARD_DIVE, _SOFT_DIVE)))
+        kinds = [kind == c for c in (_NEAR, _FAR, _HARD_DIVE)] + [kind <= _BESIEGE, kind > _BESIEGE]
+        self._is = np.zeros((5, self.runs, m), bool)
+        self._is[:, runs] = kinds
+        self._present = self._is.any(axis=1).T.tolist()  # per hawk: each kind in some run
+        rr, hh = np.nonzero(kinds[4])  # the dives' Z - Y = S * Levy(dim)
         self._step_z[runs[rr], hh] = S[rr, hh] * levy(N[rr, hh, 0], N[rr, hh, 1])
-        X, rab = self._X[runs], np.broadcast_to(self._rab_x[runs][:, None, :], (runs.size, m, d))
-        fixed, lb, wide = np.empty_like(X), self.lower, self.upper - self.lower
+        X, rab, lb, wide = self._X[runs], self._rab_x[runs][:, None], self.lower, self._wide
         besiege, hard = kind == _BESIEGE, aE < 0.5  # a hard besiege: a soft dive's move, J = 1
-        J, alike = np.where(besiege & hard, 1, J), (kind == _SOFT_DIVE) | besiege & hard
-        for sel, move in ((kind == _NEAR, lambda x, b, e, j, v: 2 * v[:, 5:6] * x),
-                          (kind == _FAR, lambda x, b, e, j, v: v[:, 6:7] * (wide * v[:, 7:8] + lb)),
-                          (besiege & ~hard, lambda x, b, e, j, v: (b - x) - e * np.abs(j * b - x)),
-                          (kind == _HARD_DIVE, lambda x, b, e, j, v: j * b),
-                          (alike, lambda x, b, e, j, v: b - e * np.abs(j * b - x))):
-            fixed[sel] = move(X[sel], rab[sel], E[sel][:, None], J[sel][:, None], u[sel])
-        self._fixed[runs] = fixed
+        jb = np.where(besiege & hard, 1, J)[..., None] * rab  # J X_rabbit
+        dev = E[..., None] * np.abs(jb - X)  # E |J X_rabbit - X|
+        self._fixed[runs] = np.select(  # the rest: a soft dive, a hard besiege
+            [c[..., None] for c in kinds[:3] + [besiege & ~hard]],
+            [2 * u[..., 5:6] * X, u[..., 6:7] * (wide * u[..., 7:8] + lb), jb, (rab - X) - dev],
+            rab - dev)
 
     def _iterations(self):
         """``HHO.m``'s loop over the runs at once, hawk by hawk: yields each ask's points."""
-        m, rows, X = self.pop, self._rows, self._X
+        m, X, rab = self.pop, self._X, self._rab_x  # the rabbit: updated in place
+        flat = X.transpose(1, 0, 2).reshape(-1, self.dim)  # a view; hawk i of run r: row i R + r
         live = np.ones(self.runs, bool)
         while live.any():
             self._begin_moves(np.flatnonzero(live))
-            for i, (near, far, hard) in enumerate(self._present):  # hawk i of every run,
-                kind, new = self._kind[:, i, None], self._fixed[:, i]  # seeing the hawks moved
+            for i, (near, far, hard, _, dives) in enumerate(self._present):  # hawk i of every
+                new, kinds = self._fixed[:, i], self._is[..., i, None]  # run, seeing those moved
                 if near:
-                    x_rand = X[rows, self._idx[:, i]]
-                    new = np.where(kind == _NEAR,
-                                   x_rand - self._u[:, i, 4:5] * np.abs(x_rand - new), new)
-                if far or hard:
-                    mean, rab = np.add.reduce(X, axis=1) / m, self._rab_x
+                    x_rand = flat.take(self._idx[:, i], axis=0)
+                    np.copyto(new, x_rand - self._u[:, i, 4:5] * np.abs(x_rand - new),
+                              where=kinds[0])
+                mean = np.add.reduce(X, axis=1) / m if far or hard else None
                 if far:
-                    new = np.where(kind == _FAR, (rab - mean) - new, new)
+                    np.copyto(new, (rab - mean) - new, where=kinds[1])
                 if hard:
-                    new = np.where(kind == _HARD_DIVE, rab - self._E[:, i, None] * np.abs(
-                        new - mean), new)
-                np.copyto(X[:, i], new, where=live[:, None] & (kind <= _BESIEGE))
-                if (dive := live & (kind[:, 0] >= _SOFT_DIVE)).any():
-                    yield from self._dive(i, dive, new)
-                    live &= self._nfev < self._cap
+                    np.copyto(new, rab - self._E[:, i, None] * np.abs(new - mean), where=kinds[2])
+                np.copyto(X[:, i], new, where=kinds[3])
+                if dives:
+                    yield from self._dive(i, kinds[4, :, 0], new)
+                    if self.budget == "evaluations" and (self._nfev >= self._cap).any():
+                        live &= self._nfev < self._cap
+                        self._is[:, ~live] = False
+                        self._present[:] = self._is.any(axis=1).T.tolist()  # read by the loop
             if not live.any():  # the budget ran out in the moves
                 return
             e = np.flatnonzero(live)  # the evaluation loop (truncated: the rest inf), the rabbit
@@ -165,10 +166,10 @@ class HHO(Strategy):
         P = np.empty((self.runs, 2, self.dim))  # Y and Z, clipped when asked
         P[:, 0], P[:, 1] = Y, Y + self._step_z[:, i]
         f, left, k = self._F[:, i], self._cap - self._nfev, 2 if self.batched else 1
-        F = yield from self._ask(P, n := np.where(dive, np.minimum(left, k), 0))
+        F = yield from self._ask(P, n := np.minimum(dive * k, left))
         y = F[:, 0] < f
         F[y, 1] = np.inf  # Z is not used once Y is kept
-        self._count(P, F, n - (y & (n > 1)))
+        self._count(P, F, np.minimum(n, 2 - y))
         if not self.batched and (again := dive & ~y & (left > 1)).any():  # a single run's Z
             F[:, 1:] = yield from self._ask(P[:, 1:], again.astype(int))
             self._count(P[:, 1:], F[:, 1:], again)
@@ -180,10 +181,10 @@ class HHO(Strategy):
         """Yield the first n[r] of the points P (R, k, dim) of each run r for evaluation (the
         rest padding); P takes the points as asked (clipped). Returns their values (R, k), inf
         on padding."""
-        cols = np.arange(min(int(n.max()), P.shape[1]))
+        cols = np.arange(min(max(n.tolist()), P.shape[1]))
         self._ks = np.where(cols < n[:, None], self._nfev[:, None] + cols, -1)
         P[:, :cols.size], F = yield P[:, :cols.size]
-        F, pad = np.where(self._ks >= 0, F, np.inf), P.shape[1] - cols.size
+        F[self._ks < 0], pad = np.inf, P.shape[1] - cols.size  # F: tell's own copy
         return np.concatenate([F, np.full((self.runs, pad), np.inf)], axis=1) if pad else F
 
     def _count(self, X, F, used):

@@ -58,18 +58,16 @@ class MPA(Strategy):
                 U = g.random((self.pop, self.dim)) < self.FADs
                 out[r] = X[r] + CF * ((self.lower + g.random((self.pop, self.dim)) * span) * U)
             else:
-                s = g.random()
-                p1, p2 = g.permutation(self.pop), g.permutation(self.pop)
+                s, p1, p2 = g.random(), g.permutation(self.pop), g.permutation(self.pop)
                 out[r] = X[r] + (self.FADs * (1 - s) + s) * (X[r, p1] - X[r, p2])
         return out
 
     def _predator_move(self, X, it, T, CF):
         nrm = self._random(3, self.pop, self.dim, kind="standard_normal")  # Levy u, Levy v, RB
-        RL, RB = 0.05 * levy(nrm[:, 0], nrm[:, 1]), nrm[:, 2]
-        Rn = self._random(self.pop, self.dim)
-        E, P = self._best_x[:, None, :], self.P
+        Rn, RB, E, P = self._random(self.pop, self.dim), nrm[:, 2], self._best_x[:, None, :], self.P
         if it < T / 3:  # phase 1: Brownian, prey faster
             return X + P * Rn * (RB * (E - RB * X))
+        RL = 0.05 * levy(nrm[:, 0], nrm[:, 1])  # phases 2 and 3
         if T / 3 < it < 2 * T / 3:  # phase 2: half Levy (lower), half Brownian (upper)
             upper_half = (np.arange(1, self.pop + 1) > self.pop / 2)[None, :, None]
             brown = E + P * CF * (RB * (RB * E - X))

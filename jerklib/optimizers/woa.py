@@ -84,7 +84,7 @@ class WOA(Strategy):
         indices (R, m, dim)."""
         m = X.shape[1]
         r = self._random(m, 4)
-        idx = self._random(m, self.dim, kind="integers", low=0, high=m)
+        idx = np.stack([g.integers(0, m, (m, self.dim)) for g in self._rngs])
         a, a2 = 2 - 2 * t / self.iters, -1 - t / self.iters
         threshold, w, w_ref = self._rule(t)
         return whale_step(X, self._best_x, a, a2, r, idx, threshold, w, self.b, w_ref)
