@@ -115,7 +115,8 @@ def free_states_min_time(case: Case, objective, min_time, ruckig, best=None) -> 
     which the family has no model for).
 
     Started from the C4 spline's minimum time (``min_time``, an entry) and from Ruckig's
-    optimized via-point states (``ruckig``, an entry), each left out when None or failed, and
+    optimized via-point states (``ruckig``, an entry; its segment durations clipped into
+    ``interval_bounds``), each left out when None or failed, and
     from the family's default start when both are; ``best``, an earlier result or None, stays
     unless a start ends shorter. The shortest end is polished (``free_states.polished``, until a
     round gains at most 1e-6). The summary has the exact figures, ``intervals`` None (its timing
@@ -142,9 +143,10 @@ def free_states_min_time(case: Case, objective, min_time, ruckig, best=None) -> 
             starts.append(("C4 spline minimum time",
                            fs.from_spline(case, min_time.intervals, pieces)))
         if isinstance(ruckig, BaselineSummary):
-            starts.append(("Ruckig optimized states", fs.from_states(
-                case, ruckig.details["segment_durations"], ruckig.details["via_velocities"],
-                ruckig.details["via_accelerations"], pieces, ruckig.motion)))
+            d = ruckig.details  # its segment durations are 0 where the path stands still
+            starts.append(("Ruckig optimized states", fs.from_states(case, np.clip(
+                d["segment_durations"], *objective.interval_bounds), d["via_velocities"],
+                d["via_accelerations"], pieces, ruckig.motion)))
         r = None
         if starts or best is None:
             try:
@@ -166,8 +168,7 @@ def free_states_min_time(case: Case, objective, min_time, ruckig, best=None) -> 
                      "via_velocities": r.states.via_velocities.tolist(),
                      "via_accelerations": r.states.via_accelerations.tolist(), **r.to_dict()}), r
 
-    out = _attempt(method, compute)
-    return (out, None) if isinstance(out, BaselineFailure) else out
+    return (out, None) if isinstance(out := _attempt(method, compute), BaselineFailure) else out
 
 
 def free_states_front(case: Case, objective, fastest, min_time, front):

@@ -116,3 +116,17 @@ def test_plan_computes_its_baselines_in_one_process(tmp_path, short):
     b = json.loads((tmp_path / "out" / "baselines.json").read_text())
     assert b["free_states_min_time"]["feasible"] and b["free_states_pareto_front"]["total_time"]
     assert os.path.getsize(tmp_path / "out" / "report.html") > 100_000
+
+
+def test_a_path_that_stands_still_has_every_baseline(case):
+    """Ruckig's segments of a path that does not move last 0 s, below the interval bounds: the
+    free_states start from them is clipped into the bounds instead of failing."""
+    still = Case(name="still", via_points=np.full((3, 2), 10.0), boundary={},
+                 limits=Limits(velocity=case.limits.velocity[:2],
+                               acceleration=case.limits.acceleration[:2],
+                               jerk=case.limits.jerk[:2]))
+    result = plan(settings_with(still, algorithm="slsqp"))
+    b = run_baselines(still, result)
+    assert not b.failures, b.failures
+    lo = still.objective.interval_bounds[0]
+    assert b.get("free_states_min_time").total_time == pytest.approx(2 * lo, rel=1e-9)
