@@ -19,7 +19,7 @@ def intervals(text: str) -> list[float]:
         raise ArgumentTypeError(f"must be comma-separated numbers of seconds, got {text!r}")
     for i, v in enumerate(values):
         if not (0 < v < math.inf):
-            raise ArgumentTypeError(f"entry {i + 1} must be a positive number, got {v}")
+            raise ArgumentTypeError(f"entry {i + 1} must be a finite positive number, got {v}")
     return values
 
 

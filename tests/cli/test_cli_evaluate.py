@@ -47,8 +47,9 @@ def test_evaluate_reports_infeasible_timing(tmp_path):
     "intervals, message",
     [
         ("6,6,6", "has 3 entries; the case has 5 intervals"),
-        ("6,6,6,6,0", "entry 5 must be a positive number"),
-        ("6,6,nan,6,6", "entry 3 must be a positive number"),
+        ("6,6,6,6,0", "entry 5 must be a finite positive number, got 0.0"),
+        ("6,6,nan,6,6", "entry 3 must be a finite positive number, got nan"),
+        ("6,inf,6,6,6", "entry 2 must be a finite positive number, got inf"),
         ("6,6,x,6,6", "comma-separated numbers"),
     ],
 )
