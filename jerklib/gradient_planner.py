@@ -39,7 +39,7 @@ Choices where nothing is given:
 """
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.optimize import Bounds
@@ -51,8 +51,8 @@ from jerklib.dynamics import segment_torque_gradients
 from jerklib.errors import InputError
 from jerklib.position_extrema import segment_position_extrema_gradients
 
-__all__ = ["COSTS", "ConstrainedProblem", "LocalResult", "default_starts", "solve", "starts",
-           "stretched_per_segment"]
+__all__ = ["COSTS", "ConstrainedProblem", "LocalResult", "default_starts", "min_time_start",
+           "solve", "starts", "stretched_per_segment"]
 
 # eq1: K_T N T + elastic K_J sum_j integral q_j'''^2 dt / T (Eq. (1) without penalty);
 # time: T; jerk: sum_j integral q_j'''^2 dt / T (deg^2/s^6).
@@ -61,6 +61,7 @@ COSTS = ("eq1", "time", "jerk")
 ALL_ROWS = 600  # problems with at most this many rows give SLSQP all of them
 SCREEN = 0.9  # utilization from which a row joins the working set of a larger problem
 WORKING_SET_ROUNDS = 8
+WINDOW, OVERLAP = 60, 10  # intervals of a window of ``min_time_start``, and of its margins
 COLORS = 12  # intervals differenced at once: every COLORS-th
 MAXITER = 300
 FTOL = 1e-12
@@ -301,6 +302,24 @@ def starts(case: Case, objective: ObjectiveSettings | None, count: int,
     while len(out) < count:
         out.append(rng.uniform(lo + 0.1 * (hi - lo), hi, case.n_intervals))
     return out[:count]
+
+
+def min_time_start(case: Case, objective: ObjectiveSettings | None, intervals) -> np.ndarray:
+    """A start for the minimum time: ``stretched_per_segment``, then on a path of more than
+    2 ``WINDOW`` intervals the minimum time of overlapping windows of ``WINDOW`` intervals,
+    each at rest at its inner ends and kept but for ``OVERLAP`` intervals there (the spline's
+    coupling decays about 0.43x per interval). Shape (n,) in and out."""
+    weights, h = objective or case.objective, stretched_per_segment(case, intervals)
+    n, step, out = case.n_intervals, WINDOW - 2 * OVERLAP, h.copy()
+    for a in range(0, n, step) if n > 2 * WINDOW else ():
+        i, j = max(a - OVERLAP, 0), min(a + step + OVERLAP, n)
+        ends = {k: v for k, v in case.boundary.items()
+                if (i == 0 and k.startswith("start")) or (j == n and k.startswith("end"))}
+        window = replace(case, via_points=case.via_points[i:j + 1], reference_intervals=None,
+                         boundary=ends)
+        x = solve(ConstrainedProblem(window, weights, cost="time"), h[i:j]).x
+        out[a:a + step] = x[a - i:a - i + step]
+    return out
 
 
 def stretched_per_segment(case: Case, intervals, rounds: int = 10) -> np.ndarray:

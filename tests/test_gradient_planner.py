@@ -312,3 +312,17 @@ def test_an_infeasible_case_ends_near_its_limits():
             for x0 in gradient_planner.starts(case, None, 4, np.random.default_rng(0))]
     assert not any(r.feasible for r in ends)
     assert min(r.max_utilization for r in ends) <= 1.06
+
+
+def test_a_long_minimum_time_starts_from_windows():
+    """At 141 via points (more than 2 ``WINDOW`` intervals) the minimum time starts from the
+    minimum times of overlapping windows: the T that SLSQP reaches from the stretched start
+    itself, to 1e-9 relative, in a fraction of its iterations."""
+    case = random_case(141, seed=8)
+    lo, hi = case.objective.interval_bounds
+    x0 = gradient_planner.stretched_per_segment(case, np.full(case.n_intervals, (lo + hi) / 2))
+    direct = gradient_planner.solve(gradient_planner.ConstrainedProblem(case, cost="time"), x0)
+    windowed = min_time(case, starts=1)
+    assert direct.feasible and windowed.feasible
+    assert windowed.total_time == pytest.approx(direct.fun, rel=1e-9)
+    assert windowed.details["iterations"] <= direct.nit / 4, (windowed.details, direct.nit)

@@ -16,6 +16,7 @@ TOPP-RA and Ruckig, which leave the spline family, are in ``jerklib.baselines.ex
 """
 
 import time
+from contextlib import suppress
 from types import SimpleNamespace
 
 import numpy as np
@@ -133,15 +134,16 @@ def min_time(case: Case, objective: ObjectiveSettings | None = None,
              starts: int | None = None, seed: int = 0) -> BaselineSummary:
     """The shortest total time with every limit held, within this spline family and
     ``interval_bounds`` (``InfeasibleError`` as in ``reference_optimum`` when no start ends
-    feasible there). Each start is first brought near the limits segment by segment
-    (``jerklib.gradient_planner.stretched_per_segment``)."""
+    feasible there). Each start is first brought near the limits segment by segment, and on a
+    long path to the minimum time of overlapping windows
+    (``jerklib.gradient_planner.min_time_start``)."""
     t0 = time.perf_counter()
     weights = objective or case.objective
     lo, hi = weights.interval_bounds
     problem = ConstrainedProblem(case, weights, cost="time")
     count = starts or gradient_planner.default_starts(case.n_intervals)
     tried = [np.full(case.n_intervals, hi)]
-    starts = (gradient_planner.stretched_per_segment(case, x0) for x0 in
+    starts = (gradient_planner.min_time_start(case, weights, x0) for x0 in
               gradient_planner.starts(case, weights, count, np.random.default_rng(seed)))
     best, iterations = _best_solution(case, problem, starts, hi, tried, np.sum)
     if best is None:
@@ -218,10 +220,8 @@ def plan_duration(case: Case, T: float,
         scaled = [x * (T / x.sum()) for x in [*tried, np.full(n, T / n)]]
         ok = [x for x in scaled if _within(x, hi) and x.min() >= lo * (1 - 1e-12)]
         h = min((evaluate(case, x) for x in ok), key=lambda e: e.binding()[2]).intervals
-        try:  # for the message
+        with suppress(InfeasibleError):  # for the message; none: no timing within the bounds
             t_min = min_time(case, obj.weights).total_time
-        except InfeasibleError:  # no timing within interval_bounds meets the limits
-            pass
     wall = time.perf_counter() - t0
     return PlanResult.at(obj, h, settings=case.optimizer, params={}, optimizer=None,
                          repair_scale=scale, within_bounds=True, wall_time_s=wall,
