@@ -308,7 +308,8 @@ def min_time_start(case: Case, objective: ObjectiveSettings | None, intervals) -
     """A start for the minimum time: ``stretched_per_segment``, then on a path of more than
     2 ``WINDOW`` intervals the minimum time of overlapping windows of ``WINDOW`` intervals,
     each at rest at its inner ends and kept but for ``OVERLAP`` intervals there (the spline's
-    coupling decays about 0.43x per interval). Shape (n,) in and out."""
+    coupling decays about 0.43x per interval); a window that ends infeasible keeps the
+    stretched start. Shape (n,) in and out."""
     weights, h = objective or case.objective, stretched_per_segment(case, intervals)
     n, step, out = case.n_intervals, WINDOW - 2 * OVERLAP, h.copy()
     for a in range(0, n, step) if n > 2 * WINDOW else ():
@@ -317,8 +318,8 @@ def min_time_start(case: Case, objective: ObjectiveSettings | None, intervals) -
                 if (i == 0 and k.startswith("start")) or (j == n and k.startswith("end"))}
         window = replace(case, via_points=case.via_points[i:j + 1], reference_intervals=None,
                          boundary=ends)
-        x = solve(ConstrainedProblem(window, weights, cost="time"), h[i:j]).x
-        out[a:a + step] = x[a - i:a - i + step]
+        r = solve(ConstrainedProblem(window, weights, cost="time"), h[i:j])
+        out[a:a + step] = r.x[a - i:a - i + step] if r.feasible else h[a:a + step]
     return out
 
 
