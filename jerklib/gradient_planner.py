@@ -304,14 +304,15 @@ def starts(case: Case, objective: ObjectiveSettings | None, count: int,
     return out[:count]
 
 
-def min_time_start(case: Case, objective: ObjectiveSettings | None, intervals) -> np.ndarray:
+def min_time_start(case: Case, objective: ObjectiveSettings | None, intervals) -> tuple:
     """A start for the minimum time: ``stretched_per_segment``, then on a path of more than
     2 ``WINDOW`` intervals the minimum time of overlapping windows of ``WINDOW`` intervals,
     each at rest at its inner ends and kept but for ``OVERLAP`` intervals there (the spline's
     coupling decays about 0.43x per interval); a window that ends infeasible keeps the
-    stretched start. Shape (n,) in and out."""
+    stretched start. ``(start, iterations)``: shape (n,) like ``intervals``, and the windows'
+    SLSQP iterations."""
     weights, h = objective or case.objective, stretched_per_segment(case, intervals)
-    n, step, out = case.n_intervals, WINDOW - 2 * OVERLAP, h.copy()
+    n, step, out, nit = case.n_intervals, WINDOW - 2 * OVERLAP, h.copy(), 0
     for a in range(0, n, step) if n > 2 * WINDOW else ():
         i, j = max(a - OVERLAP, 0), min(a + step + OVERLAP, n)
         ends = {k: v for k, v in case.boundary.items()
@@ -320,7 +321,8 @@ def min_time_start(case: Case, objective: ObjectiveSettings | None, intervals) -
                          boundary=ends)
         r = solve(ConstrainedProblem(window, weights, cost="time"), h[i:j])
         out[a:a + step] = r.x[a - i:a - i + step] if r.feasible else h[a:a + step]
-    return out
+        nit += r.nit
+    return out, nit
 
 
 def stretched_per_segment(case: Case, intervals, rounds: int = 10) -> np.ndarray:

@@ -316,13 +316,19 @@ def test_an_infeasible_case_ends_near_its_limits():
 
 def test_a_long_minimum_time_starts_from_windows():
     """At 141 via points (more than 2 ``WINDOW`` intervals) the minimum time starts from the
-    minimum times of overlapping windows: the T that SLSQP reaches from the stretched start
-    itself, to 1e-9 relative, in a fraction of its iterations."""
+    minimum times of overlapping windows: SLSQP on the whole path reaches the T it reaches from
+    the stretched start itself, to 1e-9 relative, in a fraction of its iterations; the
+    baseline's ``iterations`` count the windows' too."""
     case = random_case(141, seed=8)
     lo, hi = case.objective.interval_bounds
-    x0 = gradient_planner.stretched_per_segment(case, np.full(case.n_intervals, (lo + hi) / 2))
-    direct = gradient_planner.solve(gradient_planner.ConstrainedProblem(case, cost="time"), x0)
-    windowed = min_time(case, starts=1)
-    assert direct.feasible and windowed.feasible
-    assert windowed.total_time == pytest.approx(direct.fun, rel=1e-9)
-    assert windowed.details["iterations"] <= direct.nit / 4, (windowed.details, direct.nit)
+    x0 = np.full(case.n_intervals, (lo + hi) / 2)
+    problem = gradient_planner.ConstrainedProblem(case, cost="time")
+    direct = gradient_planner.solve(problem, gradient_planner.stretched_per_segment(case, x0))
+    start, window_nit = gradient_planner.min_time_start(case, None, x0)
+    windowed = gradient_planner.solve(problem, start)
+    assert direct.feasible and windowed.feasible and window_nit > 0
+    assert windowed.fun == pytest.approx(direct.fun, rel=1e-9)
+    assert windowed.nit <= direct.nit / 4, (windowed.nit, direct.nit)
+    summary = min_time(case, starts=1)
+    assert summary.total_time == pytest.approx(direct.fun, rel=1e-9)
+    assert summary.details["iterations"] == window_nit + windowed.nit

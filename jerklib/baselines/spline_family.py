@@ -136,20 +136,20 @@ def min_time(case: Case, objective: ObjectiveSettings | None = None,
     ``interval_bounds`` (``InfeasibleError`` as in ``reference_optimum`` when no start ends
     feasible there). Each start is first brought near the limits segment by segment, and on a
     long path to the minimum time of overlapping windows
-    (``jerklib.gradient_planner.min_time_start``)."""
+    (``jerklib.gradient_planner.min_time_start``); ``iterations`` counts the windows' too."""
     t0 = time.perf_counter()
     weights = objective or case.objective
     lo, hi = weights.interval_bounds
     problem = ConstrainedProblem(case, weights, cost="time")
     count = starts or gradient_planner.default_starts(case.n_intervals)
     tried = [np.full(case.n_intervals, hi)]
-    starts = (gradient_planner.min_time_start(case, weights, x0) for x0 in
-              gradient_planner.starts(case, weights, count, np.random.default_rng(seed)))
-    best, iterations = _best_solution(case, problem, starts, hi, tried, np.sum)
+    starts = [gradient_planner.min_time_start(case, weights, x0) for x0 in
+              gradient_planner.starts(case, weights, count, np.random.default_rng(seed))]
+    best, iterations = _best_solution(case, problem, [h for h, _ in starts], hi, tried, np.sum)
     if best is None:
         raise _infeasible(case, weights, tried)
     return spline_summary(case, best[1], time.perf_counter() - t0, METHODS["min_time"],
-                          starts=count, iterations=iterations)
+                          starts=count, iterations=iterations + sum(k for _, k in starts))
 
 
 def _min_jerk_point(case: Case, weights: ObjectiveSettings, T: float, candidates,
