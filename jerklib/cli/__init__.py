@@ -44,8 +44,10 @@ class _Parser(argparse.ArgumentParser):
         namespace, extra = super().parse_known_args(args, namespace)
         if extra and self._subparsers is None:
             flags = [s for action in self._actions for s in action.option_strings]
-            close = [m for x in extra if x.startswith("-")
-                     for m in difflib.get_close_matches(x.split("=")[0], flags, n=1)]
+            words = [x.split("=")[0] for x in extra if x.startswith("-")]
+            # a flag a word begins with (--population: --pop), else the closest
+            close = [f for x in words for f in flags if f.startswith("--") and x.startswith(f)] \
+                + [m for x in words for m in difflib.get_close_matches(x, flags, n=1)]
             hint = f" (did you mean {close[0]}?)" if close else ""
             self.error(f"unrecognized arguments: {' '.join(extra)}{hint}")
         return namespace, extra

@@ -39,6 +39,8 @@ def test_plan_help_lists_the_algorithms_and_explains_elastic(capsys):
 
 @pytest.mark.parametrize("typo, hint", [("--itres", " (did you mean --iters?)"),
                                         ("--elastc=0.1", " (did you mean --elastic?)"),
+                                        ("--population", " (did you mean --pop?)"),
+                                        ("--iterations=9", " (did you mean --iters?)"),
                                         ("--zzzz", "")])
 def test_mistyped_flag_is_refused_by_the_subcommand_with_the_closest_flag(capsys, tmp_path,
                                                                           typo, hint):
