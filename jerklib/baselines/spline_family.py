@@ -143,13 +143,13 @@ def min_time(case: Case, objective: ObjectiveSettings | None = None,
     problem = ConstrainedProblem(case, weights, cost="time")
     count = starts or gradient_planner.default_starts(case.n_intervals)
     tried = [np.full(case.n_intervals, hi)]
-    starts = [gradient_planner.min_time_start(case, weights, x0) for x0 in
-              gradient_planner.starts(case, weights, count, np.random.default_rng(seed))]
-    best, iterations = _best_solution(case, problem, [h for h, _ in starts], hi, tried, np.sum)
+    prepared = [gradient_planner.min_time_start(case, weights, x0) for x0 in
+                gradient_planner.starts(case, weights, count, np.random.default_rng(seed))]
+    best, iterations = _best_solution(case, problem, [h for h, _ in prepared], hi, tried, np.sum)
     if best is None:
         raise _infeasible(case, weights, tried)
     return spline_summary(case, best[1], time.perf_counter() - t0, METHODS["min_time"],
-                          starts=count, iterations=iterations + sum(k for _, k in starts))
+                          starts=count, iterations=iterations + sum(k for _, k in prepared))
 
 
 def _min_jerk_point(case: Case, weights: ObjectiveSettings, T: float, candidates,
