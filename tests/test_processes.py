@@ -48,3 +48,20 @@ def test_workers_die_with_their_parent(tmp_path):
         for p in pids:
             if _alive(p):
                 os.kill(p, signal.SIGKILL)
+
+
+def test_workers_leave_signals_to_their_parent():
+    """A worker forked while the CLI's SIGTERM handler is installed must not run it: the
+    parent stops its workers with SIGTERM, and an idle worker raising there prints a traceback."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    from jerklib.experiments.runner import _exit_with_parent
+
+    previous = signal.signal(signal.SIGTERM, lambda *_: None)
+    try:
+        with ProcessPoolExecutor(1, initializer=_exit_with_parent) as pool:
+            handlers = [pool.submit(signal.getsignal, s).result()
+                        for s in (signal.SIGTERM, signal.SIGINT)]
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    assert handlers == [signal.SIG_DFL, signal.SIG_IGN]

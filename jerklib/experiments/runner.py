@@ -36,6 +36,7 @@ import hashlib
 import itertools
 import json
 import os
+import signal
 import threading
 import time
 from collections.abc import Iterator, Mapping
@@ -216,9 +217,17 @@ class TaskStore:
         os.replace(tmp, p)
 
 
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
 def _exit_with_parent() -> None:
     """Pool initializer: end this worker once the process that started it is gone (killed
-    included; an orphan is re-parented, so its parent pid changes), so no orphan computes on."""
+    included; an orphan is re-parented, so its parent pid changes), so no orphan computes on.
+    The parent alone handles Ctrl-C, and SIGTERM (how the parent stops its workers) ends a
+    worker quietly, not through a handler inherited from the parent."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)  # blocked by _computed's fork
     parent = os.getppid()
 
     def watch() -> None:
@@ -241,8 +250,14 @@ def _computed(todo: list[Task], jobs: int, client: Any) -> Iterator[tuple[Task, 
         with contextlib.suppress(Exception):  # the CLI's allocator setting: a speed-up only
             client.run(keep_freed_memory)
         pool = client.get_executor(pure=False)
-    futures = {pool.submit(run_block, t): t for t in todo}
     try:
+        # The pool forks at its first submit; a signal then could reach an at-fork hook, which
+        # swallows the exception (the command would go on), so it waits for the workers.
+        mask = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+        try:
+            futures = {pool.submit(run_block, t): t for t in todo}
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, mask)
         for fut in as_completed(futures):
             yield futures[fut], fut.result()
     except BaseException:  # interrupted: stop the running tasks too, not only the queued ones
