@@ -206,6 +206,35 @@ def test_minimize_runs_equals_separate_runs(algorithm):
         assert np.array_equal(r1.history, rb.history) and r1.nfev == rb.nfev
 
 
+@pytest.mark.parametrize("budget", ["iterations", "evaluations"])
+@pytest.mark.parametrize("algorithm", NAMES)
+def test_a_box_per_run_equals_separate_runs(algorithm, budget):
+    seeds, shift = [0, 5, 9], np.array([[0.0], [3.0], [-40.0]])
+    lo = -5 + shift * np.ones(6)  # (3, 6): run r's box in row r
+    hi = lo + 15 + np.abs(shift)
+
+    def f(X):
+        return sphere(X - 1) + np.cos(X[:, 0])
+
+    batch = minimize_runs(f, lo, hi, algorithm, pop=12, iters=30, seeds=seeds, budget=budget)
+    for r, (seed, rb) in enumerate(zip(seeds, batch, strict=True)):
+        r1 = minimize(f, lo[r], hi[r], algorithm, pop=12, iters=30, seed=seed, budget=budget)
+        assert np.array_equal(r1.x, rb.x) and np.array_equal(r1.history, rb.history)
+        assert np.all(rb.x >= lo[r]) and np.all(rb.x <= hi[r])
+
+
+@pytest.mark.parametrize("box,match", [
+    (([[0, 0]] * 3, [[1, 1]] * 3), r"shape \(dim,\) or, a box per run, \(2, dim\)"),
+    (([[0, 0], [0, 2]], [[1, 1]] * 2), r"lower\[1, 1\] = 2 is not below upper\[1, 1\] = 1"),
+    (([[[0, 0]]] * 2, [[[1, 1]]] * 2), "shape"),
+])
+def test_a_box_per_run_is_checked(box, match):
+    with pytest.raises(InputError, match=match):
+        minimize_runs(sphere, *box, "woa", pop=4, iters=2, seeds=[0, 1])
+    with pytest.raises(InputError, match=r"expected two arrays of shape \(dim,\)$"):
+        minimize(sphere, [[0, 0]], [[1, 1]], "woa", pop=4, iters=2)
+
+
 @pytest.mark.parametrize("algorithm", NAMES)
 def test_points_inside_bounds(algorithm):
     lo, hi = np.array([-1.0, 2.0, 10.0]), np.array([1.0, 2.5, 11.0])

@@ -22,6 +22,9 @@ Choices where the paper is silent
 - Std is the sample standard deviation (``ddof = 1``, MATLAB's ``std``), the paper's
   environment.
 - Statistics: see ``jerklib.experiments.statistics``.
+- Bundles (`bundles`): HHO's tasks that differ only in their function, of one dimension, run
+  as one batch of runs with a box per run, since its cost is per ask (one per hawk that dives)
+  rather than per run; the records are the same as task by task.
 - Worker processes of the local pool (``concurrent.futures.ProcessPoolExecutor``) end when the
   process that started them ends, killed included: each polls its parent's pid.
 - Task files (`TaskStore`): one ``.npz`` per finished task, named by a hash of the task and of
@@ -57,7 +60,7 @@ from jerklib.experiments.results import ExperimentResult, PairResult, attach_pap
 from jerklib.experiments.statistics import experiment_statistics
 from jerklib.memory import keep_freed_memory
 
-__all__ = ["BlockResult", "Task", "TaskStore", "bench", "run_block", "run_experiment",
+__all__ = ["BlockResult", "Task", "TaskStore", "bench", "bundles", "run_block", "run_experiment",
            "run_pairs", "tasks"]
 
 
@@ -109,7 +112,7 @@ class BlockResult:
     nfev : int
         Evaluations per run.
     wall_s : float
-        Wall time of the block, seconds.
+        Wall time of the block, seconds (a bundle's, shared equally by its tasks).
     """
 
     finals: np.ndarray
@@ -136,24 +139,68 @@ def _objective(task: Task):
     return noisy
 
 
-def run_block(task: Task) -> BlockResult:
-    """Run one task (the work a worker does).
+def run_block(tasks: list[Task]) -> list[BlockResult]:
+    """Run a bundle of tasks (the work a worker does): one task, or tasks that differ only in
+    their function, all of one dimension, as one batch of runs with a box per run (`bundles`).
+    A run's numbers do not depend on the bundle; its wall time is the bundle's shared equally.
 
     Returns
     -------
-    BlockResult
+    list of BlockResult
+        One per task, in order.
     """
     from jerklib.optimizers import minimize_runs
 
-    f, t0 = _objective(task), time.perf_counter()
-    seeds = cfg.run_seeds(task.seed, task.algorithm, task.function, range(task.first, task.last))
-    results = minimize_runs(f, f.lower, f.upper, algorithm=task.algorithm, pop=task.pop,
-                            iters=task.iters, budget=task.budget, seeds=seeds,
+    t0, task, funs = time.perf_counter(), tasks[0], [_objective(t) for t in tasks]
+    seeds = [s for t in tasks for s in cfg.run_seeds(t.seed, t.algorithm, t.function,
+                                                     range(t.first, t.last))]
+    B = task.last - task.first
+    lower, upper = (np.repeat([getattr(f, b) for f in funs], B, axis=0) for b in ("lower", "upper"))
+    results = minimize_runs(_stacked(funs, B), lower, upper, algorithm=task.algorithm,
+                            pop=task.pop, iters=task.iters, budget=task.budget, seeds=seeds,
                             **{k: v for k, v in task.variant if k != "pop"})
-    wall, finals = time.perf_counter() - t0, np.array([r.fun for r in results], dtype=float)
-    history = np.stack([np.asarray(r.history, dtype=float) for r in results])  # (B, iters)
-    keep = np.array(cfg.curve_iterations(history.shape[1])) - 1
-    return BlockResult(finals, history[:, keep], nfev=int(results[0].nfev), wall_s=wall)
+    wall, out = (time.perf_counter() - t0) / len(tasks), []
+    for j in range(len(tasks)):
+        runs = results[j * B:(j + 1) * B]
+        history = np.stack([np.asarray(r.history, dtype=float) for r in runs])  # (B, iters)
+        keep = np.array(cfg.curve_iterations(history.shape[1])) - 1
+        out.append(BlockResult(np.array([r.fun for r in runs], dtype=float), history[:, keep],
+                               nfev=int(runs[0].nfev), wall_s=wall))
+    return out
+
+
+def _stacked(funs: list, B: int):
+    """The objective of a bundle: the rows of run r go to ``funs[r // B]``."""
+
+    def stacked(X, run, k):  # rows in run order
+        out, cut = np.empty(len(X)), np.searchsorted(run, B * np.arange(len(funs) + 1))
+        for j, (f, a, b) in enumerate(zip(funs, cut, cut[1:], strict=False)):
+            if a < b:
+                out[a:b] = f(X[a:b], run[a:b] - j * B, k[a:b]) if getattr(f, "numbered", 0) \
+                    else f(X[a:b])
+        return out
+
+    stacked.numbered = True
+    return stacked
+
+
+BUNDLED = ("hho",)  # the algorithms whose tasks run in bundles (the module docstring)
+BUNDLE_VALUES = 250_000  # at most this many numbers in a bundle's population (runs x pop x dim)
+
+
+def bundles(todo: list[Task]) -> list[list[Task]]:
+    """`todo` as the bundles `run_block` takes, in order: a task alone, or for an algorithm in
+    `BUNDLED` its tasks that differ only in their function, of one dimension."""
+    groups: dict = {}
+    for t in todo:
+        dim = registry.get(t.function, dim=t.dim).dim
+        key = (dataclasses.replace(t, function="") if t.algorithm in BUNDLED else t, dim)
+        groups.setdefault(key, []).append(t)
+    out = []
+    for (t, dim), ts in groups.items():
+        n = max(1, BUNDLE_VALUES // ((t.last - t.first) * t.pop * dim))
+        out += [ts[i:i + n] for i in range(0, len(ts), n)]
+    return out
 
 
 def _join(task: Task, blocks: list[BlockResult]) -> PairResult:
@@ -238,11 +285,12 @@ def _exit_with_parent() -> None:
     threading.Thread(target=watch, daemon=True).start()
 
 
-def _computed(todo: list[Task], jobs: int, client: Any) -> Iterator[tuple[Task, BlockResult]]:
-    """``(task, result)`` as each task finishes: in this process (one job or one task), in a
-    local process pool or on the cluster of `client`."""
+def _computed(todo: list[list[Task]], jobs: int,
+              client: Any) -> Iterator[tuple[Task, BlockResult]]:
+    """``(task, result)`` as each bundle finishes: in this process (one job or one bundle), in
+    a local process pool or on the cluster of `client`."""
     if not todo or (client is None and (jobs == 1 or len(todo) == 1)):
-        yield from ((t, run_block(t)) for t in todo)
+        yield from ((t, r) for b in todo for t, r in zip(b, run_block(b), strict=True))
         return
     if client is None:
         pool = ProcessPoolExecutor(min(jobs, len(todo)), initializer=_exit_with_parent)
@@ -255,11 +303,11 @@ def _computed(todo: list[Task], jobs: int, client: Any) -> Iterator[tuple[Task, 
         # swallows the exception (the command would go on), so it waits for the workers.
         mask = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
         try:
-            futures = {pool.submit(run_block, t): t for t in todo}
+            futures = {pool.submit(run_block, b): b for b in todo}
         finally:
             signal.pthread_sigmask(signal.SIG_SETMASK, mask)
         for fut in as_completed(futures):
-            yield futures[fut], fut.result()
+            yield from zip(futures[fut], fut.result(), strict=True)
     except BaseException:  # interrupted: stop the running tasks too, not only the queued ones
         for process in list((getattr(pool, "_processes", None) or {}).values()):
             process.terminate()
@@ -299,10 +347,11 @@ def run_pairs(config: BenchConfig, jobs: int | None = None, progress=None,
     cfg.validate(config)
     jobs = cfg.check_int("jobs", (os.cpu_count() or 1) if jobs is None else jobs, 1)
     todo = tasks(config)
-    workers = 1 if jobs == 1 or client is not None else min(jobs, len(todo))
-    input_caps.check_memory(workers * cfg.pair_bytes(config),
-                           f"jobs = {workers} pairs at once, each of runs = {config.run_block} "
-                           f"x pop = {config.pop} over iters = {config.iters}")
+    most, every = max(map(len, bundles(todo))), len(bundles(todo))
+    workers = 1 if jobs == 1 or client is not None else min(jobs, every)
+    input_caps.check_memory(workers * most * cfg.pair_bytes(config),
+                           f"jobs = {workers} x {most} pair(s) at once (`bundles`), each of runs = "
+                           f"{config.run_block} x pop = {config.pop} over iters = {config.iters}")
     stored = ((t, store.get(t)) for t in todo) if store is not None else ()
     done: dict[Task, BlockResult] = {t: r for t, r in stored if r is not None}
     for _ in done:
@@ -311,9 +360,9 @@ def run_pairs(config: BenchConfig, jobs: int | None = None, progress=None,
     left = [t for t in todo if t not in done]
     if counts is not None:
         counts.update(tasks=len(todo), stored=len(done), run=len(left))
-    # expensive tasks (many variables) first, for load balancing
-    left.sort(key=lambda t: -registry.get(t.function, dim=t.dim).dim)
-    for t, r in _computed(left, jobs, client):
+    work = bundles(left)  # expensive ones (many tasks, many variables) first: load balancing
+    work.sort(key=lambda b: -len(b) * registry.get(b[0].function, dim=b[0].dim).dim)
+    for t, r in _computed(work, jobs, client):
         done[t] = r
         if store is not None:
             store.put(t, r)

@@ -90,16 +90,20 @@ class OptimizeResult:
 BUDGETS = ("iterations", "evaluations")  # what iters counts: reference iterations, or steps
 
 
-def _as_bounds(lower, upper) -> tuple[np.ndarray, np.ndarray]:
+def _as_bounds(lower, upper, runs: int | None) -> tuple[np.ndarray, np.ndarray]:
+    """The box as (dim,) arrays, or for a batch of `runs` given (runs, dim) as (runs, 1, dim)."""
     lo, hi = (np.atleast_1d(finite_array(b, n)) for b, n in ((lower, "lower"), (upper, "upper")))
-    if lo.ndim != 1 or lo.shape != hi.shape or lo.size == 0:
+    rows = () if runs is None else (runs,)
+    if lo.shape != hi.shape or 0 in lo.shape or lo.shape[:-1] not in ((), rows):
         raise InputError(f"lower has shape {np.shape(lower)} and upper has shape "
-                         f"{np.shape(upper)}; expected two 1-D arrays of the same length >= 1")
+                         f"{np.shape(upper)}; expected two arrays of shape (dim,)"
+                         + (f" or, a box per run, ({runs}, dim)" if rows else ""))
     if np.any(lo >= hi):
-        i = int(np.argmax(lo >= hi))
-        raise InputError(f"lower[{i}] = {lo[i]:g} is not below upper[{i}] = {hi[i]:g}; "
+        i = np.unravel_index(np.argmax(lo >= hi), lo.shape)
+        at = ", ".join(map(str, i))
+        raise InputError(f"lower[{at}] = {lo[i]:g} is not below upper[{at}] = {hi[i]:g}; "
                          "expected lower < upper")
-    return lo, hi
+    return (lo, hi) if lo.ndim == 1 else (lo[:, None], hi[:, None])
 
 
 def _check_int(name: str, value, minimum: int, why: str, cap: str) -> int:
@@ -140,8 +144,9 @@ class Strategy:
 
     Parameters
     ----------
-    lower, upper : array_like, shape (dim,)
-        Box bounds, ``lower < upper`` elementwise.
+    lower, upper : array_like, shape (dim,), or (R, dim) for a batch of R runs
+        Box bounds, ``lower < upper`` elementwise; (R, dim): run r's box is row r (kept as
+        shape (R, 1, dim)).
     pop : int
         Population size.
     iters : int
@@ -208,8 +213,6 @@ class Strategy:
     def __init__(self, lower, upper, pop: int = 30, iters: int = 500, seed: SeedLike = 0, *,
                  seeds: Iterable[SeedLike] | None = None, budget: str = "iterations",
                  **params):
-        self.lower, self.upper = _as_bounds(lower, upper)
-        self.dim = self.lower.size
         self.pop = _check_int("pop", pop, self.min_pop, f" for {self.name}", "MAX_POPULATION")
         if self.even_pop and self.pop % 2:
             raise InputError(f"pop = {self.pop} is odd; {self.name} needs an even pop >= "
@@ -228,6 +231,8 @@ class Strategy:
         self.batched = seeds is not None
         self.seeds = _check_seeds(seeds) if self.batched else [check_seed(seed)]
         self.runs = len(self.seeds)
+        self.lower, self.upper = _as_bounds(lower, upper, self.runs if self.batched else None)
+        self.dim = self.lower.shape[-1]
         nbytes = input_caps.optimizer_bytes(self.runs, self.pop, self.dim, self.steps)
         input_caps.check_memory(nbytes, f"{self.runs} run(s) of pop = {self.pop} x {self.dim} "
                                         f"variables over iters = {self.iters}")

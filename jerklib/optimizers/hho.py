@@ -76,7 +76,9 @@ class HHO(Strategy):
         # r3, r4 of each hawk; X_rand's row in X's hawk-major storage; the part of each move
         # that needs no other hawk; Z - Y = S * Levy
         self._u, self._idx = np.zeros((R, m, 8)), np.zeros((R, m), dtype=int)
-        self._E, self._wide = np.zeros((R, m)), self.upper - self.lower  # wide: ub - lb
+        self._E, box = np.zeros((R, m)), (R, 1, d)  # box: each run's lb and ub - lb
+        self._lb, self._wide = (np.broadcast_to(b, box) for b in (self.lower,
+                                                                  self.upper - self.lower))
         self._fixed, self._step_z = np.zeros((R, m, d)), np.zeros((R, m, d))
         self._loop = self._iterations()
         self._asking = next(self._loop)
@@ -114,7 +116,8 @@ class HHO(Strategy):
         self._present = self._is.any(axis=1).T.tolist()  # per hawk: each kind in some run
         rr, hh = np.nonzero(kinds[4])  # the dives' Z - Y = S * Levy(dim)
         self._step_z[runs[rr], hh] = S[rr, hh] * levy(N[rr, hh, 0], N[rr, hh, 1])
-        X, rab, lb, wide = self._X[runs], self._rab_x[runs][:, None], self.lower, self._wide
+        X, rab = self._X[runs], self._rab_x[runs][:, None]
+        lb, wide = self._lb[runs], self._wide[runs]
         besiege, hard = kind == _BESIEGE, aE < 0.5  # a hard besiege: a soft dive's move, J = 1
         jb = np.where(besiege & hard, 1, J)[..., None] * rab  # J X_rabbit
         dev = E[..., None] * np.abs(jb - X)  # E |J X_rabbit - X|

@@ -52,11 +52,12 @@ class MPA(Strategy):
         CF, X = (1 - it / T) ** (2 * it / T), self._X
         if t % 2 == 0:
             return self._predator_move(X, it, T, CF)
-        out, span = np.empty_like(X), self.upper - self.lower
+        out, box = np.empty_like(X), (self.runs, 1, self.dim)  # each run's lb and ub - lb
+        lower, span = (np.broadcast_to(b, box) for b in (self.lower, self.upper - self.lower))
         for r, g in enumerate(self._rngs):  # branch and draws differ per run
             if g.random() < self.FADs:
                 U = g.random((self.pop, self.dim)) < self.FADs
-                out[r] = X[r] + CF * ((self.lower + g.random((self.pop, self.dim)) * span) * U)
+                out[r] = X[r] + CF * ((lower[r] + g.random((self.pop, self.dim)) * span[r]) * U)
             else:
                 s, p1, p2 = g.random(), g.permutation(self.pop), g.permutation(self.pop)
                 out[r] = X[r] + (self.FADs * (1 - s) + s) * (X[r, p1] - X[r, p2])

@@ -39,6 +39,19 @@ def test_records_do_not_depend_on_blocks():
         assert numbers(runner.run_pairs(cfg, jobs=1)) == numbers(whole)
 
 
+def test_bundles_equal_lone_tasks(monkeypatch):
+    """HHO's tasks of one dimension run as one batch with a box per run (F7's noise per run
+    included); the records are those of the tasks run one by one, wall times aside."""
+    config = BenchConfig(algorithms=("hho", "woa"), functions=("F5", "F7", "F8", "F16", "F17"),
+                         runs=3, iters=20, pop=6, seed=4, block=2)
+    work = runner.bundles(runner.tasks(config))
+    assert sorted(len(b) for b in work) == [1] * 10 + [2, 2, 3, 3]  # hho: F5-F8 and F16-F17
+    bundled = runner.run_pairs(config, jobs=1)
+    monkeypatch.setattr(runner, "BUNDLE_VALUES", 1)
+    assert max(map(len, runner.bundles(runner.tasks(config)))) == 1
+    assert numbers(bundled) == numbers(runner.run_pairs(config, jobs=1))
+
+
 def test_rerun_reuses_the_stored_tasks(tmp_path, monkeypatch, capsys):
     tasks_dir = tmp_path / "tasks"
     args = ["bench", *SMALL, "--block", "2", "--jobs", "1", "--tasks", str(tasks_dir)]
@@ -77,9 +90,9 @@ def test_task_files_depend_on_the_arguments(tmp_path):
     other = runner.tasks(BenchConfig(**{**cfg.__dict__, "iters": 4}))[0]
     assert store.path(t) != store.path(other)
     assert store.get(t) is None
-    store.put(t, runner.run_block(t))
+    store.put(t, runner.run_block([t])[0])
     got = store.get(t)
-    assert got is not None and np.array_equal(got.finals, runner.run_block(t).finals)
+    assert got is not None and np.array_equal(got.finals, runner.run_block([t])[0].finals)
     store.path(other).write_bytes(b"not an npz")  # a damaged file is redone, not trusted
     assert store.get(other) is None
 

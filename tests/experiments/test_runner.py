@@ -138,7 +138,7 @@ def test_batched_hho_equals_lone_runs(function):
     from jerklib.optimizers import minimize
 
     task = runner.Task("hho", function, (), 0, 4, 40, 9, 5, None, "iterations")
-    block, k = runner.run_block(task), int(function[1:])
+    block, k = runner.run_block([task])[0], int(function[1:])
     for r in range(4):
         rng = np.random.default_rng(np.random.SeedSequence([5, 6, k, r], spawn_key=(7,)))
         f = functions.get(function, rng=rng)
@@ -261,5 +261,5 @@ def test_parallel_pairs_memory_is_estimated(monkeypatch):
     one = config_module.pair_bytes(config)
     monkeypatch.setattr(input_caps, "MEMORY_CAP", int(1.5 * one))
     config_module.validate(config)  # one pair fits
-    with pytest.raises(InputError, match=r"^jobs = 2 pairs at once"):
+    with pytest.raises(InputError, match=r"^jobs = 2 x 2 pair\(s\) at once"):
         runner.run_pairs(config, jobs=2)
