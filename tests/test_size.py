@@ -4,7 +4,7 @@ import importlib.util
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-MAX_CODE_LINES = 8565
+MAX_CODE_LINES = 8560
 MAX_FUNCTION_LINES = 80
 
 _spec = importlib.util.spec_from_file_location("code_size", ROOT / "benchmarks" / "code_size.py")

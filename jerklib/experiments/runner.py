@@ -22,9 +22,9 @@ Choices where the paper is silent
 - Std is the sample standard deviation (``ddof = 1``, MATLAB's ``std``), the paper's
   environment.
 - Statistics: see ``jerklib.experiments.statistics``.
-- Bundles (`bundles`): HHO's tasks that differ only in their function, of one dimension, run
-  as one batch of runs with a box per run, since its cost is per ask (one per hawk that dives)
-  rather than per run; the records are the same as task by task.
+- Bundles (`bundles`): HHO's small tasks (Experiment 1's) that differ only in their function,
+  of one dimension, run as one batch of runs with a box per run, since their cost is per ask
+  (one per hawk that dives) rather than per run; the records are the same as task by task.
 - Worker processes of the local pool (``concurrent.futures.ProcessPoolExecutor``) end when the
   process that started them ends, killed included: each polls its parent's pid.
 - Task files (`TaskStore`): one ``.npz`` per finished task, named by a hash of the task and of
@@ -184,23 +184,19 @@ def _stacked(funs: list, B: int):
     return stacked
 
 
-BUNDLED = ("hho",)  # the algorithms whose tasks run in bundles (the module docstring)
-BUNDLE_VALUES = 250_000  # at most this many numbers in a bundle's population (runs x pop x dim)
+BUNDLED = ("hho",)  # the algorithms whose small tasks run in bundles (the module docstring)
+BUNDLE_VALUES = 50_000  # a small task: at most this many population values (runs x pop x dim)
 
 
 def bundles(todo: list[Task]) -> list[list[Task]]:
     """`todo` as the bundles `run_block` takes, in order: a task alone, or for an algorithm in
-    `BUNDLED` its tasks that differ only in their function, of one dimension."""
+    `BUNDLED` its small tasks that differ only in their function, of one dimension."""
     groups: dict = {}
     for t in todo:
         dim = registry.get(t.function, dim=t.dim).dim
-        key = (dataclasses.replace(t, function="") if t.algorithm in BUNDLED else t, dim)
-        groups.setdefault(key, []).append(t)
-    out = []
-    for (t, dim), ts in groups.items():
-        n = max(1, BUNDLE_VALUES // ((t.last - t.first) * t.pop * dim))
-        out += [ts[i:i + n] for i in range(0, len(ts), n)]
-    return out
+        small = t.algorithm in BUNDLED and (t.last - t.first) * t.pop * dim <= BUNDLE_VALUES
+        groups.setdefault((dataclasses.replace(t, function=""), dim) if small else t, []).append(t)
+    return list(groups.values())
 
 
 def _join(task: Task, blocks: list[BlockResult]) -> PairResult:
