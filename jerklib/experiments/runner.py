@@ -22,9 +22,9 @@ Choices where the paper is silent
 - Std is the sample standard deviation (``ddof = 1``, MATLAB's ``std``), the paper's
   environment.
 - Statistics: see ``jerklib.experiments.statistics``.
-- Bundles (`bundles`): HHO's small tasks (Experiment 1's) that differ only in their function,
-  of one dimension, run as one batch of runs with a box per run, since their cost is per ask
-  (one per hawk that dives) rather than per run; the records are the same as task by task.
+- Bundles (`bundles`): small tasks that differ only in their function, of one dimension, run
+  as one batch of runs with a box per run: their cost is mostly per call (per ask), not per
+  run. The records are the same as task by task.
 - Worker processes of the local pool (``concurrent.futures.ProcessPoolExecutor``) end when the
   process that started them ends, killed included: each polls its parent's pid.
 - Task files (`TaskStore`): one ``.npz`` per finished task, named by a hash of the task and of
@@ -184,17 +184,18 @@ def _stacked(funs: list, B: int):
     return stacked
 
 
-BUNDLED = ("hho",)  # the algorithms whose small tasks run in bundles (the module docstring)
-BUNDLE_VALUES = 50_000  # a small task: at most this many population values (runs x pop x dim)
+# A task is small up to this many population values (runs x pop x dim): Experiment 1's on
+# F14-F23; for HHO, whose cost is per ask, also those on F1-F13.
+BUNDLE_VALUES = {"hho": 50_000, "other": 5_000}
 
 
 def bundles(todo: list[Task]) -> list[list[Task]]:
-    """`todo` as the bundles `run_block` takes, in order: a task alone, or for an algorithm in
-    `BUNDLED` its small tasks that differ only in their function, of one dimension."""
+    """`todo` as the bundles `run_block` takes, in order: a task alone, or the small tasks that
+    differ only in their function, of one dimension (`BUNDLE_VALUES`)."""
     groups: dict = {}
     for t in todo:
-        dim = registry.get(t.function, dim=t.dim).dim
-        small = t.algorithm in BUNDLED and (t.last - t.first) * t.pop * dim <= BUNDLE_VALUES
+        dim, cap = registry.get(t.function, dim=t.dim).dim, BUNDLE_VALUES
+        small = (t.last - t.first) * t.pop * dim <= cap.get(t.algorithm, cap["other"])
         groups.setdefault((dataclasses.replace(t, function=""), dim) if small else t, []).append(t)
     return list(groups.values())
 

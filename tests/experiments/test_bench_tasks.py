@@ -40,14 +40,15 @@ def test_records_do_not_depend_on_blocks():
 
 
 def test_bundles_equal_lone_tasks(monkeypatch):
-    """HHO's tasks of one dimension run as one batch with a box per run (F7's noise per run
+    """Small tasks of one dimension run as one batch with a box per run (F7's noise per run
     included); the records are those of the tasks run one by one, wall times aside."""
     config = BenchConfig(algorithms=("hho", "woa"), functions=("F5", "F7", "F8", "F16", "F17"),
                          runs=3, iters=20, pop=6, seed=4, block=2)
+    monkeypatch.setattr(runner, "BUNDLE_VALUES", {"hho": 400, "other": 100})  # hho: 30-D too
     work = runner.bundles(runner.tasks(config))
-    assert sorted(len(b) for b in work) == [1] * 10 + [2, 2, 3, 3]  # hho: F5-F8 and F16-F17
+    assert sorted(len(b) for b in work) == [1] * 6 + [2] * 4 + [3] * 2  # woa: F5, F7, F8 alone
     bundled = runner.run_pairs(config, jobs=1)
-    monkeypatch.setattr(runner, "BUNDLE_VALUES", 1)
+    monkeypatch.setattr(runner, "BUNDLE_VALUES", {"other": 0})
     assert max(map(len, runner.bundles(runner.tasks(config)))) == 1
     assert numbers(bundled) == numbers(runner.run_pairs(config, jobs=1))
 
@@ -77,7 +78,7 @@ def test_rerun_reuses_the_stored_tasks(tmp_path, monkeypatch, capsys):
     monkeypatch.undo()
     redone = []
     real = runner.run_block
-    monkeypatch.setattr(runner, "run_block", lambda t: redone.append(t) or real(t))
+    monkeypatch.setattr(runner, "run_block", lambda b: redone.extend(b) or real(b))
     assert main([*args, "--out", str(tmp_path / "c")]) == 0
     assert len(redone) == 6 and numbers(read(tmp_path / "c")["records"]) == numbers(a["records"])
     capsys.readouterr()
