@@ -344,8 +344,9 @@ def run_pairs(config: BenchConfig, jobs: int | None = None, progress=None,
     cfg.validate(config)
     jobs = cfg.check_int("jobs", (os.cpu_count() or 1) if jobs is None else jobs, 1)
     todo = tasks(config)
-    most, every = max(map(len, bundles(todo))), len(bundles(todo))
-    workers = 1 if jobs == 1 or client is not None else min(jobs, every)
+    every = bundles(todo)
+    workers = 1 if jobs == 1 or client is not None else min(jobs, len(every))
+    most = max(map(len, every))
     input_caps.check_memory(workers * most * cfg.pair_bytes(config),
                            f"jobs = {workers} x {most} pair(s) at once (`bundles`), each of runs = "
                            f"{config.run_block} x pop = {config.pop} over iters = {config.iters}")
