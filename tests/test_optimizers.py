@@ -227,6 +227,10 @@ def test_a_box_per_run_equals_separate_runs(algorithm, budget):
     (([[0, 0]] * 3, [[1, 1]] * 3), r"shape \(dim,\) or, a box per run, \(2, dim\)"),
     (([[0, 0], [0, 2]], [[1, 1]] * 2), r"lower\[1, 1\] = 2 is not below upper\[1, 1\] = 1"),
     (([[[0, 0]]] * 2, [[[1, 1]]] * 2), "shape"),
+    (([[0, 0], [0, np.nan]], [[1, 1]] * 2), r"lower\[1, 1\] is not finite \(nan\)"),
+    (([[0, 0]] * 2, [[1, 1], [np.inf, 1]]), r"upper\[1, 0\] is not finite \(inf\)"),
+    (([[0, 0]] * 2, [[1, 1], ["x", 1]]), "upper must contain only numbers"),
+    (([[0, 0]] * 2, np.ones((2, 10**6))), r"upper has shape \(2, 1000000\)"),
 ])
 def test_a_box_per_run_is_checked(box, match):
     with pytest.raises(InputError, match=match):

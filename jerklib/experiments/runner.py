@@ -194,8 +194,9 @@ def bundles(todo: list[Task]) -> list[list[Task]]:
     differ only in their function, of one dimension (`BUNDLE_VALUES`)."""
     groups: dict = {}
     for t in todo:
-        dim, cap = registry.get(t.function, dim=t.dim).dim, BUNDLE_VALUES
-        small = (t.last - t.first) * t.pop * dim <= cap.get(t.algorithm, cap["other"])
+        dim = registry.get(t.function, dim=t.dim).dim
+        cap = BUNDLE_VALUES.get(t.algorithm, BUNDLE_VALUES["other"])
+        small = (t.last - t.first) * t.pop * dim <= cap
         groups.setdefault((dataclasses.replace(t, function=""), dim) if small else t, []).append(t)
     return list(groups.values())
 

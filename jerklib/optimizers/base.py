@@ -360,6 +360,11 @@ class Strategy:
         if self._step % self._per_entry == 0:
             self._record(self._rows)
 
+    def _box(self) -> tuple[np.ndarray, np.ndarray]:
+        """Each run's lower bounds and widths (upper - lower), shape (R, 1, dim) (views)."""
+        shape = (self.runs, 1, self.dim)
+        return np.broadcast_to(self.lower, shape), np.broadcast_to(self.upper - self.lower, shape)
+
     def _clip(self, X: np.ndarray) -> np.ndarray:
         X = X.clip(self.lower, self.upper)
         if (nan := np.isnan(X)).any():  # e.g. inf - inf from a heavy-tailed step: put it mid-box

@@ -76,9 +76,7 @@ class HHO(Strategy):
         # r3, r4 of each hawk; X_rand's row in X's hawk-major storage; the part of each move
         # that needs no other hawk; Z - Y = S * Levy
         self._u, self._idx = np.zeros((R, m, 8)), np.zeros((R, m), dtype=int)
-        self._E, box = np.zeros((R, m)), (R, 1, d)  # box: each run's lb and ub - lb
-        self._lb, self._wide = (np.broadcast_to(b, box) for b in (self.lower,
-                                                                  self.upper - self.lower))
+        self._E, (self._lb, self._wide) = np.zeros((R, m)), self._box()  # wide: ub - lb
         self._fixed, self._step_z = np.zeros((R, m, d)), np.zeros((R, m, d))
         self._loop = self._iterations()
         self._asking = next(self._loop)

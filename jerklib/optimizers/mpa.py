@@ -52,8 +52,7 @@ class MPA(Strategy):
         CF, X = (1 - it / T) ** (2 * it / T), self._X
         if t % 2 == 0:
             return self._predator_move(X, it, T, CF)
-        out, box = np.empty_like(X), (self.runs, 1, self.dim)  # each run's lb and ub - lb
-        lower, span = (np.broadcast_to(b, box) for b in (self.lower, self.upper - self.lower))
+        out, (lower, span) = np.empty_like(X), self._box()
         for r, g in enumerate(self._rngs):  # branch and draws differ per run
             if g.random() < self.FADs:
                 U = g.random((self.pop, self.dim)) < self.FADs
